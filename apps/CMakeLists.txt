@@ -1,0 +1,4 @@
+add_subdirectory(record)
+add_subdirectory(label)
+add_subdirectory(train)
+add_subdirectory(play)

@@ -1,0 +1,95 @@
+#pragma once
+// Shared by the four apps: parse CLI11 flags, install the stderr log/progress sinks, map
+// failures to exit codes. 0 success, 1 unexpected internal error, 2 bad usage or bad data.
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
+
+namespace soty::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitUsage = 2;
+
+struct Verbosity {
+  bool quiet = false;
+  bool verbose = false;
+};
+
+// Writes log lines to stderr; draws progress as a single updating line when stderr is a
+// terminal, else one line per 10% step.
+inline void InstallStderrSinks(const Verbosity* v) {
+  SetLogSink([v](LogLevel level, std::string_view m) {
+    if (level == LogLevel::kDebug && !v->verbose) return;
+    if (level == LogLevel::kInfo && v->quiet) return;
+    const char* tag = level == LogLevel::kError  ? "error: "
+                      : level == LogLevel::kWarn ? "warning: "
+                                                 : "";
+    std::fprintf(stderr, "%s%.*s\n", tag, static_cast<int>(m.size()), m.data());
+  });
+  const bool tty = isatty(2) != 0;
+  SetProgressSink([v, tty, last = -1LL](const ProgressEvent& e) mutable {
+    if (v->quiet || e.total <= 0) return;
+    const long long pct = 100 * e.done / e.total;
+    if (tty) {
+      const int width = 30;
+      const int fill = static_cast<int>(width * e.done / e.total);
+      std::fprintf(stderr, "\r%.*s [%.*s%*s] %3lld%% %lld/%lld %.*s\033[K",
+                   static_cast<int>(e.task.size()), e.task.data(), fill,
+                   "##############################", width - fill, "", pct, e.done, e.total,
+                   static_cast<int>(e.detail.size()), e.detail.data());
+      if (e.done >= e.total) std::fputc('\n', stderr);
+    } else if (pct / 10 != last / 10 || e.done >= e.total) {
+      std::fprintf(stderr, "%.*s %3lld%% %lld/%lld %.*s\n", static_cast<int>(e.task.size()),
+                   e.task.data(), pct, e.done, e.total, static_cast<int>(e.detail.size()),
+                   e.detail.data());
+    }
+    last = e.done >= e.total ? -1 : pct;
+    std::fflush(stderr);
+  });
+}
+
+// Adds --quiet/--verbose, parses, runs the selected work, maps errors to exit codes.
+// `run` is called after a successful parse and returns the exit code.
+inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
+  static Verbosity verbosity;
+  app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
+  app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
+  app.set_version_flag("--version", std::string("soty 0.1.0"));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and a hint
+    return kExitUsage;
+  }
+  InstallStderrSinks(&verbosity);
+  try {
+    return run();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
+                 e.what());
+    return kExitUsage;
+  } catch (const DataError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace soty::app

@@ -1,0 +1,1 @@
+soty_app(soty-label main.cpp)

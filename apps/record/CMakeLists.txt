@@ -1,0 +1,1 @@
+soty_app(soty-record main.cpp)

@@ -1,0 +1,8 @@
+// soty-train: placeholder main; the train issue gives it its subcommands.
+#include "common/app_main.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"soty-train"};
+  app.require_subcommand(0, 1);
+  return soty::app::Main(app, argc, argv, [] { return 0; });
+}

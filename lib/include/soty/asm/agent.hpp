@@ -1,0 +1,79 @@
+#pragma once
+// The action selection mechanism (ASM) of Shim, Kim et al. 1997, sections 4 and 5.1: the host
+// side of one robot. Each frame it takes what the overhead camera (or the simulator) sees and
+// returns the 3-byte command for its robot and the action it selected.
+// OWNER: asm module.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "soty/asm/action.hpp"
+#include "soty/geometry/field.hpp"
+#include "soty/link/command.hpp"
+#include "soty/nn/model.hpp"
+
+namespace soty::agent {
+
+/// What the referee says about the game right now.
+enum class PlayState {
+  kKickoff,   ///< robots are being placed for a kick-off; play starts on the next kPlay
+  kPlay,      ///< normal play
+  kFreeBall,  ///< the referee placed the ball for a free ball; play starts on the next kPlay
+};
+
+/// One frame as the host sees it, in the field frame.
+struct Observation {
+  double time = 0.0;  ///< seconds since the log's start
+  PlayState state = PlayState::kPlay;
+  Vec2 ball;          ///< metres
+  Pose self;          ///< this agent's robot: metres, radians
+  Pose opponent;      ///< the opponent robot: metres, radians
+  bool has_opponent = true;  ///< false in solo play
+};
+
+/// Everything that tunes one agent; every field has a documented default.
+struct AgentConfig {
+  FieldGeometry field;
+  Side side = Side::kNegX;       ///< the goal this agent defends
+  double max_speed = 0.6;        ///< m/s, the robot's top speed (fast team ~0.8, slow ~0.4)
+  double robot_size = 0.075;     ///< metres, side of the square robot
+  double ball_radius = 0.02135;  ///< metres
+  /// Disturbance level (largest model output) at or above which the intervention module
+  /// suppresses the internal motive; nullopt uses the model's own threshold.
+  std::optional<double> intervention_threshold;
+  /// Frames an action must hold before the final selection may switch (anti-chattering).
+  int min_hold_frames = 6;
+  /// Style: 0 = cautious, 1 = aggressive (used to vary the opponent from game to game).
+  double aggression = 0.5;
+  bool IsValid(std::string* why) const;
+};
+
+struct Decision {
+  link::RobotCommand command;        ///< what goes to the robot
+  ActionId action = ActionId::kStop;  ///< the action the final selection chose
+  ActionId internal_motive = ActionId::kStop;  ///< what the internal motive module chose
+  double disturbance = 0.0;  ///< largest intervention output in [0, 1]; 0 with no model
+  bool intervened = false;   ///< true when the intervention module overrode the motive
+};
+
+class Agent {
+ public:
+  /// With no model the agent is the paper's "ASM excluding intervention module".
+  explicit Agent(const AgentConfig& config, std::optional<nn::Model> intervention = {});
+  ~Agent();
+  Agent(Agent&&) noexcept;
+  Agent& operator=(Agent&&) noexcept;
+
+  /// One control step; call once per frame, in time order.
+  Decision Step(const Observation& observation);
+  /// Forget all history (velocity estimates, held action), e.g. after a kick-off.
+  void Reset();
+  const AgentConfig& config() const;
+  bool has_intervention() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace soty::agent

@@ -1,0 +1,47 @@
+#pragma once
+// Field presets. The field frame has its origin at the centre, x along the length, y across.
+// Every length is in metres.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "soty/geometry/vec2.hpp"
+
+namespace soty {
+
+/// Which goal a team defends: the one at -x or the one at +x.
+enum class Side : int { kNegX = -1, kPosX = +1 };
+constexpr Side Opposite(Side s) { return s == Side::kNegX ? Side::kPosX : Side::kNegX; }
+constexpr double Sign(Side s) { return static_cast<double>(static_cast<int>(s)); }
+
+struct FieldGeometry {
+  std::string name = "mirosot96";  ///< preset name
+  double length = 1.30;            ///< metres, playing area along x (goal line to goal line)
+  double width = 0.90;             ///< metres, playing area along y
+  double goal_width = 0.40;        ///< metres, goal mouth along y
+  double goal_depth = 0.15;        ///< metres, behind the goal line
+  double corner = 0.07;            ///< metres, leg of each 45-degree corner block
+  double wall_thickness = 0.025;   ///< metres, for drawing and physics
+  double centre_circle_radius = 0.20;  ///< metres, for drawing and kick-off placement
+
+  double HalfLength() const { return 0.5 * length; }
+  double HalfWidth() const { return 0.5 * width; }
+  /// Centre of the goal mouth on the goal line of the goal defended from `side`.
+  Vec2 GoalCentre(Side side) const { return {Sign(side) * HalfLength(), 0.0}; }
+  /// True if `p` lies inside the playing area (corner blocks excluded), goal boxes excluded.
+  bool InPlayingArea(Vec2 p) const;
+  /// Closed outline of the playing area and both goal boxes, counter-clockwise, for walls
+  /// and drawing: the walls of the field are the segments of this polygon.
+  std::vector<Vec2> Outline() const;
+
+  /// Checks that all lengths are positive and consistent; on failure fills *why.
+  bool IsValid(std::string* why) const;
+
+  static FieldGeometry Mirosot96();
+  static FieldGeometry Vss3v3();
+  /// A preset by name ("mirosot96", "vss3v3"), or nullopt.
+  static std::optional<FieldGeometry> FromName(std::string_view name);
+};
+
+}  // namespace soty

@@ -1,0 +1,94 @@
+#pragma once
+// Game logs (GAME.h5): columnar HDF5, see docs/formats.md. OWNER: io module.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "soty/geometry/field.hpp"
+#include "soty/geometry/vec2.hpp"
+
+namespace soty::io {
+
+inline constexpr const char* kGameLogFormat = "soty.gamelog";
+inline constexpr int kGameLogVersion = 1;
+
+enum class EventKind : std::int32_t { kKickoff = 0, kGoal = 1, kFreeBall = 2, kEnd = 3 };
+
+struct Event {
+  std::int64_t frame = 0;  ///< frame index the event happened at
+  EventKind kind = EventKind::kKickoff;
+  std::int32_t team = -1;  ///< team index (0, 1): the scorer for a goal, the kicker for a kickoff;
+                           ///< -1 where no team applies
+  bool operator==(const Event&) const = default;
+};
+
+struct GameLogHeader {
+  std::string uuid;
+  FieldGeometry field;
+  double frame_period = 1.0 / 60.0;  ///< seconds between frames
+  std::string source = "sim";        ///< sim, video or udp
+  std::uint64_t seed = 0;            ///< simulator seed (0 where not applicable)
+  std::array<std::string, 2> team_names{"R", "O"};
+  std::array<Side, 2> team_sides{Side::kNegX, Side::kPosX};  ///< goal each team defends
+  std::string created_at;            ///< ISO 8601 UTC, or "" (seeded logs leave it empty)
+  std::vector<std::int32_t> robot_team;  ///< shape = [K], team index of each robot
+  std::vector<std::int32_t> robot_id;    ///< shape = [K], id of each robot within its team
+  std::string notes;                 ///< free text: opponent style, simulator settings, ...
+  int num_robots() const { return static_cast<int>(robot_team.size()); }
+  bool operator==(const GameLogHeader&) const = default;
+};
+
+/// A whole log in memory. Frame i: time[i], ball[i], robots[i*K + k], action[i*K + k].
+struct GameLog {
+  GameLogHeader header;
+  std::vector<double> time;          ///< shape = [N], seconds since the log's start
+  std::vector<Vec2> ball;            ///< shape = [N], metres
+  std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
+  std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
+  std::vector<Event> events;
+  std::int64_t num_frames() const { return static_cast<std::int64_t>(time.size()); }
+  const Pose& robot(std::int64_t frame, int k) const {
+    return robots[static_cast<std::size_t>(frame) * header.robot_team.size() + k];
+  }
+  /// Index of the robot of `team` with `id`, or -1.
+  int RobotIndex(int team, int id) const;
+};
+
+/// One frame to append. robots and action have shape = [K].
+struct FrameRecord {
+  double time = 0.0;  ///< seconds
+  Vec2 ball;          ///< metres
+  std::vector<Pose> robots;
+  std::vector<std::int8_t> action;
+};
+
+/// Appends frames to a new log file; chunked and compressed; flushed at least once a second
+/// of wall time, so a crash loses at most the last second. The file is complete (readable by
+/// ReadGameLog) after every flush. Given the same header and frames, the bytes are identical.
+class GameLogWriter {
+ public:
+  /// Creates `path` (fails if it exists unless overwrite). Throws DataError.
+  GameLogWriter(const std::string& path, const GameLogHeader& header, bool overwrite = false);
+  ~GameLogWriter();  // closes; never throws
+  GameLogWriter(const GameLogWriter&) = delete;
+  GameLogWriter& operator=(const GameLogWriter&) = delete;
+
+  void Append(const FrameRecord& frame);
+  void AddEvent(const Event& event);
+  void Flush();
+  void Close();  ///< flushes and closes; throws DataError on failure
+  std::int64_t frames_written() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Reads and validates a whole log. Throws DataError naming the file and the field.
+GameLog ReadGameLog(const std::string& path);
+/// Reads only the header (cheap). Throws DataError.
+GameLogHeader ReadGameLogHeader(const std::string& path);
+
+}  // namespace soty::io

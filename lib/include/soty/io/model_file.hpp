@@ -1,0 +1,17 @@
+#pragma once
+// Model files (MODEL.h5), see docs/formats.md. OWNER: io module.
+#include <string>
+
+#include "soty/nn/model.hpp"
+
+namespace soty::io {
+
+inline constexpr const char* kModelFormat = "soty.model";
+inline constexpr int kModelVersion = 1;
+
+void WriteModel(const std::string& path, const nn::Model& model);  ///< throws DataError
+/// Validates every field: layer sizes against weight shapes, names against sizes, finite
+/// values, threshold in (0, 1), scale > 0. Throws DataError naming the file and the field.
+nn::Model ReadModel(const std::string& path);
+
+}  // namespace soty::io
