@@ -40,8 +40,12 @@ struct Model {
 
   /// Normalise raw inputs, then forward. raw: shape = [num_inputs], out: shape = [num_outputs].
   void Predict(std::span<const double> raw, std::span<double> out) const;
-  /// Index of the chosen output (0 sweep_ball, 1 block) or -1 for none (below threshold).
+  /// Index of the chosen output (0 sweep_ball, 1 block) or -1 for none: the argmax of the
+  /// outputs (the first on ties) when the largest output >= threshold, else -1.
+  /// raw: shape = [num_inputs].
   int Decide(std::span<const double> raw) const;
+  /// Normalise and forward many rows. raw: shape = [n, num_inputs], returns [n, num_outputs].
+  RowMatrix PredictBatch(const RowMatrix& raw) const;
 };
 
 }  // namespace soty::nn
