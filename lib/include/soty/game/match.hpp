@@ -1,0 +1,111 @@
+#pragma once
+// The game runner: one simulated one-on-one (or solo) MiroSot game. Each frame it lets the
+// referee act, shows both ASM agents what the camera sees, sends their 3-byte commands over
+// the link to the robots' firmware, steps the physics, and logs the frame (time, ball, poses,
+// each robot's selected action) and the referee's events. See docs/simulator.md.
+//
+// Team 0 is R (home), team 1 is O. Sides stay fixed for the whole game: team 0 defends -x,
+// team 1 defends +x (no half time). Thread-safe: games share no state, so a caller may run
+// several RunGame calls on different threads at once.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "soty/asm/action.hpp"
+#include "soty/asm/agent.hpp"
+#include "soty/geometry/field.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/nn/model.hpp"
+#include "soty/sim/referee.hpp"
+#include "soty/sim/world.hpp"
+
+namespace soty::game {
+
+struct TeamConfig {
+  std::string name;                ///< team name in the log header
+  double max_speed = 0.6;          ///< m/s, the robot's top wheel speed (fast ~0.8, slow ~0.4)
+  double max_acceleration = 4.0;   ///< m/s^2, the robot's wheel acceleration limit
+  double aggression = 0.5;         ///< style in [0, 1]: 0 cautious, 1 aggressive
+  /// Further agent settings. RunGame fills in field, side, max_speed, aggression, robot_size
+  /// and ball_radius from the game's settings; the rest is used as given.
+  agent::AgentConfig agent;
+};
+
+/// R and O with the default speed and style.
+inline std::array<TeamConfig, 2> DefaultTeams() {
+  std::array<TeamConfig, 2> t;
+  t[0].name = "R";
+  t[1].name = "O";
+  return t;
+}
+
+struct GameConfig {
+  FieldGeometry field;            ///< preset: mirosot96 (default) or vss3v3
+  double duration = 300.0;        ///< seconds of game time (the paper's 5-minute game)
+  std::uint64_t seed = 1;         ///< seeds the observation noise; names the log's UUID
+  bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
+  std::array<TeamConfig, 2> teams = DefaultTeams();  ///< [0] = R, [1] = O
+  /// Intervention module for team 0 (R); nullopt: the ASM without intervention.
+  std::optional<nn::Model> model;
+  double position_noise = 0.0;    ///< metres, std dev of observed x and y
+  double heading_noise = 0.0;     ///< radians, std dev of observed headings
+  /// Physics and firmware settings. RunGame overrides field, seed and noise from the fields
+  /// above; everything else (frame period, substeps, ball, robot size...) is used as given.
+  sim::WorldDef world;
+  /// Referee settings. RunGame overrides duration from the field above.
+  sim::RefereeDef referee;
+  std::string record_path;        ///< game log to write; "" writes none
+  bool overwrite = false;         ///< allow replacing an existing record_path
+  /// Alternative to record_path: frames and events are appended to this writer (not owned,
+  /// must outlive the call; open it with MakeLogHeader(config)). RunGame does not close it.
+  io::GameLogWriter* writer = nullptr;
+  bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
+  std::string notes;              ///< appended to the log header's notes
+  bool IsValid(std::string* why) const;
+};
+
+/// The log header RunGame writes for `config`: UUID = NameUuid of the seed and every setting
+/// (same config, same UUID), created_at empty, source "sim", seed, team names and sides.
+io::GameLogHeader MakeLogHeader(const GameConfig& config);
+
+struct TeamStats {
+  int goals = 0;
+  /// Frames in which the team's robot had each action selected, indexed by ActionId value
+  /// (index 0 counts kUnknown). shape = [7]
+  std::array<std::int64_t, 7> action_frames{};
+  std::int64_t intervened_frames = 0;  ///< frames the intervention module overrode the motive
+  double distance = 0.0;               ///< metres the robot travelled
+};
+
+struct GameResult {
+  std::array<int, 2> goals{};         ///< goals per team (team 0 = R, team 1 = O)
+  std::int64_t frames = 0;            ///< frames played and logged
+  double duration = 0.0;              ///< seconds of game time
+  int kickoffs = 0;
+  int free_balls = 0;
+  std::array<TeamStats, 2> teams;
+  std::vector<io::Event> events;      ///< the referee's events, as logged
+  std::string uuid;                   ///< the log's UUID
+  std::optional<io::GameLog> log;     ///< the whole log, when GameConfig::keep_log
+};
+
+/// Plays one game. Throws UsageError for an invalid config, DataError if the log cannot be
+/// written (e.g. record_path exists and overwrite is false).
+GameResult RunGame(const GameConfig& config);
+
+/// 64-bit FNV-1a over a log's content (frames: time, ball, poses; actions; events; not the
+/// header), each double hashed through its IEEE-754 bits. Same seed and config, same hash.
+std::uint64_t ContentHash(const io::GameLog& log);
+
+/// The paper's training-data games (soty-record sim): both teams play the ASM without
+/// intervention; R keeps the default speed and style while O's vary from game to game,
+/// alternating a fast and a slow team with a seeded aggression. Game `index`'s seed is
+/// derived from `seed` and `index`. docs/simulator.md lists the ranges.
+GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int index,
+                        double duration);
+/// The seed of training game `index` of a run with base seed `seed`.
+std::uint64_t TrainingGameSeed(std::uint64_t seed, int index);
+
+}  // namespace soty::game

@@ -1,0 +1,111 @@
+#pragma once
+// The robot side of the paper's vision-based scheme (Shim, Kim et al. 1997, section 4.1):
+// each robot decodes the host's 3-byte command (lib link) and runs the move behaviour and
+// obstacle avoidance with eight side IR sensors. The host only sends destinations; the
+// robot knows its own pose from its wheel encoders (in the simulator: the true pose of its
+// body, without encoder drift). See docs/simulator.md, "Robot firmware".
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+
+#include "soty/geometry/field.hpp"
+#include "soty/link/command.hpp"
+
+namespace soty::sim {
+
+inline constexpr int kNumIrSensors = 8;
+/// What an IR sensor reports: the nearest obstacle lies within 5, 10 or 20 cm, or nothing.
+inline constexpr std::array<double, 3> kIrBins = {0.05, 0.10, 0.20};  ///< metres
+inline constexpr double kIrNothing = std::numeric_limits<double>::infinity();
+
+/// Where sensor i sits: on the face of the square robot, facing outwards. Robot frame:
+/// x forward, y to the left. Sensors 0, 1: left side (front, rear); 2, 3: right side (front,
+/// rear); 4, 5: front face (left, right); 6, 7: back face (left, right).
+struct IrSensor {
+  Vec2 offset;       ///< position on the robot, robot frame, in units of half the robot side
+                     ///< (dimensionless: (1, 0.5) is on the front face, left of centre)
+  double direction;  ///< radians, robot frame
+};
+extern const std::array<IrSensor, kNumIrSensors> kIrLayout;
+
+/// One reading per sensor: 0.05, 0.10, 0.20 (metres) or kIrNothing.
+using IrReadings = std::array<double, kNumIrSensors>;
+
+/// Reads the eight sensors of a robot at `self` (side `robot_size`) against square obstacles
+/// (other robots) of side `obstacle_size` at `obstacles`. Walls and the ball are not seen:
+/// the sensors sit above the ball and the host keeps destinations inside the field.
+IrReadings SenseIr(const Pose& self, double robot_size, std::span<const Pose> obstacles,
+                   double obstacle_size);
+
+struct WheelSpeeds {
+  double left = 0.0;   ///< m/s, left wheel (track) speed, positive forwards
+  double right = 0.0;  ///< m/s
+};
+
+struct FirmwareDef {
+  double align_tolerance = 0.017453292519943295;  ///< rad (1 degree): rotate until this aligned
+  double realign_angle = 0.5235987755982988;  ///< rad (30 degrees): while running, a larger
+                                              ///< heading error stops and rotates again
+  double arrive_distance = 0.01;  ///< metres: inside this the robot stops
+  double turn_gain = 4.0;   ///< 1/s: turning wheel speed per rad of error, times the track
+  double steer_gain = 3.0;  ///< 1/s: steering correction while running, per rad of error
+  double slow_distance = 0.10;  ///< metres: the run speed ramps down linearly inside this
+  double avoid_trigger = 0.10;  ///< metres: a travel-face reading at or below this starts
+                                ///< avoidance (with the avoidance flag on)
+  double avoid_turn_min = 0.5235987755982988;  ///< rad (30 degrees): least turn away
+  double avoid_run = 0.12;  ///< metres driven forwards after turning away, before re-aiming
+  double avoid_timeout = 1.5;  ///< seconds: longest avoidance manoeuvre
+  bool IsValid(std::string* why) const;
+};
+
+/// The move behaviour's state.
+enum class MoveMode : std::uint8_t {
+  kIdle,         ///< stopped: arrived, passed the destination, or velocity level 0
+  kRotate,       ///< turning on the spot towards the destination
+  kRun,          ///< driving towards the destination with steering correction
+  kAvoidTurn,    ///< Fig. 9: turning away from the side that reads close
+  kAvoidRun,     ///< Fig. 9: driving past the obstacle
+};
+
+class Firmware {
+ public:
+  /// max_wheel_speed in m/s (velocity level 7); wheel_track in metres.
+  Firmware(const FirmwareDef& def, const FieldGeometry& field, double max_wheel_speed,
+           double wheel_track);
+
+  /// A packet from the host (decoded here, on the robot side). A new destination, a changed
+  /// flag set or the exit bit starts a new move; the same command again continues the move.
+  void Receive(const link::Packet& packet);
+  /// One control tick: wheel speed targets for this pose (metres, radians), IR readings and
+  /// tick length dt (seconds).
+  WheelSpeeds Update(const Pose& pose, const IrReadings& ir, double dt);
+  /// Stops and forgets the current command (e.g. when the referee places the robot).
+  void Reset();
+
+  MoveMode mode() const { return mode_; }
+  const link::RobotCommand& command() const { return command_; }
+  bool has_command() const { return has_command_; }
+  /// Wheel speed of velocity level `level` (0..7), m/s.
+  double LevelSpeed(int level) const;
+
+ private:
+  void StartMove();
+  FirmwareDef def_;
+  FieldGeometry field_;
+  double max_wheel_speed_;
+  double track_;
+  link::Packet packet_{};
+  link::RobotCommand command_;
+  bool has_command_ = false;
+  MoveMode mode_ = MoveMode::kIdle;
+  Vec2 run_start_;          // where the current run began, metres
+  double avoid_sign_ = 0;   // +1 turn left, -1 turn right
+  double avoid_turned_ = 0;  // radians turned so far in kAvoidTurn
+  double avoid_start_heading_ = 0;
+  Vec2 avoid_run_start_;
+  double avoid_time_ = 0;   // seconds in the current manoeuvre
+};
+
+}  // namespace soty::sim

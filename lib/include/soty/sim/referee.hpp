@@ -1,0 +1,89 @@
+#pragma once
+// The referee of the simulated one-on-one game (MiroSot rules, simplified; docs/simulator.md):
+// kick-off placement (first kick-off by `first_kickoff_team`, then the conceding team after a
+// goal), goal detection (the whole ball past the goal line inside the goal mouth), free ball
+// when the ball makes no progress for `stuck_time`, and the game clock. Teams keep their
+// sides for the whole game (no half time).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "soty/geometry/field.hpp"
+#include "soty/sim/world.hpp"
+
+namespace soty::sim {
+
+/// Mirrors io::EventKind (same values), so the game runner logs them unchanged.
+enum class EventKind : std::int32_t { kKickoff = 0, kGoal = 1, kFreeBall = 2, kEnd = 3 };
+
+struct RefereeEvent {
+  std::int64_t frame = 0;  ///< the frame the event is visible at
+  EventKind kind = EventKind::kKickoff;
+  std::int32_t team = -1;  ///< scorer of a goal, kicker of a kick-off; -1 otherwise
+  bool operator==(const RefereeEvent&) const = default;
+};
+
+/// Mirrors agent::PlayState.
+enum class PlayState { kKickoff, kPlay, kFreeBall };
+
+struct RefereeDef {
+  double duration = 300.0;      ///< seconds of game time (the paper's 5-minute game)
+  double restart_pause = 0.25;  ///< seconds robots are held still after a placement
+  double stuck_time = 10.0;     ///< seconds without progress before a free ball (MiroSot: 10 s)
+  double stuck_radius = 0.05;   ///< metres the ball must move to count as progress
+  double kickoff_distance = 0.08;   ///< metres from the ball to the kicker's centre
+  double free_ball_distance = 0.15; ///< metres from the ball to each robot's centre
+  int first_kickoff_team = 0;   ///< 0 or 1
+  bool IsValid(std::string* why) const;
+};
+
+class Referee {
+ public:
+  /// sides: the goal each team defends. The world's robots belong to teams by RobotSpec::team;
+  /// a team with no robot (solo play) never kicks off.
+  Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Side, 2> sides);
+
+  /// Frames in the game: round(duration / frame_period).
+  std::int64_t num_frames() const { return num_frames_; }
+  /// Call once per frame before the host observes it, starting at frame 0. Places robots and
+  /// ball (kick-off, free ball), detects goals and the stuck ball, runs the clock. Appends
+  /// new events to events().
+  void Update(World& world);
+
+  PlayState state() const { return state_; }
+  bool finished() const { return finished_; }  ///< true once the kEnd event is out
+  const std::array<int, 2>& score() const { return score_; }
+  const std::vector<RefereeEvent>& events() const { return events_; }
+  /// Free-ball spots of the field (metres): one per quarter.
+  const std::array<Vec2, 4>& free_ball_spots() const { return spots_; }
+
+  /// Where a kick-off puts ball and robots: the kicker just behind the ball in its half,
+  /// the other team's robot in its half outside the centre circle, both facing the ball.
+  void PlaceKickoff(World& world, int kicker) const;
+  /// Free ball: the ball at the spot nearest to `ball`, each robot free_ball_distance from it
+  /// on its own side, facing it. Returns the spot.
+  Vec2 PlaceFreeBall(World& world, Vec2 ball) const;
+
+ private:
+  enum class Pending { kNone, kKickoff, kFreeBall };
+  RefereeDef def_;
+  WorldDef world_def_;
+  std::array<Side, 2> sides_;
+  std::array<Vec2, 4> spots_;
+  std::int64_t num_frames_ = 0;
+  std::int64_t pause_frames_ = 0;
+  std::int64_t stuck_frames_ = 0;
+  bool started_ = false;
+  bool finished_ = false;
+  PlayState state_ = PlayState::kKickoff;
+  Pending pending_ = Pending::kNone;
+  int pending_kicker_ = 0;
+  std::int64_t hold_until_ = 0;
+  Vec2 anchor_;
+  std::int64_t anchor_frame_ = 0;
+  std::array<int, 2> score_{};
+  std::vector<RefereeEvent> events_;
+};
+
+}  // namespace soty::sim
