@@ -2,8 +2,25 @@
 // The paper's ten situation variables (Shim, Kim et al. 1997, section 5.2.3), computed from
 // the home robot R's point of view. See docs/situation-variables.md for the definitions and
 // every edge case. OWNER: features module.
+//
+// Summary of the decisions (details and reasons in the doc):
+//  - R's frame: when R defends +x the scene is rotated by pi (x -> -x, y -> -y, heading + pi),
+//    so R's own goal is always at -x and left/right stay consistent for both teams.
+//  - theta_BR, theta_BO are unsigned angles in [0, pi]: the field is symmetric in y, so the
+//    variables are invariant under reflecting y. A robot's moving direction is its velocity
+//    direction when its speed >= still_speed, else its heading.
+//  - D_IRG / D_IOG: the line from O (R) through the ball, followed beyond the ball, meets the
+//    home (opponent) goal line at I; the variable is |I - goal centre|, capped at
+//    max_intercept_distance, and equal to the cap when the line does not head towards that
+//    goal line (parallel to it or pointing away).
 #include <array>
+#include <cstddef>
+#include <deque>
+#include <span>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
@@ -16,6 +33,23 @@ inline constexpr int kNumSituationVariables = 10;
 using SituationVector = std::array<double, kNumSituationVariables>;
 inline constexpr std::array<std::string_view, kNumSituationVariables> kSituationNames = {
     "theta_BR", "theta_BO", "D_BR", "D_BO", "D_BRG", "D_IRG", "D_BOG", "D_IOG", "V_B", "V_O"};
+/// Units of each variable, in the order of kSituationNames.
+inline constexpr std::array<std::string_view, kNumSituationVariables> kSituationUnits = {
+    "rad", "rad", "m", "m", "m", "m", "m", "m", "m/s", "m/s"};
+
+/// Indices into a SituationVector, in the order of kSituationNames.
+enum SituationIndex : int {
+  kThetaBR = 0,
+  kThetaBO = 1,
+  kDBR = 2,
+  kDBO = 3,
+  kDBRG = 4,
+  kDIRG = 5,
+  kDBOG = 6,
+  kDIOG = 7,
+  kVB = 8,
+  kVO = 9,
+};
 
 /// One moment of play, in the field frame.
 struct Scene {
@@ -34,37 +68,66 @@ struct SituationParams {
   double max_intercept_distance = 1.0;
   /// Window over which velocities are estimated from positions (seconds).
   double velocity_window = 0.1;
+  /// True when still_speed >= 0, max_intercept_distance > 0 and velocity_window > 0 (all
+  /// finite); otherwise fills *why (if not null) and returns false.
+  bool IsValid(std::string* why) const;
 };
 
-/// The ten variables for R, which defends `home_side` of `field`.
+/// The ten variables for R, which defends `home_side` of `field`. params must be valid.
 SituationVector ComputeSituation(const FieldGeometry& field, Side home_side, const Scene& scene,
                                  const SituationParams& params = {});
 
-}  // namespace soty
-
-#include <deque>
-#include <span>
-
-namespace soty {
+/// The scene rotated by pi about the field centre (positions and velocities negated, headings
+/// + pi): what the other team sees. ComputeSituation(f, Opposite(s), MirrorScene(x)) equals
+/// ComputeSituation(f, s, x).
+Scene MirrorScene(const Scene& scene);
 
 /// Velocity of a tracked point from positions over a fixed time window, so the frame rate
-/// does not change the value: (p(t_i) - p(t_j)) / (t_i - t_j) where t_j is the latest sample
-/// with t_i - t_j >= window (or the oldest sample if none is that old). Zero with one sample.
-/// times: shape = [N] seconds, increasing; positions: shape = [N] metres.
+/// does not change the value: (p(t_i) - p(t_i - window)) / window, where p(t_i - window) is
+/// linearly interpolated between the two samples around that time. If the track starts less
+/// than `window` before t_i, the oldest sample is used instead:
+/// (p(t_i) - p(t_0)) / (t_i - t_0). Zero with one sample (i == 0).
+/// times: shape = [N] seconds, strictly increasing; positions: shape = [N] metres; i < N;
+/// window > 0 seconds. Returns m/s.
 Vec2 EstimateVelocity(std::span<const double> times, std::span<const Vec2> positions,
                       std::size_t i, double window);
 
-/// The same estimate, online: push samples in time order, read the current velocity.
+/// The same estimate, online: push samples in time order, read the current velocity. After
+/// pushing samples 0..i of a track, Velocity() equals EstimateVelocity(times, positions, i,
+/// window) (to rounding). Keeps only the samples the window needs.
 class VelocityTracker {
  public:
   explicit VelocityTracker(double window = SituationParams{}.velocity_window);
-  void Push(double time, Vec2 position);  ///< time in seconds, position in metres
-  Vec2 Velocity() const;                  ///< m/s
-  void Reset();
+  void Push(double time, Vec2 position);  ///< time in seconds (increasing), position in metres
+  Vec2 Velocity() const;                  ///< m/s; zero before the second sample
+  void Reset();                           ///< forget all samples (e.g. after a kick-off)
+  double window() const { return window_; }  ///< seconds
+  std::size_t size() const { return samples_.size(); }  ///< samples held
 
  private:
   double window_;
   std::deque<std::pair<double, Vec2>> samples_;
 };
+
+/// The scene at frame i of recorded tracks, with velocities from EstimateVelocity over
+/// params.velocity_window, using only frames >= first_frame (pass the frame of the latest
+/// kick-off or free ball so that velocities never span a placement by the referee).
+/// times: shape = [N] seconds, strictly increasing; ball: shape = [N] metres;
+/// home_poses, opponent_poses: shape = [N] metres / radians; first_frame <= i < N.
+Scene SceneFromTracks(std::span<const double> times, std::span<const Vec2> ball,
+                      std::span<const Pose> home_poses, std::span<const Pose> opponent_poses,
+                      std::size_t i, const SituationParams& params = {},
+                      std::size_t first_frame = 0);
+
+/// The ten variables at every frame of recorded tracks.
+/// segment_starts: frames (any order) where the tracks restart because the referee placed
+/// the robots or the ball (kick-offs, free balls); velocities never reach back past the latest
+/// segment start <= the frame. Frame 0 is always a segment start.
+/// Array shapes as in SceneFromTracks; returns shape = [N, 10].
+std::vector<SituationVector> ComputeSituationTrack(
+    const FieldGeometry& field, Side home_side, std::span<const double> times,
+    std::span<const Vec2> ball, std::span<const Pose> home_poses,
+    std::span<const Pose> opponent_poses, std::span<const std::size_t> segment_starts = {},
+    const SituationParams& params = {});
 
 }  // namespace soty
