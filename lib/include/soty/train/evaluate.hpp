@@ -1,0 +1,97 @@
+#pragma once
+// Evaluating an intervention model (soty-train evaluate): three-class metrics over
+// none / sweep_ball / block at the model's threshold, and the paper's replay check (the model
+// applied to every frame of a stored game). See docs/training.md. OWNER: train module.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "soty/features/labels.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/io/dataset.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/io/labels.hpp"
+#include "soty/nn/model.hpp"
+
+namespace soty::train {
+
+inline constexpr int kNumClasses = 3;  ///< none, sweep_ball, block (LabelClass order)
+
+/// Per-class figures, as defined in nn/metrics.hpp.
+struct ClassMetrics {
+  double precision = 0.0;   ///< fraction; 0 when the class is never predicted
+  double recall = 0.0;      ///< fraction; 0 when the class never occurs
+  double f1 = 0.0;          ///< harmonic mean of precision and recall; 0 when both are 0
+  std::int64_t support = 0;  ///< rows whose true class is this one
+};
+
+struct Evaluation {
+  std::int64_t rows = 0;
+  double threshold = 0.5;  ///< the decision threshold used (the model's), output level
+  double accuracy = 0.0;   ///< fraction of rows whose decision equals the label
+  double macro_f1 = 0.0;   ///< mean F1 over the three classes (nn::ComputeMetrics)
+  std::array<ClassMetrics, kNumClasses> classes;  ///< indexed by LabelClass
+  /// confusion[true][predicted], indexed by LabelClass.
+  std::array<std::array<std::int64_t, kNumClasses>, kNumClasses> confusion{};
+};
+
+/// Metrics from true and decided classes, both shape = [N].
+Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
+                          double threshold);
+
+/// The class of each output of the model (from its output_names). Throws DataError naming
+/// `path` and output_names when a name is not sweep_ball or block, or the model has not two
+/// outputs.
+std::array<LabelClass, 2> OutputClasses(const nn::Model& model, const std::string& path);
+
+/// The model's decision on one row of raw situation variables, as a class.
+LabelClass Classify(const nn::Model& model, const std::array<LabelClass, 2>& output_classes,
+                    const SituationVector& x);
+
+/// The model on every row of the dataset. Throws DataError (naming `model_path`) when the
+/// model does not take the dataset's features.
+Evaluation Evaluate(const nn::Model& model, const io::Dataset& dataset,
+                    const std::string& model_path = "");
+
+/// A readable table: accuracy, per-class precision/recall/F1/support, the confusion matrix.
+std::string FormatEvaluation(const Evaluation& e);
+/// One JSON object: {"rows", "threshold", "accuracy", "macro_f1",
+/// "classes": {"none": {"precision", "recall", "f1", "support"}, "sweep_ball": ..., "block": ...},
+/// "confusion": {"labels": ["none","sweep_ball","block"], "matrix": [[...],[...],[...]]}}
+/// with matrix rows the true class and columns the predicted one.
+std::string EvaluationToJson(const Evaluation& e);
+
+/// The replay check on one stored game.
+struct LogEvaluation {
+  std::vector<double> time;                   ///< shape = [N], seconds
+  std::vector<std::array<double, 2>> output;  ///< shape = [N, 2], model outputs (sweep, block)
+  std::vector<LabelClass> decided;            ///< shape = [N], the model's decision per frame
+  std::vector<bool> playable;                 ///< shape = [N], see PlayableFrames
+  bool has_labels = false;
+  std::vector<LabelClass> label;  ///< shape = [N] when has_labels; none where unlabelled
+  std::vector<bool> labelled;     ///< shape = [N] when has_labels
+  /// When has_labels: metrics over the playable frames (unlabelled frames count as none).
+  Evaluation frames;
+  double threshold = 0.5;  ///< output level
+};
+
+struct LogEvaluationOptions {
+  int home_team = 0;          ///< team index whose robot is R
+  SituationParams situation;  ///< must match the dataset's (the defaults do)
+  double restart_seconds = 0.25;  ///< seconds of stoppage after a placement (PlayableFrames)
+  bool IsValid(std::string* why) const;
+};
+
+/// Applies the model to every frame of `log`; `labels` may be null. Throws DataError.
+LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
+                          const io::LabelSet* labels, const LogEvaluationOptions& options,
+                          const std::string& log_path = "");
+
+/// Draws the two outputs over time against the labels (coloured bands: sweep_ball, block,
+/// explicit none), stoppages shaded, the threshold as a dashed line; axes in seconds and
+/// output level. Writes a PNG. Throws DataError if the file cannot be written.
+void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::string& title);
+
+}  // namespace soty::train

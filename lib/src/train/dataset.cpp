@@ -1,0 +1,315 @@
+#include "soty/train/dataset.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
+#include "soty/core/log.hpp"
+#include "soty/core/random.hpp"
+
+namespace soty::train {
+
+bool DatasetOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!std::isfinite(none_ratio) || none_ratio < 0.0)
+    return fail("--none-ratio must be a finite number >= 0");
+  if (home_team != 0 && home_team != 1) return fail("--home-team must be 0 or 1");
+  if (!std::isfinite(restart_seconds) || restart_seconds < 0.0)
+    return fail("restart time must be >= 0 seconds");
+  std::string sit;
+  if (!situation.IsValid(&sit)) return fail("situation parameters: " + sit);
+  return true;
+}
+
+std::int64_t& ClassCounts::operator[](LabelClass c) {
+  switch (c) {
+    case LabelClass::kSweepBall: return sweep_ball;
+    case LabelClass::kBlock: return block;
+    default: return none;
+  }
+}
+std::int64_t ClassCounts::operator[](LabelClass c) const {
+  return const_cast<ClassCounts&>(*this)[c];
+}
+
+ClassCounts CountClasses(std::span<const LabelClass> y) {
+  ClassCounts counts;
+  for (LabelClass c : y) ++counts[c];
+  return counts;
+}
+
+std::array<double, 2> EncodeTarget(LabelClass c) {
+  switch (c) {
+    case LabelClass::kSweepBall: return {1.0, 0.0};
+    case LabelClass::kBlock: return {0.0, 1.0};
+    default: return {0.0, 0.0};
+  }
+}
+
+nn::RowMatrix EncodeTargets(std::span<const LabelClass> y) {
+  nn::RowMatrix t(static_cast<Eigen::Index>(y.size()), 2);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const auto e = EncodeTarget(y[i]);
+    t(static_cast<Eigen::Index>(i), 0) = e[0];
+    t(static_cast<Eigen::Index>(i), 1) = e[1];
+  }
+  return t;
+}
+
+nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
+  nn::RowMatrix m(static_cast<Eigen::Index>(X.size()), kNumSituationVariables);
+  for (std::size_t i = 0; i < X.size(); ++i)
+    for (int j = 0; j < kNumSituationVariables; ++j)
+      m(static_cast<Eigen::Index>(i), j) = X[i][static_cast<std::size_t>(j)];
+  return m;
+}
+
+LabelClass ClassFromDecision(int decision) {
+  assert(decision >= -1 && decision <= 1);
+  if (decision == 0) return LabelClass::kSweepBall;
+  if (decision == 1) return LabelClass::kBlock;
+  return LabelClass::kNone;
+}
+
+void RequireFile(const std::string& path, std::string_view what) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw DataError(path, "", "no such file (" + std::string(what) + ")");
+}
+
+std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds) {
+  const std::int64_t n = log.num_frames();
+  std::vector<bool> playable(static_cast<std::size_t>(n), true);
+  std::vector<io::Event> events = log.events;
+  std::stable_sort(events.begin(), events.end(),
+                   [](const io::Event& a, const io::Event& b) { return a.frame < b.frame; });
+  auto clamp = [n](std::int64_t f) { return std::clamp<std::int64_t>(f, 0, n); };
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const io::Event& ev = events[e];
+    const std::int64_t start = clamp(ev.frame);
+    switch (ev.kind) {
+      case io::EventKind::kGoal: {
+        // Up to and including the next kick-off (or to the end of the log if none follows).
+        std::int64_t stop = n;
+        for (std::size_t k = e + 1; k < events.size(); ++k) {
+          if (events[k].kind == io::EventKind::kKickoff) {
+            stop = clamp(events[k].frame + 1);
+            break;
+          }
+        }
+        for (std::int64_t f = start; f < stop; ++f) playable[static_cast<std::size_t>(f)] = false;
+        break;
+      }
+      case io::EventKind::kKickoff:
+      case io::EventKind::kFreeBall: {
+        if (start >= n) break;
+        const double t0 = log.time[static_cast<std::size_t>(start)];
+        for (std::int64_t f = start;
+             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds; ++f)
+          playable[static_cast<std::size_t>(f)] = false;
+        break;
+      }
+      case io::EventKind::kEnd:
+        for (std::int64_t f = start; f < n; ++f) playable[static_cast<std::size_t>(f)] = false;
+        break;
+    }
+  }
+  return playable;
+}
+
+std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team,
+                                   const std::string& path) {
+  assert(home_team == 0 || home_team == 1);
+  std::array<int, 2> idx{-1, -1};
+  const auto& teams = log.header.robot_team;
+  for (int k = 0; k < static_cast<int>(teams.size()); ++k) {
+    const int team = teams[static_cast<std::size_t>(k)];
+    if (team != 0 && team != 1) continue;
+    const int slot = team == home_team ? 0 : 1;
+    if (idx[static_cast<std::size_t>(slot)] < 0) idx[static_cast<std::size_t>(slot)] = k;
+  }
+  if (idx[0] < 0)
+    throw DataError(path, "/robot_team", "no robot of home team " + std::to_string(home_team));
+  if (idx[1] < 0)
+    throw DataError(path, "/robot_team",
+                    "no robot of opponent team " + std::to_string(1 - home_team) +
+                        " (the situation variables need an opponent)");
+  return idx;
+}
+
+std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
+                                            const SituationParams& params,
+                                            const std::string& path) {
+  const auto [r, o] = HomeAndOpponent(log, home_team, path);
+  const std::size_t n = static_cast<std::size_t>(log.num_frames());
+  const std::size_t k = log.header.robot_team.size();
+  if (log.ball.size() != n) throw DataError(path, "/ball", "length differs from /time");
+  if (log.robots.size() != n * k) throw DataError(path, "/robots", "shape differs from N x K");
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(log.time[i] > log.time[i - 1]))
+      throw DataError(path, "/time", "not strictly increasing at frame " + std::to_string(i));
+  std::vector<Pose> home(n), opp(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    home[i] = log.robot(static_cast<std::int64_t>(i), r);
+    opp[i] = log.robot(static_cast<std::int64_t>(i), o);
+  }
+  // Velocities never reach back across a placement by the referee.
+  std::vector<std::size_t> segment_starts;
+  for (const io::Event& ev : log.events)
+    if ((ev.kind == io::EventKind::kKickoff || ev.kind == io::EventKind::kFreeBall) &&
+        ev.frame >= 0 && static_cast<std::size_t>(ev.frame) < n)
+      segment_starts.push_back(static_cast<std::size_t>(ev.frame));
+  const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
+  std::vector<SituationVector> out = ComputeSituationTrack(
+      log.header.field, home_side, log.time, log.ball, home, opp, segment_starts, params);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (double v : out[i])
+      if (!std::isfinite(v))
+        throw DataError(path, "/ball,/robots",
+                        "non-finite situation variable at frame " + std::to_string(i));
+  return out;
+}
+
+namespace {
+
+std::string FormatRatio(double r) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", r);
+  return buf;
+}
+
+}  // namespace
+
+io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  if (logs.empty()) throw UsageError("no game logs given");
+
+  io::Dataset ds;
+  ds.feature_names.assign(kSituationNames.begin(), kSituationNames.end());
+  std::set<std::string> seen;
+  std::string identity = "soty.dataset/v1";
+  for (std::size_t li = 0; li < logs.size(); ++li) {
+    const LabelledLog& in = logs[li];
+    const io::GameLog& log = in.log;
+    const std::string& uuid = log.header.uuid;
+    if (!seen.insert(uuid).second)
+      throw DataError(in.path, "uuid", "log " + uuid + " is given more than once");
+    if (in.labels.log_uuid != uuid)
+      throw DataError(in.path, "log_uuid",
+                      "labels were made for log " + in.labels.log_uuid + ", not " + uuid);
+    const std::int64_t n = log.num_frames();
+    if (in.labels.log_num_frames != n)
+      throw DataError(in.path, "log_num_frames",
+                      "labels say the log has " + std::to_string(in.labels.log_num_frames) +
+                          " frames, it has " + std::to_string(n));
+    std::vector<LabelClass> cls;
+    std::vector<bool> labelled;
+    io::LabelsPerFrame(in.labels, n, &cls, &labelled);
+    const std::vector<bool> playable =
+        options.skip_stoppages ? PlayableFrames(log, options.restart_seconds)
+                               : std::vector<bool>(static_cast<std::size_t>(n), true);
+
+    std::vector<std::int64_t> rows;  // frames used, any class
+    std::vector<std::int64_t> pool;  // unlabelled playable frames
+    std::int64_t positives = 0, skipped = 0;
+    for (std::int64_t f = 0; f < n; ++f) {
+      const auto fi = static_cast<std::size_t>(f);
+      if (!playable[fi]) {
+        if (labelled[fi]) ++skipped;
+        continue;
+      }
+      if (labelled[fi]) {
+        rows.push_back(f);
+        if (cls[fi] != LabelClass::kNone) ++positives;
+      } else {
+        pool.push_back(f);
+      }
+    }
+    auto wanted = static_cast<std::int64_t>(
+        std::llround(options.none_ratio * static_cast<double>(positives)));
+    if (wanted > static_cast<std::int64_t>(pool.size())) {
+      LogWarn(in.path + ": only " + std::to_string(pool.size()) +
+              " unlabelled frames to sample none rows from, " + std::to_string(wanted) +
+              " wanted; using all of them");
+      wanted = static_cast<std::int64_t>(pool.size());
+    }
+    // Partial Fisher-Yates, seeded by the seed and the log's UUID (independent of log order).
+    Rng rng(Mix64(options.seed ^ Fnv1a64(uuid)));
+    for (std::int64_t i = 0; i < wanted; ++i) {
+      const auto remaining = static_cast<std::uint64_t>(pool.size()) - static_cast<std::uint64_t>(i);
+      const auto j = static_cast<std::size_t>(i) + static_cast<std::size_t>(UniformIndex(rng, remaining));
+      std::swap(pool[static_cast<std::size_t>(i)], pool[j]);
+      rows.push_back(pool[static_cast<std::size_t>(i)]);
+    }
+    std::sort(rows.begin(), rows.end());
+    if (skipped > 0)
+      LogInfo(in.path + ": left out " + std::to_string(skipped) +
+              " labelled frames in stoppages (goal, kick-off, free ball, end)");
+
+    const std::vector<SituationVector> track =
+        SituationTrack(log, options.home_team, options.situation, in.path);
+    const auto source = static_cast<std::int32_t>(ds.sources.size());
+    ds.sources.push_back(uuid);
+    for (std::int64_t f : rows) {
+      const auto fi = static_cast<std::size_t>(f);
+      ds.X.push_back(track[fi]);
+      ds.y.push_back(labelled[fi] ? cls[fi] : LabelClass::kNone);
+      ds.source.push_back(source);
+      ds.frame.push_back(f);
+    }
+    identity += "/" + uuid + ":" + in.labels.uuid;
+    ReportProgress({"dataset", static_cast<long long>(li + 1), static_cast<long long>(logs.size()),
+                    in.path});
+  }
+  std::ostringstream notes;
+  notes << "soty-train dataset: none_ratio=" << FormatRatio(options.none_ratio)
+        << " seed=" << options.seed << " home_team=" << options.home_team
+        << " skip_stoppages=" << (options.skip_stoppages ? 1 : 0)
+        << " restart_seconds=" << FormatRatio(options.restart_seconds)
+        << " velocity_window=" << FormatRatio(options.situation.velocity_window)
+        << " still_speed=" << FormatRatio(options.situation.still_speed)
+        << " max_intercept_distance=" << FormatRatio(options.situation.max_intercept_distance)
+        << "; logs:";
+  for (const LabelledLog& in : logs) notes << " " << in.path;
+  ds.notes = notes.str();
+  // The UUID names the content (logs, labels, options), not the paths.
+  identity += "/" + ds.notes.substr(0, ds.notes.find("; logs:"));
+  ds.uuid = NameUuid(identity);
+  return ds;
+}
+
+io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
+                                  const DatasetOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  if (log_paths.empty()) throw UsageError("no game logs given");
+  std::vector<LabelledLog> logs;
+  logs.reserve(log_paths.size());
+  for (const std::string& path : log_paths) {
+    RequireFile(path, "game log");
+    const std::string labels_path = io::LabelsPathFor(path);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(labels_path, ec))
+      throw DataError(path, "labels",
+                      "has no labels file (" + labels_path +
+                          "); label it with soty-label first");
+    LabelledLog l;
+    l.path = path;
+    l.log = io::ReadGameLog(path);
+    l.labels = io::ReadLabels(labels_path, l.log.header.uuid);
+    logs.push_back(std::move(l));
+  }
+  return BuildDataset(logs, options);
+}
+
+}  // namespace soty::train

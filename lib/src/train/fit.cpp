@@ -1,0 +1,177 @@
+#include "soty/train/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
+#include "soty/core/version.hpp"
+#include "soty/train/dataset.hpp"
+#include "train/chart.hpp"
+
+namespace soty::train {
+
+bool FitOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  const auto& l = train.layer_sizes;
+  if (l.size() < 2) return fail("--layers needs at least an input and an output layer");
+  for (int s : l)
+    if (s < 1) return fail("--layers: every layer needs at least one neuron");
+  if (l.front() != kNumSituationVariables)
+    return fail("--layers must start with " + std::to_string(kNumSituationVariables) +
+                " (the situation variables), not " + std::to_string(l.front()));
+  if (l.back() != 2)
+    return fail("--layers must end with 2 (sweep_ball, block), not " + std::to_string(l.back()));
+  if (!(train.slope > 0.0) || !std::isfinite(train.slope)) return fail("--slope must be > 0");
+  if (!(train.learning_rate > 0.0) || !std::isfinite(train.learning_rate))
+    return fail("--lr must be > 0");
+  if (!(train.momentum >= 0.0 && train.momentum < 1.0)) return fail("--momentum must be in [0, 1)");
+  if (train.epochs <= 0) return fail("--epochs must be > 0");
+  if (train.batch_size < 1) return fail("--batch must be >= 1");
+  if (!(train.validation_fraction >= 0.0 && train.validation_fraction < 1.0))
+    return fail("--val-split must be in [0, 1)");
+  if (train.patience < 0) return fail("--patience must be >= 0 (0 = no early stop)");
+  if (!(train.threshold > 0.0 && train.threshold < 1.0))
+    return fail("--threshold must be in (0, 1)");
+  std::string inner;
+  if (!train.IsValid(&inner)) return fail(inner);
+  return true;
+}
+
+std::vector<int> ParseLayers(const std::string& text) {
+  std::vector<int> sizes;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && item[used] == ' ') ++used;
+    if (used == 0 || used != item.size() || v < 1)
+      throw UsageError("--layers '" + text + "': expected positive integers separated by commas");
+    sizes.push_back(v);
+  }
+  if (!text.empty() && text.back() == ',')
+    throw UsageError("--layers '" + text + "': trailing comma");
+  if (sizes.size() < 2) throw UsageError("--layers '" + text + "': needs at least two sizes");
+  return sizes;
+}
+
+nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  if (dataset.size() == 0) throw UsageError("the dataset has no rows");
+  nn::TrainOptions t = options.train;
+  t.feature_names = dataset.feature_names;
+  t.output_names.assign(kOutputNames.begin(), kOutputNames.end());
+  t.dataset_uuid = dataset.uuid;
+  std::vector<int> classes(dataset.size());
+  for (std::size_t i = 0; i < dataset.size(); ++i) classes[i] = static_cast<int>(dataset.y[i]);
+  nn::TrainResult r = nn::Train(FeatureMatrix(dataset.X), EncodeTargets(dataset.y), classes, t);
+  r.model.training.soty_version = kVersion;
+  if (r.model.uuid.empty()) {
+    // Same dataset and options give the same model, so the same UUID.
+    std::ostringstream id;
+    id << "soty.model/" << dataset.uuid << "/layers=";
+    for (int s : t.layer_sizes) id << s << ",";
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "/a=%.17g/lr=%.17g/m=%.17g/e=%d/b=%d/val=%.17g/p=%d/thr=%.17g",
+                  t.slope, t.learning_rate, t.momentum, t.epochs, t.batch_size,
+                  t.validation_fraction, t.patience, t.threshold);
+    id << buf << "/loss=" << nn::LossName(t.loss) << "/seed=" << t.seed
+       << "/wd=" << t.weight_decay;
+    r.model.uuid = NameUuid(id.str());
+  }
+  return r;
+}
+
+std::string CurvePathFor(const std::string& model_path, const std::string& extension) {
+  std::string base = model_path;
+  const std::size_t slash = base.find_last_of('/');
+  const std::size_t dot = base.find_last_of('.');
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
+    base = base.substr(0, dot);
+  return base + ".curve" + extension;
+}
+
+namespace {
+
+std::string Csv(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+void WriteCurveCsv(const std::string& path, std::span<const nn::EpochRecord> history) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw DataError(path, "", "cannot open for writing");
+  f << "epoch,train_loss,val_loss,val_accuracy\n";
+  for (const auto& e : history)
+    f << e.epoch << "," << Csv(e.train_loss) << "," << Csv(e.val_loss) << ","
+      << Csv(e.val_accuracy) << "\n";
+  f.close();
+  if (!f) throw DataError(path, "", "write failed");
+}
+
+void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> history,
+                   int best_epoch, const std::string& title) {
+  const std::size_t n = history.size();
+  std::vector<double> ep(n), train_loss(n), val_loss(n), val_acc(n);
+  double hi = 0.0;
+  bool has_val = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    ep[i] = history[i].epoch;
+    train_loss[i] = history[i].train_loss;
+    val_loss[i] = history[i].val_loss;
+    val_acc[i] = history[i].val_accuracy;
+    if (std::isfinite(train_loss[i])) hi = std::max(hi, train_loss[i]);
+    if (std::isfinite(val_loss[i])) {
+      hi = std::max(hi, val_loss[i]);
+      has_val = true;
+    }
+  }
+  if (!(hi > 0.0)) hi = 1.0;
+  detail::Chart chart(900, 500, title);
+  const double last = n ? ep.back() : 1.0;
+  chart.SetX({n ? std::min(1.0, ep.front()) : 0.0, std::max(last, 2.0)}, "epoch");
+  const cv::Scalar kTrain(200, 90, 30), kVal(40, 140, 255), kAcc(60, 160, 60),
+      kBest(120, 120, 120);
+  chart.SetY({0.0, hi * 1.05}, "loss (mean per row)");
+  chart.SetY2({0.0, 1.0}, "validation accuracy", kAcc);
+  if (best_epoch >= 1) {
+    const double b = best_epoch;
+    chart.Band(b - 0.02 * std::max(1.0, last) / 10, b + 0.02 * std::max(1.0, last) / 10, kBest,
+               0.6);
+  }
+  chart.Line(ep, train_loss, kTrain, 2);
+  if (has_val) {
+    chart.Line(ep, val_loss, kVal, 2);
+    chart.Line(ep, val_acc, kAcc, 2, true);
+  }
+  if (n == 1) {
+    chart.Markers(ep, train_loss, kTrain);
+    if (has_val) chart.Markers(ep, val_acc, kAcc, true);
+  }
+  chart.AddLegend("train loss", kTrain);
+  if (has_val) {
+    chart.AddLegend("validation loss", kVal);
+    chart.AddLegend("validation accuracy", kAcc);
+  }
+  if (best_epoch >= 1) chart.AddLegend("kept epoch " + std::to_string(best_epoch), kBest, true);
+  detail::WritePng(path, chart.Finish());
+}
+
+}  // namespace soty::train
