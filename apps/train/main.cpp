@@ -1,8 +1,227 @@
-// soty-train: placeholder main; the train issue gives it its subcommands.
+// soty-train: datasets from labelled logs, fitting the intervention MLP, evaluating it, and
+// exporting it as a C header. Flags -> options structs -> lib train. See docs/training.md.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "common/app_main.hpp"
+#include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
+#include "soty/io/dataset.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/io/labels.hpp"
+#include "soty/io/model_file.hpp"
+#include "soty/nn/trainer.hpp"
+#include "soty/train/dataset.hpp"
+#include "soty/train/evaluate.hpp"
+#include "soty/train/export.hpp"
+#include "soty/train/fit.hpp"
+
+namespace {
+
+using soty::UsageError;
+
+void Require(bool ok, const std::string& why) {
+  if (!ok) throw UsageError(why);
+}
+
+template <class Options>
+void Validate(const Options& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError(why);
+}
+
+void Print(const std::string& s) { std::fputs(s.c_str(), stdout); }
+
+int RunDataset(const std::vector<std::string>& logs, const std::string& out,
+               const soty::train::DatasetOptions& options) {
+  Validate(options);
+  for (const auto& l : logs) Require(l != out, "--out " + out + " would overwrite an input log");
+  const soty::io::Dataset ds = soty::train::BuildDatasetFromFiles(logs, options);
+  soty::io::WriteDataset(out, ds);
+  const auto c = soty::train::CountClasses(ds.y);
+  std::printf("wrote %s: %zu rows from %zu logs\n", out.c_str(), ds.size(), ds.sources.size());
+  std::printf("  none        %8lld\n  sweep_ball  %8lld\n  block       %8lld\n",
+              static_cast<long long>(c.none), static_cast<long long>(c.sweep_ball),
+              static_cast<long long>(c.block));
+  return soty::app::kExitOk;
+}
+
+int RunFit(const std::string& dataset_path, const std::string& out,
+           const soty::train::FitOptions& options) {
+  Validate(options);
+  Require(dataset_path != out, "--out " + out + " would overwrite the dataset");
+  soty::train::RequireFile(dataset_path, "dataset");
+  const soty::io::Dataset ds = soty::io::ReadDataset(dataset_path);
+  const soty::nn::TrainResult r = soty::train::Fit(ds, options);
+  soty::io::WriteModel(out, r.model);
+  const std::string csv = soty::train::CurvePathFor(out, ".csv");
+  const std::string png = soty::train::CurvePathFor(out, ".png");
+  soty::train::WriteCurveCsv(csv, r.history);
+  soty::train::WriteCurvePng(png, r.history, r.best_epoch, "training curve: " + out);
+  const auto& last = r.history.back();
+  const auto& best = r.history[static_cast<std::size_t>(r.best_epoch - 1)];
+  std::printf("trained on %lld rows, validated on %lld: %zu epochs%s, kept epoch %d\n",
+              r.num_train, r.num_val, r.history.size(),
+              r.stopped_early ? " (stopped early)" : "", r.best_epoch);
+  std::printf("  final train loss %.6g; kept epoch: val loss %.6g, val accuracy %.4f\n",
+              last.train_loss, best.val_loss, best.val_accuracy);
+  std::printf("wrote %s, %s, %s\n", out.c_str(), csv.c_str(), png.c_str());
+  return soty::app::kExitOk;
+}
+
+struct EvaluateArgs {
+  std::string model;
+  std::string dataset;
+  std::string log;
+  std::string plot;
+  bool json = false;
+  soty::train::LogEvaluationOptions log_options;
+};
+
+int RunEvaluate(const EvaluateArgs& a) {
+  Require(a.dataset.empty() != a.log.empty(),
+          "evaluate takes either a DATASET or --log GAME.h5 (exactly one)");
+  Require(a.plot.empty() || !a.log.empty(), "--plot needs --log GAME.h5");
+  Validate(a.log_options);
+  soty::train::RequireFile(a.model, "model");
+  const soty::nn::Model model = soty::io::ReadModel(a.model);
+  if (!a.dataset.empty()) {
+    soty::train::RequireFile(a.dataset, "dataset");
+    const soty::io::Dataset ds = soty::io::ReadDataset(a.dataset);
+    const auto e = soty::train::Evaluate(model, ds, a.model);
+    Print(a.json ? soty::train::EvaluationToJson(e) + "\n"
+                 : "model " + a.model + " on " + a.dataset + "\n" +
+                       soty::train::FormatEvaluation(e));
+    return soty::app::kExitOk;
+  }
+  soty::train::RequireFile(a.log, "game log");
+  const soty::io::GameLog log = soty::io::ReadGameLog(a.log);
+  const std::string labels_path = soty::io::LabelsPathFor(a.log);
+  std::optional<soty::io::LabelSet> labels;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(labels_path, ec))
+    labels = soty::io::ReadLabels(labels_path, log.header.uuid);
+  else
+    soty::LogWarn(a.log + ": no labels file (" + labels_path + "); plotting outputs only");
+  const auto e = soty::train::EvaluateLog(model, log, labels ? &*labels : nullptr, a.log_options,
+                                          a.log);
+  if (!a.plot.empty())
+    soty::train::WriteLogPlot(a.plot, e, "model " + a.model + " on " + a.log);
+  if (a.json) {
+    Print(e.has_labels ? soty::train::EvaluationToJson(e.frames) + "\n" : "{}\n");
+  } else {
+    std::printf("model %s on every frame of %s (%zu frames)\n", a.model.c_str(), a.log.c_str(),
+                e.time.size());
+    if (e.has_labels)
+      Print("playable frames against the labels (unlabelled = none):\n" +
+            soty::train::FormatEvaluation(e.frames));
+    if (!a.plot.empty()) std::printf("wrote %s\n", a.plot.c_str());
+  }
+  return soty::app::kExitOk;
+}
+
+int RunExport(const std::string& model_path, const std::string& header,
+              const soty::train::ExportOptions& options) {
+  Validate(options);
+  soty::train::RequireFile(model_path, "model");
+  const soty::nn::Model model = soty::io::ReadModel(model_path);
+  soty::train::WriteCHeader(header, model, options);
+  std::printf("wrote %s (%s_predict, %s_decide)\n", header.c_str(), options.prefix.c_str(),
+              options.prefix.c_str());
+  return soty::app::kExitOk;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"soty-train"};
-  app.require_subcommand(0, 1);
-  return soty::app::Main(app, argc, argv, [] { return 0; });
+  CLI::App app{"soty-train: datasets, fitting, evaluation and export of the intervention MLP"};
+  app.require_subcommand(1);
+
+  // dataset
+  std::vector<std::string> logs;
+  std::string dataset_out;
+  soty::train::DatasetOptions dopt;
+  bool keep_stoppages = false;
+  auto* ds = app.add_subcommand(
+      "dataset",
+      "The ten situation variables (home robot's view) of every labelled frame, plus "
+      "unlabelled frames sampled as none, into DATASET.h5");
+  ds->add_option("logs", logs, "Game logs GAME.h5 (each needs its GAME.labels.h5)")->required();
+  ds->add_option("--out", dataset_out, "Dataset file to write")->required();
+  ds->add_option("--none-ratio", dopt.none_ratio,
+                 "Unlabelled frames sampled as none per sweep_ball/block row (0 = none)")
+      ->capture_default_str();
+  ds->add_option("--seed", dopt.seed, "Seed of the none sampling")->capture_default_str();
+  ds->add_option("--home-team", dopt.home_team, "Team (0 or 1) whose robot is R")
+      ->capture_default_str();
+  ds->add_flag("--keep-stoppages", keep_stoppages,
+               "Also use frames in stoppages (goal to kick-off, placements, after the end)");
+
+  // fit
+  std::string fit_dataset, model_out, layers = "10,12,6,2", loss = "mse";
+  soty::train::FitOptions fopt;
+  auto& t = fopt.train;
+  auto* fit = app.add_subcommand("fit", "Train the 10-12-6-2 sigmoid MLP by backpropagation");
+  fit->add_option("dataset", fit_dataset, "DATASET.h5 from soty-train dataset")->required();
+  fit->add_option("--out", model_out, "Model file to write (also MODEL.curve.csv/.png)")
+      ->required();
+  fit->add_option("--layers", layers, "Neurons per layer, input first (10,...,2)")
+      ->capture_default_str();
+  fit->add_option("--slope", t.slope, "Sigmoid slope a")->capture_default_str();
+  fit->add_option("--lr", t.learning_rate, "Learning rate")->capture_default_str();
+  fit->add_option("--momentum", t.momentum, "Momentum, in [0, 1)")->capture_default_str();
+  fit->add_option("--epochs", t.epochs, "Maximum epochs")->capture_default_str();
+  fit->add_option("--batch", t.batch_size, "Rows per update (1 = online SGD)")
+      ->capture_default_str();
+  fit->add_option("--loss", loss, "mse or cross_entropy")->capture_default_str();
+  fit->add_option("--val-split", t.validation_fraction, "Share of rows held out, in [0, 1)")
+      ->capture_default_str();
+  fit->add_option("--patience", t.patience, "Epochs without a better val loss (0 = no early stop)")
+      ->capture_default_str();
+  fit->add_option("--weight-decay", t.weight_decay, "L2 coefficient on weights")
+      ->capture_default_str();
+  fit->add_option("--seed", t.seed, "Seed of initialisation, split and shuffling")
+      ->capture_default_str();
+  fit->add_option("--threshold", t.threshold, "Intervention threshold stored in the model")
+      ->capture_default_str();
+
+  // evaluate
+  EvaluateArgs ea;
+  auto* ev = app.add_subcommand(
+      "evaluate",
+      "Metrics of a model on a dataset, or the model on every frame of a game log (--log)");
+  ev->add_option("model", ea.model, "MODEL.h5")->required();
+  ev->add_option("dataset", ea.dataset, "DATASET.h5 (omit with --log)");
+  ev->add_option("--log", ea.log, "Apply the model to every frame of this game log");
+  ev->add_option("--plot", ea.plot, "With --log: write outputs against labels as PNG");
+  ev->add_flag("--json", ea.json, "Print one JSON object instead of the table");
+  ev->add_option("--home-team", ea.log_options.home_team, "With --log: team whose robot is R")
+      ->capture_default_str();
+
+  // export
+  std::string export_model, header;
+  soty::train::ExportOptions xopt;
+  auto* ex = app.add_subcommand("export", "Write the model as a dependency-free C header");
+  ex->add_option("model", export_model, "MODEL.h5")->required();
+  ex->add_option("--header", header, "C header to write")->required();
+  ex->add_option("--name", xopt.prefix, "Prefix of every exported C name")->capture_default_str();
+
+  return soty::app::Main(app, argc, argv, [&] {
+    if (ds->parsed()) {
+      dopt.skip_stoppages = !keep_stoppages;
+      return RunDataset(logs, dataset_out, dopt);
+    }
+    if (fit->parsed()) {
+      t.layer_sizes = soty::train::ParseLayers(layers);
+      const auto l = soty::nn::LossFromName(loss);
+      Require(l.has_value(), "--loss must be mse or cross_entropy, not '" + loss + "'");
+      t.loss = *l;
+      return RunFit(fit_dataset, model_out, fopt);
+    }
+    if (ev->parsed()) return RunEvaluate(ea);
+    return RunExport(export_model, header, xopt);
+  });
 }
