@@ -1,0 +1,73 @@
+#pragma once
+// The paper's Figs. 22 and 23 from a game log, drawn with OpenCV (no window):
+//  - Fig. 22: the tracks of the ball and of every robot over a time interval, on a drawing of
+//    the field, with a time mark (dot and label in seconds of game time) along each track
+//    every `mark_period` seconds, start poses hollow, end poses filled;
+//  - Fig. 23: the action each robot's ASM selected over the interval, as a step plot with the
+//    six action names (agent::ActionId 1..6) on the y axis, one panel per robot.
+// See docs/play.md. OWNER: play (view/figures).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "soty/io/gamelog.hpp"
+#include "soty/view/render.hpp"
+
+namespace soty::view {
+
+struct FigureOptions {
+  double from = 0.0;            ///< seconds of game time, start of the interval (inclusive)
+  std::optional<double> to;     ///< seconds, end of the interval (inclusive); nullopt = log end
+  double mark_period = 1.0;     ///< seconds between time marks along the tracks (Fig. 22)
+  double pixels_per_metre = 600.0;  ///< px/m for Fig. 22
+  int plot_width = 1000;        ///< px, width of Fig. 23
+  int panel_height = 240;       ///< px, height of each robot's panel in Fig. 23
+  bool IsValid(std::string* why) const;
+};
+
+/// The frames [first, last] of `log` whose time lies in [from, to]. Throws UsageError when
+/// the options are invalid or the interval holds fewer than two frames (the message gives the
+/// log's length).
+struct FrameRange {
+  std::int64_t first = 0;  ///< frame index, inclusive
+  std::int64_t last = 0;   ///< frame index, inclusive
+};
+FrameRange SelectFrames(const io::GameLog& log, const FigureOptions& options);
+
+/// Colour (BGR) used for the ball and for the robots of team 0 (R) and team 1 (O).
+cv::Scalar BallColour();
+cv::Scalar TeamColour(int team);
+
+/// The field-to-pixel transform of Fig. 22 for this field and options.
+FieldTransform TracksTransform(const FieldGeometry& field, const FigureOptions& options);
+/// Fig. 22. Throws UsageError as SelectFrames.
+cv::Mat DrawTracksFigure(const io::GameLog& log, const FigureOptions& options);
+
+/// Where Fig. 23 puts things, so tests can find pixels.
+struct ActionPlotLayout {
+  double t0 = 0.0;           ///< seconds at the left end of the time axis
+  double t1 = 1.0;           ///< seconds at the right end
+  int left = 0, right = 0;   ///< px, x of the time axis ends
+  int panel_top0 = 0;        ///< px, top of the first panel's plotting area
+  int panel_pitch = 0;       ///< px between the tops of consecutive panels
+  int plot_height = 0;       ///< px, height of each plotting area
+  cv::Point2d ToPixel(int panel, double time, int action_id) const;
+};
+ActionPlotLayout ActionLayout(const io::GameLog& log, const FigureOptions& options);
+/// Fig. 23. Frames whose action is unknown (-1) leave a gap. Throws UsageError as SelectFrames.
+cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options);
+
+/// Paths written by WriteFigures.
+struct FigurePaths {
+  std::string tracks;   ///< Fig. 22 PNG
+  std::string actions;  ///< Fig. 23 PNG
+};
+/// Writes both figures as PNG into `out_dir` (created if missing) as PREFIX_fig22_tracks.png and
+/// PREFIX_fig23_actions.png ("fig22_tracks.png" etc. when prefix is empty). Throws DataError
+/// when a file cannot be written, UsageError as SelectFrames.
+FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
+                         const std::string& out_dir, const std::string& prefix = "");
+
+}  // namespace soty::view

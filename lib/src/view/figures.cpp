@@ -1,0 +1,371 @@
+#include "soty/view/figures.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <system_error>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "soty/asm/action.hpp"
+#include "soty/core/error.hpp"
+
+namespace soty::view {
+namespace {
+
+constexpr int kMargin = 30;       // px around the field drawing
+constexpr int kTitleBand = 64;    // px above it for the title and legend
+constexpr int kPlotLeft = 190;    // px, room for the action names in Fig. 23
+constexpr int kPlotRight = 30;    // px
+constexpr int kPlotTitleBand = 50;  // px above the first panel
+constexpr int kPanelTop = 28;     // px inside a panel above its plotting area
+constexpr int kPanelBottom = 36;  // px inside a panel below it (tick labels)
+constexpr int kPlotBottomBand = 16;  // px below the last panel (axis name)
+constexpr int kNumActions = 6;
+// A robot or the ball moving further than this between two frames was placed (kick-off, free
+// ball), so the track is broken there instead of drawing the jump (metres).
+constexpr double kJump = 0.15;
+
+const cv::Scalar kWhite(255, 255, 255);
+const cv::Scalar kBlack(0, 0, 0);
+const cv::Scalar kGrey(150, 150, 150);
+const cv::Scalar kLightGrey(225, 225, 225);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+cv::Point Px(cv::Point2d p) {
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
+
+void Text(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv::Scalar colour,
+          int thickness = 1) {
+  cv::putText(img, s, at, kFont, scale, colour, thickness, cv::LINE_AA);
+}
+
+std::string Seconds(double t, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, t);
+  return buf;
+}
+
+std::string RobotName(const io::GameLog& log, int k) {
+  const int team = log.header.robot_team[k];
+  std::string name = (team >= 0 && team < 2) ? log.header.team_names[team]
+                                             : "team " + std::to_string(team);
+  int same_team = 0;
+  for (int j = 0; j < log.header.num_robots(); ++j)
+    if (log.header.robot_team[j] == team) ++same_team;
+  if (same_team > 1) name += " #" + std::to_string(log.header.robot_id[k]);
+  return name;
+}
+
+void DrawField(cv::Mat& img, const FieldGeometry& field, const FieldTransform& tf) {
+  const std::vector<Vec2> outline = field.Outline();
+  std::vector<cv::Point> poly;
+  for (Vec2 p : outline) poly.push_back(Px(tf.ToPixel(p)));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(246, 246, 246),
+               cv::LINE_AA);
+  // Goal lines across the mouths, centre line and circle.
+  const double hx = field.HalfLength(), gy = 0.5 * field.goal_width;
+  for (double s : {-1.0, 1.0}) {
+    cv::line(img, Px(tf.ToPixel({s * hx, -gy})), Px(tf.ToPixel({s * hx, gy})), kGrey, 1,
+             cv::LINE_AA);
+  }
+  cv::line(img, Px(tf.ToPixel({0, -field.HalfWidth()})), Px(tf.ToPixel({0, field.HalfWidth()})),
+           kGrey, 1, cv::LINE_AA);
+  cv::circle(img, Px(tf.ToPixel({0, 0})),
+             static_cast<int>(std::lround(field.centre_circle_radius * tf.pixels_per_metre)),
+             kGrey, 1, cv::LINE_AA);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, kBlack, 2, cv::LINE_AA);
+}
+
+// Square robot outline (side `size` metres) at `pose`, with a heading tick.
+void DrawRobot(cv::Mat& img, const FieldTransform& tf, const Pose& pose, double size,
+               cv::Scalar colour, bool filled) {
+  std::vector<cv::Point> corners;
+  for (Vec2 c : {Vec2{0.5, 0.5}, Vec2{-0.5, 0.5}, Vec2{-0.5, -0.5}, Vec2{0.5, -0.5}})
+    corners.push_back(Px(tf.ToPixel(pose.position + Rotate(c * size, pose.heading))));
+  if (filled) cv::fillConvexPoly(img, corners, colour, cv::LINE_AA);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{corners}, true,
+                filled ? kBlack : colour, 2, cv::LINE_AA);
+  const Vec2 nose = pose.position + FromPolar(0.75 * size, pose.heading);
+  cv::line(img, Px(tf.ToPixel(pose.position)), Px(tf.ToPixel(nose)), filled ? kBlack : colour,
+           2, cv::LINE_AA);
+}
+
+using PointAt = std::function<Vec2(std::int64_t frame)>;
+
+// One track: a polyline broken at jumps.
+void DrawTrack(cv::Mat& img, const FieldTransform& tf, FrameRange r, const PointAt& at,
+               cv::Scalar colour) {
+  std::vector<cv::Point> run;
+  auto flush = [&] {
+    if (run.size() >= 2)
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{run}, false, colour, 2, cv::LINE_AA);
+    run.clear();
+  };
+  for (std::int64_t i = r.first; i <= r.last; ++i) {
+    if (i > r.first && Distance(at(i), at(i - 1)) > kJump) flush();
+    const cv::Point p = Px(tf.ToPixel(at(i)));
+    if (run.empty() || run.back() != p) run.push_back(p);
+  }
+  flush();
+}
+
+// Time marks along a track at whole multiples of `period` seconds of game time.
+void DrawTimeMarks(cv::Mat& img, const FieldTransform& tf, const io::GameLog& log, FrameRange r,
+                   const PointAt& at, cv::Scalar colour, double period, cv::Point label_offset) {
+  // Marks at whole multiples of the period inside the interval.
+  const double t_first = log.time[r.first], t_last = log.time[r.last];
+  const int digits = period >= 1.0 && std::abs(period - std::round(period)) < 1e-9 ? 0 : 1;
+  std::int64_t i = r.first;
+  for (double k = std::ceil(t_first / period - 1e-9); k * period <= t_last + 1e-9; k += 1.0) {
+    const double tm = k * period;
+    while (i < r.last && log.time[i] < tm - 1e-9) ++i;
+    const cv::Point p = Px(tf.ToPixel(at(i)));
+    cv::circle(img, p, 4, colour, cv::FILLED, cv::LINE_AA);
+    cv::circle(img, p, 4, kBlack, 1, cv::LINE_AA);
+    Text(img, Seconds(tm, digits), p + label_offset, 0.4, colour * 0.7, 1);
+  }
+}
+
+int NiceTickStep(double span, int max_ticks, double* step_out) {
+  static const double kSteps[] = {0.1, 0.2, 0.5, 1, 2, 5, 10, 15, 20, 30, 60, 120, 300, 600};
+  for (double s : kSteps) {
+    if (span / s <= max_ticks) {
+      *step_out = s;
+      return s < 1.0 ? 1 : 0;
+    }
+  }
+  *step_out = std::ceil(span / max_ticks / 600.0) * 600.0;
+  return 0;
+}
+
+}  // namespace
+
+bool FigureOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(std::isfinite(from) && from >= 0.0)) return fail("--from must be a time >= 0 s");
+  if (to && !(std::isfinite(*to) && *to > from)) return fail("--to must be later than --from");
+  if (!(mark_period > 0.0 && std::isfinite(mark_period)))
+    return fail("--mark-every must be a positive number of seconds");
+  if (!(pixels_per_metre >= 50.0 && pixels_per_metre <= 5000.0))
+    return fail("--scale must be in [50, 5000] px/m");
+  if (plot_width < 400 || plot_width > 10000) return fail("--plot-width must be in [400, 10000] px");
+  if (panel_height < 120 || panel_height > 2000)
+    return fail("--panel-height must be in [120, 2000] px");
+  return true;
+}
+
+FrameRange SelectFrames(const io::GameLog& log, const FigureOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  const std::int64_t n = log.num_frames();
+  const double end = n > 0 ? log.time.back() : 0.0;
+  const double to = options.to.value_or(end);
+  const auto first_it = std::lower_bound(log.time.begin(), log.time.end(), options.from - 1e-9);
+  const auto last_it = std::upper_bound(log.time.begin(), log.time.end(), to + 1e-9);
+  const std::int64_t first = first_it - log.time.begin();
+  const std::int64_t last = (last_it - log.time.begin()) - 1;
+  if (n < 2 || last - first < 1) {
+    throw UsageError("--from " + Seconds(options.from, 2) + " s --to " + Seconds(to, 2) +
+                     " s selects fewer than two frames; the log runs from " +
+                     Seconds(n ? log.time.front() : 0.0, 2) + " s to " + Seconds(end, 2) + " s (" +
+                     std::to_string(n) + " frames)");
+  }
+  return {first, last};
+}
+
+cv::Scalar BallColour() { return {0, 140, 255}; }
+cv::Scalar TeamColour(int team) {
+  return team == 0 ? cv::Scalar(200, 90, 20) : cv::Scalar(40, 40, 200);
+}
+
+FieldTransform TracksTransform(const FieldGeometry& field, const FigureOptions& options) {
+  const double ppm = options.pixels_per_metre;
+  const double half_w = field.HalfLength() + field.goal_depth + field.wall_thickness;
+  const double half_h = field.HalfWidth() + field.wall_thickness;
+  FieldTransform tf;
+  tf.pixels_per_metre = ppm;
+  tf.origin_px = {kMargin + half_w * ppm, kTitleBand + kMargin + half_h * ppm};
+  return tf;
+}
+
+cv::Mat DrawTracksFigure(const io::GameLog& log, const FigureOptions& options) {
+  const FrameRange r = SelectFrames(log, options);
+  const FieldGeometry& field = log.header.field;
+  const FieldTransform tf = TracksTransform(field, options);
+  const double ppm = options.pixels_per_metre;
+  const int width = static_cast<int>(std::lround(
+      2 * kMargin + 2 * (field.HalfLength() + field.goal_depth + field.wall_thickness) * ppm));
+  const int height = static_cast<int>(std::lround(
+      kTitleBand + 2 * kMargin + 2 * (field.HalfWidth() + field.wall_thickness) * ppm));
+  cv::Mat img(height, width, CV_8UC3, kWhite);
+  DrawField(img, field, tf);
+
+  const int k_robots = log.header.num_robots();
+  const double t0 = log.time[r.first], t1 = log.time[r.last];
+  // Tracks: robots first, the ball on top.
+  const cv::Point offsets[] = {{7, 16}, {7, -8}, {-24, -8}, {-24, 16}};
+  std::vector<PointAt> robot_at;
+  for (int k = 0; k < k_robots; ++k)
+    robot_at.push_back([&log, k](std::int64_t i) { return log.robot(i, k).position; });
+  const PointAt ball_at = [&log](std::int64_t i) { return log.ball[i]; };
+  for (int k = 0; k < k_robots; ++k) {
+    const cv::Scalar c = TeamColour(log.header.robot_team[k]);
+    DrawTrack(img, tf, r, robot_at[k], c);
+    DrawRobot(img, tf, log.robot(r.first, k), 0.075, c, false);
+    DrawRobot(img, tf, log.robot(r.last, k), 0.075, c, true);
+  }
+  DrawTrack(img, tf, r, ball_at, BallColour());
+  const int ball_px = std::max(3, static_cast<int>(std::lround(0.02135 * ppm)));
+  cv::circle(img, Px(tf.ToPixel(log.ball[r.first])), ball_px, BallColour(), 2, cv::LINE_AA);
+  cv::circle(img, Px(tf.ToPixel(log.ball[r.last])), ball_px, BallColour(), cv::FILLED,
+             cv::LINE_AA);
+  cv::circle(img, Px(tf.ToPixel(log.ball[r.last])), ball_px, kBlack, 1, cv::LINE_AA);
+  // Time marks on top of everything, so the end poses do not hide the last ones.
+  for (int k = 0; k < k_robots; ++k) {
+    DrawTimeMarks(img, tf, log, r, robot_at[k], TeamColour(log.header.robot_team[k]),
+                  options.mark_period, offsets[(k + 1) % 4]);
+  }
+  DrawTimeMarks(img, tf, log, r, ball_at, BallColour(), options.mark_period, offsets[0]);
+
+  // Title and legend.
+  const std::string title = "Tracks of ball and robots, t = " + Seconds(t0, 1) + " to " +
+                            Seconds(t1, 1) + " s (marks every " + Seconds(options.mark_period, 
+                            options.mark_period < 1 ? 1 : 0) + " s; hollow = start, filled = end)";
+  Text(img, title, {kMargin, 24}, 0.5, kBlack, 1);
+  int x = kMargin;
+  auto legend = [&](const std::string& name, cv::Scalar c) {
+    cv::line(img, {x, 46}, {x + 28, 46}, c, 3, cv::LINE_AA);
+    Text(img, name, {x + 34, 51}, 0.45, kBlack, 1);
+    int baseline = 0;
+    x += 34 + cv::getTextSize(name, kFont, 0.45, 1, &baseline).width + 24;
+  };
+  legend("ball", BallColour());
+  for (int k = 0; k < k_robots; ++k) legend(RobotName(log, k), TeamColour(log.header.robot_team[k]));
+  return img;
+}
+
+cv::Point2d ActionPlotLayout::ToPixel(int panel, double time, int action_id) const {
+  const double fx = (time - t0) / (t1 - t0);
+  const double x = left + fx * (right - left);
+  const double top = panel_top0 + panel * panel_pitch;
+  const double y = top + plot_height - (action_id - 0.5) / kNumActions * plot_height;
+  return {x, y};
+}
+
+ActionPlotLayout ActionLayout(const io::GameLog& log, const FigureOptions& options) {
+  const FrameRange r = SelectFrames(log, options);
+  ActionPlotLayout l;
+  l.t0 = log.time[r.first];
+  l.t1 = log.time[r.last];
+  l.left = kPlotLeft;
+  l.right = options.plot_width - kPlotRight;
+  l.panel_top0 = kPlotTitleBand + kPanelTop;
+  l.panel_pitch = options.panel_height;
+  l.plot_height = options.panel_height - kPanelTop - kPanelBottom;
+  return l;
+}
+
+cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options) {
+  const FrameRange r = SelectFrames(log, options);
+  const ActionPlotLayout l = ActionLayout(log, options);
+  const int k_robots = log.header.num_robots();
+  const int height =
+      kPlotTitleBand + std::max(1, k_robots) * options.panel_height + kPlotBottomBand;
+  cv::Mat img(height, options.plot_width, CV_8UC3, kWhite);
+  Text(img,
+       "Selected action over time, t = " + Seconds(l.t0, 1) + " to " + Seconds(l.t1, 1) + " s",
+       {kPlotLeft, 30}, 0.55, kBlack, 1);
+
+  double step = 1.0;
+  const int digits = NiceTickStep(l.t1 - l.t0, 12, &step);
+  for (int k = 0; k < k_robots; ++k) {
+    const cv::Scalar c = TeamColour(log.header.robot_team[k]);
+    const int top = l.panel_top0 + k * l.panel_pitch;
+    const int bottom = top + l.plot_height;
+    Text(img, RobotName(log, k), {l.left, top - 8}, 0.5, c, 1);
+    // Grid: one line per action, names on the left.
+    for (int a = 1; a <= kNumActions; ++a) {
+      const int y = Px(l.ToPixel(k, l.t0, a)).y;
+      cv::line(img, {l.left, y}, {l.right, y}, kLightGrey, 1);
+      const std::string name =
+          std::to_string(a) + " " +
+          std::string(agent::ActionName(static_cast<agent::ActionId>(a)));
+      int baseline = 0;
+      const int w = cv::getTextSize(name, kFont, 0.45, 1, &baseline).width;
+      Text(img, name, {l.left - 10 - w, y + 5}, 0.45, kBlack, 1);
+    }
+    // Time ticks.
+    for (double t = std::ceil(l.t0 / step - 1e-9) * step; t <= l.t1 + 1e-9; t += step) {
+      const int x = Px(l.ToPixel(k, t, 1)).x;
+      cv::line(img, {x, top}, {x, bottom}, kLightGrey, 1);
+      cv::line(img, {x, bottom}, {x, bottom + 5}, kBlack, 1);
+      const std::string s = Seconds(t, digits);
+      int baseline = 0;
+      const int w = cv::getTextSize(s, kFont, 0.4, 1, &baseline).width;
+      Text(img, s, {x - w / 2, bottom + 19}, 0.4, kBlack, 1);
+    }
+    if (k + 1 == k_robots) Text(img, "time [s]", {l.right - 60, bottom + 40}, 0.45, kBlack, 1);
+    cv::rectangle(img, {l.left, top}, {l.right, bottom}, kBlack, 1);
+
+    // The step line, one run of equal actions at a time; unknown actions leave gaps.
+    const auto action_at = [&](std::int64_t i) {
+      return static_cast<int>(log.action[static_cast<std::size_t>(i) * k_robots + k]);
+    };
+    const auto known = [](int a) { return a >= 1 && a <= kNumActions; };
+    std::int64_t i = r.first;
+    int prev_action = -1;
+    cv::Point prev_end;
+    while (i <= r.last) {
+      const int a = action_at(i);
+      std::int64_t j = i;
+      while (j < r.last && action_at(j + 1) == a) ++j;
+      // The run holds from time[i] to time[j+1] (the next change), or to the last frame.
+      const double t_end = log.time[j < r.last ? j + 1 : j];
+      if (known(a)) {
+        const cv::Point p0 = Px(l.ToPixel(k, log.time[i], a));
+        const cv::Point p1 = Px(l.ToPixel(k, t_end, a));
+        if (known(prev_action) && i > r.first) cv::line(img, prev_end, p0, c, 2, cv::LINE_AA);
+        cv::line(img, p0, p1, c, 2, cv::LINE_AA);
+        prev_end = p1;
+      }
+      prev_action = a;
+      i = j + 1;
+    }
+  }
+  return img;
+}
+
+FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
+                         const std::string& out_dir, const std::string& prefix) {
+  const cv::Mat tracks = DrawTracksFigure(log, options);
+  const cv::Mat actions = DrawActionFigure(log, options);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw DataError(out_dir, "", "cannot create the folder: " + ec.message());
+  const std::string stem = prefix.empty() ? "" : prefix + "_";
+  FigurePaths paths;
+  paths.tracks = (std::filesystem::path(out_dir) / (stem + "fig22_tracks.png")).string();
+  paths.actions = (std::filesystem::path(out_dir) / (stem + "fig23_actions.png")).string();
+  for (const auto& [path, img] : {std::pair{paths.tracks, tracks}, std::pair{paths.actions, actions}}) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(path, img);
+    } catch (const cv::Exception& e) {
+      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
+    }
+    if (!ok) throw DataError(path, "", "cannot write the PNG");
+  }
+  return paths;
+}
+
+}  // namespace soty::view
