@@ -8,6 +8,7 @@
 #include <string>
 
 #include "soty/asm/action.hpp"
+#include "soty/asm/params.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 #include "soty/nn/model.hpp"
@@ -44,7 +45,11 @@ struct AgentConfig {
   /// Frames an action must hold before the final selection may switch (anti-chattering).
   int min_hold_frames = 6;
   /// Style: 0 = cautious, 1 = aggressive (used to vary the opponent from game to game).
+  /// At 0.5 the parameters below apply as they are; see docs/asm.md for what it scales.
   double aggression = 0.5;
+  ActionParams actions;          ///< the six actions' run-time parameters
+  SupervisorParams supervisor;   ///< kick-off, free ball, stuck detection
+  InterventionParams intervention;  ///< the intervention module (with a model only)
   bool IsValid(std::string* why) const;
 };
 
@@ -54,6 +59,12 @@ struct Decision {
   ActionId internal_motive = ActionId::kStop;  ///< what the internal motive module chose
   double disturbance = 0.0;  ///< largest intervention output in [0, 1]; 0 with no model
   bool intervened = false;   ///< true when the intervention module overrode the motive
+  /// The intervention module's choice (kSweepBall or kBlock), or kUnknown when it did not fire.
+  ActionId intervention = ActionId::kUnknown;
+  /// True when the supervisor enforced or modified the command this frame (hold at kick-off or
+  /// free ball, back-off when stuck).
+  bool supervised = false;
+  bool stuck = false;  ///< true while the supervisor's back-off manoeuvre runs
 };
 
 class Agent {

@@ -1,0 +1,134 @@
+#pragma once
+// The four modules of the ASM (Shim, Kim et al. 1997, section 4, Fig. 11): the supervisor
+// enforces or modifies actions (kick-off, free ball, stuck), the internal motive chooses an
+// action with no regard to the opponent, the intervention module (the MLP on the ten
+// situation variables) suppresses the internal motive when the opponent's disturbance is
+// high, and the final selection combines them (supervisor > intervention > internal motive)
+// without chattering. Agent (agent.hpp) wires them together; they are public so that each
+// can be tested on its own. See docs/asm.md.
+// OWNER: asm module.
+#include <array>
+#include <optional>
+
+#include "soty/asm/actions.hpp"
+#include "soty/asm/agent.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/nn/model.hpp"
+
+namespace soty::agent {
+
+// ---------------------------------------------------------------------------------------
+// Supervisor
+
+struct SupervisorOutput {
+  /// The action the supervisor enforces (the final selection must take it), or nullopt when
+  /// it only modifies the command of the action that runs (back-off when stuck).
+  std::optional<ActionId> enforce;
+  link::RobotCommand command;  ///< field frame
+  bool stuck = false;          ///< the back-off manoeuvre is running
+};
+
+class Supervisor {
+ public:
+  explicit Supervisor(const AgentConfig& config);
+  /// One frame. `last_command` is what was sent to the robot in the previous frame (nullptr
+  /// on the first frame): a robot that was told to move and has not moved or turned for
+  /// stuck_time, while its destination is still away, is stuck and backs off. At kick-off and
+  /// free ball it holds the robot (stop) until the referee's next kPlay.
+  std::optional<SupervisorOutput> Step(double time, PlayState state, const WorldView& world,
+                                       const link::RobotCommand* last_command);
+  void Reset();
+  bool backing_off() const { return backoff_until_ >= 0.0; }
+
+ private:
+  AgentConfig config_;
+  // Anchor of the "not moving" test: the pose and time since which the robot has stayed
+  // within stuck_distance / stuck_angle while being told to move.
+  bool anchored_ = false;
+  Pose anchor_;
+  double anchor_time_ = 0.0;
+  double backoff_until_ = -1.0;  // seconds; < 0 when not backing off
+  link::RobotCommand backoff_command_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Internal motive
+
+/// Chooses among shoot, intercept_ball, position_to_shoot and stop, with no regard to the
+/// opponent:
+///  1. stop when the ball is outside the playing area (in a goal, waiting for the referee);
+///  2. shoot when the shoot condition holds;
+///  3. intercept_ball when the robot's way to the meeting point pushes the ball forwards
+///     (within intercept_cone of the direction to the opponent's goal line);
+///  4. otherwise position_to_shoot.
+/// `current` is the action that runs now: a running shoot or intercept_ball is kept under
+/// the wider keep margins (hysteresis).
+ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
+                              ActionId current);
+
+// ---------------------------------------------------------------------------------------
+// Intervention
+
+struct InterventionOutput {
+  /// kSweepBall or kBlock when the module fires, else kUnknown.
+  ActionId action = ActionId::kUnknown;
+  double disturbance = 0.0;        ///< largest model output, in [0, 1]; 0 with no model
+  std::array<double, 2> outputs{};  ///< the model's outputs (sweep_ball, block), [0, 1]
+  SituationVector situation{};      ///< the ten variables fed to the model (SI units)
+};
+
+class Intervention {
+ public:
+  /// With no model the module never fires. The model must map the 10 situation variables to
+  /// 2 outputs (throws DataError otherwise); its output_names, when they name sweep_ball and
+  /// block, fix which output is which, else output 0 is sweep_ball and 1 is block.
+  Intervention(const AgentConfig& config, std::optional<nn::Model> model);
+  /// One frame: the ten variables from `world` (velocities included), the model's outputs,
+  /// and the decision: fire when the largest output reaches the threshold, keep firing while
+  /// it stays at or above threshold - hysteresis. Never fires without an opponent.
+  InterventionOutput Step(const WorldView& world);
+  void Reset();  ///< forget the hysteresis state
+  bool enabled() const { return model_.has_value(); }
+  double threshold() const { return threshold_; }
+  const std::optional<nn::Model>& model() const { return model_; }
+
+ private:
+  AgentConfig config_;
+  std::optional<nn::Model> model_;
+  double threshold_ = 0.5;
+  int sweep_output_ = 0;
+  int block_output_ = 1;
+  ActionId active_ = ActionId::kUnknown;
+};
+
+// ---------------------------------------------------------------------------------------
+// Final selection
+
+/// Where the selected action came from.
+enum class SelectionSource { kMotive, kIntervention, kSupervisor };
+
+class FinalSelection {
+ public:
+  explicit FinalSelection(int min_hold_frames);
+  /// Combines the modules' choices: an enforced supervisor action (kUnknown for none) wins at
+  /// once; otherwise the intervention's choice (kUnknown for none), otherwise the internal
+  /// motive's. Anti-chattering: a new choice replaces the running action only after that
+  /// has run min_hold_frames frames, except that shoot may always start at once.
+  ActionId Select(ActionId supervisor, ActionId intervention, ActionId motive);
+  void Reset();  ///< the next Select takes its choice at once
+
+  ActionId current() const { return current_; }
+  SelectionSource source() const { return source_; }
+  /// True when the last Select started a new action (the exit bit of the command).
+  bool changed() const { return changed_; }
+  int held_frames() const { return held_frames_; }  ///< frames the current action has run
+
+ private:
+  int min_hold_frames_;
+  ActionId current_ = ActionId::kUnknown;
+  SelectionSource source_ = SelectionSource::kMotive;
+  bool changed_ = false;
+  int held_frames_ = 0;
+};
+
+}  // namespace soty::agent

@@ -1,0 +1,117 @@
+#pragma once
+// Tuning of the ASM's actions and modules (Shim, Kim et al. 1997, sections 4 and 5.1). Every
+// field has a documented default; AgentConfig (agent.hpp) holds one of each. See docs/asm.md.
+// OWNER: asm module.
+#include <string>
+
+#include "soty/features/situation.hpp"
+
+namespace soty::agent {
+
+/// Run-time parameters of the six actions. Velocity levels are the 3-bit levels of the
+/// paper's command (Fig. 4): level v drives at about v/7 of the robot's top speed.
+struct ActionParams {
+  // --- shoot ---
+  /// Metres: the goal mouth used by the shoot condition is narrowed by this at each post, so
+  /// the ball (and a small aiming error) still passes inside the posts.
+  double shoot_post_margin = 0.04;
+  /// Metres: while already shooting, the mouth is narrowed only by this (hysteresis: a shot in
+  /// progress is not dropped for a few millimetres of drift).
+  double shoot_keep_margin = 0.0;
+  /// Metres robot-ball: farther than this, shoot is not feasible (a long straight run at a
+  /// ball rarely stays on line). Scaled by aggression, see AgentConfig.
+  double shoot_max_distance = 0.40;
+  /// Metres behind the goal line, along the robot-ball line: where a shot's run ends.
+  double shoot_overshoot = 0.05;
+  int shoot_level = 7;  ///< velocity level 0..7
+
+  // --- intercept_ball ---
+  /// Fraction of the commanded run speed assumed for the robot in eq. 1 (turning and
+  /// acceleration make its mean speed lower than the level's top speed).
+  double intercept_speed_fraction = 0.75;
+  /// Seconds: meeting points later than this are not trusted (friction, walls); the robot
+  /// then heads for the ball's predicted position at this horizon.
+  double intercept_max_time = 1.5;
+  /// Radians: the internal motive intercepts only if the robot's way to the meeting point
+  /// points at most this far from the line towards the opponent's goal (so the touch pushes
+  /// the ball forwards, never towards the own goal). Scaled by aggression.
+  double intercept_cone = 0.70;
+  /// Radians: while already intercepting, the cone is this much wider (hysteresis).
+  double intercept_cone_keep = 0.25;
+  /// Metres: the run goes this far past the meeting point (along the robot's line), so the
+  /// robot meets the ball at speed instead of braking on it.
+  double intercept_through = 0.08;
+  int intercept_level = 7;  ///< velocity level 0..7
+
+  // --- position_to_shoot ---
+  /// Metres from the ball centre to the point behind the ball (on the line from the opponent
+  /// goal centre through the ball) where the robot's centre goes.
+  double behind_distance = 0.10;
+  /// Metres from the ball centre: the robot's path may not pass closer than this in front of
+  /// the ball; otherwise it detours around the ball's side.
+  double detour_clearance = 0.09;
+  /// Seconds: the ball's position is predicted at most this far ahead (ball lead).
+  double lead_max_time = 0.6;
+  int position_level = 6;  ///< velocity level 0..7
+
+  // --- sweep_ball ---
+  /// Metres beyond the ball, along the push direction, where the sweeping run ends.
+  double sweep_through = 0.20;
+  /// Radians: the robot sweeps straight away if its line to the ball deviates at most this
+  /// much from the direction away from the own goal; otherwise it first gets goal-side.
+  double sweep_cone = 1.10;
+  int sweep_level = 7;  ///< velocity level 0..7
+
+  // --- block ---
+  /// Metres from the own goal centre, along the line to the ball, of the blocking point.
+  double block_distance = 0.16;
+  int block_level = 7;  ///< velocity level 0..7
+
+  // --- all moves ---
+  /// Metres: the robot counts as arrived within this of its destination.
+  double arrive_distance = 0.02;
+  /// Metres of clearance kept between the robot's centre line and the walls for destinations
+  /// (added to half the robot size).
+  double wall_margin = 0.005;
+  /// Drive backwards when the destination lies behind the robot (saves a half turn).
+  bool allow_backwards = true;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The supervisor module: enforces or modifies actions (kick-off, free ball, stuck).
+struct SupervisorParams {
+  /// Seconds over which a robot that should move but does not counts as stuck.
+  double stuck_time = 0.8;
+  /// Metres: moving less than this over stuck_time (and turning less than stuck_angle) is
+  /// "not moving".
+  double stuck_distance = 0.015;
+  double stuck_angle = 0.15;  ///< radians
+  /// Metres: a robot whose destination is nearer than this is not stuck, it has arrived
+  /// (the firmware also stops on passing its destination).
+  double stuck_min_distance = 0.05;
+  /// Seconds and metres of the back-off manoeuvre once stuck.
+  double backoff_time = 0.5;
+  double backoff_distance = 0.12;
+  int backoff_level = 5;  ///< velocity level 0..7
+  /// Metres: a ball jump larger than this between two frames is a placement by the referee
+  /// (velocity estimates restart).
+  double teleport_distance = 0.10;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The intervention module (the MLP on the ten situation variables).
+struct InterventionParams {
+  /// Once intervening, keep intervening while the disturbance stays at or above
+  /// threshold - hysteresis.
+  double hysteresis = 0.1;
+  /// The situation variables' parameters (velocity window of the VelocityTrackers, still
+  /// speed, distance cap). Keep the features module's defaults so that live values match the
+  /// ones the model was trained on.
+  SituationParams situation;
+
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace soty::agent

@@ -1,0 +1,382 @@
+#include "soty/asm/actions.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace soty::agent {
+namespace {
+
+constexpr double kEps = 1e-12;
+constexpr double kSqrt2 = 1.4142135623730951;
+
+Vec2 Unit(Vec2 v, Vec2 fallback) {
+  const double n = v.Norm();
+  return n > kEps ? v / n : fallback;
+}
+
+// Distance from p to the segment a-b.
+double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.SquaredNorm();
+  double t = len2 > kEps ? Dot(p - a, ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return Distance(p, a + ab * t);
+}
+
+int LevelSpeedLevel(int level) { return std::clamp(level, 0, 7); }
+
+double LevelSpeed(const AgentConfig& c, int level) {
+  return c.max_speed * static_cast<double>(LevelSpeedLevel(level)) / 7.0;
+}
+
+// Inset from the walls for a robot centre.
+double RobotInset(const AgentConfig& c, const ActionParams& p) {
+  return 0.5 * c.robot_size + p.wall_margin;
+}
+
+// Everything below works in the own frame (own goal at -x, opponent goal at +x).
+struct Own {
+  const AgentConfig& c;
+  ActionParams p;
+  OwnFrame frame;
+  WorldView w;  // own frame
+  double hx, hy, gy;
+
+  Own(const AgentConfig& config, const WorldView& world)
+      : c(config),
+        p(EffectiveActionParams(config)),
+        frame{config.side},
+        w(frame.Of(world)),
+        hx(config.field.HalfLength()),
+        hy(config.field.HalfWidth()),
+        gy(0.5 * config.field.goal_width) {}
+
+  Vec2 OppGoal() const { return {hx, 0.0}; }
+  Vec2 OwnGoal() const { return {-hx, 0.0}; }
+  Vec2 ToField(Vec2 q) const { return frame.Point(q); }
+  Vec2 ClipRobot(Vec2 q) const { return ClipToField(c.field, q, RobotInset(c, p)); }
+  Vec2 ClipBall(Vec2 q) const { return ClipToField(c.field, q, c.ball_radius); }
+  bool BallInPlay() const { return c.field.InPlayingArea(w.ball); }
+
+  Vec2 Predict(double horizon) const { return ClipBall(w.ball + w.ball_velocity * horizon); }
+
+  // The ball predicted at the time the robot, moving at level `level`, needs to reach it.
+  Vec2 LeadBall(int level) const {
+    const double s = std::max(LevelSpeed(c, level) * p.intercept_speed_fraction, 1e-3);
+    const double tau = std::min(Distance(w.ball, w.self.position) / s, p.lead_max_time);
+    return Predict(tau);
+  }
+
+  // A point `behind` metres behind `ball` for a push along unit `push`, reached around the
+  // ball when the straight way from the robot would touch it: returns the waypoint.
+  Vec2 ApproachWaypoint(Vec2 ball, Vec2 push, Vec2 target) const {
+    const Vec2 r = w.self.position;
+    if (SegmentDistance(w.ball, r, target) >= p.detour_clearance) return target;
+    // Already behind the ball (on the target's side): go straight on.
+    if (Dot(r - w.ball, -push) >= 0.5 * p.behind_distance) return target;
+    const Vec2 n{-push.y, push.x};  // left of the push direction
+    double s = Cross(push, r - ball) >= 0.0 ? 1.0 : -1.0;
+    const double side = 1.3 * p.detour_clearance;
+    const double back = 0.7 * p.behind_distance;
+    auto waypoint = [&](double sign) { return ClipRobot(ball + n * (sign * side) - push * back); };
+    Vec2 wp = waypoint(s);
+    // Against a wall the clipped waypoint may come too close to the ball: take the other side.
+    if (Distance(wp, ball) < p.detour_clearance) {
+      const Vec2 other = waypoint(-s);
+      if (Distance(other, ball) > Distance(wp, ball)) wp = other;
+    }
+    return wp;
+  }
+
+  Vec2 PositionTarget() const {
+    const Vec2 b = LeadBall(p.position_level);
+    const Vec2 back = Unit(b - OppGoal(), {-1.0, 0.0});  // from the goal through the ball
+    return ClipRobot(b + back * p.behind_distance);
+  }
+  Vec2 PositionWaypoint() const {
+    const Vec2 b = LeadBall(p.position_level);
+    const Vec2 push = Unit(OppGoal() - b, {1.0, 0.0});
+    return ApproachWaypoint(b, push, PositionTarget());
+  }
+
+  Vec2 InterceptPoint() const {
+    const double s = InterceptSpeed(c);
+    const auto sol = SolveIntercept(w.ball, w.ball_velocity, w.self.position, s);
+    if (sol && sol->time <= p.intercept_max_time) {
+      const Vec2 clipped = ClipBall(sol->point);
+      if (Distance(clipped, sol->point) < 1e-9) return sol->point;
+    }
+    const double horizon = sol ? std::min(sol->time, p.intercept_max_time) : p.intercept_max_time;
+    return Predict(horizon);
+  }
+
+  bool SweepIsReady() const {
+    const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
+    const Vec2 line = w.ball - w.self.position;
+    if (line.Norm() < kEps) return true;
+    const double angle = std::abs(WrapAngle(line.Angle() - away.Angle()));
+    return angle <= p.sweep_cone;
+  }
+  Vec2 SweepDestination() const {
+    const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
+    if (SweepIsReady()) {
+      const Vec2 line = Unit(w.ball - w.self.position, away);
+      return ClipRobot(w.ball + line * p.sweep_through);
+    }
+    const Vec2 behind = ClipRobot(w.ball - away * p.behind_distance);
+    return ApproachWaypoint(w.ball, away, behind);
+  }
+
+  Vec2 BlockPoint() const {
+    const Vec2 g = OwnGoal();
+    const Vec2 d = w.ball - g;
+    const double dist = d.Norm();
+    const Vec2 u = Unit(d, {1.0, 0.0});
+    const double keep_off = c.ball_radius + 0.5 * c.robot_size + 0.01;
+    const double r = std::clamp(dist - keep_off, 0.0, p.block_distance);
+    Vec2 t = g + u * r;
+    t.x = std::max(t.x, -hx + RobotInset(c, p));
+    return ClipRobot(t);
+  }
+
+  Vec2 ShootPoint() const {
+    const Vec2 r = w.self.position;
+    const Vec2 dir = Unit(w.ball - r, {1.0, 0.0});
+    if (dir.x <= 1e-6) return ClipRobot(w.ball + dir * p.sweep_through);
+    const double t = (hx + p.shoot_overshoot - r.x) / dir.x;
+    Vec2 q = r + dir * t;
+    q.y = std::clamp(q.y, -gy + 0.5 * c.robot_size, gy - 0.5 * c.robot_size);
+    return q;
+  }
+};
+
+}  // namespace
+
+WorldView OwnFrame::Of(const WorldView& w) const {
+  WorldView o = w;
+  o.ball = Point(w.ball);
+  o.ball_velocity = Vector(w.ball_velocity);
+  o.self = Of(w.self);
+  o.self_velocity = Vector(w.self_velocity);
+  o.opponent = Of(w.opponent);
+  o.opponent_velocity = Vector(w.opponent_velocity);
+  return o;
+}
+
+ActionParams EffectiveActionParams(const AgentConfig& config) {
+  ActionParams p = config.actions;
+  const double a = config.aggression;
+  const double scale = 0.7 + 0.6 * a;
+  p.shoot_max_distance *= scale;
+  p.intercept_cone *= scale;
+  const int shift = static_cast<int>(std::lround(4.0 * (a - 0.5)));
+  p.position_level = std::clamp(p.position_level + shift, 1, 7);
+  p.intercept_level = std::clamp(p.intercept_level + shift, 1, 7);
+  return p;
+}
+
+Vec2 ClipToField(const FieldGeometry& field, Vec2 q, double inset) {
+  const double hx = std::max(field.HalfLength() - inset, 0.0);
+  const double hy = std::max(field.HalfWidth() - inset, 0.0);
+  double x = std::clamp(q.x, -hx, hx);
+  double y = std::clamp(q.y, -hy, hy);
+  // Corner blocks: |x| + |y| <= hx + hy - corner, moved inwards by `inset`.
+  const double k = field.HalfLength() + field.HalfWidth() - field.corner - inset * kSqrt2;
+  double ax = std::abs(x), ay = std::abs(y);
+  if (ax + ay > k) {
+    const double d = 0.5 * (ax + ay - k);  // project along (1, 1) / sqrt(2)
+    ax -= d;
+    ay -= d;
+    if (ax < 0.0) {
+      ay += ax;
+      ax = 0.0;
+    }
+    if (ay < 0.0) {
+      ax += ay;
+      ay = 0.0;
+    }
+    x = std::copysign(ax, x);
+    y = std::copysign(ay, y);
+  }
+  return {x, y};
+}
+
+// ---------------------------------------------------------------------------------------
+
+ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 ball,
+                                   double post_margin) {
+  const OwnFrame f{config.side};
+  const Vec2 r = f.Point(robot), b = f.Point(ball);
+  const double hx = config.field.HalfLength();
+  const double gy = 0.5 * config.field.goal_width - post_margin;
+  ShootGeometry g;
+  g.theta_b = (b - r).Angle();
+  g.theta_l = (Vec2{hx, -gy} - b).Angle();
+  g.theta_h = (Vec2{hx, gy} - b).Angle();
+  g.distance = Distance(r, b);
+  g.ball_before_goal_line = b.x < hx;
+  return g;
+}
+
+bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep) {
+  const ActionParams p = EffectiveActionParams(config);
+  if (!config.field.InPlayingArea(world.ball)) return false;
+  const ShootGeometry g = ComputeShootGeometry(config, world.self.position, world.ball,
+                                               keep ? p.shoot_keep_margin : p.shoot_post_margin);
+  const double max_distance = p.shoot_max_distance * (keep ? 1.25 : 1.0);
+  return g.ball_before_goal_line && g.distance > 1e-6 && g.distance <= max_distance &&
+         g.theta_l <= g.theta_b && g.theta_b <= g.theta_h;
+}
+
+Vec2 ShootTarget(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.ShootPoint());
+}
+
+// ---------------------------------------------------------------------------------------
+
+std::optional<Intercept> SolveIntercept(Vec2 ball, Vec2 ball_velocity, Vec2 robot,
+                                        double speed) {
+  assert(speed > 0.0);
+  const Vec2 d = ball - robot;
+  const double c = d.SquaredNorm();
+  if (c <= kEps) return Intercept{0.0, ball};
+  const double vv = ball_velocity.SquaredNorm();
+  if (vv <= kEps) return Intercept{std::sqrt(c) / speed, ball};
+  const double a = vv - speed * speed;
+  const double b = 2.0 * Dot(d, ball_velocity);
+  double t = -1.0;
+  if (std::abs(a) <= 1e-9 * speed * speed) {
+    // s == |v_b|: b t + c = 0; a meeting only if the ball comes towards the robot.
+    if (b >= 0.0) return std::nullopt;
+    t = -c / b;
+  } else {
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0) return std::nullopt;
+    // Numerically stable roots: q = -(b + sign(b) sqrt(disc)) / 2, t = q / a and c / q.
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    const double t1 = q / a;
+    const double t2 = q != 0.0 ? c / q : t1;
+    const double lo = std::min(t1, t2), hi = std::max(t1, t2);
+    t = lo > 0.0 ? lo : hi;
+    if (!(t > 0.0)) return std::nullopt;
+  }
+  return Intercept{t, ball + ball_velocity * t};
+}
+
+double InterceptSpeed(const AgentConfig& config) {
+  const ActionParams p = EffectiveActionParams(config);
+  return std::max(LevelSpeed(config, p.intercept_level) * p.intercept_speed_fraction, 1e-3);
+}
+
+Vec2 InterceptTarget(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.InterceptPoint());
+}
+
+bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, double cone) {
+  const Own o(config, world);
+  const Vec2 way = o.InterceptPoint() - o.w.self.position;
+  if (way.Norm() < 1e-6) return true;
+  return std::abs(way.Angle()) <= cone;
+}
+
+// ---------------------------------------------------------------------------------------
+
+Vec2 PredictBall(const AgentConfig& config, const WorldView& world, double horizon) {
+  const Own o(config, world);
+  return o.ToField(o.Predict(horizon));
+}
+
+Vec2 PositionToShootTarget(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.PositionTarget());
+}
+
+Vec2 PositionToShootWaypoint(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.PositionWaypoint());
+}
+
+Vec2 SweepTarget(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.SweepDestination());
+}
+
+bool SweepReady(const AgentConfig& config, const WorldView& world) {
+  return Own(config, world).SweepIsReady();
+}
+
+Vec2 BlockTarget(const AgentConfig& config, const WorldView& world) {
+  const Own o(config, world);
+  return o.ToField(o.BlockPoint());
+}
+
+// ---------------------------------------------------------------------------------------
+
+bool ActionFeasible(ActionId action, const AgentConfig& config, const WorldView& world) {
+  const bool in_play = config.field.InPlayingArea(world.ball);
+  switch (action) {
+    case ActionId::kShoot: return ShootFeasible(config, world);
+    case ActionId::kInterceptBall:
+      return in_play &&
+             InterceptPushesForward(config, world, EffectiveActionParams(config).intercept_cone);
+    case ActionId::kPositionToShoot: return in_play;
+    case ActionId::kSweepBall:
+    case ActionId::kBlock: return in_play;
+    case ActionId::kStop: return true;
+    default: return false;
+  }
+}
+
+link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 destination,
+                          int level, bool avoid_obstacles) {
+  link::RobotCommand cmd;
+  cmd.destination = destination;
+  cmd.avoid_obstacles = avoid_obstacles;
+  const Vec2 way = destination - self.position;
+  if (way.Norm() <= config.actions.arrive_distance) {
+    cmd.velocity_level = 0;
+    return cmd;
+  }
+  cmd.velocity_level = LevelSpeedLevel(level);
+  const double error = WrapAngle(way.Angle() - self.heading);
+  cmd.backwards = config.actions.allow_backwards && std::abs(error) > 0.5 * std::numbers::pi;
+  return cmd;
+}
+
+link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
+                                 const WorldView& world) {
+  const Own o(config, world);
+  const ActionParams& p = o.p;
+  switch (action) {
+    case ActionId::kShoot:
+      return MoveTo(config, world.self, o.ToField(o.ShootPoint()), p.shoot_level, false);
+    case ActionId::kInterceptBall: {
+      // Drive through the meeting point rather than stopping on it, so the touch is a kick.
+      const Vec2 meet = o.InterceptPoint();
+      const Vec2 line = Unit(meet - o.w.self.position, {1.0, 0.0});
+      const Vec2 dest = o.ClipRobot(meet + line * p.intercept_through);
+      return MoveTo(config, world.self, o.ToField(dest), p.intercept_level, false);
+    }
+    case ActionId::kPositionToShoot:
+      return MoveTo(config, world.self, o.ToField(o.PositionWaypoint()), p.position_level, true);
+    case ActionId::kSweepBall: {
+      const bool ready = o.SweepIsReady();
+      return MoveTo(config, world.self, o.ToField(o.SweepDestination()), p.sweep_level, !ready);
+    }
+    case ActionId::kBlock:
+      return MoveTo(config, world.self, o.ToField(o.BlockPoint()), p.block_level, true);
+    case ActionId::kStop:
+    default: {
+      link::RobotCommand cmd;
+      cmd.destination = world.self.position;
+      cmd.velocity_level = 0;
+      cmd.avoid_obstacles = false;
+      return cmd;
+    }
+  }
+}
+
+}  // namespace soty::agent

@@ -1,0 +1,148 @@
+#include "soty/asm/agent.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "soty/asm/actions.hpp"
+#include "soty/asm/modules.hpp"
+#include "soty/core/error.hpp"
+#include "soty/features/situation.hpp"
+
+namespace soty::agent {
+
+bool AgentConfig::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  std::string sub;
+  if (!field.IsValid(&sub)) return fail("field: " + sub);
+  if (side != Side::kNegX && side != Side::kPosX) return fail("side must be kNegX or kPosX");
+  if (!(max_speed > 0.0 && std::isfinite(max_speed))) return fail("max_speed must be > 0 m/s");
+  if (!(robot_size > 0.0 && robot_size < 0.5 * field.width))
+    return fail("robot_size must be > 0 and smaller than half the field width");
+  if (!(ball_radius > 0.0 && ball_radius < 0.5 * field.goal_width))
+    return fail("ball_radius must be > 0 and smaller than half the goal mouth");
+  if (intervention_threshold &&
+      !(*intervention_threshold > 0.0 && *intervention_threshold <= 1.0))
+    return fail("intervention_threshold must lie in (0, 1]");
+  if (min_hold_frames < 0) return fail("min_hold_frames must be >= 0");
+  if (!(aggression >= 0.0 && aggression <= 1.0)) return fail("aggression must lie in [0, 1]");
+  if (!actions.IsValid(&sub)) return fail("actions: " + sub);
+  if (!supervisor.IsValid(&sub)) return fail("supervisor: " + sub);
+  if (!intervention.IsValid(&sub)) return fail("intervention: " + sub);
+  return true;
+}
+
+struct Agent::Impl {
+  AgentConfig config;
+  Supervisor supervisor;
+  Intervention intervention;
+  FinalSelection selection;
+  VelocityTracker ball_velocity;
+  VelocityTracker self_velocity;
+  VelocityTracker opponent_velocity;
+  bool has_previous = false;
+  Observation previous;
+  bool has_last_command = false;
+  link::RobotCommand last_command;
+
+  Impl(const AgentConfig& c, std::optional<nn::Model> model)
+      : config(c),
+        supervisor(c),
+        intervention(c, std::move(model)),
+        selection(c.min_hold_frames),
+        ball_velocity(c.intervention.situation.velocity_window),
+        self_velocity(c.intervention.situation.velocity_window),
+        opponent_velocity(c.intervention.situation.velocity_window) {}
+
+  void ResetTrackers() {
+    ball_velocity.Reset();
+    self_velocity.Reset();
+    opponent_velocity.Reset();
+  }
+
+  void Reset() {
+    ResetTrackers();
+    supervisor.Reset();
+    intervention.Reset();
+    selection.Reset();
+    has_previous = false;
+    has_last_command = false;
+  }
+
+  // Velocity estimates restart when the referee places ball or robots (a jump no robot or
+  // ball can make in one frame), when play is held, and when time does not advance.
+  void Track(const Observation& o) {
+    const double jump = config.supervisor.teleport_distance;
+    const bool restart =
+        o.state != PlayState::kPlay ||
+        (has_previous &&
+         (o.time <= previous.time || Distance(o.ball, previous.ball) > jump ||
+          Distance(o.self.position, previous.self.position) > jump ||
+          (o.has_opponent && previous.has_opponent &&
+           Distance(o.opponent.position, previous.opponent.position) > jump)));
+    if (restart) ResetTrackers();
+    ball_velocity.Push(o.time, o.ball);
+    self_velocity.Push(o.time, o.self.position);
+    if (o.has_opponent) opponent_velocity.Push(o.time, o.opponent.position);
+    previous = o;
+    has_previous = true;
+  }
+
+  Decision Step(const Observation& o) {
+    Track(o);
+    WorldView world;
+    world.ball = o.ball;
+    world.ball_velocity = ball_velocity.Velocity();
+    world.self = o.self;
+    world.self_velocity = self_velocity.Velocity();
+    world.has_opponent = o.has_opponent;
+    if (o.has_opponent) {
+      world.opponent = o.opponent;
+      world.opponent_velocity = opponent_velocity.Velocity();
+    }
+
+    const auto sup =
+        supervisor.Step(o.time, o.state, world, has_last_command ? &last_command : nullptr);
+    InterventionOutput interv;
+    if (o.state == PlayState::kPlay) {
+      interv = intervention.Step(world);
+    } else {
+      intervention.Reset();
+    }
+    const ActionId motive = ChooseInternalMotive(config, world, selection.current());
+    const ActionId enforced = sup && sup->enforce ? *sup->enforce : ActionId::kUnknown;
+    const ActionId action = selection.Select(enforced, interv.action, motive);
+
+    Decision d;
+    d.command = sup ? sup->command : ActionCommand(action, config, world);
+    if (selection.changed()) d.command.exit_action = true;
+    d.action = action;
+    d.internal_motive = motive;
+    d.disturbance = interv.disturbance;
+    d.intervention = interv.action;
+    d.intervened = selection.source() == SelectionSource::kIntervention;
+    d.supervised = sup.has_value();
+    d.stuck = sup && sup->stuck;
+    last_command = d.command;
+    has_last_command = true;
+    return d;
+  }
+};
+
+Agent::Agent(const AgentConfig& config, std::optional<nn::Model> intervention) {
+  std::string why;
+  if (!config.IsValid(&why)) throw UsageError("agent config: " + why);
+  impl_ = std::make_unique<Impl>(config, std::move(intervention));
+}
+Agent::~Agent() = default;
+Agent::Agent(Agent&&) noexcept = default;
+Agent& Agent::operator=(Agent&&) noexcept = default;
+
+Decision Agent::Step(const Observation& observation) { return impl_->Step(observation); }
+void Agent::Reset() { impl_->Reset(); }
+const AgentConfig& Agent::config() const { return impl_->config; }
+bool Agent::has_intervention() const { return impl_->intervention.enabled(); }
+
+}  // namespace soty::agent

@@ -1,0 +1,216 @@
+#include "soty/asm/modules.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include "soty/core/error.hpp"
+
+namespace soty::agent {
+
+// ---------------------------------------------------------------------------------------
+// Supervisor
+
+Supervisor::Supervisor(const AgentConfig& config) : config_(config) {}
+
+void Supervisor::Reset() {
+  anchored_ = false;
+  backoff_until_ = -1.0;
+}
+
+std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
+                                                 const WorldView& world,
+                                                 const link::RobotCommand* last_command) {
+  const SupervisorParams& p = config_.supervisor;
+  if (state != PlayState::kPlay) {
+    // Kick-off or free ball: the referee places the robots; hold until play starts.
+    Reset();
+    SupervisorOutput out;
+    out.enforce = ActionId::kStop;
+    out.command = ActionCommand(ActionId::kStop, config_, world);
+    return out;
+  }
+
+  if (backoff_until_ >= 0.0) {
+    if (time < backoff_until_) {
+      SupervisorOutput out;
+      out.command = backoff_command_;
+      out.stuck = true;
+      return out;
+    }
+    backoff_until_ = -1.0;
+    anchored_ = false;
+  }
+
+  // Stuck test: told to move (a level > 0 towards a destination that is still away) while
+  // neither moving nor turning.
+  const bool told_to_move =
+      last_command != nullptr && last_command->velocity_level > 0 &&
+      Distance(last_command->destination, world.self.position) > p.stuck_min_distance;
+  if (!told_to_move) {
+    anchored_ = false;
+    return std::nullopt;
+  }
+  const bool moved =
+      anchored_ && (Distance(world.self.position, anchor_.position) > p.stuck_distance ||
+                    std::abs(WrapAngle(world.self.heading - anchor_.heading)) > p.stuck_angle);
+  if (!anchored_ || moved) {
+    anchored_ = true;
+    anchor_ = world.self;
+    anchor_time_ = time;
+    return std::nullopt;
+  }
+  if (time - anchor_time_ < p.stuck_time) return std::nullopt;
+
+  // Stuck: drive off the blocked face, i.e. against the direction the robot was pushing.
+  const double push_heading =
+      last_command->backwards ? WrapAngle(world.self.heading + std::numbers::pi)
+                              : world.self.heading;
+  const Vec2 away = world.self.position - FromPolar(p.backoff_distance, push_heading);
+  const Vec2 dest = ClipToField(config_.field, away,
+                                0.5 * config_.robot_size + config_.actions.wall_margin);
+  link::RobotCommand cmd;
+  cmd.destination = dest;
+  cmd.velocity_level = std::clamp(p.backoff_level, 1, 7);
+  cmd.backwards = !last_command->backwards;
+  cmd.avoid_obstacles = false;
+  cmd.exit_action = true;
+  backoff_command_ = cmd;
+  backoff_command_.exit_action = false;
+  backoff_until_ = time + p.backoff_time;
+  anchored_ = false;
+  SupervisorOutput out;
+  out.command = cmd;
+  out.stuck = true;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Internal motive
+
+ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
+                              ActionId current) {
+  if (!config.field.InPlayingArea(world.ball)) return ActionId::kStop;
+  if (ShootFeasible(config, world, current == ActionId::kShoot)) return ActionId::kShoot;
+  const ActionParams p = EffectiveActionParams(config);
+  const double cone = p.intercept_cone +
+                      (current == ActionId::kInterceptBall ? p.intercept_cone_keep : 0.0);
+  if (InterceptPushesForward(config, world, cone)) return ActionId::kInterceptBall;
+  return ActionId::kPositionToShoot;
+}
+
+// ---------------------------------------------------------------------------------------
+// Intervention
+
+Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
+    : config_(config), model_(std::move(model)) {
+  if (!model_) return;
+  const nn::Model& m = *model_;
+  if (m.net.num_inputs() != kNumSituationVariables || m.net.num_outputs() != 2) {
+    throw DataError("", "layer_sizes",
+                    "the intervention model must map " +
+                        std::to_string(kNumSituationVariables) +
+                        " situation variables to 2 outputs (sweep_ball, block); it has " +
+                        std::to_string(m.net.num_inputs()) + " inputs and " +
+                        std::to_string(m.net.num_outputs()) + " outputs");
+  }
+  threshold_ = config.intervention_threshold.value_or(m.threshold);
+  if (!(threshold_ > 0.0 && threshold_ <= 1.0)) {
+    throw DataError("", "threshold",
+                    "the intervention threshold must lie in (0, 1], got " +
+                        std::to_string(threshold_));
+  }
+  if (m.output_names.size() == 2) {
+    if (m.output_names[0] == "block" && m.output_names[1] == "sweep_ball") {
+      sweep_output_ = 1;
+      block_output_ = 0;
+    }
+  }
+}
+
+void Intervention::Reset() { active_ = ActionId::kUnknown; }
+
+InterventionOutput Intervention::Step(const WorldView& world) {
+  InterventionOutput out;
+  if (!model_ || !world.has_opponent) {
+    active_ = ActionId::kUnknown;
+    return out;
+  }
+  Scene scene;
+  scene.ball = world.ball;
+  scene.ball_velocity = world.ball_velocity;
+  scene.home = world.self;
+  scene.home_velocity = world.self_velocity;
+  scene.opponent = world.opponent;
+  scene.opponent_velocity = world.opponent_velocity;
+  out.situation = ComputeSituation(config_.field, config_.side, scene,
+                                   config_.intervention.situation);
+  std::array<double, 2> raw{};
+  model_->Predict(out.situation, raw);
+  out.outputs = {raw[static_cast<std::size_t>(sweep_output_)],
+                 raw[static_cast<std::size_t>(block_output_)]};
+  out.disturbance = std::max(out.outputs[0], out.outputs[1]);
+  const ActionId best =
+      out.outputs[1] > out.outputs[0] ? ActionId::kBlock : ActionId::kSweepBall;
+  const double level =
+      active_ != ActionId::kUnknown ? threshold_ - config_.intervention.hysteresis : threshold_;
+  if (out.disturbance >= level) {
+    // While intervening, switch between sweep_ball and block only on a clear margin.
+    if (active_ != ActionId::kUnknown && best != active_) {
+      const std::size_t cur = active_ == ActionId::kBlock ? 1 : 0;
+      if (out.outputs[1 - cur] < out.outputs[cur] + config_.intervention.hysteresis) {
+        out.action = active_;
+        return out;
+      }
+    }
+    active_ = best;
+  } else {
+    active_ = ActionId::kUnknown;
+  }
+  out.action = active_;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Final selection
+
+FinalSelection::FinalSelection(int min_hold_frames) : min_hold_frames_(min_hold_frames) {
+  assert(min_hold_frames >= 0);
+}
+
+void FinalSelection::Reset() {
+  current_ = ActionId::kUnknown;
+  source_ = SelectionSource::kMotive;
+  changed_ = false;
+  held_frames_ = 0;
+}
+
+ActionId FinalSelection::Select(ActionId supervisor, ActionId intervention, ActionId motive) {
+  ActionId want = motive;
+  SelectionSource from = SelectionSource::kMotive;
+  if (supervisor != ActionId::kUnknown) {
+    want = supervisor;
+    from = SelectionSource::kSupervisor;
+  } else if (intervention != ActionId::kUnknown) {
+    want = intervention;
+    from = SelectionSource::kIntervention;
+  }
+  const bool may_switch = current_ == ActionId::kUnknown ||
+                          from == SelectionSource::kSupervisor ||
+                          source_ == SelectionSource::kSupervisor ||
+                          held_frames_ >= min_hold_frames_ || want == ActionId::kShoot;
+  if (want != current_ && may_switch) {
+    current_ = want;
+    source_ = from;
+    held_frames_ = 1;
+    changed_ = true;
+  } else {
+    if (want == current_) source_ = from;
+    ++held_frames_;
+    changed_ = false;
+  }
+  return current_;
+}
+
+}  // namespace soty::agent

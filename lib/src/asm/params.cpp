@@ -1,0 +1,70 @@
+#include "soty/asm/params.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace soty::agent {
+namespace {
+
+bool Fail(std::string* why, const char* message) {
+  if (why) *why = message;
+  return false;
+}
+bool Level(int v) { return v >= 0 && v <= 7; }
+bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool NonNegative(double v) { return v >= 0.0 && std::isfinite(v); }
+
+}  // namespace
+
+bool ActionParams::IsValid(std::string* why) const {
+  if (!NonNegative(shoot_post_margin)) return Fail(why, "shoot_post_margin must be >= 0 m");
+  if (!(std::isfinite(shoot_keep_margin) && shoot_keep_margin <= shoot_post_margin))
+    return Fail(why, "shoot_keep_margin must be finite and <= shoot_post_margin");
+  if (!Positive(shoot_max_distance)) return Fail(why, "shoot_max_distance must be > 0 m");
+  if (!NonNegative(shoot_overshoot)) return Fail(why, "shoot_overshoot must be >= 0 m");
+  if (!(intercept_speed_fraction > 0.0 && intercept_speed_fraction <= 1.0))
+    return Fail(why, "intercept_speed_fraction must lie in (0, 1]");
+  if (!Positive(intercept_max_time)) return Fail(why, "intercept_max_time must be > 0 s");
+  if (!(intercept_cone >= 0.0 && intercept_cone <= std::numbers::pi))
+    return Fail(why, "intercept_cone must lie in [0, pi] rad");
+  if (!NonNegative(intercept_cone_keep)) return Fail(why, "intercept_cone_keep must be >= 0");
+  if (!NonNegative(intercept_through)) return Fail(why, "intercept_through must be >= 0 m");
+  if (!Positive(behind_distance)) return Fail(why, "behind_distance must be > 0 m");
+  if (!Positive(detour_clearance)) return Fail(why, "detour_clearance must be > 0 m");
+  if (!NonNegative(lead_max_time)) return Fail(why, "lead_max_time must be >= 0 s");
+  if (!Positive(sweep_through)) return Fail(why, "sweep_through must be > 0 m");
+  if (!(sweep_cone >= 0.0 && sweep_cone <= std::numbers::pi))
+    return Fail(why, "sweep_cone must lie in [0, pi] rad");
+  if (!NonNegative(block_distance)) return Fail(why, "block_distance must be >= 0 m");
+  if (!Positive(arrive_distance)) return Fail(why, "arrive_distance must be > 0 m");
+  if (!NonNegative(wall_margin)) return Fail(why, "wall_margin must be >= 0 m");
+  if (!Level(shoot_level) || !Level(intercept_level) || !Level(position_level) ||
+      !Level(sweep_level) || !Level(block_level))
+    return Fail(why, "velocity levels must lie in 0..7");
+  return true;
+}
+
+bool SupervisorParams::IsValid(std::string* why) const {
+  if (!Positive(stuck_time)) return Fail(why, "stuck_time must be > 0 s");
+  if (!Positive(stuck_distance)) return Fail(why, "stuck_distance must be > 0 m");
+  if (!Positive(stuck_angle)) return Fail(why, "stuck_angle must be > 0 rad");
+  if (!NonNegative(stuck_min_distance)) return Fail(why, "stuck_min_distance must be >= 0 m");
+  if (!Positive(backoff_time)) return Fail(why, "backoff_time must be > 0 s");
+  if (!Positive(backoff_distance)) return Fail(why, "backoff_distance must be > 0 m");
+  if (!(backoff_level >= 1 && backoff_level <= 7))
+    return Fail(why, "backoff_level must lie in 1..7");
+  if (!Positive(teleport_distance)) return Fail(why, "teleport_distance must be > 0 m");
+  return true;
+}
+
+bool InterventionParams::IsValid(std::string* why) const {
+  if (!(hysteresis >= 0.0 && hysteresis < 1.0)) return Fail(why, "hysteresis must lie in [0, 1)");
+  if (!Positive(situation.velocity_window))
+    return Fail(why, "situation.velocity_window must be > 0 s");
+  if (!NonNegative(situation.still_speed)) return Fail(why, "situation.still_speed must be >= 0");
+  if (!Positive(situation.max_intercept_distance))
+    return Fail(why, "situation.max_intercept_distance must be > 0 m");
+  return true;
+}
+
+}  // namespace soty::agent
