@@ -51,7 +51,7 @@ struct FirmwareDef {
   double arrive_distance = 0.01;  ///< metres: inside this the robot stops
   double turn_gain = 4.0;   ///< 1/s: turning wheel speed per rad of error, times the track
   double steer_gain = 3.0;  ///< 1/s: steering correction while running, per rad of error
-  double slow_distance = 0.10;  ///< metres: the run speed ramps down linearly inside this
+  double min_speed = 0.05;  ///< m/s: slowest run and turn wheel speed near the target
   double avoid_trigger = 0.10;  ///< metres: a travel-face reading at or below this starts
                                 ///< avoidance (with the avoidance flag on)
   double avoid_turn_min = 0.5235987755982988;  ///< rad (30 degrees): least turn away
@@ -71,9 +71,10 @@ enum class MoveMode : std::uint8_t {
 
 class Firmware {
  public:
-  /// max_wheel_speed in m/s (velocity level 7); wheel_track in metres.
+  /// max_wheel_speed in m/s (velocity level 7); max_wheel_acceleration in m/s^2 (the
+  /// firmware brakes in time for it); wheel_track in metres.
   Firmware(const FirmwareDef& def, const FieldGeometry& field, double max_wheel_speed,
-           double wheel_track);
+           double max_wheel_acceleration, double wheel_track);
 
   /// A packet from the host (decoded here, on the robot side). A new destination, a changed
   /// flag set or the exit bit starts a new move; the same command again continues the move.
@@ -91,10 +92,13 @@ class Firmware {
   double LevelSpeed(int level) const;
 
  private:
-  void StartMove();
+  void StartMove(bool restart);
+  WheelSpeeds Turn(double error, double speed) const;
+  WheelSpeeds Drive(double direction, double speed, double error) const;
   FirmwareDef def_;
   FieldGeometry field_;
   double max_wheel_speed_;
+  double max_accel_;
   double track_;
   link::Packet packet_{};
   link::RobotCommand command_;

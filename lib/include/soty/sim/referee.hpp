@@ -74,6 +74,7 @@ class Referee {
   std::int64_t num_frames_ = 0;
   std::int64_t pause_frames_ = 0;
   std::int64_t stuck_frames_ = 0;
+  std::array<bool, 2> present_{};  // which teams have a robot
   bool started_ = false;
   bool finished_ = false;
   PlayState state_ = PlayState::kKickoff;

@@ -41,12 +41,12 @@ struct WorldDef {
   double ball_mass = 0.046;           ///< kg
   double ball_rolling_drag = 0.05;    ///< m/s^2, constant rolling deceleration (FIRASim ~0.05)
   double ball_linear_damping = 0.1;   ///< 1/s, speed-proportional loss (Box2D linear damping)
-  double ball_restitution = 0.5;      ///< dimensionless, ball against walls and robots
+  double ball_restitution = 0.5;      ///< dimensionless, ball against walls and robots (walls
+                                      ///< and robots have 0: robots do not bounce)
   double ball_friction = 0.2;         ///< dimensionless Coulomb coefficient at contacts
   double robot_size = 0.075;          ///< metres, side of the square robot
   double wheel_track = 0.065;         ///< metres, distance between the two wheels (tracks)
   double robot_friction = 0.3;        ///< dimensionless Coulomb coefficient at contacts
-  double wall_restitution = 0.5;      ///< dimensionless (Box2D mixes by max with the ball's)
   double position_noise = 0.0;        ///< metres, std dev of observed x and y (ball, robots)
   double heading_noise = 0.0;         ///< radians, std dev of observed robot headings
   std::uint64_t seed = 0;             ///< seeds the observation noise

@@ -1,0 +1,273 @@
+#include "soty/sim/firmware.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace soty::sim {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = 0.5 * std::numbers::pi;
+// Each sensor sees a cone: three rays, at -kConeHalf, 0, +kConeHalf.
+constexpr double kConeHalf = 15.0 * kPi / 180.0;
+// Whether the avoidance has turned far enough without clearing: go round anyway.
+constexpr double kAvoidTurnMax = 120.0 * kPi / 180.0;
+
+// Distance along the ray origin + t * dir (t >= 0) to the square of half side `h` centred at
+// `c` with heading `hc`; infinity if it misses. 0 if the origin lies inside.
+double RayToSquare(Vec2 origin, Vec2 dir, Vec2 c, double hc, double h) {
+  const Vec2 o = Rotate(origin - c, -hc);
+  const Vec2 d = Rotate(dir, -hc);
+  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+  const double oc[2] = {o.x, o.y};
+  const double dc[2] = {d.x, d.y};
+  for (int i = 0; i < 2; ++i) {
+    if (std::abs(dc[i]) < 1e-12) {
+      if (oc[i] < -h || oc[i] > h) return kIrNothing;
+      continue;
+    }
+    double ta = (-h - oc[i]) / dc[i];
+    double tb = (h - oc[i]) / dc[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return kIrNothing;
+  }
+  return t0;
+}
+
+double Bin(double d) {
+  for (double b : kIrBins)
+    if (d <= b) return b;
+  return kIrNothing;
+}
+
+// Travel direction in the robot frame: 0 forwards, pi backwards.
+double TravelAngle(bool backwards) { return backwards ? kPi : 0.0; }
+
+}  // namespace
+
+const std::array<IrSensor, kNumIrSensors> kIrLayout = {{
+    {{0.5, 1.0}, kHalfPi},    // 0 left, front
+    {{-0.5, 1.0}, kHalfPi},   // 1 left, rear
+    {{0.5, -1.0}, -kHalfPi},  // 2 right, front
+    {{-0.5, -1.0}, -kHalfPi}, // 3 right, rear
+    {{1.0, 0.5}, 0.0},        // 4 front, left
+    {{1.0, -0.5}, 0.0},       // 5 front, right
+    {{-1.0, 0.5}, kPi},       // 6 back, left
+    {{-1.0, -0.5}, kPi},      // 7 back, right
+}};
+
+IrReadings SenseIr(const Pose& self, double robot_size, std::span<const Pose> obstacles,
+                   double obstacle_size) {
+  IrReadings r;
+  r.fill(kIrNothing);
+  const double hs = 0.5 * robot_size, ho = 0.5 * obstacle_size;
+  const double reach = kIrBins.back() + (hs + ho) * std::numbers::sqrt2;
+  for (const Pose& ob : obstacles) {
+    if ((ob.position - self.position).SquaredNorm() > reach * reach) continue;
+    for (int i = 0; i < kNumIrSensors; ++i) {
+      const IrSensor& s = kIrLayout[i];
+      const Vec2 origin = self.position + Rotate(s.offset * hs, self.heading);
+      double best = kIrNothing;
+      for (double a : {-kConeHalf, 0.0, kConeHalf}) {
+        const double t = RayToSquare(origin, FromPolar(1.0, self.heading + s.direction + a),
+                                     ob.position, ob.heading, ho);
+        best = std::min(best, t);
+      }
+      r[i] = std::min(r[i], Bin(best));
+    }
+  }
+  return r;
+}
+
+bool FirmwareDef::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(align_tolerance > 0 && align_tolerance < realign_angle && realign_angle < kPi))
+    return fail("firmware: need 0 < align_tolerance < realign_angle < pi");
+  if (!(arrive_distance > 0)) return fail("firmware: arrive_distance must be positive");
+  if (!(turn_gain > 0 && steer_gain >= 0)) return fail("firmware: gains must be positive");
+  if (!(min_speed > 0)) return fail("firmware: min_speed must be positive");
+  if (!(avoid_trigger > 0 && avoid_turn_min > 0 && avoid_turn_min < kAvoidTurnMax &&
+        avoid_run > 0 && avoid_timeout > 0))
+    return fail("firmware: avoidance parameters must be positive (avoid_turn_min < 120 deg)");
+  return true;
+}
+
+Firmware::Firmware(const FirmwareDef& def, const FieldGeometry& field, double max_wheel_speed,
+                   double max_wheel_acceleration, double wheel_track)
+    : def_(def),
+      field_(field),
+      max_wheel_speed_(max_wheel_speed),
+      max_accel_(max_wheel_acceleration),
+      track_(wheel_track) {
+  assert(max_wheel_speed > 0 && max_wheel_acceleration > 0 && wheel_track > 0);
+}
+
+double Firmware::LevelSpeed(int level) const {
+  return max_wheel_speed_ * static_cast<double>(std::clamp(level, 0, link::kMaxVelocityLevel)) /
+         link::kMaxVelocityLevel;
+}
+
+void Firmware::Reset() {
+  has_command_ = false;
+  mode_ = MoveMode::kIdle;
+  avoid_time_ = 0;
+}
+
+void Firmware::Receive(const link::Packet& packet) {
+  const bool exit_bit = (packet[2] & link::kFlagExit) != 0;
+  if (has_command_ && packet == packet_ && !exit_bit) return;  // the same command: carry on
+  const link::RobotCommand previous = command_;
+  const bool had = has_command_;
+  packet_ = packet;
+  command_ = link::Decode(field_, packet);
+  has_command_ = true;
+  // A new destination with the same manner of driving continues a run or an avoidance; a
+  // change of manner or the exit bit restarts the move (rotate first).
+  const bool same_manner = had && previous.backwards == command_.backwards &&
+                           previous.turn == command_.turn &&
+                           previous.avoid_obstacles == command_.avoid_obstacles;
+  StartMove(exit_bit || !same_manner);
+}
+
+void Firmware::StartMove(bool restart) {
+  if (!restart && (mode_ == MoveMode::kRun || mode_ == MoveMode::kAvoidTurn ||
+                   mode_ == MoveMode::kAvoidRun)) {
+    run_start_ = {std::nan(""), 0.0};  // re-anchored at the next tick
+    return;
+  }
+  mode_ = MoveMode::kRotate;
+  avoid_time_ = 0;
+}
+
+WheelSpeeds Firmware::Turn(double error, double speed) const {
+  // Wheel speed for turning on the spot: proportional, never faster than lets the wheels
+  // brake to a stop at the target angle (the robot turns error rad while braking from s at
+  // a: s^2 / (a * track)), and at least min_speed so it finishes.
+  const double e = std::abs(error);
+  double s = std::min({speed, def_.turn_gain * e * 0.5 * track_,
+                       std::sqrt(max_accel_ * track_ * e)});
+  s = std::max(s, std::min(def_.min_speed, speed));
+  s = std::copysign(s, error);
+  return {-s, s};
+}
+
+WheelSpeeds Firmware::Drive(double direction, double speed, double error) const {
+  const double u = direction * speed;
+  const double dw = def_.steer_gain * error * 0.5 * track_;
+  double l = u - dw, r = u + dw;
+  const double m = std::max(std::abs(l), std::abs(r));
+  if (m > max_wheel_speed_) {
+    l *= max_wheel_speed_ / m;
+    r *= max_wheel_speed_ / m;
+  }
+  return {l, r};
+}
+
+WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) {
+  if (!has_command_ || command_.velocity_level == 0) {
+    mode_ = MoveMode::kIdle;
+    return {};
+  }
+  const link::RobotCommand& c = command_;
+  const double travel = TravelAngle(c.backwards);
+  const double dir = c.backwards ? -1.0 : 1.0;
+  const double heading = WrapAngle(pose.heading + travel);  // the way the robot travels
+  const Vec2 to = c.destination - pose.position;
+  const double dist = to.Norm();
+  const double error = WrapAngle(to.Angle() - heading);
+  const double level_speed = LevelSpeed(c.velocity_level);
+
+  // Readings of the travel face, and the closest on each side of the travel direction.
+  double ahead = kIrNothing, left = kIrNothing, right = kIrNothing;
+  for (int i = 0; i < kNumIrSensors; ++i) {
+    const IrSensor& s = kIrLayout[i];
+    const double rel = WrapAngle(s.direction - travel);
+    if (std::abs(rel) > kHalfPi + 1e-9) continue;  // faces backwards
+    const double lateral = c.backwards ? -s.offset.y : s.offset.y;
+    if (std::abs(rel) < 1e-9) ahead = std::min(ahead, ir[i]);
+    (lateral > 0 ? left : right) = std::min(lateral > 0 ? left : right, ir[i]);
+  }
+
+  if (mode_ == MoveMode::kAvoidTurn || mode_ == MoveMode::kAvoidRun) {
+    avoid_time_ += dt;
+    if (!c.avoid_obstacles || avoid_time_ > def_.avoid_timeout) mode_ = MoveMode::kRotate;
+  }
+  if (mode_ != MoveMode::kIdle && dist <= def_.arrive_distance) mode_ = MoveMode::kIdle;
+
+  switch (mode_) {
+    case MoveMode::kIdle:
+      return {};
+    case MoveMode::kRotate:
+      if (std::abs(error) <= def_.align_tolerance) {
+        if (c.turn) {
+          mode_ = MoveMode::kIdle;
+          return {};
+        }
+        mode_ = MoveMode::kRun;
+        run_start_ = pose.position;
+        break;  // fall through to the run below
+      }
+      return Turn(error, level_speed);
+    case MoveMode::kAvoidTurn: {
+      const double turned = std::abs(WrapAngle(pose.heading - avoid_start_heading_));
+      if ((turned >= def_.avoid_turn_min && ahead == kIrNothing) || turned >= kAvoidTurnMax) {
+        mode_ = MoveMode::kAvoidRun;
+        avoid_run_start_ = pose.position;
+        break;
+      }
+      const double s = std::max(def_.min_speed, level_speed);
+      return {-avoid_sign_ * s, avoid_sign_ * s};
+    }
+    case MoveMode::kAvoidRun:
+    case MoveMode::kRun:
+      break;
+  }
+
+  if (mode_ == MoveMode::kAvoidRun) {
+    if (ahead <= def_.avoid_trigger) {  // blocked again: turn further the same way
+      mode_ = MoveMode::kAvoidTurn;
+      avoid_start_heading_ = pose.heading;
+      const double s = std::max(def_.min_speed, level_speed);
+      return {-avoid_sign_ * s, avoid_sign_ * s};
+    }
+    if (Distance(pose.position, avoid_run_start_) >= def_.avoid_run) {
+      mode_ = MoveMode::kRotate;  // past the obstacle: aim at the destination again
+      return Turn(error, level_speed);
+    }
+    return Drive(dir, level_speed, 0.0);
+  }
+
+  // kRun.
+  if (std::isnan(run_start_.x)) run_start_ = pose.position;
+  const Vec2 leg = c.destination - run_start_;
+  if (Dot(to, leg) <= 0.0) {  // passed the destination
+    mode_ = MoveMode::kIdle;
+    return {};
+  }
+  if (std::abs(error) > def_.realign_angle) {
+    mode_ = MoveMode::kRotate;
+    return Turn(error, level_speed);
+  }
+  if (c.avoid_obstacles && ahead <= def_.avoid_trigger && ahead + 0.5 * track_ < dist) {
+    // Fig. 9: turn away from the side that reads closer (towards the destination on a tie).
+    avoid_sign_ = left < right ? -1.0 : right < left ? 1.0 : (error >= 0 ? 1.0 : -1.0);
+    mode_ = MoveMode::kAvoidTurn;
+    avoid_start_heading_ = pose.heading;
+    avoid_time_ = 0;
+    const double s = std::max(def_.min_speed, level_speed);
+    return {-avoid_sign_ * s, avoid_sign_ * s};
+  }
+  // Brake in time to stop at the destination.
+  const double brake = std::sqrt(2.0 * max_accel_ * std::max(0.0, dist - def_.arrive_distance));
+  const double speed = std::min(level_speed, std::max(std::min(def_.min_speed, level_speed), brake));
+  return Drive(dir, speed, error);
+}
+
+}  // namespace soty::sim

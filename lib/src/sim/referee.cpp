@@ -1,0 +1,138 @@
+#include "soty/sim/referee.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+#include "soty/core/error.hpp"
+
+namespace soty::sim {
+
+bool RefereeDef::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(duration > 0 && duration <= 86400)) return fail("referee: duration must be in (0, 86400] s");
+  if (!(restart_pause >= 0 && restart_pause <= 10))
+    return fail("referee: restart_pause must be in [0, 10] s");
+  if (!(stuck_time > 0)) return fail("referee: stuck_time must be positive");
+  if (!(stuck_radius > 0)) return fail("referee: stuck_radius must be positive");
+  if (!(kickoff_distance > 0 && free_ball_distance > 0))
+    return fail("referee: placement distances must be positive");
+  if (first_kickoff_team != 0 && first_kickoff_team != 1)
+    return fail("referee: first_kickoff_team must be 0 or 1");
+  return true;
+}
+
+Referee::Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Side, 2> sides)
+    : def_(def), world_def_(world_def), sides_(sides) {
+  std::string why;
+  if (!def.IsValid(&why)) throw UsageError(why);
+  if (sides[0] == sides[1]) throw UsageError("referee: the two teams must defend different goals");
+  const double min_gap = 0.5 * world_def.robot_size + world_def.ball_radius;
+  if (def.kickoff_distance <= min_gap || def.free_ball_distance <= min_gap)
+    throw UsageError("referee: placement distances must keep robots clear of the ball");
+  const FieldGeometry& f = world_def.field;
+  const double qx = 0.25 * f.length, qy = 0.25 * f.width;
+  spots_ = {Vec2{-qx, -qy}, Vec2{qx, -qy}, Vec2{qx, qy}, Vec2{-qx, qy}};
+  num_frames_ = std::max<std::int64_t>(1, std::llround(def.duration / world_def.frame_period));
+  pause_frames_ = std::llround(def.restart_pause / world_def.frame_period);
+  stuck_frames_ = std::max<std::int64_t>(1, std::llround(def.stuck_time / world_def.frame_period));
+}
+
+namespace {
+double Facing(Vec2 from, Vec2 to) { return (to - from).Angle(); }
+}  // namespace
+
+void Referee::PlaceKickoff(World& world, int kicker) const {
+  const FieldGeometry& f = world_def_.field;
+  world.PlaceBall({0.0, 0.0});
+  for (int k = 0; k < world.num_robots(); ++k) {
+    const RobotSpec& r = world.robot_spec(k);
+    const double sgn = Sign(sides_[r.team]);  // own half
+    const double x = r.team == kicker ? sgn * def_.kickoff_distance
+                                      : sgn * (f.centre_circle_radius + 0.75 * world_def_.robot_size);
+    // Further robots of a team (not in one-on-one) stand beside the first.
+    const double y = 0.15 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
+    const Vec2 p{x, y};
+    world.PlaceRobot(k, {p, Facing(p, {0.0, 0.0})});
+  }
+}
+
+Vec2 Referee::PlaceFreeBall(World& world, Vec2 ball) const {
+  Vec2 spot = spots_[0];
+  for (const Vec2& s : spots_)
+    if ((s - ball).SquaredNorm() < (spot - ball).SquaredNorm()) spot = s;
+  world.PlaceBall(spot);
+  for (int k = 0; k < world.num_robots(); ++k) {
+    const RobotSpec& r = world.robot_spec(k);
+    const double sgn = Sign(sides_[r.team]);  // towards the robot's own goal
+    const double y = 0.12 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
+    const Vec2 p{spot.x + sgn * def_.free_ball_distance, spot.y + y};
+    world.PlaceRobot(k, {p, Facing(p, spot)});
+  }
+  return spot;
+}
+
+void Referee::Update(World& world) {
+  if (finished_) return;
+  const std::int64_t f = world.frame();
+  if (!started_) {
+    started_ = true;
+    bool present[2] = {false, false};
+    for (int k = 0; k < world.num_robots(); ++k) present[world.robot_spec(k).team] = true;
+    present_ = {present[0], present[1]};
+    pending_ = Pending::kKickoff;
+    pending_kicker_ = present_[def_.first_kickoff_team] ? def_.first_kickoff_team
+                                                        : 1 - def_.first_kickoff_team;
+  }
+  if (pending_ != Pending::kNone) {
+    if (pending_ == Pending::kKickoff) {
+      PlaceKickoff(world, pending_kicker_);
+      events_.push_back({f, EventKind::kKickoff, pending_kicker_});
+      state_ = PlayState::kKickoff;
+    } else {
+      PlaceFreeBall(world, world.ball());
+      events_.push_back({f, EventKind::kFreeBall, -1});
+      state_ = PlayState::kFreeBall;
+    }
+    pending_ = Pending::kNone;
+    hold_until_ = f + pause_frames_;
+    world.SetHeld(true);
+  }
+  if (state_ != PlayState::kPlay && pending_ == Pending::kNone && f >= hold_until_) {
+    state_ = PlayState::kPlay;
+    world.SetHeld(false);
+    anchor_ = world.ball();
+    anchor_frame_ = f;
+  } else if (state_ == PlayState::kPlay) {
+    const FieldGeometry& field = world_def_.field;
+    const Vec2 b = world.ball();
+    if (std::abs(b.x) >= field.HalfLength() + world_def_.ball_radius &&
+        std::abs(b.y) <= 0.5 * field.goal_width) {
+      const Side goal = b.x > 0 ? Side::kPosX : Side::kNegX;
+      const int conceding = sides_[0] == goal ? 0 : 1;
+      const int scorer = 1 - conceding;
+      ++score_[scorer];
+      events_.push_back({f, EventKind::kGoal, scorer});
+      pending_ = Pending::kKickoff;
+      pending_kicker_ = present_[conceding] ? conceding : scorer;
+      state_ = PlayState::kKickoff;
+      world.SetHeld(true);
+    } else if ((b - anchor_).SquaredNorm() > def_.stuck_radius * def_.stuck_radius) {
+      anchor_ = b;
+      anchor_frame_ = f;
+    } else if (f - anchor_frame_ >= stuck_frames_) {
+      pending_ = Pending::kFreeBall;
+      state_ = PlayState::kFreeBall;
+      world.SetHeld(true);
+    }
+  }
+  if (f >= num_frames_ - 1) {
+    events_.push_back({f, EventKind::kEnd, -1});
+    finished_ = true;
+  }
+}
+
+}  // namespace soty::sim

@@ -1,0 +1,324 @@
+#include "soty/sim/world.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+#include "soty/core/error.hpp"
+#include "soty/core/random.hpp"
+
+namespace soty::sim {
+
+namespace {
+
+b2Vec2 ToB2(Vec2 v) { return {static_cast<float>(v.x), static_cast<float>(v.y)}; }
+Vec2 FromB2(const b2Vec2& v) { return {static_cast<double>(v.x), static_cast<double>(v.y)}; }
+
+// Box2D's restitution threshold is 1 m/s by default, far above the speeds of this game.
+constexpr float kRestitutionThreshold = 0.01f;  // m/s
+
+}  // namespace
+
+bool RobotDef::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(max_wheel_speed > 0 && max_wheel_speed <= 10))
+    return fail("robot: max_wheel_speed must be in (0, 10] m/s");
+  if (!(max_wheel_acceleration > 0 && max_wheel_acceleration <= 100))
+    return fail("robot: max_wheel_acceleration must be in (0, 100] m/s^2");
+  if (!(mass > 0)) return fail("robot: mass must be positive");
+  return true;
+}
+
+bool WorldDef::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  std::string f;
+  if (!field.IsValid(&f)) return fail("field: " + f);
+  if (!(frame_period > 0 && frame_period <= 0.1)) return fail("frame_period must be in (0, 0.1] s");
+  if (!(substeps >= 1 && substeps <= 64)) return fail("substeps must be in 1..64");
+  if (!(velocity_iterations >= 1 && position_iterations >= 1))
+    return fail("solver iterations must be at least 1");
+  if (!(ball_radius > 0 && ball_radius < 0.25 * field.goal_width))
+    return fail("ball_radius must be positive and well below the goal width");
+  if (!(ball_mass > 0)) return fail("ball_mass must be positive");
+  if (!(ball_rolling_drag >= 0 && ball_linear_damping >= 0))
+    return fail("ball drag and damping must not be negative");
+  if (!(ball_restitution >= 0 && ball_restitution <= 1))
+    return fail("ball_restitution must be in [0, 1]");
+  if (!(ball_friction >= 0 && robot_friction >= 0)) return fail("friction must not be negative");
+  if (!(robot_size > 0 && robot_size < 0.5 * field.width))
+    return fail("robot_size must be positive and fit the field");
+  if (!(wheel_track > 0 && wheel_track <= robot_size))
+    return fail("wheel_track must be in (0, robot_size]");
+  if (!(position_noise >= 0 && heading_noise >= 0)) return fail("noise must not be negative");
+  if (!firmware.IsValid(&f)) return fail(f);
+  return true;
+}
+
+struct World::Impl {
+  struct Robot {
+    RobotSpec spec;
+    b2Body* body = nullptr;
+    Firmware firmware;
+    std::optional<WheelSpeeds> override_targets;
+    WheelSpeeds wheels;  // m/s, after acceleration limits
+    IrReadings ir{};
+  };
+
+  WorldDef def;
+  // unique_ptr so the b2World's address stays fixed (bodies point to it) when World moves.
+  std::unique_ptr<b2World> world;
+  b2Body* ball = nullptr;
+  std::vector<Robot> robots;
+  std::vector<Pose> scratch_poses;
+  std::int64_t frame = 0;
+  bool held = false;
+  Rng rng;
+
+  explicit Impl(const WorldDef& d) : def(d), world(std::make_unique<b2World>(b2Vec2(0, 0))),
+                                     rng(d.seed) {
+    world->SetAllowSleeping(true);
+    world->SetContinuousPhysics(true);
+    BuildWalls();
+    BuildBall();
+  }
+
+  void BuildWalls() {
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    b2Body* walls = world->CreateBody(&bd);
+    // Box2D chains collide on the right of each edge: run the counter-clockwise outline
+    // backwards so the walls face the inside of the field.
+    std::vector<Vec2> outline = def.field.Outline();
+    std::vector<b2Vec2> v;
+    v.reserve(outline.size());
+    for (auto it = outline.rbegin(); it != outline.rend(); ++it) v.push_back(ToB2(*it));
+    b2ChainShape chain;
+    chain.CreateLoop(v.data(), static_cast<int32>(v.size()));
+    b2FixtureDef fd;
+    fd.shape = &chain;
+    fd.friction = static_cast<float>(def.robot_friction);
+    fd.restitution = 0.0f;
+    fd.restitutionThreshold = kRestitutionThreshold;
+    walls->CreateFixture(&fd);
+  }
+
+  void BuildBall() {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position.Set(0, 0);
+    bd.linearDamping = static_cast<float>(def.ball_linear_damping);
+    // A top-down disc has no rolling: without fixed rotation, contact friction would spin it
+    // up and the spin would throw it sideways at the next contact, which a real ball does not.
+    bd.fixedRotation = true;
+    ball = world->CreateBody(&bd);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(def.ball_radius);
+    b2FixtureDef fd;
+    fd.shape = &circle;
+    const double area = std::numbers::pi * def.ball_radius * def.ball_radius;
+    fd.density = static_cast<float>(def.ball_mass / area);
+    fd.friction = static_cast<float>(def.ball_friction);
+    fd.restitution = static_cast<float>(def.ball_restitution);
+    fd.restitutionThreshold = kRestitutionThreshold;
+    ball->CreateFixture(&fd);
+  }
+
+  void AddRobot(const RobotSpec& spec, int index) {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    // Parked apart until the referee places them.
+    bd.position.Set(static_cast<float>(-0.25 + 0.5 * (index % 2)),
+                    static_cast<float>(0.1 * (index / 2)));
+    b2Body* body = world->CreateBody(&bd);
+    b2PolygonShape box;
+    const float h = static_cast<float>(0.5 * def.robot_size);
+    box.SetAsBox(h, h);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.density = static_cast<float>(spec.def.mass / (def.robot_size * def.robot_size));
+    fd.friction = static_cast<float>(def.robot_friction);
+    fd.restitution = 0.0f;
+    fd.restitutionThreshold = kRestitutionThreshold;
+    body->CreateFixture(&fd);
+    robots.push_back(Robot{spec, body,
+                           Firmware(def.firmware, def.field, spec.def.max_wheel_speed,
+                                    spec.def.max_wheel_acceleration, def.wheel_track),
+                           std::nullopt, WheelSpeeds{}, IrReadings{}});
+    robots.back().ir.fill(kIrNothing);
+  }
+
+  Pose PoseOf(const b2Body* b) const {
+    return {FromB2(b->GetPosition()), WrapAngle(static_cast<double>(b->GetAngle()))};
+  }
+
+  void SenseAll() {
+    if (robots.size() < 2) {
+      for (Robot& r : robots) r.ir.fill(kIrNothing);
+      return;
+    }
+    for (std::size_t k = 0; k < robots.size(); ++k) {
+      scratch_poses.clear();
+      for (std::size_t j = 0; j < robots.size(); ++j)
+        if (j != k) scratch_poses.push_back(PoseOf(robots[j].body));
+      robots[k].ir = SenseIr(PoseOf(robots[k].body), def.robot_size, scratch_poses,
+                             def.robot_size);
+    }
+  }
+
+  // Drive one robot for one physics step of h seconds: wheel targets from the firmware (or
+  // the override), acceleration-limited from the wheel speeds the body actually has now
+  // (so a robot blocked by a wall has stalled wheels), then the body's velocity set to what
+  // the wheels give, with the sideways component removed (tracks do not skid).
+  void DriveRobot(Robot& r, double h) {
+    b2Body* b = r.body;
+    const double angle = static_cast<double>(b->GetAngle());
+    const Vec2 fwd{std::cos(angle), std::sin(angle)};
+    const Vec2 v = FromB2(b->GetLinearVelocity());
+    const double w = static_cast<double>(b->GetAngularVelocity());
+    const double track = def.wheel_track;
+    const double u = Dot(v, fwd);
+    WheelSpeeds now{u - 0.5 * w * track, u + 0.5 * w * track};
+    WheelSpeeds target;
+    if (held) {
+      target = {};
+    } else if (r.override_targets) {
+      target = *r.override_targets;
+    } else {
+      target = r.firmware.Update(PoseOf(b), r.ir, h);
+    }
+    const double vmax = r.spec.def.max_wheel_speed;
+    const double dv = r.spec.def.max_wheel_acceleration * h;
+    auto limit = [&](double cur, double want) {
+      want = std::clamp(want, -vmax, vmax);
+      return std::clamp(want, cur - dv, cur + dv);
+    };
+    r.wheels = {limit(now.left, target.left), limit(now.right, target.right)};
+    const double nu = 0.5 * (r.wheels.left + r.wheels.right);
+    const double nw = (r.wheels.right - r.wheels.left) / track;
+    b->SetLinearVelocity(ToB2(fwd * nu));
+    b->SetAngularVelocity(static_cast<float>(nw));
+  }
+
+  void BallDrag(double h) {
+    const Vec2 v = FromB2(ball->GetLinearVelocity());
+    const double s = v.Norm();
+    if (s <= 0.0) return;
+    const double ns = std::max(0.0, s - def.ball_rolling_drag * h);
+    ball->SetLinearVelocity(ToB2(v * (ns / s)));
+  }
+
+  void StepFrame() {
+    const double h = def.PhysicsStep();
+    SenseAll();
+    for (int i = 0; i < def.substeps; ++i) {
+      for (Robot& r : robots) DriveRobot(r, h);
+      BallDrag(h);
+      world->Step(static_cast<float>(h), def.velocity_iterations, def.position_iterations);
+    }
+    ++frame;
+  }
+};
+
+World::World(const WorldDef& def, std::vector<RobotSpec> robots) {
+  std::string why;
+  if (!def.IsValid(&why)) throw UsageError("world: " + why);
+  for (const RobotSpec& r : robots) {
+    if (!r.def.IsValid(&why)) throw UsageError("world: " + why);
+    if (r.team < 0 || r.team > 1) throw UsageError("world: robot team must be 0 or 1");
+  }
+  impl_ = std::make_unique<Impl>(def);
+  for (std::size_t k = 0; k < robots.size(); ++k) impl_->AddRobot(robots[k], static_cast<int>(k));
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+const WorldDef& World::def() const { return impl_->def; }
+int World::num_robots() const { return static_cast<int>(impl_->robots.size()); }
+const RobotSpec& World::robot_spec(int k) const { return impl_->robots.at(k).spec; }
+std::int64_t World::frame() const { return impl_->frame; }
+double World::time() const { return static_cast<double>(impl_->frame) * impl_->def.frame_period; }
+
+void World::Send(int k, const link::Packet& packet) { impl_->robots.at(k).firmware.Receive(packet); }
+void World::OverrideWheels(int k, std::optional<WheelSpeeds> targets) {
+  impl_->robots.at(k).override_targets = targets;
+}
+void World::StepFrame() { impl_->StepFrame(); }
+
+Vec2 World::ball() const { return FromB2(impl_->ball->GetPosition()); }
+Vec2 World::ball_velocity() const { return FromB2(impl_->ball->GetLinearVelocity()); }
+Pose World::robot(int k) const { return impl_->PoseOf(impl_->robots.at(k).body); }
+Vec2 World::robot_velocity(int k) const {
+  return FromB2(impl_->robots.at(k).body->GetLinearVelocity());
+}
+double World::robot_angular_velocity(int k) const {
+  return static_cast<double>(impl_->robots.at(k).body->GetAngularVelocity());
+}
+WheelSpeeds World::wheels(int k) const { return impl_->robots.at(k).wheels; }
+const Firmware& World::firmware(int k) const { return impl_->robots.at(k).firmware; }
+
+IrReadings World::ReadIr(int k) const {
+  std::vector<Pose> others;
+  for (int j = 0; j < num_robots(); ++j)
+    if (j != k) others.push_back(robot(j));
+  return SenseIr(robot(k), impl_->def.robot_size, others, impl_->def.robot_size);
+}
+
+bool World::RobotsTouching(int a, int b) const {
+  const b2Body* other = impl_->robots.at(b).body;
+  for (const b2ContactEdge* e = impl_->robots.at(a).body->GetContactList(); e; e = e->next)
+    if (e->other == other && e->contact->IsTouching()) return true;
+  return false;
+}
+
+void World::Observe(Snapshot* out) {
+  Impl& m = *impl_;
+  out->time = time();
+  out->ball = ball();
+  out->robots.resize(m.robots.size());
+  for (std::size_t k = 0; k < m.robots.size(); ++k) out->robots[k] = m.PoseOf(m.robots[k].body);
+  if (m.def.position_noise > 0) {
+    const double s = m.def.position_noise;
+    out->ball.x += Normal(m.rng, 0, s);
+    out->ball.y += Normal(m.rng, 0, s);
+    for (Pose& p : out->robots) {
+      p.position.x += Normal(m.rng, 0, s);
+      p.position.y += Normal(m.rng, 0, s);
+    }
+  }
+  if (m.def.heading_noise > 0)
+    for (Pose& p : out->robots) p.heading = WrapAngle(p.heading + Normal(m.rng, 0, m.def.heading_noise));
+}
+
+void World::PlaceBall(Vec2 position, Vec2 velocity) {
+  b2Body* b = impl_->ball;
+  b->SetTransform(ToB2(position), 0.0f);
+  b->SetLinearVelocity(ToB2(velocity));
+  b->SetAngularVelocity(0.0f);
+  b->SetAwake(true);
+}
+
+void World::PlaceRobot(int k, const Pose& pose) {
+  Impl::Robot& r = impl_->robots.at(k);
+  r.body->SetTransform(ToB2(pose.position), static_cast<float>(pose.heading));
+  r.body->SetLinearVelocity(b2Vec2(0, 0));
+  r.body->SetAngularVelocity(0.0f);
+  r.body->SetAwake(true);
+  r.wheels = {};
+  r.firmware.Reset();
+}
+
+void World::SetHeld(bool held) { impl_->held = held; }
+bool World::held() const { return impl_->held; }
+
+}  // namespace soty::sim
