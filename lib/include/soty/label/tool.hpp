@@ -1,0 +1,100 @@
+#pragma once
+// What soty-label does, as library calls: the replay-and-label session (a window, or a
+// scripted key file), pre-labelling with the teacher, CSV export. OWNER: label module.
+//
+// Data safety (docs/labelling.md):
+//  - the game log is only read (io::ReadGameLog); labels go to io::LabelsPathFor(log);
+//  - every completed edit is saved at once with io::WriteLabels (temporary file, fsync,
+//    rename; the previous version kept as .bak), so killing the process loses no completed
+//    edit; if a save fails the session goes on, shows UNSAVED and retries at the next edit
+//    and at q (and q refuses to lose them: it throws after a last failed try);
+//  - a labels file made for another log (UUID or frame count) is refused with a DataError;
+//  - one process at a time edits a labels file: an advisory lock (flock on PATH.lock, freed
+//    by the kernel even after kill -9) refuses a second one.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "soty/io/labels.hpp"
+#include "soty/label/teacher.hpp"
+#include "soty/label/window.hpp"
+
+namespace soty::label {
+
+struct LabelToolOptions {
+  std::string log_path;              ///< GAME.h5
+  std::string annotator = "anonymous";  ///< written into every label edited in this session
+  /// Key file, one key name a line (KeyFromName; also "wait": one display tick, no key; "#..."
+  /// lines of more than one character are comments). Empty: the interactive window, which
+  /// needs $DISPLAY.
+  std::string keys_path;
+  std::string render_dir;            ///< write every displayed frame as PNG here; "" = none
+  double key_delay = 0.0;            ///< seconds of wall time to wait after each scripted key
+  std::int64_t start_frame = 0;      ///< frame the playhead starts at (clamped to the log)
+  double fps = 60.0;                 ///< display ticks per second; each scripted line is one
+  /// Scripted mode: one line per displayed frame (tick, key, StatusText and toggles).
+  std::ostream* trace = nullptr;
+  WindowOptions window;
+  bool IsValid(std::string* why) const;
+};
+
+struct LabelToolResult {
+  std::string labels_path;
+  io::LabelSet labels;         ///< as saved at the end
+  std::int64_t keys = 0;       ///< keys applied
+  std::int64_t frames_shown = 0;  ///< displayed frames (window refreshes or scripted ticks)
+  int saves = 0;               ///< successful saves
+  double mean_draw_ms = 0.0;   ///< mean time to draw one window image, milliseconds
+};
+
+/// Runs one session until q, the window is closed, or the key file ends. Throws UsageError
+/// (bad options, no display without a key file, an unknown key name: the file and line) or
+/// DataError (unreadable log, labels for another log, a labels file in use, a failed save).
+LabelToolResult RunLabelTool(const LabelToolOptions& options);
+
+/// Loads the labels of a log for editing: the file at LabelsPathFor(log_path) checked against
+/// the log (UUID and frame count), or a new empty set when there is none.
+io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log);
+
+/// Robots R and O of a log: the first robot of home_team and the first of the other team.
+/// Throws DataError (field robot_team) when a team has no robot.
+std::pair<int, int> HomeAndOpponent(const io::GameLog& log, const std::string& log_path,
+                                    int home_team);
+
+struct AutoLabelOptions {
+  std::vector<std::string> log_paths;  ///< GAME.h5 files
+  int home_team = 0;                   ///< the team whose robot is R (0 or 1)
+  bool force = false;                  ///< replace labels a person made
+  TeacherOptions teacher;              ///< annotator "teacher" by default
+  bool IsValid(std::string* why) const;
+};
+
+struct AutoLabelResult {
+  std::string log_path;
+  std::string labels_path;
+  std::int64_t num_frames = 0;
+  std::int64_t intervals[3] = {0, 0, 0};  ///< count per class (none, sweep_ball, block)
+  std::int64_t frames[3] = {0, 0, 0};     ///< labelled frames per class
+};
+
+/// Pre-labels every log with the teacher and saves the labels beside it. Refuses (DataError,
+/// before writing anything for that log) to replace a labels file that holds any interval by
+/// another annotator than the teacher's, or that cannot be read, unless `force`.
+std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options);
+
+struct ExportOptions {
+  std::string log_path;   ///< GAME.h5 (its labels file is read)
+  std::string csv_path;   ///< output
+  bool per_frame = false;  ///< one row per frame instead of one per interval
+  bool IsValid(std::string* why) const;
+};
+
+/// Writes the labels of a log as CSV. Intervals: header
+/// class,start_frame,end_frame,start_time,end_time,annotator,edited_at (times in seconds of
+/// game time, edited_at in seconds since the Unix epoch). Per frame: frame,time,class,labelled
+/// (class "none" and labelled 0 where no interval covers the frame). Returns the rows
+/// written. Throws DataError (no labels file, labels for another log, write failure).
+std::int64_t ExportLabelsCsv(const ExportOptions& options);
+
+}  // namespace soty::label
