@@ -1,0 +1,129 @@
+#pragma once
+// The rule-based teacher behind `soty-label auto`: it marks the stretches of a game where the
+// opponent O disturbs the home robot R's play enough that R should drop its internal motive
+// and either block (stand between ball and goal) or sweep the ball away. Its labels pre-fill
+// a person's review and train the intervention module, so it marks real danger to R's goal,
+// not every contact. The rules, their thresholds and the reasons are in docs/teacher.md.
+// OWNER: features module (label/teacher).
+//
+// Everything is judged in R's frame (R's own goal at -x, see soty/features/situation.hpp):
+//  block       O is nearer the ball than R, close to it and heading at it, the line from O
+//              through the ball runs into R's goal mouth, and the ball is within reach of R's
+//              goal: O is about to shoot and R cannot get there first, so R must cover the goal.
+//  sweep_ball  the ball is in R's half, O is pressing (close to it), and R is close to the ball,
+//              no farther than O (plus a small lead) and on the goal side of it: R can get
+//              there and should clear it at once instead of taking its time to line up a shot.
+// Block wins when both start on the same frame; a class that holds keeps holding while its
+// relaxed rule (hysteresis) holds. Then gaps up to merge_gap are closed and
+// intervals shorter than min_interval dropped. Stoppages (goal to kick-off, the first
+// restart_ignore seconds after a kick-off or a free ball) are never labelled.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "soty/features/labels.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/geometry/field.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/io/labels.hpp"
+
+namespace soty::label {
+
+struct TeacherOptions {
+  /// Velocity window, still speed and intercept cap used for the situation variables.
+  SituationParams situation;
+
+  // ---- block
+  /// O's line through the ball must meet R's goal line within the mouth widened by this much
+  /// beyond each post: D_IRG <= goal_width / 2 + block_mouth_margin (metres).
+  double block_mouth_margin = 0.04;
+  /// O close enough to the ball to shoot soon: D_BO <= this (metres).
+  double block_opponent_reach = 0.30;
+  /// O nearer the ball than R by at least this: D_BO <= D_BR - block_lead (metres).
+  double block_lead = 0.02;
+  /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
+  double block_danger_distance = 0.80;
+  /// O heading (or moving) at the ball: theta_BO <= this (radians).
+  double block_opponent_angle = 1.0;
+
+  // ---- sweep_ball
+  /// The ball in R's half: its x in R's frame <= this (metres; 0 = the centre line).
+  double sweep_ball_x = 0.0;
+  /// O pressing: D_BO <= this (metres).
+  double sweep_opponent_reach = 0.25;
+  /// R close to the ball: D_BR <= this (metres).
+  double sweep_reach = 0.30;
+  /// R no farther from the ball than O plus this: D_BR <= D_BO + sweep_lead (metres).
+  double sweep_lead = 0.05;
+  /// R on the goal side of the ball: R's x <= ball's x + this, in R's frame (metres).
+  double sweep_goal_side = 0.03;
+
+  // ---- smoothing
+  /// While a class holds, its upper limits (reaches, danger distance, mouth half-width, angle)
+  /// grow by this fraction, so a label does not flicker at a boundary. 0 = no hysteresis.
+  double hysteresis = 0.2;
+  /// While a class holds, its leads and margins (block_lead, sweep_lead, sweep_goal_side,
+  /// sweep_ball_x) loosen by this much (metres).
+  double hysteresis_distance = 0.03;
+  /// Intervals shorter than this are dropped (seconds).
+  double min_interval = 0.25;
+  /// Gaps of at most this between two intervals of the same class are filled (seconds).
+  double merge_gap = 0.2;
+  /// No labels during the first seconds after a kick-off or free-ball placement (seconds).
+  double restart_ignore = 0.3;
+
+  std::string annotator = "teacher";  ///< written into every interval
+  /// edited_at of every interval, seconds since the Unix epoch (UTC); nullopt: now.
+  std::optional<double> edited_at;
+
+  /// All thresholds finite, reaches and distances > 0, the angle in (0, pi], hysteresis in
+  /// [0, 1], hysteresis_distance and durations >= 0, a non-empty annotator and a valid
+  /// `situation`. Fills *why (if not null) on failure.
+  bool IsValid(std::string* why) const;
+};
+
+/// Judges one frame. `scene` in the field frame, R defending `home_side`; `situation` is
+/// ComputeSituation(field, home_side, scene, options.situation) (passed in so that callers
+/// computing a whole track do not compute it twice); `current` is the class that held on the
+/// previous frame (for hysteresis; kNone if none). Returns the class for this frame.
+LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& scene,
+                      const SituationVector& situation, LabelClass current,
+                      const TeacherOptions& options);
+
+/// Turns per-frame classes into intervals: runs of one class (not kNone), with gaps of at most
+/// merge_gap_frames kNone frames between two runs of the same class filled (never across a
+/// frame where `live` is false), then runs shorter than min_frames dropped.
+/// per_frame, live: shape = [N]. Intervals come sorted, disjoint, with annotator and
+/// edited_at left empty / 0.
+std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per_frame,
+                                                 const std::vector<bool>& live,
+                                                 std::int64_t min_frames,
+                                                 std::int64_t merge_gap_frames);
+
+/// Frames where play is live, shape = [N]: false from a goal to the next kick-off, for the
+/// first restart_ignore seconds after a kick-off or a free ball, and from the end event on.
+std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore);
+
+/// Everything the teacher computed for one log, for inspection and plots.
+struct TeacherTrace {
+  std::vector<SituationVector> situation;  ///< shape = [N, 10], R's situation variables
+  std::vector<bool> live;                  ///< shape = [N], see LiveFrames
+  std::vector<LabelClass> per_frame;       ///< shape = [N], JudgeFrame with hysteresis
+  io::LabelSet labels;                     ///< the smoothed intervals (what TeachLabels gives)
+};
+
+/// Labels one log. home_robot_index / opponent_robot_index: robots k of the log (0 <= k < K),
+/// of different teams; R defends its team's side from the header. Throws UsageError for bad
+/// indices or options, DataError for an inconsistent log (the field names the column).
+/// The LabelSet's uuid is derived from the log's UUID and the annotator, so the same log and
+/// options give the same labels.
+io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int opponent_robot_index,
+                         const TeacherOptions& options = {});
+
+/// TeachLabels with everything it computed on the way.
+TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
+                          int opponent_robot_index, const TeacherOptions& options = {});
+
+}  // namespace soty::label

@@ -1,0 +1,334 @@
+#include "soty/label/teacher.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
+
+namespace soty::label {
+namespace {
+
+// Positions in R's frame (R's goal at -x): the same rotation ComputeSituation applies.
+struct Frame {
+  Vec2 ball;
+  Vec2 home;
+  Vec2 opponent;
+};
+
+Frame ToHomeFrame(Side home_side, const Scene& scene) {
+  const double m = home_side == Side::kPosX ? -1.0 : 1.0;
+  return {scene.ball * m, scene.home.position * m, scene.opponent.position * m};
+}
+
+// relax: 0 for a class that is not holding, 1 for the one that holds (its rule is relaxed).
+bool BlockHolds(const FieldGeometry& field, const SituationVector& v, double relax,
+                const TeacherOptions& o) {
+  const double k = 1.0 + relax * o.hysteresis;
+  const double loosen = relax * o.hysteresis_distance;
+  const double mouth = 0.5 * field.goal_width + o.block_mouth_margin;
+  return v[kDIRG] <= mouth * k                                 // O's line into R's mouth
+         && v[kDBO] <= o.block_opponent_reach * k              // O about to play the ball
+         && v[kDBO] <= v[kDBR] - o.block_lead + loosen         // O gets there first
+         && v[kDBRG] <= o.block_danger_distance * k            // within reach of R's goal
+         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi);
+}
+
+bool SweepHolds(const Frame& f, const SituationVector& v, double relax,
+                const TeacherOptions& o) {
+  const double k = 1.0 + relax * o.hysteresis;
+  const double loosen = relax * o.hysteresis_distance;
+  return f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
+         && v[kDBO] <= o.sweep_opponent_reach * k              // O pressing
+         && v[kDBR] <= o.sweep_reach * k                       // R close to the ball
+         && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen         // R not behind O in the race
+         && f.home.x <= f.ball.x + o.sweep_goal_side + loosen;  // R on the goal side
+}
+
+double Now() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+std::int64_t SecondsToFrames(double seconds, double frame_period) {
+  return static_cast<std::int64_t>(std::lround(seconds / frame_period));
+}
+
+std::string LogName(const io::GameLog& log) {
+  return log.header.uuid.empty() ? std::string("game log") : "game log " + log.header.uuid;
+}
+
+void ValidateLog(const io::GameLog& log) {
+  const std::string name = LogName(log);
+  const std::size_t n = log.time.size();
+  const std::size_t k = log.header.robot_team.size();
+  if (log.ball.size() != n)
+    throw DataError(name, "/ball", "has " + std::to_string(log.ball.size()) + " frames, /time " +
+                                       std::to_string(n));
+  if (log.robots.size() != n * k)
+    throw DataError(name, "/robots", "has " + std::to_string(log.robots.size()) +
+                                         " poses, expected frames x robots = " +
+                                         std::to_string(n * k));
+  if (!(std::isfinite(log.header.frame_period) && log.header.frame_period > 0.0))
+    throw DataError(name, "frame_period", "must be finite and > 0 s");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(log.time[i]))
+      throw DataError(name, "/time", "not finite at frame " + std::to_string(i));
+    if (i > 0 && !(log.time[i] > log.time[i - 1]))
+      throw DataError(name, "/time", "not strictly increasing at frame " + std::to_string(i));
+    if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
+      throw DataError(name, "/ball", "not finite at frame " + std::to_string(i));
+  }
+  for (std::size_t j = 0; j < log.robots.size(); ++j) {
+    const Pose& p = log.robots[j];
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
+        !std::isfinite(p.heading))
+      throw DataError(name, "/robots",
+                      "not finite at frame " + std::to_string(k ? j / k : 0) + ", robot " +
+                          std::to_string(k ? j % k : 0));
+  }
+  for (const io::Event& e : log.events) {
+    if (e.frame < 0 || e.frame > static_cast<std::int64_t>(n))
+      throw DataError(name, "/events",
+                      "frame " + std::to_string(e.frame) + " outside the log's " +
+                          std::to_string(n) + " frames");
+  }
+}
+
+// Every option that changes the intervals, for the labels' name-based UUID.
+std::string OptionsKey(const TeacherOptions& o) {
+  std::string key = "annotator=" + o.annotator;
+  const double values[] = {o.situation.still_speed, o.situation.max_intercept_distance,
+                           o.situation.velocity_window, o.block_mouth_margin,
+                           o.block_opponent_reach, o.block_lead, o.block_danger_distance,
+                           o.block_opponent_angle, o.sweep_ball_x, o.sweep_opponent_reach,
+                           o.sweep_reach, o.sweep_lead, o.sweep_goal_side, o.hysteresis,
+                           o.hysteresis_distance, o.min_interval, o.merge_gap,
+                           o.restart_ignore};
+  char buf[32];
+  for (double v : values) {
+    std::snprintf(buf, sizeof buf, "/%.17g", v);
+    key += buf;
+  }
+  return key;
+}
+
+}  // namespace
+
+bool TeacherOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why != nullptr) *why = m;
+    return false;
+  };
+  std::string inner;
+  if (!situation.IsValid(&inner)) return fail("situation: " + inner);
+  struct Named {
+    const char* name;
+    double value;
+  };
+  const Named positive[] = {{"block_opponent_reach", block_opponent_reach},
+                            {"block_danger_distance", block_danger_distance},
+                            {"sweep_opponent_reach", sweep_opponent_reach},
+                            {"sweep_reach", sweep_reach}};
+  for (const Named& p : positive)
+    if (!(std::isfinite(p.value) && p.value > 0.0))
+      return fail(std::string(p.name) + " must be finite and > 0 m");
+  const Named finite[] = {{"block_mouth_margin", block_mouth_margin},
+                          {"block_lead", block_lead},
+                          {"sweep_ball_x", sweep_ball_x},
+                          {"sweep_lead", sweep_lead},
+                          {"sweep_goal_side", sweep_goal_side}};
+  for (const Named& p : finite)
+    if (!std::isfinite(p.value)) return fail(std::string(p.name) + " must be finite");
+  if (!(block_opponent_angle > 0.0 && block_opponent_angle <= std::numbers::pi))
+    return fail("block_opponent_angle must be in (0, pi] rad");
+  if (!(hysteresis >= 0.0 && hysteresis <= 1.0)) return fail("hysteresis must be in [0, 1]");
+  const Named durations[] = {{"hysteresis_distance", hysteresis_distance},
+                             {"min_interval", min_interval},
+                             {"merge_gap", merge_gap},
+                             {"restart_ignore", restart_ignore}};
+  for (const Named& p : durations)
+    if (!(std::isfinite(p.value) && p.value >= 0.0))
+      return fail(std::string(p.name) + " must be finite and >= 0");
+  if (annotator.empty()) return fail("annotator must not be empty");
+  if (edited_at && !std::isfinite(*edited_at)) return fail("edited_at must be finite");
+  return true;
+}
+
+LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& scene,
+                      const SituationVector& situation, LabelClass current,
+                      const TeacherOptions& options) {
+  const Frame f = ToHomeFrame(home_side, scene);
+  // A class that holds keeps holding while its relaxed rule does (no flicker, and no switch
+  // in the middle of an action); otherwise block before sweep_ball.
+  if (current == LabelClass::kBlock && BlockHolds(field, situation, 1.0, options))
+    return LabelClass::kBlock;
+  if (current == LabelClass::kSweepBall && SweepHolds(f, situation, 1.0, options))
+    return LabelClass::kSweepBall;
+  if (BlockHolds(field, situation, 0.0, options)) return LabelClass::kBlock;
+  if (SweepHolds(f, situation, 0.0, options)) return LabelClass::kSweepBall;
+  return LabelClass::kNone;
+}
+
+std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per_frame,
+                                                 const std::vector<bool>& live,
+                                                 std::int64_t min_frames,
+                                                 std::int64_t merge_gap_frames) {
+  assert(live.size() == per_frame.size());
+  const auto n = static_cast<std::int64_t>(per_frame.size());
+  std::vector<io::LabelInterval> runs;
+  for (std::int64_t i = 0; i < n;) {
+    const LabelClass c = per_frame[i];
+    std::int64_t j = i;
+    while (j + 1 < n && per_frame[j + 1] == c) ++j;
+    if (c != LabelClass::kNone) {
+      // Runs are maximal, so between two consecutive runs of the same class lie only kNone
+      // frames: fill them when they are few and all live.
+      bool merged = false;
+      if (!runs.empty() && runs.back().cls == c &&
+          i - runs.back().end_frame - 1 <= merge_gap_frames) {
+        bool all_live = true;
+        for (std::int64_t g = runs.back().end_frame + 1; g < i; ++g) all_live = all_live && live[g];
+        if (all_live) {
+          runs.back().end_frame = j;
+          merged = true;
+        }
+      }
+      if (!merged) {
+        io::LabelInterval iv;
+        iv.start_frame = i;
+        iv.end_frame = j;
+        iv.cls = c;
+        runs.push_back(iv);
+      }
+    }
+    i = j + 1;
+  }
+  std::erase_if(runs, [min_frames](const io::LabelInterval& iv) {
+    return iv.end_frame - iv.start_frame + 1 < min_frames;
+  });
+  return runs;
+}
+
+std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore) {
+  const auto n = log.num_frames();
+  std::vector<bool> live(static_cast<std::size_t>(n), true);
+  auto blank = [&](std::int64_t from, std::int64_t to) {  // [from, to)
+    for (std::int64_t i = std::max<std::int64_t>(from, 0); i < std::min(to, n); ++i)
+      live[static_cast<std::size_t>(i)] = false;
+  };
+  std::vector<io::Event> events = log.events;
+  std::stable_sort(events.begin(), events.end(),
+                   [](const io::Event& a, const io::Event& b) { return a.frame < b.frame; });
+  const std::int64_t ignore = static_cast<std::int64_t>(
+      std::ceil(restart_ignore / log.header.frame_period - 1e-9));
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const io::Event& ev = events[e];
+    switch (ev.kind) {
+      case io::EventKind::kGoal: {
+        std::int64_t until = n;
+        for (std::size_t f = e + 1; f < events.size(); ++f) {
+          if (events[f].kind == io::EventKind::kKickoff) {
+            until = events[f].frame;
+            break;
+          }
+        }
+        blank(ev.frame, until);
+        break;
+      }
+      case io::EventKind::kKickoff:
+      case io::EventKind::kFreeBall:
+        blank(ev.frame, ev.frame + ignore);
+        break;
+      case io::EventKind::kEnd:
+        blank(ev.frame, n);
+        break;
+    }
+  }
+  return live;
+}
+
+TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
+                          int opponent_robot_index, const TeacherOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
+  const int k = log.header.num_robots();
+  if (home_robot_index < 0 || home_robot_index >= k)
+    throw UsageError("home robot index " + std::to_string(home_robot_index) +
+                     " is not a robot of the log (it has " + std::to_string(k) + ")");
+  if (opponent_robot_index < 0 || opponent_robot_index >= k)
+    throw UsageError("opponent robot index " + std::to_string(opponent_robot_index) +
+                     " is not a robot of the log (it has " + std::to_string(k) + ")");
+  const int home_team = log.header.robot_team[home_robot_index];
+  const int opp_team = log.header.robot_team[opponent_robot_index];
+  if (home_team == opp_team)
+    throw UsageError("home robot " + std::to_string(home_robot_index) + " and opponent robot " +
+                     std::to_string(opponent_robot_index) + " are in the same team");
+  if (home_team < 0 || home_team > 1)
+    throw DataError(LogName(log), "/robot_team",
+                    "team " + std::to_string(home_team) + " is not 0 or 1");
+  ValidateLog(log);
+
+  const FieldGeometry& field = log.header.field;
+  const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
+  const auto n = static_cast<std::size_t>(log.num_frames());
+  std::vector<Pose> home(n), opp(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    home[i] = log.robot(static_cast<std::int64_t>(i), home_robot_index);
+    opp[i] = log.robot(static_cast<std::int64_t>(i), opponent_robot_index);
+  }
+  // Velocities never span a placement by the referee.
+  std::vector<std::size_t> starts{0};
+  for (const io::Event& e : log.events) {
+    if ((e.kind == io::EventKind::kKickoff || e.kind == io::EventKind::kFreeBall) &&
+        e.frame < static_cast<std::int64_t>(n))
+      starts.push_back(static_cast<std::size_t>(e.frame));
+  }
+  std::sort(starts.begin(), starts.end());
+
+  TeacherTrace trace;
+  trace.live = LiveFrames(log, options.restart_ignore);
+  trace.situation.reserve(n);
+  trace.per_frame.assign(n, LabelClass::kNone);
+  LabelClass current = LabelClass::kNone;
+  std::size_t seg = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (seg + 1 < starts.size() && starts[seg + 1] <= i) ++seg;
+    const Scene scene =
+        SceneFromTracks(log.time, log.ball, home, opp, i, options.situation, starts[seg]);
+    const SituationVector v = ComputeSituation(field, home_side, scene, options.situation);
+    trace.situation.push_back(v);
+    current = trace.live[i] ? JudgeFrame(field, home_side, scene, v, current, options)
+                            : LabelClass::kNone;
+    trace.per_frame[i] = current;
+  }
+
+  const double fp = log.header.frame_period;
+  const std::int64_t min_frames = std::max<std::int64_t>(1, SecondsToFrames(options.min_interval, fp));
+  const std::int64_t gap_frames = SecondsToFrames(options.merge_gap, fp);
+  trace.labels.uuid = NameUuid("soty-label/teacher/log=" + log.header.uuid + "/home=" +
+                               std::to_string(home_robot_index) + "/opponent=" +
+                               std::to_string(opponent_robot_index) + "/" +
+                               OptionsKey(options));
+  trace.labels.log_uuid = log.header.uuid;
+  trace.labels.log_num_frames = log.num_frames();
+  trace.labels.intervals = FramesToIntervals(trace.per_frame, trace.live, min_frames, gap_frames);
+  const double edited = options.edited_at ? *options.edited_at : Now();
+  for (io::LabelInterval& iv : trace.labels.intervals) {
+    iv.annotator = options.annotator;
+    iv.edited_at = edited;
+  }
+  return trace;
+}
+
+io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int opponent_robot_index,
+                         const TeacherOptions& options) {
+  return TraceTeacher(log, home_robot_index, opponent_robot_index, options).labels;
+}
+
+}  // namespace soty::label
