@@ -37,6 +37,7 @@ struct FieldGeometry {
 
   /// Checks that all lengths are positive and consistent; on failure fills *why.
   bool IsValid(std::string* why) const;
+  bool operator==(const FieldGeometry&) const = default;
 
   static FieldGeometry Mirosot96();
   static FieldGeometry Vss3v3();

@@ -64,6 +64,21 @@ struct FrameRecord {
   std::vector<std::int8_t> action;
 };
 
+/// How GameLogWriter stores and flushes. Defaults suit both the simulator (thousands of frames
+/// per second) and live recording (60 frames per second of wall time).
+struct GameLogWriterOptions {
+  bool overwrite = false;  ///< replace an existing file instead of failing
+  /// Wall time between background flushes, seconds; 0 = never flush before Close (then a
+  /// crash loses everything not yet closed). Must be <= 1 for the one-second guarantee.
+  double flush_interval = 0.5;
+  int chunk_frames = 1024;  ///< frames per HDF5 chunk (and per write), >= 1
+  int deflate = 1;          ///< gzip level 0-9 (0 = none), with byte shuffle
+  /// If any flush happened before Close (their moments depend on wall time), rewrite the file
+  /// at Close so that its bytes depend only on the header, frames and events.
+  bool canonical_on_close = true;
+  bool IsValid(std::string* why) const;
+};
+
 /// Appends frames to a new log file; chunked and compressed; flushed at least once a second
 /// of wall time, so a crash loses at most the last second. The file is complete (readable by
 /// ReadGameLog) after every flush. Given the same header and frames, the bytes are identical.
@@ -71,6 +86,9 @@ class GameLogWriter {
  public:
   /// Creates `path` (fails if it exists unless overwrite). Throws DataError.
   GameLogWriter(const std::string& path, const GameLogHeader& header, bool overwrite = false);
+  /// The same with every storage option; throws UsageError if !options.IsValid().
+  GameLogWriter(const std::string& path, const GameLogHeader& header,
+                const GameLogWriterOptions& options);
   ~GameLogWriter();  // closes; never throws
   GameLogWriter(const GameLogWriter&) = delete;
   GameLogWriter& operator=(const GameLogWriter&) = delete;
@@ -79,7 +97,9 @@ class GameLogWriter {
   void AddEvent(const Event& event);
   void Flush();
   void Close();  ///< flushes and closes; throws DataError on failure
-  std::int64_t frames_written() const;
+  std::int64_t frames_written() const;  ///< frames passed to Append so far
+  const std::string& uuid() const;       ///< the log's UUID (generated if the header had none)
+  const std::string& path() const;
 
  private:
   struct Impl;

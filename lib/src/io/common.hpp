@@ -1,0 +1,55 @@
+#pragma once
+// Private helpers shared by the io readers and writers.
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "soty/core/error.hpp"
+#include "soty/io/hdf5.hpp"
+
+namespace soty::io::detail {
+
+/// Writes the `format` and `version` attributes of a file's root.
+void WriteFormat(const h5::Object& root, std::string_view format, int version);
+/// Checks them: wrong format name or unsupported version -> DataError naming the attribute.
+void CheckFormat(const h5::Object& root, std::string_view format, int version);
+
+/// Throws DataError(file, field, "element i is not finite") for the first NaN or infinity.
+void RequireFinite(const std::string& file, const std::string& field,
+                   std::span<const double> values);
+/// The same for one value.
+void RequireFinite(const std::string& file, const std::string& field, double value);
+
+/// fsync of a file's bytes and of a folder's entries; DataError on failure.
+void FsyncPath(const std::string& path, bool directory);
+/// The folder holding `path` ("." if none).
+std::string ParentDir(const std::string& path);
+/// rename(2) that throws DataError naming `to` on failure.
+void RenameFile(const std::string& from, const std::string& to);
+
+/// A UUID derived from file content: same content, same UUID (see soty/core/hash.hpp).
+std::string ContentUuid(std::string_view kind, std::uint64_t content_hash);
+
+/// Incremental FNV-1a over typed values, for ContentUuid.
+class ContentHash {
+ public:
+  void Add(std::string_view s);
+  void Add(std::span<const unsigned char> bytes);
+  template <class T>
+  void AddValues(std::span<const T> values) {
+    Add(std::span(reinterpret_cast<const unsigned char*>(values.data()),
+                  values.size() * sizeof(T)));
+  }
+  template <class T>
+  void AddValue(const T& value) {
+    AddValues(std::span<const T>(&value, 1));
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+}  // namespace soty::io::detail

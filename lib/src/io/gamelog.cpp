@@ -1,0 +1,658 @@
+#include "soty/io/gamelog.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <numbers>
+#include <set>
+#include <thread>
+#include <utility>
+
+#include "io/common.hpp"
+#include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
+#include "soty/core/log.hpp"
+#include "soty/io/hdf5.hpp"
+
+namespace soty::io {
+namespace {
+
+constexpr std::int64_t kEventChunk = 256;
+constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end";
+constexpr const char* kActionNames =
+    "-1 unknown, 1 shoot, 2 intercept_ball, 3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block";
+
+// One row of /events, in memory.
+struct EventRow {
+  std::int64_t frame;
+  std::int32_t kind;
+  std::int32_t team;
+};
+
+h5::DatatypeHandle EventFileType(const std::string& file) {
+  const char* what = "cannot make the event type";
+  h5::DatatypeHandle t(h5::Check(H5Tcreate(H5T_COMPOUND, 16), file, "/events", what));
+  h5::CheckStatus(H5Tinsert(t.get(), "frame", 0, H5T_STD_I64LE), file, "/events", what);
+  h5::CheckStatus(H5Tinsert(t.get(), "kind", 8, H5T_STD_I32LE), file, "/events", what);
+  h5::CheckStatus(H5Tinsert(t.get(), "team", 12, H5T_STD_I32LE), file, "/events", what);
+  return t;
+}
+
+h5::DatatypeHandle EventMemoryType(const std::string& file) {
+  const char* what = "cannot make the event type";
+  h5::DatatypeHandle t(
+      h5::Check(H5Tcreate(H5T_COMPOUND, sizeof(EventRow)), file, "/events", what));
+  h5::CheckStatus(H5Tinsert(t.get(), "frame", offsetof(EventRow, frame), H5T_NATIVE_INT64), file,
+                  "/events", what);
+  h5::CheckStatus(H5Tinsert(t.get(), "kind", offsetof(EventRow, kind), H5T_NATIVE_INT32), file,
+                  "/events", what);
+  h5::CheckStatus(H5Tinsert(t.get(), "team", offsetof(EventRow, team), H5T_NATIVE_INT32), file,
+                  "/events", what);
+  return t;
+}
+
+bool ValidAction(std::int8_t a) { return a == -1 || (a >= 1 && a <= 6); }
+
+int SideValue(Side s) { return static_cast<int>(s); }
+
+// Checks every header field; `file` names the file in messages.
+void ValidateHeader(const GameLogHeader& h, const std::string& file) {
+  if (h.uuid.empty()) throw DataError(file, "/@uuid", "is empty");
+  std::string why;
+  if (!h.field.IsValid(&why)) throw DataError(file, "/@field_*", "invalid field geometry: " + why);
+  if (!std::isfinite(h.frame_period) || h.frame_period <= 0.0) {
+    throw DataError(file, "/@frame_period",
+                    "must be a positive number of seconds, not " + std::to_string(h.frame_period));
+  }
+  if (h.source != "sim" && h.source != "video" && h.source != "udp") {
+    throw DataError(file, "/@source", "is '" + h.source + "', expected sim, video or udp");
+  }
+  for (Side s : h.team_sides) {
+    if (s != Side::kNegX && s != Side::kPosX) {
+      throw DataError(file, "/@team_sides", "each side must be -1 or +1");
+    }
+  }
+  if (h.team_sides[0] == h.team_sides[1]) {
+    throw DataError(file, "/@team_sides", "both teams defend the same goal");
+  }
+  if (h.robot_team.size() != h.robot_id.size()) {
+    throw DataError(file, "/robot_id",
+                    "has " + std::to_string(h.robot_id.size()) + " entries but /robot_team has " +
+                        std::to_string(h.robot_team.size()));
+  }
+  if (h.robot_team.empty()) throw DataError(file, "/robot_team", "a log needs at least one robot");
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t k = 0; k < h.robot_team.size(); ++k) {
+    if (h.robot_team[k] != 0 && h.robot_team[k] != 1) {
+      throw DataError(file, "/robot_team",
+                      "robot " + std::to_string(k) + ": team " + std::to_string(h.robot_team[k]) +
+                          " is not 0 or 1");
+    }
+    if (h.robot_id[k] < 0) {
+      throw DataError(file, "/robot_id", "robot " + std::to_string(k) + ": negative id");
+    }
+    if (!seen.insert({h.robot_team[k], h.robot_id[k]}).second) {
+      throw DataError(file, "/robot_id",
+                      "robot " + std::to_string(k) + ": team " + std::to_string(h.robot_team[k]) +
+                          " id " + std::to_string(h.robot_id[k]) + " appears twice");
+    }
+  }
+}
+
+void WriteHeader(const h5::File& f, const GameLogHeader& h) {
+  const h5::Object& root = f.root();
+  detail::WriteFormat(root, kGameLogFormat, kGameLogVersion);
+  root.WriteAttribute("uuid", h.uuid);
+  root.WriteAttribute("field_name", h.field.name);
+  root.WriteAttribute("field_length", h.field.length);
+  root.WriteAttribute("field_width", h.field.width);
+  root.WriteAttribute("field_goal_width", h.field.goal_width);
+  root.WriteAttribute("field_goal_depth", h.field.goal_depth);
+  root.WriteAttribute("field_corner", h.field.corner);
+  root.WriteAttribute("field_wall_thickness", h.field.wall_thickness);
+  root.WriteAttribute("field_centre_circle_radius", h.field.centre_circle_radius);
+  root.WriteAttribute("frame_period", h.frame_period);
+  root.WriteAttribute("source", h.source);
+  root.WriteAttribute<std::uint64_t>("seed", h.seed);
+  root.WriteStringsAttribute("team_names", {h.team_names[0], h.team_names[1]});
+  const std::int32_t sides[2] = {SideValue(h.team_sides[0]), SideValue(h.team_sides[1])};
+  root.WriteArrayAttribute<std::int32_t>("team_sides", sides);
+  root.WriteAttribute("created_at", h.created_at);
+  root.WriteAttribute("notes", h.notes);
+  const hsize_t k = h.robot_team.size();
+  root.WriteDataset<std::int32_t>("robot_team", h.robot_team, {k})
+      .WriteAttribute("description", "team index (0, 1) of each robot");
+  root.WriteDataset<std::int32_t>("robot_id", h.robot_id, {k})
+      .WriteAttribute("description", "id of each robot within its team");
+}
+
+GameLogHeader ReadHeader(const h5::File& f) {
+  const h5::Object& root = f.root();
+  const std::string& file = f.path();
+  detail::CheckFormat(root, kGameLogFormat, kGameLogVersion);
+  GameLogHeader h;
+  h.uuid = root.ReadStringAttribute("uuid");
+  h.field.name = root.ReadStringAttribute("field_name");
+  const std::pair<const char*, double*> lengths[] = {
+      {"field_length", &h.field.length},
+      {"field_width", &h.field.width},
+      {"field_goal_width", &h.field.goal_width},
+      {"field_goal_depth", &h.field.goal_depth},
+      {"field_corner", &h.field.corner},
+      {"field_wall_thickness", &h.field.wall_thickness},
+      {"field_centre_circle_radius", &h.field.centre_circle_radius},
+      {"frame_period", &h.frame_period}};
+  for (const auto& [name, value] : lengths) {
+    *value = root.ReadAttribute<double>(name);
+    detail::RequireFinite(file, root.AttributeField(name), *value);
+  }
+  h.source = root.ReadStringAttribute("source");
+  h.seed = root.ReadAttribute<std::uint64_t>("seed");
+  const std::vector<std::string> names = root.ReadStringsAttribute("team_names");
+  if (names.size() != 2) {
+    throw DataError(file, "/@team_names",
+                    "has " + std::to_string(names.size()) + " names, expected 2");
+  }
+  h.team_names = {names[0], names[1]};
+  const std::vector<std::int32_t> sides = root.ReadArrayAttribute<std::int32_t>("team_sides");
+  if (sides.size() != 2) {
+    throw DataError(file, "/@team_sides",
+                    "has " + std::to_string(sides.size()) + " values, expected 2");
+  }
+  for (int t = 0; t < 2; ++t) {
+    if (sides[t] != -1 && sides[t] != 1) {
+      throw DataError(file, "/@team_sides",
+                      "team " + std::to_string(t) + ": " + std::to_string(sides[t]) +
+                          " is not -1 or +1");
+    }
+    h.team_sides[t] = static_cast<Side>(sides[t]);
+  }
+  h.created_at = root.ReadStringAttribute("created_at");
+  h.notes = root.ReadStringAttribute("notes");
+  h.robot_team = root.ReadDataset<std::int32_t>("robot_team", {-1});
+  h.robot_id = root.ReadDataset<std::int32_t>("robot_id", {-1});
+  ValidateHeader(h, file);
+  return h;
+}
+
+// Reads `name` with `cols` values per frame; /time (n frames) is the authority on the frame
+// count: a writer killed between flushes can leave other datasets longer, never shorter.
+template <class T>
+std::vector<T> ReadFrames(const h5::Object& root, const char* name,
+                          std::initializer_list<long long> shape, std::int64_t n,
+                          std::size_t values_per_frame) {
+  std::vector<hsize_t> dims;
+  std::vector<T> v = root.ReadDataset<T>(name, shape, &dims);
+  const std::string field = root.ChildPath(name);
+  if (static_cast<std::int64_t>(dims[0]) < n) {
+    throw DataError(root.file(), field,
+                    "wrong shape: " + std::to_string(dims[0]) + " frames, but /time has " +
+                        std::to_string(n));
+  }
+  if (static_cast<std::int64_t>(dims[0]) > n) {
+    LogWarn(root.file() + ": " + field + ": " + std::to_string(dims[0] - n) +
+            " frame(s) beyond /time ignored (the writer stopped between flushes)");
+    v.resize(static_cast<std::size_t>(n) * values_per_frame);
+  }
+  return v;
+}
+
+std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
+
+}  // namespace
+
+int GameLog::RobotIndex(int team, int id) const {
+  for (std::size_t k = 0; k < header.robot_team.size(); ++k) {
+    if (header.robot_team[k] == team && header.robot_id[k] == id) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+bool GameLogWriterOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!std::isfinite(flush_interval) || flush_interval < 0.0 || flush_interval > 1.0) {
+    return fail("flush_interval must be in [0, 1] seconds");
+  }
+  if (chunk_frames < 1 || chunk_frames > (1 << 20)) {
+    return fail("chunk_frames must be in [1, 1048576]");
+  }
+  if (deflate < 0 || deflate > 9) return fail("deflate must be in [0, 9]");
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// GameLogWriter
+
+struct GameLogWriter::Impl {
+  std::string path;
+  GameLogHeader header;
+  GameLogWriterOptions options;
+  std::size_t k = 0;  // robots
+  h5::File file;
+  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds;
+  h5::DatatypeHandle event_memory_type;
+
+  // Frames accepted but not yet in the datasets.
+  std::vector<double> time_buf, ball_buf, robots_buf;
+  std::vector<std::int8_t> action_buf;
+  std::vector<Event> events;  // every event added; events[0, events_written) are in the file
+  std::int64_t appended = 0;  // frames passed to Append
+  std::int64_t written = 0;   // frames in the datasets
+  std::size_t events_written = 0;
+  double last_time = 0.0;
+  std::int64_t last_event_frame = 0;
+  bool unflushed = false;  // data given to HDF5 or buffered since the last flush
+  bool irregular = false;  // a flush happened: the layout depends on its moment
+  bool closed = false;
+
+  std::mutex mu;
+  std::condition_variable cv;
+  bool stop = false;
+  std::thread flusher;
+  std::exception_ptr background_error;
+
+  void Open(const std::string& p, const GameLogHeader& h, const GameLogWriterOptions& o);
+  void CheckBackground() {
+    if (background_error) std::rethrow_exception(std::exchange(background_error, nullptr));
+  }
+  void WritePending();
+  void WriteEvents(bool all);
+  void FlushLocked();
+  void FlusherLoop();
+  void StopFlusher(std::unique_lock<std::mutex>& lock);
+};
+
+void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
+                               const GameLogWriterOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError("game log writer options: " + why);
+  path = p;
+  header = h;
+  options = o;
+  if (header.uuid.empty()) header.uuid = RandomUuid();
+  ValidateHeader(header, path);
+  k = header.robot_team.size();
+
+  file = h5::File::Create(path, {.overwrite = options.overwrite});
+  try {
+    WriteHeader(file, header);
+    const h5::Object& root = file.root();
+    const hsize_t c = static_cast<hsize_t>(options.chunk_frames);
+    const hsize_t kk = k;
+    auto extendible = [&](std::initializer_list<hsize_t> chunk) {
+      h5::DatasetOptions d;
+      d.chunk = chunk;
+      d.max_dims.assign(chunk.size(), 0);
+      for (std::size_t i = 0; i < chunk.size(); ++i) d.max_dims[i] = chunk.begin()[i];
+      d.max_dims[0] = H5S_UNLIMITED;
+      d.deflate = options.deflate;
+      d.shuffle = options.deflate > 0;
+      return d;
+    };
+    const hsize_t d1[] = {0}, d2[] = {0, 2}, d3[] = {0, kk, 3}, d4[] = {0, kk};
+    time_ds = root.CreateDataset("time", H5T_IEEE_F64LE, d1, extendible({c}));
+    time_ds.WriteAttribute("units", "s");
+    time_ds.WriteAttribute("description", "time of each frame since the start of the log");
+    ball_ds = root.CreateDataset("ball", H5T_IEEE_F64LE, d2, extendible({c, 2}));
+    ball_ds.WriteAttribute("units", "m");
+    ball_ds.WriteStringsAttribute("columns", {"x", "y"});
+    robots_ds = root.CreateDataset("robots", H5T_IEEE_F64LE, d3, extendible({c, kk, 3}));
+    robots_ds.WriteAttribute("units", "m, m, rad");
+    robots_ds.WriteStringsAttribute("columns", {"x", "y", "heading"});
+    action_ds = root.CreateDataset("action", H5T_STD_I8LE, d4, extendible({c, kk}));
+    action_ds.WriteAttribute("description", kActionNames);
+    h5::DatatypeHandle event_file_type = EventFileType(path);
+    h5::DatasetOptions ev = extendible({static_cast<hsize_t>(kEventChunk)});
+    events_ds = root.CreateDataset("events", event_file_type.get(), d1, ev);
+    events_ds.WriteAttribute("kinds", kEventKindNames);
+    events_ds.WriteAttribute("description",
+                             "frame index, kind, team (the scorer of a goal, the kicker of a "
+                             "kickoff, -1 where no team applies)");
+    event_memory_type = EventMemoryType(path);
+    // From here on, readers may open the file while it grows (SWMR).
+    file.StartSwmrWrite();
+  } catch (...) {
+    file.CloseQuietly();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
+  const std::size_t reserve = static_cast<std::size_t>(options.chunk_frames);
+  time_buf.reserve(reserve);
+  ball_buf.reserve(2 * reserve);
+  robots_buf.reserve(3 * k * reserve);
+  action_buf.reserve(k * reserve);
+  if (options.flush_interval > 0.0) flusher = std::thread([this] { FlusherLoop(); });
+}
+
+void GameLogWriter::Impl::WritePending() {
+  const hsize_t n = static_cast<hsize_t>(appended - written);
+  if (n == 0) return;
+  const hsize_t old = static_cast<hsize_t>(written);
+  ball_ds.AppendRows(H5T_NATIVE_DOUBLE, ball_buf.data(), old, n);
+  robots_ds.AppendRows(H5T_NATIVE_DOUBLE, robots_buf.data(), old, n);
+  action_ds.AppendRows(H5T_NATIVE_INT8, action_buf.data(), old, n);
+  time_ds.AppendRows(H5T_NATIVE_DOUBLE, time_buf.data(), old, n);  // last: the authority
+  time_buf.clear();
+  ball_buf.clear();
+  robots_buf.clear();
+  action_buf.clear();
+  written = appended;
+  unflushed = true;
+}
+
+void GameLogWriter::Impl::WriteEvents(bool all) {
+  std::size_t end = events_written;
+  while (end < events.size() && (all || events[end].frame < written)) ++end;
+  if (end == events_written) return;
+  std::vector<EventRow> rows;
+  rows.reserve(end - events_written);
+  for (std::size_t i = events_written; i < end; ++i) {
+    rows.push_back({events[i].frame, static_cast<std::int32_t>(events[i].kind), events[i].team});
+  }
+  events_ds.AppendRows(event_memory_type.get(), rows.data(), events_written, rows.size());
+  events_written = end;
+  unflushed = true;
+}
+
+void GameLogWriter::Impl::FlushLocked() {
+  if (!unflushed && appended == written && events_written == events.size()) return;
+  WritePending();
+  WriteEvents(false);
+  file.Flush();
+  unflushed = false;
+  irregular = true;
+}
+
+void GameLogWriter::Impl::FlusherLoop() {
+  h5::SilenceErrors();
+  const auto period = std::chrono::duration<double>(options.flush_interval);
+  std::unique_lock<std::mutex> lock(mu);
+  while (!stop) {
+    cv.wait_for(lock, period, [this] { return stop; });
+    if (stop || closed || background_error) break;
+    try {
+      FlushLocked();
+    } catch (...) {
+      background_error = std::current_exception();
+    }
+  }
+}
+
+void GameLogWriter::Impl::StopFlusher(std::unique_lock<std::mutex>& lock) {
+  if (!flusher.joinable()) return;
+  stop = true;
+  cv.notify_all();
+  lock.unlock();
+  flusher.join();
+  lock.lock();
+}
+
+GameLogWriter::GameLogWriter(const std::string& path, const GameLogHeader& header, bool overwrite)
+    : GameLogWriter(path, header, GameLogWriterOptions{.overwrite = overwrite}) {}
+
+GameLogWriter::GameLogWriter(const std::string& path, const GameLogHeader& header,
+                             const GameLogWriterOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->Open(path, header, options);
+}
+
+GameLogWriter::~GameLogWriter() {
+  try {
+    Close();
+  } catch (const std::exception& e) {
+    LogWarn(std::string("game log not closed cleanly: ") + e.what());
+  }
+}
+
+void GameLogWriter::Append(const FrameRecord& frame) {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  assert(!m.closed && "Append after Close");
+  assert(frame.robots.size() == m.k && frame.action.size() == m.k);
+  m.CheckBackground();
+  const std::int64_t i = m.appended;
+  if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
+    throw DataError(m.path, "/time",
+                    FrameText(i) + ": time " + std::to_string(frame.time) +
+                        " s is not finite or not after the previous frame's");
+  }
+  if (!std::isfinite(frame.ball.x) || !std::isfinite(frame.ball.y)) {
+    throw DataError(m.path, "/ball", FrameText(i) + ": ball position is not finite");
+  }
+  for (std::size_t r = 0; r < m.k; ++r) {
+    const Pose& p = frame.robots[r];
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
+        !std::isfinite(p.heading)) {
+      throw DataError(m.path, "/robots",
+                      FrameText(i) + ": robot " + std::to_string(r) + " pose is not finite");
+    }
+    if (!ValidAction(frame.action[r])) {
+      throw DataError(m.path, "/action",
+                      FrameText(i) + ": robot " + std::to_string(r) + ": action " +
+                          std::to_string(frame.action[r]) + " is not -1 or 1-6");
+    }
+  }
+  m.last_time = frame.time;
+  m.time_buf.push_back(frame.time);
+  m.ball_buf.push_back(frame.ball.x);
+  m.ball_buf.push_back(frame.ball.y);
+  for (const Pose& p : frame.robots) {
+    m.robots_buf.push_back(p.position.x);
+    m.robots_buf.push_back(p.position.y);
+    m.robots_buf.push_back(p.heading);
+  }
+  m.action_buf.insert(m.action_buf.end(), frame.action.begin(), frame.action.end());
+  ++m.appended;
+  if (m.appended % m.options.chunk_frames == 0) m.WritePending();
+}
+
+void GameLogWriter::AddEvent(const Event& event) {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  assert(!m.closed && "AddEvent after Close");
+  m.CheckBackground();
+  const std::string what = "event " + std::to_string(m.events.size()) + " at frame " +
+                           std::to_string(event.frame) + ": ";
+  if (event.frame < 0 || event.frame > m.appended) {
+    throw DataError(m.path, "/events",
+                    what + "frame must be in [0, " + std::to_string(m.appended) + "]");
+  }
+  if (!m.events.empty() && event.frame < m.last_event_frame) {
+    throw DataError(m.path, "/events", what + "events must be added in frame order");
+  }
+  const auto kind = static_cast<std::int32_t>(event.kind);
+  if (kind < 0 || kind > 3) throw DataError(m.path, "/events", what + "unknown kind");
+  if (event.team < -1 || event.team > 1) {
+    throw DataError(m.path, "/events", what + "team must be -1, 0 or 1");
+  }
+  m.events.push_back(event);
+  m.last_event_frame = event.frame;
+}
+
+void GameLogWriter::Flush() {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  assert(!m.closed && "Flush after Close");
+  m.CheckBackground();
+  m.FlushLocked();
+}
+
+void GameLogWriter::Close() {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.mu);
+  if (m.closed) return;
+  m.StopFlusher(lock);
+  m.closed = true;
+  try {
+    m.CheckBackground();
+    m.WritePending();
+    if (!m.events.empty() && m.events.back().frame >= m.written) {
+      throw DataError(m.path, "/events",
+                      "event at frame " + std::to_string(m.events.back().frame) +
+                          " lies beyond the last frame " + std::to_string(m.written - 1));
+    }
+    m.WriteEvents(true);
+    m.time_ds.Close();
+    m.ball_ds.Close();
+    m.robots_ds.Close();
+    m.action_ds.Close();
+    m.events_ds.Close();
+    m.file.Close();
+  } catch (...) {
+    m.time_ds.Close();
+    m.ball_ds.Close();
+    m.robots_ds.Close();
+    m.action_ds.Close();
+    m.events_ds.Close();
+    m.file.CloseQuietly();
+    throw;
+  }
+  if (m.irregular && m.options.canonical_on_close) {
+    // Flushes happened at moments set by the wall clock, and HDF5's layout depends on them.
+    // Rewrite the finished log without them, so that its bytes depend only on its content.
+    const GameLog log = ReadGameLog(m.path);
+    const std::string tmp = m.path + ".canonical.tmp";
+    {
+      GameLogWriterOptions o = m.options;
+      o.overwrite = true;
+      o.flush_interval = 0.0;
+      o.canonical_on_close = false;
+      GameLogWriter w(tmp, log.header, o);
+      FrameRecord fr;
+      fr.robots.resize(m.k);
+      fr.action.resize(m.k);
+      for (std::int64_t i = 0; i < log.num_frames(); ++i) {
+        const std::size_t u = static_cast<std::size_t>(i);
+        fr.time = log.time[u];
+        fr.ball = log.ball[u];
+        for (std::size_t r = 0; r < m.k; ++r) {
+          fr.robots[r] = log.robots[u * m.k + r];
+          fr.action[r] = log.action[u * m.k + r];
+        }
+        w.Append(fr);
+      }
+      for (const Event& e : log.events) w.AddEvent(e);
+      w.Close();
+    }
+    detail::FsyncPath(tmp, false);
+    detail::RenameFile(tmp, m.path);
+    detail::FsyncPath(detail::ParentDir(m.path), true);
+  }
+}
+
+std::int64_t GameLogWriter::frames_written() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->appended;
+}
+
+const std::string& GameLogWriter::uuid() const { return impl_->header.uuid; }
+const std::string& GameLogWriter::path() const { return impl_->path; }
+
+// ---------------------------------------------------------------------------------------------
+// Readers
+
+GameLogHeader ReadGameLogHeader(const std::string& path) {
+  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+  return ReadHeader(f);
+}
+
+GameLog ReadGameLog(const std::string& path) {
+  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+  const h5::Object& root = f.root();
+  GameLog log;
+  log.header = ReadHeader(f);
+  const std::size_t k = log.header.robot_team.size();
+  const long long kk = static_cast<long long>(k);
+
+  log.time = root.ReadDataset<double>("time", {-1});
+  const std::int64_t n = static_cast<std::int64_t>(log.time.size());
+  detail::RequireFinite(path, "/time", log.time);
+  for (std::int64_t i = 1; i < n; ++i) {
+    if (!(log.time[i] > log.time[i - 1])) {
+      throw DataError(path, "/time", FrameText(i) + ": time does not increase");
+    }
+  }
+
+  const std::vector<double> ball = ReadFrames<double>(root, "ball", {-1, 2}, n, 2);
+  detail::RequireFinite(path, "/ball", ball);
+  log.ball.resize(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < log.ball.size(); ++i) log.ball[i] = {ball[2 * i], ball[2 * i + 1]};
+
+  const std::vector<double> robots = ReadFrames<double>(root, "robots", {-1, kk, 3}, n, 3 * k);
+  detail::RequireFinite(path, "/robots", robots);
+  log.robots.resize(static_cast<std::size_t>(n) * k);
+  for (std::size_t i = 0; i < log.robots.size(); ++i) {
+    log.robots[i] = {{robots[3 * i], robots[3 * i + 1]}, robots[3 * i + 2]};
+  }
+
+  log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
+  for (std::size_t i = 0; i < log.action.size(); ++i) {
+    if (!ValidAction(log.action[i])) {
+      throw DataError(path, "/action",
+                      FrameText(static_cast<std::int64_t>(i / k)) + ", robot " +
+                          std::to_string(i % k) + ": action " + std::to_string(log.action[i]) +
+                          " is not -1 or 1-6");
+    }
+  }
+
+  // /events: a compound of frame, kind and team, matched by member name.
+  const h5::Object ev = root.Open("events");
+  {
+    h5::DatatypeHandle t(h5::Check(H5Dget_type(ev.id()), path, "/events", "cannot read the type"));
+    bool ok = H5Tget_class(t.get()) == H5T_COMPOUND;
+    for (const char* member : {"frame", "kind", "team"}) {
+      if (!ok) break;
+      const int idx = H5Tget_member_index(t.get(), member);
+      if (idx < 0) {
+        h5::TakeErrorMessage();
+        ok = false;
+        break;
+      }
+      ok = H5Tget_member_class(t.get(), static_cast<unsigned>(idx)) == H5T_INTEGER;
+    }
+    if (!ok) {
+      throw DataError(path, "/events",
+                      "wrong type: expected a compound of integers frame, kind and team");
+    }
+  }
+  const std::vector<hsize_t> ev_dims = ev.CheckShape({-1});
+  std::vector<EventRow> rows(static_cast<std::size_t>(ev_dims[0]));
+  if (!rows.empty()) {
+    const h5::DatatypeHandle mem = EventMemoryType(path);
+    ev.ReadAll(mem.get(), rows.data());
+  }
+  log.events.reserve(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const EventRow& r = rows[i];
+    const std::string what = "event " + std::to_string(i) + ": ";
+    if (r.frame < 0 || r.frame >= n) {
+      throw DataError(path, "/events",
+                      what + "frame " + std::to_string(r.frame) + " is outside [0, " +
+                          std::to_string(n) + ")");
+    }
+    if (i > 0 && r.frame < rows[i - 1].frame) {
+      throw DataError(path, "/events", what + "events are not in frame order");
+    }
+    if (r.kind < 0 || r.kind > 3) {
+      throw DataError(path, "/events", what + "unknown kind " + std::to_string(r.kind));
+    }
+    if (r.team < -1 || r.team > 1) {
+      throw DataError(path, "/events", what + "team " + std::to_string(r.team) +
+                                           " is not -1, 0 or 1");
+    }
+    log.events.push_back({r.frame, static_cast<EventKind>(r.kind), r.team});
+  }
+  return log;
+}
+
+}  // namespace soty::io
