@@ -90,7 +90,8 @@ bool FirmwareDef::IsValid(std::string* why) const {
   };
   if (!(align_tolerance > 0 && align_tolerance < realign_angle && realign_angle < kPi))
     return fail("firmware: need 0 < align_tolerance < realign_angle < pi");
-  if (!(arrive_distance > 0)) return fail("firmware: arrive_distance must be positive");
+  if (!(arrive_distance > 0 && near_distance >= arrive_distance))
+    return fail("firmware: need 0 < arrive_distance <= near_distance");
   if (!(turn_gain > 0 && steer_gain >= 0)) return fail("firmware: gains must be positive");
   if (!(min_speed > 0)) return fail("firmware: min_speed must be positive");
   if (!(avoid_trigger > 0 && avoid_turn_min > 0 && avoid_turn_min < kAvoidTurnMax &&
@@ -252,6 +253,10 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
     return {};
   }
   if (std::abs(error) > def_.realign_angle) {
+    if (dist <= def_.near_distance) {  // beside or just past it: stop rather than turn round
+      mode_ = MoveMode::kIdle;
+      return {};
+    }
     mode_ = MoveMode::kRotate;
     return Turn(error, level_speed);
   }
@@ -265,7 +270,8 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
     return {-avoid_sign_ * s, avoid_sign_ * s};
   }
   // Brake in time to stop at the destination.
-  const double brake = std::sqrt(2.0 * max_accel_ * std::max(0.0, dist - def_.arrive_distance));
+  // (The wheels still roll to a stop inside arrive_distance once it cuts them.)
+  const double brake = std::sqrt(2.0 * max_accel_ * dist);
   const double speed = std::min(level_speed, std::max(std::min(def_.min_speed, level_speed), brake));
   return Drive(dir, speed, error);
 }

@@ -197,14 +197,20 @@ struct World::Impl {
     }
     const double vmax = r.spec.def.max_wheel_speed;
     const double dv = r.spec.def.max_wheel_acceleration * h;
-    auto limit = [&](double cur, double want) {
-      want = std::clamp(want, -vmax, vmax);
-      return std::clamp(want, cur - dv, cur + dv);
-    };
-    r.wheels = {limit(now.left, target.left), limit(now.right, target.right)};
+    // The wheels' difference (turning) gets the acceleration budget first, their mean
+    // (forward speed) what is left, so no wheel changes faster than the limit and a robot
+    // that stops turning does so at once instead of swerving while it speeds up.
+    const double tl = std::clamp(target.left, -vmax, vmax);
+    const double tr = std::clamp(target.right, -vmax, vmax);
+    const double dd = std::clamp((tr - tl) - (now.right - now.left), -2.0 * dv, 2.0 * dv);
+    const double rest = dv - 0.5 * std::abs(dd);
+    const double du = std::clamp(0.5 * (tl + tr) - 0.5 * (now.left + now.right), -rest, rest);
+    const double dl = du - 0.5 * dd, dr = du + 0.5 * dd;
+    r.wheels = {now.left + dl, now.right + dr};
     const double nu = 0.5 * (r.wheels.left + r.wheels.right);
     const double nw = (r.wheels.right - r.wheels.left) / track;
-    b->SetLinearVelocity(ToB2(fwd * nu));
+    // Along the mid-step heading, so that constant wheel speeds trace the exact arc.
+    b->SetLinearVelocity(ToB2(FromPolar(nu, angle + 0.5 * nw * h)));
     b->SetAngularVelocity(static_cast<float>(nw));
   }
 

@@ -49,6 +49,8 @@ struct FirmwareDef {
   double realign_angle = 0.5235987755982988;  ///< rad (30 degrees): while running, a larger
                                               ///< heading error stops and rotates again
   double arrive_distance = 0.01;  ///< metres: inside this the robot stops
+  double near_distance = 0.04;    ///< metres: inside this a heading error beyond realign_angle
+                                  ///< means the robot has passed the destination (it stops)
   double turn_gain = 4.0;   ///< 1/s: turning wheel speed per rad of error, times the track
   double steer_gain = 3.0;  ///< 1/s: steering correction while running, per rad of error
   double min_speed = 0.05;  ///< m/s: slowest run and turn wheel speed near the target
