@@ -115,6 +115,15 @@ Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> m
                         std::to_string(m.net.num_inputs()) + " inputs and " +
                         std::to_string(m.net.num_outputs()) + " outputs");
   }
+  if (m.norm.mean.size() != static_cast<std::size_t>(kNumSituationVariables) ||
+      m.norm.scale.size() != static_cast<std::size_t>(kNumSituationVariables)) {
+    throw DataError("", "normalizer", "the intervention model's input normalisation must have " +
+                                          std::to_string(kNumSituationVariables) + " entries");
+  }
+  for (double s : m.norm.scale) {
+    if (!(s > 0.0 && std::isfinite(s)))
+      throw DataError("", "normalizer/scale", "every input scale must be finite and > 0");
+  }
   threshold_ = config.intervention_threshold.value_or(m.threshold);
   if (!(threshold_ > 0.0 && threshold_ <= 1.0)) {
     throw DataError("", "threshold",
