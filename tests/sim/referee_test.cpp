@@ -1,0 +1,208 @@
+#include "soty/sim/referee.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "soty/core/error.hpp"
+
+namespace soty::sim {
+namespace {
+
+constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
+
+struct Game {
+  World world;
+  Referee referee;
+  explicit Game(bool solo = false, RefereeDef def = {})
+      : world(WorldDef{}, Robots(solo)), referee(def, WorldDef{}, kSides) {}
+  static std::vector<RobotSpec> Robots(bool solo) {
+    RobotSpec r, o;
+    o.team = 1;
+    if (solo) return {r};
+    return {r, o};
+  }
+  // One frame as the game runner does it: the referee, then the physics.
+  void Frame() {
+    referee.Update(world);
+    world.StepFrame();
+  }
+  void Frames(int n) {
+    for (int i = 0; i < n; ++i) Frame();
+  }
+};
+
+TEST(RefereeDef, Validation) {
+  std::string why;
+  EXPECT_TRUE(RefereeDef{}.IsValid(&why)) << why;
+  RefereeDef d;
+  d.duration = 0;
+  EXPECT_FALSE(d.IsValid(&why));
+  EXPECT_NE(why.find("duration"), std::string::npos);
+  d = {};
+  d.first_kickoff_team = 2;
+  EXPECT_FALSE(d.IsValid(&why));
+  d = {};
+  d.kickoff_distance = 0.03;  // the kicker would overlap the ball
+  EXPECT_THROW(Referee(d, WorldDef{}, kSides), UsageError);
+  EXPECT_THROW(Referee(RefereeDef{}, WorldDef{}, {Side::kNegX, Side::kNegX}), UsageError);
+}
+
+TEST(Referee, KickoffPlacesBallAndRobotsInTheirHalves) {
+  Game g;
+  g.referee.Update(g.world);
+  ASSERT_EQ(g.referee.events().size(), 1u);
+  EXPECT_EQ(g.referee.events()[0], (RefereeEvent{0, EventKind::kKickoff, 0}));
+  EXPECT_EQ(g.referee.state(), PlayState::kKickoff);
+  EXPECT_TRUE(g.world.held());
+  EXPECT_EQ(g.world.ball(), Vec2(0.0, 0.0));
+  const Pose r = g.world.robot(0), o = g.world.robot(1);
+  const FieldGeometry f;
+  EXPECT_LT(r.position.x, 0.0);  // team 0 defends -x
+  EXPECT_GT(o.position.x, 0.0);
+  EXPECT_LT(r.position.Norm(), f.centre_circle_radius);  // the kicker is at the ball
+  EXPECT_GT(o.position.Norm(), f.centre_circle_radius + 0.5 * WorldDef{}.robot_size);
+  EXPECT_NEAR(r.heading, 0.0, 1e-6);  // both face the ball
+  EXPECT_NEAR(std::abs(o.heading), std::numbers::pi, 1e-6);
+  // Held for restart_pause, then play.
+  const int pause = static_cast<int>(std::lround(RefereeDef{}.restart_pause * 60));
+  g.world.StepFrame();
+  for (int i = 1; i < pause; ++i) {
+    g.Frame();
+    EXPECT_EQ(g.referee.state(), PlayState::kKickoff) << i;
+  }
+  g.Frame();
+  EXPECT_EQ(g.referee.state(), PlayState::kPlay);
+  EXPECT_FALSE(g.world.held());
+}
+
+TEST(Referee, HeldRobotsDoNotMove) {
+  Game g;
+  g.referee.Update(g.world);
+  const Pose before = g.world.robot(0);
+  g.world.OverrideWheels(0, WheelSpeeds{0.5, 0.5});
+  g.world.StepFrame();
+  EXPECT_EQ(g.world.robot(0), before);
+}
+
+TEST(Referee, GoalIsScoredWhenTheWholeBallIsPastTheLineInsideTheMouth) {
+  Game g;
+  g.Frames(30);
+  ASSERT_EQ(g.referee.state(), PlayState::kPlay);
+  const FieldGeometry f;
+  const double r = WorldDef{}.ball_radius;
+  // Half over the line: no goal.
+  g.world.PlaceBall({f.HalfLength() + 0.5 * r, 0.05});
+  g.Frame();
+  EXPECT_EQ(g.referee.score()[0], 0);
+  // All over the +x line: R (team 0, defending -x) scores.
+  g.world.PlaceBall({f.HalfLength() + r + 0.002, 0.05});
+  const std::int64_t goal_frame = g.world.frame();
+  g.Frame();
+  EXPECT_EQ(g.referee.score()[0], 1);
+  EXPECT_EQ(g.referee.score()[1], 0);
+  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{goal_frame, EventKind::kGoal, 0}));
+  // Next frame: kick-off by the conceding team, ball back at the centre.
+  g.Frame();
+  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{goal_frame + 1, EventKind::kKickoff, 1}));
+  EXPECT_EQ(g.referee.state(), PlayState::kKickoff);
+  EXPECT_LT(g.world.ball().Norm(), 1e-9);
+  EXPECT_GT(g.world.robot(1).position.x, 0.0);
+  EXPECT_LT(g.world.robot(1).position.Norm(), f.centre_circle_radius);  // O kicks off now
+  // And into the -x goal: O scores.
+  g.Frames(30);
+  g.world.PlaceBall({-(f.HalfLength() + r + 0.01), -0.1});
+  g.Frame();
+  EXPECT_EQ(g.referee.score()[1], 1);
+  g.Frame();
+  EXPECT_EQ(g.referee.events().back().kind, EventKind::kKickoff);
+  EXPECT_EQ(g.referee.events().back().team, 0);
+}
+
+TEST(Referee, BallBeyondTheLineOutsideTheMouthIsNoGoal) {
+  Game g;
+  g.Frames(30);
+  const FieldGeometry f;
+  g.world.PlaceBall({f.HalfLength() + 0.03, 0.5 * f.goal_width + 0.03});
+  g.referee.Update(g.world);
+  EXPECT_EQ(g.referee.score()[0], 0);
+  EXPECT_EQ(g.referee.state(), PlayState::kPlay);
+}
+
+TEST(Referee, FreeBallAfterTenSecondsWithoutProgress) {
+  Game g;
+  g.Frames(30);
+  ASSERT_EQ(g.referee.state(), PlayState::kPlay);
+  // Park the robots far away; a slowly creeping ball (under stuck_radius) is no progress.
+  g.world.PlaceRobot(0, {{-0.5, -0.3}, 0.0});
+  g.world.PlaceRobot(1, {{0.5, -0.3}, 0.0});
+  g.world.PlaceBall({0.30, 0.30});
+  const std::int64_t start = g.world.frame();
+  int free_at = -1;
+  for (int i = 0; i < 700 && free_at < 0; ++i) {
+    if (i % 60 == 0) g.world.PlaceBall({0.30 + 0.004 * (i / 60), 0.30});
+    g.Frame();
+    for (const RefereeEvent& e : g.referee.events())
+      if (e.kind == EventKind::kFreeBall) free_at = static_cast<int>(e.frame - start);
+  }
+  ASSERT_GT(free_at, 0);
+  EXPECT_NEAR(free_at, 600, 3);  // 10 s at 60 frames per second
+  EXPECT_EQ(g.referee.state(), PlayState::kFreeBall);
+  // The ball goes to the nearest spot, (L/4, W/4); each robot on its own side of it.
+  const FieldGeometry f;
+  const Vec2 spot{0.25 * f.length, 0.25 * f.width};
+  EXPECT_NEAR(Distance(g.world.ball(), spot), 0.0, 1e-6);
+  EXPECT_NEAR(g.world.robot(0).position.x, spot.x - RefereeDef{}.free_ball_distance, 1e-6);
+  EXPECT_NEAR(g.world.robot(1).position.x, spot.x + RefereeDef{}.free_ball_distance, 1e-6);
+  EXPECT_EQ(g.referee.events().back().team, -1);
+  g.Frames(30);
+  EXPECT_EQ(g.referee.state(), PlayState::kPlay);
+}
+
+TEST(Referee, MovingBallIsNoFreeBall) {
+  Game g;
+  g.Frames(30);
+  g.world.PlaceRobot(0, {{-0.5, -0.3}, 0.0});
+  g.world.PlaceRobot(1, {{0.5, -0.3}, 0.0});
+  for (int i = 0; i < 900; ++i) {
+    if (i % 120 == 0) g.world.PlaceBall({0.1 * ((i / 120) % 3), 0.2});
+    g.Frame();
+  }
+  for (const RefereeEvent& e : g.referee.events()) EXPECT_NE(e.kind, EventKind::kFreeBall);
+}
+
+TEST(Referee, ClockEndsTheGame) {
+  RefereeDef d;
+  d.duration = 2.0;
+  Game g(false, d);
+  EXPECT_EQ(g.referee.num_frames(), 120);
+  int frames = 0;
+  while (!g.referee.finished()) {
+    g.Frame();
+    ++frames;
+    ASSERT_LE(frames, 200);
+  }
+  EXPECT_EQ(frames, 120);
+  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{119, EventKind::kEnd, -1}));
+  const std::size_t n = g.referee.events().size();
+  g.Frame();  // nothing more after the end
+  EXPECT_EQ(g.referee.events().size(), n);
+}
+
+TEST(Referee, SoloRobotKicksOffAfterEveryGoal) {
+  RefereeDef d;
+  d.first_kickoff_team = 1;  // absent in solo play: team 0 kicks off instead
+  Game g(true, d);
+  g.referee.Update(g.world);
+  EXPECT_EQ(g.referee.events().back().team, 0);
+  g.world.StepFrame();
+  g.Frames(30);
+  const FieldGeometry f;
+  g.world.PlaceBall({f.HalfLength() + 0.03, 0.0});
+  g.Frames(2);
+  EXPECT_EQ(g.referee.score()[0], 1);
+  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{g.world.frame() - 1, EventKind::kKickoff, 0}));
+}
+
+}  // namespace
+}  // namespace soty::sim
