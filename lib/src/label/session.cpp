@@ -109,7 +109,8 @@ void Session::Move(std::int64_t delta) { Seek(playhead_ + delta); }
 void Session::Advance(double seconds) {
   if (!playing_) return;
   carry_ += seconds * speed_ / frame_period_;
-  const double whole = std::floor(carry_);
+  // The epsilon keeps exact fractions (4 ticks at x1/4) from losing a frame to rounding.
+  const double whole = std::floor(carry_ + 1e-9);
   carry_ -= whole;
   const std::int64_t last = num_frames_ - 1;
   const double target = static_cast<double>(playhead_) + whole;
