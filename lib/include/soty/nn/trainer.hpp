@@ -39,7 +39,7 @@ std::optional<Loss> LossFromName(std::string_view name);
 struct TrainOptions {
   std::vector<int> layer_sizes = {10, 12, 6, 2};  ///< neurons per layer, input first
   double slope = 1.0;              ///< sigmoid slope a (dimensionless), > 0
-  double learning_rate = 0.1;      ///< step size on the mean batch gradient, > 0
+  double learning_rate = 0.01;     ///< step size on the mean batch gradient, > 0
   double momentum = 0.9;           ///< classical momentum, in [0, 1)
   int epochs = 200;                ///< maximum number of passes over the training rows, >= 1
   int batch_size = 1;              ///< rows per update; 1 = online SGD
