@@ -3,17 +3,22 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <system_error>
+#include <thread>
 #include <vector>
 
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "soty/asm/action.hpp"
 #include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
 
 namespace soty::view {
 namespace {
@@ -366,6 +371,116 @@ FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
     if (!ok) throw DataError(path, "", "cannot write the PNG");
   }
   return paths;
+}
+
+std::array<int, 2> ScoreAt(const io::GameLog& log, std::int64_t frame) {
+  std::array<int, 2> score{0, 0};
+  for (const io::Event& e : log.events) {
+    if (e.kind == io::EventKind::kGoal && e.frame <= frame && (e.team == 0 || e.team == 1))
+      ++score[static_cast<std::size_t>(e.team)];
+  }
+  return score;
+}
+
+cv::Mat RenderStatusFrame(const io::GameLog& log, std::int64_t frame,
+                          const ViewOptions& options) {
+  constexpr int kBand = 32;
+  const cv::Size size = ImageSizeFor(log.header.field, options);
+  cv::Mat img(size.height + kBand, size.width, CV_8UC3, kBackgroundColour);
+  cv::Mat field_part = img(cv::Rect(0, kBand, size.width, size.height));
+  DrawFrame(log, frame, options, &field_part);
+  const std::array<int, 2> score = ScoreAt(log, frame);
+  const std::string status = "t = " + Seconds(log.time[frame], 2) + " s   " +
+                             log.header.team_names[0] + " " + std::to_string(score[0]) + " : " +
+                             std::to_string(score[1]) + " " + log.header.team_names[1];
+  Text(img, status, {10, 22}, 0.6, kLineColour, 1);
+  return img;
+}
+
+std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int every,
+                            const ViewOptions& options) {
+  if (every < 1) throw UsageError("--render-every must be at least 1");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw DataError(dir, "", "cannot create the folder: " + ec.message());
+  const std::int64_t n = log.num_frames();
+  const std::int64_t total = (n + every - 1) / every;
+  std::int64_t written = 0;
+  for (std::int64_t i = 0; i < n; i += every) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(i));
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    const cv::Mat img = RenderStatusFrame(log, i, options);
+    bool ok = false;
+    try {
+      ok = cv::imwrite(path, img);
+    } catch (const cv::Exception& e) {
+      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
+    }
+    if (!ok) throw DataError(path, "", "cannot write the PNG");
+    ++written;
+    if (written % 60 == 0 || written == total)
+      ReportProgress({"render", written, total, path});
+  }
+  return written;
+}
+
+bool HaveDisplay() {
+  for (const char* var : {"DISPLAY", "WAYLAND_DISPLAY"}) {
+    const char* v = std::getenv(var);
+    if (v != nullptr && *v != '\0') return true;
+  }
+  return false;
+}
+
+void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
+              const std::string& title) {
+  if (!HaveDisplay())
+    throw UsageError("--view needs a display ($DISPLAY is not set); use --render DIR to write "
+                     "the frames as PNG instead");
+  if (!(speed > 0.0 && std::isfinite(speed))) throw UsageError("--speed must be positive");
+  const std::int64_t n = log.num_frames();
+  if (n == 0) return;
+  using Clock = std::chrono::steady_clock;
+  try {
+    cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
+    const double t_start = log.time.front();
+    Clock::time_point wall_start = Clock::now();
+    double paused_at = -1.0;  // game time where the replay is paused, < 0 when running
+    std::int64_t i = 0;
+    while (i < n) {
+      cv::imshow(title, RenderStatusFrame(log, i, options));
+      const int key = cv::waitKey(1);
+      if (key == 'q' || key == 27) break;
+      if (key == ' ') {
+        if (paused_at < 0.0) {
+          paused_at = log.time[i];
+        } else {  // resume: restart the wall clock from the paused moment
+          wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(
+                                              (paused_at - t_start) / speed));
+          paused_at = -1.0;
+        }
+      }
+      if (paused_at >= 0.0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(15));
+        continue;
+      }
+      // The frame due now; wait for the next one if we are early.
+      const double elapsed = std::chrono::duration<double>(Clock::now() - wall_start).count();
+      const double game_now = t_start + elapsed * speed;
+      std::int64_t next = i + 1;
+      while (next < n && log.time[next] < game_now) ++next;  // skip frames when behind
+      if (next < n) {
+        const double wait = (log.time[next] - game_now) / speed;
+        if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+      }
+      i = next;
+    }
+    cv::destroyWindow(title);
+  } catch (const cv::Exception& e) {
+    throw DataError("", "display", std::string("OpenCV window failed: ") + e.what());
+  }
 }
 
 }  // namespace soty::view

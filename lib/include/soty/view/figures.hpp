@@ -5,7 +5,9 @@
 //    every `mark_period` seconds, start poses hollow, end poses filled;
 //  - Fig. 23: the action each robot's ASM selected over the interval, as a step plot with the
 //    six action names (agent::ActionId 1..6) on the y axis, one panel per robot.
+// Also the replay of a whole game for soty-play --render (PNG frames) and --view (a window).
 // See docs/play.md. OWNER: play (view/figures).
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -69,5 +71,30 @@ struct FigurePaths {
 /// when a file cannot be written, UsageError as SelectFrames.
 FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
                          const std::string& out_dir, const std::string& prefix = "");
+
+// ---------------------------------------------------------------------------------------------
+// Replaying a game: frames drawn by RenderFrame with a status band above them (game time and
+// the score so far).
+
+/// The score (goals of team 0, team 1) after the goal events up to and including `frame`.
+std::array<int, 2> ScoreAt(const io::GameLog& log, std::int64_t frame);
+
+/// RenderFrame of `frame` with a 32 px band above it showing "t = 12.34 s   R 1 : 0 O".
+cv::Mat RenderStatusFrame(const io::GameLog& log, std::int64_t frame, const ViewOptions& options);
+
+/// Writes every `every`-th frame (frames 0, every, 2*every, ...) of `log` to `dir` (created if
+/// missing) as frame_NNNNNN.png (NNNNNN = frame index), with progress. Returns the number
+/// written. Throws DataError if a file cannot be written, UsageError if every < 1.
+std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int every,
+                            const ViewOptions& options);
+
+/// True when an X display is available to OpenCV's highgui ($DISPLAY or $WAYLAND_DISPLAY set).
+bool HaveDisplay();
+
+/// Shows `log` in an OpenCV window at `speed` times real time (1 = real time, paced by the
+/// wall clock; frames are skipped if drawing falls behind). Space pauses, q or Esc closes.
+/// Throws UsageError when there is no display (HaveDisplay() false) or speed is not positive.
+void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed = 1.0,
+              const std::string& title = "soty-play");
 
 }  // namespace soty::view
