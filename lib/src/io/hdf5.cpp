@@ -260,7 +260,8 @@ Object Object::CreateDataset(std::string_view name, hid_t file_type,
       CheckStatus(H5Pset_fill_value(dcpl.get(), file_type, zeros.data()), file_, field, what);
     }
     CheckStatus(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), file_, field, what);
-  } else {
+  } else if (H5Tdetect_class(file_type, H5T_VLEN) <= 0 && H5Tis_variable_str(file_type) <= 0) {
+    // Written whole right after creation: no fill needed (HDF5 refuses "never" for VL types).
     CheckStatus(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), file_, field, what);
   }
   const hid_t d = Check(H5Dcreate2(id(), std::string(name).c_str(), file_type, space.get(),
