@@ -197,5 +197,51 @@ TEST(WriteFigures, WritesBothPngs) {
   if (std::getenv("SOTY_KEEP_FIGURES") == nullptr) std::filesystem::remove_all(base);
 }
 
+TEST(Replay, ScoreAtCountsGoalsUpToTheFrame) {
+  io::GameLog log = MakeLog();
+  log.events = {{0, io::EventKind::kKickoff, 0},
+                {100, io::EventKind::kGoal, 0},
+                {200, io::EventKind::kKickoff, 1},
+                {350, io::EventKind::kGoal, 1},
+                {500, io::EventKind::kGoal, 0},
+                {600, io::EventKind::kEnd, -1}};
+  EXPECT_EQ(ScoreAt(log, 99), (std::array<int, 2>{0, 0}));
+  EXPECT_EQ(ScoreAt(log, 100), (std::array<int, 2>{1, 0}));
+  EXPECT_EQ(ScoreAt(log, 400), (std::array<int, 2>{1, 1}));
+  EXPECT_EQ(ScoreAt(log, 600), (std::array<int, 2>{2, 1}));
+}
+
+TEST(Replay, StatusFrameAndPngFrames) {
+  const io::GameLog log = MakeLog();
+  ViewOptions v;
+  const cv::Mat img = RenderStatusFrame(log, 10, v);
+  const cv::Size field = ImageSizeFor(log.header.field, v);
+  EXPECT_EQ(img.cols, field.width);
+  EXPECT_EQ(img.rows, field.height + 32);
+  // The status band holds light text.
+  cv::Mat band;
+  cv::cvtColor(img(cv::Rect(0, 0, img.cols, 32)), band, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(band > 150), 50);
+
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("soty_frames_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(WriteFramePngs(log, dir.string(), 100, v), 7);  // frames 0, 100, ..., 600
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame_000600.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_000601.png"));
+  const cv::Mat back = cv::imread((dir / "frame_000100.png").string());
+  ASSERT_FALSE(back.empty());
+  EXPECT_EQ(cv::norm(back, RenderStatusFrame(log, 100, v), cv::NORM_INF), 0.0);
+  EXPECT_THROW(WriteFramePngs(log, dir.string(), 0, v), UsageError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Replay, ShowGameWithoutDisplayIsAUsageError) {
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  EXPECT_FALSE(HaveDisplay());
+  EXPECT_THROW(ShowGame(MakeLog(), ViewOptions{}), UsageError);
+}
+
 }  // namespace
 }  // namespace soty::view
