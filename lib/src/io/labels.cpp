@@ -125,17 +125,26 @@ void WriteLabels(const std::string& path, const LabelSet& labels) {
   }
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
-    // Keep the previous version as PATH.bak; PATH itself exists at every moment (a hard link,
-    // then an atomic rename over PATH), so a crash leaves the old or the new file, never none.
-    RemoveQuietly(bak);
-    if (::link(path.c_str(), bak.c_str()) != 0) {
-      std::filesystem::copy_file(path, bak, std::filesystem::copy_options::overwrite_existing,
-                                 ec);
+    // Keep the previous version as PATH.bak. PATH exists at every moment (a hard link of it
+    // is renamed over PATH.bak, then PATH.tmp is renamed over PATH), and so does PATH.bak once
+    // made: a crash leaves the old or the new file, never none.
+    const std::string bak_tmp = bak + ".tmp";
+    RemoveQuietly(bak_tmp);
+    if (::link(path.c_str(), bak_tmp.c_str()) != 0) {
+      std::filesystem::copy_file(path, bak_tmp,
+                                 std::filesystem::copy_options::overwrite_existing, ec);
       if (ec) {
         RemoveQuietly(tmp);
         throw DataError(bak, "", "cannot keep the previous labels: " + ec.message());
       }
-      detail::FsyncPath(bak, false);
+      detail::FsyncPath(bak_tmp, false);
+    }
+    try {
+      detail::RenameFile(bak_tmp, bak);
+    } catch (...) {
+      RemoveQuietly(tmp);
+      RemoveQuietly(bak_tmp);
+      throw;
     }
   }
   try {
