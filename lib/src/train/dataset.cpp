@@ -87,6 +87,9 @@ void RequireFile(const std::string& path, std::string_view what) {
 }
 
 std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds) {
+  // Frame times are sums of a float period: a frame exactly restart_seconds after the event
+  // must count as played whatever the rounding.
+  constexpr double kTimeEps = 1e-9;
   const std::int64_t n = log.num_frames();
   std::vector<bool> playable(static_cast<std::size_t>(n), true);
   std::vector<io::Event> events = log.events;
@@ -114,7 +117,8 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds)
         if (start >= n) break;
         const double t0 = log.time[static_cast<std::size_t>(start)];
         for (std::int64_t f = start;
-             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds; ++f)
+             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds - kTimeEps;
+             ++f)
           playable[static_cast<std::size_t>(f)] = false;
         break;
       }
