@@ -334,6 +334,18 @@ TEST(MoveTo, BackwardsWhenTheDestinationIsBehind) {
   EXPECT_FALSE(MoveTo(forwards, self, {-0.3, 0.1}, 5, true).backwards);
 }
 
+TEST(ClipToPlayable, KeepsGoalBoxPoints) {
+  const FieldGeometry f;
+  ExpectNear(ClipToPlayable(f, {0.70, 0.1}, 0.02), {0.70, 0.1});     // in the +x goal box
+  ExpectNear(ClipToPlayable(f, {-0.70, -0.1}, 0.02), {-0.70, -0.1});  // in the -x goal box
+  ExpectNear(ClipToPlayable(f, {0.70, 0.3}, 0.02), {0.63, 0.3});      // beside the goal
+  ExpectNear(ClipToPlayable(f, {0.79, 0.0}, 0.02), {0.63, 0.0});      // past the back wall
+  EXPECT_TRUE(BallPlayable(f, {0.66, 0.0}));
+  EXPECT_TRUE(BallPlayable(f, {-0.75, 0.19}));
+  EXPECT_FALSE(BallPlayable(f, {0.66, 0.3}));
+  EXPECT_FALSE(BallPlayable(f, {0.81, 0.0}));
+}
+
 TEST(ClipToField, WallsAndCornerBlocks) {
   const FieldGeometry f;
   ExpectNear(ClipToField(f, {0.1, 0.2}, 0.05), {0.1, 0.2});
@@ -393,10 +405,14 @@ TEST(Feasibility, EveryActionOnOnePosition) {
   EXPECT_TRUE(ActionFeasible(ActionId::kSweepBall, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kStop, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kBlock, c, behind));
-  const WorldView in_goal = World({-0.2, 0.0}, {0.7, 0.0});
-  EXPECT_FALSE(ActionFeasible(ActionId::kShoot, c, in_goal));
-  EXPECT_FALSE(ActionFeasible(ActionId::kPositionToShoot, c, in_goal));
-  EXPECT_TRUE(ActionFeasible(ActionId::kStop, c, in_goal));
+  const WorldView out = World({-0.2, 0.0}, {0.7, 0.3});  // behind the end wall
+  EXPECT_FALSE(ActionFeasible(ActionId::kShoot, c, out));
+  EXPECT_FALSE(ActionFeasible(ActionId::kPositionToShoot, c, out));
+  EXPECT_TRUE(ActionFeasible(ActionId::kStop, c, out));
+  // In the goal mouth, not yet wholly over the line: still playable, but no shoot.
+  const WorldView mouth = World({0.5, 0.0}, {0.66, 0.0});
+  EXPECT_FALSE(ActionFeasible(ActionId::kShoot, c, mouth));
+  EXPECT_TRUE(ActionFeasible(ActionId::kInterceptBall, c, mouth));
   EXPECT_FALSE(ActionFeasible(ActionId::kUnknown, c, behind));
 }
 

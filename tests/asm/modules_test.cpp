@@ -54,9 +54,26 @@ TEST(InternalMotive, PositionToShootFromTheWrongSide) {
             ActionId::kPositionToShoot);
 }
 
-TEST(InternalMotive, StopWithTheBallInAGoal) {
-  EXPECT_EQ(ChooseInternalMotive(Config(), World({0.3, 0.0}, {0.70, 0.0}), ActionId::kUnknown),
+TEST(InternalMotive, StopWithTheBallOutOfPlay) {
+  // Outside the field (a bad observation): nothing to play.
+  EXPECT_EQ(ChooseInternalMotive(Config(), World({0.3, 0.0}, {0.0, 0.6}), ActionId::kUnknown),
             ActionId::kStop);
+}
+
+TEST(InternalMotive, PushesABallInTheGoalMouthOverTheLine) {
+  // Ball at x = 0.66: past the goal line but not wholly (no goal until x > 0.67135).
+  const WorldView w = World({0.5, 0.0}, {0.66, 0.0});
+  EXPECT_EQ(ChooseInternalMotive(Config(), w, ActionId::kUnknown), ActionId::kInterceptBall);
+  const auto cmd = ActionCommand(ActionId::kInterceptBall, Config(), w);
+  EXPECT_GT(cmd.destination.x, 0.66);  // into the goal box, through the ball
+}
+
+TEST(InternalMotive, NoInterceptIntoTheEndWallBesideTheGoal) {
+  // Ball at (0.52, -0.226), just outside the post, robot behind it: a push along +x only
+  // jams it against the end wall; position_to_shoot instead.
+  EXPECT_EQ(ChooseInternalMotive(Config(), World({0.45, -0.225}, {0.52, -0.226}),
+                                 ActionId::kUnknown),
+            ActionId::kPositionToShoot);
 }
 
 TEST(InternalMotive, KeepsARunningShootOrInterceptUnderTheWiderMargins) {
@@ -121,10 +138,12 @@ TEST(Supervisor, BacksOffWhenPushingWithoutMoving) {
   EXPECT_NEAR(frame * dt, cfg.supervisor.stuck_time, 2 * dt);
   EXPECT_TRUE(out->stuck);
   EXPECT_FALSE(out->enforce);
-  // Backs away from the blocked front face: 0.12 m towards -x, driving backwards.
+  // Backs away from the blocked front face, driving backwards: 0.12 m back, 0.6 rad off the
+  // straight line (both sides have room here; the tie goes to the first, -y).
+  const double d = cfg.supervisor.backoff_distance, a = cfg.supervisor.backoff_angle;
   EXPECT_TRUE(out->command.backwards);
-  EXPECT_NEAR(out->command.destination.x, -cfg.supervisor.backoff_distance, 1e-12);
-  EXPECT_NEAR(out->command.destination.y, 0.0, 1e-12);
+  EXPECT_NEAR(out->command.destination.x, -d * std::cos(a), 1e-12);
+  EXPECT_NEAR(out->command.destination.y, -d * std::sin(a), 1e-12);
   EXPECT_GT(out->command.velocity_level, 0);
   EXPECT_TRUE(out->command.exit_action);
   // The manoeuvre lasts backoff_time, then the supervisor lets go.
@@ -150,17 +169,50 @@ TEST(Supervisor, BacksOffForwardsWhenTheBackFaceIsBlocked) {
     out = s.Step(frame / 60.0, PlayState::kPlay, w, &go);
   ASSERT_TRUE(out);
   EXPECT_FALSE(out->command.backwards);
-  EXPECT_NEAR(out->command.destination.x, cfg.supervisor.backoff_distance, 1e-12);
+  EXPECT_NEAR(out->command.destination.x,
+              cfg.supervisor.backoff_distance * std::cos(cfg.supervisor.backoff_angle), 1e-12);
+}
+
+TEST(Supervisor, BacksOffTowardsTheRoomierSide) {
+  const AgentConfig cfg = Config();
+  Supervisor s(cfg);
+  // Pushing +x along the bottom wall (y = -0.40): backing off to -y would hit the wall.
+  const WorldView w = World({0.0, -0.40}, {0.3, 0.3}, {}, 0.0);
+  const link::RobotCommand go = Go({0.5, -0.40});
+  std::optional<SupervisorOutput> out;
+  for (int frame = 0; frame < 120 && !out; ++frame)
+    out = s.Step(frame / 60.0, PlayState::kPlay, w, &go);
+  ASSERT_TRUE(out);
+  EXPECT_GT(out->command.destination.y, -0.40);
+}
+
+TEST(Supervisor, StuckWhenBarelyProgressingInAShovingMatch) {
+  const AgentConfig cfg = Config();
+  Supervisor s(cfg);
+  const link::RobotCommand go = Go({0.6, 0.0});  // level 7: 0.6 m/s
+  const double dt = 1.0 / 60.0;
+  bool stuck = false;
+  // Pushed back at 0.05 m/s against its command: less than 0.2 * 0.6 m/s of progress.
+  for (int f = 0; f < 120 && !stuck; ++f)
+    stuck = s.Step(f * dt, PlayState::kPlay, World({-0.05 * f * dt, 0.0}, {}), &go).has_value();
+  EXPECT_TRUE(stuck);
 }
 
 TEST(Supervisor, NotStuckWhenMovingTurningArrivedOrStopped) {
   const AgentConfig cfg = Config();
   const double dt = 1.0 / 60.0;
-  {  // moving at 0.1 m/s
+  {  // moving at 0.3 m/s, half the commanded speed (accelerating, braking, steering)
     Supervisor s(cfg);
     const link::RobotCommand go = Go({0.6, 0.0});
+    for (int f = 0; f < 100; ++f)
+      EXPECT_FALSE(s.Step(f * dt, PlayState::kPlay, World({-0.4 + 0.3 * f * dt, 0.0}, {}), &go));
+  }
+  {  // moving slowly at a slow level: 0.05 m/s at level 1 (0.086 m/s) is enough progress
+    Supervisor s(cfg);
+    link::RobotCommand slow = Go({0.6, 0.0});
+    slow.velocity_level = 1;
     for (int f = 0; f < 200; ++f)
-      EXPECT_FALSE(s.Step(f * dt, PlayState::kPlay, World({0.1 * f * dt, 0.0}, {}), &go));
+      EXPECT_FALSE(s.Step(f * dt, PlayState::kPlay, World({0.05 * f * dt, 0.0}, {}), &slow));
   }
   {  // turning on the spot at 1 rad/s
     Supervisor s(cfg);

@@ -56,8 +56,8 @@ struct Own {
   Vec2 OwnGoal() const { return {-hx, 0.0}; }
   Vec2 ToField(Vec2 q) const { return frame.Point(q); }
   Vec2 ClipRobot(Vec2 q) const { return ClipToField(c.field, q, RobotInset(c, p)); }
-  Vec2 ClipBall(Vec2 q) const { return ClipToField(c.field, q, c.ball_radius); }
-  bool BallInPlay() const { return c.field.InPlayingArea(w.ball); }
+  Vec2 ClipBall(Vec2 q) const { return ClipToPlayable(c.field, q, c.ball_radius); }
+  Vec2 ClipRobotPlayable(Vec2 q) const { return ClipToPlayable(c.field, q, RobotInset(c, p)); }
 
   Vec2 Predict(double horizon) const { return ClipBall(w.ball + w.ball_velocity * horizon); }
 
@@ -202,6 +202,21 @@ Vec2 ClipToField(const FieldGeometry& field, Vec2 q, double inset) {
   return {x, y};
 }
 
+Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 q, double inset) {
+  const double hx = field.HalfLength();
+  if (std::abs(q.x) > hx - inset && std::abs(q.y) <= 0.5 * field.goal_width - inset &&
+      std::abs(q.x) <= hx + field.goal_depth - inset) {
+    return q;
+  }
+  return ClipToField(field, q, inset);
+}
+
+bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
+  if (field.InPlayingArea(ball)) return true;
+  return std::abs(ball.y) <= 0.5 * field.goal_width &&
+         std::abs(ball.x) <= field.HalfLength() + field.goal_depth;
+}
+
 // ---------------------------------------------------------------------------------------
 
 ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 ball,
@@ -221,7 +236,7 @@ ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 b
 
 bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep) {
   const ActionParams p = EffectiveActionParams(config);
-  if (!config.field.InPlayingArea(world.ball)) return false;
+  if (!BallPlayable(config.field, world.ball)) return false;
   const ShootGeometry g = ComputeShootGeometry(config, world.self.position, world.ball,
                                                keep ? p.shoot_keep_margin : p.shoot_post_margin);
   const double max_distance = p.shoot_max_distance * (keep ? 1.25 : 1.0);
@@ -277,9 +292,17 @@ Vec2 InterceptTarget(const AgentConfig& config, const WorldView& world) {
 
 bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, double cone) {
   const Own o(config, world);
-  const Vec2 way = o.InterceptPoint() - o.w.self.position;
+  const Vec2 meet = o.InterceptPoint();
+  const Vec2 way = meet - o.w.self.position;
   if (way.Norm() < 1e-6) return true;
-  return std::abs(way.Angle()) <= cone;
+  if (std::abs(way.Angle()) > cone) return false;
+  // Where the push would carry the ball to the opponent's goal line: beside the goal and
+  // near, it would only jam against the end wall.
+  const Vec2 dir = way / way.Norm();
+  if (dir.x <= 1e-9) return true;
+  const double run = std::max(o.hx - meet.x, 0.0) / dir.x;
+  const double y_end = meet.y + dir.y * run;
+  return std::abs(y_end) <= o.gy - config.ball_radius || run >= o.p.intercept_end_clearance;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -316,7 +339,7 @@ Vec2 BlockTarget(const AgentConfig& config, const WorldView& world) {
 // ---------------------------------------------------------------------------------------
 
 bool ActionFeasible(ActionId action, const AgentConfig& config, const WorldView& world) {
-  const bool in_play = config.field.InPlayingArea(world.ball);
+  const bool in_play = BallPlayable(config.field, world.ball);
   switch (action) {
     case ActionId::kShoot: return ShootFeasible(config, world);
     case ActionId::kInterceptBall:
@@ -357,7 +380,7 @@ link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
       // Drive through the meeting point rather than stopping on it, so the touch is a kick.
       const Vec2 meet = o.InterceptPoint();
       const Vec2 line = Unit(meet - o.w.self.position, {1.0, 0.0});
-      const Vec2 dest = o.ClipRobot(meet + line * p.intercept_through);
+      const Vec2 dest = o.ClipRobotPlayable(meet + line * p.intercept_through);
       return MoveTo(config, world.self, o.ToField(dest), p.intercept_level, false);
     }
     case ActionId::kPositionToShoot:

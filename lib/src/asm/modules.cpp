@@ -15,7 +15,8 @@ namespace soty::agent {
 Supervisor::Supervisor(const AgentConfig& config) : config_(config) {}
 
 void Supervisor::Reset() {
-  anchored_ = false;
+  count_ = 0;
+  head_ = 0;
   backoff_until_ = -1.0;
 }
 
@@ -40,36 +41,60 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
       return out;
     }
     backoff_until_ = -1.0;
-    anchored_ = false;
+    count_ = 0;
   }
 
-  // Stuck test: told to move (a level > 0 towards a destination that is still away) while
-  // neither moving nor turning.
   const bool told_to_move =
       last_command != nullptr && last_command->velocity_level > 0 &&
       Distance(last_command->destination, world.self.position) > p.stuck_min_distance;
   if (!told_to_move) {
-    anchored_ = false;
+    count_ = 0;
     return std::nullopt;
   }
-  const bool moved =
-      anchored_ && (Distance(world.self.position, anchor_.position) > p.stuck_distance ||
-                    std::abs(WrapAngle(world.self.heading - anchor_.heading)) > p.stuck_angle);
-  if (!anchored_ || moved) {
-    anchored_ = true;
-    anchor_ = world.self;
-    anchor_time_ = time;
-    return std::nullopt;
+  // Append this frame; drop samples older than needed (keep one at or before the window).
+  const double speed = config_.max_speed * last_command->velocity_level / 7.0;
+  if (count_ == kHistory) {
+    head_ = (head_ + 1) % kHistory;
+    --count_;
   }
-  if (time - anchor_time_ < p.stuck_time) return std::nullopt;
+  history_[(head_ + count_) % kHistory] = {time, world.self, speed};
+  ++count_;
+  while (count_ >= 2 && history_[(head_ + 1) % kHistory].time <= time - p.stuck_time) {
+    head_ = (head_ + 1) % kHistory;
+    --count_;
+  }
+  const Sample& first = history_[head_];
+  if (time - first.time < p.stuck_time) return std::nullopt;
+  double mean_speed = 0.0;
+  for (int i = 0; i < count_; ++i) mean_speed += history_[(head_ + i) % kHistory].speed;
+  mean_speed /= count_;
+  const double progress = Distance(world.self.position, first.pose.position);
+  const double turned = std::abs(WrapAngle(world.self.heading - first.pose.heading));
+  const double least =
+      std::max(p.stuck_distance, p.stuck_speed_fraction * mean_speed * (time - first.time));
+  if (progress >= least || turned >= p.stuck_angle) return std::nullopt;
 
-  // Stuck: drive off the blocked face, i.e. against the direction the robot was pushing.
-  const double push_heading =
-      last_command->backwards ? WrapAngle(world.self.heading + std::numbers::pi)
-                              : world.self.heading;
-  const Vec2 away = world.self.position - FromPolar(p.backoff_distance, push_heading);
-  const Vec2 dest = ClipToField(config_.field, away,
-                                0.5 * config_.robot_size + config_.actions.wall_margin);
+  // Stuck: drive off the blocked face, against the direction the robot was pushing, a little
+  // to the side with more room.
+  const double push_heading = last_command->backwards
+                                  ? WrapAngle(world.self.heading + std::numbers::pi)
+                                  : world.self.heading;
+  const double inset = 0.5 * config_.robot_size + config_.actions.wall_margin;
+  auto candidate = [&](double sign) {
+    const Vec2 raw = world.self.position -
+                     FromPolar(p.backoff_distance, push_heading + sign * p.backoff_angle);
+    return std::pair{raw, ClipToField(config_.field, raw, inset)};
+  };
+  const auto [raw_l, left] = candidate(1.0);
+  const auto [raw_r, right] = candidate(-1.0);
+  // The side whose point the walls cut less; towards the field's centre line on a tie.
+  const double cut_l = Distance(raw_l, left), cut_r = Distance(raw_r, right);
+  Vec2 dest;
+  if (std::abs(cut_l - cut_r) > 1e-9) {
+    dest = cut_l < cut_r ? left : right;
+  } else {
+    dest = std::abs(left.y) <= std::abs(right.y) ? left : right;
+  }
   link::RobotCommand cmd;
   cmd.destination = dest;
   cmd.velocity_level = std::clamp(p.backoff_level, 1, 7);
@@ -79,7 +104,7 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
   backoff_command_ = cmd;
   backoff_command_.exit_action = false;
   backoff_until_ = time + p.backoff_time;
-  anchored_ = false;
+  count_ = 0;
   SupervisorOutput out;
   out.command = cmd;
   out.stuck = true;
@@ -91,7 +116,7 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
 
 ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
                               ActionId current) {
-  if (!config.field.InPlayingArea(world.ball)) return ActionId::kStop;
+  if (!BallPlayable(config.field, world.ball)) return ActionId::kStop;
   if (ShootFeasible(config, world, current == ActionId::kShoot)) return ActionId::kShoot;
   const ActionParams p = EffectiveActionParams(config);
   const double cone = p.intercept_cone +

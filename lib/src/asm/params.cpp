@@ -27,6 +27,8 @@ bool ActionParams::IsValid(std::string* why) const {
   if (!Positive(intercept_max_time)) return Fail(why, "intercept_max_time must be > 0 s");
   if (!(intercept_cone >= 0.0 && intercept_cone <= std::numbers::pi))
     return Fail(why, "intercept_cone must lie in [0, pi] rad");
+  if (!NonNegative(intercept_end_clearance))
+    return Fail(why, "intercept_end_clearance must be >= 0 m");
   if (!NonNegative(intercept_cone_keep)) return Fail(why, "intercept_cone_keep must be >= 0");
   if (!NonNegative(intercept_through)) return Fail(why, "intercept_through must be >= 0 m");
   if (!Positive(behind_distance)) return Fail(why, "behind_distance must be > 0 m");
@@ -47,6 +49,10 @@ bool ActionParams::IsValid(std::string* why) const {
 bool SupervisorParams::IsValid(std::string* why) const {
   if (!Positive(stuck_time)) return Fail(why, "stuck_time must be > 0 s");
   if (!Positive(stuck_distance)) return Fail(why, "stuck_distance must be > 0 m");
+  if (!(stuck_speed_fraction >= 0.0 && stuck_speed_fraction < 1.0))
+    return Fail(why, "stuck_speed_fraction must lie in [0, 1)");
+  if (!(backoff_angle >= 0.0 && backoff_angle < 0.5 * std::numbers::pi))
+    return Fail(why, "backoff_angle must lie in [0, pi/2) rad");
   if (!Positive(stuck_angle)) return Fail(why, "stuck_angle must be > 0 rad");
   if (!NonNegative(stuck_min_distance)) return Fail(why, "stuck_min_distance must be >= 0 m");
   if (!Positive(backoff_time)) return Fail(why, "backoff_time must be > 0 s");

@@ -32,21 +32,29 @@ class Supervisor {
  public:
   explicit Supervisor(const AgentConfig& config);
   /// One frame. `last_command` is what was sent to the robot in the previous frame (nullptr
-  /// on the first frame): a robot that was told to move and has not moved or turned for
-  /// stuck_time, while its destination is still away, is stuck and backs off. At kick-off and
-  /// free ball it holds the robot (stop) until the referee's next kPlay.
+  /// on the first frame). A robot that has been told to move for stuck_time (a level > 0,
+  /// its destination still stuck_min_distance away) and over that time has turned less than
+  /// stuck_angle and moved less than max(stuck_distance, stuck_speed_fraction * commanded
+  /// speed * stuck_time) is stuck: it backs off for backoff_time, away from the face it was
+  /// pushing with. At kick-off and free ball it holds the robot (stop) until the referee's
+  /// next kPlay.
   std::optional<SupervisorOutput> Step(double time, PlayState state, const WorldView& world,
                                        const link::RobotCommand* last_command);
   void Reset();
   bool backing_off() const { return backoff_until_ >= 0.0; }
 
  private:
+  struct Sample {
+    double time = 0.0;   // seconds
+    Pose pose;           // metres, radians
+    double speed = 0.0;  // m/s, the commanded level's speed
+  };
+  static constexpr int kHistory = 256;  // frames; covers stuck_time at up to ~300 Hz
   AgentConfig config_;
-  // Anchor of the "not moving" test: the pose and time since which the robot has stayed
-  // within stuck_distance / stuck_angle while being told to move.
-  bool anchored_ = false;
-  Pose anchor_;
-  double anchor_time_ = 0.0;
+  // Frames since the robot was last not told to move, oldest first (a ring buffer).
+  std::array<Sample, kHistory> history_{};
+  int head_ = 0;   // index of the oldest sample
+  int count_ = 0;  // samples held
   double backoff_until_ = -1.0;  // seconds; < 0 when not backing off
   link::RobotCommand backoff_command_;
 };

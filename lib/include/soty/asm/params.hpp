@@ -36,6 +36,9 @@ struct ActionParams {
   /// points at most this far from the line towards the opponent's goal (so the touch pushes
   /// the ball forwards, never towards the own goal). Scaled by aggression.
   double intercept_cone = 0.70;
+  /// Metres: no intercept whose push would run the ball into the opponent's end wall beside
+  /// the goal within this distance (the ball would only jam against the wall).
+  double intercept_end_clearance = 0.25;
   /// Radians: while already intercepting, the cone is this much wider (hysteresis).
   double intercept_cone_keep = 0.25;
   /// Metres: the run goes this far past the meeting point (along the robot's line), so the
@@ -86,6 +89,10 @@ struct SupervisorParams {
   /// Metres: moving less than this over stuck_time (and turning less than stuck_angle) is
   /// "not moving".
   double stuck_distance = 0.015;
+  /// Progress below this fraction of the commanded speed over stuck_time also counts as
+  /// stuck: the robot is pushing against something (a wall, the ball in a shoving match with
+  /// the opponent) and barely moves.
+  double stuck_speed_fraction = 0.2;
   double stuck_angle = 0.15;  ///< radians
   /// Metres: a robot whose destination is nearer than this is not stuck, it has arrived
   /// (the firmware also stops on passing its destination).
@@ -94,6 +101,9 @@ struct SupervisorParams {
   double backoff_time = 0.5;
   double backoff_distance = 0.12;
   int backoff_level = 5;  ///< velocity level 0..7
+  /// Radians: the back-off runs this far off the straight line back, to the side with more
+  /// room, so that the robot comes at the ball from a new angle afterwards.
+  double backoff_angle = 0.6;
   /// Metres: a ball jump larger than this between two frames is a placement by the referee
   /// (velocity estimates restart).
   double teleport_distance = 0.10;
