@@ -222,13 +222,35 @@ TEST(PositionToShoot, LeadsAMovingBall) {
   ExpectNear(PositionToShootTarget(c, World({-0.3, 0.0}, {0.0, 0.0}, {0.0, 0.1})), b + u * 0.1);
 }
 
-TEST(PositionToShoot, TargetClippedToTheFieldAtAWall) {
+TEST(PositionToShoot, AtAWallTakesTheNearestReachablePush) {
   const AgentConfig c = Config();
-  // Ball at (0, 0.42): the point behind would be at y = 0.474, outside; clipped to
-  // 0.45 - 0.075 / 2 - 0.005 = 0.4075.
-  const Vec2 t = PositionToShootTarget(c, World({-0.3, 0.0}, {0.0, 0.42}));
-  EXPECT_NEAR(t.y, 0.4075, kTol);
-  EXPECT_LT(t.x, 0.0);
+  // Ball at (0, 0.42), 3 cm off the top wall: the point behind it for a push at the goal
+  // centre (direction -32.9 degrees) lies outside the field (y = 0.474 > 0.4075). In steps of
+  // 10 degrees, the first push whose point fits is at -32.9 + 50 = 17.1 degrees (7.1 degrees
+  // misses by 0.1 mm): the ball is dribbled along the wall towards the opponent's end.
+  const Vec2 ball{0.0, 0.42};
+  const double a = std::atan2(-0.42, 0.65) + 5.0 * 10.0 * std::numbers::pi / 180.0;
+  const Vec2 t = PositionToShootTarget(c, World({-0.3, 0.0}, ball));
+  ExpectNear(t, ball - FromPolar(0.1, a));
+  ExpectNear(ClipToField(c.field, t, 0.0425), t);
+  // Lined up there, the robot drives on through the ball, towards sweep_through past it
+  // (clipped to the field: the push runs along the wall).
+  const Vec2 push = FromPolar(1.0, a);
+  ExpectNear(PositionToShootWaypoint(c, World(t, ball)),
+             ClipToField(c.field, ball + push * 0.2, 0.0425));
+}
+
+TEST(PositionToShoot, DeadlockFreeAtTheEndWallBesideTheGoal) {
+  const AgentConfig c = Config();
+  // Ball against the end wall beside the goal: no shoot, no intercept into the wall; from the
+  // point behind it the robot pushes it on, never stands still.
+  const Vec2 ball{0.62, -0.3};
+  const Vec2 t = PositionToShootTarget(c, World({0.0, 0.0}, ball));
+  const WorldView there = World(t, ball);
+  EXPECT_FALSE(ShootFeasible(c, there));
+  const auto cmd = ActionCommand(ActionId::kPositionToShoot, c, there);
+  EXPECT_GT(cmd.velocity_level, 0);
+  EXPECT_GT(Distance(cmd.destination, t), 0.1);
 }
 
 TEST(PositionToShoot, DetoursAroundTheBallInsteadOfPushingItHome) {
@@ -251,13 +273,10 @@ TEST(PositionToShoot, DetoursAroundTheBallInsteadOfPushingItHome) {
 
 TEST(PositionToShoot, DetourTakesTheOpenSideAtAWall) {
   const AgentConfig c = Config();
-  // Ball against the top wall, robot in front of it near the wall: the +y detour point is
-  // clipped onto the ball (y <= 0.4075); take the other side, below and behind the ball:
-  // push = (0.65, -0.42) / 0.773886, n = (0.42, 0.65) / 0.773886,
-  // ball - 0.117 n - 0.07 push = (-0.122293, 0.359730).
+  // Ball against the top wall, robot in front of it near the wall: the detour runs on the
+  // open side, below the ball.
   const Vec2 wp = PositionToShootWaypoint(c, World({0.2, 0.41}, {0.0, 0.42}));
-  const double m = std::hypot(0.65, 0.42);
-  ExpectNear(wp, {-0.117 * 0.42 / m - 0.07 * 0.65 / m, 0.42 - 0.117 * 0.65 / m + 0.07 * 0.42 / m});
+  EXPECT_LT(wp.y, 0.42 - c.actions.detour_clearance);
   EXPECT_GT(Distance(wp, {0.0, 0.42}), c.actions.detour_clearance);
 }
 

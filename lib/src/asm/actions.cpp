@@ -89,15 +89,44 @@ struct Own {
     return wp;
   }
 
+  // position_to_shoot's push direction at ball `b`: towards the opponent's goal centre; when
+  // the point behind the ball for that push lies outside the field (the ball at a wall), the
+  // reachable direction nearest to it, in steps of 10 degrees (the more forward one on a tie).
+  Vec2 ShootPush(Vec2 b) const {
+    const Vec2 want = Unit(OppGoal() - b, {1.0, 0.0});
+    auto fits = [&](Vec2 dir) {
+      const Vec2 q = b - dir * p.behind_distance;
+      return Distance(ClipRobot(q), q) < 1e-9;
+    };
+    if (fits(want)) return want;
+    constexpr double kStep = 10.0 * std::numbers::pi / 180.0;
+    const double a0 = want.Angle();
+    for (int k = 1; k <= 12; ++k) {
+      const Vec2 up = FromPolar(1.0, a0 + k * kStep), down = FromPolar(1.0, a0 - k * kStep);
+      const bool fu = fits(up), fd = fits(down);
+      if (fu && fd) return up.x >= down.x ? up : down;
+      if (fu) return up;
+      if (fd) return down;
+    }
+    return want;
+  }
   Vec2 PositionTarget() const {
     const Vec2 b = LeadBall(p.position_level);
-    const Vec2 back = Unit(b - OppGoal(), {-1.0, 0.0});  // from the goal through the ball
-    return ClipRobot(b + back * p.behind_distance);
+    return ClipRobot(b - ShootPush(b) * p.behind_distance);
+  }
+  // True when the robot stands at the point behind the ball, lined up with the push.
+  bool AtPushPoint(Vec2 push) const {
+    const Vec2 v = w.ball - w.self.position;
+    const double along = Dot(v, push);
+    return along > 0.0 && along <= p.behind_distance + p.push_along_tolerance &&
+           std::abs(Cross(push, v)) <= p.push_lateral_tolerance;
   }
   Vec2 PositionWaypoint() const {
     const Vec2 b = LeadBall(p.position_level);
-    const Vec2 push = Unit(OppGoal() - b, {1.0, 0.0});
-    return ApproachWaypoint(b, push, PositionTarget());
+    const Vec2 push = ShootPush(b);
+    // Lined up behind a ball that cannot be shot from here (at a wall): dribble it on.
+    if (AtPushPoint(push)) return ClipRobotPlayable(w.ball + push * p.sweep_through);
+    return ApproachWaypoint(b, push, ClipRobot(b - push * p.behind_distance));
   }
 
   Vec2 InterceptPoint() const {
@@ -296,13 +325,15 @@ bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, d
   const Vec2 way = meet - o.w.self.position;
   if (way.Norm() < 1e-6) return true;
   if (std::abs(way.Angle()) > cone) return false;
-  // Where the push would carry the ball to the opponent's goal line: beside the goal and
-  // near, it would only jam against the end wall.
+  // Where the push would carry the ball to the opponent's goal line: into the end wall beside
+  // the goal (not the mouth, not a 45-degree corner block, which deflects the ball towards
+  // the goal) and near, it would only jam the ball against the wall.
   const Vec2 dir = way / way.Norm();
   if (dir.x <= 1e-9) return true;
   const double run = std::max(o.hx - meet.x, 0.0) / dir.x;
-  const double y_end = meet.y + dir.y * run;
-  return std::abs(y_end) <= o.gy - config.ball_radius || run >= o.p.intercept_end_clearance;
+  const double y_end = std::abs(meet.y + dir.y * run);
+  const bool end_wall = y_end > o.gy - config.ball_radius && y_end < o.hy - config.field.corner;
+  return !end_wall || run >= o.p.intercept_end_clearance;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -55,6 +55,11 @@ struct ActionParams {
   double detour_clearance = 0.09;
   /// Seconds: the ball's position is predicted at most this far ahead (ball lead).
   double lead_max_time = 0.6;
+  /// Metres: the robot counts as lined up behind the ball when its centre lies within this of
+  /// the push line through the ball ...
+  double push_lateral_tolerance = 0.02;
+  /// ... and at most behind_distance plus this from the ball along it.
+  double push_along_tolerance = 0.03;
   int position_level = 6;  ///< velocity level 0..7
 
   // --- sweep_ball ---
