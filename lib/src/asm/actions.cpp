@@ -94,15 +94,22 @@ struct Own {
   // reachable direction nearest to it, in steps of 10 degrees (the more forward one on a tie).
   Vec2 ShootPush(Vec2 b) const {
     const Vec2 want = Unit(OppGoal() - b, {1.0, 0.0});
+    // Inside the field, RobotInset from the walls and corner blocks (what ClipRobot keeps).
+    const double inset = RobotInset(c, p);
+    const double ax = hx - inset, ay = hy - inset;
+    const double diag = hx + hy - c.field.corner - inset * kSqrt2;
     auto fits = [&](Vec2 dir) {
       const Vec2 q = b - dir * p.behind_distance;
-      return Distance(ClipRobot(q), q) < 1e-9;
+      const double qx = std::abs(q.x), qy = std::abs(q.y);
+      return qx <= ax && qy <= ay && qx + qy <= diag;
     };
     if (fits(want)) return want;
-    constexpr double kStep = 10.0 * std::numbers::pi / 180.0;
-    const double a0 = want.Angle();
+    // Rotations by +-10 degrees, k times (no trigonometry in the loop).
+    constexpr double kCos = 0.98480775301220802, kSin = 0.17364817766693033;
+    Vec2 up = want, down = want;
     for (int k = 1; k <= 12; ++k) {
-      const Vec2 up = FromPolar(1.0, a0 + k * kStep), down = FromPolar(1.0, a0 - k * kStep);
+      up = {kCos * up.x - kSin * up.y, kSin * up.x + kCos * up.y};
+      down = {kCos * down.x + kSin * down.y, -kSin * down.x + kCos * down.y};
       const bool fu = fits(up), fd = fits(down);
       if (fu && fd) return up.x >= down.x ? up : down;
       if (fu) return up;
@@ -266,11 +273,20 @@ ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 b
 bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep) {
   const ActionParams p = EffectiveActionParams(config);
   if (!BallPlayable(config.field, world.ball)) return false;
-  const ShootGeometry g = ComputeShootGeometry(config, world.self.position, world.ball,
-                                               keep ? p.shoot_keep_margin : p.shoot_post_margin);
+  // ComputeShootGeometry's angle test without the arc tangents: with the ball in front of the
+  // goal line both post directions point to +x, so theta_l <= theta_b <= theta_h holds iff
+  // the robot -> ball direction d lies between them: cross(P_l - B, d) >= 0 and
+  // cross(d, P_h - B) >= 0, with d pointing to +x.
+  const OwnFrame f{config.side};
+  const Vec2 r = f.Point(world.self.position), b = f.Point(world.ball);
+  const double hx = config.field.HalfLength();
+  const double gy = 0.5 * config.field.goal_width - (keep ? p.shoot_keep_margin : p.shoot_post_margin);
   const double max_distance = p.shoot_max_distance * (keep ? 1.25 : 1.0);
-  return g.ball_before_goal_line && g.distance > 1e-6 && g.distance <= max_distance &&
-         g.theta_l <= g.theta_b && g.theta_b <= g.theta_h;
+  const Vec2 d = b - r;
+  const double dist2 = d.SquaredNorm();
+  if (!(b.x < hx) || d.x <= 0.0 || dist2 <= 1e-12 || dist2 > max_distance * max_distance)
+    return false;
+  return Cross(Vec2{hx, -gy} - b, d) >= 0.0 && Cross(d, Vec2{hx, gy} - b) >= 0.0;
 }
 
 Vec2 ShootTarget(const AgentConfig& config, const WorldView& world) {
