@@ -20,5 +20,5 @@ add_library(soty::lib ALIAS soty_lib)
 # nn: -O3 for the kernels; no FMA contraction, so every instruction set the kernels are
 # compiled for (see lib/src/nn/kernels.cpp) gives bit-identical results; no trapping math,
 # so g++ may vectorise the clamps in the sigmoid's exp.
-target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -ffp-contract=off
+target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd -ffp-contract=off
                                        -fno-trapping-math)

@@ -23,6 +23,9 @@
 #define SOTY_NN_ENTRY
 #endif
 #define SOTY_INLINE inline __attribute__((always_inline))
+// Vectorise the loop over outputs (or lanes) itself; without it g++ unrolls the short fixed
+// loops first and then fails to vectorise the outer loop. Needs -fopenmp-simd.
+#define SOTY_SIMD _Pragma("omp simd")
 
 namespace soty::nn::detail {
 namespace {
@@ -36,14 +39,18 @@ SOTY_INLINE void LayerForward(const double* __restrict wt, const double* __restr
                               double* __restrict v, double a, int in_d, int out_d) {
   const int in = In > 0 ? In : in_d;
   const int out = Out > 0 ? Out : out_d;
+  SOTY_SIMD
   for (int o = 0; o < out; ++o) y[o] = b[o];
   for (int i = 0; i < in; ++i) {
     const double xi = x[i];
     const double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * out;
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) y[o] += xi * w[o];
   }
   if (v != nullptr)
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) v[o] = y[o];
+  SOTY_SIMD
   for (int o = 0; o < out; ++o) y[o] = Sigmoid(y[o], a);
 }
 
@@ -60,12 +67,14 @@ SOTY_INLINE double OutputDelta(const double* __restrict y, const double* __restr
   const int out = Out > 0 ? Out : out_d;
   double l = 0.0;
   if (loss == LossKind::kMse) {
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) {
       const double e = y[o] - t[o];
       d[o] = e * a * y[o] * (1.0 - y[o]);
       l += 0.5 * e * e;
     }
   } else {
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) {
       d[o] = a * (y[o] - t[o]);
       const double z = a * v[o];
@@ -81,6 +90,7 @@ SOTY_INLINE double OutputLoss(const double* __restrict y, const double* __restri
                               const double* __restrict t, double a, LossKind loss, int out_d) {
   const int out = Out > 0 ? Out : out_d;
   double l = 0.0;
+  SOTY_SIMD
   for (int o = 0; o < out; ++o) {
     if (loss == LossKind::kMse) {
       const double e = y[o] - t[o];
@@ -118,8 +128,10 @@ SOTY_INLINE void GradAccumulate(const double* __restrict x, const double* __rest
   for (int i = 0; i < in; ++i) {
     const double xi = x[i];
     double* __restrict g = gw + static_cast<std::ptrdiff_t>(i) * out;
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) g[o] += xi * d[o];
   }
+  SOTY_SIMD
   for (int o = 0; o < out; ++o) gb[o] += d[o];
 }
 
@@ -142,12 +154,14 @@ SOTY_INLINE void OnlineUpdate(const double* __restrict x, const double* __restri
     const double xi = x[i];
     double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * out;
     double* __restrict vv = vw + static_cast<std::ptrdiff_t>(i) * out;
+    SOTY_SIMD
     for (int o = 0; o < out; ++o) {
       const double g = xi * d[o] + s.decay * w[o];
       vv[o] = s.mu * vv[o] - s.lr * g;
       w[o] += vv[o];
     }
   }
+  SOTY_SIMD
   for (int o = 0; o < out; ++o) {
     vb[o] = s.mu * vb[o] - s.lr * d[o];
     b[o] += vb[o];
@@ -332,11 +346,14 @@ SOTY_INLINE void LanesLayer(const double* __restrict wt, const double* __restric
                             const double* __restrict x, double* __restrict y, double a) {
   for (int o = 0; o < Out; ++o) {
     double acc[kLanes];
+    SOTY_SIMD
     for (int r = 0; r < kLanes; ++r) acc[r] = b[o];
     for (int i = 0; i < In; ++i) {
       const double w = wt[i * Out + o];
+      SOTY_SIMD
       for (int r = 0; r < kLanes; ++r) acc[r] += w * x[i * kLanes + r];
     }
+    SOTY_SIMD
     for (int r = 0; r < kLanes; ++r) y[o * kLanes + r] = Sigmoid(acc[r], a);
   }
 }
@@ -351,6 +368,7 @@ SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, 
     const int rows = static_cast<int>(std::min<std::int64_t>(kLanes, n - r0));
     const double* src = X + r0 * F::N0;
     if (rows == kLanes) {
+      SOTY_SIMD
       for (int r = 0; r < kLanes; ++r)
         for (int i = 0; i < F::N0; ++i) x[i * kLanes + r] = src[r * F::N0 + i];
     } else {
