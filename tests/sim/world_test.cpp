@@ -35,7 +35,7 @@ TEST(WorldDef, DefaultsAreValidAndBadValuesAreNamed) {
   RobotSpec bad;
   bad.def.max_wheel_speed = 0;
   EXPECT_THROW(World(Def(), {bad}), UsageError);
-  EXPECT_NEAR(Def().PhysicsStep(), 1.0 / 240.0, 1e-15);
+  EXPECT_NEAR(Def().PhysicsStep(), 1.0 / 120.0, 1e-15);
 }
 
 TEST(World, BallStaysInsideTheWallsAndBounces) {
@@ -54,6 +54,33 @@ TEST(World, BallStaysInsideTheWallsAndBounces) {
       min_vx = std::min(min_vx, w.ball_velocity().x);
     }
     EXPECT_LT(min_vx, -0.3) << "the ball should have bounced back off the +x end";
+  }
+}
+
+TEST(World, FastBallsNeverLeaveTheField) {
+  // A hard shot is about 1.5 m/s (a 0.9 m/s robot, restitution 0.5). At 2.5 m/s in every
+  // direction, into corners and goals, the walls hold by themselves; at 6 m/s the rescue
+  // (ball_rescues) keeps the ball inside.
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    for (double speed : {2.5, 6.0}) {
+      WorldDef d = Def();
+      d.field = f;
+      d.ball_linear_damping = 0.0;
+      World w(d, {});
+      for (int dir = 0; dir < 32; ++dir) {
+        w.PlaceBall({0.05, -0.03}, FromPolar(speed, dir * kPi / 16 + 0.01));
+        for (int i = 0; i < 120; ++i) {
+          w.StepFrame();
+          ASSERT_TRUE(f.InPlayingArea(w.ball()) ||
+                      (std::abs(w.ball().x) <= f.HalfLength() + f.goal_depth &&
+                       std::abs(w.ball().y) <= 0.5 * f.goal_width))
+              << f.name << " speed " << speed << " direction " << dir << " frame " << i;
+        }
+      }
+      if (speed < 3) {
+        EXPECT_EQ(w.ball_rescues(), 0) << f.name;
+      }
+    }
   }
 }
 
@@ -130,7 +157,9 @@ TEST(World, NoSidewaysSkid) {
     const Pose p = w.robot(0);
     ASSERT_NEAR(Distance(p.position, centre), radius, 2e-4) << i;
     const Vec2 side = FromPolar(1.0, p.heading + kPi / 2);
-    ASSERT_NEAR(Dot(w.robot_velocity(0), side), 0.0, 0.5 * 0.45 * (r - l) / track / 240 + 1e-5);
+    // Box2D keeps the velocity of the mid-step heading: off by half a step's turn at the end.
+    ASSERT_NEAR(Dot(w.robot_velocity(0), side), 0.0,
+                1.1 * 0.5 * 0.45 * (r - l) / track * Def().PhysicsStep());
   }
 }
 

@@ -1,5 +1,7 @@
 #include "soty/sim/firmware.hpp"
 
+#include "sim/angle.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -15,11 +17,9 @@ constexpr double kConeHalf = 15.0 * kPi / 180.0;
 // Whether the avoidance has turned far enough without clearing: go round anyway.
 constexpr double kAvoidTurnMax = 120.0 * kPi / 180.0;
 
-// Distance along the ray origin + t * dir (t >= 0) to the square of half side `h` centred at
-// `c` with heading `hc`; infinity if it misses. 0 if the origin lies inside.
-double RayToSquare(Vec2 origin, Vec2 dir, Vec2 c, double hc, double h) {
-  const Vec2 o = Rotate(origin - c, -hc);
-  const Vec2 d = Rotate(dir, -hc);
+// Distance along the ray o + t * d (t >= 0), both in the frame of a square of half side h
+// centred at the origin; infinity if it misses, 0 if o lies inside.
+double RayToSquare(Vec2 o, Vec2 d, double h) {
   double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
   const double oc[2] = {o.x, o.y};
   const double dc[2] = {d.x, d.y};
@@ -66,17 +66,29 @@ IrReadings SenseIr(const Pose& self, double robot_size, std::span<const Pose> ob
   r.fill(kIrNothing);
   const double hs = 0.5 * robot_size, ho = 0.5 * obstacle_size;
   const double reach = kIrBins.back() + (hs + ho) * std::numbers::sqrt2;
+  // Cone rays in the robot frame, the same for every call.
+  static const auto kRays = [] {
+    std::array<std::array<Vec2, 3>, kNumIrSensors> rays;
+    for (int i = 0; i < kNumIrSensors; ++i)
+      for (int j = 0; j < 3; ++j)
+        rays[i][j] = FromPolar(1.0, kIrLayout[i].direction + (j - 1) * kConeHalf);
+    return rays;
+  }();
   for (const Pose& ob : obstacles) {
-    if ((ob.position - self.position).SquaredNorm() > reach * reach) continue;
+    const Vec2 rel = ob.position - self.position;
+    if (rel.SquaredNorm() > reach * reach) continue;
+    // Everything in the obstacle's frame: rotate by (self.heading - ob.heading) from the robot
+    // frame, with the robot's centre at `centre`.
+    const double dh = self.heading - ob.heading;
+    const double c = std::cos(dh), s = std::sin(dh);
+    const Vec2 centre = Rotate(-rel, -ob.heading);
+    auto to_obstacle = [&](Vec2 v) { return Vec2{c * v.x - s * v.y, s * v.x + c * v.y}; };
     for (int i = 0; i < kNumIrSensors; ++i) {
-      const IrSensor& s = kIrLayout[i];
-      const Vec2 origin = self.position + Rotate(s.offset * hs, self.heading);
+      const Vec2 origin = centre + to_obstacle(kIrLayout[i].offset * hs);
+      // The sensor sees nothing farther than the last bin: skip obstacles out of its reach.
+      if (std::max(std::abs(origin.x), std::abs(origin.y)) > kIrBins.back() + ho) continue;
       double best = kIrNothing;
-      for (double a : {-kConeHalf, 0.0, kConeHalf}) {
-        const double t = RayToSquare(origin, FromPolar(1.0, self.heading + s.direction + a),
-                                     ob.position, ob.heading, ho);
-        best = std::min(best, t);
-      }
+      for (const Vec2& ray : kRays[i]) best = std::min(best, RayToSquare(origin, to_obstacle(ray), ho));
       r[i] = std::min(r[i], Bin(best));
     }
   }
@@ -179,22 +191,21 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
   const link::RobotCommand& c = command_;
   const double travel = TravelAngle(c.backwards);
   const double dir = c.backwards ? -1.0 : 1.0;
-  const double heading = WrapAngle(pose.heading + travel);  // the way the robot travels
+  const double heading = FastWrap(pose.heading + travel);  // the way the robot travels
   const Vec2 to = c.destination - pose.position;
-  const double dist = to.Norm();
-  const double error = WrapAngle(to.Angle() - heading);
+  const double dist = std::sqrt(to.SquaredNorm());
+  const double error = FastWrap(to.Angle() - heading);
   const double level_speed = LevelSpeed(c.velocity_level);
 
-  // Readings of the travel face, and the closest on each side of the travel direction.
-  double ahead = kIrNothing, left = kIrNothing, right = kIrNothing;
-  for (int i = 0; i < kNumIrSensors; ++i) {
-    const IrSensor& s = kIrLayout[i];
-    const double rel = WrapAngle(s.direction - travel);
-    if (std::abs(rel) > kHalfPi + 1e-9) continue;  // faces backwards
-    const double lateral = c.backwards ? -s.offset.y : s.offset.y;
-    if (std::abs(rel) < 1e-9) ahead = std::min(ahead, ir[i]);
-    (lateral > 0 ? left : right) = std::min(lateral > 0 ? left : right, ir[i]);
-  }
+  // Readings of the travel face, and the closest on each side of the travel direction
+  // (the sensors facing at most 90 degrees from it).
+  static constexpr int kAhead[2][2] = {{4, 5}, {6, 7}};
+  static constexpr int kLeft[2][3] = {{0, 1, 4}, {2, 3, 7}};
+  static constexpr int kRight[2][3] = {{2, 3, 5}, {0, 1, 6}};
+  const int t = c.backwards ? 1 : 0;
+  const double ahead = std::min(ir[kAhead[t][0]], ir[kAhead[t][1]]);
+  const double left = std::min({ir[kLeft[t][0]], ir[kLeft[t][1]], ir[kLeft[t][2]]});
+  const double right = std::min({ir[kRight[t][0]], ir[kRight[t][1]], ir[kRight[t][2]]});
 
   if (mode_ == MoveMode::kAvoidTurn || mode_ == MoveMode::kAvoidRun) {
     avoid_time_ += dt;
@@ -217,7 +228,7 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
       }
       return Turn(error, level_speed);
     case MoveMode::kAvoidTurn: {
-      const double turned = std::abs(WrapAngle(pose.heading - avoid_start_heading_));
+      const double turned = std::abs(FastWrap(pose.heading - avoid_start_heading_));
       if ((turned >= def_.avoid_turn_min && ahead == kIrNothing) || turned >= kAvoidTurnMax) {
         mode_ = MoveMode::kAvoidRun;
         avoid_run_start_ = pose.position;

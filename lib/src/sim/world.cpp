@@ -9,16 +9,25 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
+#include "sim/angle.hpp"
 
 namespace soty::sim {
 
 namespace {
 
-b2Vec2 ToB2(Vec2 v) { return {static_cast<float>(v.x), static_cast<float>(v.y)}; }
-Vec2 FromB2(const b2Vec2& v) { return {static_cast<double>(v.x), static_cast<double>(v.y)}; }
+// Box2D is tuned for bodies of 0.1 to 10 units (its contact slop is 5 mm of units and its
+// broad-phase margin 0.1 units); a 4 cm ball in metres would get 5 mm of allowed penetration
+// and contacts with every wall segment within 10 cm. So the Box2D world runs in decimetres:
+// lengths and speeds are scaled by kScale on the way in and back on the way out.
+constexpr double kScale = 10.0;  // Box2D units per metre
+float L(double metres) { return static_cast<float>(metres * kScale); }
+b2Vec2 ToB2(Vec2 v) { return {L(v.x), L(v.y)}; }
+Vec2 FromB2(const b2Vec2& v) {
+  return {static_cast<double>(v.x) / kScale, static_cast<double>(v.y) / kScale};
+}
 
 // Box2D's restitution threshold is 1 m/s by default, far above the speeds of this game.
-constexpr float kRestitutionThreshold = 0.01f;  // m/s
+const float kRestitutionThreshold = L(0.01);  // 1 cm/s
 
 }  // namespace
 
@@ -81,12 +90,17 @@ struct World::Impl {
   std::vector<Pose> scratch_poses;
   std::int64_t frame = 0;
   bool held = false;
+  std::int64_t ball_rescues = 0;
+  std::vector<Vec2> outline;
   Rng rng;
 
   explicit Impl(const WorldDef& d) : def(d), world(std::make_unique<b2World>(b2Vec2(0, 0))),
                                      rng(d.seed) {
     world->SetAllowSleeping(true);
-    world->SetContinuousPhysics(true);
+    // No time-of-impact sub-stepping: at the default step nothing moves more than half its
+    // own size per step (ball 3 m/s: 1.25 cm of its 2.1 cm radius), and TOI would cost half the
+    // step time. KeepBallInside() is the safety net.
+    world->SetContinuousPhysics(false);
     BuildWalls();
     BuildBall();
   }
@@ -97,7 +111,7 @@ struct World::Impl {
     b2Body* walls = world->CreateBody(&bd);
     // Box2D chains collide on the right of each edge: run the counter-clockwise outline
     // backwards so the walls face the inside of the field.
-    std::vector<Vec2> outline = def.field.Outline();
+    outline = def.field.Outline();
     std::vector<b2Vec2> v;
     v.reserve(outline.size());
     for (auto it = outline.rbegin(); it != outline.rend(); ++it) v.push_back(ToB2(*it));
@@ -121,10 +135,10 @@ struct World::Impl {
     bd.fixedRotation = true;
     ball = world->CreateBody(&bd);
     b2CircleShape circle;
-    circle.m_radius = static_cast<float>(def.ball_radius);
+    circle.m_radius = L(def.ball_radius);
     b2FixtureDef fd;
     fd.shape = &circle;
-    const double area = std::numbers::pi * def.ball_radius * def.ball_radius;
+    const double area = std::numbers::pi * def.ball_radius * def.ball_radius * kScale * kScale;
     fd.density = static_cast<float>(def.ball_mass / area);
     fd.friction = static_cast<float>(def.ball_friction);
     fd.restitution = static_cast<float>(def.ball_restitution);
@@ -136,15 +150,14 @@ struct World::Impl {
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
     // Parked apart until the referee places them.
-    bd.position.Set(static_cast<float>(-0.25 + 0.5 * (index % 2)),
-                    static_cast<float>(0.1 * (index / 2)));
+    bd.position = ToB2({-0.25 + 0.5 * (index % 2), 0.1 * (index / 2)});
     b2Body* body = world->CreateBody(&bd);
     b2PolygonShape box;
-    const float h = static_cast<float>(0.5 * def.robot_size);
+    const float h = L(0.5 * def.robot_size);
     box.SetAsBox(h, h);
     b2FixtureDef fd;
     fd.shape = &box;
-    fd.density = static_cast<float>(spec.def.mass / (def.robot_size * def.robot_size));
+    fd.density = static_cast<float>(spec.def.mass / (def.robot_size * def.robot_size * kScale * kScale));
     fd.friction = static_cast<float>(def.robot_friction);
     fd.restitution = 0.0f;
     fd.restitutionThreshold = kRestitutionThreshold;
@@ -157,7 +170,7 @@ struct World::Impl {
   }
 
   Pose PoseOf(const b2Body* b) const {
-    return {FromB2(b->GetPosition()), WrapAngle(static_cast<double>(b->GetAngle()))};
+    return {FromB2(b->GetPosition()), FastWrap(static_cast<double>(b->GetAngle()))};
   }
 
   void SenseAll() {
@@ -166,6 +179,13 @@ struct World::Impl {
       return;
     }
     for (std::size_t k = 0; k < robots.size(); ++k) {
+      // Only a robot whose firmware may act on the readings needs them (a saving of a few
+      // per cent of the frame); ReadIr() still answers for any robot.
+      const Firmware& fw = robots[k].firmware;
+      if (!fw.has_command() || !fw.command().avoid_obstacles || robots[k].override_targets) {
+        robots[k].ir.fill(kIrNothing);
+        continue;
+      }
       scratch_poses.clear();
       for (std::size_t j = 0; j < robots.size(); ++j)
         if (j != k) scratch_poses.push_back(PoseOf(robots[j].body));
@@ -180,8 +200,8 @@ struct World::Impl {
   // the wheels give, with the sideways component removed (tracks do not skid).
   void DriveRobot(Robot& r, double h) {
     b2Body* b = r.body;
-    const double angle = static_cast<double>(b->GetAngle());
-    const Vec2 fwd{std::cos(angle), std::sin(angle)};
+    const b2Rot& q = b->GetTransform().q;
+    const Vec2 fwd{static_cast<double>(q.c), static_cast<double>(q.s)};
     const Vec2 v = FromB2(b->GetLinearVelocity());
     const double w = static_cast<double>(b->GetAngularVelocity());
     const double track = def.wheel_track;
@@ -209,27 +229,50 @@ struct World::Impl {
     r.wheels = {now.left + dl, now.right + dr};
     const double nu = 0.5 * (r.wheels.left + r.wheels.right);
     const double nw = (r.wheels.right - r.wheels.left) / track;
-    // Along the mid-step heading, so that constant wheel speeds trace the exact arc.
-    b->SetLinearVelocity(ToB2(FromPolar(nu, angle + 0.5 * nw * h)));
+    // Along the mid-step heading, so that constant wheel speeds trace the exact arc. The
+    // half-step turn d is small (|d| < 0.2 rad): fourth-order series for its cosine and sine.
+    const double d = 0.5 * nw * h, d2 = d * d;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), sd = d * (1.0 - d2 / 6.0);
+    const Vec2 mid{cd * fwd.x - sd * fwd.y, sd * fwd.x + cd * fwd.y};
+    b->SetLinearVelocity(ToB2(mid * nu));
     b->SetAngularVelocity(static_cast<float>(nw));
   }
 
   void BallDrag(double h) {
     const Vec2 v = FromB2(ball->GetLinearVelocity());
-    const double s = v.Norm();
+    const double s = std::sqrt(v.SquaredNorm());  // std::hypot costs more than the step here
     if (s <= 0.0) return;
     const double ns = std::max(0.0, s - def.ball_rolling_drag * h);
     ball->SetLinearVelocity(ToB2(v * (ns / s)));
   }
 
+  // Without continuous collision a very fast ball could in principle cross a wall within one
+  // step. If its centre ever ends outside the walls' outline, it goes back to where it was at
+  // the start of the frame, stopped (counted in ball_rescues; not seen with the defaults).
+  void KeepBallInside(Vec2 before) {
+    const Vec2 p = FromB2(ball->GetPosition());
+    bool inside = false;  // crossing-number test against the outline
+    for (std::size_t i = 0, j = outline.size() - 1; i < outline.size(); j = i++) {
+      const Vec2 a = outline[i], c = outline[j];
+      if ((a.y > p.y) != (c.y > p.y) && p.x < (c.x - a.x) * (p.y - a.y) / (c.y - a.y) + a.x)
+        inside = !inside;
+    }
+    if (inside) return;
+    ball->SetTransform(ToB2(before), 0.0f);
+    ball->SetLinearVelocity(b2Vec2(0, 0));
+    ++ball_rescues;
+  }
+
   void StepFrame() {
     const double h = def.PhysicsStep();
+    const Vec2 ball_before = FromB2(ball->GetPosition());
     SenseAll();
     for (int i = 0; i < def.substeps; ++i) {
       for (Robot& r : robots) DriveRobot(r, h);
       BallDrag(h);
       world->Step(static_cast<float>(h), def.velocity_iterations, def.position_iterations);
     }
+    KeepBallInside(ball_before);
     ++frame;
   }
 };
@@ -326,5 +369,6 @@ void World::PlaceRobot(int k, const Pose& pose) {
 
 void World::SetHeld(bool held) { impl_->held = held; }
 bool World::held() const { return impl_->held; }
+std::int64_t World::ball_rescues() const { return impl_->ball_rescues; }
 
 }  // namespace soty::sim

@@ -34,7 +34,7 @@ struct RobotSpec {
 struct WorldDef {
   FieldGeometry field;                ///< preset mirosot96 (default) or vss3v3
   double frame_period = 1.0 / 60.0;   ///< seconds per frame (camera and host rate)
-  int substeps = 4;                   ///< physics steps per frame: step = frame_period / substeps
+  int substeps = 2;                   ///< physics steps per frame: step = frame_period / substeps
   int velocity_iterations = 6;        ///< Box2D solver iterations per step
   int position_iterations = 2;        ///< Box2D solver iterations per step
   double ball_radius = 0.02135;       ///< metres (golf ball, 42.7 mm diameter)
@@ -111,6 +111,9 @@ class World {
   /// While held, every robot's wheels are stopped (the referee is placing or waiting).
   void SetHeld(bool held);
   bool held() const;
+  /// Times the ball was found outside the walls after a frame and put back (see
+  /// docs/simulator.md: the world steps without continuous collision).
+  std::int64_t ball_rescues() const;
 
  private:
   struct Impl;

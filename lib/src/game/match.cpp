@@ -1,0 +1,328 @@
+#include "soty/game/match.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
+#include "soty/core/random.hpp"
+#include "soty/link/command.hpp"
+
+namespace soty::game {
+
+namespace {
+
+constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
+
+// The world and referee settings RunGame actually uses.
+sim::WorldDef EffectiveWorld(const GameConfig& c) {
+  sim::WorldDef w = c.world;
+  w.field = c.field;
+  w.seed = c.seed;
+  w.position_noise = c.position_noise;
+  w.heading_noise = c.heading_noise;
+  return w;
+}
+
+sim::RefereeDef EffectiveReferee(const GameConfig& c) {
+  sim::RefereeDef r = c.referee;
+  r.duration = c.duration;
+  return r;
+}
+
+agent::AgentConfig EffectiveAgent(const GameConfig& c, int team) {
+  const TeamConfig& t = c.teams[team];
+  agent::AgentConfig a = t.agent;
+  a.field = c.field;
+  a.side = kSides[team];
+  a.max_speed = t.max_speed;
+  a.aggression = t.aggression;
+  a.robot_size = c.world.robot_size;
+  a.ball_radius = c.world.ball_radius;
+  return a;
+}
+
+int NumTeams(const GameConfig& c) { return c.solo ? 1 : 2; }
+
+// Shortest round-trip text of a double ("%.17g"), the same on every platform.
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Every setting that changes the game, as text: the name the log's UUID is made from.
+std::string ConfigKey(const GameConfig& c) {
+  const sim::WorldDef w = EffectiveWorld(c);
+  const sim::RefereeDef r = EffectiveReferee(c);
+  const FieldGeometry& f = c.field;
+  std::string k = "soty-sim/1";
+  k += "/seed=" + std::to_string(c.seed);
+  k += "/field=" + f.name + "," + Num(f.length) + "," + Num(f.width) + "," + Num(f.goal_width) +
+       "," + Num(f.goal_depth) + "," + Num(f.corner) + "," + Num(f.centre_circle_radius);
+  k += "/duration=" + Num(c.duration) + "/solo=" + (c.solo ? "1" : "0");
+  for (int t = 0; t < NumTeams(c); ++t) {
+    const TeamConfig& tc = c.teams[t];
+    k += "/team" + std::to_string(t) + "=" + tc.name + "," + Num(tc.max_speed) + "," +
+         Num(tc.max_acceleration) + "," + Num(tc.aggression) + "," +
+         std::to_string(tc.agent.min_hold_frames) + "," +
+         (tc.agent.intervention_threshold ? Num(*tc.agent.intervention_threshold) : "model");
+  }
+  k += "/model=" + (c.model ? c.model->uuid : std::string("none"));
+  k += "/noise=" + Num(c.position_noise) + "," + Num(c.heading_noise);
+  k += "/world=" + Num(w.frame_period) + "," + std::to_string(w.substeps) + "," +
+       std::to_string(w.velocity_iterations) + "," + std::to_string(w.position_iterations) +
+       "," + Num(w.ball_radius) + "," + Num(w.ball_mass) + "," + Num(w.ball_rolling_drag) + "," +
+       Num(w.ball_linear_damping) + "," + Num(w.ball_restitution) + "," +
+       Num(w.ball_friction) + "," + Num(w.robot_size) + "," + Num(w.wheel_track) + "," +
+       Num(w.robot_friction);
+  const sim::FirmwareDef& fw = w.firmware;
+  k += "/firmware=" + Num(fw.align_tolerance) + "," + Num(fw.realign_angle) + "," +
+       Num(fw.arrive_distance) + "," + Num(fw.near_distance) + "," + Num(fw.turn_gain) + "," +
+       Num(fw.steer_gain) + "," + Num(fw.min_speed) + "," + Num(fw.avoid_trigger) + "," +
+       Num(fw.avoid_turn_min) + "," + Num(fw.avoid_run) + "," + Num(fw.avoid_timeout);
+  k += "/referee=" + Num(r.restart_pause) + "," + Num(r.stuck_time) + "," +
+       Num(r.stuck_radius) + "," + Num(r.kickoff_distance) + "," + Num(r.free_ball_distance) +
+       "," + std::to_string(r.first_kickoff_team);
+  k += "/notes=" + c.notes;
+  return k;
+}
+
+agent::PlayState ToAgent(sim::PlayState s) {
+  switch (s) {
+    case sim::PlayState::kKickoff: return agent::PlayState::kKickoff;
+    case sim::PlayState::kFreeBall: return agent::PlayState::kFreeBall;
+    case sim::PlayState::kPlay: break;
+  }
+  return agent::PlayState::kPlay;
+}
+
+io::Event ToIo(const sim::RefereeEvent& e) {
+  return {e.frame, static_cast<io::EventKind>(static_cast<std::int32_t>(e.kind)), e.team};
+}
+
+// FNV-1a over values, little-endian, fixed width.
+struct Hasher {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void U64(std::uint64_t v) {
+    unsigned char b[8];
+    for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(v >> (8 * i));
+    h = Fnv1a64(std::span<const unsigned char>(b, 8), h);
+  }
+  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
+  void I64(std::int64_t v) { U64(static_cast<std::uint64_t>(v)); }
+};
+
+}  // namespace
+
+bool GameConfig::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  std::string sub;
+  if (!field.IsValid(&sub)) return fail("field: " + sub);
+  if (!(duration > 0 && duration <= 86400)) return fail("duration must be in (0, 86400] s");
+  if (!(position_noise >= 0 && position_noise < 0.1 && heading_noise >= 0 && heading_noise < 1))
+    return fail("noise must be in [0, 0.1) m and [0, 1) rad");
+  for (int t = 0; t < NumTeams(*this); ++t) {
+    const TeamConfig& tc = teams[t];
+    const std::string team = "team " + std::to_string(t) + ": ";
+    if (tc.name.empty()) return fail(team + "name is empty");
+    if (!(tc.max_speed > 0 && tc.max_speed <= 5)) return fail(team + "max_speed must be in (0, 5] m/s");
+    if (!(tc.max_acceleration > 0 && tc.max_acceleration <= 100))
+      return fail(team + "max_acceleration must be in (0, 100] m/s^2");
+    if (!(tc.aggression >= 0 && tc.aggression <= 1)) return fail(team + "aggression must be in [0, 1]");
+    if (!EffectiveAgent(*this, t).IsValid(&sub)) return fail(team + "agent: " + sub);
+  }
+  if (!EffectiveWorld(*this).IsValid(&sub)) return fail("world: " + sub);
+  if (!EffectiveReferee(*this).IsValid(&sub)) return fail(sub);
+  if (!record_path.empty() && writer) return fail("give record_path or writer, not both");
+  if (model && model->net.num_inputs() != kNumSituationVariables)
+    return fail("model: the intervention model must take the 10 situation variables");
+  return true;
+}
+
+io::GameLogHeader MakeLogHeader(const GameConfig& c) {
+  io::GameLogHeader h;
+  h.uuid = NameUuid(ConfigKey(c));
+  h.field = c.field;
+  h.frame_period = c.world.frame_period;
+  h.source = "sim";
+  h.seed = c.seed;
+  h.team_names = {c.teams[0].name, c.teams[1].name};
+  h.team_sides = kSides;
+  h.created_at = "";
+  for (int t = 0; t < NumTeams(c); ++t) {
+    h.robot_team.push_back(t);
+    h.robot_id.push_back(0);
+  }
+  std::string notes;
+  for (int t = 0; t < NumTeams(c); ++t) {
+    const TeamConfig& tc = c.teams[t];
+    notes += tc.name + ": max_speed " + Num(tc.max_speed) + " m/s, aggression " +
+             Num(tc.aggression) + (t == 0 && c.model ? ", intervention model " + c.model->uuid : "") +
+             "; ";
+  }
+  if (c.solo) notes += "solo; ";
+  notes += "noise " + Num(c.position_noise) + " m, " + Num(c.heading_noise) + " rad";
+  if (!c.notes.empty()) notes += "; " + c.notes;
+  h.notes = notes;
+  return h;
+}
+
+GameResult RunGame(const GameConfig& config) {
+  std::string why;
+  if (!config.IsValid(&why)) throw UsageError("game config: " + why);
+  const int num_teams = NumTeams(config);
+  const sim::WorldDef wdef = EffectiveWorld(config);
+  std::vector<sim::RobotSpec> specs;
+  for (int t = 0; t < num_teams; ++t) {
+    sim::RobotSpec s;
+    s.team = t;
+    s.def.max_wheel_speed = config.teams[t].max_speed;
+    s.def.max_wheel_acceleration = config.teams[t].max_acceleration;
+    specs.push_back(s);
+  }
+  sim::World world(wdef, specs);
+  sim::Referee referee(EffectiveReferee(config), wdef, kSides);
+  std::vector<agent::Agent> agents;
+  for (int t = 0; t < num_teams; ++t)
+    agents.emplace_back(EffectiveAgent(config, t),
+                        t == 0 ? config.model : std::optional<nn::Model>());
+
+  const io::GameLogHeader header = MakeLogHeader(config);
+  std::unique_ptr<io::GameLogWriter> own_writer;
+  io::GameLogWriter* writer = config.writer;
+  if (!config.record_path.empty()) {
+    own_writer = std::make_unique<io::GameLogWriter>(config.record_path, header, config.overwrite);
+    writer = own_writer.get();
+  }
+
+  GameResult result;
+  result.uuid = header.uuid;
+  io::GameLog* log = nullptr;
+  if (config.keep_log) {
+    result.log.emplace();
+    log = &*result.log;
+    log->header = header;
+    const auto n = static_cast<std::size_t>(referee.num_frames());
+    log->time.reserve(n);
+    log->ball.reserve(n);
+    log->robots.reserve(n * num_teams);
+    log->action.reserve(n * num_teams);
+  }
+
+  sim::Snapshot snap;
+  io::FrameRecord record;
+  record.robots.resize(num_teams);
+  record.action.resize(num_teams);
+  std::vector<Vec2> last_position(num_teams);
+  std::size_t events_seen = 0;
+  while (!referee.finished()) {
+    referee.Update(world);
+    const auto& events = referee.events();
+    for (; events_seen < events.size(); ++events_seen) {
+      const sim::RefereeEvent& e = events[events_seen];
+      if (e.kind == sim::EventKind::kKickoff || e.kind == sim::EventKind::kFreeBall) {
+        for (agent::Agent& a : agents) a.Reset();  // the robots were placed: no history
+        ++(e.kind == sim::EventKind::kKickoff ? result.kickoffs : result.free_balls);
+      }
+      const io::Event ev = ToIo(e);
+      result.events.push_back(ev);
+      if (writer) writer->AddEvent(ev);
+      if (log) log->events.push_back(ev);
+    }
+
+    world.Observe(&snap);
+    const agent::PlayState state = ToAgent(referee.state());
+    for (int k = 0; k < num_teams; ++k) {
+      agent::Observation o;
+      o.time = snap.time;
+      o.state = state;
+      o.ball = snap.ball;
+      o.self = snap.robots[k];
+      o.has_opponent = num_teams > 1;
+      if (o.has_opponent) o.opponent = snap.robots[1 - k];
+      const agent::Decision d = agents[k].Step(o);
+      world.Send(k, link::Encode(config.field, d.command));
+      const auto action = static_cast<std::int8_t>(d.action);
+      record.action[k] = action;
+      TeamStats& st = result.teams[k];
+      ++st.action_frames[action >= 1 && action <= 6 ? action : 0];
+      if (d.intervened) ++st.intervened_frames;
+    }
+    record.time = snap.time;
+    record.ball = snap.ball;
+    for (int k = 0; k < num_teams; ++k) record.robots[k] = snap.robots[k];
+    if (writer) writer->Append(record);
+    if (log) {
+      log->time.push_back(record.time);
+      log->ball.push_back(record.ball);
+      log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
+      log->action.insert(log->action.end(), record.action.begin(), record.action.end());
+    }
+    ++result.frames;
+    if (referee.finished()) break;  // the last frame is logged, not stepped
+
+    for (int k = 0; k < num_teams; ++k) last_position[k] = world.robot(k).position;
+    world.StepFrame();
+    for (int k = 0; k < num_teams; ++k)
+      result.teams[k].distance += Distance(world.robot(k).position, last_position[k]);
+  }
+  if (own_writer) own_writer->Close();
+
+  result.goals = referee.score();
+  for (int t = 0; t < 2; ++t) result.teams[t].goals = result.goals[t];
+  result.duration = static_cast<double>(result.frames) * wdef.frame_period;
+  return result;
+}
+
+std::uint64_t ContentHash(const io::GameLog& log) {
+  Hasher h;
+  h.I64(log.num_frames());
+  h.I64(log.header.num_robots());
+  for (double t : log.time) h.F64(t);
+  for (const Vec2& b : log.ball) {
+    h.F64(b.x);
+    h.F64(b.y);
+  }
+  for (const Pose& p : log.robots) {
+    h.F64(p.position.x);
+    h.F64(p.position.y);
+    h.F64(p.heading);
+  }
+  for (std::int8_t a : log.action) h.I64(a);
+  h.I64(static_cast<std::int64_t>(log.events.size()));
+  for (const io::Event& e : log.events) {
+    h.I64(e.frame);
+    h.I64(static_cast<std::int32_t>(e.kind));
+    h.I64(e.team);
+  }
+  return h.h;
+}
+
+std::uint64_t TrainingGameSeed(std::uint64_t seed, int index) {
+  return Mix64(seed ^ Mix64(0x736f74792d726563ULL + static_cast<std::uint64_t>(index)));
+}
+
+GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int index,
+                        double duration) {
+  GameConfig c;
+  c.field = field;
+  c.duration = duration;
+  c.seed = TrainingGameSeed(seed, index);
+  Rng rng(c.seed);
+  const bool fast = index % 2 == 0;
+  TeamConfig& o = c.teams[1];
+  o.max_speed = fast ? Uniform(rng, 0.75, 0.90) : Uniform(rng, 0.35, 0.45);
+  o.aggression = Uniform(rng, 0.1, 0.9);
+  c.referee.first_kickoff_team = index % 2;
+  c.notes = "training game " + std::to_string(index) + " of seed " + std::to_string(seed) +
+            ": O is a " + (fast ? "fast" : "slow") + " team";
+  return c;
+}
+
+}  // namespace soty::game
