@@ -131,9 +131,13 @@ struct Own {
   Vec2 PositionWaypoint() const {
     const Vec2 b = LeadBall(p.position_level);
     const Vec2 push = ShootPush(b);
-    // Lined up behind a ball that cannot be shot from here (at a wall): dribble it on.
-    if (AtPushPoint(push)) return ClipRobotPlayable(w.ball + push * p.sweep_through);
-    return ApproachWaypoint(b, push, ClipRobot(b - push * p.behind_distance));
+    const Vec2 target = ClipRobot(b - push * p.behind_distance);
+    // Lined up behind a ball that cannot be shot from here (at a wall), or at the target but
+    // not quite lined up (the firmware stops within its near distance rather than turning
+    // round): dribble the ball on along the push.
+    if (AtPushPoint(push) || Distance(w.self.position, target) <= p.push_arrive_distance)
+      return ClipRobotPlayable(w.ball + push * p.sweep_through);
+    return ApproachWaypoint(b, push, target);
   }
 
   Vec2 InterceptPoint() const {

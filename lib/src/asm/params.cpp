@@ -35,6 +35,8 @@ bool ActionParams::IsValid(std::string* why) const {
   if (!Positive(detour_clearance)) return Fail(why, "detour_clearance must be > 0 m");
   if (!Positive(push_lateral_tolerance) || !NonNegative(push_along_tolerance))
     return Fail(why, "push_lateral_tolerance must be > 0 m and push_along_tolerance >= 0 m");
+  if (!NonNegative(push_arrive_distance))
+    return Fail(why, "push_arrive_distance must be >= 0 m");
   if (!NonNegative(lead_max_time)) return Fail(why, "lead_max_time must be >= 0 s");
   if (!Positive(sweep_through)) return Fail(why, "sweep_through must be > 0 m");
   if (!(sweep_cone >= 0.0 && sweep_cone <= std::numbers::pi))

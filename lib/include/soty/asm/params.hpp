@@ -60,6 +60,9 @@ struct ActionParams {
   double push_lateral_tolerance = 0.02;
   /// ... and at most behind_distance plus this from the ball along it.
   double push_along_tolerance = 0.03;
+  /// Metres: within this of the target the robot counts as there and pushes on (the firmware
+  /// stops within its near distance, 0.04 m, rather than turn round for the last centimetres).
+  double push_arrive_distance = 0.045;
   int position_level = 6;  ///< velocity level 0..7
 
   // --- sweep_ball ---
