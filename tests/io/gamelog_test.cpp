@@ -332,6 +332,49 @@ TEST(GameLogCrash, BackgroundFlushBoundsTheLoss) {
   ExpectLogsEqual(back, Prefix(log, 300));
 }
 
+// A viewer reads the log while the recorder, another process, is still writing it (SWMR).
+TEST(GameLogCrash, ReadableWhileBeingWritten) {
+  ScratchDir dir;
+  const GameLog log = SampleLog(3000);
+  const std::string path = dir.Path("g.h5");
+  int to_parent[2], to_child[2];
+  ASSERT_EQ(pipe(to_parent), 0);
+  ASSERT_EQ(pipe(to_child), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(to_parent[0]);
+    close(to_child[1]);
+    try {
+      WriteLog(path, log, NoTimedFlush(), [&](GameLogWriter& w, std::int64_t i) {
+        if (i == 1200) {
+          w.Flush();
+          char c = 'f';
+          if (write(to_parent[1], &c, 1) != 1 || read(to_child[0], &c, 1) != 1) _exit(3);
+        }
+      });
+    } catch (...) {
+      _exit(2);
+    }
+    _exit(0);
+  }
+  close(to_parent[1]);
+  close(to_child[0]);
+  char c = 0;
+  ASSERT_EQ(read(to_parent[0], &c, 1), 1);
+  GameLog mid;
+  EXPECT_NO_THROW(mid = ReadGameLog(path));
+  EXPECT_EQ(ReadGameLogHeader(path), log.header);
+  ASSERT_EQ(write(to_child[1], &c, 1), 1);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(mid.num_frames(), 1200);
+  ExpectLogsEqual(mid, Prefix(log, 1200));
+  ExpectLogsEqual(ReadGameLog(path), log);
+}
+
 // --- validation on read ----------------------------------------------------------------------
 
 class GameLogValidation : public ::testing::Test {

@@ -82,6 +82,14 @@ struct GameLogWriterOptions {
 /// Appends frames to a new log file; chunked and compressed; flushed at least once a second
 /// of wall time, so a crash loses at most the last second. The file is complete (readable by
 /// ReadGameLog) after every flush. Given the same header and frames, the bytes are identical.
+///
+/// How: frames are buffered in memory and written a whole chunk at a time (one HDF5 write per
+/// dataset per chunk_frames frames, never per frame). The file is in SWMR mode, so a viewer can
+/// read it while it grows and a killed writer leaves a readable file. A background thread
+/// flushes every flush_interval seconds of wall time while there is new data. HDF5's layout
+/// depends on when flushes happen, so if any happened, Close rewrites the finished file
+/// (PATH.canonical.tmp, fsync, rename) into the layout of a run without flushes: the bytes
+/// depend only on the content. See docs/formats.md. Thread-safe; one writer per file.
 class GameLogWriter {
  public:
   /// Creates `path` (fails if it exists unless overwrite). Throws DataError.
@@ -93,8 +101,15 @@ class GameLogWriter {
   GameLogWriter(const GameLogWriter&) = delete;
   GameLogWriter& operator=(const GameLogWriter&) = delete;
 
+  /// Adds the next frame. robots and action must have K entries (asserted). Throws DataError
+  /// (naming /time, /ball, /robots or /action and the frame) for a time that is not finite or
+  /// not after the previous frame's, a non-finite position or heading, or an action id that is
+  /// not -1 or 1-6; the frame is then not added.
   void Append(const FrameRecord& frame);
+  /// Adds an event at a frame already appended or the one about to be (frames_written()), in
+  /// frame order. Throws DataError (/events) otherwise, or for an unknown kind or team.
   void AddEvent(const Event& event);
+  /// Writes everything appended so far and flushes the file now (also done in the background).
   void Flush();
   void Close();  ///< flushes and closes; throws DataError on failure
   std::int64_t frames_written() const;  ///< frames passed to Append so far
@@ -106,7 +121,10 @@ class GameLogWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Reads and validates a whole log. Throws DataError naming the file and the field.
+/// Reads and validates a whole log. Throws DataError naming the file and the field. Opens in
+/// SWMR-read mode, so a log still being written, or left by a killed writer, reads as of its
+/// last flush; /time gives the frame count (rows of other datasets beyond it, which a writer
+/// killed between flushes can leave, are dropped with a warning).
 GameLog ReadGameLog(const std::string& path);
 /// Reads only the header (cheap). Throws DataError.
 GameLogHeader ReadGameLogHeader(const std::string& path);
