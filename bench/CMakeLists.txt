@@ -7,6 +7,6 @@ foreach(f ${files})
   target_link_libraries(${stem} PRIVATE soty::lib benchmark::benchmark soty_warnings)
   target_compile_definitions(${stem} PRIVATE SOTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(stem STREQUAL "fann_bench")
-    target_link_libraries(${stem} PRIVATE fann)
+    target_link_libraries(${stem} PRIVATE doublefann)  # double precision, as soty
   endif()
 endforeach()
