@@ -14,8 +14,14 @@ constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
 struct Game {
   World world;
   Referee referee;
-  explicit Game(bool solo = false, RefereeDef def = {})
+  explicit Game(bool solo = false, RefereeDef def = Exact())
       : world(WorldDef{}, Robots(solo)), referee(def, WorldDef{}, kSides) {}
+  static RefereeDef Exact() {
+    RefereeDef d;
+    d.placement_jitter = 0;
+    d.heading_jitter = 0;
+    return d;
+  }
   static std::vector<RobotSpec> Robots(bool solo) {
     RobotSpec r, o;
     o.team = 1;
@@ -74,6 +80,31 @@ TEST(Referee, KickoffPlacesBallAndRobotsInTheirHalves) {
   g.Frame();
   EXPECT_EQ(g.referee.state(), PlayState::kPlay);
   EXPECT_FALSE(g.world.held());
+}
+
+TEST(Referee, PlacementJitterIsSeededAndBounded) {
+  auto kickoff = [](std::uint64_t seed) {
+    RefereeDef d;
+    d.seed = seed;
+    Game g(false, d);
+    g.referee.Update(g.world);
+    return std::array<Pose, 2>{g.world.robot(0), g.world.robot(1)};
+  };
+  const auto exact = [] {
+    Game g;
+    g.referee.Update(g.world);
+    return std::array<Pose, 2>{g.world.robot(0), g.world.robot(1)};
+  }();
+  EXPECT_EQ(kickoff(1), kickoff(1));
+  EXPECT_NE(kickoff(1), kickoff(2));
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const auto p = kickoff(seed);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_LE(std::abs(p[k].position.x - exact[k].position.x), RefereeDef{}.placement_jitter + 1e-6);
+      EXPECT_LE(std::abs(p[k].position.y - exact[k].position.y), RefereeDef{}.placement_jitter + 1e-6);
+      EXPECT_LE(std::abs(WrapAngle(p[k].heading - exact[k].heading)), RefereeDef{}.heading_jitter + 1e-6);
+    }
+  }
 }
 
 TEST(Referee, HeldRobotsDoNotMove) {
@@ -172,7 +203,7 @@ TEST(Referee, MovingBallIsNoFreeBall) {
 }
 
 TEST(Referee, ClockEndsTheGame) {
-  RefereeDef d;
+  RefereeDef d = Game::Exact();
   d.duration = 2.0;
   Game g(false, d);
   EXPECT_EQ(g.referee.num_frames(), 120);
@@ -190,7 +221,7 @@ TEST(Referee, ClockEndsTheGame) {
 }
 
 TEST(Referee, SoloRobotKicksOffAfterEveryGoal) {
-  RefereeDef d;
+  RefereeDef d = Game::Exact();
   d.first_kickoff_team = 1;  // absent in solo play: team 0 kicks off instead
   Game g(true, d);
   g.referee.Update(g.world);

@@ -20,7 +20,7 @@ constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
 sim::WorldDef EffectiveWorld(const GameConfig& c) {
   sim::WorldDef w = c.world;
   w.field = c.field;
-  w.seed = c.seed;
+  w.seed = Mix64(c.seed ^ 0x6e6f697365212121ULL);
   w.position_noise = c.position_noise;
   w.heading_noise = c.heading_noise;
   return w;
@@ -29,6 +29,7 @@ sim::WorldDef EffectiveWorld(const GameConfig& c) {
 sim::RefereeDef EffectiveReferee(const GameConfig& c) {
   sim::RefereeDef r = c.referee;
   r.duration = c.duration;
+  r.seed = Mix64(c.seed ^ 0x7265666572656521ULL);  // independent of the noise stream
   return r;
 }
 
@@ -85,7 +86,8 @@ std::string ConfigKey(const GameConfig& c) {
        Num(fw.avoid_turn_min) + "," + Num(fw.avoid_run) + "," + Num(fw.avoid_timeout);
   k += "/referee=" + Num(r.restart_pause) + "," + Num(r.stuck_time) + "," +
        Num(r.stuck_radius) + "," + Num(r.kickoff_distance) + "," + Num(r.free_ball_distance) +
-       "," + std::to_string(r.first_kickoff_team);
+       "," + std::to_string(r.first_kickoff_team) + "," + Num(r.placement_jitter) + "," +
+       Num(r.heading_jitter);
   k += "/notes=" + c.notes;
   return k;
 }

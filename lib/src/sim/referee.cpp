@@ -22,15 +22,20 @@ bool RefereeDef::IsValid(std::string* why) const {
     return fail("referee: placement distances must be positive");
   if (first_kickoff_team != 0 && first_kickoff_team != 1)
     return fail("referee: first_kickoff_team must be 0 or 1");
+  if (!(placement_jitter >= 0 && placement_jitter <= 0.02 && heading_jitter >= 0 &&
+        heading_jitter <= 0.5))
+    return fail("referee: jitter must be in [0, 0.02] m and [0, 0.5] rad");
   return true;
 }
 
 Referee::Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Side, 2> sides)
-    : def_(def), world_def_(world_def), sides_(sides) {
+    : def_(def), world_def_(world_def), sides_(sides), rng_(def.seed) {
   std::string why;
   if (!def.IsValid(&why)) throw UsageError(why);
   if (sides[0] == sides[1]) throw UsageError("referee: the two teams must defend different goals");
-  const double min_gap = 0.5 * world_def.robot_size + world_def.ball_radius;
+  // Room for the robot's corner (half diagonal) and the jitter.
+  const double min_gap = 0.5 * std::numbers::sqrt2 * world_def.robot_size +
+                         world_def.ball_radius + std::numbers::sqrt2 * def.placement_jitter;
   if (def.kickoff_distance <= min_gap || def.free_ball_distance <= min_gap)
     throw UsageError("referee: placement distances must keep robots clear of the ball");
   const FieldGeometry& f = world_def.field;
@@ -45,6 +50,13 @@ namespace {
 double Facing(Vec2 from, Vec2 to) { return (to - from).Angle(); }
 }  // namespace
 
+Pose Referee::Jitter(const Pose& p) const {
+  if (def_.placement_jitter <= 0 && def_.heading_jitter <= 0) return p;
+  const double j = def_.placement_jitter, h = def_.heading_jitter;
+  const double dx = Uniform(rng_, -j, j), dy = Uniform(rng_, -j, j), dh = Uniform(rng_, -h, h);
+  return {{p.position.x + dx, p.position.y + dy}, WrapAngle(p.heading + dh)};
+}
+
 void Referee::PlaceKickoff(World& world, int kicker) const {
   const FieldGeometry& f = world_def_.field;
   world.PlaceBall({0.0, 0.0});
@@ -56,7 +68,7 @@ void Referee::PlaceKickoff(World& world, int kicker) const {
     // Further robots of a team (not in one-on-one) stand beside the first.
     const double y = 0.15 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
     const Vec2 p{x, y};
-    world.PlaceRobot(k, {p, Facing(p, {0.0, 0.0})});
+    world.PlaceRobot(k, Jitter({p, Facing(p, {0.0, 0.0})}));
   }
 }
 
@@ -70,7 +82,7 @@ Vec2 Referee::PlaceFreeBall(World& world, Vec2 ball) const {
     const double sgn = Sign(sides_[r.team]);  // towards the robot's own goal
     const double y = 0.12 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
     const Vec2 p{spot.x + sgn * def_.free_ball_distance, spot.y + y};
-    world.PlaceRobot(k, {p, Facing(p, spot)});
+    world.PlaceRobot(k, Jitter({p, Facing(p, spot)}));
   }
   return spot;
 }

@@ -44,7 +44,9 @@ inline std::array<TeamConfig, 2> DefaultTeams() {
 struct GameConfig {
   FieldGeometry field;            ///< preset: mirosot96 (default) or vss3v3
   double duration = 300.0;        ///< seconds of game time (the paper's 5-minute game)
-  std::uint64_t seed = 1;         ///< seeds the observation noise; names the log's UUID
+  /// Seeds the referee's placement jitter and the observation noise (two streams derived
+  /// from it); names the log's UUID. Different seeds give different games.
+  std::uint64_t seed = 1;
   bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
   std::array<TeamConfig, 2> teams = DefaultTeams();  ///< [0] = R, [1] = O
   /// Intervention module for team 0 (R); nullopt: the ASM without intervention.
@@ -54,7 +56,7 @@ struct GameConfig {
   /// Physics and firmware settings. RunGame overrides field, seed and noise from the fields
   /// above; everything else (frame period, substeps, ball, robot size...) is used as given.
   sim::WorldDef world;
-  /// Referee settings. RunGame overrides duration from the field above.
+  /// Referee settings. RunGame overrides duration and seed from the fields above.
   sim::RefereeDef referee;
   std::string record_path;        ///< game log to write; "" writes none
   bool overwrite = false;         ///< allow replacing an existing record_path

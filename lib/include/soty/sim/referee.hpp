@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "soty/core/random.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/sim/world.hpp"
 
@@ -32,9 +33,15 @@ struct RefereeDef {
   double restart_pause = 0.25;  ///< seconds robots are held still after a placement
   double stuck_time = 10.0;     ///< seconds without progress before a free ball (MiroSot: 10 s)
   double stuck_radius = 0.05;   ///< metres the ball must move to count as progress
-  double kickoff_distance = 0.08;   ///< metres from the ball to the kicker's centre
+  double kickoff_distance = 0.09;   ///< metres from the ball to the kicker's centre
   double free_ball_distance = 0.15; ///< metres from the ball to each robot's centre
   int first_kickoff_team = 0;   ///< 0 or 1
+  /// Robots are placed by hand: each placed robot is off by up to this (uniform, per axis;
+  /// the ball is placed exactly). 0 places exactly. Seeded by `seed`, so that games with
+  /// different seeds differ even without observation noise.
+  double placement_jitter = 0.01;   ///< metres
+  double heading_jitter = 0.05;     ///< radians, the same for the robots' headings
+  std::uint64_t seed = 0;           ///< seeds the placement jitter
   bool IsValid(std::string* why) const;
 };
 
@@ -58,11 +65,17 @@ class Referee {
   /// Free-ball spots of the field (metres): one per quarter.
   const std::array<Vec2, 4>& free_ball_spots() const { return spots_; }
 
+ private:
+  Pose Jitter(const Pose& p) const;
+
+ public:
+
   /// Where a kick-off puts ball and robots: the kicker just behind the ball in its half,
-  /// the other team's robot in its half outside the centre circle, both facing the ball.
+  /// the other team's robot in its half outside the centre circle, both facing the ball
+  /// (give or take the placement jitter).
   void PlaceKickoff(World& world, int kicker) const;
   /// Free ball: the ball at the spot nearest to `ball`, each robot free_ball_distance from it
-  /// on its own side, facing it. Returns the spot.
+  /// on its own side, facing it (give or take the placement jitter). Returns the spot.
   Vec2 PlaceFreeBall(World& world, Vec2 ball) const;
 
  private:
@@ -84,6 +97,7 @@ class Referee {
   Vec2 anchor_;
   std::int64_t anchor_frame_ = 0;
   std::array<int, 2> score_{};
+  mutable Rng rng_;
   std::vector<RefereeEvent> events_;
 };
 

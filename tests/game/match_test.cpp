@@ -1,0 +1,249 @@
+#include "soty/game/match.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "soty/core/error.hpp"
+
+namespace soty::game {
+namespace {
+
+namespace fs = std::filesystem;
+
+GameConfig Short(double seconds, std::uint64_t seed = 3) {
+  GameConfig c;
+  c.duration = seconds;
+  c.seed = seed;
+  c.keep_log = true;
+  return c;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("soty_match_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
+  std::string why;
+  EXPECT_TRUE(GameConfig{}.IsValid(&why)) << why;
+  GameConfig c;
+  c.duration = 0;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("duration"), std::string::npos);
+  c = {};
+  c.teams[1].max_speed = -1;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("team 1"), std::string::npos);
+  c.solo = true;  // team 1 is not played in solo mode
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  c = {};
+  c.teams[0].aggression = 2;
+  EXPECT_FALSE(c.IsValid(&why));
+  c = {};
+  c.position_noise = -0.1;
+  EXPECT_FALSE(c.IsValid(&why));
+  c = {};
+  c.world.substeps = 0;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("substeps"), std::string::npos);
+  c = {};
+  const fs::path dir = TempDir("config");
+  io::GameLogWriter w((dir / "w.h5").string(), MakeLogHeader(c));
+  c.writer = &w;
+  c.record_path = (dir / "x.h5").string();  // both: which one?
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_THROW(RunGame(c), UsageError);
+  EXPECT_FALSE(fs::exists(c.record_path));
+  w.Close();
+  fs::remove_all(dir);
+}
+
+TEST(MakeLogHeader, DeterministicUuidNamedBySeedAndSettings) {
+  GameConfig a, b;
+  EXPECT_EQ(MakeLogHeader(a), MakeLogHeader(b));
+  EXPECT_TRUE(MakeLogHeader(a).created_at.empty());
+  EXPECT_EQ(MakeLogHeader(a).source, "sim");
+  b.seed = 2;
+  EXPECT_NE(MakeLogHeader(a).uuid, MakeLogHeader(b).uuid);
+  b = a;
+  b.teams[1].max_speed = 0.4;
+  EXPECT_NE(MakeLogHeader(a).uuid, MakeLogHeader(b).uuid);
+  b = a;
+  b.solo = true;
+  EXPECT_NE(MakeLogHeader(a).uuid, MakeLogHeader(b).uuid);
+  EXPECT_EQ(MakeLogHeader(b).num_robots(), 1);
+  EXPECT_EQ(MakeLogHeader(a).num_robots(), 2);
+  EXPECT_EQ(MakeLogHeader(a).team_sides[0], Side::kNegX);
+  EXPECT_EQ(MakeLogHeader(a).team_sides[1], Side::kPosX);
+}
+
+TEST(RunGame, LogsEveryFrameActionAndEvent) {
+  const GameConfig c = Short(20.0);
+  const GameResult r = RunGame(c);
+  ASSERT_TRUE(r.log);
+  const io::GameLog& log = *r.log;
+  EXPECT_EQ(r.frames, 1200);
+  EXPECT_EQ(log.num_frames(), 1200);
+  EXPECT_EQ(log.header, MakeLogHeader(c));
+  EXPECT_EQ(r.uuid, log.header.uuid);
+  EXPECT_EQ(log.robots.size(), 2400u);
+  EXPECT_EQ(log.action.size(), 2400u);
+  for (std::int64_t i = 0; i < log.num_frames(); ++i)
+    ASSERT_DOUBLE_EQ(log.time[i], static_cast<double>(i) / 60.0);
+  // Every action is one of the six (the ASM always selects one).
+  for (std::int8_t a : log.action) ASSERT_TRUE(a >= 1 && a <= 6) << int{a};
+  // Kick-off at frame 0 by R, the end at the last frame, goals matching the score.
+  ASSERT_GE(log.events.size(), 2u);
+  EXPECT_EQ(log.events.front(), (io::Event{0, io::EventKind::kKickoff, 0}));
+  EXPECT_EQ(log.events.back(), (io::Event{1199, io::EventKind::kEnd, -1}));
+  std::array<int, 2> goals{};
+  for (std::size_t i = 0; i < log.events.size(); ++i) {
+    const io::Event& e = log.events[i];
+    if (i > 0) {
+      EXPECT_GE(e.frame, log.events[i - 1].frame);
+    }
+    if (e.kind == io::EventKind::kGoal) ++goals[e.team];
+  }
+  EXPECT_EQ(goals, r.goals);
+  EXPECT_EQ(r.events, log.events);
+  // The robots moved, stayed inside the field and goal boxes.
+  const FieldGeometry f;
+  for (const Pose& p : log.robots) {
+    ASSERT_LE(std::abs(p.position.x), f.HalfLength() + f.goal_depth);
+    ASSERT_LE(std::abs(p.position.y), f.HalfWidth());
+  }
+  EXPECT_GT(r.teams[0].distance, 1.0);
+  EXPECT_GT(r.teams[1].distance, 1.0);
+  std::int64_t frames = 0;
+  for (std::int64_t n : r.teams[0].action_frames) frames += n;
+  EXPECT_EQ(frames, r.frames);
+  EXPECT_EQ(r.teams[0].intervened_frames, 0);  // no model: no intervention
+}
+
+TEST(RunGame, SameSeedSameContentOtherSeedOtherGame) {
+  const GameResult a = RunGame(Short(15.0, 11));
+  const GameResult b = RunGame(Short(15.0, 11));
+  const GameResult c = RunGame(Short(15.0, 12));
+  EXPECT_EQ(ContentHash(*a.log), ContentHash(*b.log));
+  EXPECT_EQ(a.log->robots, b.log->robots);
+  EXPECT_NE(ContentHash(*a.log), ContentHash(*c.log));
+}
+
+TEST(RunGame, SoloPlaysOneRobot) {
+  GameConfig c = Short(10.0);
+  c.solo = true;
+  const GameResult r = RunGame(c);
+  EXPECT_EQ(r.log->header.num_robots(), 1);
+  EXPECT_EQ(r.log->robots.size(), static_cast<std::size_t>(r.frames));
+  EXPECT_GT(r.teams[0].distance, 0.5);
+  EXPECT_EQ(r.teams[1].distance, 0.0);
+  for (const io::Event& e : r.events)
+    if (e.kind == io::EventKind::kKickoff) {
+      EXPECT_EQ(e.team, 0);
+    }
+}
+
+TEST(RunGame, RecordsTheSameLogToFileByteForByte) {
+  const fs::path dir = TempDir("record");
+  GameConfig c = Short(12.0, 5);
+  c.record_path = (dir / "a.h5").string();
+  const GameResult r = RunGame(c);
+  const io::GameLog read = io::ReadGameLog(c.record_path);
+  EXPECT_EQ(read.header, r.log->header);
+  EXPECT_EQ(ContentHash(read), ContentHash(*r.log));
+  EXPECT_EQ(read.events, r.events);
+  // The same seed again, to another file: the same bytes.
+  GameConfig c2 = c;
+  c2.record_path = (dir / "b.h5").string();
+  RunGame(c2);
+  EXPECT_EQ(Bytes(c.record_path), Bytes(c2.record_path));
+  // An existing file is never replaced without overwrite.
+  const std::string before = Bytes(c.record_path);
+  GameConfig c3 = c;
+  c3.seed = 6;
+  EXPECT_THROW(RunGame(c3), DataError);
+  EXPECT_EQ(Bytes(c.record_path), before);
+  c3.overwrite = true;
+  RunGame(c3);
+  EXPECT_NE(Bytes(c.record_path), before);
+  fs::remove_all(dir);
+}
+
+TEST(RunGame, AppendsToACallersWriter) {
+  const fs::path dir = TempDir("writer");
+  GameConfig c = Short(5.0, 8);
+  const std::string path = (dir / "w.h5").string();
+  {
+    io::GameLogWriter w(path, MakeLogHeader(c));
+    c.writer = &w;
+    RunGame(c);
+    w.Close();
+  }
+  const io::GameLog read = io::ReadGameLog(path);
+  EXPECT_EQ(read.num_frames(), 300);
+  EXPECT_EQ(read.events.back().kind, io::EventKind::kEnd);
+  fs::remove_all(dir);
+}
+
+TEST(TrainingGame, VariesTheOpponentFromGameToGame) {
+  std::set<std::uint64_t> seeds;
+  for (int i = 0; i < 8; ++i) {
+    const GameConfig c = TrainingGame(FieldGeometry{}, 42, i, 60.0);
+    std::string why;
+    EXPECT_TRUE(c.IsValid(&why)) << why;
+    EXPECT_EQ(c.seed, TrainingGameSeed(42, i));
+    seeds.insert(c.seed);
+    EXPECT_FALSE(c.model);
+    EXPECT_DOUBLE_EQ(c.duration, 60.0);
+    // R stays the same; O alternates a fast and a slow team with its own style.
+    EXPECT_DOUBLE_EQ(c.teams[0].max_speed, GameConfig{}.teams[0].max_speed);
+    if (i % 2 == 0) {
+      EXPECT_GE(c.teams[1].max_speed, 0.75);
+    } else {
+      EXPECT_LE(c.teams[1].max_speed, 0.45);
+    }
+    EXPECT_GE(c.teams[1].aggression, 0.1);
+    EXPECT_LE(c.teams[1].aggression, 0.9);
+  }
+  EXPECT_EQ(seeds.size(), 8u);
+  EXPECT_NE(TrainingGame(FieldGeometry{}, 42, 0, 60).teams[1].aggression,
+            TrainingGame(FieldGeometry{}, 43, 0, 60).teams[1].aggression);
+  EXPECT_EQ(TrainingGameSeed(1, 0), TrainingGameSeed(1, 0));
+  EXPECT_NE(TrainingGameSeed(1, 0), TrainingGameSeed(2, 0));
+}
+
+TEST(RunGame, RealGamesScoreAndNobodyStaysStuck) {
+  // Two minutes each of a fast and a slow opponent: goals get scored and every robot keeps
+  // moving (no robot stands still for more than 20 s outside kick-off pauses).
+  int goals = 0;
+  for (int i = 0; i < 2; ++i) {
+    GameConfig c = TrainingGame(FieldGeometry{}, 9, i, 120.0);
+    c.keep_log = true;
+    const GameResult r = RunGame(c);
+    goals += r.goals[0] + r.goals[1];
+    const io::GameLog& log = *r.log;
+    for (int k = 0; k < 2; ++k) {
+      std::int64_t still_since = 0;
+      for (std::int64_t f = 1; f < log.num_frames(); ++f) {
+        if (Distance(log.robot(f, k).position, log.robot(still_since, k).position) > 0.02)
+          still_since = f;
+        ASSERT_LT(f - still_since, 20 * 60) << "game " << i << " robot " << k << " frame " << f;
+      }
+    }
+  }
+  EXPECT_GT(goals, 0);
+}
+
+}  // namespace
+}  // namespace soty::game
