@@ -1,8 +1,46 @@
-// soty-record: placeholder main; the record issue gives it its subcommands.
+// soty-record: game logs for training. `sim` plays the paper's training-data games in the
+// simulator (docs/simulator.md); flags -> game::RecordOptions -> game::RecordTrainingGames.
+#include <cstdio>
+#include <map>
+#include <string>
+
 #include "common/app_main.hpp"
+#include "soty/core/error.hpp"
+#include "soty/game/match.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"soty-record"};
-  app.require_subcommand(0, 1);
-  return soty::app::Main(app, argc, argv, [] { return 0; });
+  CLI::App app{
+      "soty-record: record game logs (GAME.h5) for labelling and training.\n"
+      "Subcommand `sim` plays simulated one-on-one MiroSot games."};
+  app.require_subcommand(1, 1);
+
+  soty::game::RecordOptions o;
+  std::string field = "mirosot96";
+  CLI::App* sim = app.add_subcommand(
+      "sim",
+      "Play the paper's training-data games in the simulator: both robots run the ASM without\n"
+      "the intervention module. R keeps its speed (0.6 m/s) and style; the opponent O\n"
+      "alternates a fast (0.75-0.90 m/s) and a slow (0.35-0.45 m/s) team with a seeded\n"
+      "aggression in [0.1, 0.9]. Game i's seed is derived from --seed and i, so the same\n"
+      "--seed gives the same files byte for byte. Writes DIR/game-000.h5, game-001.h5, ...,\n"
+      "prints a line per game and the total goals. Existing logs are never replaced without\n"
+      "--overwrite (the run refuses before playing).");
+  sim->add_option("--games", o.games, "Number of games (>= 1)")->capture_default_str();
+  sim->add_option("--minutes", o.minutes, "Minutes of game time per game (> 0)")
+      ->capture_default_str();
+  sim->add_option("--seed", o.seed, "Base seed of the run")->capture_default_str();
+  sim->add_option("--out", o.out_dir, "Folder for the logs (created if missing)")->required();
+  sim->add_option("--field", field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
+      ->capture_default_str();
+  sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
+
+  return soty::app::Main(app, argc, argv, [&] {
+    o.field = *soty::FieldGeometry::FromName(field);
+    const soty::game::RecordSummary s = soty::game::RecordTrainingGames(o);
+    std::printf("recorded %zu games (%.1f min each) in %s: goals R %d, O %d (%.2f s)\n",
+                s.games.size(), o.minutes, o.out_dir.c_str(), s.goals[0], s.goals[1],
+                s.wall_seconds);
+    return soty::app::kExitOk;
+  });
 }

@@ -1,12 +1,15 @@
 #include "soty/game/match.hpp"
 
 #include <bit>
+#include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
 #include "soty/link/command.hpp"
 
@@ -325,6 +328,83 @@ GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int inde
   c.notes = "training game " + std::to_string(index) + " of seed " + std::to_string(seed) +
             ": O is a " + (fast ? "fast" : "slow") + " team";
   return c;
+}
+
+bool RecordOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (games < 1 || games > 1000000) return fail("--games must be in 1..1000000, not " + std::to_string(games));
+  if (!(minutes > 0 && minutes <= 1440))
+    return fail("--minutes must be in (0, 1440], not " + Num(minutes));
+  if (minutes * 60.0 < 1.0 / 60.0) return fail("--minutes gives less than one frame");
+  if (out_dir.empty()) return fail("--out must name a folder");
+  std::string sub;
+  if (!field.IsValid(&sub)) return fail("--field: " + sub);
+  return true;
+}
+
+std::string RecordPath(const std::string& out_dir, int index, int games) {
+  int digits = 3;
+  for (int n = games - 1; n >= 1000; n /= 10) ++digits;
+  char name[32];
+  std::snprintf(name, sizeof name, "game-%0*d.h5", digits, index);
+  return (std::filesystem::path(out_dir) / name).string();
+}
+
+RecordSummary RecordTrainingGames(const RecordOptions& o) {
+  namespace fs = std::filesystem;
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError(why);
+  std::error_code ec;
+  if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
+    throw UsageError("--out " + o.out_dir + " exists and is not a folder");
+  // Refuse before playing anything, so that no run stops half-way over old logs.
+  if (!o.overwrite) {
+    int existing = 0;
+    std::string first;
+    for (int i = 0; i < o.games; ++i) {
+      const std::string p = RecordPath(o.out_dir, i, o.games);
+      if (fs::exists(p, ec)) {
+        if (existing++ == 0) first = p;
+      }
+    }
+    if (existing > 0)
+      throw UsageError(first + " exists" +
+                       (existing > 1 ? " (and " + std::to_string(existing - 1) + " more logs)" : "") +
+                       "; pass --overwrite to replace them");
+  }
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw DataError(o.out_dir, "", "cannot create the folder: " + ec.message());
+
+  const auto start = std::chrono::steady_clock::now();
+  RecordSummary summary;
+  for (int i = 0; i < o.games; ++i) {
+    GameConfig c = TrainingGame(o.field, o.seed, i, o.minutes * 60.0);
+    c.record_path = RecordPath(o.out_dir, i, o.games);
+    c.overwrite = o.overwrite;
+    const GameResult r = RunGame(c);
+    RecordedGame g;
+    g.path = c.record_path;
+    g.seed = c.seed;
+    g.goals = r.goals;
+    g.opponent_speed = c.teams[1].max_speed;
+    g.opponent_aggression = c.teams[1].aggression;
+    summary.goals[0] += r.goals[0];
+    summary.goals[1] += r.goals[1];
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "game %d/%d: R %d : %d O (O %s, %.2f m/s, aggression %.2f; %d free balls) -> %s",
+                  i + 1, o.games, r.goals[0], r.goals[1], i % 2 == 0 ? "fast" : "slow",
+                  g.opponent_speed, g.opponent_aggression, r.free_balls, g.path.c_str());
+    LogInfo(line);
+    summary.games.push_back(std::move(g));
+    ReportProgress({"recording", i + 1, o.games, ""});
+  }
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
 }
 
 }  // namespace soty::game

@@ -110,4 +110,40 @@ GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int inde
 /// The seed of training game `index` of a run with base seed `seed`.
 std::uint64_t TrainingGameSeed(std::uint64_t seed, int index);
 
+/// `soty-record sim`: the paper's training-data games, one log per game.
+struct RecordOptions {
+  int games = 10;           ///< number of games, >= 1
+  double minutes = 5.0;     ///< minutes of game time per game (the paper: 5)
+  std::uint64_t seed = 1;   ///< base seed; game i plays TrainingGame(field, seed, i, ...)
+  std::string out_dir;      ///< folder for game-000.h5, game-001.h5, ... (created if missing)
+  FieldGeometry field;      ///< mirosot96 (default) or vss3v3
+  bool overwrite = false;   ///< replace existing logs; without it, any existing log refuses
+                            ///< the whole run before a single game is played
+  bool IsValid(std::string* why) const;
+};
+
+/// What one recorded game gave.
+struct RecordedGame {
+  std::string path;
+  std::uint64_t seed = 0;
+  std::array<int, 2> goals{};  ///< R, O
+  double opponent_speed = 0;   ///< m/s
+  double opponent_aggression = 0;
+};
+
+struct RecordSummary {
+  std::vector<RecordedGame> games;
+  std::array<int, 2> goals{};  ///< totals, R and O
+  double wall_seconds = 0;     ///< seconds of wall time for the whole run
+};
+
+/// The log path of game `index` of `games` in `out_dir`: game-000.h5 ... (at least three
+/// digits, more when there are over 1000 games).
+std::string RecordPath(const std::string& out_dir, int index, int games);
+
+/// Plays and records the games, a progress report and an info line per game. Throws
+/// UsageError for bad options or when a log exists without overwrite (naming it), DataError
+/// when a file cannot be written.
+RecordSummary RecordTrainingGames(const RecordOptions& options);
+
 }  // namespace soty::game
