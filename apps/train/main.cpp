@@ -139,6 +139,7 @@ int RunExport(const std::string& model_path, const std::string& header,
 int main(int argc, char** argv) {
   CLI::App app{"soty-train: datasets, fitting, evaluation and export of the intervention MLP"};
   app.require_subcommand(1);
+  app.fallthrough();  // -q, -v after the subcommand too
 
   // dataset
   std::vector<std::string> logs;
