@@ -105,16 +105,16 @@ const std::vector<Key>& AllKeys() {
 
 const std::vector<KeyHelp>& KeyMap() {
   static const std::vector<KeyHelp> map = {
-      {"space", "play / pause (60 frames per second at x1)"},
+      {"space", "play / pause (x1 is real time, shown at 60 frames per second)"},
       {"left / right", "one frame back / forward"},
       {", / .", "ten frames back / forward"},
       {"pageup / pagedown", "five seconds back / forward"},
       {"home / end", "first / last frame"},
       {"= / -", "playback speed x2 / /2 (x1/16 .. x16)"},
       {"g digits enter", "go to a frame (esc cancels, backspace edits)"},
-      {"1 / 2 / 0", "sweep_ball / block / none: 1st press opens at the playhead, 2nd closes"},
+      {"1 / 2 / 0", "sweep_ball / block / none: open at the playhead; press again to close"},
       {"esc", "cancel the open interval (or the go-to entry, or the help)"},
-      {"[ / ]", "move the start / end of the label under the playhead to the playhead"},
+      {"[ / ]", "move the start / end of the label here (or the nearest) to the playhead"},
       {"delete", "remove the label under the playhead"},
       {"n / b", "next / previous label"},
       {"f", "next unlabelled stretch"},

@@ -116,7 +116,7 @@ class Runner {
   LabelToolResult Scripted() {
     std::ifstream in(o_.keys_path);
     if (!in) throw DataError(o_.keys_path, "", "cannot open the key file");
-    Show(nullptr);
+    Show("-");
     std::string line;
     long line_no = 0;
     bool quit = false;
@@ -126,7 +126,7 @@ class Runner {
       if (s.kind == ScriptLine::kSkip) continue;
       if (s.kind == ScriptLine::kKey) quit = Handle(s.key);
       if (!quit) session_.Advance(1.0 / o_.fps);
-      Show(s.kind == ScriptLine::kKey ? &s.key : nullptr);
+      Show(s.kind == ScriptLine::kKey ? KeyName(s.key) : "wait");
       if (o_.key_delay > 0.0)
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.key_delay));
     }
@@ -138,7 +138,7 @@ class Runner {
     const std::string name = "soty-label " + fs::path(o_.log_path).filename().string();
     cv::namedWindow(name, cv::WINDOW_AUTOSIZE | cv::WINDOW_KEEPRATIO | cv::WINDOW_GUI_NORMAL);
     const auto tick = std::chrono::duration<double>(1.0 / o_.fps);
-    Show(nullptr, &name);
+    Show("-", &name);
     auto last = Clock::now();
     auto next = last + std::chrono::duration_cast<Clock::duration>(tick);
     for (;;) {
@@ -156,7 +156,7 @@ class Runner {
       last = now;
       if (now >= next) next += std::chrono::duration_cast<Clock::duration>(tick);
       if (next < now) next = now + std::chrono::duration_cast<Clock::duration>(tick);
-      Show(key ? &*key : nullptr, &name);
+      Show(key ? KeyName(*key) : "-", &name);
     }
     cv::destroyAllWindows();
     return Finish();
@@ -188,10 +188,10 @@ class Runner {
     }
   }
 
-  void Show(const Key* key, const std::string* window = nullptr) {
+  void Show(const std::string& what, const std::string* window = nullptr) {
     ++result_.frames_shown;
     if (o_.trace) {
-      *o_.trace << "tick " << result_.frames_shown - 1 << " key " << (key ? KeyName(*key) : "-")
+      *o_.trace << "tick " << result_.frames_shown - 1 << " key " << what
                 << " | " << StatusText(session_, log_) << " | trails " << session_.trails()
                 << " velocities " << session_.velocities() << " help " << session_.help()
                 << " goto " << (session_.goto_entry() ? "'" + *session_.goto_entry() + "'" : "-")

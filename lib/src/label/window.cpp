@@ -104,7 +104,7 @@ void DrawStrip(cv::Mat* img, const StripScale& sc, const Session& s, const io::G
 void DrawHelp(cv::Mat* img, const cv::Rect& field) {
   const auto& map = KeyMap();
   const int line = 22;
-  const int width = std::min(field.width - 40, 760);
+  const int width = std::min(field.width - 40, 800);
   const int height = line * static_cast<int>(map.size() + 3);
   const cv::Rect box(field.x + (field.width - width) / 2, field.y + (field.height - height) / 2,
                      width, height);
