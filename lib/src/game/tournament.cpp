@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <filesystem>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,8 @@
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/io/model_file.hpp"
 
 namespace soty::game {
 namespace {
@@ -382,6 +386,117 @@ std::vector<GameScore> RunGames(const RunGamesOptions& options, const GameFuncti
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   return results;
+}
+
+bool TournamentOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (games < 1) return fail("--games must be at least 1 (got " + std::to_string(games) + ")");
+  if (!(std::isfinite(minutes) && minutes > 0.0 && minutes <= 120.0))
+    return fail("--minutes must be in (0, 120]");
+  if (threads < 1 || threads > 256)
+    return fail("--threads must be in [1, 256] (got " + std::to_string(threads) + ")");
+  if (!FieldGeometry::FromName(field))
+    return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
+  if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
+    return fail("--position-noise must be in [0, 0.05] m");
+  if (!(std::isfinite(heading_noise) && heading_noise >= 0.0 && heading_noise <= 0.5))
+    return fail("--heading-noise must be in [0, 0.5] rad");
+  return true;
+}
+
+nn::Model LoadInterventionModel(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "model file not found");
+  if (std::filesystem::is_directory(path, ec))
+    throw DataError(path, "", "is a folder, not a model file");
+  nn::Model model = io::ReadModel(path);
+  const std::vector<int>& sizes = model.net.layer_sizes();
+  if (sizes.size() < 2 || sizes.front() != kNumSituationVariables || sizes.back() != 2) {
+    std::string got;
+    for (std::size_t i = 0; i < sizes.size(); ++i) got += (i ? "-" : "") + std::to_string(sizes[i]);
+    throw DataError(path, "layer_sizes",
+                    "the intervention module needs " + std::to_string(kNumSituationVariables) +
+                        " inputs (the situation variables) and 2 outputs (sweep_ball, block); "
+                        "this model is " + got);
+  }
+  return model;
+}
+
+std::string TournamentLogPath(const std::string& record_dir, int index, int num_games) {
+  const int digits = std::max(3, static_cast<int>(std::to_string(num_games).size()));
+  std::string number = std::to_string(index + 1);
+  number.insert(0, static_cast<std::size_t>(std::max(0, digits - static_cast<int>(number.size()))),
+                '0');
+  return (std::filesystem::path(record_dir) / ("game_" + number + ".h5")).string();
+}
+
+GameConfig TournamentGame(const TournamentOptions& options, const std::optional<nn::Model>& model,
+                          int index) {
+  GameConfig c;
+  const std::optional<FieldGeometry> field = FieldGeometry::FromName(options.field);
+  if (!field) throw UsageError("--field must be mirosot96 or vss3v3 (got '" + options.field + "')");
+  c.field = *field;
+  c.duration = options.minutes * 60.0;
+  c.seed = GameSeed(options.seed, index);
+  c.solo = options.solo;
+  c.model = model;
+  c.position_noise = options.position_noise;
+  c.heading_noise = options.heading_noise;
+  c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
+  if (!options.record_dir.empty())
+    c.record_path = TournamentLogPath(options.record_dir, index, options.games);
+  c.overwrite = options.overwrite;
+  c.notes = "soty-play match: game " + std::to_string(index + 1) + " of " +
+            std::to_string(options.games) + ", tournament seed " + std::to_string(options.seed) +
+            (options.solo ? ", R solo" : "") + ", R " +
+            (model ? "with intervention (" + options.model_path + ")" : "without intervention") +
+            ", O without intervention";
+  return c;
+}
+
+TournamentResult RunTournament(const TournamentOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  std::optional<nn::Model> model;
+  if (!options.model_path.empty()) model = LoadInterventionModel(options.model_path);
+  if (!options.record_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.record_dir, ec);
+    if (ec) throw DataError(options.record_dir, "", "cannot create the folder: " + ec.message());
+  }
+  TournamentResult result;
+  result.info.model_path = options.model_path;
+  result.info.seed = options.seed;
+  result.info.minutes = options.minutes;
+  result.info.solo = options.solo;
+  result.info.field = options.field;
+  std::vector<double> durations(options.games, 0.0);
+
+  RunGamesOptions run;
+  run.num_games = options.games;
+  run.threads = options.threads;
+  run.seed = options.seed;
+  run.task = options.solo ? "solo games" : "games";
+  const auto start = std::chrono::steady_clock::now();
+  result.games = RunGames(run, [&](int index, [[maybe_unused]] std::uint64_t seed) {
+    GameConfig config = TournamentGame(options, model, index);
+    assert(config.seed == seed);
+    const GameResult r = RunGame(config);
+    durations[index] = r.duration;
+    return GameScore{r.goals[0], r.goals[1]};
+  });
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (double d : durations) result.game_seconds += d;
+  result.stats = ComputeStats(result.games);
+  if (!options.record_dir.empty()) {
+    for (int i = 0; i < options.games; ++i)
+      result.info.logs.push_back(TournamentLogPath(options.record_dir, i, options.games));
+  }
+  return result;
 }
 
 }  // namespace soty::game

@@ -12,6 +12,9 @@
 #include <utility>
 #include <vector>
 
+#include "soty/game/match.hpp"
+#include "soty/nn/model.hpp"
+
 namespace soty::game {
 
 /// The score of one game, from R's (team 0's) point of view.
@@ -123,5 +126,53 @@ struct RunGamesOptions {
 /// throws, the exception of the lowest failing index is rethrown after all threads stop.
 /// Throws UsageError on invalid options.
 std::vector<GameScore> RunGames(const RunGamesOptions& options, const GameFunction& play);
+
+// ---------------------------------------------------------------------------------------------
+// soty-play match: R (team 0, the ASM with the intervention module when a model is given)
+// against O (team 1, the ASM without intervention), or R alone.
+
+struct TournamentOptions {
+  int games = 5;               ///< count, >= 1
+  double minutes = 5.0;        ///< minutes of game time per game, in (0, 120]
+  std::uint64_t seed = 1;      ///< tournament seed; game i plays with GameSeed(seed, i)
+  int threads = 1;             ///< worker threads, in [1, 256]
+  std::string model_path;      ///< intervention model for R; "" = R plays without intervention
+  bool solo = false;           ///< R plays with no opponent
+  std::string field = "mirosot96";  ///< field preset name
+  std::string record_dir;      ///< write each game's log as DIR/game_NNN.h5; "" = no logs
+  bool overwrite = false;      ///< allow replacing logs already in record_dir
+  /// The camera's noise (GameConfig::position_noise / heading_noise). The simulator is
+  /// deterministic, so this seeded noise is what makes one game differ from the next; with
+  /// both at 0 every game of a tournament is the same game.
+  double position_noise = 0.002;  ///< metres, std dev of observed x and y
+  double heading_noise = 0.02;    ///< radians, std dev of observed headings
+  bool IsValid(std::string* why) const;
+};
+
+/// Reads and checks an intervention model: a missing file, an unreadable one, or one whose
+/// layers do not take the ten situation variables (first layer 10) and give sweep_ball and
+/// block (last layer 2) throws DataError naming the file and the field.
+nn::Model LoadInterventionModel(const std::string& path);
+
+/// The configuration of game `index` (0-based) of the tournament: seed GameSeed(seed, index),
+/// field, duration, solo, camera noise, R's model, the log path when recording; the first
+/// kick-off alternates between R (even games) and O (odd games).
+GameConfig TournamentGame(const TournamentOptions& options, const std::optional<nn::Model>& model,
+                          int index);
+
+/// Path of game `index`'s log in `record_dir` (game_001.h5, ...; at least three digits).
+std::string TournamentLogPath(const std::string& record_dir, int index, int num_games);
+
+struct TournamentResult {
+  std::vector<GameScore> games;  ///< shape = [games], in game order
+  TournamentStats stats;
+  TournamentInfo info;           ///< model path, seed, minutes, solo, field, log paths
+  double wall_seconds = 0.0;     ///< seconds of wall time the games took
+  double game_seconds = 0.0;     ///< seconds of game time played in all
+};
+
+/// Plays the tournament: validates the options (UsageError), loads the model (DataError),
+/// creates record_dir, then runs the games in parallel (RunGames) with progress per game.
+TournamentResult RunTournament(const TournamentOptions& options);
 
 }  // namespace soty::game
