@@ -131,6 +131,11 @@ int main(int argc, char** argv) {
     soty::LogInfo(std::to_string(result.labels.intervals.size()) + " labels in " +
                   result.labels_path + " (" + std::to_string(result.keys) + " keys, " +
                   std::to_string(result.saves) + " saves)");
+    if (result.mean_draw_ms > 0.0) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f ms", result.mean_draw_ms);
+      soty::LogDebug(std::string("mean time to draw a window image: ") + buf);
+    }
     return soty::app::kExitOk;
   });
 }
