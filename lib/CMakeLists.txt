@@ -17,8 +17,8 @@ add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})
 add_library(soty::lib ALIAS soty_lib)
 
-# nn: -O3 for the kernels; no FMA contraction, so every instruction set the kernels are
-# compiled for (see lib/src/nn/kernels.cpp) gives bit-identical results; no trapping math,
-# so g++ may vectorise the clamps in the sigmoid's exp.
-target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd -ffp-contract=off
-                                       -fno-trapping-math)
+# nn: -O3 and FMA contraction for the kernels; no trapping math, so g++ may vectorise the
+# clamps in the sigmoid's exp; omp simd pragmas (no OpenMP runtime); no psabi note for the
+# vector types, which never cross a non-inlined call. See lib/src/nn/kernels.cpp.
+target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd
+                                       -ffp-contract=fast -fno-trapping-math -Wno-psabi)

@@ -1,30 +1,59 @@
 #pragma once
-// A branch-free exp for the sigmoids, written so that g++ vectorises loops over it (no libm
-// call, no table). Range reduction x = n ln2 + r with |r| <= ln2 / 2 (Cody-Waite, two-part
-// ln2), a degree-12 Taylor polynomial for e^r (truncation below 1.7e-16 relative), and 2^n
-// built in the exponent bits. Inputs are clamped to [-708, 708], so the result is always a
-// normal double; the measured max relative error against std::exp is a few ulp (tested in
-// tests/nn/fast_exp_test.cpp). NaN inputs give unspecified values: callers validate data.
+// A branch-free exp for the sigmoids, for doubles and for g++ vectors of doubles (no libm
+// call, no table, so loops over it vectorise). Range reduction x = n ln2 + r with
+// |r| <= ln2 / 2 (Cody-Waite, two-part ln2), a degree-12 Taylor polynomial for e^r
+// (truncation below 1.7e-16 relative), and 2^n built in the exponent bits. Inputs are
+// clamped to [-708, 708], so the result is always a normal double; the measured max relative
+// error against std::exp is under 3 ulp (tests/nn/fast_exp_test.cpp). Scalar and vector
+// versions run the same operations in the same order, so they give the same bits.
+// NaN inputs give unspecified values: callers validate data.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 namespace soty::nn::detail {
 
-inline double FastExp(double x) {
+/// g++ vectors of 4 and 8 doubles, and the matching 64-bit integer vectors.
+typedef double VecD4 __attribute__((vector_size(32)));
+typedef double VecD8 __attribute__((vector_size(64)));
+typedef std::int64_t VecI4 __attribute__((vector_size(32)));
+typedef std::int64_t VecI8 __attribute__((vector_size(64)));
+template <class T>
+struct IntVec;
+template <>
+struct IntVec<VecD4> {
+  using type = VecI4;
+};
+template <>
+struct IntVec<VecD8> {
+  using type = VecI8;
+};
+
+// Always inlined: the vector forms must be compiled for the caller's instruction set (the
+// kernels are multi-versioned), never called across that boundary.
+template <class T>
+inline __attribute__((always_inline)) T FastExp(T x) {
   constexpr double kMax = 708.0;
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kShift = 0x1.8p52;  // adding it rounds to an integer held in the low bits
   constexpr double kLn2Hi = 0x1.62e42fefa3800p-1;  // ln2 with its low 11 bits cleared
   constexpr double kLn2Lo = 0x1.ef35793c76730p-45;  // ln2 - kLn2Hi
-  x = std::max(x, -kMax);
-  x = std::min(x, kMax);
-  const double t = x * kLog2e + kShift;
-  const double n = t - kShift;
-  double r = x - n * kLn2Hi;
+  if constexpr (std::is_same_v<T, double>) {
+    x = std::max(x, -kMax);
+    x = std::min(x, kMax);
+  } else {
+    const T lo = T{} - kMax;
+    const T hi = T{} + kMax;
+    x = x < lo ? lo : x;
+    x = x > hi ? hi : x;
+  }
+  const T t = x * kLog2e + kShift;
+  const T n = t - kShift;
+  T r = x - n * kLn2Hi;
   r = r - n * kLn2Lo;
   // Horner, 1/k! for k = 12 .. 0.
-  double p = 2.08767569878680989792e-09;
+  T p = T{} + 2.08767569878680989792e-09;
   p = p * r + 2.50521083854417187751e-08;
   p = p * r + 2.75573192239858906526e-07;
   p = p * r + 2.75573192239858906526e-06;
@@ -38,12 +67,22 @@ inline double FastExp(double x) {
   p = p * r + 1.0;
   p = p * r + 1.0;
   // n is in [-1022, 1022]: its two's complement sits in the low bits of t.
-  const std::int64_t ni = std::bit_cast<std::int64_t>(t) - std::bit_cast<std::int64_t>(kShift);
-  const double scale = std::bit_cast<double>(static_cast<std::uint64_t>(ni + 1023) << 52);
-  return p * scale;
+  if constexpr (std::is_same_v<T, double>) {
+    const std::int64_t ni =
+        std::bit_cast<std::int64_t>(t) - std::bit_cast<std::int64_t>(kShift);
+    return p * std::bit_cast<double>(static_cast<std::uint64_t>(ni + 1023) << 52);
+  } else {
+    using I = typename IntVec<T>::type;
+    const I ni = std::bit_cast<I>(t) - std::bit_cast<std::int64_t>(kShift);
+    const I bits = (ni + 1023) << 52;
+    return p * std::bit_cast<T>(bits);
+  }
 }
 
-/// phi(v) = 1 / (1 + exp(-a v)).
-inline double Sigmoid(double v, double a) { return 1.0 / (1.0 + FastExp(-a * v)); }
+/// phi(v) = 1 / (1 + exp(-a v)), for doubles or vectors of doubles.
+template <class T>
+inline __attribute__((always_inline)) T Sigmoid(T v, double a) {
+  return 1.0 / (1.0 + FastExp<T>(-a * v));
+}
 
 }  // namespace soty::nn::detail

@@ -1,11 +1,14 @@
 // Numeric kernels of the MLP: forward, backpropagation, SGD with momentum.
 //
-// Each kernel exists twice: a fixed-size instance for the default 10-12-6-2 net (loops of
-// known length, fully unrolled and vectorised) and a dynamic one for any other shape; both
-// run the same primitives below, so they compute the same numbers in the same order.
+// Two implementations share one memory layout (mlp_impl.hpp):
+//  - the default 10-12-6-2 net runs hand-vectorised code on g++ vectors of 4 doubles, with
+//    every layer's outputs padded to a multiple of 4 (12, 8, 4); padded weights, biases,
+//    velocities and gradients stay exactly zero, because padded deltas are zeroed;
+//  - any other shape runs plain loops over the real sizes.
 // The entry points are compiled for three instruction sets (x86-64 baseline, AVX2+FMA,
-// AVX-512) and the best one is picked at load time; the nn sources are built with
-// -ffp-contract=off, so every instruction set gives bit-identical results.
+// AVX-512) and the best one is picked at load time (g++ target_clones). Each sum is taken in
+// a fixed order, so a given build on a given machine repeats its results bit for bit; the
+// batched forward pass computes exactly the same numbers as the single-row one.
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -23,32 +26,27 @@
 #define SOTY_NN_ENTRY
 #endif
 #define SOTY_INLINE inline __attribute__((always_inline))
-// Vectorise the loop over outputs (or lanes) itself; without it g++ unrolls the short fixed
-// loops first and then fails to vectorise the outer loop. Needs -fopenmp-simd.
+// Vectorise the loop over outputs itself (needs -fopenmp-simd).
 #define SOTY_SIMD _Pragma("omp simd")
 
 namespace soty::nn::detail {
 namespace {
 
-// ---- Layer primitives. In/Out > 0: compile-time sizes; 0: use in_d/out_d. ----
+// ---------------------------------------------------------------------------------------
+// Any shape: scalar loops. W input-major with row stride `stride` (>= out).
 
-// y = phi(b + x W), W input-major. Also keeps the pre-activation in v if v != nullptr.
-template <int In, int Out>
+// y = phi(b + x W). Also keeps the pre-activation in v if v != nullptr.
 SOTY_INLINE void LayerForward(const double* __restrict wt, const double* __restrict b,
                               const double* __restrict x, double* __restrict y,
-                              double* __restrict v, double a, int in_d, int out_d) {
-  const int in = In > 0 ? In : in_d;
-  const int out = Out > 0 ? Out : out_d;
-  SOTY_SIMD
+                              double* __restrict v, double a, int in, int out, int stride) {
   for (int o = 0; o < out; ++o) y[o] = b[o];
   for (int i = 0; i < in; ++i) {
     const double xi = x[i];
-    const double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * out;
+    const double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * stride;
     SOTY_SIMD
     for (int o = 0; o < out; ++o) y[o] += xi * w[o];
   }
   if (v != nullptr)
-    SOTY_SIMD
     for (int o = 0; o < out; ++o) v[o] = y[o];
   SOTY_SIMD
   for (int o = 0; o < out; ++o) y[o] = Sigmoid(y[o], a);
@@ -59,80 +57,19 @@ SOTY_INLINE double Softplus(double z) {
   return std::max(z, 0.0) + std::log1p(FastExp(-std::fabs(z)));
 }
 
-// Output deltas dLoss/dv and the loss of one row.
-template <int Out>
-SOTY_INLINE double OutputDelta(const double* __restrict y, const double* __restrict v,
-                               const double* __restrict t, double* __restrict d, double a,
-                               LossKind loss, int out_d) {
-  const int out = Out > 0 ? Out : out_d;
-  double l = 0.0;
+// Loss of one output given its activation y, pre-activation v and target t.
+SOTY_INLINE double UnitLoss(double y, double v, double t, double a, LossKind loss) {
   if (loss == LossKind::kMse) {
-    SOTY_SIMD
-    for (int o = 0; o < out; ++o) {
-      const double e = y[o] - t[o];
-      d[o] = e * a * y[o] * (1.0 - y[o]);
-      l += 0.5 * e * e;
-    }
-  } else {
-    SOTY_SIMD
-    for (int o = 0; o < out; ++o) {
-      d[o] = a * (y[o] - t[o]);
-      const double z = a * v[o];
-      l += t[o] * Softplus(-z) + (1.0 - t[o]) * Softplus(z);
-    }
+    const double e = y - t;
+    return 0.5 * e * e;
   }
-  return l;
+  const double z = a * v;
+  return t * Softplus(-z) + (1.0 - t) * Softplus(z);
 }
 
-// Output loss only (no deltas).
-template <int Out>
-SOTY_INLINE double OutputLoss(const double* __restrict y, const double* __restrict v,
-                              const double* __restrict t, double a, LossKind loss, int out_d) {
-  const int out = Out > 0 ? Out : out_d;
-  double l = 0.0;
-  SOTY_SIMD
-  for (int o = 0; o < out; ++o) {
-    if (loss == LossKind::kMse) {
-      const double e = y[o] - t[o];
-      l += 0.5 * e * e;
-    } else {
-      const double z = a * v[o];
-      l += t[o] * Softplus(-z) + (1.0 - t[o]) * Softplus(z);
-    }
-  }
-  return l;
-}
-
-// Deltas of the layer below: d_in[i] = a y_in[i] (1 - y_in[i]) sum_o W[i][o] d_out[o].
-template <int In, int Out>
-SOTY_INLINE void BackDelta(const double* __restrict wt, const double* __restrict d_out,
-                           const double* __restrict y_in, double* __restrict d_in, double a,
-                           int in_d, int out_d) {
-  const int in = In > 0 ? In : in_d;
-  const int out = Out > 0 ? Out : out_d;
-  for (int i = 0; i < in; ++i) {
-    const double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * out;
-    double s = 0.0;
-    for (int o = 0; o < out; ++o) s += w[o] * d_out[o];
-    d_in[i] = a * y_in[i] * (1.0 - y_in[i]) * s;
-  }
-}
-
-// gw[i][o] += x[i] d[o]; gb[o] += d[o].
-template <int In, int Out>
-SOTY_INLINE void GradAccumulate(const double* __restrict x, const double* __restrict d,
-                                double* __restrict gw, double* __restrict gb, int in_d,
-                                int out_d) {
-  const int in = In > 0 ? In : in_d;
-  const int out = Out > 0 ? Out : out_d;
-  for (int i = 0; i < in; ++i) {
-    const double xi = x[i];
-    double* __restrict g = gw + static_cast<std::ptrdiff_t>(i) * out;
-    SOTY_SIMD
-    for (int o = 0; o < out; ++o) g[o] += xi * d[o];
-  }
-  SOTY_SIMD
-  for (int o = 0; o < out; ++o) gb[o] += d[o];
+// dLoss/dv of one output.
+SOTY_INLINE double UnitDelta(double y, double t, double a, LossKind loss) {
+  return loss == LossKind::kMse ? (y - t) * a * y * (1.0 - y) : a * (y - t);
 }
 
 struct Step {
@@ -141,96 +78,9 @@ struct Step {
   double decay;
 };
 
-// Online update fused with the gradient of one row: g = x[i] d[o] (+ decay w),
-// v = mu v - lr g, w += v.
-template <int In, int Out>
-SOTY_INLINE void OnlineUpdate(const double* __restrict x, const double* __restrict d,
-                              double* __restrict wt, double* __restrict b,
-                              double* __restrict vw, double* __restrict vb, Step s, int in_d,
-                              int out_d) {
-  const int in = In > 0 ? In : in_d;
-  const int out = Out > 0 ? Out : out_d;
-  for (int i = 0; i < in; ++i) {
-    const double xi = x[i];
-    double* __restrict w = wt + static_cast<std::ptrdiff_t>(i) * out;
-    double* __restrict vv = vw + static_cast<std::ptrdiff_t>(i) * out;
-    SOTY_SIMD
-    for (int o = 0; o < out; ++o) {
-      const double g = xi * d[o] + s.decay * w[o];
-      vv[o] = s.mu * vv[o] - s.lr * g;
-      w[o] += vv[o];
-    }
-  }
-  SOTY_SIMD
-  for (int o = 0; o < out; ++o) {
-    vb[o] = s.mu * vb[o] - s.lr * d[o];
-    b[o] += vb[o];
-  }
-}
-
-// ---- Whole-net drivers. ----
-
-// The fixed 10-12-6-2 net.
-struct Fixed {
-  static constexpr int N0 = 10, N1 = 12, N2 = 6, N3 = 2;
-  static constexpr int kScratch = 2 * (N1 + N2 + N3) + N3;
-  double* p;
-  const std::size_t* w_off;
-  const std::size_t* b_off;
-  double a;
-  explicit Fixed(const NetView& net)
-      : p(net.params), w_off(net.w_off), b_off(net.b_off), a(net.slope) {}
-
-  SOTY_INLINE void Forward(const double* x, double* y1, double* y2, double* y3,
-                           double* v3) const {
-    LayerForward<N0, N1>(p + w_off[0], p + b_off[0], x, y1, nullptr, a, 0, 0);
-    LayerForward<N1, N2>(p + w_off[1], p + b_off[1], y1, y2, nullptr, a, 0, 0);
-    LayerForward<N2, N3>(p + w_off[2], p + b_off[2], y2, y3, v3, a, 0, 0);
-  }
-  SOTY_INLINE double Loss(const double* x, const double* t, LossKind loss) const {
-    alignas(64) double y1[N1], y2[N2], y3[N3], v3[N3];
-    Forward(x, y1, y2, y3, v3);
-    return OutputLoss<N3>(y3, v3, t, a, loss, 0);
-  }
-  // Forward and backward of one row; leaves activations and deltas in the arrays.
-  SOTY_INLINE double Backprop(const double* x, const double* t, LossKind loss, double* y1,
-                              double* y2, double* y3, double* d1, double* d2,
-                              double* d3) const {
-    alignas(64) double v3[N3];
-    Forward(x, y1, y2, y3, v3);
-    const double l = OutputDelta<N3>(y3, v3, t, d3, a, loss, 0);
-    BackDelta<N2, N3>(p + w_off[2], d3, y2, d2, a, 0, 0);
-    BackDelta<N1, N2>(p + w_off[1], d2, y1, d1, a, 0, 0);
-    return l;
-  }
-  SOTY_INLINE double Accumulate(const double* x, const double* t, LossKind loss,
-                                double* g) const {
-    alignas(64) double y1[N1], y2[N2], y3[N3], d1[N1], d2[N2], d3[N3];
-    const double l = Backprop(x, t, loss, y1, y2, y3, d1, d2, d3);
-    GradAccumulate<N0, N1>(x, d1, g + w_off[0], g + b_off[0], 0, 0);
-    GradAccumulate<N1, N2>(y1, d2, g + w_off[1], g + b_off[1], 0, 0);
-    GradAccumulate<N2, N3>(y2, d3, g + w_off[2], g + b_off[2], 0, 0);
-    return l;
-  }
-  SOTY_INLINE double Online(const double* x, const double* t, LossKind loss, double* vel,
-                            Step s) const {
-    alignas(64) double y1[N1], y2[N2], y3[N3], d1[N1], d2[N2], d3[N3];
-    const double l = Backprop(x, t, loss, y1, y2, y3, d1, d2, d3);
-    OnlineUpdate<N0, N1>(x, d1, p + w_off[0], p + b_off[0], vel + w_off[0], vel + b_off[0], s,
-                         0, 0);
-    OnlineUpdate<N1, N2>(y1, d2, p + w_off[1], p + b_off[1], vel + w_off[1], vel + b_off[1], s,
-                         0, 0);
-    OnlineUpdate<N2, N3>(y2, d3, p + w_off[2], p + b_off[2], vel + w_off[2], vel + b_off[2], s,
-                         0, 0);
-    return l;
-  }
-};
-
-// Any other shape. Scratch: y_1..y_L, then d_1..d_L (at unit offsets act_off), then the
-// output pre-activation: 2 * total_units + max_width doubles.
 struct Dynamic {
   const NetView& n;
-  double* scratch;
+  double* scratch;  // y_1..y_L, d_1..d_L, v: 2 * total_units + max_width doubles
   Dynamic(const NetView& net, double* s) : n(net), scratch(s) {}
 
   int Size(int l) const { return n.sizes[l]; }
@@ -240,51 +90,89 @@ struct Dynamic {
   double* D(int l) const { return scratch + n.total_units + n.act_off[l]; }
   double* V() const { return scratch + 2 * n.total_units; }
   const double* In(const double* x, int l) const { return l == 0 ? x : Y(l); }
+  const double* Output() const { return Y(n.num_layers); }
 
   void Forward(const double* x) const {
     const int last = n.num_layers - 1;
     for (int l = 0; l < n.num_layers; ++l)
-      LayerForward<0, 0>(W(l), B(l), In(x, l), Y(l + 1), l == last ? V() : nullptr, n.slope,
-                         Size(l), Size(l + 1));
+      LayerForward(W(l), B(l), In(x, l), Y(l + 1), l == last ? V() : nullptr, n.slope, Size(l),
+                   Size(l + 1), n.stride[l]);
   }
-  const double* Output() const { return Y(n.num_layers); }
   double Loss(const double* x, const double* t, LossKind loss) const {
     Forward(x);
-    return OutputLoss<0>(Output(), V(), t, n.slope, loss, Size(n.num_layers));
+    const int L = n.num_layers;
+    double total = 0.0;
+    for (int o = 0; o < Size(L); ++o) total += UnitLoss(Y(L)[o], V()[o], t[o], n.slope, loss);
+    return total;
   }
   double Backprop(const double* x, const double* t, LossKind loss) const {
-    Forward(x);
+    const double total = Loss(x, t, loss);
     const int L = n.num_layers;
-    const double l = OutputDelta<0>(Y(L), V(), t, D(L), n.slope, loss, Size(L));
-    for (int k = L - 1; k >= 1; --k)
-      BackDelta<0, 0>(W(k), D(k + 1), Y(k), D(k), n.slope, Size(k), Size(k + 1));
-    return l;
+    for (int o = 0; o < Size(L); ++o) D(L)[o] = UnitDelta(Y(L)[o], t[o], n.slope, loss);
+    for (int k = L - 1; k >= 1; --k) {
+      const int in = Size(k);
+      const int out = Size(k + 1);
+      const double* d_out = D(k + 1);
+      for (int i = 0; i < in; ++i) {
+        const double* w = W(k) + static_cast<std::ptrdiff_t>(i) * n.stride[k];
+        double s = 0.0;
+        for (int o = 0; o < out; ++o) s += w[o] * d_out[o];
+        const double y = Y(k)[i];
+        D(k)[i] = n.slope * y * (1.0 - y) * s;
+      }
+    }
+    return total;
   }
   double Accumulate(const double* x, const double* t, LossKind loss, double* g) const {
-    const double l = Backprop(x, t, loss);
-    for (int k = 0; k < n.num_layers; ++k)
-      GradAccumulate<0, 0>(In(x, k), D(k + 1), g + n.w_off[k], g + n.b_off[k], Size(k),
-                           Size(k + 1));
-    return l;
+    const double total = Backprop(x, t, loss);
+    for (int k = 0; k < n.num_layers; ++k) {
+      const double* xin = In(x, k);
+      const double* d = D(k + 1);
+      const int out = Size(k + 1);
+      for (int i = 0; i < Size(k); ++i) {
+        double* __restrict gw = g + n.w_off[k] + static_cast<std::ptrdiff_t>(i) * n.stride[k];
+        const double xi = xin[i];
+        SOTY_SIMD
+        for (int o = 0; o < out; ++o) gw[o] += xi * d[o];
+      }
+      double* __restrict gb = g + n.b_off[k];
+      for (int o = 0; o < out; ++o) gb[o] += d[o];
+    }
+    return total;
   }
   double Online(const double* x, const double* t, LossKind loss, double* vel, Step s) const {
-    const double l = Backprop(x, t, loss);
-    for (int k = 0; k < n.num_layers; ++k)
-      OnlineUpdate<0, 0>(In(x, k), D(k + 1), W(k), B(k), vel + n.w_off[k], vel + n.b_off[k],
-                         s, Size(k), Size(k + 1));
-    return l;
+    const double total = Backprop(x, t, loss);
+    for (int k = 0; k < n.num_layers; ++k) {
+      const double* xin = In(x, k);
+      const double* d = D(k + 1);
+      const int out = Size(k + 1);
+      for (int i = 0; i < Size(k); ++i) {
+        const std::size_t off = n.w_off[k] + static_cast<std::size_t>(i) * n.stride[k];
+        double* __restrict w = n.params + off;
+        double* __restrict v = vel + off;
+        const double xi = xin[i];
+        SOTY_SIMD
+        for (int o = 0; o < out; ++o) {
+          v[o] = s.mu * v[o] - s.lr * (xi * d[o] + s.decay * w[o]);
+          w[o] += v[o];
+        }
+      }
+      double* __restrict b = B(k);
+      double* __restrict vb = vel + n.b_off[k];
+      for (int o = 0; o < out; ++o) {
+        vb[o] = s.mu * vb[o] - s.lr * d[o];
+        b[o] += vb[o];
+      }
+    }
+    return total;
   }
 };
-
-std::size_t ScratchSize(const NetView& net) {
-  return static_cast<std::size_t>(2 * net.total_units + net.max_width);
-}
 
 // Small dynamic nets use the stack; big ones the heap.
 class Scratch {
  public:
   explicit Scratch(const NetView& net) {
-    const std::size_t need = ScratchSize(net);
+    const std::size_t need = static_cast<std::size_t>(2 * net.total_units + net.max_width);
     if (need > stack_.size()) heap_.resize(need);
   }
   double* data() { return heap_.empty() ? stack_.data() : heap_.data(); }
@@ -294,25 +182,265 @@ class Scratch {
   std::vector<double> heap_;
 };
 
-template <class Net>
+// ---------------------------------------------------------------------------------------
+// The default 10-12-6-2 net on vectors of 4 doubles.
+
+using V4 = VecD4;
+using V8 = VecD8;
+
+SOTY_INLINE V4 Load(const double* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+SOTY_INLINE void Store(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
+SOTY_INLINE V4 Splat(double x) { return V4{} + x; }
+SOTY_INLINE double Sum(V4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+struct Fixed {
+  // Real and padded widths; the padded ones are the row strides of W and the bias lengths.
+  static constexpr int N0 = 10, N1 = 12, N2 = 6, N3 = 2;
+  static constexpr int P1 = 12, P2 = 8, P3 = 4;
+  static constexpr int K1 = P1 / 4, K2 = P2 / 4;  // vectors per row
+
+  double* w0;
+  double* w1;
+  double* w2;
+  double* b0;
+  double* b1;
+  double* b2;
+  double a;
+
+  explicit Fixed(const NetView& n)
+      : w0(n.params + n.w_off[0]),
+        w1(n.params + n.w_off[1]),
+        w2(n.params + n.w_off[2]),
+        b0(n.params + n.b_off[0]),
+        b1(n.params + n.b_off[1]),
+        b2(n.params + n.b_off[2]),
+        a(n.slope) {}
+
+  // Activations of one row; padded lanes hold phi(0) and are never read as inputs.
+  struct Acts {
+    alignas(32) double y1[P1];
+    alignas(32) double y2[P2];
+    V4 y3;
+    V4 v3;
+  };
+
+  SOTY_INLINE void Forward(const double* x, Acts& s) const {
+    V4 h[K1];
+    for (int k = 0; k < K1; ++k) h[k] = Load(b0 + 4 * k);
+    for (int i = 0; i < N0; ++i) {
+      const V4 xi = Splat(x[i]);
+      for (int k = 0; k < K1; ++k) h[k] += xi * Load(w0 + i * P1 + 4 * k);
+    }
+    for (int k = 0; k < K1; ++k) Store(s.y1 + 4 * k, Sigmoid(h[k], a));
+    V4 g[K2];
+    for (int k = 0; k < K2; ++k) g[k] = Load(b1 + 4 * k);
+    for (int i = 0; i < N1; ++i) {
+      const V4 yi = Splat(s.y1[i]);
+      for (int k = 0; k < K2; ++k) g[k] += yi * Load(w1 + i * P2 + 4 * k);
+    }
+    for (int k = 0; k < K2; ++k) Store(s.y2 + 4 * k, Sigmoid(g[k], a));
+    V4 o = Load(b2);
+    for (int i = 0; i < N2; ++i) o += Splat(s.y2[i]) * Load(w2 + i * P3);
+    s.v3 = o;
+    s.y3 = Sigmoid(o, a);
+  }
+
+  SOTY_INLINE double Loss(const double* x, const double* t, LossKind loss) const {
+    Acts s;
+    Forward(x, s);
+    return UnitLoss(s.y3[0], s.v3[0], t[0], a, loss) + UnitLoss(s.y3[1], s.v3[1], t[1], a, loss);
+  }
+
+  // Forward and backward of one row: deltas of each layer, padded lanes exactly 0.
+  struct Deltas {
+    V4 d1[K1];
+    V4 d2[K2];
+    V4 d3;
+  };
+
+  SOTY_INLINE double Backprop(const double* x, const double* t, LossKind loss, Acts& s,
+                              Deltas& d) const {
+    Forward(x, s);
+    const V4 tv = {t[0], t[1], 0.0, 0.0};
+    const V4 mask = {1.0, 1.0, 0.0, 0.0};
+    const V4 y = s.y3;
+    const V4 e = y - tv;
+    double total;
+    if (loss == LossKind::kMse) {
+      d.d3 = e * a * y * (1.0 - y) * mask;
+      total = 0.5 * (e[0] * e[0] + e[1] * e[1]);
+    } else {
+      d.d3 = a * e * mask;
+      total = UnitLoss(y[0], s.v3[0], t[0], a, loss) + UnitLoss(y[1], s.v3[1], t[1], a, loss);
+    }
+    // d2[i] = a y2 (1 - y2) sum_o W2[i][o] d3[o] for the 6 real units; lanes 6, 7 zero.
+    alignas(32) double s2[P2] = {};
+    for (int i = 0; i < N2; ++i) s2[i] = Sum(Load(w2 + i * P3) * d.d3);
+    for (int k = 0; k < K2; ++k) {
+      const V4 yk = Load(s.y2 + 4 * k);
+      d.d2[k] = a * yk * (1.0 - yk) * Load(s2 + 4 * k);
+    }
+    alignas(32) double s1[P1];
+    for (int i = 0; i < N1; ++i) {
+      V4 p = Load(w1 + i * P2) * d.d2[0];
+      for (int k = 1; k < K2; ++k) p += Load(w1 + i * P2 + 4 * k) * d.d2[k];
+      s1[i] = Sum(p);
+    }
+    for (int k = 0; k < K1; ++k) {
+      const V4 yk = Load(s.y1 + 4 * k);
+      d.d1[k] = a * yk * (1.0 - yk) * Load(s1 + 4 * k);
+    }
+    return total;
+  }
+
+  // gw += x d (one row of each layer at a time), gb += d.
+  SOTY_INLINE double Accumulate(const double* x, const double* t, LossKind loss,
+                                double* g, const NetView& n) const {
+    Acts s;
+    Deltas d;
+    const double total = Backprop(x, t, loss, s, d);
+    double* g0 = g + n.w_off[0];
+    double* g1 = g + n.w_off[1];
+    double* g2 = g + n.w_off[2];
+    for (int i = 0; i < N0; ++i) {
+      const V4 xi = Splat(x[i]);
+      for (int k = 0; k < K1; ++k) {
+        double* p = g0 + i * P1 + 4 * k;
+        Store(p, Load(p) + xi * d.d1[k]);
+      }
+    }
+    for (int i = 0; i < N1; ++i) {
+      const V4 yi = Splat(s.y1[i]);
+      for (int k = 0; k < K2; ++k) {
+        double* p = g1 + i * P2 + 4 * k;
+        Store(p, Load(p) + yi * d.d2[k]);
+      }
+    }
+    for (int i = 0; i < N2; ++i) {
+      double* p = g2 + i * P3;
+      Store(p, Load(p) + Splat(s.y2[i]) * d.d3);
+    }
+    double* gb0 = g + n.b_off[0];
+    double* gb1 = g + n.b_off[1];
+    double* gb2 = g + n.b_off[2];
+    for (int k = 0; k < K1; ++k) Store(gb0 + 4 * k, Load(gb0 + 4 * k) + d.d1[k]);
+    for (int k = 0; k < K2; ++k) Store(gb1 + 4 * k, Load(gb1 + 4 * k) + d.d2[k]);
+    Store(gb2, Load(gb2) + d.d3);
+    return total;
+  }
+
+  // v = mu v - lr (x d + decay w); w += v, for one padded row of 4.
+  SOTY_INLINE static void Update(double* w, double* v, V4 g, Step st, bool bias) {
+    const V4 wv = Load(w);
+    V4 grad = g;
+    if (!bias) grad += st.decay * wv;
+    const V4 vv = st.mu * Load(v) - st.lr * grad;
+    Store(v, vv);
+    Store(w, wv + vv);
+  }
+
+  SOTY_INLINE double Online(const double* x, const double* t, LossKind loss, double* vel,
+                            Step st, const NetView& n) const {
+    Acts s;
+    Deltas d;
+    const double total = Backprop(x, t, loss, s, d);
+    double* v0 = vel + n.w_off[0];
+    double* v1 = vel + n.w_off[1];
+    double* v2 = vel + n.w_off[2];
+    for (int i = 0; i < N0; ++i) {
+      const V4 xi = Splat(x[i]);
+      for (int k = 0; k < K1; ++k)
+        Update(w0 + i * P1 + 4 * k, v0 + i * P1 + 4 * k, xi * d.d1[k], st, false);
+    }
+    for (int i = 0; i < N1; ++i) {
+      const V4 yi = Splat(s.y1[i]);
+      for (int k = 0; k < K2; ++k)
+        Update(w1 + i * P2 + 4 * k, v1 + i * P2 + 4 * k, yi * d.d2[k], st, false);
+    }
+    for (int i = 0; i < N2; ++i) Update(w2 + i * P3, v2 + i * P3, Splat(s.y2[i]) * d.d3, st, false);
+    double* vb0 = vel + n.b_off[0];
+    double* vb1 = vel + n.b_off[1];
+    double* vb2 = vel + n.b_off[2];
+    for (int k = 0; k < K1; ++k) Update(b0 + 4 * k, vb0 + 4 * k, d.d1[k], st, true);
+    for (int k = 0; k < K2; ++k) Update(b1 + 4 * k, vb1 + 4 * k, d.d2[k], st, true);
+    Update(b2, vb2, d.d3, st, true);
+    return total;
+  }
+};
+
+// Rows as vector lanes for the batched forward pass of the default net: 8 rows at a time,
+// activations stored [unit][lane]. Each unit sums b + x_0 w_0 + x_1 w_1 + ... in the same
+// order and with the same operations as Fixed::Forward, so the results are identical.
+constexpr int kLanes = 8;
+
+SOTY_INLINE V8 Load8(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int In, int Out, int Stride>
+SOTY_INLINE void LanesLayer(const double* __restrict wt, const double* __restrict b,
+                            const V8* __restrict x, V8* __restrict y, double a) {
+  for (int o = 0; o < Out; ++o) {
+    V8 acc = V8{} + b[o];
+    for (int i = 0; i < In; ++i) acc += (V8{} + wt[i * Stride + o]) * x[i];
+    y[o] = Sigmoid(acc, a);
+  }
+}
+
+SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, double* Y) {
+  using F = Fixed;
+  const double* p = net.params;
+  const double a = net.slope;
+  V8 x[F::N0] = {}, y1[F::N1] = {}, y2[F::N2] = {}, y3[F::N3] = {};
+  alignas(64) double block[F::N0 * kLanes];
+  for (std::int64_t r0 = 0; r0 < n; r0 += kLanes) {
+    const int rows = static_cast<int>(std::min<std::int64_t>(kLanes, n - r0));
+    const double* src = X + r0 * F::N0;
+    if (rows < kLanes) {
+      std::fill(std::begin(block), std::end(block), 0.0);
+      std::copy_n(src, rows * F::N0, block);
+      src = block;
+    }
+    for (int i = 0; i < F::N0; ++i)
+      x[i] = V8{src[i],              src[F::N0 + i],     src[2 * F::N0 + i],
+                src[3 * F::N0 + i], src[4 * F::N0 + i], src[5 * F::N0 + i],
+                src[6 * F::N0 + i], src[7 * F::N0 + i]};
+    LanesLayer<F::N0, F::N1, F::P1>(p + net.w_off[0], p + net.b_off[0], x, y1, a);
+    LanesLayer<F::N1, F::N2, F::P2>(p + net.w_off[1], p + net.b_off[1], y1, y2, a);
+    LanesLayer<F::N2, F::N3, F::P3>(p + net.w_off[2], p + net.b_off[2], y2, y3, a);
+    double* dst = Y + r0 * F::N3;
+    for (int r = 0; r < rows; ++r) {
+      dst[r * F::N3] = y3[0][r];
+      dst[r * F::N3 + 1] = y3[1][r];
+    }
+  }
+}
+
 SOTY_INLINE void UpdateFlat(const NetView& net, double* vel, const double* grad, double inv_b,
                             Step s) {
-  double* w = net.params;
+  double* __restrict w = net.params;
   const std::size_t nw = net.num_weights;
+  SOTY_SIMD
   for (std::size_t k = 0; k < nw; ++k) {
-    const double g = grad[k] * inv_b + s.decay * w[k];
-    vel[k] = s.mu * vel[k] - s.lr * g;
+    vel[k] = s.mu * vel[k] - s.lr * (grad[k] * inv_b + s.decay * w[k]);
     w[k] += vel[k];
   }
+  SOTY_SIMD
   for (std::size_t k = nw; k < net.num_params; ++k) {
-    vel[k] = s.mu * vel[k] - s.lr * grad[k] * inv_b;
+    vel[k] = s.mu * vel[k] - s.lr * (grad[k] * inv_b);
     w[k] += vel[k];
   }
 }
 
-template <class Net>
-SOTY_INLINE double EpochWith(const Net& kernel, const NetView& net, double* vel, double* grad,
-                             const EpochArgs& e) {
+template <class Kernel>
+SOTY_INLINE double EpochWith(const Kernel& kernel, const NetView& net, double* vel,
+                             double* grad, const EpochArgs& e) {
   const int in = net.sizes[0];
   const int out = net.sizes[net.num_layers];
   const Step s{e.learning_rate, e.momentum, e.weight_decay};
@@ -331,66 +459,32 @@ SOTY_INLINE double EpochWith(const Net& kernel, const NetView& net, double* vel,
       const std::int64_t r = e.order[k];
       total += kernel.Accumulate(e.X + r * in, e.T + r * out, e.loss, grad);
     }
-    UpdateFlat<Net>(net, vel, grad, 1.0 / static_cast<double>(stop - start), s);
+    UpdateFlat(net, vel, grad, 1.0 / static_cast<double>(stop - start), s);
   }
   return total;
 }
 
-// Rows as vector lanes for the batched forward pass of the default net: kLanes rows at a
-// time, activations stored [unit][lane]. Each output sums b + x_0 w_0 + x_1 w_1 + ... in the
-// same order as LayerForward, so the results equal ForwardOne's bit for bit.
-constexpr int kLanes = 8;
-
-template <int In, int Out>
-SOTY_INLINE void LanesLayer(const double* __restrict wt, const double* __restrict b,
-                            const double* __restrict x, double* __restrict y, double a) {
-  for (int o = 0; o < Out; ++o) {
-    double acc[kLanes];
-    SOTY_SIMD
-    for (int r = 0; r < kLanes; ++r) acc[r] = b[o];
-    for (int i = 0; i < In; ++i) {
-      const double w = wt[i * Out + o];
-      SOTY_SIMD
-      for (int r = 0; r < kLanes; ++r) acc[r] += w * x[i * kLanes + r];
-    }
-    SOTY_SIMD
-    for (int r = 0; r < kLanes; ++r) y[o * kLanes + r] = Sigmoid(acc[r], a);
+// Adapters giving both kernels one interface for EpochWith.
+struct FixedKernel {
+  Fixed f;
+  const NetView& n;
+  SOTY_INLINE double Online(const double* x, const double* t, LossKind l, double* v,
+                            Step s) const {
+    return f.Online(x, t, l, v, s, n);
   }
-}
-
-SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, double* Y) {
-  using F = Fixed;
-  const double* p = net.params;
-  const double a = net.slope;
-  alignas(64) double x[F::N0 * kLanes], y1[F::N1 * kLanes], y2[F::N2 * kLanes],
-      y3[F::N3 * kLanes];
-  for (std::int64_t r0 = 0; r0 < n; r0 += kLanes) {
-    const int rows = static_cast<int>(std::min<std::int64_t>(kLanes, n - r0));
-    const double* src = X + r0 * F::N0;
-    if (rows == kLanes) {
-      SOTY_SIMD
-      for (int r = 0; r < kLanes; ++r)
-        for (int i = 0; i < F::N0; ++i) x[i * kLanes + r] = src[r * F::N0 + i];
-    } else {
-      std::fill(std::begin(x), std::end(x), 0.0);
-      for (int r = 0; r < rows; ++r)
-        for (int i = 0; i < F::N0; ++i) x[i * kLanes + r] = src[r * F::N0 + i];
-    }
-    LanesLayer<F::N0, F::N1>(p + net.w_off[0], p + net.b_off[0], x, y1, a);
-    LanesLayer<F::N1, F::N2>(p + net.w_off[1], p + net.b_off[1], y1, y2, a);
-    LanesLayer<F::N2, F::N3>(p + net.w_off[2], p + net.b_off[2], y2, y3, a);
-    double* dst = Y + r0 * F::N3;
-    for (int r = 0; r < rows; ++r)
-      for (int o = 0; o < F::N3; ++o) dst[r * F::N3 + o] = y3[o * kLanes + r];
+  SOTY_INLINE double Accumulate(const double* x, const double* t, LossKind l, double* g) const {
+    return f.Accumulate(x, t, l, g, n);
   }
-}
+};
 
 }  // namespace
 
 SOTY_NN_ENTRY void ForwardOne(const NetView& net, const double* x, double* out) {
   if (net.is_default) {
-    alignas(64) double y1[Fixed::N1], y2[Fixed::N2];
-    Fixed(net).Forward(x, y1, y2, out, nullptr);
+    Fixed::Acts s;
+    Fixed(net).Forward(x, s);
+    out[0] = s.y3[0];
+    out[1] = s.y3[1];
     return;
   }
   Scratch s(net);
@@ -417,7 +511,7 @@ SOTY_NN_ENTRY void ForwardRows(const NetView& net, const double* X, std::int64_t
 SOTY_NN_ENTRY double TrainEpoch(const NetView& net, double* velocity, double* grad,
                                 const EpochArgs& args) {
   assert(args.batch_size >= 1);
-  if (net.is_default) return EpochWith(Fixed(net), net, velocity, grad, args);
+  if (net.is_default) return EpochWith(FixedKernel{Fixed(net), net}, net, velocity, grad, args);
   Scratch s(net);
   return EpochWith(Dynamic(net, s.data()), net, velocity, grad, args);
 }
@@ -429,7 +523,8 @@ SOTY_NN_ENTRY double AccumulateGradient(const NetView& net, const double* X, con
   double total = 0.0;
   if (net.is_default) {
     const Fixed f(net);
-    for (std::int64_t r = 0; r < n; ++r) total += f.Accumulate(X + r * in, T + r * out, loss, grad);
+    for (std::int64_t r = 0; r < n; ++r)
+      total += f.Accumulate(X + r * in, T + r * out, loss, grad, net);
     return total;
   }
   Scratch s(net);

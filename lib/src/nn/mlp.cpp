@@ -22,18 +22,22 @@ Mlp::Impl::Impl(std::vector<int> layer_sizes, double a)
   if (!(slope > 0.0) || !std::isfinite(slope))
     throw UsageError("slope: must be a finite number > 0");
   const int layers = static_cast<int>(sizes.size()) - 1;
+  is_default = sizes == std::vector<int>{10, 12, 6, 2};
+  stride.resize(layers);
+  for (int l = 0; l < layers; ++l)
+    stride[l] = is_default ? (sizes[l + 1] + 3) / 4 * 4 : sizes[l + 1];
   w_off.resize(layers);
   b_off.resize(layers);
   act_off.assign(sizes.size(), 0);
   std::size_t off = 0;
   for (int l = 0; l < layers; ++l) {
     w_off[l] = off;
-    off += static_cast<std::size_t>(sizes[l]) * static_cast<std::size_t>(sizes[l + 1]);
+    off += static_cast<std::size_t>(sizes[l]) * static_cast<std::size_t>(stride[l]);
   }
   num_weights = off;
   for (int l = 0; l < layers; ++l) {
     b_off[l] = off;
-    off += static_cast<std::size_t>(sizes[l + 1]);
+    off += static_cast<std::size_t>(stride[l]);
   }
   params.assign(off, 0.0);
   total_units = 0;
@@ -45,7 +49,6 @@ Mlp::Impl::Impl(std::vector<int> layer_sizes, double a)
     }
     max_width = std::max(max_width, sizes[l]);
   }
-  is_default = sizes == std::vector<int>{10, 12, 6, 2};
 }
 
 detail::NetView Mlp::Impl::View() const {
@@ -57,6 +60,7 @@ detail::NetView Mlp::Impl::View() const {
   v.params = const_cast<double*>(params.data());
   v.w_off = w_off.data();
   v.b_off = b_off.data();
+  v.stride = stride.data();
   v.num_weights = num_weights;
   v.num_params = params.size();
   v.act_off = act_off.data();
@@ -80,8 +84,9 @@ Mlp Mlp::Random(std::vector<int> layer_sizes, double slope, std::uint64_t seed) 
     const int out = m.sizes[l + 1];
     const double r = 1.0 / std::sqrt(static_cast<double>(in));
     double* w = m.params.data() + m.w_off[l];
+    const int st = m.stride[l];
     for (int o = 0; o < out; ++o)
-      for (int i = 0; i < in; ++i) w[i * out + o] = Uniform(rng, -r, r);
+      for (int i = 0; i < in; ++i) w[i * st + o] = Uniform(rng, -r, r);
     double* b = m.params.data() + m.b_off[l];
     for (int o = 0; o < out; ++o) b[o] = Uniform(rng, -r, r);
   }
@@ -99,9 +104,10 @@ Eigen::MatrixXd Mlp::GetWeights(int l) const {
   const int in = impl_->sizes[l];
   const int out = impl_->sizes[l + 1];
   const double* w = impl_->params.data() + impl_->w_off[l];
+  const int st = impl_->stride[l];
   Eigen::MatrixXd m(out, in);
   for (int o = 0; o < out; ++o)
-    for (int i = 0; i < in; ++i) m(o, i) = w[i * out + o];
+    for (int i = 0; i < in; ++i) m(o, i) = w[i * st + o];
   return m;
 }
 
@@ -111,8 +117,9 @@ void Mlp::SetWeights(int l, const Eigen::MatrixXd& m) {
   const int out = impl_->sizes[l + 1];
   assert(m.rows() == out && m.cols() == in);
   double* w = impl_->params.data() + impl_->w_off[l];
+  const int st = impl_->stride[l];
   for (int o = 0; o < out; ++o)
-    for (int i = 0; i < in; ++i) w[i * out + o] = m(o, i);
+    for (int i = 0; i < in; ++i) w[i * st + o] = m(o, i);
 }
 
 Eigen::VectorXd Mlp::GetBias(int l) const {

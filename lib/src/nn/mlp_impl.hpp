@@ -3,10 +3,11 @@
 //
 // All parameters live in one contiguous array: first the weights of every layer, then the
 // biases of every layer. The weights of weight-layer l are stored input-major,
-// W_l[i * out + o] (the transpose of GetWeights' out x in), so the inner loops of the forward
-// pass, the gradient and the update run over contiguous outputs and vectorise without
-// reordering any sum. Velocities and gradients use the same layout, so an update is one flat
-// loop. Every sum is taken in a fixed order, so results are reproducible bit for bit.
+// W_l[i * stride[l] + o] (the transpose of GetWeights' out x in), so the inner loops of the
+// forward pass, the gradient and the update run over contiguous outputs and vectorise without
+// reordering any sum. For the default 10-12-6-2 net the strides (and bias lengths) are padded
+// to multiples of 4 (12, 8, 4) for the vector kernels; padded entries are always 0.
+// Velocities and gradients use the same layout, so an update is one flat loop.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -27,6 +28,7 @@ struct NetView {
   double* params = nullptr;       // shape = [num_params]
   const std::size_t* w_off = nullptr;  // shape = [num_layers], into params
   const std::size_t* b_off = nullptr;  // shape = [num_layers], into params
+  const int* stride = nullptr;    // shape = [num_layers]: row stride of W_l, >= sizes[l+1]
   std::size_t num_weights = 0;    // params[0, num_weights) are weights, the rest biases
   std::size_t num_params = 0;
   const int* act_off = nullptr;   // shape = [num_layers + 1]: offset of layer l's units
@@ -73,6 +75,7 @@ struct Mlp::Impl {
   double slope = 1.0;
   std::vector<std::size_t> w_off;
   std::vector<std::size_t> b_off;
+  std::vector<int> stride;
   std::size_t num_weights = 0;
   std::vector<double> params;
   std::vector<int> act_off;

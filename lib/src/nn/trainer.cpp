@@ -188,7 +188,7 @@ double LossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, L
     const int out = m.sizes[l + 1];
     Eigen::MatrixXd w(out, in);
     for (int o = 0; o < out; ++o)
-      for (int i = 0; i < in; ++i) w(o, i) = g[m.w_off[l] + i * out + o] / n;
+      for (int i = 0; i < in; ++i) w(o, i) = g[m.w_off[l] + i * m.stride[l] + o] / n;
     Eigen::VectorXd b(out);
     for (int o = 0; o < out; ++o) b(o) = g[m.b_off[l] + o] / n;
     grad->weights.push_back(std::move(w));
