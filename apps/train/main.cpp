@@ -1,5 +1,6 @@
 // soty-train: datasets from labelled logs, fitting the intervention MLP, evaluating it, and
 // exporting it as a C header. Flags -> options structs -> lib train. See docs/training.md.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -62,7 +63,8 @@ int RunFit(const std::string& dataset_path, const std::string& out,
   soty::train::WriteCurveCsv(csv, r.history);
   soty::train::WriteCurvePng(png, r.history, r.best_epoch, "training curve: " + out);
   const auto& last = r.history.back();
-  const auto& best = r.history[static_cast<std::size_t>(r.best_epoch - 1)];
+  const auto& best =
+      r.history[static_cast<std::size_t>(std::clamp<int>(r.best_epoch, 1, static_cast<int>(r.history.size())) - 1)];
   std::printf("trained on %lld rows, validated on %lld: %zu epochs%s, kept epoch %d\n",
               r.num_train, r.num_val, r.history.size(),
               r.stopped_early ? " (stopped early)" : "", r.best_epoch);
@@ -111,10 +113,19 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (!a.plot.empty())
     soty::train::WriteLogPlot(a.plot, e, "model " + a.model + " on " + a.log);
   if (a.json) {
-    Print(e.has_labels ? soty::train::EvaluationToJson(e.frames) + "\n" : "{}\n");
+    Print(soty::train::LogEvaluationToJson(e) + "\n");
   } else {
     std::printf("model %s on every frame of %s (%zu frames)\n", a.model.c_str(), a.log.c_str(),
                 e.time.size());
+    long long playable = 0, sweep = 0, block = 0;
+    for (std::size_t i = 0; i < e.time.size(); ++i) {
+      if (!e.playable[i]) continue;
+      ++playable;
+      sweep += e.decided[i] == soty::LabelClass::kSweepBall;
+      block += e.decided[i] == soty::LabelClass::kBlock;
+    }
+    std::printf("intervenes on %lld of %lld playable frames (sweep_ball %lld, block %lld)\n",
+                sweep + block, playable, sweep, block);
     if (e.has_labels)
       Print("playable frames against the labels (unlabelled = none):\n" +
             soty::train::FormatEvaluation(e.frames));

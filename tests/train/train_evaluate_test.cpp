@@ -227,10 +227,26 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
             1e5);
   fs::remove(png);
 
+  // JSON of the replay check: counts, and the metrics when labels exist.
+  {
+    const fs::path jf = fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(jf) << LogEvaluationToJson(e);
+    const std::string py = std::string(SOTY_PYTHON) +
+                           " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
+                           "assert d['frames'] == 480 and d['playable_frames'] == 465, d; "
+                           "assert sum(d['decided'].values()) == 465; "
+                           "assert d['has_labels'] and d['rows'] == 465 and 'confusion' in d; "
+                           "print('ok')\" " + jf.string() + " 2>&1";
+    EXPECT_EQ(Shell(py), "ok\n");
+    fs::remove(jf);
+  }
+
   // Without labels the check still runs.
   const LogEvaluation bare = EvaluateLog(model, log, nullptr, {}, "replay.h5");
   EXPECT_FALSE(bare.has_labels);
   EXPECT_EQ(bare.decided, e.decided);
+  EXPECT_EQ(LogEvaluationToJson(bare).find("confusion"), std::string::npos);
+  EXPECT_NE(LogEvaluationToJson(bare).find("\"has_labels\": false"), std::string::npos);
 
   io::LabelSet foreign = labels;
   foreign.log_uuid = "another-log";

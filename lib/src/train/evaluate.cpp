@@ -147,6 +147,27 @@ std::string EvaluationToJson(const Evaluation& e) {
   return s.str();
 }
 
+std::string LogEvaluationToJson(const LogEvaluation& e) {
+  std::array<long long, kNumClasses> decided{};
+  long long playable = 0;
+  for (std::size_t i = 0; i < e.decided.size(); ++i) {
+    if (!e.playable[i]) continue;
+    ++playable;
+    ++decided[Idx(e.decided[i])];
+  }
+  std::ostringstream s;
+  s << "{\"frames\": " << e.time.size() << ", \"playable_frames\": " << playable
+    << ", \"decided\": {\"none\": " << decided[0] << ", \"sweep_ball\": " << decided[1]
+    << ", \"block\": " << decided[2] << "}, \"has_labels\": " << (e.has_labels ? "true" : "false");
+  if (e.has_labels) {
+    const std::string metrics = EvaluationToJson(e.frames);
+    s << ", " << metrics.substr(1);  // splice the metrics object's fields in
+  } else {
+    s << "}";
+  }
+  return s.str();
+}
+
 bool LogEvaluationOptions::IsValid(std::string* why) const {
   DatasetOptions d;
   d.home_team = home_team;

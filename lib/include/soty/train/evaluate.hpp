@@ -89,6 +89,11 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
                           const io::LabelSet* labels, const LogEvaluationOptions& options,
                           const std::string& log_path = "");
 
+/// One JSON object: {"frames", "playable_frames", "decided": {"none", "sweep_ball", "block"}
+/// (decisions over the playable frames), "has_labels"} and, when has_labels, every field of
+/// EvaluationToJson(e.frames) as well.
+std::string LogEvaluationToJson(const LogEvaluation& e);
+
 /// Draws the two outputs over time against the labels (coloured bands: sweep_ball, block,
 /// explicit none), stoppages shaded, the threshold as a dashed line; axes in seconds and
 /// output level. Writes a PNG. Throws DataError if the file cannot be written.
