@@ -231,13 +231,13 @@ TEST(PositionToShoot, AtAWallTakesTheNearestReachablePush) {
   const Vec2 ball{0.0, 0.42};
   const double a = std::atan2(-0.42, 0.65) + 5.0 * 10.0 * std::numbers::pi / 180.0;
   const Vec2 t = PositionToShootTarget(c, World({-0.3, 0.0}, ball));
-  ExpectNear(t, ball - FromPolar(0.1, a));
+  ExpectNear(t, ball - FromPolar(0.1, a), 1e-12);
   ExpectNear(ClipToField(c.field, t, 0.0425), t);
-  // Lined up there, the robot drives on through the ball, towards sweep_through past it
-  // (clipped to the field: the push runs along the wall).
+  // Lined up there (facing the push), the robot drives on through the ball, towards
+  // sweep_through past it (clipped to the field: the push runs along the wall).
   const Vec2 push = FromPolar(1.0, a);
-  ExpectNear(PositionToShootWaypoint(c, World(t, ball)),
-             ClipToField(c.field, ball + push * 0.2, 0.0425));
+  ExpectNear(PositionToShootWaypoint(c, World(t, ball, {}, a)),
+             ClipToField(c.field, ball + push * 0.2, 0.0425), 1e-12);
 }
 
 TEST(PositionToShoot, DeadlockFreeAtTheEndWallBesideTheGoal) {
@@ -268,7 +268,12 @@ TEST(PositionToShoot, DetoursAroundTheBallInsteadOfPushingItHome) {
   const auto cmd = ActionCommand(ActionId::kPositionToShoot, c, World({0.2, 0.0}, {0.0, 0.0}));
   ExpectNear(cmd.destination, {-0.07, 0.117});
   EXPECT_TRUE(cmd.backwards);
-  EXPECT_TRUE(cmd.avoid_obstacles);
+  EXPECT_EQ(cmd.avoid_obstacles, c.actions.avoid_obstacles);
+  AgentConfig avoiding = c;
+  avoiding.actions.avoid_obstacles = true;
+  EXPECT_TRUE(
+      ActionCommand(ActionId::kPositionToShoot, avoiding, World({0.2, 0.0}, {0.0, 0.0}))
+          .avoid_obstacles);
 }
 
 TEST(PositionToShoot, DetourTakesTheOpenSideAtAWall) {
@@ -312,24 +317,58 @@ TEST(Sweep, MirroredForTheAgentDefendingPlusX) {
 
 // --- block ---------------------------------------------------------------------------------
 
-TEST(Block, OnTheBallGoalLineInFrontOfTheGoal) {
+TEST(Block, OnTheBallGoalLineWhereTheRobotReachesItSoonest) {
   const AgentConfig c = Config();
-  ExpectNear(BlockTarget(c, World({0.3, 0.0}, {0.0, 0.0})), {-0.49, 0.0});
-  // Ball (-0.45, 0.3): d = (0.2, 0.3), u = d / 0.360555; 0.16 m out: (-0.56125, 0.133128).
+  // Ball at the centre: the line from the goal centre (-0.65, 0) runs along x; the point is
+  // the robot's projection, between 0.16 m from the goal centre and 0.12 m short of the ball.
+  ExpectNear(BlockTarget(c, World({-0.3, 0.2}, {0.0, 0.0})), {-0.3, 0.0});
+  ExpectNear(BlockTarget(c, World({0.3, 0.2}, {0.0, 0.0})), {-0.12, 0.0});  // upfield
+  ExpectNear(BlockTarget(c, World({-0.6, 0.1}, {0.0, 0.0})), {-0.49, 0.0});  // by the goal
+  ExpectNear(BlockTarget(Config(Side::kPosX), World({0.6, -0.1}, {0.0, 0.0})), {0.49, 0.0});
+  // Ball (-0.45, 0.3): u = (0.2, 0.3) / 0.360555, at most 0.360555 - 0.12 from the goal.
   const double n = std::hypot(0.2, 0.3);
   ExpectNear(BlockTarget(c, World({0.3, 0.0}, {-0.45, 0.3})),
-             {-0.65 + 0.16 * 0.2 / n, 0.16 * 0.3 / n});
-  ExpectNear(BlockTarget(Config(Side::kPosX), World({0.3, 0.0}, {0.0, 0.0})), {0.49, 0.0});
+             {-0.65 + (n - 0.12) * 0.2 / n, (n - 0.12) * 0.3 / n});
 }
 
 TEST(Block, NearerWhenTheBallIsCloseAndNeverBehindTheGoalLine) {
   const AgentConfig c = Config();
-  // Ball 0.15 m from the goal centre: the robot keeps ball radius + half robot + 0.01 off
-  // the ball: r = 0.15 - 0.06885 = 0.08115.
-  ExpectNear(BlockTarget(c, World({0.3, 0.0}, {-0.5, 0.0})), {-0.65 + 0.15 - 0.06885, 0.0});
-  // Ball on the goal line beside the goal: the point stays 0.0425 m inside the field.
+  // Ball 0.15 m from the goal centre: 0.12 m short of it is 0.03 m out, behind the limit of
+  // half a robot plus the wall margin inside the goal line (x = -0.6075).
+  ExpectNear(BlockTarget(c, World({0.3, 0.0}, {-0.5, 0.0})), {-0.6075, 0.0});
   const Vec2 t = BlockTarget(c, World({0.3, 0.0}, {-0.64, 0.3}));
   EXPECT_GE(t.x, -0.65 + 0.0425 - kTol);
+}
+
+TEST(Block, EngagesANearBallFromTheGoalSide) {
+  const AgentConfig c = Config();
+  // Robot goal-side of the ball, 0.10 m < block_engage_distance, facing it: straight through
+  // the ball, sweep_through past it.
+  const auto cmd = ActionCommand(ActionId::kBlock, c, World({-0.45, 0.0}, {-0.35, 0.0}));
+  ExpectNear(cmd.destination, {-0.15, 0.0});
+  EXPECT_EQ(cmd.velocity_level, 7);
+  // Farther away it holds the line.
+  const auto hold = ActionCommand(ActionId::kBlock, c, World({-0.45, 0.0}, {-0.2, 0.0}));
+  ExpectNear(hold.destination, {-0.45, 0.0});
+  EXPECT_EQ(hold.velocity_level, 0);
+}
+
+TEST(Push, StraightAlongTheAxisWhenTheBallIsInFrontOfAFace) {
+  const AgentConfig c = Config();
+  // Ball 0.15 m ahead, 0.02 m off the axis (< face_corridor 0.03): straight on along +x,
+  // intercept_through past the ball: no turn first.
+  auto cmd = ActionCommand(ActionId::kInterceptBall, c, World({-0.3, 0.0}, {-0.15, 0.02}));
+  ExpectNear(cmd.destination, {-0.3 + 0.15 + 0.08, 0.0});
+  EXPECT_FALSE(cmd.backwards);
+  // Behind the robot: straight on backwards.
+  cmd = ActionCommand(ActionId::kInterceptBall, c,
+                      World({-0.3, 0.0}, {-0.15, 0.02}, {}, std::numbers::pi));
+  ExpectNear(cmd.destination, {-0.3 + 0.15 + 0.08, 0.0});
+  EXPECT_TRUE(cmd.backwards);
+  // Off the face (robot turned by 1 rad): aim through the ball.
+  cmd = ActionCommand(ActionId::kInterceptBall, c, World({-0.3, 0.0}, {-0.15, 0.02}, {}, 1.0));
+  const Vec2 line = Vec2{0.15, 0.02} / std::hypot(0.15, 0.02);
+  ExpectNear(cmd.destination, Vec2{-0.15, 0.02} + line * 0.08);
 }
 
 // --- stop, moves, clipping, parameters -----------------------------------------------------

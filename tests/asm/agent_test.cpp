@@ -81,11 +81,20 @@ TEST(Agent, HoldsAtKickoffThenGoesAtOnce) {
   const Decision go = a.Step(Obs(10 * kDt, {-0.08, 0.0}, {0.0, 0.0}));
   EXPECT_EQ(go.action, ActionId::kShoot);
   EXPECT_FALSE(go.supervised);
-  EXPECT_TRUE(go.command.exit_action);
+  EXPECT_FALSE(go.command.exit_action);  // exit_on_switch is off by default
   EXPECT_EQ(go.command.velocity_level, 7);
   const Decision next = a.Step(Obs(11 * kDt, {-0.075, 0.0}, {0.0, 0.0}));
   EXPECT_EQ(next.action, ActionId::kShoot);
   EXPECT_FALSE(next.command.exit_action);
+}
+
+TEST(Agent, ExitBitOnTheFirstFrameOfANewActionWhenAskedFor) {
+  AgentConfig c;
+  c.actions.exit_on_switch = true;
+  Agent a(c);
+  a.Step(Obs(0.0, {-0.08, 0.0}, {0.0, 0.0}, PlayState::kKickoff));
+  EXPECT_TRUE(a.Step(Obs(kDt, {-0.08, 0.0}, {0.0, 0.0})).command.exit_action);
+  EXPECT_FALSE(a.Step(Obs(2 * kDt, {-0.075, 0.0}, {0.0, 0.0})).command.exit_action);
 }
 
 TEST(Agent, DefendingPlusXShootsTowardsMinusX) {
@@ -163,8 +172,9 @@ TEST(Agent, InterventionOverridesTheMotive) {
   EXPECT_TRUE(d.intervened);
   EXPECT_EQ(d.intervention, ActionId::kBlock);
   EXPECT_NEAR(d.disturbance, 1.0 / (1.0 + std::exp(-4.0)), 1e-12);
-  // Block: on the ball - goal line, 0.16 m from the goal centre.
-  EXPECT_NEAR(d.command.destination.x, -0.49, 0.01);  // within a link quantum
+  // Block: the robot already stands on the ball - goal line, 0.2 m from the ball: it holds.
+  EXPECT_NEAR(d.command.destination.x, -0.2, 1e-12);
+  EXPECT_EQ(d.command.velocity_level, 0);
   // In solo play the module has no opponent to judge and never fires.
   Agent solo(AgentConfig{}, ConstantModel(-4.0, 4.0));
   const Decision s = solo.Step(Obs(0.0, {-0.2, 0.0}, {0.0, 0.0}));

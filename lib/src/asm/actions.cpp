@@ -89,6 +89,25 @@ struct Own {
     return wp;
   }
 
+  // A push through the ball: drive through `aim` (metres), the push wanted along unit `want`.
+  // When the ball already lies in front of one of the robot's faces (its centre within
+  // face_corridor of the robot's axis, within straight_push_range) and that axis points
+  // within straight_push_cone of `want`, drive straight along the axis instead: the firmware
+  // would otherwise stop and turn to within a degree first, while the ball gets away.
+  Vec2 Through(Vec2 aim, Vec2 want, double through) const {
+    const Vec2 r = w.self.position;
+    const Vec2 axis{std::cos(w.self.heading), std::sin(w.self.heading)};
+    const Vec2 v = w.ball - r;
+    const double along = Dot(v, axis), lateral = Cross(axis, v);
+    if (std::abs(lateral) <= p.face_corridor && std::abs(along) <= p.straight_push_range &&
+        (along >= 0.0 || p.allow_backwards)) {
+      const Vec2 dir = along >= 0.0 ? axis : -axis;
+      if (Dot(dir, want) >= std::cos(p.straight_push_cone))
+        return ClipRobotPlayable(r + dir * (std::abs(along) + through));
+    }
+    return ClipRobotPlayable(aim + Unit(aim - r, want) * through);
+  }
+
   // position_to_shoot's push direction at ball `b`: towards the opponent's goal centre; when
   // the point behind the ball for that push lies outside the field (the ball at a wall), the
   // reachable direction nearest to it, in steps of 10 degrees (the more forward one on a tie).
@@ -136,10 +155,15 @@ struct Own {
     // not quite lined up (the firmware stops within its near distance rather than turning
     // round): dribble the ball on along the push.
     if (AtPushPoint(push) || Distance(w.self.position, target) <= p.push_arrive_distance)
-      return ClipRobotPlayable(w.ball + push * p.sweep_through);
+      return Through(w.ball, push, p.sweep_through);
     return ApproachWaypoint(b, push, target);
   }
 
+  // Where intercept_ball aims: the meeting point, or the ball itself when it is near.
+  Vec2 InterceptAim() const {
+    if (Distance(w.ball, w.self.position) < p.intercept_near) return w.ball;
+    return InterceptPoint();
+  }
   Vec2 InterceptPoint() const {
     const double s = InterceptSpeed(c);
     const auto sol = SolveIntercept(w.ball, w.ball_velocity, w.self.position, s);
@@ -168,16 +192,33 @@ struct Own {
     return ApproachWaypoint(w.ball, away, behind);
   }
 
+  // The blocking point: on the line from the own goal centre G to the ball, where the robot
+  // gets onto it soonest (its projection), but at least block_distance out from G and at
+  // least block_gap short of the ball; at least half a robot inside the goal line.
   Vec2 BlockPoint() const {
     const Vec2 g = OwnGoal();
     const Vec2 d = w.ball - g;
     const double dist = d.Norm();
     const Vec2 u = Unit(d, {1.0, 0.0});
     const double keep_off = c.ball_radius + 0.5 * c.robot_size + 0.01;
-    const double r = std::clamp(dist - keep_off, 0.0, p.block_distance);
-    Vec2 t = g + u * r;
+    const double hi = std::max(dist - std::max(p.block_gap, keep_off), 0.0);
+    const double lo = std::min(p.block_distance, hi);
+    const double s = std::clamp(Dot(w.self.position - g, u), lo, hi);
+    Vec2 t = g + u * s;
     t.x = std::max(t.x, -hx + RobotInset(c, p));
     return ClipRobot(t);
+  }
+
+  // block's destination this frame: the blocking point, reached around the ball when the
+  // robot comes from upfield; on the goal side of a near ball, through the ball.
+  Vec2 BlockDestination() const {
+    const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
+    const Vec2 r = w.self.position;
+    if (Distance(w.ball, r) <= p.block_engage_distance && Dot(w.ball - r, away) > 0.0 &&
+        SweepIsReady()) {
+      return Through(w.ball, away, p.sweep_through);
+    }
+    return ApproachWaypoint(w.ball, away, BlockPoint());
   }
 
   Vec2 ShootPoint() const {
@@ -341,7 +382,7 @@ Vec2 InterceptTarget(const AgentConfig& config, const WorldView& world) {
 
 bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, double cone) {
   const Own o(config, world);
-  const Vec2 meet = o.InterceptPoint();
+  const Vec2 meet = o.InterceptAim();
   const Vec2 way = meet - o.w.self.position;
   if (way.Norm() < 1e-6) return true;
   if (std::abs(way.Angle()) > cone) return false;
@@ -429,19 +470,19 @@ link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
       return MoveTo(config, world.self, o.ToField(o.ShootPoint()), p.shoot_level, false);
     case ActionId::kInterceptBall: {
       // Drive through the meeting point rather than stopping on it, so the touch is a kick.
-      const Vec2 meet = o.InterceptPoint();
+      const Vec2 meet = o.InterceptAim();
       const Vec2 line = Unit(meet - o.w.self.position, {1.0, 0.0});
-      const Vec2 dest = o.ClipRobotPlayable(meet + line * p.intercept_through);
+      const Vec2 dest = o.Through(meet, line, p.intercept_through);
       return MoveTo(config, world.self, o.ToField(dest), p.intercept_level, false);
     }
     case ActionId::kPositionToShoot:
-      return MoveTo(config, world.self, o.ToField(o.PositionWaypoint()), p.position_level, true);
-    case ActionId::kSweepBall: {
-      const bool ready = o.SweepIsReady();
-      return MoveTo(config, world.self, o.ToField(o.SweepDestination()), p.sweep_level, !ready);
-    }
+      return MoveTo(config, world.self, o.ToField(o.PositionWaypoint()), p.position_level,
+                    p.avoid_obstacles);
+    case ActionId::kSweepBall:
+      return MoveTo(config, world.self, o.ToField(o.SweepDestination()), p.sweep_level, false);
     case ActionId::kBlock:
-      return MoveTo(config, world.self, o.ToField(o.BlockPoint()), p.block_level, true);
+      return MoveTo(config, world.self, o.ToField(o.BlockDestination()), p.block_level,
+                    p.avoid_obstacles);
     case ActionId::kStop:
     default: {
       link::RobotCommand cmd;

@@ -117,7 +117,7 @@ struct Agent::Impl {
 
     Decision d;
     d.command = sup ? sup->command : ActionCommand(action, config, world);
-    if (selection.changed()) d.command.exit_action = true;
+    if (selection.changed() && config.actions.exit_on_switch) d.command.exit_action = true;
     d.action = action;
     d.internal_motive = motive;
     d.disturbance = interv.disturbance;

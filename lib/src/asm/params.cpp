@@ -42,6 +42,14 @@ bool ActionParams::IsValid(std::string* why) const {
   if (!(sweep_cone >= 0.0 && sweep_cone <= std::numbers::pi))
     return Fail(why, "sweep_cone must lie in [0, pi] rad");
   if (!NonNegative(block_distance)) return Fail(why, "block_distance must be >= 0 m");
+  if (!NonNegative(block_gap)) return Fail(why, "block_gap must be >= 0 m");
+  if (!NonNegative(block_engage_distance))
+    return Fail(why, "block_engage_distance must be >= 0 m");
+  if (!NonNegative(intercept_near)) return Fail(why, "intercept_near must be >= 0 m");
+  if (!NonNegative(face_corridor) || !NonNegative(straight_push_range))
+    return Fail(why, "face_corridor and straight_push_range must be >= 0 m");
+  if (!(straight_push_cone >= 0.0 && straight_push_cone <= std::numbers::pi))
+    return Fail(why, "straight_push_cone must lie in [0, pi] rad");
   if (!Positive(arrive_distance)) return Fail(why, "arrive_distance must be > 0 m");
   if (!NonNegative(wall_margin)) return Fail(why, "wall_margin must be >= 0 m");
   if (!Level(shoot_level) || !Level(intercept_level) || !Level(position_level) ||

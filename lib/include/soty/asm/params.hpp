@@ -36,6 +36,9 @@ struct ActionParams {
   /// points at most this far from the line towards the opponent's goal (so the touch pushes
   /// the ball forwards, never towards the own goal). Scaled by aggression.
   double intercept_cone = 0.70;
+  /// Metres: nearer than this to the ball, intercept_ball aims at the ball itself rather than
+  /// at eq. 1's meeting point (which is then at the robot and its direction meaningless).
+  double intercept_near = 0.12;
   /// Metres: no intercept whose push would run the ball into the opponent's end wall beside
   /// the goal within this distance (the ball would only jam against the wall).
   double intercept_end_clearance = 0.25;
@@ -74,9 +77,25 @@ struct ActionParams {
   int sweep_level = 7;  ///< velocity level 0..7
 
   // --- block ---
-  /// Metres from the own goal centre, along the line to the ball, of the blocking point.
+  /// Metres: the blocking point lies on the line from the own goal centre to the ball, where
+  /// the robot reaches that line soonest, but at least this far out from the goal centre ...
   double block_distance = 0.16;
+  /// ... and at least this far short of the ball (metres).
+  double block_gap = 0.12;
+  /// Metres: a blocking robot on the goal side of a ball nearer than this drives through it,
+  /// away from the goal (a standing block is pushed into the goal with the ball).
+  double block_engage_distance = 0.15;
   int block_level = 7;  ///< velocity level 0..7
+
+  // --- pushes through the ball (intercept_ball, dribbling, sweep_ball, engaged block) ---
+  /// Metres: the ball counts as in front of a face of the robot when its centre lies within
+  /// this of the robot's axis (half the robot side is 0.0375 m) ...
+  double face_corridor = 0.03;
+  /// ... and within this along the axis; the robot then drives straight on along its axis
+  /// (forwards or backwards) instead of turning to aim first ...
+  double straight_push_range = 0.20;
+  /// ... provided the axis points within this (radians) of the wanted push direction.
+  double straight_push_cone = 0.9;
 
   // --- all moves ---
   /// Metres: the robot counts as arrived within this of its destination.
@@ -86,6 +105,15 @@ struct ActionParams {
   double wall_margin = 0.005;
   /// Drive backwards when the destination lies behind the robot (saves a half turn).
   bool allow_backwards = true;
+  /// IR obstacle avoidance (the firmware's Fig. 9 manoeuvre) for the moves that do not touch
+  /// the ball on purpose (position_to_shoot, block). Off by default: contact is part of the
+  /// game, the manoeuvre costs about half a second, and a blocking robot must not dodge the
+  /// attacker. Shoot, intercept_ball and sweep_ball never avoid.
+  bool avoid_obstacles = false;
+  /// Set the exit bit on the first frame of a new action. The firmware then drops its move and
+  /// rotates to within a degree before running again; without it a new destination continues
+  /// a run in progress. Off by default: every action here is a move to a destination.
+  bool exit_on_switch = false;
 
   bool IsValid(std::string* why) const;
 };
