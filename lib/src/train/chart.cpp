@@ -56,7 +56,7 @@ std::vector<double> NiceTicks(double lo, double hi, int target_count) {
 
 Chart::Chart(int width, int height, const std::string& title)
     : image_(height, width, CV_8UC3, cv::Scalar(255, 255, 255)), title_(title) {
-  plot_ = cv::Rect(70, 40, width - 70 - 75, height - 40 - 55);
+  plot_ = cv::Rect(70, 62, width - 70 - 75, height - 62 - 55);
 }
 
 void Chart::SetX(Range r, const std::string& label) {
@@ -199,24 +199,19 @@ const cv::Mat& Chart::Finish() {
                 cv::LINE_AA);
   }
 
-  // Legend, top right inside the plot.
-  int y = plot_.y + 8;
-  int widest = 0;
-  for (const auto& e : legend_) widest = std::max(widest, TextSize(e.text).width);
-  if (!legend_.empty()) {
-    const int x0 = plot_.x + plot_.width - widest - 40;
-    const int h = static_cast<int>(legend_.size()) * 18 + 6;
-    cv::Mat roi = image_(cv::Rect(x0 - 6, y - 4, widest + 44, h) & plot_);
-    cv::Mat white(roi.size(), roi.type(), cv::Scalar(255, 255, 255));
-    cv::addWeighted(white, 0.8, roi, 0.2, 0.0, roi);
-    for (const auto& e : legend_) {
-      if (e.box)
-        cv::rectangle(image_, {x0, y + 2}, {x0 + 22, y + 12}, e.colour, cv::FILLED);
-      else
-        cv::line(image_, {x0, y + 7}, {x0 + 22, y + 7}, e.colour, 2, cv::LINE_AA);
-      cv::putText(image_, e.text, {x0 + 30, y + 12}, kFont, kFontScale, kBlack, 1, cv::LINE_AA);
-      y += 18;
-    }
+  // Legend: one row in the top margin, between the title and the plot, right-aligned, so it
+  // never hides data.
+  int total = 0;
+  for (const auto& e : legend_) total += 30 + TextSize(e.text).width + 16;
+  int x = std::max(plot_.x, plot_.x + plot_.width - total);
+  const int y = plot_.y - 20;
+  for (const auto& e : legend_) {
+    if (e.box)
+      cv::rectangle(image_, {x, y + 2}, {x + 22, y + 12}, e.colour, cv::FILLED);
+    else
+      cv::line(image_, {x, y + 7}, {x + 22, y + 7}, e.colour, 2, cv::LINE_AA);
+    cv::putText(image_, e.text, {x + 28, y + 12}, kFont, kFontScale, kBlack, 1, cv::LINE_AA);
+    x += 30 + TextSize(e.text).width + 16;
   }
   return image_;
 }
