@@ -19,9 +19,9 @@ for app in soty-record soty-label; do
 done
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-"$bin/soty-record" sim --games 1 --minutes 1 --seed 7 --out "$work" -q
+"$bin/soty-record" -q sim --games 1 --minutes 1 --seed 7 --out "$work"
 log="$work/game-000.h5"
-"$bin/soty-label" auto "$log" -q >/dev/null
+"$bin/soty-label" -q auto "$log" >/dev/null
 mkdir -p "$(dirname "$out")"
 
 cat >"$work/drive.sh" <<EOF
@@ -34,8 +34,19 @@ sleep 1
 for k in n t v f 2 period period; do xdotool key --delay 150 "\$k"; done
 sleep 1
 import -window "\$wid" "$out"
-xdotool key Escape q
+# Then a check of the special keys through the real window: cancel the block, label the last
+# five seconds and a frame as none, delete it, undo the delete, quit.
+for k in Escape End 0 Prior Left 0 Delete u q; do xdotool key --delay 150 "\$k"; done
 wait "\$pid"
 EOF
 xvfb-run -a -s "-screen 0 1400x1000x24" bash "$work/drive.sh"
-echo "wrote $out" >&2
+"$bin/soty-label" -q export "$log" --csv "$work/frames.csv" --per-frame
+last=$(( $(wc -l <"$work/frames.csv") - 2 ))  # header, frames 0..last
+want="none,$((last - 301)),$last,"
+"$bin/soty-label" -q export "$log" --csv "$work/labels.csv"
+if ! grep -q "^$want.*,demo," "$work/labels.csv"; then
+  echo "screenshot-label: the window's keys did not give the label $want:" >&2
+  cat "$work/labels.csv" >&2
+  exit 1
+fi
+echo "wrote $out; keys esc end 0 pageup left 0 delete u q in the window gave $want" >&2

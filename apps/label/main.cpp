@@ -96,6 +96,9 @@ int main(int argc, char** argv) {
   agree_cmd->add_flag("--include-none", agreement.include_none_intervals,
                       "Also match explicit none intervals");
 
+  // --quiet / --verbose (added by Main) also work after a subcommand.
+  for (CLI::App* sub : {auto_cmd, export_cmd, agree_cmd}) sub->fallthrough();
+
   return soty::app::Main(app, argc, argv, [&] {
     if (auto_cmd->parsed()) {
       for (const auto& r : soty::label::AutoLabel(autolabel)) {
