@@ -14,6 +14,8 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "nn/fast_exp.hpp"
@@ -195,7 +197,29 @@ SOTY_INLINE V4 Load(const double* p) {
 }
 SOTY_INLINE void Store(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
 SOTY_INLINE V4 Splat(double x) { return V4{} + x; }
-SOTY_INLINE double Sum(V4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+// Lane j of v in every lane, from registers: a store followed by narrow reloads would stall
+// on store-to-load forwarding.
+template <int J>
+SOTY_INLINE V4 Lane(V4 v) {
+  return __builtin_shuffle(v, VecI4{J, J, J, J});
+}
+// {sum p0, sum p1, sum p2, sum p3}, each summed as (x0 + x1) + (x2 + x3).
+SOTY_INLINE V4 Sums(V4 p0, V4 p1, V4 p2, V4 p3) {
+  const V4 a = __builtin_shuffle(p0, p1, VecI4{0, 4, 2, 6}) +
+               __builtin_shuffle(p0, p1, VecI4{1, 5, 3, 7});
+  const V4 b = __builtin_shuffle(p2, p3, VecI4{0, 4, 2, 6}) +
+               __builtin_shuffle(p2, p3, VecI4{1, 5, 3, 7});
+  return __builtin_shuffle(a, b, VecI4{0, 1, 4, 5}) + __builtin_shuffle(a, b, VecI4{2, 3, 6, 7});
+}
+// f(std::integral_constant<int, 0>) ... f(std::integral_constant<int, N - 1>), unrolled.
+template <int N, class F, int... I>
+SOTY_INLINE void UnrollImpl(F&& f, std::integer_sequence<int, I...>) {
+  (f(std::integral_constant<int, I>{}), ...);
+}
+template <int N, class F>
+SOTY_INLINE void Unroll(F&& f) {
+  UnrollImpl<N>(f, std::make_integer_sequence<int, N>{});
+}
 
 struct Fixed {
   // Real and padded widths; the padded ones are the row strides of W and the bias lengths.
@@ -222,8 +246,8 @@ struct Fixed {
 
   // Activations of one row; padded lanes hold phi(0) and are never read as inputs.
   struct Acts {
-    alignas(32) double y1[P1];
-    alignas(32) double y2[P2];
+    V4 y1[K1];
+    V4 y2[K2];
     V4 y3;
     V4 v3;
   };
@@ -235,16 +259,20 @@ struct Fixed {
       const V4 xi = Splat(x[i]);
       for (int k = 0; k < K1; ++k) h[k] += xi * Load(w0 + i * P1 + 4 * k);
     }
-    for (int k = 0; k < K1; ++k) Store(s.y1 + 4 * k, Sigmoid(h[k], a));
+    for (int k = 0; k < K1; ++k) s.y1[k] = Sigmoid(h[k], a);
     V4 g[K2];
     for (int k = 0; k < K2; ++k) g[k] = Load(b1 + 4 * k);
-    for (int i = 0; i < N1; ++i) {
-      const V4 yi = Splat(s.y1[i]);
+    Unroll<N1>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      const V4 yi = Lane<i % 4>(s.y1[i / 4]);
       for (int k = 0; k < K2; ++k) g[k] += yi * Load(w1 + i * P2 + 4 * k);
-    }
-    for (int k = 0; k < K2; ++k) Store(s.y2 + 4 * k, Sigmoid(g[k], a));
+    });
+    for (int k = 0; k < K2; ++k) s.y2[k] = Sigmoid(g[k], a);
     V4 o = Load(b2);
-    for (int i = 0; i < N2; ++i) o += Splat(s.y2[i]) * Load(w2 + i * P3);
+    Unroll<N2>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      o += Lane<i % 4>(s.y2[i / 4]) * Load(w2 + i * P3);
+    });
     s.v3 = o;
     s.y3 = Sigmoid(o, a);
   }
@@ -278,21 +306,22 @@ struct Fixed {
       total = UnitLoss(y[0], s.v3[0], t[0], a, loss) + UnitLoss(y[1], s.v3[1], t[1], a, loss);
     }
     // d2[i] = a y2 (1 - y2) sum_o W2[i][o] d3[o] for the 6 real units; lanes 6, 7 zero.
-    alignas(32) double s2[P2] = {};
-    for (int i = 0; i < N2; ++i) s2[i] = Sum(Load(w2 + i * P3) * d.d3);
+    V4 p2[P2];
+    for (int i = 0; i < N2; ++i) p2[i] = Load(w2 + i * P3) * d.d3;
+    for (int i = N2; i < P2; ++i) p2[i] = V4{};
     for (int k = 0; k < K2; ++k) {
-      const V4 yk = Load(s.y2 + 4 * k);
-      d.d2[k] = a * yk * (1.0 - yk) * Load(s2 + 4 * k);
+      const V4 yk = s.y2[k];
+      d.d2[k] = a * yk * (1.0 - yk) * Sums(p2[4 * k], p2[4 * k + 1], p2[4 * k + 2], p2[4 * k + 3]);
     }
-    alignas(32) double s1[P1];
+    V4 p1[P1];
     for (int i = 0; i < N1; ++i) {
       V4 p = Load(w1 + i * P2) * d.d2[0];
       for (int k = 1; k < K2; ++k) p += Load(w1 + i * P2 + 4 * k) * d.d2[k];
-      s1[i] = Sum(p);
+      p1[i] = p;
     }
     for (int k = 0; k < K1; ++k) {
-      const V4 yk = Load(s.y1 + 4 * k);
-      d.d1[k] = a * yk * (1.0 - yk) * Load(s1 + 4 * k);
+      const V4 yk = s.y1[k];
+      d.d1[k] = a * yk * (1.0 - yk) * Sums(p1[4 * k], p1[4 * k + 1], p1[4 * k + 2], p1[4 * k + 3]);
     }
     return total;
   }
@@ -313,17 +342,19 @@ struct Fixed {
         Store(p, Load(p) + xi * d.d1[k]);
       }
     }
-    for (int i = 0; i < N1; ++i) {
-      const V4 yi = Splat(s.y1[i]);
+    Unroll<N1>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      const V4 yi = Lane<i % 4>(s.y1[i / 4]);
       for (int k = 0; k < K2; ++k) {
         double* p = g1 + i * P2 + 4 * k;
         Store(p, Load(p) + yi * d.d2[k]);
       }
-    }
-    for (int i = 0; i < N2; ++i) {
+    });
+    Unroll<N2>([&](auto I) {
+      constexpr int i = decltype(I)::value;
       double* p = g2 + i * P3;
-      Store(p, Load(p) + Splat(s.y2[i]) * d.d3);
-    }
+      Store(p, Load(p) + Lane<i % 4>(s.y2[i / 4]) * d.d3);
+    });
     double* gb0 = g + n.b_off[0];
     double* gb1 = g + n.b_off[1];
     double* gb2 = g + n.b_off[2];
@@ -356,12 +387,16 @@ struct Fixed {
       for (int k = 0; k < K1; ++k)
         Update(w0 + i * P1 + 4 * k, v0 + i * P1 + 4 * k, xi * d.d1[k], st, false);
     }
-    for (int i = 0; i < N1; ++i) {
-      const V4 yi = Splat(s.y1[i]);
+    Unroll<N1>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      const V4 yi = Lane<i % 4>(s.y1[i / 4]);
       for (int k = 0; k < K2; ++k)
         Update(w1 + i * P2 + 4 * k, v1 + i * P2 + 4 * k, yi * d.d2[k], st, false);
-    }
-    for (int i = 0; i < N2; ++i) Update(w2 + i * P3, v2 + i * P3, Splat(s.y2[i]) * d.d3, st, false);
+    });
+    Unroll<N2>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      Update(w2 + i * P3, v2 + i * P3, Lane<i % 4>(s.y2[i / 4]) * d.d3, st, false);
+    });
     double* vb0 = vel + n.b_off[0];
     double* vb1 = vel + n.b_off[1];
     double* vb2 = vel + n.b_off[2];
