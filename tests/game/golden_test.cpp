@@ -1,0 +1,88 @@
+// Golden hashes: one seed, one fixed scene, one hash, the same in every build type
+// (RelWithDebInfo, Debug, ASan). If a deliberate change of behaviour moves a hash, run this
+// test, check the new behaviour (tests/game/match_test.cpp, a look at a replay) and paste the
+// printed value here, saying why in the commit.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "soty/game/match.hpp"
+#include "soty/sim/referee.hpp"
+#include "soty/sim/world.hpp"
+
+namespace soty::game {
+namespace {
+
+// The simulator alone (world, firmware, link, referee), with scripted hosts: independent of
+// the ASM. R chases the ball with avoidance on, O drives a square around the centre.
+std::uint64_t SimOnlyHash() {
+  sim::WorldDef wd;
+  wd.position_noise = 0.002;
+  wd.heading_noise = 0.01;
+  wd.seed = 77;
+  sim::RobotSpec r, o;
+  o.team = 1;
+  o.def.max_wheel_speed = 0.8;
+  sim::World world(wd, {r, o});
+  sim::RefereeDef rd;
+  rd.duration = 40.0;
+  rd.stuck_time = 4.0;
+  rd.seed = 78;
+  sim::Referee referee(rd, wd, {Side::kNegX, Side::kPosX});
+  io::GameLog log;
+  log.header.robot_team = {0, 1};
+  log.header.robot_id = {0, 0};
+  sim::Snapshot s;
+  while (!referee.finished()) {
+    const std::size_t n = referee.events().size();
+    referee.Update(world);
+    for (std::size_t i = n; i < referee.events().size(); ++i) {
+      const sim::RefereeEvent& e = referee.events()[i];
+      log.events.push_back({e.frame, static_cast<io::EventKind>(e.kind), e.team});
+    }
+    world.Observe(&s);
+    link::RobotCommand a;
+    a.velocity_level = 7;
+    a.destination = s.ball + (s.ball - Vec2{0.65, 0.0}) * (0.05 / Distance(s.ball, {0.65, 0.0}));
+    a.avoid_obstacles = true;
+    world.Send(0, link::Encode(wd.field, a));
+    link::RobotCommand b;
+    b.velocity_level = 5;
+    const int corner = static_cast<int>(world.frame() / 90) % 4;
+    b.destination = {corner == 0 || corner == 3 ? 0.3 : -0.3, corner < 2 ? 0.25 : -0.25};
+    b.backwards = corner == 2;
+    world.Send(1, link::Encode(wd.field, b));
+    log.time.push_back(s.time);
+    log.ball.push_back(s.ball);
+    log.robots.insert(log.robots.end(), s.robots.begin(), s.robots.end());
+    log.action.insert(log.action.end(), {-1, -1});
+    if (referee.finished()) break;
+    world.StepFrame();
+  }
+  return ContentHash(log);
+}
+
+std::uint64_t GameHash() {
+  GameConfig c = TrainingGame(FieldGeometry{}, 2026, 0, 30.0);
+  c.keep_log = true;
+  c.position_noise = 0.001;
+  return ContentHash(*RunGame(c).log);
+}
+
+TEST(Golden, SimulatorAlone) {
+  const std::uint64_t h = SimOnlyHash();
+  std::printf("sim-only content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, SimOnlyHash());
+  EXPECT_EQ(h, 0xcd558c3332b83348ULL);
+}
+
+// Depends on the ASM (lib asm) too: a change in the agents' behaviour moves it.
+TEST(Golden, WholeGame) {
+  const std::uint64_t h = GameHash();
+  std::printf("game content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, GameHash());
+  EXPECT_EQ(h, 0xc6ecf7fa2ab4be06ULL);
+}
+
+}  // namespace
+}  // namespace soty::game
