@@ -28,6 +28,8 @@ struct MatchArgs {
   int render_every = 1;
   int replay_game = 1;
   double speed = 1.0;
+  double scale = soty::view::ViewOptions{}.pixels_per_metre;
+  bool trails = true;
   int max_columns = 10;
 };
 
@@ -40,7 +42,8 @@ void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   const soty::game::GameResult r = soty::game::RunGame(config);
   const soty::io::GameLog& log = *r.log;
   soty::view::ViewOptions view;
-  view.trails = true;
+  view.trails = a.trails;
+  view.pixels_per_metre = a.scale;
   if (!a.render_dir.empty()) {
     const std::int64_t n = soty::view::WriteFramePngs(log, a.render_dir, a.render_every, view);
     soty::LogInfo("wrote " + std::to_string(n) + " frames of game " +
@@ -60,6 +63,7 @@ int RunMatch(const MatchArgs& a) {
     throw UsageError("--replay-game must be in [1, --games]");
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   if (!(a.speed > 0.0)) throw UsageError("--speed must be positive");
+  if (!(a.scale >= 100.0 && a.scale <= 3000.0)) throw UsageError("--scale must be in [100, 3000]");
   // Fail before playing anything when the window cannot open.
   if (a.view && !soty::view::HaveDisplay())
     throw UsageError("--view needs a display ($DISPLAY is not set); use --render DIR to write "
@@ -184,6 +188,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_option("--speed", m.speed, "Replay speed of --view (1 = real time)")
       ->capture_default_str();
+  match->add_option("--scale", m.scale, "Pixels per metre of --view / --render frames")
+      ->capture_default_str();
+  match->add_flag("!--no-trails", m.trails, "Draw no trails in --view / --render frames");
 
   FiguresArgs f;
   CLI::App* figures = app.add_subcommand(

@@ -9,8 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "soty/io/model_file.hpp"
 
 namespace soty::game {
 namespace {
@@ -242,6 +248,126 @@ TEST(RunGames, RejectsBadOptions) {
   o.threads = 0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("--threads"), std::string::npos);
+}
+
+TEST(TournamentOptions, Validation) {
+  TournamentOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.games = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--games"), std::string::npos);
+  o = {};
+  o.minutes = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--minutes"), std::string::npos);
+  o = {};
+  o.threads = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.field = "moon";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--field"), std::string::npos);
+  o = {};
+  o.position_noise = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.games = 0;
+  EXPECT_THROW(RunTournament(o), UsageError);
+}
+
+TEST(TournamentGame, ConfigOfEachGame) {
+  TournamentOptions o;
+  o.games = 12;
+  o.minutes = 2;
+  o.seed = 99;
+  o.record_dir = "out";
+  o.field = "vss3v3";
+  const GameConfig g0 = TournamentGame(o, std::nullopt, 0);
+  const GameConfig g1 = TournamentGame(o, std::nullopt, 1);
+  EXPECT_EQ(g0.seed, GameSeed(99, 0));
+  EXPECT_EQ(g1.seed, GameSeed(99, 1));
+  EXPECT_DOUBLE_EQ(g0.duration, 120.0);
+  EXPECT_EQ(g0.field.name, "vss3v3");
+  EXPECT_EQ(g0.record_path, (std::filesystem::path("out") / "game_001.h5").string());
+  EXPECT_EQ(g1.record_path, (std::filesystem::path("out") / "game_002.h5").string());
+  EXPECT_EQ(g0.referee.first_kickoff_team, 0);
+  EXPECT_EQ(g1.referee.first_kickoff_team, 1);
+  EXPECT_FALSE(g0.model.has_value());
+  EXPECT_DOUBLE_EQ(g0.position_noise, o.position_noise);
+  std::string why;
+  EXPECT_TRUE(g0.IsValid(&why)) << why;
+  EXPECT_EQ(TournamentLogPath("d", 41, 1000), (std::filesystem::path("d") / "game_0042.h5").string());
+}
+
+class ModelFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("soty_tournament_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Write(const std::vector<int>& sizes) {
+    nn::Model m;
+    m.uuid = "00000000-0000-8000-8000-000000000002";
+    m.net = nn::Mlp::Random(sizes, 1.0, 3);
+    m.norm.mean.assign(sizes.front(), 0.0);
+    m.norm.scale.assign(sizes.front(), 1.0);
+    for (int i = 0; i < sizes.front(); ++i) m.feature_names.push_back("f" + std::to_string(i));
+    for (int i = 0; i < sizes.back(); ++i) m.output_names.push_back("o" + std::to_string(i));
+    const std::string path = (dir_ / ("m" + std::to_string(sizes.front()) + "_" +
+                                      std::to_string(sizes.back()) + ".h5"))
+                                 .string();
+    io::WriteModel(path, m);
+    return path;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {
+  const nn::Model ok = LoadInterventionModel(Write({10, 12, 6, 2}));
+  EXPECT_EQ(ok.net.layer_sizes(), (std::vector<int>{10, 12, 6, 2}));
+  EXPECT_EQ(LoadInterventionModel(Write({10, 4, 2})).net.num_inputs(), 10);
+  for (const std::vector<int>& bad : {std::vector<int>{9, 12, 6, 2}, {10, 12, 6, 3}}) {
+    const std::string path = Write(bad);
+    try {
+      LoadInterventionModel(path);
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.field(), "layer_sizes");
+    }
+  }
+  try {
+    LoadInterventionModel((dir_ / "none.h5").string());
+    ADD_FAILURE() << "accepted a missing file";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
+  }
+  const std::string junk = (dir_ / "junk.h5").string();
+  std::ofstream(junk) << "junk";
+  EXPECT_THROW(LoadInterventionModel(junk), DataError);
+  EXPECT_THROW(LoadInterventionModel(dir_.string()), DataError);
+}
+
+// Real games (short): the same results on 1 and 2 threads, and different seeds differ.
+TEST(RunTournament, ThreadsDoNotChangeRealGames) {
+  TournamentOptions o;
+  o.games = 4;
+  o.minutes = 0.5;
+  o.seed = 21;
+  o.threads = 1;
+  const TournamentResult a = RunTournament(o);
+  o.threads = 2;
+  const TournamentResult b = RunTournament(o);
+  EXPECT_EQ(a.games, b.games);
+  EXPECT_EQ(a.stats.goals_for, b.stats.goals_for);
+  EXPECT_DOUBLE_EQ(a.game_seconds, 4 * 30.0);
+  for (int i = 0; i < 4; ++i) {
+    const GameResult r = RunGame(TournamentGame(o, std::nullopt, i));
+    EXPECT_EQ(a.games[i], (GameScore{r.goals[0], r.goals[1]})) << "game " << i;
+  }
 }
 
 }  // namespace

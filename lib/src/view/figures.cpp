@@ -443,7 +443,7 @@ void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
   if (n == 0) return;
   using Clock = std::chrono::steady_clock;
   try {
-    cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
+    cv::namedWindow(title, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
     const double t_start = log.time.front();
     Clock::time_point wall_start = Clock::now();
     double paused_at = -1.0;  // game time where the replay is paused, < 0 when running
