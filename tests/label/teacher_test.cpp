@@ -49,22 +49,27 @@ Pose Facing(Vec2 at, Vec2 target) { return Pose{at, (target - at).Angle()}; }
 
 // Block: the ball lies still at (0.1, 0.05); O comes at it along the line from R's goal
 // centre through the ball (so that line runs through the middle of the mouth: D_IRG = 0),
-// from 0.45 m away at 0.25 m/s, stopping 0.075 m short; R stands far off at (0.4, 0.35).
-// D_BR = |(0.3, 0.3)| = 0.42 and D_BRG = |(0.75, 0.05)| = 0.752 <= 0.80, theta_BO = 0.
-// O is within block_opponent_reach (0.30) once 0.45 - 0.25 t <= 0.30: t >= 0.6 s, frame 36.
+// from 0.45 m away at 0.25 m/s, stopping 0.075 m short; R stands off the ball at
+// (-0.45, -0.2), on the goal side: |R - G_R| = hypot(0.2, 0.2) = 0.28 <= D_BRG - 0.05, and its
+// way to the block point G_R + 0.16 (B - G_R) / |B - G_R| = (-0.490, 0.011) passes 0.55 m
+// from the ball. D_BR = |(0.55, 0.25)| = 0.60 and D_BRG = |(0.75, 0.05)| = 0.752 <= 0.80,
+// theta_BO = 0. O is within block_opponent_reach (0.30) once 0.45 - 0.25 t <= 0.30: t >= 0.6
+// s, frame 36.
+constexpr Vec2 kBlockHome{-0.45, -0.2};
 Positions BlockScene(double t) {
   const Vec2 ball{0.1, 0.05};
   const Vec2 goal{-0.65, 0.0};
   const Vec2 dir = (ball - goal) / (ball - goal).Norm();
   const double s = std::max(0.075, 0.45 - 0.25 * t);
   const Vec2 o = ball + dir * s;
-  return {ball, Facing({0.4, 0.35}, ball), Facing(o, ball)};
+  return {ball, Facing(kBlockHome, ball), Facing(o, ball)};
 }
 
-// Sweep: the ball still at (-0.3, 0.1) in R's half; R goal-side of it at (-0.38, 0.08)
-// (D_BR = |(0.08, 0.02)| = 0.0825); O comes along y = 0.1 from 0.45 m at 0.25 m/s to 0.10 m.
-// O presses (D_BO <= 0.25) from t = 0.8 s, frame 48. Block fails: O is not nearer the ball
-// (D_BO >= 0.10 > D_BR - 0.02).
+// Sweep: the ball still at (-0.3, 0.1) in R's half, D_BRG = |(0.35, 0.1)| = 0.36; R goal-side
+// of it at (-0.38, 0.08) (D_BR = |(0.08, 0.02)| = 0.0825), lined up: R -> B = (0.08, 0.02) and
+// G_R -> B = (0.35, 0.1) differ by 0.2 degrees; O comes along y = 0.1 from 0.45 m at 0.25 m/s
+// to 0.10 m. O presses (D_BO <= 0.25) from t = 0.8 s, frame 48. Block fails: O is not nearer
+// the ball (D_BO >= 0.10 > D_BR - 0.02).
 Positions SweepScene(double t) {
   const Vec2 ball{-0.3, 0.1};
   const double s = std::max(0.10, 0.45 - 0.25 * t);
@@ -131,6 +136,51 @@ TEST(Teacher, NothingWithoutDanger) {
     return p;
   });
   EXPECT_TRUE(TeachLabels(wrong, 0, 1, Fixed()).intervals.empty());
+  // R goal-side by x but off to the side at (-0.32, -0.05): R -> B = (0.02, 0.15) is 74
+  // degrees off G_R -> B, more than sweep_ready_angle (1.1 rad = 63 degrees): the sweep would
+  // first have to go round the ball, so nothing.
+  const io::GameLog side = MakeLog(85, [](double t) {
+    Positions p = SweepScene(t);
+    p.home = Facing({-0.32, -0.05}, p.ball);
+    return p;
+  });
+  EXPECT_TRUE(TeachLabels(side, 0, 1, Fixed()).intervals.empty());
+  TeacherOptions wide = Fixed();
+  wide.sweep_ready_angle = 1.4;
+  EXPECT_EQ(TeachLabels(side, 0, 1, wide).intervals.size(), 1u);
+  // The sweep scene with the ball farther from R's goal than sweep_danger_distance.
+  TeacherOptions near = Fixed();
+  near.sweep_danger_distance = 0.3;  // D_BRG = 0.36
+  EXPECT_TRUE(TeachLabels(MakeLog(85, &SweepScene), 0, 1, near).intervals.empty());
+}
+
+TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
+  // R behind the ball (farther from its goal than the ball): driving back to the block
+  // point would push the ball at its own goal. |R - G_R| = |(1.05, 0.3)| = 1.09 > D_BRG - 0.05.
+  const io::GameLog behind = MakeLog(91, [](double t) {
+    Positions p = BlockScene(t);
+    p.home = Facing({0.4, 0.3}, p.ball);
+    return p;
+  });
+  EXPECT_TRUE(TeachLabels(behind, 0, 1, Fixed()).intervals.empty());
+  // R with the ball between it and the block point: ball (-0.35, -0.005), block point
+  // G_R + 0.16 (B - G_R) / |B - G_R| = (-0.490, -0.003), R at (-0.2, 0.08). R's way there passes
+  // the ball at 0.041 m (< block_clearance 0.08). D_BR = |(-0.15, -0.085)| = 0.172, so O (on
+  // the goal-ball line) is nearer the ball than R once s <= 0.152: t >= 1.19 s, frames 72-90.
+  const io::GameLog through = MakeLog(91, [](double t) {
+    const Vec2 ball{-0.35, -0.005};
+    const Vec2 goal{-0.65, 0.0};
+    const Vec2 dir = (ball - goal) / (ball - goal).Norm();
+    const double s = std::max(0.075, 0.45 - 0.25 * t);
+    return Positions{ball, Facing({-0.2, 0.08}, ball), Facing(ball + dir * s, ball)};
+  });
+  // |R - G_R| = |(0.45, 0.08)| = 0.457 > D_BRG - 0.05 = 0.25: not goal-side either.
+  EXPECT_TRUE(TeachLabels(through, 0, 1, Fixed()).intervals.empty());
+  TeacherOptions loose = Fixed();
+  loose.block_goal_side = -1.0;  // switch the goal-side test off: the clearance test remains
+  EXPECT_TRUE(TeachLabels(through, 0, 1, loose).intervals.empty());
+  loose.block_clearance = 0.0;
+  EXPECT_FALSE(TeachLabels(through, 0, 1, loose).intervals.empty());
 }
 
 TEST(Teacher, HomeRobotDefendingPositiveX) {
@@ -249,7 +299,7 @@ TEST(Teacher, JudgeFrameHysteresis) {
   const Vec2 dir = (ball - Vec2{-0.65, 0.0}) / (ball - Vec2{-0.65, 0.0}).Norm();
   Scene s;
   s.ball = ball;
-  s.home = Facing({0.4, 0.35}, ball);
+  s.home = Facing(kBlockHome, ball);
   s.opponent = Facing(ball + dir * 0.33, ball);
   const TeacherOptions o;
   const SituationVector v = ComputeSituation(field, Side::kNegX, s, o.situation);

@@ -27,27 +27,50 @@ Frame ToHomeFrame(Side home_side, const Scene& scene) {
 }
 
 // relax: 0 for a class that is not holding, 1 for the one that holds (its rule is relaxed).
-bool BlockHolds(const FieldGeometry& field, const SituationVector& v, double relax,
-                const TeacherOptions& o) {
+// Distance from p to the segment a-b.
+double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.SquaredNorm();
+  const double t = len2 > 0.0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return Distance(p, a + ab * t);
+}
+
+bool BlockHolds(const FieldGeometry& field, const Frame& f, const SituationVector& v,
+                double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
   const double loosen = relax * o.hysteresis_distance;
   const double mouth = 0.5 * field.goal_width + o.block_mouth_margin;
-  return v[kDIRG] <= mouth * k                                 // O's line into R's mouth
-         && v[kDBO] <= o.block_opponent_reach * k              // O about to play the ball
-         && v[kDBO] <= v[kDBR] - o.block_lead + loosen         // O gets there first
-         && v[kDBRG] <= o.block_danger_distance * k            // within reach of R's goal
-         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi);
+  if (!(v[kDIRG] <= mouth * k                                 // O's line into R's mouth
+        && v[kDBO] <= o.block_opponent_reach * k              // O about to play the ball
+        && v[kDBO] <= v[kDBR] - o.block_lead + loosen         // O gets there first
+        && v[kDBRG] <= o.block_danger_distance * k            // within reach of R's goal
+        && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi)))
+    return false;
+  // R can get to the block point without running the ball into its own goal.
+  const Vec2 goal{-field.HalfLength(), 0.0};
+  if (!(Distance(f.home, goal) <= v[kDBRG] - o.block_goal_side + loosen)) return false;
+  const Vec2 to_ball = f.ball - goal;
+  const double d = to_ball.Norm();
+  const Vec2 point = d > 0.0 ? goal + to_ball * (std::min(o.block_point_distance, d) / d) : goal;
+  return SegmentDistance(f.ball, f.home, point) >= o.block_clearance - loosen;
 }
 
-bool SweepHolds(const Frame& f, const SituationVector& v, double relax,
-                const TeacherOptions& o) {
+bool SweepHolds(const FieldGeometry& field, const Frame& f, const SituationVector& v,
+                double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
   const double loosen = relax * o.hysteresis_distance;
-  return f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
-         && v[kDBO] <= o.sweep_opponent_reach * k              // O pressing
-         && v[kDBR] <= o.sweep_reach * k                       // R close to the ball
-         && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen         // R not behind O in the race
-         && f.home.x <= f.ball.x + o.sweep_goal_side + loosen;  // R on the goal side
+  if (!(f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
+        && v[kDBRG] <= o.sweep_danger_distance * k             // near R's goal
+        && v[kDBO] <= o.sweep_opponent_reach * k               // O pressing
+        && v[kDBR] <= o.sweep_reach * k                        // R close to the ball
+        && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen          // R not behind O in the race
+        && f.home.x <= f.ball.x + o.sweep_goal_side + loosen))  // R on the goal side
+    return false;
+  // R lined up: its run through the ball heads away from its own goal.
+  const Vec2 away = f.ball - Vec2{-field.HalfLength(), 0.0};
+  const Vec2 run = f.ball - f.home;
+  const double angle = std::atan2(std::abs(Cross(away, run)), Dot(away, run));
+  return angle <= std::min(o.sweep_ready_angle * k, std::numbers::pi);
 }
 
 double Now() {
@@ -106,8 +129,10 @@ std::string OptionsKey(const TeacherOptions& o) {
   const double values[] = {o.situation.still_speed, o.situation.max_intercept_distance,
                            o.situation.velocity_window, o.block_mouth_margin,
                            o.block_opponent_reach, o.block_lead, o.block_danger_distance,
-                           o.block_opponent_angle, o.sweep_ball_x, o.sweep_opponent_reach,
-                           o.sweep_reach, o.sweep_lead, o.sweep_goal_side, o.hysteresis,
+                           o.block_opponent_angle, o.block_goal_side,
+                           o.block_point_distance, o.block_clearance, o.sweep_ball_x, o.sweep_opponent_reach,
+                           o.sweep_reach, o.sweep_lead, o.sweep_goal_side,
+                           o.sweep_danger_distance, o.sweep_ready_angle, o.hysteresis,
                            o.hysteresis_distance, o.min_interval, o.merge_gap,
                            o.restart_ignore};
   char buf[32];
@@ -134,12 +159,16 @@ bool TeacherOptions::IsValid(std::string* why) const {
   const Named positive[] = {{"block_opponent_reach", block_opponent_reach},
                             {"block_danger_distance", block_danger_distance},
                             {"sweep_opponent_reach", sweep_opponent_reach},
-                            {"sweep_reach", sweep_reach}};
+                            {"sweep_reach", sweep_reach},
+                            {"sweep_danger_distance", sweep_danger_distance}};
   for (const Named& p : positive)
     if (!(std::isfinite(p.value) && p.value > 0.0))
       return fail(std::string(p.name) + " must be finite and > 0 m");
   const Named finite[] = {{"block_mouth_margin", block_mouth_margin},
                           {"block_lead", block_lead},
+                          {"block_goal_side", block_goal_side},
+                          {"block_point_distance", block_point_distance},
+                          {"block_clearance", block_clearance},
                           {"sweep_ball_x", sweep_ball_x},
                           {"sweep_lead", sweep_lead},
                           {"sweep_goal_side", sweep_goal_side}};
@@ -147,6 +176,8 @@ bool TeacherOptions::IsValid(std::string* why) const {
     if (!std::isfinite(p.value)) return fail(std::string(p.name) + " must be finite");
   if (!(block_opponent_angle > 0.0 && block_opponent_angle <= std::numbers::pi))
     return fail("block_opponent_angle must be in (0, pi] rad");
+  if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= std::numbers::pi))
+    return fail("sweep_ready_angle must be in (0, pi] rad");
   if (!(hysteresis >= 0.0 && hysteresis <= 1.0)) return fail("hysteresis must be in [0, 1]");
   const Named durations[] = {{"hysteresis_distance", hysteresis_distance},
                              {"min_interval", min_interval},
@@ -166,12 +197,12 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
   const Frame f = ToHomeFrame(home_side, scene);
   // A class that holds keeps holding while its relaxed rule does (no flicker, and no switch
   // in the middle of an action); otherwise block before sweep_ball.
-  if (current == LabelClass::kBlock && BlockHolds(field, situation, 1.0, options))
+  if (current == LabelClass::kBlock && BlockHolds(field, f, situation, 1.0, options))
     return LabelClass::kBlock;
-  if (current == LabelClass::kSweepBall && SweepHolds(f, situation, 1.0, options))
+  if (current == LabelClass::kSweepBall && SweepHolds(field, f, situation, 1.0, options))
     return LabelClass::kSweepBall;
-  if (BlockHolds(field, situation, 0.0, options)) return LabelClass::kBlock;
-  if (SweepHolds(f, situation, 0.0, options)) return LabelClass::kSweepBall;
+  if (BlockHolds(field, f, situation, 0.0, options)) return LabelClass::kBlock;
+  if (SweepHolds(field, f, situation, 0.0, options)) return LabelClass::kSweepBall;
   return LabelClass::kNone;
 }
 

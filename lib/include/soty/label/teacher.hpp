@@ -47,6 +47,14 @@ struct TeacherOptions {
   double block_danger_distance = 0.80;
   /// O heading (or moving) at the ball: theta_BO <= this (radians).
   double block_opponent_angle = 1.0;
+  /// R already on the goal side of the ball: |R - G_R| <= D_BRG - block_goal_side (metres),
+  /// so that R's way back to the block point does not run through the ball.
+  double block_goal_side = 0.05;
+  /// Where the block action stands: this far from R's goal centre towards the ball (metres);
+  /// used to check that R's straight way there passes the ball with room to spare.
+  double block_point_distance = 0.16;
+  /// Least distance between the ball and R's straight way to the block point (metres).
+  double block_clearance = 0.08;
 
   // ---- sweep_ball
   /// The ball in R's half: its x in R's frame <= this (metres; 0 = the centre line).
@@ -59,6 +67,11 @@ struct TeacherOptions {
   double sweep_lead = 0.05;
   /// R on the goal side of the ball: R's x <= ball's x + this, in R's frame (metres).
   double sweep_goal_side = 0.03;
+  /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
+  double sweep_danger_distance = 0.65;
+  /// R lined up to sweep: the angle between R -> ball and G_R -> ball at most this (radians),
+  /// so that the sweep runs straight through the ball away from R's goal.
+  double sweep_ready_angle = 1.1;
 
   // ---- smoothing
   /// While a class holds, its upper limits (reaches, danger distance, mouth half-width, angle)
