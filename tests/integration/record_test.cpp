@@ -17,18 +17,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct AppRun {
   int code = -1;
   std::string err;
   std::string out;
 };
 
-Run Record(const std::string& args, const fs::path& dir) {
+AppRun Record(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = std::string(SOTY_BIN_DIR "/soty-record ") + args + " >" + out.string() +
                           " 2>" + err.string();
   const int status = std::system(cmd.c_str());
-  Run r;
+  AppRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p);
@@ -58,7 +58,7 @@ class RecordSim : public ::testing::Test {
 TEST_F(RecordSim, WritesOneLogPerGameAndRefusesToOverwrite) {
   const fs::path out = dir_ / "logs";
   const std::string args = "sim --games 3 --minutes 0.25 --seed 9 --out " + out.string();
-  Run r = Record(args, dir_);
+  AppRun r = Record(args, dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("game 1/3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("game 3/3"), std::string::npos) << r.err;
@@ -134,12 +134,12 @@ TEST_F(RecordSim, BadArgumentsExitTwoWithAMessage) {
        {"sim --games 0" + out, "sim --games -3" + out, "sim --minutes 0" + out,
         "sim --minutes abc" + out, "sim --field moon" + out, "sim --games 1 --bogus" + out,
         std::string("sim --games 1"), std::string("")}) {
-    const Run r = Record(args, dir_);
+    const AppRun r = Record(args, dir_);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
   }
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
-  const Run help = Record("sim --help", dir_);
+  const AppRun help = Record("sim --help", dir_);
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--overwrite"), std::string::npos);
   EXPECT_NE(help.out.find("--minutes"), std::string::npos);
