@@ -1,7 +1,7 @@
 #pragma once
 // A branch-free exp for the sigmoids, for doubles and for g++ vectors of doubles (no libm
 // call, no table, so loops over it vectorise). Range reduction x = n ln2 + r with
-// |r| <= ln2 / 2 (Cody-Waite, two-part ln2), a degree-12 Taylor polynomial for e^r
+// |r| <= ln2 / 2 (Cody-Waite, two-part ln2), a degree-12 Taylor polynomial for e^r evaluated by Estrin's scheme
 // (truncation below 1.7e-16 relative), and 2^n built in the exponent bits. Inputs are
 // clamped to [-708, 708], so the result is always a normal double; the measured max relative
 // error against std::exp is under 3 ulp (tests/nn/fast_exp_test.cpp). Scalar and vector
@@ -52,20 +52,23 @@ inline __attribute__((always_inline)) T FastExp(T x) {
   const T n = t - kShift;
   T r = x - n * kLn2Hi;
   r = r - n * kLn2Lo;
-  // Horner, 1/k! for k = 12 .. 0.
-  T p = T{} + 2.08767569878680989792e-09;
-  p = p * r + 2.50521083854417187751e-08;
-  p = p * r + 2.75573192239858906526e-07;
-  p = p * r + 2.75573192239858906526e-06;
-  p = p * r + 2.48015873015873015873e-05;
-  p = p * r + 1.98412698412698412698e-04;
-  p = p * r + 1.38888888888888888889e-03;
-  p = p * r + 8.33333333333333333333e-03;
-  p = p * r + 4.16666666666666666667e-02;
-  p = p * r + 1.66666666666666666667e-01;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // Estrin's scheme on 1/k!, k = 0 .. 12: a dependency chain of 4 multiply-adds instead of
+  // Horner's 12, which matters because online training is latency-bound.
+  const T r2 = r * r;
+  const T r4 = r2 * r2;
+  const T r8 = r4 * r4;
+  const T q0 = 1.0 + r;
+  const T q1 = 0.5 + r * 1.66666666666666666667e-01;
+  const T q2 = 4.16666666666666666667e-02 + r * 8.33333333333333333333e-03;
+  const T q3 = 1.38888888888888888889e-03 + r * 1.98412698412698412698e-04;
+  const T q4 = 2.48015873015873015873e-05 + r * 2.75573192239858906526e-06;
+  const T q5 = 2.75573192239858906526e-07 + r * 2.50521083854417187751e-08;
+  const T s0 = q0 + r2 * q1;
+  const T s1 = q2 + r2 * q3;
+  const T s2 = q4 + r2 * q5;
+  const T t0 = s0 + r4 * s1;
+  const T t1 = s2 + r4 * 2.08767569878680989792e-09;
+  const T p = t0 + r8 * t1;
   // n is in [-1022, 1022]: its two's complement sits in the low bits of t.
   if constexpr (std::is_same_v<T, double>) {
     const std::int64_t ni =

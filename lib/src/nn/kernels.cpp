@@ -252,29 +252,37 @@ struct Fixed {
     V4 v3;
   };
 
+  // Each unit sums (b + x0 w0 + x2 w2 + ...) + (x1 w1 + x3 w3 + ...): two chains of
+  // multiply-adds halve the latency, which bounds online training.
   SOTY_INLINE void Forward(const double* x, Acts& s) const {
-    V4 h[K1];
-    for (int k = 0; k < K1; ++k) h[k] = Load(b0 + 4 * k);
+    V4 h[2][K1];
+    for (int k = 0; k < K1; ++k) {
+      h[0][k] = Load(b0 + 4 * k);
+      h[1][k] = V4{};
+    }
     for (int i = 0; i < N0; ++i) {
       const V4 xi = Splat(x[i]);
-      for (int k = 0; k < K1; ++k) h[k] += xi * Load(w0 + i * P1 + 4 * k);
+      for (int k = 0; k < K1; ++k) h[i & 1][k] += xi * Load(w0 + i * P1 + 4 * k);
     }
-    for (int k = 0; k < K1; ++k) s.y1[k] = Sigmoid(h[k], a);
-    V4 g[K2];
-    for (int k = 0; k < K2; ++k) g[k] = Load(b1 + 4 * k);
+    for (int k = 0; k < K1; ++k) s.y1[k] = Sigmoid(h[0][k] + h[1][k], a);
+    V4 g[2][K2];
+    for (int k = 0; k < K2; ++k) {
+      g[0][k] = Load(b1 + 4 * k);
+      g[1][k] = V4{};
+    }
     Unroll<N1>([&](auto I) {
       constexpr int i = decltype(I)::value;
       const V4 yi = Lane<i % 4>(s.y1[i / 4]);
-      for (int k = 0; k < K2; ++k) g[k] += yi * Load(w1 + i * P2 + 4 * k);
+      for (int k = 0; k < K2; ++k) g[i & 1][k] += yi * Load(w1 + i * P2 + 4 * k);
     });
-    for (int k = 0; k < K2; ++k) s.y2[k] = Sigmoid(g[k], a);
-    V4 o = Load(b2);
+    for (int k = 0; k < K2; ++k) s.y2[k] = Sigmoid(g[0][k] + g[1][k], a);
+    V4 o[2] = {Load(b2), V4{}};
     Unroll<N2>([&](auto I) {
       constexpr int i = decltype(I)::value;
-      o += Lane<i % 4>(s.y2[i / 4]) * Load(w2 + i * P3);
+      o[i & 1] += Lane<i % 4>(s.y2[i / 4]) * Load(w2 + i * P3);
     });
-    s.v3 = o;
-    s.y3 = Sigmoid(o, a);
+    s.v3 = o[0] + o[1];
+    s.y3 = Sigmoid(s.v3, a);
   }
 
   SOTY_INLINE double Loss(const double* x, const double* t, LossKind loss) const {
@@ -408,8 +416,8 @@ struct Fixed {
 };
 
 // Rows as vector lanes for the batched forward pass of the default net: 8 rows at a time,
-// activations stored [unit][lane]. Each unit sums b + x_0 w_0 + x_1 w_1 + ... in the same
-// order and with the same operations as Fixed::Forward, so the results are identical.
+// activations stored [unit][lane]. Each unit is summed in the same order and with the same
+// operations as in Fixed::Forward, so the results are identical.
 constexpr int kLanes = 8;
 
 SOTY_INLINE V8 Load8(const double* p) {
@@ -422,9 +430,9 @@ template <int In, int Out, int Stride>
 SOTY_INLINE void LanesLayer(const double* __restrict wt, const double* __restrict b,
                             const V8* __restrict x, V8* __restrict y, double a) {
   for (int o = 0; o < Out; ++o) {
-    V8 acc = V8{} + b[o];
-    for (int i = 0; i < In; ++i) acc += (V8{} + wt[i * Stride + o]) * x[i];
-    y[o] = Sigmoid(acc, a);
+    V8 acc[2] = {V8{} + b[o], V8{}};
+    for (int i = 0; i < In; ++i) acc[i & 1] += (V8{} + wt[i * Stride + o]) * x[i];
+    y[o] = Sigmoid(acc[0] + acc[1], a);
   }
 }
 
