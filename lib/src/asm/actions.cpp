@@ -203,7 +203,20 @@ struct Own {
     const double keep_off = c.ball_radius + 0.5 * c.robot_size + 0.01;
     const double hi = std::max(dist - std::max(p.block_gap, keep_off), 0.0);
     const double lo = std::min(p.block_distance, hi);
-    const double s = std::clamp(Dot(w.self.position - g, u), lo, hi);
+    // A ball rolling towards the goal reaches points on the line in |B - P| / v; the robot
+    // must get there first (with a turning allowance), else it runs beside the ball for
+    // ever: move the point goalwards until it does.
+    const double towards = -Dot(w.ball_velocity, u);  // m/s, ball speed towards the goal
+    const double speed = InterceptSpeed(c);
+    auto in_time = [&](double at) {
+      if (towards <= 1e-3) return true;
+      const Vec2 q = g + u * at;
+      return Distance(q, w.self.position) / speed + p.block_turn_time <= (dist - at) / towards;
+    };
+    double s = std::clamp(Dot(w.self.position - g, u), lo, hi);
+    constexpr int kSteps = 8;
+    const double step = (s - lo) / kSteps;
+    for (int i = 0; i < kSteps && !in_time(s); ++i) s -= step;
     Vec2 t = g + u * s;
     t.x = std::max(t.x, -hx + RobotInset(c, p));
     return ClipRobot(t);

@@ -43,6 +43,7 @@ bool ActionParams::IsValid(std::string* why) const {
     return Fail(why, "sweep_cone must lie in [0, pi] rad");
   if (!NonNegative(block_distance)) return Fail(why, "block_distance must be >= 0 m");
   if (!NonNegative(block_gap)) return Fail(why, "block_gap must be >= 0 m");
+  if (!NonNegative(block_turn_time)) return Fail(why, "block_turn_time must be >= 0 s");
   if (!NonNegative(block_engage_distance))
     return Fail(why, "block_engage_distance must be >= 0 m");
   if (!NonNegative(intercept_near)) return Fail(why, "intercept_near must be >= 0 m");

@@ -80,8 +80,11 @@ struct ActionParams {
   /// Metres: the blocking point lies on the line from the own goal centre to the ball, where
   /// the robot reaches that line soonest, but at least this far out from the goal centre ...
   double block_distance = 0.16;
-  /// ... and at least this far short of the ball (metres).
+  /// ... and at least this far short of the ball (metres); against a ball rolling towards the
+  /// goal, nearer the goal, where the robot gets before the ball (running at the intercept
+  /// speed, plus block_turn_time seconds for turning).
   double block_gap = 0.12;
+  double block_turn_time = 0.15;  ///< seconds
   /// Metres: a blocking robot on the goal side of a ball nearer than this drives through it,
   /// away from the goal (a standing block is pushed into the goal with the ball).
   double block_engage_distance = 0.15;
