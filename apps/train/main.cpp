@@ -87,6 +87,8 @@ int RunEvaluate(const EvaluateArgs& a) {
   Require(a.dataset.empty() != a.log.empty(),
           "evaluate takes either a DATASET or --log GAME.h5 (exactly one)");
   Require(a.plot.empty() || !a.log.empty(), "--plot needs --log GAME.h5");
+  Require(a.plot.empty() || (a.plot.size() > 4 && a.plot.substr(a.plot.size() - 4) == ".png"),
+          "--plot " + a.plot + ": the plot is a PNG, name it FILE.png");
   Validate(a.log_options);
   soty::train::RequireFile(a.model, "model");
   const soty::nn::Model model = soty::io::ReadModel(a.model);

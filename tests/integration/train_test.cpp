@@ -254,6 +254,9 @@ TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
   EXPECT_EQ(Train("evaluate " + P("nomodel.h5") + " " + P("d.h5")).code, 2);
   EXPECT_EQ(Train("evaluate " + P("d.h5")).code, 2);  // neither dataset nor --log
   EXPECT_EQ(Train("evaluate " + P("d.h5") + " " + P("d.h5") + " --plot " + P("p.png")).code, 2);
+  r = Train("evaluate " + P("d.h5") + " --log " + P("a.h5") + " --plot " + P("p.jpg"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.all.find("--plot"), std::string::npos) << r.all;
   EXPECT_EQ(Train("fit " + P("d.h5") + " --out " + P("m.h5") + " --no-such-flag").code, 2);
   EXPECT_EQ(Train("").code, 2);  // a subcommand is required
 }
