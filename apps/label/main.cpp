@@ -51,10 +51,13 @@ int main(int argc, char** argv) {
   bool trace = false;
   app.add_option("log", tool.log_path, "Game log GAME.h5 (opened read-only)")->check(CLI::ExistingFile);
   app.add_option("--annotator", tool.annotator,
-                 "Name written into every label you edit (default: $SOTY_ANNOTATOR, $USER)");
+                 "Name written into every label you edit (default: $SOTY_ANNOTATOR, $USER)")
+      ->type_name("NAME");
   app.add_option("--keys", tool.keys_path,
-                 "Read keys from FILE (one a line) instead of a window; needs no display");
-  app.add_option("--render", tool.render_dir, "Write every displayed frame as PNG into DIR");
+                 "Read keys from FILE (one a line) instead of a window; needs no display")
+      ->type_name("FILE");
+  app.add_option("--render", tool.render_dir, "Write every displayed frame as PNG into DIR")
+      ->type_name("DIR");
   app.add_option("--key-delay", tool.key_delay,
                  "Seconds to wait after each key of --keys (pacing)")->check(CLI::Range(0.0, 60.0));
   app.add_option("--frame", tool.start_frame, "Open at this frame instead of 0")
@@ -78,7 +81,8 @@ int main(int argc, char** argv) {
   export_cmd->add_option("log", exporting.log_path, "Game log GAME.h5")
       ->required()->check(CLI::ExistingFile);
   export_cmd->add_option("--csv", exporting.csv_path,
-                         "Output CSV (header class,start_frame,end_frame,...)")->required();
+                         "Output CSV (header class,start_frame,end_frame,...)")
+      ->required()->type_name("FILE");
   export_cmd->add_flag("--per-frame", exporting.per_frame,
                        "One row per frame: frame,time,class,labelled");
 
