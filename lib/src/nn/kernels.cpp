@@ -65,8 +65,10 @@ SOTY_INLINE double UnitLoss(double y, double v, double t, double a, LossKind los
     const double e = y - t;
     return 0.5 * e * e;
   }
+  // -(t ln y + (1 - t) ln(1 - y)) with ln y = -softplus(-z), ln(1 - y) = -softplus(z) and
+  // softplus(-z) = softplus(z) - z.
   const double z = a * v;
-  return t * Softplus(-z) + (1.0 - t) * Softplus(z);
+  return Softplus(z) - t * z;
 }
 
 // dLoss/dv of one output.
