@@ -11,6 +11,17 @@
 #include "soty/core/random.hpp"
 #include "sim/angle.hpp"
 
+// Box2D 2.4's b2World::Step times its phases for b2World::GetProfile() with b2Timer, about
+// 26 wall-clock reads per step: on this project's virtual machines (76 ns or more a read) that
+// was over a third of the physics time. The simulator never reads the profile (and must not
+// depend on the wall clock), so it defines b2Timer's members as no-ops here; the dynamic linker
+// binds libbox2d's own calls to these definitions of the executable, ahead of the library's
+// (ELF symbol interposition). Should a platform bind them inside the library instead, the only
+// effect is the lost speed-up. Nothing in soty reads b2Timer or the Box2D profile.
+b2Timer::b2Timer() {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace soty::sim {
 
 namespace {
