@@ -72,6 +72,19 @@ void RenameFile(const std::string& from, const std::string& to) {
   }
 }
 
+void WriteViaTemp(const std::string& path,
+                  const std::function<void(const std::string&)>& write) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write(tmp);
+    RenameFile(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
 std::string ContentUuid(std::string_view kind, std::uint64_t content_hash) {
   std::string name(kind);
   name += "/content=";

@@ -2,6 +2,7 @@
 // Private helpers shared by the io readers and writers.
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -28,6 +29,10 @@ void FsyncPath(const std::string& path, bool directory);
 std::string ParentDir(const std::string& path);
 /// rename(2) that throws DataError naming `to` on failure.
 void RenameFile(const std::string& from, const std::string& to);
+
+/// Writes a whole file atomically: `write(tmp)` fills PATH.tmp, which is then renamed over
+/// PATH; on failure PATH is untouched and PATH.tmp removed.
+void WriteViaTemp(const std::string& path, const std::function<void(const std::string&)>& write);
 
 /// A UUID derived from file content: same content, same UUID (see soty/core/hash.hpp).
 std::string ContentUuid(std::string_view kind, std::uint64_t content_hash);

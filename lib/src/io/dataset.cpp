@@ -79,33 +79,35 @@ std::string DatasetUuid(const Dataset& d) {
 void WriteDataset(const std::string& path, const Dataset& dataset) {
   ValidateDataset(dataset, path);
   const std::string uuid = dataset.uuid.empty() ? DatasetUuid(dataset) : dataset.uuid;
-  h5::File f = h5::File::Create(path, {.overwrite = true});
-  const h5::Object& root = f.root();
-  detail::WriteFormat(root, kDatasetFormat, kDatasetVersion);
-  root.WriteAttribute("uuid", uuid);
-  root.WriteAttribute("notes", dataset.notes);
-  const std::size_t n = dataset.size();
-  const hsize_t rows = n;
-  const hsize_t cols = kNumSituationVariables;
-  std::vector<double> x;
-  x.reserve(n * kNumSituationVariables);
-  for (const SituationVector& v : dataset.X) x.insert(x.end(), v.begin(), v.end());
-  {
-    h5::Object d = root.WriteDataset<double>("X", x, {rows, cols}, RowStorage(n, {cols}));
-    d.WriteStringsAttribute("feature_names", dataset.feature_names);
-    d.WriteAttribute("units", "rad, rad, m, m, m, m, m, m, m/s, m/s");
-  }
-  std::vector<std::int8_t> y(n);
-  for (std::size_t i = 0; i < n; ++i) y[i] = static_cast<std::int8_t>(dataset.y[i]);
-  root.WriteDataset<std::int8_t>("y", y, {rows}, RowStorage(n, {}))
-      .WriteAttribute("description", kClassNames);
-  root.WriteStrings("sources", dataset.sources)
-      .WriteAttribute("description", "UUIDs of the game logs the rows came from");
-  root.WriteDataset<std::int32_t>("source", dataset.source, {rows}, RowStorage(n, {}))
-      .WriteAttribute("description", "index into /sources of each row's log");
-  root.WriteDataset<std::int64_t>("frame", dataset.frame, {rows}, RowStorage(n, {}))
-      .WriteAttribute("description", "frame of each row in its log");
-  f.Close();
+  detail::WriteViaTemp(path, [&](const std::string& tmp) {
+    h5::File f = h5::File::Create(tmp, {.overwrite = true});
+    const h5::Object& root = f.root();
+    detail::WriteFormat(root, kDatasetFormat, kDatasetVersion);
+    root.WriteAttribute("uuid", uuid);
+    root.WriteAttribute("notes", dataset.notes);
+    const std::size_t n = dataset.size();
+    const hsize_t rows = n;
+    const hsize_t cols = kNumSituationVariables;
+    std::vector<double> x;
+    x.reserve(n * kNumSituationVariables);
+    for (const SituationVector& v : dataset.X) x.insert(x.end(), v.begin(), v.end());
+    {
+      h5::Object d = root.WriteDataset<double>("X", x, {rows, cols}, RowStorage(n, {cols}));
+      d.WriteStringsAttribute("feature_names", dataset.feature_names);
+      d.WriteAttribute("units", "rad, rad, m, m, m, m, m, m, m/s, m/s");
+    }
+    std::vector<std::int8_t> y(n);
+    for (std::size_t i = 0; i < n; ++i) y[i] = static_cast<std::int8_t>(dataset.y[i]);
+    root.WriteDataset<std::int8_t>("y", y, {rows}, RowStorage(n, {}))
+        .WriteAttribute("description", kClassNames);
+    root.WriteStrings("sources", dataset.sources)
+        .WriteAttribute("description", "UUIDs of the game logs the rows came from");
+    root.WriteDataset<std::int32_t>("source", dataset.source, {rows}, RowStorage(n, {}))
+        .WriteAttribute("description", "index into /sources of each row's log");
+    root.WriteDataset<std::int64_t>("frame", dataset.frame, {rows}, RowStorage(n, {}))
+        .WriteAttribute("description", "frame of each row in its log");
+    f.Close();
+  });
 }
 
 Dataset ReadDataset(const std::string& path) {

@@ -117,55 +117,57 @@ void WriteModel(const std::string& path, const nn::Model& model) {
   }
   const std::string uuid = model.uuid.empty() ? ModelUuid(model) : model.uuid;
 
-  h5::File f = h5::File::Create(path, {.overwrite = true});
-  const h5::Object& root = f.root();
-  detail::WriteFormat(root, kModelFormat, kModelVersion);
-  root.WriteAttribute("uuid", uuid);
-  root.WriteAttribute("slope", model.net.slope());
-  root.WriteAttribute("threshold", model.threshold);
-  root.WriteAttribute("activation", "sigmoid: phi(v) = 1 / (1 + exp(-slope * v))");
-  root.WriteStringsAttribute("feature_names", model.feature_names);
-  root.WriteStringsAttribute("output_names", model.output_names);
-  std::vector<std::int32_t> sizes32(sizes.begin(), sizes.end());
-  root.WriteDataset<std::int32_t>("layer_sizes", sizes32, {sizes32.size()})
-      .WriteAttribute("description", "neurons per layer, inputs first");
-  {
-    h5::Object group = root.CreateGroup("layers");
-    for (int l = 0; l < layers; ++l) {
-      h5::Object g = group.CreateGroup(std::to_string(l));
-      const Eigen::MatrixXd w = model.net.GetWeights(l);
-      const Eigen::VectorXd b = model.net.GetBias(l);
-      const std::vector<double> wv = RowMajor(w);
-      const hsize_t rows = static_cast<hsize_t>(w.rows()), cols = static_cast<hsize_t>(w.cols());
-      g.WriteDataset<double>("weights", wv, {rows, cols})
-          .WriteAttribute("description", "shape [out, in]: v = weights * x + bias");
-      g.WriteDataset<double>(
-          "bias", std::span<const double>(b.data(), static_cast<std::size_t>(b.size())),
-          {static_cast<hsize_t>(b.size())});
+  detail::WriteViaTemp(path, [&](const std::string& tmp) {
+    h5::File f = h5::File::Create(tmp, {.overwrite = true});
+    const h5::Object& root = f.root();
+    detail::WriteFormat(root, kModelFormat, kModelVersion);
+    root.WriteAttribute("uuid", uuid);
+    root.WriteAttribute("slope", model.net.slope());
+    root.WriteAttribute("threshold", model.threshold);
+    root.WriteAttribute("activation", "sigmoid: phi(v) = 1 / (1 + exp(-slope * v))");
+    root.WriteStringsAttribute("feature_names", model.feature_names);
+    root.WriteStringsAttribute("output_names", model.output_names);
+    std::vector<std::int32_t> sizes32(sizes.begin(), sizes.end());
+    root.WriteDataset<std::int32_t>("layer_sizes", sizes32, {sizes32.size()})
+        .WriteAttribute("description", "neurons per layer, inputs first");
+    {
+      h5::Object group = root.CreateGroup("layers");
+      for (int l = 0; l < layers; ++l) {
+        h5::Object g = group.CreateGroup(std::to_string(l));
+        const Eigen::MatrixXd w = model.net.GetWeights(l);
+        const Eigen::VectorXd b = model.net.GetBias(l);
+        const std::vector<double> wv = RowMajor(w);
+        const hsize_t rows = static_cast<hsize_t>(w.rows()), cols = static_cast<hsize_t>(w.cols());
+        g.WriteDataset<double>("weights", wv, {rows, cols})
+            .WriteAttribute("description", "shape [out, in]: v = weights * x + bias");
+        g.WriteDataset<double>(
+            "bias", std::span<const double>(b.data(), static_cast<std::size_t>(b.size())),
+            {static_cast<hsize_t>(b.size())});
+      }
     }
-  }
-  {
-    h5::Object g = root.CreateGroup("normalizer");
-    g.WriteAttribute("description", "x_normalised = (x_raw - mean) / scale, per input");
-    const hsize_t in = model.norm.mean.size();
-    g.WriteDataset<double>("mean", model.norm.mean, {in});
-    g.WriteDataset<double>("scale", model.norm.scale, {in});
-  }
-  {
-    h5::Object g = root.CreateGroup("training");
-    const nn::TrainingInfo& t = model.training;
-    g.WriteAttribute("dataset_uuid", t.dataset_uuid);
-    g.WriteAttribute<std::int32_t>("epochs", t.epochs);
-    g.WriteAttribute("final_loss", t.final_loss);
-    g.WriteAttribute("val_accuracy", t.val_accuracy);
-    g.WriteAttribute<std::uint64_t>("seed", t.seed);
-    g.WriteAttribute("loss", t.loss);
-    g.WriteAttribute("learning_rate", t.learning_rate);
-    g.WriteAttribute("momentum", t.momentum);
-    g.WriteAttribute<std::int32_t>("batch_size", t.batch_size);
-    g.WriteAttribute("soty_version", t.soty_version);
-  }
-  f.Close();
+    {
+      h5::Object g = root.CreateGroup("normalizer");
+      g.WriteAttribute("description", "x_normalised = (x_raw - mean) / scale, per input");
+      const hsize_t in = model.norm.mean.size();
+      g.WriteDataset<double>("mean", model.norm.mean, {in});
+      g.WriteDataset<double>("scale", model.norm.scale, {in});
+    }
+    {
+      h5::Object g = root.CreateGroup("training");
+      const nn::TrainingInfo& t = model.training;
+      g.WriteAttribute("dataset_uuid", t.dataset_uuid);
+      g.WriteAttribute<std::int32_t>("epochs", t.epochs);
+      g.WriteAttribute("final_loss", t.final_loss);
+      g.WriteAttribute("val_accuracy", t.val_accuracy);
+      g.WriteAttribute<std::uint64_t>("seed", t.seed);
+      g.WriteAttribute("loss", t.loss);
+      g.WriteAttribute("learning_rate", t.learning_rate);
+      g.WriteAttribute("momentum", t.momentum);
+      g.WriteAttribute<std::int32_t>("batch_size", t.batch_size);
+      g.WriteAttribute("soty_version", t.soty_version);
+    }
+    f.Close();
+  });
 }
 
 nn::Model ReadModel(const std::string& path) {
