@@ -22,3 +22,7 @@ add_library(soty::lib ALIAS soty_lib)
 # vector types, which never cross a non-inlined call. See lib/src/nn/kernels.cpp.
 target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd
                                        -ffp-contract=fast -fno-trapping-math -Wno-psabi)
+# sim and game: no floating-point contraction (FMA), so the golden content hashes hold in every
+# build type whatever -march a build adds (docs/simulator.md, tests/game/golden_test.cpp).
+target_compile_options(soty_sim PRIVATE -ffp-contract=off)
+target_compile_options(soty_game PRIVATE -ffp-contract=off)
