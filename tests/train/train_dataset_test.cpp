@@ -1,5 +1,7 @@
 // Dataset building from in-memory logs and labels: rows, classes, sampling ratio, seeded
 // determinism, stoppages, target encoding.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +16,8 @@
 
 namespace soty::train {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr double kDt = 1.0 / 60.0;
 
@@ -227,6 +231,46 @@ TEST(TrainDataset, BadInputsAreDataOrUsageErrors) {
 
   const std::string missing = "/nonexistent/dir/game.h5";
   EXPECT_THROW(BuildDatasetFromFiles(std::vector<std::string>{missing}, o), DataError);
+}
+
+TEST(TrainDataset, FromFilesNeedsALabelsFileAndMatchesTheInMemoryBuild) {
+  const fs::path dir = fs::temp_directory_path() / ("soty_train_ds_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  LabelledLog l = Make("file-log", 300, {Interval(40, 99, LabelClass::kSweepBall),
+                                         Interval(150, 159, LabelClass::kNone)});
+  l.log.events = {{0, io::EventKind::kKickoff, 0}};
+  const std::string path = (dir / "g.h5").string();
+  {
+    io::GameLogWriter w(path, l.log.header, true);
+    for (std::int64_t i = 0; i < 300; ++i) {
+      io::FrameRecord f;
+      f.time = l.log.time[static_cast<std::size_t>(i)];
+      f.ball = l.log.ball[static_cast<std::size_t>(i)];
+      f.robots = {l.log.robot(i, 0), l.log.robot(i, 1)};
+      f.action = {-1, -1};
+      w.Append(f);
+    }
+    w.AddEvent(l.log.events[0]);
+    w.Close();
+  }
+  DatasetOptions o;
+  o.seed = 3;
+  const std::vector<std::string> paths = {path};
+  try {
+    BuildDatasetFromFiles(paths, o);
+    FAIL() << "a log without labels was accepted";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find("labels"), std::string::npos) << e.what();
+  }
+  io::WriteLabels(io::LabelsPathFor(path), l.labels);
+  const io::Dataset from_files = BuildDatasetFromFiles(paths, o);
+  l.path = path;
+  l.log = io::ReadGameLog(path);
+  const std::vector<LabelledLog> in_memory = {l};
+  EXPECT_EQ(from_files, BuildDataset(in_memory, o));
+  EXPECT_EQ(CountClasses(from_files.y), (ClassCounts{10 + 60, 60, 0}));
+  fs::remove_all(dir);
 }
 
 TEST(TrainDataset, RatioBeyondThePoolUsesEveryUnlabelledFrame) {
