@@ -68,8 +68,8 @@ Positions BlockScene(double t) {
 // Sweep: the ball still at (-0.3, 0.1) in R's half, D_BRG = |(0.35, 0.1)| = 0.36; R goal-side
 // of it at (-0.38, 0.08) (D_BR = |(0.08, 0.02)| = 0.0825), lined up: R -> B = (0.08, 0.02) and
 // G_R -> B = (0.35, 0.1) differ by 0.2 degrees; O comes along y = 0.1 from 0.45 m at 0.25 m/s
-// to 0.10 m. O presses (D_BO <= 0.25) from t = 0.8 s, frame 48. Block fails: O is not nearer
-// the ball (D_BO >= 0.10 > D_BR - 0.02).
+// to 0.10 m (reached at t = 1.4 s; it stays there). Block fails: O is not nearer the ball (D_BO >= 0.10 > D_BR - 0.02). O presses (D_BO <= sweep_opponent_reach 0.15) from
+// 0.45 - 0.25 t <= 0.15: t >= 1.2 s, frame 72.
 Positions SweepScene(double t) {
   const Vec2 ball{-0.3, 0.1};
   const double s = std::max(0.10, 0.45 - 0.25 * t);
@@ -106,20 +106,20 @@ TEST(Teacher, BlockWhenOpponentAttacksTheGoal) {
 }
 
 TEST(Teacher, SweepWhenOpponentPressesInOwnHalf) {
-  const io::GameLog log = MakeLog(85, &SweepScene);
+  const io::GameLog log = MakeLog(121, &SweepScene);
   const io::LabelSet labels = TeachLabels(log, 0, 1, Fixed());
   ASSERT_EQ(labels.intervals.size(), 1u);
   EXPECT_EQ(labels.intervals[0].cls, LabelClass::kSweepBall);
-  EXPECT_GE(labels.intervals[0].start_frame, 48);  // 0.45 - 0.25 t <= 0.25 from t = 0.8 s
-  EXPECT_LE(labels.intervals[0].start_frame, 49);
-  EXPECT_EQ(labels.intervals[0].end_frame, 84);
+  EXPECT_GE(labels.intervals[0].start_frame, 72);  // 0.45 - 0.25 t <= 0.15 from t = 1.2 s
+  EXPECT_LE(labels.intervals[0].start_frame, 73);
+  EXPECT_EQ(labels.intervals[0].end_frame, 120);
 }
 
 TEST(Teacher, NothingWithoutDanger) {
   const io::GameLog log = MakeLog(120, &QuietScene);
   EXPECT_TRUE(TeachLabels(log, 0, 1, Fixed()).intervals.empty());
   // The sweep scene with the ball moved into O's half (x = +0.05 > sweep_ball_x + nothing):
-  const io::GameLog far = MakeLog(85, [](double t) {
+  const io::GameLog far = MakeLog(121, [](double t) {
     Positions p = SweepScene(t);
     const Vec2 shift{0.35, 0.0};
     p.ball += shift;
@@ -130,16 +130,16 @@ TEST(Teacher, NothingWithoutDanger) {
   EXPECT_TRUE(TeachLabels(far, 0, 1, Fixed()).intervals.empty());
   // The sweep scene with R on the wrong side of the ball (x = -0.22 > -0.3 + 0.03): sweeping
   // from there would push the ball at its own goal, and O is not nearer: nothing.
-  const io::GameLog wrong = MakeLog(85, [](double t) {
+  const io::GameLog wrong = MakeLog(121, [](double t) {
     Positions p = SweepScene(t);
     p.home = Facing({-0.22, 0.12}, p.ball);
     return p;
   });
   EXPECT_TRUE(TeachLabels(wrong, 0, 1, Fixed()).intervals.empty());
   // R goal-side by x but off to the side at (-0.32, -0.05): R -> B = (0.02, 0.15) is 74
-  // degrees off G_R -> B, more than sweep_ready_angle (1.1 rad = 63 degrees): the sweep would
+  // degrees off G_R -> B, more than sweep_ready_angle (0.8 rad = 46 degrees): the sweep would
   // first have to go round the ball, so nothing.
-  const io::GameLog side = MakeLog(85, [](double t) {
+  const io::GameLog side = MakeLog(121, [](double t) {
     Positions p = SweepScene(t);
     p.home = Facing({-0.32, -0.05}, p.ball);
     return p;
@@ -151,7 +151,7 @@ TEST(Teacher, NothingWithoutDanger) {
   // The sweep scene with the ball farther from R's goal than sweep_danger_distance.
   TeacherOptions near = Fixed();
   near.sweep_danger_distance = 0.3;  // D_BRG = 0.36
-  EXPECT_TRUE(TeachLabels(MakeLog(85, &SweepScene), 0, 1, near).intervals.empty());
+  EXPECT_TRUE(TeachLabels(MakeLog(121, &SweepScene), 0, 1, near).intervals.empty());
 }
 
 TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
@@ -206,13 +206,15 @@ TEST(Teacher, HomeRobotDefendingPositiveX) {
 }
 
 TEST(Teacher, ReflectingYGivesTheSameLabels) {
-  const io::GameLog a = MakeLog(85, &SweepScene);
-  const io::GameLog b = MakeLog(85, [](double t) {
+  const io::GameLog a = MakeLog(121, &SweepScene);
+  const io::GameLog b = MakeLog(121, [](double t) {
     Positions p = SweepScene(t);
     auto ref = [](Pose q) { return Pose{{q.position.x, -q.position.y}, -q.heading}; };
     return Positions{{p.ball.x, -p.ball.y}, ref(p.home), ref(p.opponent)};
   });
-  EXPECT_EQ(TeachLabels(a, 0, 1, Fixed()).intervals, TeachLabels(b, 0, 1, Fixed()).intervals);
+  const io::LabelSet la = TeachLabels(a, 0, 1, Fixed());
+  ASSERT_EQ(la.intervals.size(), 1u);
+  EXPECT_EQ(la.intervals, TeachLabels(b, 0, 1, Fixed()).intervals);
 }
 
 TEST(Teacher, RobotOrderAndPerspective) {

@@ -60,7 +60,7 @@ struct TeacherOptions {
   /// The ball in R's half: its x in R's frame <= this (metres; 0 = the centre line).
   double sweep_ball_x = 0.0;
   /// O pressing: D_BO <= this (metres).
-  double sweep_opponent_reach = 0.25;
+  double sweep_opponent_reach = 0.15;
   /// R close to the ball: D_BR <= this (metres).
   double sweep_reach = 0.30;
   /// R no farther from the ball than O plus this: D_BR <= D_BO + sweep_lead (metres).
@@ -68,10 +68,10 @@ struct TeacherOptions {
   /// R on the goal side of the ball: R's x <= ball's x + this, in R's frame (metres).
   double sweep_goal_side = 0.03;
   /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
-  double sweep_danger_distance = 0.65;
+  double sweep_danger_distance = 0.45;
   /// R lined up to sweep: the angle between R -> ball and G_R -> ball at most this (radians),
   /// so that the sweep runs straight through the ball away from R's goal.
-  double sweep_ready_angle = 1.1;
+  double sweep_ready_angle = 0.8;
 
   // ---- smoothing
   /// While a class holds, its upper limits (reaches, danger distance, mouth half-width, angle)
