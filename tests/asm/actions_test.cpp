@@ -342,13 +342,13 @@ TEST(Block, NearerWhenTheBallIsCloseAndNeverBehindTheGoalLine) {
 
 TEST(Block, EngagesANearBallFromTheGoalSide) {
   const AgentConfig c = Config();
-  // Robot goal-side of the ball, 0.10 m < block_engage_distance, facing it: straight through
-  // the ball, sweep_through past it.
+  // Robot goal-side of the ball, 0.10 m < block_engage_distance (0.30 m), facing it: straight
+  // through the ball, sweep_through past it.
   const auto cmd = ActionCommand(ActionId::kBlock, c, World({-0.45, 0.0}, {-0.35, 0.0}));
   ExpectNear(cmd.destination, {-0.15, 0.0});
   EXPECT_EQ(cmd.velocity_level, 7);
   // Farther away it holds the line.
-  const auto hold = ActionCommand(ActionId::kBlock, c, World({-0.45, 0.0}, {-0.2, 0.0}));
+  const auto hold = ActionCommand(ActionId::kBlock, c, World({-0.45, 0.0}, {-0.1, 0.0}));
   ExpectNear(hold.destination, {-0.45, 0.0});
   EXPECT_EQ(hold.velocity_level, 0);
 }

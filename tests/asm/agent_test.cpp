@@ -172,9 +172,11 @@ TEST(Agent, InterventionOverridesTheMotive) {
   EXPECT_TRUE(d.intervened);
   EXPECT_EQ(d.intervention, ActionId::kBlock);
   EXPECT_NEAR(d.disturbance, 1.0 / (1.0 + std::exp(-4.0)), 1e-12);
-  // Block: the robot already stands on the ball - goal line, 0.2 m from the ball: it holds.
-  EXPECT_NEAR(d.command.destination.x, -0.2, 1e-12);
-  EXPECT_EQ(d.command.velocity_level, 0);
+  // Block: the robot stands on the ball - goal line, goal-side, 0.2 m from the ball (within
+  // block_engage_distance) and facing it: it drives straight through the ball.
+  EXPECT_NEAR(d.command.destination.x, -0.2 + 0.2 + 0.2, 1e-12);
+  EXPECT_NEAR(d.command.destination.y, 0.0, 1e-12);
+  EXPECT_EQ(d.command.velocity_level, 7);
   // In solo play the module has no opponent to judge and never fires.
   Agent solo(AgentConfig{}, ConstantModel(-4.0, 4.0));
   const Decision s = solo.Step(Obs(0.0, {-0.2, 0.0}, {0.0, 0.0}));

@@ -198,6 +198,22 @@ TEST(Supervisor, StuckWhenBarelyProgressingInAShovingMatch) {
   EXPECT_TRUE(stuck);
 }
 
+TEST(Supervisor, NoBackOffWhileHoldingTheBallOffTheOwnGoal) {
+  const AgentConfig cfg = Config();
+  // Ball 0.25 m from the own goal centre (-0.65, 0), the robot goal-side of it, pushing
+  // without progress (a shoving match in front of the goal): it keeps pushing.
+  Supervisor s(cfg);
+  const link::RobotCommand go = Go({-0.2, 0.0});
+  for (int f = 0; f < 200; ++f)
+    EXPECT_FALSE(s.Step(f / 60.0, PlayState::kPlay, World({-0.5, 0.0}, {-0.4, 0.0}), &go));
+  // The same jam away from the goal does back off.
+  Supervisor t(cfg);
+  bool stuck = false;
+  for (int f = 0; f < 200 && !stuck; ++f)
+    stuck = t.Step(f / 60.0, PlayState::kPlay, World({0.1, 0.0}, {0.2, 0.0}), &go).has_value();
+  EXPECT_TRUE(stuck);
+}
+
 TEST(Supervisor, NotStuckWhenMovingTurningArrivedOrStopped) {
   const AgentConfig cfg = Config();
   const double dt = 1.0 / 60.0;

@@ -73,6 +73,14 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
   const double least =
       std::max(p.stuck_distance, p.stuck_speed_fraction * mean_speed * (time - first.time));
   if (progress >= least || turned >= p.stuck_angle) return std::nullopt;
+  // Holding the ball off the own goal in a shoving match is worth more than backing off,
+  // which opens the goal: no back-off then (the referee's free ball ends a real jam).
+  const Vec2 own_goal = config_.field.GoalCentre(config_.side);
+  const double ball_to_goal = Distance(world.ball, own_goal);
+  if (ball_to_goal <= p.defend_distance &&
+      Distance(world.self.position, own_goal) < ball_to_goal) {
+    return std::nullopt;
+  }
 
   // Stuck: drive off the blocked face, against the direction the robot was pushing, a little
   // to the side with more room.

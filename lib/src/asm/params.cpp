@@ -72,6 +72,7 @@ bool SupervisorParams::IsValid(std::string* why) const {
   if (!Positive(backoff_distance)) return Fail(why, "backoff_distance must be > 0 m");
   if (!(backoff_level >= 1 && backoff_level <= 7))
     return Fail(why, "backoff_level must lie in 1..7");
+  if (!NonNegative(defend_distance)) return Fail(why, "defend_distance must be >= 0 m");
   if (!Positive(teleport_distance)) return Fail(why, "teleport_distance must be > 0 m");
   return true;
 }

@@ -87,7 +87,7 @@ struct ActionParams {
   double block_turn_time = 0.15;  ///< seconds
   /// Metres: a blocking robot on the goal side of a ball nearer than this drives through it,
   /// away from the goal (a standing block is pushed into the goal with the ball).
-  double block_engage_distance = 0.15;
+  double block_engage_distance = 0.30;
   int block_level = 7;  ///< velocity level 0..7
 
   // --- pushes through the ball (intercept_ball, dribbling, sweep_ball, engaged block) ---
@@ -143,6 +143,9 @@ struct SupervisorParams {
   /// Radians: the back-off runs this far off the straight line back, to the side with more
   /// room, so that the robot comes at the ball from a new angle afterwards.
   double backoff_angle = 0.6;
+  /// Metres: with the ball this near the own goal centre and the robot nearer the goal than
+  /// the ball, a stuck robot does not back off (it would open the goal).
+  double defend_distance = 0.35;
   /// Metres: a ball jump larger than this between two frames is a placement by the referee
   /// (velocity estimates restart).
   double teleport_distance = 0.10;
