@@ -83,6 +83,7 @@ struct Step {
 };
 
 struct Dynamic {
+  static constexpr bool kPairs = false;
   const NetView& n;
   double* scratch;  // y_1..y_L, d_1..d_L, v: 2 * total_units + max_width doubles
   Dynamic(const NetView& net, double* s) : n(net), scratch(s) {}
@@ -374,6 +375,56 @@ struct Fixed {
     return total;
   }
 
+  // Two rows at once: two independent forward/backward chains for the out-of-order core to
+  // overlap. Each gradient entry becomes fma(xb, db, fma(xa, da, g)), exactly what two
+  // Accumulate calls in a row compute.
+  SOTY_INLINE double Accumulate2(const double* xa, const double* ta, const double* xb,
+                                 const double* tb, LossKind loss, double* g,
+                                 const NetView& n) const {
+    Acts sa, sb;
+    Deltas da, db;
+    const double la = Backprop(xa, ta, loss, sa, da);
+    const double lb = Backprop(xb, tb, loss, sb, db);
+    double* g0 = g + n.w_off[0];
+    double* g1 = g + n.w_off[1];
+    double* g2 = g + n.w_off[2];
+    for (int i = 0; i < N0; ++i) {
+      const V4 xai = Splat(xa[i]);
+      const V4 xbi = Splat(xb[i]);
+      for (int k = 0; k < K1; ++k) {
+        double* p = g0 + i * P1 + 4 * k;
+        V4 acc = Load(p) + xai * da.d1[k];
+        acc += xbi * db.d1[k];
+        Store(p, acc);
+      }
+    }
+    Unroll<N1>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      const V4 yai = Lane<i % 4>(sa.y1[i / 4]);
+      const V4 ybi = Lane<i % 4>(sb.y1[i / 4]);
+      for (int k = 0; k < K2; ++k) {
+        double* p = g1 + i * P2 + 4 * k;
+        V4 acc = Load(p) + yai * da.d2[k];
+        acc += ybi * db.d2[k];
+        Store(p, acc);
+      }
+    });
+    Unroll<N2>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      double* p = g2 + i * P3;
+      V4 acc = Load(p) + Lane<i % 4>(sa.y2[i / 4]) * da.d3;
+      acc += Lane<i % 4>(sb.y2[i / 4]) * db.d3;
+      Store(p, acc);
+    });
+    double* gb0 = g + n.b_off[0];
+    double* gb1 = g + n.b_off[1];
+    double* gb2 = g + n.b_off[2];
+    for (int k = 0; k < K1; ++k) Store(gb0 + 4 * k, (Load(gb0 + 4 * k) + da.d1[k]) + db.d1[k]);
+    for (int k = 0; k < K2; ++k) Store(gb1 + 4 * k, (Load(gb1 + 4 * k) + da.d2[k]) + db.d2[k]);
+    Store(gb2, (Load(gb2) + da.d3) + db.d3);
+    return la + lb;
+  }
+
   // v = mu v - lr (x d + decay w); w += v, for one padded row of 4.
   SOTY_INLINE static void Update(double* w, double* v, V4 g, Step st, bool bias) {
     const V4 wv = Load(w);
@@ -500,7 +551,16 @@ SOTY_INLINE double EpochWith(const Kernel& kernel, const NetView& net, double* v
   for (std::int64_t start = 0; start < e.n; start += e.batch_size) {
     const std::int64_t stop = std::min<std::int64_t>(e.n, start + e.batch_size);
     std::fill(grad, grad + net.num_params, 0.0);
-    for (std::int64_t k = start; k < stop; ++k) {
+    std::int64_t k = start;
+    if constexpr (Kernel::kPairs) {
+      for (; k + 1 < stop; k += 2) {
+        const std::int64_t ra = e.order[k];
+        const std::int64_t rb = e.order[k + 1];
+        total += kernel.Accumulate2(e.X + ra * in, e.T + ra * out, e.X + rb * in,
+                                    e.T + rb * out, e.loss, grad);
+      }
+    }
+    for (; k < stop; ++k) {
       const std::int64_t r = e.order[k];
       total += kernel.Accumulate(e.X + r * in, e.T + r * out, e.loss, grad);
     }
@@ -511,8 +571,13 @@ SOTY_INLINE double EpochWith(const Kernel& kernel, const NetView& net, double* v
 
 // Adapters giving both kernels one interface for EpochWith.
 struct FixedKernel {
+  static constexpr bool kPairs = true;
   Fixed f;
   const NetView& n;
+  SOTY_INLINE double Accumulate2(const double* xa, const double* ta, const double* xb,
+                                 const double* tb, LossKind l, double* g) const {
+    return f.Accumulate2(xa, ta, xb, tb, l, g, n);
+  }
   SOTY_INLINE double Online(const double* x, const double* t, LossKind l, double* v,
                             Step s) const {
     return f.Online(x, t, l, v, s, n);
@@ -568,8 +633,11 @@ SOTY_NN_ENTRY double AccumulateGradient(const NetView& net, const double* X, con
   double total = 0.0;
   if (net.is_default) {
     const Fixed f(net);
-    for (std::int64_t r = 0; r < n; ++r)
-      total += f.Accumulate(X + r * in, T + r * out, loss, grad, net);
+    std::int64_t r = 0;
+    for (; r + 1 < n; r += 2)
+      total += f.Accumulate2(X + r * in, T + r * out, X + (r + 1) * in, T + (r + 1) * out, loss,
+                             grad, net);
+    for (; r < n; ++r) total += f.Accumulate(X + r * in, T + r * out, loss, grad, net);
     return total;
   }
   Scratch s(net);
