@@ -29,7 +29,7 @@ struct MatchArgs {
   int replay_game = 1;
   double speed = 1.0;
   double scale = soty::view::ViewOptions{}.pixels_per_metre;
-  bool trails = true;
+  bool no_trails = false;
   int max_columns = 10;
 };
 
@@ -42,7 +42,7 @@ void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   const soty::game::GameResult r = soty::game::RunGame(config);
   const soty::io::GameLog& log = *r.log;
   soty::view::ViewOptions view;
-  view.trails = a.trails;
+  view.trails = !a.no_trails;
   view.pixels_per_metre = a.scale;
   if (!a.render_dir.empty()) {
     const std::int64_t n = soty::view::WriteFramePngs(log, a.render_dir, a.render_every, view);
@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
       "module) against O (the ASM without it), with the paper's Table 1 and statistics; the "
       "paper's Figs. 22 and 23 from a game log."};
   app.require_subcommand(1);
+  app.fallthrough();  // -q / -v may come after the subcommand too
 
   MatchArgs m;
   CLI::App* match = app.add_subcommand(
@@ -146,7 +147,8 @@ int main(int argc, char** argv) {
       "its 95% confidence interval (Student t).");
   match->add_option("--model", m.tournament.model_path,
                     "Intervention model (MODEL.h5) for R; without it R is the ASM without "
-                    "intervention too");
+                    "intervention too")
+      ->type_name("MODEL.h5");
   match->add_option("--games", m.tournament.games, "Number of games")->capture_default_str();
   match->add_option("--minutes", m.tournament.minutes, "Minutes of game time per game")
       ->capture_default_str();
@@ -157,7 +159,8 @@ int main(int argc, char** argv) {
                     "Games played in parallel (results do not depend on it)")
       ->capture_default_str();
   match->add_option("--record", m.tournament.record_dir,
-                    "Write each game's log as DIR/game_NNN.h5");
+                    "Write each game's log as DIR/game_NNN.h5")
+      ->type_name("DIR");
   match->add_flag("--overwrite", m.tournament.overwrite, "Replace logs already in --record DIR");
   match->add_option("--field", m.tournament.field, "Field preset")
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
@@ -181,7 +184,8 @@ int main(int argc, char** argv) {
                   "(needs a display; space pauses, q quits)");
   match->add_option("--render", m.render_dir,
                     "After the tournament, write the frames of game --replay-game as PNG to DIR "
-                    "(no display needed)");
+                    "(no display needed)")
+      ->type_name("DIR");
   match->add_option("--render-every", m.render_every, "Write every k-th frame with --render")
       ->capture_default_str();
   match->add_option("--replay-game", m.replay_game, "Game (1-based) shown by --view / --render")
@@ -190,18 +194,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_option("--scale", m.scale, "Pixels per metre of --view / --render frames")
       ->capture_default_str();
-  match->add_flag("!--no-trails", m.trails, "Draw no trails in --view / --render frames");
+  match->add_flag("--no-trails", m.no_trails, "Draw no trails in --view / --render frames");
 
   FiguresArgs f;
   CLI::App* figures = app.add_subcommand(
       "figures",
       "Draw the paper's Fig. 22 (tracks of ball and robots with time marks) and Fig. 23 (each "
       "robot's selected action over time) from a game log, as PNG.");
-  figures->add_option("log", f.log, "Game log (GAME.h5)")->required();
+  figures->add_option("log", f.log, "Game log (GAME.h5)")->required()->type_name("GAME.h5");
   figures->add_option("--from", f.options.from, "Start of the interval, seconds of game time")
       ->capture_default_str();
   figures->add_option("--to", f.to, "End of the interval, seconds (default: the log's end)");
-  figures->add_option("--out-dir", f.out_dir, "Folder for the PNGs")->capture_default_str();
+  figures->add_option("--out-dir", f.out_dir, "Folder for the PNGs")
+      ->type_name("DIR")
+      ->capture_default_str();
   figures->add_option("--prefix", f.prefix,
                       "File name prefix (default: the log's file name without .h5)");
   figures->add_option("--mark-every", f.options.mark_period,
