@@ -1,11 +1,11 @@
 #pragma once
 // A branch-free exp for the sigmoids, for doubles and for g++ vectors of doubles (no libm
 // call, no table, so loops over it vectorise). Range reduction x = n ln2 + r with
-// |r| <= ln2 / 2 (Cody-Waite, two-part ln2), a degree-12 Taylor polynomial for e^r evaluated by Estrin's scheme
-// (truncation below 1.7e-16 relative), and 2^n built in the exponent bits. Inputs are
-// clamped to [-708, 708], so the result is always a normal double; the measured max relative
-// error against std::exp is under 3 ulp (tests/nn/fast_exp_test.cpp). Scalar and vector
-// versions run the same operations in the same order, so they give the same bits.
+// |r| <= ln2 / 2 (Cody-Waite, two-part ln2), a degree-12 Taylor polynomial for e^r by
+// Estrin's scheme (truncation below 1.7e-16 relative), and 2^n built in the exponent bits.
+// Inputs are clamped to [-708, 708], so the result is always a normal double; the measured
+// max relative error against std::exp is under 3 ulp (tests/nn/fast_exp_test.cpp). Scalar
+// and vector versions run the same operations in the same order.
 // NaN inputs give unspecified values: callers validate data.
 #include <algorithm>
 #include <bit>

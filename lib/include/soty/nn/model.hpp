@@ -19,8 +19,9 @@ struct Normalizer {
 struct TrainingInfo {
   std::string dataset_uuid;
   int epochs = 0;                 ///< epochs actually run
-  double final_loss = 0.0;        ///< training loss at the end
-  double val_accuracy = 0.0;      ///< fraction in [0, 1]
+  double final_loss = 0.0;        ///< training loss of the epoch whose weights are kept
+  double val_accuracy = 0.0;      ///< fraction in [0, 1], at that epoch (training accuracy
+                                  ///< when there was no validation split)
   std::uint64_t seed = 0;
   std::string loss = "mse";       ///< "mse" or "cross_entropy"
   double learning_rate = 0.0;
