@@ -83,9 +83,14 @@ Positions QuietScene(double) {
   return {ball, Facing({0.0, 0.0}, ball), Facing({0.5, 0.2}, ball)};
 }
 
+// The defaults, with a fixed edit time, and the block rule widened to O within 0.30 m of a
+// ball up to 0.80 m from R's goal (the defaults, 0.15 m and 0.60 m, are tuned for the
+// simulated games; the hand-worked block scenes below were laid out for these wider limits).
 TeacherOptions Fixed() {
   TeacherOptions o;
   o.edited_at = 1.0e9;
+  o.block_opponent_reach = 0.30;
+  o.block_danger_distance = 0.80;
   return o;
 }
 
@@ -103,6 +108,25 @@ TEST(Teacher, BlockWhenOpponentAttacksTheGoal) {
   EXPECT_EQ(labels.log_uuid, "teacher-test-log");
   EXPECT_EQ(labels.log_num_frames, 91);
   EXPECT_FALSE(labels.uuid.empty());
+  // With the default limits the ball (0.752 m from R's goal) is too far out to block for.
+  EXPECT_TRUE(TeachLabels(log, 0, 1).intervals.empty());
+  // Moved 0.2 m nearer R's goal (D_BRG = |(0.55, 0.05)| = 0.552 <= 0.60), it is blocked for
+  // once O is within 0.15 m: 0.45 - 0.25 t <= 0.15 from t = 1.2 s, frame 72.
+  const io::GameLog nearer = MakeLog(91, [](double t) {
+    const Vec2 ball{-0.1, 0.05};
+    const Vec2 goal{-0.65, 0.0};
+    const Vec2 dir = (ball - goal) / (ball - goal).Norm();
+    const double s = std::max(0.075, 0.45 - 0.25 * t);
+    return Positions{ball, Facing(kBlockHome, ball), Facing(ball + dir * s, ball)};
+  });
+  TeacherOptions defaults;
+  defaults.edited_at = 1.0e9;
+  const io::LabelSet d = TeachLabels(nearer, 0, 1, defaults);
+  ASSERT_EQ(d.intervals.size(), 1u);
+  EXPECT_EQ(d.intervals[0].cls, LabelClass::kBlock);
+  EXPECT_GE(d.intervals[0].start_frame, 72);
+  EXPECT_LE(d.intervals[0].start_frame, 73);
+  EXPECT_EQ(d.intervals[0].end_frame, 90);
 }
 
 TEST(Teacher, SweepWhenOpponentPressesInOwnHalf) {
@@ -303,7 +327,7 @@ TEST(Teacher, JudgeFrameHysteresis) {
   s.ball = ball;
   s.home = Facing(kBlockHome, ball);
   s.opponent = Facing(ball + dir * 0.33, ball);
-  const TeacherOptions o;
+  const TeacherOptions o = Fixed();
   const SituationVector v = ComputeSituation(field, Side::kNegX, s, o.situation);
   EXPECT_NEAR(v[kDBO], 0.33, 1e-12);
   EXPECT_NEAR(v[kDIRG], 0.0, 1e-12);
@@ -377,7 +401,8 @@ TEST(Teacher, TraceHasEverythingAndIsDeterministic) {
   o.block_opponent_reach = 0.2;
   EXPECT_NE(TeachLabels(log, 0, 1, o).uuid, a.labels.uuid);
   // Without edited_at, the clock is used.
-  TeacherOptions now;
+  TeacherOptions now = Fixed();
+  now.edited_at.reset();
   const io::LabelSet c = TeachLabels(log, 0, 1, now);
   ASSERT_FALSE(c.intervals.empty());
   EXPECT_GT(c.intervals[0].edited_at, 1.7e9);

@@ -40,11 +40,11 @@ struct TeacherOptions {
   /// beyond each post: D_IRG <= goal_width / 2 + block_mouth_margin (metres).
   double block_mouth_margin = 0.04;
   /// O close enough to the ball to shoot soon: D_BO <= this (metres).
-  double block_opponent_reach = 0.30;
+  double block_opponent_reach = 0.15;
   /// O nearer the ball than R by at least this: D_BO <= D_BR - block_lead (metres).
   double block_lead = 0.02;
   /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
-  double block_danger_distance = 0.80;
+  double block_danger_distance = 0.60;
   /// O heading (or moving) at the ball: theta_BO <= this (radians).
   double block_opponent_angle = 1.0;
   /// R already on the goal side of the ball: |R - G_R| <= D_BRG - block_goal_side (metres),
