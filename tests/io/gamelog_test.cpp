@@ -218,6 +218,28 @@ TEST(GameLogDeterminism, SameContentSameBytes) {
   EXPECT_TRUE(a == ReadBytes(dir.Path("b.h5")));
 }
 
+// A fresh process (its own heap, its own HDF5 state) writes the same bytes.
+TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
+  ScratchDir dir;
+  const GameLog log = SampleLog(2500);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      WriteLog(dir.Path("child.h5"), log);
+    } catch (...) {
+      _exit(2);
+    }
+    _exit(0);
+  }
+  WriteLog(dir.Path("parent.h5"), log);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(ReadBytes(dir.Path("child.h5")) == ReadBytes(dir.Path("parent.h5")));
+}
+
 TEST(GameLogDeterminism, DifferentContentDifferentBytes) {
   ScratchDir dir;
   GameLog log = SampleLog(500);
