@@ -218,7 +218,7 @@ TEST(GameLogDeterminism, SameContentSameBytes) {
   EXPECT_TRUE(a == ReadBytes(dir.Path("b.h5")));
 }
 
-// A fresh process (its own heap, its own HDF5 state) writes the same bytes.
+// Another (forked) process, with its own copy of the heap, writes the same bytes.
 TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
   ScratchDir dir;
   const GameLog log = SampleLog(2500);
