@@ -7,12 +7,15 @@
 // OWNER: features module (label/teacher).
 //
 // Everything is judged in R's frame (R's own goal at -x, see soty/features/situation.hpp):
-//  block       O is nearer the ball than R, close to it and heading at it, the line from O
-//              through the ball runs into R's goal mouth, and the ball is within reach of R's
-//              goal: O is about to shoot and R cannot get there first, so R must cover the goal.
-//  sweep_ball  the ball is in R's half, O is pressing (close to it), and R is close to the ball,
-//              no farther than O (plus a small lead) and on the goal side of it: R can get
-//              there and should clear it at once instead of taking its time to line up a shot.
+//  block       O is nearer the ball than R, in contact range and heading at it, the line from
+//              O through the ball runs into R's goal mouth, and the ball is within reach of
+//              R's goal: O is about to shoot and R cannot get there first, so R must cover the
+//              goal; only when R is already goal-side with a clear way to the block point
+//              (driving back through the ball would push it into R's own goal).
+//  sweep_ball  the ball is in front of R's goal, O is pressing it, and R is close to the ball,
+//              no farther than O (plus a small lead), goal-side and lined up for a straight run
+//              through it away from its goal: R should clear it at once instead of taking its
+//              time to line up a shot.
 // Block wins when both start on the same frame; a class that holds keeps holding while its
 // relaxed rule (hysteresis) holds. Then gaps up to merge_gap are closed and
 // intervals shorter than min_interval dropped. Stoppages (goal to kick-off, the first
