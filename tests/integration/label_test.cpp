@@ -425,6 +425,49 @@ TEST_F(LabelToolTest, KillNineLosesNoCompletedEdit) {
   }
 }
 
+TEST_F(LabelToolTest, EditsAreOnDiskWhileTheSessionRuns) {
+  // Keys through a FIFO: after each completed edit the file holds it, before any q.
+  const std::string log = MakeLog("game.h5", 600);
+  const std::string labels_path = io::LabelsPathFor(log);
+  const std::string fifo = (dir_ / "keys.fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::vector<std::string> args = {kBin, log, "--keys", fifo, "-q"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, kBin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  const int fd = ::open(fifo.c_str(), O_WRONLY);  // blocks until soty-label opens it
+  ASSERT_GE(fd, 0);
+  auto send = [&](const std::string& keys) {
+    ASSERT_EQ(::write(fd, keys.data(), keys.size()), static_cast<ssize_t>(keys.size()));
+  };
+  auto wait_for = [&](std::size_t count) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      try {
+        if (fs::exists(labels_path) && io::ReadLabels(labels_path).intervals.size() == count)
+          return true;
+      } catch (const DataError&) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  };
+  send("1\n.\n1\n");
+  EXPECT_TRUE(wait_for(1));
+  send("pagedown\n2\n.\n.\n2\n");
+  EXPECT_TRUE(wait_for(2));
+  send("n\ndelete\n");  // at frame 330 no label follows: n stays, delete takes 310..330
+  EXPECT_TRUE(wait_for(1));
+  EXPECT_EQ(Spans(io::ReadLabels(labels_path)), (std::vector<Span>{{0, 10, LabelClass::kSweepBall}}));
+  send("q\n");
+  ::close(fd);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
 TEST_F(LabelToolTest, RefusesLabelsOfAnotherLog) {
   const std::string a = MakeLog("a.h5", 500);
   const std::string b = MakeLog("b.h5", 500);
