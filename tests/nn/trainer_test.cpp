@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct GradCase {
   double slope;
   Loss loss;
 };
+
+void PrintTo(const GradCase& c, std::ostream* os) {
+  for (std::size_t l = 0; l < c.sizes.size(); ++l) *os << (l ? "-" : "") << c.sizes[l];
+  *os << " slope " << c.slope << " " << LossName(c.loss);
+}
 
 class GradientCheck : public ::testing::TestWithParam<GradCase> {};
 
