@@ -34,7 +34,9 @@ void Validate(const Options& o) {
   if (!o.IsValid(&why)) throw UsageError(why);
 }
 
-void Print(const std::string& s) { std::fputs(s.c_str(), stdout); }
+void Print(const std::string& s) {
+  std::fputs(s.c_str(), stdout);
+}
 
 int RunDataset(const std::vector<std::string>& logs, const std::string& out,
                const soty::train::DatasetOptions& options) {
@@ -63,11 +65,10 @@ int RunFit(const std::string& dataset_path, const std::string& out,
   soty::train::WriteCurveCsv(csv, r.history);
   soty::train::WriteCurvePng(png, r.history, r.best_epoch, "training curve: " + out);
   const auto& last = r.history.back();
-  const auto& best =
-      r.history[static_cast<std::size_t>(std::clamp<int>(r.best_epoch, 1, static_cast<int>(r.history.size())) - 1)];
-  std::printf("trained on %lld rows, validated on %lld: %zu epochs%s, kept epoch %d\n",
-              r.num_train, r.num_val, r.history.size(),
-              r.stopped_early ? " (stopped early)" : "", r.best_epoch);
+  const auto& best = r.history[static_cast<std::size_t>(
+      std::clamp<int>(r.best_epoch, 1, static_cast<int>(r.history.size())) - 1)];
+  std::printf("trained on %lld rows, validated on %lld: %zu epochs%s, kept epoch %d\n", r.num_train,
+              r.num_val, r.history.size(), r.stopped_early ? " (stopped early)" : "", r.best_epoch);
   std::printf("  final train loss %.6g; kept epoch: val loss %.6g, val accuracy %.4f\n",
               last.train_loss, best.val_loss, best.val_accuracy);
   std::printf("wrote %s, %s, %s\n", out.c_str(), csv.c_str(), png.c_str());
@@ -96,9 +97,9 @@ int RunEvaluate(const EvaluateArgs& a) {
     soty::train::RequireFile(a.dataset, "dataset");
     const soty::io::Dataset ds = soty::io::ReadDataset(a.dataset);
     const auto e = soty::train::Evaluate(model, ds, a.model);
-    Print(a.json ? soty::train::EvaluationToJson(e) + "\n"
-                 : "model " + a.model + " on " + a.dataset + "\n" +
-                       soty::train::FormatEvaluation(e));
+    Print(a.json
+              ? soty::train::EvaluationToJson(e) + "\n"
+              : "model " + a.model + " on " + a.dataset + "\n" + soty::train::FormatEvaluation(e));
     return soty::app::kExitOk;
   }
   soty::train::RequireFile(a.log, "game log");
@@ -110,10 +111,9 @@ int RunEvaluate(const EvaluateArgs& a) {
     labels = soty::io::ReadLabels(labels_path, log.header.uuid);
   else
     soty::LogWarn(a.log + ": no labels file (" + labels_path + "); plotting outputs only");
-  const auto e = soty::train::EvaluateLog(model, log, labels ? &*labels : nullptr, a.log_options,
-                                          a.log);
-  if (!a.plot.empty())
-    soty::train::WriteLogPlot(a.plot, e, "model " + a.model + " on " + a.log);
+  const auto e =
+      soty::train::EvaluateLog(model, log, labels ? &*labels : nullptr, a.log_options, a.log);
+  if (!a.plot.empty()) soty::train::WriteLogPlot(a.plot, e, "model " + a.model + " on " + a.log);
   if (a.json) {
     Print(soty::train::LogEvaluationToJson(e) + "\n");
   } else {

@@ -31,10 +31,10 @@ struct Result {
 
 Result Train(const std::string& args) {
   static int k = 0;
-  const std::string err = (fs::temp_directory_path() /
-                           ("soty_train_it_err_" + std::to_string(::getpid()) + "_" +
-                            std::to_string(k++)))
-                              .string();
+  const std::string err =
+      (fs::temp_directory_path() /
+       ("soty_train_it_err_" + std::to_string(::getpid()) + "_" + std::to_string(k++)))
+          .string();
   const std::string cmd = std::string(SOTY_BIN_DIR) + "/soty-train " + args + " 2>" + err;
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -90,7 +90,8 @@ void WriteGame(const std::string& path, const std::string& uuid, double phase) {
   labels.log_num_frames = n;
   for (int i = 0; i < n;) {
     int j = i;
-    while (j + 1 < n && cls[static_cast<std::size_t>(j + 1)] == cls[static_cast<std::size_t>(i)]) ++j;
+    while (j + 1 < n && cls[static_cast<std::size_t>(j + 1)] == cls[static_cast<std::size_t>(i)])
+      ++j;
     if (cls[static_cast<std::size_t>(i)] != LabelClass::kNone)
       labels.intervals.push_back({i, j, cls[static_cast<std::size_t>(i)], "rule", 0.0});
     i = j + 1;
@@ -98,7 +99,8 @@ void WriteGame(const std::string& path, const std::string& uuid, double phase) {
   // An explicit "no intervention" stretch where nothing else is labelled.
   for (int i = 600; i < n - 30; ++i) {
     bool free = true;
-    for (int k = i; k < i + 30; ++k) free = free && cls[static_cast<std::size_t>(k)] == LabelClass::kNone;
+    for (int k = i; k < i + 30; ++k)
+      free = free && cls[static_cast<std::size_t>(k)] == LabelClass::kNone;
     if (!free) continue;
     labels.intervals.push_back({i, i + 29, LabelClass::kNone, "rule", 0.0});
     break;
@@ -111,7 +113,8 @@ void WriteGame(const std::string& path, const std::string& uuid, double phase) {
 class TrainApp : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / ("soty_train_it_" + std::to_string(::getpid())));
+    dir_ =
+        new fs::path(fs::temp_directory_path() / ("soty_train_it_" + std::to_string(::getpid())));
     fs::create_directories(*dir_);
     WriteGame(P("a.h5"), "game-a", 0.0);
     WriteGame(P("b.h5"), "game-b", 1.3);
@@ -128,7 +131,7 @@ fs::path* TrainApp::dir_ = nullptr;
 
 TEST_F(TrainApp, DatasetFitEvaluateExport) {
   Result r = Train("dataset " + P("a.h5") + " " + P("b.h5") + " --out " + P("train.h5") +
-                 " --none-ratio 1 --seed 5");
+                   " --none-ratio 1 --seed 5");
   ASSERT_EQ(r.code, 0) << r.all;
   for (const char* s : {"none", "sweep_ball", "block"})
     EXPECT_NE(r.out.find(s), std::string::npos) << r.out;
@@ -141,7 +144,9 @@ TEST_F(TrainApp, DatasetFitEvaluateExport) {
   EXPECT_NE(r.out.find(std::to_string(none)), std::string::npos) << r.out;
   // Seeded: the same command gives the same dataset.
   ASSERT_EQ(Train("dataset " + P("a.h5") + " " + P("b.h5") + " --out " + P("train2.h5") +
-                " --none-ratio 1 --seed 5 -q").code, 0);
+                  " --none-ratio 1 --seed 5 -q")
+                .code,
+            0);
   soty::io::Dataset again = soty::io::ReadDataset(P("train2.h5"));
   again.notes = train.notes;  // paths differ
   EXPECT_EQ(again, train);
@@ -150,7 +155,7 @@ TEST_F(TrainApp, DatasetFitEvaluateExport) {
   ASSERT_EQ(r.code, 0) << r.all;
 
   r = Train("fit " + P("train.h5") + " --out " + P("model.h5") +
-          " --epochs 60 --lr 0.05 --patience 15 --seed 2");
+            " --epochs 60 --lr 0.05 --patience 15 --seed 2");
   ASSERT_EQ(r.code, 0) << r.all;
   EXPECT_NE(r.all.find("train"), std::string::npos);
   EXPECT_NE(r.all.find("val_acc"), std::string::npos) << "no progress with validation accuracy";
@@ -197,8 +202,8 @@ TEST_F(TrainApp, DatasetFitEvaluateExport) {
             std::string::npos);
   EXPECT_NE(text.find("bot_decide"), std::string::npos);
   // It compiles on its own as C89.
-  const std::string cc = "gcc -std=c89 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c " +
-                         P("bot.h") + " 2>&1";
+  const std::string cc =
+      "gcc -std=c89 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c " + P("bot.h") + " 2>&1";
   EXPECT_EQ(std::system(cc.c_str()), 0);
 }
 
@@ -220,18 +225,18 @@ TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
   EXPECT_EQ(Train("dataset " + P("a.h5") + " --out " + P("x.h5") + " --home-team 3").code, 2);
 
   ASSERT_EQ(Train("dataset " + P("a.h5") + " --out " + P("d.h5") + " -q").code, 0);
-  for (const auto& [flags, needle] : std::vector<std::pair<std::string, std::string>>{
-           {"--layers 9,12,6,2", "--layers"},
-           {"--layers 10,12,6,3", "--layers"},
-           {"--layers 10,a,2", "--layers"},
-           {"--epochs 0", "--epochs"},
-           {"--lr 0", "--lr"},
-           {"--lr -1", "--lr"},
-           {"--momentum 1.5", "--momentum"},
-           {"--loss hinge", "--loss"},
-           {"--val-split 1", "--val-split"},
-           {"--threshold 0", "--threshold"},
-           {"--batch 0", "--batch"}}) {
+  for (const auto& [flags, needle] :
+       std::vector<std::pair<std::string, std::string>>{{"--layers 9,12,6,2", "--layers"},
+                                                        {"--layers 10,12,6,3", "--layers"},
+                                                        {"--layers 10,a,2", "--layers"},
+                                                        {"--epochs 0", "--epochs"},
+                                                        {"--lr 0", "--lr"},
+                                                        {"--lr -1", "--lr"},
+                                                        {"--momentum 1.5", "--momentum"},
+                                                        {"--loss hinge", "--loss"},
+                                                        {"--val-split 1", "--val-split"},
+                                                        {"--threshold 0", "--threshold"},
+                                                        {"--batch 0", "--batch"}}) {
     r = Train("fit " + P("d.h5") + " --out " + P("m.h5") + " " + flags);
     EXPECT_EQ(r.code, 2) << flags << "\n" << r.all;
     EXPECT_NE(r.all.find(needle), std::string::npos) << flags << "\n" << r.all;

@@ -33,7 +33,8 @@ io::GameLog MakeLog(const std::string& uuid, std::int64_t n) {
     log.time.push_back(t);
     log.ball.push_back({0.4 * std::sin(0.7 * t), 0.3 * std::cos(1.1 * t)});
     log.robots.push_back({{-0.3 + 0.1 * std::sin(t), 0.2 * std::cos(0.5 * t)}, WrapAngle(0.3 * t)});
-    log.robots.push_back({{0.3 + 0.1 * std::cos(t), -0.2 * std::sin(0.9 * t)}, WrapAngle(2.0 - 0.2 * t)});
+    log.robots.push_back(
+        {{0.3 + 0.1 * std::cos(t), -0.2 * std::sin(0.9 * t)}, WrapAngle(2.0 - 0.2 * t)});
     log.action.push_back(-1);
     log.action.push_back(-1);
   }
@@ -61,8 +62,9 @@ LabelledLog Make(const std::string& uuid, std::int64_t n, std::vector<io::LabelI
 }
 
 TEST(TrainDataset, PositivesOnlyGivesExactlyTheLabelledFramesWithTheirVariables) {
-  std::vector<LabelledLog> logs = {Make("log-a", 600, {Interval(100, 149, LabelClass::kSweepBall),
-                                                       Interval(300, 319, LabelClass::kBlock)})};
+  std::vector<LabelledLog> logs = {
+      Make("log-a", 600,
+           {Interval(100, 149, LabelClass::kSweepBall), Interval(300, 319, LabelClass::kBlock)})};
   DatasetOptions o;
   o.none_ratio = 0.0;
   const io::Dataset ds = BuildDataset(logs, o);
@@ -114,8 +116,9 @@ TEST(TrainDataset, SituationTrackMatchesTheFeaturesFromR_sPointOfView) {
 }
 
 TEST(TrainDataset, NoneRatioSamplesUnlabelledFramesOnly) {
-  std::vector<LabelledLog> logs = {Make("log-a", 1000, {Interval(100, 199, LabelClass::kSweepBall),
-                                                        Interval(500, 539, LabelClass::kBlock)})};
+  std::vector<LabelledLog> logs = {
+      Make("log-a", 1000,
+           {Interval(100, 199, LabelClass::kSweepBall), Interval(500, 539, LabelClass::kBlock)})};
   for (double ratio : {0.5, 1.0, 2.5}) {
     DatasetOptions o;
     o.none_ratio = ratio;
@@ -135,8 +138,8 @@ TEST(TrainDataset, NoneRatioSamplesUnlabelledFramesOnly) {
 }
 
 TEST(TrainDataset, ExplicitNoneIntervalsAreNoneRowsAndAreNotSampledAgain) {
-  std::vector<LabelledLog> logs = {Make("log-a", 400, {Interval(10, 29, LabelClass::kNone),
-                                                       Interval(50, 59, LabelClass::kBlock)})};
+  std::vector<LabelledLog> logs = {Make(
+      "log-a", 400, {Interval(10, 29, LabelClass::kNone), Interval(50, 59, LabelClass::kBlock)})};
   DatasetOptions o;
   o.none_ratio = 0.0;
   io::Dataset ds = BuildDataset(logs, o);
@@ -149,9 +152,8 @@ TEST(TrainDataset, ExplicitNoneIntervalsAreNoneRowsAndAreNotSampledAgain) {
 }
 
 TEST(TrainDataset, SamplingIsSeededAndDeterministic) {
-  std::vector<LabelledLog> logs = {
-      Make("log-a", 800, {Interval(100, 199, LabelClass::kSweepBall)}),
-      Make("log-b", 800, {Interval(300, 349, LabelClass::kBlock)})};
+  std::vector<LabelledLog> logs = {Make("log-a", 800, {Interval(100, 199, LabelClass::kSweepBall)}),
+                                   Make("log-b", 800, {Interval(300, 349, LabelClass::kBlock)})};
   DatasetOptions o;
   o.none_ratio = 1.0;
   o.seed = 7;
@@ -236,8 +238,9 @@ TEST(TrainDataset, BadInputsAreDataOrUsageErrors) {
 TEST(TrainDataset, FromFilesNeedsALabelsFileAndMatchesTheInMemoryBuild) {
   const fs::path dir = fs::temp_directory_path() / ("soty_train_ds_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  LabelledLog l = Make("file-log", 300, {Interval(40, 99, LabelClass::kSweepBall),
-                                         Interval(150, 159, LabelClass::kNone)});
+  LabelledLog l =
+      Make("file-log", 300,
+           {Interval(40, 99, LabelClass::kSweepBall), Interval(150, 159, LabelClass::kNone)});
   l.log.events = {{0, io::EventKind::kKickoff, 0}};
   const std::string path = (dir / "g.h5").string();
   {

@@ -62,16 +62,15 @@ std::string Shell(const std::string& cmd) {
 }
 
 TEST(TrainEvaluate, ScoreDecisionsByHand) {
-  const std::vector<C> truth = {C::kNone, C::kNone, C::kNone, C::kSweepBall, C::kSweepBall,
-                                C::kBlock, C::kBlock, C::kBlock};
-  const std::vector<C> decided = {C::kNone, C::kNone, C::kBlock, C::kSweepBall, C::kNone,
-                                  C::kBlock, C::kBlock, C::kSweepBall};
+  const std::vector<C> truth = {C::kNone,      C::kNone,  C::kNone,  C::kSweepBall,
+                                C::kSweepBall, C::kBlock, C::kBlock, C::kBlock};
+  const std::vector<C> decided = {C::kNone, C::kNone,  C::kBlock, C::kSweepBall,
+                                  C::kNone, C::kBlock, C::kBlock, C::kSweepBall};
   const Evaluation e = ScoreDecisions(truth, decided, 0.4);
   EXPECT_EQ(e.rows, 8);
   EXPECT_DOUBLE_EQ(e.threshold, 0.4);
   EXPECT_DOUBLE_EQ(e.accuracy, 5.0 / 8.0);
-  const std::array<std::array<std::int64_t, 3>, 3> want = {
-      {{2, 0, 1}, {1, 1, 0}, {0, 1, 2}}};
+  const std::array<std::array<std::int64_t, 3>, 3> want = {{{2, 0, 1}, {1, 1, 0}, {0, 1, 2}}};
   EXPECT_EQ(e.confusion, want);
   // none: P = 2/3, R = 2/3; sweep: P = 1/2, R = 1/2; block: P = 2/3, R = 2/3.
   EXPECT_NEAR(e.classes[0].precision, 2.0 / 3.0, 1e-12);
@@ -138,7 +137,8 @@ TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
   const std::vector<C> truth = {C::kNone, C::kSweepBall, C::kBlock, C::kBlock, C::kNone};
   const std::vector<C> decided = {C::kNone, C::kSweepBall, C::kSweepBall, C::kBlock, C::kNone};
   const std::string json = EvaluationToJson(ScoreDecisions(truth, decided, 0.5));
-  const fs::path f = fs::temp_directory_path() / ("soty_eval_" + std::to_string(::getpid()) + ".json");
+  const fs::path f =
+      fs::temp_directory_path() / ("soty_eval_" + std::to_string(::getpid()) + ".json");
   std::ofstream(f) << json;
   const std::string check =
       "import json,sys\n"
@@ -216,7 +216,8 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
   EXPECT_TRUE(e.labelled[160]);
   EXPECT_FALSE(e.labelled[100]);
 
-  const fs::path png = fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".png");
+  const fs::path png =
+      fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".png");
   WriteLogPlot(png.string(), e, "replay");
   const cv::Mat img = cv::imread(png.string());
   ASSERT_FALSE(img.empty());
@@ -229,14 +230,16 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
 
   // JSON of the replay check: counts, and the metrics when labels exist.
   {
-    const fs::path jf = fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".json");
+    const fs::path jf =
+        fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".json");
     std::ofstream(jf) << LogEvaluationToJson(e);
     const std::string py = std::string(SOTY_PYTHON) +
                            " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
                            "assert d['frames'] == 480 and d['playable_frames'] == 465, d; "
                            "assert sum(d['decided'].values()) == 465; "
                            "assert d['has_labels'] and d['rows'] == 465 and 'confusion' in d; "
-                           "print('ok')\" " + jf.string() + " 2>&1";
+                           "print('ok')\" " +
+                           jf.string() + " 2>&1";
     EXPECT_EQ(Shell(py), "ok\n");
     fs::remove(jf);
   }

@@ -86,7 +86,8 @@ class TrainExport : public ::testing::Test {
       model.Predict(x, y);
       level.push_back(*std::max_element(y.begin(), y.end()));
     }
-    std::nth_element(level.begin(), level.begin() + static_cast<long>(level.size() / 2), level.end());
+    std::nth_element(level.begin(), level.begin() + static_cast<long>(level.size() / 2),
+                     level.end());
     model.threshold = level[level.size() / 2];
     const fs::path header = dir_ / (prefix + ".h");
     WriteCHeader(header.string(), model, {prefix});
@@ -110,7 +111,7 @@ class TrainExport : public ::testing::Test {
     }
     const fs::path exe = dir_ / ("driver_" + std_flag.substr(5) + "_" + compiler);
     Shell(compiler + " " + std_flag + " -pedantic -Wall -Wextra -Werror -O2 -I" + dir_.string() +
-        " " + driver.string() + " -o " + exe.string() + " -lm 2>&1");
+          " " + driver.string() + " -o " + exe.string() + " -lm 2>&1");
     ASSERT_TRUE(fs::exists(exe)) << "the exported header did not compile with " << compiler << " "
                                  << std_flag;
 

@@ -105,7 +105,8 @@ void Chart::Line(std::span<const double> xs, std::span<const double> ys, cv::Sca
     if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) continue;
     const cv::Point2d p = ToPixel(xs[i], ys[i], right);
     // Fixed-point coordinates keep sub-pixel detail; skip duplicates so long logs stay cheap.
-    const cv::Point q(static_cast<int>(std::lround(p.x * 4)), static_cast<int>(std::lround(p.y * 4)));
+    const cv::Point q(static_cast<int>(std::lround(p.x * 4)),
+                      static_cast<int>(std::lround(p.y * 4)));
     if (q == last) continue;
     pts.push_back(q);
     last = q;
@@ -123,8 +124,9 @@ void Chart::Markers(std::span<const double> xs, std::span<const double> ys, cv::
   for (std::size_t i = 0; i < xs.size(); ++i) {
     if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) continue;
     const cv::Point2d p = ToPixel(xs[i], ys[i], right);
-    cv::circle(image_, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
-               3, colour, cv::FILLED, cv::LINE_AA);
+    cv::circle(image_,
+               cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))), 3,
+               colour, cv::FILLED, cv::LINE_AA);
   }
 }
 
@@ -177,9 +179,8 @@ const cv::Mat& Chart::Finish() {
   // Axis labels and title.
   {
     const cv::Size sz = TextSize(x_label_);
-    cv::putText(image_, x_label_,
-                {plot_.x + plot_.width / 2 - sz.width / 2, image_.rows - 12}, kFont, kFontScale,
-                kBlack, 1, cv::LINE_AA);
+    cv::putText(image_, x_label_, {plot_.x + plot_.width / 2 - sz.width / 2, image_.rows - 12},
+                kFont, kFontScale, kBlack, 1, cv::LINE_AA);
   }
   auto vertical_label = [&](const std::string& text, int centre_x, cv::Scalar colour) {
     const cv::Size sz = TextSize(text);

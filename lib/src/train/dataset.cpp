@@ -32,9 +32,12 @@ bool DatasetOptions::IsValid(std::string* why) const {
 
 std::int64_t& ClassCounts::operator[](LabelClass c) {
   switch (c) {
-    case LabelClass::kSweepBall: return sweep_ball;
-    case LabelClass::kBlock: return block;
-    default: return none;
+    case LabelClass::kSweepBall:
+      return sweep_ball;
+    case LabelClass::kBlock:
+      return block;
+    default:
+      return none;
   }
 }
 std::int64_t ClassCounts::operator[](LabelClass c) const {
@@ -49,9 +52,12 @@ ClassCounts CountClasses(std::span<const LabelClass> y) {
 
 std::array<double, 2> EncodeTarget(LabelClass c) {
   switch (c) {
-    case LabelClass::kSweepBall: return {1.0, 0.0};
-    case LabelClass::kBlock: return {0.0, 1.0};
-    default: return {0.0, 0.0};
+    case LabelClass::kSweepBall:
+      return {1.0, 0.0};
+    case LabelClass::kBlock:
+      return {0.0, 1.0};
+    default:
+      return {0.0, 0.0};
   }
 }
 
@@ -117,8 +123,7 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds)
         if (start >= n) break;
         const double t0 = log.time[static_cast<std::size_t>(start)];
         for (std::int64_t f = start;
-             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds - kTimeEps;
-             ++f)
+             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds - kTimeEps; ++f)
           playable[static_cast<std::size_t>(f)] = false;
         break;
       }
@@ -130,8 +135,7 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds)
   return playable;
 }
 
-std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team,
-                                   const std::string& path) {
+std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team, const std::string& path) {
   assert(home_team == 0 || home_team == 1);
   std::array<int, 2> idx{-1, -1};
   const auto& teams = log.header.robot_team;
@@ -219,9 +223,9 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     std::vector<LabelClass> cls;
     std::vector<bool> labelled;
     io::LabelsPerFrame(in.labels, n, &cls, &labelled);
-    const std::vector<bool> playable =
-        options.skip_stoppages ? PlayableFrames(log, options.restart_seconds)
-                               : std::vector<bool>(static_cast<std::size_t>(n), true);
+    const std::vector<bool> playable = options.skip_stoppages
+                                           ? PlayableFrames(log, options.restart_seconds)
+                                           : std::vector<bool>(static_cast<std::size_t>(n), true);
 
     std::vector<std::int64_t> rows;  // frames used, any class
     std::vector<std::int64_t> pool;  // unlabelled playable frames
@@ -250,8 +254,10 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     // Partial Fisher-Yates, seeded by the seed and the log's UUID (independent of log order).
     Rng rng(Mix64(options.seed ^ Fnv1a64(uuid)));
     for (std::int64_t i = 0; i < wanted; ++i) {
-      const auto remaining = static_cast<std::uint64_t>(pool.size()) - static_cast<std::uint64_t>(i);
-      const auto j = static_cast<std::size_t>(i) + static_cast<std::size_t>(UniformIndex(rng, remaining));
+      const auto remaining =
+          static_cast<std::uint64_t>(pool.size()) - static_cast<std::uint64_t>(i);
+      const auto j =
+          static_cast<std::size_t>(i) + static_cast<std::size_t>(UniformIndex(rng, remaining));
       std::swap(pool[static_cast<std::size_t>(i)], pool[j]);
       rows.push_back(pool[static_cast<std::size_t>(i)]);
     }
@@ -272,8 +278,8 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
       ds.frame.push_back(f);
     }
     identity += "/" + uuid + ":" + in.labels.uuid;
-    ReportProgress({"dataset", static_cast<long long>(li + 1), static_cast<long long>(logs.size()),
-                    in.path});
+    ReportProgress(
+        {"dataset", static_cast<long long>(li + 1), static_cast<long long>(logs.size()), in.path});
   }
   std::ostringstream notes;
   notes << "soty-train dataset: none_ratio=" << FormatRatio(options.none_ratio)
@@ -305,8 +311,7 @@ io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
     std::error_code ec;
     if (!std::filesystem::is_regular_file(labels_path, ec))
       throw DataError(path, "labels",
-                      "has no labels file (" + labels_path +
-                          "); label it with soty-label first");
+                      "has no labels file (" + labels_path + "); label it with soty-label first");
     LabelledLog l;
     l.path = path;
     l.log = io::ReadGameLog(path);

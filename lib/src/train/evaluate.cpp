@@ -14,10 +14,11 @@
 namespace soty::train {
 namespace {
 
-std::size_t Idx(LabelClass c) { return static_cast<std::size_t>(static_cast<int>(c)); }
+std::size_t Idx(LabelClass c) {
+  return static_cast<std::size_t>(static_cast<int>(c));
+}
 
-constexpr std::array<LabelClass, kNumClasses> kClasses = {LabelClass::kNone,
-                                                          LabelClass::kSweepBall,
+constexpr std::array<LabelClass, kNumClasses> kClasses = {LabelClass::kNone, LabelClass::kSweepBall,
                                                           LabelClass::kBlock};
 
 std::string Num(double v) {
@@ -133,9 +134,9 @@ std::string EvaluationToJson(const Evaluation& e) {
     << ", \"classes\": {";
   for (std::size_t c = 0; c < kNumClasses; ++c) {
     const ClassMetrics& m = e.classes[c];
-    s << (c ? ", " : "") << "\"" << LabelClassName(kClasses[c]) << "\": {\"precision\": "
-      << Num(m.precision) << ", \"recall\": " << Num(m.recall) << ", \"f1\": " << Num(m.f1)
-      << ", \"support\": " << m.support << "}";
+    s << (c ? ", " : "") << "\"" << LabelClassName(kClasses[c])
+      << "\": {\"precision\": " << Num(m.precision) << ", \"recall\": " << Num(m.recall)
+      << ", \"f1\": " << Num(m.f1) << ", \"support\": " << m.support << "}";
   }
   s << "}, \"confusion\": {\"labels\": [\"none\", \"sweep_ball\", \"block\"], \"matrix\": [";
   for (std::size_t t = 0; t < kNumClasses; ++t) {
@@ -199,14 +200,14 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
     std::array<double, 2> out{};
     model.Predict(track[i], out);
     // Report outputs as (sweep_ball, block) whatever the model's output order.
-    e.output[i] = classes[0] == LabelClass::kSweepBall ? out : std::array<double, 2>{out[1], out[0]};
+    e.output[i] =
+        classes[0] == LabelClass::kSweepBall ? out : std::array<double, 2>{out[1], out[0]};
     e.decided[i] = Classify(model, classes, track[i]);
   }
   if (labels) {
     if (labels->log_uuid != log.header.uuid)
       throw DataError(log_path, "labels",
-                      "labels were made for log " + labels->log_uuid + ", not " +
-                          log.header.uuid);
+                      "labels were made for log " + labels->log_uuid + ", not " + log.header.uuid);
     e.has_labels = true;
     io::LabelsPerFrame(*labels, log.num_frames(), &e.label, &e.labelled);
     std::vector<LabelClass> truth, decided;
@@ -247,14 +248,13 @@ void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::st
   };
   bands([&](std::size_t i) { return e.playable[i] ? -1 : 0; }, [&](int) { return kStop; }, 0.35);
   if (e.has_labels) {
-    bands(
-        [&](std::size_t i) { return e.labelled[i] ? static_cast<int>(e.label[i]) : -1; },
-        [&](int s) {
-          return s == static_cast<int>(LabelClass::kSweepBall) ? kSweep
-                 : s == static_cast<int>(LabelClass::kBlock)   ? kBlock
-                                                               : kNoneBand;
-        },
-        0.25);
+    bands([&](std::size_t i) { return e.labelled[i] ? static_cast<int>(e.label[i]) : -1; },
+          [&](int s) {
+            return s == static_cast<int>(LabelClass::kSweepBall) ? kSweep
+                   : s == static_cast<int>(LabelClass::kBlock)   ? kBlock
+                                                                 : kNoneBand;
+          },
+          0.25);
   }
   std::vector<double> sweep(n), block(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -87,11 +87,11 @@ std::string ExportCHeader(const nn::Model& model, const ExportOptions& options) 
   for (const auto& f : model.feature_names) h << " " << CommentSafe(f);
   h << "\n * outputs:";
   for (const auto& o : model.output_names) h << " " << CommentSafe(o);
-  h << "\n * decision: the index of the largest output if it reaches " << P
-    << "_THRESHOLD (" << D(model.threshold) << "), else -1 (no intervention).\n"
+  h << "\n * decision: the index of the largest output if it reaches " << P << "_THRESHOLD ("
+    << D(model.threshold) << "), else -1 (no intervention).\n"
     << " *\n"
-    << " * " << p << "_predict(in, out): in[i] is normalised as (in[i] - " << p
-    << "_mean[i]) / " << p << "_scale[i],\n"
+    << " * " << p << "_predict(in, out): in[i] is normalised as (in[i] - " << p << "_mean[i]) / "
+    << p << "_scale[i],\n"
     << " * then each layer computes out = sigmoid(W x + b) with W stored row-major [out][in].\n"
     << " */\n"
     << "#ifndef " << P << "_H\n#define " << P << "_H\n\n#include <math.h>\n\n"

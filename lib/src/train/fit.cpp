@@ -88,8 +88,7 @@ nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
     std::snprintf(buf, sizeof buf, "/a=%.17g/lr=%.17g/m=%.17g/e=%d/b=%d/val=%.17g/p=%d/thr=%.17g",
                   t.slope, t.learning_rate, t.momentum, t.epochs, t.batch_size,
                   t.validation_fraction, t.patience, t.threshold);
-    id << buf << "/loss=" << nn::LossName(t.loss) << "/seed=" << t.seed
-       << "/wd=" << t.weight_decay;
+    id << buf << "/loss=" << nn::LossName(t.loss) << "/seed=" << t.seed << "/wd=" << t.weight_decay;
     r.model.uuid = NameUuid(id.str());
   }
   return r;
@@ -120,8 +119,8 @@ void WriteCurveCsv(const std::string& path, std::span<const nn::EpochRecord> his
   if (!f) throw DataError(path, "", "cannot open for writing");
   f << "epoch,train_loss,val_loss,val_accuracy\n";
   for (const auto& e : history)
-    f << e.epoch << "," << Csv(e.train_loss) << "," << Csv(e.val_loss) << ","
-      << Csv(e.val_accuracy) << "\n";
+    f << e.epoch << "," << Csv(e.train_loss) << "," << Csv(e.val_loss) << "," << Csv(e.val_accuracy)
+      << "\n";
   f.close();
   if (!f) throw DataError(path, "", "write failed");
 }
@@ -147,8 +146,7 @@ void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> his
   detail::Chart chart(900, 500, title);
   const double last = n ? ep.back() : 1.0;
   chart.SetX({n ? std::min(1.0, ep.front()) : 0.0, std::max(last, 2.0)}, "epoch");
-  const cv::Scalar kTrain(200, 90, 30), kVal(40, 140, 255), kAcc(60, 160, 60),
-      kBest(120, 120, 120);
+  const cv::Scalar kTrain(200, 90, 30), kVal(40, 140, 255), kAcc(60, 160, 60), kBest(120, 120, 120);
   chart.SetY({0.0, hi * 1.05}, "loss (mean per row)");
   chart.SetY2({0.0, 1.0}, "validation accuracy", kAcc);
   if (best_epoch >= 1) {

@@ -62,16 +62,14 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds)
 
 /// Index of the robot R (first robot of `home_team`) and O (first robot of the other team).
 /// Throws DataError naming `path` and /robot_team if either team has no robot.
-std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team,
-                                   const std::string& path);
+std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team, const std::string& path);
 
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
 /// header.team_sides[home_team]), by ComputeSituationTrack with the log's kick-off and
 /// free-ball frames as segment starts (velocities never span a placement).
 /// Returns shape = [num_frames]. Throws DataError.
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
-                                            const SituationParams& params,
-                                            const std::string& path);
+                                            const SituationParams& params, const std::string& path);
 
 /// Rows of every log in order (within a log, by frame). Each log's labels must belong to it
 /// (log_uuid) and a log may appear only once. Throws DataError naming the log's path, or

@@ -21,9 +21,9 @@ inline constexpr int kNumClasses = 3;  ///< none, sweep_ball, block (LabelClass 
 
 /// Per-class figures, as defined in nn/metrics.hpp.
 struct ClassMetrics {
-  double precision = 0.0;   ///< fraction; 0 when the class is never predicted
-  double recall = 0.0;      ///< fraction; 0 when the class never occurs
-  double f1 = 0.0;          ///< harmonic mean of precision and recall; 0 when both are 0
+  double precision = 0.0;    ///< fraction; 0 when the class is never predicted
+  double recall = 0.0;       ///< fraction; 0 when the class never occurs
+  double f1 = 0.0;           ///< harmonic mean of precision and recall; 0 when both are 0
   std::int64_t support = 0;  ///< rows whose true class is this one
 };
 
@@ -78,8 +78,8 @@ struct LogEvaluation {
 };
 
 struct LogEvaluationOptions {
-  int home_team = 0;          ///< team index whose robot is R
-  SituationParams situation;  ///< must match the dataset's (the defaults do)
+  int home_team = 0;              ///< team index whose robot is R
+  SituationParams situation;      ///< must match the dataset's (the defaults do)
   double restart_seconds = 0.25;  ///< seconds of stoppage after a placement (PlayableFrames)
   bool IsValid(std::string* why) const;
 };
