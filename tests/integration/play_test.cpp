@@ -103,6 +103,14 @@ TEST_F(PlayTest, TableAndStatistics) {
   EXPECT_NE(r.out.find("won"), std::string::npos) << r.out;
 }
 
+TEST_F(PlayTest, ManyGamesTableShowsFirstColumns) {
+  const RunResult r = Play("match --games 12 --minutes 0.05 --columns 4 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Game | 1 2 3 4 ... | Total"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first 4 of 12 games shown"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("games 12:"), std::string::npos) << r.out;
+}
+
 TEST_F(PlayTest, JsonParsesAndThreadsDoNotChangeResults) {
   const RunResult one = Play("match --games 4 --minutes 0.5 --seed 11 --json --threads 1");
   ASSERT_EQ(one.code, 0) << one.err;
