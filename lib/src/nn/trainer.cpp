@@ -239,11 +239,16 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
   const std::int64_t n_train = static_cast<std::int64_t>(train_rows.size());
   std::vector<std::int64_t> order(static_cast<std::size_t>(n_train));
   std::iota(order.begin(), order.end(), 0);
+  // Each epoch copies the rows into its visiting order, so the kernel reads them
+  // sequentially (a shuffled walk over a table bigger than L2 costs more than the copy).
+  const std::vector<std::int64_t> sequential = order;
+  RowMatrix X_epoch(X_train.rows(), X_train.cols());
+  RowMatrix T_epoch(T_train.rows(), T_train.cols());
 
   detail::EpochArgs args;
-  args.X = X_train.data();
-  args.T = T_train.data();
-  args.order = order.data();
+  args.X = X_epoch.data();
+  args.T = T_epoch.data();
+  args.order = sequential.data();
   args.n = n_train;
   args.batch_size = options.batch_size;
   args.learning_rate = options.learning_rate;
@@ -259,6 +264,10 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
   int since_best = 0;
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     Shuffle(order, rng);
+    for (std::int64_t k = 0; k < n_train; ++k) {
+      X_epoch.row(k) = X_train.row(order[k]);
+      T_epoch.row(k) = T_train.row(order[k]);
+    }
     const detail::NetView view = m.View();
     EpochRecord rec;
     rec.epoch = epoch;
