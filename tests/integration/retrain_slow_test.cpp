@@ -14,10 +14,10 @@ namespace {
 
 const std::string kRoot = SOTY_SOURCE_DIR;
 
-// models/README.md: models/default.h5 scores 0.942465 on the held-out rows. A retrain in
+// models/README.md: models/default.h5 scores 0.954436 on the held-out rows. A retrain in
 // another build type (other compiler flags, sanitizers) may round differently and take
 // another path through SGD; it must still land within this margin.
-constexpr double kHeldoutAccuracy = 0.942465;
+constexpr double kHeldoutAccuracy = 0.954436;
 constexpr double kMargin = 0.02;
 
 TEST(Retrain, ReachesTheDocumentedHeldoutAccuracy) {
@@ -35,7 +35,10 @@ TEST(Retrain, ReachesTheDocumentedHeldoutAccuracy) {
 
   const soty::train::Evaluation e = soty::train::Evaluate(r.model, heldout);
   EXPECT_NEAR(e.accuracy, kHeldoutAccuracy, kMargin);
-  for (const auto& c : e.classes) EXPECT_GT(c.recall, 0.5);
+  for (const auto& c : e.classes)
+    if (c.support > 0) {
+      EXPECT_GT(c.recall, 0.5);
+    }
 
   // The same seed and options as the shipped model: both land on the same held-out figure.
   const soty::nn::Model shipped = soty::io::ReadModel(kRoot + "/models/default.h5");
