@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -61,6 +62,10 @@ inline void InstallStderrSinks(const Verbosity* v) {
 // `run` is called after a successful parse and returns the exit code.
 inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
   static Verbosity verbosity;
+  // Name the program by its file name (not the path it was started with) in usage and errors.
+  if (argc > 0 && app.get_name().empty()) {
+    app.name(std::filesystem::path(argv[0]).filename().string());
+  }
   app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
   app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
   app.set_version_flag("--version", std::string("soty 0.1.0"));
