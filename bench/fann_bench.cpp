@@ -1,13 +1,21 @@
 // soty's MLP against FANN 2.2 (double precision, libdoublefann) on the same data, net and
 // schedule, measured in one run: training time per sample per epoch, time per forward pass,
-// and held-out accuracy of both (counters heldout_accuracy), under the same decision rule.
+// and held-out accuracy of both (counters heldout_accuracy*), under the same decision rule.
 //
 // Data: datasets/train.h5 and datasets/heldout.h5 under SOTY_SOURCE_DIR when both exist,
 // else a synthetic 10-variable problem (counter synthetic = 1). Both nets: 10-12-6-2,
 // sigmoid slope 1 on every layer (FANN_SIGMOID with steepness 0.5), online backpropagation
-// (FANN_TRAIN_INCREMENTAL) with the same learning rate and momentum, linear error function
-// (plain MSE), rows shuffled every epoch, inputs normalised by the normaliser fitted on the
-// training rows. Counters ending in _per_* are seconds with an SI prefix (n = nanoseconds).
+// (FANN_TRAIN_INCREMENTAL: the same update w += -lr * grad + momentum * previous step) with
+// the same learning rate and momentum, linear error function (plain MSE), the same 30 epochs
+// over every training row (no validation split), rows shuffled every epoch, inputs normalised
+// by the normaliser fitted on the training rows, and the same initial weights: FANN's are
+// copied from soty's seeded initialisation. Each iteration trains one net per seed 1..kSeeds
+// with each library and reports the mean (and lowest, highest) held-out accuracy.
+// What still differs, by design of the two libraries: the visiting order (soty's seeded
+// shuffle, FANN's rand()), and FANN's "flat-spot" floor on the sigmoid derivative (FANN 2.2
+// fann_activation_derived clips y to [0.01, 0.99] before y (1 - y); soty uses the exact
+// gradient, checked by finite differences).
+// Counters ending in _per_* are seconds with an SI prefix (n = nanoseconds).
 #include <benchmark/benchmark.h>
 #include <doublefann.h>
 
@@ -27,6 +35,10 @@ namespace {
 using soty::nn::RowMatrix;
 
 constexpr int kEpochs = 30;
+// Each benchmark iteration trains one net per seed (1..kSeeds) and reports the mean, lowest
+// and highest held-out accuracy: one seed's accuracy differs from another's by more than the
+// two libraries differ, so a single run cannot tell whether they are equally accurate.
+constexpr int kSeeds = 5;
 constexpr double kLearningRate = 0.01;
 constexpr double kMomentum = 0.9;
 
@@ -109,7 +121,7 @@ void CommonCounters(benchmark::State& state, const Data& d) {
   state.counters["epochs"] = kEpochs;
 }
 
-soty::nn::TrainOptions SotyOptions() {
+soty::nn::TrainOptions SotyOptions(std::uint64_t seed) {
   soty::nn::TrainOptions o;
   o.learning_rate = kLearningRate;
   o.momentum = kMomentum;
@@ -118,21 +130,44 @@ soty::nn::TrainOptions SotyOptions() {
   o.loss = soty::nn::Loss::kMse;
   o.validation_fraction = 0.0;  // train on every row, as FANN does
   o.patience = 0;
-  o.seed = 1;
+  o.seed = seed;
   return o;
+}
+
+struct Accuracies {
+  double sum = 0.0;
+  double lo = 1.0;
+  double hi = 0.0;
+  void Add(double a) {
+    sum += a;
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+  }
+};
+
+void AccuracyCounters(benchmark::State& state, const Accuracies& acc) {
+  state.counters["heldout_accuracy"] = acc.sum / kSeeds;
+  state.counters["heldout_accuracy_lo"] = acc.lo;
+  state.counters["heldout_accuracy_hi"] = acc.hi;
+  state.counters["seeds"] = kSeeds;
 }
 
 void BM_SotyTrain(benchmark::State& state) {
   const Data& d = GetData();
-  double accuracy = 0.0;
+  Accuracies acc;
   for (auto _ : state) {
-    const soty::nn::TrainResult r = soty::nn::Train(d.train.X, d.train.T, d.train.y, SotyOptions());
-    state.PauseTiming();
-    accuracy = soty::nn::Evaluate(r.model, d.heldout.X, d.heldout.y).accuracy;
-    state.ResumeTiming();
+    acc = {};
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      const soty::nn::TrainResult r =
+          soty::nn::Train(d.train.X, d.train.T, d.train.y, SotyOptions(seed));
+      state.PauseTiming();
+      acc.Add(soty::nn::Evaluate(r.model, d.heldout.X, d.heldout.y).accuracy);
+      state.ResumeTiming();
+    }
   }
-  state.counters["per_sample_epoch"] = PerItem(static_cast<double>(d.train.X.rows()) * kEpochs);
-  state.counters["heldout_accuracy"] = accuracy;
+  state.counters["per_sample_epoch"] =
+      PerItem(static_cast<double>(d.train.X.rows()) * kEpochs * kSeeds);
+  AccuracyCounters(state, acc);
   CommonCounters(state, d);
 }
 BENCHMARK(BM_SotyTrain)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
@@ -144,7 +179,10 @@ struct FannDeleter {
 using FannPtr = std::unique_ptr<fann, FannDeleter>;
 using FannDataPtr = std::unique_ptr<fann_train_data, FannDeleter>;
 
-FannPtr MakeFann() {
+// The FANN net, started from exactly the weights and biases soty's Train() starts from for
+// this seed (Mlp::Random), so the two differ only in the training code, the visiting order
+// and FANN's derivative floor (see the file comment).
+FannPtr MakeFann(std::uint64_t seed) {
   FannPtr ann(fann_create_standard(4, 10, 12, 6, 2));
   fann_set_activation_function_hidden(ann.get(), FANN_SIGMOID);
   fann_set_activation_function_output(ann.get(), FANN_SIGMOID);
@@ -154,8 +192,24 @@ FannPtr MakeFann() {
   fann_set_train_error_function(ann.get(), FANN_ERRORFUNC_LINEAR);
   fann_set_learning_rate(ann.get(), static_cast<float>(kLearningRate));
   fann_set_learning_momentum(ann.get(), static_cast<float>(kMomentum));
-  std::srand(1);  // FANN draws its weights and shuffles with rand()
-  fann_randomize_weights(ann.get(), -0.3, 0.3);  // about soty's 1 / sqrt(fan_in) on layer 1
+  std::srand(static_cast<unsigned>(seed));  // fann_shuffle_train_data draws with rand()
+  const soty::nn::Mlp init = soty::nn::Mlp::Random({10, 12, 6, 2}, 1.0, seed);
+  // In a standard FANN net every layer ends with a bias neuron (no inputs), and each other
+  // neuron's connections run over the previous layer's neurons in order, its bias last.
+  fann_layer* layer = ann->first_layer + 1;
+  for (int l = 0; l < init.num_weight_layers(); ++l, ++layer) {
+    const Eigen::MatrixXd w = init.GetWeights(l);
+    const Eigen::VectorXd b = init.GetBias(l);
+    int o = 0;
+    for (fann_neuron* neuron = layer->first_neuron; neuron != layer->last_neuron; ++neuron) {
+      if (neuron->first_con == neuron->last_con) continue;  // the bias neuron
+      if (o >= w.rows() || neuron->last_con - neuron->first_con != w.cols() + 1) std::abort();
+      for (Eigen::Index i = 0; i < w.cols(); ++i) ann->weights[neuron->first_con + i] = w(o, i);
+      ann->weights[neuron->first_con + w.cols()] = b(o);
+      ++o;
+    }
+    if (o != w.rows()) std::abort();
+  }
   return ann;
 }
 
@@ -181,20 +235,24 @@ double FannAccuracy(fann* ann, const RowMatrix& X, const std::vector<int>& y) {
 
 void BM_FannTrain(benchmark::State& state) {
   const Data& d = GetData();
-  double accuracy = 0.0;
+  Accuracies acc;
   for (auto _ : state) {
-    FannPtr ann = MakeFann();
-    FannDataPtr data = FannData(d.train_norm, d.train.T);
-    for (int e = 0; e < kEpochs; ++e) {
-      fann_shuffle_train_data(data.get());
-      fann_train_epoch(ann.get(), data.get());
+    acc = {};
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      FannPtr ann = MakeFann(static_cast<std::uint64_t>(seed));
+      FannDataPtr data = FannData(d.train_norm, d.train.T);
+      for (int e = 0; e < kEpochs; ++e) {
+        fann_shuffle_train_data(data.get());
+        fann_train_epoch(ann.get(), data.get());
+      }
+      state.PauseTiming();
+      acc.Add(FannAccuracy(ann.get(), d.heldout_norm, d.heldout.y));
+      state.ResumeTiming();
     }
-    state.PauseTiming();
-    accuracy = FannAccuracy(ann.get(), d.heldout_norm, d.heldout.y);
-    state.ResumeTiming();
   }
-  state.counters["per_sample_epoch"] = PerItem(static_cast<double>(d.train.X.rows()) * kEpochs);
-  state.counters["heldout_accuracy"] = accuracy;
+  state.counters["per_sample_epoch"] =
+      PerItem(static_cast<double>(d.train.X.rows()) * kEpochs * kSeeds);
+  AccuracyCounters(state, acc);
   CommonCounters(state, d);
 }
 BENCHMARK(BM_FannTrain)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
@@ -202,7 +260,7 @@ BENCHMARK(BM_FannTrain)->Unit(benchmark::kMillisecond)->ComputeStatistics("min",
 // One forward pass on normalised inputs (the held-out rows in turn), trained nets.
 void BM_SotyForward(benchmark::State& state) {
   const Data& d = GetData();
-  soty::nn::TrainOptions o = SotyOptions();
+  soty::nn::TrainOptions o = SotyOptions(1);
   o.epochs = 3;
   const soty::nn::Mlp net = soty::nn::Train(d.train.X, d.train.T, d.train.y, o).model.net;
   double out[2];
@@ -219,7 +277,7 @@ BENCHMARK(BM_SotyForward)->ComputeStatistics("min", Min);
 
 void BM_FannForward(benchmark::State& state) {
   const Data& d = GetData();
-  FannPtr ann = MakeFann();
+  FannPtr ann = MakeFann(1);
   FannDataPtr data = FannData(d.train_norm, d.train.T);
   for (int e = 0; e < 3; ++e) fann_train_epoch(ann.get(), data.get());
   std::vector<double> in(d.heldout_norm.data(), d.heldout_norm.data() + d.heldout_norm.size());
