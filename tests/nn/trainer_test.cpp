@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../../lib/src/nn/mlp_impl.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
@@ -224,6 +225,128 @@ TEST(Trainer, OnlineEpochIsSequentialMomentumSteps) {
     best = std::min(best, diff);
   }
   EXPECT_LT(best, 1e-13);
+}
+
+// Loss and gradient written plainly, row after row, from the accessors with std::exp: the
+// reference for the kernels, which sum a batch's rows in lanes of 8 for the default net.
+double NaiveLossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, Loss loss,
+                            Gradients* g) {
+  const int L = net.num_weight_layers();
+  const double a = net.slope();
+  g->weights.clear();
+  g->biases.clear();
+  for (int l = 0; l < L; ++l) {
+    g->weights.push_back(Eigen::MatrixXd::Zero(net.GetWeights(l).rows(), net.GetWeights(l).cols()));
+    g->biases.push_back(Eigen::VectorXd::Zero(net.GetBias(l).size()));
+  }
+  double total = 0.0;
+  for (Eigen::Index r = 0; r < X.rows(); ++r) {
+    std::vector<Eigen::VectorXd> y = {X.row(r).transpose()};
+    Eigen::VectorXd v;
+    for (int l = 0; l < L; ++l) {
+      v = net.GetWeights(l) * y.back() + net.GetBias(l);
+      y.push_back((1.0 / (1.0 + (-a * v).array().exp())).matrix());
+    }
+    const Eigen::VectorXd t = T.row(r).transpose();
+    const Eigen::VectorXd& out = y.back();
+    Eigen::VectorXd d(out.size());
+    for (Eigen::Index k = 0; k < out.size(); ++k) {
+      if (loss == Loss::kMse) {
+        total += 0.5 * (out(k) - t(k)) * (out(k) - t(k));
+        d(k) = (out(k) - t(k)) * a * out(k) * (1.0 - out(k));
+      } else {
+        total += -(t(k) * std::log(out(k)) + (1.0 - t(k)) * std::log(1.0 - out(k)));
+        d(k) = a * (out(k) - t(k));
+      }
+    }
+    for (int l = L - 1; l >= 0; --l) {
+      g->weights[l] += d * y[l].transpose();
+      g->biases[l] += d;
+      if (l > 0)
+        d = ((net.GetWeights(l).transpose() * d).array() * a * y[l].array() *
+             (1.0 - y[l].array()))
+                .matrix();
+    }
+  }
+  const double n = static_cast<double>(X.rows());
+  for (int l = 0; l < L; ++l) {
+    g->weights[l] /= n;
+    g->biases[l] /= n;
+  }
+  return total / n;
+}
+
+TEST(Trainer, BatchGradientMatchesRowByRowReference) {
+  // 1, 7, 8, 9 and 37 rows: a partial lane group, one full, full plus partial, several.
+  for (const std::vector<int>& sizes : {std::vector<int>{10, 12, 6, 2}, std::vector<int>{3, 5, 2}}) {
+    const Mlp net = Mlp::Random(sizes, 1.3, 21);
+    for (int n : {1, 7, 8, 9, 37}) {
+      const RowMatrix X = RandomRows(n, sizes.front(), 30 + n, 1.5);
+      RowMatrix T = RandomTargets(n, sizes.back(), 40 + n);
+      T.row(0).setZero();
+      for (Loss loss : {Loss::kMse, Loss::kCrossEntropy}) {
+        Gradients got, want;
+        const double l_got = LossAndGradient(net, X, T, loss, &got);
+        const double l_want = NaiveLossAndGradient(net, X, T, loss, &want);
+        // Bound: the sums run in another order (lanes, then a tree); std::exp against the
+        // kernels' exp (< 3 ulp); gradients here are O(0.1), so 1e-13 absolute is ~1e3 ulp.
+        EXPECT_NEAR(l_got, l_want, 1e-13 * std::max(1.0, l_want)) << n << " rows";
+        for (int l = 0; l < net.num_weight_layers(); ++l) {
+          EXPECT_LT((got.weights[l] - want.weights[l]).cwiseAbs().maxCoeff(), 1e-13)
+              << n << " rows, layer " << l << " " << LossName(loss);
+          EXPECT_LT((got.biases[l] - want.biases[l]).cwiseAbs().maxCoeff(), 1e-13)
+              << n << " rows, layer " << l << " " << LossName(loss);
+        }
+      }
+    }
+  }
+}
+
+TEST(Trainer, MiniBatchEpochIsOneMomentumStepPerBatch) {
+  // 21 rows in a given order, batches of 8, 8 and 5, against per-batch LossAndGradient steps.
+  for (const std::vector<int>& sizes : {std::vector<int>{10, 12, 6, 2}, std::vector<int>{3, 4, 2}}) {
+    const int n = 21;
+    const RowMatrix X = RandomRows(n, sizes.front(), 12, 1.5);
+    const RowMatrix T = RandomTargets(n, sizes.back(), 13);
+    const std::vector<std::int64_t> order = {4,  17, 0, 9,  12, 3,  20, 1,  8, 15, 6,
+                                             11, 2,  19, 5, 14, 7,  18, 10, 16, 13};
+    const double lr = 0.3, mu = 0.7, decay = 0.02;
+    Mlp got = Mlp::Random(sizes, 1.0, 5);
+    Mlp want = got;
+    std::vector<double> vel(got.impl().params.size(), 0.0), grad(vel.size(), 0.0);
+    detail::EpochArgs args;
+    args.X = X.data();
+    args.T = T.data();
+    args.order = order.data();
+    args.n = n;
+    args.batch_size = 8;
+    args.learning_rate = lr;
+    args.momentum = mu;
+    args.weight_decay = decay;
+    args.loss = detail::LossKind::kMse;
+    const double loss = detail::TrainEpoch(got.impl().View(), vel.data(), grad.data(), args);
+
+    std::vector<Eigen::MatrixXd> vw;
+    std::vector<Eigen::VectorXd> vb;
+    for (int l = 0; l < want.num_weight_layers(); ++l) {
+      vw.push_back(Eigen::MatrixXd::Zero(sizes[l + 1], sizes[l]));
+      vb.push_back(Eigen::VectorXd::Zero(sizes[l + 1]));
+    }
+    double want_loss = 0.0;
+    for (int start = 0; start < n; start += 8) {
+      const int rows = std::min(8, n - start);
+      RowMatrix Xb(rows, X.cols()), Tb(rows, T.cols());
+      for (int k = 0; k < rows; ++k) {
+        Xb.row(k) = X.row(order[start + k]);
+        Tb.row(k) = T.row(order[start + k]);
+      }
+      Gradients g;
+      want_loss += rows * LossAndGradient(want, Xb, Tb, Loss::kMse, &g);
+      Step(want, g, vw, vb, lr, mu, decay);
+    }
+    EXPECT_NEAR(loss, want_loss, 1e-12 * want_loss);
+    ExpectClose(Params(got), Params(want), 1e-13);
+  }
 }
 
 // Three classes on concentric rings in 2D, with gaps between them: inside r < 0.35 class 1,

@@ -83,7 +83,7 @@ struct Step {
 };
 
 struct Dynamic {
-  static constexpr bool kPairs = false;
+  static constexpr bool kMiniBatch = true;
   const NetView& n;
   double* scratch;  // y_1..y_L, d_1..d_L, v: 2 * total_units + max_width doubles
   Dynamic(const NetView& net, double* s) : n(net), scratch(s) {}
@@ -337,94 +337,6 @@ struct Fixed {
     return total;
   }
 
-  // gw += x d (one row of each layer at a time), gb += d.
-  SOTY_INLINE double Accumulate(const double* x, const double* t, LossKind loss,
-                                double* g, const NetView& n) const {
-    Acts s;
-    Deltas d;
-    const double total = Backprop(x, t, loss, s, d);
-    double* g0 = g + n.w_off[0];
-    double* g1 = g + n.w_off[1];
-    double* g2 = g + n.w_off[2];
-    for (int i = 0; i < N0; ++i) {
-      const V4 xi = Splat(x[i]);
-      for (int k = 0; k < K1; ++k) {
-        double* p = g0 + i * P1 + 4 * k;
-        Store(p, Load(p) + xi * d.d1[k]);
-      }
-    }
-    Unroll<N1>([&](auto I) {
-      constexpr int i = decltype(I)::value;
-      const V4 yi = Lane<i % 4>(s.y1[i / 4]);
-      for (int k = 0; k < K2; ++k) {
-        double* p = g1 + i * P2 + 4 * k;
-        Store(p, Load(p) + yi * d.d2[k]);
-      }
-    });
-    Unroll<N2>([&](auto I) {
-      constexpr int i = decltype(I)::value;
-      double* p = g2 + i * P3;
-      Store(p, Load(p) + Lane<i % 4>(s.y2[i / 4]) * d.d3);
-    });
-    double* gb0 = g + n.b_off[0];
-    double* gb1 = g + n.b_off[1];
-    double* gb2 = g + n.b_off[2];
-    for (int k = 0; k < K1; ++k) Store(gb0 + 4 * k, Load(gb0 + 4 * k) + d.d1[k]);
-    for (int k = 0; k < K2; ++k) Store(gb1 + 4 * k, Load(gb1 + 4 * k) + d.d2[k]);
-    Store(gb2, Load(gb2) + d.d3);
-    return total;
-  }
-
-  // Two rows at once: two independent forward/backward chains for the out-of-order core to
-  // overlap. Each gradient entry becomes fma(xb, db, fma(xa, da, g)), exactly what two
-  // Accumulate calls in a row compute.
-  SOTY_INLINE double Accumulate2(const double* xa, const double* ta, const double* xb,
-                                 const double* tb, LossKind loss, double* g,
-                                 const NetView& n) const {
-    Acts sa, sb;
-    Deltas da, db;
-    const double la = Backprop(xa, ta, loss, sa, da);
-    const double lb = Backprop(xb, tb, loss, sb, db);
-    double* g0 = g + n.w_off[0];
-    double* g1 = g + n.w_off[1];
-    double* g2 = g + n.w_off[2];
-    for (int i = 0; i < N0; ++i) {
-      const V4 xai = Splat(xa[i]);
-      const V4 xbi = Splat(xb[i]);
-      for (int k = 0; k < K1; ++k) {
-        double* p = g0 + i * P1 + 4 * k;
-        V4 acc = Load(p) + xai * da.d1[k];
-        acc += xbi * db.d1[k];
-        Store(p, acc);
-      }
-    }
-    Unroll<N1>([&](auto I) {
-      constexpr int i = decltype(I)::value;
-      const V4 yai = Lane<i % 4>(sa.y1[i / 4]);
-      const V4 ybi = Lane<i % 4>(sb.y1[i / 4]);
-      for (int k = 0; k < K2; ++k) {
-        double* p = g1 + i * P2 + 4 * k;
-        V4 acc = Load(p) + yai * da.d2[k];
-        acc += ybi * db.d2[k];
-        Store(p, acc);
-      }
-    });
-    Unroll<N2>([&](auto I) {
-      constexpr int i = decltype(I)::value;
-      double* p = g2 + i * P3;
-      V4 acc = Load(p) + Lane<i % 4>(sa.y2[i / 4]) * da.d3;
-      acc += Lane<i % 4>(sb.y2[i / 4]) * db.d3;
-      Store(p, acc);
-    });
-    double* gb0 = g + n.b_off[0];
-    double* gb1 = g + n.b_off[1];
-    double* gb2 = g + n.b_off[2];
-    for (int k = 0; k < K1; ++k) Store(gb0 + 4 * k, (Load(gb0 + 4 * k) + da.d1[k]) + db.d1[k]);
-    for (int k = 0; k < K2; ++k) Store(gb1 + 4 * k, (Load(gb1 + 4 * k) + da.d2[k]) + db.d2[k]);
-    Store(gb2, (Load(gb2) + da.d3) + db.d3);
-    return la + lb;
-  }
-
   // v = mu v - lr (x d + decay w); w += v, for one padded row of 4.
   SOTY_INLINE static void Update(double* w, double* v, V4 g, Step st, bool bias) {
     const V4 wv = Load(w);
@@ -518,6 +430,152 @@ SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, 
   }
 }
 
+// Mini-batches of the default net with rows as vector lanes: 8 rows at a time go forward
+// (LanesLayer, the same numbers as Fixed::Forward) and backward together, and every weight's
+// gradient is accumulated per lane, G[param][lane] += input[lane] * delta[lane]; a batch ends
+// with one horizontal sum per parameter. The sum over the batch's rows is thus taken in
+// another order than row by row (lanes first, then a fixed tree over the 8 lanes): the same
+// gradient within rounding (tests/nn/trainer_test.cpp bounds the difference).
+struct LaneGrad {
+  V8 w0[Fixed::N0][Fixed::N1];
+  V8 w1[Fixed::N1][Fixed::N2];
+  V8 w2[Fixed::N2][Fixed::N3];
+  V8 b0[Fixed::N1];
+  V8 b1[Fixed::N2];
+  V8 b2[Fixed::N3];
+};
+
+// Rows rows[0 .. count) of X and T (count <= 8) into lanes; lanes >= count get zero inputs.
+SOTY_INLINE void LoadLanes(const double* X, const double* T, const std::int64_t* rows,
+                           std::int64_t first, int count, V8* x, V8* t) {
+  using F = Fixed;
+  for (int i = 0; i < F::N0; ++i) x[i] = V8{};
+  t[0] = V8{};
+  t[1] = V8{};
+  for (int r = 0; r < count; ++r) {
+    const std::int64_t row = rows != nullptr ? rows[r] : first + r;
+    const double* xr = X + row * F::N0;
+    for (int i = 0; i < F::N0; ++i) x[i][r] = xr[i];
+    t[0][r] = T[row * F::N3];
+    t[1][r] = T[row * F::N3 + 1];
+  }
+}
+
+// The activations of 8 rows in lanes, with the output layer's pre-activation v3; the same
+// operations in the same order as Fixed::Forward.
+struct LaneActs {
+  V8 y1[Fixed::N1];
+  V8 y2[Fixed::N2];
+  V8 v3[Fixed::N3];
+  V8 y3[Fixed::N3];
+};
+
+SOTY_INLINE void LanesForward(const NetView& net, const V8* x, LaneActs& s) {
+  using F = Fixed;
+  const double* p = net.params;
+  const double a = net.slope;
+  const double* w2 = p + net.w_off[2];
+  LanesLayer<F::N0, F::N1, F::P1>(p + net.w_off[0], p + net.b_off[0], x, s.y1, a);
+  LanesLayer<F::N1, F::N2, F::P2>(p + net.w_off[1], p + net.b_off[1], s.y1, s.y2, a);
+  for (int o = 0; o < F::N3; ++o) {
+    V8 acc[2] = {V8{} + p[net.b_off[2] + o], V8{}};
+    for (int i = 0; i < F::N2; ++i) acc[i & 1] += (V8{} + w2[i * F::P3 + o]) * s.y2[i];
+    s.v3[o] = acc[0] + acc[1];
+    s.y3[o] = Sigmoid(s.v3[o], a);
+  }
+}
+
+// Forward and backward of up to 8 rows; adds to G and returns the summed loss of the rows,
+// added row after row.
+SOTY_INLINE double LanesBackprop(const NetView& net, const V8* x, const V8* t, int count,
+                                 LossKind loss, LaneGrad& G) {
+  using F = Fixed;
+  const double a = net.slope;
+  const double* w1 = net.params + net.w_off[1];
+  const double* w2 = net.params + net.w_off[2];
+  LaneActs acts;
+  LanesForward(net, x, acts);
+  const V8* y1 = acts.y1;
+  const V8* y2 = acts.y2;
+  const V8* v3 = acts.v3;
+  const V8* y3 = acts.y3;
+  V8 mask;
+  for (int r = 0; r < kLanes; ++r) mask[r] = r < count ? 1.0 : 0.0;
+  double total = 0.0;
+  V8 d3[F::N3];
+  for (int o = 0; o < F::N3; ++o) {
+    const V8 e = y3[o] - t[o];
+    d3[o] = (loss == LossKind::kMse ? e * a * y3[o] * (1.0 - y3[o]) : a * e) * mask;
+  }
+  for (int r = 0; r < count; ++r)
+    total += UnitLoss(y3[0][r], v3[0][r], t[0][r], a, loss) +
+             UnitLoss(y3[1][r], v3[1][r], t[1][r], a, loss);
+  V8 d2[F::N2];
+  for (int i = 0; i < F::N2; ++i) {
+    const V8 s = (V8{} + w2[i * F::P3]) * d3[0] + (V8{} + w2[i * F::P3 + 1]) * d3[1];
+    d2[i] = a * y2[i] * (1.0 - y2[i]) * s;
+  }
+  V8 d1[F::N1];
+  for (int i = 0; i < F::N1; ++i) {
+    V8 s[2] = {V8{}, V8{}};
+    for (int o = 0; o < F::N2; ++o) s[o & 1] += (V8{} + w1[i * F::P2 + o]) * d2[o];
+    d1[i] = a * y1[i] * (1.0 - y1[i]) * (s[0] + s[1]);
+  }
+  for (int i = 0; i < F::N0; ++i)
+    for (int o = 0; o < F::N1; ++o) G.w0[i][o] += x[i] * d1[o];
+  for (int i = 0; i < F::N1; ++i)
+    for (int o = 0; o < F::N2; ++o) G.w1[i][o] += y1[i] * d2[o];
+  for (int i = 0; i < F::N2; ++i)
+    for (int o = 0; o < F::N3; ++o) G.w2[i][o] += y2[i] * d3[o];
+  for (int o = 0; o < F::N1; ++o) G.b0[o] += d1[o];
+  for (int o = 0; o < F::N2; ++o) G.b1[o] += d2[o];
+  for (int o = 0; o < F::N3; ++o) G.b2[o] += d3[o];
+  return total;
+}
+
+// ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)).
+SOTY_INLINE double LaneSum(V8 v) {
+  const V4 lo = {v[0], v[1], v[2], v[3]};
+  const V4 hi = {v[4], v[5], v[6], v[7]};
+  const V4 q = lo + hi;
+  return (q[0] + q[2]) + (q[1] + q[3]);
+}
+
+// grad (padded input-major layout) += the lane sums of G; G is reset to zero.
+SOTY_INLINE void ReduceLanes(const NetView& net, LaneGrad& G, double* grad) {
+  using F = Fixed;
+  double* g0 = grad + net.w_off[0];
+  double* g1 = grad + net.w_off[1];
+  double* g2 = grad + net.w_off[2];
+  for (int i = 0; i < F::N0; ++i)
+    for (int o = 0; o < F::N1; ++o) g0[i * F::P1 + o] += LaneSum(G.w0[i][o]);
+  for (int i = 0; i < F::N1; ++i)
+    for (int o = 0; o < F::N2; ++o) g1[i * F::P2 + o] += LaneSum(G.w1[i][o]);
+  for (int i = 0; i < F::N2; ++i)
+    for (int o = 0; o < F::N3; ++o) g2[i * F::P3 + o] += LaneSum(G.w2[i][o]);
+  for (int o = 0; o < F::N1; ++o) grad[net.b_off[0] + o] += LaneSum(G.b0[o]);
+  for (int o = 0; o < F::N2; ++o) grad[net.b_off[1] + o] += LaneSum(G.b1[o]);
+  for (int o = 0; o < F::N3; ++o) grad[net.b_off[2] + o] += LaneSum(G.b2[o]);
+  std::memset(static_cast<void*>(&G), 0, sizeof G);
+}
+
+// Rows [first, first + n) of X, T, or rows order[0 .. n) when order != nullptr: adds the
+// gradient of their summed loss to grad and returns that loss.
+SOTY_INLINE double FixedAccumulateLanes(const NetView& net, const double* X, const double* T,
+                                        const std::int64_t* order, std::int64_t first,
+                                        std::int64_t n, LossKind loss, LaneGrad& G,
+                                        double* grad) {
+  double total = 0.0;
+  V8 x[Fixed::N0], t[Fixed::N3];
+  for (std::int64_t k = 0; k < n; k += kLanes) {
+    const int count = static_cast<int>(std::min<std::int64_t>(kLanes, n - k));
+    LoadLanes(X, T, order != nullptr ? order + k : nullptr, first + k, count, x, t);
+    total += LanesBackprop(net, x, t, count, loss, G);
+  }
+  ReduceLanes(net, G, grad);
+  return total;
+}
+
 SOTY_INLINE void UpdateFlat(const NetView& net, double* vel, const double* grad, double inv_b,
                             Step s) {
   double* __restrict w = net.params;
@@ -548,42 +606,45 @@ SOTY_INLINE double EpochWith(const Kernel& kernel, const NetView& net, double* v
     }
     return total;
   }
+  if constexpr (Kernel::kMiniBatch) {
   for (std::int64_t start = 0; start < e.n; start += e.batch_size) {
     const std::int64_t stop = std::min<std::int64_t>(e.n, start + e.batch_size);
     std::fill(grad, grad + net.num_params, 0.0);
-    std::int64_t k = start;
-    if constexpr (Kernel::kPairs) {
-      for (; k + 1 < stop; k += 2) {
-        const std::int64_t ra = e.order[k];
-        const std::int64_t rb = e.order[k + 1];
-        total += kernel.Accumulate2(e.X + ra * in, e.T + ra * out, e.X + rb * in,
-                                    e.T + rb * out, e.loss, grad);
-      }
-    }
-    for (; k < stop; ++k) {
+    for (std::int64_t k = start; k < stop; ++k) {
       const std::int64_t r = e.order[k];
       total += kernel.Accumulate(e.X + r * in, e.T + r * out, e.loss, grad);
     }
     UpdateFlat(net, vel, grad, 1.0 / static_cast<double>(stop - start), s);
   }
+  }
   return total;
 }
 
-// Adapters giving both kernels one interface for EpochWith.
+// Mini-batch epoch of the default net (batch_size > 1) on lanes.
+SOTY_INLINE double FixedMiniBatchEpoch(const NetView& net, double* vel, double* grad,
+                                       const EpochArgs& e) {
+  const Step s{e.learning_rate, e.momentum, e.weight_decay};
+  LaneGrad G;
+  std::memset(static_cast<void*>(&G), 0, sizeof G);
+  double total = 0.0;
+  for (std::int64_t start = 0; start < e.n; start += e.batch_size) {
+    const std::int64_t stop = std::min<std::int64_t>(e.n, start + e.batch_size);
+    std::fill(grad, grad + net.num_params, 0.0);
+    total += FixedAccumulateLanes(net, e.X, e.T, e.order + start, 0, stop - start, e.loss, G,
+                                  grad);
+    UpdateFlat(net, vel, grad, 1.0 / static_cast<double>(stop - start), s);
+  }
+  return total;
+}
+
+// The default net's online step in the interface EpochWith expects.
 struct FixedKernel {
-  static constexpr bool kPairs = true;
+  static constexpr bool kMiniBatch = false;  // FixedMiniBatchEpoch does those
   Fixed f;
   const NetView& n;
-  SOTY_INLINE double Accumulate2(const double* xa, const double* ta, const double* xb,
-                                 const double* tb, LossKind l, double* g) const {
-    return f.Accumulate2(xa, ta, xb, tb, l, g, n);
-  }
   SOTY_INLINE double Online(const double* x, const double* t, LossKind l, double* v,
                             Step s) const {
     return f.Online(x, t, l, v, s, n);
-  }
-  SOTY_INLINE double Accumulate(const double* x, const double* t, LossKind l, double* g) const {
-    return f.Accumulate(x, t, l, g, n);
   }
 };
 
@@ -621,7 +682,10 @@ SOTY_NN_ENTRY void ForwardRows(const NetView& net, const double* X, std::int64_t
 SOTY_NN_ENTRY double TrainEpoch(const NetView& net, double* velocity, double* grad,
                                 const EpochArgs& args) {
   assert(args.batch_size >= 1);
-  if (net.is_default) return EpochWith(FixedKernel{Fixed(net), net}, net, velocity, grad, args);
+  if (net.is_default) {
+    if (args.batch_size > 1) return FixedMiniBatchEpoch(net, velocity, grad, args);
+    return EpochWith(FixedKernel{Fixed(net), net}, net, velocity, grad, args);
+  }
   Scratch s(net);
   return EpochWith(Dynamic(net, s.data()), net, velocity, grad, args);
 }
@@ -632,13 +696,9 @@ SOTY_NN_ENTRY double AccumulateGradient(const NetView& net, const double* X, con
   const int out = net.sizes[net.num_layers];
   double total = 0.0;
   if (net.is_default) {
-    const Fixed f(net);
-    std::int64_t r = 0;
-    for (; r + 1 < n; r += 2)
-      total += f.Accumulate2(X + r * in, T + r * out, X + (r + 1) * in, T + (r + 1) * out, loss,
-                             grad, net);
-    for (; r < n; ++r) total += f.Accumulate(X + r * in, T + r * out, loss, grad, net);
-    return total;
+    LaneGrad G;
+    std::memset(static_cast<void*>(&G), 0, sizeof G);
+    return FixedAccumulateLanes(net, X, T, nullptr, 0, n, loss, G, grad);
   }
   Scratch s(net);
   const Dynamic d(net, s.data());
@@ -652,8 +712,18 @@ SOTY_NN_ENTRY double SumLoss(const NetView& net, const double* X, const double* 
   const int out = net.sizes[net.num_layers];
   double total = 0.0;
   if (net.is_default) {
-    const Fixed f(net);
-    for (std::int64_t r = 0; r < n; ++r) total += f.Loss(X + r * in, T + r * out, loss);
+    // Rows in lanes; each row's loss exactly as Fixed::Loss computes it, added in row order.
+    V8 x[Fixed::N0], t[Fixed::N3];
+    LaneActs s;
+    const double a = net.slope;
+    for (std::int64_t k = 0; k < n; k += kLanes) {
+      const int count = static_cast<int>(std::min<std::int64_t>(kLanes, n - k));
+      LoadLanes(X, T, nullptr, k, count, x, t);
+      LanesForward(net, x, s);
+      for (int r = 0; r < count; ++r)
+        total += UnitLoss(s.y3[0][r], s.v3[0][r], t[0][r], a, loss) +
+                 UnitLoss(s.y3[1][r], s.v3[1][r], t[1][r], a, loss);
+    }
     return total;
   }
   Scratch s(net);
