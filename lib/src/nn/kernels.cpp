@@ -391,20 +391,51 @@ SOTY_INLINE V8 Load8(const double* p) {
   return v;
 }
 
-template <int In, int Out, int Stride>
-SOTY_INLINE void LanesLayer(const double* __restrict wt, const double* __restrict b,
-                            const V8* __restrict x, V8* __restrict y, double a) {
+// The default net's weights and biases, each broadcast to all 8 lanes once (0.0 + w: the
+// same numbers, -0.0 aside), so the lane kernels' multiply-adds take them straight from
+// memory instead of paying an add and a broadcast per use. Weights [in][out], unpadded.
+struct SplatNet {
+  V8 w0[Fixed::N0 * Fixed::N1];
+  V8 w1[Fixed::N1 * Fixed::N2];
+  V8 w2[Fixed::N2 * Fixed::N3];
+  V8 b0[Fixed::N1];
+  V8 b1[Fixed::N2];
+  V8 b2[Fixed::N3];
+
+  SOTY_INLINE void Load(const NetView& net) {
+    using F = Fixed;
+    const double* p = net.params;
+    for (int i = 0; i < F::N0; ++i)
+      for (int o = 0; o < F::N1; ++o) w0[i * F::N1 + o] = V8{} + p[net.w_off[0] + i * F::P1 + o];
+    for (int i = 0; i < F::N1; ++i)
+      for (int o = 0; o < F::N2; ++o) w1[i * F::N2 + o] = V8{} + p[net.w_off[1] + i * F::P2 + o];
+    for (int i = 0; i < F::N2; ++i)
+      for (int o = 0; o < F::N3; ++o) w2[i * F::N3 + o] = V8{} + p[net.w_off[2] + i * F::P3 + o];
+    for (int o = 0; o < F::N1; ++o) b0[o] = V8{} + p[net.b_off[0] + o];
+    for (int o = 0; o < F::N2; ++o) b1[o] = V8{} + p[net.b_off[1] + o];
+    for (int o = 0; o < F::N3; ++o) b2[o] = V8{} + p[net.b_off[2] + o];
+  }
+};
+
+// y = phi(b + x W) per lane; wt: shape = [In][Out]. Also keeps b + x W in v if v != nullptr.
+template <int In, int Out>
+SOTY_INLINE void LanesLayer(const V8* __restrict wt, const V8* __restrict b,
+                            const V8* __restrict x, V8* __restrict y, V8* __restrict v,
+                            double a) {
   for (int o = 0; o < Out; ++o) {
-    V8 acc[2] = {V8{} + b[o], V8{}};
-    for (int i = 0; i < In; ++i) acc[i & 1] += (V8{} + wt[i * Stride + o]) * x[i];
-    y[o] = Sigmoid(acc[0] + acc[1], a);
+    V8 acc[2] = {b[o], V8{}};
+    for (int i = 0; i < In; ++i) acc[i & 1] += wt[i * Out + o] * x[i];
+    const V8 sum = acc[0] + acc[1];
+    if (v != nullptr) v[o] = sum;
+    y[o] = Sigmoid(sum, a);
   }
 }
 
 SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, double* Y) {
   using F = Fixed;
-  const double* p = net.params;
   const double a = net.slope;
+  SplatNet w;
+  w.Load(net);
   V8 x[F::N0] = {}, y1[F::N1] = {}, y2[F::N2] = {}, y3[F::N3] = {};
   alignas(64) double block[F::N0 * kLanes];
   for (std::int64_t r0 = 0; r0 < n; r0 += kLanes) {
@@ -419,9 +450,9 @@ SOTY_INLINE void FixedRows(const NetView& net, const double* X, std::int64_t n, 
       x[i] = V8{src[i],              src[F::N0 + i],     src[2 * F::N0 + i],
                 src[3 * F::N0 + i], src[4 * F::N0 + i], src[5 * F::N0 + i],
                 src[6 * F::N0 + i], src[7 * F::N0 + i]};
-    LanesLayer<F::N0, F::N1, F::P1>(p + net.w_off[0], p + net.b_off[0], x, y1, a);
-    LanesLayer<F::N1, F::N2, F::P2>(p + net.w_off[1], p + net.b_off[1], y1, y2, a);
-    LanesLayer<F::N2, F::N3, F::P3>(p + net.w_off[2], p + net.b_off[2], y2, y3, a);
+    LanesLayer<F::N0, F::N1>(w.w0, w.b0, x, y1, nullptr, a);
+    LanesLayer<F::N1, F::N2>(w.w1, w.b1, y1, y2, nullptr, a);
+    LanesLayer<F::N2, F::N3>(w.w2, w.b2, y2, y3, nullptr, a);
     double* dst = Y + r0 * F::N3;
     for (int r = 0; r < rows; ++r) {
       dst[r * F::N3] = y3[0][r];
@@ -470,31 +501,20 @@ struct LaneActs {
   V8 y3[Fixed::N3];
 };
 
-SOTY_INLINE void LanesForward(const NetView& net, const V8* x, LaneActs& s) {
+SOTY_INLINE void LanesForward(const SplatNet& w, double a, const V8* x, LaneActs& s) {
   using F = Fixed;
-  const double* p = net.params;
-  const double a = net.slope;
-  const double* w2 = p + net.w_off[2];
-  LanesLayer<F::N0, F::N1, F::P1>(p + net.w_off[0], p + net.b_off[0], x, s.y1, a);
-  LanesLayer<F::N1, F::N2, F::P2>(p + net.w_off[1], p + net.b_off[1], s.y1, s.y2, a);
-  for (int o = 0; o < F::N3; ++o) {
-    V8 acc[2] = {V8{} + p[net.b_off[2] + o], V8{}};
-    for (int i = 0; i < F::N2; ++i) acc[i & 1] += (V8{} + w2[i * F::P3 + o]) * s.y2[i];
-    s.v3[o] = acc[0] + acc[1];
-    s.y3[o] = Sigmoid(s.v3[o], a);
-  }
+  LanesLayer<F::N0, F::N1>(w.w0, w.b0, x, s.y1, nullptr, a);
+  LanesLayer<F::N1, F::N2>(w.w1, w.b1, s.y1, s.y2, nullptr, a);
+  LanesLayer<F::N2, F::N3>(w.w2, w.b2, s.y2, s.y3, s.v3, a);
 }
 
 // Forward and backward of up to 8 rows; adds to G and returns the summed loss of the rows,
 // added row after row.
-SOTY_INLINE double LanesBackprop(const NetView& net, const V8* x, const V8* t, int count,
-                                 LossKind loss, LaneGrad& G) {
+SOTY_INLINE double LanesBackprop(const SplatNet& w, double a, const V8* x, const V8* t,
+                                 int count, LossKind loss, LaneGrad& G) {
   using F = Fixed;
-  const double a = net.slope;
-  const double* w1 = net.params + net.w_off[1];
-  const double* w2 = net.params + net.w_off[2];
   LaneActs acts;
-  LanesForward(net, x, acts);
+  LanesForward(w, a, x, acts);
   const V8* y1 = acts.y1;
   const V8* y2 = acts.y2;
   const V8* v3 = acts.v3;
@@ -512,13 +532,13 @@ SOTY_INLINE double LanesBackprop(const NetView& net, const V8* x, const V8* t, i
              UnitLoss(y3[1][r], v3[1][r], t[1][r], a, loss);
   V8 d2[F::N2];
   for (int i = 0; i < F::N2; ++i) {
-    const V8 s = (V8{} + w2[i * F::P3]) * d3[0] + (V8{} + w2[i * F::P3 + 1]) * d3[1];
+    const V8 s = w.w2[i * F::N3] * d3[0] + w.w2[i * F::N3 + 1] * d3[1];
     d2[i] = a * y2[i] * (1.0 - y2[i]) * s;
   }
   V8 d1[F::N1];
   for (int i = 0; i < F::N1; ++i) {
     V8 s[2] = {V8{}, V8{}};
-    for (int o = 0; o < F::N2; ++o) s[o & 1] += (V8{} + w1[i * F::P2 + o]) * d2[o];
+    for (int o = 0; o < F::N2; ++o) s[o & 1] += w.w1[i * F::N2 + o] * d2[o];
     d1[i] = a * y1[i] * (1.0 - y1[i]) * (s[0] + s[1]);
   }
   for (int i = 0; i < F::N0; ++i)
@@ -566,11 +586,13 @@ SOTY_INLINE double FixedAccumulateLanes(const NetView& net, const double* X, con
                                         std::int64_t n, LossKind loss, LaneGrad& G,
                                         double* grad) {
   double total = 0.0;
+  SplatNet w;
+  w.Load(net);
   V8 x[Fixed::N0], t[Fixed::N3];
   for (std::int64_t k = 0; k < n; k += kLanes) {
     const int count = static_cast<int>(std::min<std::int64_t>(kLanes, n - k));
     LoadLanes(X, T, order != nullptr ? order + k : nullptr, first + k, count, x, t);
-    total += LanesBackprop(net, x, t, count, loss, G);
+    total += LanesBackprop(w, net.slope, x, t, count, loss, G);
   }
   ReduceLanes(net, G, grad);
   return total;
@@ -716,10 +738,12 @@ SOTY_NN_ENTRY double SumLoss(const NetView& net, const double* X, const double* 
     V8 x[Fixed::N0], t[Fixed::N3];
     LaneActs s;
     const double a = net.slope;
+    SplatNet w;
+    w.Load(net);
     for (std::int64_t k = 0; k < n; k += kLanes) {
       const int count = static_cast<int>(std::min<std::int64_t>(kLanes, n - k));
       LoadLanes(X, T, nullptr, k, count, x, t);
-      LanesForward(net, x, s);
+      LanesForward(w, a, x, s);
       for (int r = 0; r < count; ++r)
         total += UnitLoss(s.y3[0][r], s.v3[0][r], t[0][r], a, loss) +
                  UnitLoss(s.y3[1][r], s.v3[1][r], t[1][r], a, loss);
