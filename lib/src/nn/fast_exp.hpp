@@ -5,7 +5,8 @@
 // Estrin's scheme (truncation below 1.7e-16 relative), and 2^n built in the exponent bits.
 // Inputs are clamped to [-708, 708], so the result is always a normal double; the measured
 // max relative error against std::exp is under 3 ulp (tests/nn/fast_exp_test.cpp). Scalar
-// and vector versions run the same operations in the same order.
+// and vector versions give the same results: the same operations in the same order, except
+// that vectors apply the clamp as a final blend (tested lane by lane, in and out of range).
 // NaN inputs give unspecified values: callers validate data.
 #include <algorithm>
 #include <bit>
@@ -30,6 +31,11 @@ struct IntVec<VecD8> {
   using type = VecI8;
 };
 
+// FastExp(-708) and FastExp(708), what the scalar form returns for inputs beyond the clamp
+// (each 1 ulp from the correctly rounded value; the same with and without FMA; tested).
+inline constexpr double kExpLo = 0x1.7c8ab2288c9acp-1022;
+inline constexpr double kExpHi = 0x1.586f6bf260cfp+1021;
+
 // Always inlined: the vector forms must be compiled for the caller's instruction set (the
 // kernels are multi-versioned), never called across that boundary.
 template <class T>
@@ -39,14 +45,13 @@ inline __attribute__((always_inline)) T FastExp(T x) {
   constexpr double kShift = 0x1.8p52;  // adding it rounds to an integer held in the low bits
   constexpr double kLn2Hi = 0x1.62e42fefa3800p-1;  // ln2 with its low 11 bits cleared
   constexpr double kLn2Lo = 0x1.ef35793c76730p-45;  // ln2 - kLn2Hi
+  // Scalars clamp the input. Vectors compute on the raw input and replace the lanes outside
+  // [-kMax, kMax] by the clamped results at the end (kExpLo, kExpHi), so the compare and the
+  // blend run beside the polynomial instead of before it: the sigmoids of online training
+  // wait on this latency. Out-of-range lanes may compute garbage (even NaN) before the blend.
   if constexpr (std::is_same_v<T, double>) {
     x = std::max(x, -kMax);
     x = std::min(x, kMax);
-  } else {
-    const T lo = T{} - kMax;
-    const T hi = T{} + kMax;
-    x = x < lo ? lo : x;
-    x = x > hi ? hi : x;
   }
   const T t = x * kLog2e + kShift;
   const T n = t - kShift;
@@ -78,7 +83,10 @@ inline __attribute__((always_inline)) T FastExp(T x) {
     using I = typename IntVec<T>::type;
     const I ni = std::bit_cast<I>(t) - std::bit_cast<std::int64_t>(kShift);
     const I bits = (ni + 1023) << 52;
-    return p * std::bit_cast<T>(bits);
+    T e = p * std::bit_cast<T>(bits);
+    e = x < -kMax ? T{} + kExpLo : e;
+    e = x > kMax ? T{} + kExpHi : e;
+    return e;
   }
 }
 
