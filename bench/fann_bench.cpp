@@ -20,6 +20,7 @@
 #include <doublefann.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -179,10 +180,10 @@ struct FannDeleter {
 using FannPtr = std::unique_ptr<fann, FannDeleter>;
 using FannDataPtr = std::unique_ptr<fann_train_data, FannDeleter>;
 
-// The FANN net, started from exactly the weights and biases soty's Train() starts from for
-// this seed (Mlp::Random), so the two differ only in the training code, the visiting order
-// and FANN's derivative floor (see the file comment).
-FannPtr MakeFann(std::uint64_t seed) {
+// A FANN net with exactly the weights and biases of `init` (for training: soty's seeded
+// initialisation, Mlp::Random, which Train() starts from), so the two differ only in the
+// training code, the visiting order and FANN's derivative floor (see the file comment).
+FannPtr MakeFann(const soty::nn::Mlp& init, std::uint64_t seed) {
   FannPtr ann(fann_create_standard(4, 10, 12, 6, 2));
   fann_set_activation_function_hidden(ann.get(), FANN_SIGMOID);
   fann_set_activation_function_output(ann.get(), FANN_SIGMOID);
@@ -193,7 +194,6 @@ FannPtr MakeFann(std::uint64_t seed) {
   fann_set_learning_rate(ann.get(), static_cast<float>(kLearningRate));
   fann_set_learning_momentum(ann.get(), static_cast<float>(kMomentum));
   std::srand(static_cast<unsigned>(seed));  // fann_shuffle_train_data draws with rand()
-  const soty::nn::Mlp init = soty::nn::Mlp::Random({10, 12, 6, 2}, 1.0, seed);
   // In a standard FANN net every layer ends with a bias neuron (no inputs), and each other
   // neuron's connections run over the previous layer's neurons in order, its bias last.
   fann_layer* layer = ann->first_layer + 1;
@@ -239,7 +239,8 @@ void BM_FannTrain(benchmark::State& state) {
   for (auto _ : state) {
     acc = {};
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      FannPtr ann = MakeFann(static_cast<std::uint64_t>(seed));
+      const auto s = static_cast<std::uint64_t>(seed);
+      FannPtr ann = MakeFann(soty::nn::Mlp::Random({10, 12, 6, 2}, 1.0, s), s);
       FannDataPtr data = FannData(d.train_norm, d.train.T);
       for (int e = 0; e < kEpochs; ++e) {
         fann_shuffle_train_data(data.get());
@@ -257,12 +258,23 @@ void BM_FannTrain(benchmark::State& state) {
 }
 BENCHMARK(BM_FannTrain)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
 
-// One forward pass on normalised inputs (the held-out rows in turn), trained nets.
+// One forward pass on normalised inputs (the held-out rows in turn), both libraries running
+// the same net: soty's after 3 epochs, its weights copied into FANN. Counter
+// max_output_difference: the largest difference between the two libraries' outputs over the
+// held-out rows (they compute the same function; exp implementations differ in the last bits).
+const soty::nn::Mlp& ForwardNet() {
+  static const soty::nn::Mlp net = [] {
+    const Data& d = GetData();
+    soty::nn::TrainOptions o = SotyOptions(1);
+    o.epochs = 3;
+    return soty::nn::Train(d.train.X, d.train.T, d.train.y, o).model.net;
+  }();
+  return net;
+}
+
 void BM_SotyForward(benchmark::State& state) {
   const Data& d = GetData();
-  soty::nn::TrainOptions o = SotyOptions(1);
-  o.epochs = 3;
-  const soty::nn::Mlp net = soty::nn::Train(d.train.X, d.train.T, d.train.y, o).model.net;
+  const soty::nn::Mlp& net = ForwardNet();
   double out[2];
   Eigen::Index r = 0;
   const Eigen::Index n = d.heldout_norm.rows();
@@ -277,18 +289,25 @@ BENCHMARK(BM_SotyForward)->ComputeStatistics("min", Min);
 
 void BM_FannForward(benchmark::State& state) {
   const Data& d = GetData();
-  FannPtr ann = MakeFann(1);
-  FannDataPtr data = FannData(d.train_norm, d.train.T);
-  for (int e = 0; e < 3; ++e) fann_train_epoch(ann.get(), data.get());
+  const soty::nn::Mlp& net = ForwardNet();
+  FannPtr ann = MakeFann(net, 1);
   std::vector<double> in(d.heldout_norm.data(), d.heldout_norm.data() + d.heldout_norm.size());
-  Eigen::Index r = 0;
   const Eigen::Index n = d.heldout_norm.rows();
+  double diff = 0.0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    double want[2];
+    net.Forward(std::span<const double>(in.data() + r * 10, 10), want);
+    const double* got = fann_run(ann.get(), in.data() + r * 10);
+    for (int k = 0; k < 2; ++k) diff = std::max(diff, std::fabs(got[k] - want[k]));
+  }
+  Eigen::Index r = 0;
   for (auto _ : state) {
     const double* out = fann_run(ann.get(), in.data() + r * 10);
     benchmark::DoNotOptimize(out[0]);
     if (++r == n) r = 0;
   }
   state.counters["per_forward"] = PerItem(1.0);
+  state.counters["max_output_difference"] = diff;
 }
 BENCHMARK(BM_FannForward)->ComputeStatistics("min", Min);
 
