@@ -11,6 +11,9 @@
 // by the normaliser fitted on the training rows, and the same initial weights: FANN's are
 // copied from soty's seeded initialisation. Each iteration trains one net per seed 1..kSeeds
 // with each library and reports the mean (and lowest, highest) held-out accuracy.
+// BM_SotyTrain/batch:1 is that comparison; BM_SotyTrain/batch:32 is soty's mini-batch
+// schedule (learning rate 0.3, otherwise the same), which FANN does not have (its batch
+// training is one step per epoch), reported beside it with its own accuracy.
 // What still differs, by design of the two libraries: the visiting order (soty's seeded
 // shuffle, FANN's rand()), and FANN's "flat-spot" floor on the sigmoid derivative (FANN 2.2
 // fann_activation_derived clips y to [0.01, 0.99] before y (1 - y); soty uses the exact
@@ -42,6 +45,7 @@ constexpr int kEpochs = 30;
 constexpr int kSeeds = 5;
 constexpr double kLearningRate = 0.01;
 constexpr double kMomentum = 0.9;
+constexpr double kMiniBatchLearningRate = 0.3;
 
 struct Split {
   RowMatrix X;  // raw, shape = [n, 10]
@@ -122,12 +126,15 @@ void CommonCounters(benchmark::State& state, const Data& d) {
   state.counters["epochs"] = kEpochs;
 }
 
-soty::nn::TrainOptions SotyOptions(std::uint64_t seed) {
+// batch 1: online, the schedule FANN runs. batch > 1 (not FANN's schedule, reported beside
+// it): mini-batches with learning rate 0.3, nn_bench's setting, the other settings the same.
+soty::nn::TrainOptions SotyOptions(std::uint64_t seed, int batch = 1) {
   soty::nn::TrainOptions o;
   o.learning_rate = kLearningRate;
   o.momentum = kMomentum;
   o.epochs = kEpochs;
-  o.batch_size = 1;
+  o.batch_size = batch;
+  if (batch > 1) o.learning_rate = kMiniBatchLearningRate;
   o.loss = soty::nn::Loss::kMse;
   o.validation_fraction = 0.0;  // train on every row, as FANN does
   o.patience = 0;
@@ -160,7 +167,8 @@ void BM_SotyTrain(benchmark::State& state) {
     acc = {};
     for (int seed = 1; seed <= kSeeds; ++seed) {
       const soty::nn::TrainResult r =
-          soty::nn::Train(d.train.X, d.train.T, d.train.y, SotyOptions(seed));
+          soty::nn::Train(d.train.X, d.train.T, d.train.y,
+                          SotyOptions(seed, static_cast<int>(state.range(0))));
       state.PauseTiming();
       acc.Add(soty::nn::Evaluate(r.model, d.heldout.X, d.heldout.y).accuracy);
       state.ResumeTiming();
@@ -171,7 +179,12 @@ void BM_SotyTrain(benchmark::State& state) {
   AccuracyCounters(state, acc);
   CommonCounters(state, d);
 }
-BENCHMARK(BM_SotyTrain)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_SotyTrain)
+    ->ArgName("batch")
+    ->Arg(1)
+    ->Arg(32)
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", Min);
 
 struct FannDeleter {
   void operator()(fann* a) const { fann_destroy(a); }
