@@ -1,7 +1,7 @@
 // Speed of the intervention MLP (10-12-6-2, sigmoid, double precision): one forward pass, a
 // batched forward pass over 18,000 rows (a 5-minute log at 60 Hz), and training throughput on
 // 10,000 rows, online SGD and mini-batches of 32. Counters ending in _per_* are printed in
-// seconds with an SI prefix (n = nanoseconds). Run: build/bench/nn_bench (see docs/nn.md).
+// seconds with an SI prefix (n = nanoseconds). Run: build/bin/nn_bench (see docs/nn.md).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

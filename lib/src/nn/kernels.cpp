@@ -3,7 +3,9 @@
 // Two implementations share one memory layout (mlp_impl.hpp):
 //  - the default 10-12-6-2 net runs hand-vectorised code on g++ vectors of 4 doubles, with
 //    every layer's outputs padded to a multiple of 4 (12, 8, 4); padded weights, biases,
-//    velocities and gradients stay exactly zero, because padded deltas are zeroed;
+//    velocities and gradients stay exactly zero, because padded deltas are zeroed. Its
+//    many-row paths (batched forward, mini-batches, LossAndGradient, SumLoss) put 8 rows in
+//    the lanes of 8-double vectors instead;
 //  - any other shape runs plain loops over the real sizes.
 // The entry points are compiled for three instruction sets (x86-64 baseline, AVX2+FMA,
 // AVX-512) and the best one is picked at load time (g++ target_clones). Each sum is taken in
@@ -288,12 +290,6 @@ struct Fixed {
     s.y3 = Sigmoid(s.v3, a);
   }
 
-  SOTY_INLINE double Loss(const double* x, const double* t, LossKind loss) const {
-    Acts s;
-    Forward(x, s);
-    return UnitLoss(s.y3[0], s.v3[0], t[0], a, loss) + UnitLoss(s.y3[1], s.v3[1], t[1], a, loss);
-  }
-
   // Forward and backward of one row: deltas of each layer, padded lanes exactly 0.
   struct Deltas {
     V4 d1[K1];
@@ -384,12 +380,6 @@ struct Fixed {
 // activations stored [unit][lane]. Each unit is summed in the same order and with the same
 // operations as in Fixed::Forward, so the results are identical.
 constexpr int kLanes = 8;
-
-SOTY_INLINE V8 Load8(const double* p) {
-  V8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 
 // The default net's weights and biases, each broadcast to all 8 lanes once (0.0 + w: the
 // same numbers, -0.0 aside), so the lane kernels' multiply-adds take them straight from
@@ -734,7 +724,8 @@ SOTY_NN_ENTRY double SumLoss(const NetView& net, const double* X, const double* 
   const int out = net.sizes[net.num_layers];
   double total = 0.0;
   if (net.is_default) {
-    // Rows in lanes; each row's loss exactly as Fixed::Loss computes it, added in row order.
+    // Rows in lanes (outputs identical to Fixed::Forward's); each row's loss from its two
+    // outputs, added in row order: the same bits as a row-by-row loop.
     V8 x[Fixed::N0], t[Fixed::N3];
     LaneActs s;
     const double a = net.slope;
