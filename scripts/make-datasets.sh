@@ -16,7 +16,7 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BIN=$(cd "${1:-$ROOT/build/bin}" && pwd)
 PY=/usr/bin/python3  # Debian's, with h5py and numpy
 
-TRAIN_GAMES=4
+TRAIN_GAMES=6
 TRAIN_SEED=1
 HELDOUT_GAMES=2
 HELDOUT_SEED=2

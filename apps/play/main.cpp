@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
                     "Games played in parallel (results do not depend on it)")
       ->capture_default_str();
   match->add_option("--record", m.tournament.record_dir,
-                    "Write each game's log as DIR/game_NNN.h5")
+                    "Write each game's log as DIR/game-NNN.h5")
       ->type_name("DIR");
   match->add_flag("--overwrite", m.tournament.overwrite, "Replace logs already in --record DIR");
   match->add_option("--field", m.tournament.field, "Field preset")

@@ -234,10 +234,10 @@ TEST(PositionToShoot, AtAWallTakesTheNearestReachablePush) {
   ExpectNear(t, ball - FromPolar(0.1, a), 1e-12);
   ExpectNear(ClipToField(c.field, t, 0.0425), t);
   // Lined up there (facing the push), the robot drives on through the ball, towards
-  // sweep_through past it (clipped to the field: the push runs along the wall).
+  // dribble_through past it (clipped to the field: the push runs along the wall).
   const Vec2 push = FromPolar(1.0, a);
   ExpectNear(PositionToShootWaypoint(c, World(t, ball, {}, a)),
-             ClipToField(c.field, ball + push * 0.2, 0.0425), 1e-12);
+             ClipToField(c.field, ball + push * c.actions.dribble_through, 0.0425), 1e-12);
 }
 
 TEST(PositionToShoot, DeadlockFreeAtTheEndWallBesideTheGoal) {

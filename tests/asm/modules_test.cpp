@@ -2,6 +2,7 @@
 #include "soty/asm/modules.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -266,8 +267,10 @@ nn::Model HandModel(const Eigen::MatrixXd& w, const Eigen::VectorXd& b, double t
   return m;
 }
 
-WorldView Duel(Vec2 opponent) {
-  WorldView w = World({0.3, 0.0}, {-0.2, 0.0});
+// R goal-side of the ball and lined up behind it (seen from its own goal at (-0.65, 0)), so
+// that both actions' preconditions hold.
+WorldView Duel(Vec2 opponent, Vec2 robot = {-0.45, 0.0}) {
+  WorldView w = World(robot, {-0.2, 0.0});
   w.has_opponent = true;
   w.opponent = {opponent, 0.0};
   return w;
@@ -367,6 +370,87 @@ TEST(Intervention, OutputNamesFixTheOrder) {
   m.output_names = {"block", "sweep_ball"};
   Intervention iv(Config(), m);
   EXPECT_EQ(iv.Step(Duel({-0.25, 0.0})).action, ActionId::kBlock);
+}
+
+TEST(Intervention, SweepOnlyWhenLinedUpBehindTheBall) {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 10);
+  Eigen::VectorXd b(2);
+  b << 4.0, -4.0;  // sweep 0.982
+  Intervention iv(Config(), HandModel(w, b));
+  EXPECT_EQ(iv.Step(Duel({-0.25, 0.0})).action, ActionId::kSweepBall);
+  // R upfield of the ball at (0.3, 0): the sweep would go round the ball in front of its own
+  // goal. The output is still reported; the module does not fire.
+  iv.Reset();
+  const auto wrong = iv.Step(Duel({-0.25, 0.0}, {0.3, 0.0}));
+  EXPECT_EQ(wrong.action, ActionId::kUnknown);
+  EXPECT_NEAR(wrong.disturbance, 1.0 / (1.0 + std::exp(-4.0)), 1e-12);
+  // R beside the ball at (-0.2, -0.2): R -> B is 90 degrees off G_R -> B (> 0.8 rad).
+  EXPECT_EQ(iv.Step(Duel({-0.25, 0.0}, {-0.2, -0.2})).action, ActionId::kUnknown);
+  // At (-0.4, -0.2): R -> B = (0.2, 0.2) is 45 degrees (0.785 rad) off: ready.
+  EXPECT_EQ(iv.Step(Duel({-0.25, 0.0}, {-0.4, -0.2})).action, ActionId::kSweepBall);
+  // Once sweeping, the keep angle (1.1 rad) applies: (-0.32, -0.2) is 59 degrees off.
+  EXPECT_EQ(iv.Step(Duel({-0.25, 0.0}, {-0.32, -0.2})).action, ActionId::kSweepBall);
+  iv.Reset();
+  EXPECT_EQ(iv.Step(Duel({-0.25, 0.0}, {-0.32, -0.2})).action, ActionId::kUnknown);
+  // Switched off (pi, and no goal-side limit): the output alone decides.
+  AgentConfig any = Config();
+  any.intervention.sweep_ready_angle = std::numbers::pi;
+  any.intervention.sweep_keep_angle = std::numbers::pi;
+  any.intervention.sweep_goal_side = 10.0;
+  Intervention free_iv(any, HandModel(w, b));
+  EXPECT_EQ(free_iv.Step(Duel({-0.25, 0.0}, {0.3, 0.0})).action, ActionId::kSweepBall);
+}
+
+TEST(Intervention, SweepPreconditionIsMirroredForTheOtherSide) {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 10);
+  Eigen::VectorXd b(2);
+  b << 4.0, -4.0;
+  Intervention iv(Config(Side::kPosX), HandModel(w, b));
+  // The lined-up duel rotated by pi: R at (0.45, 0), ball (0.2, 0), own goal at +x.
+  WorldView d = Duel({0.25, 0.0}, {0.45, 0.0});
+  d.ball = {0.2, 0.0};
+  EXPECT_EQ(iv.Step(d).action, ActionId::kSweepBall);
+  iv.Reset();
+  d.self.position = {-0.3, 0.0};  // upfield of the ball for a team defending +x
+  EXPECT_EQ(iv.Step(d).action, ActionId::kUnknown);
+}
+
+TEST(Intervention, BlockOnlyWithAClearWayBack) {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 10);
+  Eigen::VectorXd b(2);
+  b << -4.0, 4.0;  // block 0.982
+  Intervention iv(Config(), HandModel(w, b));
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
+  // R farther from its goal than the ball: its way back runs through the ball.
+  iv.Reset();
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {0.0, 0.05})).action, ActionId::kUnknown);
+  // R goal-side (|R - G_R| = 0.38 <= 0.45 - 0.05) but at (-0.27, 0), 0.07 m in front of the
+  // ball: its way to the block point (-0.49, 0) starts nearer the ball than block_clearance.
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {-0.27, 0.0})).action, ActionId::kUnknown);
+  // Once blocking, both limits loosen by block_keep_margin (0.03 m): the same spot keeps it.
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {-0.27, 0.0})).action, ActionId::kBlock);
+  AgentConfig any = Config();
+  any.intervention.block_goal_side = -10.0;
+  any.intervention.block_clearance = 0.0;
+  Intervention free_iv(any, HandModel(w, b));
+  EXPECT_EQ(free_iv.Step(Duel({-0.1, 0.0}, {0.0, 0.05})).action, ActionId::kBlock);
+}
+
+TEST(Intervention, PolicyInPlaceOfAModel) {
+  int calls = 0;
+  Intervention iv(Config(), [&calls](const Scene& scene, const SituationVector& v) {
+    ++calls;
+    EXPECT_NEAR(v[kDBO], Distance(scene.ball, scene.opponent.position), 1e-12);
+    return std::array<double, 2>{0.0, v[kDBO] < 0.2 ? 1.0 : 0.0};
+  });
+  EXPECT_TRUE(iv.enabled());
+  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
+  EXPECT_EQ(iv.Step(Duel({0.3, 0.3})).action, ActionId::kUnknown);
+  EXPECT_EQ(calls, 2);
+  Intervention empty(Config(), InterventionPolicy{});
+  EXPECT_FALSE(empty.enabled());
+  EXPECT_EQ(empty.Step(Duel({-0.1, 0.0})).action, ActionId::kUnknown);
 }
 
 // --- final selection ----------------------------------------------------------------------

@@ -81,7 +81,7 @@ TEST(Golden, WholeGame) {
   const std::uint64_t h = GameHash();
   std::printf("game content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));
   EXPECT_EQ(h, GameHash());
-  EXPECT_EQ(h, 0xf0b90fb4742f0595ULL);
+  EXPECT_EQ(h, 0xb754c64a938324b6ULL);
 }
 
 }  // namespace

@@ -140,6 +140,47 @@ TEST(RunGame, SameSeedSameContentOtherSeedOtherGame) {
   EXPECT_NE(ContentHash(*a.log), ContentHash(*c.log));
 }
 
+TEST(RunGame, SwappedSidesAreTheMirrorImageOfTheSameGame) {
+  // With no camera noise and no placement jitter, the swapped game is the same game rotated by
+  // pi: team 0 defends +x and every position is negated.
+  GameConfig a = Short(8.0, 5);
+  a.referee.placement_jitter = 0.0;  // the jitter is drawn in the field frame: not mirrored
+  a.referee.heading_jitter = 0.0;
+  GameConfig b = a;
+  b.swap_sides = true;
+  const GameResult ra = RunGame(a), rb = RunGame(b);
+  EXPECT_EQ(ra.log->header.team_sides[0], Side::kNegX);
+  EXPECT_EQ(rb.log->header.team_sides[0], Side::kPosX);
+  EXPECT_EQ(rb.log->header.team_sides[1], Side::kNegX);
+  EXPECT_NE(ra.uuid, rb.uuid);
+  ASSERT_EQ(ra.frames, rb.frames);
+  // Box2D's solver is not exactly symmetric under the rotation: a robot's y drifts by the same
+  // ~5e-5 m a second in both games instead of opposite ones, so compare the first second at
+  // 1 mm, before the two games can drift apart.
+  for (std::int64_t f = 0; f < 60; ++f) {
+    EXPECT_NEAR(ra.log->ball[f].x, -rb.log->ball[f].x, 1e-3) << "frame " << f;
+    for (int k = 0; k < 2; ++k) {
+      const Pose& pa = ra.log->robots[2 * f + k];
+      const Pose& pb = rb.log->robots[2 * f + k];
+      EXPECT_NEAR(pa.position.x, -pb.position.x, 1e-3) << "frame " << f << " robot " << k;
+      EXPECT_NEAR(pa.position.y, -pb.position.y, 1e-3) << "frame " << f << " robot " << k;
+    }
+  }
+}
+
+TEST(RunGame, APolicyInterveneForTeamZeroOnly) {
+  GameConfig c = Short(20.0);
+  c.policy = [](const Scene&, const SituationVector&) { return std::array<double, 2>{1.0, 0.0}; };
+  c.policy_name = "always-sweep";
+  const GameResult r = RunGame(c);
+  EXPECT_GT(r.teams[0].intervened_frames, 0);
+  EXPECT_GT(r.teams[0].action_frames[static_cast<int>(agent::ActionId::kSweepBall)], 0);
+  EXPECT_EQ(r.teams[1].intervened_frames, 0);
+  EXPECT_EQ(r.teams[1].action_frames[static_cast<int>(agent::ActionId::kSweepBall)], 0);
+  EXPECT_NE(r.uuid, RunGame(Short(20.0)).uuid);
+  EXPECT_NE(r.log->header.notes.find("intervention rule always-sweep"), std::string::npos);
+}
+
 TEST(RunGame, SoloPlaysOneRobot) {
   GameConfig c = Short(10.0);
   c.solo = true;

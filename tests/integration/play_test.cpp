@@ -167,25 +167,25 @@ TEST_F(PlayTest, WithModelRecordAndFigures) {
                              "assert len(d['logs']) == 2"),
             0)
       << r.out;
-  ASSERT_TRUE(fs::exists(logs / "game_001.h5"));
-  ASSERT_TRUE(fs::exists(logs / "game_002.h5"));
+  ASSERT_TRUE(fs::exists(logs / "game-001.h5"));
+  ASSERT_TRUE(fs::exists(logs / "game-002.h5"));
   // Recording again into the same folder refuses to overwrite, unless asked to.
   const std::string again = "match --games 2 --minutes 0.25 --seed 5 --record " + logs.string();
   EXPECT_EQ(Play(again).code, 2);
   EXPECT_EQ(Play(again + " --overwrite").code, 0);
 
   const fs::path figs = dir_ / "figs";
-  const RunResult f = Play("figures " + (logs / "game_001.h5").string() +
+  const RunResult f = Play("figures " + (logs / "game-001.h5").string() +
                            " --from 2 --to 8 --out-dir " + figs.string());
   ASSERT_EQ(f.code, 0) << f.err;
-  const cv::Mat a = cv::imread((figs / "game_001_fig22_tracks.png").string());
-  const cv::Mat b = cv::imread((figs / "game_001_fig23_actions.png").string());
+  const cv::Mat a = cv::imread((figs / "game-001_fig22_tracks.png").string());
+  const cv::Mat b = cv::imread((figs / "game-001_fig23_actions.png").string());
   ASSERT_FALSE(a.empty());
   ASSERT_FALSE(b.empty());
   EXPECT_GT(a.cols, 800);
   EXPECT_EQ(b.cols, 1000);
   // An interval outside the game, and a missing log.
-  const RunResult late = Play("figures " + (logs / "game_001.h5").string() +
+  const RunResult late = Play("figures " + (logs / "game-001.h5").string() +
                               " --from 100 --out-dir " + figs.string());
   EXPECT_EQ(late.code, 2);
   EXPECT_NE(late.err.find("fewer than two frames"), std::string::npos) << late.err;

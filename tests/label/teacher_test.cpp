@@ -159,7 +159,12 @@ TEST(Teacher, NothingWithoutDanger) {
     p.home = Facing({-0.22, 0.12}, p.ball);
     return p;
   });
-  EXPECT_TRUE(TeachLabels(wrong, 0, 1, Fixed()).intervals.empty());
+  TeacherOptions ready = Fixed();
+  ready.check_readiness = true;
+  EXPECT_TRUE(TeachLabels(wrong, 0, 1, ready).intervals.empty());
+  // Without the readiness check the danger alone counts: the scene is marked (the ASM then
+  // refuses to sweep from the wrong side, see tests/asm/modules_test.cpp).
+  EXPECT_EQ(TeachLabels(wrong, 0, 1, Fixed()).intervals.size(), 1u);
   // R goal-side by x but off to the side at (-0.32, -0.05): R -> B = (0.02, 0.15) is 74
   // degrees off G_R -> B, more than sweep_ready_angle (0.8 rad = 46 degrees): the sweep would
   // first have to go round the ball, so nothing.
@@ -168,8 +173,9 @@ TEST(Teacher, NothingWithoutDanger) {
     p.home = Facing({-0.32, -0.05}, p.ball);
     return p;
   });
-  EXPECT_TRUE(TeachLabels(side, 0, 1, Fixed()).intervals.empty());
-  TeacherOptions wide = Fixed();
+  EXPECT_TRUE(TeachLabels(side, 0, 1, ready).intervals.empty());
+  EXPECT_EQ(TeachLabels(side, 0, 1, Fixed()).intervals.size(), 1u);
+  TeacherOptions wide = ready;
   wide.sweep_ready_angle = 1.4;
   EXPECT_EQ(TeachLabels(side, 0, 1, wide).intervals.size(), 1u);
   // The sweep scene with the ball farther from R's goal than sweep_danger_distance.
@@ -186,7 +192,10 @@ TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
     p.home = Facing({0.4, 0.3}, p.ball);
     return p;
   });
-  EXPECT_TRUE(TeachLabels(behind, 0, 1, Fixed()).intervals.empty());
+  TeacherOptions ready = Fixed();
+  ready.check_readiness = true;
+  EXPECT_TRUE(TeachLabels(behind, 0, 1, ready).intervals.empty());
+  EXPECT_FALSE(TeachLabels(behind, 0, 1, Fixed()).intervals.empty());  // the danger alone
   // R with the ball between it and the block point: ball (-0.35, -0.005), block point
   // G_R + 0.16 (B - G_R) / |B - G_R| = (-0.490, -0.003), R at (-0.2, 0.08). R's way there passes
   // the ball at 0.041 m (< block_clearance 0.08). D_BR = |(-0.15, -0.085)| = 0.172, so O (on
@@ -199,8 +208,8 @@ TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
     return Positions{ball, Facing({-0.2, 0.08}, ball), Facing(ball + dir * s, ball)};
   });
   // |R - G_R| = |(0.45, 0.08)| = 0.457 > D_BRG - 0.05 = 0.25: not goal-side either.
-  EXPECT_TRUE(TeachLabels(through, 0, 1, Fixed()).intervals.empty());
-  TeacherOptions loose = Fixed();
+  EXPECT_TRUE(TeachLabels(through, 0, 1, ready).intervals.empty());
+  TeacherOptions loose = ready;
   loose.block_goal_side = -1.0;  // switch the goal-side test off: the clearance test remains
   EXPECT_TRUE(TeachLabels(through, 0, 1, loose).intervals.empty());
   loose.block_clearance = 0.0;

@@ -155,7 +155,7 @@ struct Own {
     // not quite lined up (the firmware stops within its near distance rather than turning
     // round): dribble the ball on along the push.
     if (AtPushPoint(push) || Distance(w.self.position, target) <= p.push_arrive_distance)
-      return Through(w.ball, push, p.sweep_through);
+      return Through(w.ball, push, p.dribble_through);
     return ApproachWaypoint(b, push, target);
   }
 

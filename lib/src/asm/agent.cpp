@@ -47,10 +47,11 @@ struct Agent::Impl {
   bool has_last_command = false;
   link::RobotCommand last_command;
 
-  Impl(const AgentConfig& c, std::optional<nn::Model> model)
+  template <typename Source>
+  Impl(const AgentConfig& c, Source source)
       : config(c),
         supervisor(c),
-        intervention(c, std::move(model)),
+        intervention(c, std::move(source)),
         selection(c.min_hold_frames),
         ball_velocity(c.intervention.situation.velocity_window),
         self_velocity(c.intervention.situation.velocity_window),
@@ -135,6 +136,11 @@ Agent::Agent(const AgentConfig& config, std::optional<nn::Model> intervention) {
   std::string why;
   if (!config.IsValid(&why)) throw UsageError("agent config: " + why);
   impl_ = std::make_unique<Impl>(config, std::move(intervention));
+}
+Agent::Agent(const AgentConfig& config, InterventionPolicy policy) {
+  std::string why;
+  if (!config.IsValid(&why)) throw UsageError("agent config: " + why);
+  impl_ = std::make_unique<Impl>(config, std::move(policy));
 }
 Agent::~Agent() = default;
 Agent::Agent(Agent&&) noexcept = default;

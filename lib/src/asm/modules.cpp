@@ -136,6 +136,16 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
 // ---------------------------------------------------------------------------------------
 // Intervention
 
+namespace {
+// Distance from p to the segment a-b (metres).
+double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.SquaredNorm();
+  const double t = len2 > 0.0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return Distance(p, a + ab * t);
+}
+}  // namespace
+
 Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
     : config_(config), model_(std::move(model)) {
   if (!model_) return;
@@ -171,11 +181,16 @@ Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> m
   }
 }
 
+Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy)
+    : config_(config), policy_(std::move(policy)) {
+  threshold_ = config.intervention_threshold.value_or(0.5);
+}
+
 void Intervention::Reset() { active_ = ActionId::kUnknown; }
 
 InterventionOutput Intervention::Step(const WorldView& world) {
   InterventionOutput out;
-  if (!model_ || !world.has_opponent) {
+  if (!enabled() || !world.has_opponent) {
     active_ = ActionId::kUnknown;
     return out;
   }
@@ -188,20 +203,49 @@ InterventionOutput Intervention::Step(const WorldView& world) {
   scene.opponent_velocity = world.opponent_velocity;
   out.situation = ComputeSituation(config_.field, config_.side, scene,
                                    config_.intervention.situation);
-  std::array<double, 2> raw{};
-  model_->Predict(out.situation, raw);
-  out.outputs = {raw[static_cast<std::size_t>(sweep_output_)],
-                 raw[static_cast<std::size_t>(block_output_)]};
+  if (model_) {
+    std::array<double, 2> raw{};
+    model_->Predict(out.situation, raw);
+    out.outputs = {raw[static_cast<std::size_t>(sweep_output_)],
+                   raw[static_cast<std::size_t>(block_output_)]};
+  } else {
+    out.outputs = policy_(scene, out.situation);
+  }
   out.disturbance = std::max(out.outputs[0], out.outputs[1]);
-  const ActionId best =
-      out.outputs[1] > out.outputs[0] ? ActionId::kBlock : ActionId::kSweepBall;
+  // sweep_ball's precondition (InterventionParams::sweep_ready_angle): R lined up behind the
+  // ball as seen from its own goal. Without it the sweep output does not count this frame.
+  std::array<double, 2> usable = out.outputs;
+  const Vec2 own_goal = config_.field.GoalCentre(config_.side);
+  const Vec2 away = world.ball - own_goal, line = world.ball - world.self.position;
+  const bool lined_up =
+      line.Norm() < 1e-9 || away.Norm() < 1e-9 ||
+      std::abs(WrapAngle(line.Angle() - away.Angle())) <=
+          (active_ == ActionId::kSweepBall ? config_.intervention.sweep_keep_angle
+                                           : config_.intervention.sweep_ready_angle);
+  const double upfield = -Sign(config_.side) * (world.self.position.x - world.ball.x);
+  const double keep_side = active_ == ActionId::kSweepBall ? config_.intervention.block_keep_margin : 0.0;
+  if (!lined_up || upfield > config_.intervention.sweep_goal_side + keep_side) usable[0] = 0.0;
+  // block's precondition: R goal-side of the ball with a clear way to the block point.
+  const InterventionParams& ip = config_.intervention;
+  const double loosen = active_ == ActionId::kBlock ? ip.block_keep_margin : 0.0;
+  const double ball_to_goal = away.Norm();
+  const Vec2 block_point =
+      ball_to_goal > 0.0
+          ? own_goal + away * (std::min(config_.actions.block_distance, ball_to_goal) / ball_to_goal)
+          : own_goal;
+  const bool block_ready =
+      Distance(world.self.position, own_goal) <= ball_to_goal - ip.block_goal_side + loosen &&
+      SegmentDistance(world.ball, world.self.position, block_point) >= ip.block_clearance - loosen;
+  if (!block_ready) usable[1] = 0.0;
+  const double strongest = std::max(usable[0], usable[1]);
+  const ActionId best = usable[1] > usable[0] ? ActionId::kBlock : ActionId::kSweepBall;
   const double level =
       active_ != ActionId::kUnknown ? threshold_ - config_.intervention.hysteresis : threshold_;
-  if (out.disturbance >= level) {
+  if (strongest >= level) {
     // While intervening, switch between sweep_ball and block only on a clear margin.
     if (active_ != ActionId::kUnknown && best != active_) {
       const std::size_t cur = active_ == ActionId::kBlock ? 1 : 0;
-      if (out.outputs[1 - cur] < out.outputs[cur] + config_.intervention.hysteresis) {
+      if (usable[1 - cur] < usable[cur] + config_.intervention.hysteresis) {
         out.action = active_;
         return out;
       }

@@ -17,7 +17,11 @@ namespace soty::game {
 
 namespace {
 
-constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
+// The goal each team defends: team 0 defends -x unless the config swaps the sides.
+std::array<Side, 2> Sides(const GameConfig& c) {
+  return c.swap_sides ? std::array<Side, 2>{Side::kPosX, Side::kNegX}
+                      : std::array<Side, 2>{Side::kNegX, Side::kPosX};
+}
 
 // The world and referee settings RunGame actually uses.
 sim::WorldDef EffectiveWorld(const GameConfig& c) {
@@ -40,7 +44,7 @@ agent::AgentConfig EffectiveAgent(const GameConfig& c, int team) {
   const TeamConfig& t = c.teams[team];
   agent::AgentConfig a = t.agent;
   a.field = c.field;
-  a.side = kSides[team];
+  a.side = Sides(c)[static_cast<std::size_t>(team)];
   a.max_speed = t.max_speed;
   a.aggression = t.aggression;
   a.robot_size = c.world.robot_size;
@@ -67,6 +71,7 @@ std::string ConfigKey(const GameConfig& c) {
   k += "/field=" + f.name + "," + Num(f.length) + "," + Num(f.width) + "," + Num(f.goal_width) +
        "," + Num(f.goal_depth) + "," + Num(f.corner) + "," + Num(f.centre_circle_radius);
   k += "/duration=" + Num(c.duration) + "/solo=" + (c.solo ? "1" : "0");
+  if (c.swap_sides) k += "/swap_sides=1";
   for (int t = 0; t < NumTeams(c); ++t) {
     const TeamConfig& tc = c.teams[t];
     k += "/team" + std::to_string(t) + "=" + tc.name + "," + Num(tc.max_speed) + "," +
@@ -75,6 +80,7 @@ std::string ConfigKey(const GameConfig& c) {
          (tc.agent.intervention_threshold ? Num(*tc.agent.intervention_threshold) : "model");
   }
   k += "/model=" + (c.model ? c.model->uuid : std::string("none"));
+  if (!c.model && c.policy) k += "/policy=" + c.policy_name;
   k += "/noise=" + Num(c.position_noise) + "," + Num(c.heading_noise);
   k += "/world=" + Num(w.frame_period) + "," + std::to_string(w.substeps) + "," +
        std::to_string(w.velocity_iterations) + "," + std::to_string(w.position_iterations) +
@@ -158,7 +164,7 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
   h.source = "sim";
   h.seed = c.seed;
   h.team_names = {c.teams[0].name, c.teams[1].name};
-  h.team_sides = kSides;
+  h.team_sides = Sides(c);
   h.created_at = "";
   for (int t = 0; t < NumTeams(c); ++t) {
     h.robot_team.push_back(t);
@@ -169,6 +175,7 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
     const TeamConfig& tc = c.teams[t];
     notes += tc.name + ": max_speed " + Num(tc.max_speed) + " m/s, aggression " +
              Num(tc.aggression) + (t == 0 && c.model ? ", intervention model " + c.model->uuid : "") +
+             (t == 0 && !c.model && c.policy ? ", intervention rule " + c.policy_name : "") +
              "; ";
   }
   if (c.solo) notes += "solo; ";
@@ -192,11 +199,15 @@ GameResult RunGame(const GameConfig& config) {
     specs.push_back(s);
   }
   sim::World world(wdef, specs);
-  sim::Referee referee(EffectiveReferee(config), wdef, kSides);
+  sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
   std::vector<agent::Agent> agents;
   for (int t = 0; t < num_teams; ++t)
-    agents.emplace_back(EffectiveAgent(config, t),
-                        t == 0 ? config.model : std::optional<nn::Model>());
+    if (t == 0 && !config.model && config.policy) {
+      agents.emplace_back(EffectiveAgent(config, t), config.policy);
+    } else {
+      agents.emplace_back(EffectiveAgent(config, t),
+                          t == 0 ? config.model : std::optional<nn::Model>());
+    }
 
   const io::GameLogHeader header = MakeLogHeader(config);
   std::unique_ptr<io::GameLogWriter> own_writer;

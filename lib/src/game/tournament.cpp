@@ -430,7 +430,7 @@ std::string TournamentLogPath(const std::string& record_dir, int index, int num_
   std::string number = std::to_string(index + 1);
   number.insert(0, static_cast<std::size_t>(std::max(0, digits - static_cast<int>(number.size()))),
                 '0');
-  return (std::filesystem::path(record_dir) / ("game_" + number + ".h5")).string();
+  return (std::filesystem::path(record_dir) / ("game-" + number + ".h5")).string();
 }
 
 GameConfig TournamentGame(const TournamentOptions& options, const std::optional<nn::Model>& model,

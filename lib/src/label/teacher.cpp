@@ -46,6 +46,7 @@ bool BlockHolds(const FieldGeometry& field, const Frame& f, const SituationVecto
         && v[kDBRG] <= o.block_danger_distance * k            // within reach of R's goal
         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi)))
     return false;
+  if (!o.check_readiness) return true;
   // R can get to the block point without running the ball into its own goal.
   const Vec2 goal{-field.HalfLength(), 0.0};
   if (!(Distance(f.home, goal) <= v[kDBRG] - o.block_goal_side + loosen)) return false;
@@ -63,9 +64,10 @@ bool SweepHolds(const FieldGeometry& field, const Frame& f, const SituationVecto
         && v[kDBRG] <= o.sweep_danger_distance * k             // near R's goal
         && v[kDBO] <= o.sweep_opponent_reach * k               // O pressing
         && v[kDBR] <= o.sweep_reach * k                        // R close to the ball
-        && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen          // R not behind O in the race
-        && f.home.x <= f.ball.x + o.sweep_goal_side + loosen))  // R on the goal side
+        && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen))        // R not behind O in the race
     return false;
+  if (!o.check_readiness) return true;
+  if (!(f.home.x <= f.ball.x + o.sweep_goal_side + loosen)) return false;  // R goal-side
   // R lined up: its run through the ball heads away from its own goal.
   const Vec2 away = f.ball - Vec2{-field.HalfLength(), 0.0};
   const Vec2 run = f.ball - f.home;
@@ -126,6 +128,7 @@ void ValidateLog(const io::GameLog& log) {
 // Every option that changes the intervals, for the labels' name-based UUID.
 std::string OptionsKey(const TeacherOptions& o) {
   std::string key = "annotator=" + o.annotator;
+  key += o.check_readiness ? "/readiness=1" : "/readiness=0";
   const double values[] = {o.situation.still_speed, o.situation.max_intercept_distance,
                            o.situation.velocity_window, o.block_mouth_margin,
                            o.block_opponent_reach, o.block_lead, o.block_danger_distance,

@@ -3,12 +3,15 @@
 // side of one robot. Each frame it takes what the overhead camera (or the simulator) sees and
 // returns the 3-byte command for its robot and the action it selected.
 // OWNER: asm module.
+#include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "soty/asm/action.hpp"
 #include "soty/asm/params.hpp"
+#include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 #include "soty/nn/model.hpp"
@@ -53,6 +56,12 @@ struct AgentConfig {
   bool IsValid(std::string* why) const;
 };
 
+/// A rule in place of the intervention model: the outputs (sweep_ball, block), each in [0, 1],
+/// for one frame's scene (field frame, velocities estimated) and its ten situation variables.
+/// Used to play a teacher's rules live (the upper bound of a model trained on their labels).
+using InterventionPolicy =
+    std::function<std::array<double, 2>(const Scene& scene, const SituationVector& situation)>;
+
 struct Decision {
   link::RobotCommand command;        ///< what goes to the robot
   ActionId action = ActionId::kStop;  ///< the action the final selection chose
@@ -71,6 +80,8 @@ class Agent {
  public:
   /// With no model the agent is the paper's "ASM excluding intervention module".
   explicit Agent(const AgentConfig& config, std::optional<nn::Model> intervention = {});
+  /// The intervention module runs `policy` in place of a model.
+  Agent(const AgentConfig& config, InterventionPolicy policy);
   ~Agent();
   Agent(Agent&&) noexcept;
   Agent& operator=(Agent&&) noexcept;

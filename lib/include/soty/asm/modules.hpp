@@ -91,18 +91,22 @@ class Intervention {
   /// 2 outputs (throws DataError otherwise); its output_names, when they name sweep_ball and
   /// block, fix which output is which, else output 0 is sweep_ball and 1 is block.
   Intervention(const AgentConfig& config, std::optional<nn::Model> model);
+  /// A rule in place of the model (an empty policy never fires); the threshold is
+  /// config.intervention_threshold, or 0.5.
+  Intervention(const AgentConfig& config, InterventionPolicy policy);
   /// One frame: the ten variables from `world` (velocities included), the model's outputs,
   /// and the decision: fire when the largest output reaches the threshold, keep firing while
   /// it stays at or above threshold - hysteresis. Never fires without an opponent.
   InterventionOutput Step(const WorldView& world);
   void Reset();  ///< forget the hysteresis state
-  bool enabled() const { return model_.has_value(); }
+  bool enabled() const { return model_.has_value() || static_cast<bool>(policy_); }
   double threshold() const { return threshold_; }
   const std::optional<nn::Model>& model() const { return model_; }
 
  private:
   AgentConfig config_;
   std::optional<nn::Model> model_;
+  InterventionPolicy policy_;
   double threshold_ = 0.5;
   int sweep_output_ = 0;
   int block_output_ = 1;

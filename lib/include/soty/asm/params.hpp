@@ -66,10 +66,15 @@ struct ActionParams {
   /// Metres: within this of the target the robot counts as there and pushes on (the firmware
   /// stops within its near distance, 0.04 m, rather than turn round for the last centimetres).
   double push_arrive_distance = 0.045;
+  /// Metres beyond the ball where position_to_shoot's dribble runs to, once lined up behind
+  /// the ball (or when a wall leaves no shot). Chosen by measurement (docs/asm.md): the plain
+  /// ASM scores more with 0.12 m than with 0.20 m, for both teams alike.
+  double dribble_through = 0.12;
   int position_level = 6;  ///< velocity level 0..7
 
   // --- sweep_ball ---
-  /// Metres beyond the ball, along the push direction, where the sweeping run ends.
+  /// Metres beyond the ball, along the push direction, where the sweeping run ends (also the
+  /// push of an engaged block and of a shot with no line to the goal).
   double sweep_through = 0.20;
   /// Radians: the robot sweeps straight away if its line to the ball deviates at most this
   /// much from the direction away from the own goal; otherwise it first gets goal-side.
@@ -158,6 +163,26 @@ struct InterventionParams {
   /// Once intervening, keep intervening while the disturbance stays at or above
   /// threshold - hysteresis.
   double hysteresis = 0.1;
+  /// sweep_ball's precondition: the intervention module may start or keep a sweep only while
+  /// R is lined up for it, the angle between R -> ball and own goal centre -> ball at most
+  /// this (radians). The ten situation variables do not say on which side of the ball R
+  /// stands; a sweep from the wrong side goes round the ball in front of the own goal, which
+  /// costs goals (docs/asm.md). pi = no precondition.
+  double sweep_ready_angle = 0.8;
+  /// The same angle's limit for keeping a running sweep (radians, >= sweep_ready_angle): the
+  /// angle grows as R runs at the ball, and a sweep cut short helps nobody.
+  double sweep_keep_angle = 1.1;
+  /// sweep_ball's precondition too: R no farther upfield than the ball plus this, along the
+  /// field's length (metres; the own goal line is "down").
+  double sweep_goal_side = 0.03;
+  /// block's precondition: R already nearer its own goal centre than the ball by this much
+  /// (metres), so that its way back to the block point does not run through the ball...
+  double block_goal_side = 0.05;
+  /// ...and its straight way to the block point (actions.block_distance from the own goal
+  /// centre towards the ball) passes the ball at least this far off (metres).
+  double block_clearance = 0.08;
+  /// While a block runs, both block limits loosen by this much (metres).
+  double block_keep_margin = 0.03;
   /// The situation variables' parameters (velocity window of the VelocityTrackers, still
   /// speed, distance cap). Keep the features module's defaults so that live values match the
   /// ones the model was trained on.

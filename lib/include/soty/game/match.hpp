@@ -48,9 +48,14 @@ struct GameConfig {
   /// from it); names the log's UUID. Different seeds give different games.
   std::uint64_t seed = 1;
   bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
+  bool swap_sides = false;        ///< true: team 0 defends +x and team 1 -x (default: 0 at -x)
   std::array<TeamConfig, 2> teams = DefaultTeams();  ///< [0] = R, [1] = O
   /// Intervention module for team 0 (R); nullopt: the ASM without intervention.
   std::optional<nn::Model> model;
+  /// A rule in place of the model for team 0 (e.g. the teacher's, played live); used only when
+  /// `model` is nullopt. `policy_name` names it in the log header and UUID.
+  agent::InterventionPolicy policy;
+  std::string policy_name;
   double position_noise = 0.0;    ///< metres, std dev of observed x and y
   double heading_noise = 0.0;     ///< radians, std dev of observed headings
   /// Physics and firmware settings. RunGame overrides field, seed and noise from the fields

@@ -139,7 +139,7 @@ struct TournamentOptions {
   std::string model_path;      ///< intervention model for R; "" = R plays without intervention
   bool solo = false;           ///< R plays with no opponent
   std::string field = "mirosot96";  ///< field preset name
-  std::string record_dir;      ///< write each game's log as DIR/game_NNN.h5; "" = no logs
+  std::string record_dir;      ///< write each game's log as DIR/game-NNN.h5; "" = no logs
   bool overwrite = false;      ///< allow replacing logs already in record_dir
   /// The camera's noise (GameConfig::position_noise / heading_noise). The simulator is
   /// deterministic, so this seeded noise is what makes one game differ from the next; with
@@ -160,7 +160,7 @@ nn::Model LoadInterventionModel(const std::string& path);
 GameConfig TournamentGame(const TournamentOptions& options, const std::optional<nn::Model>& model,
                           int index);
 
-/// Path of game `index`'s log in `record_dir` (game_001.h5, ...; at least three digits).
+/// Path of game `index`'s log in `record_dir` (game-001.h5, ...; at least three digits).
 std::string TournamentLogPath(const std::string& record_dir, int index, int num_games);
 
 struct TournamentResult {

@@ -10,12 +10,13 @@
 //  block       O is nearer the ball than R, in contact range and heading at it, the line from
 //              O through the ball runs into R's goal mouth, and the ball is within reach of
 //              R's goal: O is about to shoot and R cannot get there first, so R must cover the
-//              goal; only when R is already goal-side with a clear way to the block point
-//              (driving back through the ball would push it into R's own goal).
+//              goal (with check_readiness: only when R is already goal-side with a clear way
+//              to the block point; driving back through the ball would push it into R's own
+//              goal).
 //  sweep_ball  the ball is in front of R's goal, O is pressing it, and R is close to the ball,
-//              no farther than O (plus a small lead), goal-side and lined up for a straight run
-//              through it away from its goal: R should clear it at once instead of taking its
-//              time to line up a shot.
+//              no farther than O (plus a small lead): R should clear it at once instead of
+//              taking its time to line up a shot (with check_readiness: only when R is
+//              goal-side and lined up for a straight run through it away from its goal).
 // Block wins when both start on the same frame; a class that holds keeps holding while its
 // relaxed rule (hysteresis) holds. Then gaps up to merge_gap are closed and
 // intervals shorter than min_interval dropped. Stoppages (goal to kick-off, the first
@@ -75,6 +76,14 @@ struct TeacherOptions {
   /// R lined up to sweep: the angle between R -> ball and G_R -> ball at most this (radians),
   /// so that the sweep runs straight through the ball away from R's goal.
   double sweep_ready_angle = 0.8;
+
+  // ---- readiness
+  /// Also require R's readiness in the labels: block_goal_side and block_clearance for block,
+  /// sweep_goal_side and sweep_ready_angle for sweep_ball. Off by default: whether R stands
+  /// where it can run the action is not in the ten situation variables, so a model cannot
+  /// learn it; the ASM checks the same conditions itself when the model fires
+  /// (agent::InterventionParams, docs/asm.md). The labels then mark the danger alone.
+  bool check_readiness = false;
 
   // ---- smoothing
   /// While a class holds, its upper limits (reaches, danger distance, mouth half-width, angle)
