@@ -13,6 +13,7 @@
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
 #include "soty/io/gamelog.hpp"
+#include "soty/label/teacher.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
 
@@ -80,9 +81,11 @@ int RunMatch(const MatchArgs& a) {
   if (a.json) {
     std::puts(soty::game::TournamentJson(r.games, r.stats, r.info).c_str());
   } else {
-    const std::string r_desc = a.tournament.model_path.empty()
-                                   ? "the ASM without intervention"
-                                   : "the ASM with intervention (" + a.tournament.model_path + ")";
+    const std::string r_desc =
+        !a.tournament.model_path.empty()
+            ? "the ASM with intervention (" + a.tournament.model_path + ")"
+        : a.tournament.make_policy ? "the ASM with the teacher's rules as intervention module"
+                                   : "the ASM without intervention";
     const std::string o_desc = a.tournament.solo
                                    ? "absent (R plays solo; O's row counts goals into R's own net)"
                                    : "the ASM without intervention";
@@ -149,6 +152,12 @@ int main(int argc, char** argv) {
                     "Intervention model (MODEL.h5) for R; without it R is the ASM without "
                     "intervention too")
       ->type_name("MODEL.h5");
+  bool teacher = false;
+  match->add_flag("--teacher", teacher,
+                  "R's intervention module plays the rule-based teacher's rules live "
+                  "(docs/teacher.md) instead of a model: the upper bound of a model trained on "
+                  "its labels")
+      ->excludes("--model");
   match->add_option("--games", m.tournament.games, "Number of games")->capture_default_str();
   match->add_option("--minutes", m.tournament.minutes, "Minutes of game time per game")
       ->capture_default_str();
@@ -219,7 +228,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   return soty::app::Main(app, argc, argv, [&] {
-    if (match->parsed()) return RunMatch(m);
+    if (match->parsed()) {
+      if (teacher) {
+        const std::optional<soty::FieldGeometry> field =
+            soty::FieldGeometry::FromName(m.tournament.field);
+        if (!field) throw UsageError("--field must be mirosot96 or vss3v3");
+        // R is team 0 and defends -x in every tournament game.
+        m.tournament.make_policy = [f = *field] {
+          return soty::agent::InterventionPolicy(soty::label::LivePolicy(f, soty::Side::kNegX));
+        };
+        m.tournament.policy_name = "teacher";
+      }
+      return RunMatch(m);
+    }
     return RunFigures(f);
   });
 }

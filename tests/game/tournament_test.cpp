@@ -269,6 +269,15 @@ TEST(TournamentOptions, Validation) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("--field"), std::string::npos);
   o = {};
+  o.make_policy = [] {
+    return agent::InterventionPolicy(
+        [](const Scene&, const SituationVector&) { return std::array<double, 2>{}; });
+  };
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.model_path = "models/default.h5";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--teacher"), std::string::npos);
+  o = {};
   o.position_noise = -1;
   EXPECT_FALSE(o.IsValid(&why));
   o = {};

@@ -103,6 +103,22 @@ TEST_F(PlayTest, TableAndStatistics) {
   EXPECT_NE(r.out.find("won"), std::string::npos) << r.out;
 }
 
+TEST_F(PlayTest, TeacherPlaysLive) {
+  const RunResult r = Play("match --teacher --games 2 --minutes 0.5 --seed 7 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CheckJson(r.out, "assert d['policy'] == 'teacher', d\n"
+                             "assert d['model'] is None\n"
+                             "assert len(d['games']) == 2"),
+            0)
+      << r.out;
+  const RunResult t = Play("match --teacher --games 1 --minutes 0.2 --seed 7");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("R: the ASM with the teacher's rules"), std::string::npos) << t.out;
+  // Without --teacher, no policy.
+  const RunResult plain = Play("match --games 1 --minutes 0.2 --seed 7 --json");
+  EXPECT_EQ(CheckJson(plain.out, "assert d['policy'] is None"), 0) << plain.out;
+}
+
 TEST_F(PlayTest, ManyGamesTableShowsFirstColumns) {
   const RunResult r = Play("match --games 12 --minutes 0.05 --columns 4 --threads 2");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -223,6 +239,7 @@ TEST_F(PlayTest, ErrorsExitTwo) {
       {"match --model " + bad_model, "layer_sizes"},
       {"match --model " + bad_out, "layer_sizes"},
       {"match --field moon", "--field"},
+      {"match --teacher --model " + bad_model, "excludes"},
       {"match --bogus", "bogus"},
       {"match --games two", "--games"},
       {"figures", "log"},

@@ -184,6 +184,38 @@ TEST(Teacher, NothingWithoutDanger) {
   EXPECT_TRUE(TeachLabels(MakeLog(121, &SweepScene), 0, 1, near).intervals.empty());
 }
 
+TEST(Teacher, LivePolicyFollowsJudgeFrameWithItsHysteresis) {
+  const FieldGeometry field;
+  TeacherOptions o = Fixed();
+  auto scene_at = [](Positions p) {
+    Scene s;
+    s.ball = p.ball;
+    s.home = p.home;
+    s.opponent = p.opponent;
+    return s;
+  };
+  auto policy = LivePolicy(field, Side::kNegX, o);
+  LabelClass current = LabelClass::kNone;
+  int sweeps = 0;
+  for (int f = 0; f < 121; ++f) {
+    const Scene s = scene_at(SweepScene(f / 60.0));
+    const SituationVector v = ComputeSituation(field, Side::kNegX, s, o.situation);
+    current = JudgeFrame(field, Side::kNegX, s, v, current, o);
+    const std::array<double, 2> out = policy(s, v);
+    EXPECT_EQ(out[0], current == LabelClass::kSweepBall ? 1.0 : 0.0) << "frame " << f;
+    EXPECT_EQ(out[1], current == LabelClass::kBlock ? 1.0 : 0.0) << "frame " << f;
+    sweeps += out[0] > 0.5;
+  }
+  EXPECT_GT(sweeps, 10);
+  // A quiet scene: nothing; a fresh policy forgets the held class.
+  const Scene quiet = scene_at(QuietScene(0.0));
+  const SituationVector qv = ComputeSituation(field, Side::kNegX, quiet, o.situation);
+  EXPECT_EQ(policy(quiet, qv), (std::array<double, 2>{0.0, 0.0}));
+  TeacherOptions bad = o;
+  bad.hysteresis = -1.0;
+  EXPECT_THROW(LivePolicy(field, Side::kNegX, bad), UsageError);
+}
+
 TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
   // R behind the ball (farther from its goal than the ball): driving back to the block
   // point would push the ball at its own goal. |R - G_R| = |(1.05, 0.3)| = 1.09 > D_BRG - 0.05.

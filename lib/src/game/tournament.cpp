@@ -285,6 +285,8 @@ std::string TournamentJson(std::span<const GameScore> games, const TournamentSta
                            const TournamentInfo& info) {
   std::string j = "{";
   j += "\"model\": " + (info.model_path.empty() ? std::string("null") : JsonString(info.model_path));
+  j += ", \"policy\": " +
+       (info.policy_name.empty() ? std::string("null") : JsonString(info.policy_name));
   j += ", \"seed\": " + std::to_string(info.seed);
   j += ", \"minutes\": ";
   AppendNumber(&j, info.minutes);
@@ -400,6 +402,7 @@ bool TournamentOptions::IsValid(std::string* why) const {
     return fail("--threads must be in [1, 256] (got " + std::to_string(threads) + ")");
   if (!FieldGeometry::FromName(field))
     return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
+  if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
   if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
     return fail("--position-noise must be in [0, 0.05] m");
   if (!(std::isfinite(heading_noise) && heading_noise >= 0.0 && heading_noise <= 0.5))
@@ -443,6 +446,10 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.seed = GameSeed(options.seed, index);
   c.solo = options.solo;
   c.model = model;
+  if (!model && options.make_policy) {
+    c.policy = options.make_policy();
+    c.policy_name = options.policy_name.empty() ? "rule" : options.policy_name;
+  }
   c.position_noise = options.position_noise;
   c.heading_noise = options.heading_noise;
   c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
@@ -452,7 +459,9 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.notes = "soty-play match: game " + std::to_string(index + 1) + " of " +
             std::to_string(options.games) + ", tournament seed " + std::to_string(options.seed) +
             (options.solo ? ", R solo" : "") + ", R " +
-            (model ? "with intervention (" + options.model_path + ")" : "without intervention") +
+            (model                ? "with intervention (" + options.model_path + ")"
+             : options.make_policy ? "with intervention by rule (" + c.policy_name + ")"
+                                   : "without intervention") +
             ", O without intervention";
   return c;
 }
@@ -469,6 +478,8 @@ TournamentResult RunTournament(const TournamentOptions& options) {
   }
   TournamentResult result;
   result.info.model_path = options.model_path;
+  if (options.make_policy)
+    result.info.policy_name = options.policy_name.empty() ? "rule" : options.policy_name;
   result.info.seed = options.seed;
   result.info.minutes = options.minutes;
   result.info.solo = options.solo;

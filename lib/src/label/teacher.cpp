@@ -1,5 +1,6 @@
 #include "soty/label/teacher.hpp"
 
+#include <memory>
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -207,6 +208,19 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
   if (BlockHolds(field, f, situation, 0.0, options)) return LabelClass::kBlock;
   if (SweepHolds(field, f, situation, 0.0, options)) return LabelClass::kSweepBall;
   return LabelClass::kNone;
+}
+
+std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LivePolicy(
+    const FieldGeometry& field, Side home_side, const TeacherOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
+  auto current = std::make_shared<LabelClass>(LabelClass::kNone);
+  return [field, home_side, options, current](const Scene& scene,
+                                              const SituationVector& situation) {
+    *current = JudgeFrame(field, home_side, scene, situation, *current, options);
+    return std::array<double, 2>{*current == LabelClass::kSweepBall ? 1.0 : 0.0,
+                                 *current == LabelClass::kBlock ? 1.0 : 0.0};
+  };
 }
 
 std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per_frame,

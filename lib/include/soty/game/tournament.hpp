@@ -85,6 +85,7 @@ std::string FormatStats(const TournamentStats& stats);
 /// What the JSON summary states besides the games themselves.
 struct TournamentInfo {
   std::string model_path;        ///< "" when R plays without intervention (JSON null)
+  std::string policy_name;       ///< R's rule in place of a model; "" for none (JSON null)
   std::uint64_t seed = 0;        ///< the tournament seed (--seed)
   double minutes = 5.0;          ///< minutes, length of each game
   bool solo = false;             ///< R played alone
@@ -95,6 +96,7 @@ struct TournamentInfo {
 /// One JSON object: "games": [{"home":..,"away":..}, ...], "wins", "draws", "losses",
 /// "goals_for", "goals_against", "mean_goal_difference", "sd_goal_difference",
 /// "ci95": [low, high] (null when undefined), "ci95_defined", "model" (null without one),
+/// "policy" (R's rule in place of a model, null without one),
 /// "seed", "minutes", "solo", "field", "logs" (when recorded). No trailing newline.
 std::string TournamentJson(std::span<const GameScore> games, const TournamentStats& stats,
                            const TournamentInfo& info);
@@ -137,6 +139,11 @@ struct TournamentOptions {
   std::uint64_t seed = 1;      ///< tournament seed; game i plays with GameSeed(seed, i)
   int threads = 1;             ///< worker threads, in [1, 256]
   std::string model_path;      ///< intervention model for R; "" = R plays without intervention
+  /// A rule for R's intervention module in place of a model (e.g. label::LivePolicy, the
+  /// teacher played live): called once per game for a fresh rule, since rules may keep state.
+  /// Empty = none. Not with model_path.
+  std::function<agent::InterventionPolicy()> make_policy;
+  std::string policy_name;     ///< names the rule in logs, JSON and the table ("teacher")
   bool solo = false;           ///< R plays with no opponent
   std::string field = "mirosot96";  ///< field preset name
   std::string record_dir;      ///< write each game's log as DIR/game-NNN.h5; "" = no logs

@@ -21,7 +21,9 @@
 // relaxed rule (hysteresis) holds. Then gaps up to merge_gap are closed and
 // intervals shorter than min_interval dropped. Stoppages (goal to kick-off, the first
 // restart_ignore seconds after a kick-off or a free ball) are never labelled.
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -116,6 +118,15 @@ struct TeacherOptions {
 LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& scene,
                       const SituationVector& situation, LabelClass current,
                       const TeacherOptions& options);
+
+/// The teacher played live, as the intervention module's rule (agent::InterventionPolicy):
+/// for each frame's scene (field frame, R defending `home_side`) and its situation variables,
+/// (sweep_ball, block) = (1, 0), (0, 1) or (0, 0) as JudgeFrame decides, its hysteresis carried
+/// from one call to the next. It has state: make one per game. No interval smoothing (that
+/// needs the future); the ASM's own hysteresis and hold frames apply instead. `soty-play match
+/// --teacher` plays it: the upper bound of a model trained on the teacher's labels.
+std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LivePolicy(
+    const FieldGeometry& field, Side home_side, const TeacherOptions& options = {});
 
 /// Turns per-frame classes into intervals: runs of one class (not kNone), with gaps of at most
 /// merge_gap_frames kNone frames between two runs of the same class filled (never across a
