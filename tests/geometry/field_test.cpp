@@ -90,5 +90,14 @@ TEST(FieldGeometry, OutlineIsClosedCounterClockwiseWithGoalBoxes) {
   EXPECT_NEAR(max_x, f.HalfLength() + f.goal_depth, 1e-12);
 }
 
+TEST(Vec2, SegmentDistance) {
+  const Vec2 a{0.0, 0.0}, b{1.0, 0.0};
+  EXPECT_NEAR(SegmentDistance({0.5, 0.3}, a, b), 0.3, 1e-15);   // beside the middle
+  EXPECT_NEAR(SegmentDistance({-0.3, 0.4}, a, b), 0.5, 1e-15);  // before a: to a
+  EXPECT_NEAR(SegmentDistance({1.3, -0.4}, a, b), 0.5, 1e-15);  // past b: to b
+  EXPECT_NEAR(SegmentDistance({0.3, 0.4}, a, a), 0.5, 1e-15);   // a point segment
+  EXPECT_NEAR(SegmentDistance({0.5, 0.0}, a, b), 0.0, 1e-15);   // on it
+}
+
 }  // namespace
 }  // namespace soty

@@ -15,14 +15,6 @@ Vec2 Unit(Vec2 v, Vec2 fallback) {
   return n > kEps ? v / n : fallback;
 }
 
-// Distance from p to the segment a-b.
-double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.SquaredNorm();
-  double t = len2 > kEps ? Dot(p - a, ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return Distance(p, a + ab * t);
-}
 
 int LevelSpeedLevel(int level) { return std::clamp(level, 0, 7); }
 

@@ -136,15 +136,6 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
 // ---------------------------------------------------------------------------------------
 // Intervention
 
-namespace {
-// Distance from p to the segment a-b (metres).
-double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.SquaredNorm();
-  const double t = len2 > 0.0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return Distance(p, a + ab * t);
-}
-}  // namespace
 
 Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
     : config_(config), model_(std::move(model)) {

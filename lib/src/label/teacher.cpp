@@ -28,13 +28,6 @@ Frame ToHomeFrame(Side home_side, const Scene& scene) {
 }
 
 // relax: 0 for a class that is not holding, 1 for the one that holds (its rule is relaxed).
-// Distance from p to the segment a-b.
-double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.SquaredNorm();
-  const double t = len2 > 0.0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return Distance(p, a + ab * t);
-}
 
 bool BlockHolds(const FieldGeometry& field, const Frame& f, const SituationVector& v,
                 double relax, const TeacherOptions& o) {

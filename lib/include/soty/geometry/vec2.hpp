@@ -30,6 +30,14 @@ constexpr Vec2 operator*(double s, Vec2 v) { return v * s; }
 constexpr double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 constexpr double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline double Distance(Vec2 a, Vec2 b) { return (a - b).Norm(); }
+/// Distance (same unit as the points) from `p` to the segment a-b; to `a` when a == b.
+inline double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = Dot(ab, ab);
+  double t = len2 > 0.0 ? Dot(p - a, ab) / len2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  return Distance(p, a + ab * t);
+}
 inline Vec2 FromPolar(double r, double angle) { return {r * std::cos(angle), r * std::sin(angle)}; }
 inline Vec2 Rotate(Vec2 v, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
