@@ -220,6 +220,37 @@ TEST(Referee, ClockEndsTheGame) {
   EXPECT_EQ(g.referee.events().size(), n);
 }
 
+TEST(Referee, SoloKickoffsScatterBallAndRobot) {
+  const FieldGeometry f;
+  Game g(true);
+  std::vector<Vec2> balls;
+  for (int goal = 0; goal < 5; ++goal) {
+    g.referee.Update(g.world);  // the kick-off placement
+    const Vec2 b = g.world.ball(), r = g.world.robot(0).position;
+    EXPECT_LE(std::abs(b.x), f.HalfLength() - 0.15 + 1e-12);
+    EXPECT_LE(std::abs(b.y), 0.5 * f.width - 0.15 + 1e-12);
+    EXPECT_GE(Distance(b, r), 0.25);
+    EXPECT_GT(b.Norm(), 1e-6);  // not the centre kick-off
+    for (const Vec2& earlier : balls) EXPECT_GT(Distance(b, earlier), 1e-6);
+    balls.push_back(b);
+    g.world.StepFrame();
+    g.Frames(30);
+    g.world.PlaceBall({f.HalfLength() + 0.03, 0.0});  // a goal: the next kick-off follows
+    g.Frames(1);
+  }
+  EXPECT_EQ(g.referee.score()[0], 5);
+  // Switched off: the centre kick-off.
+  RefereeDef centre = Game::Exact();
+  centre.solo_scatter = false;
+  Game c(true, centre);
+  c.referee.Update(c.world);
+  EXPECT_NEAR(c.world.ball().Norm(), 0.0, 1e-12);
+  // Two-team games keep the centre kick-off whatever the setting.
+  Game two(false);
+  two.referee.Update(two.world);
+  EXPECT_NEAR(two.world.ball().Norm(), 0.0, 1e-12);
+}
+
 TEST(Referee, SoloRobotKicksOffAfterEveryGoal) {
   RefereeDef d = Game::Exact();
   d.first_kickoff_team = 1;  // absent in solo play: team 0 kicks off instead

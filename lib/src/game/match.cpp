@@ -97,6 +97,9 @@ std::string ConfigKey(const GameConfig& c) {
        Num(r.stuck_radius) + "," + Num(r.kickoff_distance) + "," + Num(r.free_ball_distance) +
        "," + std::to_string(r.first_kickoff_team) + "," + Num(r.placement_jitter) + "," +
        Num(r.heading_jitter);
+  if (c.solo)
+    k += "/solo_scatter=" + std::string(r.solo_scatter ? "1," : "0,") + Num(r.solo_margin) + "," +
+         Num(r.solo_min_gap);
   k += "/notes=" + c.notes;
   return k;
 }

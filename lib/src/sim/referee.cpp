@@ -22,6 +22,8 @@ bool RefereeDef::IsValid(std::string* why) const {
     return fail("referee: placement distances must be positive");
   if (first_kickoff_team != 0 && first_kickoff_team != 1)
     return fail("referee: first_kickoff_team must be 0 or 1");
+  if (!(solo_margin >= 0.05 && solo_margin <= 0.3 && solo_min_gap > 0 && solo_min_gap <= 0.5))
+    return fail("referee: solo_margin must be in [0.05, 0.3] m and solo_min_gap in (0, 0.5] m");
   if (!(placement_jitter >= 0 && placement_jitter <= 0.02 && heading_jitter >= 0 &&
         heading_jitter <= 0.5))
     return fail("referee: jitter must be in [0, 0.02] m and [0, 0.5] rad");
@@ -59,6 +61,21 @@ Pose Referee::Jitter(const Pose& p) const {
 
 void Referee::PlaceKickoff(World& world, int kicker) const {
   const FieldGeometry& f = world_def_.field;
+  if (def_.solo_scatter && present_[0] != present_[1]) {
+    // Solo: ball and robot at random spots, so that a restart is not a free shot.
+    const double ax = f.HalfLength() - def_.solo_margin, ay = 0.5 * f.width - def_.solo_margin;
+    const Vec2 ball{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
+    world.PlaceBall(ball);
+    for (int k = 0; k < world.num_robots(); ++k) {
+      Vec2 p{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
+      for (int tries = 0; tries < 64 && Distance(p, ball) < def_.solo_min_gap; ++tries)
+        p = {Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
+      if (Distance(p, ball) < def_.solo_min_gap)  // cannot happen on a real field; be safe
+        p = {ball.x > 0.0 ? ball.x - def_.solo_min_gap : ball.x + def_.solo_min_gap, ball.y};
+      world.PlaceRobot(k, {p, Uniform(rng_, -std::numbers::pi, std::numbers::pi)});
+    }
+    return;
+  }
   world.PlaceBall({0.0, 0.0});
   for (int k = 0; k < world.num_robots(); ++k) {
     const RobotSpec& r = world.robot_spec(k);

@@ -41,7 +41,14 @@ struct RefereeDef {
   /// different seeds differ even without observation noise.
   double placement_jitter = 0.01;   ///< metres
   double heading_jitter = 0.05;     ///< radians, the same for the robots' headings
-  std::uint64_t seed = 0;           ///< seeds the placement jitter
+  /// Solo play (one team only): every kick-off places the ball and the lone robot at random
+  /// spots (uniform, solo_margin from the walls, the robot at least solo_min_gap from the
+  /// ball, any heading) instead of the centre kick-off, which is a straight shot at the open
+  /// goal. false = the centre kick-off in solo play too.
+  bool solo_scatter = true;
+  double solo_margin = 0.15;        ///< metres from the side and end walls
+  double solo_min_gap = 0.25;       ///< metres between the ball and the robot's centre
+  std::uint64_t seed = 0;           ///< seeds the placement jitter and the solo spots
   bool IsValid(std::string* why) const;
 };
 
