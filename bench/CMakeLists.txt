@@ -10,3 +10,7 @@ foreach(f ${files})
     target_link_libraries(${stem} PRIVATE doublefann)  # double precision, as soty
   endif()
 endforeach()
+
+# The experiment driver behind the README's "How it got there" (issue 5): not a benchmark.
+add_executable(intervention_lab intervention_lab.cpp)
+target_link_libraries(intervention_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)

@@ -1,0 +1,218 @@
+// intervention_lab: the experiment driver behind the README's "How it got there" (issue 5).
+// Plays N seeded one-on-one games of R against O (the ASM without intervention) like
+// `soty-play match`, with knobs soty-play does not have: swapped sides, the teacher's and the
+// ASM's parameters, and a shadow mode that plays a model while the teacher judges every live
+// frame beside it (per-frame confusion, and where the model's false sweeps happen).
+// Not a benchmark: it measures play, not speed. Build target `intervention_lab` (build/bin).
+//
+//   build/bin/intervention_lab --games 400 --seed 100                       # control
+//   build/bin/intervention_lab --games 400 --seed 100 --swap-sides
+//   build/bin/intervention_lab --games 1200 --seed 100 --teacher
+//   build/bin/intervention_lab --games 100 --seed 100 --model M.h5 --shadow
+//   build/bin/intervention_lab --games 800 --seed 100 --teacher --set dribble_through=0.2
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "soty/core/error.hpp"
+#include "soty/game/match.hpp"
+#include "soty/game/tournament.hpp"
+#include "soty/label/teacher.hpp"
+
+namespace {
+
+using namespace soty;
+
+struct Options {
+  int games = 400;
+  std::uint64_t seed = 100;
+  int threads = 2;
+  double minutes = 5.0;
+  std::string model;
+  bool teacher = false;
+  bool shadow = false;
+  bool swap_sides = false;
+  std::vector<std::string> sets;  // name=value
+};
+
+// The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
+// agent only) and action parameters (both teams, so the two ASMs stay the same).
+struct Knobs {
+  label::TeacherOptions teacher;
+  agent::InterventionParams intervention;
+  agent::ActionParams actions;
+};
+
+void Apply(const std::string& assignment, Knobs* k) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) throw UsageError("--set wants name=value, got " + assignment);
+  const std::string name = assignment.substr(0, eq);
+  const double v = std::stod(assignment.substr(eq + 1));
+  label::TeacherOptions& t = k->teacher;
+  const std::map<std::string, double*> fields = {
+      {"t.block_mouth_margin", &t.block_mouth_margin},
+      {"t.block_opponent_reach", &t.block_opponent_reach},
+      {"t.block_lead", &t.block_lead},
+      {"t.block_danger_distance", &t.block_danger_distance},
+      {"t.block_opponent_angle", &t.block_opponent_angle},
+      {"t.block_goal_side", &t.block_goal_side},
+      {"t.block_clearance", &t.block_clearance},
+      {"t.sweep_ball_x", &t.sweep_ball_x},
+      {"t.sweep_opponent_reach", &t.sweep_opponent_reach},
+      {"t.sweep_reach", &t.sweep_reach},
+      {"t.sweep_lead", &t.sweep_lead},
+      {"t.sweep_goal_side", &t.sweep_goal_side},
+      {"t.sweep_danger_distance", &t.sweep_danger_distance},
+      {"t.sweep_ready_angle", &t.sweep_ready_angle},
+      {"t.hysteresis", &t.hysteresis},
+      {"t.hysteresis_distance", &t.hysteresis_distance},
+      {"sweep_ready_angle", &k->intervention.sweep_ready_angle},
+      {"sweep_keep_angle", &k->intervention.sweep_keep_angle},
+      {"sweep_goal_side", &k->intervention.sweep_goal_side},
+      {"block_goal_side", &k->intervention.block_goal_side},
+      {"block_clearance", &k->intervention.block_clearance},
+      {"sweep_through", &k->actions.sweep_through},
+      {"dribble_through", &k->actions.dribble_through},
+  };
+  if (name == "t.check_readiness") {
+    t.check_readiness = v != 0.0;
+    return;
+  }
+  const auto it = fields.find(name);
+  if (it == fields.end()) throw UsageError("--set: unknown name " + name);
+  *it->second = v;
+}
+
+// Where the model's false sweeps (teacher: none) happen: ball x in ten bins along the field
+// (R's goal at -x), and whether R stood goal-side of the ball.
+struct Shadow {
+  std::mutex mutex;
+  std::array<std::array<long, 3>, 3> confusion{};  // [teacher][model]
+  std::array<std::array<long, 2>, 10> false_sweeps{};  // [ball x bin][R goal-side]
+};
+
+int Run(const Options& o) {
+  if (o.games < 1 || o.threads < 1) throw UsageError("--games and --threads must be >= 1");
+  if (o.teacher && !o.model.empty()) throw UsageError("--teacher and --model exclude each other");
+  if (o.shadow && o.model.empty()) throw UsageError("--shadow needs --model");
+  Knobs knobs;
+  for (const std::string& s : o.sets) Apply(s, &knobs);
+  std::optional<nn::Model> model;
+  if (!o.model.empty()) model = game::LoadInterventionModel(o.model);
+  const Side home_side = o.swap_sides ? Side::kPosX : Side::kNegX;
+  Shadow shadow;
+
+  std::vector<game::GameScore> scores(static_cast<std::size_t>(o.games));
+  std::vector<std::array<std::int64_t, 7>> frames(scores.size());
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i; (i = next++) < o.games;) {
+      game::GameConfig c;
+      c.seed = game::GameSeed(o.seed, i);
+      c.duration = o.minutes * 60.0;
+      c.position_noise = 0.002;  // soty-play's defaults
+      c.heading_noise = 0.02;
+      c.swap_sides = o.swap_sides;
+      c.referee.first_kickoff_team = i % 2;
+      for (auto& t : c.teams) t.agent.actions = knobs.actions;
+      c.teams[0].agent.intervention = knobs.intervention;
+      if (o.teacher) {
+        c.policy = label::LivePolicy(c.field, home_side, knobs.teacher);
+        c.policy_name = "teacher";
+      } else if (o.shadow) {
+        auto judge = label::LivePolicy(c.field, home_side, knobs.teacher);
+        const nn::Model m = *model;
+        c.policy = [judge, m, &shadow, home_side](const Scene& s, const SituationVector& v) {
+          const std::array<double, 2> t = judge(s, v);
+          std::array<double, 2> out{};
+          m.Predict(v, out);
+          const int tk = t[0] > 0.5 ? 1 : (t[1] > 0.5 ? 2 : 0);
+          const int mk = std::max(out[0], out[1]) >= m.threshold ? (out[0] >= out[1] ? 1 : 2) : 0;
+          const double sign = home_side == Side::kNegX ? 1.0 : -1.0;  // R's frame
+          const double bx = sign * s.ball.x, rx = sign * s.home.position.x;
+          std::lock_guard lock(shadow.mutex);
+          ++shadow.confusion[static_cast<std::size_t>(tk)][static_cast<std::size_t>(mk)];
+          if (tk == 0 && mk == 1) {
+            const int bin = std::clamp(static_cast<int>((bx + 0.65) / 0.13), 0, 9);
+            ++shadow.false_sweeps[static_cast<std::size_t>(bin)][rx <= bx + 0.03 ? 1 : 0];
+          }
+          return out;
+        };
+        c.policy_name = "shadow:" + m.uuid;
+      } else {
+        c.model = model;
+      }
+      const game::GameResult r = game::RunGame(c);
+      scores[static_cast<std::size_t>(i)] = {r.goals[0], r.goals[1]};
+      frames[static_cast<std::size_t>(i)] = r.teams[0].action_frames;
+    }
+  };
+  std::vector<std::jthread> pool;
+  for (int t = 0; t < o.threads; ++t) pool.emplace_back(work);
+  pool.clear();  // join
+
+  std::printf("R: %s; O: the ASM without intervention; %d games of %g min, seed %llu%s\n",
+              o.teacher ? "teacher rules live"
+              : model   ? ("model " + o.model + (o.shadow ? " (teacher as shadow)" : "")).c_str()
+                        : "no intervention",
+              o.games, o.minutes, static_cast<unsigned long long>(o.seed),
+              o.swap_sides ? ", sides swapped" : "");
+  std::fputs(game::FormatStats(game::ComputeStats(scores)).c_str(), stdout);
+  std::array<double, 7> sum{};
+  double total = 0.0;
+  for (const auto& f : frames)
+    for (std::size_t a = 0; a < 7; ++a) sum[a] += static_cast<double>(f[a]), total += static_cast<double>(f[a]);
+  std::printf("R's action frames: shoot %.3f, intercept %.3f, position %.3f, sweep %.3f, "
+              "stop %.3f, block %.3f\n",
+              sum[1] / total, sum[2] / total, sum[3] / total, sum[4] / total, sum[5] / total,
+              sum[6] / total);
+  if (o.shadow) {
+    std::printf("live frames, teacher (rows: none, sweep_ball, block) x model (columns):\n");
+    for (const auto& row : shadow.confusion)
+      std::printf("  %9ld %9ld %9ld\n", row[0], row[1], row[2]);
+    std::printf("false sweeps by ball x in R's frame (own goal line at -0.65 m): "
+                "R upfield of the ball / R goal-side\n");
+    for (std::size_t b = 0; b < 10; ++b)
+      std::printf("  x %+.2f .. %+.2f: %7ld %7ld\n", -0.65 + 0.13 * static_cast<double>(b),
+                  -0.52 + 0.13 * static_cast<double>(b), shadow.false_sweeps[b][0],
+                  shadow.false_sweeps[b][1]);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"intervention_lab: seeded R-vs-O tournaments with the experiment's knobs"};
+  Options o;
+  app.add_option("--games", o.games, "Games")->capture_default_str();
+  app.add_option("--seed", o.seed, "Tournament seed (game i: game::GameSeed(seed, i))")
+      ->capture_default_str();
+  app.add_option("--threads", o.threads, "Worker threads")->capture_default_str();
+  app.add_option("--minutes", o.minutes, "Minutes per game")->capture_default_str();
+  app.add_option("--model", o.model, "R's intervention model (MODEL.h5)");
+  app.add_flag("--teacher", o.teacher, "R plays the teacher's rules live");
+  app.add_flag("--shadow", o.shadow, "With --model: the teacher judges every frame beside it");
+  app.add_flag("--swap-sides", o.swap_sides, "R defends +x, O -x");
+  app.add_option("--set", o.sets,
+                 "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
+                 "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
+                 "preconditions), sweep_through, dribble_through (both teams)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return Run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "intervention_lab: %s\n", e.what());
+    return 2;
+  }
+}
