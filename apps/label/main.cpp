@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
   auto_cmd->add_option("logs", autolabel.log_paths, "Game logs GAME.h5")
       ->required()->check(CLI::ExistingFile);
   auto_cmd->add_flag("--force", autolabel.force, "Replace labels made by a person");
+  auto_cmd->add_flag("--check-readiness", autolabel.teacher.check_readiness,
+                     "Also require R's readiness (goal-side, lined up, clear way back) in the "
+                     "labels; by default they mark the danger alone and the ASM checks readiness "
+                     "itself (docs/teacher.md)");
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
       ->check(CLI::Range(0, 1));
 

@@ -590,6 +590,18 @@ TEST_F(LabelToolTest, AutoExportAgree) {
 
   ASSERT_EQ(Label("auto --force " + log).code, 0);
   EXPECT_EQ(Spans(io::ReadLabels(labels)), Spans(teacher));
+
+  // --check-readiness: the old, stricter labels (readiness only ever removes frames) under
+  // another labels UUID.
+  ASSERT_EQ(Label("auto --check-readiness " + log).code, 0);
+  const io::LabelSet ready = io::ReadLabels(labels);
+  EXPECT_NE(ready.uuid, teacher.uuid);
+  auto frames = [](const io::LabelSet& set) {
+    std::int64_t n = 0;
+    for (const auto& l : set.intervals) n += l.end_frame - l.start_frame + 1;
+    return n;
+  };
+  EXPECT_LE(frames(ready), frames(teacher));
 }
 
 }  // namespace
