@@ -36,6 +36,9 @@ target_compile_options(soty_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wno-sign-conversion $<$<BOOL:${SOTY_WERROR}>:-Werror>)
 if(SOTY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # g++ 12 with ASan inlines deeper and warns "may be used uninitialized" inside libstdc++'s
+  # <regex> (std::function moves in regex_automaton.h; GCC bug 105616): not our code.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
