@@ -34,11 +34,15 @@ find_package(Threads REQUIRED)
 add_library(soty_warnings INTERFACE)
 target_compile_options(soty_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SOTY_WERROR}>:-Werror>)
+# g++ 12 false positives inside libstdc++, off for g++ before 13: at -O3 (Release) it warns
+# that std::string's memcpy "may overlap" in plain appends (GCC bug 105329) and that a
+# std::string member "may be used uninitialized" in its destructor; with ASan the same for
+# std::function moves inside <regex> (GCC bug 105616).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(soty_warnings INTERFACE -Wno-restrict -Wno-maybe-uninitialized)
+endif()
 if(SOTY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  # g++ 12 with ASan inlines deeper and warns "may be used uninitialized" inside libstdc++'s
-  # <regex> (std::function moves in regex_automaton.h; GCC bug 105616): not our code.
-  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
