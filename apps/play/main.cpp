@@ -155,8 +155,8 @@ int main(int argc, char** argv) {
   bool teacher = false;
   match->add_flag("--teacher", teacher,
                   "R's intervention module plays the rule-based teacher's rules live "
-                  "(docs/teacher.md) instead of a model: the upper bound of a model trained on "
-                  "its labels")
+                  "(docs/teacher.md) instead of a model: what a model trained on its labels "
+                  "imitates")
       ->excludes("--model");
   match->add_option("--games", m.tournament.games, "Number of games")->capture_default_str();
   match->add_option("--minutes", m.tournament.minutes, "Minutes of game time per game")

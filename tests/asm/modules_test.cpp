@@ -427,7 +427,7 @@ TEST(Intervention, BlockOnlyWithAClearWayBack) {
   // R goal-side (|R - G_R| = 0.38 <= 0.45 - 0.05) but at (-0.27, 0), 0.07 m in front of the
   // ball: its way to the block point (-0.49, 0) starts nearer the ball than block_clearance.
   EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {-0.27, 0.0})).action, ActionId::kUnknown);
-  // Once blocking, both limits loosen by block_keep_margin (0.03 m): the same spot keeps it.
+  // Once blocking, both limits loosen by keep_margin (0.03 m): the same spot keeps it.
   EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
   EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {-0.27, 0.0})).action, ActionId::kBlock);
   AgentConfig any = Config();

@@ -136,7 +136,6 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
 // ---------------------------------------------------------------------------------------
 // Intervention
 
-
 Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
     : config_(config), model_(std::move(model)) {
   if (!model_) return;
@@ -214,11 +213,12 @@ InterventionOutput Intervention::Step(const WorldView& world) {
           (active_ == ActionId::kSweepBall ? config_.intervention.sweep_keep_angle
                                            : config_.intervention.sweep_ready_angle);
   const double upfield = -Sign(config_.side) * (world.self.position.x - world.ball.x);
-  const double keep_side = active_ == ActionId::kSweepBall ? config_.intervention.block_keep_margin : 0.0;
+  const double keep_side =
+      active_ == ActionId::kSweepBall ? config_.intervention.keep_margin : 0.0;
   if (!lined_up || upfield > config_.intervention.sweep_goal_side + keep_side) usable[0] = 0.0;
   // block's precondition: R goal-side of the ball with a clear way to the block point.
   const InterventionParams& ip = config_.intervention;
-  const double loosen = active_ == ActionId::kBlock ? ip.block_keep_margin : 0.0;
+  const double loosen = active_ == ActionId::kBlock ? ip.keep_margin : 0.0;
   const double ball_to_goal = away.Norm();
   const Vec2 block_point =
       ball_to_goal > 0.0

@@ -86,8 +86,8 @@ bool InterventionParams::IsValid(std::string* why) const {
     return Fail(why, "sweep_keep_angle must lie in [sweep_ready_angle, pi] rad");
   if (!std::isfinite(sweep_goal_side)) return Fail(why, "sweep_goal_side must be finite");
   if (!std::isfinite(block_goal_side) || !std::isfinite(block_clearance) ||
-      !NonNegative(block_keep_margin))
-    return Fail(why, "block_goal_side and block_clearance must be finite, block_keep_margin >= 0 m");
+      !NonNegative(keep_margin))
+    return Fail(why, "block_goal_side and block_clearance must be finite, keep_margin >= 0 m");
   if (!Positive(situation.velocity_window))
     return Fail(why, "situation.velocity_window must be > 0 s");
   if (!NonNegative(situation.still_speed)) return Fail(why, "situation.still_speed must be >= 0");

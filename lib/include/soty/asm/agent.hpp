@@ -58,7 +58,7 @@ struct AgentConfig {
 
 /// A rule in place of the intervention model: the outputs (sweep_ball, block), each in [0, 1],
 /// for one frame's scene (field frame, velocities estimated) and its ten situation variables.
-/// Used to play a teacher's rules live (the upper bound of a model trained on their labels).
+/// Used to play a teacher's rules live (what a model trained on their labels imitates).
 using InterventionPolicy =
     std::function<std::array<double, 2>(const Scene& scene, const SituationVector& situation)>;
 

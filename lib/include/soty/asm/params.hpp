@@ -181,8 +181,9 @@ struct InterventionParams {
   /// ...and its straight way to the block point (actions.block_distance from the own goal
   /// centre towards the ball) passes the ball at least this far off (metres).
   double block_clearance = 0.08;
-  /// While a block runs, both block limits loosen by this much (metres).
-  double block_keep_margin = 0.03;
+  /// While its action runs, a precondition's distance limits loosen by this much (metres):
+  /// sweep_goal_side for a sweep, block_goal_side and block_clearance for a block.
+  double keep_margin = 0.03;
   /// The situation variables' parameters (velocity window of the VelocityTrackers, still
   /// speed, distance cap). Keep the features module's defaults so that live values match the
   /// ones the model was trained on.

@@ -124,7 +124,7 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
 /// (sweep_ball, block) = (1, 0), (0, 1) or (0, 0) as JudgeFrame decides, its hysteresis carried
 /// from one call to the next. It has state: make one per game. No interval smoothing (that
 /// needs the future); the ASM's own hysteresis and hold frames apply instead. `soty-play match
-/// --teacher` plays it: the upper bound of a model trained on the teacher's labels.
+/// --teacher` plays it: what a model trained on the teacher's labels imitates.
 std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LivePolicy(
     const FieldGeometry& field, Side home_side, const TeacherOptions& options = {});
 
