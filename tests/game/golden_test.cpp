@@ -76,7 +76,7 @@ TEST(Golden, SimulatorAlone) {
   EXPECT_EQ(h, 0xcd558c3332b83348ULL);
 }
 
-// Depends on the ASM (lib asm) too: a change in the agents' behaviour moves it.
+// Depends on the ASM (lib agent) too: a change in the agents' behaviour moves it.
 TEST(Golden, WholeGame) {
   const std::uint64_t h = GameHash();
   std::printf("game content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));

@@ -163,7 +163,7 @@ TEST(Teacher, NothingWithoutDanger) {
   ready.check_readiness = true;
   EXPECT_TRUE(TeachLabels(wrong, 0, 1, ready).intervals.empty());
   // Without the readiness check the danger alone counts: the scene is marked (the ASM then
-  // refuses to sweep from the wrong side, see tests/asm/modules_test.cpp).
+  // refuses to sweep from the wrong side, see tests/agent/modules_test.cpp).
   EXPECT_EQ(TeachLabels(wrong, 0, 1, Fixed()).intervals.size(), 1u);
   // R goal-side by x but off to the side at (-0.32, -0.05): R -> B = (0.02, 0.15) is 74
   // degrees off G_R -> B, more than sweep_ready_angle (0.8 rad = 46 degrees): the sweep would

@@ -16,7 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "soty/asm/action.hpp"
+#include "soty/agent/action.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 // The paper's ten situation variables (Shim, Kim et al. 1997, section 5.2.3), computed from
 // the home robot R's point of view. See docs/situation-variables.md for the definitions and
-// every edge case. OWNER: features module.
+// every edge case.
 //
 // Summary of the decisions (details and reasons in the doc):
 //  - R's frame: when R defends +x the scene is rotated by pi (x -> -x, y -> -y, heading + pi),

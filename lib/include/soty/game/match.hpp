@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "soty/asm/action.hpp"
-#include "soty/asm/agent.hpp"
+#include "soty/agent/action.hpp"
+#include "soty/agent/agent.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/nn/model.hpp"

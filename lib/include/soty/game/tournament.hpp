@@ -2,7 +2,7 @@
 // Tournaments of one-on-one games (the paper's Table 1): run N seeded games on T threads,
 // then the statistics over them (wins, draws, losses, goals, mean goal difference with a
 // Student-t 95% confidence interval), the score table and a JSON summary.
-// See docs/play.md. OWNER: play (game/tournament).
+// See docs/play.md.
 #include <cstdint>
 #include <functional>
 #include <optional>

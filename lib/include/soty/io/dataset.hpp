@@ -1,5 +1,5 @@
 #pragma once
-// Training datasets (DATASET.h5), see docs/formats.md. OWNER: io module.
+// Training datasets (DATASET.h5), see docs/formats.md.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Game logs (GAME.h5): columnar HDF5, see docs/formats.md. OWNER: io module.
+// Game logs (GAME.h5): columnar HDF5, see docs/formats.md.
 #include <array>
 #include <cstdint>
 #include <memory>

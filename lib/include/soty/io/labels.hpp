@@ -1,6 +1,5 @@
 #pragma once
 // Interval labels (GAME.labels.h5), see docs/formats.md. Only soty-label writes them.
-// OWNER: io module.
 #include <cstdint>
 #include <string>
 #include <vector>

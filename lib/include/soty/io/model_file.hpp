@@ -1,5 +1,5 @@
 #pragma once
-// Model files (MODEL.h5), see docs/formats.md. OWNER: io module.
+// Model files (MODEL.h5), see docs/formats.md.
 #include <string>
 
 #include "soty/nn/model.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Agreement between two annotators' labels of the same game log (`soty-label agree`):
 // frame-level Cohen's kappa over none / sweep_ball / block, and interval F1.
-// OWNER: features module (label/agreement). Definitions in docs/teacher.md.
+// Definitions in docs/teacher.md.
 //
 //  - Frame level: every frame of the log gets one class from each label set; frames with no
 //    interval count as none (so an explicit `none` interval and no label agree). Cohen's

@@ -1,5 +1,5 @@
 #pragma once
-// The keys of soty-label and the one table that normalises them. OWNER: label module.
+// The keys of soty-label and the one table that normalises them.
 //
 // OpenCV's highgui reports keys differently per backend, so every code goes through
 // KeyFromWaitKeyEx, never a raw comparison:

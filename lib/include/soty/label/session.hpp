@@ -1,5 +1,5 @@
 #pragma once
-// The state of one labelling session and its pure key handler. OWNER: label module.
+// The state of one labelling session and its pure key handler.
 //
 // Session does no I/O: Apply() changes the state and says whether the labels changed, and the
 // caller (RunLabelTool, or a test) saves them. The window and the scripted --keys mode drive

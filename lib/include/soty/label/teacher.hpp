@@ -4,7 +4,6 @@
 // and either block (stand between ball and goal) or sweep the ball away. Its labels pre-fill
 // a person's review and train the intervention module, so it marks real danger to R's goal,
 // not every contact. The rules, their thresholds and the reasons are in docs/teacher.md.
-// OWNER: features module (label/teacher).
 //
 // Everything is judged in R's frame (R's own goal at -x, see soty/features/situation.hpp):
 //  block       O is nearer the ball than R, in contact range and heading at it, the line from

@@ -1,6 +1,6 @@
 #pragma once
 // What soty-label does, as library calls: the replay-and-label session (a window, or a
-// scripted key file), pre-labelling with the teacher, CSV export. OWNER: label module.
+// scripted key file), pre-labelling with the teacher, CSV export.
 //
 // Data safety (docs/labelling.md):
 //  - the game log is only read (io::ReadGameLog); labels go to io::LabelsPathFor(log);

@@ -2,7 +2,7 @@
 // The picture of the soty-label window: the field (view::DrawFrame) with, under it, two
 // timeline strips (the whole log, and ten seconds around the playhead) showing the labels as
 // coloured bars, the interval being drawn, the log's events and the playhead, then a status
-// line; the help overlay on top when it is on. OWNER: label module.
+// line; the help overlay on top when it is on.
 #include <string>
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's 3-byte host-to-robot command (Fig. 4). OWNER: sim module (lib/src/link).
+// The paper's 3-byte host-to-robot command (Fig. 4).
 //  byte 0: destination x, byte 1: destination y (quantised over the field, see
 //          docs/simulator.md, "Link protocol")
 //  byte 2: flags — bits 6-4 velocity level (0..7), bit 3 direction (1 = backwards),

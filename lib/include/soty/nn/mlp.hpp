@@ -2,7 +2,7 @@
 // A fully connected sigmoid multilayer perceptron: phi(v) = 1 / (1 + exp(-a v)), slope a,
 // on every layer including the output. Default shape 10-12-6-2 (the paper's net).
 //
-// OWNER: nn module. The storage layout is private; other modules use only the accessors
+// The storage layout is private; other modules use only the accessors
 // below (copies in and out), so the nn module may change its internals for speed.
 #include <cstdint>
 #include <memory>

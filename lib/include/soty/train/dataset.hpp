@@ -1,6 +1,6 @@
 #pragma once
 // Building training datasets from labelled game logs (soty-train dataset), and the target
-// encoding shared by fit and evaluate. See docs/training.md. OWNER: train module.
+// encoding shared by fit and evaluate. See docs/training.md.
 //
 // A row is the ten situation variables of one frame from the home robot R's point of view
 // (R = the first robot of `home_team`, O = the first robot of the other team), with the

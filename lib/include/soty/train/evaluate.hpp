@@ -1,7 +1,7 @@
 #pragma once
 // Evaluating an intervention model (soty-train evaluate): three-class metrics over
 // none / sweep_ball / block at the model's threshold, and the paper's replay check (the model
-// applied to every frame of a stored game). See docs/training.md. OWNER: train module.
+// applied to every frame of a stored game). See docs/training.md.
 #include <array>
 #include <cstdint>
 #include <span>

@@ -1,7 +1,7 @@
 #pragma once
 // Exporting a trained model as a dependency-free C header (soty-train export), for a robot's
 // microcontroller. The header is valid C89, C99 and C++; it needs only <math.h> (exp).
-// See docs/training.md. OWNER: train module.
+// See docs/training.md.
 //
 // For a prefix P it defines:
 //   P_NUM_INPUTS, P_NUM_OUTPUTS, P_THRESHOLD, P_SLOPE           (macros)

@@ -1,7 +1,7 @@
 #pragma once
 // Fitting the intervention model on a dataset (soty-train fit): targets by EncodeTarget, the
 // nn trainer (backpropagation, momentum, validation split, early stop), and the training
-// curve as CSV and PNG. See docs/training.md. OWNER: train module.
+// curve as CSV and PNG. See docs/training.md.
 #include <span>
 #include <string>
 

@@ -6,7 +6,7 @@
 //  - Fig. 23: the action each robot's ASM selected over the interval, as a step plot with the
 //    six action names (agent::ActionId 1..6) on the y axis, one panel per robot.
 // Also the replay of a whole game for soty-play --render (PNG frames) and --view (a window).
-// See docs/play.md. OWNER: play (view/figures).
+// See docs/play.md.
 #include <array>
 #include <cstdint>
 #include <optional>

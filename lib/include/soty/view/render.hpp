@@ -1,6 +1,6 @@
 #pragma once
 // Drawing a game frame with OpenCV: shared by soty-label (replay) and soty-play (--view,
-// --render). OWNER: view module.
+// --render).
 //
 // The picture is to scale: the playing area, the walls (ViewOptions cannot change their
 // thickness: FieldGeometry::wall_thickness), the 45-degree corner blocks, the goal boxes with

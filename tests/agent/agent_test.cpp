@@ -1,5 +1,5 @@
 // The Agent: modules wired together, frame by frame.
-#include "soty/asm/agent.hpp"
+#include "soty/agent/agent.hpp"
 
 #include <cmath>
 #include <vector>

@@ -1,6 +1,6 @@
 // The six actions on hand-worked positions (mirosot96: 1.30 x 0.90 m, goal mouth 0.40 m, so the
 // goal lines lie at x = +-0.65 and the posts at y = +-0.20).
-#include "soty/asm/actions.hpp"
+#include "soty/agent/actions.hpp"
 
 #include <cmath>
 #include <numbers>

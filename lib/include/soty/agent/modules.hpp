@@ -6,12 +6,11 @@
 // high, and the final selection combines them (supervisor > intervention > internal motive)
 // without chattering. Agent (agent.hpp) wires them together; they are public so that each
 // can be tested on its own. See docs/asm.md.
-// OWNER: asm module.
 #include <array>
 #include <optional>
 
-#include "soty/asm/actions.hpp"
-#include "soty/asm/agent.hpp"
+#include "soty/agent/actions.hpp"
+#include "soty/agent/agent.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/nn/model.hpp"
 

@@ -1,4 +1,4 @@
-#include "soty/asm/modules.hpp"
+#include "soty/agent/modules.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -1,4 +1,4 @@
-#include "soty/asm/actions.hpp"
+#include "soty/agent/actions.hpp"
 
 #include <algorithm>
 #include <cassert>

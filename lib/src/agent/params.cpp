@@ -1,4 +1,4 @@
-#include "soty/asm/params.hpp"
+#include "soty/agent/params.hpp"
 
 #include <cmath>
 #include <numbers>

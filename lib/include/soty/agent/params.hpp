@@ -1,7 +1,6 @@
 #pragma once
 // Tuning of the ASM's actions and modules (Shim, Kim et al. 1997, sections 4 and 5.1). Every
 // field has a documented default; AgentConfig (agent.hpp) holds one of each. See docs/asm.md.
-// OWNER: asm module.
 #include <string>
 
 #include "soty/features/situation.hpp"

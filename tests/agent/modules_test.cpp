@@ -1,5 +1,5 @@
 // The supervisor, internal motive, intervention and final selection modules, each on its own.
-#include "soty/asm/modules.hpp"
+#include "soty/agent/modules.hpp"
 
 #include <cmath>
 #include <numbers>

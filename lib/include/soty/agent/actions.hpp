@@ -3,11 +3,10 @@
 // feasibility predicate on the observed situation and its run-time parameters (targets),
 // turned into the robot's 3-byte command. Positions are in the field frame; internally the
 // actions work in the agent's own frame, where its own goal lies at -x. See docs/asm.md.
-// OWNER: asm module.
 #include <optional>
 
-#include "soty/asm/action.hpp"
-#include "soty/asm/agent.hpp"
+#include "soty/agent/action.hpp"
+#include "soty/agent/agent.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 

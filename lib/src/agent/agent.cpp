@@ -1,10 +1,10 @@
-#include "soty/asm/agent.hpp"
+#include "soty/agent/agent.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "soty/asm/actions.hpp"
-#include "soty/asm/modules.hpp"
+#include "soty/agent/actions.hpp"
+#include "soty/agent/modules.hpp"
 #include "soty/core/error.hpp"
 #include "soty/features/situation.hpp"
 

@@ -2,15 +2,14 @@
 // The action selection mechanism (ASM) of Shim, Kim et al. 1997, sections 4 and 5.1: the host
 // side of one robot. Each frame it takes what the overhead camera (or the simulator) sees and
 // returns the 3-byte command for its robot and the action it selected.
-// OWNER: asm module.
 #include <array>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "soty/asm/action.hpp"
-#include "soty/asm/params.hpp"
+#include "soty/agent/action.hpp"
+#include "soty/agent/params.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
