@@ -27,7 +27,7 @@
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 
 namespace {
 
@@ -48,7 +48,7 @@ struct Options {
 // The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
 // agent only) and action parameters (both teams, so the two ASMs stay the same).
 struct Knobs {
-  label::TeacherOptions teacher;
+  rules::TeacherOptions teacher;
   agent::InterventionParams intervention;
   agent::ActionParams actions;
 };
@@ -58,29 +58,29 @@ void Apply(const std::string& assignment, Knobs* k) {
   if (eq == std::string::npos) throw UsageError("--set wants name=value, got " + assignment);
   const std::string name = assignment.substr(0, eq);
   const double v = std::stod(assignment.substr(eq + 1));
-  label::TeacherOptions& t = k->teacher;
+  rules::TeacherOptions& t = k->teacher;
   const std::map<std::string, double*> fields = {
       {"t.block_mouth_margin", &t.block_mouth_margin},
       {"t.block_opponent_reach", &t.block_opponent_reach},
       {"t.block_lead", &t.block_lead},
       {"t.block_danger_distance", &t.block_danger_distance},
       {"t.block_opponent_angle", &t.block_opponent_angle},
-      {"t.block_goal_side", &t.block_goal_side},
-      {"t.block_clearance", &t.block_clearance},
+      {"t.block_goal_side", &t.readiness.block_goal_side},
+      {"t.block_clearance", &t.readiness.block_clearance},
       {"t.sweep_ball_x", &t.sweep_ball_x},
       {"t.sweep_opponent_reach", &t.sweep_opponent_reach},
       {"t.sweep_reach", &t.sweep_reach},
       {"t.sweep_lead", &t.sweep_lead},
-      {"t.sweep_goal_side", &t.sweep_goal_side},
+      {"t.sweep_goal_side", &t.readiness.sweep_goal_side},
       {"t.sweep_danger_distance", &t.sweep_danger_distance},
-      {"t.sweep_ready_angle", &t.sweep_ready_angle},
+      {"t.sweep_ready_angle", &t.readiness.sweep_ready_angle},
       {"t.hysteresis", &t.hysteresis},
       {"t.hysteresis_distance", &t.hysteresis_distance},
-      {"sweep_ready_angle", &k->intervention.sweep_ready_angle},
-      {"sweep_keep_angle", &k->intervention.sweep_keep_angle},
-      {"sweep_goal_side", &k->intervention.sweep_goal_side},
-      {"block_goal_side", &k->intervention.block_goal_side},
-      {"block_clearance", &k->intervention.block_clearance},
+      {"sweep_ready_angle", &k->intervention.readiness.sweep_ready_angle},
+      {"sweep_keep_angle", &k->intervention.readiness.sweep_keep_angle},
+      {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
+      {"block_goal_side", &k->intervention.readiness.block_goal_side},
+      {"block_clearance", &k->intervention.readiness.block_clearance},
       {"sweep_through", &k->actions.sweep_through},
       {"dribble_through", &k->actions.dribble_through},
   };
@@ -127,10 +127,10 @@ int Run(const Options& o) {
       for (auto& t : c.teams) t.agent.actions = knobs.actions;
       c.teams[0].agent.intervention = knobs.intervention;
       if (o.teacher) {
-        c.policy = label::LivePolicy(c.field, home_side, knobs.teacher);
+        c.policy = rules::LivePolicy(c.field, home_side, knobs.teacher);
         c.policy_name = "teacher";
       } else if (o.shadow) {
-        auto judge = label::LivePolicy(c.field, home_side, knobs.teacher);
+        auto judge = rules::LivePolicy(c.field, home_side, knobs.teacher);
         const nn::Model m = *model;
         c.policy = [judge, m, &shadow, home_side](const Scene& s, const SituationVector& v) {
           const std::array<double, 2> t = judge(s, v);

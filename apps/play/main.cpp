@@ -13,7 +13,7 @@
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
 #include "soty/io/gamelog.hpp"
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
 
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
         if (!field) throw UsageError("--field must be mirosot96 or vss3v3");
         // R is team 0 and defends -x in every tournament game.
         m.tournament.make_policy = [f = *field] {
-          return soty::agent::InterventionPolicy(soty::label::LivePolicy(f, soty::Side::kNegX));
+          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(f, soty::Side::kNegX));
         };
         m.tournament.policy_name = "teacher";
       }

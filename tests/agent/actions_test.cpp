@@ -18,9 +18,9 @@ AgentConfig Config(Side side = Side::kNegX) {
   return c;
 }
 
-WorldView World(Vec2 robot, Vec2 ball, Vec2 ball_velocity = {}, double heading = 0.0) {
-  WorldView w;
-  w.self = {robot, heading};
+Scene World(Vec2 robot, Vec2 ball, Vec2 ball_velocity = {}, double heading = 0.0) {
+  Scene w;
+  w.home = {robot, heading};
   w.ball = ball;
   w.ball_velocity = ball_velocity;
   w.has_opponent = false;
@@ -161,13 +161,13 @@ TEST(Intercept, TargetIsTheMeetingPointOrTheClippedPrediction) {
   const AgentConfig c = Config();
   const double s = InterceptSpeed(c);  // 0.6 m/s * 7/7 * 0.75 = 0.45 m/s
   EXPECT_NEAR(s, 0.45, kTol);
-  const WorldView towards = World({-0.3, 0.0}, {0.3, 0.0}, {-0.3, 0.0});
-  const auto sol = SolveIntercept(towards.ball, towards.ball_velocity, towards.self.position, s);
+  const Scene towards = World({-0.3, 0.0}, {0.3, 0.0}, {-0.3, 0.0});
+  const auto sol = SolveIntercept(towards.ball, towards.ball_velocity, towards.home.position, s);
   ASSERT_TRUE(sol);
   ExpectNear(InterceptTarget(c, towards), sol->point);
   // A fast ball running away: the prediction at the 1.5 s horizon, x = 0 + 0.9 * 1.5 = 1.35,
   // clipped to the field (0.65 - ball radius).
-  const WorldView away = World({-0.3, 0.0}, {0.0, 0.0}, {0.9, 0.0});
+  const Scene away = World({-0.3, 0.0}, {0.0, 0.0}, {0.9, 0.0});
   ExpectNear(InterceptTarget(c, away), {0.65 - c.ball_radius, 0.0});
 }
 
@@ -246,7 +246,7 @@ TEST(PositionToShoot, DeadlockFreeAtTheEndWallBesideTheGoal) {
   // point behind it the robot pushes it on, never stands still.
   const Vec2 ball{0.62, -0.3};
   const Vec2 t = PositionToShootTarget(c, World({0.0, 0.0}, ball));
-  const WorldView there = World(t, ball);
+  const Scene there = World(t, ball);
   EXPECT_FALSE(ShootFeasible(c, there));
   const auto cmd = ActionCommand(ActionId::kPositionToShoot, c, there);
   EXPECT_GT(cmd.velocity_level, 0);
@@ -289,7 +289,7 @@ TEST(PositionToShoot, DetourTakesTheOpenSideAtAWall) {
 
 TEST(Sweep, ThroughTheBallFromTheGoalSide) {
   const AgentConfig c = Config();
-  const WorldView w = World({-0.5, 0.05}, {-0.3, 0.0});
+  const Scene w = World({-0.5, 0.05}, {-0.3, 0.0});
   EXPECT_TRUE(SweepReady(c, w));
   // Along the robot's line (0.2, -0.05) / 0.206155, 0.20 m past the ball.
   const double n = std::hypot(0.2, 0.05);
@@ -301,7 +301,7 @@ TEST(Sweep, ThroughTheBallFromTheGoalSide) {
 
 TEST(Sweep, GetsGoalSideFirstWhenInFrontOfTheBall) {
   const AgentConfig c = Config();
-  const WorldView w = World({-0.1, 0.0}, {-0.3, 0.0});
+  const Scene w = World({-0.1, 0.0}, {-0.3, 0.0});
   EXPECT_FALSE(SweepReady(c, w));
   // Goal-side point (-0.4, 0) lies behind the ball: detour (-0.37, +0.117).
   ExpectNear(SweepTarget(c, w), {-0.37, 0.117});
@@ -309,7 +309,7 @@ TEST(Sweep, GetsGoalSideFirstWhenInFrontOfTheBall) {
 
 TEST(Sweep, MirroredForTheAgentDefendingPlusX) {
   const AgentConfig c = Config(Side::kPosX);
-  const WorldView w = World({0.5, -0.05}, {0.3, 0.0});
+  const Scene w = World({0.5, -0.05}, {0.3, 0.0});
   EXPECT_TRUE(SweepReady(c, w));
   const double n = std::hypot(0.2, 0.05);
   ExpectNear(SweepTarget(c, w), {0.3 - 0.2 * 0.2 / n, 0.2 * 0.05 / n});
@@ -456,19 +456,19 @@ TEST(Params, IsValidRejectsBadValues) {
 
 TEST(Feasibility, EveryActionOnOnePosition) {
   const AgentConfig c = Config();
-  const WorldView behind = World({-0.2, 0.0}, {0.0, 0.0});
+  const Scene behind = World({-0.2, 0.0}, {0.0, 0.0});
   EXPECT_TRUE(ActionFeasible(ActionId::kShoot, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kInterceptBall, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kPositionToShoot, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kSweepBall, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kStop, c, behind));
   EXPECT_TRUE(ActionFeasible(ActionId::kBlock, c, behind));
-  const WorldView out = World({-0.2, 0.0}, {0.7, 0.3});  // behind the end wall
+  const Scene out = World({-0.2, 0.0}, {0.7, 0.3});  // behind the end wall
   EXPECT_FALSE(ActionFeasible(ActionId::kShoot, c, out));
   EXPECT_FALSE(ActionFeasible(ActionId::kPositionToShoot, c, out));
   EXPECT_TRUE(ActionFeasible(ActionId::kStop, c, out));
   // In the goal mouth, not yet wholly over the line: still playable, but no shoot.
-  const WorldView mouth = World({0.5, 0.0}, {0.66, 0.0});
+  const Scene mouth = World({0.5, 0.0}, {0.66, 0.0});
   EXPECT_FALSE(ActionFeasible(ActionId::kShoot, c, mouth));
   EXPECT_TRUE(ActionFeasible(ActionId::kInterceptBall, c, mouth));
   EXPECT_FALSE(ActionFeasible(ActionId::kUnknown, c, behind));

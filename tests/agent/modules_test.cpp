@@ -17,9 +17,9 @@ AgentConfig Config(Side side = Side::kNegX) {
   return c;
 }
 
-WorldView World(Vec2 robot, Vec2 ball, Vec2 ball_velocity = {}, double heading = 0.0) {
-  WorldView w;
-  w.self = {robot, heading};
+Scene World(Vec2 robot, Vec2 ball, Vec2 ball_velocity = {}, double heading = 0.0) {
+  Scene w;
+  w.home = {robot, heading};
   w.ball = ball;
   w.ball_velocity = ball_velocity;
   w.has_opponent = false;
@@ -63,7 +63,7 @@ TEST(InternalMotive, StopWithTheBallOutOfPlay) {
 
 TEST(InternalMotive, PushesABallInTheGoalMouthOverTheLine) {
   // Ball at x = 0.66: past the goal line but not wholly (no goal until x > 0.67135).
-  const WorldView w = World({0.5, 0.0}, {0.66, 0.0});
+  const Scene w = World({0.5, 0.0}, {0.66, 0.0});
   EXPECT_EQ(ChooseInternalMotive(Config(), w, ActionId::kUnknown), ActionId::kInterceptBall);
   const auto cmd = ActionCommand(ActionId::kInterceptBall, Config(), w);
   EXPECT_GT(cmd.destination.x, 0.66);  // into the goal box, through the ball
@@ -79,11 +79,11 @@ TEST(InternalMotive, NoInterceptIntoTheEndWallBesideTheGoal) {
 
 TEST(InternalMotive, KeepsARunningShootOrInterceptUnderTheWiderMargins) {
   // Just outside the fresh shoot condition but inside the keep margin (see actions_test).
-  const WorldView w = World({-0.3, -0.078}, {0.0, 0.0});
+  const Scene w = World({-0.3, -0.078}, {0.0, 0.0});
   EXPECT_NE(ChooseInternalMotive(Config(), w, ActionId::kUnknown), ActionId::kShoot);
   EXPECT_EQ(ChooseInternalMotive(Config(), w, ActionId::kShoot), ActionId::kShoot);
   // 45 degrees: outside the 0.70 rad cone, inside 0.70 + 0.25.
-  const WorldView v = World({-0.3, 0.3}, {0.0, 0.0});
+  const Scene v = World({-0.3, 0.3}, {0.0, 0.0});
   EXPECT_EQ(ChooseInternalMotive(Config(), v, ActionId::kPositionToShoot),
             ActionId::kPositionToShoot);
   EXPECT_EQ(ChooseInternalMotive(Config(), v, ActionId::kInterceptBall),
@@ -91,7 +91,7 @@ TEST(InternalMotive, KeepsARunningShootOrInterceptUnderTheWiderMargins) {
 }
 
 TEST(InternalMotive, IgnoresTheOpponent) {
-  WorldView w = World({0.3, 0.0}, {0.0, 0.0});
+  Scene w = World({0.3, 0.0}, {0.0, 0.0});
   const ActionId alone = ChooseInternalMotive(Config(), w, ActionId::kUnknown);
   w.has_opponent = true;
   w.opponent = {{0.05, 0.0}, 3.0};
@@ -103,7 +103,7 @@ TEST(InternalMotive, IgnoresTheOpponent) {
 
 TEST(Supervisor, HoldsAtKickoffAndFreeBallUntilPlay) {
   Supervisor s(Config());
-  const WorldView w = World({-0.3, 0.0}, {0.0, 0.0});
+  const Scene w = World({-0.3, 0.0}, {0.0, 0.0});
   for (PlayState state : {PlayState::kKickoff, PlayState::kFreeBall}) {
     const auto out = s.Step(0.0, state, w, nullptr);
     ASSERT_TRUE(out);
@@ -125,7 +125,7 @@ link::RobotCommand Go(Vec2 destination, bool backwards = false) {
 TEST(Supervisor, BacksOffWhenPushingWithoutMoving) {
   const AgentConfig cfg = Config();
   Supervisor s(cfg);
-  const WorldView w = World({0.0, 0.0}, {0.3, 0.3}, {}, 0.0);  // heading +x
+  const Scene w = World({0.0, 0.0}, {0.3, 0.3}, {}, 0.0);  // heading +x
   const link::RobotCommand go = Go({0.5, 0.0});
   const double dt = 1.0 / 60.0;
   int frame = 0;
@@ -163,7 +163,7 @@ TEST(Supervisor, BacksOffWhenPushingWithoutMoving) {
 TEST(Supervisor, BacksOffForwardsWhenTheBackFaceIsBlocked) {
   const AgentConfig cfg = Config();
   Supervisor s(cfg);
-  const WorldView w = World({0.0, 0.0}, {0.3, 0.3}, {}, 0.0);
+  const Scene w = World({0.0, 0.0}, {0.3, 0.3}, {}, 0.0);
   const link::RobotCommand go = Go({-0.5, 0.0}, /*backwards=*/true);
   std::optional<SupervisorOutput> out;
   for (int frame = 0; frame < 120 && !out; ++frame)
@@ -178,7 +178,7 @@ TEST(Supervisor, BacksOffTowardsTheRoomierSide) {
   const AgentConfig cfg = Config();
   Supervisor s(cfg);
   // Pushing +x along the bottom wall (y = -0.40): backing off to -y would hit the wall.
-  const WorldView w = World({0.0, -0.40}, {0.3, 0.3}, {}, 0.0);
+  const Scene w = World({0.0, -0.40}, {0.3, 0.3}, {}, 0.0);
   const link::RobotCommand go = Go({0.5, -0.40});
   std::optional<SupervisorOutput> out;
   for (int frame = 0; frame < 120 && !out; ++frame)
@@ -269,8 +269,8 @@ nn::Model HandModel(const Eigen::MatrixXd& w, const Eigen::VectorXd& b, double t
 
 // R goal-side of the ball and lined up behind it (seen from its own goal at (-0.65, 0)), so
 // that both actions' preconditions hold.
-WorldView Duel(Vec2 opponent, Vec2 robot = {-0.45, 0.0}) {
-  WorldView w = World(robot, {-0.2, 0.0});
+Scene Duel(Vec2 opponent, Vec2 robot = {-0.45, 0.0}) {
+  Scene w = World(robot, {-0.2, 0.0});
   w.has_opponent = true;
   w.opponent = {opponent, 0.0};
   return w;
@@ -326,7 +326,7 @@ TEST(Intervention, ReadsTheSituationVariables) {
   const auto far = iv.Step(Duel({0.3, 0.3}));  // D_BO = 0.583
   EXPECT_EQ(far.action, ActionId::kUnknown);
   // No opponent (solo play): no disturbance at all.
-  WorldView solo = Duel({-0.25, 0.0});
+  Scene solo = Duel({-0.25, 0.0});
   solo.has_opponent = false;
   EXPECT_EQ(iv.Step(solo).action, ActionId::kUnknown);
 }
@@ -394,9 +394,9 @@ TEST(Intervention, SweepOnlyWhenLinedUpBehindTheBall) {
   EXPECT_EQ(iv.Step(Duel({-0.25, 0.0}, {-0.32, -0.2})).action, ActionId::kUnknown);
   // Switched off (pi, and no goal-side limit): the output alone decides.
   AgentConfig any = Config();
-  any.intervention.sweep_ready_angle = std::numbers::pi;
-  any.intervention.sweep_keep_angle = std::numbers::pi;
-  any.intervention.sweep_goal_side = 10.0;
+  any.intervention.readiness.sweep_ready_angle = std::numbers::pi;
+  any.intervention.readiness.sweep_keep_angle = std::numbers::pi;
+  any.intervention.readiness.sweep_goal_side = 10.0;
   Intervention free_iv(any, HandModel(w, b));
   EXPECT_EQ(free_iv.Step(Duel({-0.25, 0.0}, {0.3, 0.0})).action, ActionId::kSweepBall);
 }
@@ -407,11 +407,11 @@ TEST(Intervention, SweepPreconditionIsMirroredForTheOtherSide) {
   b << 4.0, -4.0;
   Intervention iv(Config(Side::kPosX), HandModel(w, b));
   // The lined-up duel rotated by pi: R at (0.45, 0), ball (0.2, 0), own goal at +x.
-  WorldView d = Duel({0.25, 0.0}, {0.45, 0.0});
+  Scene d = Duel({0.25, 0.0}, {0.45, 0.0});
   d.ball = {0.2, 0.0};
   EXPECT_EQ(iv.Step(d).action, ActionId::kSweepBall);
   iv.Reset();
-  d.self.position = {-0.3, 0.0};  // upfield of the ball for a team defending +x
+  d.home.position = {-0.3, 0.0};  // upfield of the ball for a team defending +x
   EXPECT_EQ(iv.Step(d).action, ActionId::kUnknown);
 }
 
@@ -431,8 +431,8 @@ TEST(Intervention, BlockOnlyWithAClearWayBack) {
   EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
   EXPECT_EQ(iv.Step(Duel({-0.1, 0.0}, {-0.27, 0.0})).action, ActionId::kBlock);
   AgentConfig any = Config();
-  any.intervention.block_goal_side = -10.0;
-  any.intervention.block_clearance = 0.0;
+  any.intervention.readiness.block_goal_side = -10.0;
+  any.intervention.readiness.block_clearance = 0.0;
   Intervention free_iv(any, HandModel(w, b));
   EXPECT_EQ(free_iv.Step(Duel({-0.1, 0.0}, {0.0, 0.05})).action, ActionId::kBlock);
 }

@@ -37,7 +37,7 @@ std::uint64_t SimOnlyHash() {
     const std::size_t n = referee.events().size();
     referee.Update(world);
     for (std::size_t i = n; i < referee.events().size(); ++i) {
-      const sim::RefereeEvent& e = referee.events()[i];
+      const Event& e = referee.events()[i];
       log.events.push_back({e.frame, static_cast<io::EventKind>(e.kind), e.team});
     }
     world.Observe(&s);

@@ -317,6 +317,7 @@ class ModelFileTest : public ::testing::Test {
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
+  bool name_outputs_ = true;  // name a 2-output model's outputs sweep_ball and block
   std::string Write(const std::vector<int>& sizes) {
     nn::Model m;
     m.uuid = "00000000-0000-8000-8000-000000000002";
@@ -325,6 +326,7 @@ class ModelFileTest : public ::testing::Test {
     m.norm.scale.assign(sizes.front(), 1.0);
     for (int i = 0; i < sizes.front(); ++i) m.feature_names.push_back("f" + std::to_string(i));
     for (int i = 0; i < sizes.back(); ++i) m.output_names.push_back("o" + std::to_string(i));
+    if (sizes.back() == 2 && name_outputs_) m.output_names = {"sweep_ball", "block"};
     const std::string path = (dir_ / ("m" + std::to_string(sizes.front()) + "_" +
                                       std::to_string(sizes.back()) + ".h5"))
                                  .string();
@@ -335,6 +337,15 @@ class ModelFileTest : public ::testing::Test {
 };
 
 TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {
+  // Outputs that do not say which is sweep_ball and which is block cannot drive the player.
+  name_outputs_ = false;
+  try {
+    LoadInterventionModel(Write({10, 12, 6, 2}));
+    ADD_FAILURE() << "accepted unnamed outputs";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.field(), "output_names");
+  }
+  name_outputs_ = true;
   const nn::Model ok = LoadInterventionModel(Write({10, 12, 6, 2}));
   EXPECT_EQ(ok.net.layer_sizes(), (std::vector<int>{10, 12, 6, 2}));
   EXPECT_EQ(LoadInterventionModel(Write({10, 4, 2})).net.num_inputs(), 10);

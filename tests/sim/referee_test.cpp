@@ -58,7 +58,7 @@ TEST(Referee, KickoffPlacesBallAndRobotsInTheirHalves) {
   Game g;
   g.referee.Update(g.world);
   ASSERT_EQ(g.referee.events().size(), 1u);
-  EXPECT_EQ(g.referee.events()[0], (RefereeEvent{0, EventKind::kKickoff, 0}));
+  EXPECT_EQ(g.referee.events()[0], (Event{0, EventKind::kKickoff, 0}));
   EXPECT_EQ(g.referee.state(), PlayState::kKickoff);
   EXPECT_TRUE(g.world.held());
   EXPECT_EQ(g.world.ball(), Vec2(0.0, 0.0));
@@ -132,10 +132,10 @@ TEST(Referee, GoalIsScoredWhenTheWholeBallIsPastTheLineInsideTheMouth) {
   g.Frame();
   EXPECT_EQ(g.referee.score()[0], 1);
   EXPECT_EQ(g.referee.score()[1], 0);
-  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{goal_frame, EventKind::kGoal, 0}));
+  EXPECT_EQ(g.referee.events().back(), (Event{goal_frame, EventKind::kGoal, 0}));
   // Next frame: kick-off by the conceding team, ball back at the centre.
   g.Frame();
-  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{goal_frame + 1, EventKind::kKickoff, 1}));
+  EXPECT_EQ(g.referee.events().back(), (Event{goal_frame + 1, EventKind::kKickoff, 1}));
   EXPECT_EQ(g.referee.state(), PlayState::kKickoff);
   EXPECT_LT(g.world.ball().Norm(), 1e-9);
   EXPECT_GT(g.world.robot(1).position.x, 0.0);
@@ -173,7 +173,7 @@ TEST(Referee, FreeBallAfterTenSecondsWithoutProgress) {
   for (int i = 0; i < 700 && free_at < 0; ++i) {
     if (i % 60 == 0) g.world.PlaceBall({0.30 + 0.004 * (i / 60), 0.30});
     g.Frame();
-    for (const RefereeEvent& e : g.referee.events())
+    for (const Event& e : g.referee.events())
       if (e.kind == EventKind::kFreeBall) free_at = static_cast<int>(e.frame - start);
   }
   ASSERT_GT(free_at, 0);
@@ -199,7 +199,7 @@ TEST(Referee, MovingBallIsNoFreeBall) {
     if (i % 120 == 0) g.world.PlaceBall({0.1 * ((i / 120) % 3), 0.2});
     g.Frame();
   }
-  for (const RefereeEvent& e : g.referee.events()) EXPECT_NE(e.kind, EventKind::kFreeBall);
+  for (const Event& e : g.referee.events()) EXPECT_NE(e.kind, EventKind::kFreeBall);
 }
 
 TEST(Referee, ClockEndsTheGame) {
@@ -214,7 +214,7 @@ TEST(Referee, ClockEndsTheGame) {
     ASSERT_LE(frames, 200);
   }
   EXPECT_EQ(frames, 120);
-  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{119, EventKind::kEnd, -1}));
+  EXPECT_EQ(g.referee.events().back(), (Event{119, EventKind::kEnd, -1}));
   const std::size_t n = g.referee.events().size();
   g.Frame();  // nothing more after the end
   EXPECT_EQ(g.referee.events().size(), n);
@@ -263,7 +263,7 @@ TEST(Referee, SoloRobotKicksOffAfterEveryGoal) {
   g.world.PlaceBall({f.HalfLength() + 0.03, 0.0});
   g.Frames(2);
   EXPECT_EQ(g.referee.score()[0], 1);
-  EXPECT_EQ(g.referee.events().back(), (RefereeEvent{g.world.frame() - 1, EventKind::kKickoff, 0}));
+  EXPECT_EQ(g.referee.events().back(), (Event{g.world.frame() - 1, EventKind::kKickoff, 0}));
 }
 
 }  // namespace

@@ -182,7 +182,7 @@ TEST(TrainDataset, StoppagesAreLeftOut) {
                   {230, io::EventKind::kKickoff, 0},
                   {400, io::EventKind::kFreeBall, -1},
                   {550, io::EventKind::kEnd, -1}};
-  const std::vector<bool> playable = PlayableFrames(l.log, 0.25);
+  const std::vector<bool> playable = rules::PlayableFrames(l.log, {0.25});
   // 0.25 s at 60 fps: frames 0..14 after a placement are held (t - t0 < 0.25).
   auto expect_playable = [&](std::int64_t f) {
     const bool held = (f < 15) || (f >= 200 && f <= 230 + 14) || (f >= 400 && f < 415) || f >= 550;
@@ -194,6 +194,7 @@ TEST(TrainDataset, StoppagesAreLeftOut) {
   std::vector<LabelledLog> logs = {l};
   DatasetOptions o;
   o.none_ratio = 0.0;
+  o.stoppage.restart_seconds = 0.25;
   const io::Dataset ds = BuildDataset(logs, o);
   std::int64_t want = 0;
   for (std::int64_t f = 0; f < 600; ++f) want += expect_playable(f) ? 1 : 0;
@@ -286,9 +287,9 @@ TEST(TrainDataset, RatioBeyondThePoolUsesEveryUnlabelledFrame) {
 }
 
 TEST(TrainTargets, OneForTheLabelledActionZeroForTheOtherNoneBothZero) {
-  EXPECT_EQ(EncodeTarget(LabelClass::kSweepBall), (std::array<double, 2>{1.0, 0.0}));
-  EXPECT_EQ(EncodeTarget(LabelClass::kBlock), (std::array<double, 2>{0.0, 1.0}));
-  EXPECT_EQ(EncodeTarget(LabelClass::kNone), (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_EQ(rules::EncodeTarget(LabelClass::kSweepBall), (std::array<double, 2>{1.0, 0.0}));
+  EXPECT_EQ(rules::EncodeTarget(LabelClass::kBlock), (std::array<double, 2>{0.0, 1.0}));
+  EXPECT_EQ(rules::EncodeTarget(LabelClass::kNone), (std::array<double, 2>{0.0, 0.0}));
   const std::vector<LabelClass> y = {LabelClass::kNone, LabelClass::kBlock, LabelClass::kSweepBall};
   const nn::RowMatrix t = EncodeTargets(y);
   ASSERT_EQ(t.rows(), 3);
@@ -301,9 +302,10 @@ TEST(TrainTargets, OneForTheLabelledActionZeroForTheOtherNoneBothZero) {
   EXPECT_EQ(t(2, 1), 0.0);
   EXPECT_EQ(kOutputNames[0], LabelClassName(LabelClass::kSweepBall));
   EXPECT_EQ(kOutputNames[1], LabelClassName(LabelClass::kBlock));
-  EXPECT_EQ(ClassFromDecision(-1), LabelClass::kNone);
-  EXPECT_EQ(ClassFromDecision(0), LabelClass::kSweepBall);
-  EXPECT_EQ(ClassFromDecision(1), LabelClass::kBlock);
+  const rules::OutputMap m;  // the order of kOutputNames
+  EXPECT_EQ(m.ClassOfDecision(-1), LabelClass::kNone);
+  EXPECT_EQ(m.ClassOfDecision(0), LabelClass::kSweepBall);
+  EXPECT_EQ(m.ClassOfDecision(1), LabelClass::kBlock);
 }
 
 }  // namespace

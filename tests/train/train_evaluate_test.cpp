@@ -208,10 +208,10 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
   // Frame 300 (t = 5 s): the ball is on O; frame 180 (t = 3 s): far from both.
   EXPECT_EQ(e.decided[300], C::kBlock);
   EXPECT_EQ(e.decided[180], C::kNone);
-  // Frames held after the kick-off (0.25 s) are not scored.
+  // Frames held after the kick-off (rules::StoppageParams: 0.3 s, 18 frames) are not scored.
   EXPECT_FALSE(e.playable[0]);
   EXPECT_TRUE(e.playable[20]);
-  EXPECT_EQ(e.frames.rows, n - 15);
+  EXPECT_EQ(e.frames.rows, n - 18);
   EXPECT_EQ(e.label[50], C::kSweepBall);
   EXPECT_TRUE(e.labelled[160]);
   EXPECT_FALSE(e.labelled[100]);
@@ -235,9 +235,9 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
     std::ofstream(jf) << LogEvaluationToJson(e);
     const std::string py = std::string(SOTY_PYTHON) +
                            " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
-                           "assert d['frames'] == 480 and d['playable_frames'] == 465, d; "
-                           "assert sum(d['decided'].values()) == 465; "
-                           "assert d['has_labels'] and d['rows'] == 465 and 'confusion' in d; "
+                           "assert d['frames'] == 480 and d['playable_frames'] == 462, d; "
+                           "assert sum(d['decided'].values()) == 462; "
+                           "assert d['has_labels'] and d['rows'] == 462 and 'confusion' in d; "
                            "print('ok')\" " +
                            jf.string() + " 2>&1";
     EXPECT_EQ(Shell(py), "ok\n");

@@ -18,13 +18,19 @@ Vec2 Unit(Vec2 v, Vec2 fallback) {
 
 int LevelSpeedLevel(int level) { return std::clamp(level, 0, 7); }
 
-double LevelSpeed(const AgentConfig& c, int level) {
-  return c.max_speed * static_cast<double>(LevelSpeedLevel(level)) / 7.0;
-}
+double LevelSpeed(const AgentConfig& c, int level) { return link::LevelSpeed(level, c.max_speed); }
 
 // Inset from the walls for a robot centre.
 double RobotInset(const AgentConfig& c, const ActionParams& p) {
   return 0.5 * c.robot_size + p.wall_margin;
+}
+
+double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p);
+
+// The robot as the block point's rule sees it.
+rules::RobotBody Body(const AgentConfig& c) {
+  const ActionParams p = EffectiveActionParams(c);
+  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p)};
 }
 
 // Everything below works in the own frame (own goal at -x, opponent goal at +x).
@@ -32,10 +38,10 @@ struct Own {
   const AgentConfig& c;
   ActionParams p;
   OwnFrame frame;
-  WorldView w;  // own frame
+  Scene w;  // own frame
   double hx, hy, gy;
 
-  Own(const AgentConfig& config, const WorldView& world)
+  Own(const AgentConfig& config, const Scene& world)
       : c(config),
         p(EffectiveActionParams(config)),
         frame{config.side},
@@ -56,14 +62,14 @@ struct Own {
   // The ball predicted at the time the robot, moving at level `level`, needs to reach it.
   Vec2 LeadBall(int level) const {
     const double s = std::max(LevelSpeed(c, level) * p.intercept_speed_fraction, 1e-3);
-    const double tau = std::min(Distance(w.ball, w.self.position) / s, p.lead_max_time);
+    const double tau = std::min(Distance(w.ball, w.home.position) / s, p.lead_max_time);
     return Predict(tau);
   }
 
   // A point `behind` metres behind `ball` for a push along unit `push`, reached around the
   // ball when the straight way from the robot would touch it: returns the waypoint.
   Vec2 ApproachWaypoint(Vec2 ball, Vec2 push, Vec2 target) const {
-    const Vec2 r = w.self.position;
+    const Vec2 r = w.home.position;
     if (SegmentDistance(w.ball, r, target) >= p.detour_clearance) return target;
     // Already behind the ball (on the target's side): go straight on.
     if (Dot(r - w.ball, -push) >= 0.5 * p.behind_distance) return target;
@@ -87,8 +93,8 @@ struct Own {
   // within straight_push_cone of `want`, drive straight along the axis instead: the firmware
   // would otherwise stop and turn to within a degree first, while the ball gets away.
   Vec2 Through(Vec2 aim, Vec2 want, double through) const {
-    const Vec2 r = w.self.position;
-    const Vec2 axis{std::cos(w.self.heading), std::sin(w.self.heading)};
+    const Vec2 r = w.home.position;
+    const Vec2 axis{std::cos(w.home.heading), std::sin(w.home.heading)};
     const Vec2 v = w.ball - r;
     const double along = Dot(v, axis), lateral = Cross(axis, v);
     if (std::abs(lateral) <= p.face_corridor && std::abs(along) <= p.straight_push_range &&
@@ -134,7 +140,7 @@ struct Own {
   }
   // True when the robot stands at the point behind the ball, lined up with the push.
   bool AtPushPoint(Vec2 push) const {
-    const Vec2 v = w.ball - w.self.position;
+    const Vec2 v = w.ball - w.home.position;
     const double along = Dot(v, push);
     return along > 0.0 && along <= p.behind_distance + p.push_along_tolerance &&
            std::abs(Cross(push, v)) <= p.push_lateral_tolerance;
@@ -146,19 +152,19 @@ struct Own {
     // Lined up behind a ball that cannot be shot from here (at a wall), or at the target but
     // not quite lined up (the firmware stops within its near distance rather than turning
     // round): dribble the ball on along the push.
-    if (AtPushPoint(push) || Distance(w.self.position, target) <= p.push_arrive_distance)
+    if (AtPushPoint(push) || Distance(w.home.position, target) <= p.push_arrive_distance)
       return Through(w.ball, push, p.dribble_through);
     return ApproachWaypoint(b, push, target);
   }
 
   // Where intercept_ball aims: the meeting point, or the ball itself when it is near.
   Vec2 InterceptAim() const {
-    if (Distance(w.ball, w.self.position) < p.intercept_near) return w.ball;
+    if (Distance(w.ball, w.home.position) < p.intercept_near) return w.ball;
     return InterceptPoint();
   }
   Vec2 InterceptPoint() const {
     const double s = InterceptSpeed(c);
-    const auto sol = SolveIntercept(w.ball, w.ball_velocity, w.self.position, s);
+    const auto sol = SolveIntercept(w.ball, w.ball_velocity, w.home.position, s);
     if (sol && sol->time <= p.intercept_max_time) {
       const Vec2 clipped = ClipBall(sol->point);
       if (Distance(clipped, sol->point) < 1e-9) return sol->point;
@@ -167,58 +173,33 @@ struct Own {
     return Predict(horizon);
   }
 
+  // Lined up for a straight run through the ball away from the own goal (the readiness
+  // angle's keep limit, rules::ReadinessParams::sweep_keep_angle).
   bool SweepIsReady() const {
-    const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
-    const Vec2 line = w.ball - w.self.position;
-    if (line.Norm() < kEps) return true;
-    const double angle = std::abs(WrapAngle(line.Angle() - away.Angle()));
-    return angle <= p.sweep_cone;
+    return rules::SweepAngle(c.field, Side::kNegX, w.ball, w.home.position) <=
+           c.intervention.readiness.sweep_keep_angle;
   }
   Vec2 SweepDestination() const {
     const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
     if (SweepIsReady()) {
-      const Vec2 line = Unit(w.ball - w.self.position, away);
+      const Vec2 line = Unit(w.ball - w.home.position, away);
       return ClipRobot(w.ball + line * p.sweep_through);
     }
     const Vec2 behind = ClipRobot(w.ball - away * p.behind_distance);
     return ApproachWaypoint(w.ball, away, behind);
   }
 
-  // The blocking point: on the line from the own goal centre G to the ball, where the robot
-  // gets onto it soonest (its projection), but at least block_distance out from G and at
-  // least block_gap short of the ball; at least half a robot inside the goal line.
+  // The blocking point (rules::BlockPoint, in the own frame).
   Vec2 BlockPoint() const {
-    const Vec2 g = OwnGoal();
-    const Vec2 d = w.ball - g;
-    const double dist = d.Norm();
-    const Vec2 u = Unit(d, {1.0, 0.0});
-    const double keep_off = c.ball_radius + 0.5 * c.robot_size + 0.01;
-    const double hi = std::max(dist - std::max(p.block_gap, keep_off), 0.0);
-    const double lo = std::min(p.block_distance, hi);
-    // A ball rolling towards the goal reaches points on the line in |B - P| / v; the robot
-    // must get there first (with a turning allowance), else it runs beside the ball for
-    // ever: move the point goalwards until it does.
-    const double towards = -Dot(w.ball_velocity, u);  // m/s, ball speed towards the goal
-    const double speed = InterceptSpeed(c);
-    auto in_time = [&](double at) {
-      if (towards <= 1e-3) return true;
-      const Vec2 q = g + u * at;
-      return Distance(q, w.self.position) / speed + p.block_turn_time <= (dist - at) / towards;
-    };
-    double s = std::clamp(Dot(w.self.position - g, u), lo, hi);
-    constexpr int kSteps = 8;
-    const double step = (s - lo) / kSteps;
-    for (int i = 0; i < kSteps && !in_time(s); ++i) s -= step;
-    Vec2 t = g + u * s;
-    t.x = std::max(t.x, -hx + RobotInset(c, p));
-    return ClipRobot(t);
+    return rules::BlockPoint(c.field, Side::kNegX, w.ball, w.ball_velocity, w.home.position,
+                             c.ball_radius, Body(c), p.block_point);
   }
 
   // block's destination this frame: the blocking point, reached around the ball when the
   // robot comes from upfield; on the goal side of a near ball, through the ball.
   Vec2 BlockDestination() const {
     const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
-    const Vec2 r = w.self.position;
+    const Vec2 r = w.home.position;
     if (Distance(w.ball, r) <= p.block_engage_distance && Dot(w.ball - r, away) > 0.0 &&
         SweepIsReady()) {
       return Through(w.ball, away, p.sweep_through);
@@ -227,7 +208,7 @@ struct Own {
   }
 
   Vec2 ShootPoint() const {
-    const Vec2 r = w.self.position;
+    const Vec2 r = w.home.position;
     const Vec2 dir = Unit(w.ball - r, {1.0, 0.0});
     if (dir.x <= 1e-6) return ClipRobot(w.ball + dir * p.sweep_through);
     const double t = (hx + p.shoot_overshoot - r.x) / dir.x;
@@ -237,14 +218,18 @@ struct Own {
   }
 };
 
+double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p) {
+  return std::max(LevelSpeed(c, p.intercept_level) * p.intercept_speed_fraction, 1e-3);
+}
+
 }  // namespace
 
-WorldView OwnFrame::Of(const WorldView& w) const {
-  WorldView o = w;
+Scene OwnFrame::Of(const Scene& w) const {
+  Scene o = w;
   o.ball = Point(w.ball);
   o.ball_velocity = Vector(w.ball_velocity);
-  o.self = Of(w.self);
-  o.self_velocity = Vector(w.self_velocity);
+  o.home = Of(w.home);
+  o.home_velocity = Vector(w.home_velocity);
   o.opponent = Of(w.opponent);
   o.opponent_velocity = Vector(w.opponent_velocity);
   return o;
@@ -260,47 +245,6 @@ ActionParams EffectiveActionParams(const AgentConfig& config) {
   p.position_level = std::clamp(p.position_level + shift, 1, 7);
   p.intercept_level = std::clamp(p.intercept_level + shift, 1, 7);
   return p;
-}
-
-Vec2 ClipToField(const FieldGeometry& field, Vec2 q, double inset) {
-  const double hx = std::max(field.HalfLength() - inset, 0.0);
-  const double hy = std::max(field.HalfWidth() - inset, 0.0);
-  double x = std::clamp(q.x, -hx, hx);
-  double y = std::clamp(q.y, -hy, hy);
-  // Corner blocks: |x| + |y| <= hx + hy - corner, moved inwards by `inset`.
-  const double k = field.HalfLength() + field.HalfWidth() - field.corner - inset * kSqrt2;
-  double ax = std::abs(x), ay = std::abs(y);
-  if (ax + ay > k) {
-    const double d = 0.5 * (ax + ay - k);  // project along (1, 1) / sqrt(2)
-    ax -= d;
-    ay -= d;
-    if (ax < 0.0) {
-      ay += ax;
-      ax = 0.0;
-    }
-    if (ay < 0.0) {
-      ax += ay;
-      ay = 0.0;
-    }
-    x = std::copysign(ax, x);
-    y = std::copysign(ay, y);
-  }
-  return {x, y};
-}
-
-Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 q, double inset) {
-  const double hx = field.HalfLength();
-  if (std::abs(q.x) > hx - inset && std::abs(q.y) <= 0.5 * field.goal_width - inset &&
-      std::abs(q.x) <= hx + field.goal_depth - inset) {
-    return q;
-  }
-  return ClipToField(field, q, inset);
-}
-
-bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
-  if (field.InPlayingArea(ball)) return true;
-  return std::abs(ball.y) <= 0.5 * field.goal_width &&
-         std::abs(ball.x) <= field.HalfLength() + field.goal_depth;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -320,7 +264,7 @@ ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 b
   return g;
 }
 
-bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep) {
+bool ShootFeasible(const AgentConfig& config, const Scene& world, bool keep) {
   const ActionParams p = EffectiveActionParams(config);
   if (!BallPlayable(config.field, world.ball)) return false;
   // ComputeShootGeometry's angle test without the arc tangents: with the ball in front of the
@@ -328,7 +272,7 @@ bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep)
   // the robot -> ball direction d lies between them: cross(P_l - B, d) >= 0 and
   // cross(d, P_h - B) >= 0, with d pointing to +x.
   const OwnFrame f{config.side};
-  const Vec2 r = f.Point(world.self.position), b = f.Point(world.ball);
+  const Vec2 r = f.Point(world.home.position), b = f.Point(world.ball);
   const double hx = config.field.HalfLength();
   const double gy = 0.5 * config.field.goal_width - (keep ? p.shoot_keep_margin : p.shoot_post_margin);
   const double max_distance = p.shoot_max_distance * (keep ? 1.25 : 1.0);
@@ -339,7 +283,7 @@ bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep)
   return Cross(Vec2{hx, -gy} - b, d) >= 0.0 && Cross(d, Vec2{hx, gy} - b) >= 0.0;
 }
 
-Vec2 ShootTarget(const AgentConfig& config, const WorldView& world) {
+Vec2 ShootTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.ShootPoint());
 }
@@ -376,19 +320,18 @@ std::optional<Intercept> SolveIntercept(Vec2 ball, Vec2 ball_velocity, Vec2 robo
 }
 
 double InterceptSpeed(const AgentConfig& config) {
-  const ActionParams p = EffectiveActionParams(config);
-  return std::max(LevelSpeed(config, p.intercept_level) * p.intercept_speed_fraction, 1e-3);
+  return InterceptSpeedOf(config, EffectiveActionParams(config));
 }
 
-Vec2 InterceptTarget(const AgentConfig& config, const WorldView& world) {
+Vec2 InterceptTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.InterceptPoint());
 }
 
-bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, double cone) {
+bool InterceptPushesForward(const AgentConfig& config, const Scene& world, double cone) {
   const Own o(config, world);
   const Vec2 meet = o.InterceptAim();
-  const Vec2 way = meet - o.w.self.position;
+  const Vec2 way = meet - o.w.home.position;
   if (way.Norm() < 1e-6) return true;
   if (std::abs(way.Angle()) > cone) return false;
   // Where the push would carry the ball to the opponent's goal line: into the end wall beside
@@ -404,38 +347,38 @@ bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, d
 
 // ---------------------------------------------------------------------------------------
 
-Vec2 PredictBall(const AgentConfig& config, const WorldView& world, double horizon) {
+Vec2 PredictBall(const AgentConfig& config, const Scene& world, double horizon) {
   const Own o(config, world);
   return o.ToField(o.Predict(horizon));
 }
 
-Vec2 PositionToShootTarget(const AgentConfig& config, const WorldView& world) {
+Vec2 PositionToShootTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.PositionTarget());
 }
 
-Vec2 PositionToShootWaypoint(const AgentConfig& config, const WorldView& world) {
+Vec2 PositionToShootWaypoint(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.PositionWaypoint());
 }
 
-Vec2 SweepTarget(const AgentConfig& config, const WorldView& world) {
+Vec2 SweepTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.SweepDestination());
 }
 
-bool SweepReady(const AgentConfig& config, const WorldView& world) {
+bool SweepReady(const AgentConfig& config, const Scene& world) {
   return Own(config, world).SweepIsReady();
 }
 
-Vec2 BlockTarget(const AgentConfig& config, const WorldView& world) {
+Vec2 BlockTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.BlockPoint());
 }
 
 // ---------------------------------------------------------------------------------------
 
-bool ActionFeasible(ActionId action, const AgentConfig& config, const WorldView& world) {
+bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& world) {
   const bool in_play = BallPlayable(config.field, world.ball);
   switch (action) {
     case ActionId::kShoot: return ShootFeasible(config, world);
@@ -467,31 +410,31 @@ link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 dest
 }
 
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
-                                 const WorldView& world) {
+                                 const Scene& world) {
   const Own o(config, world);
   const ActionParams& p = o.p;
   switch (action) {
     case ActionId::kShoot:
-      return MoveTo(config, world.self, o.ToField(o.ShootPoint()), p.shoot_level, false);
+      return MoveTo(config, world.home, o.ToField(o.ShootPoint()), p.shoot_level, false);
     case ActionId::kInterceptBall: {
       // Drive through the meeting point rather than stopping on it, so the touch is a kick.
       const Vec2 meet = o.InterceptAim();
-      const Vec2 line = Unit(meet - o.w.self.position, {1.0, 0.0});
+      const Vec2 line = Unit(meet - o.w.home.position, {1.0, 0.0});
       const Vec2 dest = o.Through(meet, line, p.intercept_through);
-      return MoveTo(config, world.self, o.ToField(dest), p.intercept_level, false);
+      return MoveTo(config, world.home, o.ToField(dest), p.intercept_level, false);
     }
     case ActionId::kPositionToShoot:
-      return MoveTo(config, world.self, o.ToField(o.PositionWaypoint()), p.position_level,
+      return MoveTo(config, world.home, o.ToField(o.PositionWaypoint()), p.position_level,
                     p.avoid_obstacles);
     case ActionId::kSweepBall:
-      return MoveTo(config, world.self, o.ToField(o.SweepDestination()), p.sweep_level, false);
+      return MoveTo(config, world.home, o.ToField(o.SweepDestination()), p.sweep_level, false);
     case ActionId::kBlock:
-      return MoveTo(config, world.self, o.ToField(o.BlockDestination()), p.block_level,
+      return MoveTo(config, world.home, o.ToField(o.BlockDestination()), p.block_level,
                     p.avoid_obstacles);
     case ActionId::kStop:
     default: {
       link::RobotCommand cmd;
-      cmd.destination = world.self.position;
+      cmd.destination = world.home.position;
       cmd.velocity_level = 0;
       cmd.avoid_obstacles = false;
       return cmd;

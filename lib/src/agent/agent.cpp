@@ -93,11 +93,11 @@ struct Agent::Impl {
 
   Decision Step(const Observation& o) {
     Track(o);
-    WorldView world;
+    Scene world;
     world.ball = o.ball;
     world.ball_velocity = ball_velocity.Velocity();
-    world.self = o.self;
-    world.self_velocity = self_velocity.Velocity();
+    world.home = o.self;
+    world.home_velocity = self_velocity.Velocity();
     world.has_opponent = o.has_opponent;
     if (o.has_opponent) {
       world.opponent = o.opponent;

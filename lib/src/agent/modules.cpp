@@ -6,6 +6,8 @@
 #include <string>
 
 #include "soty/core/error.hpp"
+#include "soty/rules/outputs.hpp"
+#include "soty/rules/readiness.hpp"
 
 namespace soty::agent {
 
@@ -21,7 +23,7 @@ void Supervisor::Reset() {
 }
 
 std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
-                                                 const WorldView& world,
+                                                 const Scene& world,
                                                  const link::RobotCommand* last_command) {
   const SupervisorParams& p = config_.supervisor;
   if (state != PlayState::kPlay) {
@@ -46,18 +48,18 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
 
   const bool told_to_move =
       last_command != nullptr && last_command->velocity_level > 0 &&
-      Distance(last_command->destination, world.self.position) > p.stuck_min_distance;
+      Distance(last_command->destination, world.home.position) > p.stuck_min_distance;
   if (!told_to_move) {
     count_ = 0;
     return std::nullopt;
   }
   // Append this frame; drop samples older than needed (keep one at or before the window).
-  const double speed = config_.max_speed * last_command->velocity_level / 7.0;
+  const double speed = link::LevelSpeed(last_command->velocity_level, config_.max_speed);
   if (count_ == kHistory) {
     head_ = (head_ + 1) % kHistory;
     --count_;
   }
-  history_[(head_ + count_) % kHistory] = {time, world.self, speed};
+  history_[(head_ + count_) % kHistory] = {time, world.home, speed};
   ++count_;
   while (count_ >= 2 && history_[(head_ + 1) % kHistory].time <= time - p.stuck_time) {
     head_ = (head_ + 1) % kHistory;
@@ -68,8 +70,8 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
   double mean_speed = 0.0;
   for (int i = 0; i < count_; ++i) mean_speed += history_[(head_ + i) % kHistory].speed;
   mean_speed /= count_;
-  const double progress = Distance(world.self.position, first.pose.position);
-  const double turned = std::abs(WrapAngle(world.self.heading - first.pose.heading));
+  const double progress = Distance(world.home.position, first.pose.position);
+  const double turned = std::abs(WrapAngle(world.home.heading - first.pose.heading));
   const double least =
       std::max(p.stuck_distance, p.stuck_speed_fraction * mean_speed * (time - first.time));
   if (progress >= least || turned >= p.stuck_angle) return std::nullopt;
@@ -78,18 +80,18 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
   const Vec2 own_goal = config_.field.GoalCentre(config_.side);
   const double ball_to_goal = Distance(world.ball, own_goal);
   if (ball_to_goal <= p.defend_distance &&
-      Distance(world.self.position, own_goal) < ball_to_goal) {
+      Distance(world.home.position, own_goal) < ball_to_goal) {
     return std::nullopt;
   }
 
   // Stuck: drive off the blocked face, against the direction the robot was pushing, a little
   // to the side with more room.
   const double push_heading = last_command->backwards
-                                  ? WrapAngle(world.self.heading + std::numbers::pi)
-                                  : world.self.heading;
+                                  ? WrapAngle(world.home.heading + std::numbers::pi)
+                                  : world.home.heading;
   const double inset = 0.5 * config_.robot_size + config_.actions.wall_margin;
   auto candidate = [&](double sign) {
-    const Vec2 raw = world.self.position -
+    const Vec2 raw = world.home.position -
                      FromPolar(p.backoff_distance, push_heading + sign * p.backoff_angle);
     return std::pair{raw, ClipToField(config_.field, raw, inset)};
   };
@@ -122,7 +124,7 @@ std::optional<SupervisorOutput> Supervisor::Step(double time, PlayState state,
 // ---------------------------------------------------------------------------------------
 // Internal motive
 
-ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
+ActionId ChooseInternalMotive(const AgentConfig& config, const Scene& world,
                               ActionId current) {
   if (!BallPlayable(config.field, world.ball)) return ActionId::kStop;
   if (ShootFeasible(config, world, current == ActionId::kShoot)) return ActionId::kShoot;
@@ -139,35 +141,13 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
 Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
     : config_(config), model_(std::move(model)) {
   if (!model_) return;
-  const nn::Model& m = *model_;
-  if (m.net.num_inputs() != kNumSituationVariables || m.net.num_outputs() != 2) {
-    throw DataError("", "layer_sizes",
-                    "the intervention model must map " +
-                        std::to_string(kNumSituationVariables) +
-                        " situation variables to 2 outputs (sweep_ball, block); it has " +
-                        std::to_string(m.net.num_inputs()) + " inputs and " +
-                        std::to_string(m.net.num_outputs()) + " outputs");
-  }
-  if (m.norm.mean.size() != static_cast<std::size_t>(kNumSituationVariables) ||
-      m.norm.scale.size() != static_cast<std::size_t>(kNumSituationVariables)) {
-    throw DataError("", "normalizer", "the intervention model's input normalisation must have " +
-                                          std::to_string(kNumSituationVariables) + " entries");
-  }
-  for (double s : m.norm.scale) {
-    if (!(s > 0.0 && std::isfinite(s)))
-      throw DataError("", "normalizer/scale", "every input scale must be finite and > 0");
-  }
-  threshold_ = config.intervention_threshold.value_or(m.threshold);
+  const rules::OutputMap outputs = rules::CheckInterventionModel(*model_, "");
+  sweep_output_ = outputs.sweep_ball;
+  block_output_ = outputs.block;
+  threshold_ = config.intervention_threshold.value_or(model_->threshold);
   if (!(threshold_ > 0.0 && threshold_ <= 1.0)) {
-    throw DataError("", "threshold",
-                    "the intervention threshold must lie in (0, 1], got " +
-                        std::to_string(threshold_));
-  }
-  if (m.output_names.size() == 2) {
-    if (m.output_names[0] == "block" && m.output_names[1] == "sweep_ball") {
-      sweep_output_ = 1;
-      block_output_ = 0;
-    }
+    throw UsageError("the intervention threshold must lie in (0, 1], got " +
+                     std::to_string(threshold_));
   }
 }
 
@@ -178,20 +158,13 @@ Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy)
 
 void Intervention::Reset() { active_ = ActionId::kUnknown; }
 
-InterventionOutput Intervention::Step(const WorldView& world) {
+InterventionOutput Intervention::Step(const Scene& world) {
   InterventionOutput out;
   if (!enabled() || !world.has_opponent) {
     active_ = ActionId::kUnknown;
     return out;
   }
-  Scene scene;
-  scene.ball = world.ball;
-  scene.ball_velocity = world.ball_velocity;
-  scene.home = world.self;
-  scene.home_velocity = world.self_velocity;
-  scene.opponent = world.opponent;
-  scene.opponent_velocity = world.opponent_velocity;
-  out.situation = ComputeSituation(config_.field, config_.side, scene,
+  out.situation = ComputeSituation(config_.field, config_.side, world,
                                    config_.intervention.situation);
   if (model_) {
     std::array<double, 2> raw{};
@@ -199,35 +172,19 @@ InterventionOutput Intervention::Step(const WorldView& world) {
     out.outputs = {raw[static_cast<std::size_t>(sweep_output_)],
                    raw[static_cast<std::size_t>(block_output_)]};
   } else {
-    out.outputs = policy_(scene, out.situation);
+    out.outputs = policy_(world, out.situation);
   }
   out.disturbance = std::max(out.outputs[0], out.outputs[1]);
-  // sweep_ball's precondition (InterventionParams::sweep_ready_angle): R lined up behind the
-  // ball as seen from its own goal. Without it the sweep output does not count this frame.
+  // R's readiness (rules/readiness.hpp): an output whose action R cannot run from where it
+  // stands does not count this frame.
   std::array<double, 2> usable = out.outputs;
-  const Vec2 own_goal = config_.field.GoalCentre(config_.side);
-  const Vec2 away = world.ball - own_goal, line = world.ball - world.self.position;
-  const bool lined_up =
-      line.Norm() < 1e-9 || away.Norm() < 1e-9 ||
-      std::abs(WrapAngle(line.Angle() - away.Angle())) <=
-          (active_ == ActionId::kSweepBall ? config_.intervention.sweep_keep_angle
-                                           : config_.intervention.sweep_ready_angle);
-  const double upfield = -Sign(config_.side) * (world.self.position.x - world.ball.x);
-  const double keep_side =
-      active_ == ActionId::kSweepBall ? config_.intervention.keep_margin : 0.0;
-  if (!lined_up || upfield > config_.intervention.sweep_goal_side + keep_side) usable[0] = 0.0;
-  // block's precondition: R goal-side of the ball with a clear way to the block point.
-  const InterventionParams& ip = config_.intervention;
-  const double loosen = active_ == ActionId::kBlock ? ip.keep_margin : 0.0;
-  const double ball_to_goal = away.Norm();
-  const Vec2 block_point =
-      ball_to_goal > 0.0
-          ? own_goal + away * (std::min(config_.actions.block_distance, ball_to_goal) / ball_to_goal)
-          : own_goal;
-  const bool block_ready =
-      Distance(world.self.position, own_goal) <= ball_to_goal - ip.block_goal_side + loosen &&
-      SegmentDistance(world.ball, world.self.position, block_point) >= ip.block_clearance - loosen;
-  if (!block_ready) usable[1] = 0.0;
+  const rules::ReadinessParams& ready = config_.intervention.readiness;
+  if (!rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
+                         active_ == ActionId::kSweepBall, ready))
+    usable[0] = 0.0;
+  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,
+                         BlockTarget(config_, world), active_ == ActionId::kBlock, ready))
+    usable[1] = 0.0;
   const double strongest = std::max(usable[0], usable[1]);
   const ActionId best = usable[1] > usable[0] ? ActionId::kBlock : ActionId::kSweepBall;
   const double level =

@@ -6,7 +6,7 @@
 namespace soty::agent {
 namespace {
 
-bool Fail(std::string* why, const char* message) {
+bool Fail(std::string* why, const std::string& message) {
   if (why) *why = message;
   return false;
 }
@@ -40,11 +40,10 @@ bool ActionParams::IsValid(std::string* why) const {
   if (!NonNegative(lead_max_time)) return Fail(why, "lead_max_time must be >= 0 s");
   if (!Positive(sweep_through)) return Fail(why, "sweep_through must be > 0 m");
   if (!Positive(dribble_through)) return Fail(why, "dribble_through must be > 0 m");
-  if (!(sweep_cone >= 0.0 && sweep_cone <= std::numbers::pi))
-    return Fail(why, "sweep_cone must lie in [0, pi] rad");
-  if (!NonNegative(block_distance)) return Fail(why, "block_distance must be >= 0 m");
-  if (!NonNegative(block_gap)) return Fail(why, "block_gap must be >= 0 m");
-  if (!NonNegative(block_turn_time)) return Fail(why, "block_turn_time must be >= 0 s");
+  {
+    std::string sub;
+    if (!block_point.IsValid(&sub)) return Fail(why, "block_point: " + sub);
+  }
   if (!NonNegative(block_engage_distance))
     return Fail(why, "block_engage_distance must be >= 0 m");
   if (!NonNegative(intercept_near)) return Fail(why, "intercept_near must be >= 0 m");
@@ -80,19 +79,9 @@ bool SupervisorParams::IsValid(std::string* why) const {
 
 bool InterventionParams::IsValid(std::string* why) const {
   if (!(hysteresis >= 0.0 && hysteresis < 1.0)) return Fail(why, "hysteresis must lie in [0, 1)");
-  if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= std::numbers::pi))
-    return Fail(why, "sweep_ready_angle must lie in (0, pi] rad");
-  if (!(sweep_keep_angle >= sweep_ready_angle && sweep_keep_angle <= std::numbers::pi))
-    return Fail(why, "sweep_keep_angle must lie in [sweep_ready_angle, pi] rad");
-  if (!std::isfinite(sweep_goal_side)) return Fail(why, "sweep_goal_side must be finite");
-  if (!std::isfinite(block_goal_side) || !std::isfinite(block_clearance) ||
-      !NonNegative(keep_margin))
-    return Fail(why, "block_goal_side and block_clearance must be finite, keep_margin >= 0 m");
-  if (!Positive(situation.velocity_window))
-    return Fail(why, "situation.velocity_window must be > 0 s");
-  if (!NonNegative(situation.still_speed)) return Fail(why, "situation.still_speed must be >= 0");
-  if (!Positive(situation.max_intercept_distance))
-    return Fail(why, "situation.max_intercept_distance must be > 0 m");
+  std::string sub;
+  if (!readiness.IsValid(&sub)) return Fail(why, "readiness: " + sub);
+  if (!situation.IsValid(&sub)) return Fail(why, "situation: " + sub);
   return true;
 }
 

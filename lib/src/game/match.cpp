@@ -104,19 +104,6 @@ std::string ConfigKey(const GameConfig& c) {
   return k;
 }
 
-agent::PlayState ToAgent(sim::PlayState s) {
-  switch (s) {
-    case sim::PlayState::kKickoff: return agent::PlayState::kKickoff;
-    case sim::PlayState::kFreeBall: return agent::PlayState::kFreeBall;
-    case sim::PlayState::kPlay: break;
-  }
-  return agent::PlayState::kPlay;
-}
-
-io::Event ToIo(const sim::RefereeEvent& e) {
-  return {e.frame, static_cast<io::EventKind>(static_cast<std::int32_t>(e.kind)), e.team};
-}
-
 // FNV-1a over values, little-endian, fixed width.
 struct Hasher {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -244,19 +231,19 @@ GameResult RunGame(const GameConfig& config) {
     referee.Update(world);
     const auto& events = referee.events();
     for (; events_seen < events.size(); ++events_seen) {
-      const sim::RefereeEvent& e = events[events_seen];
-      if (e.kind == sim::EventKind::kKickoff || e.kind == sim::EventKind::kFreeBall) {
+      const Event& e = events[events_seen];
+      if (e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) {
         for (agent::Agent& a : agents) a.Reset();  // the robots were placed: no history
-        ++(e.kind == sim::EventKind::kKickoff ? result.kickoffs : result.free_balls);
+        ++(e.kind == EventKind::kKickoff ? result.kickoffs : result.free_balls);
       }
-      const io::Event ev = ToIo(e);
+      const io::Event& ev = e;
       result.events.push_back(ev);
       if (writer) writer->AddEvent(ev);
       if (log) log->events.push_back(ev);
     }
 
     world.Observe(&snap);
-    const agent::PlayState state = ToAgent(referee.state());
+    const PlayState state = referee.state();
     for (int k = 0; k < num_teams; ++k) {
       agent::Observation o;
       o.time = snap.time;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "soty/core/error.hpp"
+#include "soty/rules/outputs.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
@@ -416,15 +417,7 @@ nn::Model LoadInterventionModel(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw DataError(path, "", "is a folder, not a model file");
   nn::Model model = io::ReadModel(path);
-  const std::vector<int>& sizes = model.net.layer_sizes();
-  if (sizes.size() < 2 || sizes.front() != kNumSituationVariables || sizes.back() != 2) {
-    std::string got;
-    for (std::size_t i = 0; i < sizes.size(); ++i) got += (i ? "-" : "") + std::to_string(sizes[i]);
-    throw DataError(path, "layer_sizes",
-                    "the intervention module needs " + std::to_string(kNumSituationVariables) +
-                        " inputs (the situation variables) and 2 outputs (sweep_ball, block); "
-                        "this model is " + got);
-  }
+  rules::CheckInterventionModel(model, path);
   return model;
 }
 

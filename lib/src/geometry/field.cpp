@@ -1,5 +1,6 @@
 #include "soty/geometry/field.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace soty {
@@ -58,6 +59,51 @@ bool FieldGeometry::IsValid(std::string* why) const {
   if (!(corner >= 0 && corner < 0.5 * width)) return fail("corner must be in [0, width/2)");
   if (!(wall_thickness > 0)) return fail("wall_thickness must be positive");
   return true;
+}
+
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+}  // namespace
+
+Vec2 ClipToField(const FieldGeometry& field, Vec2 q, double inset) {
+  const double hx = std::max(field.HalfLength() - inset, 0.0);
+  const double hy = std::max(field.HalfWidth() - inset, 0.0);
+  double x = std::clamp(q.x, -hx, hx);
+  double y = std::clamp(q.y, -hy, hy);
+  // Corner blocks: |x| + |y| <= hx + hy - corner, moved inwards by `inset`.
+  const double k = field.HalfLength() + field.HalfWidth() - field.corner - inset * kSqrt2;
+  double ax = std::abs(x), ay = std::abs(y);
+  if (ax + ay > k) {
+    const double d = 0.5 * (ax + ay - k);  // project along (1, 1) / sqrt(2)
+    ax -= d;
+    ay -= d;
+    if (ax < 0.0) {
+      ay += ax;
+      ax = 0.0;
+    }
+    if (ay < 0.0) {
+      ax += ay;
+      ay = 0.0;
+    }
+    x = std::copysign(ax, x);
+    y = std::copysign(ay, y);
+  }
+  return {x, y};
+}
+
+Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 q, double inset) {
+  const double hx = field.HalfLength();
+  if (std::abs(q.x) > hx - inset && std::abs(q.y) <= 0.5 * field.goal_width - inset &&
+      std::abs(q.x) <= hx + field.goal_depth - inset) {
+    return q;
+  }
+  return ClipToField(field, q, inset);
+}
+
+bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
+  if (field.InPlayingArea(ball)) return true;
+  return std::abs(ball.y) <= 0.5 * field.goal_width &&
+         std::abs(ball.x) <= field.HalfLength() + field.goal_depth;
 }
 
 }  // namespace soty

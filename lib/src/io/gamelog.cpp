@@ -576,34 +576,18 @@ GameLog ReadGameLog(const std::string& path) {
 
   log.time = root.ReadDataset<double>("time", {-1});
   const std::int64_t n = static_cast<std::int64_t>(log.time.size());
-  detail::RequireFinite(path, "/time", log.time);
-  for (std::int64_t i = 1; i < n; ++i) {
-    if (!(log.time[i] > log.time[i - 1])) {
-      throw DataError(path, "/time", FrameText(i) + ": time does not increase");
-    }
-  }
 
   const std::vector<double> ball = ReadFrames<double>(root, "ball", {-1, 2}, n, 2);
-  detail::RequireFinite(path, "/ball", ball);
   log.ball.resize(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < log.ball.size(); ++i) log.ball[i] = {ball[2 * i], ball[2 * i + 1]};
 
   const std::vector<double> robots = ReadFrames<double>(root, "robots", {-1, kk, 3}, n, 3 * k);
-  detail::RequireFinite(path, "/robots", robots);
   log.robots.resize(static_cast<std::size_t>(n) * k);
   for (std::size_t i = 0; i < log.robots.size(); ++i) {
     log.robots[i] = {{robots[3 * i], robots[3 * i + 1]}, robots[3 * i + 2]};
   }
 
   log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
-  for (std::size_t i = 0; i < log.action.size(); ++i) {
-    if (!ValidAction(log.action[i])) {
-      throw DataError(path, "/action",
-                      FrameText(static_cast<std::int64_t>(i / k)) + ", robot " +
-                          std::to_string(i % k) + ": action " + std::to_string(log.action[i]) +
-                          " is not -1 or 1-6");
-    }
-  }
 
   // /events: a compound of frame, kind and team, matched by member name.
   const h5::Object ev = root.Open("events");
@@ -632,27 +616,67 @@ GameLog ReadGameLog(const std::string& path) {
     ev.ReadAll(mem.get(), rows.data());
   }
   log.events.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const EventRow& r = rows[i];
-    const std::string what = "event " + std::to_string(i) + ": ";
-    if (r.frame < 0 || r.frame >= n) {
-      throw DataError(path, "/events",
-                      what + "frame " + std::to_string(r.frame) + " is outside [0, " +
-                          std::to_string(n) + ")");
-    }
-    if (i > 0 && r.frame < rows[i - 1].frame) {
-      throw DataError(path, "/events", what + "events are not in frame order");
-    }
-    if (r.kind < 0 || r.kind > 3) {
-      throw DataError(path, "/events", what + "unknown kind " + std::to_string(r.kind));
-    }
-    if (r.team < -1 || r.team > 1) {
-      throw DataError(path, "/events", what + "team " + std::to_string(r.team) +
-                                           " is not -1, 0 or 1");
-    }
+  for (const EventRow& r : rows) {
     log.events.push_back({r.frame, static_cast<EventKind>(r.kind), r.team});
   }
+  CheckGameLog(log, path);
   return log;
+}
+
+void CheckGameLog(const GameLog& log, const std::string& path) {
+  ValidateHeader(log.header, path);
+  const std::size_t n = log.time.size();
+  const std::size_t k = log.header.robot_team.size();
+  if (log.ball.size() != n)
+    throw DataError(path, "/ball",
+                    "has " + std::to_string(log.ball.size()) + " frames, /time " +
+                        std::to_string(n));
+  if (log.robots.size() != n * k)
+    throw DataError(path, "/robots",
+                    "has " + std::to_string(log.robots.size()) +
+                        " poses, expected frames x robots = " + std::to_string(n * k));
+  if (!log.action.empty() && log.action.size() != n * k)
+    throw DataError(path, "/action",
+                    "has " + std::to_string(log.action.size()) +
+                        " entries, expected frames x robots = " + std::to_string(n * k));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f = static_cast<std::int64_t>(i);
+    if (!std::isfinite(log.time[i])) throw DataError(path, "/time", FrameText(f) + ": not finite");
+    if (i > 0 && !(log.time[i] > log.time[i - 1]))
+      throw DataError(path, "/time", FrameText(f) + ": time does not increase");
+    if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
+      throw DataError(path, "/ball", FrameText(f) + ": ball position is not finite");
+  }
+  for (std::size_t j = 0; j < log.robots.size(); ++j) {
+    const Pose& p = log.robots[j];
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.heading))
+      throw DataError(path, "/robots",
+                      FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
+                          std::to_string(j % k) + ": pose is not finite");
+  }
+  for (std::size_t i = 0; i < log.action.size(); ++i) {
+    if (!ValidAction(log.action[i]))
+      throw DataError(path, "/action",
+                      FrameText(static_cast<std::int64_t>(i / k)) + ", robot " +
+                          std::to_string(i % k) + ": action " + std::to_string(log.action[i]) +
+                          " is not -1 or 1-6");
+  }
+  for (std::size_t i = 0; i < log.events.size(); ++i) {
+    const Event& e = log.events[i];
+    const std::string what = "event " + std::to_string(i) + ": ";
+    if (e.frame < 0 || e.frame >= static_cast<std::int64_t>(n))
+      throw DataError(path, "/events",
+                      what + "frame " + std::to_string(e.frame) + " is outside [0, " +
+                          std::to_string(n) + ")");
+    if (i > 0 && e.frame < log.events[i - 1].frame)
+      throw DataError(path, "/events", what + "events are not in frame order");
+    const auto kind = static_cast<std::int32_t>(e.kind);
+    if (kind < 0 || kind > 3)
+      throw DataError(path, "/events", what + "unknown kind " + std::to_string(kind));
+    if (e.team < -1 || e.team > 1)
+      throw DataError(path, "/events", what + "team " + std::to_string(e.team) +
+                                           " is not -1, 0 or 1");
+  }
 }
 
 }  // namespace soty::io

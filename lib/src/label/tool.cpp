@@ -1,5 +1,7 @@
 #include "soty/label/tool.hpp"
 
+#include "soty/rules/roles.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -272,21 +274,6 @@ io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log) 
   return labels;
 }
 
-std::pair<int, int> HomeAndOpponent(const io::GameLog& log, const std::string& log_path,
-                                    int home_team) {
-  int home = -1, opponent = -1;
-  for (int k = 0; k < log.header.num_robots(); ++k) {
-    const int team = log.header.robot_team[static_cast<std::size_t>(k)];
-    if (team == home_team && home < 0) home = k;
-    if (team != home_team && opponent < 0) opponent = k;
-  }
-  if (home < 0 || opponent < 0)
-    throw DataError(log_path, "robot_team",
-                    "needs a robot of team " + std::to_string(home_team) +
-                        " (R) and one of the other team (O)");
-  return {home, opponent};
-}
-
 LabelToolResult RunLabelTool(const LabelToolOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
@@ -351,8 +338,8 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
                             " (not the teacher); refusing to overwrite a person's labels "
                             "(review them in soty-label, or pass --force)");
     }
-    const auto [home, opponent] = HomeAndOpponent(log, log_path, options.home_team);
-    io::LabelSet labels = TeachLabels(log, home, opponent, options.teacher);
+    const auto [home, opponent] = rules::HomeAndOpponent(log.header, options.home_team, log_path);
+    io::LabelSet labels = rules::TeachLabels(log, home, opponent, options.teacher);
     labels.log_uuid = log.header.uuid;
     labels.log_num_frames = log.num_frames();
     if (labels.uuid.empty()) labels.uuid = NameUuid("teacher/" + log.header.uuid);

@@ -123,8 +123,7 @@ Firmware::Firmware(const FirmwareDef& def, const FieldGeometry& field, double ma
 }
 
 double Firmware::LevelSpeed(int level) const {
-  return max_wheel_speed_ * static_cast<double>(std::clamp(level, 0, link::kMaxVelocityLevel)) /
-         link::kMaxVelocityLevel;
+  return link::LevelSpeed(level, max_wheel_speed_);
 }
 
 void Firmware::Reset() {

@@ -12,6 +12,8 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/rules/outputs.hpp"
+#include "soty/rules/roles.hpp"
 
 namespace soty::train {
 
@@ -23,8 +25,8 @@ bool DatasetOptions::IsValid(std::string* why) const {
   if (!std::isfinite(none_ratio) || none_ratio < 0.0)
     return fail("--none-ratio must be a finite number >= 0");
   if (home_team != 0 && home_team != 1) return fail("--home-team must be 0 or 1");
-  if (!std::isfinite(restart_seconds) || restart_seconds < 0.0)
-    return fail("restart time must be >= 0 seconds");
+  std::string stop;
+  if (!stoppage.IsValid(&stop)) return fail("stoppage: " + stop);
   std::string sit;
   if (!situation.IsValid(&sit)) return fail("situation parameters: " + sit);
   return true;
@@ -50,21 +52,10 @@ ClassCounts CountClasses(std::span<const LabelClass> y) {
   return counts;
 }
 
-std::array<double, 2> EncodeTarget(LabelClass c) {
-  switch (c) {
-    case LabelClass::kSweepBall:
-      return {1.0, 0.0};
-    case LabelClass::kBlock:
-      return {0.0, 1.0};
-    default:
-      return {0.0, 0.0};
-  }
-}
-
 nn::RowMatrix EncodeTargets(std::span<const LabelClass> y) {
   nn::RowMatrix t(static_cast<Eigen::Index>(y.size()), 2);
   for (std::size_t i = 0; i < y.size(); ++i) {
-    const auto e = EncodeTarget(y[i]);
+    const auto e = rules::EncodeTarget(y[i]);
     t(static_cast<Eigen::Index>(i), 0) = e[0];
     t(static_cast<Eigen::Index>(i), 1) = e[1];
   }
@@ -79,103 +70,25 @@ nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
   return m;
 }
 
-LabelClass ClassFromDecision(int decision) {
-  assert(decision >= -1 && decision <= 1);
-  if (decision == 0) return LabelClass::kSweepBall;
-  if (decision == 1) return LabelClass::kBlock;
-  return LabelClass::kNone;
-}
-
 void RequireFile(const std::string& path, std::string_view what) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw DataError(path, "", "no such file (" + std::string(what) + ")");
 }
 
-std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds) {
-  // Frame times are sums of a float period: a frame exactly restart_seconds after the event
-  // must count as played whatever the rounding.
-  constexpr double kTimeEps = 1e-9;
-  const std::int64_t n = log.num_frames();
-  std::vector<bool> playable(static_cast<std::size_t>(n), true);
-  std::vector<io::Event> events = log.events;
-  std::stable_sort(events.begin(), events.end(),
-                   [](const io::Event& a, const io::Event& b) { return a.frame < b.frame; });
-  auto clamp = [n](std::int64_t f) { return std::clamp<std::int64_t>(f, 0, n); };
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const io::Event& ev = events[e];
-    const std::int64_t start = clamp(ev.frame);
-    switch (ev.kind) {
-      case io::EventKind::kGoal: {
-        // Up to and including the next kick-off (or to the end of the log if none follows).
-        std::int64_t stop = n;
-        for (std::size_t k = e + 1; k < events.size(); ++k) {
-          if (events[k].kind == io::EventKind::kKickoff) {
-            stop = clamp(events[k].frame + 1);
-            break;
-          }
-        }
-        for (std::int64_t f = start; f < stop; ++f) playable[static_cast<std::size_t>(f)] = false;
-        break;
-      }
-      case io::EventKind::kKickoff:
-      case io::EventKind::kFreeBall: {
-        if (start >= n) break;
-        const double t0 = log.time[static_cast<std::size_t>(start)];
-        for (std::int64_t f = start;
-             f < n && log.time[static_cast<std::size_t>(f)] - t0 < restart_seconds - kTimeEps; ++f)
-          playable[static_cast<std::size_t>(f)] = false;
-        break;
-      }
-      case io::EventKind::kEnd:
-        for (std::int64_t f = start; f < n; ++f) playable[static_cast<std::size_t>(f)] = false;
-        break;
-    }
-  }
-  return playable;
-}
-
-std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team, const std::string& path) {
-  assert(home_team == 0 || home_team == 1);
-  std::array<int, 2> idx{-1, -1};
-  const auto& teams = log.header.robot_team;
-  for (int k = 0; k < static_cast<int>(teams.size()); ++k) {
-    const int team = teams[static_cast<std::size_t>(k)];
-    if (team != 0 && team != 1) continue;
-    const int slot = team == home_team ? 0 : 1;
-    if (idx[static_cast<std::size_t>(slot)] < 0) idx[static_cast<std::size_t>(slot)] = k;
-  }
-  if (idx[0] < 0)
-    throw DataError(path, "/robot_team", "no robot of home team " + std::to_string(home_team));
-  if (idx[1] < 0)
-    throw DataError(path, "/robot_team",
-                    "no robot of opponent team " + std::to_string(1 - home_team) +
-                        " (the situation variables need an opponent)");
-  return idx;
-}
-
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
                                             const SituationParams& params,
                                             const std::string& path) {
-  const auto [r, o] = HomeAndOpponent(log, home_team, path);
+  const auto [r, o] = rules::HomeAndOpponent(log.header, home_team, path);
+  io::CheckGameLog(log, path);
   const std::size_t n = static_cast<std::size_t>(log.num_frames());
-  const std::size_t k = log.header.robot_team.size();
-  if (log.ball.size() != n) throw DataError(path, "/ball", "length differs from /time");
-  if (log.robots.size() != n * k) throw DataError(path, "/robots", "shape differs from N x K");
-  for (std::size_t i = 1; i < n; ++i)
-    if (!(log.time[i] > log.time[i - 1]))
-      throw DataError(path, "/time", "not strictly increasing at frame " + std::to_string(i));
   std::vector<Pose> home(n), opp(n);
   for (std::size_t i = 0; i < n; ++i) {
     home[i] = log.robot(static_cast<std::int64_t>(i), r);
     opp[i] = log.robot(static_cast<std::int64_t>(i), o);
   }
   // Velocities never reach back across a placement by the referee.
-  std::vector<std::size_t> segment_starts;
-  for (const io::Event& ev : log.events)
-    if ((ev.kind == io::EventKind::kKickoff || ev.kind == io::EventKind::kFreeBall) &&
-        ev.frame >= 0 && static_cast<std::size_t>(ev.frame) < n)
-      segment_starts.push_back(static_cast<std::size_t>(ev.frame));
+  const std::vector<std::size_t> segment_starts = rules::PlacementStarts(log);
   const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
   std::vector<SituationVector> out = ComputeSituationTrack(
       log.header.field, home_side, log.time, log.ball, home, opp, segment_starts, params);
@@ -224,7 +137,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     std::vector<bool> labelled;
     io::LabelsPerFrame(in.labels, n, &cls, &labelled);
     const std::vector<bool> playable = options.skip_stoppages
-                                           ? PlayableFrames(log, options.restart_seconds)
+                                           ? rules::PlayableFrames(log, options.stoppage)
                                            : std::vector<bool>(static_cast<std::size_t>(n), true);
 
     std::vector<std::int64_t> rows;  // frames used, any class
@@ -285,7 +198,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
   notes << "soty-train dataset: none_ratio=" << FormatRatio(options.none_ratio)
         << " seed=" << options.seed << " home_team=" << options.home_team
         << " skip_stoppages=" << (options.skip_stoppages ? 1 : 0)
-        << " restart_seconds=" << FormatRatio(options.restart_seconds)
+        << " restart_seconds=" << FormatRatio(options.stoppage.restart_seconds)
         << " velocity_window=" << FormatRatio(options.situation.velocity_window)
         << " still_speed=" << FormatRatio(options.situation.still_speed)
         << " max_intercept_distance=" << FormatRatio(options.situation.max_intercept_distance)

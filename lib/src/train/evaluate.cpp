@@ -57,37 +57,14 @@ Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const Lab
   return e;
 }
 
-std::array<LabelClass, 2> OutputClasses(const nn::Model& model, const std::string& path) {
-  if (model.net.num_outputs() != 2 || model.output_names.size() != 2)
-    throw DataError(path, "output_names",
-                    "an intervention model has 2 outputs (sweep_ball, block), this one has " +
-                        std::to_string(model.net.num_outputs()));
-  std::array<LabelClass, 2> out{};
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto c = LabelClassFromName(model.output_names[i]);
-    if (!c || *c == LabelClass::kNone)
-      throw DataError(path, "output_names",
-                      "output '" + model.output_names[i] + "' is not sweep_ball or block");
-    out[i] = *c;
-  }
-  if (out[0] == out[1]) throw DataError(path, "output_names", "both outputs name one class");
-  return out;
-}
-
-LabelClass Classify(const nn::Model& model, const std::array<LabelClass, 2>& output_classes,
+LabelClass Classify(const nn::Model& model, const rules::OutputMap& outputs,
                     const SituationVector& x) {
-  const int d = model.Decide(x);
-  assert(d >= -1 && d <= 1);
-  return d < 0 ? LabelClass::kNone : output_classes[static_cast<std::size_t>(d)];
+  return outputs.ClassOfDecision(model.Decide(x));
 }
 
 Evaluation Evaluate(const nn::Model& model, const io::Dataset& dataset,
                     const std::string& model_path) {
-  const auto classes = OutputClasses(model, model_path);
-  if (model.net.num_inputs() != kNumSituationVariables)
-    throw DataError(model_path, "layer_sizes",
-                    "the model takes " + std::to_string(model.net.num_inputs()) +
-                        " inputs, a dataset row has " + std::to_string(kNumSituationVariables));
+  const rules::OutputMap classes = rules::CheckInterventionModel(model, model_path);
   if (model.feature_names != dataset.feature_names)
     throw DataError(model_path, "feature_names",
                     "the model's features differ from the dataset's (another feature set?)");
@@ -173,7 +150,7 @@ bool LogEvaluationOptions::IsValid(std::string* why) const {
   DatasetOptions d;
   d.home_team = home_team;
   d.situation = situation;
-  d.restart_seconds = restart_seconds;
+  d.stoppage = stoppage;
   return d.IsValid(why);
 }
 
@@ -182,17 +159,12 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
                           const std::string& log_path) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
-  const auto classes = OutputClasses(model, "model");
-  if (model.net.num_inputs() != kNumSituationVariables)
-    throw DataError("model", "layer_sizes",
-                    "the model takes " + std::to_string(model.net.num_inputs()) +
-                        " inputs, not the " + std::to_string(kNumSituationVariables) +
-                        " situation variables");
+  const rules::OutputMap classes = rules::CheckInterventionModel(model, "model");
   LogEvaluation e;
   e.threshold = model.threshold;
   e.time = log.time;
   const auto track = SituationTrack(log, options.home_team, options.situation, log_path);
-  e.playable = PlayableFrames(log, options.restart_seconds);
+  e.playable = rules::PlayableFrames(log, options.stoppage);
   const std::size_t n = track.size();
   e.output.resize(n);
   e.decided.resize(n);
@@ -200,8 +172,8 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
     std::array<double, 2> out{};
     model.Predict(track[i], out);
     // Report outputs as (sweep_ball, block) whatever the model's output order.
-    e.output[i] =
-        classes[0] == LabelClass::kSweepBall ? out : std::array<double, 2>{out[1], out[0]};
+    e.output[i] = {out[static_cast<std::size_t>(classes.sweep_ball)],
+                   out[static_cast<std::size_t>(classes.block)]};
     e.decided[i] = Classify(model, classes, track[i]);
   }
   if (labels) {

@@ -12,17 +12,6 @@
 
 namespace soty::agent {
 
-/// The state the actions see: one observation plus estimated velocities, field frame.
-struct WorldView {
-  Vec2 ball;               ///< metres
-  Vec2 ball_velocity;      ///< m/s
-  Pose self;               ///< metres, radians
-  Vec2 self_velocity;      ///< m/s
-  Pose opponent;           ///< metres, radians
-  Vec2 opponent_velocity;  ///< m/s
-  bool has_opponent = true;
-};
-
 /// The mirror between the field frame and the agent's own frame (own goal at -x): the
 /// identity when defending -x, a rotation by pi when defending +x.
 struct OwnFrame {
@@ -33,7 +22,7 @@ struct OwnFrame {
     return side == Side::kNegX ? h : WrapAngle(h + std::numbers::pi);
   }
   Pose Of(const Pose& p) const { return {Point(p.position), Heading(p.heading)}; }
-  WorldView Of(const WorldView& w) const;
+  Scene Of(const Scene& w) const;
 };
 
 /// Parameters after applying AgentConfig::aggression (identical at aggression 0.5):
@@ -59,9 +48,9 @@ ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 b
 /// Feasible when the ball lies between robot and opponent goal and the robot -> ball line
 /// points into the narrowed goal mouth (theta_l <= theta_b <= theta_h), within
 /// shoot_max_distance. `keep` uses the hysteresis margin of a shot already in progress.
-bool ShootFeasible(const AgentConfig& config, const WorldView& world, bool keep = false);
+bool ShootFeasible(const AgentConfig& config, const Scene& world, bool keep = false);
 /// Where the shot's run ends: on the robot -> ball line, shoot_overshoot past the goal line.
-Vec2 ShootTarget(const AgentConfig& config, const WorldView& world);
+Vec2 ShootTarget(const AgentConfig& config, const Scene& world);
 
 // ---------------------------------------------------------------------------------------
 // intercept_ball (2)
@@ -84,24 +73,24 @@ double InterceptSpeed(const AgentConfig& config);
 /// The meeting point the action drives to: eq. 1's point when it exists within
 /// intercept_max_time and inside the field; otherwise the ball's position predicted at the
 /// horizon (or at the wall), clipped to the field. Field frame.
-Vec2 InterceptTarget(const AgentConfig& config, const WorldView& world);
+Vec2 InterceptTarget(const AgentConfig& config, const Scene& world);
 /// True when the robot's way to the meeting point points within `cone` radians of the
 /// direction towards the opponent's goal line (+x in the own frame): the touch then pushes
 /// the ball away from the own goal.
-bool InterceptPushesForward(const AgentConfig& config, const WorldView& world, double cone);
+bool InterceptPushesForward(const AgentConfig& config, const Scene& world, double cone);
 
 // ---------------------------------------------------------------------------------------
 // position_to_shoot (3)
 
 /// The ball's position predicted `horizon` seconds ahead (linear), clipped to the field.
-Vec2 PredictBall(const AgentConfig& config, const WorldView& world, double horizon);
+Vec2 PredictBall(const AgentConfig& config, const Scene& world, double horizon);
 /// The point behind the (predicted) ball on the line from the opponent's goal centre through
 /// it, behind_distance from the ball, clipped to the field. Field frame.
-Vec2 PositionToShootTarget(const AgentConfig& config, const WorldView& world);
+Vec2 PositionToShootTarget(const AgentConfig& config, const Scene& world);
 /// The next waypoint towards PositionToShootTarget: the target itself, or a detour point
 /// beside the ball when the straight way would touch the ball from the goal side (pushing it
 /// towards the own goal). Field frame.
-Vec2 PositionToShootWaypoint(const AgentConfig& config, const WorldView& world);
+Vec2 PositionToShootWaypoint(const AgentConfig& config, const Scene& world);
 
 // ---------------------------------------------------------------------------------------
 // sweep_ball (4)
@@ -109,9 +98,9 @@ Vec2 PositionToShootWaypoint(const AgentConfig& config, const WorldView& world);
 /// Where the sweep's run ends: sweep_through beyond the ball, along the robot's line through
 /// the ball when that points away from the own goal (within sweep_cone of the own goal ->
 /// ball direction), else along the own goal -> ball direction. Field frame.
-Vec2 SweepTarget(const AgentConfig& config, const WorldView& world);
+Vec2 SweepTarget(const AgentConfig& config, const Scene& world);
 /// True when the robot is placed to sweep at once (goal-side of the ball, within the cone).
-bool SweepReady(const AgentConfig& config, const WorldView& world);
+bool SweepReady(const AgentConfig& config, const Scene& world);
 
 // ---------------------------------------------------------------------------------------
 // block (6)
@@ -119,7 +108,7 @@ bool SweepReady(const AgentConfig& config, const WorldView& world);
 /// The expected attack point: on the line from the own goal centre to the ball,
 /// block_distance from the goal centre (nearer when the ball is closer), at least a robot's
 /// half size in front of the goal line and clipped to the field. Field frame.
-Vec2 BlockTarget(const AgentConfig& config, const WorldView& world);
+Vec2 BlockTarget(const AgentConfig& config, const Scene& world);
 
 // ---------------------------------------------------------------------------------------
 // all actions
@@ -128,23 +117,14 @@ Vec2 BlockTarget(const AgentConfig& config, const WorldView& world);
 /// fall back to sensible targets). The feasibility the internal motive uses is narrower:
 /// shoot is feasible only under the shoot condition, intercept only when it pushes the ball
 /// forwards, and none is feasible with the ball outside the playing area except stop.
-bool ActionFeasible(ActionId action, const AgentConfig& config, const WorldView& world);
+bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& world);
 
 /// The command that runs `action` this frame. Field frame.
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
-                                 const WorldView& world);
+                                 const Scene& world);
 
 /// A move to `destination` (field frame) at `level`, backwards when that saves a half turn.
 link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 destination,
                           int level, bool avoid_obstacles);
-
-/// Clamps a point (field frame) into the playing area, `inset` metres from the walls and the
-/// corner blocks.
-Vec2 ClipToField(const FieldGeometry& field, Vec2 p, double inset);
-/// As ClipToField, but points inside either goal box (`inset` from its walls) stay as they are.
-Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 p, double inset);
-/// True when the ball can still be played: inside the playing area or inside a goal box (a
-/// ball in the goal mouth that is not yet fully past the goal line is no goal yet).
-bool BallPlayable(const FieldGeometry& field, Vec2 ball);
 
 }  // namespace soty::agent

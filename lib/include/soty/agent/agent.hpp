@@ -10,19 +10,13 @@
 
 #include "soty/agent/action.hpp"
 #include "soty/agent/params.hpp"
+#include "soty/features/play.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 #include "soty/nn/model.hpp"
 
 namespace soty::agent {
-
-/// What the referee says about the game right now.
-enum class PlayState {
-  kKickoff,   ///< robots are being placed for a kick-off; play starts on the next kPlay
-  kPlay,      ///< normal play
-  kFreeBall,  ///< the referee placed the ball for a free ball; play starts on the next kPlay
-};
 
 /// One frame as the host sees it, in the field frame.
 struct Observation {

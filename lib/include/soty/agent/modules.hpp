@@ -37,7 +37,7 @@ class Supervisor {
   /// speed * stuck_time) is stuck: it backs off for backoff_time, away from the face it was
   /// pushing with. At kick-off and free ball it holds the robot (stop) until the referee's
   /// next kPlay.
-  std::optional<SupervisorOutput> Step(double time, PlayState state, const WorldView& world,
+  std::optional<SupervisorOutput> Step(double time, PlayState state, const Scene& world,
                                        const link::RobotCommand* last_command);
   void Reset();
   bool backing_off() const { return backoff_until_ >= 0.0; }
@@ -70,7 +70,7 @@ class Supervisor {
 ///  4. otherwise position_to_shoot.
 /// `current` is the action that runs now: a running shoot or intercept_ball is kept under
 /// the wider keep margins (hysteresis).
-ActionId ChooseInternalMotive(const AgentConfig& config, const WorldView& world,
+ActionId ChooseInternalMotive(const AgentConfig& config, const Scene& world,
                               ActionId current);
 
 // ---------------------------------------------------------------------------------------
@@ -96,7 +96,7 @@ class Intervention {
   /// One frame: the ten variables from `world` (velocities included), the model's outputs,
   /// and the decision: fire when the largest output reaches the threshold, keep firing while
   /// it stays at or above threshold - hysteresis. Never fires without an opponent.
-  InterventionOutput Step(const WorldView& world);
+  InterventionOutput Step(const Scene& world);
   void Reset();  ///< forget the hysteresis state
   bool enabled() const { return model_.has_value() || static_cast<bool>(policy_); }
   double threshold() const { return threshold_; }

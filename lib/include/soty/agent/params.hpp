@@ -4,6 +4,7 @@
 #include <string>
 
 #include "soty/features/situation.hpp"
+#include "soty/rules/readiness.hpp"
 
 namespace soty::agent {
 
@@ -75,20 +76,13 @@ struct ActionParams {
   /// Metres beyond the ball, along the push direction, where the sweeping run ends (also the
   /// push of an engaged block and of a shot with no line to the goal).
   double sweep_through = 0.20;
-  /// Radians: the robot sweeps straight away if its line to the ball deviates at most this
-  /// much from the direction away from the own goal; otherwise it first gets goal-side.
-  double sweep_cone = 1.10;
   int sweep_level = 7;  ///< velocity level 0..7
 
   // --- block ---
-  /// Metres: the blocking point lies on the line from the own goal centre to the ball, where
-  /// the robot reaches that line soonest, but at least this far out from the goal centre ...
-  double block_distance = 0.16;
-  /// ... and at least this far short of the ball (metres); against a ball rolling towards the
-  /// goal, nearer the goal, where the robot gets before the ball (running at the intercept
-  /// speed, plus block_turn_time seconds for turning).
-  double block_gap = 0.12;
-  double block_turn_time = 0.15;  ///< seconds
+  /// Where the blocking point lies (rules::BlockPoint): at least `distance` out from the own
+  /// goal centre, `gap` short of the ball, moved goalwards against a ball rolling at the goal.
+  /// The intervention's block precondition checks R's way to this same point.
+  rules::BlockPointParams block_point;
   /// Metres: a blocking robot on the goal side of a ball nearer than this drives through it,
   /// away from the goal (a standing block is pushed into the goal with the ball).
   double block_engage_distance = 0.30;
@@ -162,27 +156,12 @@ struct InterventionParams {
   /// Once intervening, keep intervening while the disturbance stays at or above
   /// threshold - hysteresis.
   double hysteresis = 0.1;
-  /// sweep_ball's precondition: the intervention module may start or keep a sweep only while
-  /// R is lined up for it, the angle between R -> ball and own goal centre -> ball at most
-  /// this (radians). The ten situation variables do not say on which side of the ball R
-  /// stands; a sweep from the wrong side goes round the ball in front of the own goal, which
-  /// costs goals (docs/asm.md). pi = no precondition.
-  double sweep_ready_angle = 0.8;
-  /// The same angle's limit for keeping a running sweep (radians, >= sweep_ready_angle): the
-  /// angle grows as R runs at the ball, and a sweep cut short helps nobody.
-  double sweep_keep_angle = 1.1;
-  /// sweep_ball's precondition too: R no farther upfield than the ball plus this, along the
-  /// field's length (metres; the own goal line is "down").
-  double sweep_goal_side = 0.03;
-  /// block's precondition: R already nearer its own goal centre than the ball by this much
-  /// (metres), so that its way back to the block point does not run through the ball...
-  double block_goal_side = 0.05;
-  /// ...and its straight way to the block point (actions.block_distance from the own goal
-  /// centre towards the ball) passes the ball at least this far off (metres).
-  double block_clearance = 0.08;
-  /// While its action runs, a precondition's distance limits loosen by this much (metres):
-  /// sweep_goal_side for a sweep, block_goal_side and block_clearance for a block.
-  double keep_margin = 0.03;
+  /// R's readiness (rules::SweepReady, rules::BlockReady): the intervention module may start or
+  /// keep sweep_ball or block only while R is placed to run it. The ten situation variables do
+  /// not say on which side of the ball R stands; a sweep from the wrong side goes round the
+  /// ball in front of the own goal, which costs goals (docs/asm.md). Its sweep_keep_angle is
+  /// also the cone within which the sweep action runs straight through the ball.
+  rules::ReadinessParams readiness;
   /// The situation variables' parameters (velocity window of the VelocityTrackers, still
   /// speed, distance cap). Keep the features module's defaults so that live values match the
   /// ones the model was trained on.

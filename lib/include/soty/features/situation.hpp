@@ -59,6 +59,7 @@ struct Scene {
   Vec2 home_velocity;  ///< m/s
   Pose opponent;       ///< O: metres, radians
   Vec2 opponent_velocity;  ///< m/s
+  bool has_opponent = true;  ///< false in solo play (opponent and its velocity are meaningless)
 };
 
 struct SituationParams {

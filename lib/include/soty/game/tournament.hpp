@@ -139,7 +139,7 @@ struct TournamentOptions {
   std::uint64_t seed = 1;      ///< tournament seed; game i plays with GameSeed(seed, i)
   int threads = 1;             ///< worker threads, in [1, 256]
   std::string model_path;      ///< intervention model for R; "" = R plays without intervention
-  /// A rule for R's intervention module in place of a model (e.g. label::LivePolicy, the
+  /// A rule for R's intervention module in place of a model (e.g. rules::LivePolicy, the
   /// teacher played live): called once per game for a fresh rule, since rules may keep state.
   /// Empty = none. Not with model_path.
   std::function<agent::InterventionPolicy()> make_policy;

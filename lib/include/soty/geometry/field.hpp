@@ -45,4 +45,13 @@ struct FieldGeometry {
   static std::optional<FieldGeometry> FromName(std::string_view name);
 };
 
+/// Clamps a point (field frame) into the playing area, `inset` metres from the walls and the
+/// corner blocks.
+Vec2 ClipToField(const FieldGeometry& field, Vec2 p, double inset);
+/// As ClipToField, but points inside either goal box (`inset` from its walls) stay as they are.
+Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 p, double inset);
+/// True when the ball can still be played: inside the playing area or inside a goal box (a
+/// ball in the goal mouth that is not yet fully past the goal line is no goal yet).
+bool BallPlayable(const FieldGeometry& field, Vec2 ball);
+
 }  // namespace soty

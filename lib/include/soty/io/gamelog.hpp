@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "soty/geometry/field.hpp"
+#include "soty/features/play.hpp"
 #include "soty/geometry/vec2.hpp"
 
 namespace soty::io {
@@ -14,15 +15,9 @@ namespace soty::io {
 inline constexpr const char* kGameLogFormat = "soty.gamelog";
 inline constexpr int kGameLogVersion = 1;
 
-enum class EventKind : std::int32_t { kKickoff = 0, kGoal = 1, kFreeBall = 2, kEnd = 3 };
-
-struct Event {
-  std::int64_t frame = 0;  ///< frame index the event happened at
-  EventKind kind = EventKind::kKickoff;
-  std::int32_t team = -1;  ///< team index (0, 1): the scorer for a goal, the kicker for a kickoff;
-                           ///< -1 where no team applies
-  bool operator==(const Event&) const = default;
-};
+/// The log's events are the referee's (soty/features/play.hpp).
+using soty::Event;
+using soty::EventKind;
 
 struct GameLogHeader {
   std::string uuid;
@@ -126,6 +121,12 @@ class GameLogWriter {
 /// last flush; /time gives the frame count (rows of other datasets beyond it, which a writer
 /// killed between flushes can leave, are dropped with a warning).
 GameLog ReadGameLog(const std::string& path);
+/// Checks a log in memory the way ReadGameLog checks a file: the header, the shapes (N frames
+/// of ball, N x K poses and actions), finite times increasing strictly, finite positions,
+/// actions -1 or 1-6, events inside the log, in frame order, of known kinds and teams. Throws
+/// DataError naming `path` (a file, or what the log is) and the field. The one check every
+/// reader of a log (the teacher, the dataset builder, the evaluator) relies on.
+void CheckGameLog(const GameLog& log, const std::string& path);
 /// Reads only the header (cheap). Throws DataError.
 GameLogHeader ReadGameLogHeader(const std::string& path);
 

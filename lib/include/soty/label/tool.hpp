@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "soty/io/labels.hpp"
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 #include "soty/label/window.hpp"
 
 namespace soty::label {
@@ -57,16 +57,11 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options);
 /// the log (UUID and frame count), or a new empty set when there is none.
 io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log);
 
-/// Robots R and O of a log: the first robot of home_team and the first of the other team.
-/// Throws DataError (field robot_team) when a team has no robot.
-std::pair<int, int> HomeAndOpponent(const io::GameLog& log, const std::string& log_path,
-                                    int home_team);
-
 struct AutoLabelOptions {
   std::vector<std::string> log_paths;  ///< GAME.h5 files
   int home_team = 0;                   ///< the team whose robot is R (0 or 1)
   bool force = false;                  ///< replace labels a person made
-  TeacherOptions teacher;              ///< annotator "teacher" by default
+  rules::TeacherOptions teacher;              ///< annotator "teacher" by default
   bool IsValid(std::string* why) const;
 };
 

@@ -8,6 +8,7 @@
 // x is quantised over [-(length/2 + goal_depth), +(length/2 + goal_depth)] (the field plus
 // both goals), y over [-width/2, +width/2], each in 256 levels: code q stands for
 // lo + q * (hi - lo) / 255. Destinations outside the range are clamped to its edge.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -37,6 +38,14 @@ inline constexpr std::uint8_t kFlagTurn = 1u << 2;
 inline constexpr std::uint8_t kFlagBackwards = 1u << 3;
 inline constexpr int kVelocityShift = 4;
 inline constexpr std::uint8_t kVelocityMask = 0x70;
+
+/// The speed (m/s) that velocity level `level` (clamped to 0..7) stands for on a robot whose top
+/// speed is `max_speed` (m/s): level / 7 of it. The host's actions, its supervisor and the
+/// robot's firmware all read levels through this one function.
+inline double LevelSpeed(int level, double max_speed) {
+  return max_speed * static_cast<double>(std::clamp(level, 0, kMaxVelocityLevel)) /
+         kMaxVelocityLevel;
+}
 
 /// The quantisation range of one coordinate byte.
 struct Quantisation {

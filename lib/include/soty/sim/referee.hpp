@@ -10,23 +10,11 @@
 #include <vector>
 
 #include "soty/core/random.hpp"
+#include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/sim/world.hpp"
 
 namespace soty::sim {
-
-/// Mirrors io::EventKind (same values), so the game runner logs them unchanged.
-enum class EventKind : std::int32_t { kKickoff = 0, kGoal = 1, kFreeBall = 2, kEnd = 3 };
-
-struct RefereeEvent {
-  std::int64_t frame = 0;  ///< the frame the event is visible at
-  EventKind kind = EventKind::kKickoff;
-  std::int32_t team = -1;  ///< scorer of a goal, kicker of a kick-off; -1 otherwise
-  bool operator==(const RefereeEvent&) const = default;
-};
-
-/// Mirrors agent::PlayState.
-enum class PlayState { kKickoff, kPlay, kFreeBall };
 
 struct RefereeDef {
   double duration = 300.0;      ///< seconds of game time (the paper's 5-minute game)
@@ -68,7 +56,7 @@ class Referee {
   PlayState state() const { return state_; }
   bool finished() const { return finished_; }  ///< true once the kEnd event is out
   const std::array<int, 2>& score() const { return score_; }
-  const std::vector<RefereeEvent>& events() const { return events_; }
+  const std::vector<Event>& events() const { return events_; }
   /// Free-ball spots of the field (metres): one per quarter.
   const std::array<Vec2, 4>& free_ball_spots() const { return spots_; }
 
@@ -105,7 +93,7 @@ class Referee {
   std::int64_t anchor_frame_ = 0;
   std::array<int, 2> score_{};
   mutable Rng rng_;
-  std::vector<RefereeEvent> events_;
+  std::vector<Event> events_;
 };
 
 }  // namespace soty::sim

@@ -3,11 +3,11 @@
 // encoding shared by fit and evaluate. See docs/training.md.
 //
 // A row is the ten situation variables of one frame from the home robot R's point of view
-// (R = the first robot of `home_team`, O = the first robot of the other team), with the
+// (R and O by rules::HomeAndOpponent), with the
 // velocities estimated over the fixed window of SituationParams::velocity_window. Rows come
 // from (1) every frame covered by a sweep_ball or block interval, (2) every frame covered by an
 // explicit `none` interval, (3) unlabelled frames sampled as none, `none_ratio` of them per
-// row of kind (1), without replacement, seeded. Frames in a stoppage (see PlayableFrames) are
+// row of kind (1), without replacement, seeded. Frames in a stoppage (see rules::PlayableFrames) are
 // never used.
 #include <array>
 #include <cstdint>
@@ -22,11 +22,13 @@
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/nn/mlp.hpp"
+#include "soty/rules/outputs.hpp"
+#include "soty/rules/stoppages.hpp"
 
 namespace soty::train {
 
 /// Names of the model's two outputs, in order: output 0 is sweep_ball, output 1 is block.
-inline constexpr std::array<std::string_view, 2> kOutputNames = {"sweep_ball", "block"};
+using rules::kOutputNames;
 
 struct DatasetOptions {
   /// Unlabelled frames sampled as none per sweep_ball/block row (dimensionless, >= 0); 0 samples
@@ -34,11 +36,10 @@ struct DatasetOptions {
   double none_ratio = 1.0;
   std::uint64_t seed = 1;  ///< seed of the none sampling
   int home_team = 0;       ///< team index (0 or 1) whose robot is R; the other team's is O
-  /// Leave out frames in stoppages (goal to kick-off, placements; see PlayableFrames).
+  /// Leave out frames in stoppages (goal to kick-off, placements; see rules::PlayableFrames).
   bool skip_stoppages = true;
-  /// Seconds after a kick-off or free-ball placement that count as stoppage: the simulator's
-  /// referee holds the robots still for RefereeDef::restart_pause (0.25 s) after placing them.
-  double restart_seconds = 0.25;
+  /// What counts as a stoppage (rules::PlayableFrames, the teacher's mask too).
+  rules::StoppageParams stoppage;
   SituationParams situation;  ///< edge-case caps and the velocity window (seconds)
   bool IsValid(std::string* why) const;
 };
@@ -49,20 +50,6 @@ struct LabelledLog {
   io::GameLog log;
   io::LabelSet labels;
 };
-
-/// Which frames are normal play according to the log's events, shape = [num_frames]. Not
-/// playable:
-///  - from a goal event up to and including the next kick-off event (the ball is in the goal,
-///    robots are being placed);
-///  - from a kick-off or free-ball event while less than `restart_seconds` have passed since
-///    it (the referee holds the placed robots still);
-///  - from an end event on.
-/// restart_seconds in seconds, >= 0.
-std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds);
-
-/// Index of the robot R (first robot of `home_team`) and O (first robot of the other team).
-/// Throws DataError naming `path` and /robot_team if either team has no robot.
-std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team, const std::string& path);
 
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
 /// header.team_sides[home_team]), by ComputeSituationTrack with the log's kick-off and
@@ -94,15 +81,10 @@ struct ClassCounts {
 /// y: shape = [N].
 ClassCounts CountClasses(std::span<const LabelClass> y);
 
-/// The training target of one class, shape = [2] (sweep_ball, block): 1 for the labelled
-/// action and 0 for the other; none gives both 0, so the output level measures disturbance.
-std::array<double, 2> EncodeTarget(LabelClass c);
 /// y: shape = [N]; returns shape = [N, 2].
 nn::RowMatrix EncodeTargets(std::span<const LabelClass> y);
 /// X rows as a matrix: shape = [N, 10].
 nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X);
-/// Model::Decide's answer (-1 none, 0 sweep_ball, 1 block) as a class.
-LabelClass ClassFromDecision(int decision);
 
 /// Existence check used before opening inputs: throws DataError(path, "", "no such file: <what>").
 void RequireFile(const std::string& path, std::string_view what);

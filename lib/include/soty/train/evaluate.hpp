@@ -14,6 +14,8 @@
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/nn/model.hpp"
+#include "soty/rules/outputs.hpp"
+#include "soty/rules/stoppages.hpp"
 
 namespace soty::train {
 
@@ -41,13 +43,8 @@ struct Evaluation {
 Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
                           double threshold);
 
-/// The class of each output of the model (from its output_names). Throws DataError naming
-/// `path` and output_names when a name is not sweep_ball or block, or the model has not two
-/// outputs.
-std::array<LabelClass, 2> OutputClasses(const nn::Model& model, const std::string& path);
-
 /// The model's decision on one row of raw situation variables, as a class.
-LabelClass Classify(const nn::Model& model, const std::array<LabelClass, 2>& output_classes,
+LabelClass Classify(const nn::Model& model, const rules::OutputMap& outputs,
                     const SituationVector& x);
 
 /// The model on every row of the dataset. Throws DataError (naming `model_path`) when the
@@ -68,7 +65,7 @@ struct LogEvaluation {
   std::vector<double> time;                   ///< shape = [N], seconds
   std::vector<std::array<double, 2>> output;  ///< shape = [N, 2], model outputs (sweep, block)
   std::vector<LabelClass> decided;            ///< shape = [N], the model's decision per frame
-  std::vector<bool> playable;                 ///< shape = [N], see PlayableFrames
+  std::vector<bool> playable;                 ///< shape = [N], see rules::PlayableFrames
   bool has_labels = false;
   std::vector<LabelClass> label;  ///< shape = [N] when has_labels; none where unlabelled
   std::vector<bool> labelled;     ///< shape = [N] when has_labels
@@ -80,7 +77,7 @@ struct LogEvaluation {
 struct LogEvaluationOptions {
   int home_team = 0;              ///< team index whose robot is R
   SituationParams situation;      ///< must match the dataset's (the defaults do)
-  double restart_seconds = 0.25;  ///< seconds of stoppage after a placement (PlayableFrames)
+  rules::StoppageParams stoppage;  ///< what counts as a stoppage (rules::PlayableFrames)
   bool IsValid(std::string* why) const;
 };
 

@@ -1,4 +1,4 @@
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 
 #include <memory>
 #include <algorithm>
@@ -12,7 +12,7 @@
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 
-namespace soty::label {
+namespace soty::rules {
 namespace {
 
 // Positions in R's frame (R's goal at -x): the same rotation ComputeSituation applies.
@@ -29,8 +29,8 @@ Frame ToHomeFrame(Side home_side, const Scene& scene) {
 
 // relax: 0 for a class that is not holding, 1 for the one that holds (its rule is relaxed).
 
-bool BlockHolds(const FieldGeometry& field, const Frame& f, const SituationVector& v,
-                double relax, const TeacherOptions& o) {
+bool BlockHolds(const FieldGeometry& field, Side home_side, const Scene& scene,
+                const SituationVector& v, double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
   const double loosen = relax * o.hysteresis_distance;
   const double mouth = 0.5 * field.goal_width + o.block_mouth_margin;
@@ -41,17 +41,15 @@ bool BlockHolds(const FieldGeometry& field, const Frame& f, const SituationVecto
         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi)))
     return false;
   if (!o.check_readiness) return true;
-  // R can get to the block point without running the ball into its own goal.
-  const Vec2 goal{-field.HalfLength(), 0.0};
-  if (!(Distance(f.home, goal) <= v[kDBRG] - o.block_goal_side + loosen)) return false;
-  const Vec2 to_ball = f.ball - goal;
-  const double d = to_ball.Norm();
-  const Vec2 point = d > 0.0 ? goal + to_ball * (std::min(o.block_point_distance, d) / d) : goal;
-  return SegmentDistance(f.ball, f.home, point) >= o.block_clearance - loosen;
+  // R can get to the block action's point without running the ball into its own goal.
+  const Vec2 point = BlockPoint(field, home_side, scene.ball, scene.ball_velocity,
+                                scene.home.position, o.ball_radius, o.body, o.block_point);
+  return BlockReady(field, home_side, scene.ball, scene.home.position, point, relax > 0.0,
+                    o.readiness);
 }
 
-bool SweepHolds(const FieldGeometry& field, const Frame& f, const SituationVector& v,
-                double relax, const TeacherOptions& o) {
+bool SweepHolds(const FieldGeometry& field, Side home_side, const Scene& scene, const Frame& f,
+                const SituationVector& v, double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
   const double loosen = relax * o.hysteresis_distance;
   if (!(f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
@@ -61,12 +59,8 @@ bool SweepHolds(const FieldGeometry& field, const Frame& f, const SituationVecto
         && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen))        // R not behind O in the race
     return false;
   if (!o.check_readiness) return true;
-  if (!(f.home.x <= f.ball.x + o.sweep_goal_side + loosen)) return false;  // R goal-side
-  // R lined up: its run through the ball heads away from its own goal.
-  const Vec2 away = f.ball - Vec2{-field.HalfLength(), 0.0};
-  const Vec2 run = f.ball - f.home;
-  const double angle = std::atan2(std::abs(Cross(away, run)), Dot(away, run));
-  return angle <= std::min(o.sweep_ready_angle * k, std::numbers::pi);
+  // R goal-side and lined up: its run through the ball heads away from its own goal.
+  return SweepReady(field, home_side, scene.ball, scene.home.position, relax > 0.0, o.readiness);
 }
 
 double Now() {
@@ -82,43 +76,6 @@ std::string LogName(const io::GameLog& log) {
   return log.header.uuid.empty() ? std::string("game log") : "game log " + log.header.uuid;
 }
 
-void ValidateLog(const io::GameLog& log) {
-  const std::string name = LogName(log);
-  const std::size_t n = log.time.size();
-  const std::size_t k = log.header.robot_team.size();
-  if (log.ball.size() != n)
-    throw DataError(name, "/ball", "has " + std::to_string(log.ball.size()) + " frames, /time " +
-                                       std::to_string(n));
-  if (log.robots.size() != n * k)
-    throw DataError(name, "/robots", "has " + std::to_string(log.robots.size()) +
-                                         " poses, expected frames x robots = " +
-                                         std::to_string(n * k));
-  if (!(std::isfinite(log.header.frame_period) && log.header.frame_period > 0.0))
-    throw DataError(name, "frame_period", "must be finite and > 0 s");
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(log.time[i]))
-      throw DataError(name, "/time", "not finite at frame " + std::to_string(i));
-    if (i > 0 && !(log.time[i] > log.time[i - 1]))
-      throw DataError(name, "/time", "not strictly increasing at frame " + std::to_string(i));
-    if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
-      throw DataError(name, "/ball", "not finite at frame " + std::to_string(i));
-  }
-  for (std::size_t j = 0; j < log.robots.size(); ++j) {
-    const Pose& p = log.robots[j];
-    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
-        !std::isfinite(p.heading))
-      throw DataError(name, "/robots",
-                      "not finite at frame " + std::to_string(k ? j / k : 0) + ", robot " +
-                          std::to_string(k ? j % k : 0));
-  }
-  for (const io::Event& e : log.events) {
-    if (e.frame < 0 || e.frame > static_cast<std::int64_t>(n))
-      throw DataError(name, "/events",
-                      "frame " + std::to_string(e.frame) + " outside the log's " +
-                          std::to_string(n) + " frames");
-  }
-}
-
 // Every option that changes the intervals, for the labels' name-based UUID.
 std::string OptionsKey(const TeacherOptions& o) {
   std::string key = "annotator=" + o.annotator;
@@ -126,16 +83,26 @@ std::string OptionsKey(const TeacherOptions& o) {
   const double values[] = {o.situation.still_speed, o.situation.max_intercept_distance,
                            o.situation.velocity_window, o.block_mouth_margin,
                            o.block_opponent_reach, o.block_lead, o.block_danger_distance,
-                           o.block_opponent_angle, o.block_goal_side,
-                           o.block_point_distance, o.block_clearance, o.sweep_ball_x, o.sweep_opponent_reach,
-                           o.sweep_reach, o.sweep_lead, o.sweep_goal_side,
-                           o.sweep_danger_distance, o.sweep_ready_angle, o.hysteresis,
+                           o.block_opponent_angle, o.sweep_ball_x, o.sweep_opponent_reach,
+                           o.sweep_reach, o.sweep_lead, o.sweep_danger_distance, o.hysteresis,
                            o.hysteresis_distance, o.min_interval, o.merge_gap,
-                           o.restart_ignore};
+                           o.stoppage.restart_seconds};
   char buf[32];
   for (double v : values) {
     std::snprintf(buf, sizeof buf, "/%.17g", v);
     key += buf;
+  }
+  if (o.check_readiness) {
+    // Only with readiness do its limits change the labels (so the default labels' UUIDs stay).
+    const rules::ReadinessParams& r = o.readiness;
+    const double more[] = {r.sweep_ready_angle, r.sweep_keep_angle, r.sweep_goal_side,
+                           r.block_goal_side, r.block_clearance, r.keep_margin,
+                           o.block_point.distance, o.block_point.gap, o.block_point.turn_time,
+                           o.body.size, o.body.wall_inset, o.body.approach_speed, o.ball_radius};
+    for (double v : more) {
+      std::snprintf(buf, sizeof buf, "/%.17g", v);
+      key += buf;
+    }
   }
   return key;
 }
@@ -163,23 +130,23 @@ bool TeacherOptions::IsValid(std::string* why) const {
       return fail(std::string(p.name) + " must be finite and > 0 m");
   const Named finite[] = {{"block_mouth_margin", block_mouth_margin},
                           {"block_lead", block_lead},
-                          {"block_goal_side", block_goal_side},
-                          {"block_point_distance", block_point_distance},
-                          {"block_clearance", block_clearance},
                           {"sweep_ball_x", sweep_ball_x},
-                          {"sweep_lead", sweep_lead},
-                          {"sweep_goal_side", sweep_goal_side}};
+                          {"sweep_lead", sweep_lead}};
   for (const Named& p : finite)
     if (!std::isfinite(p.value)) return fail(std::string(p.name) + " must be finite");
   if (!(block_opponent_angle > 0.0 && block_opponent_angle <= std::numbers::pi))
     return fail("block_opponent_angle must be in (0, pi] rad");
-  if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= std::numbers::pi))
-    return fail("sweep_ready_angle must be in (0, pi] rad");
+  if (!readiness.IsValid(&inner)) return fail("readiness: " + inner);
+  if (!block_point.IsValid(&inner)) return fail("block_point: " + inner);
+  if (!stoppage.IsValid(&inner)) return fail("stoppage: " + inner);
+  if (!(body.size > 0.0 && body.wall_inset >= 0.0 && body.approach_speed > 0.0 &&
+        std::isfinite(body.size + body.wall_inset + body.approach_speed)))
+    return fail("body: size and approach_speed must be > 0, wall_inset >= 0");
+  if (!(std::isfinite(ball_radius) && ball_radius > 0.0)) return fail("ball_radius must be > 0 m");
   if (!(hysteresis >= 0.0 && hysteresis <= 1.0)) return fail("hysteresis must be in [0, 1]");
   const Named durations[] = {{"hysteresis_distance", hysteresis_distance},
                              {"min_interval", min_interval},
-                             {"merge_gap", merge_gap},
-                             {"restart_ignore", restart_ignore}};
+                             {"merge_gap", merge_gap}};
   for (const Named& p : durations)
     if (!(std::isfinite(p.value) && p.value >= 0.0))
       return fail(std::string(p.name) + " must be finite and >= 0");
@@ -194,12 +161,15 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
   const Frame f = ToHomeFrame(home_side, scene);
   // A class that holds keeps holding while its relaxed rule does (no flicker, and no switch
   // in the middle of an action); otherwise block before sweep_ball.
-  if (current == LabelClass::kBlock && BlockHolds(field, f, situation, 1.0, options))
+  if (current == LabelClass::kBlock &&
+      BlockHolds(field, home_side, scene, situation, 1.0, options))
     return LabelClass::kBlock;
-  if (current == LabelClass::kSweepBall && SweepHolds(field, f, situation, 1.0, options))
+  if (current == LabelClass::kSweepBall &&
+      SweepHolds(field, home_side, scene, f, situation, 1.0, options))
     return LabelClass::kSweepBall;
-  if (BlockHolds(field, f, situation, 0.0, options)) return LabelClass::kBlock;
-  if (SweepHolds(field, f, situation, 0.0, options)) return LabelClass::kSweepBall;
+  if (BlockHolds(field, home_side, scene, situation, 0.0, options)) return LabelClass::kBlock;
+  if (SweepHolds(field, home_side, scene, f, situation, 0.0, options))
+    return LabelClass::kSweepBall;
   return LabelClass::kNone;
 }
 
@@ -256,44 +226,6 @@ std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per
   return runs;
 }
 
-std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore) {
-  const auto n = log.num_frames();
-  std::vector<bool> live(static_cast<std::size_t>(n), true);
-  auto blank = [&](std::int64_t from, std::int64_t to) {  // [from, to)
-    for (std::int64_t i = std::max<std::int64_t>(from, 0); i < std::min(to, n); ++i)
-      live[static_cast<std::size_t>(i)] = false;
-  };
-  std::vector<io::Event> events = log.events;
-  std::stable_sort(events.begin(), events.end(),
-                   [](const io::Event& a, const io::Event& b) { return a.frame < b.frame; });
-  const std::int64_t ignore = static_cast<std::int64_t>(
-      std::ceil(restart_ignore / log.header.frame_period - 1e-9));
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const io::Event& ev = events[e];
-    switch (ev.kind) {
-      case io::EventKind::kGoal: {
-        std::int64_t until = n;
-        for (std::size_t f = e + 1; f < events.size(); ++f) {
-          if (events[f].kind == io::EventKind::kKickoff) {
-            until = events[f].frame;
-            break;
-          }
-        }
-        blank(ev.frame, until);
-        break;
-      }
-      case io::EventKind::kKickoff:
-      case io::EventKind::kFreeBall:
-        blank(ev.frame, ev.frame + ignore);
-        break;
-      case io::EventKind::kEnd:
-        blank(ev.frame, n);
-        break;
-    }
-  }
-  return live;
-}
-
 TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
                           int opponent_robot_index, const TeacherOptions& options) {
   std::string why;
@@ -313,7 +245,7 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
   if (home_team < 0 || home_team > 1)
     throw DataError(LogName(log), "/robot_team",
                     "team " + std::to_string(home_team) + " is not 0 or 1");
-  ValidateLog(log);
+  io::CheckGameLog(log, LogName(log));
 
   const FieldGeometry& field = log.header.field;
   const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
@@ -324,16 +256,10 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
     opp[i] = log.robot(static_cast<std::int64_t>(i), opponent_robot_index);
   }
   // Velocities never span a placement by the referee.
-  std::vector<std::size_t> starts{0};
-  for (const io::Event& e : log.events) {
-    if ((e.kind == io::EventKind::kKickoff || e.kind == io::EventKind::kFreeBall) &&
-        e.frame < static_cast<std::int64_t>(n))
-      starts.push_back(static_cast<std::size_t>(e.frame));
-  }
-  std::sort(starts.begin(), starts.end());
+  const std::vector<std::size_t> starts = PlacementStarts(log);
 
   TeacherTrace trace;
-  trace.live = LiveFrames(log, options.restart_ignore);
+  trace.live = PlayableFrames(log, options.stoppage);
   trace.situation.reserve(n);
   trace.per_frame.assign(n, LabelClass::kNone);
   LabelClass current = LabelClass::kNone;
@@ -372,4 +298,4 @@ io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int oppon
   return TraceTeacher(log, home_robot_index, opponent_robot_index, options).labels;
 }
 
-}  // namespace soty::label
+}  // namespace soty::rules

@@ -18,8 +18,8 @@
 //              goal-side and lined up for a straight run through it away from its goal).
 // Block wins when both start on the same frame; a class that holds keeps holding while its
 // relaxed rule (hysteresis) holds. Then gaps up to merge_gap are closed and
-// intervals shorter than min_interval dropped. Stoppages (goal to kick-off, the first
-// restart_ignore seconds after a kick-off or a free ball) are never labelled.
+// intervals shorter than min_interval dropped. Stoppages (rules::PlayableFrames: goal to
+// kick-off, the first seconds after a kick-off or a free ball) are never labelled.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -33,8 +33,10 @@
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
+#include "soty/rules/readiness.hpp"
+#include "soty/rules/stoppages.hpp"
 
-namespace soty::label {
+namespace soty::rules {
 
 struct TeacherOptions {
   /// Velocity window, still speed and intercept cap used for the situation variables.
@@ -52,15 +54,6 @@ struct TeacherOptions {
   double block_danger_distance = 0.60;
   /// O heading (or moving) at the ball: theta_BO <= this (radians).
   double block_opponent_angle = 1.0;
-  /// R already on the goal side of the ball: |R - G_R| <= D_BRG - block_goal_side (metres),
-  /// so that R's way back to the block point does not run through the ball.
-  double block_goal_side = 0.05;
-  /// Where the block action stands: this far from R's goal centre towards the ball (metres);
-  /// used to check that R's straight way there passes the ball with room to spare.
-  double block_point_distance = 0.16;
-  /// Least distance between the ball and R's straight way to the block point (metres).
-  double block_clearance = 0.08;
-
   // ---- sweep_ball
   /// The ball in R's half: its x in R's frame <= this (metres; 0 = the centre line).
   double sweep_ball_x = 0.0;
@@ -70,35 +63,39 @@ struct TeacherOptions {
   double sweep_reach = 0.30;
   /// R no farther from the ball than O plus this: D_BR <= D_BO + sweep_lead (metres).
   double sweep_lead = 0.05;
-  /// R on the goal side of the ball: R's x <= ball's x + this, in R's frame (metres).
-  double sweep_goal_side = 0.03;
   /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
   double sweep_danger_distance = 0.45;
-  /// R lined up to sweep: the angle between R -> ball and G_R -> ball at most this (radians),
-  /// so that the sweep runs straight through the ball away from R's goal.
-  double sweep_ready_angle = 0.8;
-
   // ---- readiness
-  /// Also require R's readiness in the labels: block_goal_side and block_clearance for block,
-  /// sweep_goal_side and sweep_ready_angle for sweep_ball. Off by default: whether R stands
-  /// where it can run the action is not in the ten situation variables, so a model cannot
-  /// learn it; the ASM checks the same conditions itself when the model fires
-  /// (agent::InterventionParams, docs/asm.md). The labels then mark the danger alone.
+  /// Also require R's readiness in the labels (rules::SweepReady, rules::BlockReady, the same
+  /// rules the intervention module applies before it lets an output fire; while a class holds,
+  /// its readiness is judged as running). Off by default: whether R stands where it can run
+  /// the action is not in the ten situation variables, so a model cannot learn it; the ASM
+  /// checks the same conditions itself when the model fires (docs/asm.md). The labels then
+  /// mark the danger alone.
   bool check_readiness = false;
+  /// R's readiness limits (check_readiness only). Defaults: the ASM's.
+  ReadinessParams readiness;
+  /// Where the block action would stand (check_readiness only). Defaults: the ASM's.
+  BlockPointParams block_point;
+  /// R's size, wall inset and run speed for the block point (check_readiness only). Defaults:
+  /// the default agent's (0.075 m robot, 0.005 m wall margin, 0.45 m/s intercept speed).
+  RobotBody body;
+  /// The log's ball radius is not in the log: the default ball's (metres).
+  double ball_radius = 0.02135;
 
   // ---- smoothing
   /// While a class holds, its upper limits (reaches, danger distance, mouth half-width, angle)
   /// grow by this fraction, so a label does not flicker at a boundary. 0 = no hysteresis.
   double hysteresis = 0.2;
-  /// While a class holds, its leads and margins (block_lead, sweep_lead, sweep_goal_side,
-  /// sweep_ball_x) loosen by this much (metres).
+  /// While a class holds, its leads and margins (block_lead, sweep_lead, sweep_ball_x) loosen
+  /// by this much (metres).
   double hysteresis_distance = 0.03;
   /// Intervals shorter than this are dropped (seconds).
   double min_interval = 0.25;
   /// Gaps of at most this between two intervals of the same class are filled (seconds).
   double merge_gap = 0.2;
-  /// No labels during the first seconds after a kick-off or free-ball placement (seconds).
-  double restart_ignore = 0.3;
+  /// Stoppages are never labelled (rules::PlayableFrames, the mask `soty-train dataset` uses).
+  StoppageParams stoppage;
 
   std::string annotator = "teacher";  ///< written into every interval
   /// edited_at of every interval, seconds since the Unix epoch (UTC); nullopt: now.
@@ -137,14 +134,10 @@ std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per
                                                  std::int64_t min_frames,
                                                  std::int64_t merge_gap_frames);
 
-/// Frames where play is live, shape = [N]: false from a goal to the next kick-off, for the
-/// first restart_ignore seconds after a kick-off or a free ball, and from the end event on.
-std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore);
-
 /// Everything the teacher computed for one log, for inspection and plots.
 struct TeacherTrace {
   std::vector<SituationVector> situation;  ///< shape = [N, 10], R's situation variables
-  std::vector<bool> live;                  ///< shape = [N], see LiveFrames
+  std::vector<bool> live;                  ///< shape = [N], rules::PlayableFrames
   std::vector<LabelClass> per_frame;       ///< shape = [N], JudgeFrame with hysteresis
   io::LabelSet labels;                     ///< the smoothed intervals (what TeachLabels gives)
 };
@@ -161,4 +154,4 @@ io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int oppon
 TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
                           int opponent_robot_index, const TeacherOptions& options = {});
 
-}  // namespace soty::label
+}  // namespace soty::rules

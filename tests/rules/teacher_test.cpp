@@ -1,6 +1,6 @@
 // The rule-based teacher on synthetic game logs built in memory (60 Hz, mirosot96: R's goal
 // line at x = -0.65, goal mouth |y| <= 0.20, so the block mouth limit is 0.20 + 0.04 = 0.24).
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include "soty/core/error.hpp"
 
-namespace soty::label {
+namespace soty::rules {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -176,7 +176,8 @@ TEST(Teacher, NothingWithoutDanger) {
   EXPECT_TRUE(TeachLabels(side, 0, 1, ready).intervals.empty());
   EXPECT_EQ(TeachLabels(side, 0, 1, Fixed()).intervals.size(), 1u);
   TeacherOptions wide = ready;
-  wide.sweep_ready_angle = 1.4;
+  wide.readiness.sweep_ready_angle = 1.4;
+  wide.readiness.sweep_keep_angle = 1.4;
   EXPECT_EQ(TeachLabels(side, 0, 1, wide).intervals.size(), 1u);
   // The sweep scene with the ball farther from R's goal than sweep_danger_distance.
   TeacherOptions near = Fixed();
@@ -242,9 +243,9 @@ TEST(Teacher, NoBlockWhenTheWayBackRunsThroughTheBall) {
   // |R - G_R| = |(0.45, 0.08)| = 0.457 > D_BRG - 0.05 = 0.25: not goal-side either.
   EXPECT_TRUE(TeachLabels(through, 0, 1, ready).intervals.empty());
   TeacherOptions loose = ready;
-  loose.block_goal_side = -1.0;  // switch the goal-side test off: the clearance test remains
+  loose.readiness.block_goal_side = -1.0;  // switch the goal-side test off: the clearance test remains
   EXPECT_TRUE(TeachLabels(through, 0, 1, loose).intervals.empty());
-  loose.block_clearance = 0.0;
+  loose.readiness.block_clearance = 0.0;
   EXPECT_FALSE(TeachLabels(through, 0, 1, loose).intervals.empty());
 }
 
@@ -311,13 +312,14 @@ TEST(Teacher, StoppagesAreNotLabelled) {
   EXPECT_EQ(labels.intervals[1].end_frame, 120);
 }
 
-TEST(Teacher, LiveFrames) {
+// The one stoppage mask (rules::PlayableFrames), as the teacher applies it.
+TEST(Teacher, PlayableFrames) {
   io::GameLog log = MakeLog(100, &QuietScene);
   log.events = {{0, io::EventKind::kKickoff, 0},  {30, io::EventKind::kGoal, 0},
                 {40, io::EventKind::kKickoff, 1}, {60, io::EventKind::kFreeBall, -1},
                 {90, io::EventKind::kEnd, -1}};
-  // restart_ignore 0.1 s = 6 frames at 60 Hz.
-  const std::vector<bool> live = LiveFrames(log, 0.1);
+  // restart_seconds 0.1 s = 6 frames at 60 Hz.
+  const std::vector<bool> live = PlayableFrames(log, {0.1});
   ASSERT_EQ(live.size(), 100u);
   for (int i = 0; i < 100; ++i) {
     const bool expected = !(i < 6 || (i >= 30 && i < 46) || (i >= 60 && i < 66) || i >= 90);
@@ -500,4 +502,4 @@ TEST(Teacher, Errors) {
 }
 
 }  // namespace
-}  // namespace soty::label
+}  // namespace soty::rules

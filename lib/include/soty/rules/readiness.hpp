@@ -1,0 +1,90 @@
+#pragma once
+// R's readiness for the intervention's two actions, and the point the block action stands on:
+// the one place where these rules live. The intervention module (agent::Intervention) checks
+// them before it lets a model output fire, the sweep and block actions use the same angle and
+// point to steer, and the teacher (rules/teacher.hpp) applies them to its labels with
+// TeacherOptions::check_readiness. See docs/asm.md ("Preconditions") and docs/teacher.md.
+//
+// The ten situation variables do not say on which side of the ball R stands; these rules do.
+// `running` is true while the action is already running: the limits then loosen (hysteresis),
+// so that an action is not cut short by the drift its own run causes.
+#include <string>
+
+#include "soty/geometry/field.hpp"
+#include "soty/geometry/vec2.hpp"
+
+namespace soty::rules {
+
+struct ReadinessParams {
+  /// sweep_ball may start only while the angle between own goal centre -> ball and R -> ball
+  /// is at most this (radians): R lined up for a straight run through the ball away from its
+  /// goal. pi = no precondition.
+  double sweep_ready_angle = 0.8;
+  /// The same limit while a sweep runs (radians, >= sweep_ready_angle); also the cone within
+  /// which the sweep action and an engaged block run straight through the ball.
+  double sweep_keep_angle = 1.1;
+  /// sweep_ball: R no farther upfield than the ball plus this, along the field's length
+  /// (metres; the own goal line is "down").
+  double sweep_goal_side = 0.03;
+  /// block: R nearer its own goal centre than the ball by at least this (metres), so that its
+  /// way back to the block point does not run through the ball ...
+  double block_goal_side = 0.05;
+  /// ... and its straight way to the block point passes the ball at least this far off
+  /// (metres).
+  double block_clearance = 0.08;
+  /// While an action runs, its distance limits loosen by this much (metres): sweep_goal_side
+  /// for a sweep, block_goal_side and block_clearance for a block.
+  double keep_margin = 0.03;
+
+  /// Angles in (0, pi] with sweep_keep_angle >= sweep_ready_angle; distances finite;
+  /// keep_margin >= 0. Fills *why (if not null) on failure.
+  bool IsValid(std::string* why) const;
+};
+
+/// Where the block action stands, on the line from the own goal centre G to the ball.
+struct BlockPointParams {
+  /// At least this far out from G (metres) ...
+  double distance = 0.16;
+  /// ... and at least this far short of the ball (metres); against a ball rolling towards the
+  /// goal, nearer the goal, where the robot gets before the ball (running at its approach
+  /// speed, plus turn_time seconds for turning).
+  double gap = 0.12;
+  double turn_time = 0.15;  ///< seconds
+  /// distance > 0, gap >= 0, turn_time >= 0, all finite. Fills *why on failure.
+  bool IsValid(std::string* why) const;
+};
+
+/// The robot R whose readiness is judged, as the rules need it (field frame).
+struct RobotBody {
+  double size = 0.075;          ///< metres, side of the square robot
+  double wall_inset = 0.0425;   ///< metres from the walls that the robot's centre keeps
+  double approach_speed = 0.45; ///< m/s, the speed R is assumed to run at to the block point
+};
+
+/// The angle (radians, [0, pi]) at the ball between the direction own goal centre -> ball and
+/// the direction R -> ball: 0 when R stands straight behind the ball as seen from its goal.
+/// 0 when R or the goal centre coincides with the ball.
+double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot);
+
+/// True when R (defending `side`) is lined up for sweep_ball: SweepAngle within
+/// sweep_ready_angle (sweep_keep_angle while `running`) and R at most sweep_goal_side
+/// (+ keep_margin while running) upfield of the ball.
+bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
+                const ReadinessParams& params);
+
+/// The block action's point this frame (field frame): on the line from the own goal centre G
+/// to the ball, where R gets onto it soonest (its projection), but at least params.distance
+/// out from G and at least params.gap (and a robot's half size plus the ball's radius and
+/// 1 cm) short of the ball; against a ball rolling at the goal, moved goalwards until R gets
+/// there first; at least the robot's wall inset inside the goal line, clipped to the field.
+Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velocity,
+                Vec2 robot, double ball_radius, const RobotBody& body,
+                const BlockPointParams& params);
+
+/// True when R can run block: nearer its goal centre than the ball by block_goal_side and its
+/// straight way to `block_point` passing the ball at least block_clearance off (both loosened
+/// by keep_margin while `running`).
+bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Vec2 block_point,
+                bool running, const ReadinessParams& params);
+
+}  // namespace soty::rules

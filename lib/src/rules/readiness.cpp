@@ -1,0 +1,106 @@
+#include "soty/rules/readiness.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace soty::rules {
+namespace {
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why != nullptr) *why = message;
+  return false;
+}
+
+// The agent's own frame (own goal at -x): the identity when defending -x, a rotation by pi
+// when defending +x. Both ways.
+Vec2 Own(Side side, Vec2 p) { return side == Side::kNegX ? p : -p; }
+
+Vec2 Unit(Vec2 v, Vec2 fallback) {
+  const double n = v.Norm();
+  return n > 1e-12 ? v / n : fallback;
+}
+
+}  // namespace
+
+bool ReadinessParams::IsValid(std::string* why) const {
+  constexpr double kPi = std::numbers::pi;
+  if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= kPi))
+    return Fail(why, "sweep_ready_angle must lie in (0, pi] rad");
+  if (!(sweep_keep_angle >= sweep_ready_angle && sweep_keep_angle <= kPi))
+    return Fail(why, "sweep_keep_angle must lie in [sweep_ready_angle, pi] rad");
+  if (!std::isfinite(sweep_goal_side)) return Fail(why, "sweep_goal_side must be finite (m)");
+  if (!std::isfinite(block_goal_side)) return Fail(why, "block_goal_side must be finite (m)");
+  if (!std::isfinite(block_clearance)) return Fail(why, "block_clearance must be finite (m)");
+  if (!(std::isfinite(keep_margin) && keep_margin >= 0.0))
+    return Fail(why, "keep_margin must be finite and >= 0 m");
+  return true;
+}
+
+bool BlockPointParams::IsValid(std::string* why) const {
+  if (!(std::isfinite(distance) && distance > 0.0))
+    return Fail(why, "block distance must be finite and > 0 m");
+  if (!(std::isfinite(gap) && gap >= 0.0)) return Fail(why, "block gap must be finite and >= 0 m");
+  if (!(std::isfinite(turn_time) && turn_time >= 0.0))
+    return Fail(why, "block turn time must be finite and >= 0 s");
+  return true;
+}
+
+double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot) {
+  const Vec2 away = ball - field.GoalCentre(side);
+  const Vec2 line = ball - robot;
+  if (line.Norm() < 1e-9 || away.Norm() < 1e-9) return 0.0;
+  return std::abs(WrapAngle(line.Angle() - away.Angle()));
+}
+
+bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
+                const ReadinessParams& params) {
+  const double limit = running ? params.sweep_keep_angle : params.sweep_ready_angle;
+  if (SweepAngle(field, side, ball, robot) > limit) return false;
+  const double upfield = -Sign(side) * (robot.x - ball.x);
+  return upfield <= params.sweep_goal_side + (running ? params.keep_margin : 0.0);
+}
+
+Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 ball_velocity,
+                Vec2 robot_field, double ball_radius, const RobotBody& body,
+                const BlockPointParams& params) {
+  // Worked in the own frame, where the own goal centre is G = (-hx, 0).
+  const Vec2 ball = Own(side, ball_field), v = Own(side, ball_velocity);
+  const Vec2 r = Own(side, robot_field);
+  const double hx = field.HalfLength();
+  const Vec2 g{-hx, 0.0};
+  const Vec2 d = ball - g;
+  const double dist = d.Norm();
+  const Vec2 u = Unit(d, {1.0, 0.0});
+  const double keep_off = ball_radius + 0.5 * body.size + 0.01;
+  const double hi = std::max(dist - std::max(params.gap, keep_off), 0.0);
+  const double lo = std::min(params.distance, hi);
+  // A ball rolling towards the goal reaches points on the line in |B - P| / v; the robot must
+  // get there first (with a turning allowance), else it runs beside the ball for ever: move
+  // the point goalwards until it does.
+  const double towards = -Dot(v, u);  // m/s, ball speed towards the goal
+  const double speed = body.approach_speed;
+  auto in_time = [&](double at) {
+    if (towards <= 1e-3) return true;
+    const Vec2 q = g + u * at;
+    return Distance(q, r) / speed + params.turn_time <= (dist - at) / towards;
+  };
+  double s = std::clamp(Dot(r - g, u), lo, hi);
+  constexpr int kSteps = 8;
+  const double step = (s - lo) / kSteps;
+  for (int i = 0; i < kSteps && !in_time(s); ++i) s -= step;
+  Vec2 t = g + u * s;
+  t.x = std::max(t.x, -hx + body.wall_inset);
+  return Own(side, ClipToField(field, t, body.wall_inset));
+}
+
+bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Vec2 block_point,
+                bool running, const ReadinessParams& params) {
+  const double loosen = running ? params.keep_margin : 0.0;
+  const Vec2 goal = field.GoalCentre(side);
+  const double ball_to_goal = Distance(ball, goal);
+  return Distance(robot, goal) <= ball_to_goal - params.block_goal_side + loosen &&
+         SegmentDistance(ball, robot, block_point) >= params.block_clearance - loosen;
+}
+
+}  // namespace soty::rules
