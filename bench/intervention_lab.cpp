@@ -119,18 +119,18 @@ int Run(const Options& o) {
     for (int i; (i = next++) < o.games;) {
       game::GameConfig c;
       c.seed = game::GameSeed(o.seed, i);
-      c.duration = o.minutes * 60.0;
-      c.position_noise = 0.002;  // soty-play's defaults
-      c.heading_noise = 0.02;
-      c.swap_sides = o.swap_sides;
+      c.referee.duration = o.minutes * 60.0;
+      c.world.position_noise = 0.002;  // soty-play's defaults
+      c.world.heading_noise = 0.02;
+      if (o.swap_sides) c.SwapSides();
       c.referee.first_kickoff_team = i % 2;
       for (auto& t : c.teams) t.agent.actions = knobs.actions;
       c.teams[0].agent.intervention = knobs.intervention;
       if (o.teacher) {
-        c.policy = rules::LivePolicy(c.field, home_side, knobs.teacher);
+        c.policy = rules::LivePolicy(c.world.field, home_side, knobs.teacher);
         c.policy_name = "teacher";
       } else if (o.shadow) {
-        auto judge = rules::LivePolicy(c.field, home_side, knobs.teacher);
+        auto judge = rules::LivePolicy(c.world.field, home_side, knobs.teacher);
         const nn::Model m = *model;
         c.policy = [judge, m, &shadow, home_side](const Scene& s, const SituationVector& v) {
           const std::array<double, 2> t = judge(s, v);

@@ -59,7 +59,7 @@ void BM_SoloGame(benchmark::State& state) {
   for (auto _ : state) {
     soty::game::GameConfig c;
     c.solo = true;
-    c.duration = kGameSeconds;
+    c.referee.duration = kGameSeconds;
     c.seed = static_cast<std::uint64_t>(state.iterations());
     goals += soty::game::RunGame(c).goals[0];
   }

@@ -65,7 +65,7 @@ std::uint64_t SimOnlyHash() {
 std::uint64_t GameHash() {
   GameConfig c = TrainingGame(FieldGeometry{}, 2026, 0, 30.0);
   c.keep_log = true;
-  c.position_noise = 0.001;
+  c.world.position_noise = 0.001;
   return ContentHash(*RunGame(c).log);
 }
 
@@ -82,6 +82,36 @@ TEST(Golden, WholeGame) {
   std::printf("game content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));
   EXPECT_EQ(h, GameHash());
   EXPECT_EQ(h, 0xb754c64a938324b6ULL);
+}
+
+// R plays with an intervention model: a fixed random 10-12-6-2 net (seeded, made here so the
+// hash does not move when the shipped model is retrained), so the intervention module, the
+// readiness rules and the block point are in the hash too.
+std::uint64_t ModelGameHash() {
+  nn::Model m;
+  m.uuid = "00000000-0000-8000-8000-00000000beef";
+  m.net = nn::Mlp::Random({10, 12, 6, 2}, 1.0, 7);
+  // Situation variables are metres, radians and m/s of order 0.1-1: centre them roughly.
+  m.norm.mean = {1.0, 1.0, 0.3, 0.3, 0.5, 0.3, 0.8, 0.3, 0.2, 0.2};
+  m.norm.scale.assign(10, 0.25);
+  for (int i = 0; i < 10; ++i) m.feature_names.push_back("f" + std::to_string(i));
+  m.output_names = {"sweep_ball", "block"};
+  m.threshold = 0.5;
+  GameConfig c = TrainingGame(FieldGeometry{}, 2026, 1, 30.0);
+  c.model = m;
+  c.keep_log = true;
+  c.world.position_noise = 0.001;
+  const GameResult r = RunGame(c);
+  // The model must actually intervene, or the hash would not cover the intervention.
+  EXPECT_GT(r.teams[0].intervened_frames, 0);
+  return ContentHash(*r.log);
+}
+
+TEST(Golden, GameWithAModel) {
+  const std::uint64_t h = ModelGameHash();
+  std::printf("model game content hash: 0x%016llxULL\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, ModelGameHash());
+  EXPECT_EQ(h, 0x91b1ee275e33cbe1ULL);
 }
 
 }  // namespace

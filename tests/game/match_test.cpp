@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 GameConfig Short(double seconds, std::uint64_t seed = 3) {
   GameConfig c;
-  c.duration = seconds;
+  c.referee.duration = seconds;
   c.seed = seed;
   c.keep_log = true;
   return c;
@@ -38,20 +38,38 @@ TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
   std::string why;
   EXPECT_TRUE(GameConfig{}.IsValid(&why)) << why;
   GameConfig c;
-  c.duration = 0;
+  c.referee.duration = 0;
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("duration"), std::string::npos);
   c = {};
-  c.teams[1].max_speed = -1;
+  c.teams[1].SetTopSpeed(-1);
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("team 1"), std::string::npos);
   c.solo = true;  // team 1 is not played in solo mode
   EXPECT_TRUE(c.IsValid(&why)) << why;
   c = {};
-  c.teams[0].aggression = 2;
+  c.teams[0].agent.aggression = 2;
   EXPECT_FALSE(c.IsValid(&why));
   c = {};
-  c.position_noise = -0.1;
+  c.world.position_noise = -0.1;
+  EXPECT_FALSE(c.IsValid(&why));
+  // No shadow settings: an agent that disagrees with the world it plays in is refused, not
+  // silently overridden.
+  c = {};
+  c.teams[1].agent.max_speed = 0.9;  // the robot still runs at 0.6 m/s
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("SetTopSpeed"), std::string::npos) << why;
+  c = {};
+  c.world.field = FieldGeometry::Vss3v3();  // the agents still think mirosot96
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("SetField"), std::string::npos) << why;
+  c.SetField(FieldGeometry::Vss3v3());
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  c = {};
+  c.teams[1].agent.side = Side::kNegX;
+  EXPECT_FALSE(c.IsValid(&why));
+  c = {};
+  c.world.seed = 5;  // the streams derive from c.seed
   EXPECT_FALSE(c.IsValid(&why));
   c = {};
   c.world.substeps = 0;
@@ -69,6 +87,59 @@ TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
   fs::remove_all(dir);
 }
 
+// The log's UUID derives from the whole configuration: changing any one parameter group gives
+// another UUID (two configs that play differently never share one, and labels are keyed by it).
+TEST(MakeLogHeader, EveryParameterGroupChangesTheUuid) {
+  const GameConfig base;
+  const std::string uuid = MakeLogHeader(base).uuid;
+  std::vector<std::pair<std::string, std::function<void(GameConfig&)>>> changes = {
+      {"seed", [](GameConfig& c) { c.seed = 99; }},
+      {"solo", [](GameConfig& c) { c.solo = true; }},
+      {"sides", [](GameConfig& c) { c.SwapSides(); }},
+      {"team name", [](GameConfig& c) { c.teams[1].name = "P"; }},
+      {"robot", [](GameConfig& c) { c.teams[1].robot.max_wheel_acceleration = 3.0; }},
+      {"robot mass", [](GameConfig& c) { c.teams[0].robot.mass = 0.6; }},
+      {"agent style", [](GameConfig& c) { c.teams[1].agent.aggression = 0.7; }},
+      {"agent hold", [](GameConfig& c) { c.teams[0].agent.min_hold_frames = 4; }},
+      {"agent threshold", [](GameConfig& c) { c.teams[0].agent.intervention_threshold = 0.6; }},
+      {"actions", [](GameConfig& c) { c.teams[0].agent.actions.dribble_through = 0.2; }},
+      {"actions bool", [](GameConfig& c) { c.teams[1].agent.actions.allow_backwards = false; }},
+      {"block point", [](GameConfig& c) { c.teams[0].agent.actions.block_point.gap = 0.1; }},
+      {"supervisor", [](GameConfig& c) { c.teams[1].agent.supervisor.stuck_time = 0.9; }},
+      {"intervention", [](GameConfig& c) { c.teams[0].agent.intervention.hysteresis = 0.2; }},
+      {"readiness",
+       [](GameConfig& c) { c.teams[0].agent.intervention.readiness.keep_margin = 0.02; }},
+      {"situation",
+       [](GameConfig& c) { c.teams[0].agent.intervention.situation.still_speed = 0.03; }},
+      {"policy", [](GameConfig& c) {
+         c.policy = [](const Scene&, const SituationVector&) { return std::array<double, 2>{}; };
+         c.policy_name = "none";
+       }},
+      {"field", [](GameConfig& c) { c.SetField(FieldGeometry::Vss3v3()); }},
+      {"world", [](GameConfig& c) { c.world.ball_restitution = 0.4; }},
+      {"noise", [](GameConfig& c) { c.world.position_noise = 0.003; }},
+      {"firmware", [](GameConfig& c) { c.world.firmware.turn_gain = 5.0; }},
+      {"referee", [](GameConfig& c) { c.referee.stuck_time = 9.0; }},
+      {"duration", [](GameConfig& c) { c.referee.duration = 200.0; }},
+      {"notes", [](GameConfig& c) { c.notes = "x"; }},
+  };
+  std::set<std::string> seen = {uuid};
+  for (const auto& [name, change] : changes) {
+    GameConfig c = base;
+    change(c);
+    std::string why;
+    ASSERT_TRUE(c.IsValid(&why)) << name << ": " << why;
+    const std::string u = MakeLogHeader(c).uuid;
+    EXPECT_NE(u, uuid) << name;
+    EXPECT_TRUE(seen.insert(u).second) << name << " gives another group's UUID";
+  }
+  // Where the log goes is no setting of the game.
+  GameConfig c = base;
+  c.record_path = "/tmp/x.h5";
+  c.keep_log = true;
+  EXPECT_EQ(MakeLogHeader(c).uuid, uuid);
+}
+
 TEST(MakeLogHeader, DeterministicUuidNamedBySeedAndSettings) {
   GameConfig a, b;
   EXPECT_EQ(MakeLogHeader(a), MakeLogHeader(b));
@@ -77,7 +148,7 @@ TEST(MakeLogHeader, DeterministicUuidNamedBySeedAndSettings) {
   b.seed = 2;
   EXPECT_NE(MakeLogHeader(a).uuid, MakeLogHeader(b).uuid);
   b = a;
-  b.teams[1].max_speed = 0.4;
+  b.teams[1].SetTopSpeed(0.4);
   EXPECT_NE(MakeLogHeader(a).uuid, MakeLogHeader(b).uuid);
   b = a;
   b.solo = true;
@@ -147,7 +218,7 @@ TEST(RunGame, SwappedSidesAreTheMirrorImageOfTheSameGame) {
   a.referee.placement_jitter = 0.0;  // the jitter is drawn in the field frame: not mirrored
   a.referee.heading_jitter = 0.0;
   GameConfig b = a;
-  b.swap_sides = true;
+  b.SwapSides();
   const GameResult ra = RunGame(a), rb = RunGame(b);
   EXPECT_EQ(ra.log->header.team_sides[0], Side::kNegX);
   EXPECT_EQ(rb.log->header.team_sides[0], Side::kPosX);
@@ -246,20 +317,20 @@ TEST(TrainingGame, VariesTheOpponentFromGameToGame) {
     EXPECT_EQ(c.seed, TrainingGameSeed(42, i));
     seeds.insert(c.seed);
     EXPECT_FALSE(c.model);
-    EXPECT_DOUBLE_EQ(c.duration, 60.0);
+    EXPECT_DOUBLE_EQ(c.referee.duration, 60.0);
     // R stays the same; O alternates a fast and a slow team with its own style.
-    EXPECT_DOUBLE_EQ(c.teams[0].max_speed, GameConfig{}.teams[0].max_speed);
+    EXPECT_DOUBLE_EQ(c.teams[0].robot.max_wheel_speed, GameConfig{}.teams[0].robot.max_wheel_speed);
     if (i % 2 == 0) {
-      EXPECT_GE(c.teams[1].max_speed, 0.75);
+      EXPECT_GE(c.teams[1].robot.max_wheel_speed, 0.75);
     } else {
-      EXPECT_LE(c.teams[1].max_speed, 0.45);
+      EXPECT_LE(c.teams[1].robot.max_wheel_speed, 0.45);
     }
-    EXPECT_GE(c.teams[1].aggression, 0.1);
-    EXPECT_LE(c.teams[1].aggression, 0.9);
+    EXPECT_GE(c.teams[1].agent.aggression, 0.1);
+    EXPECT_LE(c.teams[1].agent.aggression, 0.9);
   }
   EXPECT_EQ(seeds.size(), 8u);
-  EXPECT_NE(TrainingGame(FieldGeometry{}, 42, 0, 60).teams[1].aggression,
-            TrainingGame(FieldGeometry{}, 43, 0, 60).teams[1].aggression);
+  EXPECT_NE(TrainingGame(FieldGeometry{}, 42, 0, 60).teams[1].agent.aggression,
+            TrainingGame(FieldGeometry{}, 43, 0, 60).teams[1].agent.aggression);
   EXPECT_EQ(TrainingGameSeed(1, 0), TrainingGameSeed(1, 0));
   EXPECT_NE(TrainingGameSeed(1, 0), TrainingGameSeed(2, 0));
 }

@@ -296,14 +296,14 @@ TEST(TournamentGame, ConfigOfEachGame) {
   const GameConfig g1 = TournamentGame(o, std::nullopt, 1);
   EXPECT_EQ(g0.seed, GameSeed(99, 0));
   EXPECT_EQ(g1.seed, GameSeed(99, 1));
-  EXPECT_DOUBLE_EQ(g0.duration, 120.0);
-  EXPECT_EQ(g0.field.name, "vss3v3");
+  EXPECT_DOUBLE_EQ(g0.referee.duration, 120.0);
+  EXPECT_EQ(g0.world.field.name, "vss3v3");
   EXPECT_EQ(g0.record_path, (std::filesystem::path("out") / "game-001.h5").string());
   EXPECT_EQ(g1.record_path, (std::filesystem::path("out") / "game-002.h5").string());
   EXPECT_EQ(g0.referee.first_kickoff_team, 0);
   EXPECT_EQ(g1.referee.first_kickoff_team, 1);
   EXPECT_FALSE(g0.model.has_value());
-  EXPECT_DOUBLE_EQ(g0.position_noise, o.position_noise);
+  EXPECT_DOUBLE_EQ(g0.world.position_noise, o.position_noise);
   std::string why;
   EXPECT_TRUE(g0.IsValid(&why)) << why;
   EXPECT_EQ(TournamentLogPath("d", 41, 1000), (std::filesystem::path("d") / "game-0042.h5").string());

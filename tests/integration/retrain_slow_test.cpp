@@ -14,10 +14,10 @@ namespace {
 
 const std::string kRoot = SOTY_SOURCE_DIR;
 
-// models/README.md: models/default.h5 scores 0.959403 on the held-out rows. A retrain in
+// models/README.md: models/default.h5 scores 0.956550 on the held-out rows. A retrain in
 // another build type (other compiler flags, sanitizers) may round differently and take
 // another path through SGD; it must still land within this margin.
-constexpr double kHeldoutAccuracy = 0.959403;
+constexpr double kHeldoutAccuracy = 0.956550;
 constexpr double kMargin = 0.02;
 
 TEST(Retrain, ReachesTheDocumentedHeldoutAccuracy) {

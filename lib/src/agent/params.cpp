@@ -85,4 +85,35 @@ bool InterventionParams::IsValid(std::string* why) const {
   return true;
 }
 
+void ActionParams::Hash(Hasher& h) const {
+  static_assert(sizeof(ActionParams) == 272, "ActionParams changed: hash the new field here");
+  h.F64(shoot_post_margin).F64(shoot_keep_margin).F64(shoot_max_distance).F64(shoot_overshoot);
+  h.I64(shoot_level);
+  h.F64(intercept_speed_fraction).F64(intercept_max_time).F64(intercept_cone).F64(intercept_near);
+  h.F64(intercept_end_clearance).F64(intercept_cone_keep).F64(intercept_through);
+  h.I64(intercept_level);
+  h.F64(behind_distance).F64(detour_clearance).F64(lead_max_time).F64(push_lateral_tolerance);
+  h.F64(push_along_tolerance).F64(push_arrive_distance).F64(dribble_through).I64(position_level);
+  h.F64(sweep_through).I64(sweep_level);
+  block_point.Hash(h);
+  h.F64(block_engage_distance).I64(block_level);
+  h.F64(face_corridor).F64(straight_push_range).F64(straight_push_cone);
+  h.F64(arrive_distance).F64(wall_margin);
+  h.Bool(allow_backwards).Bool(avoid_obstacles).Bool(exit_on_switch);
+}
+
+void SupervisorParams::Hash(Hasher& h) const {
+  static_assert(sizeof(SupervisorParams) == 88, "SupervisorParams changed: hash the new field here");
+  h.F64(stuck_time).F64(stuck_distance).F64(stuck_speed_fraction).F64(stuck_angle);
+  h.F64(stuck_min_distance).F64(backoff_time).F64(backoff_distance).I64(backoff_level);
+  h.F64(backoff_angle).F64(defend_distance).F64(teleport_distance);
+}
+
+void InterventionParams::Hash(Hasher& h) const {
+  static_assert(sizeof(InterventionParams) == 80, "InterventionParams changed: hash the new field here");
+  h.F64(hysteresis);
+  readiness.Hash(h);
+  situation.Hash(h);
+}
+
 }  // namespace soty::agent

@@ -214,4 +214,9 @@ std::vector<SituationVector> ComputeSituationTrack(
   return out;
 }
 
+void SituationParams::Hash(Hasher& h) const {
+  static_assert(sizeof(SituationParams) == 24, "SituationParams changed: hash the new field here");
+  h.F64(still_speed).F64(max_intercept_distance).F64(velocity_window);
+}
+
 }  // namespace soty

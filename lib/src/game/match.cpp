@@ -17,39 +17,22 @@ namespace soty::game {
 
 namespace {
 
-// The goal each team defends: team 0 defends -x unless the config swaps the sides.
+// The goal each team defends: its agent's side.
 std::array<Side, 2> Sides(const GameConfig& c) {
-  return c.swap_sides ? std::array<Side, 2>{Side::kPosX, Side::kNegX}
-                      : std::array<Side, 2>{Side::kNegX, Side::kPosX};
+  return {c.teams[0].agent.side, c.teams[1].agent.side};
 }
 
-// The world and referee settings RunGame actually uses.
+// The world and referee settings RunGame uses: their seeds derive from the game's.
 sim::WorldDef EffectiveWorld(const GameConfig& c) {
   sim::WorldDef w = c.world;
-  w.field = c.field;
   w.seed = Mix64(c.seed ^ 0x6e6f697365212121ULL);
-  w.position_noise = c.position_noise;
-  w.heading_noise = c.heading_noise;
   return w;
 }
 
 sim::RefereeDef EffectiveReferee(const GameConfig& c) {
   sim::RefereeDef r = c.referee;
-  r.duration = c.duration;
   r.seed = Mix64(c.seed ^ 0x7265666572656521ULL);  // independent of the noise stream
   return r;
-}
-
-agent::AgentConfig EffectiveAgent(const GameConfig& c, int team) {
-  const TeamConfig& t = c.teams[team];
-  agent::AgentConfig a = t.agent;
-  a.field = c.field;
-  a.side = Sides(c)[static_cast<std::size_t>(team)];
-  a.max_speed = t.max_speed;
-  a.aggression = t.aggression;
-  a.robot_size = c.world.robot_size;
-  a.ball_radius = c.world.ball_radius;
-  return a;
 }
 
 int NumTeams(const GameConfig& c) { return c.solo ? 1 : 2; }
@@ -61,62 +44,37 @@ std::string Num(double v) {
   return buf;
 }
 
-// Every setting that changes the game, as text: the name the log's UUID is made from.
-std::string ConfigKey(const GameConfig& c) {
-  const sim::WorldDef w = EffectiveWorld(c);
-  const sim::RefereeDef r = EffectiveReferee(c);
-  const FieldGeometry& f = c.field;
-  std::string k = "soty-sim/1";
-  k += "/seed=" + std::to_string(c.seed);
-  k += "/field=" + f.name + "," + Num(f.length) + "," + Num(f.width) + "," + Num(f.goal_width) +
-       "," + Num(f.goal_depth) + "," + Num(f.corner) + "," + Num(f.centre_circle_radius);
-  k += "/duration=" + Num(c.duration) + "/solo=" + (c.solo ? "1" : "0");
-  if (c.swap_sides) k += "/swap_sides=1";
-  for (int t = 0; t < NumTeams(c); ++t) {
-    const TeamConfig& tc = c.teams[t];
-    k += "/team" + std::to_string(t) + "=" + tc.name + "," + Num(tc.max_speed) + "," +
-         Num(tc.max_acceleration) + "," + Num(tc.aggression) + "," +
-         std::to_string(tc.agent.min_hold_frames) + "," +
-         (tc.agent.intervention_threshold ? Num(*tc.agent.intervention_threshold) : "model");
-  }
-  k += "/model=" + (c.model ? c.model->uuid : std::string("none"));
-  if (!c.model && c.policy) k += "/policy=" + c.policy_name;
-  k += "/noise=" + Num(c.position_noise) + "," + Num(c.heading_noise);
-  k += "/world=" + Num(w.frame_period) + "," + std::to_string(w.substeps) + "," +
-       std::to_string(w.velocity_iterations) + "," + std::to_string(w.position_iterations) +
-       "," + Num(w.ball_radius) + "," + Num(w.ball_mass) + "," + Num(w.ball_rolling_drag) + "," +
-       Num(w.ball_linear_damping) + "," + Num(w.ball_restitution) + "," +
-       Num(w.ball_friction) + "," + Num(w.robot_size) + "," + Num(w.wheel_track) + "," +
-       Num(w.robot_friction);
-  const sim::FirmwareDef& fw = w.firmware;
-  k += "/firmware=" + Num(fw.align_tolerance) + "," + Num(fw.realign_angle) + "," +
-       Num(fw.arrive_distance) + "," + Num(fw.near_distance) + "," + Num(fw.turn_gain) + "," +
-       Num(fw.steer_gain) + "," + Num(fw.min_speed) + "," + Num(fw.avoid_trigger) + "," +
-       Num(fw.avoid_turn_min) + "," + Num(fw.avoid_run) + "," + Num(fw.avoid_timeout);
-  k += "/referee=" + Num(r.restart_pause) + "," + Num(r.stuck_time) + "," +
-       Num(r.stuck_radius) + "," + Num(r.kickoff_distance) + "," + Num(r.free_ball_distance) +
-       "," + std::to_string(r.first_kickoff_team) + "," + Num(r.placement_jitter) + "," +
-       Num(r.heading_jitter);
-  if (c.solo)
-    k += "/solo_scatter=" + std::string(r.solo_scatter ? "1," : "0,") + Num(r.solo_margin) + "," +
-         Num(r.solo_min_gap);
-  k += "/notes=" + c.notes;
-  return k;
+}  // namespace
+
+void TeamConfig::SetTopSpeed(double metres_per_second) {
+  robot.max_wheel_speed = metres_per_second;
+  agent.max_speed = metres_per_second;
 }
 
-// FNV-1a over values, little-endian, fixed width.
-struct Hasher {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  void U64(std::uint64_t v) {
-    unsigned char b[8];
-    for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(v >> (8 * i));
-    h = Fnv1a64(std::span<const unsigned char>(b, 8), h);
-  }
-  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
-  void I64(std::int64_t v) { U64(static_cast<std::uint64_t>(v)); }
-};
+void TeamConfig::Hash(Hasher& h) const {
+  static_assert(sizeof(TeamConfig) == 648, "TeamConfig changed: hash the new field here");
+  h.Str(name);
+  robot.Hash(h);
+  agent.Hash(h);
+}
 
-}  // namespace
+void GameConfig::SetField(const FieldGeometry& f) {
+  world.field = f;
+  for (TeamConfig& t : teams) t.agent.field = f;
+}
+
+void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
+
+void GameConfig::Hash(Hasher& h) const {
+  static_assert(sizeof(GameConfig) == 2168, "GameConfig changed: hash the new field here");
+  h.Str("soty-sim/2").U64(seed).Bool(solo);
+  for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
+  h.Str(model ? model->uuid : std::string("none"));
+  h.Str(!model && policy ? policy_name : std::string());
+  world.Hash(h);
+  referee.Hash(h);
+  h.Str(notes);
+}
 
 bool GameConfig::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -124,21 +82,34 @@ bool GameConfig::IsValid(std::string* why) const {
     return false;
   };
   std::string sub;
-  if (!field.IsValid(&sub)) return fail("field: " + sub);
-  if (!(duration > 0 && duration <= 86400)) return fail("duration must be in (0, 86400] s");
-  if (!(position_noise >= 0 && position_noise < 0.1 && heading_noise >= 0 && heading_noise < 1))
+  if (!world.IsValid(&sub)) return fail("world: " + sub);
+  if (world.seed != 0 || referee.seed != 0)
+    return fail("world.seed and referee.seed must stay 0: they derive from the game's seed");
+  if (!(referee.duration > 0 && referee.duration <= 86400))
+    return fail("referee.duration must be in (0, 86400] s");
+  if (!(world.position_noise < 0.1 && world.heading_noise < 1))
     return fail("noise must be in [0, 0.1) m and [0, 1) rad");
+  if (!solo && teams[0].agent.side == teams[1].agent.side)
+    return fail("both teams defend the same goal (their agents' sides)");
   for (int t = 0; t < NumTeams(*this); ++t) {
-    const TeamConfig& tc = teams[t];
+    const TeamConfig& tc = teams[static_cast<std::size_t>(t)];
     const std::string team = "team " + std::to_string(t) + ": ";
     if (tc.name.empty()) return fail(team + "name is empty");
-    if (!(tc.max_speed > 0 && tc.max_speed <= 5)) return fail(team + "max_speed must be in (0, 5] m/s");
-    if (!(tc.max_acceleration > 0 && tc.max_acceleration <= 100))
-      return fail(team + "max_acceleration must be in (0, 100] m/s^2");
-    if (!(tc.aggression >= 0 && tc.aggression <= 1)) return fail(team + "aggression must be in [0, 1]");
-    if (!EffectiveAgent(*this, t).IsValid(&sub)) return fail(team + "agent: " + sub);
+    if (!tc.robot.IsValid(&sub)) return fail(team + "robot: " + sub);
+    if (!(tc.robot.max_wheel_speed <= 5)) return fail(team + "robot.max_wheel_speed must be in (0, 5] m/s");
+    if (!(tc.robot.max_wheel_acceleration <= 100))
+      return fail(team + "robot.max_wheel_acceleration must be in (0, 100] m/s^2");
+    if (!tc.agent.IsValid(&sub)) return fail(team + "agent: " + sub);
+    if (!(tc.agent.field == world.field))
+      return fail(team + "agent.field (" + tc.agent.field.name + ") is not world.field (" +
+                  world.field.name + "): use GameConfig::SetField");
+    if (tc.agent.max_speed != tc.robot.max_wheel_speed)
+      return fail(team + "agent.max_speed " + Num(tc.agent.max_speed) +
+                  " m/s is not robot.max_wheel_speed " + Num(tc.robot.max_wheel_speed) +
+                  " m/s: use TeamConfig::SetTopSpeed");
+    if (tc.agent.robot_size != world.robot_size || tc.agent.ball_radius != world.ball_radius)
+      return fail(team + "agent.robot_size and agent.ball_radius must be world's");
   }
-  if (!EffectiveWorld(*this).IsValid(&sub)) return fail("world: " + sub);
   if (!EffectiveReferee(*this).IsValid(&sub)) return fail(sub);
   if (!record_path.empty() && writer) return fail("give record_path or writer, not both");
   if (model && model->net.num_inputs() != kNumSituationVariables)
@@ -148,8 +119,10 @@ bool GameConfig::IsValid(std::string* why) const {
 
 io::GameLogHeader MakeLogHeader(const GameConfig& c) {
   io::GameLogHeader h;
-  h.uuid = NameUuid(ConfigKey(c));
-  h.field = c.field;
+  Hasher hash;
+  c.Hash(hash);
+  h.uuid = NameUuid("soty-sim/config=" + std::to_string(hash.value()));
+  h.field = c.world.field;
   h.frame_period = c.world.frame_period;
   h.source = "sim";
   h.seed = c.seed;
@@ -163,13 +136,13 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
   std::string notes;
   for (int t = 0; t < NumTeams(c); ++t) {
     const TeamConfig& tc = c.teams[t];
-    notes += tc.name + ": max_speed " + Num(tc.max_speed) + " m/s, aggression " +
-             Num(tc.aggression) + (t == 0 && c.model ? ", intervention model " + c.model->uuid : "") +
+    notes += tc.name + ": max_speed " + Num(tc.robot.max_wheel_speed) + " m/s, aggression " +
+             Num(tc.agent.aggression) + (t == 0 && c.model ? ", intervention model " + c.model->uuid : "") +
              (t == 0 && !c.model && c.policy ? ", intervention rule " + c.policy_name : "") +
              "; ";
   }
   if (c.solo) notes += "solo; ";
-  notes += "noise " + Num(c.position_noise) + " m, " + Num(c.heading_noise) + " rad";
+  notes += "noise " + Num(c.world.position_noise) + " m, " + Num(c.world.heading_noise) + " rad";
   if (!c.notes.empty()) notes += "; " + c.notes;
   h.notes = notes;
   return h;
@@ -184,8 +157,7 @@ GameResult RunGame(const GameConfig& config) {
   for (int t = 0; t < num_teams; ++t) {
     sim::RobotSpec s;
     s.team = t;
-    s.def.max_wheel_speed = config.teams[t].max_speed;
-    s.def.max_wheel_acceleration = config.teams[t].max_acceleration;
+    s.def = config.teams[static_cast<std::size_t>(t)].robot;
     specs.push_back(s);
   }
   sim::World world(wdef, specs);
@@ -193,9 +165,9 @@ GameResult RunGame(const GameConfig& config) {
   std::vector<agent::Agent> agents;
   for (int t = 0; t < num_teams; ++t)
     if (t == 0 && !config.model && config.policy) {
-      agents.emplace_back(EffectiveAgent(config, t), config.policy);
+      agents.emplace_back(config.teams[0].agent, config.policy);
     } else {
-      agents.emplace_back(EffectiveAgent(config, t),
+      agents.emplace_back(config.teams[static_cast<std::size_t>(t)].agent,
                           t == 0 ? config.model : std::optional<nn::Model>());
     }
 
@@ -253,7 +225,7 @@ GameResult RunGame(const GameConfig& config) {
       o.has_opponent = num_teams > 1;
       if (o.has_opponent) o.opponent = snap.robots[1 - k];
       const agent::Decision d = agents[k].Step(o);
-      world.Send(k, link::Encode(config.field, d.command));
+      world.Send(k, link::Encode(config.world.field, d.command));
       const auto action = static_cast<std::int8_t>(d.action);
       record.action[k] = action;
       TeamStats& st = result.teams[k];
@@ -307,7 +279,7 @@ std::uint64_t ContentHash(const io::GameLog& log) {
     h.I64(static_cast<std::int32_t>(e.kind));
     h.I64(e.team);
   }
-  return h.h;
+  return h.value();
 }
 
 std::uint64_t TrainingGameSeed(std::uint64_t seed, int index) {
@@ -317,14 +289,14 @@ std::uint64_t TrainingGameSeed(std::uint64_t seed, int index) {
 GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int index,
                         double duration) {
   GameConfig c;
-  c.field = field;
-  c.duration = duration;
+  c.SetField(field);
+  c.referee.duration = duration;
   c.seed = TrainingGameSeed(seed, index);
   Rng rng(c.seed);
   const bool fast = index % 2 == 0;
   TeamConfig& o = c.teams[1];
-  o.max_speed = fast ? Uniform(rng, 0.75, 0.90) : Uniform(rng, 0.35, 0.45);
-  o.aggression = Uniform(rng, 0.1, 0.9);
+  o.SetTopSpeed(fast ? Uniform(rng, 0.75, 0.90) : Uniform(rng, 0.35, 0.45));
+  o.agent.aggression = Uniform(rng, 0.1, 0.9);
   c.referee.first_kickoff_team = index % 2;
   c.notes = "training game " + std::to_string(index) + " of seed " + std::to_string(seed) +
             ": O is a " + (fast ? "fast" : "slow") + " team";
@@ -390,8 +362,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     g.path = c.record_path;
     g.seed = c.seed;
     g.goals = r.goals;
-    g.opponent_speed = c.teams[1].max_speed;
-    g.opponent_aggression = c.teams[1].aggression;
+    g.opponent_speed = c.teams[1].robot.max_wheel_speed;
+    g.opponent_aggression = c.teams[1].agent.aggression;
     summary.goals[0] += r.goals[0];
     summary.goals[1] += r.goals[1];
     char line[512];

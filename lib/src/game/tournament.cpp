@@ -434,8 +434,8 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   GameConfig c;
   const std::optional<FieldGeometry> field = FieldGeometry::FromName(options.field);
   if (!field) throw UsageError("--field must be mirosot96 or vss3v3 (got '" + options.field + "')");
-  c.field = *field;
-  c.duration = options.minutes * 60.0;
+  c.SetField(*field);
+  c.referee.duration = options.minutes * 60.0;
   c.seed = GameSeed(options.seed, index);
   c.solo = options.solo;
   c.model = model;
@@ -443,8 +443,8 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
     c.policy = options.make_policy();
     c.policy_name = options.policy_name.empty() ? "rule" : options.policy_name;
   }
-  c.position_noise = options.position_noise;
-  c.heading_noise = options.heading_noise;
+  c.world.position_noise = options.position_noise;
+  c.world.heading_noise = options.heading_noise;
   c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
   if (!options.record_dir.empty())
     c.record_path = TournamentLogPath(options.record_dir, index, options.games);

@@ -106,4 +106,10 @@ bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
          std::abs(ball.x) <= field.HalfLength() + field.goal_depth;
 }
 
+void FieldGeometry::Hash(Hasher& h) const {
+  static_assert(sizeof(FieldGeometry) == 88, "FieldGeometry changed: hash the new field here");
+  h.Str(name).F64(length).F64(width).F64(goal_width).F64(goal_depth).F64(corner);
+  h.F64(wall_thickness).F64(centre_circle_radius);
+}
+
 }  // namespace soty

@@ -92,12 +92,4 @@ std::string ContentUuid(std::string_view kind, std::uint64_t content_hash) {
   return NameUuid(name);
 }
 
-void ContentHash::Add(std::string_view s) {
-  const std::uint64_t n = s.size();
-  AddValue(n);
-  h_ = Fnv1a64(s, h_);
-}
-
-void ContentHash::Add(std::span<const unsigned char> bytes) { h_ = Fnv1a64(bytes, h_); }
-
 }  // namespace soty::io::detail

@@ -37,24 +37,4 @@ void WriteViaTemp(const std::string& path, const std::function<void(const std::s
 /// A UUID derived from file content: same content, same UUID (see soty/core/hash.hpp).
 std::string ContentUuid(std::string_view kind, std::uint64_t content_hash);
 
-/// Incremental FNV-1a over typed values, for ContentUuid.
-class ContentHash {
- public:
-  void Add(std::string_view s);
-  void Add(std::span<const unsigned char> bytes);
-  template <class T>
-  void AddValues(std::span<const T> values) {
-    Add(std::span(reinterpret_cast<const unsigned char*>(values.data()),
-                  values.size() * sizeof(T)));
-  }
-  template <class T>
-  void AddValue(const T& value) {
-    AddValues(std::span<const T>(&value, 1));
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;
-};
-
 }  // namespace soty::io::detail

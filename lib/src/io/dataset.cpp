@@ -4,6 +4,7 @@
 
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -63,14 +64,14 @@ h5::DatasetOptions RowStorage(std::size_t rows, std::initializer_list<hsize_t> r
 }
 
 std::string DatasetUuid(const Dataset& d) {
-  detail::ContentHash h;
-  for (const std::string& s : d.feature_names) h.Add(s);
-  for (const SituationVector& x : d.X) h.AddValues<double>(x);
-  for (LabelClass c : d.y) h.AddValue(c);
-  for (const std::string& s : d.sources) h.Add(s);
-  h.AddValues<std::int32_t>(d.source);
-  h.AddValues<std::int64_t>(d.frame);
-  h.Add(d.notes);
+  Hasher h;
+  for (const std::string& s : d.feature_names) h.Str(s);
+  for (const SituationVector& x : d.X) h.Values<double>(x);
+  for (LabelClass c : d.y) h.Value(c);
+  for (const std::string& s : d.sources) h.Str(s);
+  h.Values<std::int32_t>(d.source);
+  h.Values<std::int64_t>(d.frame);
+  h.Str(d.notes);
   return detail::ContentUuid(kDatasetFormat, h.value());
 }
 

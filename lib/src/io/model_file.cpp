@@ -5,6 +5,7 @@
 
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -80,22 +81,22 @@ std::vector<double> RowMajor(const Eigen::MatrixXd& m) {
 }
 
 std::string ModelUuid(const nn::Model& m) {
-  detail::ContentHash h;
-  h.AddValues<int>(m.net.layer_sizes());
-  h.AddValue(m.net.slope());
+  Hasher h;
+  h.Values<int>(m.net.layer_sizes());
+  h.Value(m.net.slope());
   for (int l = 0; l < m.net.num_weight_layers(); ++l) {
-    h.AddValues<double>(RowMajor(m.net.GetWeights(l)));
+    h.Values<double>(RowMajor(m.net.GetWeights(l)));
     const Eigen::VectorXd b = m.net.GetBias(l);
-    h.AddValues<double>(std::span<const double>(b.data(), static_cast<std::size_t>(b.size())));
+    h.Values<double>(std::span<const double>(b.data(), static_cast<std::size_t>(b.size())));
   }
-  h.AddValues<double>(m.norm.mean);
-  h.AddValues<double>(m.norm.scale);
-  for (const std::string& s : m.feature_names) h.Add(s);
-  for (const std::string& s : m.output_names) h.Add(s);
-  h.AddValue(m.threshold);
-  h.Add(m.training.dataset_uuid);
-  h.AddValue(m.training.seed);
-  h.AddValue(m.training.epochs);
+  h.Values<double>(m.norm.mean);
+  h.Values<double>(m.norm.scale);
+  for (const std::string& s : m.feature_names) h.Str(s);
+  for (const std::string& s : m.output_names) h.Str(s);
+  h.Value(m.threshold);
+  h.Str(m.training.dataset_uuid);
+  h.Value(m.training.seed);
+  h.Value(m.training.epochs);
   return detail::ContentUuid(kModelFormat, h.value());
 }
 

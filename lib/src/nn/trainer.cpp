@@ -337,8 +337,7 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
   info.batch_size = options.batch_size;
   info.soty_version = kVersion;
   const auto& p = model.net.impl().params;
-  const std::uint64_t h = Fnv1a64(std::span(reinterpret_cast<const unsigned char*>(p.data()),
-                                            p.size() * sizeof(double)));
+  const std::uint64_t h = Hasher().Values<double>(p).value();
   model.uuid = NameUuid("soty.model/dataset=" + options.dataset_uuid +
                         "/seed=" + std::to_string(options.seed) + "/params=" + std::to_string(h));
   return result;

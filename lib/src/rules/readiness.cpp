@@ -103,4 +103,15 @@ bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Ve
          SegmentDistance(ball, robot, block_point) >= params.block_clearance - loosen;
 }
 
+void ReadinessParams::Hash(Hasher& h) const {
+  static_assert(sizeof(ReadinessParams) == 48, "ReadinessParams changed: hash the new field here");
+  h.F64(sweep_ready_angle).F64(sweep_keep_angle).F64(sweep_goal_side).F64(block_goal_side);
+  h.F64(block_clearance).F64(keep_margin);
+}
+
+void BlockPointParams::Hash(Hasher& h) const {
+  static_assert(sizeof(BlockPointParams) == 24, "BlockPointParams changed: hash the new field here");
+  h.F64(distance).F64(gap).F64(turn_time);
+}
+
 }  // namespace soty::rules

@@ -286,4 +286,11 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
   return Drive(dir, speed, error);
 }
 
+void FirmwareDef::Hash(Hasher& h) const {
+  static_assert(sizeof(FirmwareDef) == 88, "FirmwareDef changed: hash the new field here");
+  h.F64(align_tolerance).F64(realign_angle).F64(arrive_distance).F64(near_distance);
+  h.F64(turn_gain).F64(steer_gain).F64(min_speed).F64(avoid_trigger).F64(avoid_turn_min);
+  h.F64(avoid_run).F64(avoid_timeout);
+}
+
 }  // namespace soty::sim

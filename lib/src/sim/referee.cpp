@@ -164,4 +164,11 @@ void Referee::Update(World& world) {
   }
 }
 
+void RefereeDef::Hash(Hasher& h) const {
+  static_assert(sizeof(RefereeDef) == 104, "RefereeDef changed: hash the new field here");
+  h.F64(duration).F64(restart_pause).F64(stuck_time).F64(stuck_radius).F64(kickoff_distance);
+  h.F64(free_ball_distance).I64(first_kickoff_team).F64(placement_jitter).F64(heading_jitter);
+  h.Bool(solo_scatter).F64(solo_margin).F64(solo_min_gap).U64(seed);
+}
+
 }  // namespace soty::sim

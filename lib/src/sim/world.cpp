@@ -382,4 +382,19 @@ void World::SetHeld(bool held) { impl_->held = held; }
 bool World::held() const { return impl_->held; }
 std::int64_t World::ball_rescues() const { return impl_->ball_rescues; }
 
+void RobotDef::Hash(Hasher& h) const {
+  static_assert(sizeof(RobotDef) == 24, "RobotDef changed: hash the new field here");
+  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(mass);
+}
+
+void WorldDef::Hash(Hasher& h) const {
+  static_assert(sizeof(WorldDef) == 296, "WorldDef changed: hash the new field here");
+  field.Hash(h);
+  h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
+  h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
+  h.F64(ball_restitution).F64(ball_friction).F64(robot_size).F64(wheel_track);
+  h.F64(robot_friction).F64(position_noise).F64(heading_noise).U64(seed);
+  firmware.Hash(h);
+}
+
 }  // namespace soty::sim

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "soty/core/hash.hpp"
 #include "soty/agent/action.hpp"
 #include "soty/agent/params.hpp"
 #include "soty/features/play.hpp"
@@ -46,6 +47,9 @@ struct AgentConfig {
   ActionParams actions;          ///< the six actions' run-time parameters
   SupervisorParams supervisor;   ///< kick-off, free ball, stuck detection
   InterventionParams intervention;  ///< the intervention module (with a model only)
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 

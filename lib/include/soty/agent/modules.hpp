@@ -86,9 +86,9 @@ struct InterventionOutput {
 
 class Intervention {
  public:
-  /// With no model the module never fires. The model must map the 10 situation variables to
-  /// 2 outputs (throws DataError otherwise); its output_names, when they name sweep_ball and
-  /// block, fix which output is which, else output 0 is sweep_ball and 1 is block.
+  /// With no model the module never fires. The model must pass rules::CheckInterventionModel
+  /// (10 inputs, 2 outputs named sweep_ball and block, which fix which output is which);
+  /// throws DataError otherwise.
   Intervention(const AgentConfig& config, std::optional<nn::Model> model);
   /// A rule in place of the model (an empty policy never fires); the threshold is
   /// config.intervention_threshold, or 0.5.

@@ -3,6 +3,7 @@
 // field has a documented default; AgentConfig (agent.hpp) holds one of each. See docs/asm.md.
 #include <string>
 
+#include "soty/core/hash.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/rules/readiness.hpp"
 
@@ -116,6 +117,9 @@ struct ActionParams {
   /// a run in progress. Off by default: every action here is a move to a destination.
   bool exit_on_switch = false;
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 
@@ -148,6 +152,9 @@ struct SupervisorParams {
   /// (velocity estimates restart).
   double teleport_distance = 0.10;
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 
@@ -167,6 +174,9 @@ struct InterventionParams {
   /// ones the model was trained on.
   SituationParams situation;
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 

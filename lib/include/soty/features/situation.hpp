@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
@@ -69,6 +70,9 @@ struct SituationParams {
   double max_intercept_distance = 1.0;
   /// Window over which velocities are estimated from positions (seconds).
   double velocity_window = 0.1;
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   /// True when still_speed >= 0, max_intercept_distance > 0 and velocity_window > 0 (all
   /// finite); otherwise fills *why (if not null) and returns false.
   bool IsValid(std::string* why) const;

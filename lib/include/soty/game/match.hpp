@@ -15,6 +15,7 @@
 
 #include "soty/agent/action.hpp"
 #include "soty/agent/agent.hpp"
+#include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/nn/model.hpp"
@@ -24,44 +25,52 @@
 namespace soty::game {
 
 struct TeamConfig {
-  std::string name;                ///< team name in the log header
-  double max_speed = 0.6;          ///< m/s, the robot's top wheel speed (fast ~0.8, slow ~0.4)
-  double max_acceleration = 4.0;   ///< m/s^2, the robot's wheel acceleration limit
-  double aggression = 0.5;         ///< style in [0, 1]: 0 cautious, 1 aggressive
-  /// Further agent settings. RunGame fills in field, side, max_speed, aggression, robot_size
-  /// and ball_radius from the game's settings; the rest is used as given.
+  std::string name;  ///< team name in the log header
+  /// The team's robot: top wheel speed (fast ~0.8 m/s, slow ~0.4), acceleration, mass.
+  sim::RobotDef robot;
+  /// The team's ASM: its style (aggression in [0, 1]), actions, supervisor, intervention.
+  /// The world it plays in is not set here: RunGame gives the agent the game's field, the
+  /// team's side, the robot's top speed (robot.max_wheel_speed) and the world's robot size and
+  /// ball radius (GameConfig::IsValid refuses a team whose agent says otherwise).
   agent::AgentConfig agent;
+  /// Sets the robot's top wheel speed and the agent's knowledge of it (m/s).
+  void SetTopSpeed(double metres_per_second);
+  /// Feeds every field into `h` (a new field that is not hashed fails to compile).
+  void Hash(Hasher& h) const;
 };
 
 /// R and O with the default speed and style.
+/// R defends -x and O +x (their agents' sides).
 inline std::array<TeamConfig, 2> DefaultTeams() {
   std::array<TeamConfig, 2> t;
   t[0].name = "R";
   t[1].name = "O";
+  t[0].agent.side = Side::kNegX;
+  t[1].agent.side = Side::kPosX;
   return t;
 }
 
 struct GameConfig {
-  FieldGeometry field;            ///< preset: mirosot96 (default) or vss3v3
-  double duration = 300.0;        ///< seconds of game time (the paper's 5-minute game)
   /// Seeds the referee's placement jitter and the observation noise (two streams derived
-  /// from it); names the log's UUID. Different seeds give different games.
+  /// from it: world.seed and referee.seed stay 0); names the log. Different seeds give
+  /// different games.
   std::uint64_t seed = 1;
   bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
-  bool swap_sides = false;        ///< true: team 0 defends +x and team 1 -x (default: 0 at -x)
-  std::array<TeamConfig, 2> teams = DefaultTeams();  ///< [0] = R, [1] = O
+  /// [0] = R, [1] = O. The goal each defends is its agent's side (R -x, O +x by default;
+  /// SwapSides() exchanges them).
+  std::array<TeamConfig, 2> teams = DefaultTeams();
   /// Intervention module for team 0 (R); nullopt: the ASM without intervention.
   std::optional<nn::Model> model;
   /// A rule in place of the model for team 0 (e.g. the teacher's, played live); used only when
   /// `model` is nullopt. `policy_name` names it in the log header and UUID.
   agent::InterventionPolicy policy;
   std::string policy_name;
-  double position_noise = 0.0;    ///< metres, std dev of observed x and y
-  double heading_noise = 0.0;     ///< radians, std dev of observed headings
-  /// Physics and firmware settings. RunGame overrides field, seed and noise from the fields
-  /// above; everything else (frame period, substeps, ball, robot size...) is used as given.
+  /// Physics, firmware and the camera: the field preset (world.field: mirosot96 by default, or
+  /// vss3v3), frame period, ball, robot size, observation noise (world.position_noise in
+  /// metres, world.heading_noise in radians).
   sim::WorldDef world;
-  /// Referee settings. RunGame overrides duration and seed from the fields above.
+  /// Referee settings: the game's length (referee.duration, seconds; the paper's 5-minute
+  /// game by default), restarts, free balls.
   sim::RefereeDef referee;
   std::string record_path;        ///< game log to write; "" writes none
   bool overwrite = false;         ///< allow replacing an existing record_path
@@ -70,11 +79,24 @@ struct GameConfig {
   io::GameLogWriter* writer = nullptr;
   bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
   std::string notes;              ///< appended to the log header's notes
+  /// The field preset for the world and both agents.
+  void SetField(const FieldGeometry& field);
+  /// Team 0 defends the goal team 1 defended and the other way round.
+  void SwapSides();
+  /// Everything valid, the two teams defending different goals, and each team's agent
+  /// agreeing with the world it plays in: agent.field == world.field, agent.max_speed ==
+  /// robot.max_wheel_speed, agent.robot_size == world.robot_size, agent.ball_radius ==
+  /// world.ball_radius; world.seed and referee.seed 0 (they derive from `seed`).
   bool IsValid(std::string* why) const;
+  /// Feeds every setting that changes the game into `h`: the seed, solo, sides, both teams,
+  /// the model's UUID or the policy's name, the world, the referee and the notes (not where
+  /// the log goes). A new field that is not hashed fails to compile.
+  void Hash(Hasher& h) const;
 };
 
-/// The log header RunGame writes for `config`: UUID = NameUuid of the seed and every setting
-/// (same config, same UUID), created_at empty, source "sim", seed, team names and sides.
+/// The log header RunGame writes for `config`: UUID from GameConfig::Hash (same config, same
+/// UUID; any setting changed, another UUID), created_at empty, source "sim", seed, team names
+/// and sides.
 io::GameLogHeader MakeLogHeader(const GameConfig& config);
 
 struct TeamStats {

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "soty/core/hash.hpp"
 #include "soty/geometry/vec2.hpp"
 
 namespace soty {
@@ -35,6 +36,9 @@ struct FieldGeometry {
   /// and drawing: the walls of the field are the segments of this polygon.
   std::vector<Vec2> Outline() const;
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   /// Checks that all lengths are positive and consistent; on failure fills *why.
   bool IsValid(std::string* why) const;
   bool operator==(const FieldGeometry&) const = default;

@@ -10,6 +10,7 @@
 // so that an action is not cut short by the drift its own run causes.
 #include <string>
 
+#include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
@@ -36,6 +37,9 @@ struct ReadinessParams {
   /// for a sweep, block_goal_side and block_clearance for a block.
   double keep_margin = 0.03;
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   /// Angles in (0, pi] with sweep_keep_angle >= sweep_ready_angle; distances finite;
   /// keep_margin >= 0. Fills *why (if not null) on failure.
   bool IsValid(std::string* why) const;
@@ -50,6 +54,9 @@ struct BlockPointParams {
   /// speed, plus turn_time seconds for turning).
   double gap = 0.12;
   double turn_time = 0.15;  ///< seconds
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   /// distance > 0, gap >= 0, turn_time >= 0, all finite. Fills *why on failure.
   bool IsValid(std::string* why) const;
 };

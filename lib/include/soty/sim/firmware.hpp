@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 
+#include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 
@@ -59,6 +60,9 @@ struct FirmwareDef {
   double avoid_turn_min = 0.5235987755982988;  ///< rad (30 degrees): least turn away
   double avoid_run = 0.12;  ///< metres driven forwards after turning away, before re-aiming
   double avoid_timeout = 1.5;  ///< seconds: longest avoidance manoeuvre
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 

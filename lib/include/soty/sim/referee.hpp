@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "soty/core/hash.hpp"
 #include "soty/core/random.hpp"
 #include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
@@ -37,6 +38,9 @@ struct RefereeDef {
   double solo_margin = 0.15;        ///< metres from the side and end walls
   double solo_min_gap = 0.25;       ///< metres between the ball and the robot's centre
   std::uint64_t seed = 0;           ///< seeds the placement jitter and the solo spots
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 

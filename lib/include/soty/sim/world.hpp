@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 #include "soty/sim/firmware.hpp"
@@ -22,6 +23,9 @@ struct RobotDef {
   double max_wheel_speed = 0.6;        ///< m/s, each wheel's top speed (velocity level 7)
   double max_wheel_acceleration = 4.0; ///< m/s^2, each wheel's acceleration limit
   double mass = 0.5;                   ///< kg
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 
@@ -52,6 +56,9 @@ struct WorldDef {
   std::uint64_t seed = 0;             ///< seeds the observation noise
   FirmwareDef firmware;               ///< the robots' on-board behaviours
 
+  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
+  /// hashed fails to compile (a size check).
+  void Hash(Hasher& h) const;
   double PhysicsStep() const { return frame_period / substeps; }  ///< seconds
   static WorldDef Default() { return WorldDef{}; }
   bool IsValid(std::string* why) const;
