@@ -30,6 +30,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
 find_package(CLI11 REQUIRED)
 find_package(box2d REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(soty_warnings INTERFACE)
 target_compile_options(soty_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

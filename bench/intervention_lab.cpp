@@ -12,22 +12,22 @@
 //   build/bin/intervention_lab --games 800 --seed 100 --teacher --set dribble_through=0.2
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "soty/core/error.hpp"
+#include "soty/core/parallel.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
 #include "soty/label/teacher.hpp"
+#include "soty/stats/scores.hpp"
 
 namespace {
 
@@ -112,54 +112,48 @@ int Run(const Options& o) {
   const Side home_side = o.swap_sides ? Side::kPosX : Side::kNegX;
   Shadow shadow;
 
-  std::vector<game::GameScore> scores(static_cast<std::size_t>(o.games));
+  std::vector<stats::GameScore> scores(static_cast<std::size_t>(o.games));
   std::vector<std::array<std::int64_t, 7>> frames(scores.size());
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i; (i = next++) < o.games;) {
-      game::GameConfig c;
-      c.seed = game::GameSeed(o.seed, i);
-      c.duration = o.minutes * 60.0;
-      c.position_noise = 0.002;  // soty-play's defaults
-      c.heading_noise = 0.02;
-      c.swap_sides = o.swap_sides;
-      c.referee.first_kickoff_team = i % 2;
-      for (auto& t : c.teams) t.agent.actions = knobs.actions;
-      c.teams[0].agent.intervention = knobs.intervention;
-      if (o.teacher) {
-        c.policy = label::LivePolicy(c.field, home_side, knobs.teacher);
-        c.policy_name = "teacher";
-      } else if (o.shadow) {
-        auto judge = label::LivePolicy(c.field, home_side, knobs.teacher);
-        const nn::Model m = *model;
-        c.policy = [judge, m, &shadow, home_side](const Scene& s, const SituationVector& v) {
-          const std::array<double, 2> t = judge(s, v);
-          std::array<double, 2> out{};
-          m.Predict(v, out);
-          const int tk = t[0] > 0.5 ? 1 : (t[1] > 0.5 ? 2 : 0);
-          const int mk = std::max(out[0], out[1]) >= m.threshold ? (out[0] >= out[1] ? 1 : 2) : 0;
-          const double sign = home_side == Side::kNegX ? 1.0 : -1.0;  // R's frame
-          const double bx = sign * s.ball.x, rx = sign * s.home.position.x;
-          std::lock_guard lock(shadow.mutex);
-          ++shadow.confusion[static_cast<std::size_t>(tk)][static_cast<std::size_t>(mk)];
-          if (tk == 0 && mk == 1) {
-            const int bin = std::clamp(static_cast<int>((bx + 0.65) / 0.13), 0, 9);
-            ++shadow.false_sweeps[static_cast<std::size_t>(bin)][rx <= bx + 0.03 ? 1 : 0];
-          }
-          return out;
-        };
-        c.policy_name = "shadow:" + m.uuid;
-      } else {
-        c.model = model;
-      }
-      const game::GameResult r = game::RunGame(c);
-      scores[static_cast<std::size_t>(i)] = {r.goals[0], r.goals[1]};
-      frames[static_cast<std::size_t>(i)] = r.teams[0].action_frames;
+  ParallelFor(o.games, o.threads, [&](int i) {
+    game::GameConfig c;
+    c.seed = game::GameSeed(o.seed, i);
+    c.duration = o.minutes * 60.0;
+    c.position_noise = 0.002;  // soty-play's defaults
+    c.heading_noise = 0.02;
+    c.swap_sides = o.swap_sides;
+    c.referee.first_kickoff_team = i % 2;
+    for (auto& t : c.teams) t.agent.actions = knobs.actions;
+    c.teams[0].agent.intervention = knobs.intervention;
+    if (o.teacher) {
+      c.policy = label::LivePolicy(c.field, home_side, knobs.teacher);
+      c.policy_name = "teacher";
+    } else if (o.shadow) {
+      auto judge = label::LivePolicy(c.field, home_side, knobs.teacher);
+      const nn::Model m = *model;
+      c.policy = [judge, m, &shadow, home_side](const Scene& s, const SituationVector& v) {
+        const std::array<double, 2> t = judge(s, v);
+        std::array<double, 2> out{};
+        m.Predict(v, out);
+        const int tk = t[0] > 0.5 ? 1 : (t[1] > 0.5 ? 2 : 0);
+        const int mk = std::max(out[0], out[1]) >= m.threshold ? (out[0] >= out[1] ? 1 : 2) : 0;
+        const double sign = home_side == Side::kNegX ? 1.0 : -1.0;  // R's frame
+        const double bx = sign * s.ball.x, rx = sign * s.home.position.x;
+        std::lock_guard lock(shadow.mutex);
+        ++shadow.confusion[static_cast<std::size_t>(tk)][static_cast<std::size_t>(mk)];
+        if (tk == 0 && mk == 1) {
+          const int bin = std::clamp(static_cast<int>((bx + 0.65) / 0.13), 0, 9);
+          ++shadow.false_sweeps[static_cast<std::size_t>(bin)][rx <= bx + 0.03 ? 1 : 0];
+        }
+        return out;
+      };
+      c.policy_name = "shadow:" + m.uuid;
+    } else {
+      c.model = model;
     }
-  };
-  std::vector<std::jthread> pool;
-  for (int t = 0; t < o.threads; ++t) pool.emplace_back(work);
-  pool.clear();  // join
+    const game::GameResult r = game::RunGame(c);
+    scores[static_cast<std::size_t>(i)] = {r.goals[0], r.goals[1]};
+    frames[static_cast<std::size_t>(i)] = r.teams[0].action_frames;
+  });
 
   std::printf("R: %s; O: the ASM without intervention; %d games of %g min, seed %llu%s\n",
               o.teacher ? "teacher rules live"
@@ -167,7 +161,7 @@ int Run(const Options& o) {
                         : "no intervention",
               o.games, o.minutes, static_cast<unsigned long long>(o.seed),
               o.swap_sides ? ", sides swapped" : "");
-  std::fputs(game::FormatStats(game::ComputeStats(scores)).c_str(), stdout);
+  std::fputs(stats::FormatStats(stats::ComputeStats(scores)).c_str(), stdout);
   std::array<double, 7> sum{};
   double total = 0.0;
   for (const auto& f : frames)

@@ -1,5 +1,5 @@
 # Module graph (lower modules never include higher ones):
-#   core, geometry -> link, features, nn -> io -> sim, agent -> game ; view -> label ; train
+#   core, geometry -> link, features, nn -> io -> sim, agent ; stats -> game ; view -> label ; train
 soty_module(core LIBS Threads::Threads)
 soty_module(geometry DEPS soty_core)
 soty_module(link DEPS soty_geometry)
@@ -8,10 +8,11 @@ soty_module(nn DEPS soty_core LIBS Eigen3::Eigen)
 soty_module(io DEPS soty_geometry soty_nn soty_features LIBS hdf5::hdf5)
 soty_module(sim DEPS soty_geometry soty_link LIBS box2d::box2d)
 soty_module(agent DEPS soty_features soty_nn soty_link)
-soty_module(game DEPS soty_sim soty_agent soty_io)
+soty_module(stats DEPS soty_core LIBS nlohmann_json::nlohmann_json)
+soty_module(game DEPS soty_sim soty_agent soty_io soty_stats)
 soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features)
-soty_module(train DEPS soty_io soty_features soty_nn soty_view)
+soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_stats)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -14,6 +14,7 @@
 #include "soty/game/tournament.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/label/teacher.hpp"
+#include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
 
@@ -92,9 +93,9 @@ int RunMatch(const MatchArgs& a) {
     std::printf("R: %s\nO: %s\n%d game(s) of %g min, seed %llu\n\n", r_desc.c_str(),
                 o_desc.c_str(), r.stats.games, a.tournament.minutes,
                 static_cast<unsigned long long>(a.tournament.seed));
-    std::fputs(soty::game::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
+    std::fputs(soty::stats::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
     std::puts("");
-    std::fputs(soty::game::FormatStats(r.stats).c_str(), stdout);
+    std::fputs(soty::stats::FormatStats(r.stats).c_str(), stdout);
     if (!r.info.logs.empty())
       std::printf("logs: %s\n", a.tournament.record_dir.c_str());
   }

@@ -88,7 +88,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   Require(a.dataset.empty() != a.log.empty(),
           "evaluate takes either a DATASET or --log GAME.h5 (exactly one)");
   Require(a.plot.empty() || !a.log.empty(), "--plot needs --log GAME.h5");
-  Require(a.plot.empty() || (a.plot.size() > 4 && a.plot.substr(a.plot.size() - 4) == ".png"),
+  Require(a.plot.empty() || std::filesystem::path(a.plot).extension() == ".png",
           "--plot " + a.plot + ": the plot is a PNG, name it FILE.png");
   Validate(a.log_options);
   soty::train::RequireFile(a.model, "model");
@@ -175,14 +175,15 @@ int main(int argc, char** argv) {
                "Also use frames in stoppages (goal to kick-off, placements, after the end)");
 
   // fit
-  std::string fit_dataset, model_out, layers = "10,12,6,2", loss = "mse";
+  std::string fit_dataset, model_out, loss = "mse";
   soty::train::FitOptions fopt;
   auto& t = fopt.train;
   auto* fit = app.add_subcommand("fit", "Train the 10-12-6-2 sigmoid MLP by backpropagation");
   fit->add_option("dataset", fit_dataset, "DATASET.h5 from soty-train dataset")->required();
   fit->add_option("--out", model_out, "Model file to write (also MODEL.curve.csv/.png)")
       ->required();
-  fit->add_option("--layers", layers, "Neurons per layer, input first (10,...,2)")
+  fit->add_option("--layers", t.layer_sizes, "Neurons per layer, input first, comma-separated")
+      ->delimiter(',')
       ->capture_default_str();
   fit->add_option("--slope", t.slope, "Sigmoid slope a")->capture_default_str();
   fit->add_option("--lr", t.learning_rate, "Learning rate")->capture_default_str();
@@ -229,7 +230,6 @@ int main(int argc, char** argv) {
       return RunDataset(logs, dataset_out, dopt);
     }
     if (fit->parsed()) {
-      t.layer_sizes = soty::train::ParseLayers(layers);
       const auto l = soty::nn::LossFromName(loss);
       Require(l.has_value(), "--loss must be mse or cross_entropy, not '" + loss + "'");
       t.loss = *l;

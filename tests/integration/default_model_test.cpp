@@ -114,8 +114,8 @@ TEST(DefaultModel, HeldoutAccuracyIsTheDocumentedFigure) {
   EXPECT_NEAR(accuracy, kHeldoutAccuracy, kAccuracyMargin) << right << " of " << heldout.size();
 
   // soty-train evaluate's path gives the same figure.
-  const soty::train::Evaluation e = soty::train::Evaluate(model, heldout, kModel);
-  EXPECT_EQ(e.rows, kHeldoutRows);
+  const soty::nn::Metrics e = soty::train::Evaluate(model, heldout, kModel);
+  EXPECT_EQ(e.total, kHeldoutRows);
   EXPECT_DOUBLE_EQ(e.accuracy, accuracy);
   // Every class present in the held-out games is found, not only the majority one.
   for (const auto& c : e.classes)

@@ -1,7 +1,5 @@
 // soty-play end to end: match (table, JSON, threads, solo, record, model, render), figures, and
 // every error case exiting 2.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/io/model_file.hpp"
 #include "soty/nn/model.hpp"
@@ -22,51 +21,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using soty::test::RunResult;
 
 class PlayTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("soty_play_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs soty-play with `args` (a shell fragment), with `env` prefixed (e.g. "env -u DISPLAY").
   RunResult Play(const std::string& args, const std::string& env = "") const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = env + " " SOTY_BIN_DIR "/soty-play " + args + " >" + out.string() +
-                            " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(out);
-    r.err = Slurp(err);
-    return r;
+    return soty::test::RunApp("soty-play", args, env);
   }
 
-  // Pipes `json` into a Python check; returns its exit code (0 = all assertions held).
+  // Feeds `json` to a Python check; returns its exit code (0 = all assertions held).
   int CheckJson(const std::string& json, const std::string& python) const {
-    const fs::path in = dir_ / "in.json", script = dir_ / "check.py";
-    std::ofstream(in) << json;
-    std::ofstream(script) << "import json, sys\nd = json.load(sys.stdin)\n" << python << "\n";
-    const std::string cmd = std::string(SOTY_PYTHON) + " " + script.string() + " <" + in.string();
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const std::string in = tmp_.Path("in.json");
+    soty::test::WriteFile(in, json);
+    return soty::test::RunPython("import json, sys\nd = json.load(open(sys.argv[1]))\n" + python,
+                                 "'" + in + "'")
+        .code;
   }
 
   std::string WriteModel(const std::vector<int>& sizes) const {
@@ -89,7 +59,8 @@ class PlayTest : public ::testing::Test {
     return path;
   }
 
-  fs::path dir_;
+  soty::test::TempDir tmp_;
+  const fs::path& dir_ = tmp_.dir();
 };
 
 TEST_F(PlayTest, TableAndStatistics) {
@@ -183,25 +154,27 @@ TEST_F(PlayTest, WithModelRecordAndFigures) {
                              "assert len(d['logs']) == 2"),
             0)
       << r.out;
+  // Numbered from 0, as soty-record's (game::RecordPath).
+  ASSERT_TRUE(fs::exists(logs / "game-000.h5"));
   ASSERT_TRUE(fs::exists(logs / "game-001.h5"));
-  ASSERT_TRUE(fs::exists(logs / "game-002.h5"));
+  EXPECT_FALSE(fs::exists(logs / "game-002.h5"));
   // Recording again into the same folder refuses to overwrite, unless asked to.
   const std::string again = "match --games 2 --minutes 0.25 --seed 5 --record " + logs.string();
   EXPECT_EQ(Play(again).code, 2);
   EXPECT_EQ(Play(again + " --overwrite").code, 0);
 
   const fs::path figs = dir_ / "figs";
-  const RunResult f = Play("figures " + (logs / "game-001.h5").string() +
+  const RunResult f = Play("figures " + (logs / "game-000.h5").string() +
                            " --from 2 --to 8 --out-dir " + figs.string());
   ASSERT_EQ(f.code, 0) << f.err;
-  const cv::Mat a = cv::imread((figs / "game-001_fig22_tracks.png").string());
-  const cv::Mat b = cv::imread((figs / "game-001_fig23_actions.png").string());
+  const cv::Mat a = cv::imread((figs / "game-000_fig22_tracks.png").string());
+  const cv::Mat b = cv::imread((figs / "game-000_fig23_actions.png").string());
   ASSERT_FALSE(a.empty());
   ASSERT_FALSE(b.empty());
   EXPECT_GT(a.cols, 800);
   EXPECT_EQ(b.cols, 1000);
   // An interval outside the game, and a missing log.
-  const RunResult late = Play("figures " + (logs / "game-001.h5").string() +
+  const RunResult late = Play("figures " + (logs / "game-000.h5").string() +
                               " --from 100 --out-dir " + figs.string());
   EXPECT_EQ(late.code, 2);
   EXPECT_NE(late.err.find("fewer than two frames"), std::string::npos) << late.err;

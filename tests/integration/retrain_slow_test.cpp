@@ -33,7 +33,7 @@ TEST(Retrain, ReachesTheDocumentedHeldoutAccuracy) {
   ASSERT_GT(r.best_epoch, 0);
   EXPECT_EQ(r.model.training.dataset_uuid, train.uuid);
 
-  const soty::train::Evaluation e = soty::train::Evaluate(r.model, heldout);
+  const soty::nn::Metrics e = soty::train::Evaluate(r.model, heldout);
   EXPECT_NEAR(e.accuracy, kHeldoutAccuracy, kMargin);
   for (const auto& c : e.classes)
     if (c.support > 0) {
@@ -42,7 +42,7 @@ TEST(Retrain, ReachesTheDocumentedHeldoutAccuracy) {
 
   // The same seed and options as the shipped model: both land on the same held-out figure.
   const soty::nn::Model shipped = soty::io::ReadModel(kRoot + "/models/default.h5");
-  const soty::train::Evaluation s = soty::train::Evaluate(shipped, heldout);
+  const soty::nn::Metrics s = soty::train::Evaluate(shipped, heldout);
   EXPECT_NEAR(e.accuracy, s.accuracy, kMargin);
 }
 

@@ -9,10 +9,10 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
+using soty::test::ExpectDataError;
 using testing::RawFile;
-using testing::ReadBytes;
-using testing::ScratchDir;
+using soty::test::ReadFile;
+using soty::test::TempDir;
 
 Dataset SampleDataset(std::size_t n) {
   Dataset d;
@@ -34,35 +34,35 @@ Dataset SampleDataset(std::size_t n) {
 }
 
 TEST(DatasetFile, RoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const Dataset d = SampleDataset(9000);  // more than one chunk
   WriteDataset(dir.Path("d.h5"), d);
   EXPECT_EQ(ReadDataset(dir.Path("d.h5")), d);
 }
 
 TEST(DatasetFile, EmptyRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const Dataset d = SampleDataset(0);
   WriteDataset(dir.Path("d.h5"), d);
   EXPECT_EQ(ReadDataset(dir.Path("d.h5")), d);
 }
 
 TEST(DatasetFile, ContentUuidWhenEmpty) {
-  ScratchDir dir;
+  TempDir dir;
   Dataset d = SampleDataset(50);
   d.uuid.clear();
   WriteDataset(dir.Path("a.h5"), d);
   WriteDataset(dir.Path("b.h5"), d);
   const Dataset a = ReadDataset(dir.Path("a.h5"));
   EXPECT_EQ(a.uuid.size(), 36u);
-  EXPECT_TRUE(ReadBytes(dir.Path("a.h5")) == ReadBytes(dir.Path("b.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("a.h5")) == ReadFile(dir.Path("b.h5")));
   d.frame[3] += 1;
   WriteDataset(dir.Path("c.h5"), d);
   EXPECT_NE(ReadDataset(dir.Path("c.h5")).uuid, a.uuid);
 }
 
 TEST(DatasetFile, WriteValidates) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("d.h5");
   Dataset d = SampleDataset(10);
   d.X[4][2] = std::numeric_limits<double>::infinity();
@@ -87,7 +87,7 @@ class DatasetValidation : public ::testing::Test {
   void ExpectReadError(const std::string& field, const std::string& fragment = "") {
     ExpectDataError([&] { ReadDataset(path_); }, path_, field, fragment);
   }
-  ScratchDir dir_;
+  TempDir dir_;
   std::string path_;
 };
 
@@ -97,7 +97,7 @@ TEST_F(DatasetValidation, MissingFile) {
 }
 
 TEST_F(DatasetValidation, NotHdf5) {
-  testing::WriteBytes(path_, std::string(4096, '\x7f'));
+  soty::test::WriteFile(path_, std::string(4096, '\x7f'));
   ExpectReadError("", "not an HDF5 file");
 }
 

@@ -16,11 +16,11 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
+using soty::test::ExpectDataError;
 using testing::RawFile;
-using testing::ReadBytes;
+using soty::test::ReadFile;
 using testing::SampleLog;
-using testing::ScratchDir;
+using soty::test::TempDir;
 using testing::WriteLog;
 
 void ExpectLogsEqual(const GameLog& a, const GameLog& b) {
@@ -52,7 +52,7 @@ GameLogWriterOptions NoTimedFlush() {
 }
 
 TEST(GameLog, RoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   WriteLog(dir.Path("g.h5"), log);
   ExpectLogsEqual(ReadGameLog(dir.Path("g.h5")), log);
@@ -60,7 +60,7 @@ TEST(GameLog, RoundTrip) {
 }
 
 TEST(GameLog, RoundTripEveryHeaderField) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(100);
   log.header.field = FieldGeometry::Vss3v3();
   log.header.frame_period = 1.0 / 30.0;
@@ -81,7 +81,7 @@ TEST(GameLog, RoundTripEveryHeaderField) {
 }
 
 TEST(GameLog, EmptyLogRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(0);
   WriteLog(dir.Path("g.h5"), log);
   const GameLog back = ReadGameLog(dir.Path("g.h5"));
@@ -90,7 +90,7 @@ TEST(GameLog, EmptyLogRoundTrip) {
 }
 
 TEST(GameLog, ChunkSizesDoNotChangeContent) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(1000);
   for (int chunk : {1, 7, 1000, 4096}) {
     GameLogWriterOptions o;
@@ -103,7 +103,7 @@ TEST(GameLog, ChunkSizesDoNotChangeContent) {
 }
 
 TEST(GameLog, GeneratesUuidWhenEmpty) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(10);
   log.header.uuid.clear();
   std::string uuid;
@@ -118,7 +118,7 @@ TEST(GameLog, GeneratesUuidWhenEmpty) {
 }
 
 TEST(GameLog, RefusesToOverwriteUnlessAsked) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(10);
   WriteLog(dir.Path("g.h5"), log);
   ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), log.header); }, dir.Path("g.h5"), "",
@@ -131,7 +131,7 @@ TEST(GameLog, RefusesToOverwriteUnlessAsked) {
 }
 
 TEST(GameLog, BadOptionsAreUsageErrors) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriterOptions o;
   o.chunk_frames = 0;
   std::string why;
@@ -145,7 +145,7 @@ TEST(GameLog, BadOptionsAreUsageErrors) {
 }
 
 TEST(GameLog, WriterRejectsBadHeader) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogHeader h = SampleLog(1).header;
   h.robot_id = {0, 0, 1};
   ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), h); }, dir.Path("g.h5"), "/robot_id");
@@ -161,7 +161,7 @@ TEST(GameLog, WriterRejectsBadHeader) {
 }
 
 TEST(GameLog, WriterRejectsBadFrames) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriter w(dir.Path("g.h5"), SampleLog(1).header, NoTimedFlush());
   FrameRecord f;
   f.time = 0.0;
@@ -195,7 +195,7 @@ TEST(GameLog, WriterRejectsBadFrames) {
 }
 
 TEST(GameLog, EventBeyondLastFrameFailsAtClose) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriter w(dir.Path("g.h5"), SampleLog(1).header, NoTimedFlush());
   FrameRecord f;
   f.robots.resize(2);
@@ -208,19 +208,19 @@ TEST(GameLog, EventBeyondLastFrameFailsAtClose) {
 // --- determinism -----------------------------------------------------------------------------
 
 TEST(GameLogDeterminism, SameContentSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(5000);
   WriteLog(dir.Path("a.h5"), log);
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a different second
   WriteLog(dir.Path("b.h5"), log);
-  const std::string a = ReadBytes(dir.Path("a.h5"));
+  const std::string a = ReadFile(dir.Path("a.h5"));
   EXPECT_GT(a.size(), 1000u);
-  EXPECT_TRUE(a == ReadBytes(dir.Path("b.h5")));
+  EXPECT_TRUE(a == ReadFile(dir.Path("b.h5")));
 }
 
 // Another (forked) process, with its own copy of the heap, writes the same bytes.
 TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(2500);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -237,20 +237,20 @@ TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  EXPECT_TRUE(ReadBytes(dir.Path("child.h5")) == ReadBytes(dir.Path("parent.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("child.h5")) == ReadFile(dir.Path("parent.h5")));
 }
 
 TEST(GameLogDeterminism, DifferentContentDifferentBytes) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(500);
   WriteLog(dir.Path("a.h5"), log);
   log.robots[250].heading += 1e-12;
   WriteLog(dir.Path("b.h5"), log);
-  EXPECT_FALSE(ReadBytes(dir.Path("a.h5")) == ReadBytes(dir.Path("b.h5")));
+  EXPECT_FALSE(ReadFile(dir.Path("a.h5")) == ReadFile(dir.Path("b.h5")));
 }
 
 TEST(GameLogDeterminism, ExplicitFlushesAtDifferentMomentsSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(5000);
   WriteLog(dir.Path("none.h5"), log, NoTimedFlush());
   WriteLog(dir.Path("f1.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
@@ -259,14 +259,14 @@ TEST(GameLogDeterminism, ExplicitFlushesAtDifferentMomentsSameBytes) {
   WriteLog(dir.Path("f2.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
     if (i % 333 == 7 || i == 2048) w.Flush();
   });
-  const std::string ref = ReadBytes(dir.Path("none.h5"));
-  EXPECT_TRUE(ref == ReadBytes(dir.Path("f1.h5")));
-  EXPECT_TRUE(ref == ReadBytes(dir.Path("f2.h5")));
+  const std::string ref = ReadFile(dir.Path("none.h5"));
+  EXPECT_TRUE(ref == ReadFile(dir.Path("f1.h5")));
+  EXPECT_TRUE(ref == ReadFile(dir.Path("f2.h5")));
   EXPECT_FALSE(std::filesystem::exists(dir.Path("f1.h5.canonical.tmp")));
 }
 
 TEST(GameLogDeterminism, BackgroundFlushesSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   WriteLog(dir.Path("none.h5"), log, NoTimedFlush());
   GameLogWriterOptions o;
@@ -274,13 +274,13 @@ TEST(GameLogDeterminism, BackgroundFlushesSameBytes) {
   WriteLog(dir.Path("timed.h5"), log, o, [](GameLogWriter&, std::int64_t i) {
     if (i % 400 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   });
-  EXPECT_TRUE(ReadBytes(dir.Path("none.h5")) == ReadBytes(dir.Path("timed.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("none.h5")) == ReadFile(dir.Path("timed.h5")));
 }
 
 // --- crash safety ----------------------------------------------------------------------------
 
 TEST(GameLogCrash, CopyAfterFlushIsReadable) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(2500);
   WriteLog(dir.Path("g.h5"), log, NoTimedFlush(), [&](GameLogWriter& w, std::int64_t i) {
     if (i == 1500 || i == 2100) {
@@ -295,7 +295,7 @@ TEST(GameLogCrash, CopyAfterFlushIsReadable) {
 
 // A child process writes, flushes and dies without closing; the parent reads what is left.
 TEST(GameLogCrash, KilledWriterLeavesFlushedFrames) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   const std::string path = dir.Path("g.h5");
   const pid_t pid = fork();
@@ -324,7 +324,7 @@ TEST(GameLogCrash, KilledWriterLeavesFlushedFrames) {
 }
 
 TEST(GameLogCrash, BackgroundFlushBoundsTheLoss) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(600);
   const std::string path = dir.Path("g.h5");
   const pid_t pid = fork();
@@ -356,7 +356,7 @@ TEST(GameLogCrash, BackgroundFlushBoundsTheLoss) {
 
 // A viewer reads the log while the recorder, another process, is still writing it (SWMR).
 TEST(GameLogCrash, ReadableWhileBeingWritten) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   const std::string path = dir.Path("g.h5");
   int to_parent[2], to_child[2];
@@ -409,7 +409,7 @@ class GameLogValidation : public ::testing::Test {
   void ExpectReadError(const std::string& field, const std::string& fragment = "") {
     ExpectDataError([&] { ReadGameLog(path_); }, path_, field, fragment);
   }
-  ScratchDir dir_;
+  TempDir dir_;
   GameLog log_;
   std::string path_;
 };
@@ -422,12 +422,12 @@ TEST_F(GameLogValidation, MissingFile) {
 }
 
 TEST_F(GameLogValidation, NotHdf5) {
-  testing::WriteBytes(path_, "time,ball_x,ball_y\n0,0,0\n");
+  soty::test::WriteFile(path_, "time,ball_x,ball_y\n0,0,0\n");
   ExpectReadError("", "not an HDF5 file");
 }
 
 TEST_F(GameLogValidation, EmptyFile) {
-  testing::WriteBytes(path_, "");
+  soty::test::WriteFile(path_, "");
   ExpectReadError("", "not an HDF5 file");
 }
 

@@ -17,7 +17,7 @@ namespace soty::io {
 namespace {
 
 using testing::SampleLog;
-using testing::ScratchDir;
+using soty::test::TempDir;
 
 bool HaveH5py() {
   static const bool have = [] {
@@ -28,10 +28,10 @@ bool HaveH5py() {
 }
 
 // Runs a Python script with h5py on `file`; returns its "key=value" lines.
-std::map<std::string, std::string> RunPython(const ScratchDir& dir, const std::string& script,
+std::map<std::string, std::string> RunPython(const TempDir& dir, const std::string& script,
                                              const std::string& file) {
   const std::string script_path = dir.Path("check.py");
-  testing::WriteBytes(script_path, script);
+  soty::test::WriteFile(script_path, script);
   const std::string cmd = std::string(SOTY_PYTHON) + " " + script_path + " " + file + " 2>&1";
   std::map<std::string, std::string> out;
   FILE* p = popen(cmd.c_str(), "r");
@@ -61,7 +61,7 @@ std::string Repr(double v) {
 
 TEST(H5py, ReadsGameLog) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(1500);
   testing::WriteLog(dir.Path("g.h5"), log);
   const auto out = RunPython(dir, R"(
@@ -104,7 +104,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsLabels) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   LabelSet l;
   l.uuid = "u";
   l.log_uuid = "log";
@@ -130,7 +130,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsDataset) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   Dataset d;
   d.feature_names.assign(kSituationNames.begin(), kSituationNames.end());
   d.sources = {"log-a", "log-b"};
@@ -164,7 +164,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsModel) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   nn::Model m;
   m.net = nn::Mlp::Random({10, 12, 6, 2}, 2.0, 5);
   m.norm.mean.assign(10, 0.0);

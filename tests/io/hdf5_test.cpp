@@ -12,9 +12,9 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
-using testing::ReadBytes;
-using testing::ScratchDir;
+using soty::test::ExpectDataError;
+using soty::test::ReadFile;
+using soty::test::TempDir;
 
 TEST(Hdf5, HandleClosesAndMoves) {
   h5::DataspaceHandle a(H5Screate(H5S_SCALAR));
@@ -31,7 +31,7 @@ TEST(Hdf5, HandleClosesAndMoves) {
 }
 
 TEST(Hdf5, AttributesRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("a.h5");
   {
     h5::File f = h5::File::Create(p);
@@ -77,7 +77,7 @@ TEST(Hdf5, AttributesRoundTrip) {
 
 // Fixed-length strings (numpy bytes_, other tools) read as well as variable-length ones.
 TEST(Hdf5, ReadsFixedLengthStrings) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("a.h5");
   {
     h5::File f = h5::File::Create(p);
@@ -101,7 +101,7 @@ TEST(Hdf5, ReadsFixedLengthStrings) {
 }
 
 TEST(Hdf5, DatasetsAndShapes) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("a.h5");
   {
     h5::File f = h5::File::Create(p);
@@ -136,7 +136,7 @@ TEST(Hdf5, DatasetsAndShapes) {
 }
 
 TEST(Hdf5, ErrorsCarryHdf5Detail) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("a.h5");
   { h5::File::Create(p).Close(); }
   testing::Truncate(p, 0.5);
@@ -156,7 +156,7 @@ TEST(Hdf5, ErrorsCarryHdf5Detail) {
 // soty-play records games from several threads at once: each log must come out exactly as
 // if written alone.
 TEST(Hdf5, ParallelWritersGiveTheSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = testing::SampleLog(4000);
   testing::WriteLog(dir.Path("serial.h5"), log);
   std::vector<std::thread> threads;
@@ -167,9 +167,9 @@ TEST(Hdf5, ParallelWritersGiveTheSameBytes) {
     });
   }
   for (std::thread& t : threads) t.join();
-  const std::string ref = ReadBytes(dir.Path("serial.h5"));
+  const std::string ref = ReadFile(dir.Path("serial.h5"));
   for (int t = 0; t < 4; ++t) {
-    EXPECT_TRUE(ReadBytes(dir.Path("t" + std::to_string(t) + ".h5")) == ref) << t;
+    EXPECT_TRUE(ReadFile(dir.Path("t" + std::to_string(t) + ".h5")) == ref) << t;
   }
 }
 

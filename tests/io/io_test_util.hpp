@@ -1,5 +1,6 @@
 #pragma once
-// Helpers shared by the io tests: scratch folders, file bytes, sample content.
+// Helpers shared by the io tests: damaging files, sample content. Scratch folders, file bytes
+// and ExpectDataError are in tests/common/test_util.hpp.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,70 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io::testing {
 
-/// A fresh folder per test, removed afterwards.
-class ScratchDir {
- public:
-  ScratchDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info ? info->test_suite_name() : "io") + "." +
-                       (info ? info->name() : "test");
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    dir_ = std::filesystem::temp_directory_path() /
-           ("soty-io-" + std::to_string(::getpid()) + "-" + name);
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  const std::filesystem::path& dir() const { return dir_; }
-
- private:
-  std::filesystem::path dir_;
-};
-
-inline std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-inline void WriteBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
 /// Keeps the first `fraction` of the file's bytes.
 inline void Truncate(const std::string& path, double fraction) {
   const auto size = std::filesystem::file_size(path);
   std::filesystem::resize_file(path, static_cast<std::uintmax_t>(fraction * static_cast<double>(size)));
-}
-
-/// Runs `fn` and checks it throws DataError whose message names `file` and contains `field`.
-inline void ExpectDataError(const std::function<void()>& fn, const std::string& file,
-                            const std::string& field, const std::string& fragment = "") {
-  try {
-    fn();
-    ADD_FAILURE() << "no DataError (expected one naming " << field << ")";
-  } catch (const DataError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find(field), std::string::npos) << what;
-    if (!fragment.empty()) {
-      EXPECT_NE(what.find(fragment), std::string::npos) << what;
-    }
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
 }
 
 /// Opens an existing file for editing with the raw C API (to damage it on purpose).

@@ -14,9 +14,9 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
+using soty::test::ExpectDataError;
 using testing::RawFile;
-using testing::ScratchDir;
+using soty::test::TempDir;
 
 LabelSet SampleLabels() {
   LabelSet l;
@@ -38,7 +38,7 @@ TEST(Labels, PathFor) {
 }
 
 TEST(Labels, RoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const LabelSet l = SampleLabels();
   WriteLabels(dir.Path("g.labels.h5"), l);
   EXPECT_EQ(ReadLabels(dir.Path("g.labels.h5")), l);
@@ -46,7 +46,7 @@ TEST(Labels, RoundTrip) {
 }
 
 TEST(Labels, EmptyRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   LabelSet l = SampleLabels();
   l.intervals.clear();
   l.log_num_frames = 0;
@@ -55,7 +55,7 @@ TEST(Labels, EmptyRoundTrip) {
 }
 
 TEST(Labels, GeneratesUuidWhenEmpty) {
-  ScratchDir dir;
+  TempDir dir;
   LabelSet l = SampleLabels();
   l.uuid.clear();
   WriteLabels(dir.Path("g.labels.h5"), l);
@@ -66,7 +66,7 @@ TEST(Labels, GeneratesUuidWhenEmpty) {
 }
 
 TEST(Labels, KeepsPreviousVersionAsBackup) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
   LabelSet v1 = SampleLabels();
   WriteLabels(p, v1);
@@ -85,7 +85,7 @@ TEST(Labels, KeepsPreviousVersionAsBackup) {
 }
 
 TEST(Labels, FailedWriteLeavesFileUntouched) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
   const LabelSet good = SampleLabels();
   WriteLabels(p, good);
@@ -100,7 +100,7 @@ TEST(Labels, FailedWriteLeavesFileUntouched) {
 }
 
 TEST(Labels, WriteValidates) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
   LabelSet l = SampleLabels();
   std::swap(l.intervals[0], l.intervals[2]);
@@ -151,7 +151,7 @@ TEST(Labels, PerFrame) {
 // A child rewrites the labels as fast as it can and is killed with SIGKILL at some moment;
 // the file left behind must always be a complete, valid version.
 TEST(Labels, KillDuringSavesNeverLosesTheFile) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
   LabelSet base = SampleLabels();
   base.intervals.clear();
@@ -204,7 +204,7 @@ class LabelsValidation : public ::testing::Test {
   void ExpectReadError(const std::string& field, const std::string& fragment = "") {
     ExpectDataError([&] { ReadLabels(path_); }, path_, field, fragment);
   }
-  ScratchDir dir_;
+  TempDir dir_;
   std::string path_;
 };
 
@@ -220,7 +220,7 @@ TEST_F(LabelsValidation, MissingFile) {
 }
 
 TEST_F(LabelsValidation, NotHdf5) {
-  testing::WriteBytes(path_, "class,start_frame,end_frame\nblock,0,10\n");
+  soty::test::WriteFile(path_, "class,start_frame,end_frame\nblock,0,10\n");
   ExpectReadError("", "not an HDF5 file");
 }
 

@@ -11,10 +11,10 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
+using soty::test::ExpectDataError;
 using testing::RawFile;
-using testing::ReadBytes;
-using testing::ScratchDir;
+using soty::test::ReadFile;
+using soty::test::TempDir;
 
 nn::Model SampleModel(std::vector<int> sizes = {10, 12, 6, 2}) {
   nn::Model m;
@@ -71,7 +71,7 @@ void ExpectModelsEqual(const nn::Model& a, const nn::Model& b) {
 }
 
 TEST(ModelFile, RoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const nn::Model m = SampleModel();
   WriteModel(dir.Path("m.h5"), m);
   const nn::Model back = ReadModel(dir.Path("m.h5"));
@@ -87,7 +87,7 @@ TEST(ModelFile, RoundTrip) {
 }
 
 TEST(ModelFile, OtherLayerSizesRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   for (const std::vector<int>& sizes : std::vector<std::vector<int>>{{3, 1}, {4, 7, 5, 3, 2}}) {
     const nn::Model m = SampleModel(sizes);
     WriteModel(dir.Path("m.h5"), m);
@@ -96,12 +96,12 @@ TEST(ModelFile, OtherLayerSizesRoundTrip) {
 }
 
 TEST(ModelFile, SameModelSameBytesAndContentUuid) {
-  ScratchDir dir;
+  TempDir dir;
   nn::Model m = SampleModel();
   m.uuid.clear();
   WriteModel(dir.Path("a.h5"), m);
   WriteModel(dir.Path("b.h5"), m);
-  EXPECT_TRUE(ReadBytes(dir.Path("a.h5")) == ReadBytes(dir.Path("b.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("a.h5")) == ReadFile(dir.Path("b.h5")));
   const std::string uuid = ReadModel(dir.Path("a.h5")).uuid;
   EXPECT_EQ(uuid.size(), 36u);
   m.threshold = 0.5;
@@ -110,7 +110,7 @@ TEST(ModelFile, SameModelSameBytesAndContentUuid) {
 }
 
 TEST(ModelFile, WriteValidates) {
-  ScratchDir dir;
+  TempDir dir;
   const std::string p = dir.Path("m.h5");
   nn::Model m = SampleModel();
   m.threshold = 1.0;
@@ -137,7 +137,7 @@ class ModelValidation : public ::testing::Test {
   void ExpectReadError(const std::string& field, const std::string& fragment = "") {
     ExpectDataError([&] { ReadModel(path_); }, path_, field, fragment);
   }
-  ScratchDir dir_;
+  TempDir dir_;
   std::string path_;
 };
 
@@ -147,7 +147,7 @@ TEST_F(ModelValidation, MissingFile) {
 }
 
 TEST_F(ModelValidation, NotHdf5) {
-  testing::WriteBytes(path_, "#define SOTY_MODEL_H\n");
+  soty::test::WriteFile(path_, "#define SOTY_MODEL_H\n");
   ExpectReadError("", "not an HDF5 file");
 }
 

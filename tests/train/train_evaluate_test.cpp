@@ -66,11 +66,11 @@ TEST(TrainEvaluate, ScoreDecisionsByHand) {
                                 C::kSweepBall, C::kBlock, C::kBlock, C::kBlock};
   const std::vector<C> decided = {C::kNone, C::kNone,  C::kBlock, C::kSweepBall,
                                   C::kNone, C::kBlock, C::kBlock, C::kSweepBall};
-  const Evaluation e = ScoreDecisions(truth, decided, 0.4);
-  EXPECT_EQ(e.rows, 8);
+  const nn::Metrics e = ScoreDecisions(truth, decided, 0.4);
+  EXPECT_EQ(e.total, 8);
   EXPECT_DOUBLE_EQ(e.threshold, 0.4);
   EXPECT_DOUBLE_EQ(e.accuracy, 5.0 / 8.0);
-  const std::array<std::array<std::int64_t, 3>, 3> want = {{{2, 0, 1}, {1, 1, 0}, {0, 1, 2}}};
+  const std::vector<std::vector<long long>> want = {{2, 0, 1}, {1, 1, 0}, {0, 1, 2}};
   EXPECT_EQ(e.confusion, want);
   // none: P = 2/3, R = 2/3; sweep: P = 1/2, R = 1/2; block: P = 2/3, R = 2/3.
   EXPECT_NEAR(e.classes[0].precision, 2.0 / 3.0, 1e-12);
@@ -97,8 +97,8 @@ TEST(TrainEvaluate, ModelOnADatasetFollowsTheDecisionRule) {
   add(Row(0.9, 0.9), C::kNone);       // -> none
   add(Row(0.05, 0.15), C::kNone);     // -> sweep (D_BR smaller: larger output)
   ds.sources = {"log"};
-  const Evaluation e = Evaluate(RuleModel(), ds, "rule.h5");
-  EXPECT_EQ(e.rows, 6);
+  const nn::Metrics e = Evaluate(RuleModel(), ds, "rule.h5");
+  EXPECT_EQ(e.total, 6);
   EXPECT_DOUBLE_EQ(e.accuracy, 4.0 / 6.0);
   EXPECT_EQ(e.confusion[1][1], 2);
   EXPECT_EQ(e.confusion[2][2], 1);
@@ -107,14 +107,14 @@ TEST(TrainEvaluate, ModelOnADatasetFollowsTheDecisionRule) {
   EXPECT_EQ(e.confusion[0][1], 1);
 
   // Output names in the other order: decisions follow the names, not the positions.
-  const Evaluation swapped = Evaluate(RuleModel({"block", "sweep_ball"}), ds, "swapped.h5");
+  const nn::Metrics swapped = Evaluate(RuleModel({"block", "sweep_ball"}), ds, "swapped.h5");
   EXPECT_EQ(swapped.confusion[1][2], 2);
   EXPECT_EQ(swapped.confusion[2][1], 1);
 
   // A stricter threshold: nothing reaches 0.9999999.
   nn::Model strict = RuleModel();
   strict.threshold = 1.0 - 1e-7;
-  const Evaluation s = Evaluate(strict, ds, "");
+  const nn::Metrics s = Evaluate(strict, ds, "");
   EXPECT_EQ(s.confusion[1][0] + s.confusion[2][0] + s.confusion[0][0], 6);
 
   nn::Model wrong = RuleModel({"sweep_ball", "shoot"});
@@ -131,6 +131,21 @@ TEST(TrainEvaluate, TableNamesEveryClassAndTheConfusionMatrix) {
   for (const char* s : {"accuracy 0.7500", "precision", "recall", "F1", "support", "none",
                         "sweep_ball", "block", "confusion"})
     EXPECT_NE(t.find(s), std::string::npos) << s << "\n" << t;
+  // The whole table, as printed before train::Evaluation became nn::Metrics.
+  EXPECT_EQ(t,
+            "rows 4, threshold 0.5\n"
+            "accuracy 0.7500, macro F1 0.7778\n"
+            "\n"
+            "class        precision    recall        F1   support\n"
+            "none            0.5000    1.0000    0.6667         1\n"
+            "sweep_ball      1.0000    1.0000    1.0000         1\n"
+            "block           1.0000    0.5000    0.6667         2\n"
+            "\n"
+            "confusion (rows: true class, columns: decided class)\n"
+            "                    none  sweep_ball       block\n"
+            "none                   1           0           0\n"
+            "sweep_ball             0           1           0\n"
+            "block                  1           0           1\n");
 }
 
 TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
@@ -211,7 +226,7 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
   // Frames held after the kick-off (0.25 s) are not scored.
   EXPECT_FALSE(e.playable[0]);
   EXPECT_TRUE(e.playable[20]);
-  EXPECT_EQ(e.frames.rows, n - 15);
+  EXPECT_EQ(e.frames.total, n - 15);
   EXPECT_EQ(e.label[50], C::kSweepBall);
   EXPECT_TRUE(e.labelled[160]);
   EXPECT_FALSE(e.labelled[100]);

@@ -1,4 +1,4 @@
-// Fitting: option validation, --layers parsing, learning a rule from a dataset, determinism,
+// Fitting: option validation, learning a rule from a dataset, determinism,
 // the training curve files.
 #include <unistd.h>
 
@@ -83,13 +83,6 @@ TEST(TrainFit, OptionsValidation) {
   EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), UsageError);
 }
 
-TEST(TrainFit, ParseLayers) {
-  EXPECT_EQ(ParseLayers("10,12,6,2"), (std::vector<int>{10, 12, 6, 2}));
-  EXPECT_EQ(ParseLayers("10,2"), (std::vector<int>{10, 2}));
-  for (const char* bad : {"", "10", "10,,2", "10,x,2", "10,-1,2", "10,2,", "10;2", "1.5,2"})
-    EXPECT_THROW(ParseLayers(bad), UsageError) << bad;
-}
-
 TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
   FitOptions o;
   o.train.epochs = 80;
@@ -105,7 +98,7 @@ TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
   EXPECT_FALSE(r.model.uuid.empty());
   EXPECT_EQ(r.num_train + r.num_val, 3000);
   EXPECT_GT(r.history[static_cast<std::size_t>(r.best_epoch - 1)].val_accuracy, 0.9);
-  const Evaluation held_out = Evaluate(r.model, RuleDataset(12, 2000), "");
+  const nn::Metrics held_out = Evaluate(r.model, RuleDataset(12, 2000), "");
   EXPECT_GT(held_out.accuracy, 0.9) << FormatEvaluation(held_out);
   EXPECT_GT(held_out.classes[static_cast<int>(LabelClass::kBlock)].recall, 0.7);
   EXPECT_GT(held_out.classes[static_cast<int>(LabelClass::kSweepBall)].recall, 0.7);
@@ -127,7 +120,7 @@ TEST(TrainFit, TargetsReachTheTrainerAsEncoded) {
   o.train.epochs = 30;
   o.train.learning_rate = 0.05;
   const nn::TrainResult r = Fit(ds, o);
-  const Evaluation e = Evaluate(r.model, ds, "");
+  const nn::Metrics e = Evaluate(r.model, ds, "");
   EXPECT_EQ(e.confusion[0][0], 400);
   std::array<double, 2> out{};
   r.model.Predict(ds.X[0], out);

@@ -102,12 +102,9 @@ void RemoveQuietly(const std::string& path) {
 }  // namespace
 
 std::string LabelsPathFor(const std::string& log_path) {
-  constexpr std::string_view kExt = ".h5";
-  if (log_path.size() > kExt.size() &&
-      log_path.compare(log_path.size() - kExt.size(), kExt.size(), kExt) == 0) {
-    return log_path.substr(0, log_path.size() - kExt.size()) + ".labels.h5";
-  }
-  return log_path + ".labels.h5";
+  std::filesystem::path p(log_path);
+  if (p.extension() == ".h5") p.replace_extension();
+  return p.string() + ".labels.h5";
 }
 
 void WriteLabels(const std::string& path, const LabelSet& labels) {

@@ -86,7 +86,9 @@ std::vector<int> PredictClasses(const Model& model, const RowMatrix& X) {
 Metrics Evaluate(const Model& model, const RowMatrix& X, std::span<const int> truth) {
   assert(static_cast<Eigen::Index>(truth.size()) == X.rows());
   const std::vector<int> predicted = PredictClasses(model, X);
-  return ComputeMetrics(truth, predicted, ClassNames(model));
+  Metrics m = ComputeMetrics(truth, predicted, ClassNames(model));
+  m.threshold = model.threshold;
+  return m;
 }
 
 }  // namespace soty::nn

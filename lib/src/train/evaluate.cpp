@@ -8,6 +8,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/nn/metrics.hpp"
+#include "soty/stats/json.hpp"
 #include "soty/train/dataset.hpp"
 #include "train/chart.hpp"
 
@@ -18,19 +19,13 @@ std::size_t Idx(LabelClass c) {
   return static_cast<std::size_t>(static_cast<int>(c));
 }
 
-constexpr std::array<LabelClass, kNumClasses> kClasses = {LabelClass::kNone, LabelClass::kSweepBall,
+constexpr std::array<LabelClass, 3> kClasses = {LabelClass::kNone, LabelClass::kSweepBall,
                                                           LabelClass::kBlock};
-
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 }  // namespace
 
-Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
-                          double threshold) {
+nn::Metrics ScoreDecisions(std::span<const LabelClass> truth,
+                           std::span<const LabelClass> decided, double threshold) {
   assert(truth.size() == decided.size());
   // One definition of the metrics for the whole project: nn::ComputeMetrics, whose class ids
   // are LabelClass values (0 none, 1 sweep_ball, 2 block).
@@ -41,20 +36,9 @@ Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const Lab
   }
   std::vector<std::string> names;
   for (LabelClass c : kClasses) names.emplace_back(LabelClassName(c));
-  const nn::Metrics m = nn::ComputeMetrics(t, d, names);
-  Evaluation e;
-  e.threshold = threshold;
-  e.rows = m.total;
-  e.accuracy = m.accuracy;
-  e.macro_f1 = m.macro_f1;
-  for (std::size_t c = 0; c < kNumClasses; ++c) {
-    e.classes[c].precision = m.classes[c].precision;
-    e.classes[c].recall = m.classes[c].recall;
-    e.classes[c].f1 = m.classes[c].f1;
-    e.classes[c].support = m.classes[c].support;
-    for (std::size_t k = 0; k < kNumClasses; ++k) e.confusion[c][k] = m.confusion[c][k];
-  }
-  return e;
+  nn::Metrics m = nn::ComputeMetrics(t, d, names);
+  m.threshold = threshold;
+  return m;
 }
 
 std::array<LabelClass, 2> OutputClasses(const nn::Model& model, const std::string& path) {
@@ -81,7 +65,7 @@ LabelClass Classify(const nn::Model& model, const std::array<LabelClass, 2>& out
   return d < 0 ? LabelClass::kNone : output_classes[static_cast<std::size_t>(d)];
 }
 
-Evaluation Evaluate(const nn::Model& model, const io::Dataset& dataset,
+nn::Metrics Evaluate(const nn::Model& model, const io::Dataset& dataset,
                     const std::string& model_path) {
   const auto classes = OutputClasses(model, model_path);
   if (model.net.num_inputs() != kNumSituationVariables)
@@ -97,76 +81,79 @@ Evaluation Evaluate(const nn::Model& model, const io::Dataset& dataset,
   return ScoreDecisions(dataset.y, decided, model.threshold);
 }
 
-std::string FormatEvaluation(const Evaluation& e) {
+std::string FormatEvaluation(const nn::Metrics& e) {
   std::ostringstream s;
   char buf[160];
   std::snprintf(buf, sizeof buf, "rows %lld, threshold %.3g\naccuracy %.4f, macro F1 %.4f\n\n",
-                static_cast<long long>(e.rows), e.threshold, e.accuracy, e.macro_f1);
+                e.total, e.threshold, e.accuracy, e.macro_f1);
   s << buf;
   std::snprintf(buf, sizeof buf, "%-12s %9s %9s %9s %9s\n", "class", "precision", "recall", "F1",
                 "support");
   s << buf;
-  for (LabelClass c : kClasses) {
-    const ClassMetrics& m = e.classes[Idx(c)];
-    std::snprintf(buf, sizeof buf, "%-12s %9.4f %9.4f %9.4f %9lld\n",
-                  std::string(LabelClassName(c)).c_str(), m.precision, m.recall, m.f1,
-                  static_cast<long long>(m.support));
+  for (const nn::ClassMetrics& m : e.classes) {
+    std::snprintf(buf, sizeof buf, "%-12s %9.4f %9.4f %9.4f %9lld\n", m.name.c_str(), m.precision,
+                  m.recall, m.f1, m.support);
     s << buf;
   }
   s << "\nconfusion (rows: true class, columns: decided class)\n";
-  std::snprintf(buf, sizeof buf, "%-12s %11s %11s %11s\n", "", "none", "sweep_ball", "block");
+  std::snprintf(buf, sizeof buf, "%-12s", "");
   s << buf;
-  for (LabelClass t : kClasses) {
-    std::snprintf(buf, sizeof buf, "%-12s %11lld %11lld %11lld\n",
-                  std::string(LabelClassName(t)).c_str(),
-                  static_cast<long long>(e.confusion[Idx(t)][0]),
-                  static_cast<long long>(e.confusion[Idx(t)][1]),
-                  static_cast<long long>(e.confusion[Idx(t)][2]));
+  for (const std::string& name : e.class_names) {
+    std::snprintf(buf, sizeof buf, " %11s", name.c_str());
     s << buf;
   }
+  s << "\n";
+  for (std::size_t t = 0; t < e.confusion.size(); ++t) {
+    std::snprintf(buf, sizeof buf, "%-12s", e.class_names[t].c_str());
+    s << buf;
+    for (long long count : e.confusion[t]) {
+      std::snprintf(buf, sizeof buf, " %11lld", count);
+      s << buf;
+    }
+    s << "\n";
+  }
   return s.str();
 }
 
-std::string EvaluationToJson(const Evaluation& e) {
-  std::ostringstream s;
-  s << "{\"rows\": " << e.rows << ", \"threshold\": " << Num(e.threshold)
-    << ", \"accuracy\": " << Num(e.accuracy) << ", \"macro_f1\": " << Num(e.macro_f1)
-    << ", \"classes\": {";
-  for (std::size_t c = 0; c < kNumClasses; ++c) {
-    const ClassMetrics& m = e.classes[c];
-    s << (c ? ", " : "") << "\"" << LabelClassName(kClasses[c])
-      << "\": {\"precision\": " << Num(m.precision) << ", \"recall\": " << Num(m.recall)
-      << ", \"f1\": " << Num(m.f1) << ", \"support\": " << m.support << "}";
+namespace {
+
+stats::Json MetricsJson(const nn::Metrics& e) {
+  stats::Json j;
+  j["rows"] = e.total;
+  j["threshold"] = e.threshold;
+  j["accuracy"] = e.accuracy;
+  j["macro_f1"] = e.macro_f1;
+  j["classes"] = stats::Json::object();
+  for (const nn::ClassMetrics& m : e.classes) {
+    j["classes"][m.name] = {{"precision", m.precision},
+                            {"recall", m.recall},
+                            {"f1", m.f1},
+                            {"support", m.support}};
   }
-  s << "}, \"confusion\": {\"labels\": [\"none\", \"sweep_ball\", \"block\"], \"matrix\": [";
-  for (std::size_t t = 0; t < kNumClasses; ++t) {
-    s << (t ? ", " : "") << "[";
-    for (std::size_t p = 0; p < kNumClasses; ++p) s << (p ? ", " : "") << e.confusion[t][p];
-    s << "]";
-  }
-  s << "]}}";
-  return s.str();
+  j["confusion"] = {{"labels", e.class_names}, {"matrix", e.confusion}};
+  return j;
 }
+
+}  // namespace
+
+std::string EvaluationToJson(const nn::Metrics& e) { return stats::JsonLine(MetricsJson(e)); }
 
 std::string LogEvaluationToJson(const LogEvaluation& e) {
-  std::array<long long, kNumClasses> decided{};
+  std::array<long long, kClasses.size()> decided{};
   long long playable = 0;
   for (std::size_t i = 0; i < e.decided.size(); ++i) {
     if (!e.playable[i]) continue;
     ++playable;
     ++decided[Idx(e.decided[i])];
   }
-  std::ostringstream s;
-  s << "{\"frames\": " << e.time.size() << ", \"playable_frames\": " << playable
-    << ", \"decided\": {\"none\": " << decided[0] << ", \"sweep_ball\": " << decided[1]
-    << ", \"block\": " << decided[2] << "}, \"has_labels\": " << (e.has_labels ? "true" : "false");
-  if (e.has_labels) {
-    const std::string metrics = EvaluationToJson(e.frames);
-    s << ", " << metrics.substr(1);  // splice the metrics object's fields in
-  } else {
-    s << "}";
-  }
-  return s.str();
+  stats::Json j;
+  j["frames"] = e.time.size();
+  j["playable_frames"] = playable;
+  j["decided"] = stats::Json::object();
+  for (LabelClass c : kClasses) j["decided"][std::string(LabelClassName(c))] = decided[Idx(c)];
+  j["has_labels"] = e.has_labels;
+  if (e.has_labels) j.update(MetricsJson(e.frames));  // the metrics' fields follow
+  return stats::JsonLine(j);
 }
 
 bool LogEvaluationOptions::IsValid(std::string* why) const {
@@ -266,7 +253,9 @@ void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::st
   chart.DashedHorizontal(e.threshold, kThreshold);
   chart.AddLegend("sweep_ball output", kSweep);
   chart.AddLegend("block output", kBlock);
-  chart.AddLegend("threshold " + Num(e.threshold), kThreshold);
+  char threshold[40];
+  std::snprintf(threshold, sizeof threshold, "threshold %.6g", e.threshold);
+  chart.AddLegend(threshold, kThreshold);
   if (e.has_labels) {
     chart.AddLegend("label sweep_ball", kSweep, true);
     chart.AddLegend("label block", kBlock, true);

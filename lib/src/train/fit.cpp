@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -44,29 +45,6 @@ bool FitOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<int> ParseLayers(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && item[used] == ' ') ++used;
-    if (used == 0 || used != item.size() || v < 1)
-      throw UsageError("--layers '" + text + "': expected positive integers separated by commas");
-    sizes.push_back(v);
-  }
-  if (!text.empty() && text.back() == ',')
-    throw UsageError("--layers '" + text + "': trailing comma");
-  if (sizes.size() < 2) throw UsageError("--layers '" + text + "': needs at least two sizes");
-  return sizes;
-}
-
 nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
@@ -95,12 +73,9 @@ nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
 }
 
 std::string CurvePathFor(const std::string& model_path, const std::string& extension) {
-  std::string base = model_path;
-  const std::size_t slash = base.find_last_of('/');
-  const std::size_t dot = base.find_last_of('.');
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
-    base = base.substr(0, dot);
-  return base + ".curve" + extension;
+  std::filesystem::path base(model_path);
+  base.replace_extension();
+  return base.string() + ".curve" + extension;
 }
 
 namespace {

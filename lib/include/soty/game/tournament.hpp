@@ -1,8 +1,8 @@
 #pragma once
-// Tournaments of one-on-one games (the paper's Table 1): run N seeded games on T threads,
-// then the statistics over them (wins, draws, losses, goals, mean goal difference with a
-// Student-t 95% confidence interval), the score table and a JSON summary.
-// See docs/play.md.
+// Tournaments of one-on-one games (the paper's Table 1): run N seeded games on T threads
+// (soty::ParallelFor), then the statistics over them (soty/stats/scores.hpp: wins, draws,
+// losses, goals, mean goal difference with a Student-t 95% confidence interval), the score
+// table and a JSON summary. See docs/play.md.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -14,73 +14,13 @@
 
 #include "soty/game/match.hpp"
 #include "soty/nn/model.hpp"
+#include "soty/stats/scores.hpp"
 
 namespace soty::game {
 
-/// The score of one game, from R's (team 0's) point of view.
-struct GameScore {
-  int home = 0;  ///< goals scored by R (team 0), count
-  int away = 0;  ///< goals scored by O (team 1), count; in solo play, goals R put in its own net
-  bool operator==(const GameScore&) const = default;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Statistics
-
-/// Quantile of Student's t distribution with `dof` > 0 degrees of freedom at probability p in
-/// (0, 1): the t with P(T <= t) = p. Computed by solving the tail equation
-/// 0.5 * I_{dof/(dof+t^2)}(dof/2, 1/2) = 1 - p (regularised incomplete beta by Lentz's
-/// continued fraction) with safeguarded Newton steps; relative error below 1e-10.
-double StudentTQuantile(double p, double dof);
-/// P(T <= t) for Student's t with `dof` > 0 degrees of freedom.
-double StudentTCdf(double t, double dof);
-/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].
-double RegularizedIncompleteBeta(double x, double a, double b);
-
-/// A two-sided confidence interval for a mean.
-struct ConfidenceInterval {
-  double low = 0.0;   ///< same unit as the sample (goals per game)
-  double high = 0.0;  ///< same unit as the sample (goals per game)
-};
-
-/// Mean with a two-sided t confidence interval at `level` (e.g. 0.95) over `sample`
-/// (shape = [n], n >= 1). The interval is nullopt when n = 1 (undefined: no variance estimate).
-struct MeanEstimate {
-  int n = 0;                ///< sample size
-  double mean = 0.0;        ///< sample mean
-  double stddev = 0.0;      ///< sample standard deviation (n - 1 in the denominator); 0 if n = 1
-  double std_error = 0.0;   ///< stddev / sqrt(n)
-  double t_quantile = 0.0;  ///< t_{(1+level)/2, n-1}; 0 if n = 1
-  std::optional<ConfidenceInterval> ci;  ///< nullopt if n = 1
-};
-MeanEstimate EstimateMean(std::span<const double> sample, double level = 0.95);
-
-/// Everything reported over a set of games (R's point of view).
-struct TournamentStats {
-  int games = 0;          ///< count
-  int wins = 0;           ///< games R won, count
-  int draws = 0;          ///< count
-  int losses = 0;         ///< games R lost, count
-  int goals_for = 0;      ///< goals by R over all games, count
-  int goals_against = 0;  ///< goals by O over all games, count
-  MeanEstimate goal_difference;  ///< per game, home - away, goals; ci at 95%
-};
-/// Statistics over `games` (shape = [n], n >= 1).
-TournamentStats ComputeStats(std::span<const GameScore> games);
-
-// ---------------------------------------------------------------------------------------------
-// Output
-
-/// The score table laid out like the paper's Table 1: a header row "Game 1 2 ... Total", a row
-/// R and a row O with the goals of each game and the totals. With more than `max_columns`
-/// games only the first `max_columns` are shown, then "...", then the total over all games,
-/// and a note line says so. `home_name` and `away_name` label the two rows.
-std::string FormatScoreTable(std::span<const GameScore> games, int max_columns = 10,
-                             std::string_view home_name = "R", std::string_view away_name = "O");
-
-/// Human summary of the statistics: wins/draws/losses, goals, mean goal difference with its
-/// 95% CI ("undefined (1 game)" for a single game).
-std::string FormatStats(const TournamentStats& stats);
+// The score types are the stats module's; named here too for the game API's users.
+using stats::GameScore;
+using stats::TournamentStats;
 
 /// What the JSON summary states besides the games themselves.
 struct TournamentInfo {
@@ -101,9 +41,6 @@ struct TournamentInfo {
 std::string TournamentJson(std::span<const GameScore> games, const TournamentStats& stats,
                            const TournamentInfo& info);
 
-/// A JSON string literal for `s` (quotes and escapes included).
-std::string JsonString(std::string_view s);
-
 // ---------------------------------------------------------------------------------------------
 // Running games
 
@@ -123,8 +60,8 @@ struct RunGamesOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Runs games 0..num_games-1 on `threads` std::threads (each game independent, taken from a
-/// shared counter), reporting progress after each game. Results are in game order. If any game
+/// Runs games 0..num_games-1 on `threads` threads (ParallelFor: each game independent, taken
+/// from a shared counter), reporting progress after each game. Results are in game order. If any game
 /// throws, the exception of the lowest failing index is rethrown after all threads stop.
 /// Throws UsageError on invalid options.
 std::vector<GameScore> RunGames(const RunGamesOptions& options, const GameFunction& play);
@@ -146,7 +83,7 @@ struct TournamentOptions {
   std::string policy_name;     ///< names the rule in logs, JSON and the table ("teacher")
   bool solo = false;           ///< R plays with no opponent
   std::string field = "mirosot96";  ///< field preset name
-  std::string record_dir;      ///< write each game's log as DIR/game-NNN.h5; "" = no logs
+  std::string record_dir;      ///< write game i's log as RecordPath(DIR, i, games); "" = none
   bool overwrite = false;      ///< allow replacing logs already in record_dir
   /// The camera's noise (GameConfig::position_noise / heading_noise). The simulator is
   /// deterministic, so this seeded noise is what makes one game differ from the next; with
@@ -166,9 +103,6 @@ nn::Model LoadInterventionModel(const std::string& path);
 /// kick-off alternates between R (even games) and O (odd games).
 GameConfig TournamentGame(const TournamentOptions& options, const std::optional<nn::Model>& model,
                           int index);
-
-/// Path of game `index`'s log in `record_dir` (game-001.h5, ...; at least three digits).
-std::string TournamentLogPath(const std::string& record_dir, int index, int num_games);
 
 struct TournamentResult {
   std::vector<GameScore> games;  ///< shape = [games], in game order

@@ -32,6 +32,8 @@ struct ClassMetrics {
   double f1 = 0.0;          ///< fraction in [0, 1]
 };
 
+/// The one metrics type of the project: nn::Evaluate gives it for raw inputs, and
+/// soty-train evaluate (train::Evaluate, train::ScoreDecisions) for datasets and logs.
 struct Metrics {
   std::vector<std::string> class_names;         ///< shape = [C]
   std::vector<std::vector<long long>> confusion;  ///< [true][predicted], shape = [C, C]
@@ -39,6 +41,9 @@ struct Metrics {
   double accuracy = 0.0;                        ///< fraction in [0, 1]; 0 when total == 0
   std::vector<ClassMetrics> classes;            ///< shape = [C]
   double macro_f1 = 0.0;                        ///< fraction in [0, 1]
+  /// The decision threshold the predictions were made at (output level): the model's in
+  /// Evaluate and train::ScoreDecisions; 0 from ComputeMetrics, which sees no outputs.
+  double threshold = 0.0;
 };
 
 /// truth, predicted: shape = [n], ids in [0, class_names.size()). Asserts on ids out of range

@@ -13,32 +13,17 @@
 #include "soty/io/dataset.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
+#include "soty/nn/metrics.hpp"
 #include "soty/nn/model.hpp"
 
 namespace soty::train {
 
-inline constexpr int kNumClasses = 3;  ///< none, sweep_ball, block (LabelClass order)
+// The metrics are nn::Metrics (soty/nn/metrics.hpp) over the classes none, sweep_ball, block
+// (ids = LabelClass values), with the model's threshold.
 
-/// Per-class figures, as defined in nn/metrics.hpp.
-struct ClassMetrics {
-  double precision = 0.0;    ///< fraction; 0 when the class is never predicted
-  double recall = 0.0;       ///< fraction; 0 when the class never occurs
-  double f1 = 0.0;           ///< harmonic mean of precision and recall; 0 when both are 0
-  std::int64_t support = 0;  ///< rows whose true class is this one
-};
-
-struct Evaluation {
-  std::int64_t rows = 0;
-  double threshold = 0.5;  ///< the decision threshold used (the model's), output level
-  double accuracy = 0.0;   ///< fraction of rows whose decision equals the label
-  double macro_f1 = 0.0;   ///< mean F1 over the three classes (nn::ComputeMetrics)
-  std::array<ClassMetrics, kNumClasses> classes;  ///< indexed by LabelClass
-  /// confusion[true][predicted], indexed by LabelClass.
-  std::array<std::array<std::int64_t, kNumClasses>, kNumClasses> confusion{};
-};
-
-/// Metrics from true and decided classes, both shape = [N].
-Evaluation ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
+/// Metrics from true and decided classes, both shape = [N] (nn::ComputeMetrics over none,
+/// sweep_ball, block), with `threshold` recorded.
+nn::Metrics ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
                           double threshold);
 
 /// The class of each output of the model (from its output_names). Throws DataError naming
@@ -52,16 +37,16 @@ LabelClass Classify(const nn::Model& model, const std::array<LabelClass, 2>& out
 
 /// The model on every row of the dataset. Throws DataError (naming `model_path`) when the
 /// model does not take the dataset's features.
-Evaluation Evaluate(const nn::Model& model, const io::Dataset& dataset,
+nn::Metrics Evaluate(const nn::Model& model, const io::Dataset& dataset,
                     const std::string& model_path = "");
 
 /// A readable table: accuracy, per-class precision/recall/F1/support, the confusion matrix.
-std::string FormatEvaluation(const Evaluation& e);
-/// One JSON object: {"rows", "threshold", "accuracy", "macro_f1",
+std::string FormatEvaluation(const nn::Metrics& e);
+/// One JSON object: {"rows" (Metrics::total), "threshold", "accuracy", "macro_f1",
 /// "classes": {"none": {"precision", "recall", "f1", "support"}, "sweep_ball": ..., "block": ...},
 /// "confusion": {"labels": ["none","sweep_ball","block"], "matrix": [[...],[...],[...]]}}
 /// with matrix rows the true class and columns the predicted one.
-std::string EvaluationToJson(const Evaluation& e);
+std::string EvaluationToJson(const nn::Metrics& e);
 
 /// The replay check on one stored game.
 struct LogEvaluation {
@@ -73,7 +58,7 @@ struct LogEvaluation {
   std::vector<LabelClass> label;  ///< shape = [N] when has_labels; none where unlabelled
   std::vector<bool> labelled;     ///< shape = [N] when has_labels
   /// When has_labels: metrics over the playable frames (unlabelled frames count as none).
-  Evaluation frames;
+  nn::Metrics frames;
   double threshold = 0.5;  ///< output level
 };
 

@@ -20,9 +20,6 @@ struct FitOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Parses "10,12,6,2" into layer sizes; throws UsageError naming --layers on bad text.
-std::vector<int> ParseLayers(const std::string& text);
-
 /// Trains on every row of the dataset (nn::Train splits off the validation part).
 /// Throws UsageError on invalid options or an empty dataset, DataError on bad rows.
 nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options);
