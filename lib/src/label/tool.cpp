@@ -22,6 +22,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/io/gamelog.hpp"
+#include "soty/view/chart.hpp"
 
 namespace soty::label {
 namespace {
@@ -212,13 +213,7 @@ class Runner {
       std::snprintf(name, sizeof name, "frame_%06lld.png",
                     static_cast<long long>(result_.frames_shown - 1));
       const std::string path = (fs::path(o_.render_dir) / name).string();
-      bool ok = false;
-      try {
-        ok = cv::imwrite(path, image_, {cv::IMWRITE_PNG_COMPRESSION, 1});
-      } catch (const cv::Exception& e) {
-        throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
-      }
-      if (!ok) throw DataError(path, "", "cannot write the PNG");
+      view::WritePng(path, image_, 1);
     }
   }
 

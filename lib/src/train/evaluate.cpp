@@ -10,7 +10,7 @@
 #include "soty/nn/metrics.hpp"
 #include "soty/stats/json.hpp"
 #include "soty/train/dataset.hpp"
-#include "train/chart.hpp"
+#include "soty/view/chart.hpp"
 
 namespace soty::train {
 namespace {
@@ -209,7 +209,7 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
 }
 
 void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::string& title) {
-  using detail::Chart;
+  using view::Chart;
   const std::size_t n = e.time.size();
   const double t0 = n ? e.time.front() : 0.0;
   const double t1 = n ? e.time.back() : 1.0;
@@ -262,7 +262,7 @@ void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::st
     chart.AddLegend("label none", kNoneBand, true);
   }
   chart.AddLegend("stoppage", kStop, true);
-  detail::WritePng(path, chart.Finish());
+  view::WritePng(path, chart.Finish());
 }
 
 }  // namespace soty::train

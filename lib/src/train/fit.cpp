@@ -11,7 +11,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/version.hpp"
 #include "soty/train/dataset.hpp"
-#include "train/chart.hpp"
+#include "soty/view/chart.hpp"
 
 namespace soty::train {
 
@@ -118,7 +118,7 @@ void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> his
     }
   }
   if (!(hi > 0.0)) hi = 1.0;
-  detail::Chart chart(900, 500, title);
+  view::Chart chart(900, 500, title);
   const double last = n ? ep.back() : 1.0;
   chart.SetX({n ? std::min(1.0, ep.front()) : 0.0, std::max(last, 2.0)}, "epoch");
   const cv::Scalar kTrain(200, 90, 30), kVal(40, 140, 255), kAcc(60, 160, 60), kBest(120, 120, 120);
@@ -144,7 +144,7 @@ void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> his
     chart.AddLegend("validation accuracy", kAcc);
   }
   if (best_epoch >= 1) chart.AddLegend("kept epoch " + std::to_string(best_epoch), kBest, true);
-  detail::WritePng(path, chart.Finish());
+  view::WritePng(path, chart.Finish());
 }
 
 }  // namespace soty::train

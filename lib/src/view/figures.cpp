@@ -13,12 +13,12 @@
 #include <vector>
 
 #include <opencv2/highgui.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "soty/agent/action.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "soty/view/chart.hpp"
 
 namespace soty::view {
 namespace {
@@ -39,7 +39,6 @@ constexpr double kJump = 0.15;
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kBlack(0, 0, 0);
 const cv::Scalar kGrey(150, 150, 150);
-const cv::Scalar kLightGrey(225, 225, 225);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 cv::Point Px(cv::Point2d p) {
@@ -136,18 +135,6 @@ void DrawTimeMarks(cv::Mat& img, const FieldTransform& tf, const io::GameLog& lo
     cv::circle(img, p, 4, kBlack, 1, cv::LINE_AA);
     Text(img, Seconds(tm, digits), p + label_offset, 0.4, colour * 0.7, 1);
   }
-}
-
-int NiceTickStep(double span, int max_ticks, double* step_out) {
-  static const double kSteps[] = {0.1, 0.2, 0.5, 1, 2, 5, 10, 15, 20, 30, 60, 120, 300, 600};
-  for (double s : kSteps) {
-    if (span / s <= max_ticks) {
-      *step_out = s;
-      return s < 1.0 ? 1 : 0;
-    }
-  }
-  *step_out = std::ceil(span / max_ticks / 600.0) * 600.0;
-  return 0;
 }
 
 }  // namespace
@@ -291,61 +278,42 @@ cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options) {
        "Selected action over time, t = " + Seconds(l.t0, 1) + " to " + Seconds(l.t1, 1) + " s",
        {kPlotLeft, 30}, 0.55, kBlack, 1);
 
-  double step = 1.0;
-  const int digits = NiceTickStep(l.t1 - l.t0, 12, &step);
+  std::vector<std::pair<double, std::string>> names;
+  for (int a = 1; a <= kNumActions; ++a)
+    names.emplace_back(a, std::to_string(a) + " " +
+                              std::string(agent::ActionName(static_cast<agent::ActionId>(a))));
   for (int k = 0; k < k_robots; ++k) {
     const cv::Scalar c = TeamColour(log.header.robot_team[k]);
     const int top = l.panel_top0 + k * l.panel_pitch;
-    const int bottom = top + l.plot_height;
     Text(img, RobotName(log, k), {l.left, top - 8}, 0.5, c, 1);
-    // Grid: one line per action, names on the left.
-    for (int a = 1; a <= kNumActions; ++a) {
-      const int y = Px(l.ToPixel(k, l.t0, a)).y;
-      cv::line(img, {l.left, y}, {l.right, y}, kLightGrey, 1);
-      const std::string name =
-          std::to_string(a) + " " +
-          std::string(agent::ActionName(static_cast<agent::ActionId>(a)));
-      int baseline = 0;
-      const int w = cv::getTextSize(name, kFont, 0.45, 1, &baseline).width;
-      Text(img, name, {l.left - 10 - w, y + 5}, 0.45, kBlack, 1);
-    }
-    // Time ticks.
-    for (double t = std::ceil(l.t0 / step - 1e-9) * step; t <= l.t1 + 1e-9; t += step) {
-      const int x = Px(l.ToPixel(k, t, 1)).x;
-      cv::line(img, {x, top}, {x, bottom}, kLightGrey, 1);
-      cv::line(img, {x, bottom}, {x, bottom + 5}, kBlack, 1);
-      const std::string s = Seconds(t, digits);
-      int baseline = 0;
-      const int w = cv::getTextSize(s, kFont, 0.4, 1, &baseline).width;
-      Text(img, s, {x - w / 2, bottom + 19}, 0.4, kBlack, 1);
-    }
-    if (k + 1 == k_robots) Text(img, "time [s]", {l.right - 60, bottom + 40}, 0.45, kBlack, 1);
-    cv::rectangle(img, {l.left, top}, {l.right, bottom}, kBlack, 1);
+    // One panel: the chart painter on this robot's plotting area, actions 1..6 as categories
+    // (level a at a, the axis from 0.5 to 6.5 as in ActionPlotLayout::ToPixel).
+    Chart chart(img, cv::Rect(l.left, top, l.right - l.left, l.plot_height));
+    chart.SetX({l.t0, l.t1}, k + 1 == k_robots ? "time [s]" : "", 12);
+    chart.SetY({0.5, kNumActions + 0.5}, "");
+    chart.SetYTicks(names);
+    chart.Grid();
 
-    // The step line, one run of equal actions at a time; unknown actions leave gaps.
+    // The step line: each run of equal actions holds from its first frame to the next change
+    // (or the last frame); runs of unknown actions (-1) break it.
     const auto action_at = [&](std::int64_t i) {
       return static_cast<int>(log.action[static_cast<std::size_t>(i) * k_robots + k]);
     };
     const auto known = [](int a) { return a >= 1 && a <= kNumActions; };
+    std::vector<double> xs, ys;
     std::int64_t i = r.first;
-    int prev_action = -1;
-    cv::Point prev_end;
     while (i <= r.last) {
       const int a = action_at(i);
       std::int64_t j = i;
       while (j < r.last && action_at(j + 1) == a) ++j;
-      // The run holds from time[i] to time[j+1] (the next change), or to the last frame.
       const double t_end = log.time[j < r.last ? j + 1 : j];
-      if (known(a)) {
-        const cv::Point p0 = Px(l.ToPixel(k, log.time[i], a));
-        const cv::Point p1 = Px(l.ToPixel(k, t_end, a));
-        if (known(prev_action) && i > r.first) cv::line(img, prev_end, p0, c, 2, cv::LINE_AA);
-        cv::line(img, p0, p1, c, 2, cv::LINE_AA);
-        prev_end = p1;
-      }
-      prev_action = a;
+      const double level = known(a) ? a : std::nan("");
+      xs.insert(xs.end(), {log.time[i], t_end});
+      ys.insert(ys.end(), {level, level});
       i = j + 1;
     }
+    chart.Line(xs, ys, c, 2);
+    chart.Finish();
   }
   return img;
 }
@@ -361,15 +329,8 @@ FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
   FigurePaths paths;
   paths.tracks = (std::filesystem::path(out_dir) / (stem + "fig22_tracks.png")).string();
   paths.actions = (std::filesystem::path(out_dir) / (stem + "fig23_actions.png")).string();
-  for (const auto& [path, img] : {std::pair{paths.tracks, tracks}, std::pair{paths.actions, actions}}) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, img);
-    } catch (const cv::Exception& e) {
-      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
-    }
-    if (!ok) throw DataError(path, "", "cannot write the PNG");
-  }
+  WritePng(paths.tracks, tracks);
+  WritePng(paths.actions, actions);
   return paths;
 }
 
@@ -410,14 +371,7 @@ std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int 
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(i));
     const std::string path = (std::filesystem::path(dir) / name).string();
-    const cv::Mat img = RenderStatusFrame(log, i, options);
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, img);
-    } catch (const cv::Exception& e) {
-      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
-    }
-    if (!ok) throw DataError(path, "", "cannot write the PNG");
+    WritePng(path, RenderStatusFrame(log, i, options));
     ++written;
     if (written % 60 == 0 || written == total)
       ReportProgress({"render", written, total, path});

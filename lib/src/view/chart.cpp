@@ -1,16 +1,17 @@
-#include "train/chart.hpp"
+#include "soty/view/chart.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "soty/core/error.hpp"
 
-namespace soty::train::detail {
+namespace soty::view {
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -59,9 +60,42 @@ Chart::Chart(int width, int height, const std::string& title)
   plot_ = cv::Rect(70, 62, width - 70 - 75, height - 62 - 55);
 }
 
-void Chart::SetX(Range r, const std::string& label) {
+Chart::Chart(cv::Mat canvas, cv::Rect plot) : plot_(plot), image_(std::move(canvas)) {
+  assert(image_.type() == CV_8UC3);
+  assert((plot_ & cv::Rect(0, 0, image_.cols, image_.rows)) == plot_);
+}
+
+void Chart::SetX(Range r, const std::string& label, int target_ticks) {
+  assert(target_ticks >= 2);
   x_ = Sanitise(r);
   x_label_ = label;
+  x_target_ticks_ = target_ticks;
+}
+
+void Chart::SetYTicks(std::vector<std::pair<double, std::string>> ticks) {
+  y_ticks_ = std::move(ticks);
+}
+
+std::vector<double> Chart::XTicks() const { return NiceTicks(x_.lo, x_.hi, x_target_ticks_); }
+
+std::vector<std::pair<double, std::string>> Chart::YTicks() const {
+  if (!y_ticks_.empty()) return y_ticks_;
+  std::vector<std::pair<double, std::string>> out;
+  const auto yt = NiceTicks(y_.lo, y_.hi, 6);
+  const double step = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
+  for (double t : yt) out.emplace_back(t, TickText(t, step));
+  return out;
+}
+
+void Chart::Grid() {
+  for (double t : XTicks()) {
+    const int px = static_cast<int>(std::lround(ToPixel(t, y_.lo).x));
+    cv::line(image_, {px, plot_.y}, {px, plot_.y + plot_.height}, kGrid, 1);
+  }
+  for (const auto& [t, text] : YTicks()) {
+    const int py = static_cast<int>(std::lround(ToPixel(x_.lo, t).y));
+    cv::line(image_, {plot_.x, py}, {plot_.x + plot_.width, py}, kGrid, 1);
+  }
 }
 void Chart::SetY(Range r, const std::string& label, cv::Scalar colour) {
   y_ = Sanitise(r);
@@ -98,24 +132,27 @@ void Chart::Band(double x0, double x1, cv::Scalar colour, double alpha) {
 void Chart::Line(std::span<const double> xs, std::span<const double> ys, cv::Scalar colour,
                  int thickness, bool right) {
   assert(xs.size() == ys.size());
-  std::vector<cv::Point> pts;
-  pts.reserve(xs.size());
-  cv::Point last(-1, -1);
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) continue;
-    const cv::Point2d p = ToPixel(xs[i], ys[i], right);
-    // Fixed-point coordinates keep sub-pixel detail; skip duplicates so long logs stay cheap.
-    const cv::Point q(static_cast<int>(std::lround(p.x * 4)),
-                      static_cast<int>(std::lround(p.y * 4)));
-    if (q == last) continue;
-    pts.push_back(q);
-    last = q;
-  }
-  if (pts.size() == 1) pts.push_back(pts[0]);
-  if (pts.empty()) return;
   cv::Mat clip = image_(plot_);
-  for (auto& p : pts) p -= cv::Point(plot_.x * 4, plot_.y * 4);
-  cv::polylines(clip, pts, false, colour, thickness, cv::LINE_AA, 2);
+  std::vector<cv::Point> pts;
+  auto flush = [&] {
+    if (pts.size() == 1) pts.push_back(pts[0]);
+    if (!pts.empty()) cv::polylines(clip, pts, false, colour, thickness, cv::LINE_AA, 2);
+    pts.clear();
+  };
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) {
+      flush();
+      continue;
+    }
+    const cv::Point2d p = ToPixel(xs[i], ys[i], right);
+    // Fixed-point coordinates (2 fractional bits) relative to the plot area keep sub-pixel
+    // detail; duplicates are skipped so long logs stay cheap.
+    const cv::Point q(static_cast<int>(std::lround((p.x - plot_.x) * 4)),
+                      static_cast<int>(std::lround((p.y - plot_.y) * 4)));
+    if (!pts.empty() && q == pts.back()) continue;
+    pts.push_back(q);
+  }
+  flush();
 }
 
 void Chart::Markers(std::span<const double> xs, std::span<const double> ys, cv::Scalar colour,
@@ -142,8 +179,8 @@ void Chart::AddLegend(const std::string& text, cv::Scalar colour, bool filled_bo
 }
 
 const cv::Mat& Chart::Finish() {
-  // Grid and ticks.
-  const auto xt = NiceTicks(x_.lo, x_.hi, 8);
+  // Ticks.
+  const auto xt = XTicks();
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
   for (double t : xt) {
     const int px = static_cast<int>(std::lround(ToPixel(t, y_.lo).x));
@@ -154,11 +191,16 @@ const cv::Mat& Chart::Finish() {
                 kFontScale, kBlack, 1, cv::LINE_AA);
   }
   auto y_ticks = [&](const Range& r, bool right, cv::Scalar colour) {
-    const auto yt = NiceTicks(r.lo, r.hi, 6);
-    const double step = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
-    for (double t : yt) {
+    std::vector<std::pair<double, std::string>> yt;
+    if (right) {
+      const auto ticks = NiceTicks(r.lo, r.hi, 6);
+      const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+      for (double t : ticks) yt.emplace_back(t, TickText(t, step));
+    } else {
+      yt = YTicks();
+    }
+    for (const auto& [t, s] : yt) {
       const int py = static_cast<int>(std::lround(ToPixel(x_.lo, t, right).y));
-      const std::string s = TickText(t, step);
       const cv::Size sz = TextSize(s);
       if (right) {
         const int x0 = plot_.x + plot_.width;
@@ -177,12 +219,14 @@ const cv::Mat& Chart::Finish() {
   cv::rectangle(image_, plot_, kBlack, 1);
 
   // Axis labels and title.
-  {
+  if (!x_label_.empty()) {
     const cv::Size sz = TextSize(x_label_);
-    cv::putText(image_, x_label_, {plot_.x + plot_.width / 2 - sz.width / 2, image_.rows - 12},
-                kFont, kFontScale, kBlack, 1, cv::LINE_AA);
+    cv::putText(image_, x_label_,
+                {plot_.x + plot_.width / 2 - sz.width / 2, plot_.y + plot_.height + 43}, kFont,
+                kFontScale, kBlack, 1, cv::LINE_AA);
   }
   auto vertical_label = [&](const std::string& text, int centre_x, cv::Scalar colour) {
+    if (text.empty()) return;
     const cv::Size sz = TextSize(text);
     cv::Mat tmp(sz.height + 8, sz.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(tmp, text, {2, sz.height + 2}, kFont, kFontScale, colour, 1, cv::LINE_AA);
@@ -194,7 +238,7 @@ const cv::Mat& Chart::Finish() {
   };
   vertical_label(y_label_, 14, y_colour_);
   if (has_y2_) vertical_label(y2_label_, image_.cols - 14, y2_colour_);
-  {
+  if (!title_.empty()) {
     const cv::Size sz = TextSize(title_, 0.6);
     cv::putText(image_, title_, {image_.cols / 2 - sz.width / 2, 26}, kFont, 0.6, kBlack, 1,
                 cv::LINE_AA);
@@ -217,14 +261,17 @@ const cv::Mat& Chart::Finish() {
   return image_;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
+void WritePng(const std::string& path, const cv::Mat& image, std::optional<int> compression) {
+  assert(!compression || (*compression >= 0 && *compression <= 9));
+  std::vector<int> params;
+  if (compression) params = {cv::IMWRITE_PNG_COMPRESSION, *compression};
   bool ok = false;
   try {
-    ok = cv::imwrite(path, image);
+    ok = cv::imwrite(path, image, params);
   } catch (const cv::Exception& e) {
     throw DataError(path, "", std::string("cannot write PNG: ") + e.what());
   }
   if (!ok) throw DataError(path, "", "cannot write PNG (is the folder there, is it a .png name?)");
 }
 
-}  // namespace soty::train::detail
+}  // namespace soty::view
