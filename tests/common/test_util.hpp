@@ -5,7 +5,8 @@
 //
 // Every test target links soty_test_common (tests/CMakeLists.txt), so a test writes
 //   #include "common/test_util.hpp"
-// and uses soty::test::TempDir, ReadFile, WriteFile, Run, RunApp, RunPython, ExpectDataError.
+// and uses soty::test::TempDir, ReadFile, WriteFile, Run, RunOk, RunApp, RunPython,
+// ExpectDataError.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -92,6 +93,14 @@ inline RunResult Run(const std::string& command) {
   r.out = ReadFile(out);
   r.err = ReadFile(err);
   return r;
+}
+
+/// Runs `command` (as Run) and expects exit status 0: otherwise a test failure naming the
+/// command and showing its output. Returns its standard output.
+inline std::string RunOk(const std::string& command) {
+  const RunResult r = Run(command);
+  EXPECT_EQ(r.code, 0) << command << "\n" << r.all();
+  return r.out;
 }
 
 /// Runs one of the apps (`app` = "soty-play", ...) from SOTY_BIN_DIR with `args` (shell words,

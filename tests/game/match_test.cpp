@@ -7,6 +7,7 @@
 #include <iterator>
 #include <set>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 
 namespace soty::game {
@@ -20,18 +21,6 @@ GameConfig Short(double seconds, std::uint64_t seed = 3) {
   c.seed = seed;
   c.keep_log = true;
   return c;
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("soty_match_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
@@ -58,7 +47,8 @@ TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("substeps"), std::string::npos);
   c = {};
-  const fs::path dir = TempDir("config");
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   io::GameLogWriter w((dir / "w.h5").string(), MakeLogHeader(c));
   c.writer = &w;
   c.record_path = (dir / "x.h5").string();  // both: which one?
@@ -66,7 +56,6 @@ TEST(GameConfig, DefaultsAreValidAndErrorsNameTheSetting) {
   EXPECT_THROW(RunGame(c), UsageError);
   EXPECT_FALSE(fs::exists(c.record_path));
   w.Close();
-  fs::remove_all(dir);
 }
 
 TEST(MakeLogHeader, DeterministicUuidNamedBySeedAndSettings) {
@@ -196,7 +185,8 @@ TEST(RunGame, SoloPlaysOneRobot) {
 }
 
 TEST(RunGame, RecordsTheSameLogToFileByteForByte) {
-  const fs::path dir = TempDir("record");
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   GameConfig c = Short(12.0, 5);
   c.record_path = (dir / "a.h5").string();
   const GameResult r = RunGame(c);
@@ -208,21 +198,21 @@ TEST(RunGame, RecordsTheSameLogToFileByteForByte) {
   GameConfig c2 = c;
   c2.record_path = (dir / "b.h5").string();
   RunGame(c2);
-  EXPECT_EQ(Bytes(c.record_path), Bytes(c2.record_path));
+  EXPECT_EQ(test::ReadFile(c.record_path), test::ReadFile(c2.record_path));
   // An existing file is never replaced without overwrite.
-  const std::string before = Bytes(c.record_path);
+  const std::string before = test::ReadFile(c.record_path);
   GameConfig c3 = c;
   c3.seed = 6;
   EXPECT_THROW(RunGame(c3), DataError);
-  EXPECT_EQ(Bytes(c.record_path), before);
+  EXPECT_EQ(test::ReadFile(c.record_path), before);
   c3.overwrite = true;
   RunGame(c3);
-  EXPECT_NE(Bytes(c.record_path), before);
-  fs::remove_all(dir);
+  EXPECT_NE(test::ReadFile(c.record_path), before);
 }
 
 TEST(RunGame, AppendsToACallersWriter) {
-  const fs::path dir = TempDir("writer");
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   GameConfig c = Short(5.0, 8);
   const std::string path = (dir / "w.h5").string();
   {
@@ -234,7 +224,6 @@ TEST(RunGame, AppendsToACallersWriter) {
   const io::GameLog read = io::ReadGameLog(path);
   EXPECT_EQ(read.num_frames(), 300);
   EXPECT_EQ(read.events.back().kind, io::EventKind::kEnd);
-  fs::remove_all(dir);
 }
 
 TEST(TrainingGame, VariesTheOpponentFromGameToGame) {

@@ -9,11 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/io/model_file.hpp"
@@ -188,12 +187,6 @@ TEST(TournamentGame, ConfigOfEachGame) {
 
 class ModelFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("soty_tournament_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Write(const std::vector<int>& sizes) {
     nn::Model m;
     m.uuid = "00000000-0000-8000-8000-000000000002";
@@ -208,7 +201,8 @@ class ModelFileTest : public ::testing::Test {
     io::WriteModel(path, m);
     return path;
   }
-  std::filesystem::path dir_;
+  test::TempDir tmp_;
+  const std::filesystem::path& dir_ = tmp_.dir();
 };
 
 TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {

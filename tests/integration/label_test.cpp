@@ -24,6 +24,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/io/gamelog.hpp"
@@ -42,16 +43,6 @@ const std::string kBin = SOTY_BIN_DIR "/soty-label";
 
 class LabelToolTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / ("soty_label_" + std::string(info->name()) + "_" +
-                                             std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
 
   // A log of n frames at 60 Hz: R (team 0) and O (team 1) and the ball moving smoothly.
   std::string MakeLog(const std::string& name, std::int64_t n) {
@@ -84,31 +75,15 @@ class LabelToolTest : public ::testing::Test {
     return path;
   }
 
-  struct Run {
-    int code = -1;
-    std::string out, err;
-  };
-  // Runs soty-label with `args` (shell words, already quoted where needed).
+  using Run = test::RunResult;
+  // Runs soty-label with `args` (shell words, already quoted where needed), `env` settings
+  // before it (e.g. "-u DISPLAY").
   Run Label(const std::string& args, const std::string& env = "") {
-    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
-    const std::string cmd =
-        "env " + env + " " + kBin + " " + args + " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(out);
-    r.err = Slurp(err);
-    return r;
+    return test::RunApp("soty-label", args, "env " + env);
   }
 
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
-  fs::path dir_;
+  test::TempDir tmp_{"", /*keep_on_failure=*/true};
+  const fs::path& dir_ = tmp_.dir();
 };
 
 using Span = std::tuple<std::int64_t, std::int64_t, LabelClass>;
@@ -392,7 +367,7 @@ TEST_F(LabelToolTest, KillNineLosesNoCompletedEdit) {
     // 2, 9, 16, 23 saves (and whatever it is doing right then: a key, a save, a rename).
     const std::string mark = "saved " + labels_path + " (";
     auto count_saves = [&] {
-      const std::string err = Slurp(err_path);
+      const std::string err = test::ReadFile(err_path);
       std::size_t c = 0;
       for (std::size_t p = err.find(mark); p != std::string::npos; p = err.find(mark, p + 1)) ++c;
       return c;
@@ -408,7 +383,7 @@ TEST_F(LabelToolTest, KillNineLosesNoCompletedEdit) {
 
     // Edits the tool reported saved before it died (it logs each save after WriteLabels).
     const std::size_t reported = count_saves();
-    ASSERT_GE(reported, 2u) << "killed before the second save\n" << Slurp(err_path);
+    ASSERT_GE(reported, 2u) << "killed before the second save\n" << test::ReadFile(err_path);
     ASSERT_LT(reported + 1, states.size()) << "finished every edit; kill sooner";
     // The file is readable and holds the state after the last reported save, or after the one
     // that was done but not yet reported when the kill came.
@@ -473,12 +448,12 @@ TEST_F(LabelToolTest, RefusesLabelsOfAnotherLog) {
   const std::string b = MakeLog("b.h5", 500);
   ASSERT_EQ(Label(a + " --keys " + WriteKeys("k.txt", {"1", ".", "1", "q"})).code, 0);
   fs::copy_file(io::LabelsPathFor(a), io::LabelsPathFor(b));
-  const std::string before = Slurp(io::LabelsPathFor(b));
+  const std::string before = test::ReadFile(io::LabelsPathFor(b));
   const Run r = Label(b + " --keys " + WriteKeys("k2.txt", {"delete", "q"}));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(io::LabelsPathFor(b)), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("labels were made for log"), std::string::npos) << r.err;
-  EXPECT_EQ(Slurp(io::LabelsPathFor(b)), before);  // untouched
+  EXPECT_EQ(test::ReadFile(io::LabelsPathFor(b)), before);  // untouched
   // Export refuses them too.
   EXPECT_EQ(Label("export " + b + " --csv " + (dir_ / "b.csv").string()).code, 2);
 }
@@ -517,10 +492,10 @@ TEST_F(LabelToolTest, BadKeyFileAndUsage) {
 
 TEST_F(LabelToolTest, LogIsOnlyReadAndLabelsAreLocked) {
   const std::string log = MakeLog("game.h5", 200);
-  const std::string bytes = Slurp(log);
+  const std::string bytes = test::ReadFile(log);
   ::chmod(log.c_str(), 0444);
   ASSERT_EQ(Label(log + " --keys " + WriteKeys("k.txt", {"1", ".", "1", "u", "y", "q"})).code, 0);
-  EXPECT_EQ(Slurp(log), bytes);
+  EXPECT_EQ(test::ReadFile(log), bytes);
   EXPECT_EQ(Spans(io::ReadLabels(io::LabelsPathFor(log))),
             (std::vector<Span>{{0, 10, LabelClass::kSweepBall}}));
   // A second editor of the same labels is refused while the first holds the lock.
@@ -566,14 +541,14 @@ TEST_F(LabelToolTest, AutoExportAgree) {
   const std::string csv = (dir_ / "labels.csv").string();
   r = Label("export " + log + " --csv " + csv);
   ASSERT_EQ(r.code, 0) << r.err;
-  auto rows = Lines(Slurp(csv));
+  auto rows = Lines(test::ReadFile(csv));
   ASSERT_EQ(rows.size(), person.intervals.size() + 1);
   EXPECT_EQ(rows[0].rfind("class,start_frame,end_frame", 0), 0u) << rows[0];
   EXPECT_EQ(rows.back().rfind("block,1789,1799,", 0), 0u) << rows.back();
   EXPECT_NE(rows.back().find(",alice,"), std::string::npos) << rows.back();
   r = Label("export " + log + " --csv " + csv + " --per-frame");
   ASSERT_EQ(r.code, 0) << r.err;
-  rows = Lines(Slurp(csv));
+  rows = Lines(test::ReadFile(csv));
   ASSERT_EQ(rows.size(), 1801u);
   EXPECT_EQ(rows[0], "frame,time,class,labelled");
   EXPECT_EQ(rows[1790].rfind("1789,", 0), 0u);

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <sys/wait.h>
 
+#include "common/test_util.hpp"
 #include "soty/game/match.hpp"
 #include "soty/io/gamelog.hpp"
 
@@ -17,48 +17,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct AppRun {
-  int code = -1;
-  std::string err;
-  std::string out;
-};
+using AppRun = soty::test::RunResult;
+using soty::test::ReadFile;
 
-AppRun Record(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(SOTY_BIN_DIR "/soty-record ") + args + " >" + out.string() +
-                          " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  AppRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+AppRun Record(const std::string& args) { return soty::test::RunApp("soty-record", args); }
 
 class RecordSim : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("soty_record_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  soty::test::TempDir tmp_;
+  const fs::path& dir_ = tmp_.dir();
 };
 
 TEST_F(RecordSim, WritesOneLogPerGameAndRefusesToOverwrite) {
   const fs::path out = dir_ / "logs";
   const std::string args = "sim --games 3 --minutes 0.25 --seed 9 --out " + out.string();
-  AppRun r = Record(args, dir_);
+  AppRun r = Record(args);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("game 1/3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("game 3/3"), std::string::npos) << r.err;
@@ -80,35 +53,34 @@ TEST_F(RecordSim, WritesOneLogPerGameAndRefusesToOverwrite) {
   }
   EXPECT_EQ(fast, 2);  // games 0 and 2
   EXPECT_EQ(slow, 1);
-  const std::string first = Bytes(out / "game-000.h5");
+  const std::string first = ReadFile(out / "game-000.h5");
 
   // Again without --overwrite: refused before playing, nothing touched.
-  r = Record(args, dir_);
+  r = Record(args);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("game-000.h5 exists"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
-  EXPECT_EQ(Bytes(out / "game-000.h5"), first);
+  EXPECT_EQ(ReadFile(out / "game-000.h5"), first);
 
   // With --overwrite: the same seed gives the same bytes; so does another process elsewhere.
-  r = Record(args + " --overwrite", dir_);
+  r = Record(args + " --overwrite");
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Bytes(out / "game-000.h5"), first);
+  EXPECT_EQ(ReadFile(out / "game-000.h5"), first);
   const fs::path other = dir_ / "other";
-  r = Record("sim --games 1 --minutes 0.25 --seed 9 --out " + other.string(), dir_);
+  r = Record("sim --games 1 --minutes 0.25 --seed 9 --out " + other.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Bytes(other / "game-000.h5"), first);
+  EXPECT_EQ(ReadFile(other / "game-000.h5"), first);
   // Another seed, another game.
-  r = Record("sim --games 1 --minutes 0.25 --seed 10 --overwrite --out " + other.string(), dir_);
+  r = Record("sim --games 1 --minutes 0.25 --seed 10 --overwrite --out " + other.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(Bytes(other / "game-000.h5"), first);
+  EXPECT_NE(ReadFile(other / "game-000.h5"), first);
 }
 
 TEST_F(RecordSim, LogsAreReadableByH5py) {
   const fs::path out = dir_ / "logs";
-  ASSERT_EQ(Record("sim --games 1 --minutes 0.1 --field vss3v3 --out " + out.string(), dir_).code,
+  ASSERT_EQ(Record("sim --games 1 --minutes 0.1 --field vss3v3 --out " + out.string()).code,
             0);
-  const fs::path script = dir_ / "check.py";
-  std::ofstream(script) << "import h5py, numpy, sys\n"
+  const AppRun py = soty::test::RunPython("import h5py, numpy, sys\n"
                            "f = h5py.File(sys.argv[1], 'r')\n"
                            "n = f['time'].shape[0]\n"
                            "assert n == 360, n\n"
@@ -118,14 +90,10 @@ TEST_F(RecordSim, LogsAreReadableByH5py) {
                            "assert ((a >= 1) & (a <= 6)).all()\n"
                            "x = numpy.asarray(f['robots'])[:, :, 0]\n"
                            "assert (abs(x) <= 0.75 + 0.10).all()\n"
-                           "print('ok')\n";
-  const std::string cmd = std::string(SOTY_PYTHON " ") + script.string() + " " +
-                          (out / "game-000.h5").string() + " >" + (dir_ / "py.txt").string() +
-                          " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(dir_ / "py.txt");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+                           "print('ok')\n",
+                           (out / "game-000.h5").string());
+  EXPECT_EQ(py.code, 0) << py.all();
+  EXPECT_EQ(py.out, "ok\n");
 }
 
 TEST_F(RecordSim, BadArgumentsExitTwoWithAMessage) {
@@ -134,12 +102,12 @@ TEST_F(RecordSim, BadArgumentsExitTwoWithAMessage) {
        {"sim --games 0" + out, "sim --games -3" + out, "sim --minutes 0" + out,
         "sim --minutes abc" + out, "sim --field moon" + out, "sim --games 1 --bogus" + out,
         std::string("sim --games 1"), std::string("")}) {
-    const AppRun r = Record(args, dir_);
+    const AppRun r = Record(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
   }
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
-  const AppRun help = Record("sim --help", dir_);
+  const AppRun help = Record("sim --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--overwrite"), std::string::npos);
   EXPECT_NE(help.out.find("--minutes"), std::string::npos);

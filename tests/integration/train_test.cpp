@@ -1,8 +1,5 @@
 // soty-train end to end on small synthetic logs and labels written here: dataset -> fit ->
 // evaluate (table, --json, --log --plot) -> export; and the error cases that must exit 2.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/io/dataset.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
@@ -23,32 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using soty::LabelClass;
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout
-  std::string all;  // stdout and stderr
-};
+using Result = soty::test::RunResult;
 
-Result Train(const std::string& args) {
-  static int k = 0;
-  const std::string err =
-      (fs::temp_directory_path() /
-       ("soty_train_it_err_" + std::to_string(::getpid()) + "_" + std::to_string(k++)))
-          .string();
-  const std::string cmd = std::string(SOTY_BIN_DIR) + "/soty-train " + args + " 2>" + err;
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, got);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err);
-  r.all = r.out + std::string(std::istreambuf_iterator<char>(e), {});
-  fs::remove(err);
-  return r;
-}
+Result Train(const std::string& args) { return soty::test::RunApp("soty-train", args); }
 
 // A 40 s game at 60 fps: the ball wanders, O chases it, R sits in front of its goal (-x).
 // Labels follow a rule on the scene: block while O is close to the ball in R's half,
@@ -113,26 +88,24 @@ void WriteGame(const std::string& path, const std::string& uuid, double phase) {
 class TrainApp : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ =
-        new fs::path(fs::temp_directory_path() / ("soty_train_it_" + std::to_string(::getpid())));
-    fs::create_directories(*dir_);
+    tmp_ = new soty::test::TempDir("TrainApp");
     WriteGame(P("a.h5"), "game-a", 0.0);
     WriteGame(P("b.h5"), "game-b", 1.3);
     WriteGame(P("c.h5"), "game-c", 2.1);
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
+    delete tmp_;
+    tmp_ = nullptr;
   }
-  static std::string P(const std::string& name) { return (*dir_ / name).string(); }
-  static fs::path* dir_;
+  static std::string P(const std::string& name) { return tmp_->Path(name); }
+  static soty::test::TempDir* tmp_;
 };
-fs::path* TrainApp::dir_ = nullptr;
+soty::test::TempDir* TrainApp::tmp_ = nullptr;
 
 TEST_F(TrainApp, DatasetFitEvaluateExport) {
   Result r = Train("dataset " + P("a.h5") + " " + P("b.h5") + " --out " + P("train.h5") +
                    " --none-ratio 1 --seed 5");
-  ASSERT_EQ(r.code, 0) << r.all;
+  ASSERT_EQ(r.code, 0) << r.all();
   for (const char* s : {"none", "sweep_ball", "block"})
     EXPECT_NE(r.out.find(s), std::string::npos) << r.out;
   const soty::io::Dataset train = soty::io::ReadDataset(P("train.h5"));
@@ -152,13 +125,13 @@ TEST_F(TrainApp, DatasetFitEvaluateExport) {
   EXPECT_EQ(again, train);
 
   r = Train("dataset " + P("c.h5") + " --out " + P("test.h5") + " --none-ratio 1 -q");
-  ASSERT_EQ(r.code, 0) << r.all;
+  ASSERT_EQ(r.code, 0) << r.all();
 
   r = Train("fit " + P("train.h5") + " --out " + P("model.h5") +
             " --epochs 60 --lr 0.05 --patience 15 --seed 2");
-  ASSERT_EQ(r.code, 0) << r.all;
-  EXPECT_NE(r.all.find("train"), std::string::npos);
-  EXPECT_NE(r.all.find("val_acc"), std::string::npos) << "no progress with validation accuracy";
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_NE(r.all().find("train"), std::string::npos);
+  EXPECT_NE(r.all().find("val_acc"), std::string::npos) << "no progress with validation accuracy";
   const soty::nn::Model model = soty::io::ReadModel(P("model.h5"));
   EXPECT_EQ(model.net.layer_sizes(), (std::vector<int>{10, 12, 6, 2}));
   EXPECT_EQ(model.training.dataset_uuid, train.uuid);
@@ -166,62 +139,57 @@ TEST_F(TrainApp, DatasetFitEvaluateExport) {
   EXPECT_FALSE(cv::imread(P("model.curve.png")).empty());
 
   r = Train("evaluate " + P("model.h5") + " " + P("test.h5"));
-  ASSERT_EQ(r.code, 0) << r.all;
+  ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_NE(r.out.find("accuracy"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("confusion"), std::string::npos) << r.out;
 
   r = Train("evaluate " + P("model.h5") + " " + P("test.h5") + " --json");
-  ASSERT_EQ(r.code, 0) << r.all;
+  ASSERT_EQ(r.code, 0) << r.all();
   {
-    std::ofstream(P("eval.json")) << r.out;
-    const std::string py = std::string(SOTY_PYTHON) +
-                           " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
-                           "assert set(d) >= {'accuracy','classes','confusion'}; "
-                           "assert len(d['confusion']['matrix']) == 3; "
-                           "print(d['accuracy'])\" " +
-                           P("eval.json");
-    FILE* p = popen(py.c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    char buf[64] = {0};
-    ASSERT_NE(std::fgets(buf, sizeof buf, p), nullptr) << r.out;
-    EXPECT_EQ(pclose(p), 0) << r.out;
+    soty::test::WriteFile(P("eval.json"), r.out);
+    const Result py = soty::test::RunPython("import json, sys\n"
+                                            "d = json.load(open(sys.argv[1]))\n"
+                                            "assert set(d) >= {'accuracy','classes','confusion'}\n"
+                                            "assert len(d['confusion']['matrix']) == 3\n"
+                                            "print(d['accuracy'])\n",
+                                            P("eval.json"));
+    ASSERT_EQ(py.code, 0) << py.all() << r.out;
     // Held out, on a game it never saw: the rule is learnable from the ten variables.
-    EXPECT_GT(std::stod(buf), 0.75) << r.out;
+    EXPECT_GT(std::stod(py.out), 0.75) << r.out;
   }
 
   r = Train("evaluate " + P("model.h5") + " --log " + P("c.h5") + " --plot " + P("c.png"));
-  ASSERT_EQ(r.code, 0) << r.all;
+  ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_NE(r.out.find("2400 frames"), std::string::npos) << r.out;
   EXPECT_FALSE(cv::imread(P("c.png")).empty());
 
   r = Train("export " + P("model.h5") + " --header " + P("bot.h") + " --name bot");
-  ASSERT_EQ(r.code, 0) << r.all;
-  std::ifstream h(P("bot.h"));
-  const std::string text((std::istreambuf_iterator<char>(h)), {});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string text = soty::test::ReadFile(P("bot.h"));
   EXPECT_NE(text.find("static BOT_UNUSED void bot_predict(const double in[10], double out[2])"),
             std::string::npos);
   EXPECT_NE(text.find("bot_decide"), std::string::npos);
   // It compiles on its own as C89.
-  const std::string cc =
-      "gcc -std=c89 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c " + P("bot.h") + " 2>&1";
-  EXPECT_EQ(std::system(cc.c_str()), 0);
+  const Result cc =
+      soty::test::Run("gcc -std=c89 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c " + P("bot.h"));
+  EXPECT_EQ(cc.code, 0) << cc.all();
 }
 
 TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
   // A log without labels.
   fs::copy_file(P("a.h5"), P("nolabels.h5"), fs::copy_options::overwrite_existing);
   Result r = Train("dataset " + P("a.h5") + " " + P("nolabels.h5") + " --out " + P("x.h5"));
-  EXPECT_EQ(r.code, 2) << r.all;
-  EXPECT_NE(r.all.find("nolabels.h5"), std::string::npos) << r.all;
-  EXPECT_NE(r.all.find("labels"), std::string::npos) << r.all;
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_NE(r.all().find("nolabels.h5"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("labels"), std::string::npos) << r.all();
   EXPECT_FALSE(fs::exists(P("x.h5")));
 
   r = Train("dataset " + P("missing.h5") + " --out " + P("x.h5"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.all.find("missing.h5"), std::string::npos) << r.all;
+  EXPECT_NE(r.all().find("missing.h5"), std::string::npos) << r.all();
   r = Train("dataset " + P("a.h5") + " --out " + P("x.h5") + " --none-ratio -1");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.all.find("--none-ratio"), std::string::npos) << r.all;
+  EXPECT_NE(r.all().find("--none-ratio"), std::string::npos) << r.all();
   EXPECT_EQ(Train("dataset " + P("a.h5") + " --out " + P("x.h5") + " --home-team 3").code, 2);
 
   ASSERT_EQ(Train("dataset " + P("a.h5") + " --out " + P("d.h5") + " -q").code, 0);
@@ -229,6 +197,11 @@ TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
        std::vector<std::pair<std::string, std::string>>{{"--layers 9,12,6,2", "--layers"},
                                                         {"--layers 10,12,6,3", "--layers"},
                                                         {"--layers 10,a,2", "--layers"},
+                                                        {"--layers 10", "--layers"},
+                                                        {"--layers 10,-1,2", "--layers"},
+                                                        {"--layers 10,0,2", "--layers"},
+                                                        {"--layers '10;2'", "--layers"},
+                                                        {"--layers 1.5,2", "--layers"},
                                                         {"--epochs 0", "--epochs"},
                                                         {"--lr 0", "--lr"},
                                                         {"--lr -1", "--lr"},
@@ -238,22 +211,22 @@ TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
                                                         {"--threshold 0", "--threshold"},
                                                         {"--batch 0", "--batch"}}) {
     r = Train("fit " + P("d.h5") + " --out " + P("m.h5") + " " + flags);
-    EXPECT_EQ(r.code, 2) << flags << "\n" << r.all;
-    EXPECT_NE(r.all.find(needle), std::string::npos) << flags << "\n" << r.all;
+    EXPECT_EQ(r.code, 2) << flags << "\n" << r.all();
+    EXPECT_NE(r.all().find(needle), std::string::npos) << flags << "\n" << r.all();
     EXPECT_FALSE(fs::exists(P("m.h5"))) << flags;
   }
   r = Train("fit " + P("nothere.h5") + " --out " + P("m.h5"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.all.find("nothere.h5"), std::string::npos) << r.all;
+  EXPECT_NE(r.all().find("nothere.h5"), std::string::npos) << r.all();
   // Wrong kinds of file: a game log as a dataset, a dataset as a model.
   r = Train("fit " + P("a.h5") + " --out " + P("m.h5"));
-  EXPECT_EQ(r.code, 2) << r.all;
-  EXPECT_NE(r.all.find("a.h5"), std::string::npos) << r.all;
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_NE(r.all().find("a.h5"), std::string::npos) << r.all();
   r = Train("evaluate " + P("d.h5") + " " + P("d.h5"));
-  EXPECT_EQ(r.code, 2) << r.all;
-  EXPECT_NE(r.all.find("d.h5"), std::string::npos) << r.all;
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_NE(r.all().find("d.h5"), std::string::npos) << r.all();
   r = Train("export " + P("d.h5") + " --header " + P("x.h"));
-  EXPECT_EQ(r.code, 2) << r.all;
+  EXPECT_EQ(r.code, 2) << r.all();
   r = Train("export " + P("d.h5") + " --header " + P("x.h") + " --name 1bad");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(Train("evaluate " + P("nomodel.h5") + " " + P("d.h5")).code, 2);
@@ -261,7 +234,7 @@ TEST_F(TrainApp, ErrorsExit2WithAMessageNamingTheFileOrFlag) {
   EXPECT_EQ(Train("evaluate " + P("d.h5") + " " + P("d.h5") + " --plot " + P("p.png")).code, 2);
   r = Train("evaluate " + P("d.h5") + " --log " + P("a.h5") + " --plot " + P("p.jpg"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.all.find("--plot"), std::string::npos) << r.all;
+  EXPECT_NE(r.all().find("--plot"), std::string::npos) << r.all();
   EXPECT_EQ(Train("fit " + P("d.h5") + " --out " + P("m.h5") + " --no-such-flag").code, 2);
   EXPECT_EQ(Train("").code, 2);  // a subcommand is required
 }

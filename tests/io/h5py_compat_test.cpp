@@ -21,30 +21,18 @@ using soty::test::TempDir;
 
 bool HaveH5py() {
   static const bool have = [] {
-    const std::string cmd = std::string(SOTY_PYTHON) + " -c 'import h5py, numpy' 2>/dev/null";
-    return std::system(cmd.c_str()) == 0;
+    return soty::test::RunPython("import h5py, numpy").code == 0;
   }();
   return have;
 }
 
 // Runs a Python script with h5py on `file`; returns its "key=value" lines.
-std::map<std::string, std::string> RunPython(const TempDir& dir, const std::string& script,
-                                             const std::string& file) {
-  const std::string script_path = dir.Path("check.py");
-  soty::test::WriteFile(script_path, script);
-  const std::string cmd = std::string(SOTY_PYTHON) + " " + script_path + " " + file + " 2>&1";
+std::map<std::string, std::string> PythonValues(const std::string& script,
+                                                const std::string& file) {
+  const soty::test::RunResult r = soty::test::RunPython(script, "'" + file + "'");
+  EXPECT_EQ(r.code, 0) << r.all();
   std::map<std::string, std::string> out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    ADD_FAILURE() << "cannot run " << cmd;
-    return out;
-  }
-  std::string text;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) text += buf;
-  const int status = pclose(p);
-  EXPECT_EQ(status, 0) << text;
-  std::istringstream lines(text);
+  std::istringstream lines(r.out);
   std::string line;
   while (std::getline(lines, line)) {
     const auto eq = line.find('=');
@@ -64,7 +52,7 @@ TEST(H5py, ReadsGameLog) {
   TempDir dir;
   const GameLog log = SampleLog(1500);
   testing::WriteLog(dir.Path("g.h5"), log);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('format=%s' % f.attrs['format'])
@@ -111,7 +99,7 @@ TEST(H5py, ReadsLabels) {
   l.log_num_frames = 100;
   l.intervals = {{3, 9, LabelClass::kSweepBall, "ana", 5.5}, {20, 30, LabelClass::kBlock, "bo", 6}};
   WriteLabels(dir.Path("g.labels.h5"), l);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('log_uuid=%s' % f.attrs['log_uuid'])
@@ -143,7 +131,7 @@ TEST(H5py, ReadsDataset) {
     d.frame.push_back(i);
   }
   WriteDataset(dir.Path("d.h5"), d);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('X=%s %s' % (f['X'].shape, f['X'].dtype))
@@ -173,7 +161,7 @@ TEST(H5py, ReadsModel) {
   m.output_names = {"sweep_ball", "block"};
   WriteModel(dir.Path("m.h5"), m);
   // h5py recomputes the forward pass from the stored arrays alone.
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py, numpy as np
 with h5py.File(sys.argv[1], 'r') as f:
     sizes = list(int(v) for v in f['layer_sizes'][:])

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/train/dataset.hpp"
@@ -236,8 +237,8 @@ TEST(TrainDataset, BadInputsAreDataOrUsageErrors) {
 }
 
 TEST(TrainDataset, FromFilesNeedsALabelsFileAndMatchesTheInMemoryBuild) {
-  const fs::path dir = fs::temp_directory_path() / ("soty_train_ds_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   LabelledLog l =
       Make("file-log", 300,
            {Interval(40, 99, LabelClass::kSweepBall), Interval(150, 159, LabelClass::kNone)});
@@ -273,7 +274,6 @@ TEST(TrainDataset, FromFilesNeedsALabelsFileAndMatchesTheInMemoryBuild) {
   const std::vector<LabelledLog> in_memory = {l};
   EXPECT_EQ(from_files, BuildDataset(in_memory, o));
   EXPECT_EQ(CountClasses(from_files.y), (ClassCounts{10 + 60, 60, 0}));
-  fs::remove_all(dir);
 }
 
 TEST(TrainDataset, RatioBeyondThePoolUsesEveryUnlabelledFrame) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
@@ -48,17 +49,6 @@ SituationVector Row(double d_br, double d_bo) {
   x[kDBR] = d_br;
   x[kDBO] = d_bo;
   return x;
-}
-
-std::string Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, got);
-  EXPECT_EQ(pclose(p), 0) << cmd << "\n" << out;
-  return out;
 }
 
 TEST(TrainEvaluate, ScoreDecisionsByHand) {
@@ -152,9 +142,9 @@ TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
   const std::vector<C> truth = {C::kNone, C::kSweepBall, C::kBlock, C::kBlock, C::kNone};
   const std::vector<C> decided = {C::kNone, C::kSweepBall, C::kSweepBall, C::kBlock, C::kNone};
   const std::string json = EvaluationToJson(ScoreDecisions(truth, decided, 0.5));
-  const fs::path f =
-      fs::temp_directory_path() / ("soty_eval_" + std::to_string(::getpid()) + ".json");
-  std::ofstream(f) << json;
+  const test::TempDir dir;
+  const std::string f = dir.Path("eval.json");
+  test::WriteFile(f, json);
   const std::string check =
       "import json,sys\n"
       "d = json.load(open(sys.argv[1]))\n"
@@ -166,12 +156,8 @@ TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
       "assert d['confusion']['labels'] == ['none', 'sweep_ball', 'block']\n"
       "assert d['confusion']['matrix'] == [[2, 0, 0], [0, 1, 0], [0, 1, 1]], d\n"
       "print('ok')\n";
-  const fs::path py = f.string() + ".py";
-  std::ofstream(py) << check;
-  EXPECT_EQ(Shell(std::string(SOTY_PYTHON) + " " + py.string() + " " + f.string() + " 2>&1"),
-            "ok\n");
-  fs::remove(f);
-  fs::remove(py);
+  const test::RunResult py = test::RunPython(check, f);
+  EXPECT_EQ(py.out, "ok\n") << py.all();
 }
 
 io::GameLog StraightLog(std::int64_t n) {
@@ -231,32 +217,30 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
   EXPECT_TRUE(e.labelled[160]);
   EXPECT_FALSE(e.labelled[100]);
 
-  const fs::path png =
-      fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".png");
-  WriteLogPlot(png.string(), e, "replay");
-  const cv::Mat img = cv::imread(png.string());
+  const test::TempDir dir;
+  const std::string png = dir.Path("replay.png");
+  WriteLogPlot(png, e, "replay");
+  const cv::Mat img = cv::imread(png);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.rows, 420);
   EXPECT_GE(img.cols, 1200);
   // Not a blank canvas: lines and bands in several colours.
   EXPECT_GT(cv::norm(img, cv::Mat(img.size(), img.type(), cv::Scalar(255, 255, 255)), cv::NORM_L1),
             1e5);
-  fs::remove(png);
 
   // JSON of the replay check: counts, and the metrics when labels exist.
   {
-    const fs::path jf =
-        fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".json");
-    std::ofstream(jf) << LogEvaluationToJson(e);
-    const std::string py = std::string(SOTY_PYTHON) +
-                           " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
-                           "assert d['frames'] == 480 and d['playable_frames'] == 465, d; "
-                           "assert sum(d['decided'].values()) == 465; "
-                           "assert d['has_labels'] and d['rows'] == 465 and 'confusion' in d; "
-                           "print('ok')\" " +
-                           jf.string() + " 2>&1";
-    EXPECT_EQ(Shell(py), "ok\n");
-    fs::remove(jf);
+    const std::string jf = dir.Path("replay.json");
+    test::WriteFile(jf, LogEvaluationToJson(e));
+    const test::RunResult py =
+        test::RunPython("import json, sys\n"
+                        "d = json.load(open(sys.argv[1]))\n"
+                        "assert d['frames'] == 480 and d['playable_frames'] == 465, d\n"
+                        "assert sum(d['decided'].values()) == 465\n"
+                        "assert d['has_labels'] and d['rows'] == 465 and 'confusion' in d\n"
+                        "print('ok')\n",
+                        jf);
+    EXPECT_EQ(py.out, "ok\n") << py.all();
   }
 
   // Without labels the check still runs.

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 #include "soty/nn/model.hpp"
@@ -50,27 +51,10 @@ nn::Model RandomModel(std::vector<int> sizes, double slope, std::uint64_t seed, 
   return m;
 }
 
-std::string Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, got);
-  const int status = pclose(p);
-  EXPECT_EQ(status, 0) << cmd << "\n" << out;
-  return out;
-}
+std::string Shell(const std::string& cmd) { return test::RunOk(cmd); }
 
 class TrainExport : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("soty_train_export_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Compiles `header` with a driver that reads rows of inputs from stdin and prints the two
   // outputs (%.17g) and the decision; runs it on `inputs` and checks against the model.
@@ -163,7 +147,8 @@ class TrainExport : public ::testing::Test {
     return rows;
   }
 
-  fs::path dir_;
+  test::TempDir tmp_;
+  const fs::path& dir_ = tmp_.dir();
 };
 
 TEST_F(TrainExport, DefaultNetAsC89MatchesModelPredict) {

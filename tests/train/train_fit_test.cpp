@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 #include "soty/train/dataset.hpp"
@@ -137,8 +138,8 @@ TEST(TrainFit, CurveFiles) {
   o.train.patience = 0;
   const nn::TrainResult r = Fit(RuleDataset(2, 300), o);
   ASSERT_EQ(r.history.size(), 12u);
-  const fs::path dir = fs::temp_directory_path() / ("soty_curve_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   const std::string csv = (dir / "m.curve.csv").string(), png = (dir / "m.curve.png").string();
   WriteCurveCsv(csv, r.history);
   WriteCurvePng(png, r.history, r.best_epoch, "curve");
@@ -172,7 +173,6 @@ TEST(TrainFit, CurveFiles) {
   std::getline(g, line);
   EXPECT_NE(line.find("nan"), std::string::npos) << line;
   EXPECT_FALSE(cv::imread(png).empty());
-  fs::remove_all(dir);
   EXPECT_THROW(WriteCurveCsv("/nonexistent/dir/c.csv", r.history), DataError);
   EXPECT_THROW(WriteCurvePng("/nonexistent/dir/c.png", r.history, 1, ""), DataError);
 }

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 
 namespace soty::view {
@@ -174,8 +175,8 @@ TEST(ActionFigure, StepPlotPixels) {
 
 TEST(WriteFigures, WritesBothPngs) {
   const io::GameLog log = MakeLog();
-  const auto base = std::filesystem::temp_directory_path() /
-                    ("soty_figures_test_" + std::to_string(::getpid()));
+  const test::TempDir tmp("figures", /*keep_on_failure=*/true);
+  const std::filesystem::path& base = tmp.dir();
   const std::string dir = (base / "out").string();
   FigureOptions o;
   o.from = 1.0;
@@ -194,7 +195,6 @@ TEST(WriteFigures, WritesBothPngs) {
   ASSERT_NE(f, nullptr);
   std::fclose(f);
   EXPECT_THROW(WriteFigures(log, o, blocker + "/sub"), DataError);
-  if (std::getenv("SOTY_KEEP_FIGURES") == nullptr) std::filesystem::remove_all(base);
 }
 
 TEST(Replay, ScoreAtCountsGoalsUpToTheFrame) {
@@ -223,9 +223,8 @@ TEST(Replay, StatusFrameAndPngFrames) {
   cv::cvtColor(img(cv::Rect(0, 0, img.cols, 32)), band, cv::COLOR_BGR2GRAY);
   EXPECT_GT(cv::countNonZero(band > 150), 50);
 
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("soty_frames_test_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const test::TempDir tmp;
+  const std::filesystem::path dir = tmp.dir() / "frames";
   EXPECT_EQ(WriteFramePngs(log, dir.string(), 100, v), 7);  // frames 0, 100, ..., 600
   EXPECT_TRUE(std::filesystem::exists(dir / "frame_000600.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_000601.png"));
@@ -233,7 +232,6 @@ TEST(Replay, StatusFrameAndPngFrames) {
   ASSERT_FALSE(back.empty());
   EXPECT_EQ(cv::norm(back, RenderStatusFrame(log, 100, v), cv::NORM_INF), 0.0);
   EXPECT_THROW(WriteFramePngs(log, dir.string(), 0, v), UsageError);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Replay, ShowGameWithoutDisplayIsAUsageError) {
