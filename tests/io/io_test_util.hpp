@@ -16,7 +16,11 @@
 
 #include "common/test_util.hpp"
 #include "soty/core/error.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/io/dataset.hpp"
 #include "soty/io/gamelog.hpp"
+#include "soty/io/labels.hpp"
+#include "soty/io/model_file.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io::testing {
@@ -104,6 +108,68 @@ inline void WriteLog(const std::string& path, const GameLog& log,
     }
   }
   w.Close();
+}
+
+/// A valid sample for the format tests.
+inline nn::Model SampleModel(std::vector<int> sizes = {10, 12, 6, 2}) {
+  nn::Model m;
+  m.uuid = "a0a0a0a0-0000-8000-8000-000000000007";
+  m.net = nn::Mlp::Random(sizes, 1.7, 42);
+  const auto in = static_cast<std::size_t>(sizes.front());
+  for (std::size_t i = 0; i < in; ++i) {
+    m.norm.mean.push_back(0.1 * static_cast<double>(i) - 0.3);
+    m.norm.scale.push_back(0.5 + 0.25 * static_cast<double>(i));
+    m.feature_names.push_back(i < kSituationNames.size() ? std::string(kSituationNames[i])
+                                                         : "x" + std::to_string(i));
+  }
+  for (int o = 0; o < sizes.back(); ++o) {
+    m.output_names.push_back(o == 0 ? "sweep_ball" : o == 1 ? "block" : "y" + std::to_string(o));
+  }
+  m.threshold = 0.42;
+  m.training.dataset_uuid = "d0d0d0d0-0000-8000-8000-000000000042";
+  m.training.epochs = 123;
+  m.training.final_loss = 0.0123;
+  m.training.val_accuracy = 0.917;
+  m.training.seed = 0xdeadbeefcafeULL;
+  m.training.loss = "cross_entropy";
+  m.training.learning_rate = 0.05;
+  m.training.momentum = 0.9;
+  m.training.batch_size = 32;
+  m.training.soty_version = "0.1.0";
+  return m;
+}
+
+/// A valid sample for the format tests.
+inline Dataset SampleDataset(std::size_t n) {
+  Dataset d;
+  d.uuid = "d0d0d0d0-0000-8000-8000-000000000042";
+  d.feature_names.assign(kSituationNames.begin(), kSituationNames.end());
+  d.sources = {"log-a", "log-b", "log-c"};
+  d.notes = "soty-train dataset --none-ratio 1 --seed 3";
+  for (std::size_t i = 0; i < n; ++i) {
+    SituationVector x;
+    for (int j = 0; j < kNumSituationVariables; ++j) {
+      x[j] = std::sin(0.37 * static_cast<double>(i) + j) * (j < 2 ? 3.0 : 0.7);
+    }
+    d.X.push_back(x);
+    d.y.push_back(static_cast<LabelClass>(i % 3));
+    d.source.push_back(static_cast<std::int32_t>(i % 3));
+    d.frame.push_back(static_cast<std::int64_t>(10 * i));
+  }
+  return d;
+}
+
+/// A valid sample for the format tests.
+inline LabelSet SampleLabels() {
+  LabelSet l;
+  l.uuid = "11111111-2222-8333-8444-555555555555";
+  l.log_uuid = "8e9a1b2c-0000-8000-8000-000000000001";
+  l.log_num_frames = 1000;
+  l.intervals = {{0, 10, LabelClass::kBlock, "ana", 1.7e9},
+                 {11, 11, LabelClass::kSweepBall, "teacher", 1.7e9 + 0.25},
+                 {40, 99, LabelClass::kNone, "Zoë", 1.7e9 + 3},
+                 {500, 999, LabelClass::kBlock, "ana", 1.7e9 + 4}};
+  return l;
 }
 
 }  // namespace soty::io::testing

@@ -18,28 +18,19 @@ using soty::test::ExpectDataError;
 using testing::RawFile;
 using soty::test::TempDir;
 
-LabelSet SampleLabels() {
-  LabelSet l;
-  l.uuid = "11111111-2222-8333-8444-555555555555";
-  l.log_uuid = "8e9a1b2c-0000-8000-8000-000000000001";
-  l.log_num_frames = 1000;
-  l.intervals = {{0, 10, LabelClass::kBlock, "ana", 1.7e9},
-                 {11, 11, LabelClass::kSweepBall, "teacher", 1.7e9 + 0.25},
-                 {40, 99, LabelClass::kNone, "Zoë", 1.7e9 + 3},
-                 {500, 999, LabelClass::kBlock, "ana", 1.7e9 + 4}};
-  return l;
-}
 
 TEST(Labels, PathFor) {
   EXPECT_EQ(LabelsPathFor("games/g1.h5"), "games/g1.labels.h5");
   EXPECT_EQ(LabelsPathFor("/a/b.c.h5"), "/a/b.c.labels.h5");
   EXPECT_EQ(LabelsPathFor("g1"), "g1.labels.h5");
   EXPECT_EQ(LabelsPathFor("x.hdf5"), "x.hdf5.labels.h5");
+  EXPECT_EQ(LabelsPathFor("d.v2/g"), "d.v2/g.labels.h5");  // a dot in a folder is no extension
+  EXPECT_EQ(LabelsPathFor(".h5"), ".h5.labels.h5");         // a hidden file, not an extension
 }
 
 TEST(Labels, RoundTrip) {
   TempDir dir;
-  const LabelSet l = SampleLabels();
+  const LabelSet l = testing::SampleLabels();
   WriteLabels(dir.Path("g.labels.h5"), l);
   EXPECT_EQ(ReadLabels(dir.Path("g.labels.h5")), l);
   EXPECT_EQ(ReadLabels(dir.Path("g.labels.h5"), l.log_uuid), l);
@@ -47,7 +38,7 @@ TEST(Labels, RoundTrip) {
 
 TEST(Labels, EmptyRoundTrip) {
   TempDir dir;
-  LabelSet l = SampleLabels();
+  LabelSet l = testing::SampleLabels();
   l.intervals.clear();
   l.log_num_frames = 0;
   WriteLabels(dir.Path("g.labels.h5"), l);
@@ -56,7 +47,7 @@ TEST(Labels, EmptyRoundTrip) {
 
 TEST(Labels, GeneratesUuidWhenEmpty) {
   TempDir dir;
-  LabelSet l = SampleLabels();
+  LabelSet l = testing::SampleLabels();
   l.uuid.clear();
   WriteLabels(dir.Path("g.labels.h5"), l);
   const LabelSet back = ReadLabels(dir.Path("g.labels.h5"));
@@ -68,7 +59,7 @@ TEST(Labels, GeneratesUuidWhenEmpty) {
 TEST(Labels, KeepsPreviousVersionAsBackup) {
   TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
-  LabelSet v1 = SampleLabels();
+  LabelSet v1 = testing::SampleLabels();
   WriteLabels(p, v1);
   EXPECT_FALSE(std::filesystem::exists(p + ".bak"));
   LabelSet v2 = v1;
@@ -87,7 +78,7 @@ TEST(Labels, KeepsPreviousVersionAsBackup) {
 TEST(Labels, FailedWriteLeavesFileUntouched) {
   TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
-  const LabelSet good = SampleLabels();
+  const LabelSet good = testing::SampleLabels();
   WriteLabels(p, good);
   LabelSet bad = good;
   bad.intervals[1].start_frame = 5;  // overlaps the first
@@ -102,29 +93,29 @@ TEST(Labels, FailedWriteLeavesFileUntouched) {
 TEST(Labels, WriteValidates) {
   TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
-  LabelSet l = SampleLabels();
+  LabelSet l = testing::SampleLabels();
   std::swap(l.intervals[0], l.intervals[2]);
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/start_frame", "sorted");
-  l = SampleLabels();
+  l = testing::SampleLabels();
   l.intervals.back().end_frame = 1000;
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/end_frame", "outside the log");
-  l = SampleLabels();
+  l = testing::SampleLabels();
   l.intervals[0].end_frame = -1;
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/end_frame");
-  l = SampleLabels();
+  l = testing::SampleLabels();
   l.intervals[0].cls = static_cast<LabelClass>(7);
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/class", "class id 7");
-  l = SampleLabels();
+  l = testing::SampleLabels();
   l.intervals[0].edited_at = std::nan("");
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/edited_at");
-  l = SampleLabels();
+  l = testing::SampleLabels();
   l.log_uuid.clear();
   ExpectDataError([&] { WriteLabels(p, l); }, p, "/@log_uuid");
   EXPECT_FALSE(std::filesystem::exists(p));
 }
 
 TEST(Labels, PerFrame) {
-  LabelSet l = SampleLabels();
+  LabelSet l = testing::SampleLabels();
   std::vector<LabelClass> cls;
   std::vector<bool> labelled;
   LabelsPerFrame(l, 1000, &cls, &labelled);
@@ -153,7 +144,7 @@ TEST(Labels, PerFrame) {
 TEST(Labels, KillDuringSavesNeverLosesTheFile) {
   TempDir dir;
   const std::string p = dir.Path("g.labels.h5");
-  LabelSet base = SampleLabels();
+  LabelSet base = testing::SampleLabels();
   base.intervals.clear();
   WriteLabels(p, base);
   for (int round = 0; round < 3; ++round) {
@@ -199,7 +190,7 @@ class LabelsValidation : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = dir_.Path("g.labels.h5");
-    WriteLabels(path_, SampleLabels());
+    WriteLabels(path_, testing::SampleLabels());
   }
   void ExpectReadError(const std::string& field, const std::string& fragment = "") {
     ExpectDataError([&] { ReadLabels(path_); }, path_, field, fragment);
@@ -212,96 +203,6 @@ TEST_F(LabelsValidation, ForAnotherLog) {
   ExpectDataError([&] { ReadLabels(path_, "0a0a0a0a-other-log"); }, path_, "/@log_uuid",
                   "labels were made for log 8e9a1b2c-0000-8000-8000-000000000001, not "
                   "0a0a0a0a-other-log");
-}
-
-TEST_F(LabelsValidation, MissingFile) {
-  ExpectDataError([&] { ReadLabels(dir_.Path("x.labels.h5")); }, dir_.Path("x.labels.h5"), "",
-                  "no such file");
-}
-
-TEST_F(LabelsValidation, NotHdf5) {
-  soty::test::WriteFile(path_, "class,start_frame,end_frame\nblock,0,10\n");
-  ExpectReadError("", "not an HDF5 file");
-}
-
-TEST_F(LabelsValidation, Truncated) {
-  testing::Truncate(path_, 0.6);
-  ExpectReadError("");
-}
-
-TEST_F(LabelsValidation, WrongFormat) {
-  { RawFile(path_).Object().WriteAttribute("format", "soty.gamelog"); }
-  ExpectReadError("/@format", "soty.gamelog");
-}
-
-TEST_F(LabelsValidation, WrongVersion) {
-  { RawFile(path_).Object().WriteAttribute<std::int32_t>("version", 0); }
-  ExpectReadError("/@version", "version 0");
-}
-
-TEST_F(LabelsValidation, MissingDataset) {
-  { RawFile(path_).Delete("/annotator"); }
-  ExpectReadError("/annotator", "missing");
-}
-
-TEST_F(LabelsValidation, MissingAttribute) {
-  { RawFile(path_).DeleteAttribute("/", "log_num_frames"); }
-  ExpectReadError("/@log_num_frames", "missing");
-}
-
-TEST_F(LabelsValidation, WrongShape) {
-  {
-    RawFile f(path_);
-    f.Delete("/end_frame");
-    std::vector<std::int64_t> v = {10, 11, 99};
-    f.Object().WriteDataset<std::int64_t>("end_frame", v, {3});
-  }
-  ExpectReadError("/end_frame", "wrong shape");
-}
-
-TEST_F(LabelsValidation, WrongType) {
-  {
-    RawFile f(path_);
-    f.Delete("/class");
-    std::vector<double> v = {2, 1, 0, 2};
-    f.Object().WriteDataset<double>("class", v, {4});
-  }
-  ExpectReadError("/class", "wrong type");
-}
-
-TEST_F(LabelsValidation, NanEditTime) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("edited_at");
-    std::vector<double> v = {1, 2, std::nan(""), 4};
-    d.WriteAll(H5T_NATIVE_DOUBLE, v.data());
-  }
-  ExpectReadError("/edited_at", "not finite");
-}
-
-TEST_F(LabelsValidation, UnknownClass) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("class");
-    std::vector<std::int8_t> v = {2, 1, 5, 2};
-    d.WriteAll(H5T_NATIVE_INT8, v.data());
-  }
-  ExpectReadError("/class", "class id 5");
-}
-
-TEST_F(LabelsValidation, Overlapping) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("start_frame");
-    std::vector<std::int64_t> v = {0, 11, 40, 60};
-    d.WriteAll(H5T_NATIVE_INT64, v.data());
-  }
-  ExpectReadError("/start_frame", "overlaps");
-}
-
-TEST_F(LabelsValidation, OutsideTheLog) {
-  { RawFile(path_).Object().WriteAttribute<std::int64_t>("log_num_frames", 600); }
-  ExpectReadError("/end_frame", "outside the log");
 }
 
 }  // namespace
