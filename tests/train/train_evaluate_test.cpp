@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
@@ -50,27 +51,16 @@ SituationVector Row(double d_br, double d_bo) {
   return x;
 }
 
-std::string Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, got);
-  EXPECT_EQ(pclose(p), 0) << cmd << "\n" << out;
-  return out;
-}
-
 TEST(TrainEvaluate, ScoreDecisionsByHand) {
   const std::vector<C> truth = {C::kNone,      C::kNone,  C::kNone,  C::kSweepBall,
                                 C::kSweepBall, C::kBlock, C::kBlock, C::kBlock};
   const std::vector<C> decided = {C::kNone, C::kNone,  C::kBlock, C::kSweepBall,
                                   C::kNone, C::kBlock, C::kBlock, C::kSweepBall};
-  const Evaluation e = ScoreDecisions(truth, decided, 0.4);
-  EXPECT_EQ(e.rows, 8);
+  const nn::Metrics e = ScoreDecisions(truth, decided, 0.4);
+  EXPECT_EQ(e.total, 8);
   EXPECT_DOUBLE_EQ(e.threshold, 0.4);
   EXPECT_DOUBLE_EQ(e.accuracy, 5.0 / 8.0);
-  const std::array<std::array<std::int64_t, 3>, 3> want = {{{2, 0, 1}, {1, 1, 0}, {0, 1, 2}}};
+  const std::vector<std::vector<long long>> want = {{2, 0, 1}, {1, 1, 0}, {0, 1, 2}};
   EXPECT_EQ(e.confusion, want);
   // none: P = 2/3, R = 2/3; sweep: P = 1/2, R = 1/2; block: P = 2/3, R = 2/3.
   EXPECT_NEAR(e.classes[0].precision, 2.0 / 3.0, 1e-12);
@@ -97,8 +87,8 @@ TEST(TrainEvaluate, ModelOnADatasetFollowsTheDecisionRule) {
   add(Row(0.9, 0.9), C::kNone);       // -> none
   add(Row(0.05, 0.15), C::kNone);     // -> sweep (D_BR smaller: larger output)
   ds.sources = {"log"};
-  const Evaluation e = Evaluate(RuleModel(), ds, "rule.h5");
-  EXPECT_EQ(e.rows, 6);
+  const nn::Metrics e = Evaluate(RuleModel(), ds, "rule.h5");
+  EXPECT_EQ(e.total, 6);
   EXPECT_DOUBLE_EQ(e.accuracy, 4.0 / 6.0);
   EXPECT_EQ(e.confusion[1][1], 2);
   EXPECT_EQ(e.confusion[2][2], 1);
@@ -107,14 +97,14 @@ TEST(TrainEvaluate, ModelOnADatasetFollowsTheDecisionRule) {
   EXPECT_EQ(e.confusion[0][1], 1);
 
   // Output names in the other order: decisions follow the names, not the positions.
-  const Evaluation swapped = Evaluate(RuleModel({"block", "sweep_ball"}), ds, "swapped.h5");
+  const nn::Metrics swapped = Evaluate(RuleModel({"block", "sweep_ball"}), ds, "swapped.h5");
   EXPECT_EQ(swapped.confusion[1][2], 2);
   EXPECT_EQ(swapped.confusion[2][1], 1);
 
   // A stricter threshold: nothing reaches 0.9999999.
   nn::Model strict = RuleModel();
   strict.threshold = 1.0 - 1e-7;
-  const Evaluation s = Evaluate(strict, ds, "");
+  const nn::Metrics s = Evaluate(strict, ds, "");
   EXPECT_EQ(s.confusion[1][0] + s.confusion[2][0] + s.confusion[0][0], 6);
 
   nn::Model wrong = RuleModel({"sweep_ball", "shoot"});
@@ -131,15 +121,30 @@ TEST(TrainEvaluate, TableNamesEveryClassAndTheConfusionMatrix) {
   for (const char* s : {"accuracy 0.7500", "precision", "recall", "F1", "support", "none",
                         "sweep_ball", "block", "confusion"})
     EXPECT_NE(t.find(s), std::string::npos) << s << "\n" << t;
+  // The whole table, as printed before train::Evaluation became nn::Metrics.
+  EXPECT_EQ(t,
+            "rows 4, threshold 0.5\n"
+            "accuracy 0.7500, macro F1 0.7778\n"
+            "\n"
+            "class        precision    recall        F1   support\n"
+            "none            0.5000    1.0000    0.6667         1\n"
+            "sweep_ball      1.0000    1.0000    1.0000         1\n"
+            "block           1.0000    0.5000    0.6667         2\n"
+            "\n"
+            "confusion (rows: true class, columns: decided class)\n"
+            "                    none  sweep_ball       block\n"
+            "none                   1           0           0\n"
+            "sweep_ball             0           1           0\n"
+            "block                  1           0           1\n");
 }
 
 TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
   const std::vector<C> truth = {C::kNone, C::kSweepBall, C::kBlock, C::kBlock, C::kNone};
   const std::vector<C> decided = {C::kNone, C::kSweepBall, C::kSweepBall, C::kBlock, C::kNone};
   const std::string json = EvaluationToJson(ScoreDecisions(truth, decided, 0.5));
-  const fs::path f =
-      fs::temp_directory_path() / ("soty_eval_" + std::to_string(::getpid()) + ".json");
-  std::ofstream(f) << json;
+  const test::TempDir dir;
+  const std::string f = dir.Path("eval.json");
+  test::WriteFile(f, json);
   const std::string check =
       "import json,sys\n"
       "d = json.load(open(sys.argv[1]))\n"
@@ -151,12 +156,8 @@ TEST(TrainEvaluate, JsonHasAccuracyClassesAndConfusion) {
       "assert d['confusion']['labels'] == ['none', 'sweep_ball', 'block']\n"
       "assert d['confusion']['matrix'] == [[2, 0, 0], [0, 1, 0], [0, 1, 1]], d\n"
       "print('ok')\n";
-  const fs::path py = f.string() + ".py";
-  std::ofstream(py) << check;
-  EXPECT_EQ(Shell(std::string(SOTY_PYTHON) + " " + py.string() + " " + f.string() + " 2>&1"),
-            "ok\n");
-  fs::remove(f);
-  fs::remove(py);
+  const test::RunResult py = test::RunPython(check, f);
+  EXPECT_EQ(py.out, "ok\n") << py.all();
 }
 
 io::GameLog StraightLog(std::int64_t n) {
@@ -211,37 +212,35 @@ TEST(TrainEvaluate, ReplayCheckAppliesTheModelToEveryFrameAndPlots) {
   // Frames held after the kick-off (rules::StoppageParams: 0.3 s, 18 frames) are not scored.
   EXPECT_FALSE(e.playable[0]);
   EXPECT_TRUE(e.playable[20]);
-  EXPECT_EQ(e.frames.rows, n - 18);
+  EXPECT_EQ(e.frames.total, n - 18);
   EXPECT_EQ(e.label[50], C::kSweepBall);
   EXPECT_TRUE(e.labelled[160]);
   EXPECT_FALSE(e.labelled[100]);
 
-  const fs::path png =
-      fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".png");
-  WriteLogPlot(png.string(), e, "replay");
-  const cv::Mat img = cv::imread(png.string());
+  const test::TempDir dir;
+  const std::string png = dir.Path("replay.png");
+  WriteLogPlot(png, e, "replay");
+  const cv::Mat img = cv::imread(png);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.rows, 420);
   EXPECT_GE(img.cols, 1200);
   // Not a blank canvas: lines and bands in several colours.
   EXPECT_GT(cv::norm(img, cv::Mat(img.size(), img.type(), cv::Scalar(255, 255, 255)), cv::NORM_L1),
             1e5);
-  fs::remove(png);
 
   // JSON of the replay check: counts, and the metrics when labels exist.
   {
-    const fs::path jf =
-        fs::temp_directory_path() / ("soty_replay_" + std::to_string(::getpid()) + ".json");
-    std::ofstream(jf) << LogEvaluationToJson(e);
-    const std::string py = std::string(SOTY_PYTHON) +
-                           " -c \"import json,sys; d=json.load(open(sys.argv[1])); "
-                           "assert d['frames'] == 480 and d['playable_frames'] == 462, d; "
-                           "assert sum(d['decided'].values()) == 462; "
-                           "assert d['has_labels'] and d['rows'] == 462 and 'confusion' in d; "
-                           "print('ok')\" " +
-                           jf.string() + " 2>&1";
-    EXPECT_EQ(Shell(py), "ok\n");
-    fs::remove(jf);
+    const std::string jf = dir.Path("replay.json");
+    test::WriteFile(jf, LogEvaluationToJson(e));
+    const test::RunResult py =
+        test::RunPython("import json, sys\n"
+                        "d = json.load(open(sys.argv[1]))\n"
+                        "assert d['frames'] == 480 and d['playable_frames'] == 462, d\n"
+                        "assert sum(d['decided'].values()) == 462\n"
+                        "assert d['has_labels'] and d['rows'] == 462 and 'confusion' in d\n"
+                        "print('ok')\n",
+                        jf);
+    EXPECT_EQ(py.out, "ok\n") << py.all();
   }
 
   // Without labels the check still runs.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -10,7 +11,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/version.hpp"
 #include "soty/train/dataset.hpp"
-#include "train/chart.hpp"
+#include "soty/view/chart.hpp"
 
 namespace soty::train {
 
@@ -44,29 +45,6 @@ bool FitOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<int> ParseLayers(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && item[used] == ' ') ++used;
-    if (used == 0 || used != item.size() || v < 1)
-      throw UsageError("--layers '" + text + "': expected positive integers separated by commas");
-    sizes.push_back(v);
-  }
-  if (!text.empty() && text.back() == ',')
-    throw UsageError("--layers '" + text + "': trailing comma");
-  if (sizes.size() < 2) throw UsageError("--layers '" + text + "': needs at least two sizes");
-  return sizes;
-}
-
 nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
@@ -95,12 +73,9 @@ nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
 }
 
 std::string CurvePathFor(const std::string& model_path, const std::string& extension) {
-  std::string base = model_path;
-  const std::size_t slash = base.find_last_of('/');
-  const std::size_t dot = base.find_last_of('.');
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
-    base = base.substr(0, dot);
-  return base + ".curve" + extension;
+  std::filesystem::path base(model_path);
+  base.replace_extension();
+  return base.string() + ".curve" + extension;
 }
 
 namespace {
@@ -143,7 +118,7 @@ void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> his
     }
   }
   if (!(hi > 0.0)) hi = 1.0;
-  detail::Chart chart(900, 500, title);
+  view::Chart chart(900, 500, title);
   const double last = n ? ep.back() : 1.0;
   chart.SetX({n ? std::min(1.0, ep.front()) : 0.0, std::max(last, 2.0)}, "epoch");
   const cv::Scalar kTrain(200, 90, 30), kVal(40, 140, 255), kAcc(60, 160, 60), kBest(120, 120, 120);
@@ -169,7 +144,7 @@ void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> his
     chart.AddLegend("validation accuracy", kAcc);
   }
   if (best_epoch >= 1) chart.AddLegend("kept epoch " + std::to_string(best_epoch), kBest, true);
-  detail::WritePng(path, chart.Finish());
+  view::WritePng(path, chart.Finish());
 }
 
 }  // namespace soty::train
