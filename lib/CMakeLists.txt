@@ -1,5 +1,19 @@
 # Module graph (lower modules never include higher ones):
 #   core, geometry -> link, features, nn -> io -> sim, agent -> game ; view -> label ; train
+#   core -> net (sockets, wire codecs) ; net, game -> host (the match host, docs/host.md)
+
+# net's wire formats: the project's own .proto files (written from the protocol facts in
+# docs/host.md), compiled by Debian's protoc at build time into a library without the
+# project's warnings (generated code); no protobuf type crosses a soty header.
+find_package(Protobuf REQUIRED)
+add_library(soty_net_proto STATIC)
+protobuf_generate(TARGET soty_net_proto LANGUAGE cpp APPEND_PATH
+                  PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/src/net/proto/firasim.proto
+                         ${CMAKE_CURRENT_SOURCE_DIR}/src/net/proto/vssref.proto
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
+target_include_directories(soty_net_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
+target_link_libraries(soty_net_proto PUBLIC protobuf::libprotobuf)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
 soty_module(core LIBS Threads::Threads)
 soty_module(geometry DEPS soty_core)
 soty_module(link DEPS soty_geometry)
@@ -12,6 +26,8 @@ soty_module(game DEPS soty_sim soty_agent soty_io)
 soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view)
+soty_module(net DEPS soty_core LIBS soty_net_proto)
+soty_module(host DEPS soty_net soty_game)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -1,17 +1,21 @@
 // soty-play: tournaments of simulated one-on-one games (R, the ASM with the intervention
 // module, against O, the ASM without it), their statistics and the paper's Table 1; a replay
-// of one game in a window or as PNG frames; the paper's Figs. 22 and 23 from a game log.
-// Flags -> options structs -> lib game / lib view. See docs/play.md.
+// of one game in a window or as PNG frames; the paper's Figs. 22 and 23 from a game log; the
+// match host (`host`) and its test peer (`serve`), docs/host.md.
+// Flags -> options structs -> lib game / lib view / lib host. See docs/play.md.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
 
 #include "common/app_main.hpp"
+#include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
+#include "soty/host/host.hpp"
+#include "soty/host/serve.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/label/teacher.hpp"
 #include "soty/view/figures.hpp"
@@ -132,6 +136,161 @@ int RunFigures(FiguresArgs a) {
   return soty::app::kExitOk;
 }
 
+struct HostArgs {
+  soty::host::HostOptions o;
+  std::string vision = "224.0.0.1:10002";
+  std::string commands = "127.0.0.1:20011";
+  bool no_commands = false;
+  std::string team;
+  std::string defend;
+  std::string model;
+  bool teacher = false;
+  std::string referee, referee_out, rf_udp;
+  std::string placement = "224.5.23.2:10004";
+  std::string field = "vss3v3";
+  double minutes = 5.0;
+};
+
+void AddHost(CLI::App* h, HostArgs& a) {
+  h->add_option("--vision", a.vision, "Where FIRASim's Environment datagrams arrive (multicast "
+                                      "group or unicast address)")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  h->add_option("--commands", a.commands, "Where wheel-speed Commands and Replacements go")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  h->add_flag("--no-commands", a.no_commands,
+              "Send no FIRASim Commands (robots on --rf / --rf-udp only)");
+  h->add_option("--team", a.team, "R's team colour")
+      ->required()->check(CLI::IsMember({"blue", "yellow"}));
+  h->add_option("--defend", a.defend, "The goal R defends: -x or +x")->required();
+  h->add_option("--robot", a.o.robot, "R's robot id in its team")->capture_default_str();
+  h->add_option("--opponent", a.o.opponent,
+                "O's robot id in the other team (absent from vision: R plays solo)")
+      ->capture_default_str();
+  h->add_option("--model", a.model, "R's intervention model; without it (and --teacher) R is "
+                                    "the ASM without intervention")
+      ->type_name("MODEL.h5");
+  h->add_flag("--teacher", a.teacher, "R's intervention module plays the teacher's rules live")
+      ->excludes("--model");
+  h->add_option("--referee", a.referee, "Listen for VSSReferee commands here (VSSReferee: "
+                                        "224.5.23.2:10003); play only on GAME_ON")
+      ->type_name("ADDR:PORT");
+  h->add_option("--placement", a.placement, "Where placements answering the referee's fouls go")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  h->add_flag("--self-referee", a.o.self_referee,
+              "Apply soty's referee to live vision (goals, kick-offs, free balls, the clock) and "
+              "place ball and robots with Replacement packets")
+      ->excludes("--referee");
+  h->add_option("--referee-out", a.referee_out, "With --self-referee: publish its decisions as "
+                                                "VSSRef_Command datagrams here (for the other "
+                                                "team's host, run with --referee)")
+      ->type_name("ADDR:PORT");
+  h->add_option("--minutes", a.minutes, "With --self-referee: the game's length")
+      ->capture_default_str();
+  h->add_option("--seed", a.o.referee_def.seed, "With --self-referee: seeds its placement jitter")
+      ->capture_default_str();
+  h->add_option("--rf", a.o.rf_device, "Serial device for the 3-byte command frames (robots "
+                                       "running the firmware on board; docs/formats.md)")
+      ->type_name("DEVICE");
+  h->add_option("--baud", a.o.baud, "Serial speed, bits per second (8N1)")->capture_default_str();
+  h->add_option("--rf-udp", a.rf_udp, "Send the same frames as UDP datagrams (a radio bridge)")
+      ->type_name("ADDR:PORT");
+  h->add_option("--record", a.o.record_path, "Write the live game log (source udp)")
+      ->type_name("GAME.h5");
+  h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record file");
+  h->add_option("--duration", a.o.duration, "Seconds of wall time to run (0: until SIGINT / "
+                                            "SIGTERM, or the self-referee's game ends)")
+      ->capture_default_str();
+  h->add_option("--stale-ms", a.o.stale_ms, "Milliseconds without vision before R is stopped")
+      ->capture_default_str();
+  h->add_option("--latency-ms", a.o.latency_ms,
+                "Predict positions this many milliseconds forward (loop and link delay)")
+      ->capture_default_str();
+  h->add_option("--late-ms", a.o.late_ms, "A frame slower than this receive-to-send is late")
+      ->capture_default_str();
+  h->add_option("--stats-json", a.o.stats_json, "Write latency and counters as JSON here")
+      ->type_name("FILE");
+  h->add_option("--field", a.field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
+  h->add_option("--max-speed", a.o.max_speed, "R's wheel speed at velocity level 7, m/s")
+      ->capture_default_str();
+  h->add_option("--wheel-radius", a.o.wheel_radius, "Metres; wheel rad/s = track m/s / this")
+      ->capture_default_str();
+  h->add_option("--wheel-track", a.o.wheel_track, "Metres between the wheels")
+      ->capture_default_str();
+}
+
+int RunHostCommand(HostArgs& a) {
+  using soty::app::Endpoint;
+  soty::host::HostOptions& o = a.o;
+  o.vision = Endpoint("--vision", a.vision);
+  if (a.no_commands) o.commands.reset();
+  else o.commands = Endpoint("--commands", a.commands);
+  o.yellow = a.team == "yellow";
+  o.defend = soty::app::DefendSide(a.defend);
+  o.field = soty::app::Field(a.field);
+  if (!a.referee.empty()) o.referee = Endpoint("--referee", a.referee);
+  if (!a.referee_out.empty()) o.referee_out = Endpoint("--referee-out", a.referee_out);
+  o.placement = Endpoint("--placement", a.placement);
+  if (!a.rf_udp.empty()) o.rf_udp = Endpoint("--rf-udp", a.rf_udp);
+  if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
+  o.referee_def.duration = a.minutes * 60.0;
+  if (!a.model.empty()) {
+    o.model = soty::game::LoadInterventionModel(a.model);
+    o.model_path = a.model;
+  }
+  if (a.teacher) {
+    o.policy = soty::label::LivePolicy(o.field, o.defend);
+    o.policy_name = "teacher";
+  }
+  soty::app::InstallStopSignals();
+  const soty::host::HostResult r = soty::host::RunHost(o, &soty::app::g_stop);
+  std::printf("%s\n", soty::host::HostStatsJson(r).c_str());
+  return soty::app::kExitOk;
+}
+
+struct ServeArgs {
+  soty::host::ServeOptions o;
+  std::vector<std::string> vision{"224.0.0.1:10002"};
+  std::string commands = "127.0.0.1:20011";
+  std::string field = "vss3v3";
+};
+
+void AddServe(CLI::App* s, ServeArgs& a) {
+  s->add_option("--vision", a.vision, "Send Environment datagrams here (repeat for several "
+                                      "unicast receivers)")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  s->add_option("--commands", a.commands, "Listen for Commands and Replacements here")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  s->add_option("--field", a.field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
+  s->add_option("--blue", a.o.blue_robots, "Robots of the blue team (ids 0..N-1)")
+      ->capture_default_str();
+  s->add_option("--yellow", a.o.yellow_robots, "Robots of the yellow team")
+      ->capture_default_str();
+  s->add_option("--rate", a.o.frame_rate, "Environment datagrams per second")
+      ->capture_default_str();
+  s->add_option("--duration", a.o.duration, "Seconds of wall time (0: until SIGINT / SIGTERM)")
+      ->capture_default_str();
+  s->add_option("--max-wheel-speed", a.o.max_wheel_speed, "Each wheel's limit, m/s")
+      ->capture_default_str();
+  s->add_option("--position-noise", a.o.position_noise, "Std dev of reported positions, m")
+      ->capture_default_str();
+  s->add_option("--seed", a.o.seed, "Seeds the noise")->capture_default_str();
+}
+
+int RunServeCommand(ServeArgs& a) {
+  a.o.vision.clear();
+  for (const std::string& v : a.vision) a.o.vision.push_back(soty::app::Endpoint("--vision", v));
+  a.o.commands = soty::app::Endpoint("--commands", a.commands);
+  a.o.field = soty::app::Field(a.field);
+  soty::app::InstallStopSignals();
+  const soty::host::ServeResult r = soty::host::RunServe(a.o, &soty::app::g_stop);
+  std::printf("{\"frames\": %lld, \"packets\": %lld, \"malformed\": %lld, \"unknown_robot\": "
+              "%lld, \"replacements\": %lld}\n",
+              r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements);
+  return soty::app::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -227,7 +386,26 @@ int main(int argc, char** argv) {
   figures->add_option("--plot-width", f.options.plot_width, "Fig. 23 width, pixels")
       ->capture_default_str();
 
+  HostArgs host_args;
+  CLI::App* host = app.add_subcommand(
+      "host",
+      "The match host: play R live against a FIRASim-protocol simulator (FIRASim, or `soty-play "
+      "serve`) or real robots. Each vision datagram: decode, R's ASM, the command out (FIRASim "
+      "wheel speeds via the host-side firmware, serial frames, UDP frames), the frame logged. "
+      "Stops R when vision goes stale; SIGINT / SIGTERM stop R and close the log. Prints the "
+      "statistics as JSON on exit. See docs/host.md.");
+  AddHost(host, host_args);
+  ServeArgs serve_args;
+  CLI::App* serve = app.add_subcommand(
+      "serve",
+      "soty's simulator behind FIRASim's protocol in real time: Environment datagrams out at "
+      "60 Hz, wheel-speed Commands and Replacements in (the match host's test peer; "
+      "docs/host.md).");
+  AddServe(serve, serve_args);
+
   return soty::app::Main(app, argc, argv, [&] {
+    if (host->parsed()) return RunHostCommand(host_args);
+    if (serve->parsed()) return RunServeCommand(serve_args);
     if (match->parsed()) {
       if (teacher) {
         const std::optional<soty::FieldGeometry> field =

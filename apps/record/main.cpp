@@ -1,17 +1,20 @@
 // soty-record: game logs for training. `sim` plays the paper's training-data games in the
 // simulator (docs/simulator.md); flags -> game::RecordOptions -> game::RecordTrainingGames.
+// `udp` records a FIRASim-protocol vision feed without playing (docs/host.md).
 #include <cstdio>
 #include <map>
 #include <string>
 
 #include "common/app_main.hpp"
+#include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
+#include "soty/host/serve.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "soty-record: record game logs (GAME.h5) for labelling and training.\n"
-      "Subcommand `sim` plays simulated one-on-one MiroSot games."};
+      "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision feed."};
   app.require_subcommand(1, 1);
 
   soty::game::RecordOptions o;
@@ -35,7 +38,42 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
 
+  soty::host::RecordUdpOptions u;
+  std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x",
+              u_field = "vss3v3";
+  CLI::App* udp = app.add_subcommand(
+      "udp",
+      "Record a FIRASim-protocol vision feed (Environment datagrams) as a game log (source udp)\n"
+      "without playing: another team's match, a human driving. R (team 0 of the log) is\n"
+      "--team's robot --robot, O the other team's --opponent. Stops after --duration seconds\n"
+      "or on SIGINT / SIGTERM, closing the log. See docs/host.md.");
+  udp->add_option("--vision", u_vision, "Where the Environment datagrams arrive")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  udp->add_option("--out", u.out, "The game log to write")->required()->type_name("GAME.h5");
+  udp->add_option("--duration", u.duration, "Seconds of wall time (0: until stopped)")
+      ->capture_default_str();
+  udp->add_option("--team", u_team, "R's colour")
+      ->check(CLI::IsMember({"blue", "yellow"}))->capture_default_str();
+  udp->add_option("--defend", u_defend, "The goal R defends: -x or +x")->capture_default_str();
+  udp->add_option("--robot", u.robot, "R's robot id")->capture_default_str();
+  udp->add_option("--opponent", u.opponent, "O's robot id in the other team")
+      ->capture_default_str();
+  udp->add_option("--field", u_field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
+  udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
+
   return soty::app::Main(app, argc, argv, [&] {
+    if (udp->parsed()) {
+      u.vision = soty::app::Endpoint("--vision", u_vision);
+      u.yellow = u_team == "yellow";
+      u.defend = soty::app::DefendSide(u_defend);
+      u.field = soty::app::Field(u_field);
+      soty::app::InstallStopSignals();
+      const soty::host::RecordUdpResult r = soty::host::RecordUdp(u, &soty::app::g_stop);
+      std::printf("recorded %lld frames of %lld datagrams to %s (%lld not logged)\n", r.frames,
+                  r.datagrams, u.out.c_str(), r.dropped);
+      return soty::app::kExitOk;
+    }
     o.field = *soty::FieldGeometry::FromName(field);
     const soty::game::RecordSummary s = soty::game::RecordTrainingGames(o);
     std::printf("recorded %zu games (%.1f min each) in %s: goals R %d, O %d (%.2f s)\n",

@@ -1,0 +1,187 @@
+#pragma once
+// The match host (docs/host.md): soty's agent playing live in a FIRASim-protocol simulator or
+// with real robots. A real-time loop driven by incoming vision datagrams: decode, time from
+// the packets' own step counter, velocities estimated from those times (by the agent), R's
+// ASM (with a model, a rule, or neither), the command out (FIRASim wheel speeds through the
+// host-side firmware; serial frames; UDP frames), the frame logged. One thread; the loop
+// never sleeps on a fixed period, it waits for the next datagram.
+//
+// HostCore is the loop's logic without sockets or clocks (deterministic: same datagrams and
+// times in, same outputs); RunHost wraps it in sockets, the serial port and the clock.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "soty/agent/agent.hpp"
+#include "soty/geometry/field.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/link/command.hpp"
+#include "soty/net/firasim.hpp"
+#include "soty/net/udp.hpp"
+#include "soty/net/vssref.hpp"
+#include "soty/nn/model.hpp"
+#include "soty/sim/firmware.hpp"
+#include "soty/sim/referee.hpp"
+
+namespace soty::host {
+
+/// Everything `soty-play host` is told. Defaults are FIRASim's (docs/host.md).
+struct HostOptions {
+  net::Endpoint vision{"224.0.0.1", 10002};  ///< where Environment datagrams arrive
+  /// Where wheel-speed Commands and Replacements go; nullopt sends none (serial only).
+  std::optional<net::Endpoint> commands = net::Endpoint{"127.0.0.1", 20011};
+  bool yellow = false;            ///< R's team colour: false = blue, true = yellow
+  Side defend = Side::kNegX;      ///< the goal R defends
+  std::uint32_t robot = 0;        ///< R's robot id in its team
+  std::uint32_t opponent = 0;     ///< O's robot id in the other team (absent: solo play)
+  /// Intervention model for R; nullopt (and no policy) = the ASM without intervention.
+  std::optional<nn::Model> model;
+  std::string model_path;         ///< for the log's notes
+  agent::InterventionPolicy policy;  ///< a rule in place of a model (e.g. the teacher's)
+  std::string policy_name;
+  /// VSSReferee commands arrive here; nullopt: no league referee.
+  std::optional<net::Endpoint> referee;
+  /// Where placements answering the referee's fouls go (VSSReferee: 224.5.23.2:10004).
+  net::Endpoint placement{"224.5.23.2", 10004};
+  /// Apply soty's referee to live vision: goals, kick-offs, free balls, the clock; places
+  /// ball and robots with Replacement packets. Excludes `referee`.
+  bool self_referee = false;
+  /// With self_referee: publish the referee's decisions as VSSRef_Command datagrams here, so
+  /// the other team's host (run with --referee) knows the play state too.
+  std::optional<net::Endpoint> referee_out;
+  sim::RefereeDef referee_def;    ///< the self-referee's settings (duration = game length)
+  std::string rf_device;          ///< serial device for 3-byte frames; "" = none
+  int baud = 115200;              ///< bits per second on rf_device
+  std::optional<net::Endpoint> rf_udp;  ///< the same frames as UDP datagrams; nullopt = none
+  std::string record_path;        ///< live game log (source "udp"); "" = none
+  bool overwrite = false;         ///< replace an existing record_path
+  double duration = 0.0;          ///< seconds of wall time to run; 0 = until stopped
+  double stale_ms = 100.0;        ///< ms without vision before stop commands go out
+  double latency_ms = 0.0;        ///< ms to predict positions forward (loop + link delay)
+  double late_ms = 1.0;           ///< ms receive-to-send above which a frame counts as late
+  std::string stats_json;         ///< write the run's statistics here; "" = none
+  FieldGeometry field = FieldGeometry::Vss3v3();  ///< the field (FIRASim: 1.50 x 1.30 m)
+  double max_speed = 0.6;         ///< m/s, R's wheel speed at velocity level 7
+  double max_acceleration = 4.0;  ///< m/s^2, the firmware brakes in time for this
+  double wheel_radius = 0.02;     ///< metres: wheel speed rad/s = track speed m/s / this
+  double wheel_track = 0.08;      ///< metres between the wheels (FIRASim: 0.08)
+  double robot_size = 0.075;      ///< metres, side of every robot
+  double ball_radius = 0.0215;    ///< metres
+  sim::FirmwareDef firmware;      ///< the host-side firmware for FIRASim's wheel commands
+  /// false: record only (soty-record udp): no agent, nothing sent, actions logged as unknown.
+  bool play = true;
+  bool IsValid(std::string* why) const;
+};
+
+/// What one vision datagram did.
+enum class Verdict {
+  kFrame,      ///< a frame: R's command decided
+  kOversized,  ///< longer than net::kMaxDatagram: dropped
+  kMalformed,  ///< did not decode (garbage, truncated, invalid values): dropped
+  kOld,        ///< its step is not after the last frame's (a duplicate or reordered): dropped
+  kNoRobot,    ///< R is not in the frame: stop
+  kNoBall,     ///< the ball is not in the frame: stop
+};
+
+/// Counters of a run (all since the start).
+struct HostCounters {
+  long long datagrams = 0;     ///< vision datagrams received
+  long long frames = 0;        ///< frames decided (Verdict::kFrame)
+  long long oversized = 0;
+  long long malformed = 0;
+  long long old = 0;
+  long long no_robot = 0;
+  long long no_ball = 0;
+  long long held = 0;          ///< frames R was stopped by the referee (foul, placement)
+  long long stops = 0;         ///< stop commands sent (stale vision, missing R/ball, exit)
+  long long stale_periods = 0; ///< times vision went stale
+  long long referee_commands = 0;   ///< VSSRef_Command datagrams decoded
+  long long referee_malformed = 0;  ///< referee datagrams that did not decode
+  long long placements = 0;    ///< placements sent (VSSRef_Placement or Replacement)
+  long long send_failures = 0; ///< datagrams or serial frames the kernel refused
+};
+
+/// The outputs of one frame (or of a stop).
+struct HostOutput {
+  bool stop = false;               ///< R must stop (the command is a stop)
+  link::RobotCommand command;      ///< the 3-byte command, decoded
+  link::Packet packet{};           ///< the 3-byte command as sent
+  net::WheelCommand wheels;        ///< FIRASim wheel speeds (rad/s) from the host-side firmware
+  agent::Decision decision;        ///< the agent's (with kFrame)
+  /// Replacement for the simulator (self-referee placements), or nullopt.
+  std::optional<net::TeamPacket> replacement;
+  /// A referee decision to publish (self-referee with referee_out), or nullopt.
+  std::optional<net::RefereeCommand> referee_out;
+  /// A placement answering a VSSReferee foul, or nullopt.
+  std::optional<net::Placement> placement;
+};
+
+/// The loop's logic, deterministic. Not thread-safe.
+class HostCore {
+ public:
+  /// Throws UsageError for invalid options; opens options.record_path lazily (at the first
+  /// frame with R and the ball; the header needs to know whether O is present).
+  explicit HostCore(const HostOptions& options);
+  ~HostCore();
+  HostCore(const HostCore&) = delete;
+  HostCore& operator=(const HostCore&) = delete;
+
+  /// One vision datagram of wire_size bytes (bytes holds at most net::kMaxDatagram of them),
+  /// received at `now` (seconds, any monotonic clock). Fills *out unless the datagram is
+  /// dropped. With kNoRobot / kNoBall *out is a stop.
+  Verdict OnVision(std::span<const std::uint8_t> bytes, std::size_t wire_size, double now,
+                   HostOutput* out);
+  /// One referee datagram. Returns true when it decoded; *out may then hold a placement.
+  bool OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out);
+  /// The stop command for R (counted in counters().stops); resets the firmware.
+  HostOutput Stop();
+  /// Appends the last kFrame frame (and pending events) to the live log, if recording.
+  /// Called after the command went out, so logging never delays it.
+  void RecordFrame();
+  /// Closes the live log (idempotent). Throws DataError if it cannot be written.
+  void CloseLog();
+
+  /// Seconds (on OnVision's clock) of the last accepted frame; nullopt before the first.
+  std::optional<double> last_vision() const;
+  /// True when the self-referee's game is over.
+  bool finished() const;
+  const HostCounters& counters() const;
+  HostCounters& counters();
+  std::array<int, 2> score() const;  ///< the self-referee's goals: R, O
+  const HostOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Receive-to-send latency of the run's frames.
+struct LatencyStats {
+  long long frames = 0;
+  double p50_us = 0, p99_us = 0, max_us = 0, mean_us = 0;  ///< microseconds
+  long long late = 0;  ///< frames above HostOptions::late_ms
+};
+/// Statistics of samples (microseconds); late = samples above late_us.
+LatencyStats ComputeLatency(std::vector<double> samples_us, double late_us);
+
+struct HostResult {
+  HostCounters counters;
+  LatencyStats latency;
+  std::array<int, 2> score{};  ///< self-referee goals: R, O
+  double wall_seconds = 0;
+};
+
+/// The statistics as one JSON object (docs/host.md lists the keys).
+std::string HostStatsJson(const HostResult& result);
+
+/// Runs the host until *stop becomes true (e.g. from a signal handler), options.duration
+/// passes, or the self-referee's game ends. Sends stops before returning and closes the log.
+/// Logs a summary through soty/core/log.hpp; writes options.stats_json if set. Throws
+/// UsageError for bad options, Error for sockets that cannot be opened, DataError for files.
+HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop);
+
+}  // namespace soty::host

@@ -1,0 +1,536 @@
+// HostCore: the match host's per-frame logic (see soty/host/host.hpp).
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <numbers>
+
+#include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
+#include "soty/features/situation.hpp"
+#include "soty/host/host.hpp"
+#include "soty/sim/world.hpp"
+
+namespace soty::host {
+
+namespace {
+
+std::string NowIso() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+const net::RobotState* Find(const std::vector<net::RobotState>& team, std::uint32_t id) {
+  for (const net::RobotState& r : team)
+    if (r.id == id) return &r;
+  return nullptr;
+}
+
+double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+agent::PlayState ToAgent(sim::PlayState s) {
+  switch (s) {
+    case sim::PlayState::kKickoff: return agent::PlayState::kKickoff;
+    case sim::PlayState::kFreeBall: return agent::PlayState::kFreeBall;
+    case sim::PlayState::kPlay: break;
+  }
+  return agent::PlayState::kPlay;
+}
+
+// Frames the self-referee's placement is sent again after the first, in case one is lost.
+constexpr int kPlacementRepeats = 3;
+// Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
+constexpr int kRefereeRepeatFrames = 30;
+
+}  // namespace
+
+bool HostOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  std::string sub;
+  if (!field.IsValid(&sub)) return fail("field: " + sub);
+  if (self_referee && referee) return fail("give --referee or --self-referee, not both");
+  if (referee_out && !self_referee) return fail("--referee-out needs --self-referee");
+  if (model && policy) return fail("give a model or a policy, not both");
+  if (model && model->net.num_inputs() != kNumSituationVariables)
+    return fail("model: the intervention model must take the 10 situation variables");
+  if (!(stale_ms > 0 && stale_ms <= 10000)) return fail("--stale-ms must be in (0, 10000]");
+  if (!(latency_ms >= 0 && latency_ms <= 500)) return fail("--latency-ms must be in [0, 500]");
+  if (!(late_ms > 0 && late_ms <= 1000)) return fail("late_ms must be in (0, 1000]");
+  if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
+  if (!(max_speed > 0 && max_speed <= 5)) return fail("--max-speed must be in (0, 5] m/s");
+  if (!(max_acceleration > 0 && max_acceleration <= 100))
+    return fail("max_acceleration must be in (0, 100] m/s^2");
+  if (!(wheel_radius > 0 && wheel_radius < 0.5)) return fail("--wheel-radius must be in (0, 0.5) m");
+  if (!(wheel_track > 0 && wheel_track < 1)) return fail("--wheel-track must be in (0, 1) m");
+  if (!(robot_size > 0 && robot_size < 0.5)) return fail("robot_size must be in (0, 0.5) m");
+  if (!(ball_radius > 0 && ball_radius < 0.2)) return fail("ball_radius must be in (0, 0.2) m");
+  if (!rf_device.empty() && baud <= 0) return fail("--baud must be positive");
+  if (!firmware.IsValid(&sub)) return fail("firmware: " + sub);
+  if (!referee_def.IsValid(&sub)) return fail("referee: " + sub);
+  if (!play && (self_referee || referee))
+    return fail("recording only: no referee");
+  return true;
+}
+
+struct HostCore::Impl {
+  HostOptions o;
+  std::optional<agent::Agent> agent;
+  sim::Firmware firmware;
+  HostCounters counters;
+
+  // Time from the packets' step (simulated milliseconds).
+  bool have_time = false;
+  std::uint32_t base_step = 0, last_step = 0;
+  double base_time = 0, last_time = 0, last_now = 0;
+  std::optional<double> last_vision;
+
+  // Latency compensation: velocities from the same times.
+  VelocityTracker ball_v, self_v, opp_v;
+
+  // Shadow world for soty's referee and placement rules (never stepped for physics' sake:
+  // each frame it is set from vision before the referee looks at it).
+  std::unique_ptr<sim::World> shadow;
+  std::unique_ptr<sim::Referee> referee;
+  std::size_t events_seen = 0;
+  int replace_left = 0;
+  net::TeamPacket last_replacement;
+  std::optional<net::RefereeCommand> current_out;
+  int frames_since_out = 0;
+
+  // Play state from the referee (self or VSSReferee).
+  agent::PlayState state = agent::PlayState::kPlay;
+  bool held = false;
+  bool finished = false;
+
+  // Live log.
+  std::unique_ptr<io::GameLogWriter> writer;
+  bool log_failed = false;
+  int num_robots = 0;  // K of the log: 1 (solo) or 2, fixed at the first frame
+  double log_t0 = 0;
+  std::optional<io::FrameRecord> pending;
+  std::vector<io::Event> pending_events;
+  Pose last_o;
+  bool have_o = false;
+
+  explicit Impl(const HostOptions& options)
+      : o(options),
+        firmware(options.firmware, options.field, options.max_speed, options.max_acceleration,
+                 options.wheel_track) {
+    if (o.play) {
+      agent::AgentConfig c;
+      c.field = o.field;
+      c.side = o.defend;
+      c.max_speed = o.max_speed;
+      c.robot_size = o.robot_size;
+      c.ball_radius = o.ball_radius;
+      std::string why;
+      if (!c.IsValid(&why)) throw UsageError("agent: " + why);
+      if (o.policy)
+        agent.emplace(c, o.policy);
+      else
+        agent.emplace(c, o.model);
+    }
+    held = o.referee.has_value() || o.self_referee;  // only GAME_ON (or the referee) allows play
+    if (o.referee) state = agent::PlayState::kKickoff;
+  }
+
+  int TeamOfColour(net::TeamColor c) const {
+    const bool yellow = c == net::TeamColor::kYellow;
+    return yellow == o.yellow ? 0 : 1;
+  }
+  net::TeamColor ColourOfTeam(int team) const {
+    const bool yellow = team == 0 ? o.yellow : !o.yellow;
+    return yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+  }
+
+  void EnsureShadow(int k) {
+    if (shadow) return;
+    sim::WorldDef w;
+    w.field = o.field;
+    w.robot_size = o.robot_size;
+    w.ball_radius = o.ball_radius;
+    w.wheel_track = std::min(o.wheel_track, o.robot_size);
+    std::vector<sim::RobotSpec> specs;
+    for (int t = 0; t < k; ++t) specs.push_back({t, 0, {}});
+    shadow = std::make_unique<sim::World>(w, specs);
+    referee = std::make_unique<sim::Referee>(
+        o.referee_def, w, std::array<Side, 2>{o.defend, Opposite(o.defend)});
+  }
+
+  // The packet's time in seconds: from its step when the sender counts steps, else from the
+  // receive clock. nullopt for a step that is not after the last one.
+  std::optional<double> FrameTime(std::uint32_t step, double now) {
+    if (!have_time) {
+      have_time = true;
+      base_step = last_step = step;
+      base_time = last_time = 0;
+      last_now = now;
+      return 0.0;
+    }
+    double t = 0;
+    if (step > last_step) {
+      t = base_time + static_cast<double>(step - base_step) * 1e-3;
+    } else if (step == last_step && step != 0) {
+      return std::nullopt;  // a duplicate (or a truncated copy that still parsed)
+    } else if (step != 0 && last_step - step < 1000) {
+      return std::nullopt;  // reordered: an older frame arriving late
+    } else {
+      // The sender restarted (its step went back by more than a second) or does not count
+      // steps: continue on the receive clock, at least a millisecond on.
+      base_step = step;
+      base_time = last_time + std::max(now - last_now, 1e-3);
+      t = base_time;
+    }
+    last_step = step;
+    last_time = t;
+    last_now = now;
+    return t;
+  }
+
+  void AddEvent(io::EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
+
+  void OpenLog(bool with_opponent) {
+    num_robots = with_opponent ? 2 : 1;
+    if (o.record_path.empty() || writer || log_failed) return;
+    io::GameLogHeader h;
+    h.field = o.field;
+    h.frame_period = 1.0 / 60.0;
+    h.source = "udp";
+    h.team_names = {"R", "O"};
+    h.team_sides = {o.defend, Opposite(o.defend)};
+    h.created_at = NowIso();
+    for (int k = 0; k < num_robots; ++k) {
+      h.robot_team.push_back(k);
+      h.robot_id.push_back(static_cast<std::int32_t>(k == 0 ? o.robot : o.opponent));
+    }
+    const std::string colour = o.yellow ? "yellow" : "blue";
+    h.notes = "match host: R is " + colour + " " + std::to_string(o.robot) + ", O is " +
+              (o.yellow ? "blue " : "yellow ") + std::to_string(o.opponent) + "; vision " +
+              o.vision.ToString() +
+              (!o.play ? "; recorded only"
+               : o.model ? "; R's intervention model " + o.model->uuid
+               : o.policy ? "; R's intervention rule " + o.policy_name
+                          : "; R without intervention");
+    io::GameLogWriterOptions wo;
+    wo.overwrite = o.overwrite;
+    writer = std::make_unique<io::GameLogWriter>(o.record_path, h, wo);
+  }
+
+  // Sets the shadow world from vision, lets soty's referee act, and turns its placements into
+  // a Replacement and its decisions into referee commands.
+  void SelfReferee(Vec2 ball, Vec2 ball_velocity, const Pose& r, const Pose* opp,
+                   HostOutput* out) {
+    EnsureShadow(num_robots);
+    shadow->PlaceBall(ball, ball_velocity);
+    shadow->PlaceRobot(0, r);
+    if (num_robots > 1) shadow->PlaceRobot(1, opp ? *opp : last_o);
+    const sim::PlayState before = referee->state();
+    referee->Update(*shadow);
+    const auto& events = referee->events();
+    bool placed = false;
+    for (; events_seen < events.size(); ++events_seen) {
+      const sim::RefereeEvent& e = events[events_seen];
+      AddEvent(static_cast<io::EventKind>(static_cast<std::int32_t>(e.kind)), e.team);
+      if (e.kind == sim::EventKind::kKickoff || e.kind == sim::EventKind::kFreeBall) {
+        placed = true;
+        if (agent) agent->Reset();
+        ball_v.Reset();
+        self_v.Reset();
+        opp_v.Reset();
+        net::RefereeCommand rc;
+        rc.foul = e.kind == sim::EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
+        rc.team = e.kind == sim::EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
+        const Vec2 b = shadow->ball();
+        rc.quadrant = b.x >= 0 ? (b.y >= 0 ? 1 : 4) : (b.y >= 0 ? 2 : 3);
+        out->referee_out = rc;
+      } else if (e.kind == sim::EventKind::kEnd) {
+        finished = true;
+        out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
+      }
+    }
+    if (placed) {
+      net::TeamPacket p;
+      p.has_replacement = true;
+      p.ball = net::BallPlacement{shadow->ball().x, shadow->ball().y, 0, 0};
+      for (int k = 0; k < num_robots; ++k) {
+        const Pose q = shadow->robot(k);
+        net::RobotPlacement rp;
+        rp.position.id = k == 0 ? o.robot : o.opponent;
+        rp.position.x = q.position.x;
+        rp.position.y = q.position.y;
+        rp.position.orientation = Degrees(q.heading);
+        rp.yellow = k == 0 ? o.yellow : !o.yellow;
+        rp.turn_on = true;
+        p.robots.push_back(rp);
+      }
+      last_replacement = p;
+      replace_left = kPlacementRepeats;
+      out->replacement = p;
+      ++counters.placements;
+    } else if (replace_left > 0) {
+      --replace_left;
+      out->replacement = last_replacement;
+    }
+    if (before != sim::PlayState::kPlay && referee->state() == sim::PlayState::kPlay &&
+        !out->referee_out)
+      out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
+    // Repeat the current decision now and then, so a host that starts late or lost a datagram
+    // learns the state.
+    if (out->referee_out) {
+      current_out = *out->referee_out;
+      frames_since_out = 0;
+    } else if (++frames_since_out >= kRefereeRepeatFrames && current_out) {
+      out->referee_out = current_out;
+      frames_since_out = 0;
+    }
+    state = ToAgent(referee->state());
+    held = shadow->held();
+    shadow->StepFrame();  // only the frame counter matters: everything is placed again
+  }
+
+  HostOutput StopOutput(Vec2 where) {
+    HostOutput s;
+    s.stop = true;
+    s.command.destination = where;
+    s.command.velocity_level = 0;
+    s.command.exit_action = true;
+    s.packet = link::Encode(o.field, s.command);
+    s.wheels = {o.robot, o.yellow, 0.0, 0.0};
+    firmware.Reset();
+    ++counters.stops;
+    return s;
+  }
+};
+
+HostCore::HostCore(const HostOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  impl_ = std::make_unique<Impl>(options);
+}
+
+HostCore::~HostCore() {
+  try {
+    CloseLog();
+  } catch (const std::exception& e) {
+    LogWarn(std::string("match host: closing the live log: ") + e.what());
+  }
+}
+
+Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire_size,
+                           double now, HostOutput* out) {
+  Impl& m = *impl_;
+  ++m.counters.datagrams;
+  m.pending.reset();
+  if (wire_size > net::kMaxDatagram || bytes.size() > net::kMaxDatagram) {
+    ++m.counters.oversized;
+    return Verdict::kOversized;
+  }
+  const std::optional<net::Environment> env = net::DecodeEnvironment(bytes);
+  if (!env) {
+    ++m.counters.malformed;
+    return Verdict::kMalformed;
+  }
+  const double previous = m.last_time;
+  const bool first = !m.have_time;
+  const std::optional<double> t = m.FrameTime(env->step, now);
+  if (!t) {
+    ++m.counters.old;
+    return Verdict::kOld;
+  }
+  m.last_vision = now;
+  const auto& ours = m.o.yellow ? env->yellow : env->blue;
+  const auto& theirs = m.o.yellow ? env->blue : env->yellow;
+  const net::RobotState* r = Find(ours, m.o.robot);
+  const net::RobotState* opp = Find(theirs, m.o.opponent);
+  *out = HostOutput{};
+  if (!env->has_ball) {
+    ++m.counters.no_ball;
+    *out = m.StopOutput(r ? Vec2{r->x, r->y} : Vec2{});
+    return Verdict::kNoBall;
+  }
+  if (!r) {
+    ++m.counters.no_robot;
+    *out = m.StopOutput({});
+    return Verdict::kNoRobot;
+  }
+  if (m.num_robots == 0) m.OpenLog(opp != nullptr);
+  const Pose self{{r->x, r->y}, r->orientation};
+  const Vec2 ball{env->ball.x, env->ball.y};
+  Pose other = m.last_o;
+  if (opp) {
+    other = {{opp->x, opp->y}, opp->orientation};
+    m.last_o = other;
+    m.have_o = true;
+  }
+  const bool has_opponent = opp != nullptr || (m.num_robots > 1 && m.have_o);
+  if (first) m.log_t0 = *t;
+
+  if (m.o.self_referee)
+    m.SelfReferee(ball, {env->ball.vx, env->ball.vy}, self, m.have_o ? &other : nullptr, out);
+
+  // Latency compensation: where everything will be `latency_ms` from now (velocities from the
+  // packets' times, as the agent estimates them).
+  m.ball_v.Push(*t, ball);
+  m.self_v.Push(*t, self.position);
+  if (has_opponent) m.opp_v.Push(*t, other.position);
+  const double ahead = m.o.latency_ms * 1e-3;
+  agent::Observation ob;
+  ob.time = *t;
+  ob.state = m.state;
+  ob.ball = ball + m.ball_v.Velocity() * ahead;
+  ob.self = {self.position + m.self_v.Velocity() * ahead, self.heading};
+  ob.opponent = {other.position + m.opp_v.Velocity() * ahead, other.heading};
+  ob.has_opponent = has_opponent;
+
+  io::FrameRecord rec;
+  rec.time = *t - m.log_t0;
+  rec.ball = ball;
+  rec.robots.push_back(self);
+  rec.action.push_back(-1);
+  if (m.num_robots > 1) {
+    rec.robots.push_back(other);
+    rec.action.push_back(-1);
+  }
+  ++m.counters.frames;
+  if (!m.o.play) {
+    m.pending = std::move(rec);
+    return Verdict::kFrame;
+  }
+
+  out->decision = m.agent->Step(ob);
+  rec.action[0] = static_cast<std::int8_t>(out->decision.action);
+  m.pending = std::move(rec);
+  if (m.held) {
+    ++m.counters.held;
+    HostOutput s = m.StopOutput(self.position);
+    s.decision = out->decision;
+    s.replacement = out->replacement;
+    s.referee_out = out->referee_out;
+    --m.counters.stops;  // a hold is counted in `held`, not as a fail-safe stop
+    *out = s;
+    return Verdict::kFrame;
+  }
+  out->command = out->decision.command;
+  out->packet = link::Encode(m.o.field, out->command);
+  // The remote-brainless scheme: the robot's firmware runs here, on what vision shows.
+  m.firmware.Receive(out->packet);
+  std::vector<Pose> obstacles;
+  for (const auto* team : {&env->blue, &env->yellow})
+    for (const net::RobotState& q : *team)
+      if (&q != r) obstacles.push_back({{q.x, q.y}, q.orientation});
+  const sim::IrReadings ir = sim::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
+  const double dt = first ? 1.0 / 60.0 : std::clamp(*t - previous, 1e-3, 0.1);
+  const sim::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
+  out->wheels = {m.o.robot, m.o.yellow, w.left / m.o.wheel_radius, w.right / m.o.wheel_radius};
+  return Verdict::kFrame;
+}
+
+bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
+  Impl& m = *impl_;
+  *out = HostOutput{};
+  const std::optional<net::RefereeCommand> c = net::DecodeRefereeCommand(bytes);
+  if (!c) {
+    ++m.counters.referee_malformed;
+    return false;
+  }
+  ++m.counters.referee_commands;
+  m.EnsureShadow(2);
+  // Only GAME_ON allows play; every foul stops the robots until it.
+  m.held = c->foul != net::Foul::kGameOn;
+  std::optional<Pose> place;
+  switch (c->foul) {
+    case net::Foul::kGameOn:
+      m.state = agent::PlayState::kPlay;
+      break;
+    case net::Foul::kStop:
+    case net::Foul::kHalt:
+      break;
+    case net::Foul::kKickoff: {
+      const int kicker = m.TeamOfColour(c->team);
+      m.state = agent::PlayState::kKickoff;
+      m.AddEvent(io::EventKind::kKickoff, kicker);
+      m.referee->PlaceKickoff(*m.shadow, kicker);
+      place = m.shadow->robot(0);
+      break;
+    }
+    case net::Foul::kFreeBall: {
+      m.state = agent::PlayState::kFreeBall;
+      m.AddEvent(io::EventKind::kFreeBall, -1);
+      // The free-ball spot of the quadrant (1 is +x,+y, then counter-clockwise).
+      const double q = c->quadrant;
+      Vec2 near = m.shadow->ball();
+      if (q >= 1) near = {q == 1 || q == 4 ? 0.3 : -0.3, q <= 2 ? 0.3 : -0.3};
+      m.referee->PlaceFreeBall(*m.shadow, near);
+      place = m.shadow->robot(0);
+      break;
+    }
+    case net::Foul::kPenaltyKick:
+    case net::Foul::kGoalKick:
+    case net::Foul::kFreeKick: {
+      // No soty rule for these: R waits in front of its own goal, facing the field.
+      m.state = agent::PlayState::kFreeBall;
+      const double s = Sign(m.o.defend);
+      place = Pose{{s * (m.o.field.HalfLength() - m.o.robot_size), 0.0},
+                   s > 0 ? std::numbers::pi : 0.0};
+      break;
+    }
+  }
+  if (place) {
+    if (m.agent) m.agent->Reset();
+    net::Placement p;
+    p.team = m.o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+    p.robots.push_back({m.o.robot, place->position.x, place->position.y, Degrees(place->heading)});
+    out->placement = p;
+    ++m.counters.placements;
+  }
+  return true;
+}
+
+HostOutput HostCore::Stop() {
+  Impl& m = *impl_;
+  return m.StopOutput({});
+}
+
+void HostCore::RecordFrame() {
+  Impl& m = *impl_;
+  if (!m.writer || !m.pending) return;
+  try {
+    const std::int64_t frame = m.writer->frames_written();
+    for (io::Event e : m.pending_events) {
+      e.frame = frame;
+      m.writer->AddEvent(e);
+    }
+    m.pending_events.clear();
+    m.writer->Append(*m.pending);
+  } catch (const DataError& e) {
+    // Never lose control of the robot over a log: stop logging, keep playing.
+    LogWarn(std::string("match host: live log stopped: ") + e.what());
+    m.writer.reset();
+    m.log_failed = true;
+  }
+  m.pending.reset();
+}
+
+void HostCore::CloseLog() {
+  if (impl_ && impl_->writer) {
+    std::unique_ptr<io::GameLogWriter> w = std::move(impl_->writer);
+    w->Close();
+  }
+}
+
+std::optional<double> HostCore::last_vision() const { return impl_->last_vision; }
+bool HostCore::finished() const { return impl_->finished; }
+const HostCounters& HostCore::counters() const { return impl_->counters; }
+HostCounters& HostCore::counters() { return impl_->counters; }
+std::array<int, 2> HostCore::score() const {
+  return impl_->referee ? impl_->referee->score() : std::array<int, 2>{0, 0};
+}
+const HostOptions& HostCore::options() const { return impl_->o; }
+
+}  // namespace soty::host

@@ -1,0 +1,248 @@
+// RunHost: HostCore behind sockets, the serial port and the clock; RecordUdp.
+#include <poll.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
+#include "soty/host/host.hpp"
+#include "soty/host/serial.hpp"
+#include "soty/host/serve.hpp"
+
+namespace soty::host {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+// Stops go out this many times at exit (a datagram may be lost; commands are latched).
+constexpr int kExitStops = 3;
+
+class Outputs {
+ public:
+  explicit Outputs(const HostOptions& o) : o_(o) {
+    if (!o.rf_device.empty()) serial_.emplace(o.rf_device, o.baud);
+  }
+  // R's command on every configured output.
+  void Command(const HostOutput& out, HostCounters* c) {
+    if (!o_.play) return;
+    if (o_.commands) {
+      net::TeamPacket p;
+      p.commands.push_back(out.wheels);
+      if (!socket_.SendTo(*o_.commands, net::EncodeTeamPacket(p))) ++c->send_failures;
+    }
+    if (serial_ || o_.rf_udp) {
+      const SerialFrame f = EncodeSerialFrame(static_cast<std::uint8_t>(o_.robot), out.packet);
+      if (serial_ && !serial_->Write(f)) ++c->send_failures;
+      if (o_.rf_udp && !socket_.SendTo(*o_.rf_udp, f)) ++c->send_failures;
+    }
+  }
+  // Placements and referee decisions.
+  void Extras(const HostOutput& out, HostCounters* c) {
+    if (out.replacement && o_.commands &&
+        !socket_.SendTo(*o_.commands, net::EncodeTeamPacket(*out.replacement)))
+      ++c->send_failures;
+    if (out.referee_out && o_.referee_out &&
+        !socket_.SendTo(*o_.referee_out, net::EncodeRefereeCommand(*out.referee_out)))
+      ++c->send_failures;
+    if (out.placement && !socket_.SendTo(o_.placement, net::EncodePlacement(*out.placement)))
+      ++c->send_failures;
+  }
+
+ private:
+  const HostOptions& o_;
+  net::UdpSocket socket_;
+  std::optional<SerialPort> serial_;
+};
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+LatencyStats ComputeLatency(std::vector<double> s, double late_us) {
+  LatencyStats l;
+  l.frames = static_cast<long long>(s.size());
+  if (s.empty()) return l;
+  std::sort(s.begin(), s.end());
+  auto at = [&](double q) {
+    const std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(s.size()))) - 1;
+    return s[std::min(i, s.size() - 1)];
+  };
+  l.p50_us = at(0.50);
+  l.p99_us = at(0.99);
+  l.max_us = s.back();
+  double sum = 0;
+  for (double v : s) {
+    sum += v;
+    if (v > late_us) ++l.late;
+  }
+  l.mean_us = sum / static_cast<double>(s.size());
+  return l;
+}
+
+std::string HostStatsJson(const HostResult& r) {
+  const HostCounters& c = r.counters;
+  const LatencyStats& l = r.latency;
+  auto i = [](long long v) { return std::to_string(v); };
+  std::string j = "{";
+  j += "\"latency_us\": {\"frames\": " + i(l.frames) + ", \"p50\": " + Fmt("%.1f", l.p50_us) +
+       ", \"p99\": " + Fmt("%.1f", l.p99_us) + ", \"max\": " + Fmt("%.1f", l.max_us) +
+       ", \"mean\": " + Fmt("%.1f", l.mean_us) + ", \"late\": " + i(l.late) + "}";
+  j += ", \"datagrams\": " + i(c.datagrams) + ", \"frames\": " + i(c.frames) +
+       ", \"oversized\": " + i(c.oversized) + ", \"malformed\": " + i(c.malformed) +
+       ", \"old\": " + i(c.old) + ", \"no_robot\": " + i(c.no_robot) +
+       ", \"no_ball\": " + i(c.no_ball) + ", \"held\": " + i(c.held) +
+       ", \"stops\": " + i(c.stops) + ", \"stale_periods\": " + i(c.stale_periods) +
+       ", \"referee_commands\": " + i(c.referee_commands) +
+       ", \"referee_malformed\": " + i(c.referee_malformed) +
+       ", \"placements\": " + i(c.placements) + ", \"send_failures\": " + i(c.send_failures);
+  j += ", \"score\": [" + std::to_string(r.score[0]) + ", " + std::to_string(r.score[1]) + "]";
+  j += ", \"wall_seconds\": " + Fmt("%.3f", r.wall_seconds) + "}";
+  return j;
+}
+
+HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
+  HostCore core(options);  // validates the options
+  const HostOptions& o = core.options();
+  net::UdpSocket vision = net::UdpSocket::Listen(o.vision);
+  std::optional<net::UdpSocket> referee;
+  if (o.referee) referee = net::UdpSocket::Listen(*o.referee);
+  Outputs outputs(o);
+  HostCounters& counters = core.counters();
+
+  std::vector<double> latency_us;
+  latency_us.reserve(1 << 16);
+  std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);  // one more: oversized is seen
+  const Clock::time_point start = Clock::now();
+  const auto stale = std::chrono::duration<double, std::milli>(o.stale_ms);
+  Clock::time_point last_stop = start - std::chrono::hours(1);
+  bool was_stale = false;
+  HostOutput out;
+  LogInfo("match host: vision on " + o.vision.ToString() +
+          (o.commands ? ", commands to " + o.commands->ToString() : std::string()) +
+          (o.play ? "" : " (recording only)"));
+
+  while (!(stop && stop->load())) {
+    const Clock::time_point now = Clock::now();
+    if (o.duration > 0 && now - start >= std::chrono::duration<double>(o.duration)) break;
+    if (core.finished()) break;
+    // Fail-safe: no vision for stale_ms (or none yet) means stop, again every stale_ms.
+    const std::optional<double> lv = core.last_vision();
+    const double since = lv ? Seconds(now) - *lv : std::chrono::duration<double>(now - start).count();
+    if (since * 1e3 > o.stale_ms) {
+      if (!was_stale) ++counters.stale_periods;
+      was_stale = true;
+      if (o.play && now - last_stop >= stale) {
+        outputs.Command(core.Stop(), &counters);
+        last_stop = now;
+      }
+    } else {
+      was_stale = false;
+    }
+
+    pollfd fds[2] = {{vision.fd(), POLLIN, 0}, {referee ? referee->fd() : -1, POLLIN, 0}};
+    const int r = ::poll(fds, referee ? 2 : 1, 10);  // 10 ms: the stop flag and stale checks
+    if (r <= 0) continue;
+    if (fds[0].revents & POLLIN) {
+      while (const std::optional<net::Datagram> d =
+                 vision.Receive(buffer, std::chrono::microseconds(0))) {
+        const Verdict v = core.OnVision(std::span(buffer.data(), d->size), d->wire_size,
+                                        Seconds(d->received), &out);
+        if (v == Verdict::kFrame || v == Verdict::kNoRobot || v == Verdict::kNoBall) {
+          outputs.Command(out, &counters);
+          if (v == Verdict::kFrame)
+            latency_us.push_back(
+                std::chrono::duration<double, std::micro>(Clock::now() - d->received).count());
+          outputs.Extras(out, &counters);
+          core.RecordFrame();
+        }
+      }
+    }
+    if (referee && (fds[1].revents & POLLIN)) {
+      while (const std::optional<net::Datagram> d =
+                 referee->Receive(buffer, std::chrono::microseconds(0))) {
+        if (d->oversized()) {
+          ++counters.referee_malformed;
+          continue;
+        }
+        if (core.OnReferee(std::span(buffer.data(), d->size), &out)) outputs.Extras(out, &counters);
+      }
+    }
+  }
+  if (o.play)
+    for (int i = 0; i < kExitStops; ++i) outputs.Command(core.Stop(), &counters);
+  core.CloseLog();
+
+  HostResult result;
+  result.counters = counters;
+  result.latency = ComputeLatency(std::move(latency_us), o.late_ms * 1e3);
+  result.score = core.score();
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const LatencyStats& l = result.latency;
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "match host: %lld frames in %.1f s; latency receive->send p50 %.1f us, p99 %.1f "
+                "us, max %.1f us, %lld late (> %g ms); dropped %lld malformed, %lld oversized, "
+                "%lld old; %lld stops",
+                counters.frames, result.wall_seconds, l.p50_us, l.p99_us, l.max_us, l.late,
+                o.late_ms, counters.malformed, counters.oversized, counters.old, counters.stops);
+  LogInfo(line);
+  if (o.self_referee)
+    LogInfo("match host: self-referee score R " + std::to_string(result.score[0]) + " : O " +
+            std::to_string(result.score[1]));
+  if (!o.stats_json.empty()) {
+    std::ofstream f(o.stats_json);
+    f << HostStatsJson(result) << "\n";
+    if (!f) throw DataError(o.stats_json, "", "cannot write the statistics");
+  }
+  return result;
+}
+
+bool RecordUdpOptions::IsValid(std::string* why) const {
+  if (out.empty()) {
+    if (why) *why = "--out is required";
+    return false;
+  }
+  if (!(duration >= 0 && duration <= 86400)) {
+    if (why) *why = "--duration must be in [0, 86400] s";
+    return false;
+  }
+  return field.IsValid(why);
+}
+
+RecordUdpResult RecordUdp(const RecordUdpOptions& options, const std::atomic<bool>* stop) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError(why);
+  HostOptions h;
+  h.vision = options.vision;
+  h.commands.reset();
+  h.play = false;
+  h.yellow = options.yellow;
+  h.defend = options.defend;
+  h.robot = options.robot;
+  h.opponent = options.opponent;
+  h.field = options.field;
+  h.record_path = options.out;
+  h.overwrite = options.overwrite;
+  h.duration = options.duration;
+  const HostResult r = RunHost(h, stop);
+  RecordUdpResult out;
+  out.datagrams = r.counters.datagrams;
+  out.frames = r.counters.frames;
+  out.dropped = r.counters.datagrams - r.counters.frames;
+  return out;
+}
+
+}  // namespace soty::host

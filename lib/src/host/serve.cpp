@@ -1,0 +1,169 @@
+// RunServe: soty's simulator behind FIRASim's protocol in real time.
+#include "soty/host/serve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <thread>
+
+#include "soty/core/error.hpp"
+#include "soty/core/log.hpp"
+#include "soty/net/firasim.hpp"
+#include "soty/sim/world.hpp"
+
+namespace soty::host {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+
+}  // namespace
+
+bool ServeOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  std::string sub;
+  if (!field.IsValid(&sub)) return fail("field: " + sub);
+  if (vision.empty()) return fail("--vision: at least one destination");
+  if (blue_robots < 0 || blue_robots > 3 || yellow_robots < 0 || yellow_robots > 3 ||
+      blue_robots + yellow_robots < 1)
+    return fail("--blue and --yellow must be in 0..3, at least one robot in all");
+  if (!(frame_rate >= 1 && frame_rate <= 1000)) return fail("--rate must be in [1, 1000] Hz");
+  if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
+  if (!(max_wheel_speed > 0 && max_wheel_speed <= 5))
+    return fail("--max-wheel-speed must be in (0, 5] m/s");
+  if (!(wheel_radius > 0 && wheel_radius < 0.5)) return fail("--wheel-radius must be in (0, 0.5) m");
+  if (!(position_noise >= 0 && position_noise < 0.1))
+    return fail("--position-noise must be in [0, 0.1) m");
+  return true;
+}
+
+ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError(why);
+  sim::WorldDef def;
+  def.field = o.field;
+  def.frame_period = 1.0 / o.frame_rate;
+  def.position_noise = o.position_noise;
+  def.seed = o.seed;
+  def.ball_radius = 0.0215;  // FIRASim's ball
+  struct Member {
+    bool yellow;
+    std::uint32_t id;
+    bool on = true;
+  };
+  std::vector<sim::RobotSpec> specs;
+  std::vector<Member> members;
+  for (int t = 0; t < 2; ++t) {
+    const int n = t == 0 ? o.blue_robots : o.yellow_robots;
+    for (int i = 0; i < n; ++i) {
+      sim::RobotSpec s;
+      s.team = t;
+      s.id = i;
+      s.def.max_wheel_speed = o.max_wheel_speed;
+      specs.push_back(s);
+      members.push_back({t == 1, static_cast<std::uint32_t>(i), true});
+    }
+  }
+  sim::World world(def, specs);
+  std::map<std::pair<bool, std::uint32_t>, int> index;
+  for (int k = 0; k < static_cast<int>(members.size()); ++k) {
+    index[{members[k].yellow, members[k].id}] = k;
+    // Blue starts in the -x half, yellow in the +x half, facing the ball at the centre.
+    const double side = members[k].yellow ? 1.0 : -1.0;
+    world.PlaceRobot(k, {{side * (0.25 + 0.15 * members[k].id), 0.1 * members[k].id},
+                         members[k].yellow ? std::numbers::pi : 0.0});
+    world.OverrideWheels(k, sim::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
+  }
+  world.PlaceBall({0, 0});
+
+  net::UdpSocket in = net::UdpSocket::Listen(o.commands);
+  net::UdpSocket out;
+  std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);
+  ServeResult r;
+  sim::Snapshot snap;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / o.frame_rate));
+  const Clock::time_point start = Clock::now();
+  Clock::time_point next = start;
+  LogInfo("serve: " + std::to_string(members.size()) + " robot(s) on " + o.field.name +
+          ", commands on " + o.commands.ToString() + ", vision to " + o.vision[0].ToString() +
+          (o.vision.size() > 1 ? " and " + std::to_string(o.vision.size() - 1) + " more" : ""));
+  while (!(stop && stop->load())) {
+    if (o.duration > 0 && Clock::now() - start >= std::chrono::duration<double>(o.duration)) break;
+    // Everything the teams sent since the last frame; commands are latched.
+    while (const std::optional<net::Datagram> d = in.Receive(buffer, std::chrono::microseconds(0))) {
+      ++r.packets;
+      const std::optional<net::TeamPacket> p =
+          d->oversized() ? std::nullopt : net::DecodeTeamPacket(std::span(buffer.data(), d->size));
+      if (!p) {
+        ++r.malformed;
+        continue;
+      }
+      for (const net::WheelCommand& c : p->commands) {
+        const auto it = index.find({c.yellow, c.id});
+        if (it == index.end()) {
+          ++r.unknown_robot;
+          continue;
+        }
+        const int k = it->second;
+        world.OverrideWheels(k, members[k].on ? sim::WheelSpeeds{c.wheel_left * o.wheel_radius,
+                                                                 c.wheel_right * o.wheel_radius}
+                                              : sim::WheelSpeeds{});
+      }
+      if (p->has_replacement) {
+        ++r.replacements;
+        if (p->ball) world.PlaceBall({p->ball->x, p->ball->y}, {p->ball->vx, p->ball->vy});
+        for (const net::RobotPlacement& rp : p->robots) {
+          const auto it = index.find({rp.yellow, rp.position.id});
+          if (it == index.end()) {
+            ++r.unknown_robot;
+            continue;
+          }
+          const int k = it->second;
+          members[k].on = rp.turn_on;
+          world.PlaceRobot(k, {{rp.position.x, rp.position.y}, Radians(rp.position.orientation)});
+          world.OverrideWheels(k, sim::WheelSpeeds{});
+        }
+      }
+    }
+    world.StepFrame();
+    world.Observe(&snap);
+    net::Environment env;
+    env.step = static_cast<std::uint32_t>(std::llround(world.time() * 1000.0));
+    env.has_frame = true;
+    env.has_ball = true;
+    const Vec2 bv = world.ball_velocity();
+    env.ball = {snap.ball.x, snap.ball.y, def.ball_radius, bv.x, bv.y, 0.0};
+    for (int k = 0; k < static_cast<int>(members.size()); ++k) {
+      if (!members[k].on) continue;  // switched off: out of play, not seen
+      const Pose& p = snap.robots[k];
+      const Vec2 v = world.robot_velocity(k);
+      const net::RobotState s{members[k].id, p.position.x, p.position.y,
+                              std::remainder(p.heading, 2 * std::numbers::pi), v.x, v.y,
+                              world.robot_angular_velocity(k)};
+      (members[k].yellow ? env.yellow : env.blue).push_back(s);
+    }
+    env.has_field = true;
+    env.field = {o.field.width, o.field.length, o.field.goal_width, o.field.goal_depth,
+                 o.field.centre_circle_radius, 0, 0, 0};
+    const std::vector<std::uint8_t> bytes = net::EncodeEnvironment(env);
+    for (const net::Endpoint& e : o.vision) out.SendTo(e, bytes);
+    ++r.frames;
+    next += period;
+    const Clock::time_point now = Clock::now();
+    if (now - next > 5 * period) next = now;  // far behind (machine busy): do not burst
+    std::this_thread::sleep_until(next);
+  }
+  LogInfo("serve: " + std::to_string(r.frames) + " frames sent, " + std::to_string(r.packets) +
+          " team packets (" + std::to_string(r.malformed) + " malformed, " +
+          std::to_string(r.replacements) + " replacements)");
+  return r;
+}
+
+}  // namespace soty::host

@@ -1,0 +1,236 @@
+// HostCore without sockets or clocks: garbage changes nothing, fail-safes, time from the
+// packets' step, the referee's states and placements, the self-referee, the live log.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "soty/host/host.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/net/firasim.hpp"
+#include "soty/net/vssref.hpp"
+
+namespace soty::host {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Frame i of a scripted scene: R (blue 0) at -0.3 drifting, O (yellow 0) at +0.3, the ball
+// rolling slowly; step 16 ms a frame as FIRASim.
+net::Environment Scene(int i, bool with_r = true, bool with_ball = true) {
+  net::Environment e;
+  e.step = static_cast<std::uint32_t>(1000 + 16 * i);
+  e.has_frame = true;
+  e.has_ball = with_ball;
+  e.ball = {0.1 + 0.002 * i, 0.05 - 0.001 * i, 0.0215, 0.12, -0.06, 0};
+  if (with_r) e.blue.push_back({0, -0.3 + 0.001 * i, 0.1, 0.2, 0, 0, 0});
+  e.blue.push_back({1, -0.6, -0.4, 0, 0, 0, 0});
+  e.yellow.push_back({0, 0.3, -0.05 * std::sin(0.05 * i), 3.0, 0, 0, 0});
+  return e;
+}
+
+std::vector<std::uint8_t> Wire(const net::Environment& e) { return net::EncodeEnvironment(e); }
+
+HostOptions Options() {
+  HostOptions o;
+  o.yellow = false;
+  o.defend = Side::kNegX;
+  o.robot = 0;
+  o.opponent = 0;
+  return o;
+}
+
+double Now(int i) { return 5000.0 + i / 60.0; }
+
+TEST(HostCore, GarbageTruncatedOversizedAndDuplicatesChangeNothing) {
+  HostCore clean(Options()), noisy(Options());
+  std::mt19937 rng(11);
+  HostOutput a, b;
+  long long junk_sent = 0;
+  for (int i = 0; i < 240; ++i) {
+    const std::vector<std::uint8_t> w = Wire(Scene(i));
+    ASSERT_EQ(clean.OnVision(w, w.size(), Now(i), &a), Verdict::kFrame);
+    // Before the frame: random bytes and an oversized datagram.
+    std::vector<std::uint8_t> junk(1 + rng() % 300);
+    for (auto& x : junk) x = static_cast<std::uint8_t>(rng());
+    noisy.OnVision(junk, junk.size(), Now(i) - 0.001, &b);
+    std::vector<std::uint8_t> big(net::kMaxDatagram, 0x12);
+    EXPECT_EQ(noisy.OnVision(big, net::kMaxDatagram + 500, Now(i) - 0.0005, &b),
+              Verdict::kOversized);
+    junk_sent += 2;
+    ASSERT_EQ(noisy.OnVision(w, w.size(), Now(i), &b), Verdict::kFrame);
+    EXPECT_EQ(a.packet, b.packet) << "frame " << i;
+    EXPECT_EQ(a.wheels, b.wheels) << "frame " << i;
+    EXPECT_EQ(a.decision.action, b.decision.action) << "frame " << i;
+    // After it: every truncation of it, and the frame again (a duplicate).
+    for (std::size_t n = 0; n < w.size(); n += 7) {
+      const Verdict v = noisy.OnVision(std::span(w.data(), n), n, Now(i) + 0.001, &b);
+      EXPECT_TRUE(v == Verdict::kMalformed || v == Verdict::kOld) << n;
+      ++junk_sent;
+    }
+    EXPECT_EQ(noisy.OnVision(w, w.size(), Now(i) + 0.002, &b), Verdict::kOld);
+    ++junk_sent;
+  }
+  const HostCounters& c = noisy.counters();
+  EXPECT_EQ(c.frames, 240);
+  EXPECT_EQ(c.malformed + c.oversized + c.old, junk_sent);
+  EXPECT_EQ(c.oversized, 240);
+  EXPECT_GT(c.malformed, 240);
+  EXPECT_GE(c.old, 240);  // the duplicates, and any truncation that still parsed
+  EXPECT_EQ(clean.counters().malformed, 0);
+}
+
+TEST(HostCore, MissingRobotOrBallStopsTheRobot) {
+  HostCore core(Options());
+  HostOutput out;
+  const auto w0 = Wire(Scene(0));
+  ASSERT_EQ(core.OnVision(w0, w0.size(), Now(0), &out), Verdict::kFrame);
+  const auto w1 = Wire(Scene(1, /*with_r=*/false));
+  EXPECT_EQ(core.OnVision(w1, w1.size(), Now(1), &out), Verdict::kNoRobot);
+  EXPECT_TRUE(out.stop);
+  EXPECT_EQ(out.wheels.wheel_left, 0.0);
+  EXPECT_EQ(out.wheels.wheel_right, 0.0);
+  EXPECT_EQ(out.command.velocity_level, 0);
+  const auto w2 = Wire(Scene(2, true, /*with_ball=*/false));
+  EXPECT_EQ(core.OnVision(w2, w2.size(), Now(2), &out), Verdict::kNoBall);
+  EXPECT_TRUE(out.stop);
+  EXPECT_EQ(core.counters().stops, 2);
+  const HostOutput s = core.Stop();
+  EXPECT_TRUE(s.stop);
+  EXPECT_EQ(s.wheels.wheel_left, 0.0);
+  EXPECT_EQ(link::Decode(Options().field, s.packet).velocity_level, 0);
+}
+
+TEST(HostCore, TheRobotDrivesAtTheBallWithWheelSpeedsInRadiansPerSecond) {
+  HostCore core(Options());
+  HostOutput out;
+  double fastest = 0;
+  for (int i = 0; i < 60; ++i) {
+    const auto w = Wire(Scene(i));
+    ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    fastest = std::max({fastest, std::abs(out.wheels.wheel_left), std::abs(out.wheels.wheel_right)});
+  }
+  EXPECT_GT(out.command.velocity_level, 0);
+  EXPECT_GT(fastest, 1.0);                        // rad/s: it moves
+  EXPECT_LE(fastest, Options().max_speed / 0.02 + 1e-9);  // never above level 7
+}
+
+TEST(HostCore, VssRefereeStatesAndPlacements) {
+  HostOptions o = Options();
+  o.referee = net::Endpoint{"127.0.0.1", 10003};
+  HostCore core(o);
+  HostOutput out;
+  auto frame = [&](int i) {
+    const auto w = Wire(Scene(i));
+    EXPECT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    return out;
+  };
+  EXPECT_TRUE(frame(0).stop);  // no GAME_ON yet: R holds
+  auto send = [&](net::Foul f, net::TeamColor c, int q = 0) {
+    const auto bytes = net::EncodeRefereeCommand({f, c, q, 1.0, 1});
+    EXPECT_TRUE(core.OnReferee(bytes, &out));
+    return out;
+  };
+  HostOutput k = send(net::Foul::kKickoff, net::TeamColor::kBlue);
+  ASSERT_TRUE(k.placement);
+  EXPECT_EQ(k.placement->team, net::TeamColor::kBlue);
+  ASSERT_EQ(k.placement->robots.size(), 1u);
+  EXPECT_EQ(k.placement->robots[0].id, 0u);
+  EXPECT_LT(k.placement->robots[0].x, 0.0);  // in R's half (R defends -x)
+  EXPECT_TRUE(frame(1).stop);
+  send(net::Foul::kGameOn, net::TeamColor::kNone);
+  EXPECT_FALSE(frame(2).stop);
+  send(net::Foul::kStop, net::TeamColor::kNone);
+  EXPECT_TRUE(frame(3).stop);
+  HostOutput fb = send(net::Foul::kFreeBall, net::TeamColor::kNone, 1);
+  ASSERT_TRUE(fb.placement);
+  EXPECT_GT(fb.placement->robots[0].y, 0.0);  // quadrant 1 is +y; R on its own (-x) side of the spot
+  EXPECT_TRUE(frame(4).stop);
+  send(net::Foul::kGameOn, net::TeamColor::kNone);
+  EXPECT_FALSE(frame(5).stop);
+  const std::vector<std::uint8_t> junk = {0x08, 0x63};
+  EXPECT_FALSE(core.OnReferee(junk, &out));
+  EXPECT_FALSE(frame(6).stop);  // garbage from the referee changes nothing
+  EXPECT_EQ(core.counters().referee_malformed, 1);
+  EXPECT_EQ(core.counters().referee_commands, 5);
+}
+
+TEST(HostCore, SelfRefereePlacesKickoffsAndCountsGoals) {
+  HostOptions o = Options();
+  o.self_referee = true;
+  o.referee_out = net::Endpoint{"127.0.0.1", 10003};
+  HostCore core(o);
+  HostOutput out;
+  auto w = Wire(Scene(0));
+  ASSERT_EQ(core.OnVision(w, w.size(), Now(0), &out), Verdict::kFrame);
+  ASSERT_TRUE(out.replacement);  // the first kick-off
+  ASSERT_TRUE(out.replacement->ball);
+  EXPECT_NEAR(out.replacement->ball->x, 0.0, 1e-9);
+  ASSERT_EQ(out.replacement->robots.size(), 2u);
+  EXPECT_FALSE(out.replacement->robots[0].yellow);
+  EXPECT_TRUE(out.replacement->robots[1].yellow);
+  EXPECT_LT(out.replacement->robots[0].position.x, 0.0);
+  EXPECT_GT(out.replacement->robots[1].position.x, 0.0);
+  ASSERT_TRUE(out.referee_out);
+  EXPECT_EQ(out.referee_out->foul, net::Foul::kKickoff);
+  EXPECT_TRUE(out.stop);  // held after the placement
+  int i = 1;
+  bool game_on = false;
+  for (; i < 60 && !game_on; ++i) {
+    w = Wire(Scene(i));
+    core.OnVision(w, w.size(), Now(i), &out);
+    game_on = out.referee_out && out.referee_out->foul == net::Foul::kGameOn;
+  }
+  ASSERT_TRUE(game_on);
+  EXPECT_FALSE(out.stop);
+  // The ball in O's goal (+x): R scores, and the next frame places a kick-off for O.
+  net::Environment g = Scene(i);
+  g.ball.x = o.field.HalfLength() + 0.05;
+  g.ball.y = 0.0;
+  w = Wire(g);
+  core.OnVision(w, w.size(), Now(i), &out);
+  EXPECT_EQ(core.score()[0], 1);
+  EXPECT_EQ(core.score()[1], 0);
+  w = Wire(Scene(i + 1));
+  core.OnVision(w, w.size(), Now(i + 1), &out);
+  ASSERT_TRUE(out.replacement);
+  ASSERT_TRUE(out.referee_out);
+  EXPECT_EQ(out.referee_out->foul, net::Foul::kKickoff);
+  EXPECT_EQ(out.referee_out->team, net::TeamColor::kYellow);  // the conceding team kicks off
+}
+
+TEST(HostCore, LiveLogIsAStandardGameLog) {
+  const fs::path path = fs::temp_directory_path() / ("soty_host_core_" + std::to_string(::getpid()) + ".h5");
+  fs::remove(path);
+  {
+    HostOptions o = Options();
+    o.record_path = path.string();
+    HostCore core(o);
+    HostOutput out;
+    for (int i = 0; i < 100; ++i) {
+      const auto w = Wire(Scene(i));
+      if (core.OnVision(w, w.size(), Now(i), &out) == Verdict::kFrame) core.RecordFrame();
+      const auto dup = Wire(Scene(i));
+      core.OnVision(dup, dup.size(), Now(i), &out);  // dropped, never logged
+      core.RecordFrame();
+    }
+    core.CloseLog();
+  }
+  const io::GameLog log = io::ReadGameLog(path.string());
+  EXPECT_EQ(log.header.source, "udp");
+  EXPECT_EQ(log.num_frames(), 100);
+  EXPECT_EQ(log.header.num_robots(), 2);
+  EXPECT_DOUBLE_EQ(log.time[0], 0.0);
+  EXPECT_NEAR(log.time[99], 99 * 0.016, 1e-9);  // from the packets' step, not frame counts
+  EXPECT_NEAR(log.robot(10, 0).position.x, -0.29, 1e-12);
+  EXPECT_NEAR(log.robot(10, 1).position.x, 0.3, 1e-12);
+  for (std::int64_t i = 0; i < log.num_frames(); ++i) {
+    EXPECT_GE(log.action[static_cast<std::size_t>(2 * i)], 1);
+    EXPECT_EQ(log.action[static_cast<std::size_t>(2 * i + 1)], -1);
+  }
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace soty::host

@@ -1,0 +1,328 @@
+// The match host end to end over loopback UDP (127.0.0.1 only; nothing leaves the machine):
+// `soty-play serve` as the simulator, `soty-play host` playing against it. Every process has
+// a --duration and is killed if it overruns, so the tests stop by themselves. No speed is
+// asserted (the latency figures go in bench/ and docs/host.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "soty/host/serial.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/net/firasim.hpp"
+#include "soty/net/udp.hpp"
+#include "soty/net/vssref.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// A child process with its output in files; killed in the destructor if still running.
+class Process {
+ public:
+  Process(const std::vector<std::string>& args, const fs::path& log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Process() {
+    if (pid_ > 0 && !done_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  void Signal(int sig) { kill(pid_, sig); }
+  // The exit code, or -1 if it had to be killed after `timeout`.
+  int Wait(std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        done_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, &status, 0);
+    done_ = true;
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+};
+
+std::uint16_t FreePort() {
+  soty::net::UdpSocket s = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  return s.local_port();
+}
+
+std::string Local(std::uint16_t port) { return "127.0.0.1:" + std::to_string(port); }
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(Slurp(p)); }
+
+const std::string kPlay = SOTY_BIN_DIR "/soty-play";
+
+class Host : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("soty_host_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+};
+
+// R against soty-play serve, O standing still off the ball's way (the test places it with a
+// Replacement; no host drives it): R goes to the ball and puts it into O's goal; its live log
+// goes through soty-label auto and soty-train dataset unchanged.
+TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
+  const std::uint16_t vision = FreePort(), commands = FreePort();
+  Process serve({kPlay, "serve", "--vision", Local(vision), "--commands", Local(commands),
+                 "--blue", "1", "--yellow", "1", "--duration", "30"},
+                dir_ / "serve.txt");
+  {
+    soty::net::TeamPacket p;
+    p.has_replacement = true;
+    soty::net::RobotPlacement o;
+    o.position = {0, 0.35, 0.5, -90.0, 0, 0, 0};  // degrees
+    o.yellow = true;
+    p.robots.push_back(o);
+    soty::net::UdpSocket tx;
+    for (int i = 0; i < 10; ++i) {  // until serve listens
+      std::this_thread::sleep_for(100ms);
+      tx.SendTo({"127.0.0.1", commands}, soty::net::EncodeTeamPacket(p));
+    }
+  }
+  const fs::path log = dir_ / "live.h5", stats = dir_ / "stats.json";
+  Process host({kPlay, "host", "--vision", Local(vision), "--commands", Local(commands),
+                "--team", "blue", "--defend=-x", "--record", log.string(), "--duration", "25",
+                "--stats-json", stats.string()},
+               dir_ / "host.txt");
+  // Stop as soon as the log shows a goal (it is readable while written), at the latest 25 s.
+  const soty::FieldGeometry field = soty::FieldGeometry::Vss3v3();
+  bool scored = false;
+  for (int t = 0; t < 240 && !scored; ++t) {
+    std::this_thread::sleep_for(100ms);
+    if (!fs::exists(log)) continue;
+    try {
+      const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
+      for (const soty::Vec2& b : g.ball)
+        if (b.x > field.HalfLength() + 0.0215 && std::abs(b.y) < 0.5 * field.goal_width)
+          scored = true;
+    } catch (const std::exception&) {
+      // not flushed yet
+    }
+  }
+  host.Signal(SIGINT);
+  ASSERT_EQ(host.Wait(20s), 0) << Slurp(dir_ / "host.txt");
+  serve.Signal(SIGTERM);
+  ASSERT_EQ(serve.Wait(10s), 0) << Slurp(dir_ / "serve.txt");
+  EXPECT_TRUE(scored) << Slurp(dir_ / "host.txt");
+
+  const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
+  EXPECT_EQ(g.header.source, "udp");
+  EXPECT_EQ(g.header.num_robots(), 2);
+  EXPECT_NEAR(g.robot(0, 1).position.y, 0.5, 0.01);  // serve applied the replacement
+  EXPECT_NEAR(g.robot(0, 1).heading, -0.5 * 3.14159265358979, 0.01);
+  EXPECT_GT(g.num_frames(), 60);
+  const nlohmann::json s = ReadJson(stats);
+  EXPECT_EQ(s["frames"].get<long long>(), g.num_frames());
+  EXPECT_EQ(s["latency_us"]["frames"].get<long long>(), g.num_frames());
+  EXPECT_GT(s["latency_us"]["p50"].get<double>(), 0.0);
+  EXPECT_EQ(s["malformed"].get<long long>(), 0);
+
+  // The pipeline takes the live log as it takes a simulated one.
+  const std::string label = std::string(SOTY_BIN_DIR "/soty-label auto ") + log.string() +
+                            " >" + (dir_ / "label.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(label.c_str()), 0) << Slurp(dir_ / "label.txt");
+  const fs::path dataset = dir_ / "dataset.h5";
+  const std::string train = std::string(SOTY_BIN_DIR "/soty-train dataset ") + log.string() +
+                            " --out " + dataset.string() + " >" + (dir_ / "train.txt").string() +
+                            " 2>&1";
+  ASSERT_EQ(std::system(train.c_str()), 0) << Slurp(dir_ / "train.txt");
+  EXPECT_TRUE(fs::exists(dataset));
+}
+
+// The test is the simulator: it sends vision (with garbage between), watches the commands,
+// goes silent, and stops the host with SIGTERM.
+TEST_F(Host, FailSafesGarbageAndSignals) {
+  soty::net::UdpSocket cmd_rx = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  soty::net::UdpSocket rf_rx = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  const std::uint16_t vision = FreePort();
+  const fs::path log = dir_ / "live.h5", stats = dir_ / "stats.json";
+  Process host({kPlay, "host", "--vision", Local(vision), "--commands",
+                Local(cmd_rx.local_port()), "--rf-udp", Local(rf_rx.local_port()), "--team",
+                "yellow", "--defend=+x", "--robot", "1", "--record", log.string(), "--duration",
+                "20", "--stale-ms", "100", "--stats-json", stats.string()},
+               dir_ / "host.txt");
+  soty::net::UdpSocket tx;
+  const soty::net::Endpoint to{"127.0.0.1", vision};
+  std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
+  std::mt19937 rng(5);
+  long long junk = 0, oversized = 0;
+  auto frame = [](int i) {
+    soty::net::Environment e;
+    e.step = static_cast<std::uint32_t>(16 * i);
+    e.has_frame = true;
+    e.has_ball = true;
+    e.ball = {-0.2, 0.1, 0.0215, 0, 0, 0};
+    e.yellow.push_back({1, 0.3, 0.0, 3.1, 0, 0, 0});
+    e.blue.push_back({0, -0.5, 0.3, 0.0, 0, 0, 0});
+    return soty::net::EncodeEnvironment(e);
+  };
+  // Drains the commands socket; returns the wheel commands seen.
+  auto drain = [&](std::chrono::milliseconds for_how_long) {
+    std::vector<soty::net::WheelCommand> got;
+    const auto end = std::chrono::steady_clock::now() + for_how_long;
+    while (std::chrono::steady_clock::now() < end) {
+      if (auto d = cmd_rx.Receive(buf, 5ms)) {
+        if (auto p = soty::net::DecodeTeamPacket(std::span(buf.data(), d->size)))
+          for (const auto& c : p->commands) got.push_back(c);
+      }
+    }
+    return got;
+  };
+  // Wait for the host to listen: before vision it already sends stops (stale).
+  std::vector<soty::net::WheelCommand> early = drain(1500ms);
+  ASSERT_FALSE(early.empty()) << Slurp(dir_ / "host.txt");
+  for (const auto& c : early) {
+    EXPECT_EQ(c.wheel_left, 0.0);
+    EXPECT_EQ(c.wheel_right, 0.0);
+  }
+  // One second of vision at 60 Hz, garbage in between.
+  int i = 1;
+  std::vector<soty::net::WheelCommand> playing;
+  for (; i <= 60; ++i) {
+    const std::vector<std::uint8_t> w = frame(i);
+    tx.SendTo(to, w);
+    std::vector<std::uint8_t> g(1 + rng() % 200);
+    for (auto& b : g) b = static_cast<std::uint8_t>(rng());
+    tx.SendTo(to, g);
+    ++junk;
+    tx.SendTo(to, std::span(w.data(), w.size() / 2));  // truncated
+    ++junk;
+    if (i % 10 == 0) {
+      tx.SendTo(to, std::vector<std::uint8_t>(soty::net::kMaxDatagram + 100, 0x0a));
+      ++oversized;
+    }
+    for (const auto& c : drain(16ms)) playing.push_back(c);
+  }
+  bool moved = false;
+  for (const auto& c : playing) {
+    EXPECT_TRUE(c.yellow);
+    EXPECT_EQ(c.id, 1u);
+    moved = moved || c.wheel_left != 0.0 || c.wheel_right != 0.0;
+  }
+  EXPECT_TRUE(moved) << "R never moved";
+  // Silence: after stale-ms only stops go out.
+  drain(150ms);
+  const std::vector<soty::net::WheelCommand> silent = drain(400ms);
+  ASSERT_FALSE(silent.empty());
+  for (const auto& c : silent) {
+    EXPECT_EQ(c.wheel_left, 0.0);
+    EXPECT_EQ(c.wheel_right, 0.0);
+  }
+  // The RF bridge got valid frames for robot 1.
+  soty::host::SerialFrameParser parser;
+  int rf_frames = 0;
+  while (auto d = rf_rx.Receive(buf, 1ms)) {
+    EXPECT_EQ(d->size, static_cast<std::size_t>(soty::host::kSerialFrameSize));
+    for (std::size_t k = 0; k < d->size; ++k)
+      if (auto f = parser.Push(buf[k])) {
+        EXPECT_EQ(f->robot_id, 1);
+        ++rf_frames;
+      }
+  }
+  EXPECT_GT(rf_frames, 30);
+  EXPECT_EQ(parser.bad_frames(), 0);
+  // SIGTERM: a stop goes out and the log closes.
+  host.Signal(SIGTERM);
+  const std::vector<soty::net::WheelCommand> last = drain(300ms);
+  ASSERT_EQ(host.Wait(10s), 0) << Slurp(dir_ / "host.txt");
+  ASSERT_FALSE(last.empty());
+  EXPECT_EQ(last.back().wheel_left, 0.0);
+  EXPECT_EQ(last.back().wheel_right, 0.0);
+  const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
+  EXPECT_EQ(g.header.num_robots(), 2);
+  const nlohmann::json s = ReadJson(stats);
+  EXPECT_EQ(s["oversized"].get<long long>(), oversized);
+  // Loopback does not lose datagrams here; a truncated copy may rarely still parse (then it
+  // is a duplicate of its frame's step and counted `old`).
+  EXPECT_EQ(s["malformed"].get<long long>() + s["old"].get<long long>(), junk);
+  EXPECT_EQ(s["frames"].get<long long>(), 60);
+  EXPECT_EQ(g.num_frames(), 60);
+  EXPECT_GE(s["stale_periods"].get<long long>(), 2);
+}
+
+// Two hosts play one another through soty-play serve: R (blue, the shipped model) runs soty's
+// referee on live vision and places the robots; O (yellow, no model) follows R's referee
+// decisions as VSSReferee commands. A short game; the 5-minute one is in docs/host.md.
+TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
+  const std::uint16_t v1 = FreePort(), v2 = FreePort(), commands = FreePort(),
+                      ref = FreePort(), placement = FreePort();
+  Process serve({kPlay, "serve", "--vision", Local(v1), "--vision", Local(v2), "--commands",
+                 Local(commands), "--blue", "1", "--yellow", "1", "--duration", "60"},
+                dir_ / "serve.txt");
+  const fs::path log = dir_ / "r.h5", rstats = dir_ / "r.json", ostats = dir_ / "o.json";
+  Process r({kPlay, "host", "--vision", Local(v1), "--commands", Local(commands), "--team",
+             "blue", "--defend=-x", "--model", SOTY_SOURCE_DIR "/models/default.h5",
+             "--self-referee", "--minutes", "0.33", "--referee-out", Local(ref), "--record",
+             log.string(), "--duration", "50", "--stats-json", rstats.string()},
+            dir_ / "r.txt");
+  Process o({kPlay, "host", "--vision", Local(v2), "--commands", Local(commands), "--team",
+             "yellow", "--defend=+x", "--referee", Local(ref), "--placement", Local(placement),
+             "--duration", "50", "--stats-json", ostats.string()},
+            dir_ / "o.txt");
+  ASSERT_EQ(r.Wait(60s), 0) << Slurp(dir_ / "r.txt");  // ends with the referee's game
+  o.Signal(SIGTERM);
+  ASSERT_EQ(o.Wait(10s), 0) << Slurp(dir_ / "o.txt");
+  serve.Signal(SIGTERM);
+  ASSERT_EQ(serve.Wait(10s), 0) << Slurp(dir_ / "serve.txt");
+  const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
+  EXPECT_EQ(g.header.num_robots(), 2);
+  ASSERT_FALSE(g.events.empty());
+  EXPECT_EQ(g.events.front().kind, soty::io::EventKind::kKickoff);
+  EXPECT_EQ(g.events.back().kind, soty::io::EventKind::kEnd);
+  const nlohmann::json rs = ReadJson(rstats), os = ReadJson(ostats);
+  EXPECT_GE(rs["placements"].get<long long>(), 1);
+  EXPECT_GE(os["referee_commands"].get<long long>(), 2);  // at least KICKOFF and GAME_ON
+  EXPECT_GT(os["frames"].get<long long>(), 300);
+  EXPECT_EQ(rs["malformed"].get<long long>(), 0);
+}
+
+}  // namespace
