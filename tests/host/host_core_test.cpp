@@ -116,6 +116,26 @@ TEST(HostCore, TheRobotDrivesAtTheBallWithWheelSpeedsInRadiansPerSecond) {
   EXPECT_LE(fastest, Options().max_speed / 0.02 + 1e-9);  // never above level 7
 }
 
+TEST(HostCore, DeterministicAndLatencyCompensationLooksAhead) {
+  HostOptions ahead = Options();
+  ahead.latency_ms = 150;
+  HostCore a(Options()), b(Options()), c(ahead);
+  HostOutput oa, ob, oc;
+  int differ = 0;
+  for (int i = 0; i < 120; ++i) {
+    net::Environment e = Scene(i);
+    e.ball.x = -0.2 + 0.01 * i;  // 0.6 m/s along x
+    const auto w = Wire(e);
+    a.OnVision(w, w.size(), Now(i), &oa);
+    b.OnVision(w, w.size(), Now(i) + 0.3, &ob);  // the receive clock does not matter
+    c.OnVision(w, w.size(), Now(i), &oc);
+    EXPECT_EQ(oa.packet, ob.packet);
+    EXPECT_EQ(oa.wheels, ob.wheels);
+    if (oa.packet != oc.packet) ++differ;
+  }
+  EXPECT_GT(differ, 10);  // aiming 150 ms ahead of a ball moving 0.6 m/s changes the commands
+}
+
 TEST(HostCore, VssRefereeStatesAndPlacements) {
   HostOptions o = Options();
   o.referee = net::Endpoint{"127.0.0.1", 10003};

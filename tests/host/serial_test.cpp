@@ -28,6 +28,7 @@ TEST(SerialFrame, Crc8CheckValueAndLayout) {
   EXPECT_EQ(f[3], 0x7F);
   EXPECT_EQ(f[4], 0x52);
   EXPECT_EQ(f[5], Crc8(std::span(f.data() + 1, 4)));
+  EXPECT_EQ(f[5], 0xE9);  // the example in docs/formats.md
 }
 
 TEST(SerialFrame, ParserFindsFramesInNoiseAndDropsCorruptOnes) {

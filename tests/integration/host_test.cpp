@@ -325,4 +325,48 @@ TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
   EXPECT_EQ(rs["malformed"].get<long long>(), 0);
 }
 
+TEST_F(Host, BadFlagsExitTwoNamingTheFlag) {
+  auto run = [&](const std::string& args) {
+    const std::string cmd = kPlay + " " + args + " >" + (dir_ / "out.txt").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run("host --team red --defend=-x"), 2);
+  EXPECT_EQ(run("host --team blue --defend=+y --duration 1"), 2);
+  EXPECT_NE(Slurp(dir_ / "out.txt").find("--defend"), std::string::npos);
+  EXPECT_EQ(run("host --team blue --defend=-x --vision nowhere:12"), 2);
+  EXPECT_NE(Slurp(dir_ / "out.txt").find("--vision"), std::string::npos);
+  EXPECT_EQ(run("host --team blue --defend=-x --vision 127.0.0.1:" + std::to_string(FreePort()) +
+                " --rf /nonexistent/tty --duration 1"),
+            2);
+  EXPECT_NE(Slurp(dir_ / "out.txt").find("/nonexistent/tty"), std::string::npos);
+  EXPECT_EQ(run("host --team blue --defend=-x --stale-ms 0"), 2);
+  EXPECT_NE(Slurp(dir_ / "out.txt").find("--stale-ms"), std::string::npos);
+  EXPECT_EQ(run("serve --blue 0 --yellow 0"), 2);
+}
+
+// soty-record udp: a vision feed recorded without playing.
+TEST_F(Host, RecordUdpRecordsAFeedWithoutPlaying) {
+  const std::uint16_t vision = FreePort(), commands = FreePort();
+  Process serve({kPlay, "serve", "--vision", Local(vision), "--commands", Local(commands),
+                 "--blue", "1", "--yellow", "1", "--duration", "20"},
+                dir_ / "serve.txt");
+  const fs::path log = dir_ / "feed.h5";
+  Process rec({SOTY_BIN_DIR "/soty-record", "udp", "--vision", Local(vision), "--out",
+               log.string(), "--duration", "2"},
+              dir_ / "rec.txt");
+  ASSERT_EQ(rec.Wait(20s), 0) << Slurp(dir_ / "rec.txt");
+  serve.Signal(SIGTERM);
+  ASSERT_EQ(serve.Wait(10s), 0);
+  const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
+  EXPECT_EQ(g.header.source, "udp");
+  EXPECT_EQ(g.header.num_robots(), 2);
+  EXPECT_GT(g.num_frames(), 30);  // about 120 at 60 Hz; fewer on a loaded machine
+  for (std::int8_t a : g.action) EXPECT_EQ(a, -1);  // nobody's actions are known
+  // serve's start: blue 0 at -0.25, yellow 0 at +0.25, still (nobody sends commands).
+  EXPECT_NEAR(g.robot(g.num_frames() - 1, 0).position.x, -0.25, 1e-6);
+  EXPECT_NEAR(g.robot(g.num_frames() - 1, 1).position.x, 0.25, 1e-6);
+  EXPECT_NE(Slurp(dir_ / "rec.txt").find("recorded"), std::string::npos);
+}
+
 }  // namespace
