@@ -112,10 +112,13 @@ class Host : public ::testing::Test {
 // goes through soty-label auto and soty-train dataset unchanged.
 TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
   const std::uint16_t vision = FreePort(), commands = FreePort();
-  Process serve({kPlay, "serve", "--vision", Local(vision), "--commands", Local(commands),
-                 "--blue", "1", "--yellow", "1", "--duration", "30"},
+  soty::net::UdpSocket watch = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  Process serve({kPlay, "serve", "--vision", Local(vision), "--vision", Local(watch.local_port()),
+                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration",
+                 "60"},
                 dir_ / "serve.txt");
   {
+    // Place O until the test's own copy of the vision shows it there.
     soty::net::TeamPacket p;
     p.has_replacement = true;
     soty::net::RobotPlacement o;
@@ -123,10 +126,15 @@ TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
     o.yellow = true;
     p.robots.push_back(o);
     soty::net::UdpSocket tx;
-    for (int i = 0; i < 10; ++i) {  // until serve listens
-      std::this_thread::sleep_for(100ms);
+    std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
+    bool placed = false;
+    for (int i = 0; i < 300 && !placed; ++i) {
       tx.SendTo({"127.0.0.1", commands}, soty::net::EncodeTeamPacket(p));
+      if (auto d = watch.Receive(buf, 100ms))
+        if (auto e = soty::net::DecodeEnvironment(std::span(buf.data(), d->size)))
+          placed = !e->yellow.empty() && std::abs(e->yellow[0].y - 0.5) < 1e-3;
     }
+    ASSERT_TRUE(placed) << Slurp(dir_ / "serve.txt");
   }
   const fs::path log = dir_ / "live.h5", stats = dir_ / "stats.json";
   Process host({kPlay, "host", "--vision", Local(vision), "--commands", Local(commands),
@@ -218,7 +226,8 @@ TEST_F(Host, FailSafesGarbageAndSignals) {
     return got;
   };
   // Wait for the host to listen: before vision it already sends stops (stale).
-  std::vector<soty::net::WheelCommand> early = drain(1500ms);
+  std::vector<soty::net::WheelCommand> early;
+  for (int k = 0; k < 100 && early.empty(); ++k) early = drain(100ms);  // up to 10 s to start
   ASSERT_FALSE(early.empty()) << Slurp(dir_ / "host.txt");
   for (const auto& c : early) {
     EXPECT_EQ(c.wheel_left, 0.0);
