@@ -302,8 +302,9 @@ TEST_F(Host, FailSafesGarbageAndSignals) {
 // referee on live vision and places the robots; O (yellow, no model) follows R's referee
 // decisions as VSSReferee commands. A short game; the 5-minute one is in docs/host.md.
 TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
-  const std::uint16_t v1 = FreePort(), v2 = FreePort(), commands = FreePort(),
-                      ref = FreePort(), placement = FreePort();
+  const std::uint16_t v1 = FreePort(), v2 = FreePort(), commands = FreePort(), ref = FreePort();
+  soty::net::UdpSocket placements = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  const std::uint16_t placement = placements.local_port();
   Process serve({kPlay, "serve", "--vision", Local(v1), "--vision", Local(v2), "--commands",
                  Local(commands), "--blue", "1", "--yellow", "1", "--duration", "60"},
                 dir_ / "serve.txt");
@@ -332,6 +333,19 @@ TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
   EXPECT_GE(os["referee_commands"].get<long long>(), 2);  // at least KICKOFF and GAME_ON
   EXPECT_GT(os["frames"].get<long long>(), 300);
   EXPECT_EQ(rs["malformed"].get<long long>(), 0);
+  // O answered the referee's kick-offs with VSSRef_Placement datagrams for yellow 0.
+  std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
+  int answered = 0;
+  while (auto d = placements.Receive(buf, 1ms)) {
+    const auto p = soty::net::DecodePlacement(std::span(buf.data(), d->size));
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->team, soty::net::TeamColor::kYellow);
+    ASSERT_EQ(p->robots.size(), 1u);
+    EXPECT_GT(p->robots[0].x, 0.0);  // in O's half (+x)
+    ++answered;
+  }
+  EXPECT_GE(answered, 1);
+  EXPECT_EQ(answered, os["placements"].get<long long>());
 }
 
 TEST_F(Host, BadFlagsExitTwoNamingTheFlag) {
