@@ -3,7 +3,9 @@
 // a --duration and is killed if it overruns, so the tests stop by themselves. No speed is
 // asserted (the latency figures go in bench/ and docs/host.md).
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +25,7 @@
 
 #include "soty/host/serial.hpp"
 #include "soty/io/gamelog.hpp"
+#include "soty/link/command.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/net/udp.hpp"
 #include "soty/net/vssref.hpp"
@@ -346,6 +349,54 @@ TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
   }
   EXPECT_GE(answered, 1);
   EXPECT_EQ(answered, os["placements"].get<long long>());
+}
+
+// --rf: the host writes serial frames to a pseudo-terminal; the test reads them back from the
+// master side as a robot's radio would.
+TEST_F(Host, SerialFramesFromTheHostThroughAPseudoTerminal) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  const std::string slave = ptsname(master);
+  const std::uint16_t vision = FreePort();
+  Process host({kPlay, "host", "--vision", Local(vision), "--no-commands", "--rf", slave,
+                "--baud", "57600", "--team", "blue", "--defend=-x", "--robot", "2", "--duration",
+                "20"},
+               dir_ / "host.txt");
+  soty::net::UdpSocket tx;
+  soty::host::SerialFrameParser parser;
+  std::vector<soty::host::ReceivedFrame> frames;
+  for (int i = 1; i <= 600 && frames.size() < 40; ++i) {
+    soty::net::Environment e;
+    e.step = static_cast<std::uint32_t>(16 * i);
+    e.has_frame = true;
+    e.has_ball = true;
+    e.ball = {0.2, -0.1, 0.0215, 0, 0, 0};
+    e.blue.push_back({2, -0.4, 0.2, 0.0, 0, 0, 0});
+    tx.SendTo({"127.0.0.1", vision}, soty::net::EncodeEnvironment(e));
+    pollfd pf{master, POLLIN, 0};
+    while (poll(&pf, 1, 16) > 0) {
+      std::uint8_t buf[256];
+      const ssize_t n = read(master, buf, sizeof buf);
+      if (n <= 0) break;
+      for (ssize_t k = 0; k < n; ++k)
+        if (auto f = parser.Push(buf[k])) frames.push_back(*f);
+    }
+  }
+  host.Signal(SIGTERM);
+  ASSERT_EQ(host.Wait(10s), 0) << Slurp(dir_ / "host.txt");
+  close(master);
+  ASSERT_GE(frames.size(), 40u) << Slurp(dir_ / "host.txt");
+  EXPECT_EQ(parser.bad_frames(), 0);
+  bool moving = false;
+  for (const auto& f : frames) {
+    EXPECT_EQ(f.robot_id, 2);
+    const soty::link::RobotCommand c =
+        soty::link::Decode(soty::FieldGeometry::Vss3v3(), f.packet);
+    moving = moving || c.velocity_level > 0;
+  }
+  EXPECT_TRUE(moving);  // R was sent towards the ball, not only stops
 }
 
 TEST_F(Host, BadFlagsExitTwoNamingTheFlag) {
