@@ -1,6 +1,8 @@
 # Module graph (lower modules never include higher ones):
-#   core, geometry -> link, features, nn -> io -> sim, agent -> game ; view -> label ; train
+#   core, geometry -> link, features, nn -> io -> rules -> sim, agent -> game ; view -> label ; train
 #   core -> net (sockets, wire codecs) ; net, game -> host (the match host, docs/host.md)
+# rules: the game's rules that several modules share (readiness, stoppages, R and O, model
+# outputs, the teacher); see lib/include/soty/rules/.
 
 # net's wire formats: the project's own .proto files (written from the protocol facts in
 # docs/host.md), compiled by Debian's protoc at build time into a library without the
@@ -20,14 +22,15 @@ soty_module(link DEPS soty_geometry)
 soty_module(features DEPS soty_geometry)
 soty_module(nn DEPS soty_core LIBS Eigen3::Eigen)
 soty_module(io DEPS soty_geometry soty_nn soty_features LIBS hdf5::hdf5)
-soty_module(sim DEPS soty_geometry soty_link LIBS box2d::box2d)
-soty_module(agent DEPS soty_features soty_nn soty_link)
-soty_module(game DEPS soty_sim soty_agent soty_io)
+soty_module(sim DEPS soty_geometry soty_link soty_features LIBS box2d::box2d)
+soty_module(rules DEPS soty_features soty_io soty_nn)
+soty_module(agent DEPS soty_features soty_nn soty_link soty_rules)
+soty_module(game DEPS soty_sim soty_agent soty_io soty_rules)
 soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
-soty_module(label DEPS soty_view soty_features)
-soty_module(train DEPS soty_io soty_features soty_nn soty_view)
+soty_module(label DEPS soty_view soty_features soty_rules)
+soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
-soty_module(host DEPS soty_net soty_game)
+soty_module(host DEPS soty_net soty_game soty_rules)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -17,7 +17,7 @@
 #include "soty/host/host.hpp"
 #include "soty/host/serve.hpp"
 #include "soty/io/gamelog.hpp"
-#include "soty/label/teacher.hpp"
+#include "soty/rules/teacher.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
 
@@ -239,7 +239,7 @@ int RunHostCommand(HostArgs& a) {
     o.model_path = a.model;
   }
   if (a.teacher) {
-    o.policy = soty::label::LivePolicy(o.field, o.defend);
+    o.policy = soty::rules::LivePolicy(o.field, o.defend);
     o.policy_name = "teacher";
   }
   soty::app::InstallStopSignals();
@@ -413,7 +413,7 @@ int main(int argc, char** argv) {
         if (!field) throw UsageError("--field must be mirosot96 or vss3v3");
         // R is team 0 and defends -x in every tournament game.
         m.tournament.make_policy = [f = *field] {
-          return soty::agent::InterventionPolicy(soty::label::LivePolicy(f, soty::Side::kNegX));
+          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(f, soty::Side::kNegX));
         };
         m.tournament.policy_name = "teacher";
       }

@@ -31,15 +31,6 @@ const net::RobotState* Find(const std::vector<net::RobotState>& team, std::uint3
 
 double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
-agent::PlayState ToAgent(sim::PlayState s) {
-  switch (s) {
-    case sim::PlayState::kKickoff: return agent::PlayState::kKickoff;
-    case sim::PlayState::kFreeBall: return agent::PlayState::kFreeBall;
-    case sim::PlayState::kPlay: break;
-  }
-  return agent::PlayState::kPlay;
-}
-
 // Frames the self-referee's placement is sent again after the first, in case one is lost.
 constexpr int kPlacementRepeats = 3;
 // Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
@@ -57,8 +48,6 @@ bool HostOptions::IsValid(std::string* why) const {
   if (self_referee && referee) return fail("give --referee or --self-referee, not both");
   if (referee_out && !self_referee) return fail("--referee-out needs --self-referee");
   if (model && policy) return fail("give a model or a policy, not both");
-  if (model && model->net.num_inputs() != kNumSituationVariables)
-    return fail("model: the intervention model must take the 10 situation variables");
   if (!(stale_ms > 0 && stale_ms <= 10000)) return fail("--stale-ms must be in (0, 10000]");
   if (!(latency_ms >= 0 && latency_ms <= 500)) return fail("--latency-ms must be in [0, 500]");
   if (!(late_ms > 0 && late_ms <= 1000)) return fail("late_ms must be in (0, 1000]");
@@ -104,7 +93,7 @@ struct HostCore::Impl {
   int frames_since_out = 0;
 
   // Play state from the referee (self or VSSReferee).
-  agent::PlayState state = agent::PlayState::kPlay;
+  PlayState state = PlayState::kPlay;
   bool held = false;
   bool finished = false;
 
@@ -137,7 +126,7 @@ struct HostCore::Impl {
         agent.emplace(c, o.model);
     }
     held = o.referee.has_value() || o.self_referee;  // only GAME_ON (or the referee) allows play
-    if (o.referee) state = agent::PlayState::kKickoff;
+    if (o.referee) state = PlayState::kKickoff;
   }
 
   int TeamOfColour(net::TeamColor c) const {
@@ -193,7 +182,7 @@ struct HostCore::Impl {
     return t;
   }
 
-  void AddEvent(io::EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
+  void AddEvent(EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
 
   void OpenLog(bool with_opponent) {
     num_robots = with_opponent ? 2 : 1;
@@ -230,26 +219,26 @@ struct HostCore::Impl {
     shadow->PlaceBall(ball, ball_velocity);
     shadow->PlaceRobot(0, r);
     if (num_robots > 1) shadow->PlaceRobot(1, opp ? *opp : last_o);
-    const sim::PlayState before = referee->state();
+    const PlayState before = referee->state();
     referee->Update(*shadow);
     const auto& events = referee->events();
     bool placed = false;
     for (; events_seen < events.size(); ++events_seen) {
-      const sim::RefereeEvent& e = events[events_seen];
-      AddEvent(static_cast<io::EventKind>(static_cast<std::int32_t>(e.kind)), e.team);
-      if (e.kind == sim::EventKind::kKickoff || e.kind == sim::EventKind::kFreeBall) {
+      const Event& e = events[events_seen];
+      AddEvent(e.kind, e.team);
+      if (e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) {
         placed = true;
         if (agent) agent->Reset();
         ball_v.Reset();
         self_v.Reset();
         opp_v.Reset();
         net::RefereeCommand rc;
-        rc.foul = e.kind == sim::EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
-        rc.team = e.kind == sim::EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
+        rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
+        rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
         const Vec2 b = shadow->ball();
         rc.quadrant = b.x >= 0 ? (b.y >= 0 ? 1 : 4) : (b.y >= 0 ? 2 : 3);
         out->referee_out = rc;
-      } else if (e.kind == sim::EventKind::kEnd) {
+      } else if (e.kind == EventKind::kEnd) {
         finished = true;
         out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
       }
@@ -277,7 +266,7 @@ struct HostCore::Impl {
       --replace_left;
       out->replacement = last_replacement;
     }
-    if (before != sim::PlayState::kPlay && referee->state() == sim::PlayState::kPlay &&
+    if (before != PlayState::kPlay && referee->state() == PlayState::kPlay &&
         !out->referee_out)
       out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
     // Repeat the current decision now and then, so a host that starts late or lost a datagram
@@ -289,7 +278,7 @@ struct HostCore::Impl {
       out->referee_out = current_out;
       frames_since_out = 0;
     }
-    state = ToAgent(referee->state());
+    state = referee->state();
     held = shadow->held();
     shadow->StepFrame();  // only the frame counter matters: everything is placed again
   }
@@ -446,22 +435,22 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
   std::optional<Pose> place;
   switch (c->foul) {
     case net::Foul::kGameOn:
-      m.state = agent::PlayState::kPlay;
+      m.state = PlayState::kPlay;
       break;
     case net::Foul::kStop:
     case net::Foul::kHalt:
       break;
     case net::Foul::kKickoff: {
       const int kicker = m.TeamOfColour(c->team);
-      m.state = agent::PlayState::kKickoff;
-      m.AddEvent(io::EventKind::kKickoff, kicker);
+      m.state = PlayState::kKickoff;
+      m.AddEvent(EventKind::kKickoff, kicker);
       m.referee->PlaceKickoff(*m.shadow, kicker);
       place = m.shadow->robot(0);
       break;
     }
     case net::Foul::kFreeBall: {
-      m.state = agent::PlayState::kFreeBall;
-      m.AddEvent(io::EventKind::kFreeBall, -1);
+      m.state = PlayState::kFreeBall;
+      m.AddEvent(EventKind::kFreeBall, -1);
       // The free-ball spot of the quadrant (1 is +x,+y, then counter-clockwise).
       const double q = c->quadrant;
       Vec2 near = m.shadow->ball();
@@ -474,7 +463,7 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     case net::Foul::kGoalKick:
     case net::Foul::kFreeKick: {
       // No soty rule for these: R waits in front of its own goal, facing the field.
-      m.state = agent::PlayState::kFreeBall;
+      m.state = PlayState::kFreeBall;
       const double s = Sign(m.o.defend);
       place = Pose{{s * (m.o.field.HalfLength() - m.o.robot_size), 0.0},
                    s > 0 ? std::numbers::pi : 0.0};
