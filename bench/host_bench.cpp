@@ -22,7 +22,8 @@ std::vector<std::vector<std::uint8_t>> Frames() {
     e.has_frame = true;
     e.has_ball = true;
     e.ball = {0.4 * std::sin(0.3 * t), 0.3 * std::cos(0.2 * t), 0.0215, 0, 0, 0};
-    e.blue.push_back({0, -0.3 + 0.2 * std::sin(0.5 * t), 0.2 * std::cos(0.4 * t), 0.5 * t, 0, 0, 0});
+    e.blue.push_back(
+        {0, -0.3 + 0.2 * std::sin(0.5 * t), 0.2 * std::cos(0.4 * t), 0.5 * t, 0, 0, 0});
     e.yellow.push_back({0, 0.3 * std::cos(0.35 * t), -0.2 * std::sin(0.45 * t), -0.4 * t, 0, 0, 0});
     e.has_field = true;
     e.field = {1.3, 1.5, 0.4, 0.1, 0.2, 0.7, 0.15, 0.375};
@@ -57,8 +58,12 @@ void Run(benchmark::State& state, bool model) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_HostFrameWithModel(benchmark::State& state) { Run(state, true); }
-void BM_HostFrameNoModel(benchmark::State& state) { Run(state, false); }
+void BM_HostFrameWithModel(benchmark::State& state) {
+  Run(state, true);
+}
+void BM_HostFrameNoModel(benchmark::State& state) {
+  Run(state, false);
+}
 BENCHMARK(BM_HostFrameWithModel);
 BENCHMARK(BM_HostFrameNoModel);
 

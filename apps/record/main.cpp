@@ -14,7 +14,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "soty-record: record game logs (GAME.h5) for labelling and training.\n"
-      "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision feed."};
+      "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision\n"
+      "feed."};
   app.require_subcommand(1, 1);
 
   soty::game::RecordOptions o;

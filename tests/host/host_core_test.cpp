@@ -30,7 +30,9 @@ net::Environment Scene(int i, bool with_r = true, bool with_ball = true) {
   return e;
 }
 
-std::vector<std::uint8_t> Wire(const net::Environment& e) { return net::EncodeEnvironment(e); }
+std::vector<std::uint8_t> Wire(const net::Environment& e) {
+  return net::EncodeEnvironment(e);
+}
 
 HostOptions Options() {
   HostOptions o;
@@ -41,7 +43,9 @@ HostOptions Options() {
   return o;
 }
 
-double Now(int i) { return 5000.0 + i / 60.0; }
+double Now(int i) {
+  return 5000.0 + i / 60.0;
+}
 
 TEST(HostCore, GarbageTruncatedOversizedAndDuplicatesChangeNothing) {
   HostCore clean(Options()), noisy(Options());
@@ -109,10 +113,11 @@ TEST(HostCore, TheRobotDrivesAtTheBallWithWheelSpeedsInRadiansPerSecond) {
   for (int i = 0; i < 60; ++i) {
     const auto w = Wire(Scene(i));
     ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
-    fastest = std::max({fastest, std::abs(out.wheels.wheel_left), std::abs(out.wheels.wheel_right)});
+    fastest =
+        std::max({fastest, std::abs(out.wheels.wheel_left), std::abs(out.wheels.wheel_right)});
   }
   EXPECT_GT(out.command.velocity_level, 0);
-  EXPECT_GT(fastest, 1.0);                        // rad/s: it moves
+  EXPECT_GT(fastest, 1.0);                                // rad/s: it moves
   EXPECT_LE(fastest, Options().max_speed / 0.02 + 1e-9);  // never above level 7
 }
 
@@ -165,7 +170,8 @@ TEST(HostCore, VssRefereeStatesAndPlacements) {
   EXPECT_TRUE(frame(3).stop);
   HostOutput fb = send(net::Foul::kFreeBall, net::TeamColor::kNone, 1);
   ASSERT_TRUE(fb.placement);
-  EXPECT_GT(fb.placement->robots[0].y, 0.0);  // quadrant 1 is +y; R on its own (-x) side of the spot
+  EXPECT_GT(fb.placement->robots[0].y,
+            0.0);  // quadrant 1 is +y; R on its own (-x) side of the spot
   EXPECT_TRUE(frame(4).stop);
   send(net::Foul::kGameOn, net::TeamColor::kNone);
   EXPECT_FALSE(frame(5).stop);
@@ -221,7 +227,8 @@ TEST(HostCore, SelfRefereePlacesKickoffsAndCountsGoals) {
 }
 
 TEST(HostCore, LiveLogIsAStandardGameLog) {
-  const fs::path path = fs::temp_directory_path() / ("soty_host_core_" + std::to_string(::getpid()) + ".h5");
+  const fs::path path =
+      fs::temp_directory_path() / ("soty_host_core_" + std::to_string(::getpid()) + ".h5");
   fs::remove(path);
   {
     HostOptions o = Options();

@@ -67,9 +67,9 @@ TEST(SerialPort, FramesReadBackThroughAPseudoTerminal) {
     EXPECT_EQ(t.c_oflag & OPOST, 0u);  // raw: 0x0A is not turned into CR LF
     std::vector<std::uint8_t> sent;
     for (int i = 0; i < 50; ++i) {
-      const SerialFrame f =
-          EncodeSerialFrame(static_cast<std::uint8_t>(i % 3),
-                            {static_cast<std::uint8_t>(i), 0x0A, static_cast<std::uint8_t>(0x0D + i)});
+      const SerialFrame f = EncodeSerialFrame(
+          static_cast<std::uint8_t>(i % 3),
+          {static_cast<std::uint8_t>(i), 0x0A, static_cast<std::uint8_t>(0x0D + i)});
       ASSERT_TRUE(port.Write(f));
       sent.insert(sent.end(), f.begin(), f.end());
     }

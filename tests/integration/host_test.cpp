@@ -85,22 +85,27 @@ std::uint16_t FreePort() {
   return s.local_port();
 }
 
-std::string Local(std::uint16_t port) { return "127.0.0.1:" + std::to_string(port); }
+std::string Local(std::uint16_t port) {
+  return "127.0.0.1:" + std::to_string(port);
+}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(Slurp(p)); }
+nlohmann::json ReadJson(const fs::path& p) {
+  return nlohmann::json::parse(Slurp(p));
+}
 
 const std::string kPlay = SOTY_BIN_DIR "/soty-play";
 
 class Host : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("soty_host_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("soty_host_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -117,8 +122,7 @@ TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
   const std::uint16_t vision = FreePort(), commands = FreePort();
   soty::net::UdpSocket watch = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
   Process serve({kPlay, "serve", "--vision", Local(vision), "--vision", Local(watch.local_port()),
-                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration",
-                 "60"},
+                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration", "60"},
                 dir_ / "serve.txt");
   {
     // Place O until the test's own copy of the vision shows it there.
@@ -140,10 +144,10 @@ TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
     ASSERT_TRUE(placed) << Slurp(dir_ / "serve.txt");
   }
   const fs::path log = dir_ / "live.h5", stats = dir_ / "stats.json";
-  Process host({kPlay, "host", "--vision", Local(vision), "--commands", Local(commands),
-                "--team", "blue", "--defend=-x", "--record", log.string(), "--duration", "25",
-                "--stats-json", stats.string()},
-               dir_ / "host.txt");
+  Process host(
+      {kPlay, "host", "--vision", Local(vision), "--commands", Local(commands), "--team", "blue",
+       "--defend=-x", "--record", log.string(), "--duration", "25", "--stats-json", stats.string()},
+      dir_ / "host.txt");
   // Stop as soon as the log shows a goal (it is readable while written), at the latest 25 s.
   const soty::FieldGeometry field = soty::FieldGeometry::Vss3v3();
   bool scored = false;
@@ -178,8 +182,8 @@ TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
   EXPECT_EQ(s["malformed"].get<long long>(), 0);
 
   // The pipeline takes the live log as it takes a simulated one.
-  const std::string label = std::string(SOTY_BIN_DIR "/soty-label auto ") + log.string() +
-                            " >" + (dir_ / "label.txt").string() + " 2>&1";
+  const std::string label = std::string(SOTY_BIN_DIR "/soty-label auto ") + log.string() + " >" +
+                            (dir_ / "label.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(label.c_str()), 0) << Slurp(dir_ / "label.txt");
   const fs::path dataset = dir_ / "dataset.h5";
   const std::string train = std::string(SOTY_BIN_DIR "/soty-train dataset ") + log.string() +
@@ -196,10 +200,17 @@ TEST_F(Host, FailSafesGarbageAndSignals) {
   soty::net::UdpSocket rf_rx = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
   const std::uint16_t vision = FreePort();
   const fs::path log = dir_ / "live.h5", stats = dir_ / "stats.json";
-  Process host({kPlay, "host", "--vision", Local(vision), "--commands",
-                Local(cmd_rx.local_port()), "--rf-udp", Local(rf_rx.local_port()), "--team",
-                "yellow", "--defend=+x", "--robot", "1", "--record", log.string(), "--duration",
-                "20", "--stale-ms", "100", "--stats-json", stats.string()},
+  Process host({kPlay,         "host",
+                "--vision",    Local(vision),
+                "--commands",  Local(cmd_rx.local_port()),
+                "--rf-udp",    Local(rf_rx.local_port()),
+                "--team",      "yellow",
+                "--defend=+x", "--robot",
+                "1",           "--record",
+                log.string(),  "--duration",
+                "20",          "--stale-ms",
+                "100",         "--stats-json",
+                stats.string()},
                dir_ / "host.txt");
   soty::net::UdpSocket tx;
   const soty::net::Endpoint to{"127.0.0.1", vision};
@@ -311,16 +322,21 @@ TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
   Process serve({kPlay, "serve", "--vision", Local(v1), "--vision", Local(v2), "--commands",
                  Local(commands), "--blue", "1", "--yellow", "1", "--duration", "60"},
                 dir_ / "serve.txt");
-  const fs::path log = dir_ / "r.h5", rstats = dir_ / "r.json", ostats = dir_ / "o.json";
+  const fs::path log = dir_ / "r.h5", rstats = dir_ / "r.json", ostats = dir_ / "o.json",
+                 olog = dir_ / "o.h5";
+  Process o({kPlay, "host", "--vision", Local(v2), "--commands", Local(commands), "--team",
+             "yellow", "--defend=+x", "--referee", Local(ref), "--placement", Local(placement),
+             "--record", olog.string(), "--duration", "60", "--stats-json", ostats.string()},
+            dir_ / "o.txt");
+  // O's log appears at its first frame: then O is listening to the referee too, and hears R's
+  // first kick-off.
+  for (int i = 0; i < 300 && !fs::exists(olog); ++i) std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(fs::exists(olog)) << Slurp(dir_ / "o.txt") << Slurp(dir_ / "serve.txt");
   Process r({kPlay, "host", "--vision", Local(v1), "--commands", Local(commands), "--team",
              "blue", "--defend=-x", "--model", SOTY_SOURCE_DIR "/models/default.h5",
              "--self-referee", "--minutes", "0.33", "--referee-out", Local(ref), "--record",
              log.string(), "--duration", "50", "--stats-json", rstats.string()},
             dir_ / "r.txt");
-  Process o({kPlay, "host", "--vision", Local(v2), "--commands", Local(commands), "--team",
-             "yellow", "--defend=+x", "--referee", Local(ref), "--placement", Local(placement),
-             "--duration", "50", "--stats-json", ostats.string()},
-            dir_ / "o.txt");
   ASSERT_EQ(r.Wait(60s), 0) << Slurp(dir_ / "r.txt");  // ends with the referee's game
   o.Signal(SIGTERM);
   ASSERT_EQ(o.Wait(10s), 0) << Slurp(dir_ / "o.txt");
@@ -349,6 +365,11 @@ TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
   }
   EXPECT_GE(answered, 1);
   EXPECT_EQ(answered, os["placements"].get<long long>());
+  // O's log has the kick-offs VSSReferee (here: R's referee) called.
+  const soty::io::GameLog og = soty::io::ReadGameLog(olog.string());
+  int kickoffs = 0;
+  for (const auto& e : og.events) kickoffs += e.kind == soty::io::EventKind::kKickoff;
+  EXPECT_EQ(kickoffs, answered);
 }
 
 // --rf: the host writes serial frames to a pseudo-terminal; the test reads them back from the
@@ -360,9 +381,8 @@ TEST_F(Host, SerialFramesFromTheHostThroughAPseudoTerminal) {
   ASSERT_EQ(unlockpt(master), 0);
   const std::string slave = ptsname(master);
   const std::uint16_t vision = FreePort();
-  Process host({kPlay, "host", "--vision", Local(vision), "--no-commands", "--rf", slave,
-                "--baud", "57600", "--team", "blue", "--defend=-x", "--robot", "2", "--duration",
-                "20"},
+  Process host({kPlay, "host", "--vision", Local(vision), "--no-commands", "--rf", slave, "--baud",
+                "57600", "--team", "blue", "--defend=-x", "--robot", "2", "--duration", "20"},
                dir_ / "host.txt");
   soty::net::UdpSocket tx;
   soty::host::SerialFrameParser parser;
@@ -392,8 +412,7 @@ TEST_F(Host, SerialFramesFromTheHostThroughAPseudoTerminal) {
   bool moving = false;
   for (const auto& f : frames) {
     EXPECT_EQ(f.robot_id, 2);
-    const soty::link::RobotCommand c =
-        soty::link::Decode(soty::FieldGeometry::Vss3v3(), f.packet);
+    const soty::link::RobotCommand c = soty::link::Decode(soty::FieldGeometry::Vss3v3(), f.packet);
     moving = moving || c.velocity_level > 0;
   }
   EXPECT_TRUE(moving);  // R was sent towards the ball, not only stops
@@ -422,12 +441,16 @@ TEST_F(Host, BadFlagsExitTwoNamingTheFlag) {
 // soty-record udp: a vision feed recorded without playing.
 TEST_F(Host, RecordUdpRecordsAFeedWithoutPlaying) {
   const std::uint16_t vision = FreePort(), commands = FreePort();
-  Process serve({kPlay, "serve", "--vision", Local(vision), "--commands", Local(commands),
-                 "--blue", "1", "--yellow", "1", "--duration", "20"},
+  soty::net::UdpSocket watch = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  Process serve({kPlay, "serve", "--vision", Local(vision), "--vision", Local(watch.local_port()),
+                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration",
+                 "30"},
                 dir_ / "serve.txt");
+  std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
+  ASSERT_TRUE(watch.Receive(buf, 20s)) << Slurp(dir_ / "serve.txt");  // serve is sending
   const fs::path log = dir_ / "feed.h5";
-  Process rec({SOTY_BIN_DIR "/soty-record", "udp", "--vision", Local(vision), "--out",
-               log.string(), "--duration", "2"},
+  Process rec({SOTY_BIN_DIR "/soty-record", "udp", "--vision", Local(vision), "--out", log.string(),
+               "--duration", "3"},
               dir_ / "rec.txt");
   ASSERT_EQ(rec.Wait(20s), 0) << Slurp(dir_ / "rec.txt");
   serve.Signal(SIGTERM);
@@ -435,7 +458,7 @@ TEST_F(Host, RecordUdpRecordsAFeedWithoutPlaying) {
   const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
   EXPECT_EQ(g.header.source, "udp");
   EXPECT_EQ(g.header.num_robots(), 2);
-  EXPECT_GT(g.num_frames(), 30);  // about 120 at 60 Hz; fewer on a loaded machine
+  EXPECT_GT(g.num_frames(), 30);                    // about 180 at 60 Hz; fewer on a loaded machine
   for (std::int8_t a : g.action) EXPECT_EQ(a, -1);  // nobody's actions are known
   // serve's start: blue 0 at -0.25, yellow 0 at +0.25, still (nobody sends commands).
   EXPECT_NEAR(g.robot(g.num_frames() - 1, 0).position.x, -0.25, 1e-6);

@@ -88,8 +88,7 @@ TEST_P(Captures, EnvironmentDecodesBitForBitAndRoundTrips) {
   ExpectEnvironment(*again, Json(GetParam() + ".json"));
 }
 
-INSTANTIATE_TEST_SUITE_P(FiraSim, Captures,
-                         ::testing::Values("env-3v3-start", "env-ball-rolling"));
+INSTANTIATE_TEST_SUITE_P(FiraSim, Captures, ::testing::Values("env-3v3-start", "env-ball-rolling"));
 
 TEST(FiraSimWire, BallRollingCaptureHasYellowTwoSwitchedOff) {
   const std::optional<Environment> e = DecodeEnvironment(Bytes("env-ball-rolling.bin"));
@@ -144,9 +143,9 @@ TEST(FiraSimWire, ReplacementPacketDecodesAndRoundTrips) {
     EXPECT_EQ(p->robots[i].turn_on, rs[i]["turnon"].get<bool>());
     const auto& q = rs[i]["position"];
     RobotPlacement rp;
-    rp.position = {q["robot_id"].get<std::uint32_t>(), q["x"].get<double>(), q["y"].get<double>(),
-                   q["orientation"].get<double>(),     q["vx"].get<double>(),
-                   q["vy"].get<double>(),              q["vorientation"].get<double>()};
+    rp.position = {q["robot_id"].get<std::uint32_t>(), q["x"].get<double>(),  q["y"].get<double>(),
+                   q["orientation"].get<double>(),     q["vx"].get<double>(), q["vy"].get<double>(),
+                   q["vorientation"].get<double>()};
     rp.yellow = rs[i]["yellowteam"].get<bool>();
     rp.turn_on = rs[i]["turnon"].get<bool>();
     mine.robots.push_back(rp);

@@ -29,8 +29,6 @@ const net::RobotState* Find(const std::vector<net::RobotState>& team, std::uint3
   return nullptr;
 }
 
-double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
-
 // Frames the self-referee's placement is sent again after the first, in case one is lost.
 constexpr int kPlacementRepeats = 3;
 // Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
@@ -55,15 +53,15 @@ bool HostOptions::IsValid(std::string* why) const {
   if (!(max_speed > 0 && max_speed <= 5)) return fail("--max-speed must be in (0, 5] m/s");
   if (!(max_acceleration > 0 && max_acceleration <= 100))
     return fail("max_acceleration must be in (0, 100] m/s^2");
-  if (!(wheel_radius > 0 && wheel_radius < 0.5)) return fail("--wheel-radius must be in (0, 0.5) m");
+  if (!(wheel_radius > 0 && wheel_radius < 0.5))
+    return fail("--wheel-radius must be in (0, 0.5) m");
   if (!(wheel_track > 0 && wheel_track < 1)) return fail("--wheel-track must be in (0, 1) m");
   if (!(robot_size > 0 && robot_size < 0.5)) return fail("robot_size must be in (0, 0.5) m");
   if (!(ball_radius > 0 && ball_radius < 0.2)) return fail("ball_radius must be in (0, 0.2) m");
   if (!rf_device.empty() && baud <= 0) return fail("--baud must be positive");
   if (!firmware.IsValid(&sub)) return fail("firmware: " + sub);
   if (!referee_def.IsValid(&sub)) return fail("referee: " + sub);
-  if (!play && (self_referee || referee))
-    return fail("recording only: no referee");
+  if (!play && (self_referee || referee)) return fail("recording only: no referee");
   return true;
 }
 
@@ -78,6 +76,7 @@ struct HostCore::Impl {
   std::uint32_t base_step = 0, last_step = 0;
   double base_time = 0, last_time = 0, last_now = 0;
   std::optional<double> last_vision;
+  bool field_checked = false;  // the simulator's field compared with --field once
 
   // Latency compensation: velocities from the same times.
   VelocityTracker ball_v, self_v, opp_v;
@@ -148,8 +147,8 @@ struct HostCore::Impl {
     std::vector<sim::RobotSpec> specs;
     for (int t = 0; t < k; ++t) specs.push_back({t, 0, {}});
     shadow = std::make_unique<sim::World>(w, specs);
-    referee = std::make_unique<sim::Referee>(
-        o.referee_def, w, std::array<Side, 2>{o.defend, Opposite(o.defend)});
+    referee = std::make_unique<sim::Referee>(o.referee_def, w,
+                                             std::array<Side, 2>{o.defend, Opposite(o.defend)});
   }
 
   // The packet's time in seconds: from its step when the sender counts steps, else from the
@@ -202,8 +201,8 @@ struct HostCore::Impl {
     h.notes = "match host: R is " + colour + " " + std::to_string(o.robot) + ", O is " +
               (o.yellow ? "blue " : "yellow ") + std::to_string(o.opponent) + "; vision " +
               o.vision.ToString() +
-              (!o.play ? "; recorded only"
-               : o.model ? "; R's intervention model " + o.model->uuid
+              (!o.play    ? "; recorded only"
+               : o.model  ? "; R's intervention model " + o.model->uuid
                : o.policy ? "; R's intervention rule " + o.policy_name
                           : "; R without intervention");
     io::GameLogWriterOptions wo;
@@ -213,8 +212,7 @@ struct HostCore::Impl {
 
   // Sets the shadow world from vision, lets soty's referee act, and turns its placements into
   // a Replacement and its decisions into referee commands.
-  void SelfReferee(Vec2 ball, Vec2 ball_velocity, const Pose& r, const Pose* opp,
-                   HostOutput* out) {
+  void SelfReferee(Vec2 ball, Vec2 ball_velocity, const Pose& r, const Pose* opp, HostOutput* out) {
     EnsureShadow(num_robots);
     shadow->PlaceBall(ball, ball_velocity);
     shadow->PlaceRobot(0, r);
@@ -253,7 +251,7 @@ struct HostCore::Impl {
         rp.position.id = k == 0 ? o.robot : o.opponent;
         rp.position.x = q.position.x;
         rp.position.y = q.position.y;
-        rp.position.orientation = Degrees(q.heading);
+        rp.position.orientation = net::DegreesFromRadians(q.heading);
         rp.yellow = k == 0 ? o.yellow : !o.yellow;
         rp.turn_on = true;
         p.robots.push_back(rp);
@@ -266,8 +264,7 @@ struct HostCore::Impl {
       --replace_left;
       out->replacement = last_replacement;
     }
-    if (before != PlayState::kPlay && referee->state() == PlayState::kPlay &&
-        !out->referee_out)
+    if (before != PlayState::kPlay && referee->state() == PlayState::kPlay && !out->referee_out)
       out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
     // Repeat the current decision now and then, so a host that starts late or lost a datagram
     // learns the state.
@@ -311,8 +308,8 @@ HostCore::~HostCore() {
   }
 }
 
-Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire_size,
-                           double now, HostOutput* out) {
+Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire_size, double now,
+                           HostOutput* out) {
   Impl& m = *impl_;
   ++m.counters.datagrams;
   m.pending.reset();
@@ -333,6 +330,19 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     return Verdict::kOld;
   }
   m.last_vision = now;
+  if (env->has_field && !m.field_checked) {
+    m.field_checked = true;
+    const FieldGeometry& f = m.o.field;
+    const net::FieldSize& g = env->field;
+    if (std::abs(g.length - f.length) > 1e-3 || std::abs(g.width - f.width) > 1e-3 ||
+        std::abs(g.goal_width - f.goal_width) > 1e-3 ||
+        std::abs(g.goal_depth - f.goal_depth) > 1e-3)
+      LogWarn("match host: the simulator's field is " + std::to_string(g.length) + " x " +
+              std::to_string(g.width) + " m (goal " + std::to_string(g.goal_width) + " x " +
+              std::to_string(g.goal_depth) + "), --field " + f.name + " is " +
+              std::to_string(f.length) + " x " + std::to_string(f.width) +
+              " m: R plays on --field's geometry");
+  }
   const auto& ours = m.o.yellow ? env->yellow : env->blue;
   const auto& theirs = m.o.yellow ? env->blue : env->yellow;
   const net::RobotState* r = Find(ours, m.o.robot);
@@ -474,7 +484,8 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     if (m.agent) m.agent->Reset();
     net::Placement p;
     p.team = m.o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-    p.robots.push_back({m.o.robot, place->position.x, place->position.y, Degrees(place->heading)});
+    p.robots.push_back(
+        {m.o.robot, place->position.x, place->position.y, net::DegreesFromRadians(place->heading)});
     out->placement = p;
     ++m.counters.placements;
   }
@@ -513,13 +524,23 @@ void HostCore::CloseLog() {
   }
 }
 
-std::optional<double> HostCore::last_vision() const { return impl_->last_vision; }
-bool HostCore::finished() const { return impl_->finished; }
-const HostCounters& HostCore::counters() const { return impl_->counters; }
-HostCounters& HostCore::counters() { return impl_->counters; }
+std::optional<double> HostCore::last_vision() const {
+  return impl_->last_vision;
+}
+bool HostCore::finished() const {
+  return impl_->finished;
+}
+const HostCounters& HostCore::counters() const {
+  return impl_->counters;
+}
+HostCounters& HostCore::counters() {
+  return impl_->counters;
+}
 std::array<int, 2> HostCore::score() const {
   return impl_->referee ? impl_->referee->score() : std::array<int, 2>{0, 0};
 }
-const HostOptions& HostCore::options() const { return impl_->o; }
+const HostOptions& HostCore::options() const {
+  return impl_->o;
+}
 
 }  // namespace soty::host

@@ -77,7 +77,8 @@ LatencyStats ComputeLatency(std::vector<double> s, double late_us) {
   if (s.empty()) return l;
   std::sort(s.begin(), s.end());
   auto at = [&](double q) {
-    const std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(s.size()))) - 1;
+    const std::size_t i =
+        static_cast<std::size_t>(std::ceil(q * static_cast<double>(s.size()))) - 1;
     return s[std::min(i, s.size() - 1)];
   };
   l.p50_us = at(0.50);
@@ -140,7 +141,8 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
     if (core.finished()) break;
     // Fail-safe: no vision for stale_ms (or none yet) means stop, again every stale_ms.
     const std::optional<double> lv = core.last_vision();
-    const double since = lv ? Seconds(now) - *lv : std::chrono::duration<double>(now - start).count();
+    const double since =
+        lv ? Seconds(now) - *lv : std::chrono::duration<double>(now - start).count();
     if (since * 1e3 > o.stale_ms) {
       if (!was_stale) ++counters.stale_periods;
       was_stale = true;

@@ -55,21 +55,32 @@ namespace {
 
 speed_t BaudConstant(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: return B0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 921600:
+      return B921600;
+    default:
+      return B0;
   }
 }
 
 }  // namespace
 
-bool IsSupportedBaud(int baud) { return BaudConstant(baud) != B0; }
+bool IsSupportedBaud(int baud) {
+  return BaudConstant(baud) != B0;
+}
 
 SerialPort::SerialPort(const std::string& device, int baud) {
   const speed_t speed = BaudConstant(baud);

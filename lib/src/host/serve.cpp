@@ -18,8 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
-
 }  // namespace
 
 bool ServeOptions::IsValid(std::string* why) const {
@@ -37,7 +35,8 @@ bool ServeOptions::IsValid(std::string* why) const {
   if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
   if (!(max_wheel_speed > 0 && max_wheel_speed <= 5))
     return fail("--max-wheel-speed must be in (0, 5] m/s");
-  if (!(wheel_radius > 0 && wheel_radius < 0.5)) return fail("--wheel-radius must be in (0, 0.5) m");
+  if (!(wheel_radius > 0 && wheel_radius < 0.5))
+    return fail("--wheel-radius must be in (0, 0.5) m");
   if (!(position_noise >= 0 && position_noise < 0.1))
     return fail("--position-noise must be in [0, 0.1) m");
   return true;
@@ -97,7 +96,8 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   while (!(stop && stop->load())) {
     if (o.duration > 0 && Clock::now() - start >= std::chrono::duration<double>(o.duration)) break;
     // Everything the teams sent since the last frame; commands are latched.
-    while (const std::optional<net::Datagram> d = in.Receive(buffer, std::chrono::microseconds(0))) {
+    while (const std::optional<net::Datagram> d =
+               in.Receive(buffer, std::chrono::microseconds(0))) {
       ++r.packets;
       const std::optional<net::TeamPacket> p =
           d->oversized() ? std::nullopt : net::DecodeTeamPacket(std::span(buffer.data(), d->size));
@@ -127,7 +127,8 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           }
           const int k = it->second;
           members[k].on = rp.turn_on;
-          world.PlaceRobot(k, {{rp.position.x, rp.position.y}, Radians(rp.position.orientation)});
+          world.PlaceRobot(k, {{rp.position.x, rp.position.y},
+                               net::RadiansFromDegrees(rp.position.orientation)});
           world.OverrideWheels(k, sim::WheelSpeeds{});
         }
       }
@@ -144,14 +145,24 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
       if (!members[k].on) continue;  // switched off: out of play, not seen
       const Pose& p = snap.robots[k];
       const Vec2 v = world.robot_velocity(k);
-      const net::RobotState s{members[k].id, p.position.x, p.position.y,
-                              std::remainder(p.heading, 2 * std::numbers::pi), v.x, v.y,
+      const net::RobotState s{members[k].id,
+                              p.position.x,
+                              p.position.y,
+                              std::remainder(p.heading, 2 * std::numbers::pi),
+                              v.x,
+                              v.y,
                               world.robot_angular_velocity(k)};
       (members[k].yellow ? env.yellow : env.blue).push_back(s);
     }
     env.has_field = true;
-    env.field = {o.field.width, o.field.length, o.field.goal_width, o.field.goal_depth,
-                 o.field.centre_circle_radius, 0, 0, 0};
+    env.field = {o.field.width,
+                 o.field.length,
+                 o.field.goal_width,
+                 o.field.goal_depth,
+                 o.field.centre_circle_radius,
+                 0,
+                 0,
+                 0};
     const std::vector<std::uint8_t> bytes = net::EncodeEnvironment(env);
     for (const net::Endpoint& e : o.vision) out.SendTo(e, bytes);
     ++r.frames;

@@ -15,7 +15,9 @@ bool Fail(std::string* why, const std::string& m) {
   return false;
 }
 
-bool Sane(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoordinate; }
+bool Sane(double v) {
+  return std::isfinite(v) && std::abs(v) <= kMaxCoordinate;
+}
 
 // Parses with protobuf, which never crashes on any input; length limits come first.
 template <typename Message>
@@ -136,8 +138,7 @@ std::vector<std::uint8_t> EncodeEnvironment(const Environment& e) {
   return Serialize(m);
 }
 
-std::optional<TeamPacket> DecodeTeamPacket(std::span<const std::uint8_t> bytes,
-                                           std::string* why) {
+std::optional<TeamPacket> DecodeTeamPacket(std::span<const std::uint8_t> bytes, std::string* why) {
   pb::Packet m;
   if (!Parse(bytes, &m, why)) return std::nullopt;
   TeamPacket p;

@@ -37,7 +37,9 @@ bool Endpoint::IsMulticast() const {
   return (ntohl(a.s_addr) >> 28) == 0xE;
 }
 
-std::string Endpoint::ToString() const { return host + ":" + std::to_string(port); }
+std::string Endpoint::ToString() const {
+  return host + ":" + std::to_string(port);
+}
 
 std::optional<Endpoint> ParseEndpoint(std::string_view text, std::string* why) {
   auto fail = [&](const std::string& m) -> std::optional<Endpoint> {
@@ -92,7 +94,9 @@ UdpSocket::~UdpSocket() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-UdpSocket::UdpSocket(UdpSocket&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+UdpSocket::UdpSocket(UdpSocket&& other) noexcept : fd_(other.fd_) {
+  other.fd_ = -1;
+}
 
 UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
   if (this != &other) {

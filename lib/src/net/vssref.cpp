@@ -31,7 +31,9 @@ std::vector<std::uint8_t> Serialize(const Message& m) {
   return out;
 }
 
-bool KnownColor(int c) { return c >= 0 && c <= 2; }
+bool KnownColor(int c) {
+  return c >= 0 && c <= 2;
+}
 
 }  // namespace
 
@@ -43,10 +45,14 @@ std::optional<RefereeCommand> DecodeRefereeCommand(std::span<const std::uint8_t>
   const int color = static_cast<int>(m.teamcolor());
   const int quadrant = static_cast<int>(m.foulquadrant());
   std::string bad;
-  if (foul < 0 || foul > 7) bad = "unknown foul " + std::to_string(foul);
-  else if (!KnownColor(color)) bad = "unknown team colour " + std::to_string(color);
-  else if (quadrant < 0 || quadrant > 4) bad = "unknown quadrant " + std::to_string(quadrant);
-  else if (!std::isfinite(m.timestamp())) bad = "timestamp not finite";
+  if (foul < 0 || foul > 7)
+    bad = "unknown foul " + std::to_string(foul);
+  else if (!KnownColor(color))
+    bad = "unknown team colour " + std::to_string(color);
+  else if (quadrant < 0 || quadrant > 4)
+    bad = "unknown quadrant " + std::to_string(quadrant);
+  else if (!std::isfinite(m.timestamp()))
+    bad = "timestamp not finite";
   if (!bad.empty()) {
     if (why) *why = "VSSRef_Command: " + bad;
     return std::nullopt;

@@ -34,13 +34,13 @@ struct HostOptions {
   net::Endpoint vision{"224.0.0.1", 10002};  ///< where Environment datagrams arrive
   /// Where wheel-speed Commands and Replacements go; nullopt sends none (serial only).
   std::optional<net::Endpoint> commands = net::Endpoint{"127.0.0.1", 20011};
-  bool yellow = false;            ///< R's team colour: false = blue, true = yellow
-  Side defend = Side::kNegX;      ///< the goal R defends
-  std::uint32_t robot = 0;        ///< R's robot id in its team
-  std::uint32_t opponent = 0;     ///< O's robot id in the other team (absent: solo play)
+  bool yellow = false;         ///< R's team colour: false = blue, true = yellow
+  Side defend = Side::kNegX;   ///< the goal R defends
+  std::uint32_t robot = 0;     ///< R's robot id in its team
+  std::uint32_t opponent = 0;  ///< O's robot id in the other team (absent: solo play)
   /// Intervention model for R; nullopt (and no policy) = the ASM without intervention.
   std::optional<nn::Model> model;
-  std::string model_path;         ///< for the log's notes
+  std::string model_path;            ///< for the log's notes
   agent::InterventionPolicy policy;  ///< a rule in place of a model (e.g. the teacher's)
   std::string policy_name;
   /// VSSReferee commands arrive here; nullopt: no league referee.
@@ -53,25 +53,25 @@ struct HostOptions {
   /// With self_referee: publish the referee's decisions as VSSRef_Command datagrams here, so
   /// the other team's host (run with --referee) knows the play state too.
   std::optional<net::Endpoint> referee_out;
-  sim::RefereeDef referee_def;    ///< the self-referee's settings (duration = game length)
-  std::string rf_device;          ///< serial device for 3-byte frames; "" = none
-  int baud = 115200;              ///< bits per second on rf_device
+  sim::RefereeDef referee_def;          ///< the self-referee's settings (duration = game length)
+  std::string rf_device;                ///< serial device for 3-byte frames; "" = none
+  int baud = 115200;                    ///< bits per second on rf_device
   std::optional<net::Endpoint> rf_udp;  ///< the same frames as UDP datagrams; nullopt = none
-  std::string record_path;        ///< live game log (source "udp"); "" = none
-  bool overwrite = false;         ///< replace an existing record_path
-  double duration = 0.0;          ///< seconds of wall time to run; 0 = until stopped
-  double stale_ms = 100.0;        ///< ms without vision before stop commands go out
-  double latency_ms = 0.0;        ///< ms to predict positions forward (loop + link delay)
-  double late_ms = 1.0;           ///< ms receive-to-send above which a frame counts as late
-  std::string stats_json;         ///< write the run's statistics here; "" = none
+  std::string record_path;              ///< live game log (source "udp"); "" = none
+  bool overwrite = false;               ///< replace an existing record_path
+  double duration = 0.0;                ///< seconds of wall time to run; 0 = until stopped
+  double stale_ms = 100.0;              ///< ms without vision before stop commands go out
+  double latency_ms = 0.0;              ///< ms to predict positions forward (loop + link delay)
+  double late_ms = 1.0;                 ///< ms receive-to-send above which a frame counts as late
+  std::string stats_json;               ///< write the run's statistics here; "" = none
   FieldGeometry field = FieldGeometry::Vss3v3();  ///< the field (FIRASim: 1.50 x 1.30 m)
-  double max_speed = 0.6;         ///< m/s, R's wheel speed at velocity level 7
-  double max_acceleration = 4.0;  ///< m/s^2, the firmware brakes in time for this
-  double wheel_radius = 0.02;     ///< metres: wheel speed rad/s = track speed m/s / this
-  double wheel_track = 0.08;      ///< metres between the wheels (FIRASim: 0.08)
-  double robot_size = 0.075;      ///< metres, side of every robot
-  double ball_radius = 0.0215;    ///< metres
-  sim::FirmwareDef firmware;      ///< the host-side firmware for FIRASim's wheel commands
+  double max_speed = 0.6;                         ///< m/s, R's wheel speed at velocity level 7
+  double max_acceleration = 4.0;                  ///< m/s^2, the firmware brakes in time for this
+  double wheel_radius = 0.02;   ///< metres: wheel speed rad/s = track speed m/s / this
+  double wheel_track = 0.08;    ///< metres between the wheels (FIRASim: 0.08)
+  double robot_size = 0.075;    ///< metres, side of every robot
+  double ball_radius = 0.0215;  ///< metres
+  sim::FirmwareDef firmware;    ///< the host-side firmware for FIRASim's wheel commands
   /// false: record only (soty-record udp): no agent, nothing sent, actions logged as unknown.
   bool play = true;
   bool IsValid(std::string* why) const;
@@ -89,29 +89,29 @@ enum class Verdict {
 
 /// Counters of a run (all since the start).
 struct HostCounters {
-  long long datagrams = 0;     ///< vision datagrams received
-  long long frames = 0;        ///< frames decided (Verdict::kFrame)
+  long long datagrams = 0;  ///< vision datagrams received
+  long long frames = 0;     ///< frames decided (Verdict::kFrame)
   long long oversized = 0;
   long long malformed = 0;
   long long old = 0;
   long long no_robot = 0;
   long long no_ball = 0;
-  long long held = 0;          ///< frames R was stopped by the referee (foul, placement)
-  long long stops = 0;         ///< stop commands sent (stale vision, missing R/ball, exit)
-  long long stale_periods = 0; ///< times vision went stale
+  long long held = 0;               ///< frames R was stopped by the referee (foul, placement)
+  long long stops = 0;              ///< stop commands sent (stale vision, missing R/ball, exit)
+  long long stale_periods = 0;      ///< times vision went stale
   long long referee_commands = 0;   ///< VSSRef_Command datagrams decoded
   long long referee_malformed = 0;  ///< referee datagrams that did not decode
-  long long placements = 0;    ///< placements sent (VSSRef_Placement or Replacement)
-  long long send_failures = 0; ///< datagrams or serial frames the kernel refused
+  long long placements = 0;         ///< placements sent (VSSRef_Placement or Replacement)
+  long long send_failures = 0;      ///< datagrams or serial frames the kernel refused
 };
 
 /// The outputs of one frame (or of a stop).
 struct HostOutput {
-  bool stop = false;               ///< R must stop (the command is a stop)
-  link::RobotCommand command;      ///< the 3-byte command, decoded
-  link::Packet packet{};           ///< the 3-byte command as sent
-  net::WheelCommand wheels;        ///< FIRASim wheel speeds (rad/s) from the host-side firmware
-  agent::Decision decision;        ///< the agent's (with kFrame)
+  bool stop = false;           ///< R must stop (the command is a stop)
+  link::RobotCommand command;  ///< the 3-byte command, decoded
+  link::Packet packet{};       ///< the 3-byte command as sent
+  net::WheelCommand wheels;    ///< FIRASim wheel speeds (rad/s) from the host-side firmware
+  agent::Decision decision;    ///< the agent's (with kFrame)
   /// Replacement for the simulator (self-referee placements), or nullopt.
   std::optional<net::TeamPacket> replacement;
   /// A referee decision to publish (self-referee with referee_out), or nullopt.
@@ -163,7 +163,7 @@ class HostCore {
 struct LatencyStats {
   long long frames = 0;
   double p50_us = 0, p99_us = 0, max_us = 0, mean_us = 0;  ///< microseconds
-  long long late = 0;  ///< frames above HostOptions::late_ms
+  long long late = 0;                                      ///< frames above HostOptions::late_ms
 };
 /// Statistics of samples (microseconds); late = samples above late_us.
 LatencyStats ComputeLatency(std::vector<double> samples_us, double late_us);

@@ -39,7 +39,7 @@ class SerialFrameParser {
  public:
   /// Feeds one byte; returns a frame when this byte completes a valid one.
   std::optional<ReceivedFrame> Push(std::uint8_t byte);
-  long long bad_frames() const { return bad_frames_; }      ///< CRC mismatches
+  long long bad_frames() const { return bad_frames_; }        ///< CRC mismatches
   long long skipped_bytes() const { return skipped_bytes_; }  ///< bytes outside any frame
 
  private:

@@ -17,10 +17,10 @@ struct ServeOptions {
   std::vector<net::Endpoint> vision{net::Endpoint{"224.0.0.1", 10002}};
   net::Endpoint commands{"127.0.0.1", 20011};  ///< where Commands / Replacements arrive
   FieldGeometry field = FieldGeometry::Vss3v3();
-  int blue_robots = 1;      ///< robots of the blue team (ids 0..n-1), 0..3
-  int yellow_robots = 1;    ///< robots of the yellow team, 0..3
-  double frame_rate = 60.0; ///< Environment datagrams per second of wall time
-  double duration = 0.0;    ///< seconds of wall time; 0 = until stopped
+  int blue_robots = 1;           ///< robots of the blue team (ids 0..n-1), 0..3
+  int yellow_robots = 1;         ///< robots of the yellow team, 0..3
+  double frame_rate = 60.0;      ///< Environment datagrams per second of wall time
+  double duration = 0.0;         ///< seconds of wall time; 0 = until stopped
   double max_wheel_speed = 1.0;  ///< m/s, each wheel's limit in the simulator
   double wheel_radius = 0.02;    ///< metres: wheel rad/s * this = track m/s
   double position_noise = 0.0;   ///< metres, std dev of reported positions
@@ -29,11 +29,11 @@ struct ServeOptions {
 };
 
 struct ServeResult {
-  long long frames = 0;          ///< Environment datagrams sent (per destination)
-  long long packets = 0;         ///< team packets received
-  long long malformed = 0;       ///< team packets that did not decode
-  long long unknown_robot = 0;   ///< commands for a robot that is not in the simulation
-  long long replacements = 0;    ///< replacement messages applied
+  long long frames = 0;         ///< Environment datagrams sent (per destination)
+  long long packets = 0;        ///< team packets received
+  long long malformed = 0;      ///< team packets that did not decode
+  long long unknown_robot = 0;  ///< commands for a robot that is not in the simulation
+  long long replacements = 0;   ///< replacement messages applied
 };
 
 /// Runs until *stop or options.duration. Throws UsageError / Error as RunHost does.
@@ -42,13 +42,13 @@ ServeResult RunServe(const ServeOptions& options, const std::atomic<bool>* stop)
 /// `soty-record udp`: records a vision feed without playing.
 struct RecordUdpOptions {
   net::Endpoint vision{"224.0.0.1", 10002};
-  std::string out;               ///< GAME.h5
+  std::string out;  ///< GAME.h5
   bool overwrite = false;
-  double duration = 0.0;         ///< seconds of wall time; 0 = until stopped
-  bool yellow = false;           ///< R's colour (team 0 of the log)
-  Side defend = Side::kNegX;     ///< the goal R defends
-  std::uint32_t robot = 0;       ///< R's id
-  std::uint32_t opponent = 0;    ///< O's id in the other team
+  double duration = 0.0;       ///< seconds of wall time; 0 = until stopped
+  bool yellow = false;         ///< R's colour (team 0 of the log)
+  Side defend = Side::kNegX;   ///< the goal R defends
+  std::uint32_t robot = 0;     ///< R's id
+  std::uint32_t opponent = 0;  ///< O's id in the other team
   FieldGeometry field = FieldGeometry::Vss3v3();
   bool IsValid(std::string* why) const;
 };

@@ -6,6 +6,7 @@
 // values no field can have (not finite, beyond kMaxCoordinate) decodes to nullopt with a reason.
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
@@ -27,25 +28,25 @@ struct BallState {
 
 struct RobotState {
   std::uint32_t id = 0;
-  double x = 0, y = 0;        ///< metres
-  double orientation = 0;     ///< radians in (-pi, pi], counter-clockwise from +x (vision);
-                              ///< degrees inside a RobotPlacement
-  double vx = 0, vy = 0;      ///< m/s
-  double vorientation = 0;    ///< rad/s
+  double x = 0, y = 0;      ///< metres
+  double orientation = 0;   ///< radians in (-pi, pi], counter-clockwise from +x (vision);
+                            ///< degrees inside a RobotPlacement
+  double vx = 0, vy = 0;    ///< m/s
+  double vorientation = 0;  ///< rad/s
   bool operator==(const RobotState&) const = default;
 };
 
 struct FieldSize {
-  double width = 0, length = 0, goal_width = 0, goal_depth = 0;  ///< metres
+  double width = 0, length = 0, goal_width = 0, goal_depth = 0;                       ///< metres
   double center_radius = 0, penalty_width = 0, penalty_depth = 0, penalty_point = 0;  ///< m
   bool operator==(const FieldSize&) const = default;
 };
 
 /// Simulator to teams: one vision frame.
 struct Environment {
-  std::uint32_t step = 0;        ///< simulated milliseconds (FIRASim: 16 per frame)
+  std::uint32_t step = 0;  ///< simulated milliseconds (FIRASim: 16 per frame)
   bool has_frame = false;
-  bool has_ball = false;         ///< the frame carries a ball
+  bool has_ball = false;  ///< the frame carries a ball
   BallState ball;
   std::vector<RobotState> yellow;  ///< shape = [robots of the yellow team]
   std::vector<RobotState> blue;    ///< shape = [robots of the blue team]
@@ -58,9 +59,9 @@ struct Environment {
 /// One robot's wheel speeds.
 struct WheelCommand {
   std::uint32_t id = 0;
-  bool yellow = false;      ///< team: true = yellow, false = blue
-  double wheel_left = 0;    ///< rad/s, positive drives forwards (wheel radius 0.02 m)
-  double wheel_right = 0;   ///< rad/s
+  bool yellow = false;     ///< team: true = yellow, false = blue
+  double wheel_left = 0;   ///< rad/s, positive drives forwards (wheel radius 0.02 m)
+  double wheel_right = 0;  ///< rad/s
   bool operator==(const WheelCommand&) const = default;
 };
 
@@ -71,9 +72,9 @@ struct BallPlacement {
 };
 
 struct RobotPlacement {
-  RobotState position;   ///< orientation in DEGREES here (FIRASim's replacement convention)
+  RobotState position;  ///< orientation in DEGREES here (FIRASim's replacement convention)
   bool yellow = false;
-  bool turn_on = true;   ///< false takes the robot out of play
+  bool turn_on = true;  ///< false takes the robot out of play
   bool operator==(const RobotPlacement&) const = default;
 };
 
@@ -85,6 +86,14 @@ struct TeamPacket {
   std::vector<RobotPlacement> robots;
   bool operator==(const TeamPacket&) const = default;
 };
+
+/// Replacements (and VSSReferee placements) carry orientation in degrees, vision in radians.
+inline double DegreesFromRadians(double radians) {
+  return radians * (180.0 / std::numbers::pi);
+}
+inline double RadiansFromDegrees(double degrees) {
+  return degrees * (std::numbers::pi / 180.0);
+}
 
 /// Decodes one vision datagram. nullopt (with *why) when it does not parse, is longer than
 /// kMaxDatagram, has no frame, or has a coordinate that is not finite or beyond kMaxCoordinate.

@@ -17,7 +17,7 @@ namespace soty::net {
 struct Endpoint {
   std::string host = "127.0.0.1";  ///< dotted IPv4 address
   std::uint16_t port = 0;
-  bool IsMulticast() const;  ///< 224.0.0.0/4
+  bool IsMulticast() const;      ///< 224.0.0.0/4
   std::string ToString() const;  ///< "ADDR:PORT"
   bool operator==(const Endpoint&) const = default;
 };
@@ -27,8 +27,8 @@ std::optional<Endpoint> ParseEndpoint(std::string_view text, std::string* why = 
 
 /// One received datagram.
 struct Datagram {
-  std::size_t size = 0;        ///< bytes in `data` (at most the socket's limit)
-  std::size_t wire_size = 0;   ///< the datagram's real length; > size means it was oversized
+  std::size_t size = 0;       ///< bytes in `data` (at most the socket's limit)
+  std::size_t wire_size = 0;  ///< the datagram's real length; > size means it was oversized
   std::chrono::steady_clock::time_point received;  ///< taken right after the receive call
   bool oversized() const { return wire_size > size; }
 };

@@ -34,8 +34,8 @@ struct RefereeCommand {
 
 struct PlacedRobot {
   std::uint32_t id = 0;
-  double x = 0, y = 0;        ///< metres
-  double orientation = 0;     ///< DEGREES (VSSReferee's convention)
+  double x = 0, y = 0;     ///< metres
+  double orientation = 0;  ///< DEGREES (VSSReferee's convention)
   bool operator==(const PlacedRobot&) const = default;
 };
 
