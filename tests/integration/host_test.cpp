@@ -30,90 +30,12 @@
 #include "soty/net/udp.hpp"
 #include "soty/net/vssref.hpp"
 
+#include "host_fixture.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-// A child process with its output in files; killed in the destructor if still running.
-class Process {
- public:
-  Process(const std::vector<std::string>& args, const fs::path& log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> argv;
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Process() {
-    if (pid_ > 0 && !done_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  void Signal(int sig) { kill(pid_, sig); }
-  // The exit code, or -1 if it had to be killed after `timeout`.
-  int Wait(std::chrono::seconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    while (std::chrono::steady_clock::now() < end) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        done_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status, 0);
-    done_ = true;
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool done_ = false;
-};
-
-std::uint16_t FreePort() {
-  soty::net::UdpSocket s = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
-  return s.local_port();
-}
-
-std::string Local(std::uint16_t port) {
-  return "127.0.0.1:" + std::to_string(port);
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  return nlohmann::json::parse(Slurp(p));
-}
-
-const std::string kPlay = SOTY_BIN_DIR "/soty-play";
-
-class Host : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("soty_host_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  fs::path dir_;
-};
+namespace fs = std::filesystem;
 
 // R against soty-play serve, O standing still off the ball's way (the test places it with a
 // Replacement; no host drives it): R goes to the ball and puts it into O's goal; its live log
@@ -312,66 +234,6 @@ TEST_F(Host, FailSafesGarbageAndSignals) {
   EXPECT_GE(s["stale_periods"].get<long long>(), 2);
 }
 
-// Two hosts play one another through soty-play serve: R (blue, the shipped model) runs soty's
-// referee on live vision and places the robots; O (yellow, no model) follows R's referee
-// decisions as VSSReferee commands. A short game; the 5-minute one is in docs/host.md.
-TEST_F(Host, TwoHostsPlayAGameWithTheSelfReferee) {
-  const std::uint16_t v1 = FreePort(), v2 = FreePort(), commands = FreePort(), ref = FreePort();
-  soty::net::UdpSocket placements = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
-  const std::uint16_t placement = placements.local_port();
-  Process serve({kPlay, "serve", "--vision", Local(v1), "--vision", Local(v2), "--commands",
-                 Local(commands), "--blue", "1", "--yellow", "1", "--duration", "60"},
-                dir_ / "serve.txt");
-  const fs::path log = dir_ / "r.h5", rstats = dir_ / "r.json", ostats = dir_ / "o.json",
-                 olog = dir_ / "o.h5";
-  Process o({kPlay, "host", "--vision", Local(v2), "--commands", Local(commands), "--team",
-             "yellow", "--defend=+x", "--referee", Local(ref), "--placement", Local(placement),
-             "--record", olog.string(), "--duration", "60", "--stats-json", ostats.string()},
-            dir_ / "o.txt");
-  // O's log appears at its first frame: then O is listening to the referee too, and hears R's
-  // first kick-off.
-  for (int i = 0; i < 300 && !fs::exists(olog); ++i) std::this_thread::sleep_for(100ms);
-  ASSERT_TRUE(fs::exists(olog)) << Slurp(dir_ / "o.txt") << Slurp(dir_ / "serve.txt");
-  Process r({kPlay, "host", "--vision", Local(v1), "--commands", Local(commands), "--team",
-             "blue", "--defend=-x", "--model", SOTY_SOURCE_DIR "/models/default.h5",
-             "--self-referee", "--minutes", "0.33", "--referee-out", Local(ref), "--record",
-             log.string(), "--duration", "50", "--stats-json", rstats.string()},
-            dir_ / "r.txt");
-  ASSERT_EQ(r.Wait(60s), 0) << Slurp(dir_ / "r.txt");  // ends with the referee's game
-  o.Signal(SIGTERM);
-  ASSERT_EQ(o.Wait(10s), 0) << Slurp(dir_ / "o.txt");
-  serve.Signal(SIGTERM);
-  ASSERT_EQ(serve.Wait(10s), 0) << Slurp(dir_ / "serve.txt");
-  const soty::io::GameLog g = soty::io::ReadGameLog(log.string());
-  EXPECT_EQ(g.header.num_robots(), 2);
-  ASSERT_FALSE(g.events.empty());
-  EXPECT_EQ(g.events.front().kind, soty::io::EventKind::kKickoff);
-  EXPECT_EQ(g.events.back().kind, soty::io::EventKind::kEnd);
-  const nlohmann::json rs = ReadJson(rstats), os = ReadJson(ostats);
-  EXPECT_GE(rs["placements"].get<long long>(), 1);
-  EXPECT_GE(os["referee_commands"].get<long long>(), 2);  // at least KICKOFF and GAME_ON
-  EXPECT_GT(os["frames"].get<long long>(), 300);
-  EXPECT_EQ(rs["malformed"].get<long long>(), 0);
-  // O answered the referee's kick-offs with VSSRef_Placement datagrams for yellow 0.
-  std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
-  int answered = 0;
-  while (auto d = placements.Receive(buf, 1ms)) {
-    const auto p = soty::net::DecodePlacement(std::span(buf.data(), d->size));
-    ASSERT_TRUE(p);
-    EXPECT_EQ(p->team, soty::net::TeamColor::kYellow);
-    ASSERT_EQ(p->robots.size(), 1u);
-    EXPECT_GT(p->robots[0].x, 0.0);  // in O's half (+x)
-    ++answered;
-  }
-  EXPECT_GE(answered, 1);
-  EXPECT_EQ(answered, os["placements"].get<long long>());
-  // O's log has the kick-offs VSSReferee (here: R's referee) called.
-  const soty::io::GameLog og = soty::io::ReadGameLog(olog.string());
-  int kickoffs = 0;
-  for (const auto& e : og.events) kickoffs += e.kind == soty::io::EventKind::kKickoff;
-  EXPECT_EQ(kickoffs, answered);
-}
-
 // --rf: the host writes serial frames to a pseudo-terminal; the test reads them back from the
 // master side as a robot's radio would.
 TEST_F(Host, SerialFramesFromTheHostThroughAPseudoTerminal) {
@@ -443,8 +305,7 @@ TEST_F(Host, RecordUdpRecordsAFeedWithoutPlaying) {
   const std::uint16_t vision = FreePort(), commands = FreePort();
   soty::net::UdpSocket watch = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
   Process serve({kPlay, "serve", "--vision", Local(vision), "--vision", Local(watch.local_port()),
-                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration",
-                 "30"},
+                 "--commands", Local(commands), "--blue", "1", "--yellow", "1", "--duration", "30"},
                 dir_ / "serve.txt");
   std::vector<std::uint8_t> buf(soty::net::kMaxDatagram + 1);
   ASSERT_TRUE(watch.Receive(buf, 20s)) << Slurp(dir_ / "serve.txt");  // serve is sending

@@ -71,6 +71,10 @@ UdpSocket::UdpSocket() : fd_(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0)) {
 UdpSocket UdpSocket::Listen(const Endpoint& local, const std::string& interface_address) {
   UdpSocket s;
   const int one = 1;
+  // Room for about a second of vision and whatever garbage comes with it while the reader is
+  // descheduled (best effort: the kernel caps it at net.core.rmem_max).
+  const int rcvbuf = 1 << 20;
+  ::setsockopt(s.fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   if (local.IsMulticast()) {
     if (::setsockopt(s.fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0)
       Throw("setsockopt SO_REUSEADDR", local.ToString());
