@@ -298,6 +298,11 @@ TEST_F(Host, BadFlagsExitTwoNamingTheFlag) {
   EXPECT_EQ(run("host --team blue --defend=-x --stale-ms 0"), 2);
   EXPECT_NE(Slurp(dir_ / "out.txt").find("--stale-ms"), std::string::npos);
   EXPECT_EQ(run("serve --blue 0 --yellow 0"), 2);
+  // A port already taken: exit 2 naming the flag.
+  soty::net::UdpSocket taken = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
+  EXPECT_EQ(run("host --team blue --defend=-x --duration 1 --vision " + Local(taken.local_port())),
+            2);
+  EXPECT_NE(Slurp(dir_ / "out.txt").find("--vision"), std::string::npos);
 }
 
 // soty-record udp: a vision feed recorded without playing.

@@ -71,6 +71,17 @@ std::string Fmt(const char* format, double v) {
 
 }  // namespace
 
+net::UdpSocket ListenFor(const std::string& flag, const net::Endpoint& at) {
+  try {
+    return net::UdpSocket::Listen(at);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    // A port in use or an address not on this machine: the user's to fix, exit code 2.
+    throw UsageError(flag + " " + at.ToString() + ": " + e.what());
+  }
+}
+
 LatencyStats ComputeLatency(std::vector<double> s, double late_us) {
   LatencyStats l;
   l.frames = static_cast<long long>(s.size());
@@ -117,9 +128,9 @@ std::string HostStatsJson(const HostResult& r) {
 HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   HostCore core(options);  // validates the options
   const HostOptions& o = core.options();
-  net::UdpSocket vision = net::UdpSocket::Listen(o.vision);
+  net::UdpSocket vision = ListenFor("--vision", o.vision);
   std::optional<net::UdpSocket> referee;
-  if (o.referee) referee = net::UdpSocket::Listen(*o.referee);
+  if (o.referee) referee = ListenFor("--referee", *o.referee);
   Outputs outputs(o);
   HostCounters& counters = core.counters();
 

@@ -9,6 +9,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "soty/host/host.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 
@@ -81,7 +82,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   }
   world.PlaceBall({0, 0});
 
-  net::UdpSocket in = net::UdpSocket::Listen(o.commands);
+  net::UdpSocket in = ListenFor("--commands", o.commands);
   net::UdpSocket out;
   std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);
   ServeResult r;
