@@ -1,28 +1,33 @@
 # Module graph (lower modules never include higher ones):
 #   core, geometry -> link, features, nn -> io -> sim, agent -> game ; view -> label ; train
+# DEPS are the only modules whose headers a module may include: the `walls` test
+# (cmake/CheckWalls.cmake) reads them back from the targets and fails on any other include.
+configure_file(include/soty/core/version.hpp.in
+               ${PROJECT_BINARY_DIR}/lib/include/soty/core/version.hpp @ONLY)
 soty_module(core LIBS Threads::Threads)
 soty_module(geometry DEPS soty_core)
 soty_module(link DEPS soty_geometry)
 soty_module(features DEPS soty_geometry)
 soty_module(nn DEPS soty_core LIBS Eigen3::Eigen)
-soty_module(io DEPS soty_geometry soty_nn soty_features LIBS hdf5::hdf5)
-soty_module(sim DEPS soty_geometry soty_link LIBS box2d::box2d)
+soty_module(io DEPS soty_geometry soty_nn soty_features PRIVATE_LIBS hdf5::hdf5)
+soty_module(sim DEPS soty_geometry soty_link PRIVATE_LIBS box2d::box2d)
 soty_module(agent DEPS soty_features soty_nn soty_link)
 soty_module(game DEPS soty_sim soty_agent soty_io)
-soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+soty_module(view DEPS soty_io soty_agent LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})
+set_target_properties(soty_lib PROPERTIES EXPORT_NAME lib)
 add_library(soty::lib ALIAS soty_lib)
 
-# nn: -O3 and FMA contraction for the kernels; no trapping math, so g++ may vectorise the
-# clamps in the sigmoid's exp; omp simd pragmas (no OpenMP runtime); no psabi note for the
-# vector types, which never cross a non-inlined call. See lib/src/nn/kernels.cpp.
+# nn: -O3; no trapping math, so g++ may vectorise the clamps in the sigmoid's exp; omp simd
+# pragmas (no OpenMP runtime); no psabi note for the vector types, which never cross a
+# non-inlined call. The kernels alone contract a*b+c into FMA (the one exception to the
+# project's -ffp-contract=off): their AVX2 and AVX-512 variants use it, so a model trained
+# with one variant differs in the last bits from one trained with another; SOTY_NN_KERNEL
+# pins the variant (lib/src/nn/kernels.cpp, docs/development.md "Determinism").
 target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd
-                                       -ffp-contract=fast -fno-trapping-math -Wno-psabi)
-# sim and game: no floating-point contraction (FMA), so the golden content hashes hold in every
-# build type whatever -march a build adds (docs/simulator.md, tests/game/golden_test.cpp).
-target_compile_options(soty_sim PRIVATE -ffp-contract=off)
-target_compile_options(soty_game PRIVATE -ffp-contract=off)
+                                       -fno-trapping-math -Wno-psabi)
+set_source_files_properties(src/nn/kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)

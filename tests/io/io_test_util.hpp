@@ -15,7 +15,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/io/gamelog.hpp"
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 namespace soty::io::testing {
 

@@ -5,7 +5,7 @@
 
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 namespace soty::io {
 namespace {
