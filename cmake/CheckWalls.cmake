@@ -40,8 +40,7 @@ endforeach()
 
 set(errors "")
 
-# Calls back with each `#include` of a file: sets inc_line (number), inc_kind (" or <),
-# inc_path.
+# The `#include`s of a file, as a list of KIND|PATH (KIND is " or <).
 function(read_includes file out_var)
   file(STRINGS ${file} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]")
   set(result "")
@@ -52,6 +51,7 @@ function(read_includes file out_var)
   set(${out_var} "${result}" PARENT_SCOPE)
 endfunction()
 
+# The number of the first line of `file` that contains `text` ("?" if none).
 function(line_of file text out_var)
   file(STRINGS ${file} all)
   set(n 0)

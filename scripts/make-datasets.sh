@@ -17,7 +17,8 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BIN=$(cd "${1:-$ROOT/build/bin}" && pwd)
 PY=/usr/bin/python3  # Debian's, with h5py and numpy
 # The nn kernel variant that trains the model, pinned: the shipped model is what the x86-64-v3
-# (AVX2+FMA) and x86-64-v4 (AVX-512) variants both give, bit for bit; the baseline x86-64
+# (AVX2+FMA) and x86-64-v4 (AVX-512) variants both give for the default net, bit for bit
+# (measured; tests/nn/kernel_variant_test.cpp); the baseline x86-64
 # variant differs in the last bits of the weights. On a CPU without AVX2+FMA the script stops
 # at soty-train fit (exit 2) unless SOTY_NN_KERNEL=x86-64 is set, which gives another model.
 export SOTY_NN_KERNEL=${SOTY_NN_KERNEL:-x86-64-v3}

@@ -28,7 +28,7 @@ RowMatrix RandomRows(int n, int d, std::uint64_t seed, double sd) {
 
 // What a variant computes from one start: the parameters after two epochs of SGD (online and
 // mini-batch), the summed loss and the batched outputs, all as raw doubles.
-std::vector<double> Run(KernelIsa isa, const std::vector<int>& sizes) {
+std::vector<double> Compute(KernelIsa isa, const std::vector<int>& sizes) {
   const detail::KernelTable& k = detail::KernelsFor(isa);
   const int n = 37;
   const RowMatrix X = RandomRows(n, sizes.front(), 3, 1.2);
@@ -71,12 +71,12 @@ std::vector<KernelIsa> Available() {
 
 TEST(KernelVariant, EachRepeatsItselfAndAgreesWithTheBaselineToRounding) {
   for (const std::vector<int>& sizes : {std::vector<int>{10, 12, 6, 2}, std::vector<int>{3, 5, 2}}) {
-    const std::vector<double> base = Run(KernelIsa::kBaseline, sizes);
+    const std::vector<double> base = Compute(KernelIsa::kBaseline, sizes);
     for (KernelIsa isa : Available()) {
       SCOPED_TRACE(std::string(detail::KernelIsaName(isa)) + " net of " +
                    std::to_string(sizes.size()) + " layers");
-      const std::vector<double> a = Run(isa, sizes);
-      EXPECT_EQ(a, Run(isa, sizes));  // bit for bit
+      const std::vector<double> a = Compute(isa, sizes);
+      EXPECT_EQ(a, Compute(isa, sizes));  // bit for bit
       ASSERT_EQ(a.size(), base.size());
       for (std::size_t i = 0; i < a.size(); ++i) {
         EXPECT_NEAR(a[i], base[i], 1e-9 * (1.0 + std::abs(base[i]))) << "value " << i;
@@ -85,13 +85,14 @@ TEST(KernelVariant, EachRepeatsItselfAndAgreesWithTheBaselineToRounding) {
   }
 }
 
-// What makes the shipped model reproducible on any x86-64-v3 machine, AVX-512 or not
-// (scripts/make-datasets.sh pins x86-64-v3): both variants fuse the same a*b+c, lane by lane.
-TEST(KernelVariant, V3AndV4ComputeTheSameBits) {
+// The default 10-12-6-2 net runs hand-vectorised code on fixed 4- and 8-double vectors, so
+// x86-64-v3 and x86-64-v4 fuse the same a*b+c lane by lane: the same bits, and a model of the
+// default shape trained with `auto` is the same on AVX2 and AVX-512 machines. Other shapes run
+// loops the compiler vectorises at each variant's width, whose bits may differ (checked above
+// only to rounding); SOTY_NN_KERNEL pins the variant for those.
+TEST(KernelVariant, V3AndV4ComputeTheSameBitsForTheDefaultNet) {
   if (!detail::KernelAvailable(KernelIsa::kV4)) GTEST_SKIP() << "this CPU has no AVX-512";
-  for (const std::vector<int>& sizes : {std::vector<int>{10, 12, 6, 2}, std::vector<int>{3, 5, 2}}) {
-    EXPECT_EQ(Run(KernelIsa::kV3, sizes), Run(KernelIsa::kV4, sizes));
-  }
+  EXPECT_EQ(Compute(KernelIsa::kV3, {10, 12, 6, 2}), Compute(KernelIsa::kV4, {10, 12, 6, 2}));
 }
 
 TEST(KernelVariant, SettingIsParsedStrictly) {

@@ -11,10 +11,12 @@
 // AVX2+FMA, x86-64-v4 = AVX-512) and one of them is chosen once per process: the best this CPU
 // has, or the one the environment variable SOTY_NN_KERNEL names (ChooseKernel). Each sum is
 // taken in a fixed order, so a given variant repeats its results bit for bit; the batched
-// forward pass computes exactly the same numbers as the single-row one. The variants differ
-// in the last bits (the v3 and v4 ones contract a*b+c into FMA; this file alone is built with
-// -ffp-contract=fast), so a trained model depends on the variant: SOTY_NN_KERNEL pins it
-// (scripts/make-datasets.sh does; docs/development.md "Determinism").
+// forward pass computes exactly the same numbers as the single-row one. The baseline differs
+// from the others in the last bits (v3 and v4 contract a*b+c into FMA; this file alone is
+// built with -ffp-contract=fast); v3 and v4 agree bit for bit on the default net (fixed vector
+// types) but not on other shapes (loops vectorised at each width). So a trained model can
+// depend on the variant: SOTY_NN_KERNEL pins it (scripts/make-datasets.sh does;
+// docs/development.md "Determinism").
 #include <algorithm>
 #include <array>
 #include <cassert>
