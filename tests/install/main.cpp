@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   soty::game::GameConfig config;
-  config.duration = 20.0;
+  config.referee.duration = 20.0;  // seconds of game time
   config.seed = 7;
   config.record_path = std::string(argv[1]) + "/game.h5";
   config.overwrite = true;
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   scene.home = log.robots[last * k];
   scene.opponent = log.robots[last * k + 1];
   const soty::SituationVector s =
-      soty::ComputeSituation(config.field, soty::Side::kNegX, scene);
+      soty::ComputeSituation(config.world.field, soty::Side::kNegX, scene);
   std::printf("soty %s: %lld frames, goals %d:%d, content hash %016llx\n", soty::kVersion,
               static_cast<long long>(n), result.goals[0], result.goals[1],
               static_cast<unsigned long long>(soty::game::ContentHash(log)));
