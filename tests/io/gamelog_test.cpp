@@ -16,11 +16,11 @@
 namespace soty::io {
 namespace {
 
-using testing::ExpectDataError;
+using soty::test::ExpectDataError;
 using testing::RawFile;
-using testing::ReadBytes;
+using soty::test::ReadFile;
 using testing::SampleLog;
-using testing::ScratchDir;
+using soty::test::TempDir;
 using testing::WriteLog;
 
 void ExpectLogsEqual(const GameLog& a, const GameLog& b) {
@@ -52,7 +52,7 @@ GameLogWriterOptions NoTimedFlush() {
 }
 
 TEST(GameLog, RoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   WriteLog(dir.Path("g.h5"), log);
   ExpectLogsEqual(ReadGameLog(dir.Path("g.h5")), log);
@@ -60,7 +60,7 @@ TEST(GameLog, RoundTrip) {
 }
 
 TEST(GameLog, RoundTripEveryHeaderField) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(100);
   log.header.field = FieldGeometry::Vss3v3();
   log.header.frame_period = 1.0 / 30.0;
@@ -81,7 +81,7 @@ TEST(GameLog, RoundTripEveryHeaderField) {
 }
 
 TEST(GameLog, EmptyLogRoundTrip) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(0);
   WriteLog(dir.Path("g.h5"), log);
   const GameLog back = ReadGameLog(dir.Path("g.h5"));
@@ -90,7 +90,7 @@ TEST(GameLog, EmptyLogRoundTrip) {
 }
 
 TEST(GameLog, ChunkSizesDoNotChangeContent) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(1000);
   for (int chunk : {1, 7, 1000, 4096}) {
     GameLogWriterOptions o;
@@ -103,7 +103,7 @@ TEST(GameLog, ChunkSizesDoNotChangeContent) {
 }
 
 TEST(GameLog, GeneratesUuidWhenEmpty) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(10);
   log.header.uuid.clear();
   std::string uuid;
@@ -118,7 +118,7 @@ TEST(GameLog, GeneratesUuidWhenEmpty) {
 }
 
 TEST(GameLog, RefusesToOverwriteUnlessAsked) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(10);
   WriteLog(dir.Path("g.h5"), log);
   ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), log.header); }, dir.Path("g.h5"), "",
@@ -131,7 +131,7 @@ TEST(GameLog, RefusesToOverwriteUnlessAsked) {
 }
 
 TEST(GameLog, BadOptionsAreUsageErrors) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriterOptions o;
   o.chunk_frames = 0;
   std::string why;
@@ -145,7 +145,7 @@ TEST(GameLog, BadOptionsAreUsageErrors) {
 }
 
 TEST(GameLog, WriterRejectsBadHeader) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogHeader h = SampleLog(1).header;
   h.robot_id = {0, 0, 1};
   ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), h); }, dir.Path("g.h5"), "/robot_id");
@@ -161,7 +161,7 @@ TEST(GameLog, WriterRejectsBadHeader) {
 }
 
 TEST(GameLog, WriterRejectsBadFrames) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriter w(dir.Path("g.h5"), SampleLog(1).header, NoTimedFlush());
   FrameRecord f;
   f.time = 0.0;
@@ -195,7 +195,7 @@ TEST(GameLog, WriterRejectsBadFrames) {
 }
 
 TEST(GameLog, EventBeyondLastFrameFailsAtClose) {
-  ScratchDir dir;
+  TempDir dir;
   GameLogWriter w(dir.Path("g.h5"), SampleLog(1).header, NoTimedFlush());
   FrameRecord f;
   f.robots.resize(2);
@@ -208,19 +208,19 @@ TEST(GameLog, EventBeyondLastFrameFailsAtClose) {
 // --- determinism -----------------------------------------------------------------------------
 
 TEST(GameLogDeterminism, SameContentSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(5000);
   WriteLog(dir.Path("a.h5"), log);
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a different second
   WriteLog(dir.Path("b.h5"), log);
-  const std::string a = ReadBytes(dir.Path("a.h5"));
+  const std::string a = ReadFile(dir.Path("a.h5"));
   EXPECT_GT(a.size(), 1000u);
-  EXPECT_TRUE(a == ReadBytes(dir.Path("b.h5")));
+  EXPECT_TRUE(a == ReadFile(dir.Path("b.h5")));
 }
 
 // Another (forked) process, with its own copy of the heap, writes the same bytes.
 TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(2500);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -237,20 +237,20 @@ TEST(GameLogDeterminism, SameBytesInAnotherProcess) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  EXPECT_TRUE(ReadBytes(dir.Path("child.h5")) == ReadBytes(dir.Path("parent.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("child.h5")) == ReadFile(dir.Path("parent.h5")));
 }
 
 TEST(GameLogDeterminism, DifferentContentDifferentBytes) {
-  ScratchDir dir;
+  TempDir dir;
   GameLog log = SampleLog(500);
   WriteLog(dir.Path("a.h5"), log);
   log.robots[250].heading += 1e-12;
   WriteLog(dir.Path("b.h5"), log);
-  EXPECT_FALSE(ReadBytes(dir.Path("a.h5")) == ReadBytes(dir.Path("b.h5")));
+  EXPECT_FALSE(ReadFile(dir.Path("a.h5")) == ReadFile(dir.Path("b.h5")));
 }
 
 TEST(GameLogDeterminism, ExplicitFlushesAtDifferentMomentsSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(5000);
   WriteLog(dir.Path("none.h5"), log, NoTimedFlush());
   WriteLog(dir.Path("f1.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
@@ -259,14 +259,14 @@ TEST(GameLogDeterminism, ExplicitFlushesAtDifferentMomentsSameBytes) {
   WriteLog(dir.Path("f2.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
     if (i % 333 == 7 || i == 2048) w.Flush();
   });
-  const std::string ref = ReadBytes(dir.Path("none.h5"));
-  EXPECT_TRUE(ref == ReadBytes(dir.Path("f1.h5")));
-  EXPECT_TRUE(ref == ReadBytes(dir.Path("f2.h5")));
+  const std::string ref = ReadFile(dir.Path("none.h5"));
+  EXPECT_TRUE(ref == ReadFile(dir.Path("f1.h5")));
+  EXPECT_TRUE(ref == ReadFile(dir.Path("f2.h5")));
   EXPECT_FALSE(std::filesystem::exists(dir.Path("f1.h5.canonical.tmp")));
 }
 
 TEST(GameLogDeterminism, BackgroundFlushesSameBytes) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   WriteLog(dir.Path("none.h5"), log, NoTimedFlush());
   GameLogWriterOptions o;
@@ -274,13 +274,13 @@ TEST(GameLogDeterminism, BackgroundFlushesSameBytes) {
   WriteLog(dir.Path("timed.h5"), log, o, [](GameLogWriter&, std::int64_t i) {
     if (i % 400 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   });
-  EXPECT_TRUE(ReadBytes(dir.Path("none.h5")) == ReadBytes(dir.Path("timed.h5")));
+  EXPECT_TRUE(ReadFile(dir.Path("none.h5")) == ReadFile(dir.Path("timed.h5")));
 }
 
 // --- crash safety ----------------------------------------------------------------------------
 
 TEST(GameLogCrash, CopyAfterFlushIsReadable) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(2500);
   WriteLog(dir.Path("g.h5"), log, NoTimedFlush(), [&](GameLogWriter& w, std::int64_t i) {
     if (i == 1500 || i == 2100) {
@@ -295,7 +295,7 @@ TEST(GameLogCrash, CopyAfterFlushIsReadable) {
 
 // A child process writes, flushes and dies without closing; the parent reads what is left.
 TEST(GameLogCrash, KilledWriterLeavesFlushedFrames) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   const std::string path = dir.Path("g.h5");
   const pid_t pid = fork();
@@ -324,7 +324,7 @@ TEST(GameLogCrash, KilledWriterLeavesFlushedFrames) {
 }
 
 TEST(GameLogCrash, BackgroundFlushBoundsTheLoss) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(600);
   const std::string path = dir.Path("g.h5");
   const pid_t pid = fork();
@@ -356,7 +356,7 @@ TEST(GameLogCrash, BackgroundFlushBoundsTheLoss) {
 
 // A viewer reads the log while the recorder, another process, is still writing it (SWMR).
 TEST(GameLogCrash, ReadableWhileBeingWritten) {
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(3000);
   const std::string path = dir.Path("g.h5");
   int to_parent[2], to_child[2];
@@ -397,205 +397,8 @@ TEST(GameLogCrash, ReadableWhileBeingWritten) {
   ExpectLogsEqual(ReadGameLog(path), log);
 }
 
-// --- validation on read ----------------------------------------------------------------------
+// Validation on read: tests/io/corruption_test.cpp.
 
-class GameLogValidation : public ::testing::Test {
- protected:
-  void SetUp() override {
-    log_ = SampleLog(200);
-    path_ = dir_.Path("g.h5");
-    WriteLog(path_, log_);
-  }
-  void ExpectReadError(const std::string& field, const std::string& fragment = "") {
-    ExpectDataError([&] { ReadGameLog(path_); }, path_, field, fragment);
-  }
-  ScratchDir dir_;
-  GameLog log_;
-  std::string path_;
-};
-
-TEST_F(GameLogValidation, MissingFile) {
-  ExpectDataError([&] { ReadGameLog(dir_.Path("nope.h5")); }, dir_.Path("nope.h5"), "",
-                  "no such file");
-  ExpectDataError([&] { ReadGameLogHeader(dir_.Path("nope.h5")); }, dir_.Path("nope.h5"), "",
-                  "no such file");
-}
-
-TEST_F(GameLogValidation, NotHdf5) {
-  testing::WriteBytes(path_, "time,ball_x,ball_y\n0,0,0\n");
-  ExpectReadError("", "not an HDF5 file");
-}
-
-TEST_F(GameLogValidation, EmptyFile) {
-  testing::WriteBytes(path_, "");
-  ExpectReadError("", "not an HDF5 file");
-}
-
-TEST_F(GameLogValidation, Truncated) {
-  for (double fraction : {0.9, 0.5, 0.1}) {
-    WriteLog(path_, log_, {.overwrite = true});
-    testing::Truncate(path_, fraction);
-    ExpectReadError("", "");
-  }
-}
-
-TEST_F(GameLogValidation, WrongFormat) {
-  { RawFile(path_).Object().WriteAttribute("format", "soty.dataset"); }
-  ExpectReadError("/@format", "soty.dataset");
-}
-
-TEST_F(GameLogValidation, MissingFormat) {
-  { RawFile(path_).DeleteAttribute("/", "format"); }
-  ExpectReadError("/@format", "missing");
-}
-
-TEST_F(GameLogValidation, WrongVersion) {
-  { RawFile(path_).Object().WriteAttribute<std::int32_t>("version", 2); }
-  ExpectReadError("/@version", "version 2");
-}
-
-TEST_F(GameLogValidation, MissingAttribute) {
-  { RawFile(path_).DeleteAttribute("/", "frame_period"); }
-  ExpectReadError("/@frame_period", "missing");
-}
-
-TEST_F(GameLogValidation, AttributeOfWrongType) {
-  { RawFile(path_).Object().WriteAttribute("frame_period", "fast"); }
-  ExpectReadError("/@frame_period", "wrong type");
-}
-
-TEST_F(GameLogValidation, NonFiniteAttribute) {
-  { RawFile(path_).Object().WriteAttribute("field_length", std::nan("")); }
-  ExpectReadError("/@field_length", "not finite");
-}
-
-TEST_F(GameLogValidation, MissingDataset) {
-  { RawFile(path_).Delete("/ball"); }
-  ExpectReadError("/ball", "missing");
-}
-
-TEST_F(GameLogValidation, WrongShape) {
-  {
-    RawFile f(path_);
-    f.Delete("/ball");
-    std::vector<double> v(200 * 3, 0.0);
-    f.Object().WriteDataset<double>("ball", v, {200, 3});
-  }
-  ExpectReadError("/ball", "wrong shape");
-}
-
-TEST_F(GameLogValidation, TooFewFrames) {
-  {
-    RawFile f(path_);
-    f.Delete("/robots");
-    std::vector<double> v(150 * 2 * 3, 0.0);
-    f.Object().WriteDataset<double>("robots", v, {150, 2, 3});
-  }
-  ExpectReadError("/robots", "150 frames");
-}
-
-TEST_F(GameLogValidation, WrongType) {
-  {
-    RawFile f(path_);
-    f.Delete("/action");
-    std::vector<double> v(200 * 2, 1.0);
-    f.Object().WriteDataset<double>("action", v, {200, 2});
-  }
-  ExpectReadError("/action", "wrong type");
-}
-
-TEST_F(GameLogValidation, NanValue) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("robots");
-    std::vector<double> v(200 * 2 * 3);
-    d.ReadAll(H5T_NATIVE_DOUBLE, v.data());
-    v[3 * 57 + 2] = std::nan("");
-    d.WriteAll(H5T_NATIVE_DOUBLE, v.data());
-  }
-  ExpectReadError("/robots", "not finite");
-}
-
-TEST_F(GameLogValidation, InfiniteTime) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("time");
-    std::vector<double> v(200);
-    d.ReadAll(H5T_NATIVE_DOUBLE, v.data());
-    v[10] = std::numeric_limits<double>::infinity();
-    d.WriteAll(H5T_NATIVE_DOUBLE, v.data());
-  }
-  ExpectReadError("/time", "not finite");
-}
-
-TEST_F(GameLogValidation, TimeGoingBackwards) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("time");
-    std::vector<double> v(200);
-    d.ReadAll(H5T_NATIVE_DOUBLE, v.data());
-    v[10] = v[9];
-    d.WriteAll(H5T_NATIVE_DOUBLE, v.data());
-  }
-  ExpectReadError("/time", "frame 10");
-}
-
-TEST_F(GameLogValidation, BadAction) {
-  {
-    RawFile f(path_);
-    h5::Object d = f.Object().Open("action");
-    std::vector<std::int8_t> v(200 * 2);
-    d.ReadAll(H5T_NATIVE_INT8, v.data());
-    v[2 * 33 + 1] = 0;
-    d.WriteAll(H5T_NATIVE_INT8, v.data());
-  }
-  ExpectReadError("/action", "frame 33");
-}
-
-TEST_F(GameLogValidation, EventOutsideLog) {
-  {
-    RawFile f(path_);
-    f.Delete("/events");
-    struct Row {
-      std::int64_t frame;
-      std::int32_t kind, team;
-    } rows[1] = {{500, 1, 0}};
-    h5::DatatypeHandle t(H5Tcreate(H5T_COMPOUND, sizeof(Row)));
-    H5Tinsert(t.get(), "frame", offsetof(Row, frame), H5T_NATIVE_INT64);
-    H5Tinsert(t.get(), "kind", offsetof(Row, kind), H5T_NATIVE_INT32);
-    H5Tinsert(t.get(), "team", offsetof(Row, team), H5T_NATIVE_INT32);
-    const hsize_t dims[1] = {1};
-    h5::Object d = f.Object().CreateDataset("events", t.get(), dims);
-    d.WriteAll(t.get(), rows);
-  }
-  ExpectReadError("/events", "frame 500");
-}
-
-TEST_F(GameLogValidation, EventsNotCompound) {
-  {
-    RawFile f(path_);
-    f.Delete("/events");
-    std::vector<std::int64_t> v = {1, 2, 3};
-    f.Object().WriteDataset<std::int64_t>("events", v, {3});
-  }
-  ExpectReadError("/events", "compound");
-}
-
-TEST_F(GameLogValidation, RobotTableInconsistent) {
-  {
-    RawFile f(path_);
-    f.Delete("/robot_id");
-    std::vector<std::int32_t> v = {0, 0, 1};
-    f.Object().WriteDataset<std::int32_t>("robot_id", v, {3});
-  }
-  ExpectReadError("/robot_id", "");
-  ExpectDataError([&] { ReadGameLogHeader(path_); }, path_, "/robot_id");
-}
-
-TEST_F(GameLogValidation, UnknownSource) {
-  { RawFile(path_).Object().WriteAttribute("source", "camera"); }
-  ExpectReadError("/@source", "camera");
-}
 
 }  // namespace
 }  // namespace soty::io

@@ -17,34 +17,22 @@ namespace soty::io {
 namespace {
 
 using testing::SampleLog;
-using testing::ScratchDir;
+using soty::test::TempDir;
 
 bool HaveH5py() {
   static const bool have = [] {
-    const std::string cmd = std::string(SOTY_PYTHON) + " -c 'import h5py, numpy' 2>/dev/null";
-    return std::system(cmd.c_str()) == 0;
+    return soty::test::RunPython("import h5py, numpy").code == 0;
   }();
   return have;
 }
 
 // Runs a Python script with h5py on `file`; returns its "key=value" lines.
-std::map<std::string, std::string> RunPython(const ScratchDir& dir, const std::string& script,
-                                             const std::string& file) {
-  const std::string script_path = dir.Path("check.py");
-  testing::WriteBytes(script_path, script);
-  const std::string cmd = std::string(SOTY_PYTHON) + " " + script_path + " " + file + " 2>&1";
+std::map<std::string, std::string> PythonValues(const std::string& script,
+                                                const std::string& file) {
+  const soty::test::RunResult r = soty::test::RunPython(script, "'" + file + "'");
+  EXPECT_EQ(r.code, 0) << r.all();
   std::map<std::string, std::string> out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    ADD_FAILURE() << "cannot run " << cmd;
-    return out;
-  }
-  std::string text;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) text += buf;
-  const int status = pclose(p);
-  EXPECT_EQ(status, 0) << text;
-  std::istringstream lines(text);
+  std::istringstream lines(r.out);
   std::string line;
   while (std::getline(lines, line)) {
     const auto eq = line.find('=');
@@ -61,10 +49,10 @@ std::string Repr(double v) {
 
 TEST(H5py, ReadsGameLog) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   const GameLog log = SampleLog(1500);
   testing::WriteLog(dir.Path("g.h5"), log);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('format=%s' % f.attrs['format'])
@@ -104,14 +92,14 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsLabels) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   LabelSet l;
   l.uuid = "u";
   l.log_uuid = "log";
   l.log_num_frames = 100;
   l.intervals = {{3, 9, LabelClass::kSweepBall, "ana", 5.5}, {20, 30, LabelClass::kBlock, "bo", 6}};
   WriteLabels(dir.Path("g.labels.h5"), l);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('log_uuid=%s' % f.attrs['log_uuid'])
@@ -130,7 +118,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsDataset) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   Dataset d;
   d.feature_names.assign(kSituationNames.begin(), kSituationNames.end());
   d.sources = {"log-a", "log-b"};
@@ -143,7 +131,7 @@ TEST(H5py, ReadsDataset) {
     d.frame.push_back(i);
   }
   WriteDataset(dir.Path("d.h5"), d);
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py
 with h5py.File(sys.argv[1], 'r') as f:
     print('X=%s %s' % (f['X'].shape, f['X'].dtype))
@@ -164,7 +152,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 
 TEST(H5py, ReadsModel) {
   if (!HaveH5py()) GTEST_SKIP() << SOTY_PYTHON << " has no h5py";
-  ScratchDir dir;
+  TempDir dir;
   nn::Model m;
   m.net = nn::Mlp::Random({10, 12, 6, 2}, 2.0, 5);
   m.norm.mean.assign(10, 0.0);
@@ -173,7 +161,7 @@ TEST(H5py, ReadsModel) {
   m.output_names = {"sweep_ball", "block"};
   WriteModel(dir.Path("m.h5"), m);
   // h5py recomputes the forward pass from the stored arrays alone.
-  const auto out = RunPython(dir, R"(
+  const auto out = PythonValues(R"(
 import sys, h5py, numpy as np
 with h5py.File(sys.argv[1], 'r') as f:
     sizes = list(int(v) for v in f['layer_sizes'][:])

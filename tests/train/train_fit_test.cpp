@@ -1,4 +1,4 @@
-// Fitting: option validation, --layers parsing, learning a rule from a dataset, determinism,
+// Fitting: option validation, learning a rule from a dataset, determinism,
 // the training curve files.
 #include <unistd.h>
 
@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 #include "soty/train/dataset.hpp"
@@ -83,13 +84,6 @@ TEST(TrainFit, OptionsValidation) {
   EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), UsageError);
 }
 
-TEST(TrainFit, ParseLayers) {
-  EXPECT_EQ(ParseLayers("10,12,6,2"), (std::vector<int>{10, 12, 6, 2}));
-  EXPECT_EQ(ParseLayers("10,2"), (std::vector<int>{10, 2}));
-  for (const char* bad : {"", "10", "10,,2", "10,x,2", "10,-1,2", "10,2,", "10;2", "1.5,2"})
-    EXPECT_THROW(ParseLayers(bad), UsageError) << bad;
-}
-
 TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
   FitOptions o;
   o.train.epochs = 80;
@@ -105,7 +99,7 @@ TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
   EXPECT_FALSE(r.model.uuid.empty());
   EXPECT_EQ(r.num_train + r.num_val, 3000);
   EXPECT_GT(r.history[static_cast<std::size_t>(r.best_epoch - 1)].val_accuracy, 0.9);
-  const Evaluation held_out = Evaluate(r.model, RuleDataset(12, 2000), "");
+  const nn::Metrics held_out = Evaluate(r.model, RuleDataset(12, 2000), "");
   EXPECT_GT(held_out.accuracy, 0.9) << FormatEvaluation(held_out);
   EXPECT_GT(held_out.classes[static_cast<int>(LabelClass::kBlock)].recall, 0.7);
   EXPECT_GT(held_out.classes[static_cast<int>(LabelClass::kSweepBall)].recall, 0.7);
@@ -127,7 +121,7 @@ TEST(TrainFit, TargetsReachTheTrainerAsEncoded) {
   o.train.epochs = 30;
   o.train.learning_rate = 0.05;
   const nn::TrainResult r = Fit(ds, o);
-  const Evaluation e = Evaluate(r.model, ds, "");
+  const nn::Metrics e = Evaluate(r.model, ds, "");
   EXPECT_EQ(e.confusion[0][0], 400);
   std::array<double, 2> out{};
   r.model.Predict(ds.X[0], out);
@@ -144,8 +138,8 @@ TEST(TrainFit, CurveFiles) {
   o.train.patience = 0;
   const nn::TrainResult r = Fit(RuleDataset(2, 300), o);
   ASSERT_EQ(r.history.size(), 12u);
-  const fs::path dir = fs::temp_directory_path() / ("soty_curve_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TempDir tmp;
+  const fs::path& dir = tmp.dir();
   const std::string csv = (dir / "m.curve.csv").string(), png = (dir / "m.curve.png").string();
   WriteCurveCsv(csv, r.history);
   WriteCurvePng(png, r.history, r.best_epoch, "curve");
@@ -179,7 +173,6 @@ TEST(TrainFit, CurveFiles) {
   std::getline(g, line);
   EXPECT_NE(line.find("nan"), std::string::npos) << line;
   EXPECT_FALSE(cv::imread(png).empty());
-  fs::remove_all(dir);
   EXPECT_THROW(WriteCurveCsv("/nonexistent/dir/c.csv", r.history), DataError);
   EXPECT_THROW(WriteCurvePng("/nonexistent/dir/c.png", r.history, 1, ""), DataError);
 }
