@@ -6,6 +6,7 @@ pkgs=(build-essential cmake ninja-build ccache pkg-config
       libeigen3-dev libhdf5-dev hdf5-tools libopencv-dev libcli11-dev libbox2d-dev
       libgtest-dev libgmock-dev libbenchmark-dev libfann-dev
       python3-h5py python3-numpy xvfb xauth xdotool imagemagick)
+pkgs+=(clang-14 libclang-rt-14-dev)  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -345,7 +345,7 @@ TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {
       ADD_FAILURE() << "accepted " << path;
     } catch (const DataError& e) {
       EXPECT_EQ(e.file(), path);
-      EXPECT_EQ(e.field(), "layer_sizes");
+      EXPECT_EQ(e.field(), "/layer_sizes");
     }
   }
   try {

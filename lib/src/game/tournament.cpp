@@ -410,23 +410,7 @@ bool TournamentOptions::IsValid(std::string* why) const {
   return true;
 }
 
-nn::Model LoadInterventionModel(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "model file not found");
-  if (std::filesystem::is_directory(path, ec))
-    throw DataError(path, "", "is a folder, not a model file");
-  nn::Model model = io::ReadModel(path);
-  const std::vector<int>& sizes = model.net.layer_sizes();
-  if (sizes.size() < 2 || sizes.front() != kNumSituationVariables || sizes.back() != 2) {
-    std::string got;
-    for (std::size_t i = 0; i < sizes.size(); ++i) got += (i ? "-" : "") + std::to_string(sizes[i]);
-    throw DataError(path, "layer_sizes",
-                    "the intervention module needs " + std::to_string(kNumSituationVariables) +
-                        " inputs (the situation variables) and 2 outputs (sweep_ball, block); "
-                        "this model is " + got);
-  }
-  return model;
-}
+nn::Model LoadInterventionModel(const std::string& path) { return io::ReadInterventionModel(path); }
 
 std::string TournamentLogPath(const std::string& record_dir, int index, int num_games) {
   const int digits = std::max(3, static_cast<int>(std::to_string(num_games).size()));

@@ -1,10 +1,10 @@
 #include "soty/io/gamelog.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstddef>
 #include <exception>
 #include <filesystem>
@@ -15,9 +15,11 @@
 #include <utility>
 
 #include "io/common.hpp"
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -204,6 +206,19 @@ std::vector<T> ReadFrames(const h5::Object& root, const char* name,
 }
 
 std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
+
+// Refuses a position more than kMaxOffField outside the field (goal depth included).
+void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
+                  const std::string& where) {
+  const double x = field.HalfLength() + field.goal_depth + kMaxOffField;
+  const double y = field.HalfWidth() + kMaxOffField;
+  if (std::abs(p.x) > x || std::abs(p.y) > y) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field",
+                  p.x, p.y, kMaxOffField, field.length, field.width);
+    throw DataError(file, what, where + ": " + buf);
+  }
+}
 
 }  // namespace
 
@@ -417,8 +432,9 @@ GameLogWriter::~GameLogWriter() {
 void GameLogWriter::Append(const FrameRecord& frame) {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "Append after Close");
-  assert(frame.robots.size() == m.k && frame.action.size() == m.k);
+  SOTY_CHECK(!m.closed, "Append after Close");
+  SOTY_CHECK(frame.robots.size() == m.k && frame.action.size() == m.k,
+             "a frame needs " + std::to_string(m.k) + " robots and actions");
   m.CheckBackground();
   const std::int64_t i = m.appended;
   if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
@@ -429,6 +445,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   if (!std::isfinite(frame.ball.x) || !std::isfinite(frame.ball.y)) {
     throw DataError(m.path, "/ball", FrameText(i) + ": ball position is not finite");
   }
+  CheckOnField(m.header.field, frame.ball, m.path, "/ball", FrameText(i));
   for (std::size_t r = 0; r < m.k; ++r) {
     const Pose& p = frame.robots[r];
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
@@ -436,6 +453,8 @@ void GameLogWriter::Append(const FrameRecord& frame) {
       throw DataError(m.path, "/robots",
                       FrameText(i) + ": robot " + std::to_string(r) + " pose is not finite");
     }
+    CheckOnField(m.header.field, p.position, m.path, "/robots",
+                 FrameText(i) + ", robot " + std::to_string(r));
     if (!ValidAction(frame.action[r])) {
       throw DataError(m.path, "/action",
                       FrameText(i) + ": robot " + std::to_string(r) + ": action " +
@@ -459,7 +478,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
 void GameLogWriter::AddEvent(const Event& event) {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "AddEvent after Close");
+  SOTY_CHECK(!m.closed, "AddEvent after Close");
   m.CheckBackground();
   const std::string what = "event " + std::to_string(m.events.size()) + " at frame " +
                            std::to_string(event.frame) + ": ";
@@ -482,7 +501,7 @@ void GameLogWriter::AddEvent(const Event& event) {
 void GameLogWriter::Flush() {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "Flush after Close");
+  SOTY_CHECK(!m.closed, "Flush after Close");
   m.CheckBackground();
   m.FlushLocked();
 }
@@ -521,8 +540,7 @@ void GameLogWriter::Close() {
     // Flushes happened at moments set by the wall clock, and HDF5's layout depends on them.
     // Rewrite the finished log without them, so that its bytes depend only on its content.
     const GameLog log = ReadGameLog(m.path);
-    const std::string tmp = m.path + ".canonical.tmp";
-    {
+    WriteFileAtomically(m.path, [&](const std::string& tmp) {
       GameLogWriterOptions o = m.options;
       o.overwrite = true;
       o.flush_interval = 0.0;
@@ -543,10 +561,7 @@ void GameLogWriter::Close() {
       }
       for (const Event& e : log.events) w.AddEvent(e);
       w.Close();
-    }
-    detail::FsyncPath(tmp, false);
-    detail::RenameFile(tmp, m.path);
-    detail::FsyncPath(detail::ParentDir(m.path), true);
+    });
   }
 }
 
@@ -562,12 +577,14 @@ const std::string& GameLogWriter::path() const { return impl_->path; }
 // Readers
 
 GameLogHeader ReadGameLogHeader(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true, "game log");
   return ReadHeader(f);
 }
 
-GameLog ReadGameLog(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+namespace {
+
+GameLog ReadGameLogFrom(const h5::File& f) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   GameLog log;
   log.header = ReadHeader(f);
@@ -586,13 +603,20 @@ GameLog ReadGameLog(const std::string& path) {
   const std::vector<double> ball = ReadFrames<double>(root, "ball", {-1, 2}, n, 2);
   detail::RequireFinite(path, "/ball", ball);
   log.ball.resize(static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < log.ball.size(); ++i) log.ball[i] = {ball[2 * i], ball[2 * i + 1]};
+  for (std::size_t i = 0; i < log.ball.size(); ++i) {
+    log.ball[i] = {ball[2 * i], ball[2 * i + 1]};
+    CheckOnField(log.header.field, log.ball[i], path, "/ball",
+                 FrameText(static_cast<std::int64_t>(i)));
+  }
 
   const std::vector<double> robots = ReadFrames<double>(root, "robots", {-1, kk, 3}, n, 3 * k);
   detail::RequireFinite(path, "/robots", robots);
   log.robots.resize(static_cast<std::size_t>(n) * k);
   for (std::size_t i = 0; i < log.robots.size(); ++i) {
     log.robots[i] = {{robots[3 * i], robots[3 * i + 1]}, robots[3 * i + 2]};
+    CheckOnField(log.header.field, log.robots[i].position, path, "/robots",
+                 FrameText(static_cast<std::int64_t>(i / k)) + ", robot " +
+                     std::to_string(i % k));
   }
 
   log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
@@ -652,7 +676,43 @@ GameLog ReadGameLog(const std::string& path) {
     }
     log.events.push_back({r.frame, static_cast<EventKind>(r.kind), r.team});
   }
+  log.cut = std::none_of(log.events.begin(), log.events.end(),
+                         [](const Event& e) { return e.kind == EventKind::kEnd; });
+  if (log.cut) {
+    LogWarn(path + ": the recording was cut (no end event: its writer stopped before closing "
+            "it); using its " + std::to_string(n) + " frames");
+  }
   return log;
+}
+
+}  // namespace
+
+GameLog ReadGameLog(const std::string& path) {
+  return ReadGameLogFrom(h5::File::OpenRead(path, /*swmr=*/true, "game log"));
+}
+
+GameLog ReadGameLogImage(std::span<const std::uint8_t> image, const std::string& name) {
+  return ReadGameLogFrom(h5::File::OpenImage(image, name));
+}
+
+void RequireFrames(const GameLog& log, const std::string& path) {
+  if (log.num_frames() == 0) {
+    throw DataError(path, "/time",
+                    std::string("the log has no frames") +
+                        (log.cut ? " (its recording was cut before the first flush)" : ""));
+  }
+}
+
+GameLog RepairGameLog(const std::string& path) {
+  GameLog before = ReadGameLog(path);
+  h5::File::ClearWriterMarks(path);
+  GameLog after = ReadGameLog(path);
+  if (after.num_frames() != before.num_frames() || after.events != before.events) {
+    throw DataError(path, "", "reads differently after the repair (" +
+                                  std::to_string(before.num_frames()) + " frames before, " +
+                                  std::to_string(after.num_frames()) + " after)");
+  }
+  return after;
 }
 
 }  // namespace soty::io

@@ -5,6 +5,8 @@
 
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
+#include "soty/io/files.hpp"
+#include "soty/features/situation.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -117,7 +119,7 @@ void WriteModel(const std::string& path, const nn::Model& model) {
   }
   const std::string uuid = model.uuid.empty() ? ModelUuid(model) : model.uuid;
 
-  detail::WriteViaTemp(path, [&](const std::string& tmp) {
+  WriteFileAtomically(path, [&](const std::string& tmp) {
     h5::File f = h5::File::Create(tmp, {.overwrite = true});
     const h5::Object& root = f.root();
     detail::WriteFormat(root, kModelFormat, kModelVersion);
@@ -170,8 +172,28 @@ void WriteModel(const std::string& path, const nn::Model& model) {
   });
 }
 
-nn::Model ReadModel(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path);
+void RequireInterventionModel(const nn::Model& model, const std::string& path) {
+  const std::vector<int>& sizes = model.net.layer_sizes();
+  if (sizes.size() < 2 || sizes.front() != kNumSituationVariables || sizes.back() != 2) {
+    std::string got;
+    for (std::size_t i = 0; i < sizes.size(); ++i) got += (i ? "-" : "") + std::to_string(sizes[i]);
+    throw DataError(path, "/layer_sizes",
+                    "the intervention module needs " + std::to_string(kNumSituationVariables) +
+                        " inputs (the situation variables) and 2 outputs (sweep_ball, block); "
+                        "this model is " + got);
+  }
+}
+
+nn::Model ReadInterventionModel(const std::string& path) {
+  nn::Model model = ReadModel(path);
+  RequireInterventionModel(model, path);
+  return model;
+}
+
+namespace {
+
+nn::Model ReadModelFrom(const h5::File& f) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   detail::CheckFormat(root, kModelFormat, kModelVersion);
   nn::Model m;
@@ -250,6 +272,16 @@ nn::Model ReadModel(const std::string& path) {
   t.soty_version = tr.ReadStringAttribute("soty_version");
   ValidateModelFields(m, path);
   return m;
+}
+
+}  // namespace
+
+nn::Model ReadModel(const std::string& path) {
+  return ReadModelFrom(h5::File::OpenRead(path, false, "model"));
+}
+
+nn::Model ReadModelImage(std::span<const std::uint8_t> image, const std::string& name) {
+  return ReadModelFrom(h5::File::OpenImage(image, name));
 }
 
 }  // namespace soty::io

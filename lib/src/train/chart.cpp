@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "soty/core/error.hpp"
+#include "soty/view/render.hpp"
 
 namespace soty::train::detail {
 namespace {
@@ -217,14 +218,6 @@ const cv::Mat& Chart::Finish() {
   return image_;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw DataError(path, "", std::string("cannot write PNG: ") + e.what());
-  }
-  if (!ok) throw DataError(path, "", "cannot write PNG (is the folder there, is it a .png name?)");
-}
+void WritePng(const std::string& path, const cv::Mat& image) { view::WritePng(path, image); }
 
 }  // namespace soty::train::detail

@@ -350,26 +350,21 @@ cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options) {
   return img;
 }
 
-FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
-                         const std::string& out_dir, const std::string& prefix) {
-  const cv::Mat tracks = DrawTracksFigure(log, options);
-  const cv::Mat actions = DrawActionFigure(log, options);
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw DataError(out_dir, "", "cannot create the folder: " + ec.message());
+FigurePaths FigurePathsFor(const std::string& out_dir, const std::string& prefix) {
   const std::string stem = prefix.empty() ? "" : prefix + "_";
   FigurePaths paths;
   paths.tracks = (std::filesystem::path(out_dir) / (stem + "fig22_tracks.png")).string();
   paths.actions = (std::filesystem::path(out_dir) / (stem + "fig23_actions.png")).string();
-  for (const auto& [path, img] : {std::pair{paths.tracks, tracks}, std::pair{paths.actions, actions}}) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, img);
-    } catch (const cv::Exception& e) {
-      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
-    }
-    if (!ok) throw DataError(path, "", "cannot write the PNG");
-  }
+  return paths;
+}
+
+FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
+                         const std::string& out_dir, const std::string& prefix) {
+  const cv::Mat tracks = DrawTracksFigure(log, options);
+  const cv::Mat actions = DrawActionFigure(log, options);
+  const FigurePaths paths = FigurePathsFor(out_dir, prefix);
+  WritePng(paths.tracks, tracks);
+  WritePng(paths.actions, actions);
   return paths;
 }
 
@@ -400,9 +395,6 @@ cv::Mat RenderStatusFrame(const io::GameLog& log, std::int64_t frame,
 std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int every,
                             const ViewOptions& options) {
   if (every < 1) throw UsageError("--render-every must be at least 1");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw DataError(dir, "", "cannot create the folder: " + ec.message());
   const std::int64_t n = log.num_frames();
   const std::int64_t total = (n + every - 1) / every;
   std::int64_t written = 0;
@@ -410,14 +402,7 @@ std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int 
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(i));
     const std::string path = (std::filesystem::path(dir) / name).string();
-    const cv::Mat img = RenderStatusFrame(log, i, options);
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, img);
-    } catch (const cv::Exception& e) {
-      throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
-    }
-    if (!ok) throw DataError(path, "", "cannot write the PNG");
+    WritePng(path, RenderStatusFrame(log, i, options), 3, /*sync=*/false);
     ++written;
     if (written % 60 == 0 || written == total)
       ReportProgress({"render", written, total, path});
@@ -479,7 +464,8 @@ void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
     }
     cv::destroyWindow(title);
   } catch (const cv::Exception& e) {
-    throw DataError("", "display", std::string("OpenCV window failed: ") + e.what());
+    throw UnavailableError(std::string("the replay window failed (OpenCV): ") + e.what() +
+                           "; use --render DIR to write the frames as PNG instead");
   }
 }
 

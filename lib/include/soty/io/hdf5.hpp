@@ -258,10 +258,19 @@ class File {
   File() = default;
   /// Creates `path` with the HDF5 1.10 format (needed for SWMR), time tracking off.
   static File Create(const std::string& path, const CreateOptions& options = {});
-  /// Opens `path` read-only. DataError if it does not exist, is not HDF5, or is damaged
-  /// (truncated). With `swmr`, a log still being written (or left by a crashed writer) opens
-  /// too; files that cannot be opened that way are retried without it.
-  static File OpenRead(const std::string& path, bool swmr = false);
+  /// Opens `path` read-only. DataError if it does not exist, is no readable regular file
+  /// (io::RequireInputFile), is not HDF5, or is damaged (truncated); `what` names the
+  /// expected kind of file in those messages ("game log"). With `swmr`, a log still being
+  /// written (or left by a crashed writer) opens too; files that cannot be opened that way
+  /// are retried without it.
+  static File OpenRead(const std::string& path, bool swmr = false, std::string_view what = {});
+  /// Opens an HDF5 file image held in memory (the bytes of a whole file), read-only, with the
+  /// core driver; the bytes are copied. `name` stands for the file in messages.
+  static File OpenImage(std::span<const std::uint8_t> image, const std::string& name);
+  /// Clears the superblock's "open for writing" marks that a writer killed in SWMR-write mode
+  /// leaves (what `h5clear -s` does), so that tools without SWMR (h5py, h5dump) open the file.
+  /// Opens it read-write in SWMR-write mode and closes it. DataError on failure.
+  static void ClearWriterMarks(const std::string& path);
 
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.get(); }

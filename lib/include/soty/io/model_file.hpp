@@ -1,5 +1,7 @@
 #pragma once
 // Model files (MODEL.h5), see docs/formats.md.
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "soty/nn/model.hpp"
@@ -13,5 +15,12 @@ void WriteModel(const std::string& path, const nn::Model& model);  ///< throws D
 /// Validates every field: layer sizes against weight shapes, names against sizes, finite
 /// values, threshold in (0, 1), scale > 0. Throws DataError naming the file and the field.
 nn::Model ReadModel(const std::string& path);
+/// ReadModel of the bytes of a whole model file held in memory; `name` names it in messages.
+nn::Model ReadModelImage(std::span<const std::uint8_t> image, const std::string& name);
+/// Throws DataError(path, "/layer_sizes", ...) unless the model is one the player's
+/// intervention module can use: kNumSituationVariables inputs, 2 outputs (sweep_ball, block).
+void RequireInterventionModel(const nn::Model& model, const std::string& path);
+/// ReadModel, then RequireInterventionModel.
+nn::Model ReadInterventionModel(const std::string& path);
 
 }  // namespace soty::io

@@ -65,6 +65,11 @@ inline const cv::Scalar kHeadingColour{255, 255, 255};  ///< robot heading bar
 /// Draws field, goals, walls, ball, robots (heading, id, team colour) of `frame` of `log`
 /// into a new BGR image sized for the field. Trails and velocity arrows per options.
 /// Asserts 0 <= frame < log.num_frames(); throws UsageError on invalid options.
+/// Writes `image` as PNG at `path` through io::WriteFileAtomically (zlib level
+/// `compression`, 0-9; `sync` as AtomicWriteOptions::sync). Throws DataError naming the path.
+void WritePng(const std::string& path, const cv::Mat& image, int compression = 3,
+              bool sync = true);
+
 cv::Mat RenderFrame(const io::GameLog& log, std::int64_t frame, const ViewOptions& options);
 
 /// The same drawing into `image` (CV_8UC3 of ImageSizeFor(...); reallocated if it is not),
