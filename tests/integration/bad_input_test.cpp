@@ -29,7 +29,7 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result Run(const std::string& cmd) {
+Result Shell(const std::string& cmd) {
   Result r;
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return r;
@@ -105,7 +105,7 @@ class BadInput : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   static void Must(const std::string& cmd) {
-    const Result r = Run(cmd);
+    const Result r = Shell(cmd);
     ASSERT_EQ(r.code, 0) << cmd << "\n" << r.out;
   }
 
@@ -195,7 +195,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
   };
   for (const Case& c : cases) {
     const std::string cmd = Expand(c.command, d);
-    const Result r = Run(cmd);
+    const Result r = Shell(cmd);
     EXPECT_EQ(r.code, c.code) << cmd << "\n" << r.out;
     if (!c.says.empty()) EXPECT_NE(r.out.find(Expand(c.says, d)), std::string::npos) << cmd << "\n" << r.out;
     if (!c.not_says.empty()) EXPECT_EQ(r.out.find(c.not_says), std::string::npos) << cmd << "\n" << r.out;
@@ -222,18 +222,18 @@ TEST_F(BadInput, LabelToolViewsALogInAReadOnlyFolder) {
   ::chmod(dir_.c_str(), 0755);
   std::string prefix;
   if (::geteuid() == 0) {
-    if (Run("command -v setpriv").code != 0) GTEST_SKIP() << "needs setpriv to drop root";
+    if (Shell("command -v setpriv").code != 0) GTEST_SKIP() << "needs setpriv to drop root";
     prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
   }
   const std::string before = ReadAll(ro + "/game.h5");
-  const Result r = Run(prefix + App("soty-label") + " " + ro + "/game.h5 --keys " + ro + "/keys.txt");
+  const Result r = Shell(prefix + App("soty-label") + " " + ro + "/game.h5 --keys " + ro + "/keys.txt");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("viewing only"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--labels FILE"), std::string::npos) << r.out;
   EXPECT_EQ(ReadAll(ro + "/game.h5"), before);
   EXPECT_FALSE(fs::exists(ro + "/game.labels.h5"));
   // Writing a file there fails with the OS reason in one line and no HDF5 dump.
-  const Result w = Run(prefix + App("soty-train") + " dataset " + dir_ + "/logs/game-000.h5 --out " + ro + "/ds.h5");
+  const Result w = Shell(prefix + App("soty-train") + " dataset " + dir_ + "/logs/game-000.h5 --out " + ro + "/ds.h5");
   EXPECT_EQ(w.code, 2) << w.out;
   EXPECT_NE(w.out.find("Permission denied"), std::string::npos) << w.out;
   EXPECT_EQ(w.out.find("HDF5-DIAG"), std::string::npos) << w.out;

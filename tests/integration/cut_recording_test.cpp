@@ -28,7 +28,7 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result Run(const std::string& cmd) {
+Result Shell(const std::string& cmd) {
   Result r;
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return r;
@@ -87,27 +87,27 @@ TEST(CutRecording, KilledRecorderLeavesALogEveryToolReads) {
   // Plain HDF5 tools refuse it before the repair ("file is already open for write")...
   const std::string py = std::string(SOTY_PYTHON) + " -c \"import h5py; f = h5py.File('" + log +
                          "', 'r'); print(f['time'].shape[0])\"";
-  EXPECT_NE(Run(py).code, 0);
+  EXPECT_NE(Shell(py).code, 0);
   // ... every soty tool opens it, says it was cut and uses its frames.
   for (const std::string& cmd :
        {App("soty-play") + " figures " + log + " --out-dir " + dir + "/fig",
         App("soty-label") + " auto " + log,
         App("soty-train") + " dataset " + log + " --out " + dir + "/ds.h5",
         App("soty-label") + " export " + log + " --csv " + dir + "/labels.csv"}) {
-    const Result r = Run(cmd);
+    const Result r = Shell(cmd);
     EXPECT_EQ(r.code, 0) << cmd << "\n" << r.out;
     EXPECT_NE(r.out.find("the recording was cut (no end event"), std::string::npos)
         << cmd << "\n" << r.out;
   }
 
   // One documented command, and h5py and h5dump open it; the frames are the same.
-  const Result repair = Run(App("soty-record") + " repair " + log);
+  const Result repair = Shell(App("soty-record") + " repair " + log);
   EXPECT_EQ(repair.code, 0) << repair.out;
   EXPECT_NE(repair.out.find("(cut: no end event)"), std::string::npos) << repair.out;
-  const Result h5py = Run(py);
+  const Result h5py = Shell(py);
   EXPECT_EQ(h5py.code, 0) << h5py.out;
   EXPECT_EQ(h5py.out, std::to_string(cut.num_frames()) + "\n");
-  const Result dump = Run("h5dump -H " + log + " >/dev/null");
+  const Result dump = Shell("h5dump -H " + log + " >/dev/null");
   EXPECT_EQ(dump.code, 0) << dump.out;
   const soty::io::GameLog repaired = soty::io::ReadGameLog(log);
   EXPECT_EQ(repaired.num_frames(), cut.num_frames());

@@ -80,7 +80,38 @@ TEST(TrainFit, OptionsValidation) {
   bad([](FitOptions& f) { f.train.patience = -1; }, "--patience");
   bad([](FitOptions& f) { f.train.threshold = 1.0; }, "--threshold");
   bad([](FitOptions& f) { f.train.slope = 0.0; }, "--slope");
-  EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), UsageError);
+  EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), DataError);
+}
+
+// Issue 10: an empty or one-class dataset names its file; training that diverges or collapses
+// to a constant says so and what to try.
+TEST(TrainFit, RefusesUnlearnableDataAndDivergence) {
+  try {
+    Fit(io::Dataset{}, FitOptions{}, "d.h5");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_EQ(std::string(e.what()), "d.h5: /y: the dataset has no rows");
+  }
+  io::Dataset none = RuleDataset(3, 200);
+  for (auto& c : none.y) c = LabelClass::kNone;
+  try {
+    Fit(none, FitOptions{}, "none.h5");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.h5: /y: every row is none"), std::string::npos);
+  }
+  FitOptions wild;
+  wild.train.learning_rate = 1e6;
+  wild.train.epochs = 30;
+  try {
+    Fit(RuleDataset(5, 400), wild, "d.h5");
+    FAIL() << "lr 1e6 trained a model";
+  } catch (const ComputationError& e) {
+    const std::string w = e.what();
+    EXPECT_TRUE(w.find("diverged") != std::string::npos || w.find("collapsed") != std::string::npos)
+        << w;
+    EXPECT_NE(w.find("--lr"), std::string::npos) << w;
+  }
 }
 
 TEST(TrainFit, ParseLayers) {

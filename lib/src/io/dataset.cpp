@@ -108,7 +108,7 @@ void WriteDataset(const std::string& path, const Dataset& dataset) {
     root.WriteDataset<std::int64_t>("frame", dataset.frame, {rows}, RowStorage(n, {}))
         .WriteAttribute("description", "frame of each row in its log");
     f.Close();
-  });
+  }, {.expected_bytes = 64 * 1024 + dataset.size() * (kNumSituationVariables * 8 + 1 + 4 + 8)});
 }
 
 void RequireRows(const Dataset& dataset, const std::string& path, int min_classes) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -153,6 +154,19 @@ void WriteFileAtomically(const std::string& path,
   if (const auto st = StatOf(path); st && S_ISDIR(st->st_mode)) {
     throw DataError(path, "", "is a folder; cannot write a file there");
   }
+  if (options.expected_bytes > 0) {
+    struct statvfs fs_info {};
+    if (::statvfs(folder.c_str(), &fs_info) == 0) {
+      const std::uint64_t free_bytes =
+          static_cast<std::uint64_t>(fs_info.f_bavail) * static_cast<std::uint64_t>(fs_info.f_frsize);
+      if (free_bytes < options.expected_bytes) {
+        throw DataError(path, "",
+                        OsReason(ENOSPC) + " (it needs about " +
+                            std::to_string(options.expected_bytes / 1024 + 1) + " KiB, " +
+                            std::to_string(free_bytes / 1024) + " KiB are free)");
+      }
+    }
+  }
   const std::string ext = p.extension().string();
   std::string templ = (fs::path(folder) / ("." + p.filename().string() + ".tmp-XXXXXX")).string();
   templ += ext;
@@ -170,7 +184,13 @@ void WriteFileAtomically(const std::string& path,
     fs::remove(tmp, ec);
   };
   try {
-    write(tmp);
+    try {
+      write(tmp);
+    } catch (const DataError& e) {
+      // Name the destination, not the temporary file the user never asked for.
+      if (e.file() != tmp) throw;
+      throw DataError(path, e.field(), e.message());
+    }
     if (options.sync) SyncFile(tmp, path, false);
     if (options.keep_backup && StatOf(path)) {
       // PATH exists at every moment: a hard link of it is renamed over PATH.bak, then the

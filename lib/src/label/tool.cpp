@@ -276,6 +276,7 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
                        "(with --render DIR for pictures) for scripted use without a display");
   }
   if (!options.keys_path.empty()) io::RequireInputFile(options.keys_path, "key file");
+  if (!options.render_dir.empty()) io::CheckOutputFolder(options.render_dir, "--render");
   const io::GameLog log = io::ReadGameLog(options.log_path);
   io::RequireFrames(log, options.log_path);
   if (options.start_frame >= log.num_frames()) {

@@ -27,9 +27,13 @@ class Error : public std::runtime_error {
 class DataError : public Error {
  public:
   DataError(std::string file, std::string field, const std::string& message)
-      : Error(Compose(file, field, message)), file_(std::move(file)), field_(std::move(field)) {}
+      : Error(Compose(file, field, message)),
+        file_(std::move(file)),
+        field_(std::move(field)),
+        message_(message) {}
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }  ///< without file and field
 
  private:
   static std::string Compose(const std::string& file, const std::string& field,
@@ -40,6 +44,7 @@ class DataError : public Error {
   }
   std::string file_;
   std::string field_;
+  std::string message_;
 };
 
 // A bad option value or combination. what() names the option as the user wrote it (--lr).

@@ -10,6 +10,7 @@
 //    the destination, so a reader sees the old file or the new one, never half of one; on
 //    failure the temporary file is removed and the destination is untouched.
 // Messages carry the OS reason in the user's words ("No space left on device").
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -46,6 +47,10 @@ struct AtomicWriteOptions {
   /// fsync the temporary file before the rename and the folder after it (durable on power
   /// loss); off for bulk outputs such as PNG frames.
   bool sync = true;
+  /// About how many bytes the file will take (0: unknown). When the folder's file system has
+  /// less free space, the write is refused before it starts ("No space left on device"):
+  /// HDF5 1.10.8 can crash at exit after a write that ran out of space (docs/errors.md).
+  std::uint64_t expected_bytes = 0;
 };
 
 /// Writes `path` atomically: `write(tmp)` fills a new temporary file in the same folder
