@@ -1,9 +1,10 @@
 // The model reader (io::ReadModel) on an HDF5 file image; a model that reads must predict.
-// soty-modules: io
+// soty-modules: io rules
 #include <vector>
 
 #include "fuzz_util.hpp"
 #include "soty/io/model_file.hpp"
+#include "soty/rules/outputs.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return soty::fuzz::Run(data, size, [](std::span<const std::uint8_t> bytes) {
@@ -12,6 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<double> out(static_cast<std::size_t>(model.net.num_outputs()));
     model.Predict(in, out);
     (void)model.Decide(in);
-    soty::io::RequireInterventionModel(model, "MODEL.h5");
+    soty::rules::CheckInterventionModel(model, "MODEL.h5");
   });
 }

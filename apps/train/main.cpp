@@ -16,6 +16,7 @@
 #include "soty/io/labels.hpp"
 #include "soty/io/model_file.hpp"
 #include "soty/nn/trainer.hpp"
+#include "soty/rules/outputs.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
 #include "soty/train/export.hpp"
@@ -101,7 +102,7 @@ int RunEvaluate(const EvaluateArgs& a) {
     const std::string inputs[] = {a.model, a.log, soty::io::LabelsPathFor(a.log)};
     soty::io::CheckOutputFile(a.plot, "--plot", inputs, a.overwrite);
   }
-  const soty::nn::Model model = soty::io::ReadInterventionModel(a.model);
+  const soty::nn::Model model = soty::io::ReadModel(a.model);
   if (!a.dataset.empty()) {
     const soty::io::Dataset ds = soty::io::ReadDataset(a.dataset);
     soty::io::RequireRows(ds, a.dataset);
@@ -151,7 +152,8 @@ int RunExport(const std::string& model_path, const std::string& header,
   const std::string inputs[] = {model_path};
   soty::io::CheckOutputFile(header, "--header", inputs, overwrite);
   // The player's rule: a model it cannot use is refused here too, not on the robot.
-  const soty::nn::Model model = soty::io::ReadInterventionModel(model_path);
+  const soty::nn::Model model = soty::io::ReadModel(model_path);
+  soty::rules::CheckInterventionModel(model, model_path);
   soty::train::WriteCHeader(header, model, options);
   std::printf("wrote %s (%s_predict, %s_decide)\n", header.c_str(), options.prefix.c_str(),
               options.prefix.c_str());

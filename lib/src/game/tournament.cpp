@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "soty/core/error.hpp"
+#include "soty/rules/outputs.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
@@ -410,7 +411,11 @@ bool TournamentOptions::IsValid(std::string* why) const {
   return true;
 }
 
-nn::Model LoadInterventionModel(const std::string& path) { return io::ReadInterventionModel(path); }
+nn::Model LoadInterventionModel(const std::string& path) {
+  nn::Model model = io::ReadModel(path);  // io checks the file first (RequireInputFile)
+  rules::CheckInterventionModel(model, path);
+  return model;
+}
 
 std::string TournamentLogPath(const std::string& record_dir, int index, int num_games) {
   const int digits = std::max(3, static_cast<int>(std::to_string(num_games).size()));

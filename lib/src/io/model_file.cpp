@@ -6,7 +6,6 @@
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
 #include "soty/io/files.hpp"
-#include "soty/features/situation.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -170,24 +169,6 @@ void WriteModel(const std::string& path, const nn::Model& model) {
     }
     f.Close();
   });
-}
-
-void RequireInterventionModel(const nn::Model& model, const std::string& path) {
-  const std::vector<int>& sizes = model.net.layer_sizes();
-  if (sizes.size() < 2 || sizes.front() != kNumSituationVariables || sizes.back() != 2) {
-    std::string got;
-    for (std::size_t i = 0; i < sizes.size(); ++i) got += (i ? "-" : "") + std::to_string(sizes[i]);
-    throw DataError(path, "/layer_sizes",
-                    "the intervention module needs " + std::to_string(kNumSituationVariables) +
-                        " inputs (the situation variables) and 2 outputs (sweep_ball, block); "
-                        "this model is " + got);
-  }
-}
-
-nn::Model ReadInterventionModel(const std::string& path) {
-  nn::Model model = ReadModel(path);
-  RequireInterventionModel(model, path);
-  return model;
 }
 
 namespace {

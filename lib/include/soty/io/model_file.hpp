@@ -17,10 +17,5 @@ void WriteModel(const std::string& path, const nn::Model& model);  ///< throws D
 nn::Model ReadModel(const std::string& path);
 /// ReadModel of the bytes of a whole model file held in memory; `name` names it in messages.
 nn::Model ReadModelImage(std::span<const std::uint8_t> image, const std::string& name);
-/// Throws DataError(path, "/layer_sizes", ...) unless the model is one the player's
-/// intervention module can use: kNumSituationVariables inputs, 2 outputs (sweep_ball, block).
-void RequireInterventionModel(const nn::Model& model, const std::string& path);
-/// ReadModel, then RequireInterventionModel.
-nn::Model ReadInterventionModel(const std::string& path);
 
 }  // namespace soty::io
