@@ -44,6 +44,7 @@ for name in "${harnesses[@]}"; do
   rc=0
   # HDF5 and the harness's own allocations stay far below 2 GB; a bigger one is a finding.
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$dir/bin/$name" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 \
       -rss_limit_mb=2048 -artifact_prefix="$art" "$work" "$seeds" >"$log" 2>&1 || rc=$?
@@ -54,8 +55,19 @@ for name in "${harnesses[@]}"; do
   corpus=$(grep -o 'corp: [0-9]*' <<<"$line" | grep -o '[0-9]*' || true)
   result=ok
   if ((rc != 0)); then
-    result="FAILED (exit $rc; see $log and $art)"
-    status=1
+    # Where did it stop? The first stack frame that is not the sanitizer's, libFuzzer's or
+    # libc's. Inside libhdf5 (a known bug of Debian's 1.10.8 that soty cannot avoid, listed
+    # in docs/errors.md) it is reported but does not fail the run; anywhere else it does.
+    first=$(grep -E '^ *#[0-9]+ 0x' "$log" |
+            grep -vE '__sanitizer|__interceptor|__asan|__ubsan|fuzzer::|libc\.so|AlarmCallback|CrashCallback|DeathCallback|StaticCrashSignalCallback|MallocHook| in malloc | in calloc | in realloc | in operator new' |
+            head -1 || true)
+    if [[ $first == *libhdf5* ]]; then
+      func=$(grep -oE 'in H5[A-Za-z0-9_]+' <<<"$first" | head -1 || true)
+      result="stopped inside libhdf5 (${func#in } ; known, docs/errors.md; input in $art)"
+    else
+      result="FAILED (exit $rc; see $log and $art)"
+      status=1
+    fi
   fi
   printf '%-16s %8s %12s %8s %8s %8s  %s\n' "$name" "$seconds" "${execs:--}" "${cov:--}" \
     "${ft:--}" "${corpus:--}" "$result"

@@ -173,7 +173,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
       {"{train} fit {D}/no-rows.h5 --out {D}/x.h5", 2, "no-rows.h5: /y: the dataset has no rows", ""},
       {"{train} evaluate {D}/model.h5 {D}/no-rows.h5", 2, "no-rows.h5: /y: the dataset has no rows", ""},
       {"{train} fit {D}/none-only.h5 --out {D}/x.h5", 2, "every row is none", ""},
-      {"{train} fit {D}/dataset.h5 --out {D}/x.h5 --lr 1e6 --epochs 30", 2, "try", ""},
+      {"{train} fit {D}/dataset.h5 --out {D}/x.h5 --lr 1e6 --epochs 30", 2, "lower the learning rate (--lr)", ""},
       {"{play} figures {D}/far.h5 --out-dir {D}/fig", 2, "far.h5: /ball: frame 10", ""},
       {"{train} export {D}/nine-inputs.h5 --header {D}/x.h", 2, "needs 10 inputs", ""},
       {"{train} export {D}/three-outputs.h5 --header {D}/x.h", 2, "2 outputs", ""},
@@ -197,8 +197,12 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
     const std::string cmd = Expand(c.command, d);
     const Result r = Shell(cmd);
     EXPECT_EQ(r.code, c.code) << cmd << "\n" << r.out;
-    if (!c.says.empty()) EXPECT_NE(r.out.find(Expand(c.says, d)), std::string::npos) << cmd << "\n" << r.out;
-    if (!c.not_says.empty()) EXPECT_EQ(r.out.find(c.not_says), std::string::npos) << cmd << "\n" << r.out;
+    if (!c.says.empty()) {
+      EXPECT_NE(r.out.find(Expand(c.says, d)), std::string::npos) << cmd << "\n" << r.out;
+    }
+    if (!c.not_says.empty()) {
+      EXPECT_EQ(r.out.find(c.not_says), std::string::npos) << cmd << "\n" << r.out;
+    }
     EXPECT_EQ(r.out.find("HDF5-DIAG"), std::string::npos) << cmd << "\n" << r.out;
     EXPECT_LT(r.out.size(), 2000u) << cmd << "\n" << r.out;
   }

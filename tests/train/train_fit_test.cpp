@@ -151,15 +151,16 @@ TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
 }
 
 TEST(TrainFit, TargetsReachTheTrainerAsEncoded) {
-  // All rows none: every target is 0, so the outputs are driven below the threshold.
+  // All rows none: every target is 0, so the outputs are driven below the threshold. (Fit
+  // itself refuses a one-class dataset, so the encoding goes to nn::Train directly.)
   io::Dataset ds = RuleDataset(5, 400);
   for (auto& y : ds.y) y = LabelClass::kNone;
+  EXPECT_THROW(Fit(ds, FitOptions{}), DataError);
   FitOptions o;
   o.train.epochs = 30;
   o.train.learning_rate = 0.05;
-  const nn::TrainResult r = Fit(ds, o);
-  const Evaluation e = Evaluate(r.model, ds, "");
-  EXPECT_EQ(e.confusion[0][0], 400);
+  const nn::TrainResult r =
+      nn::Train(FeatureMatrix(ds.X), EncodeTargets(ds.y), {}, o.train);
   std::array<double, 2> out{};
   r.model.Predict(ds.X[0], out);
   EXPECT_LT(out[0], 0.2);

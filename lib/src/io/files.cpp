@@ -144,7 +144,7 @@ void WriteFileAtomically(const std::string& path,
                          const AtomicWriteOptions& options) {
   const fs::path p(path);
   const std::string folder = FolderOf(path);
-  {
+  if (options.create_folder) {
     std::error_code ec;
     if (!fs::exists(folder, ec)) {
       fs::create_directories(folder, ec);

@@ -99,8 +99,14 @@ std::vector<std::string> ReadStringValues(hid_t stored, hid_t space, std::size_t
                                      ", expected string");
   }
   std::vector<std::string> out;
-  out.reserve(n);
   if (n == 0) return out;
+  const std::size_t width = std::max<std::size_t>(H5Tget_size(stored), sizeof(char*));
+  if (n > Object::kMaxReadBytes / width) {
+    throw DataError(file, field, "wrong shape: more than " +
+                                     std::to_string(Object::kMaxReadBytes >> 20) +
+                                     " MiB of strings (a damaged file?)");
+  }
+  out.reserve(n);
   const H5T_cset_t cset = H5Tget_cset(stored);
   if (H5Tis_variable_str(stored) > 0) {
     DatatypeHandle mem = VariableStringType(cset, file, field);
@@ -497,6 +503,12 @@ std::vector<std::string> Object::ReadStrings(std::string_view name, long long ex
                           d.path(), [did](hid_t mem, void* buf) {
                             return H5Dread(did, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
                           });
+}
+
+void Object::RefuseSize() const {
+  throw DataError(file_, path_,
+                  "wrong shape: more than " + std::to_string(kMaxReadBytes >> 20) +
+                      " MiB of values (a damaged file?)");
 }
 
 // ---------------------------------------------------------------------------------------------

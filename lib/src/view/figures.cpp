@@ -362,6 +362,9 @@ FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
                          const std::string& out_dir, const std::string& prefix) {
   const cv::Mat tracks = DrawTracksFigure(log, options);
   const cv::Mat actions = DrawActionFigure(log, options);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw DataError(out_dir, "", "cannot create the folder: " + ec.message());
   const FigurePaths paths = FigurePathsFor(out_dir, prefix);
   WritePng(paths.tracks, tracks);
   WritePng(paths.actions, actions);
@@ -395,6 +398,9 @@ cv::Mat RenderStatusFrame(const io::GameLog& log, std::int64_t frame,
 std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int every,
                             const ViewOptions& options) {
   if (every < 1) throw UsageError("--render-every must be at least 1");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw DataError(dir, "", "cannot create the folder: " + ec.message());
   const std::int64_t n = log.num_frames();
   const std::int64_t total = (n + every - 1) / every;
   std::int64_t written = 0;

@@ -51,11 +51,14 @@ struct AtomicWriteOptions {
   /// less free space, the write is refused before it starts ("No space left on device"):
   /// HDF5 1.10.8 can crash at exit after a write that ran out of space (docs/errors.md).
   std::uint64_t expected_bytes = 0;
+  /// Create the destination's folder (and its parents) if missing.
+  bool create_folder = false;
 };
 
 /// Writes `path` atomically: `write(tmp)` fills a new temporary file in the same folder
 /// (".NAME.tmp-XXXXXX.EXT", the extension kept so writers that choose a format by it still
-/// work), which then replaces `path` by rename(2). Creates `path`'s folder if missing. If
+/// work), which then replaces `path` by rename(2); `path`'s folder must exist unless
+/// options.create_folder. If
 /// `write` throws, or the sync or rename fails, the temporary file is removed, `path` is left
 /// as it was and the error propagates (a DataError naming `path` and the OS reason).
 void WriteFileAtomically(const std::string& path,

@@ -227,7 +227,12 @@ class Object {
     d.CheckType(TypeOf<T>());
     const std::vector<hsize_t> actual = d.CheckShape(shape);
     std::size_t n = 1;
-    for (hsize_t e : actual) n *= static_cast<std::size_t>(e);
+    for (hsize_t e : actual) {
+      // A damaged or hostile file can claim any extent: refuse more than kMaxReadBytes
+      // before allocating (and before the product overflows).
+      if (e > 0 && n > kMaxReadBytes / sizeof(T) / static_cast<std::size_t>(e)) d.RefuseSize();
+      n *= static_cast<std::size_t>(e);
+    }
     std::vector<T> values(n);
     if (n > 0) d.ReadAll(TypeOf<T>().memory, values.data());
     if (dims) *dims = actual;
@@ -237,6 +242,11 @@ class Object {
   Object WriteStrings(std::string_view name, const std::vector<std::string>& values) const;
   /// Reads a 1-D string dataset (fixed or variable length); `expected` elements or -1 for any.
   std::vector<std::string> ReadStrings(std::string_view name, long long expected = -1) const;
+
+  /// The most one dataset read may take: bytes (far above any real log or dataset).
+  static constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;
+  /// Throws DataError(file, path, "wrong shape: more than kMaxReadBytes").
+  [[noreturn]] void RefuseSize() const;
 
   /// Checks this dataset's shape against `shape` (-1 = any extent); returns the actual shape.
   std::vector<hsize_t> CheckShape(std::initializer_list<long long> shape) const;
