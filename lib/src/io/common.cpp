@@ -30,13 +30,13 @@ void CheckFormat(const h5::Object& root, std::string_view format, int version) {
   const std::string expected =
       want.empty() ? std::string(format) : "a " + want + " (" + std::string(format) + ")";
   if (!root.HasAttribute("format")) {
-    throw DataError(root.file(), "",
-                    "an HDF5 file without a soty format attribute, not " + expected);
+    throw DataError(root.file(), root.AttributeField("format"),
+                    "missing: an HDF5 file without a soty format, not " + expected);
   }
   const std::string actual = root.ReadStringAttribute("format");
   if (actual != format) {
     const std::string kind = KindOfFormat(actual);
-    throw DataError(root.file(), "",
+    throw DataError(root.file(), root.AttributeField("format"),
                     (kind.empty() ? "is of format '" + actual + "'" : "is a " + kind + " (" + actual + ")") +
                         ", not " + expected);
   }
