@@ -1,5 +1,6 @@
 # Module graph (lower modules never include higher ones):
 #   core, geometry -> link, features, nn -> io -> sim, agent -> game ; view -> label ; train
+#   io -> vision (camera, colour classes, detector, renderer)
 soty_module(core LIBS Threads::Threads)
 soty_module(geometry DEPS soty_core)
 soty_module(link DEPS soty_geometry)
@@ -12,6 +13,7 @@ soty_module(game DEPS soty_sim soty_agent soty_io)
 soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view)
+soty_module(vision DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_highgui)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

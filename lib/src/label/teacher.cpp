@@ -291,6 +291,9 @@ std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore) {
         break;
     }
   }
+  // A frame where the camera missed the ball or a robot is not judged (docs/formats.md).
+  for (std::int64_t i = 0; i < n; ++i)
+    if (!log.FrameObserved(i)) live[static_cast<std::size_t>(i)] = false;
   return live;
 }
 

@@ -132,6 +132,9 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds)
         break;
     }
   }
+  // Frames where the camera missed the ball or a robot have no situation to learn from.
+  for (std::int64_t f = 0; f < n; ++f)
+    if (!log.FrameObserved(f)) playable[static_cast<std::size_t>(f)] = false;
   return playable;
 }
 
@@ -176,6 +179,12 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
     if ((ev.kind == io::EventKind::kKickoff || ev.kind == io::EventKind::kFreeBall) &&
         ev.frame >= 0 && static_cast<std::size_t>(ev.frame) < n)
       segment_starts.push_back(static_cast<std::size_t>(ev.frame));
+  // Nor across frames the camera missed (their positions are placeholders).
+  for (std::size_t i = 1; i < n; ++i)
+    if (log.FrameObserved(static_cast<std::int64_t>(i)) &&
+        !log.FrameObserved(static_cast<std::int64_t>(i - 1)))
+      segment_starts.push_back(i);
+  std::sort(segment_starts.begin(), segment_starts.end());
   const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
   std::vector<SituationVector> out = ComputeSituationTrack(
       log.header.field, home_side, log.time, log.ball, home, opp, segment_starts, params);
@@ -223,9 +232,12 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     std::vector<LabelClass> cls;
     std::vector<bool> labelled;
     io::LabelsPerFrame(in.labels, n, &cls, &labelled);
-    const std::vector<bool> playable = options.skip_stoppages
-                                           ? PlayableFrames(log, options.restart_seconds)
-                                           : std::vector<bool>(static_cast<std::size_t>(n), true);
+    std::vector<bool> playable = options.skip_stoppages
+                                     ? PlayableFrames(log, options.restart_seconds)
+                                     : std::vector<bool>(static_cast<std::size_t>(n), true);
+    // Unobserved frames (a camera's misses) are never rows, stoppages skipped or not.
+    for (std::int64_t f = 0; f < n; ++f)
+      if (!log.FrameObserved(f)) playable[static_cast<std::size_t>(f)] = false;
 
     std::vector<std::int64_t> rows;  // frames used, any class
     std::vector<std::int64_t> pool;  // unlabelled playable frames

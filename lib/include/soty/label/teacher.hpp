@@ -138,7 +138,8 @@ std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per
                                                  std::int64_t merge_gap_frames);
 
 /// Frames where play is live, shape = [N]: false from a goal to the next kick-off, for the
-/// first restart_ignore seconds after a kick-off or a free ball, and from the end event on.
+/// first restart_ignore seconds after a kick-off or a free ball, from the end event on, and in
+/// frames where the ball or a robot was not observed (GameLog::FrameObserved).
 std::vector<bool> LiveFrames(const io::GameLog& log, double restart_ignore);
 
 /// Everything the teacher computed for one log, for inspection and plots.

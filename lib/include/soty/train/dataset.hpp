@@ -56,7 +56,8 @@ struct LabelledLog {
 ///    robots are being placed);
 ///  - from a kick-off or free-ball event while less than `restart_seconds` have passed since
 ///    it (the referee holds the placed robots still);
-///  - from an end event on.
+///  - from an end event on;
+///  - where the ball or a robot was not observed (GameLog::FrameObserved: a camera's misses).
 /// restart_seconds in seconds, >= 0.
 std::vector<bool> PlayableFrames(const io::GameLog& log, double restart_seconds);
 
@@ -66,7 +67,8 @@ std::array<int, 2> HomeAndOpponent(const io::GameLog& log, int home_team, const 
 
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
 /// header.team_sides[home_team]), by ComputeSituationTrack with the log's kick-off and
-/// free-ball frames as segment starts (velocities never span a placement).
+/// free-ball frames and the first observed frame after each unobserved one as segment starts
+/// (velocities never span a placement or a gap of the camera's).
 /// Returns shape = [num_frames]. Throws DataError.
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
                                             const SituationParams& params, const std::string& path);
