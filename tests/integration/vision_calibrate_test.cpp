@@ -97,6 +97,9 @@ TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("11 field marks"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(shot));
+  // docs/img/calibrate-window.png is this screenshot:
+  // SOTY_VISION_SCREENSHOT=docs/img/calibrate-window.png build/bin/test_vision_calibrate_test
+  if (const char* keep = std::getenv("SOTY_VISION_SCREENSHOT")) fs::copy_file(shot, keep, fs::copy_options::overwrite_existing);
   // The clicked calibration puts the field where the true one does, to a fraction of a pixel.
   const soty::vision::Calibration cc = soty::vision::ReadCalibration(cal.string());
   for (double xx : {-0.6, 0.0, 0.6})
