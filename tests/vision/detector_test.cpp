@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -120,6 +121,17 @@ TEST(DetectorTest, TrackerGatesADecoyAndNeverInventsTheBall) {
   o = d.Process(Frame(cal, {-0.3, -0.2}, nullptr), t);
   ASSERT_TRUE(o.ball_observed);
   EXPECT_LT(Distance(o.ball, {-0.3, -0.2}), 0.002);
+}
+
+TEST(DetectorTest, OccludedDiscCentreUndoesTheSegmentsShift) {
+  // Half a disc shows: its centroid lies 4r / (3 pi) from the centre, away from the edge.
+  const double r = 0.02;
+  const Vec2 visible{1.0 - 4.0 * r / (3.0 * std::numbers::pi), 2.0};
+  const Vec2 c = OccludedDiscCentre(visible, 0.5, r, {1.0, 0.0});
+  EXPECT_NEAR(c.x, 1.0, 1e-9);
+  EXPECT_NEAR(c.y, 2.0, 1e-12);
+  // A whole disc is left alone.
+  EXPECT_EQ(OccludedDiscCentre(visible, 1.0, r, {1.0, 0.0}), visible);
 }
 
 TEST(DetectorTest, BadCalibrationIsADataErrorNamingTheField) {

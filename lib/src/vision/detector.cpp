@@ -89,25 +89,46 @@ BlobFinder::BlobFinder(const std::vector<ColourClass>& classes)
 BlobFinder::~BlobFinder() = default;
 const ColourLut& BlobFinder::lut() const { return impl_->lut; }
 
-Vec2 RefineCentroid(const cv::Mat& frame, const Blob& b, const ColourLut& lut) {
+Vec2 OccludedDiscCentre(Vec2 visible_centroid, double f, double r, Vec2 u) {
+  if (!(f < 1.0) || f <= 0.0) return visible_centroid;
+  // Hidden: the segment beyond the chord at distance d from the centre (towards u).
+  auto hidden = [r](double d) { return r * r * std::acos(d / r) - d * std::sqrt(r * r - d * d); };
+  const double disc = std::numbers::pi * r * r;
+  const double want = (1.0 - f) * disc;
+  double lo = -r, hi = r;  // hidden(lo) = disc, hidden(hi) = 0
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (hidden(mid) > want ? lo : hi) = mid;
+  }
+  const double d = 0.5 * (lo + hi);
+  const double ah = hidden(d), av = disc - ah;
+  if (ah <= 0.0 || av <= 0.0) return visible_centroid;
+  const double xh = (2.0 / 3.0) * std::pow(r * r - d * d, 1.5) / ah;
+  return visible_centroid + u * (ah * xh / av);
+}
+
+Vec2 RefineCentroid(const cv::Mat& frame, const Blob& b, const ColourLut& lut, double* weight) {
   const int x0 = std::max(0, b.x0 - 2), x1 = std::min(frame.cols - 1, b.x1 + 2);
   const int y0 = std::max(0, b.y0 - 2), y1 = std::min(frame.rows - 1, b.y1 + 2);
   const auto own = static_cast<std::uint8_t>(b.colour + 1);
   auto saturation = [](const std::uint8_t* p) {
     return static_cast<double>(std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}));
   };
-  double s_sum = 0.0, s_n = 0.0;
+  // The blob's full saturation: the upper quartile of its own pixels (its edge pixels, only
+  // partly covered, pull the mean down).
+  std::vector<double> sats;
+  sats.reserve(static_cast<std::size_t>(b.area));
   for (int y = y0; y <= y1; ++y) {
     const std::uint8_t* row = frame.ptr<std::uint8_t>(y);
     for (int x = x0; x <= x1; ++x) {
       const std::uint8_t* p = row + 3 * x;
-      if (lut.Classify(p[0], p[1], p[2]) != own) continue;
-      s_sum += saturation(p);
-      s_n += 1.0;
+      if (lut.Classify(p[0], p[1], p[2]) == own) sats.push_back(saturation(p));
     }
   }
-  if (s_n <= 0.0) return b.centroid;
-  const double s_ref = s_sum / s_n;
+  if (sats.empty()) return b.centroid;
+  const auto q = sats.begin() + static_cast<std::ptrdiff_t>(3 * sats.size() / 4);
+  std::nth_element(sats.begin(), q, sats.end());
+  const double s_ref = *q;
   const double s_floor = 0.15 * s_ref;  // below it: noise on a grey background
   if (s_ref - s_floor <= 1.0) return b.centroid;
   double w_sum = 0.0, wx = 0.0, wy = 0.0;
@@ -124,6 +145,7 @@ Vec2 RefineCentroid(const cv::Mat& frame, const Blob& b, const ColourLut& lut) {
     }
   }
   if (w_sum < 0.5 * b.area) return b.centroid;
+  if (weight) *weight = w_sum;
   return {wx / w_sum, wy / w_sum};
 }
 
@@ -232,6 +254,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
     return fail("need 0 < min_area_ratio < max_area_ratio");
   if (!(max_elongation >= 1.0)) return fail("max_elongation must be >= 1");
   if (!(pair_tolerance > 0.0 && pair_tolerance < 1.0)) return fail("pair_tolerance in (0, 1)");
+  if (!(occluded_below > 0.0 && occluded_below <= 1.0)) return fail("occluded_below in (0, 1]");
   for (double v : {gate_radius, ball_max_speed, robot_max_speed, lost_after})
     if (!(v > 0.0 && std::isfinite(v))) return fail("gates and speeds must be > 0");
   return true;
@@ -340,43 +363,18 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
     if (h < 0.0 || b.elongation > o.max_elongation) continue;
     Spot s{static_cast<int>(i), b.colour, {}, 0.0};
     Vec2 px, py;
-    const Vec2 centre = RefineCentroid(frame, b, m.finder.lut());
+    double weight = b.area;
+    const Vec2 centre = RefineCentroid(frame, b, m.finder.lut(), &weight);
     if (!cam.BackProject(centre, h, &s.at) ||
         !cam.BackProject(centre + Vec2{1.0, 0.0}, h, &px) ||
         !cam.BackProject(centre + Vec2{0.0, 1.0}, h, &py))
       continue;
-    s.area = b.area * std::abs(Cross(px - s.at, py - s.at));
+    s.area = weight * std::abs(Cross(px - s.at, py - s.at));
     const double expected = b.colour == m.ball_class ? ball_area : patch_area;
     if (s.area < o.min_area_ratio * expected || s.area > o.max_area_ratio * expected) continue;
     m.spots.push_back(s);
   }
   out.blobs = static_cast<int>(m.spots.size());
-
-  // Ball: the orange spot nearest the prediction inside the gate (largest if no track).
-  {
-    int best = -1;
-    double best_cost = std::numeric_limits<double>::infinity();
-    const Track& tr = m.ball_track;
-    const bool tracking = tr.seen && time - tr.time <= o.lost_after;
-    for (std::size_t i = 0; i < m.spots.size(); ++i) {
-      const Spot& s = m.spots[i];
-      if (s.colour != m.ball_class) continue;
-      if (!tr.Gate(s.at, time, o.gate_radius, o.ball_max_speed, o.lost_after)) continue;
-      const double cost =
-          tracking ? Distance(s.at, tr.Predict(time)) : -s.area;
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = static_cast<int>(i);
-      }
-    }
-    if (best >= 0) {
-      out.ball = m.spots[best].at;
-      out.ball_observed = true;
-      m.ball_track.Update(out.ball, time, 0.0);
-    } else {
-      out.ball = m.ball_track.position;
-    }
-  }
 
   // Robots: each (team patch, id patch) pair whose separation fits the layout; the robot's
   // identity is the pair's two colours, so the tracker can only gate, never swap.
@@ -424,6 +422,44 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
       out.robots[r] = {m.robot_tracks[r].position, m.robot_tracks[r].heading};
     }
   }
+  // Ball: the orange spot nearest the prediction inside the gate (largest if no track).
+  {
+    int best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    const Track& tr = m.ball_track;
+    const bool tracking = tr.seen && time - tr.time <= o.lost_after;
+    for (std::size_t i = 0; i < m.spots.size(); ++i) {
+      const Spot& s = m.spots[i];
+      if (s.colour != m.ball_class) continue;
+      if (!tr.Gate(s.at, time, o.gate_radius, o.ball_max_speed, o.lost_after)) continue;
+      const double cost =
+          tracking ? Distance(s.at, tr.Predict(time)) : -s.area;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = static_cast<int>(i);
+      }
+    }
+    if (best >= 0) {
+      out.ball = m.spots[best].at;
+      // Partly hidden by a robot nearer the camera: the centre of the whole ball.
+      const double f = m.spots[best].area / ball_area;
+      if (f < o.occluded_below) {
+        const double reach = 0.5 * std::sqrt(2.0) * lay.robot_size + lay.ball_radius + 0.01;
+        for (std::size_t r = 0; r < k; ++r) {
+          if (!out.robots_observed[r]) continue;
+          const Vec2 to = out.robots[r].position - out.ball;
+          if (to.Norm() > reach || to.Norm() <= 0.0) continue;
+          out.ball = OccludedDiscCentre(out.ball, f, lay.ball_radius, to / to.Norm());
+          break;
+        }
+      }
+      out.ball_observed = true;
+      m.ball_track.Update(out.ball, time, 0.0);
+    } else {
+      out.ball = m.ball_track.position;
+    }
+  }
+
   return out;
 }
 

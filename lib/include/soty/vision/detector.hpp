@@ -66,7 +66,16 @@ class BlobFinder {
 /// its class or of none weighs by its saturation (max - min channel) against the blob's mean,
 /// so the pixels the patch's edge covers in part count in part (mixing a colour with a grey
 /// background scales its saturation by the covered fraction).
-Vec2 RefineCentroid(const cv::Mat& frame, const Blob& blob, const ColourLut& lut);
+/// `*weight` (if not null) gets the summed weights: the blob's area counting partial pixels.
+Vec2 RefineCentroid(const cv::Mat& frame, const Blob& blob, const ColourLut& lut,
+                    double* weight = nullptr);
+
+/// Where a disc's centre is when only part of it shows because a straight edge hides the
+/// rest: `visible_centroid` and `visible_fraction` (of the disc's area, in (0, 1]) of what
+/// shows, `radius` (metres), `towards_edge` the unit direction from the disc to the hiding
+/// edge. (A circular segment's centroid, the chord found from the area by bisection.)
+Vec2 OccludedDiscCentre(Vec2 visible_centroid, double visible_fraction, double radius,
+                        Vec2 towards_edge);
 
 /// What one frame gave.
 struct FrameObservation {
@@ -88,6 +97,9 @@ struct DetectorOptions {
   double ball_max_speed = 4.0;      ///< metres per second, widens the ball's gate while unseen
   double robot_max_speed = 2.0;     ///< metres per second, the same for robots
   double lost_after = 0.5;          ///< seconds unseen after which an object may reappear anywhere
+  /// A ball showing less than this share of its area next to a robot is taken as partly
+  /// hidden by it, and its centre corrected (OccludedDiscCentre); dimensionless.
+  double occluded_below = 0.93;
   bool IsValid(std::string* why) const;
 };
 
