@@ -9,6 +9,7 @@
 
 #include "soty/features/situation.hpp"
 #include "soty/io/dataset.hpp"
+#include "soty/rules/roles.hpp"
 #include "soty/train/dataset.hpp"
 #include "vision_test_util.hpp"
 
@@ -53,7 +54,8 @@ TEST(VisionDataset, RowsFromVideoMatchTheSimulatedLog) {
   ASSERT_GT(d.X.size(), 50u) << "the teacher found too little to compare";
   const std::vector<soty::SituationVector> track =
       soty::train::SituationTrack(t, 0, soty::SituationParams{}, truth.string());
-  const auto [r_idx, o_idx] = soty::train::HomeAndOpponent(t, 0, truth.string());
+  const soty::rules::Roles roles = soty::rules::HomeAndOpponent(t.header, 0, truth.string());
+  const int r_idx = roles.home, o_idx = roles.opponent;
   // The video has no referee events, so its speeds span the referee's placements: rows within
   // a velocity window after a truth event are left out of the comparison.
   const double window = soty::SituationParams{}.velocity_window;
