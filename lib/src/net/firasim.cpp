@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "net/codec.hpp"
+
 #include "firasim.pb.h"
 
 namespace soty::net {
@@ -19,23 +21,8 @@ bool Sane(double v) {
   return std::isfinite(v) && std::abs(v) <= kMaxCoordinate;
 }
 
-// Parses with protobuf, which never crashes on any input; length limits come first.
-template <typename Message>
-bool Parse(std::span<const std::uint8_t> bytes, Message* m, std::string* why) {
-  if (bytes.size() > kMaxDatagram)
-    return Fail(why, "datagram of " + std::to_string(bytes.size()) + " bytes, longer than " +
-                         std::to_string(kMaxDatagram));
-  if (!m->ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
-    return Fail(why, "not a valid " + m->GetTypeName() + " message");
-  return true;
-}
-
-template <typename Message>
-std::vector<std::uint8_t> Serialize(const Message& m) {
-  std::vector<std::uint8_t> out(m.ByteSizeLong());
-  m.SerializeToArray(out.data(), static_cast<int>(out.size()));
-  return out;
-}
+using detail::Parse;
+using detail::Serialize;
 
 RobotState FromPb(const pb::Robot& r) {
   return {r.robot_id(), r.x(), r.y(), r.orientation(), r.vx(), r.vy(), r.vorientation()};

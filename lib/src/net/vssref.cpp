@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "net/codec.hpp"
+
 #include "soty/net/firasim.hpp"
 #include "vssref.pb.h"
 
@@ -11,25 +13,8 @@ namespace {
 
 namespace pb = soty::wire::vssref;
 
-template <typename Message>
-bool Parse(std::span<const std::uint8_t> bytes, Message* m, std::string* why) {
-  if (bytes.size() > kMaxDatagram) {
-    if (why) *why = "datagram of " + std::to_string(bytes.size()) + " bytes, too long";
-    return false;
-  }
-  if (!m->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    if (why) *why = "not a valid " + m->GetTypeName() + " message";
-    return false;
-  }
-  return true;
-}
-
-template <typename Message>
-std::vector<std::uint8_t> Serialize(const Message& m) {
-  std::vector<std::uint8_t> out(m.ByteSizeLong());
-  m.SerializeToArray(out.data(), static_cast<int>(out.size()));
-  return out;
-}
+using detail::Parse;
+using detail::Serialize;
 
 bool KnownColor(int c) {
   return c >= 0 && c <= 2;
