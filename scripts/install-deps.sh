@@ -8,6 +8,7 @@ pkgs=(build-essential cmake ninja-build ccache pkg-config
       python3-h5py python3-numpy xvfb xauth xdotool imagemagick)
 pkgs+=(nlohmann-json3-dev)  # JSON for soty-play match --json and soty-train evaluate --json
 pkgs+=(protobuf-compiler libprotobuf-dev)  # net: FIRASim and VSSReferee wire formats (docs/host.md)
+pkgs+=(clang-14 libclang-rt-14-dev)  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,3 +6,8 @@ cd "$(dirname "$0")/.."
 bash scripts/build.sh
 dir=${SOTY_BUILD_DIR:-build}
 ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" "$@"
+# The fuzzed readers, briefly (10 s a harness; docs/development.md, "Fuzzing").
+# SOTY_SKIP_FUZZ=1 leaves them out.
+if [[ -z ${SOTY_SKIP_FUZZ:-} ]]; then
+  bash scripts/fuzz.sh --seconds "${SOTY_FUZZ_SECONDS:-10}"
+fi

@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -58,6 +59,61 @@ inline void InstallStderrSinks(const Verbosity* v) {
   });
 }
 
+// Validators whose messages and --help text say the same range, in the user's words.
+
+// A whole number >= 0 (seeds, frames). CLI11 would wrap "-1" into an unsigned option and
+// report other misses with the 309 digits of the largest double.
+inline CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits) return "must be a whole number >= 0, not '" + s + "'";
+        if (s.size() > 20 || (s.size() == 20 && s > "18446744073709551615"))
+          return "must be at most 18446744073709551615, not " + s;
+        return "";
+      },
+      ">= 0");
+}
+
+// A number in [lo, hi], or (lo, hi] with open_lo; NaN is refused (CLI11's Range lets it pass).
+inline CLI::Validator InRange(double lo, double hi, bool open_lo = false) {
+  auto text = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  const std::string range =
+      std::string(open_lo ? "(" : "[") + text(lo) + ", " + text(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || !(open_lo ? v > lo : v >= lo) || !(v <= hi))
+          return "must be in " + range + ", not " + s;
+        return "";
+      },
+      "in " + range);
+}
+
+// An unknown first word where a subcommand is required: say it is unknown and list the known
+// ones (CLI11 says only "A subcommand is required"). Returns the message, or "" if fine.
+inline std::string UnknownSubcommand(const CLI::App& app, int argc, char** argv) {
+  if (app.get_require_subcommand_min() < 1 || argc < 2) return "";
+  const std::string word = argv[1];
+  if (word.empty() || word[0] == '-') return "";
+  std::string known;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->check_name(word)) return "";
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+  }
+  return "unknown subcommand '" + word + "' (the subcommands are " + known + ")";
+}
+
 // Adds --quiet/--verbose, parses, runs the selected work, maps errors to exit codes.
 // `run` is called after a successful parse and returns the exit code.
 inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
@@ -69,6 +125,11 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
   app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
   app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
   app.set_version_flag("--version", std::string("soty 0.1.0"));
+  if (const std::string unknown = UnknownSubcommand(app, argc, argv); !unknown.empty()) {
+    std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
+                 unknown.c_str());
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -88,9 +149,12 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
     std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
                  e.what());
     return kExitUsage;
-  } catch (const DataError& e) {
+  } catch (const Error& e) {  // DataError, UnavailableError, ComputationError
     std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
     return kExitUsage;
+  } catch (const CheckError& e) {  // a broken precondition: a bug
+    std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());
     return kExitInternal;

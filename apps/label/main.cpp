@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
   soty::label::LabelToolOptions tool;
   tool.annotator = DefaultAnnotator();
   bool trace = false;
-  app.add_option("log", tool.log_path, "Game log GAME.h5 (opened read-only)")->check(CLI::ExistingFile);
+  app.add_option("log", tool.log_path, "Game log GAME.h5 (opened read-only)");
+  app.add_option("--labels", tool.labels_path,
+                 "Labels file to load and save (default: GAME.labels.h5 beside the log; give "
+                 "another path when the log's folder is read-only)")
+      ->type_name("FILE");
   app.add_option("--annotator", tool.annotator,
                  "Name written into every label you edit (default: $SOTY_ANNOTATOR, $USER)")
       ->type_name("NAME");
@@ -59,34 +63,34 @@ int main(int argc, char** argv) {
   app.add_option("--render", tool.render_dir, "Write every displayed frame as PNG into DIR")
       ->type_name("DIR");
   app.add_option("--key-delay", tool.key_delay,
-                 "Seconds to wait after each key of --keys (pacing)")->check(CLI::Range(0.0, 60.0));
+                 "Seconds to wait after each key of --keys (pacing)")
+      ->check(soty::app::InRange(0.0, 60.0));
   app.add_option("--frame", tool.start_frame, "Open at this frame instead of 0")
-      ->check(CLI::NonNegativeNumber);
+      ->check(soty::app::NonNegativeInteger());
   app.add_option("--scale", tool.window.view.pixels_per_metre, "Pixels per metre of the field")
-      ->check(CLI::Range(100.0, 3000.0));
+      ->check(soty::app::InRange(100.0, 3000.0));
   app.add_flag("--trace", trace,
                "With --keys: print the state after every displayed frame to stdout");
 
   soty::label::AutoLabelOptions autolabel;
   CLI::App* auto_cmd = app.add_subcommand(
       "auto", "Pre-label logs with the rule-based teacher (annotator \"teacher\"; docs/teacher.md)");
-  auto_cmd->add_option("logs", autolabel.log_paths, "Game logs GAME.h5")
-      ->required()->check(CLI::ExistingFile);
+  auto_cmd->add_option("logs", autolabel.log_paths, "Game logs GAME.h5")->required();
   auto_cmd->add_flag("--force", autolabel.force, "Replace labels made by a person");
   auto_cmd->add_flag("--check-readiness", autolabel.teacher.check_readiness,
                      "Also require R's readiness (goal-side, lined up, clear way back) in the "
                      "labels; by default they mark the danger alone and the ASM checks readiness "
                      "itself (docs/teacher.md)");
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
-      ->check(CLI::Range(0, 1));
+      ->check(CLI::IsMember({0, 1}));
 
   soty::label::ExportOptions exporting;
   CLI::App* export_cmd = app.add_subcommand("export", "Write a log's labels as CSV");
-  export_cmd->add_option("log", exporting.log_path, "Game log GAME.h5")
-      ->required()->check(CLI::ExistingFile);
+  export_cmd->add_option("log", exporting.log_path, "Game log GAME.h5")->required();
   export_cmd->add_option("--csv", exporting.csv_path,
                          "Output CSV (header class,start_frame,end_frame,...)")
       ->required()->type_name("FILE");
+  export_cmd->add_flag("--overwrite", exporting.overwrite, "Replace an existing --csv file");
   export_cmd->add_flag("--per-frame", exporting.per_frame,
                        "One row per frame: frame,time,class,labelled");
 
@@ -94,13 +98,11 @@ int main(int argc, char** argv) {
   soty::label::AgreementOptions agreement;
   CLI::App* agree_cmd = app.add_subcommand(
       "agree", "Agreement of two annotators: frame-level Cohen's kappa and interval F1");
-  agree_cmd->add_option("a", agree_a, "Reference labels A.labels.h5")
-      ->required()->check(CLI::ExistingFile);
-  agree_cmd->add_option("b", agree_b, "Labels B.labels.h5 of the same log")
-      ->required()->check(CLI::ExistingFile);
+  agree_cmd->add_option("a", agree_a, "Reference labels A.labels.h5")->required();
+  agree_cmd->add_option("b", agree_b, "Labels B.labels.h5 of the same log")->required();
   agree_cmd->add_option("--min-iou", agreement.min_iou,
                         "Intersection over union an interval match needs")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(soty::app::InRange(0.0, 1.0, /*open_lo=*/true));
   agree_cmd->add_flag("--include-none", agreement.include_none_intervals,
                       "Also match explicit none intervals");
 

@@ -16,6 +16,7 @@
 #include "soty/game/tournament.hpp"
 #include "soty/host/host.hpp"
 #include "soty/host/serve.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/rules/teacher.hpp"
 #include "soty/stats/scores.hpp"
@@ -70,10 +71,13 @@ int RunMatch(const MatchArgs& a) {
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   if (!(a.speed > 0.0)) throw UsageError("--speed must be positive");
   if (!(a.scale >= 100.0 && a.scale <= 3000.0)) throw UsageError("--scale must be in [100, 3000]");
-  // Fail before playing anything when the window cannot open.
+  // Fail before playing anything when the window cannot open or an output cannot be written.
   if (a.view && !soty::view::HaveDisplay())
-    throw UsageError("--view needs a display ($DISPLAY is not set); use --render DIR to write "
-                     "the frames as PNG instead");
+    throw soty::UnavailableError("--view needs a display ($DISPLAY is not set); use --render DIR "
+                                 "to write the frames as PNG instead");
+  if (!a.render_dir.empty()) soty::io::CheckOutputFolder(a.render_dir, "--render");
+  if (!a.tournament.record_dir.empty())
+    soty::io::CheckOutputFolder(a.tournament.record_dir, "--record");
 
   const soty::game::TournamentResult r = soty::game::RunTournament(a.tournament);
   const double speedup = r.wall_seconds > 0 ? r.game_seconds / r.wall_seconds : 0.0;
@@ -118,6 +122,7 @@ struct FiguresArgs {
   std::string log;
   std::string out_dir = ".";
   std::string prefix;
+  bool overwrite = false;
   std::optional<double> to;
   soty::view::FigureOptions options;
 };
@@ -126,12 +131,14 @@ int RunFigures(FiguresArgs a) {
   a.options.to = a.to;
   std::string why;
   if (!a.options.IsValid(&why)) throw UsageError(why);
-  std::error_code ec;
-  if (!std::filesystem::exists(a.log, ec))
-    throw soty::DataError(a.log, "", "game log not found");
-  const soty::io::GameLog log = soty::io::ReadGameLog(a.log);
   const std::string prefix =
       a.prefix.empty() ? std::filesystem::path(a.log).stem().string() : a.prefix;
+  const soty::view::FigurePaths out = soty::view::FigurePathsFor(a.out_dir, prefix);
+  const std::string inputs[] = {a.log};
+  soty::io::CheckOutputFile(out.tracks, "--out-dir", inputs, a.overwrite, /*create_folder=*/true);
+  soty::io::CheckOutputFile(out.actions, "--out-dir", inputs, a.overwrite, /*create_folder=*/true);
+  const soty::io::GameLog log = soty::io::ReadGameLog(a.log);
+  soty::io::RequireFrames(log, a.log);
   const soty::view::FigurePaths p = soty::view::WriteFigures(log, a.options, a.out_dir, prefix);
   std::printf("wrote %s\nwrote %s\n", p.tracks.c_str(), p.actions.c_str());
   return soty::app::kExitOk;
@@ -323,6 +330,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_option("--seed", m.tournament.seed,
                     "Tournament seed; game i plays with a seed derived from it and i")
+      ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
   match->add_option("--threads", m.tournament.threads,
                     "Games played in parallel (results do not depend on it)")
@@ -377,6 +385,7 @@ int main(int argc, char** argv) {
   figures->add_option("--out-dir", f.out_dir, "Folder for the PNGs")
       ->type_name("DIR")
       ->capture_default_str();
+  figures->add_flag("--overwrite", f.overwrite, "Replace existing figure files");
   figures->add_option("--prefix", f.prefix,
                       "File name prefix (default: the log's file name without .h5)");
   figures->add_option("--mark-every", f.options.mark_period,

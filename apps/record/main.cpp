@@ -1,21 +1,25 @@
 // soty-record: game logs for training. `sim` plays the paper's training-data games in the
 // simulator (docs/simulator.md); flags -> game::RecordOptions -> game::RecordTrainingGames.
 // `udp` records a FIRASim-protocol vision feed without playing (docs/host.md).
+// `repair` makes a log whose recorder was killed readable by h5py and h5dump
+// (io::RepairGameLog; docs/formats.md).
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "common/app_main.hpp"
 #include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
 #include "soty/host/serve.hpp"
+#include "soty/io/gamelog.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "soty-record: record game logs (GAME.h5) for labelling and training.\n"
       "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision\n"
-      "feed."};
+      "feed; `repair` makes a log whose recorder was killed readable by h5py and h5dump."};
   app.require_subcommand(1, 1);
 
   soty::game::RecordOptions o;
@@ -32,7 +36,9 @@ int main(int argc, char** argv) {
   sim->add_option("--games", o.games, "Number of games (>= 1)")->capture_default_str();
   sim->add_option("--minutes", o.minutes, "Minutes of game time per game (> 0)")
       ->capture_default_str();
-  sim->add_option("--seed", o.seed, "Base seed of the run")->capture_default_str();
+  sim->add_option("--seed", o.seed, "Base seed of the run")
+      ->check(soty::app::NonNegativeInteger())
+      ->capture_default_str();
   sim->add_option("--out", o.out_dir, "Folder for the logs (created if missing)")->required();
   sim->add_option("--field", field, "Field preset")
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
@@ -63,6 +69,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
 
+  std::vector<std::string> repair_logs;
+  CLI::App* repair = app.add_subcommand(
+      "repair",
+      "Make game logs whose recorder died (kill -9, a crash, a power cut) readable by plain\n"
+      "HDF5 tools: clears the superblock's 'open for writing' marks in place, as h5clear -s\n"
+      "does. soty's own tools read such logs without it. The frames up to the writer's last\n"
+      "flush (at most the last 0.5 s of wall time is lost) are kept; nothing else changes.");
+  repair->add_option("logs", repair_logs, "Game logs GAME.h5")->required();
+
   return soty::app::Main(app, argc, argv, [&] {
     if (udp->parsed()) {
       u.vision = soty::app::Endpoint("--vision", u_vision);
@@ -73,6 +88,15 @@ int main(int argc, char** argv) {
       const soty::host::RecordUdpResult r = soty::host::RecordUdp(u, &soty::app::g_stop);
       std::printf("recorded %lld frames of %lld datagrams to %s (%lld not logged)\n", r.frames,
                   r.datagrams, u.out.c_str(), r.dropped);
+      return soty::app::kExitOk;
+    }
+    if (repair->parsed()) {
+      for (const std::string& path : repair_logs) {
+        const soty::io::GameLog log = soty::io::RepairGameLog(path);
+        std::printf("repaired %s: %lld frames%s\n", path.c_str(),
+                    static_cast<long long>(log.num_frames()),
+                    log.cut ? " (cut: no end event)" : "");
+      }
       return soty::app::kExitOk;
     }
     o.field = *soty::FieldGeometry::FromName(field);

@@ -11,10 +11,12 @@
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/io/dataset.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/io/model_file.hpp"
 #include "soty/nn/trainer.hpp"
+#include "soty/rules/outputs.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
 #include "soty/train/export.hpp"
@@ -39,9 +41,11 @@ void Print(const std::string& s) {
 }
 
 int RunDataset(const std::vector<std::string>& logs, const std::string& out,
-               const soty::train::DatasetOptions& options) {
+               const soty::train::DatasetOptions& options, bool overwrite) {
   Validate(options);
-  for (const auto& l : logs) Require(l != out, "--out " + out + " would overwrite an input log");
+  std::vector<std::string> inputs = logs;
+  for (const auto& l : logs) inputs.push_back(soty::io::LabelsPathFor(l));
+  soty::io::CheckOutputFile(out, "--out", inputs, overwrite);
   const soty::io::Dataset ds = soty::train::BuildDatasetFromFiles(logs, options);
   soty::io::WriteDataset(out, ds);
   const auto c = soty::train::CountClasses(ds.y);
@@ -53,15 +57,17 @@ int RunDataset(const std::vector<std::string>& logs, const std::string& out,
 }
 
 int RunFit(const std::string& dataset_path, const std::string& out,
-           const soty::train::FitOptions& options) {
+           const soty::train::FitOptions& options, bool overwrite) {
   Validate(options);
-  Require(dataset_path != out, "--out " + out + " would overwrite the dataset");
-  soty::train::RequireFile(dataset_path, "dataset");
-  const soty::io::Dataset ds = soty::io::ReadDataset(dataset_path);
-  const soty::nn::TrainResult r = soty::train::Fit(ds, options);
-  soty::io::WriteModel(out, r.model);
   const std::string csv = soty::train::CurvePathFor(out, ".csv");
   const std::string png = soty::train::CurvePathFor(out, ".png");
+  const std::string inputs[] = {dataset_path};
+  soty::io::CheckOutputFile(out, "--out", inputs, overwrite);
+  soty::io::CheckOutputFile(csv, "--out (its curve)", inputs, overwrite);
+  soty::io::CheckOutputFile(png, "--out (its curve)", inputs, overwrite);
+  const soty::io::Dataset ds = soty::io::ReadDataset(dataset_path);
+  const soty::nn::TrainResult r = soty::train::Fit(ds, options, dataset_path);
+  soty::io::WriteModel(out, r.model);
   soty::train::WriteCurveCsv(csv, r.history);
   soty::train::WriteCurvePng(png, r.history, r.best_epoch, "training curve: " + out);
   const auto& last = r.history.back();
@@ -81,6 +87,7 @@ struct EvaluateArgs {
   std::string log;
   std::string plot;
   bool json = false;
+  bool overwrite = false;
   soty::train::LogEvaluationOptions log_options;
 };
 
@@ -91,19 +98,22 @@ int RunEvaluate(const EvaluateArgs& a) {
   Require(a.plot.empty() || std::filesystem::path(a.plot).extension() == ".png",
           "--plot " + a.plot + ": the plot is a PNG, name it FILE.png");
   Validate(a.log_options);
-  soty::train::RequireFile(a.model, "model");
+  if (!a.plot.empty()) {
+    const std::string inputs[] = {a.model, a.log, soty::io::LabelsPathFor(a.log)};
+    soty::io::CheckOutputFile(a.plot, "--plot", inputs, a.overwrite);
+  }
   const soty::nn::Model model = soty::io::ReadModel(a.model);
   if (!a.dataset.empty()) {
-    soty::train::RequireFile(a.dataset, "dataset");
     const soty::io::Dataset ds = soty::io::ReadDataset(a.dataset);
+    soty::io::RequireRows(ds, a.dataset);
     const auto e = soty::train::Evaluate(model, ds, a.model);
     Print(a.json
               ? soty::train::EvaluationToJson(e) + "\n"
               : "model " + a.model + " on " + a.dataset + "\n" + soty::train::FormatEvaluation(e));
     return soty::app::kExitOk;
   }
-  soty::train::RequireFile(a.log, "game log");
   const soty::io::GameLog log = soty::io::ReadGameLog(a.log);
+  soty::io::RequireFrames(log, a.log);
   const std::string labels_path = soty::io::LabelsPathFor(a.log);
   std::optional<soty::io::LabelSet> labels;
   std::error_code ec;
@@ -137,10 +147,13 @@ int RunEvaluate(const EvaluateArgs& a) {
 }
 
 int RunExport(const std::string& model_path, const std::string& header,
-              const soty::train::ExportOptions& options) {
+              const soty::train::ExportOptions& options, bool overwrite) {
   Validate(options);
-  soty::train::RequireFile(model_path, "model");
+  const std::string inputs[] = {model_path};
+  soty::io::CheckOutputFile(header, "--header", inputs, overwrite);
+  // The player's rule: a model it cannot use is refused here too, not on the robot.
   const soty::nn::Model model = soty::io::ReadModel(model_path);
+  soty::rules::CheckInterventionModel(model, model_path);
   soty::train::WriteCHeader(header, model, options);
   std::printf("wrote %s (%s_predict, %s_decide)\n", header.c_str(), options.prefix.c_str(),
               options.prefix.c_str());
@@ -168,7 +181,11 @@ int main(int argc, char** argv) {
   ds->add_option("--none-ratio", dopt.none_ratio,
                  "Unlabelled frames sampled as none per sweep_ball/block row (0 = none)")
       ->capture_default_str();
-  ds->add_option("--seed", dopt.seed, "Seed of the none sampling")->capture_default_str();
+  ds->add_option("--seed", dopt.seed, "Seed of the none sampling")
+      ->check(soty::app::NonNegativeInteger())
+      ->capture_default_str();
+  bool dataset_overwrite = false;
+  ds->add_flag("--overwrite", dataset_overwrite, "Replace an existing --out file");
   ds->add_option("--home-team", dopt.home_team, "Team (0 or 1) whose robot is R")
       ->capture_default_str();
   ds->add_flag("--keep-stoppages", keep_stoppages,
@@ -199,7 +216,11 @@ int main(int argc, char** argv) {
   fit->add_option("--weight-decay", t.weight_decay, "L2 coefficient on weights")
       ->capture_default_str();
   fit->add_option("--seed", t.seed, "Seed of initialisation, split and shuffling")
+      ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
+  bool fit_overwrite = false;
+  fit->add_flag("--overwrite", fit_overwrite,
+                "Replace an existing --out model and its curve files");
   fit->add_option("--threshold", t.threshold, "Intervention threshold stored in the model")
       ->capture_default_str();
 
@@ -213,6 +234,7 @@ int main(int argc, char** argv) {
   ev->add_option("--log", ea.log, "Apply the model to every frame of this game log");
   ev->add_option("--plot", ea.plot, "With --log: write outputs against labels as PNG");
   ev->add_flag("--json", ea.json, "Print one JSON object instead of the table");
+  ev->add_flag("--overwrite", ea.overwrite, "Replace an existing --plot file");
   ev->add_option("--home-team", ea.log_options.home_team, "With --log: team whose robot is R")
       ->capture_default_str();
 
@@ -223,19 +245,21 @@ int main(int argc, char** argv) {
   ex->add_option("model", export_model, "MODEL.h5")->required();
   ex->add_option("--header", header, "C header to write")->required();
   ex->add_option("--name", xopt.prefix, "Prefix of every exported C name")->capture_default_str();
+  bool export_overwrite = false;
+  ex->add_flag("--overwrite", export_overwrite, "Replace an existing --header file");
 
   return soty::app::Main(app, argc, argv, [&] {
     if (ds->parsed()) {
       dopt.skip_stoppages = !keep_stoppages;
-      return RunDataset(logs, dataset_out, dopt);
+      return RunDataset(logs, dataset_out, dopt, dataset_overwrite);
     }
     if (fit->parsed()) {
       const auto l = soty::nn::LossFromName(loss);
       Require(l.has_value(), "--loss must be mse or cross_entropy, not '" + loss + "'");
       t.loss = *l;
-      return RunFit(fit_dataset, model_out, fopt);
+      return RunFit(fit_dataset, model_out, fopt, fit_overwrite);
     }
     if (ev->parsed()) return RunEvaluate(ea);
-    return RunExport(export_model, header, xopt);
+    return RunExport(export_model, header, xopt, export_overwrite);
   });
 }

@@ -150,7 +150,7 @@ TEST(Hdf5, ErrorsCarryHdf5Detail) {
   ExpectDataError([&] { h5::File::Create(dir.Path("missing/dir/a.h5")); },
                   dir.Path("missing/dir/a.h5"), "", "cannot create");
   ExpectDataError([&] { h5::File::OpenRead(dir.dir().string()); }, dir.dir().string(), "",
-                  "directory");
+                  "is a folder");
 }
 
 // soty-play records games from several threads at once: each log must come out exactly as

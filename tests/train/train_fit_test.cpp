@@ -81,7 +81,38 @@ TEST(TrainFit, OptionsValidation) {
   bad([](FitOptions& f) { f.train.patience = -1; }, "--patience");
   bad([](FitOptions& f) { f.train.threshold = 1.0; }, "--threshold");
   bad([](FitOptions& f) { f.train.slope = 0.0; }, "--slope");
-  EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), UsageError);
+  EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), DataError);
+}
+
+// Issue 10: an empty or one-class dataset names its file; training that diverges or collapses
+// to a constant says so and what to try.
+TEST(TrainFit, RefusesUnlearnableDataAndDivergence) {
+  try {
+    Fit(io::Dataset{}, FitOptions{}, "d.h5");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_EQ(std::string(e.what()), "d.h5: /y: the dataset has no rows");
+  }
+  io::Dataset none = RuleDataset(3, 200);
+  for (auto& c : none.y) c = LabelClass::kNone;
+  try {
+    Fit(none, FitOptions{}, "none.h5");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.h5: /y: every row is none"), std::string::npos);
+  }
+  FitOptions wild;
+  wild.train.learning_rate = 1e6;
+  wild.train.epochs = 30;
+  try {
+    Fit(RuleDataset(5, 400), wild, "d.h5");
+    FAIL() << "lr 1e6 trained a model";
+  } catch (const ComputationError& e) {
+    const std::string w = e.what();
+    EXPECT_TRUE(w.find("diverged") != std::string::npos || w.find("collapsed") != std::string::npos)
+        << w;
+    EXPECT_NE(w.find("--lr"), std::string::npos) << w;
+  }
 }
 
 TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
@@ -114,15 +145,16 @@ TEST(TrainFit, LearnsARuleAndGeneralisesToFreshRows) {
 }
 
 TEST(TrainFit, TargetsReachTheTrainerAsEncoded) {
-  // All rows none: every target is 0, so the outputs are driven below the threshold.
+  // All rows none: every target is 0, so the outputs are driven below the threshold. (Fit
+  // itself refuses a one-class dataset, so the encoding goes to nn::Train directly.)
   io::Dataset ds = RuleDataset(5, 400);
   for (auto& y : ds.y) y = LabelClass::kNone;
+  EXPECT_THROW(Fit(ds, FitOptions{}), DataError);
   FitOptions o;
   o.train.epochs = 30;
   o.train.learning_rate = 0.05;
-  const nn::TrainResult r = Fit(ds, o);
-  const nn::Metrics e = Evaluate(r.model, ds, "");
-  EXPECT_EQ(e.confusion[0][0], 400);
+  const nn::TrainResult r =
+      nn::Train(FeatureMatrix(ds.X), EncodeTargets(ds.y), {}, o.train);
   std::array<double, 2> out{};
   r.model.Predict(ds.X[0], out);
   EXPECT_LT(out[0], 0.2);

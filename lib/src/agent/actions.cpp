@@ -1,8 +1,9 @@
 #include "soty/agent/actions.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "soty/core/check.hpp"
 
 namespace soty::agent {
 namespace {
@@ -292,7 +293,7 @@ Vec2 ShootTarget(const AgentConfig& config, const Scene& world) {
 
 std::optional<Intercept> SolveIntercept(Vec2 ball, Vec2 ball_velocity, Vec2 robot,
                                         double speed) {
-  assert(speed > 0.0);
+  SOTY_CHECK(speed > 0.0, "the robot's speed must be positive");
   const Vec2 d = ball - robot;
   const double c = d.SquaredNorm();
   if (c <= kEps) return Intercept{0.0, ball};

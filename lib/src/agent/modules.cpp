@@ -1,10 +1,10 @@
 #include "soty/agent/modules.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <string>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/rules/outputs.hpp"
 #include "soty/rules/readiness.hpp"
@@ -210,7 +210,7 @@ InterventionOutput Intervention::Step(const Scene& world) {
 // Final selection
 
 FinalSelection::FinalSelection(int min_hold_frames) : min_hold_frames_(min_hold_frames) {
-  assert(min_hold_frames >= 0);
+  SOTY_CHECK(min_hold_frames >= 0, "min_hold_frames must be >= 0");
 }
 
 void FinalSelection::Reset() {

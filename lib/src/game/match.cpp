@@ -11,6 +11,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
 
 namespace soty::game {
@@ -330,9 +331,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
   namespace fs = std::filesystem;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
+  io::CheckOutputFolder(o.out_dir, "--out");
   std::error_code ec;
-  if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
-    throw UsageError("--out " + o.out_dir + " exists and is not a folder");
   // Refuse before playing anything, so that no run stops half-way over old logs.
   if (!o.overwrite) {
     int existing = 0;

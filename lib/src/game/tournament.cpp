@@ -100,11 +100,7 @@ bool TournamentOptions::IsValid(std::string* why) const {
 }
 
 nn::Model LoadInterventionModel(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "model file not found");
-  if (std::filesystem::is_directory(path, ec))
-    throw DataError(path, "", "is a folder, not a model file");
-  nn::Model model = io::ReadModel(path);
+  nn::Model model = io::ReadModel(path);  // io checks the file first (RequireInputFile)
   rules::CheckInterventionModel(model, path);
   return model;
 }

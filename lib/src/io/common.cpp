@@ -17,15 +17,28 @@ void WriteFormat(const h5::Object& root, std::string_view format, int version) {
   root.WriteAttribute<std::int32_t>("version", version);
 }
 
+std::string KindOfFormat(std::string_view format) {
+  if (format == "soty.gamelog") return "game log";
+  if (format == "soty.labels") return "labels file";
+  if (format == "soty.dataset") return "dataset";
+  if (format == "soty.model") return "model";
+  return "";
+}
+
 void CheckFormat(const h5::Object& root, std::string_view format, int version) {
+  const std::string want = KindOfFormat(format);
+  const std::string expected =
+      want.empty() ? std::string(format) : "a " + want + " (" + std::string(format) + ")";
   if (!root.HasAttribute("format")) {
     throw DataError(root.file(), root.AttributeField("format"),
-                    "missing (not a " + std::string(format) + " file)");
+                    "missing: an HDF5 file without a soty format, not " + expected);
   }
   const std::string actual = root.ReadStringAttribute("format");
   if (actual != format) {
+    const std::string kind = KindOfFormat(actual);
     throw DataError(root.file(), root.AttributeField("format"),
-                    "is '" + actual + "', expected '" + std::string(format) + "'");
+                    (kind.empty() ? "is of format '" + actual + "'" : "is a " + kind + " (" + actual + ")") +
+                        ", not " + expected);
   }
   const std::int32_t v = root.ReadAttribute<std::int32_t>("version");
   if (v != version) {
@@ -49,39 +62,6 @@ void RequireFinite(const std::string& file, const std::string& field,
 void RequireFinite(const std::string& file, const std::string& field, double value) {
   if (!std::isfinite(value)) {
     throw DataError(file, field, "is not finite (" + std::to_string(value) + ")");
-  }
-}
-
-void FsyncPath(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) throw DataError(path, "", std::string("cannot open to sync: ") + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw DataError(path, "", std::string("fsync failed: ") + std::strerror(err));
-}
-
-std::string ParentDir(const std::string& path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  return parent.empty() ? std::string(".") : parent.string();
-}
-
-void RenameFile(const std::string& from, const std::string& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0) {
-    throw DataError(to, "", "cannot rename " + from + " to it: " + std::strerror(errno));
-  }
-}
-
-void WriteViaTemp(const std::string& path,
-                  const std::function<void(const std::string&)>& write) {
-  const std::string tmp = path + ".tmp";
-  try {
-    write(tmp);
-    RenameFile(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
   }
 }
 

@@ -5,6 +5,7 @@
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -80,7 +81,7 @@ std::string DatasetUuid(const Dataset& d) {
 void WriteDataset(const std::string& path, const Dataset& dataset) {
   ValidateDataset(dataset, path);
   const std::string uuid = dataset.uuid.empty() ? DatasetUuid(dataset) : dataset.uuid;
-  detail::WriteViaTemp(path, [&](const std::string& tmp) {
+  WriteFileAtomically(path, [&](const std::string& tmp) {
     h5::File f = h5::File::Create(tmp, {.overwrite = true});
     const h5::Object& root = f.root();
     detail::WriteFormat(root, kDatasetFormat, kDatasetVersion);
@@ -108,11 +109,27 @@ void WriteDataset(const std::string& path, const Dataset& dataset) {
     root.WriteDataset<std::int64_t>("frame", dataset.frame, {rows}, RowStorage(n, {}))
         .WriteAttribute("description", "frame of each row in its log");
     f.Close();
-  });
+  }, {.expected_bytes = 64 * 1024 + dataset.size() * (kNumSituationVariables * 8 + 1 + 4 + 8)});
 }
 
-Dataset ReadDataset(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path);
+void RequireRows(const Dataset& dataset, const std::string& path, int min_classes) {
+  if (dataset.size() == 0) throw DataError(path, "/y", "the dataset has no rows");
+  std::int64_t counts[3] = {0, 0, 0};
+  for (LabelClass c : dataset.y) ++counts[static_cast<int>(c)];
+  const int present = (counts[0] > 0) + (counts[1] > 0) + (counts[2] > 0);
+  if (present < min_classes) {
+    const int only = counts[0] > 0 ? 0 : counts[1] > 0 ? 1 : 2;
+    throw DataError(path, "/y",
+                    "every row is " + std::string(LabelClassName(static_cast<LabelClass>(only))) +
+                        ": a model needs rows of at least " + std::to_string(min_classes) +
+                        " classes (label sweep_ball or block frames, or raise --none-ratio)");
+  }
+}
+
+namespace {
+
+Dataset ReadDatasetFrom(const h5::File& f) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   detail::CheckFormat(root, kDatasetFormat, kDatasetVersion);
   Dataset d;
@@ -145,6 +162,16 @@ Dataset ReadDataset(const std::string& path) {
   d.frame = root.ReadDataset<std::int64_t>("frame", {rows});
   ValidateDataset(d, path);
   return d;
+}
+
+}  // namespace
+
+Dataset ReadDataset(const std::string& path) {
+  return ReadDatasetFrom(h5::File::OpenRead(path, false, "dataset"));
+}
+
+Dataset ReadDatasetImage(std::span<const std::uint8_t> image, const std::string& name) {
+  return ReadDatasetFrom(h5::File::OpenImage(image, name));
 }
 
 }  // namespace soty::io

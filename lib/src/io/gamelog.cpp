@@ -1,10 +1,10 @@
 #include "soty/io/gamelog.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstddef>
 #include <exception>
 #include <filesystem>
@@ -15,9 +15,11 @@
 #include <utility>
 
 #include "io/common.hpp"
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -204,6 +206,19 @@ std::vector<T> ReadFrames(const h5::Object& root, const char* name,
 }
 
 std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
+
+// Refuses a position more than kMaxOffField outside the field (goal depth included).
+void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
+                  const std::string& where) {
+  const double x = field.HalfLength() + field.goal_depth + kMaxOffField;
+  const double y = field.HalfWidth() + kMaxOffField;
+  if (std::abs(p.x) > x || std::abs(p.y) > y) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field",
+                  p.x, p.y, kMaxOffField, field.length, field.width);
+    throw DataError(file, what, where + ": " + buf);
+  }
+}
 
 }  // namespace
 
@@ -417,8 +432,9 @@ GameLogWriter::~GameLogWriter() {
 void GameLogWriter::Append(const FrameRecord& frame) {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "Append after Close");
-  assert(frame.robots.size() == m.k && frame.action.size() == m.k);
+  SOTY_CHECK(!m.closed, "Append after Close");
+  SOTY_CHECK(frame.robots.size() == m.k && frame.action.size() == m.k,
+             "a frame needs " + std::to_string(m.k) + " robots and actions");
   m.CheckBackground();
   const std::int64_t i = m.appended;
   if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
@@ -429,6 +445,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   if (!std::isfinite(frame.ball.x) || !std::isfinite(frame.ball.y)) {
     throw DataError(m.path, "/ball", FrameText(i) + ": ball position is not finite");
   }
+  CheckOnField(m.header.field, frame.ball, m.path, "/ball", FrameText(i));
   for (std::size_t r = 0; r < m.k; ++r) {
     const Pose& p = frame.robots[r];
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
@@ -436,6 +453,8 @@ void GameLogWriter::Append(const FrameRecord& frame) {
       throw DataError(m.path, "/robots",
                       FrameText(i) + ": robot " + std::to_string(r) + " pose is not finite");
     }
+    CheckOnField(m.header.field, p.position, m.path, "/robots",
+                 FrameText(i) + ", robot " + std::to_string(r));
     if (!ValidAction(frame.action[r])) {
       throw DataError(m.path, "/action",
                       FrameText(i) + ": robot " + std::to_string(r) + ": action " +
@@ -459,7 +478,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
 void GameLogWriter::AddEvent(const Event& event) {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "AddEvent after Close");
+  SOTY_CHECK(!m.closed, "AddEvent after Close");
   m.CheckBackground();
   const std::string what = "event " + std::to_string(m.events.size()) + " at frame " +
                            std::to_string(event.frame) + ": ";
@@ -482,7 +501,7 @@ void GameLogWriter::AddEvent(const Event& event) {
 void GameLogWriter::Flush() {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
-  assert(!m.closed && "Flush after Close");
+  SOTY_CHECK(!m.closed, "Flush after Close");
   m.CheckBackground();
   m.FlushLocked();
 }
@@ -521,8 +540,7 @@ void GameLogWriter::Close() {
     // Flushes happened at moments set by the wall clock, and HDF5's layout depends on them.
     // Rewrite the finished log without them, so that its bytes depend only on its content.
     const GameLog log = ReadGameLog(m.path);
-    const std::string tmp = m.path + ".canonical.tmp";
-    {
+    WriteFileAtomically(m.path, [&](const std::string& tmp) {
       GameLogWriterOptions o = m.options;
       o.overwrite = true;
       o.flush_interval = 0.0;
@@ -543,10 +561,7 @@ void GameLogWriter::Close() {
       }
       for (const Event& e : log.events) w.AddEvent(e);
       w.Close();
-    }
-    detail::FsyncPath(tmp, false);
-    detail::RenameFile(tmp, m.path);
-    detail::FsyncPath(detail::ParentDir(m.path), true);
+    });
   }
 }
 
@@ -562,12 +577,14 @@ const std::string& GameLogWriter::path() const { return impl_->path; }
 // Readers
 
 GameLogHeader ReadGameLogHeader(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true, "game log");
   return ReadHeader(f);
 }
 
-GameLog ReadGameLog(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path, /*swmr=*/true);
+namespace {
+
+GameLog ReadGameLogFrom(const h5::File& f) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   GameLog log;
   log.header = ReadHeader(f);
@@ -620,7 +637,43 @@ GameLog ReadGameLog(const std::string& path) {
     log.events.push_back({r.frame, static_cast<EventKind>(r.kind), r.team});
   }
   CheckGameLog(log, path);
+  log.cut = std::none_of(log.events.begin(), log.events.end(),
+                         [](const Event& e) { return e.kind == EventKind::kEnd; });
+  if (log.cut) {
+    LogWarn(path + ": the recording was cut (no end event: its writer stopped before closing "
+            "it); using its " + std::to_string(n) + " frames");
+  }
   return log;
+}
+
+}  // namespace
+
+GameLog ReadGameLog(const std::string& path) {
+  return ReadGameLogFrom(h5::File::OpenRead(path, /*swmr=*/true, "game log"));
+}
+
+GameLog ReadGameLogImage(std::span<const std::uint8_t> image, const std::string& name) {
+  return ReadGameLogFrom(h5::File::OpenImage(image, name));
+}
+
+void RequireFrames(const GameLog& log, const std::string& path) {
+  if (log.num_frames() == 0) {
+    throw DataError(path, "/time",
+                    std::string("the log has no frames") +
+                        (log.cut ? " (its recording was cut before the first flush)" : ""));
+  }
+}
+
+GameLog RepairGameLog(const std::string& path) {
+  GameLog before = ReadGameLog(path);
+  h5::File::ClearWriterMarks(path);
+  GameLog after = ReadGameLog(path);
+  if (after.num_frames() != before.num_frames() || after.events != before.events) {
+    throw DataError(path, "", "reads differently after the repair (" +
+                                  std::to_string(before.num_frames()) + " frames before, " +
+                                  std::to_string(after.num_frames()) + " after)");
+  }
+  return after;
 }
 
 void CheckGameLog(const GameLog& log, const std::string& path) {
@@ -646,6 +699,7 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
       throw DataError(path, "/time", FrameText(f) + ": time does not increase");
     if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
       throw DataError(path, "/ball", FrameText(f) + ": ball position is not finite");
+    CheckOnField(log.header.field, log.ball[i], path, "/ball", FrameText(f));
   }
   for (std::size_t j = 0; j < log.robots.size(); ++j) {
     const Pose& p = log.robots[j];
@@ -653,6 +707,8 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
       throw DataError(path, "/robots",
                       FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
                           std::to_string(j % k) + ": pose is not finite");
+    CheckOnField(log.header.field, p.position, path, "/robots",
+                 FrameText(static_cast<std::int64_t>(j / k)) + ", robot " + std::to_string(j % k));
   }
   for (std::size_t i = 0; i < log.action.size(); ++i) {
     if (!ValidAction(log.action[i]))

@@ -1,11 +1,15 @@
 #include "soty/io/hdf5.hpp"
 
 #include <cassert>
+#include <cstdlib>
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <filesystem>
 #include <functional>
 
 #include "soty/core/error.hpp"
+#include "soty/io/files.hpp"
 
 namespace soty::io::h5 {
 namespace {
@@ -95,8 +99,14 @@ std::vector<std::string> ReadStringValues(hid_t stored, hid_t space, std::size_t
                                      ", expected string");
   }
   std::vector<std::string> out;
-  out.reserve(n);
   if (n == 0) return out;
+  const std::size_t width = std::max<std::size_t>(H5Tget_size(stored), sizeof(char*));
+  if (n > Object::kMaxReadBytes / width) {
+    throw DataError(file, field, "wrong shape: more than " +
+                                     std::to_string(Object::kMaxReadBytes >> 20) +
+                                     " MiB of strings (a damaged file?)");
+  }
+  out.reserve(n);
   const H5T_cset_t cset = H5Tget_cset(stored);
   if (H5Tis_variable_str(stored) > 0) {
     DatatypeHandle mem = VariableStringType(cset, file, field);
@@ -155,6 +165,14 @@ std::string TakeErrorMessage() {
   std::vector<std::string> messages;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, &CollectError, &messages);
   H5Eclear2(H5E_DEFAULT);
+  // The file drivers report OS failures as "..., errno = 28, error message = '...', ...":
+  // give the OS reason alone ("No space left on device"), not the dump.
+  for (auto it = messages.rbegin(); it != messages.rend(); ++it) {
+    const std::size_t at = it->find("errno = ");
+    if (at == std::string::npos) continue;
+    const int e = std::atoi(it->c_str() + at + 8);
+    if (e > 0) return std::strerror(e);
+  }
   if (messages.empty()) return "HDF5 error";
   if (messages.size() == 1 || messages.front() == messages.back()) return messages.front();
   return messages.front() + " (" + messages.back() + ")";
@@ -487,6 +505,12 @@ std::vector<std::string> Object::ReadStrings(std::string_view name, long long ex
                           });
 }
 
+void Object::RefuseSize() const {
+  throw DataError(file_, path_,
+                  "wrong shape: more than " + std::to_string(kMaxReadBytes >> 20) +
+                      " MiB of values (a damaged file?)");
+}
+
 // ---------------------------------------------------------------------------------------------
 // File
 
@@ -509,14 +533,15 @@ File File::Create(const std::string& path, const CreateOptions& options) {
   return f;
 }
 
-File File::OpenRead(const std::string& path, bool swmr) {
+File File::OpenRead(const std::string& path, bool swmr, std::string_view what) {
   SilenceErrors();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw DataError(path, "", "no such file");
-  if (std::filesystem::is_directory(status)) throw DataError(path, "", "is a directory");
+  RequireInputFile(path, what);
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-  if (is_hdf5 == 0) throw DataError(path, "", "not an HDF5 file");
+  if (is_hdf5 == 0) {
+    throw DataError(path, "",
+                    what.empty() ? std::string("not an HDF5 file")
+                                 : "not an HDF5 file, so not a " + std::string(what));
+  }
   CheckStatus(is_hdf5, path, "", "cannot open (not a readable HDF5 file)");
   PropListHandle fapl = AccessList(path);
   File f;
@@ -555,6 +580,56 @@ void File::CloseQuietly() {
   root_.Close();
   file_.Close();
   H5Eclear2(H5E_DEFAULT);
+}
+
+}  // namespace soty::io::h5
+
+namespace soty::io::h5 {
+
+void File::ClearWriterMarks(const std::string& path) {
+  SilenceErrors();
+  RequireInputFile(path, "HDF5 file");
+  PropListHandle fapl = AccessList(path);
+  // A file marked "open for SWMR writing" by a dead writer opens again in SWMR-write mode,
+  // and closing it cleanly clears the marks.
+  hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR | H5F_ACC_SWMR_WRITE, fapl.get());
+  if (id < 0) {
+    TakeErrorMessage();
+    // Otherwise ask the library to clear the status flags on open, as h5clear -s does (the
+    // property exists in the file-access class of HDF5 1.10 and later).
+    hbool_t clear = true;
+    if (H5Pexist(fapl.get(), "clear_status_flags") > 0) {
+      H5Pset(fapl.get(), "clear_status_flags", &clear);
+    }
+    id = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
+  }
+  FileHandle f(Check(id, path, "", "cannot open for repair"));
+  if (!f.Close()) throw DataError(path, "", "cannot close after repair: " + TakeErrorMessage());
+}
+
+}  // namespace soty::io::h5
+
+namespace soty::io::h5 {
+
+File File::OpenImage(std::span<const std::uint8_t> image, const std::string& name) {
+  SilenceErrors();
+  // The HDF5 signature check first: the library is not asked to parse what is no HDF5 file.
+  static constexpr std::uint8_t kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (image.size() < sizeof kSignature ||
+      !std::equal(std::begin(kSignature), std::end(kSignature), image.begin())) {
+    throw DataError(name, "", "not an HDF5 file");
+  }
+  PropListHandle fapl = AccessList(name);
+  CheckStatus(H5Pset_fapl_core(fapl.get(), 1 << 16, false), name, "", "cannot open");
+  CheckStatus(H5Pset_file_image(fapl.get(), const_cast<std::uint8_t*>(image.data()), image.size()),
+              name, "", "cannot open");
+  File f;
+  f.path_ = name;
+  f.file_.reset(Check(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()), name, "",
+                      "cannot open (damaged or truncated HDF5 file?)"));
+  f.root_ = Object(Check(H5Oopen(f.file_.get(), "/", H5P_DEFAULT), name, "/", "cannot open"),
+                   name, "/");
+  return f;
 }
 
 }  // namespace soty::io::h5

@@ -11,6 +11,7 @@
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -94,11 +95,6 @@ void WriteLabelsFile(const std::string& path, const LabelSet& l) {
   f.Close();
 }
 
-void RemoveQuietly(const std::string& path) {
-  std::error_code ec;
-  std::filesystem::remove(path, ec);
-}
-
 }  // namespace
 
 std::string LabelsPathFor(const std::string& log_path) {
@@ -111,50 +107,14 @@ void WriteLabels(const std::string& path, const LabelSet& labels) {
   LabelSet l = labels;
   if (l.uuid.empty()) l.uuid = RandomUuid();
   ValidateLabels(l, path);
-  const std::string tmp = path + ".tmp";
-  const std::string bak = path + ".bak";
-  try {
-    WriteLabelsFile(tmp, l);
-    detail::FsyncPath(tmp, false);
-  } catch (...) {
-    RemoveQuietly(tmp);
-    throw;
-  }
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) {
-    // Keep the previous version as PATH.bak. PATH exists at every moment (a hard link of it
-    // is renamed over PATH.bak, then PATH.tmp is renamed over PATH), and so does PATH.bak once
-    // made: a crash leaves the old or the new file, never none.
-    const std::string bak_tmp = bak + ".tmp";
-    RemoveQuietly(bak_tmp);
-    if (::link(path.c_str(), bak_tmp.c_str()) != 0) {
-      std::filesystem::copy_file(path, bak_tmp,
-                                 std::filesystem::copy_options::overwrite_existing, ec);
-      if (ec) {
-        RemoveQuietly(tmp);
-        throw DataError(bak, "", "cannot keep the previous labels: " + ec.message());
-      }
-      detail::FsyncPath(bak_tmp, false);
-    }
-    try {
-      detail::RenameFile(bak_tmp, bak);
-    } catch (...) {
-      RemoveQuietly(tmp);
-      RemoveQuietly(bak_tmp);
-      throw;
-    }
-  }
-  try {
-    detail::RenameFile(tmp, path);
-  } catch (...) {
-    RemoveQuietly(tmp);
-    throw;
-  }
-  detail::FsyncPath(detail::ParentDir(path), true);
+  WriteFileAtomically(path, [&](const std::string& tmp) { WriteLabelsFile(tmp, l); },
+                      {.keep_backup = true});
 }
 
-LabelSet ReadLabels(const std::string& path, const std::string& expected_log_uuid) {
-  const h5::File f = h5::File::OpenRead(path);
+namespace {
+
+LabelSet ReadLabelsFrom(const h5::File& f, const std::string& expected_log_uuid) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   detail::CheckFormat(root, kLabelsFormat, kLabelsVersion);
   LabelSet l;
@@ -183,6 +143,16 @@ LabelSet ReadLabels(const std::string& path, const std::string& expected_log_uui
   }
   ValidateLabels(l, path);
   return l;
+}
+
+}  // namespace
+
+LabelSet ReadLabels(const std::string& path, const std::string& expected_log_uuid) {
+  return ReadLabelsFrom(h5::File::OpenRead(path, false, "labels file"), expected_log_uuid);
+}
+
+LabelSet ReadLabelsImage(std::span<const std::uint8_t> image, const std::string& name, const std::string& expected_log_uuid) {
+  return ReadLabelsFrom(h5::File::OpenImage(image, name), expected_log_uuid);
 }
 
 void LabelsPerFrame(const LabelSet& labels, std::int64_t num_frames,

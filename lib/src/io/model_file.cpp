@@ -6,6 +6,7 @@
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/hdf5.hpp"
 
 namespace soty::io {
@@ -118,7 +119,7 @@ void WriteModel(const std::string& path, const nn::Model& model) {
   }
   const std::string uuid = model.uuid.empty() ? ModelUuid(model) : model.uuid;
 
-  detail::WriteViaTemp(path, [&](const std::string& tmp) {
+  WriteFileAtomically(path, [&](const std::string& tmp) {
     h5::File f = h5::File::Create(tmp, {.overwrite = true});
     const h5::Object& root = f.root();
     detail::WriteFormat(root, kModelFormat, kModelVersion);
@@ -171,8 +172,10 @@ void WriteModel(const std::string& path, const nn::Model& model) {
   });
 }
 
-nn::Model ReadModel(const std::string& path) {
-  const h5::File f = h5::File::OpenRead(path);
+namespace {
+
+nn::Model ReadModelFrom(const h5::File& f) {
+  const std::string& path = f.path();
   const h5::Object& root = f.root();
   detail::CheckFormat(root, kModelFormat, kModelVersion);
   nn::Model m;
@@ -251,6 +254,16 @@ nn::Model ReadModel(const std::string& path) {
   t.soty_version = tr.ReadStringAttribute("soty_version");
   ValidateModelFields(m, path);
   return m;
+}
+
+}  // namespace
+
+nn::Model ReadModel(const std::string& path) {
+  return ReadModelFrom(h5::File::OpenRead(path, false, "model"));
+}
+
+nn::Model ReadModelImage(std::span<const std::uint8_t> image, const std::string& name) {
+  return ReadModelFrom(h5::File::OpenImage(image, name));
 }
 
 }  // namespace soty::io

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <utility>
 
+#include "soty/core/error.hpp"
+
 namespace soty::label {
 namespace {
 
@@ -124,6 +126,24 @@ const std::vector<KeyHelp>& KeyMap() {
       {"q", "save and quit (every edit is already saved)"},
   };
   return map;
+}
+
+ScriptLine ParseScriptLine(std::string line, const std::string& path, long line_no) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.size() == 1) {
+    if (auto k = KeyFromName(line)) return {ScriptLine::kKey, *k};
+  } else {
+    const auto b = line.find_first_not_of(" \t");
+    if (b == std::string::npos) return {};
+    line = line.substr(b, line.find_last_not_of(" \t") - b + 1);
+    if (line.size() > 1 && line[0] == '#') return {};
+    if (line == "wait") return {ScriptLine::kWait, Key::kSpace};
+    if (auto k = KeyFromName(line)) return {ScriptLine::kKey, *k};
+  }
+  throw DataError(path, "line " + std::to_string(line_no),
+                  "unknown key '" + line +
+                      "' (printable keys are their character; names: space left right pageup "
+                      "pagedown home end enter esc delete backspace; wait = no key)");
 }
 
 }  // namespace soty::label

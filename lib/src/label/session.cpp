@@ -1,10 +1,11 @@
 #include "soty/label/session.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <utility>
+
+#include "soty/core/check.hpp"
 
 namespace soty::label {
 namespace {
@@ -27,7 +28,7 @@ std::string Span(std::int64_t a, std::int64_t b) {
 
 std::vector<io::LabelInterval> InsertInterval(const std::vector<io::LabelInterval>& intervals,
                                               const io::LabelInterval& added) {
-  assert(added.start_frame <= added.end_frame);
+  SOTY_CHECK(added.start_frame <= added.end_frame, "an interval ends before it starts");
   io::LabelInterval merged = added;
   std::vector<io::LabelInterval> out;
   out.reserve(intervals.size() + 2);
@@ -75,13 +76,13 @@ Session::Session(std::int64_t num_frames, double frame_period, io::LabelSet labe
       frame_period_(frame_period),
       labels_(std::move(labels)),
       options_(std::move(options)) {
-  assert(num_frames_ >= 1);
-  assert(frame_period_ > 0.0);
-  assert(options_.IsValid(nullptr));
+  SOTY_CHECK(num_frames_ >= 1, "a session needs a log with frames");
+  SOTY_CHECK(frame_period_ > 0.0, "frame_period must be positive");
+  SOTY_CHECK(options_.IsValid(nullptr), "invalid SessionOptions");
   SortIntervals(&labels_.intervals);
   for (const io::LabelInterval& l : labels_.intervals) {
-    assert(l.start_frame >= 0 && l.start_frame <= l.end_frame && l.end_frame < num_frames_);
-    (void)l;
+    SOTY_CHECK(l.start_frame >= 0 && l.start_frame <= l.end_frame && l.end_frame < num_frames_,
+               "a label lies outside the log");
   }
 }
 

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <thread>
 
@@ -23,8 +24,10 @@
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/view/chart.hpp"
+#include "soty/view/render.hpp"
 
 namespace soty::label {
 namespace {
@@ -45,8 +48,8 @@ class LabelsLock {
       ::close(fd_);
       fd_ = -1;
       if (e == EWOULDBLOCK)
-        throw DataError(labels_path, "",
-                        "another soty-label is editing these labels (lock " + path_ + ")");
+        throw UnavailableError(labels_path + ": another soty-label is editing these labels (lock " +
+                               path_ + "); close it first");
       throw DataError(path_, "", std::string("cannot lock: ") + std::strerror(e));
     }
   }
@@ -69,29 +72,6 @@ std::string CsvField(const std::string& s) {
     out += c;
   }
   return out + "\"";
-}
-
-// One line of a key file: a key, a tick with no key, or nothing (blank or comment).
-struct ScriptLine {
-  enum Kind { kKey, kWait, kSkip } kind = kSkip;
-  Key key = Key::kSpace;
-};
-
-ScriptLine ParseKeyLine(std::string line, const std::string& path, long line_no) {
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line.size() == 1) {
-    if (auto k = KeyFromName(line)) return {ScriptLine::kKey, *k};
-  } else {
-    const auto b = line.find_first_not_of(" \t");
-    if (b == std::string::npos) return {};
-    line = line.substr(b, line.find_last_not_of(" \t") - b + 1);
-    if (line.size() > 1 && line[0] == '#') return {};
-    if (line == "wait") return {ScriptLine::kWait, Key::kSpace};
-    if (auto k = KeyFromName(line)) return {ScriptLine::kKey, *k};
-  }
-  throw UsageError(path + ": line " + std::to_string(line_no) + ": unknown key '" + line +
-                   "' (printable keys are their character; names: space left right pageup "
-                   "pagedown home end enter esc delete backspace; wait = no key)");
 }
 
 SessionOptions SessionOptionsFor(const LabelToolOptions& o) {
@@ -125,7 +105,7 @@ class Runner {
     bool quit = false;
     while (!quit && std::getline(in, line)) {
       ++line_no;
-      const ScriptLine s = ParseKeyLine(line, o_.keys_path, line_no);
+      const ScriptLine s = ParseScriptLine(line, o_.keys_path, line_no);
       if (s.kind == ScriptLine::kSkip) continue;
       if (s.kind == ScriptLine::kKey) quit = Handle(s.key);
       if (!quit) session_.Advance(1.0 / o_.fps);
@@ -179,6 +159,7 @@ class Runner {
   }
 
   void Save(bool must) {
+    if (o_.view_only) return;  // RunLabelTool said so at the start; Finish says what is lost
     try {
       io::WriteLabels(labels_path_, session_.labels());
       session_.MarkSaved();
@@ -215,11 +196,15 @@ class Runner {
       std::snprintf(name, sizeof name, "frame_%06lld.png",
                     static_cast<long long>(result_.frames_shown - 1));
       const std::string path = (fs::path(o_.render_dir) / name).string();
-      view::WritePng(path, image_, 1);
+      view::WritePng(path, image_, 1, /*sync=*/false);
     }
   }
 
   LabelToolResult Finish() {
+    if (o_.view_only && !session_.saved()) {
+      LogWarn("edits were not saved (the labels folder is not writable); run again with "
+              "--labels FILE to keep labels elsewhere");
+    }
     result_.labels = session_.labels();
     result_.mean_draw_ms = draws_ ? 1000.0 * draw_seconds_ / static_cast<double>(draws_) : 0.0;
     return result_;
@@ -252,8 +237,9 @@ bool LabelToolOptions::IsValid(std::string* why) const {
   return true;
 }
 
-io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log) {
-  const std::string path = io::LabelsPathFor(log_path);
+io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
+                           const std::string& labels_path) {
+  const std::string path = labels_path.empty() ? io::LabelsPathFor(log_path) : labels_path;
   if (!fs::exists(path)) {
     io::LabelSet fresh;
     fresh.uuid = RandomUuid();
@@ -278,12 +264,34 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
       throw UsageError("no display ($DISPLAY is unset): the window cannot open; use --keys FILE "
                        "(with --render DIR for pictures) for scripted use without a display");
   }
+  if (!options.keys_path.empty()) io::RequireInputFile(options.keys_path, "key file");
+  if (!options.render_dir.empty()) io::CheckOutputFolder(options.render_dir, "--render");
   const io::GameLog log = io::ReadGameLog(options.log_path);
-  if (log.num_frames() < 1) throw DataError(options.log_path, "/time", "the log has no frames");
-  const std::string labels_path = io::LabelsPathFor(options.log_path);
-  LabelsLock lock(labels_path);
-  Runner runner(options, log, LoadLabelsFor(options.log_path, log), labels_path);
-  return options.keys_path.empty() ? runner.Interactive() : runner.Scripted();
+  io::RequireFrames(log, options.log_path);
+  if (options.start_frame >= log.num_frames()) {
+    LogWarn("--frame " + std::to_string(options.start_frame) + " is past the log's last frame " +
+            std::to_string(log.num_frames() - 1) + "; opening there");
+  }
+  const std::string labels_path =
+      options.labels_path.empty() ? io::LabelsPathFor(options.log_path) : options.labels_path;
+  LabelToolOptions o = options;
+  // Viewing needs no write access: in a folder this process cannot write, open for viewing.
+  const std::string folder = fs::path(labels_path).parent_path().empty()
+                                 ? std::string(".")
+                                 : fs::path(labels_path).parent_path().string();
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+    if (!options.labels_path.empty()) {
+      throw DataError(labels_path, "",
+                      "cannot write labels in " + folder + ": " + io::OsReason(errno));
+    }
+    o.view_only = true;
+    LogWarn(folder + " is not writable (" + io::OsReason(errno) +
+            "): viewing only, edits are not saved; give --labels FILE to keep labels elsewhere");
+  }
+  std::optional<LabelsLock> lock;
+  if (!o.view_only) lock.emplace(labels_path);
+  Runner runner(o, log, LoadLabelsFor(o.log_path, log, labels_path), labels_path);
+  return o.keys_path.empty() ? runner.Interactive() : runner.Scripted();
 }
 
 bool AutoLabelOptions::IsValid(std::string* why) const {
@@ -305,6 +313,7 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
   long long done = 0;
   for (const std::string& log_path : options.log_paths) {
     const io::GameLog log = io::ReadGameLog(log_path);
+    io::RequireFrames(log, log_path);
     AutoLabelResult r;
     r.log_path = log_path;
     r.labels_path = io::LabelsPathFor(log_path);
@@ -363,47 +372,46 @@ bool ExportOptions::IsValid(std::string* why) const {
 std::int64_t ExportLabelsCsv(const ExportOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
-  const io::GameLog log = io::ReadGameLog(options.log_path);
   const std::string labels_path = io::LabelsPathFor(options.log_path);
+  const std::string inputs[] = {options.log_path, labels_path};
+  io::CheckOutputFile(options.csv_path, "--csv", inputs, options.overwrite);
+  const io::GameLog log = io::ReadGameLog(options.log_path);
+  io::RequireFrames(log, options.log_path);
   if (!fs::exists(labels_path))
     throw DataError(labels_path, "", "no labels file for " + options.log_path +
                                          " (label it with soty-label or soty-label auto)");
   const io::LabelSet labels = LoadLabelsFor(options.log_path, log);
-  const std::string tmp = options.csv_path + ".tmp";
+  std::string out;
   std::int64_t rows = 0;
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw DataError(options.csv_path, "", "cannot open for writing");
-    char buf[128];
-    if (options.per_frame) {
-      std::vector<LabelClass> cls;
-      std::vector<bool> labelled;
-      io::LabelsPerFrame(labels, log.num_frames(), &cls, &labelled);
-      out << "frame,time,class,labelled\n";
-      for (std::int64_t f = 0; f < log.num_frames(); ++f, ++rows) {
-        const auto i = static_cast<std::size_t>(f);
-        std::snprintf(buf, sizeof buf, "%lld,%.6f,", static_cast<long long>(f), log.time[i]);
-        out << buf << LabelClassName(cls[i]) << ',' << (labelled[i] ? 1 : 0) << '\n';
-      }
-    } else {
-      out << "class,start_frame,end_frame,start_time,end_time,annotator,edited_at\n";
-      for (const io::LabelInterval& l : labels.intervals) {
-        std::snprintf(buf, sizeof buf, ",%lld,%lld,%.6f,%.6f,",
-                      static_cast<long long>(l.start_frame), static_cast<long long>(l.end_frame),
-                      log.time[static_cast<std::size_t>(l.start_frame)],
-                      log.time[static_cast<std::size_t>(l.end_frame)]);
-        out << LabelClassName(l.cls) << buf << CsvField(l.annotator);
-        std::snprintf(buf, sizeof buf, ",%.3f\n", l.edited_at);
-        out << buf;
-        ++rows;
-      }
+  char buf[128];
+  if (options.per_frame) {
+    std::vector<LabelClass> cls;
+    std::vector<bool> labelled;
+    io::LabelsPerFrame(labels, log.num_frames(), &cls, &labelled);
+    out += "frame,time,class,labelled\n";
+    for (std::int64_t f = 0; f < log.num_frames(); ++f, ++rows) {
+      const auto i = static_cast<std::size_t>(f);
+      std::snprintf(buf, sizeof buf, "%lld,%.6f,", static_cast<long long>(f), log.time[i]);
+      out += buf;
+      out += LabelClassName(cls[i]);
+      out += labelled[i] ? ",1\n" : ",0\n";
     }
-    out.flush();
-    if (!out) throw DataError(options.csv_path, "", "write failed");
+  } else {
+    out += "class,start_frame,end_frame,start_time,end_time,annotator,edited_at\n";
+    for (const io::LabelInterval& l : labels.intervals) {
+      std::snprintf(buf, sizeof buf, ",%lld,%lld,%.6f,%.6f,",
+                    static_cast<long long>(l.start_frame), static_cast<long long>(l.end_frame),
+                    log.time[static_cast<std::size_t>(l.start_frame)],
+                    log.time[static_cast<std::size_t>(l.end_frame)]);
+      out += LabelClassName(l.cls);
+      out += buf;
+      out += CsvField(l.annotator);
+      std::snprintf(buf, sizeof buf, ",%.3f\n", l.edited_at);
+      out += buf;
+      ++rows;
+    }
   }
-  std::error_code ec;
-  fs::rename(tmp, options.csv_path, ec);
-  if (ec) throw DataError(options.csv_path, "", "cannot rename the temporary file: " + ec.message());
+  io::WriteTextFileAtomically(options.csv_path, out);
   return rows;
 }
 

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "soty/core/check.hpp"
+
 namespace soty::link {
 namespace {
 
@@ -30,7 +32,8 @@ Quantisation QuantisationY(const FieldGeometry& field) {
 }
 
 Packet Encode(const FieldGeometry& field, const RobotCommand& command) {
-  assert(command.velocity_level >= 0 && command.velocity_level <= kMaxVelocityLevel);
+  SOTY_CHECK(command.velocity_level >= 0 && command.velocity_level <= kMaxVelocityLevel,
+             "velocity_level outside [0, kMaxVelocityLevel]");
   Packet p{};
   p[0] = QuantiseCoord(QuantisationX(field), command.destination.x);
   p[1] = QuantiseCoord(QuantisationY(field), command.destination.y);

@@ -204,17 +204,22 @@ SOTY_INLINE void Store(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
 SOTY_INLINE V4 Splat(double x) { return V4{} + x; }
 // Lane j of v in every lane, from registers: a store followed by narrow reloads would stall
 // on store-to-load forwarding.
+// Lanes i0..i3 of the concatenation a:b (g++'s __builtin_shuffle, clang's
+// __builtin_shufflevector: clang builds the fuzzers, scripts/fuzz.sh).
+#if defined(__clang__)
+#define SOTY_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
+#define SOTY_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, VecI4{i0, i1, i2, i3})
+#endif
 template <int J>
 SOTY_INLINE V4 Lane(V4 v) {
-  return __builtin_shuffle(v, VecI4{J, J, J, J});
+  return SOTY_SHUFFLE(v, v, J, J, J, J);
 }
 // {sum p0, sum p1, sum p2, sum p3}, each summed as (x0 + x1) + (x2 + x3).
 SOTY_INLINE V4 Sums(V4 p0, V4 p1, V4 p2, V4 p3) {
-  const V4 a = __builtin_shuffle(p0, p1, VecI4{0, 4, 2, 6}) +
-               __builtin_shuffle(p0, p1, VecI4{1, 5, 3, 7});
-  const V4 b = __builtin_shuffle(p2, p3, VecI4{0, 4, 2, 6}) +
-               __builtin_shuffle(p2, p3, VecI4{1, 5, 3, 7});
-  return __builtin_shuffle(a, b, VecI4{0, 1, 4, 5}) + __builtin_shuffle(a, b, VecI4{2, 3, 6, 7});
+  const V4 a = SOTY_SHUFFLE(p0, p1, 0, 4, 2, 6) + SOTY_SHUFFLE(p0, p1, 1, 5, 3, 7);
+  const V4 b = SOTY_SHUFFLE(p2, p3, 0, 4, 2, 6) + SOTY_SHUFFLE(p2, p3, 1, 5, 3, 7);
+  return SOTY_SHUFFLE(a, b, 0, 1, 4, 5) + SOTY_SHUFFLE(a, b, 2, 3, 6, 7);
 }
 // f(std::integral_constant<int, 0>) ... f(std::integral_constant<int, N - 1>), unrolled.
 template <int N, class F, int... I>

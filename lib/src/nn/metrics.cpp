@@ -1,8 +1,9 @@
 // Confusion matrix, accuracy, per-class precision / recall / F1, macro F1.
 #include "soty/nn/metrics.hpp"
 
-#include <cassert>
 #include <string>
+
+#include "soty/core/check.hpp"
 
 namespace soty::nn {
 namespace {
@@ -15,7 +16,7 @@ std::string Numbered(const char* prefix, int k) {
 }  // namespace
 
 int DecideClass(std::span<const double> outputs, double threshold) {
-  assert(!outputs.empty());
+  SOTY_CHECK(!outputs.empty(), "no outputs to decide from");
   std::size_t best = 0;
   for (std::size_t k = 1; k < outputs.size(); ++k)
     if (outputs[k] > outputs[best]) best = k;
@@ -24,9 +25,9 @@ int DecideClass(std::span<const double> outputs, double threshold) {
 
 Metrics ComputeMetrics(std::span<const int> truth, std::span<const int> predicted,
                        const std::vector<std::string>& class_names) {
-  assert(truth.size() == predicted.size());
+  SOTY_CHECK(truth.size() == predicted.size(), "truth and predicted differ in length");
   const std::size_t c = class_names.size();
-  assert(c >= 1);
+  SOTY_CHECK(c >= 1, "no class names");
   Metrics m;
   m.class_names = class_names;
   m.confusion.assign(c, std::vector<long long>(c, 0));
@@ -34,8 +35,9 @@ Metrics ComputeMetrics(std::span<const int> truth, std::span<const int> predicte
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const int t = truth[k];
     const int p = predicted[k];
-    assert(t >= 0 && static_cast<std::size_t>(t) < c);
-    assert(p >= 0 && static_cast<std::size_t>(p) < c);
+    SOTY_CHECK(t >= 0 && static_cast<std::size_t>(t) < c && p >= 0 &&
+                   static_cast<std::size_t>(p) < c,
+               "class id outside [0, " + std::to_string(c) + ")");
     ++m.confusion[t][p];
     if (t == p) ++correct;
   }
@@ -84,7 +86,7 @@ std::vector<int> PredictClasses(const Model& model, const RowMatrix& X) {
 }
 
 Metrics Evaluate(const Model& model, const RowMatrix& X, std::span<const int> truth) {
-  assert(static_cast<Eigen::Index>(truth.size()) == X.rows());
+  SOTY_CHECK(static_cast<Eigen::Index>(truth.size()) == X.rows(), "truth and X differ in rows");
   const std::vector<int> predicted = PredictClasses(model, X);
   Metrics m = ComputeMetrics(truth, predicted, ClassNames(model));
   m.threshold = model.threshold;

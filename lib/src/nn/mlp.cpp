@@ -1,12 +1,12 @@
 // soty::nn::Mlp: storage, accessors, seeded initialisation, forward passes.
 #include "soty/nn/mlp.hpp"
 
-#include <cassert>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "nn/mlp_impl.hpp"
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 
@@ -100,7 +100,7 @@ int Mlp::num_weight_layers() const { return static_cast<int>(impl_->sizes.size()
 double Mlp::slope() const { return impl_->slope; }
 
 Eigen::MatrixXd Mlp::GetWeights(int l) const {
-  assert(l >= 0 && l < num_weight_layers());
+  SOTY_CHECK(l >= 0 && l < num_weight_layers(), "no weight layer " + std::to_string(l));
   const int in = impl_->sizes[l];
   const int out = impl_->sizes[l + 1];
   const double* w = impl_->params.data() + impl_->w_off[l];
@@ -112,10 +112,10 @@ Eigen::MatrixXd Mlp::GetWeights(int l) const {
 }
 
 void Mlp::SetWeights(int l, const Eigen::MatrixXd& m) {
-  assert(l >= 0 && l < num_weight_layers());
+  SOTY_CHECK(l >= 0 && l < num_weight_layers(), "no weight layer " + std::to_string(l));
   const int in = impl_->sizes[l];
   const int out = impl_->sizes[l + 1];
-  assert(m.rows() == out && m.cols() == in);
+  SOTY_CHECK(m.rows() == out && m.cols() == in, "weights of the wrong shape");
   double* w = impl_->params.data() + impl_->w_off[l];
   const int st = impl_->stride[l];
   for (int o = 0; o < out; ++o)
@@ -123,7 +123,7 @@ void Mlp::SetWeights(int l, const Eigen::MatrixXd& m) {
 }
 
 Eigen::VectorXd Mlp::GetBias(int l) const {
-  assert(l >= 0 && l < num_weight_layers());
+  SOTY_CHECK(l >= 0 && l < num_weight_layers(), "no weight layer " + std::to_string(l));
   const int out = impl_->sizes[l + 1];
   const double* b = impl_->params.data() + impl_->b_off[l];
   Eigen::VectorXd v(out);
@@ -132,21 +132,22 @@ Eigen::VectorXd Mlp::GetBias(int l) const {
 }
 
 void Mlp::SetBias(int l, const Eigen::VectorXd& v) {
-  assert(l >= 0 && l < num_weight_layers());
+  SOTY_CHECK(l >= 0 && l < num_weight_layers(), "no weight layer " + std::to_string(l));
   const int out = impl_->sizes[l + 1];
-  assert(v.size() == out);
+  SOTY_CHECK(v.size() == out, "bias of the wrong size");
   double* b = impl_->params.data() + impl_->b_off[l];
   for (int o = 0; o < out; ++o) b[o] = v(o);
 }
 
 void Mlp::Forward(std::span<const double> in, std::span<double> out) const {
-  assert(static_cast<int>(in.size()) == num_inputs());
-  assert(static_cast<int>(out.size()) == num_outputs());
+  SOTY_CHECK(static_cast<int>(in.size()) == num_inputs() &&
+                 static_cast<int>(out.size()) == num_outputs(),
+             "in or out does not match the net's sizes");
   detail::ForwardOne(impl_->View(), in.data(), out.data());
 }
 
 RowMatrix Mlp::ForwardBatch(const RowMatrix& X) const {
-  assert(X.cols() == num_inputs());
+  SOTY_CHECK(X.cols() == num_inputs(), "X has " + std::to_string(X.cols()) + " columns, the net takes " + std::to_string(num_inputs()));
   RowMatrix Y(X.rows(), num_outputs());
   if (X.rows() > 0) detail::ForwardRows(impl_->View(), X.data(), X.rows(), Y.data());
   return Y;

@@ -2,17 +2,18 @@
 #include "soty/nn/model.hpp"
 
 #include <array>
-#include <cassert>
 #include <vector>
 
+#include "soty/core/check.hpp"
 #include "soty/nn/metrics.hpp"
 
 namespace soty::nn {
 
 void Model::Predict(std::span<const double> raw, std::span<double> out) const {
   const int in = net.num_inputs();
-  assert(static_cast<int>(raw.size()) == in);
-  assert(norm.mean.size() == raw.size() && norm.scale.size() == raw.size());
+  SOTY_CHECK(static_cast<int>(raw.size()) == in && norm.mean.size() == raw.size() &&
+                 norm.scale.size() == raw.size(),
+             "the model takes " + std::to_string(in) + " inputs, not " + std::to_string(raw.size()));
   std::array<double, 64> small;
   std::vector<double> big;
   double* x = small.data();
@@ -38,8 +39,10 @@ int Model::Decide(std::span<const double> raw) const {
 }
 
 RowMatrix Model::PredictBatch(const RowMatrix& raw) const {
-  assert(raw.cols() == net.num_inputs());
-  assert(static_cast<Eigen::Index>(norm.mean.size()) == raw.cols());
+  SOTY_CHECK(raw.cols() == net.num_inputs() &&
+                 static_cast<Eigen::Index>(norm.mean.size()) == raw.cols(),
+             "the model takes " + std::to_string(net.num_inputs()) + " inputs, not " +
+                 std::to_string(raw.cols()));
   RowMatrix x(raw.rows(), raw.cols());
   for (Eigen::Index r = 0; r < raw.rows(); ++r)
     for (Eigen::Index i = 0; i < raw.cols(); ++i)

@@ -3,7 +3,6 @@
 #include "soty/nn/trainer.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,6 +11,7 @@
 #include <utility>
 
 #include "nn/mlp_impl.hpp"
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
@@ -137,7 +137,7 @@ bool TrainOptions::IsValid(std::string* why) const {
 }
 
 Normalizer FitNormalizer(const RowMatrix& X, double std_floor) {
-  assert(X.rows() >= 1 && std_floor > 0.0);
+  SOTY_CHECK(X.rows() >= 1 && std_floor > 0.0, "FitNormalizer needs rows and a positive std_floor");
   Normalizer norm;
   const double n = static_cast<double>(X.rows());
   for (Eigen::Index i = 0; i < X.cols(); ++i) {
@@ -154,8 +154,10 @@ Normalizer FitNormalizer(const RowMatrix& X, double std_floor) {
 }
 
 RowMatrix Normalize(const Normalizer& norm, const RowMatrix& X) {
-  assert(static_cast<Eigen::Index>(norm.mean.size()) == X.cols());
-  assert(norm.scale.size() == norm.mean.size());
+  SOTY_CHECK(static_cast<Eigen::Index>(norm.mean.size()) == X.cols() &&
+                 norm.scale.size() == norm.mean.size(),
+             "the normalizer has " + std::to_string(norm.mean.size()) + " columns, X " +
+                 std::to_string(X.cols()));
   RowMatrix out(X.rows(), X.cols());
   for (Eigen::Index r = 0; r < X.rows(); ++r)
     for (Eigen::Index i = 0; i < X.cols(); ++i)
@@ -172,8 +174,9 @@ std::vector<int> ClassesFromTargets(const RowMatrix& T, double threshold) {
 
 double LossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, Loss loss,
                        Gradients* grad) {
-  assert(X.cols() == net.num_inputs() && T.cols() == net.num_outputs());
-  assert(X.rows() == T.rows() && X.rows() >= 1);
+  SOTY_CHECK(X.cols() == net.num_inputs() && T.cols() == net.num_outputs(),
+             "X or T does not match the net's inputs or outputs");
+  SOTY_CHECK(X.rows() == T.rows() && X.rows() >= 1, "X and T need the same rows, at least one");
   const Mlp::Impl& m = net.impl();
   const detail::NetView view = m.View();
   const double n = static_cast<double>(X.rows());
@@ -196,6 +199,30 @@ double LossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, L
   }
   return total / n;
 }
+
+namespace {
+
+// Training that ends with the same outputs for every row (saturated sigmoids after too large a
+// step) has learnt nothing, though its loss is finite: stop with a message, not a model.
+void RequireNotCollapsed(const Mlp& net, const RowMatrix& X, const RowMatrix& T, int epoch) {
+  constexpr double kSpread = 1e-6;  // output range below which a model counts as constant
+  const auto spread = [](const RowMatrix& M) {
+    double s = 0.0;
+    for (Eigen::Index c = 0; c < M.cols(); ++c)
+      s = std::max(s, M.col(c).maxCoeff() - M.col(c).minCoeff());
+    return s;
+  };
+  if (X.rows() < 2 || !(spread(T) > 0.0)) return;
+  const RowMatrix Y = net.ForwardBatch(X);
+  if (spread(Y) < kSpread) {
+    throw ComputationError(
+        "training collapsed to a constant model (every row gives the same outputs; kept epoch " +
+        std::to_string(epoch) + "): the steps were too large; lower the learning rate (--lr) or "
+        "the momentum (--momentum)");
+  }
+}
+
+}  // namespace
 
 TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> classes,
                   const TrainOptions& options) {
@@ -274,8 +301,9 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
     rec.train_loss = detail::TrainEpoch(view, velocity.data(), grad.data(), args) /
                      static_cast<double>(n_train);
     if (!std::isfinite(rec.train_loss) || !std::isfinite(m.params[0]))
-      throw UsageError("learning_rate: training diverged at epoch " + std::to_string(epoch) +
-                       " (loss not finite); lower the learning rate or the momentum");
+      throw ComputationError("training diverged at epoch " + std::to_string(epoch) +
+                             " (the loss is not finite); lower the learning rate (--lr) or the "
+                             "momentum (--momentum)");
     rec.val_loss = nan;
     rec.val_accuracy = nan;
     if (n_val > 0) {
@@ -305,6 +333,7 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
     }
   }
   m.params = best_params;
+  RequireNotCollapsed(net, X_train, T_train, result.best_epoch);
 
   Model& model = result.model;
   const EpochRecord& best = result.history[static_cast<std::size_t>(result.best_epoch - 1)];

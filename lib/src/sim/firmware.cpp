@@ -1,9 +1,9 @@
 #include "soty/sim/firmware.hpp"
 
 #include "sim/angle.hpp"
+#include "soty/core/check.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
 
@@ -119,7 +119,8 @@ Firmware::Firmware(const FirmwareDef& def, const FieldGeometry& field, double ma
       max_wheel_speed_(max_wheel_speed),
       max_accel_(max_wheel_acceleration),
       track_(wheel_track) {
-  assert(max_wheel_speed > 0 && max_wheel_acceleration > 0 && wheel_track > 0);
+  SOTY_CHECK(max_wheel_speed > 0 && max_wheel_acceleration > 0 && wheel_track > 0,
+             "wheel speed, acceleration and track must be positive");
 }
 
 double Firmware::LevelSpeed(int level) const {

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
@@ -68,12 +69,6 @@ nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
     for (int j = 0; j < kNumSituationVariables; ++j)
       m(static_cast<Eigen::Index>(i), j) = X[i][static_cast<std::size_t>(j)];
   return m;
-}
-
-void RequireFile(const std::string& path, std::string_view what) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw DataError(path, "", "no such file (" + std::string(what) + ")");
 }
 
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
@@ -219,19 +214,38 @@ io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
   std::vector<LabelledLog> logs;
   logs.reserve(log_paths.size());
   for (const std::string& path : log_paths) {
-    RequireFile(path, "game log");
-    const std::string labels_path = io::LabelsPathFor(path);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(labels_path, ec))
-      throw DataError(path, "labels",
-                      "has no labels file (" + labels_path + "); label it with soty-label first");
+    // A glob such as logs/game-*.h5 also matches the labels files beside the logs: skip
+    // those whose log is given too, so the obvious command works.
+    const std::string_view kLabelsExt = ".labels.h5";
+    if (path.size() > kLabelsExt.size() && path.ends_with(kLabelsExt)) {
+      const std::string log_path = path.substr(0, path.size() - kLabelsExt.size()) + ".h5";
+      if (std::find(log_paths.begin(), log_paths.end(), log_path) != log_paths.end()) {
+        LogWarn(path + ": a labels file, skipped (it is read with its log " + log_path + ")");
+        continue;
+      }
+    }
+    // Read the log first: its kind and content are checked before its labels are looked for.
     LabelledLog l;
     l.path = path;
     l.log = io::ReadGameLog(path);
+    io::RequireFrames(l.log, path);
+    const std::string labels_path = io::LabelsPathFor(path);
+    std::error_code ec;
+    if (!std::filesystem::exists(labels_path, ec))
+      throw DataError(path, "",
+                      "has no labels file (" + labels_path + "); label it with soty-label first");
     l.labels = io::ReadLabels(labels_path, l.log.header.uuid);
     logs.push_back(std::move(l));
   }
-  return BuildDataset(logs, options);
+  io::Dataset ds = BuildDataset(logs, options);
+  if (ds.size() == 0) {
+    std::string inputs;
+    for (const std::string& p : log_paths) inputs += (inputs.empty() ? "" : ", ") + p;
+    throw DataError(inputs, "",
+                    "no rows: the labels hold no sweep_ball, block or none intervals in "
+                    "playable frames (label some with soty-label)");
+  }
+  return ds;
 }
 
 }  // namespace soty::train

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/nn/metrics.hpp"
 #include "soty/stats/json.hpp"
@@ -26,7 +27,7 @@ constexpr std::array<LabelClass, 3> kClasses = {LabelClass::kNone, LabelClass::k
 
 nn::Metrics ScoreDecisions(std::span<const LabelClass> truth,
                            std::span<const LabelClass> decided, double threshold) {
-  assert(truth.size() == decided.size());
+  SOTY_CHECK(truth.size() == decided.size(), "truth and decided differ in length");
   // One definition of the metrics for the whole project: nn::ComputeMetrics, whose class ids
   // are LabelClass values (0 none, 1 sweep_ball, 2 block).
   std::vector<int> t(truth.size()), d(decided.size());

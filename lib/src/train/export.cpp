@@ -2,11 +2,11 @@
 
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "soty/core/error.hpp"
 #include "soty/core/version.hpp"
+#include "soty/io/files.hpp"
 
 namespace soty::train {
 namespace {
@@ -170,12 +170,7 @@ std::string ExportCHeader(const nn::Model& model, const ExportOptions& options) 
 }
 
 void WriteCHeader(const std::string& path, const nn::Model& model, const ExportOptions& options) {
-  const std::string text = ExportCHeader(model, options);
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw DataError(path, "", "cannot open for writing");
-  f << text;
-  f.close();
-  if (!f) throw DataError(path, "", "write failed");
+  io::WriteTextFileAtomically(path, ExportCHeader(model, options));
 }
 
 }  // namespace soty::train

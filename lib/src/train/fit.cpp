@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/version.hpp"
+#include "soty/io/files.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/view/chart.hpp"
 
@@ -45,10 +45,11 @@ bool FitOptions::IsValid(std::string* why) const {
   return true;
 }
 
-nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options) {
+nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options,
+                    const std::string& dataset_path) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
-  if (dataset.size() == 0) throw UsageError("the dataset has no rows");
+  io::RequireRows(dataset, dataset_path, 2);
   nn::TrainOptions t = options.train;
   t.feature_names = dataset.feature_names;
   t.output_names.assign(kOutputNames.begin(), kOutputNames.end());
@@ -90,14 +91,12 @@ std::string Csv(double v) {
 }  // namespace
 
 void WriteCurveCsv(const std::string& path, std::span<const nn::EpochRecord> history) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw DataError(path, "", "cannot open for writing");
-  f << "epoch,train_loss,val_loss,val_accuracy\n";
-  for (const auto& e : history)
-    f << e.epoch << "," << Csv(e.train_loss) << "," << Csv(e.val_loss) << "," << Csv(e.val_accuracy)
-      << "\n";
-  f.close();
-  if (!f) throw DataError(path, "", "write failed");
+  std::string f = "epoch,train_loss,val_loss,val_accuracy\n";
+  for (const auto& e : history) {
+    f += std::to_string(e.epoch) + "," + Csv(e.train_loss) + "," + Csv(e.val_loss) + "," +
+         Csv(e.val_accuracy) + "\n";
+  }
+  io::WriteTextFileAtomically(path, f);
 }
 
 void WriteCurvePng(const std::string& path, std::span<const nn::EpochRecord> history,

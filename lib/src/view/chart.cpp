@@ -9,7 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
+#include "soty/io/files.hpp"
 
 namespace soty::view {
 namespace {
@@ -261,17 +263,24 @@ const cv::Mat& Chart::Finish() {
   return image_;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image, std::optional<int> compression) {
-  assert(!compression || (*compression >= 0 && *compression <= 9));
+void WritePng(const std::string& path, const cv::Mat& image, std::optional<int> compression,
+              bool sync) {
+  SOTY_CHECK(!compression || (*compression >= 0 && *compression <= 9),
+             "PNG compression " + std::to_string(*compression) + " outside 0..9");
   std::vector<int> params;
   if (compression) params = {cv::IMWRITE_PNG_COMPRESSION, *compression};
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image, params);
-  } catch (const cv::Exception& e) {
-    throw DataError(path, "", std::string("cannot write PNG: ") + e.what());
-  }
-  if (!ok) throw DataError(path, "", "cannot write PNG (is the folder there, is it a .png name?)");
+  io::WriteFileAtomically(
+      path,
+      [&](const std::string& tmp) {
+        bool ok = false;
+        try {
+          ok = cv::imwrite(tmp, image, params);
+        } catch (const cv::Exception& e) {
+          throw DataError(path, "", std::string("cannot write the PNG: ") + e.what());
+        }
+        if (!ok) throw DataError(path, "", "cannot write the PNG (is it a .png name?)");
+      },
+      {.sync = sync});
 }
 
 }  // namespace soty::view

@@ -318,6 +318,14 @@ cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options) {
   return img;
 }
 
+FigurePaths FigurePathsFor(const std::string& out_dir, const std::string& prefix) {
+  const std::string stem = prefix.empty() ? "" : prefix + "_";
+  FigurePaths paths;
+  paths.tracks = (std::filesystem::path(out_dir) / (stem + "fig22_tracks.png")).string();
+  paths.actions = (std::filesystem::path(out_dir) / (stem + "fig23_actions.png")).string();
+  return paths;
+}
+
 FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
                          const std::string& out_dir, const std::string& prefix) {
   const cv::Mat tracks = DrawTracksFigure(log, options);
@@ -325,10 +333,7 @@ FigurePaths WriteFigures(const io::GameLog& log, const FigureOptions& options,
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw DataError(out_dir, "", "cannot create the folder: " + ec.message());
-  const std::string stem = prefix.empty() ? "" : prefix + "_";
-  FigurePaths paths;
-  paths.tracks = (std::filesystem::path(out_dir) / (stem + "fig22_tracks.png")).string();
-  paths.actions = (std::filesystem::path(out_dir) / (stem + "fig23_actions.png")).string();
+  const FigurePaths paths = FigurePathsFor(out_dir, prefix);
   WritePng(paths.tracks, tracks);
   WritePng(paths.actions, actions);
   return paths;
@@ -371,7 +376,7 @@ std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int 
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(i));
     const std::string path = (std::filesystem::path(dir) / name).string();
-    WritePng(path, RenderStatusFrame(log, i, options));
+    WritePng(path, RenderStatusFrame(log, i, options), std::nullopt, /*sync=*/false);
     ++written;
     if (written % 60 == 0 || written == total)
       ReportProgress({"render", written, total, path});
@@ -433,7 +438,8 @@ void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
     }
     cv::destroyWindow(title);
   } catch (const cv::Exception& e) {
-    throw DataError("", "display", std::string("OpenCV window failed: ") + e.what());
+    throw UnavailableError(std::string("the replay window failed (OpenCV): ") + e.what() +
+                           "; use --render DIR to write the frames as PNG instead");
   }
 }
 

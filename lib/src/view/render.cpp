@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 
 namespace soty::view {
@@ -182,7 +182,7 @@ FieldTransform TransformFor(const FieldGeometry& field, const ViewOptions& optio
 
 Vec2 DrawnVelocity(const io::GameLog& log, std::int64_t frame, int k, double window) {
   const std::int64_t n = log.num_frames();
-  assert(frame >= 0 && frame < n);
+  SOTY_CHECK(frame >= 0 && frame < n, "frame " + std::to_string(frame) + " outside the log");
   if (n < 2) return {};
   // Back over `window`; at the start of the log, forward instead.
   std::int64_t j = frame;
@@ -203,7 +203,7 @@ void DrawFrame(const io::GameLog& log, std::int64_t frame, const ViewOptions& op
                cv::Mat* image) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("view options: " + why);
-  assert(frame >= 0 && frame < log.num_frames());
+  SOTY_CHECK(frame >= 0 && frame < log.num_frames(), "frame " + std::to_string(frame) + " outside the log");
   const FieldGeometry& field = log.header.field;
   const cv::Size size = ImageSizeFor(field, options);
   if (image->size() != size || image->type() != CV_8UC3) image->create(size, CV_8UC3);

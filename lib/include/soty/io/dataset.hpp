@@ -1,6 +1,7 @@
 #pragma once
 // Training datasets (DATASET.h5), see docs/formats.md.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,10 @@ struct Dataset {
 
 void WriteDataset(const std::string& path, const Dataset& dataset);  ///< throws DataError
 Dataset ReadDataset(const std::string& path);                         ///< throws DataError
+/// ReadDataset of the bytes of a whole dataset file held in memory; `name` names it.
+Dataset ReadDatasetImage(std::span<const std::uint8_t> image, const std::string& name);
+/// Throws DataError(path, "/y", ...) if the dataset has no rows; with `min_classes` > 1 also
+/// if fewer distinct classes than that occur in /y (a model cannot learn from one class).
+void RequireRows(const Dataset& dataset, const std::string& path, int min_classes = 1);
 
 }  // namespace soty::io

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct GameLog {
   std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
   std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
   std::vector<Event> events;
+  /// True if the log has no `end` event: its writer stopped before closing it (a crash or
+  /// kill -9). Its frames up to the last flush are intact and are used.
+  bool cut = false;
   std::int64_t num_frames() const { return static_cast<std::int64_t>(time.size()); }
   const Pose& robot(std::int64_t frame, int k) const {
     return robots[static_cast<std::size_t>(frame) * header.robot_team.size() + k];
@@ -116,11 +120,28 @@ class GameLogWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Reads and validates a whole log. Throws DataError naming the file and the field. Opens in
-/// SWMR-read mode, so a log still being written, or left by a killed writer, reads as of its
-/// last flush; /time gives the frame count (rows of other datasets beyond it, which a writer
-/// killed between flushes can leave, are dropped with a warning).
+/// How far outside the field's outer edges (the goal depth included) a position may lie
+/// before a log is refused: metres. Tracking noise stays far inside it.
+inline constexpr double kMaxOffField = 0.5;
+
+/// Reads and validates a whole log. Throws DataError naming the file and the field, also for
+/// a ball or robot more than kMaxOffField outside the field. Opens in SWMR-read mode, so a
+/// log still being written, or left by a killed writer, reads as of its last flush; /time
+/// gives the frame count (rows of other datasets beyond it, which a writer killed between
+/// flushes can leave, are dropped with a warning). A log without an `end` event is read with
+/// `cut` set and a warning that says so.
 GameLog ReadGameLog(const std::string& path);
+/// ReadGameLog of the bytes of a whole GAME.h5 held in memory; `name` stands for the file in
+/// messages.
+GameLog ReadGameLogImage(std::span<const std::uint8_t> image, const std::string& name);
+/// Throws DataError(path, "/time", ...) if the log has no frames: every command that uses
+/// frames refuses such a log.
+void RequireFrames(const GameLog& log, const std::string& path);
+/// Makes a log left by a killed writer readable by tools without SWMR (h5py, h5dump) by
+/// clearing the superblock's "open for writing" marks, in place (`soty-record repair`). Reads
+/// the log first (a file that is no game log is refused) and checks it reads the same after.
+/// Returns the log as read. Throws DataError.
+GameLog RepairGameLog(const std::string& path);
 /// Checks a log in memory the way ReadGameLog checks a file: the header, the shapes (N frames
 /// of ball, N x K poses and actions), finite times increasing strictly, finite positions,
 /// actions -1 or 1-6, events inside the log, in frame order, of known kinds and teams. Throws

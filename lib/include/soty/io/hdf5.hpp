@@ -227,7 +227,12 @@ class Object {
     d.CheckType(TypeOf<T>());
     const std::vector<hsize_t> actual = d.CheckShape(shape);
     std::size_t n = 1;
-    for (hsize_t e : actual) n *= static_cast<std::size_t>(e);
+    for (hsize_t e : actual) {
+      // A damaged or hostile file can claim any extent: refuse more than kMaxReadBytes
+      // before allocating (and before the product overflows).
+      if (e > 0 && n > kMaxReadBytes / sizeof(T) / static_cast<std::size_t>(e)) d.RefuseSize();
+      n *= static_cast<std::size_t>(e);
+    }
     std::vector<T> values(n);
     if (n > 0) d.ReadAll(TypeOf<T>().memory, values.data());
     if (dims) *dims = actual;
@@ -237,6 +242,11 @@ class Object {
   Object WriteStrings(std::string_view name, const std::vector<std::string>& values) const;
   /// Reads a 1-D string dataset (fixed or variable length); `expected` elements or -1 for any.
   std::vector<std::string> ReadStrings(std::string_view name, long long expected = -1) const;
+
+  /// The most one dataset read may take: bytes (far above any real log or dataset).
+  static constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;
+  /// Throws DataError(file, path, "wrong shape: more than kMaxReadBytes").
+  [[noreturn]] void RefuseSize() const;
 
   /// Checks this dataset's shape against `shape` (-1 = any extent); returns the actual shape.
   std::vector<hsize_t> CheckShape(std::initializer_list<long long> shape) const;
@@ -258,10 +268,19 @@ class File {
   File() = default;
   /// Creates `path` with the HDF5 1.10 format (needed for SWMR), time tracking off.
   static File Create(const std::string& path, const CreateOptions& options = {});
-  /// Opens `path` read-only. DataError if it does not exist, is not HDF5, or is damaged
-  /// (truncated). With `swmr`, a log still being written (or left by a crashed writer) opens
-  /// too; files that cannot be opened that way are retried without it.
-  static File OpenRead(const std::string& path, bool swmr = false);
+  /// Opens `path` read-only. DataError if it does not exist, is no readable regular file
+  /// (io::RequireInputFile), is not HDF5, or is damaged (truncated); `what` names the
+  /// expected kind of file in those messages ("game log"). With `swmr`, a log still being
+  /// written (or left by a crashed writer) opens too; files that cannot be opened that way
+  /// are retried without it.
+  static File OpenRead(const std::string& path, bool swmr = false, std::string_view what = {});
+  /// Opens an HDF5 file image held in memory (the bytes of a whole file), read-only, with the
+  /// core driver; the bytes are copied. `name` stands for the file in messages.
+  static File OpenImage(std::span<const std::uint8_t> image, const std::string& name);
+  /// Clears the superblock's "open for writing" marks that a writer killed in SWMR-write mode
+  /// leaves (what `h5clear -s` does), so that tools without SWMR (h5py, h5dump) open the file.
+  /// Opens it read-write in SWMR-write mode and closes it. DataError on failure.
+  static void ClearWriterMarks(const std::string& path);
 
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.get(); }

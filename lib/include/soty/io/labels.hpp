@@ -1,6 +1,7 @@
 #pragma once
 // Interval labels (GAME.labels.h5), see docs/formats.md. Only soty-label writes them.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ void WriteLabels(const std::string& path, const LabelSet& labels);
 /// Reads and validates. If expected_log_uuid is non-empty and differs, throws DataError
 /// ("labels were made for log X, not Y").
 LabelSet ReadLabels(const std::string& path, const std::string& expected_log_uuid = "");
+/// ReadLabels of the bytes of a whole labels file held in memory; `name` names it in messages.
+LabelSet ReadLabelsImage(std::span<const std::uint8_t> image, const std::string& name,
+                         const std::string& expected_log_uuid = "");
 
 /// Per-frame class: shape = [num_frames], kNone where no interval covers a frame; second output
 /// `labelled` marks frames covered by any interval (including explicit none).

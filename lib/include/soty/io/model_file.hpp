@@ -1,5 +1,7 @@
 #pragma once
 // Model files (MODEL.h5), see docs/formats.md.
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "soty/nn/model.hpp"
@@ -13,5 +15,7 @@ void WriteModel(const std::string& path, const nn::Model& model);  ///< throws D
 /// Validates every field: layer sizes against weight shapes, names against sizes, finite
 /// values, threshold in (0, 1), scale > 0. Throws DataError naming the file and the field.
 nn::Model ReadModel(const std::string& path);
+/// ReadModel of the bytes of a whole model file held in memory; `name` names it in messages.
+nn::Model ReadModelImage(std::span<const std::uint8_t> image, const std::string& name);
 
 }  // namespace soty::io

@@ -71,4 +71,14 @@ struct KeyHelp {
 /// The key map, as shown by the help overlay, `soty-label --help` and docs/labelling.md.
 const std::vector<KeyHelp>& KeyMap();
 
+/// One line of a --keys file: a key, a display tick with no key ("wait"), or nothing (a blank
+/// line or a "#..." comment of more than one character).
+struct ScriptLine {
+  enum Kind { kKey, kWait, kSkip } kind = kSkip;
+  Key key = Key::kSpace;
+};
+/// Parses one line of a --keys file (a trailing CR and surrounding blanks are ignored).
+/// Throws DataError(path, "line N", ...) for an unknown key name.
+ScriptLine ParseScriptLine(std::string line, const std::string& path, long line_no);
+
 }  // namespace soty::label

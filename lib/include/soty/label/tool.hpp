@@ -24,6 +24,11 @@ namespace soty::label {
 
 struct LabelToolOptions {
   std::string log_path;              ///< GAME.h5
+  /// Labels file to load and save; "" = io::LabelsPathFor(log_path), beside the log.
+  std::string labels_path;
+  /// Show the log but save nothing (no lock either). RunLabelTool sets it itself, with a
+  /// warning, when the default labels folder is not writable.
+  bool view_only = false;
   std::string annotator = "anonymous";  ///< written into every label edited in this session
   /// Key file, one key name a line (KeyFromName; also "wait": one display tick, no key; "#..."
   /// lines of more than one character are comments). Empty: the interactive window, which
@@ -53,9 +58,11 @@ struct LabelToolResult {
 /// DataError (unreadable log, labels for another log, a labels file in use, a failed save).
 LabelToolResult RunLabelTool(const LabelToolOptions& options);
 
-/// Loads the labels of a log for editing: the file at LabelsPathFor(log_path) checked against
-/// the log (UUID and frame count), or a new empty set when there is none.
-io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log);
+/// Loads the labels of a log for editing: the file at `labels_path` (default
+/// LabelsPathFor(log_path)) checked against the log (UUID and frame count), or a new empty set
+/// when there is none.
+io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
+                           const std::string& labels_path = "");
 
 struct AutoLabelOptions {
   std::vector<std::string> log_paths;  ///< GAME.h5 files
@@ -82,6 +89,7 @@ struct ExportOptions {
   std::string log_path;   ///< GAME.h5 (its labels file is read)
   std::string csv_path;   ///< output
   bool per_frame = false;  ///< one row per frame instead of one per interval
+  bool overwrite = false;  ///< replace an existing csv_path (never the log or its labels)
   bool IsValid(std::string* why) const;
 };
 
@@ -89,7 +97,9 @@ struct ExportOptions {
 /// class,start_frame,end_frame,start_time,end_time,annotator,edited_at (times in seconds of
 /// game time, edited_at in seconds since the Unix epoch). Per frame: frame,time,class,labelled
 /// (class "none" and labelled 0 where no interval covers the frame). Returns the rows
-/// written. Throws DataError (no labels file, labels for another log, write failure).
+/// written. Checks csv_path first (io::CheckOutputFile: never the log or its labels, an
+/// existing file only with `overwrite`); writes it atomically. Throws UsageError for a refused
+/// csv_path, DataError (no labels file, labels for another log, write failure).
 std::int64_t ExportLabelsCsv(const ExportOptions& options);
 
 }  // namespace soty::label

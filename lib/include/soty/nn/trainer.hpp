@@ -81,7 +81,9 @@ struct TrainResult {
 /// T: shape = [n, layer_sizes.back()], targets in [0, 1]. classes: shape = [n] true class ids
 /// (0 none, k for output k-1) for the accuracy, or empty to derive them from T with
 /// ClassesFromTargets. Throws UsageError on invalid options, DataError("", "X"/"T"/"classes",
-/// ...) on shapes that do not match, non-finite values or targets outside [0, 1].
+/// ...) on shapes that do not match, non-finite values or targets outside [0, 1];
+/// ComputationError when training diverges: the loss is not finite, or the kept model gives
+/// the same outputs for every training row although the targets differ.
 /// Reports progress per epoch (task "train", detail "loss L val_acc A").
 TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> classes,
                   const TrainOptions& options);

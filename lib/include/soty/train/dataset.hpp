@@ -64,8 +64,9 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
 /// same dataset, UUID included.
 io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions& options);
 
-/// Reads each log and its labels file (io::LabelsPathFor) and builds the dataset. A log with
-/// no labels file is a DataError naming it.
+/// Reads each log and then its labels file (io::LabelsPathFor) and builds the dataset. A log
+/// with no frames or no labels file, or a dataset of no rows, is a DataError naming the log. A
+/// labels file among the paths whose log is among them too is skipped with a warning.
 io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
                                   const DatasetOptions& options);
 
@@ -85,8 +86,5 @@ ClassCounts CountClasses(std::span<const LabelClass> y);
 nn::RowMatrix EncodeTargets(std::span<const LabelClass> y);
 /// X rows as a matrix: shape = [N, 10].
 nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X);
-
-/// Existence check used before opening inputs: throws DataError(path, "", "no such file: <what>").
-void RequireFile(const std::string& path, std::string_view what);
 
 }  // namespace soty::train

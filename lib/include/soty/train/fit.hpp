@@ -21,8 +21,11 @@ struct FitOptions {
 };
 
 /// Trains on every row of the dataset (nn::Train splits off the validation part).
-/// Throws UsageError on invalid options or an empty dataset, DataError on bad rows.
-nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options);
+/// Throws UsageError on invalid options; DataError naming `dataset_path` for an empty dataset,
+/// one whose rows are all of one class (io::RequireRows) or bad rows; ComputationError when
+/// training diverges (nn::Train).
+nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options,
+                    const std::string& dataset_path = "");
 
 /// MODEL.h5 -> MODEL.curve.csv / MODEL.curve.png (the extension of the model path is replaced).
 std::string CurvePathFor(const std::string& model_path, const std::string& extension);

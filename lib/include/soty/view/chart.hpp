@@ -84,7 +84,9 @@ class Chart {
 /// Writes `image` as a PNG file: cv::imwrite, with errors as DataError(path, "", ...). The
 /// project's one PNG writer (charts, figures, replay and label frames). `compression` is
 /// zlib's level 0..9 (1 = fastest, for frame sequences); nullopt keeps OpenCV's default.
+/// Written through io::WriteFileAtomically (a temporary file in the same folder, renamed);
+/// `sync` as AtomicWriteOptions::sync (off for frame sequences).
 void WritePng(const std::string& path, const cv::Mat& image,
-              std::optional<int> compression = std::nullopt);
+              std::optional<int> compression = std::nullopt, bool sync = true);
 
 }  // namespace soty::view

@@ -66,6 +66,8 @@ struct FigurePaths {
   std::string tracks;   ///< Fig. 22 PNG
   std::string actions;  ///< Fig. 23 PNG
 };
+/// The two files WriteFigures writes (to check them before drawing).
+FigurePaths FigurePathsFor(const std::string& out_dir, const std::string& prefix = "");
 /// Writes both figures as PNG into `out_dir` (created if missing) as PREFIX_fig22_tracks.png and
 /// PREFIX_fig23_actions.png ("fig22_tracks.png" etc. when prefix is empty). Throws DataError
 /// when a file cannot be written, UsageError as SelectFrames.
