@@ -32,7 +32,7 @@ soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs o
 soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
-soty_module(host DEPS soty_net soty_game soty_rules)
+soty_module(host DEPS soty_net soty_game soty_rules soty_io)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -39,7 +39,8 @@ for name in "${harnesses[@]}"; do
   seeds="fuzz/corpus/${name%_fuzz}"
   work="$dir/corpus/${name%_fuzz}"
   art="$dir/artifacts/${name%_fuzz}/"
-  mkdir -p "$work" "$art" "$seeds"
+  mkdir -p "$work" "$art"
+  [[ -d $seeds ]] || seeds=""  # seeds are optional; a harness without them starts empty
   log="$dir/${name}.log"
   rc=0
   # HDF5 and the harness's own allocations stay far below 2 GB; a bigger one is a finding.
@@ -47,7 +48,7 @@ for name in "${harnesses[@]}"; do
   LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$dir/bin/$name" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 \
-      -rss_limit_mb=2048 -artifact_prefix="$art" "$work" "$seeds" >"$log" 2>&1 || rc=$?
+      -rss_limit_mb=2048 -artifact_prefix="$art" "$work" ${seeds:+"$seeds"} >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
   line=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(grep -o 'cov: [0-9]*' <<<"$line" | grep -o '[0-9]*' || true)

@@ -170,10 +170,11 @@ void AddHost(CLI::App* h, HostArgs& a) {
   h->add_option("--team", a.team, "R's team colour")
       ->required()->check(CLI::IsMember({"blue", "yellow"}));
   h->add_option("--defend", a.defend, "The goal R defends: -x or +x")->required();
-  h->add_option("--robot", a.o.robot, "R's robot id in its team")->capture_default_str();
+  h->add_option("--robot", a.o.robot, "R's robot id in its team")
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   h->add_option("--opponent", a.o.opponent,
                 "O's robot id in the other team (absent from vision: R plays solo)")
-      ->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   h->add_option("--model", a.model, "R's intervention model; without it (and --teacher) R is "
                                     "the ASM without intervention")
       ->type_name("MODEL.h5");
@@ -195,7 +196,7 @@ void AddHost(CLI::App* h, HostArgs& a) {
   h->add_option("--minutes", a.minutes, "With --self-referee: the game's length")
       ->capture_default_str();
   h->add_option("--seed", a.o.referee_def.seed, "With --self-referee: seeds its placement jitter")
-      ->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   h->add_option("--rf", a.o.rf_device, "Serial device for the 3-byte command frames (robots "
                                        "running the firmware on board; docs/formats.md)")
       ->type_name("DEVICE");
@@ -204,7 +205,7 @@ void AddHost(CLI::App* h, HostArgs& a) {
       ->type_name("ADDR:PORT");
   h->add_option("--record", a.o.record_path, "Write the live game log (source udp)")
       ->type_name("GAME.h5");
-  h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record file");
+  h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record or --stats-json file");
   h->add_option("--duration", a.o.duration, "Seconds of wall time to run (0: until SIGINT / "
                                             "SIGTERM, or the self-referee's game ends)")
       ->capture_default_str();
@@ -283,7 +284,8 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->capture_default_str();
   s->add_option("--position-noise", a.o.position_noise, "Std dev of reported positions, m")
       ->capture_default_str();
-  s->add_option("--seed", a.o.seed, "Seeds the noise")->capture_default_str();
+  s->add_option("--seed", a.o.seed, "Seeds the noise")
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
 }
 
 int RunServeCommand(ServeArgs& a) {

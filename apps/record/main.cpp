@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
   udp->add_option("--team", u_team, "R's colour")
       ->check(CLI::IsMember({"blue", "yellow"}))->capture_default_str();
   udp->add_option("--defend", u_defend, "The goal R defends: -x or +x")->capture_default_str();
-  udp->add_option("--robot", u.robot, "R's robot id")->capture_default_str();
+  udp->add_option("--robot", u.robot, "R's robot id")
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   udp->add_option("--opponent", u.opponent, "O's robot id in the other team")
-      ->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   udp->add_option("--field", u_field, "Field preset")
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
+#include "soty/core/error.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/net/firasim.hpp"
@@ -256,6 +259,83 @@ TEST(HostCore, LiveLogIsAStandardGameLog) {
     EXPECT_GE(log.action[static_cast<std::size_t>(2 * i)], 1);
     EXPECT_EQ(log.action[static_cast<std::size_t>(2 * i + 1)], -1);
   }
+  // Closed by the host, so not a cut recording: it ends with an `end` event.
+  EXPECT_FALSE(log.cut);
+  ASSERT_FALSE(log.events.empty());
+  EXPECT_EQ(log.events.back().kind, EventKind::kEnd);
+  EXPECT_EQ(log.events.back().frame, 99);
+  fs::remove(path);
+}
+
+// Issue 10: the live log and the statistics follow every command's output rule, checked when
+// the host starts (before any socket), not at the first frame or the end of the run.
+TEST(HostCore, OutputsAreCheckedBeforeTheRun) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("soty_host_outputs_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder");
+  const std::string existing = (dir / "existing.h5").string();
+  std::ofstream(existing) << "a file the host must not replace\n";
+  auto refused = [](const HostOptions& o) -> std::string {
+    try {
+      HostCore core(o);
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  HostOptions o = Options();
+  o.record_path = existing;
+  EXPECT_NE(refused(o).find("--record " + existing + ": already exists; add --overwrite"),
+            std::string::npos)
+      << refused(o);
+  o.record_path = (dir / "folder").string();
+  EXPECT_NE(refused(o).find("is a folder"), std::string::npos) << refused(o);
+  o.record_path = (dir / "missing" / "g.h5").string();
+  EXPECT_NE(refused(o).find("does not exist"), std::string::npos) << refused(o);
+  o.record_path = (dir / "g.h5").string();
+  o.stats_json = existing;
+  EXPECT_NE(refused(o).find("--stats-json " + existing + ": already exists"), std::string::npos)
+      << refused(o);
+  o.stats_json = (dir / "g.h5").string();
+  EXPECT_NE(refused(o).find("is the --record file too"), std::string::npos) << refused(o);
+  // The model file is an input: never written over, --overwrite or not.
+  o.stats_json.clear();
+  o.model_path = existing;
+  o.record_path = (dir / "." / "existing.h5").string();
+  o.overwrite = true;
+  EXPECT_NE(refused(o).find("never writes over its own input"), std::string::npos) << refused(o);
+  // With --overwrite an existing non-input file may be replaced; nothing is written yet.
+  o.model_path.clear();
+  EXPECT_EQ(refused(o), "");
+  std::ifstream f(existing);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}),
+            "a file the host must not replace\n");
+  fs::remove_all(dir);
+}
+
+// A frame far off the field (vision garbage that still decoded: 50 m away) is not logged and
+// does not stop the log; the frames around it are.
+TEST(HostCore, FarOffFieldFramesAreLeftOutOfTheLog) {
+  const fs::path path =
+      fs::temp_directory_path() / ("soty_host_far_" + std::to_string(::getpid()) + ".h5");
+  fs::remove(path);
+  {
+    HostOptions o = Options();
+    o.record_path = path.string();
+    HostCore core(o);
+    HostOutput out;
+    for (int i = 0; i < 60; ++i) {
+      net::Environment e = Scene(i);
+      if (i == 30) e.ball.x = 50.0;
+      const auto w = Wire(e);
+      if (core.OnVision(w, w.size(), Now(i), &out) == Verdict::kFrame) core.RecordFrame();
+    }
+    core.CloseLog();
+  }
+  const io::GameLog log = io::ReadGameLog(path.string());
+  EXPECT_EQ(log.num_frames(), 59);
+  EXPECT_FALSE(log.cut);
   fs::remove(path);
 }
 

@@ -192,6 +192,23 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
       {"{play} match --games 2 --minutes 0.05 --render {D}/notes.txt", 2,
        "--render " + d + "/notes.txt: exists and is not a folder", "played"},
       {"{label} export {G} --csv {D}/folder", 2, "is a folder", ""},
+      // The match host, the FIRASim-protocol server and the UDP recorder (main's net and host
+      // modules): the same output rule, checked before any socket opens; no negative ids
+      // or seeds. None of these binds a socket (they stop before).
+      {"{play} host --team blue --defend=-x --record {G}", 2,
+       "--record {G}: already exists; add --overwrite", ""},
+      {"{play} host --team blue --defend=-x --model {D}/model.h5 --record {D}/./model.h5 "
+       "--overwrite", 2, "never writes over its own input", ""},
+      {"{play} host --team blue --defend=-x --stats-json {D}/notes.txt", 2,
+       "--stats-json {D}/notes.txt: already exists; add --overwrite", ""},
+      {"{play} host --team blue --defend=-x --record {D}/folder", 2, "is a folder", ""},
+      {"{play} host --team blue --defend=-x --record {D}/missing/g.h5", 2, "does not exist", ""},
+      {"{play} host --team blue --defend=-x --seed -1", 2, "whole number >= 0", ""},
+      {"{play} host --team blue --defend=-x --robot -1", 2, "whole number >= 0", "4294967295"},
+      {"{play} serve --seed -1", 2, "whole number >= 0", "18446744073709551615"},
+      {"{record} udp --out {G}", 2, "--out {G}: already exists; add --overwrite", ""},
+      {"{record} udp --out {D}/folder", 2, "is a folder", ""},
+      {"{record} udp --out {D}/x.h5 --opponent -1", 2, "whole number >= 0", ""},
   };
   for (const Case& c : cases) {
     const std::string cmd = Expand(c.command, d);

@@ -2,12 +2,14 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <numbers>
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
+#include "soty/io/files.hpp"
 #include "soty/sim/world.hpp"
 
 namespace soty::host {
@@ -99,6 +101,8 @@ struct HostCore::Impl {
   // Live log.
   std::unique_ptr<io::GameLogWriter> writer;
   bool log_failed = false;
+  bool log_ended = false;  // an `end` event is in the log
+  long long off_field_frames = 0;  // frames not logged: a position far off the field
   int num_robots = 0;  // K of the log: 1 (solo) or 2, fixed at the first frame
   double log_t0 = 0;
   std::optional<io::FrameRecord> pending;
@@ -294,9 +298,24 @@ struct HostCore::Impl {
   }
 };
 
+void CheckHostOutputs(const HostOptions& o) {
+  std::vector<std::string> inputs;
+  if (!o.model_path.empty()) inputs.push_back(o.model_path);
+  if (!o.record_path.empty()) io::CheckOutputFile(o.record_path, "--record", inputs, o.overwrite);
+  if (!o.stats_json.empty()) {
+    io::CheckOutputFile(o.stats_json, "--stats-json", inputs, o.overwrite);
+    if (!o.record_path.empty() &&
+        std::filesystem::weakly_canonical(o.record_path) ==
+            std::filesystem::weakly_canonical(o.stats_json))
+      throw UsageError("--stats-json " + o.stats_json + ": is the --record file too; choose "
+                       "another name");
+  }
+}
+
 HostCore::HostCore(const HostOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
+  CheckHostOutputs(options);
   impl_ = std::make_unique<Impl>(options);
 }
 
@@ -500,11 +519,24 @@ HostOutput HostCore::Stop() {
 void HostCore::RecordFrame() {
   Impl& m = *impl_;
   if (!m.writer || !m.pending) return;
+  // A frame with a position no log may hold (io::NearField) is left out of the log, not
+  // allowed to stop it.
+  bool near = io::NearField(m.o.field, m.pending->ball);
+  for (const Pose& p : m.pending->robots) near = near && io::NearField(m.o.field, p.position);
+  if (!near) {
+    if (m.off_field_frames++ == 0)
+      LogWarn("match host: a frame with a position more than " +
+              std::to_string(static_cast<int>(io::kMaxOffField * 100)) +
+              " cm outside the field is not logged (nor any later one like it)");
+    m.pending.reset();
+    return;
+  }
   try {
     const std::int64_t frame = m.writer->frames_written();
     for (io::Event e : m.pending_events) {
       e.frame = frame;
       m.writer->AddEvent(e);
+      if (e.kind == EventKind::kEnd) m.log_ended = true;
     }
     m.pending_events.clear();
     m.writer->Append(*m.pending);
@@ -520,6 +552,15 @@ void HostCore::RecordFrame() {
 void HostCore::CloseLog() {
   if (impl_ && impl_->writer) {
     std::unique_ptr<io::GameLogWriter> w = std::move(impl_->writer);
+    // A log closed by the host (duration over, SIGINT / SIGTERM, the game's end) ends with an
+    // `end` event at its last frame; only a killed host leaves a log without one (cut).
+    if (!impl_->log_ended && w->frames_written() > 0) {
+      try {
+        w->AddEvent({w->frames_written() - 1, EventKind::kEnd, -1});
+      } catch (const DataError& e) {
+        LogWarn(std::string("match host: ") + e.what());
+      }
+    }
     w->Close();
   }
 }

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/host/host.hpp"
 #include "soty/host/serial.hpp"
 #include "soty/host/serve.hpp"
+#include "soty/io/files.hpp"
 
 namespace soty::host {
 
@@ -216,9 +216,8 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
     LogInfo("match host: self-referee score R " + std::to_string(result.score[0]) + " : O " +
             std::to_string(result.score[1]));
   if (!o.stats_json.empty()) {
-    std::ofstream f(o.stats_json);
-    f << HostStatsJson(result) << "\n";
-    if (!f) throw DataError(o.stats_json, "", "cannot write the statistics");
+    // Checked before the run (CheckHostOutputs); written whole or not at all.
+    io::WriteTextFileAtomically(o.stats_json, HostStatsJson(result) + "\n");
   }
   return result;
 }
@@ -238,6 +237,7 @@ bool RecordUdpOptions::IsValid(std::string* why) const {
 RecordUdpResult RecordUdp(const RecordUdpOptions& options, const std::atomic<bool>* stop) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
+  io::CheckOutputFile(options.out, "--out", {}, options.overwrite);  // before the socket
   HostOptions h;
   h.vision = options.vision;
   h.commands.reset();

@@ -210,9 +210,7 @@ std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
 // Refuses a position more than kMaxOffField outside the field (goal depth included).
 void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
                   const std::string& where) {
-  const double x = field.HalfLength() + field.goal_depth + kMaxOffField;
-  const double y = field.HalfWidth() + kMaxOffField;
-  if (std::abs(p.x) > x || std::abs(p.y) > y) {
+  if (!NearField(field, p)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field",
                   p.x, p.y, kMaxOffField, field.length, field.width);
@@ -221,6 +219,11 @@ void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, c
 }
 
 }  // namespace
+
+bool NearField(const FieldGeometry& field, Vec2 p) {
+  return std::abs(p.x) <= field.HalfLength() + field.goal_depth + kMaxOffField &&
+         std::abs(p.y) <= field.HalfWidth() + kMaxOffField;
+}
 
 int GameLog::RobotIndex(int team, int id) const {
   for (std::size_t k = 0; k < header.robot_team.size(); ++k) {

@@ -58,7 +58,7 @@ struct HostOptions {
   int baud = 115200;                    ///< bits per second on rf_device
   std::optional<net::Endpoint> rf_udp;  ///< the same frames as UDP datagrams; nullopt = none
   std::string record_path;              ///< live game log (source "udp"); "" = none
-  bool overwrite = false;               ///< replace an existing record_path
+  bool overwrite = false;               ///< replace an existing record_path or stats_json
   double duration = 0.0;                ///< seconds of wall time to run; 0 = until stopped
   double stale_ms = 100.0;              ///< ms without vision before stop commands go out
   double latency_ms = 0.0;              ///< ms to predict positions forward (loop + link delay)
@@ -120,11 +120,18 @@ struct HostOutput {
   std::optional<net::Placement> placement;
 };
 
+/// The output rule of every soty command (io::CheckOutputFile), before any socket opens:
+/// --record and --stats-json must not be the --model file (by identity, links followed),
+/// nor each other, nor an existing file without `overwrite`, nor a folder, and their folders
+/// must exist and be writable. Throws UsageError naming the flag.
+void CheckHostOutputs(const HostOptions& options);
+
 /// The loop's logic, deterministic. Not thread-safe.
 class HostCore {
  public:
-  /// Throws UsageError for invalid options; opens options.record_path lazily (at the first
-  /// frame with R and the ball; the header needs to know whether O is present).
+  /// Throws UsageError for invalid options or outputs (CheckHostOutputs); opens
+  /// options.record_path lazily (at the first frame with R and the ball; the header needs to
+  /// know whether O is present).
   explicit HostCore(const HostOptions& options);
   ~HostCore();
   HostCore(const HostCore&) = delete;

@@ -123,6 +123,9 @@ class GameLogWriter {
 /// How far outside the field's outer edges (the goal depth included) a position may lie
 /// before a log is refused: metres. Tracking noise stays far inside it.
 inline constexpr double kMaxOffField = 0.5;
+/// True if `p` (metres) lies at most kMaxOffField outside the field's outer edges: the
+/// positions a log may hold (writers and readers refuse others).
+bool NearField(const FieldGeometry& field, Vec2 p);
 
 /// Reads and validates a whole log. Throws DataError naming the file and the field, also for
 /// a ball or robot more than kMaxOffField outside the field. Opens in SWMR-read mode, so a
