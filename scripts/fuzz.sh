@@ -63,8 +63,10 @@ for name in "${harnesses[@]}"; do
             grep -vE '__sanitizer|__interceptor|__asan|__ubsan|fuzzer::|libc\.so|AlarmCallback|CrashCallback|DeathCallback|StaticCrashSignalCallback|MallocHook| in malloc | in calloc | in realloc | in operator new' |
             head -1 || true)
     if [[ $first == *libhdf5* ]]; then
-      func=$(grep -oE 'in H5[A-Za-z0-9_]+' <<<"$first" | head -1 || true)
-      result="stopped inside libhdf5 (${func#in } ; known, docs/errors.md; input in $art)"
+      # The innermost named libhdf5 function (the first frames may have no symbol).
+      func=$(grep -E '^ *#[0-9]+ 0x' "$log" | grep libhdf5 | grep -oE 'in H5[A-Za-z0-9_]+' |
+             head -1 || true)
+      result="stopped inside libhdf5 (${func#in }; known, docs/errors.md; input in $art)"
     else
       result="FAILED (exit $rc; see $log and $art)"
       status=1
