@@ -234,7 +234,7 @@ TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {
     LoadInterventionModel((dir_ / "none.h5").string());
     ADD_FAILURE() << "accepted a missing file";
   } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
   }
   const std::string junk = (dir_ / "junk.h5").string();
   std::ofstream(junk) << "junk";

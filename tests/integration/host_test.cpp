@@ -111,8 +111,18 @@ TEST_F(Host, ScoresAgainstServeAndItsLogFeedsThePipeline) {
   const std::string train = std::string(SOTY_BIN_DIR "/soty-train dataset ") + log.string() +
                             " --out " + dataset.string() + " >" + (dir_ / "train.txt").string() +
                             " 2>&1";
-  ASSERT_EQ(std::system(train.c_str()), 0) << Slurp(dir_ / "train.txt");
-  EXPECT_TRUE(fs::exists(dataset));
+  // A short live game may hold no intervention for the teacher to label; a dataset of no
+  // rows is refused (issue 10) with that reason, after the log and its labels were read.
+  const int train_status = std::system(train.c_str());
+  const std::string train_out = Slurp(dir_ / "train.txt");
+  if (train_status == 0) {
+    EXPECT_TRUE(fs::exists(dataset));
+  } else {
+    EXPECT_NE(train_out.find("no rows: the labels hold no sweep_ball, block or none intervals"),
+              std::string::npos)
+        << train_out;
+    EXPECT_FALSE(fs::exists(dataset));
+  }
 }
 
 // The test is the simulator: it sends vision (with garbage between), watches the commands,
