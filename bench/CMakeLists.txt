@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
-# bench/*_bench.cpp: one Google Benchmark binary each, linking soty::lib. Run: scripts/bench.sh
+# bench/*_bench.cpp: one Google Benchmark binary each (bin/NAME), linking soty::lib.
+# scripts/bench.sh builds and runs them all.
 file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(f ${files})
   get_filename_component(stem ${f} NAME_WE)

@@ -4,6 +4,10 @@
 # rules: the game's rules that several modules share (readiness, stoppages, R and O, model
 # outputs, the teacher); see lib/include/soty/rules/. stats: Student's t, score statistics
 # and tables, JSON (nlohmann-json). host: the match host (docs/host.md).
+# DEPS are the only modules whose headers a module may include: the `walls` test
+# (cmake/CheckWalls.cmake) reads them back from the targets and fails on any other include.
+configure_file(include/soty/core/version.hpp.in
+               ${PROJECT_BINARY_DIR}/lib/include/soty/core/version.hpp @ONLY)
 
 # net's wire formats: the project's own .proto files (written from the protocol facts in
 # docs/host.md), compiled by Debian's protoc at build time into a library without the
@@ -14,7 +18,9 @@ protobuf_generate(TARGET soty_net_proto LANGUAGE cpp APPEND_PATH
                   PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/src/net/proto/firasim.proto
                          ${CMAKE_CURRENT_SOURCE_DIR}/src/net/proto/vssref.proto
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
-target_include_directories(soty_net_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
+# The generated headers are for net's sources only; an installed soty ships no protobuf header.
+target_include_directories(soty_net_proto SYSTEM PUBLIC
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/net_proto>)
 target_link_libraries(soty_net_proto PUBLIC protobuf::libprotobuf)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
 soty_module(core LIBS Threads::Threads)
@@ -22,13 +28,13 @@ soty_module(geometry DEPS soty_core)
 soty_module(link DEPS soty_geometry)
 soty_module(features DEPS soty_geometry)
 soty_module(nn DEPS soty_core LIBS Eigen3::Eigen)
-soty_module(io DEPS soty_geometry soty_nn soty_features LIBS hdf5::hdf5)
-soty_module(sim DEPS soty_geometry soty_link soty_features LIBS box2d::box2d)
+soty_module(io DEPS soty_geometry soty_nn soty_features PRIVATE_LIBS hdf5::hdf5)
+soty_module(sim DEPS soty_geometry soty_link soty_features PRIVATE_LIBS box2d::box2d)
 soty_module(rules DEPS soty_features soty_io soty_nn)
 soty_module(agent DEPS soty_features soty_nn soty_link soty_rules)
 soty_module(stats DEPS soty_core LIBS nlohmann_json::nlohmann_json)
 soty_module(game DEPS soty_sim soty_agent soty_io soty_rules soty_stats)
-soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+soty_module(view DEPS soty_io soty_agent LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
@@ -36,14 +42,15 @@ soty_module(host DEPS soty_net soty_game soty_rules)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})
+set_target_properties(soty_lib PROPERTIES EXPORT_NAME lib)
 add_library(soty::lib ALIAS soty_lib)
 
-# nn: -O3 and FMA contraction for the kernels; no trapping math, so g++ may vectorise the
-# clamps in the sigmoid's exp; omp simd pragmas (no OpenMP runtime); no psabi note for the
-# vector types, which never cross a non-inlined call. See lib/src/nn/kernels.cpp.
+# nn: -O3; no trapping math, so g++ may vectorise the clamps in the sigmoid's exp; omp simd
+# pragmas (no OpenMP runtime); no psabi note for the vector types, which never cross a
+# non-inlined call. The kernels alone contract a*b+c into FMA (the one exception to the
+# project's -ffp-contract=off): their AVX2 and AVX-512 variants use it, so a model trained
+# with one variant differs in the last bits from one trained with another; SOTY_NN_KERNEL
+# pins the variant (lib/src/nn/kernels.cpp, docs/development.md "Determinism").
 target_compile_options(soty_nn PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fopenmp-simd
-                                       -ffp-contract=fast -fno-trapping-math -Wno-psabi)
-# sim and game: no floating-point contraction (FMA), so the golden content hashes hold in every
-# build type whatever -march a build adds (docs/simulator.md, tests/game/golden_test.cpp).
-target_compile_options(soty_sim PRIVATE -ffp-contract=off)
-target_compile_options(soty_game PRIVATE -ffp-contract=off)
+                                       -fno-trapping-math -Wno-psabi)
+set_source_files_properties(src/nn/kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)

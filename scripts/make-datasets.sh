@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Regenerates the shipped data exactly (same bytes on every run, on any machine with the same
-# build): datasets/train.h5 and datasets/heldout.h5 from simulated, auto-labelled games, then
-# models/default.h5 (+ its training curve), models/default.reference.csv (the model's outputs on
+# Regenerates the shipped data exactly: the same bytes on every run and on any x86-64 machine
+# whose CPU has AVX2 and FMA (x86-64-v3), with Debian 12's compiler and libraries
+# (docs/development.md "Determinism"): datasets/train.h5 and datasets/heldout.h5 from
+# simulated, auto-labelled games, then models/default.h5 (+ its training curve), models/default.reference.csv (the model's outputs on
 # every held-out row, from an independent numpy forward pass) and the held-out evaluation.
 #
 #   scripts/make-datasets.sh [BIN_DIR]        # BIN_DIR holds soty-record, soty-label, soty-train
@@ -15,6 +16,12 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BIN=$(cd "${1:-$ROOT/build/bin}" && pwd)
 PY=/usr/bin/python3  # Debian's, with h5py and numpy
+# The nn kernel variant that trains the model, pinned: the shipped model is what the x86-64-v3
+# (AVX2+FMA) and x86-64-v4 (AVX-512) variants both give for the default net, bit for bit
+# (measured; tests/nn/kernel_variant_test.cpp); the baseline x86-64
+# variant differs in the last bits of the weights. On a CPU without AVX2+FMA the script stops
+# at soty-train fit (exit 2) unless SOTY_NN_KERNEL=x86-64 is set, which gives another model.
+export SOTY_NN_KERNEL=${SOTY_NN_KERNEL:-x86-64-v3}
 
 TRAIN_GAMES=6
 TRAIN_SEED=1

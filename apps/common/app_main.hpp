@@ -13,6 +13,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "soty/core/version.hpp"
 
 namespace soty::app {
 
@@ -68,7 +69,7 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
   }
   app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
   app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
-  app.set_version_flag("--version", std::string("soty 0.1.0"));
+  app.set_version_flag("--version", std::string("soty ") + kVersion);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -409,12 +409,8 @@ int main(int argc, char** argv) {
     if (serve->parsed()) return RunServeCommand(serve_args);
     if (match->parsed()) {
       if (teacher) {
-        const std::optional<soty::FieldGeometry> field =
-            soty::FieldGeometry::FromName(m.tournament.field);
-        if (!field) throw UsageError("--field must be mirosot96 or vss3v3");
-        // R is team 0 and defends -x in every tournament game.
-        m.tournament.make_policy = [f = *field] {
-          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(f, soty::Side::kNegX));
+        m.tournament.make_policy = [](const soty::FieldGeometry& field, soty::Side home_side) {
+          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(field, home_side));
         };
         m.tournament.policy_name = "teacher";
       }

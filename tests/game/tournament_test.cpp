@@ -142,7 +142,7 @@ TEST(TournamentOptions, Validation) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("--field"), std::string::npos);
   o = {};
-  o.make_policy = [] {
+  o.make_policy = [](const FieldGeometry&, Side) {
     return agent::InterventionPolicy(
         [](const Scene&, const SituationVector&) { return std::array<double, 2>{}; });
   };
@@ -183,6 +183,26 @@ TEST(TournamentGame, ConfigOfEachGame) {
   EXPECT_TRUE(g0.IsValid(&why)) << why;
   EXPECT_EQ(RecordPath("d", 41, 1000), (std::filesystem::path("d") / "game-041.h5").string());
   EXPECT_EQ(RecordPath("d", 41, 1001), (std::filesystem::path("d") / "game-0041.h5").string());
+}
+
+// A rule given as make_policy is made for each game with that game's field and R's side
+// (the teacher played live must judge the field it plays on, from R's own goal).
+TEST(TournamentGame, RuleIsMadeForTheGamesFieldAndRsSide) {
+  TournamentOptions o;
+  o.field = "vss3v3";
+  std::vector<std::pair<std::string, Side>> made;
+  o.make_policy = [&](const FieldGeometry& f, Side side) {
+    made.emplace_back(f.name, side);
+    return agent::InterventionPolicy(
+        [](const Scene&, const SituationVector&) { return std::array<double, 2>{}; });
+  };
+  const GameConfig g0 = TournamentGame(o, std::nullopt, 0);
+  const GameConfig g1 = TournamentGame(o, std::nullopt, 1);
+  ASSERT_EQ(made.size(), 2u);
+  EXPECT_EQ(made[0].first, "vss3v3");
+  EXPECT_EQ(made[0].second, g0.teams[0].agent.side);
+  EXPECT_EQ(made[1].second, g1.teams[0].agent.side);
+  EXPECT_TRUE(static_cast<bool>(g0.policy));
 }
 
 class ModelFileTest : public ::testing::Test {

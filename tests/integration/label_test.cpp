@@ -31,6 +31,7 @@
 #include "soty/io/labels.hpp"
 #include "soty/label/session.hpp"
 #include "soty/label/window.hpp"
+#include "label/window_layout.hpp"
 #include "soty/view/render.hpp"
 
 extern char** environ;

@@ -1,4 +1,4 @@
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 #include <gtest/gtest.h>
 

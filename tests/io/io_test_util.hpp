@@ -21,7 +21,7 @@
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/io/model_file.hpp"
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 namespace soty::io::testing {
 

@@ -1,4 +1,5 @@
 #include "soty/label/window.hpp"
+#include "label/window_layout.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -2,7 +2,7 @@
 // The vector forms are always inlined, no vector crosses a call: no ABI note (as for the
 // library in lib/CMakeLists.txt).
 #pragma GCC diagnostic ignored "-Wpsabi"
-#include "../../lib/src/nn/fast_exp.hpp"
+#include "nn/fast_exp.hpp"
 
 #include <gtest/gtest.h>
 

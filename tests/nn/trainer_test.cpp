@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "../../lib/src/nn/mlp_impl.hpp"
+#include "nn/mlp_impl.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
@@ -313,7 +313,7 @@ TEST(Trainer, MiniBatchEpochIsOneMomentumStepPerBatch) {
     const double lr = 0.3, mu = 0.7, decay = 0.02;
     Mlp got = Mlp::Random(sizes, 1.0, 5);
     Mlp want = got;
-    std::vector<double> vel(got.impl().params.size(), 0.0), grad(vel.size(), 0.0);
+    std::vector<double> vel(detail::MlpAccess::Of(got).params.size(), 0.0), grad(vel.size(), 0.0);
     detail::EpochArgs args;
     args.X = X.data();
     args.T = T.data();
@@ -324,7 +324,7 @@ TEST(Trainer, MiniBatchEpochIsOneMomentumStepPerBatch) {
     args.momentum = mu;
     args.weight_decay = decay;
     args.loss = detail::LossKind::kMse;
-    const double loss = detail::TrainEpoch(got.impl().View(), vel.data(), grad.data(), args);
+    const double loss = detail::TrainEpoch(detail::MlpAccess::Of(got).View(), vel.data(), grad.data(), args);
 
     std::vector<Eigen::MatrixXd> vw;
     std::vector<Eigen::VectorXd> vb;

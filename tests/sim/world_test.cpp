@@ -118,6 +118,25 @@ TEST(World, BallDecelerationMatchesDragAndDamping) {
   EXPECT_EQ(w.ball_velocity().x, 0.0);
 }
 
+TEST(World, NonFiniteInputsNeverReachBox2D) {
+  // Box2D 2.4 reports no errors: a NaN handed to it spreads through the world. The world
+  // refuses one with a UsageError and keeps its state.
+  RobotSpec r;
+  World w(Def(), {r});
+  w.PlaceBall({0.1, 0.2});
+  w.PlaceRobot(0, {{-0.3, 0.0}, 0.0});
+  const double nan = std::nan("");
+  EXPECT_THROW(w.PlaceBall({nan, 0.0}), UsageError);
+  EXPECT_THROW(w.PlaceBall({0.0, 0.0}, {0.0, INFINITY}), UsageError);
+  EXPECT_THROW(w.PlaceRobot(0, {{0.0, nan}, 0.0}), UsageError);
+  EXPECT_THROW(w.PlaceRobot(0, {{0.0, 0.0}, nan}), UsageError);
+  EXPECT_THROW(w.OverrideWheels(0, WheelSpeeds{nan, 0.0}), UsageError);
+  w.StepFrame();
+  EXPECT_NEAR(w.ball().x, 0.1, 1e-6);
+  EXPECT_NEAR(w.ball().y, 0.2, 1e-6);
+  EXPECT_NEAR(w.robot(0).position.x, -0.3, 1e-3);
+}
+
 TEST(World, DifferentialDriveWithAccelerationLimit) {
   RobotSpec r;
   r.def.max_wheel_speed = 0.5;

@@ -120,7 +120,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.solo = options.solo;
   c.model = model;
   if (!model && options.make_policy) {
-    c.policy = options.make_policy();
+    c.policy = options.make_policy(*field, c.teams[0].agent.side);
     c.policy_name = options.policy_name.empty() ? "rule" : options.policy_name;
   }
   c.world.position_noise = options.position_noise;

@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "soty/core/error.hpp"
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 namespace soty::io::detail {
 

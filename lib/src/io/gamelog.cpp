@@ -18,7 +18,7 @@
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
-#include "soty/io/hdf5.hpp"
+#include "io/hdf5.hpp"
 
 namespace soty::io {
 namespace {

@@ -5,8 +5,8 @@
 
 #include "io/common.hpp"
 #include "soty/core/error.hpp"
+#include "io/hdf5.hpp"
 #include "soty/core/hash.hpp"
-#include "soty/io/hdf5.hpp"
 
 namespace soty::io {
 namespace {

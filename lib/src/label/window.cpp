@@ -1,4 +1,5 @@
 #include "soty/label/window.hpp"
+#include "label/window_layout.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,27 +7,34 @@
 //    many-row paths (batched forward, mini-batches, LossAndGradient, SumLoss) put 8 rows in
 //    the lanes of 8-double vectors instead;
 //  - any other shape runs plain loops over the real sizes.
-// The entry points are compiled for three instruction sets (x86-64 baseline, AVX2+FMA,
-// AVX-512) and the best one is picked at load time (g++ target_clones). Each sum is taken in
-// a fixed order, so a given build on a given machine repeats its results bit for bit; the
-// batched forward pass computes exactly the same numbers as the single-row one.
+// The entry points are compiled for three instruction sets (x86-64 baseline, x86-64-v3 =
+// AVX2+FMA, x86-64-v4 = AVX-512) and one of them is chosen once per process: the best this CPU
+// has, or the one the environment variable SOTY_NN_KERNEL names (ChooseKernel). Each sum is
+// taken in a fixed order, so a given variant repeats its results bit for bit; the batched
+// forward pass computes exactly the same numbers as the single-row one. The baseline differs
+// from the others in the last bits (v3 and v4 contract a*b+c into FMA; this file alone is
+// built with -ffp-contract=fast); v3 and v4 agree bit for bit on the default net (fixed vector
+// types) but not on other shapes (loops vectorised at each width). So a trained model can
+// depend on the variant: SOTY_NN_KERNEL pins it (scripts/make-datasets.sh does;
+// docs/development.md "Determinism").
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "nn/fast_exp.hpp"
+#include "soty/core/error.hpp"
 #include "nn/mlp_impl.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(SOTY_NN_NO_CLONES)
-#define SOTY_NN_ENTRY __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define SOTY_NN_ENTRY
+#define SOTY_NN_X86_VARIANTS 1
 #endif
 #define SOTY_INLINE inline __attribute__((always_inline))
 // Vectorise the loop over outputs itself (needs -fopenmp-simd).
@@ -660,9 +667,7 @@ struct FixedKernel {
   }
 };
 
-}  // namespace
-
-SOTY_NN_ENTRY void ForwardOne(const NetView& net, const double* x, double* out) {
+SOTY_INLINE void ForwardOneBody(const NetView& net, const double* x, double* out) {
   if (net.is_default) {
     Fixed::Acts s;
     Fixed(net).Forward(x, s);
@@ -676,7 +681,7 @@ SOTY_NN_ENTRY void ForwardOne(const NetView& net, const double* x, double* out) 
   std::copy_n(d.Output(), net.sizes[net.num_layers], out);
 }
 
-SOTY_NN_ENTRY void ForwardRows(const NetView& net, const double* X, std::int64_t n, double* Y) {
+SOTY_INLINE void ForwardRowsBody(const NetView& net, const double* X, std::int64_t n, double* Y) {
   if (net.is_default) {
     FixedRows(net, X, n, Y);
     return;
@@ -691,7 +696,7 @@ SOTY_NN_ENTRY void ForwardRows(const NetView& net, const double* X, std::int64_t
   }
 }
 
-SOTY_NN_ENTRY double TrainEpoch(const NetView& net, double* velocity, double* grad,
+SOTY_INLINE double TrainEpochBody(const NetView& net, double* velocity, double* grad,
                                 const EpochArgs& args) {
   assert(args.batch_size >= 1);
   if (net.is_default) {
@@ -702,7 +707,7 @@ SOTY_NN_ENTRY double TrainEpoch(const NetView& net, double* velocity, double* gr
   return EpochWith(Dynamic(net, s.data()), net, velocity, grad, args);
 }
 
-SOTY_NN_ENTRY double AccumulateGradient(const NetView& net, const double* X, const double* T,
+SOTY_INLINE double AccumulateGradientBody(const NetView& net, const double* X, const double* T,
                                         std::int64_t n, LossKind loss, double* grad) {
   const int in = net.sizes[0];
   const int out = net.sizes[net.num_layers];
@@ -718,7 +723,7 @@ SOTY_NN_ENTRY double AccumulateGradient(const NetView& net, const double* X, con
   return total;
 }
 
-SOTY_NN_ENTRY double SumLoss(const NetView& net, const double* X, const double* T,
+SOTY_INLINE double SumLossBody(const NetView& net, const double* X, const double* T,
                              std::int64_t n, LossKind loss) {
   const int in = net.sizes[0];
   const int out = net.sizes[net.num_layers];
@@ -745,6 +750,132 @@ SOTY_NN_ENTRY double SumLoss(const NetView& net, const double* X, const double* 
   const Dynamic d(net, s.data());
   for (std::int64_t r = 0; r < n; ++r) total += d.Loss(X + r * in, T + r * out, loss);
   return total;
+}
+
+// One set of entry points per instruction set: the same bodies, inlined into functions compiled
+// for that target (the callees are all SOTY_INLINE, so nothing runs at another target).
+#define SOTY_NN_VARIANT(SUFFIX, TARGET)                                                       \
+  TARGET void ForwardOne##SUFFIX(const NetView& net, const double* x, double* out) {          \
+    ForwardOneBody(net, x, out);                                                              \
+  }                                                                                           \
+  TARGET void ForwardRows##SUFFIX(const NetView& net, const double* X, std::int64_t n,        \
+                                  double* Y) {                                                \
+    ForwardRowsBody(net, X, n, Y);                                                            \
+  }                                                                                           \
+  TARGET double TrainEpoch##SUFFIX(const NetView& net, double* velocity, double* grad,        \
+                                   const EpochArgs& args) {                                   \
+    return TrainEpochBody(net, velocity, grad, args);                                         \
+  }                                                                                           \
+  TARGET double AccumulateGradient##SUFFIX(const NetView& net, const double* X,               \
+                                           const double* T, std::int64_t n, LossKind loss,    \
+                                           double* grad) {                                    \
+    return AccumulateGradientBody(net, X, T, n, loss, grad);                                  \
+  }                                                                                           \
+  TARGET double SumLoss##SUFFIX(const NetView& net, const double* X, const double* T,         \
+                                std::int64_t n, LossKind loss) {                              \
+    return SumLossBody(net, X, T, n, loss);                                                   \
+  }                                                                                           \
+  constexpr KernelTable kTable##SUFFIX = {ForwardOne##SUFFIX, ForwardRows##SUFFIX,            \
+                                          TrainEpoch##SUFFIX, AccumulateGradient##SUFFIX,     \
+                                          SumLoss##SUFFIX};
+
+SOTY_NN_VARIANT(Baseline, )
+#ifdef SOTY_NN_X86_VARIANTS
+SOTY_NN_VARIANT(V3, __attribute__((target("arch=x86-64-v3"))))
+SOTY_NN_VARIANT(V4, __attribute__((target("arch=x86-64-v4"))))
+#endif
+#undef SOTY_NN_VARIANT
+
+bool CpuHas(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::kBaseline:
+      return true;
+#ifdef SOTY_NN_X86_VARIANTS
+    case KernelIsa::kV3:
+      return __builtin_cpu_supports("x86-64-v3");
+    case KernelIsa::kV4:
+      return __builtin_cpu_supports("x86-64-v4");
+#endif
+    default:
+      return false;
+  }
+}
+
+const KernelTable& Active() {
+  static const KernelTable& table = KernelsFor(ChooseKernel(std::getenv("SOTY_NN_KERNEL")));
+  return table;
+}
+
+}  // namespace
+
+std::string_view KernelIsaName(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::kBaseline: return "x86-64";
+    case KernelIsa::kV3: return "x86-64-v3";
+    case KernelIsa::kV4: return "x86-64-v4";
+  }
+  return "?";
+}
+
+KernelIsa ChooseKernel(const char* setting) {
+  const std::string s = setting == nullptr ? "" : setting;
+  if (s.empty() || s == "auto") {
+    for (KernelIsa isa : {KernelIsa::kV4, KernelIsa::kV3}) {
+      if (CpuHas(isa)) return isa;
+    }
+    return KernelIsa::kBaseline;
+  }
+  for (KernelIsa isa : {KernelIsa::kBaseline, KernelIsa::kV3, KernelIsa::kV4}) {
+    if (s != KernelIsaName(isa)) continue;
+    if (!CpuHas(isa)) {
+      throw UsageError("SOTY_NN_KERNEL=" + s + ": this CPU (or this build) cannot run the " + s +
+                       " kernels; use x86-64, or unset it");
+    }
+    return isa;
+  }
+  throw UsageError("SOTY_NN_KERNEL=" + s +
+                   ": not a kernel variant (auto, x86-64, x86-64-v3 or x86-64-v4)");
+}
+
+bool KernelAvailable(KernelIsa isa) { return CpuHas(isa); }
+
+const KernelTable& KernelsFor(KernelIsa isa) {
+  assert(CpuHas(isa));
+  switch (isa) {
+#ifdef SOTY_NN_X86_VARIANTS
+    case KernelIsa::kV4: return kTableV4;
+    case KernelIsa::kV3: return kTableV3;
+#endif
+    default: return kTableBaseline;
+  }
+}
+
+KernelIsa ActiveKernel() {
+  const KernelTable& t = Active();
+#ifdef SOTY_NN_X86_VARIANTS
+  if (&t == &kTableV4) return KernelIsa::kV4;
+  if (&t == &kTableV3) return KernelIsa::kV3;
+#endif
+  return KernelIsa::kBaseline;
+}
+
+void ForwardOne(const NetView& net, const double* x, double* out) {
+  Active().forward_one(net, x, out);
+}
+void ForwardRows(const NetView& net, const double* X, std::int64_t n, double* Y) {
+  Active().forward_rows(net, X, n, Y);
+}
+double TrainEpoch(const NetView& net, double* velocity, double* grad, const EpochArgs& args) {
+  assert(args.batch_size >= 1);
+  return Active().train_epoch(net, velocity, grad, args);
+}
+double AccumulateGradient(const NetView& net, const double* X, const double* T, std::int64_t n,
+                          LossKind loss, double* grad) {
+  return Active().accumulate_gradient(net, X, T, n, loss, grad);
+}
+double SumLoss(const NetView& net, const double* X, const double* T, std::int64_t n,
+               LossKind loss) {
+  return Active().sum_loss(net, X, T, n, loss);
 }
 
 }  // namespace soty::nn::detail

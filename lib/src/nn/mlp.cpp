@@ -152,9 +152,6 @@ RowMatrix Mlp::ForwardBatch(const RowMatrix& X) const {
   return Y;
 }
 
-const Mlp::Impl& Mlp::impl() const { return *impl_; }
-Mlp::Impl& Mlp::impl() { return *impl_; }
-
 Mlp::Mlp(const Mlp& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 Mlp& Mlp::operator=(const Mlp& other) {
   if (this != &other) *impl_ = *other.impl_;

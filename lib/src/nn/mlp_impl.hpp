@@ -10,6 +10,7 @@
 // Velocities and gradients use the same layout, so an update is one flat loop.
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "soty/nn/mlp.hpp"
@@ -68,6 +69,26 @@ double AccumulateGradient(const NetView& net, const double* X, const double* T,
 double SumLoss(const NetView& net, const double* X, const double* T, std::int64_t n,
                LossKind loss);
 
+// The kernel variants (kernels.cpp). The entry points above run the variant chosen once per
+// process by ChooseKernel(getenv("SOTY_NN_KERNEL")).
+enum class KernelIsa { kBaseline, kV3, kV4 };
+std::string_view KernelIsaName(KernelIsa isa);  // "x86-64", "x86-64-v3", "x86-64-v4"
+// nullptr, "" or "auto": the best variant this CPU has; else the named one. Throws UsageError
+// for an unknown name or a variant this CPU (or a non-x86-64 build) cannot run.
+KernelIsa ChooseKernel(const char* setting);
+bool KernelAvailable(KernelIsa isa);
+KernelIsa ActiveKernel();  // the variant the entry points run (chooses it on first use)
+struct KernelTable {
+  void (*forward_one)(const NetView&, const double*, double*);
+  void (*forward_rows)(const NetView&, const double*, std::int64_t, double*);
+  double (*train_epoch)(const NetView&, double*, double*, const EpochArgs&);
+  double (*accumulate_gradient)(const NetView&, const double*, const double*, std::int64_t,
+                                LossKind, double*);
+  double (*sum_loss)(const NetView&, const double*, const double*, std::int64_t, LossKind);
+};
+// The entry points of one variant, for tests that compare variants; KernelAvailable(isa).
+const KernelTable& KernelsFor(KernelIsa isa);
+
 }  // namespace detail
 
 struct Mlp::Impl {
@@ -86,5 +107,14 @@ struct Mlp::Impl {
   Impl(std::vector<int> layer_sizes, double a);
   detail::NetView View() const;
 };
+
+namespace detail {
+// The storage of a net, for the nn module's sources and tests only.
+struct MlpAccess {
+  using Impl = Mlp::Impl;
+  static const Impl& Of(const Mlp& net) { return *net.impl_; }
+  static Impl& Of(Mlp& net) { return *net.impl_; }
+};
+}  // namespace detail
 
 }  // namespace soty::nn

@@ -174,7 +174,7 @@ double LossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, L
                        Gradients* grad) {
   assert(X.cols() == net.num_inputs() && T.cols() == net.num_outputs());
   assert(X.rows() == T.rows() && X.rows() >= 1);
-  const Mlp::Impl& m = net.impl();
+  const detail::MlpAccess::Impl& m = detail::MlpAccess::Of(net);
   const detail::NetView view = m.View();
   const double n = static_cast<double>(X.rows());
   if (grad == nullptr) return detail::SumLoss(view, X.data(), T.data(), X.rows(), Kind(loss)) / n;
@@ -231,7 +231,7 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
   for (std::int64_t r : train_rows) truth_train.push_back(truth[r]);
 
   Mlp net = Mlp::Random(options.layer_sizes, options.slope, options.seed);
-  Mlp::Impl& m = net.impl();
+  detail::MlpAccess::Impl& m = detail::MlpAccess::Of(net);
   std::vector<double> velocity(m.params.size(), 0.0);
   std::vector<double> grad(m.params.size(), 0.0);
   std::vector<double> best_params = m.params;
@@ -336,7 +336,7 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
   info.momentum = options.momentum;
   info.batch_size = options.batch_size;
   info.soty_version = kVersion;
-  const auto& p = model.net.impl().params;
+  const auto& p = detail::MlpAccess::Of(model.net).params;
   const std::uint64_t h = Hasher().Values<double>(p).value();
   model.uuid = NameUuid("soty.model/dataset=" + options.dataset_uuid +
                         "/seed=" + std::to_string(options.seed) + "/params=" + std::to_string(h));

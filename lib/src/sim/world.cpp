@@ -11,20 +11,11 @@
 #include "soty/core/random.hpp"
 #include "sim/angle.hpp"
 
-// Box2D 2.4's b2World::Step times its phases for b2World::GetProfile() with b2Timer, about
-// 26 wall-clock reads per step: on this project's virtual machines (76 ns or more a read) that
-// was over a third of the physics time. The simulator never reads the profile (and must not
-// depend on the wall clock), so it defines b2Timer's members as no-ops here; the dynamic linker
-// binds libbox2d's own calls to these definitions of the executable, ahead of the library's
-// (ELF symbol interposition). Should a platform bind them inside the library instead, the only
-// effect is the lost speed-up. Nothing in soty reads b2Timer or the Box2D profile.
-b2Timer::b2Timer() {}
-void b2Timer::Reset() {}
-float b2Timer::GetMilliseconds() const { return 0.0f; }
-
 namespace soty::sim {
 
 namespace {
+
+bool Finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 
 // Box2D is tuned for bodies of 0.1 to 10 units (its contact slop is 5 mm of units and its
 // broad-phase margin 0.1 units); a 4 cm ball in metres would get 5 mm of allowed penetration
@@ -311,6 +302,9 @@ double World::time() const { return static_cast<double>(impl_->frame) * impl_->d
 
 void World::Send(int k, const link::Packet& packet) { impl_->robots.at(k).firmware.Receive(packet); }
 void World::OverrideWheels(int k, std::optional<WheelSpeeds> targets) {
+  if (targets && !(std::isfinite(targets->left) && std::isfinite(targets->right))) {
+    throw UsageError("world: OverrideWheels: wheel targets must be finite");
+  }
   impl_->robots.at(k).override_targets = targets;
 }
 void World::StepFrame() { impl_->StepFrame(); }
@@ -361,6 +355,9 @@ void World::Observe(Snapshot* out) {
 }
 
 void World::PlaceBall(Vec2 position, Vec2 velocity) {
+  if (!Finite(position) || !Finite(velocity)) {
+    throw UsageError("world: PlaceBall: position and velocity must be finite");
+  }
   b2Body* b = impl_->ball;
   b->SetTransform(ToB2(position), 0.0f);
   b->SetLinearVelocity(ToB2(velocity));
@@ -369,6 +366,9 @@ void World::PlaceBall(Vec2 position, Vec2 velocity) {
 }
 
 void World::PlaceRobot(int k, const Pose& pose) {
+  if (!Finite(pose.position) || !std::isfinite(pose.heading)) {
+    throw UsageError("world: PlaceRobot: pose must be finite");
+  }
   Impl::Robot& r = impl_->robots.at(k);
   r.body->SetTransform(ToB2(pose.position), static_cast<float>(pose.heading));
   r.body->SetLinearVelocity(b2Vec2(0, 0));

@@ -1,4 +1,5 @@
 #include "soty/view/figures.hpp"
+#include "view/figures_layout.hpp"
 
 #include <algorithm>
 #include <cassert>

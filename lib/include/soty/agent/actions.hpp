@@ -99,7 +99,9 @@ Vec2 PositionToShootWaypoint(const AgentConfig& config, const Scene& world);
 /// the ball when that points away from the own goal (within sweep_cone of the own goal ->
 /// ball direction), else along the own goal -> ball direction. Field frame.
 Vec2 SweepTarget(const AgentConfig& config, const Scene& world);
-/// True when the robot is placed to sweep at once (goal-side of the ball, within the cone).
+/// True when the robot is placed to sweep at once: the ball -> robot line within
+/// readiness.sweep_keep_angle of the own goal -> ball direction (rules::SweepAngle, the angle
+/// test of rules::SweepReady for R already running; the action drives on to reach the rest).
 bool SweepReady(const AgentConfig& config, const Scene& world);
 
 // ---------------------------------------------------------------------------------------

@@ -77,9 +77,9 @@ struct TournamentOptions {
   int threads = 1;             ///< worker threads, in [1, 256]
   std::string model_path;      ///< intervention model for R; "" = R plays without intervention
   /// A rule for R's intervention module in place of a model (e.g. rules::LivePolicy, the
-  /// teacher played live): called once per game for a fresh rule, since rules may keep state.
-  /// Empty = none. Not with model_path.
-  std::function<agent::InterventionPolicy()> make_policy;
+  /// teacher played live): called once per game with that game's field and the side R defends,
+  /// for a fresh rule, since rules may keep state. Empty = none. Not with model_path.
+  std::function<agent::InterventionPolicy(const FieldGeometry& field, Side home_side)> make_policy;
   std::string policy_name;     ///< names the rule in logs, JSON and the table ("teacher")
   bool solo = false;           ///< R plays with no opponent
   std::string field = "mirosot96";  ///< field preset name

@@ -25,15 +25,6 @@ struct WindowOptions {
 /// Colour (BGR) of a class's bars in the timeline.
 cv::Scalar ClassColour(LabelClass cls);
 
-/// Layout of the window image, so tests can find its parts.
-struct WindowLayout {
-  cv::Rect field;     ///< the field picture
-  cv::Rect overview;  ///< timeline of the whole log
-  cv::Rect detail;    ///< timeline of detail_seconds around the playhead
-  cv::Rect status;    ///< status lines
-  cv::Size size;      ///< whole image
-};
-WindowLayout LayoutFor(const FieldGeometry& field, const WindowOptions& options);
 
 /// x pixel (within `strip`) of `frame` on the overview strip of a log of num_frames frames.
 int OverviewX(const cv::Rect& strip, std::int64_t frame, std::int64_t num_frames);

@@ -13,6 +13,10 @@
 
 namespace soty::nn {
 
+namespace detail {
+struct MlpAccess;  // lib/src/nn/mlp_impl.hpp: the nn module's own way in
+}  // namespace detail
+
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class Mlp {
@@ -41,10 +45,6 @@ class Mlp {
   /// Batched forward pass. X: shape = [n, num_inputs()], returns shape = [n, num_outputs()].
   RowMatrix ForwardBatch(const RowMatrix& X) const;
 
-  // Implementation detail of the nn module (public so the trainer can reach it).
-  struct Impl;
-  const Impl& impl() const;
-  Impl& impl();
   Mlp(const Mlp&);
   Mlp& operator=(const Mlp&);
   Mlp(Mlp&&) noexcept;
@@ -52,6 +52,8 @@ class Mlp {
   ~Mlp();
 
  private:
+  struct Impl;  // lib/src/nn/mlp_impl.hpp
+  friend struct detail::MlpAccess;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -90,7 +90,7 @@ class World {
   /// The host's radio link: robot k's firmware receives (and decodes) the packet.
   void Send(int k, const link::Packet& packet);
   /// Bypasses robot k's firmware with fixed wheel targets (tests, scripted robots);
-  /// nullopt hands control back to the firmware.
+  /// nullopt hands control back to the firmware. Throws UsageError for non-finite targets.
   void OverrideWheels(int k, std::optional<WheelSpeeds> targets);
   /// Advances one frame: firmware ticks, wheel limits, `substeps` physics steps.
   void StepFrame();
@@ -112,7 +112,8 @@ class World {
   /// heading_noise are set. Fills *out (reusing its storage).
   void Observe(Snapshot* out);
 
-  // The referee's hands.
+  // The referee's hands. Throw UsageError for a non-finite position, velocity or heading
+  // (Box2D would take it and spread NaN through the world).
   void PlaceBall(Vec2 position, Vec2 velocity = {});  ///< metres, m/s
   void PlaceRobot(int k, const Pose& pose);           ///< stops it and resets its firmware
   /// While held, every robot's wheels are stopped (the referee is placing or waiting).

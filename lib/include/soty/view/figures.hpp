@@ -47,17 +47,6 @@ FieldTransform TracksTransform(const FieldGeometry& field, const FigureOptions& 
 /// Fig. 22. Throws UsageError as SelectFrames.
 cv::Mat DrawTracksFigure(const io::GameLog& log, const FigureOptions& options);
 
-/// Where Fig. 23 puts things, so tests can find pixels.
-struct ActionPlotLayout {
-  double t0 = 0.0;           ///< seconds at the left end of the time axis
-  double t1 = 1.0;           ///< seconds at the right end
-  int left = 0, right = 0;   ///< px, x of the time axis ends
-  int panel_top0 = 0;        ///< px, top of the first panel's plotting area
-  int panel_pitch = 0;       ///< px between the tops of consecutive panels
-  int plot_height = 0;       ///< px, height of each plotting area
-  cv::Point2d ToPixel(int panel, double time, int action_id) const;
-};
-ActionPlotLayout ActionLayout(const io::GameLog& log, const FigureOptions& options);
 /// Fig. 23. Frames whose action is unknown (-1) leave a gap. Throws UsageError as SelectFrames.
 cv::Mat DrawActionFigure(const io::GameLog& log, const FigureOptions& options);
 

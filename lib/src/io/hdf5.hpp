@@ -1,6 +1,6 @@
 #pragma once
-// RAII wrappers and typed helpers over the HDF5 C API, used by every soty file format and
-// open to other modules.
+// RAII wrappers and typed helpers over the HDF5 C API, used by every soty file format.
+// Private to the io module (and its tests): no public header includes <hdf5.h>.
 //
 // Error policy: HDF5's own error printing is turned off (per thread: the error stack of a
 // thread-safe HDF5 is thread-local), and every failed HDF5 call becomes a soty::DataError whose

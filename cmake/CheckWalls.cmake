@@ -1,0 +1,157 @@
+# The module walls, checked on the include graph (CTest test `walls`; docs/development.md).
+#
+#   cmake -DSOTY_ROOT=<source tree> -DSOTY_DEPS_FILE=<build>/soty_module_deps.cmake
+#         -P cmake/CheckWalls.cmake
+#
+# SOTY_DEPS_FILE is written at configure time from the link libraries of the soty_<m> targets
+# that soty_module() made (cmake/SotyHelpers.cmake), so the declared graph is the one in
+# lib/CMakeLists.txt. Rules, for every module x:
+#  - lib/src/x/* and lib/include/soty/x/* include "soty/m/..." only for m = x or a module that
+#    soty_x depends on, directly or through other modules;
+#  - lib/src/x/* includes private headers ("m/..." from lib/src) of module x only;
+#  - public headers include no private header, no <hdf5.h> or <H5*.h>, and expose no Impl
+#    (a pimpl `std::unique_ptr<Impl> impl_;` may stay; an accessor returning Impl may not);
+#  - every folder under lib/src and lib/include/soty is a declared module;
+#  - apps/* include public headers of any module, never private ones.
+# Fails (FATAL_ERROR, exit code 1) listing every broken rule with file and line.
+cmake_minimum_required(VERSION 3.25)
+
+if(NOT SOTY_ROOT OR NOT SOTY_DEPS_FILE)
+  message(FATAL_ERROR "CheckWalls.cmake: pass -DSOTY_ROOT=... and -DSOTY_DEPS_FILE=...")
+endif()
+include(${SOTY_DEPS_FILE})  # sets SOTY_WALL_MODULES and SOTY_WALL_DEPS_<m>
+if(NOT SOTY_WALL_MODULES)
+  message(FATAL_ERROR "CheckWalls.cmake: ${SOTY_DEPS_FILE} declares no module")
+endif()
+
+# Transitive closure of the declared dependencies.
+foreach(m IN LISTS SOTY_WALL_MODULES)
+  set(seen "")
+  set(todo ${SOTY_WALL_DEPS_${m}})
+  while(todo)
+    list(POP_FRONT todo d)
+    if(NOT d IN_LIST seen)
+      list(APPEND seen ${d})
+      list(APPEND todo ${SOTY_WALL_DEPS_${d}})
+    endif()
+  endwhile()
+  set(reach_${m} ${m} ${seen})
+endforeach()
+
+set(errors "")
+
+# The `#include`s of a file, as a list of KIND|PATH (KIND is " or <).
+function(read_includes file out_var)
+  file(STRINGS ${file} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]")
+  set(result "")
+  foreach(l IN LISTS lines)
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*([\"<])([^\">]*)[\">].*" "\\1|\\2" item "${l}")
+    list(APPEND result "${item}")
+  endforeach()
+  set(${out_var} "${result}" PARENT_SCOPE)
+endfunction()
+
+# The number of the first line of `file` that contains `text` ("?" if none).
+function(line_of file text out_var)
+  file(STRINGS ${file} all)
+  set(n 0)
+  foreach(l IN LISTS all)
+    math(EXPR n "${n} + 1")
+    string(FIND "${l}" "${text}" pos)
+    if(NOT pos EQUAL -1)
+      set(${out_var} ${n} PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+  set(${out_var} "?" PARENT_SCOPE)
+endfunction()
+
+# Checks one file of module `x` (empty for apps). public: file is under lib/include.
+function(check_file file x public)
+  file(RELATIVE_PATH rel ${SOTY_ROOT} ${file})
+  read_includes(${file} incs)
+  foreach(item IN LISTS incs)
+    string(REPLACE "|" ";" parts "${item}")
+    list(GET parts 0 kind)
+    list(GET parts 1 path)
+    if(kind STREQUAL "<")
+      if(public AND path MATCHES "^(hdf5|H5[A-Za-z]*)\\.h$")
+        line_of(${file} "${path}" n)
+        list(APPEND errors "${rel}:${n}: public header includes <${path}> (HDF5 stays private to io)")
+      endif()
+      continue()
+    endif()
+    if(path MATCHES "^soty/([^/]+)/")
+      set(m ${CMAKE_MATCH_1})
+      if(NOT m IN_LIST SOTY_WALL_MODULES)
+        line_of(${file} "${path}" n)
+        list(APPEND errors "${rel}:${n}: includes \"${path}\": no module `${m}` is declared in lib/CMakeLists.txt")
+      elseif(x AND NOT m IN_LIST reach_${x})
+        line_of(${file} "${path}" n)
+        list(APPEND errors "${rel}:${n}: module `${x}` includes \"${path}\" but soty_${x} does not depend on soty_${m} (declare it in lib/CMakeLists.txt or drop the include)")
+      endif()
+    elseif(path MATCHES "^([^/]+)/")
+      set(m ${CMAKE_MATCH_1})
+      if(m IN_LIST SOTY_WALL_MODULES)
+        if(NOT x)
+          line_of(${file} "${path}" n)
+          list(APPEND errors "${rel}:${n}: an app includes the private header \"${path}\" of module `${m}`")
+        elseif(public)
+          line_of(${file} "${path}" n)
+          list(APPEND errors "${rel}:${n}: public header includes the private header \"${path}\"")
+        elseif(NOT m STREQUAL x)
+          line_of(${file} "${path}" n)
+          list(APPEND errors "${rel}:${n}: module `${x}` includes the private header \"${path}\" of module `${m}`")
+        endif()
+      endif()
+    endif()
+  endforeach()
+  if(public)
+    file(STRINGS ${file} impl_lines REGEX "Impl[ \t]*[&*]|[^_a-zA-Z]impl[ \t]*\\(")
+    foreach(l IN LISTS impl_lines)
+      string(STRIP "${l}" l)
+      string(REPLACE ";" "" l "${l}")
+      list(APPEND errors "${rel}: public header exposes its Impl: `${l}`")
+    endforeach()
+  endif()
+  set(errors "${errors}" PARENT_SCOPE)
+endfunction()
+
+set(num_files 0)
+foreach(top src include/soty)
+  file(GLOB dirs LIST_DIRECTORIES true ${SOTY_ROOT}/lib/${top}/*)
+  foreach(d IN LISTS dirs)
+    if(NOT IS_DIRECTORY ${d})
+      continue()
+    endif()
+    get_filename_component(x ${d} NAME)
+    if(NOT x IN_LIST SOTY_WALL_MODULES)
+      file(RELATIVE_PATH rel ${SOTY_ROOT} ${d})
+      list(APPEND errors "${rel}: folder of no declared module (soty_module(${x} ...) in lib/CMakeLists.txt)")
+      continue()
+    endif()
+    set(public FALSE)
+    if(top STREQUAL "include/soty")
+      set(public TRUE)
+    endif()
+    file(GLOB_RECURSE files ${d}/*.cpp ${d}/*.hpp ${d}/*.h ${d}/*.in)
+    foreach(f IN LISTS files)
+      check_file(${f} ${x} ${public})
+      math(EXPR num_files "${num_files} + 1")
+    endforeach()
+  endforeach()
+endforeach()
+file(GLOB_RECURSE app_files ${SOTY_ROOT}/apps/*.cpp ${SOTY_ROOT}/apps/*.hpp)
+foreach(f IN LISTS app_files)
+  check_file(${f} "" FALSE)
+  math(EXPR num_files "${num_files} + 1")
+endforeach()
+
+list(LENGTH SOTY_WALL_MODULES num_modules)
+if(errors)
+  list(LENGTH errors num_errors)
+  string(REPLACE ";" "\n  " text "${errors}")
+  message(FATAL_ERROR "walls: ${num_errors} broken rule(s) in ${num_files} files of "
+                      "${num_modules} modules:\n  ${text}")
+endif()
+message("walls: ${num_files} files of ${num_modules} modules keep to the declared graph")
