@@ -6,25 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "agent_test_util.hpp"
+
 #include "soty/core/error.hpp"
 
 namespace soty::agent {
 namespace {
 
-AgentConfig Config(Side side = Side::kNegX) {
-  AgentConfig c;
-  c.side = side;
-  return c;
-}
-
-Scene World(Vec2 robot, Vec2 ball, Vec2 ball_velocity = {}, double heading = 0.0) {
-  Scene w;
-  w.home = {robot, heading};
-  w.ball = ball;
-  w.ball_velocity = ball_velocity;
-  w.has_opponent = false;
-  return w;
-}
+using test::Config;
+using test::World;
 
 // --- internal motive ----------------------------------------------------------------------
 
