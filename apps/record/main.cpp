@@ -38,6 +38,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
       ->capture_default_str();
   sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
+  sim->add_option("--position-noise", o.position_noise,
+                  "Camera noise in the logs, std dev of observed positions (m, [0, 0.05])")
+      ->capture_default_str();
+  sim->add_option("--heading-noise", o.heading_noise,
+                  "Camera noise in the logs, std dev of observed headings (rad, [0, 0.5])")
+      ->capture_default_str();
 
   soty::host::RecordUdpOptions u;
   std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x",

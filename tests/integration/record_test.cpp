@@ -2,6 +2,7 @@
 // exit codes, and the logs read back by the library and by h5py.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -94,6 +95,43 @@ TEST_F(RecordSim, LogsAreReadableByH5py) {
                            (out / "game-000.h5").string());
   EXPECT_EQ(py.code, 0) << py.all();
   EXPECT_EQ(py.out, "ok\n");
+}
+
+// --position-noise/--heading-noise: the log holds what the camera saw (truth plus seeded
+// noise), repeatably; the noise-free log of the same seed starts from the same placements.
+TEST_F(RecordSim, CameraNoiseIsInTheLogAndRepeatable) {
+  const std::string base = "sim --games 1 --minutes 0.05 --seed 4 --out ";
+  const fs::path clean = dir_ / "clean", noisy = dir_ / "noisy", again = dir_ / "again";
+  ASSERT_EQ(Record(base + clean.string()).code, 0);
+  const std::string noise = " --position-noise 0.005 --heading-noise 0.05";
+  AppRun r = Record(base + noisy.string() + noise);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(Record(base + again.string() + noise).code, 0);
+  const std::string name = "game-000.h5";
+  EXPECT_EQ(ReadFile(noisy / name), ReadFile(again / name));
+  const soty::io::GameLog a = soty::io::ReadGameLog((clean / name).string());
+  const soty::io::GameLog b = soty::io::ReadGameLog((noisy / name).string());
+  ASSERT_FALSE(a.time.empty());
+  ASSERT_FALSE(b.time.empty());
+  // Frame 0: the same kick-off placement seen exactly and through the noisy camera.
+  const double db = (a.ball[0] - b.ball[0]).Norm();
+  EXPECT_GT(db, 0.0);
+  EXPECT_LT(db, 0.035);  // 5 sigma of a 2D offset at 5 mm
+  for (int k = 0; k < a.header.num_robots(); ++k) {
+    const soty::Pose pa = a.robot(0, k), pb = b.robot(0, k);
+    EXPECT_GT((pa.position - pb.position).Norm(), 0.0) << k;
+    EXPECT_LT((pa.position - pb.position).Norm(), 0.035) << k;
+    const double dh = std::abs(std::remainder(pa.heading - pb.heading, 2.0 * M_PI));
+    EXPECT_GT(dh, 0.0) << k;
+    EXPECT_LT(dh, 0.25) << k;
+  }
+  for (const std::string bad : {" --position-noise 0.2", " --position-noise -0.001",
+                                 " --heading-noise 1", " --heading-noise nan"}) {
+    const AppRun e = Record(base + (dir_ / "bad").string() + bad);
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_NE(e.err.find(bad.substr(1, bad.find(' ', 1) - 1)), std::string::npos) << e.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 TEST_F(RecordSim, BadArgumentsExitTwoWithAMessage) {

@@ -87,8 +87,6 @@ bool GameConfig::IsValid(std::string* why) const {
     return fail("world.seed and referee.seed must stay 0: they derive from the game's seed");
   if (!(referee.duration > 0 && referee.duration <= 86400))
     return fail("referee.duration must be in (0, 86400] s");
-  if (!(world.position_noise < 0.1 && world.heading_noise < 1))
-    return fail("noise must be in [0, 0.1) m and [0, 1) rad");
   if (!solo && teams[0].agent.side == teams[1].agent.side)
     return fail("both teams defend the same goal (their agents' sides)");
   for (int t = 0; t < NumTeams(*this); ++t) {
@@ -315,6 +313,8 @@ bool RecordOptions::IsValid(std::string* why) const {
   if (out_dir.empty()) return fail("--out must name a folder");
   std::string sub;
   if (!field.IsValid(&sub)) return fail("--field: " + sub);
+  if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
+    return fail(p);
   return true;
 }
 
@@ -357,6 +357,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     GameConfig c = TrainingGame(o.field, o.seed, i, o.minutes * 60.0);
     c.record_path = RecordPath(o.out_dir, i, o.games);
     c.overwrite = o.overwrite;
+    c.world.position_noise = o.position_noise;
+    c.world.heading_noise = o.heading_noise;
     const GameResult r = RunGame(c);
     RecordedGame g;
     g.path = c.record_path;

@@ -92,10 +92,8 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (!FieldGeometry::FromName(field))
     return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
   if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
-  if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
-    return fail("--position-noise must be in [0, 0.05] m");
-  if (!(std::isfinite(heading_noise) && heading_noise >= 0.0 && heading_noise <= 0.5))
-    return fail("--heading-noise must be in [0, 0.5] rad");
+  if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
+    return fail(p);
   return true;
 }
 

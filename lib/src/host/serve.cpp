@@ -38,8 +38,8 @@ bool ServeOptions::IsValid(std::string* why) const {
     return fail("--max-wheel-speed must be in (0, 5] m/s");
   if (!(wheel_radius > 0 && wheel_radius < 0.5))
     return fail("--wheel-radius must be in (0, 0.5) m");
-  if (!(position_noise >= 0 && position_noise < 0.1))
-    return fail("--position-noise must be in [0, 0.1) m");
+  if (const std::string p = sim::CameraNoiseProblem(position_noise, 0.0); !p.empty())
+    return fail(p);
   return true;
 }
 

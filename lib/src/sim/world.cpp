@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "soty/core/error.hpp"
@@ -46,6 +47,19 @@ bool RobotDef::IsValid(std::string* why) const {
   return true;
 }
 
+std::string CameraNoiseProblem(double position_noise, double heading_noise) {
+  auto range = [](const char* flag, double v, double max, const char* unit) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s must be in [0, %g] %s (got %g)", flag, max, unit, v);
+    return std::string(buf);
+  };
+  if (!(std::isfinite(position_noise) && position_noise >= 0 && position_noise <= kMaxPositionNoise))
+    return range("--position-noise", position_noise, kMaxPositionNoise, "m");
+  if (!(std::isfinite(heading_noise) && heading_noise >= 0 && heading_noise <= kMaxHeadingNoise))
+    return range("--heading-noise", heading_noise, kMaxHeadingNoise, "rad");
+  return "";
+}
+
 bool WorldDef::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -69,7 +83,8 @@ bool WorldDef::IsValid(std::string* why) const {
     return fail("robot_size must be positive and fit the field");
   if (!(wheel_track > 0 && wheel_track <= robot_size))
     return fail("wheel_track must be in (0, robot_size]");
-  if (!(position_noise >= 0 && heading_noise >= 0)) return fail("noise must not be negative");
+  if (const std::string p = CameraNoiseProblem(position_noise, heading_noise); !p.empty())
+    return fail(p);
   if (!firmware.IsValid(&f)) return fail(f);
   return true;
 }

@@ -146,6 +146,11 @@ struct RecordOptions {
   FieldGeometry field;      ///< mirosot96 (default) or vss3v3
   bool overwrite = false;   ///< replace existing logs; without it, any existing log refuses
                             ///< the whole run before a single game is played
+  /// The camera's noise in the recorded games (what the log holds is what the camera saw, as
+  /// with a real camera): metres and radians, std dev; 0 = the exact poses (the default, as
+  /// the shipped datasets were made). sim::CameraNoiseProblem gives the ranges.
+  double position_noise = 0.0;
+  double heading_noise = 0.0;
   bool IsValid(std::string* why) const;
 };
 

@@ -35,6 +35,13 @@ struct RobotSpec {
   RobotDef def;
 };
 
+/// The camera noise the simulator takes (WorldDef::position_noise, heading_noise), as every
+/// app's --position-noise and --heading-noise: "" when both are in range, else the message
+/// (naming the flag and the range, in metres and radians).
+inline constexpr double kMaxPositionNoise = 0.05;  ///< metres, std dev
+inline constexpr double kMaxHeadingNoise = 0.5;    ///< radians, std dev
+std::string CameraNoiseProblem(double position_noise, double heading_noise);
+
 struct WorldDef {
   FieldGeometry field;                ///< preset mirosot96 (default) or vss3v3
   double frame_period = 1.0 / 60.0;   ///< seconds per frame (camera and host rate)
