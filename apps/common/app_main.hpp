@@ -14,6 +14,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "soty/core/version.hpp"
 
 namespace soty::app {
 
@@ -124,7 +125,7 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
   }
   app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
   app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
-  app.set_version_flag("--version", std::string("soty 0.1.0"));
+  app.set_version_flag("--version", std::string("soty ") + kVersion);
   if (const std::string unknown = UnknownSubcommand(app, argc, argv); !unknown.empty()) {
     std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
                  unknown.c_str());

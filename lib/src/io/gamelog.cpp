@@ -15,12 +15,12 @@
 #include <utility>
 
 #include "io/common.hpp"
+#include "io/hdf5.hpp"
 #include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/io/files.hpp"
-#include "soty/io/hdf5.hpp"
 
 namespace soty::io {
 namespace {

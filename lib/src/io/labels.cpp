@@ -9,10 +9,10 @@
 #include <filesystem>
 
 #include "io/common.hpp"
+#include "io/hdf5.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/io/files.hpp"
-#include "soty/io/hdf5.hpp"
 
 namespace soty::io {
 namespace {
