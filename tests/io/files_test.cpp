@@ -2,6 +2,7 @@
 // writer every soty writer uses.
 #include "soty/io/files.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -57,6 +58,17 @@ TEST_F(Files, RequireInputFileSaysWhyInOneLine) {
   EXPECT_NE(Message<DataError>([&] { RequireInputFile(dir_ + "/dangling", ""); })
                 .find("is a link to a missing file"),
             std::string::npos);
+}
+
+// A named pipe is refused where a file is read whole (HDF5), accepted for a stream input
+// (soty-label --keys driven by another program through a FIFO).
+TEST_F(Files, RequireInputFileTakesAPipeOnlyWhenAsked) {
+  const std::string fifo = dir_ + "/keys.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(Message<DataError>([&] { RequireInputFile(fifo, "game log"); })
+                .find("is not a regular file"),
+            std::string::npos);
+  EXPECT_NO_THROW(RequireInputFile(fifo, "key file", /*allow_pipe=*/true));
 }
 
 TEST_F(Files, SameFileComparesIdentityNotPathText) {

@@ -86,7 +86,7 @@ mode_t CreationMode() {
 
 std::string OsReason(int errno_value) { return std::strerror(errno_value); }
 
-void RequireInputFile(const std::string& path, std::string_view what) {
+void RequireInputFile(const std::string& path, std::string_view what, bool allow_pipe) {
   const std::string expected = what.empty() ? std::string() : " (expected a " + std::string(what) + ")";
   if (path.empty()) throw DataError(path, "", "no file name given" + expected);
   struct stat st {};
@@ -102,7 +102,8 @@ void RequireInputFile(const std::string& path, std::string_view what) {
     throw DataError(path, "", OsReason(e) + expected);
   }
   if (S_ISDIR(st.st_mode)) throw DataError(path, "", "is a folder, not a file" + expected);
-  if (!S_ISREG(st.st_mode)) throw DataError(path, "", "is not a regular file" + expected);
+  if (!S_ISREG(st.st_mode) && !(allow_pipe && S_ISFIFO(st.st_mode)))
+    throw DataError(path, "", "is not a regular file" + expected);
   if (::access(path.c_str(), R_OK) != 0) throw DataError(path, "", OsReason(errno) + expected);
 }
 

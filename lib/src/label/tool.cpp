@@ -264,7 +264,7 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
       throw UsageError("no display ($DISPLAY is unset): the window cannot open; use --keys FILE "
                        "(with --render DIR for pictures) for scripted use without a display");
   }
-  if (!options.keys_path.empty()) io::RequireInputFile(options.keys_path, "key file");
+  if (!options.keys_path.empty()) io::RequireInputFile(options.keys_path, "key file", /*allow_pipe=*/true);
   if (!options.render_dir.empty()) io::CheckOutputFolder(options.render_dir, "--render");
   const io::GameLog log = io::ReadGameLog(options.log_path);
   io::RequireFrames(log, options.log_path);

@@ -20,8 +20,9 @@ namespace soty::io {
 
 /// Throws DataError(path, "", reason) unless `path` (links followed) is an existing regular
 /// file this process may read. `what` names the expected input for the message ("game log",
-/// "model", "key file").
-void RequireInputFile(const std::string& path, std::string_view what);
+/// "model", "key file"). With `allow_pipe`, a named pipe (FIFO) is accepted too: inputs read
+/// as a stream (a --keys script driven by another program); HDF5 files never are.
+void RequireInputFile(const std::string& path, std::string_view what, bool allow_pipe = false);
 
 /// True if both paths name the same existing file (same st_dev and st_ino after links).
 bool SameFile(const std::string& a, const std::string& b);
