@@ -175,7 +175,7 @@ TEST_F(PlayTest, WithModelRecordAndFigures) {
   EXPECT_EQ(b.cols, 1000);
   // An interval outside the game, and a missing log.
   const RunResult late = Play("figures " + (logs / "game-000.h5").string() +
-                              " --from 100 --out-dir " + figs.string());
+                              " --from 100 --out-dir " + (dir_ / "figs-late").string());
   EXPECT_EQ(late.code, 2);
   EXPECT_NE(late.err.find("fewer than two frames"), std::string::npos) << late.err;
   const RunResult missing = Play("figures " + (dir_ / "nope.h5").string());
