@@ -42,6 +42,8 @@ struct Options {
   bool teacher = false;
   bool shadow = false;
   bool swap_sides = false;
+  double position_noise = 0.002;  // metres, soty-play's default
+  double heading_noise = 0.02;    // radians, soty-play's default
   std::vector<std::string> sets;  // name=value
 };
 
@@ -118,8 +120,8 @@ int Run(const Options& o) {
     game::GameConfig c;
     c.seed = game::GameSeed(o.seed, i);
     c.referee.duration = o.minutes * 60.0;
-    c.world.position_noise = 0.002;  // soty-play's defaults
-    c.world.heading_noise = 0.02;
+    c.world.position_noise = o.position_noise;
+    c.world.heading_noise = o.heading_noise;
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     for (auto& t : c.teams) t.agent.actions = knobs.actions;
@@ -198,6 +200,10 @@ int main(int argc, char** argv) {
   app.add_flag("--teacher", o.teacher, "R plays the teacher's rules live");
   app.add_flag("--shadow", o.shadow, "With --model: the teacher judges every frame beside it");
   app.add_flag("--swap-sides", o.swap_sides, "R defends +x, O -x");
+  app.add_option("--position-noise", o.position_noise, "Camera noise, std dev of positions (m)")
+      ->capture_default_str();
+  app.add_option("--heading-noise", o.heading_noise, "Camera noise, std dev of headings (rad)")
+      ->capture_default_str();
   app.add_option("--set", o.sets,
                  "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
                  "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
