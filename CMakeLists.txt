@@ -57,6 +57,11 @@ if(SOTY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Coverage for libFuzzer in every target; the harnesses in fuzz/ add the fuzzer's main.
+option(SOTY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+if(SOTY_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Determinism: no floating-point contraction (FMA) anywhere, so results do not depend on the
 # -march a build adds; the golden game hashes (tests/game/golden_test.cpp) hold in every build
@@ -72,6 +77,9 @@ if(SOTY_BUILD_TESTS)
 endif()
 if(SOTY_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SOTY_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # cmake --install: headers, the static libraries, the apps and the CMake package, so that an
