@@ -272,7 +272,8 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->capture_default_str();
   s->add_option("--duration", a.o.duration, "Seconds of wall time (0: until SIGINT / SIGTERM)")
       ->capture_default_str();
-  s->add_option("--max-wheel-speed", a.o.max_wheel_speed, "Each wheel's limit, m/s")
+  s->add_option("--max-wheel-speed", a.o.max_wheel_speed,
+                "Each wheel's command limit, m/s (0: the field preset's robot)")
       ->capture_default_str();
   s->add_option("--position-noise", a.o.position_noise, "Std dev of reported positions, m")
       ->capture_default_str();

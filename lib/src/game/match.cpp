@@ -52,21 +52,26 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 648, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
 }
 
 void GameConfig::SetField(const FieldGeometry& f) {
-  world.field = f;
-  for (TeamConfig& t : teams) t.agent.field = f;
+  world.ApplyPreset(f);
+  for (TeamConfig& t : teams) {
+    t.robot.ApplyPreset(f);
+    t.agent.field = f;
+    t.agent.robot_size = world.robot_size;
+    t.agent.ball_radius = world.ball_radius;
+  }
 }
 
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2168, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));

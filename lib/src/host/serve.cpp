@@ -34,8 +34,8 @@ bool ServeOptions::IsValid(std::string* why) const {
     return fail("--blue and --yellow must be in 0..3, at least one robot in all");
   if (!(frame_rate >= 1 && frame_rate <= 1000)) return fail("--rate must be in [1, 1000] Hz");
   if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
-  if (!(max_wheel_speed > 0 && max_wheel_speed <= 5))
-    return fail("--max-wheel-speed must be in (0, 5] m/s");
+  if (!(max_wheel_speed >= 0 && max_wheel_speed <= 5))
+    return fail("--max-wheel-speed must be in [0, 5] m/s (0: the field preset's robot)");
   if (!(wheel_radius > 0 && wheel_radius < 0.5))
     return fail("--wheel-radius must be in (0, 0.5) m");
   if (!(position_noise >= 0 && position_noise < 0.1))
@@ -46,12 +46,11 @@ bool ServeOptions::IsValid(std::string* why) const {
 ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
-  sim::WorldDef def;
-  def.field = o.field;
+  // The field's league physics: on vss3v3 FIRASim's robots, ball, walls and link delay.
+  sim::WorldDef def = sim::WorldDef::Preset(o.field);
   def.frame_period = 1.0 / o.frame_rate;
   def.position_noise = o.position_noise;
   def.seed = o.seed;
-  def.ball_radius = 0.0215;  // FIRASim's ball
   struct Member {
     bool yellow;
     std::uint32_t id;
@@ -65,7 +64,8 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
       sim::RobotSpec s;
       s.team = t;
       s.id = i;
-      s.def.max_wheel_speed = o.max_wheel_speed;
+      s.def = sim::RobotDef::Preset(o.field);
+      if (o.max_wheel_speed > 0) s.def.max_wheel_speed = o.max_wheel_speed;
       specs.push_back(s);
       members.push_back({t == 1, static_cast<std::uint32_t>(i), true});
     }
@@ -128,6 +128,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           }
           const int k = it->second;
           members[k].on = rp.turn_on;
+          world.SetRobotEnabled(k, rp.turn_on);  // off: out of play, no longer an obstacle
           world.PlaceRobot(k, {{rp.position.x, rp.position.y},
                                net::RadiansFromDegrees(rp.position.orientation)});
           world.OverrideWheels(k, sim::WheelSpeeds{});

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <deque>
 #include <numbers>
 
 #include "soty/core/error.hpp"
@@ -40,6 +41,12 @@ Vec2 FromB2(const b2Vec2& v) {
 // Box2D's restitution threshold is 1 m/s by default, far above the speeds of this game.
 const float kRestitutionThreshold = L(0.01);  // 1 cm/s
 
+// FIRASim's robot brakes from 0.8 m/s to below 10% of it within 0.13 s of the command; two
+// frames of that are the link's delay, so the wheels themselves brake at about 0.72 / 0.097.
+constexpr double kVss3v3Braking = 7.4;  // m/s^2
+// A robot driving at 0.5 m/s into a still ball sends it off at about 0.51 m/s.
+constexpr double kVss3v3BallRobotRestitution = 0.1;
+
 }  // namespace
 
 bool RobotDef::IsValid(std::string* why) const {
@@ -51,8 +58,45 @@ bool RobotDef::IsValid(std::string* why) const {
     return fail("robot: max_wheel_speed must be in (0, 10] m/s");
   if (!(max_wheel_acceleration > 0 && max_wheel_acceleration <= 100))
     return fail("robot: max_wheel_acceleration must be in (0, 100] m/s^2");
+  if (!(max_wheel_deceleration > 0 && max_wheel_deceleration <= 100))
+    return fail("robot: max_wheel_deceleration must be in (0, 100] m/s^2");
+  if (!(wheel_linear_speed >= 0)) return fail("robot: wheel_linear_speed must not be negative");
+  if (wheel_linear_speed > 0 &&
+      !(wheel_peak_speed >= wheel_linear_speed && wheel_peak_command > wheel_linear_speed &&
+        wheel_peak_speed <= wheel_peak_command))
+    return fail("robot: the motor's response needs wheel_linear_speed <= wheel_peak_speed <= "
+                "wheel_peak_command and wheel_linear_speed < wheel_peak_command");
   if (!(mass > 0)) return fail("robot: mass must be positive");
   return true;
+}
+
+double RobotDef::Response(double command) const {
+  if (!(wheel_linear_speed > 0)) return command;
+  const double m = std::abs(command);
+  if (m <= wheel_linear_speed) return command;
+  const double f =
+      std::min(1.0, (m - wheel_linear_speed) / (wheel_peak_command - wheel_linear_speed));
+  return std::copysign(wheel_linear_speed + f * (wheel_peak_speed - wheel_linear_speed), command);
+}
+
+void RobotDef::ApplyPreset(const FieldGeometry& field) {
+  const double top = max_wheel_speed;
+  *this = Preset(field);
+  max_wheel_speed = top;
+}
+
+RobotDef RobotDef::Preset(const FieldGeometry& field) {
+  RobotDef r;  // mirosot96: the paper's robots
+  if (field.name == "vss3v3") {
+    // FIRASim's default VSS robot, measured through its vision (issue 15; docs/simulator.md).
+    r.max_wheel_speed = 1.2;         // 60 rad/s: more gives nothing (the motor's peak)
+    r.max_wheel_acceleration = 1.25;  // the ramp from rest: 0.02 m/s per 16 ms frame
+    r.max_wheel_deceleration = kVss3v3Braking;
+    r.wheel_linear_speed = 0.8;      // 40 rad/s
+    r.wheel_peak_speed = 0.95;
+    r.wheel_peak_command = 1.2;
+  }
+  return r;
 }
 
 bool WorldDef::IsValid(std::string* why) const {
@@ -71,19 +115,93 @@ bool WorldDef::IsValid(std::string* why) const {
   if (!(ball_mass > 0)) return fail("ball_mass must be positive");
   if (!(ball_rolling_drag >= 0 && ball_linear_damping >= 0))
     return fail("ball drag and damping must not be negative");
-  if (!(ball_restitution >= 0 && ball_restitution <= 1))
-    return fail("ball_restitution must be in [0, 1]");
+  if (!(ball_restitution >= 0 && ball_restitution <= 1 && ball_robot_restitution >= 0 &&
+        ball_robot_restitution <= 1))
+    return fail("ball_restitution and ball_robot_restitution must be in [0, 1]");
+  if (!(ball_sliding_deceleration >= 0 && ball_sliding_deceleration <= 100))
+    return fail("ball_sliding_deceleration must be in [0, 100] m/s^2");
+  if (!(ball_roll_fraction > 0 && ball_roll_fraction <= 1))
+    return fail("ball_roll_fraction must be in (0, 1]");
   if (!(ball_friction >= 0 && robot_friction >= 0)) return fail("friction must not be negative");
   if (!(robot_size > 0 && robot_size < 0.5 * field.width))
     return fail("robot_size must be positive and fit the field");
-  if (!(wheel_track > 0 && wheel_track <= robot_size))
-    return fail("wheel_track must be in (0, robot_size]");
+  // FIRASim's robot has its 0.08 m track on a 0.075 m body (the wheels stand out a little).
+  if (!(wheel_track > 0 && wheel_track <= 1.5 * robot_size))
+    return fail("wheel_track must be in (0, 1.5 robot_size]");
+  if (!(turn_efficiency > 0 && turn_efficiency <= 1))
+    return fail("turn_efficiency must be in (0, 1]");
+  if (!(command_delay >= 0 && command_delay <= 1)) return fail("command_delay must be in [0, 1] s");
   if (!(position_noise >= 0 && heading_noise >= 0)) return fail("noise must not be negative");
   if (!firmware.IsValid(&f)) return fail(f);
   return true;
 }
 
+int WorldDef::CommandDelayFrames() const {
+  return static_cast<int>(std::lround(command_delay / frame_period));
+}
+
+void WorldDef::ApplyPreset(const FieldGeometry& f) {
+  const WorldDef keep = *this;
+  *this = WorldDef{};  // mirosot96: the paper's ball, robots and walls, no link delay
+  field = f;
+  if (f.name == "vss3v3") {
+    // FIRASim's 3v3 defaults, measured through its vision (issue 15; docs/simulator.md).
+    ball_radius = 0.0215;
+    ball_rolling_drag = 0.075;        // 0.705 to 0.618 m/s over 1.15 s
+    ball_linear_damping = 0.0;
+    ball_restitution = 0.32;          // 0.75 m/s in, 0.24 m/s out
+    ball_robot_restitution = kVss3v3BallRobotRestitution;
+    ball_sliding_deceleration = 4.0;  // 1.0 m/s to 0.70 m/s well within 0.1 s
+    ball_roll_fraction = 0.70;
+    wheel_track = 0.08;
+    turn_efficiency = 0.94;           // 4.7 rad/s where the track gives 5.0
+    command_delay = 2.0 / 60.0;       // about 34 ms from a command to the vision frame showing it
+  }
+  frame_period = keep.frame_period;
+  substeps = keep.substeps;
+  velocity_iterations = keep.velocity_iterations;
+  position_iterations = keep.position_iterations;
+  position_noise = keep.position_noise;
+  heading_noise = keep.heading_noise;
+  seed = keep.seed;
+  firmware = keep.firmware;
+}
+
+WorldDef WorldDef::Preset(const FieldGeometry& field) {
+  WorldDef d;
+  d.ApplyPreset(field);
+  return d;
+}
+
 struct World::Impl {
+  // Box2D mixes two fixtures' restitutions by their maximum; the ball's against a robot is
+  // set here per contact, its fixture carries the walls' value.
+  class BallContacts : public b2ContactListener {
+   public:
+    BallContacts(const b2Body* ball, float robot_restitution)
+        : ball_(ball), robot_restitution_(robot_restitution) {}
+    void PreSolve(b2Contact* contact, const b2Manifold*) override {
+      const b2Body* a = contact->GetFixtureA()->GetBody();
+      const b2Body* b = contact->GetFixtureB()->GetBody();
+      if (a != ball_ && b != ball_) return;
+      const b2Body* other = a == ball_ ? b : a;
+      if (other->GetType() == b2_dynamicBody) contact->SetRestitution(robot_restitution_);
+    }
+
+   private:
+    const b2Body* ball_;
+    float robot_restitution_;
+  };
+
+  // A command in the radio link (WorldDef::command_delay).
+  struct Pending {
+    std::int64_t due = 0;  // frame whose StepFrame applies it
+    int robot = 0;
+    bool is_override = false;
+    link::Packet packet{};
+    std::optional<WheelSpeeds> wheels;
+  };
+
   struct Robot {
     RobotSpec spec;
     b2Body* body = nullptr;
@@ -104,6 +222,9 @@ struct World::Impl {
   std::int64_t ball_rescues = 0;
   std::vector<Vec2> outline;
   Rng rng;
+  std::unique_ptr<BallContacts> contacts;
+  std::deque<Pending> link;
+  double ball_slide_until = 0.0;  // m/s: sliding while faster than this (0: rolling)
 
   explicit Impl(const WorldDef& d) : def(d), world(std::make_unique<b2World>(b2Vec2(0, 0))),
                                      rng(d.seed) {
@@ -114,6 +235,8 @@ struct World::Impl {
     world->SetContinuousPhysics(false);
     BuildWalls();
     BuildBall();
+    contacts = std::make_unique<BallContacts>(ball, static_cast<float>(def.ball_robot_restitution));
+    world->SetContactListener(contacts.get());
   }
 
   void BuildWalls() {
@@ -175,7 +298,7 @@ struct World::Impl {
     body->CreateFixture(&fd);
     robots.push_back(Robot{spec, body,
                            Firmware(def.firmware, def.field, spec.def.max_wheel_speed,
-                                    spec.def.max_wheel_acceleration, def.wheel_track),
+                                    spec.def.max_wheel_deceleration, def.wheel_track),
                            std::nullopt, WheelSpeeds{}, IrReadings{}});
     robots.back().ir.fill(kIrNothing);
   }
@@ -199,7 +322,7 @@ struct World::Impl {
       }
       scratch_poses.clear();
       for (std::size_t j = 0; j < robots.size(); ++j)
-        if (j != k) scratch_poses.push_back(PoseOf(robots[j].body));
+        if (j != k && robots[j].body->IsEnabled()) scratch_poses.push_back(PoseOf(robots[j].body));
       robots[k].ir = SenseIr(PoseOf(robots[k].body), def.robot_size, scratch_poses,
                              def.robot_size);
     }
@@ -217,7 +340,8 @@ struct World::Impl {
     const double w = static_cast<double>(b->GetAngularVelocity());
     const double track = def.wheel_track;
     const double u = Dot(v, fwd);
-    WheelSpeeds now{u - 0.5 * w * track, u + 0.5 * w * track};
+    const double ww = w / def.turn_efficiency;  // the wheels' difference behind the turn
+    WheelSpeeds now{u - 0.5 * ww * track, u + 0.5 * ww * track};
     WheelSpeeds target;
     if (held) {
       target = {};
@@ -226,20 +350,24 @@ struct World::Impl {
     } else {
       target = r.firmware.Update(PoseOf(b), r.ir, h);
     }
-    const double vmax = r.spec.def.max_wheel_speed;
-    const double dv = r.spec.def.max_wheel_acceleration * h;
+    const RobotDef& rd = r.spec.def;
+    const double vmax = rd.max_wheel_speed;
     // The wheels' difference (turning) gets the acceleration budget first, their mean
     // (forward speed) what is left, so no wheel changes faster than the limit and a robot
     // that stops turning does so at once instead of swerving while it speeds up.
-    const double tl = std::clamp(target.left, -vmax, vmax);
-    const double tr = std::clamp(target.right, -vmax, vmax);
+    const double tl = rd.Response(std::clamp(target.left, -vmax, vmax));
+    const double tr = rd.Response(std::clamp(target.right, -vmax, vmax));
+    // Slowing down (the wheels' speeds shrink) may use the braking limit.
+    const bool braking =
+        std::abs(tl) + std::abs(tr) < std::abs(now.left) + std::abs(now.right);
+    const double dv = (braking ? rd.max_wheel_deceleration : rd.max_wheel_acceleration) * h;
     const double dd = std::clamp((tr - tl) - (now.right - now.left), -2.0 * dv, 2.0 * dv);
     const double rest = dv - 0.5 * std::abs(dd);
     const double du = std::clamp(0.5 * (tl + tr) - 0.5 * (now.left + now.right), -rest, rest);
     const double dl = du - 0.5 * dd, dr = du + 0.5 * dd;
     r.wheels = {now.left + dl, now.right + dr};
     const double nu = 0.5 * (r.wheels.left + r.wheels.right);
-    const double nw = (r.wheels.right - r.wheels.left) / track;
+    const double nw = (r.wheels.right - r.wheels.left) / track * def.turn_efficiency;
     // Along the mid-step heading, so that constant wheel speeds trace the exact arc. The
     // half-step turn d is small (|d| < 0.2 rad): fourth-order series for its cosine and sine.
     const double d = 0.5 * nw * h, d2 = d * d;
@@ -252,8 +380,18 @@ struct World::Impl {
   void BallDrag(double h) {
     const Vec2 v = FromB2(ball->GetLinearVelocity());
     const double s = std::sqrt(v.SquaredNorm());  // std::hypot costs more than the step here
-    if (s <= 0.0) return;
-    const double ns = std::max(0.0, s - def.ball_rolling_drag * h);
+    if (s <= 0.0) {
+      ball_slide_until = 0.0;
+      return;
+    }
+    double ns;
+    if (ball_slide_until > 0.0 && s > ball_slide_until) {
+      ns = std::max(ball_slide_until, s - def.ball_sliding_deceleration * h);
+      if (ns <= ball_slide_until) ball_slide_until = 0.0;  // rolling from here
+    } else {
+      ball_slide_until = 0.0;
+      ns = std::max(0.0, s - def.ball_rolling_drag * h);
+    }
     ball->SetLinearVelocity(ToB2(v * (ns / s)));
   }
 
@@ -274,9 +412,33 @@ struct World::Impl {
     ++ball_rescues;
   }
 
+  void Deliver(int k, bool is_override, const link::Packet& packet,
+               std::optional<WheelSpeeds> wheels) {
+    if (is_override)
+      robots.at(k).override_targets = wheels;
+    else
+      robots.at(k).firmware.Receive(packet);
+  }
+
+  void Queue(int k, bool is_override, const link::Packet& packet,
+             std::optional<WheelSpeeds> wheels) {
+    (void)robots.at(k);  // a bad index fails now, not when the command arrives
+    const int delay = def.CommandDelayFrames();
+    if (delay == 0) {
+      Deliver(k, is_override, packet, wheels);
+      return;
+    }
+    link.push_back({frame + delay, k, is_override, packet, wheels});
+  }
+
   void StepFrame() {
     const double h = def.PhysicsStep();
     const Vec2 ball_before = FromB2(ball->GetPosition());
+    while (!link.empty() && link.front().due <= frame) {
+      const Pending& p = link.front();
+      Deliver(p.robot, p.is_override, p.packet, p.wheels);
+      link.pop_front();
+    }
     SenseAll();
     for (int i = 0; i < def.substeps; ++i) {
       for (Robot& r : robots) DriveRobot(r, h);
@@ -309,9 +471,9 @@ const RobotSpec& World::robot_spec(int k) const { return impl_->robots.at(k).spe
 std::int64_t World::frame() const { return impl_->frame; }
 double World::time() const { return static_cast<double>(impl_->frame) * impl_->def.frame_period; }
 
-void World::Send(int k, const link::Packet& packet) { impl_->robots.at(k).firmware.Receive(packet); }
+void World::Send(int k, const link::Packet& packet) { impl_->Queue(k, false, packet, {}); }
 void World::OverrideWheels(int k, std::optional<WheelSpeeds> targets) {
-  impl_->robots.at(k).override_targets = targets;
+  impl_->Queue(k, true, {}, targets);
 }
 void World::StepFrame() { impl_->StepFrame(); }
 
@@ -330,7 +492,7 @@ const Firmware& World::firmware(int k) const { return impl_->robots.at(k).firmwa
 IrReadings World::ReadIr(int k) const {
   std::vector<Pose> others;
   for (int j = 0; j < num_robots(); ++j)
-    if (j != k) others.push_back(robot(j));
+    if (j != k && robot_enabled(j)) others.push_back(robot(j));
   return SenseIr(robot(k), impl_->def.robot_size, others, impl_->def.robot_size);
 }
 
@@ -366,6 +528,10 @@ void World::PlaceBall(Vec2 position, Vec2 velocity) {
   b->SetLinearVelocity(ToB2(velocity));
   b->SetAngularVelocity(0.0f);
   b->SetAwake(true);
+  // Set moving without spin: it slides until it rolls (WorldDef::ball_sliding_deceleration).
+  const double s = velocity.Norm();
+  impl_->ball_slide_until =
+      impl_->def.ball_sliding_deceleration > 0 && s > 0 ? impl_->def.ball_roll_fraction * s : 0.0;
 }
 
 void World::PlaceRobot(int k, const Pose& pose) {
@@ -378,22 +544,28 @@ void World::PlaceRobot(int k, const Pose& pose) {
   r.firmware.Reset();
 }
 
+void World::SetRobotEnabled(int k, bool enabled) { impl_->robots.at(k).body->SetEnabled(enabled); }
+bool World::robot_enabled(int k) const { return impl_->robots.at(k).body->IsEnabled(); }
+
 void World::SetHeld(bool held) { impl_->held = held; }
 bool World::held() const { return impl_->held; }
 std::int64_t World::ball_rescues() const { return impl_->ball_rescues; }
 
 void RobotDef::Hash(Hasher& h) const {
-  static_assert(sizeof(RobotDef) == 24, "RobotDef changed: hash the new field here");
-  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(mass);
+  static_assert(sizeof(RobotDef) == 56, "RobotDef changed: hash the new field here");
+  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(max_wheel_deceleration);
+  h.F64(wheel_linear_speed).F64(wheel_peak_speed).F64(wheel_peak_command).F64(mass);
 }
 
 void WorldDef::Hash(Hasher& h) const {
-  static_assert(sizeof(WorldDef) == 296, "WorldDef changed: hash the new field here");
+  static_assert(sizeof(WorldDef) == 336, "WorldDef changed: hash the new field here");
   field.Hash(h);
   h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
   h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
   h.F64(ball_restitution).F64(ball_friction).F64(robot_size).F64(wheel_track);
   h.F64(robot_friction).F64(position_noise).F64(heading_noise).U64(seed);
+  h.F64(ball_robot_restitution).F64(ball_sliding_deceleration).F64(ball_roll_fraction);
+  h.F64(turn_efficiency).F64(command_delay);
   firmware.Hash(h);
 }
 

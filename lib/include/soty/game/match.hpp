@@ -79,7 +79,9 @@ struct GameConfig {
   io::GameLogWriter* writer = nullptr;
   bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
   std::string notes;              ///< appended to the log header's notes
-  /// The field preset for the world and both agents.
+  /// The field preset for the world and both agents, with its league's physics
+  /// (sim::WorldDef::ApplyPreset, sim::RobotDef::ApplyPreset: each team keeps its top speed;
+  /// the robots' acceleration and the ball, walls and link are the preset's).
   void SetField(const FieldGeometry& field);
   /// Team 0 defends the goal team 1 defended and the other way round.
   void SwapSides();

@@ -1,7 +1,8 @@
 #pragma once
 // `soty-play serve`: soty's simulator (sim::World, Box2D) behind FIRASim's protocol in real
 // time, the match host's test peer: Environment datagrams out at 60 Hz, wheel-speed Commands
-// and Replacements in. It emulates the protocol, not FIRASim's physics (docs/host.md).
+// and Replacements in. On vss3v3 its physics is the preset calibrated to FIRASim's
+// (sim::WorldDef::Preset; docs/simulator.md, "Presets"); mirosot96 keeps the paper's.
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -21,7 +22,8 @@ struct ServeOptions {
   int yellow_robots = 1;         ///< robots of the yellow team, 0..3
   double frame_rate = 60.0;      ///< Environment datagrams per second of wall time
   double duration = 0.0;         ///< seconds of wall time; 0 = until stopped
-  double max_wheel_speed = 1.0;  ///< m/s, each wheel's limit in the simulator
+  double max_wheel_speed = 0.0;  ///< m/s, each wheel's command limit; 0 = the field preset's
+                                 ///< robot (sim::RobotDef::Preset; vss3v3: FIRASim's, 1.2)
   double wheel_radius = 0.02;    ///< metres: wheel rad/s * this = track m/s
   double position_noise = 0.0;   ///< metres, std dev of reported positions
   std::uint64_t seed = 1;        ///< seeds the noise

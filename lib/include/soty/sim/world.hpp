@@ -19,10 +19,26 @@
 namespace soty::sim {
 
 /// One robot's drive. The paper's two teams differed only by gear ratio: a fast and a slow one.
+/// A wheel command (m/s of track speed: FIRASim's rad/s times its 0.02 m wheel radius) is first
+/// clamped to max_wheel_speed, then passed through the motor's response (met exactly up to
+/// wheel_linear_speed, then rising linearly to wheel_peak_speed at wheel_peak_command and
+/// flat beyond), then reached within the acceleration limits.
 struct RobotDef {
-  double max_wheel_speed = 0.6;        ///< m/s, each wheel's top speed (velocity level 7)
-  double max_wheel_acceleration = 4.0; ///< m/s^2, each wheel's acceleration limit
+  double max_wheel_speed = 0.6;        ///< m/s, each wheel's top command (velocity level 7)
+  double max_wheel_acceleration = 4.0; ///< m/s^2, each wheel's limit while speeding up
+  double max_wheel_deceleration = 4.0; ///< m/s^2, each wheel's limit while slowing down
+  double wheel_linear_speed = 0.0;     ///< m/s: commands up to this are met exactly; 0 = every
+                                       ///< command up to max_wheel_speed is (no saturation)
+  double wheel_peak_speed = 0.0;       ///< m/s, the motor's top speed (with wheel_linear_speed)
+  double wheel_peak_command = 0.0;     ///< m/s, the command at which wheel_peak_speed is reached
   double mass = 0.5;                   ///< kg
+  /// The track speed a (clamped) command of `command` m/s settles at (m/s, signed).
+  double Response(double command) const;
+  /// Everything but max_wheel_speed (the team's gearing) from the field's league preset:
+  /// mirosot96 the paper's robots (these defaults), vss3v3 FIRASim's default robot.
+  void ApplyPreset(const FieldGeometry& field);
+  /// The preset's robot; for vss3v3 max_wheel_speed is the command of the peak (1.2 m/s).
+  static RobotDef Preset(const FieldGeometry& field);
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -45,11 +61,23 @@ struct WorldDef {
   double ball_mass = 0.046;           ///< kg
   double ball_rolling_drag = 0.05;    ///< m/s^2, constant rolling deceleration (FIRASim ~0.05)
   double ball_linear_damping = 0.1;   ///< 1/s, speed-proportional loss (Box2D linear damping)
-  double ball_restitution = 0.5;      ///< dimensionless, ball against walls and robots (walls
-                                      ///< and robots have 0: robots do not bounce)
+  double ball_restitution = 0.5;      ///< dimensionless, ball against the walls (robots do
+                                      ///< not bounce off walls or each other: 0)
+  double ball_robot_restitution = 0.5;  ///< dimensionless, ball against robots
+  /// m/s^2: a ball set moving without spin (PlaceBall with a velocity, e.g. a FIRASim
+  /// replacement) slides at this deceleration until it rolls; 0 = it rolls at once.
+  double ball_sliding_deceleration = 0.0;
+  double ball_roll_fraction = 5.0 / 7.0;  ///< dimensionless: the slide ends at this fraction of
+                                          ///< the speed the ball was set moving at (5/7 for a
+                                          ///< solid sphere)
   double ball_friction = 0.2;         ///< dimensionless Coulomb coefficient at contacts
   double robot_size = 0.075;          ///< metres, side of the square robot
   double wheel_track = 0.065;         ///< metres, distance between the two wheels (tracks)
+  double turn_efficiency = 1.0;       ///< dimensionless: the turn rate the wheels give over the
+                                      ///< ideal (right - left) / wheel_track (wheel slip)
+  /// seconds the radio link takes: a Send or OverrideWheels acts this much later (whole
+  /// frames, rounded). 0: a command sent after Observe acts from the next StepFrame's start.
+  double command_delay = 0.0;
   double robot_friction = 0.3;        ///< dimensionless Coulomb coefficient at contacts
   double position_noise = 0.0;        ///< metres, std dev of observed x and y (ball, robots)
   double heading_noise = 0.0;         ///< radians, std dev of observed robot headings
@@ -61,6 +89,12 @@ struct WorldDef {
   void Hash(Hasher& h) const;
   double PhysicsStep() const { return frame_period / substeps; }  ///< seconds
   static WorldDef Default() { return WorldDef{}; }
+  /// Sets `field` and the league's physics (ball, walls, robot size and track, the link's
+  /// delay): mirosot96 the paper's (these defaults), vss3v3 calibrated to FIRASim (docs/
+  /// simulator.md, "Presets"). Frame period, solver, noise, seed and firmware are kept.
+  void ApplyPreset(const FieldGeometry& field);
+  static WorldDef Preset(const FieldGeometry& field);
+  int CommandDelayFrames() const;  ///< command_delay in whole frames
   bool IsValid(std::string* why) const;
 };
 
@@ -94,6 +128,11 @@ class World {
   void OverrideWheels(int k, std::optional<WheelSpeeds> targets);
   /// Advances one frame: firmware ticks, wheel limits, `substeps` physics steps.
   void StepFrame();
+
+  /// A disabled robot is out of play: it touches nothing and no IR sensor sees it (FIRASim's
+  /// `turnon` false). Robots start enabled.
+  void SetRobotEnabled(int k, bool enabled);
+  bool robot_enabled(int k) const;
 
   // Ground truth.
   Vec2 ball() const;                ///< metres
