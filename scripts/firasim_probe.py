@@ -14,10 +14,10 @@ FIRASim's (docs/simulator.md, "Presets"):
   wheels -10/+10 rad/s: the turn rate
   the ball given 1.0 m/s: its speed 0.1 s later and its deceleration from 0.15 s to 1.25 s
   the ball at about 0.75 m/s into a side wall: restitution (speed out over speed in)
-  the robot at 0.5 m/s into a still ball: the ball's top speed over the 7 frames after it moves
+  the robot at 0.5 m/s into a still ball: the ball's mean speed 0.05 s to 0.35 s after it moves
 
-Speeds are position differences between consecutive frames over their `step` times (FIRASim:
-16 ms a frame; soty: 16.67); a command goes out right after a frame arrives and times count
+Speeds are position differences over two frames (one at the wall bounce) divided by the
+frames' `step` times (FIRASim: 16 ms a frame; soty: 16.67, sent in whole ms); a command goes out right after a frame arrives and times count
 from that frame. Every other robot (blue 1-2, yellow 0-2) is switched off first (`turnon`
 false). With --check the exit code is 1 if a figure is off FIRASim's by more than 15%
 (restitution 0.1, delay one frame). Bounded: gives up (exit 3) after --timeout seconds or
@@ -236,11 +236,12 @@ class Probe:
         return frames
 
 
-def samples(frames, robot):
-    """(t mid-interval from the reference, vx, vy, speed, turn rate) per frame interval."""
+def samples(frames, robot, span=2):
+    """(t mid-interval from the reference, vx, vy, speed, turn rate) over each `span` frames
+    (two by default: a sender's whole-millisecond steps jitter a single frame's time)."""
     out = []
     t0 = frames[0]["t"]
-    for a, b in zip(frames, frames[1:]):
+    for a, b in zip(frames, frames[span:]):
         dt = b["t"] - a["t"]
         if robot:
             pa, pb = a["blue"].get(0), b["blue"].get(0)
@@ -318,7 +319,8 @@ def measure(p):
     # The ball into the +y side wall.
     p.place(robot=(-0.5, -0.5, 0.0), ball=(0.3, 0.0, 0.0, 0.0), others=False)
     p.settle(20)
-    run = samples(p.record(0.8, lambda: p.place(ball=(0.3, 0.40, 0.0, 1.07), others=False)), False)
+    run = samples(p.record(0.8, lambda: p.place(ball=(0.3, 0.40, 0.0, 1.07), others=False)), False,
+                  span=1)
     k = next((i for i, s in enumerate(run) if s[2] < 0), None)
     if k is not None and 5 <= k < len(run) - 4:
         vin = mean(run[i][2] for i in range(k - 4, k - 1))
@@ -330,9 +332,9 @@ def measure(p):
     p.settle(20)
     run = samples(p.record(1.5, lambda: p.wheels(25, 25)), False)
     p.wheels(0, 0)
-    c = next((i for i, s in enumerate(run) if s[3] >= 0.02), None)
-    if c is not None and c + 8 <= len(run):
-        r["push_ball_speed"] = max(run[i][3] for i in range(c + 1, c + 8))
+    c = next((s[0] for s in run if s[3] >= 0.02), None)
+    if c is not None:
+        r["push_ball_speed"] = mean(s[3] for s in run if c + 0.05 <= s[0] <= c + 0.35)
     return r
 
 

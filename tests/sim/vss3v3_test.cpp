@@ -1,10 +1,11 @@
 // The vss3v3 preset against FIRASim (issue 15): each row of the table in docs/simulator.md
-// ("Presets"), measured on sim::World the way tools/firasim_probe.py measures FIRASim and
+// ("Presets"), measured on sim::World the way scripts/firasim_probe.py measures FIRASim and
 // `soty-play serve` through their vision: robot from rest, braking, top and peak speed, turn
 // on the spot, rolling ball, wall bounce, push, and the command-to-vision delay. Speeds are
-// per-frame position differences over the frames' times; the command goes out right after a
-// frame is seen, and times count from that frame. Each check is within 15% of FIRASim's figure
-// (restitution within 0.1, delay within one frame), as the issue asks.
+// position differences over two frames (one at the wall bounce) over the frames' times; the
+// command goes out right after a frame is seen, and times count from that frame. Each check is
+// within 15% of FIRASim's figure (restitution within 0.1, delay within one frame), as the
+// issue asks; the tighter checks beside them pin soty's own figures.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,19 +81,20 @@ class Rig {
   World world_;
 };
 
-// robot < 0: the ball.
-std::vector<Sample> Samples(const std::vector<Snapshot>& s, int robot) {
+// Over `span` frames, as the probe does (two; one at the wall bounce). robot < 0: the ball.
+std::vector<Sample> Samples(const std::vector<Snapshot>& s, int robot, std::size_t span = 2) {
   std::vector<Sample> out;
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    const double dt = s[i].time - s[i - 1].time;
-    const Vec2 a = robot < 0 ? s[i - 1].ball : s[i - 1].robots[robot].position;
+  for (std::size_t i = span; i < s.size(); ++i) {
+    const Snapshot& p = s[i - span];
+    const double dt = s[i].time - p.time;
+    const Vec2 a = robot < 0 ? p.ball : p.robots[robot].position;
     const Vec2 b = robot < 0 ? s[i].ball : s[i].robots[robot].position;
     double turn = 0;
     if (robot >= 0)
-      turn = std::remainder(s[i].robots[robot].heading - s[i - 1].robots[robot].heading,
+      turn = std::remainder(s[i].robots[robot].heading - p.robots[robot].heading,
                             2 * std::numbers::pi) / dt;
     const Vec2 v = (b - a) * (1.0 / dt);
-    out.push_back({0.5 * (s[i].time + s[i - 1].time) - s[0].time, v, v.Norm(), turn});
+    out.push_back({0.5 * (s[i].time + p.time) - s[0].time, v, v.Norm(), turn});
   }
   return out;
 }
@@ -254,7 +256,7 @@ TEST(Vss3v3Preset, WallBounce) {
   rig.world().PlaceRobot(0, {{-0.5, -0.5}, 0.0});
   rig.Run(2);
   rig.world().PlaceBall({0.3, 0.40}, {0.0, 1.07});  // slides to about 0.75 m/s, then the wall
-  const std::vector<Sample> run = Samples(rig.Run(60), -1);
+  const std::vector<Sample> run = Samples(rig.Run(60), -1, 1);
   std::size_t b = 0;
   while (b < run.size() && run[b].v.y >= 0) ++b;
   ASSERT_GE(b, 5u);
@@ -278,10 +280,13 @@ TEST(Vss3v3Preset, PushAStillBall) {
   const std::vector<Sample> run = Samples(rig.Run(90), -1);
   std::size_t c = 0;
   while (c < run.size() && run[c].speed < 0.02) ++c;
-  ASSERT_LT(c + 8, run.size());
-  double leave = 0;
-  for (std::size_t i = c + 1; i < c + 8; ++i) leave = std::max(leave, run[i].speed);
+  ASSERT_LT(c, run.size());
+  // The ball's mean speed from 0.05 s to 0.35 s after it starts to move.
+  const double t = run[c].t;
+  const double leave = MeanOver(run, t + 0.05, t + 0.35, [](const Sample& x) { return x.speed; });
   ExpectWithin15(leave, kFiraPush, "ball pushed at 0.5 m/s");
+  // Carried along, not kicked: never much faster than the robot.
+  for (const Sample& x : run) EXPECT_LT(x.speed, 0.6) << x.t;
 }
 
 // The link's delay holds commands, in order, for the game runner's packets too.
