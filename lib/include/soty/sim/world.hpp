@@ -59,7 +59,7 @@ struct WorldDef {
   int position_iterations = 2;        ///< Box2D solver iterations per step
   double ball_radius = 0.02135;       ///< metres (golf ball, 42.7 mm diameter)
   double ball_mass = 0.046;           ///< kg
-  double ball_rolling_drag = 0.05;    ///< m/s^2, constant rolling deceleration (FIRASim ~0.05)
+  double ball_rolling_drag = 0.05;    ///< m/s^2, constant rolling deceleration
   double ball_linear_damping = 0.1;   ///< 1/s, speed-proportional loss (Box2D linear damping)
   double ball_restitution = 0.5;      ///< dimensionless, ball against the walls (robots do
                                       ///< not bounce off walls or each other: 0)
