@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <numbers>
 
@@ -90,6 +91,19 @@ RobotDef RobotDef::Preset(const FieldGeometry& field) {
   return r;
 }
 
+std::string CameraNoiseProblem(double position_noise, double heading_noise) {
+  auto range = [](const char* flag, double v, double max, const char* unit) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s must be in [0, %g] %s (got %g)", flag, max, unit, v);
+    return std::string(buf);
+  };
+  if (!(std::isfinite(position_noise) && position_noise >= 0 && position_noise <= kMaxPositionNoise))
+    return range("--position-noise", position_noise, kMaxPositionNoise, "m");
+  if (!(std::isfinite(heading_noise) && heading_noise >= 0 && heading_noise <= kMaxHeadingNoise))
+    return range("--heading-noise", heading_noise, kMaxHeadingNoise, "rad");
+  return "";
+}
+
 bool WorldDef::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -122,7 +136,8 @@ bool WorldDef::IsValid(std::string* why) const {
   if (!(turn_efficiency > 0 && turn_efficiency <= 1))
     return fail("turn_efficiency must be in (0, 1]");
   if (!(command_delay >= 0 && command_delay <= 1)) return fail("command_delay must be in [0, 1] s");
-  if (!(position_noise >= 0 && heading_noise >= 0)) return fail("noise must not be negative");
+  if (const std::string p = CameraNoiseProblem(position_noise, heading_noise); !p.empty())
+    return fail(p);
   if (!firmware.IsValid(&f)) return fail(f);
   return true;
 }
