@@ -547,7 +547,7 @@ TEST_F(LabelToolTest, AutoExportAgree) {
   EXPECT_EQ(rows[0].rfind("class,start_frame,end_frame", 0), 0u) << rows[0];
   EXPECT_EQ(rows.back().rfind("block,1789,1799,", 0), 0u) << rows.back();
   EXPECT_NE(rows.back().find(",alice,"), std::string::npos) << rows.back();
-  r = Label("export " + log + " --csv " + csv + " --per-frame");
+  r = Label("export " + log + " --csv " + csv + " --per-frame --overwrite");
   ASSERT_EQ(r.code, 0) << r.err;
   rows = Lines(test::ReadFile(csv));
   ASSERT_EQ(rows.size(), 1801u);
