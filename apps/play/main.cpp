@@ -254,6 +254,12 @@ struct ServeArgs {
   std::vector<std::string> vision{"224.0.0.1:10002"};
   std::string commands = "127.0.0.1:20011";
   std::string field = "vss3v3";
+  std::string speed = "1";
+  std::string clients = "blue,yellow";
+  std::vector<std::string> referee_to{"224.5.23.2:10003"};
+  std::string placement = "224.5.23.2:10004";
+  double minutes = 5.0;
+  int max_columns = 10;
 };
 
 void AddServe(CLI::App* s, ServeArgs& a) {
@@ -276,7 +282,45 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->capture_default_str();
   s->add_option("--position-noise", a.o.position_noise, "Std dev of reported positions, m")
       ->capture_default_str();
-  s->add_option("--seed", a.o.seed, "Seeds the noise")->capture_default_str();
+  s->add_option("--seed", a.o.seed,
+                "Seeds the noise and the games of the built-in referee (game i: seed + i)")
+      ->capture_default_str();
+  // The pace (docs/serve.md).
+  s->add_option("--speed", a.speed,
+                "Game seconds per wall second (10: ten times real time), or max: as fast as the "
+                "clients keep up (needs --lockstep)")
+      ->capture_default_str();
+  s->add_flag("--lockstep", a.o.pace.lockstep,
+              "Advance one frame only when every --clients team sent its command for the last "
+              "frame (or after --lockstep-timeout)");
+  s->add_option("--clients", a.clients, "The teams lockstep waits for: blue, yellow or blue,yellow")
+      ->capture_default_str();
+  s->add_option("--lockstep-timeout", a.o.pace.timeout,
+                "Seconds of wall time lockstep waits for a client before advancing without it")
+      ->capture_default_str();
+  // The built-in referee and the series.
+  s->add_flag("--referee", a.o.referee.enabled,
+              "Run the league's referee: soty's rules, VSSRef_Command out, VSSRef_Placement in");
+  s->add_option("--referee-to", a.referee_to,
+                "Send VSSRef_Command datagrams here (repeat for several unicast receivers)")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  s->add_option("--placement", a.placement, "Listen for VSSRef_Placement replies here")
+      ->type_name("ADDR:PORT")->capture_default_str();
+  s->add_option("--minutes", a.minutes, "Minutes of game time per game (--referee)")
+      ->capture_default_str();
+  s->add_option("--games", a.o.referee.games, "Games in the series (--referee), then exit")
+      ->capture_default_str();
+  s->add_option("--placement-time", a.o.referee.placement_time,
+                "Seconds of game time the teams have to answer a foul (twice after a goal)")
+      ->capture_default_str();
+  s->add_option("--stop-time", a.o.referee.stop_time, "Seconds of game time from STOP to GAME_ON")
+      ->capture_default_str();
+  s->add_option("--record", a.o.referee.record_dir,
+                "Write each game as a game log in this folder (game-000.h5, ...)")
+      ->type_name("DIR");
+  s->add_flag("--overwrite", a.o.referee.overwrite, "Replace logs already in --record DIR");
+  s->add_option("--columns", a.max_columns, "Games shown in the score table")
+      ->capture_default_str();
 }
 
 int RunServeCommand(ServeArgs& a) {
@@ -284,11 +328,51 @@ int RunServeCommand(ServeArgs& a) {
   for (const std::string& v : a.vision) a.o.vision.push_back(soty::app::Endpoint("--vision", v));
   a.o.commands = soty::app::Endpoint("--commands", a.commands);
   a.o.field = soty::app::Field(a.field);
+  std::string why;
+  const std::optional<double> speed = soty::host::ParseSpeed(a.speed, &why);
+  if (!speed) throw UsageError(why);
+  a.o.pace.speed = *speed;
+  const auto clients = soty::host::ParseClients(a.clients, &why);
+  if (!clients) throw UsageError(why);
+  a.o.pace.clients = *clients;
+  a.o.referee.commands_to.clear();
+  for (const std::string& v : a.referee_to)
+    a.o.referee.commands_to.push_back(soty::app::Endpoint("--referee-to", v));
+  a.o.referee.placement = soty::app::Endpoint("--placement", a.placement);
+  if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
+  a.o.referee.rules.duration = a.minutes * 60.0;
+  a.o.referee.goal_placement_time = 2.0 * a.o.referee.placement_time;
+  a.o.referee.seed = a.o.seed;
+  if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   soty::app::InstallStopSignals();
   const soty::host::ServeResult r = soty::host::RunServe(a.o, &soty::app::g_stop);
+  if (!r.games.empty()) {
+    std::vector<soty::stats::GameScore> scores;
+    for (const soty::host::ServedGame& g : r.games) scores.push_back({g.blue, g.yellow});
+    std::printf("%zu game(s) of %g min served, seed %llu (blue is the first row)\n\n",
+                r.games.size(), a.minutes, static_cast<unsigned long long>(a.o.seed));
+    std::fputs(soty::stats::FormatScoreTable(scores, a.max_columns, "blue", "yellow").c_str(),
+               stdout);
+    std::puts("");
+    std::fputs(
+        soty::stats::FormatStats(soty::stats::ComputeStats(scores), "blue", "yellow").c_str(),
+        stdout);
+    if (!a.o.referee.record_dir.empty()) std::printf("logs: %s\n", a.o.referee.record_dir.c_str());
+  }
+  std::string games = "[";
+  for (const soty::host::ServedGame& g : r.games)
+    games += (games.size() > 1 ? ", " : "") + std::string("{\"blue\": ") + std::to_string(g.blue) +
+             ", \"yellow\": " + std::to_string(g.yellow) + ", \"seed\": " + std::to_string(g.seed) +
+             ", \"frames\": " + std::to_string(g.frames) + "}";
+  games += "]";
   std::printf("{\"frames\": %lld, \"packets\": %lld, \"malformed\": %lld, \"unknown_robot\": "
-              "%lld, \"replacements\": %lld}\n",
-              r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements);
+              "%lld, \"replacements\": %lld, \"lockstep_timeouts\": %lld, \"game_seconds\": %.3f, "
+              "\"wall_seconds\": %.3f, \"referee_commands\": %lld, \"placements\": %lld, "
+              "\"robots_placed\": %lld, \"robots_refused\": %lld, \"games\": %s}\n",
+              r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements,
+              r.lockstep_timeouts, r.game_seconds, r.wall_seconds, r.referee.commands,
+              r.referee.placements, r.referee.robots_placed, r.referee.robots_refused,
+              games.c_str());
   return soty::app::kExitOk;
 }
 

@@ -234,7 +234,7 @@ struct HostCore::Impl {
         rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
         rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
         const Vec2 b = shadow->ball();
-        rc.quadrant = b.x >= 0 ? (b.y >= 0 ? 1 : 4) : (b.y >= 0 ? 2 : 3);
+        rc.quadrant = net::QuadrantOf(b.x, b.y);
         out->referee_out = rc;
       } else if (e.kind == EventKind::kEnd) {
         finished = true;

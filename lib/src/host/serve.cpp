@@ -10,6 +10,7 @@
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/host/host.hpp"
+#include "serve_games.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 
@@ -40,6 +41,11 @@ bool ServeOptions::IsValid(std::string* why) const {
     return fail("--wheel-radius must be in (0, 0.5) m");
   if (!(position_noise >= 0 && position_noise < 0.1))
     return fail("--position-noise must be in [0, 0.1) m");
+  if (!pace.IsValid(&sub)) return fail(sub);
+  if (pace.lockstep && ((pace.clients[0] && blue_robots == 0) ||
+                        (pace.clients[1] && yellow_robots == 0)))
+    return fail("--clients: lockstep waits for a team that has no robot (--blue, --yellow)");
+  if (!referee.IsValid(&sub)) return fail(sub);
   return true;
 }
 
@@ -83,22 +89,30 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   world.PlaceBall({0, 0});
 
   net::UdpSocket in = ListenFor("--commands", o.commands);
+  ServeGames games(o, def, specs);
   net::UdpSocket out;
   std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);
   ServeResult r;
   sim::Snapshot snap;
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / o.frame_rate));
   const Clock::time_point start = Clock::now();
-  Clock::time_point next = start;
+  ServePacer pacer(def.frame_period, o.pace.speed, start);
+  LockstepGate gate(o.pace);
   LogInfo("serve: " + std::to_string(members.size()) + " robot(s) on " + o.field.name +
           ", commands on " + o.commands.ToString() + ", vision to " + o.vision[0].ToString() +
           (o.vision.size() > 1 ? " and " + std::to_string(o.vision.size() - 1) + " more" : ""));
+  if (o.pace.lockstep)
+    LogInfo(std::string("serve: lockstep: waiting for the first packet of ") +
+            (o.pace.clients[0] && o.pace.clients[1] ? "blue and yellow"
+             : o.pace.clients[0]                    ? "blue"
+                                                    : "yellow"));
+  const Clock::time_point end =
+      o.duration > 0 ? start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(o.duration))
+                     : Clock::time_point::max();
   while (!(stop && stop->load())) {
-    if (o.duration > 0 && Clock::now() - start >= std::chrono::duration<double>(o.duration)) break;
+    if (Clock::now() >= end) break;
     // Everything the teams sent since the last frame; commands are latched.
-    while (const std::optional<net::Datagram> d =
-               in.Receive(buffer, std::chrono::microseconds(0))) {
+    while (const std::optional<net::Datagram> d = ReceiveTeamPacket(in, buffer, gate, stop, end)) {
       ++r.packets;
       const std::optional<net::TeamPacket> p =
           d->oversized() ? std::nullopt : net::DecodeTeamPacket(std::span(buffer.data(), d->size));
@@ -106,6 +120,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         ++r.malformed;
         continue;
       }
+      for (const net::WheelCommand& c : p->commands) gate.Answered(c.yellow ? 1 : 0);
       for (const net::WheelCommand& c : p->commands) {
         const auto it = index.find({c.yellow, c.id});
         if (it == index.end()) {
@@ -135,6 +150,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
       }
     }
     world.StepFrame();
+    games.Referee(world);
     world.Observe(&snap);
     net::Environment env;
     env.step = static_cast<std::uint32_t>(std::llround(world.time() * 1000.0));
@@ -166,12 +182,15 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
                  0};
     const std::vector<std::uint8_t> bytes = net::EncodeEnvironment(env);
     for (const net::Endpoint& e : o.vision) out.SendTo(e, bytes);
+    gate.FrameSent(Clock::now());
     ++r.frames;
-    next += period;
-    const Clock::time_point now = Clock::now();
-    if (now - next > 5 * period) next = now;  // far behind (machine busy): do not burst
-    std::this_thread::sleep_until(next);
+    if (!games.Record(snap)) break;  // the series is over
+    pacer.WaitForNextFrame();
   }
+  games.Finish(&r);
+  r.lockstep_timeouts = gate.timeouts();
+  r.game_seconds = static_cast<double>(r.frames) * def.frame_period;
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   LogInfo("serve: " + std::to_string(r.frames) + " frames sent, " + std::to_string(r.packets) +
           " team packets (" + std::to_string(r.malformed) + " malformed, " +
           std::to_string(r.replacements) + " replacements)");

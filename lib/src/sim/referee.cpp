@@ -106,7 +106,8 @@ Vec2 Referee::PlaceFreeBall(World& world, Vec2 ball) const {
 
 void Referee::Update(World& world) {
   if (finished_) return;
-  const std::int64_t f = world.frame();
+  if (!started_) start_frame_ = world.frame();
+  const std::int64_t f = world.frame() - start_frame_;
   if (!started_) {
     started_ = true;
     bool present[2] = {false, false};

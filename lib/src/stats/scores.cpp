@@ -96,16 +96,19 @@ std::string FormatScoreTable(std::span<const GameScore> games, int max_columns,
   return out;
 }
 
-std::string FormatStats(const TournamentStats& s) {
+std::string FormatStats(const TournamentStats& s, std::string_view home_name,
+                        std::string_view away_name) {
   std::ostringstream o;
-  o << "games " << s.games << ": R won " << s.wins << ", drew " << s.draws << ", lost "
-    << s.losses << "\n";
-  o << "goals: R " << s.goals_for << " : O " << s.goals_against << " (" << std::fixed;
+  o << "games " << s.games << ": " << home_name << " won " << s.wins << ", drew " << s.draws
+    << ", lost " << s.losses << "\n";
+  o << "goals: " << home_name << " " << s.goals_for << " : " << away_name << " "
+    << s.goals_against << " (" << std::fixed;
   o.precision(2);
   o << static_cast<double>(s.goals_for) / s.games << " : "
     << static_cast<double>(s.goals_against) / s.games << " per game)\n";
   const MeanEstimate& d = s.goal_difference;
-  o << "mean goal difference (R - O): " << Fixed(d.mean, 3) << " per game";
+  o << "mean goal difference (" << home_name << " - " << away_name << "): " << Fixed(d.mean, 3)
+    << " per game";
   if (d.ci) {
     o << ", 95% CI [" << Fixed(d.ci->low, 3) << ", " << Fixed(d.ci->high, 3) << "]"
       << " (t = " << std::setprecision(3) << d.t_quantile << ", " << d.n - 1

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "soty/geometry/field.hpp"
+#include "soty/host/serve_clock.hpp"
+#include "soty/host/serve_referee.hpp"
 #include "soty/net/udp.hpp"
 
 namespace soty::host {
@@ -19,13 +21,25 @@ struct ServeOptions {
   FieldGeometry field = FieldGeometry::Vss3v3();
   int blue_robots = 1;           ///< robots of the blue team (ids 0..n-1), 0..3
   int yellow_robots = 1;         ///< robots of the yellow team, 0..3
-  double frame_rate = 60.0;      ///< Environment datagrams per second of wall time
+  double frame_rate = 60.0;      ///< frames per second of game time (of wall time at speed 1)
   double duration = 0.0;         ///< seconds of wall time; 0 = until stopped
   double max_wheel_speed = 1.0;  ///< m/s, each wheel's limit in the simulator
   double wheel_radius = 0.02;    ///< metres: wheel rad/s * this = track m/s
   double position_noise = 0.0;   ///< metres, std dev of reported positions
   std::uint64_t seed = 1;        ///< seeds the noise
+  /// How fast frames advance against the wall clock (--speed), lockstep (serve_clock.hpp).
+  PaceOptions pace;
+  /// The built-in referee and the series of games (serve_referee.hpp).
+  ServeRefereeOptions referee;
   bool IsValid(std::string* why) const;
+};
+
+/// One game of a series served with the built-in referee.
+struct ServedGame {
+  int blue = 0, yellow = 0;  ///< goals, count
+  std::uint64_t seed = 0;    ///< the game's seed (ServeRefereeOptions::seed + index)
+  long long frames = 0;      ///< frames of the game
+  std::string log;           ///< its game log, "" when not recorded
 };
 
 struct ServeResult {
@@ -34,9 +48,15 @@ struct ServeResult {
   long long malformed = 0;      ///< team packets that did not decode
   long long unknown_robot = 0;  ///< commands for a robot that is not in the simulation
   long long replacements = 0;   ///< replacement messages applied
+  long long lockstep_timeouts = 0;  ///< frames advanced without every expected client
+  std::vector<ServedGame> games;    ///< games finished by the built-in referee, in order
+  ServeRefereeCounters referee;     ///< the built-in referee's counters
+  double game_seconds = 0;          ///< simulated seconds served (frames * frame period)
+  double wall_seconds = 0;          ///< the run's wall time, seconds
 };
 
-/// Runs until *stop or options.duration. Throws UsageError / Error as RunHost does.
+/// Runs until *stop, options.duration, or the end of the series (with the built-in referee:
+/// options.referee.games games). Throws UsageError / Error as RunHost does.
 ServeResult RunServe(const ServeOptions& options, const std::atomic<bool>* stop);
 
 /// `soty-record udp`: records a vision feed without playing.

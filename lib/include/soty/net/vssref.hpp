@@ -46,6 +46,12 @@ struct Placement {
   bool operator==(const Placement&) const = default;
 };
 
+/// The VSSReferee quadrant (1..4) of a point of the field (metres, origin at the centre):
+/// 1 is (+x, +y), then counter-clockwise; a point on an axis counts as the + side.
+inline int QuadrantOf(double x, double y) {
+  return x >= 0 ? (y >= 0 ? 1 : 4) : (y >= 0 ? 2 : 3);
+}
+
 /// nullopt (with *why) for bytes that do not parse, longer than kMaxDatagram, an unknown foul,
 /// colour or quadrant, or a timestamp that is not finite.
 std::optional<RefereeCommand> DecodeRefereeCommand(std::span<const std::uint8_t> bytes,

@@ -52,9 +52,10 @@ class Referee {
 
   /// Frames in the game: round(duration / frame_period).
   std::int64_t num_frames() const { return num_frames_; }
-  /// Call once per frame before the host observes it, starting at frame 0. Places robots and
-  /// ball (kick-off, free ball), detects goals and the stuck ball, runs the clock. Appends
-  /// new events to events().
+  /// Call once per frame before the host observes it. The game's frames count from the first
+  /// call (a world may serve several games in turn: soty-play serve --games); events() carry
+  /// those frames. Places robots and ball (kick-off, free ball), detects goals and the stuck
+  /// ball, runs the clock. Appends new events to events().
   void Update(World& world);
 
   PlayState state() const { return state_; }
@@ -88,6 +89,7 @@ class Referee {
   std::int64_t stuck_frames_ = 0;
   std::array<bool, 2> present_{};  // which teams have a robot
   bool started_ = false;
+  std::int64_t start_frame_ = 0;  // world.frame() at the first Update
   bool finished_ = false;
   PlayState state_ = PlayState::kKickoff;
   Pending pending_ = Pending::kNone;

@@ -38,7 +38,8 @@ std::string FormatScoreTable(std::span<const GameScore> games, int max_columns =
                              std::string_view home_name = "R", std::string_view away_name = "O");
 
 /// Human summary of the statistics: wins/draws/losses, goals, mean goal difference with its
-/// 95% CI ("undefined (1 game)" for a single game).
-std::string FormatStats(const TournamentStats& stats);
+/// 95% CI ("undefined (1 game)" for a single game). The names label the two sides.
+std::string FormatStats(const TournamentStats& stats, std::string_view home_name = "R",
+                        std::string_view away_name = "O");
 
 }  // namespace soty::stats

@@ -1,0 +1,117 @@
+// ServePacer and LockstepGate: the pace of soty-play serve.
+#include "soty/host/serve_clock.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <thread>
+
+namespace soty::host {
+
+bool PaceOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(speed == 0 || (speed >= 0.01 && speed <= 10000)))
+    return fail("--speed must be max or in [0.01, 10000] (game seconds per wall second)");
+  if (speed == 0 && !lockstep)
+    return fail("--speed max needs --lockstep: without it nothing paces the frames");
+  if (lockstep && !clients[0] && !clients[1])
+    return fail("--clients: lockstep needs at least one client (blue, yellow)");
+  if (!(timeout >= 0.001 && timeout <= 60))
+    return fail("--lockstep-timeout must be in [0.001, 60] s");
+  return true;
+}
+
+ServePacer::ServePacer(double frame_period, double speed, Clock::time_point start)
+    : next_(start) {
+  if (speed > 0)
+    period_ = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(frame_period / speed));
+}
+
+void ServePacer::WaitForNextFrame() {
+  if (period_ == Clock::duration::zero()) return;
+  next_ += period_;
+  const Clock::time_point now = Clock::now();
+  // Far behind (machine busy, a client slow): start again from now rather than burst.
+  if (now - next_ > std::max(5 * period_, Clock::duration(std::chrono::milliseconds(20))))
+    next_ = now;
+  std::this_thread::sleep_until(next_);
+}
+
+LockstepGate::LockstepGate(const PaceOptions& o)
+    : enabled_(o.lockstep),
+      expected_(o.clients),
+      timeout_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(o.timeout))) {}
+
+void LockstepGate::FrameSent(Clock::time_point now) {
+  answered_ = {false, false};
+  deadline_ = now + timeout_;
+}
+
+void LockstepGate::Answered(int team) {
+  if (team != 0 && team != 1) return;
+  answered_[team] = true;
+  if (!started_ && (answered_[0] || !expected_[0]) && (answered_[1] || !expected_[1]))
+    started_ = true;
+}
+
+bool LockstepGate::waiting() const {
+  if (!enabled_) return false;
+  for (int t = 0; t < 2; ++t)
+    if (expected_[t] && !answered_[t]) return true;
+  return false;
+}
+
+std::chrono::microseconds LockstepGate::Remaining(Clock::time_point now,
+                                                  std::chrono::microseconds cap) const {
+  if (!waiting()) return std::chrono::microseconds(0);
+  if (!started_) return cap;
+  if (now >= deadline_) return std::chrono::microseconds(0);
+  return std::min(cap, std::chrono::ceil<std::chrono::microseconds>(deadline_ - now));
+}
+
+bool LockstepGate::TimedOut(Clock::time_point now) {
+  if (!waiting() || !started_ || now < deadline_) return false;
+  ++timeouts_;
+  answered_ = expected_;  // advance without them
+  return true;
+}
+
+std::optional<double> ParseSpeed(const std::string& text, std::string* why) {
+  if (text == "max") return 0.0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v <= 0) {
+    if (why) *why = "--speed: '" + text + "' is not max or a positive number";
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::array<bool, 2>> ParseClients(const std::string& text, std::string* why) {
+  std::array<bool, 2> c{false, false};
+  std::stringstream in(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(in, item, ',')) {
+    ++n;
+    const int t = item == "blue" ? 0 : item == "yellow" ? 1 : -1;
+    if (t < 0 || c[t]) {
+      if (why) *why = "--clients: '" + text + "' is not blue, yellow or blue,yellow";
+      return std::nullopt;
+    }
+    c[t] = true;
+  }
+  if (n == 0) {
+    if (why) *why = "--clients: give blue, yellow or blue,yellow";
+    return std::nullopt;
+  }
+  return c;
+}
+
+}  // namespace soty::host

@@ -1,0 +1,321 @@
+// soty-play serve's pieces without sockets: the lockstep gate and the pacer's flags, the
+// built-in referee (soty's rules behind VSSReferee's commands, placements, STOP, GAME_ON),
+// a series' seeds and the game logs it writes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include "soty/core/error.hpp"
+#include "soty/host/serve.hpp"
+#include "soty/host/serve_clock.hpp"
+#include "soty/host/serve_referee.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/net/vssref.hpp"
+
+namespace soty::host {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+TEST(LockstepGate, WaitsForEveryExpectedClientThenTimesOut) {
+  PaceOptions p;
+  p.lockstep = true;
+  p.timeout = 0.05;
+  LockstepGate g(p);
+  const Clock::time_point t0 = Clock::now();
+  // Before the first frame: waits (in slices) until each client sent a first packet.
+  EXPECT_TRUE(g.waiting());
+  EXPECT_FALSE(g.started());
+  EXPECT_EQ(g.Remaining(t0 + 10s, 10ms), 10ms);  // no timeout before the start
+  EXPECT_FALSE(g.TimedOut(t0 + 10s));
+  g.Answered(0);
+  EXPECT_TRUE(g.waiting());
+  g.Answered(1);
+  EXPECT_FALSE(g.waiting());
+  EXPECT_TRUE(g.started());
+  EXPECT_EQ(g.Remaining(t0, 10ms), 0us);
+  // A frame sent: both again.
+  g.FrameSent(t0);
+  EXPECT_TRUE(g.waiting());
+  g.Answered(1);
+  EXPECT_TRUE(g.waiting());
+  EXPECT_GT(g.Remaining(t0, 10ms), 0us);
+  EXPECT_LE(g.Remaining(t0, 10ms), 10ms);
+  EXPECT_FALSE(g.TimedOut(t0 + 10ms));
+  EXPECT_EQ(g.Remaining(t0 + 60ms, 10ms), 0us);
+  EXPECT_TRUE(g.TimedOut(t0 + 60ms));
+  EXPECT_EQ(g.timeouts(), 1);
+  EXPECT_FALSE(g.waiting());
+  g.FrameSent(t0 + 60ms);
+  g.Answered(0);
+  g.Answered(1);
+  EXPECT_FALSE(g.waiting());
+  EXPECT_EQ(g.timeouts(), 1);
+}
+
+TEST(LockstepGate, OneClientAndDisabled) {
+  PaceOptions p;
+  p.lockstep = true;
+  p.clients = {false, true};
+  LockstepGate g(p);
+  g.Answered(0);
+  EXPECT_TRUE(g.waiting());  // blue is not expected
+  g.Answered(1);
+  EXPECT_FALSE(g.waiting());
+  p.lockstep = false;
+  LockstepGate off(p);
+  EXPECT_FALSE(off.waiting());
+  off.FrameSent(Clock::now());
+  EXPECT_FALSE(off.waiting());
+  EXPECT_EQ(off.Remaining(Clock::now(), 10ms), 0us);
+}
+
+TEST(ServePace, FlagsParseAndValidate) {
+  std::string why;
+  EXPECT_EQ(ParseSpeed("max", &why), 0.0);
+  EXPECT_EQ(ParseSpeed("10", &why), 10.0);
+  EXPECT_EQ(ParseSpeed("2.5", &why), 2.5);
+  EXPECT_FALSE(ParseSpeed("0", &why));
+  EXPECT_FALSE(ParseSpeed("-1", &why));
+  EXPECT_FALSE(ParseSpeed("fast", &why));
+  EXPECT_NE(why.find("--speed"), std::string::npos);
+  EXPECT_EQ(ParseClients("blue,yellow", &why), (std::array<bool, 2>{true, true}));
+  EXPECT_EQ(ParseClients("yellow,blue", &why), (std::array<bool, 2>{true, true}));
+  EXPECT_EQ(ParseClients("yellow", &why), (std::array<bool, 2>{false, true}));
+  EXPECT_FALSE(ParseClients("red", &why));
+  EXPECT_FALSE(ParseClients("blue,blue", &why));
+  EXPECT_FALSE(ParseClients("", &why));
+  PaceOptions p;
+  p.speed = 0;
+  EXPECT_FALSE(p.IsValid(&why));  // max without lockstep: nothing paces the frames
+  EXPECT_NE(why.find("--lockstep"), std::string::npos);
+  p.lockstep = true;
+  EXPECT_TRUE(p.IsValid(&why)) << why;
+  ServeOptions s;
+  s.yellow_robots = 0;
+  s.pace.lockstep = true;  // waits for yellow, which has no robot
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("--clients"), std::string::npos);
+  s.pace.clients = {true, false};
+  EXPECT_TRUE(s.IsValid(&why)) << why;
+  s.referee.games = 3;  // a series without the referee
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("--referee"), std::string::npos);
+}
+
+TEST(ServePacer, SpeedScalesThePeriod) {
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_EQ(ServePacer(1.0 / 60, 0, t0).period(), Clock::duration::zero());
+  const double p1 = std::chrono::duration<double>(ServePacer(1.0 / 60, 1, t0).period()).count();
+  const double p10 = std::chrono::duration<double>(ServePacer(1.0 / 60, 10, t0).period()).count();
+  EXPECT_NEAR(p1, 1.0 / 60, 1e-9);
+  EXPECT_NEAR(p10, 1.0 / 600, 1e-9);
+}
+
+// serve's world for the referee: blue 0 and yellow 0 on FIRASim's field.
+struct Served {
+  sim::WorldDef def;
+  std::vector<sim::RobotSpec> specs{{0, 0, {}}, {1, 0, {}}};
+  std::unique_ptr<sim::World> world;
+  Served() {
+    def.field = FieldGeometry::Vss3v3();
+    def.ball_radius = 0.0215;
+    world = std::make_unique<sim::World>(def, specs);
+    for (int k = 0; k < 2; ++k) world->OverrideWheels(k, sim::WheelSpeeds{});
+  }
+};
+
+ServeRefereeOptions RefOptions() {
+  ServeRefereeOptions o;
+  o.enabled = true;
+  o.rules.duration = 60;
+  o.placement_time = 1.0;
+  o.goal_placement_time = 2.0;
+  o.stop_time = 0.5;
+  return o;
+}
+
+// Steps world and referee one frame; returns the commands sent in it.
+std::vector<net::RefereeCommand> Frame(Served& s, ServeReferee& r) {
+  s.world->StepFrame();
+  std::vector<net::RefereeCommand> out;
+  r.Update(*s.world, &out);
+  return out;
+}
+
+std::vector<std::uint8_t> PlacementBytes(net::TeamColor team, double x, double y, double deg) {
+  net::Placement p;
+  p.team = team;
+  p.robots.push_back({0, x, y, deg});
+  return net::EncodePlacement(p);
+}
+
+TEST(ServeReferee, KickoffPlacementStopGameOnThenAGoal) {
+  Served s;
+  ServeReferee r(RefOptions(), s.def);
+  // Frame 0: the kick-off, for the team the seed drew; every robot held.
+  std::vector<net::RefereeCommand> c = Frame(s, r);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].foul, net::Foul::kKickoff);
+  ASSERT_NE(c[0].team, net::TeamColor::kNone);
+  EXPECT_TRUE(s.world->held());
+  EXPECT_EQ(r.events().front().kind, EventKind::kKickoff);
+  // Blue answers: robot 0 at (-0.3, 0.2) facing +y. Not moved before the window closes.
+  r.OnPlacement(PlacementBytes(net::TeamColor::kBlue, -0.3, 0.2, 90));
+  r.OnPlacement(PlacementBytes(net::TeamColor::kYellow, 5.0, 0.0, 0));  // off the field
+  int frames = 1;
+  for (; frames < 60; ++frames) {
+    ASSERT_TRUE(Frame(s, r).empty()) << frames;
+    EXPECT_TRUE(s.world->held());
+  }
+  EXPECT_GT(std::abs(s.world->robot(0).position.y - 0.2), 0.01);
+  // Frame 60 (1 s): the window closes: blue 0 placed, yellow's off-field robot refused, STOP.
+  c = Frame(s, r);
+  ++frames;
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].foul, net::Foul::kStop);
+  EXPECT_NEAR(c[0].timestamp, 1.0, 1e-9);
+  EXPECT_NEAR(s.world->robot(0).position.x, -0.3, 1e-6);
+  EXPECT_NEAR(s.world->robot(0).position.y, 0.2, 1e-6);
+  EXPECT_NEAR(s.world->robot(0).heading, std::numbers::pi / 2, 1e-6);
+  EXPECT_EQ(r.counters().placements, 2);
+  EXPECT_EQ(r.counters().robots_placed, 1);
+  EXPECT_EQ(r.counters().robots_refused, 1);
+  EXPECT_TRUE(s.world->held());
+  // 0.5 s later: GAME_ON, play.
+  for (; frames < 90; ++frames) ASSERT_TRUE(Frame(s, r).empty());
+  c = Frame(s, r);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].foul, net::Foul::kGameOn);
+  EXPECT_FALSE(s.world->held());
+  // A placement now is late.
+  r.OnPlacement(PlacementBytes(net::TeamColor::kBlue, -0.3, 0.2, 90));
+  EXPECT_EQ(r.counters().placements_late, 1);
+  r.OnPlacement(std::vector<std::uint8_t>{0xff, 0xff, 0xff});
+  EXPECT_EQ(r.counters().placements_malformed, 1);
+  // The ball into yellow's goal (+x): blue scores; next frame the kick-off is yellow's, with
+  // the goal's longer window (2 s).
+  s.world->PlaceBall({0.8, 0.0}, {0.5, 0.0});
+  c = Frame(s, r);
+  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(r.score(), (std::array<int, 2>{1, 0}));
+  c = Frame(s, r);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].foul, net::Foul::kKickoff);
+  EXPECT_EQ(c[0].team, net::TeamColor::kYellow);
+  int quiet = 0;
+  while (Frame(s, r).empty() && quiet < 500) ++quiet;
+  EXPECT_EQ(quiet, 119);  // STOP in the 120th frame after the kick-off: 2 s
+}
+
+TEST(ServeReferee, FreeBallCarriesTheQuadrant) {
+  Served s;
+  ServeRefereeOptions o = RefOptions();
+  o.rules.stuck_time = 1.0;
+  o.placement_time = 0;
+  o.stop_time = 0;
+  ServeReferee r(o, s.def);
+  std::vector<net::RefereeCommand> all;
+  for (int i = 0; i < 200; ++i) {
+    const std::vector<net::RefereeCommand> c = Frame(s, r);
+    all.insert(all.end(), c.begin(), c.end());
+  }
+  // Nobody moves: a free ball after 1 s of play, its quadrant that of soty's spot.
+  bool free_ball = false;
+  for (const net::RefereeCommand& c : all)
+    if (c.foul == net::Foul::kFreeBall) {
+      free_ball = true;
+      EXPECT_GE(c.quadrant, 1);
+      EXPECT_LE(c.quadrant, 4);
+      EXPECT_EQ(c.team, net::TeamColor::kNone);
+    }
+  EXPECT_TRUE(free_ball);
+  const Vec2 b = s.world->ball();
+  EXPECT_EQ(all.back().foul, net::Foul::kGameOn);
+  EXPECT_GT(std::abs(b.x), 0.1);  // on a free-ball spot, not the centre
+}
+
+TEST(ServeReferee, SeriesSeedsTheKickoffsAndEnds) {
+  std::set<int> first;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    Served s;
+    ServeRefereeOptions o = RefOptions();
+    o.seed = seed;
+    ServeReferee r(o, s.def);
+    const net::TeamColor kicker = Frame(s, r)[0].team;
+    first.insert(static_cast<int>(kicker));
+    Served s2;  // the same seed: the same kick-off
+    ServeReferee r2(o, s2.def);
+    EXPECT_EQ(Frame(s2, r2)[0].team, kicker);
+  }
+  EXPECT_EQ(first.size(), 2u);  // both colours kick off first in some game
+  // A short game ends with HALT; the next starts at frame 0 with the next seed.
+  Served s;
+  ServeRefereeOptions o = RefOptions();
+  o.rules.duration = 2.0;
+  o.placement_time = 0.1;
+  o.stop_time = 0.1;
+  o.games = 2;
+  ServeReferee r(o, s.def);
+  bool halt = false;
+  for (int i = 0; i < 1000 && !r.game_over(); ++i)
+    for (const net::RefereeCommand& c : Frame(s, r)) halt = halt || c.foul == net::Foul::kHalt;
+  EXPECT_TRUE(r.game_over());
+  EXPECT_TRUE(halt);
+  EXPECT_EQ(r.events().back().kind, EventKind::kEnd);
+  EXPECT_EQ(r.events().front().frame, 0);
+  r.NextGame();
+  EXPECT_EQ(r.game(), 1);
+  EXPECT_EQ(r.game_seed(), o.seed + 1);
+  EXPECT_FALSE(r.game_over());
+  EXPECT_EQ(r.score(), (std::array<int, 2>{0, 0}));
+  ASSERT_FALSE(Frame(s, r).empty());
+  EXPECT_EQ(r.events().front().frame, 0);  // counted from this game's first frame
+  EXPECT_EQ(r.events().front().kind, EventKind::kKickoff);
+}
+
+TEST(ServeRecorder, WritesAGameLogPerGame) {
+  const fs::path dir = fs::temp_directory_path() / ("soty_serve_rec_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Served s;
+  ServeRefereeOptions o = RefOptions();
+  o.rules.duration = 1.0;
+  o.placement_time = 0.1;
+  o.stop_time = 0.1;
+  o.games = 2;
+  o.record_dir = dir.string();
+  ServeRecorder rec(o, s.def.field, s.def.frame_period, s.specs);
+  rec.CheckPaths();
+  ServeReferee r(o, s.def);
+  rec.Open(0, r.game_seed(), "test");
+  sim::Snapshot snap;
+  std::vector<net::RefereeCommand> c;
+  while (!r.game_over()) {
+    s.world->StepFrame();
+    r.Update(*s.world, &c);
+    s.world->Observe(&snap);
+    rec.Append(static_cast<double>(r.game_frame() - 1) * s.def.frame_period, snap);
+  }
+  const std::string path = rec.Close(r.events());
+  EXPECT_EQ(path, (dir / "game-000.h5").string());
+  const io::GameLog g = io::ReadGameLog(path);
+  EXPECT_EQ(g.header.num_robots(), 2);
+  EXPECT_EQ(g.header.seed, o.seed);
+  EXPECT_EQ(g.header.team_names[0], "blue");
+  EXPECT_EQ(g.num_frames(), r.game_frame());
+  EXPECT_EQ(g.events.front().kind, EventKind::kKickoff);
+  EXPECT_EQ(g.events.back().kind, EventKind::kEnd);
+  EXPECT_EQ(g.action[0], -1);
+  // Without --overwrite the next series refuses the existing log before playing.
+  ServeRecorder again(o, s.def.field, s.def.frame_period, s.specs);
+  EXPECT_THROW(again.CheckPaths(), UsageError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace soty::host
