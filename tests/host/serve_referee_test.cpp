@@ -108,11 +108,18 @@ TEST(ServePace, FlagsParseAndValidate) {
   EXPECT_NE(why.find("--referee"), std::string::npos);
 }
 
-TEST(ServePacer, SpeedScalesThePeriod) {
+TEST(ServePacer, NeverRunsAheadOfItsSpeed) {
+  ServePacer p(1.0 / 60, 10);  // 600 frames a wall second
   const Clock::time_point t0 = Clock::now();
-  EXPECT_EQ(ServePacer(1.0 / 60, 0, t0).period(), Clock::duration::zero());
-  const double p1 = std::chrono::duration<double>(ServePacer(1.0 / 60, 1, t0).period()).count();
-  const double p10 = std::chrono::duration<double>(ServePacer(1.0 / 60, 10, t0).period()).count();
+  for (int i = 0; i < 31; ++i) p.WaitForNextFrame();  // the first call starts the clock
+  EXPECT_GE(Clock::now() - t0, std::chrono::duration<double>(30.0 / 600));
+  EXPECT_GT(p.seconds(), 0.0);
+}
+
+TEST(ServePacer, SpeedScalesThePeriod) {
+  EXPECT_EQ(ServePacer(1.0 / 60, 0).period(), Clock::duration::zero());
+  const double p1 = std::chrono::duration<double>(ServePacer(1.0 / 60, 1).period()).count();
+  const double p10 = std::chrono::duration<double>(ServePacer(1.0 / 60, 10).period()).count();
   EXPECT_NEAR(p1, 1.0 / 60, 1e-9);
   EXPECT_NEAR(p10, 1.0 / 600, 1e-9);
 }
@@ -299,7 +306,8 @@ TEST(ServeRecorder, WritesAGameLogPerGame) {
     s.world->StepFrame();
     r.Update(*s.world, &c);
     s.world->Observe(&snap);
-    rec.Append(static_cast<double>(r.game_frame() - 1) * s.def.frame_period, snap);
+    const double t = static_cast<double>(r.game_frame() - 1) * s.def.frame_period;
+    rec.Append(t, snap, {{t, -t}, {1.5, 2.5}});
   }
   const std::string path = rec.Close(r.events());
   EXPECT_EQ(path, (dir / "game-000.h5").string());
@@ -311,6 +319,10 @@ TEST(ServeRecorder, WritesAGameLogPerGame) {
   EXPECT_EQ(g.events.front().kind, EventKind::kKickoff);
   EXPECT_EQ(g.events.back().kind, EventKind::kEnd);
   EXPECT_EQ(g.action[0], -1);
+  ASSERT_TRUE(g.header.has_wheels);
+  ASSERT_EQ(g.wheels.size(), 2 * g.time.size());
+  EXPECT_EQ(g.wheels[2 * 10], (std::array<double, 2>{g.time[10], -g.time[10]}));
+  EXPECT_EQ(g.wheels[2 * 10 + 1], (std::array<double, 2>{1.5, 2.5}));
   // Without --overwrite the next series refuses the existing log before playing.
   ServeRecorder again(o, s.def.field, s.def.frame_period, s.specs);
   EXPECT_THROW(again.CheckPaths(), UsageError);

@@ -141,6 +141,16 @@ TEST_F(Serve, TwoHostsPlayThroughServesReferee) {
   ASSERT_FALSE(g.events.empty());
   EXPECT_EQ(g.events.front().kind, soty::io::EventKind::kKickoff);
   EXPECT_EQ(g.events.back().kind, soty::io::EventKind::kEnd);
+  // Both teams' wheel commands, as their hosts sent them.
+  ASSERT_TRUE(g.header.has_wheels);
+  ASSERT_EQ(g.wheels.size(), 2 * g.time.size());
+  bool blue_moved = false, yellow_moved = false;
+  for (std::size_t i = 0; i < g.time.size(); ++i) {
+    blue_moved = blue_moved || g.wheels[2 * i][0] != 0.0;
+    yellow_moved = yellow_moved || g.wheels[2 * i + 1][0] != 0.0;
+  }
+  EXPECT_TRUE(blue_moved);
+  EXPECT_TRUE(yellow_moved);
   int goals = 0;
   for (const auto& e : g.events) goals += e.kind == soty::io::EventKind::kGoal;
   EXPECT_EQ(goals, s["games"][0]["blue"].get<int>() + s["games"][0]["yellow"].get<int>());

@@ -95,7 +95,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   ServeResult r;
   sim::Snapshot snap;
   const Clock::time_point start = Clock::now();
-  ServePacer pacer(def.frame_period, o.pace.speed, start);
+  ServePacer pacer(def.frame_period, o.pace.speed);
   LockstepGate gate(o.pace);
   LogInfo("serve: " + std::to_string(members.size()) + " robot(s) on " + o.field.name +
           ", commands on " + o.commands.ToString() + ", vision to " + o.vision[0].ToString() +
@@ -128,6 +128,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           continue;
         }
         const int k = it->second;
+        games.Commanded(k, c);
         world.OverrideWheels(k, members[k].on ? sim::WheelSpeeds{c.wheel_left * o.wheel_radius,
                                                                  c.wheel_right * o.wheel_radius}
                                               : sim::WheelSpeeds{});
@@ -190,7 +191,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   games.Finish(&r);
   r.lockstep_timeouts = gate.timeouts();
   r.game_seconds = static_cast<double>(r.frames) * def.frame_period;
-  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  r.wall_seconds = pacer.seconds();
   LogInfo("serve: " + std::to_string(r.frames) + " frames sent, " + std::to_string(r.packets) +
           " team packets (" + std::to_string(r.malformed) + " malformed, " +
           std::to_string(r.replacements) + " replacements)");

@@ -25,21 +25,28 @@ bool PaceOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ServePacer::ServePacer(double frame_period, double speed, Clock::time_point start)
-    : next_(start) {
+ServePacer::ServePacer(double frame_period, double speed) {
   if (speed > 0)
     period_ = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(frame_period / speed));
 }
 
 void ServePacer::WaitForNextFrame() {
+  const Clock::time_point now = Clock::now();
+  if (!started_) {
+    started_ = true;
+    first_ = next_ = now;
+  }
   if (period_ == Clock::duration::zero()) return;
   next_ += period_;
-  const Clock::time_point now = Clock::now();
   // Far behind (machine busy, a client slow): start again from now rather than burst.
   if (now - next_ > std::max(5 * period_, Clock::duration(std::chrono::milliseconds(20))))
     next_ = now;
   std::this_thread::sleep_until(next_);
+}
+
+double ServePacer::seconds() const {
+  return started_ ? std::chrono::duration<double>(Clock::now() - first_).count() : 0.0;
 }
 
 LockstepGate::LockstepGate(const PaceOptions& o)

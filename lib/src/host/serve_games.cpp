@@ -41,7 +41,10 @@ std::string SeriesNotes(const ServeOptions& o, int game, std::uint64_t seed) {
 
 ServeGames::ServeGames(const ServeOptions& o, const sim::WorldDef& world_def,
                        const std::vector<sim::RobotSpec>& robots)
-    : o_(o), frame_period_(world_def.frame_period), buffer_(net::kMaxDatagram + 1) {
+    : o_(o),
+      frame_period_(world_def.frame_period),
+      buffer_(net::kMaxDatagram + 1),
+      wheels_(robots.size(), std::array<double, 2>{0.0, 0.0}) {
   if (!o.referee.enabled) return;
   recorder_ = std::make_unique<ServeRecorder>(o.referee, world_def.field, world_def.frame_period,
                                               robots);
@@ -78,9 +81,14 @@ void ServeGames::Referee(sim::World& world) {
   }
 }
 
+void ServeGames::Commanded(int k, const net::WheelCommand& c) {
+  wheels_[static_cast<std::size_t>(k)] = {c.wheel_left, c.wheel_right};
+}
+
 bool ServeGames::Record(const sim::Snapshot& snapshot) {
   if (!referee_) return true;
-  recorder_->Append(static_cast<double>(referee_->game_frame() - 1) * frame_period_, snapshot);
+  recorder_->Append(static_cast<double>(referee_->game_frame() - 1) * frame_period_, snapshot,
+                    wheels_);
   if (!referee_->game_over()) return true;
   ServedGame g;
   g.blue = referee_->score()[0];

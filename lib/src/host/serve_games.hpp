@@ -13,6 +13,7 @@
 #include "soty/host/serve.hpp"
 #include "soty/host/serve_clock.hpp"
 #include "soty/host/serve_referee.hpp"
+#include "soty/net/firasim.hpp"
 #include "soty/net/udp.hpp"
 #include "soty/sim/world.hpp"
 
@@ -38,6 +39,8 @@ class ServeGames {
   /// After the world stepped: takes the placements that arrived, runs the referee, sends its
   /// commands.
   void Referee(sim::World& world);
+  /// Robot k's team sent this command (logged as the robot's wheel speeds from now on).
+  void Commanded(int k, const net::WheelCommand& command);
   /// After the frame went out: logs it; at the end of a game closes its log and starts the
   /// next. false when the series is over.
   bool Record(const sim::Snapshot& snapshot);
@@ -55,6 +58,7 @@ class ServeGames {
   std::vector<std::uint8_t> buffer_;
   std::vector<net::RefereeCommand> commands_;
   std::vector<ServedGame> games_;
+  std::vector<std::array<double, 2>> wheels_;  // shape = [K]: the last command, rad/s
   long long send_failures_ = 0;
 };
 

@@ -192,6 +192,7 @@ ServeRecorder::ServeRecorder(const ServeRefereeOptions& options, const FieldGeom
   header_.source = "sim";
   header_.team_names = {"blue", "yellow"};
   header_.team_sides = {o_.blue_defends, Opposite(o_.blue_defends)};
+  header_.has_wheels = true;
   for (const sim::RobotSpec& r : robots) {
     header_.robot_team.push_back(r.team);
     header_.robot_id.push_back(r.id);
@@ -226,13 +227,15 @@ void ServeRecorder::Open(int game, std::uint64_t seed, const std::string& notes)
   writer_ = std::make_unique<io::GameLogWriter>(path_, h, wo);
 }
 
-void ServeRecorder::Append(double time, const sim::Snapshot& s) {
+void ServeRecorder::Append(double time, const sim::Snapshot& s,
+                           const std::vector<std::array<double, 2>>& wheels) {
   if (!writer_) return;
   io::FrameRecord f;
   f.time = time;
   f.ball = s.ball;
   f.robots = s.robots;
   f.action.assign(s.robots.size(), -1);  // outside clients: their actions are not known
+  f.wheels = wheels;
   writer_->Append(f);
 }
 

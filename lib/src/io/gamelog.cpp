@@ -177,6 +177,7 @@ GameLogHeader ReadHeader(const h5::File& f) {
   h.notes = root.ReadStringAttribute("notes");
   h.robot_team = root.ReadDataset<std::int32_t>("robot_team", {-1});
   h.robot_id = root.ReadDataset<std::int32_t>("robot_id", {-1});
+  h.has_wheels = root.Has("wheels");  // optional (soty-play serve's logs)
   ValidateHeader(h, file);
   return h;
 }
@@ -238,11 +239,11 @@ struct GameLogWriter::Impl {
   GameLogWriterOptions options;
   std::size_t k = 0;  // robots
   h5::File file;
-  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds;
+  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds, wheels_ds;
   h5::DatatypeHandle event_memory_type;
 
   // Frames accepted but not yet in the datasets.
-  std::vector<double> time_buf, ball_buf, robots_buf;
+  std::vector<double> time_buf, ball_buf, robots_buf, wheels_buf;
   std::vector<std::int8_t> action_buf;
   std::vector<Event> events;  // every event added; events[0, events_written) are in the file
   std::int64_t appended = 0;  // frames passed to Append
@@ -298,7 +299,7 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
       d.shuffle = options.deflate > 0;
       return d;
     };
-    const hsize_t d1[] = {0}, d2[] = {0, 2}, d3[] = {0, kk, 3}, d4[] = {0, kk};
+    const hsize_t d1[] = {0}, d2[] = {0, 2}, d3[] = {0, kk, 3}, d4[] = {0, kk}, d3w[] = {0, kk, 2};
     time_ds = root.CreateDataset("time", H5T_IEEE_F64LE, d1, extendible({c}));
     time_ds.WriteAttribute("units", "s");
     time_ds.WriteAttribute("description", "time of each frame since the start of the log");
@@ -310,6 +311,14 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
     robots_ds.WriteStringsAttribute("columns", {"x", "y", "heading"});
     action_ds = root.CreateDataset("action", H5T_STD_I8LE, d4, extendible({c, kk}));
     action_ds.WriteAttribute("description", kActionNames);
+    if (header.has_wheels) {
+      wheels_ds = root.CreateDataset("wheels", H5T_IEEE_F64LE, d3w, extendible({c, kk, 2}));
+      wheels_ds.WriteAttribute("units", "rad/s");
+      wheels_ds.WriteStringsAttribute("columns", {"left", "right"});
+      wheels_ds.WriteAttribute("description",
+                               "each robot's commanded wheel speeds (latched, as sent by its "
+                               "team's client)");
+    }
     h5::DatatypeHandle event_file_type = EventFileType(path);
     h5::DatasetOptions ev = extendible({static_cast<hsize_t>(kEventChunk)});
     events_ds = root.CreateDataset("events", event_file_type.get(), d1, ev);
@@ -341,11 +350,13 @@ void GameLogWriter::Impl::WritePending() {
   ball_ds.AppendRows(H5T_NATIVE_DOUBLE, ball_buf.data(), old, n);
   robots_ds.AppendRows(H5T_NATIVE_DOUBLE, robots_buf.data(), old, n);
   action_ds.AppendRows(H5T_NATIVE_INT8, action_buf.data(), old, n);
+  if (header.has_wheels) wheels_ds.AppendRows(H5T_NATIVE_DOUBLE, wheels_buf.data(), old, n);
   time_ds.AppendRows(H5T_NATIVE_DOUBLE, time_buf.data(), old, n);  // last: the authority
   time_buf.clear();
   ball_buf.clear();
   robots_buf.clear();
   action_buf.clear();
+  wheels_buf.clear();
   written = appended;
   unflushed = true;
 }
@@ -419,6 +430,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   std::lock_guard<std::mutex> lock(m.mu);
   assert(!m.closed && "Append after Close");
   assert(frame.robots.size() == m.k && frame.action.size() == m.k);
+  assert(!m.header.has_wheels || frame.wheels.size() == m.k);
   m.CheckBackground();
   const std::int64_t i = m.appended;
   if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
@@ -442,6 +454,11 @@ void GameLogWriter::Append(const FrameRecord& frame) {
                           std::to_string(frame.action[r]) + " is not -1 or 1-6");
     }
   }
+  if (m.header.has_wheels)
+    for (std::size_t r = 0; r < m.k; ++r)
+      if (!std::isfinite(frame.wheels[r][0]) || !std::isfinite(frame.wheels[r][1]))
+        throw DataError(m.path, "/wheels",
+                        FrameText(i) + ": robot " + std::to_string(r) + " wheel speeds are not finite");
   m.last_time = frame.time;
   m.time_buf.push_back(frame.time);
   m.ball_buf.push_back(frame.ball.x);
@@ -452,6 +469,8 @@ void GameLogWriter::Append(const FrameRecord& frame) {
     m.robots_buf.push_back(p.heading);
   }
   m.action_buf.insert(m.action_buf.end(), frame.action.begin(), frame.action.end());
+  if (m.header.has_wheels)
+    for (const std::array<double, 2>& w : frame.wheels) m.wheels_buf.insert(m.wheels_buf.end(), w.begin(), w.end());
   ++m.appended;
   if (m.appended % m.options.chunk_frames == 0) m.WritePending();
 }
@@ -506,6 +525,7 @@ void GameLogWriter::Close() {
     m.ball_ds.Close();
     m.robots_ds.Close();
     m.action_ds.Close();
+    m.wheels_ds.Close();
     m.events_ds.Close();
     m.file.Close();
   } catch (...) {
@@ -513,6 +533,7 @@ void GameLogWriter::Close() {
     m.ball_ds.Close();
     m.robots_ds.Close();
     m.action_ds.Close();
+    m.wheels_ds.Close();
     m.events_ds.Close();
     m.file.CloseQuietly();
     throw;
@@ -531,6 +552,7 @@ void GameLogWriter::Close() {
       FrameRecord fr;
       fr.robots.resize(m.k);
       fr.action.resize(m.k);
+      fr.wheels.resize(log.header.has_wheels ? m.k : 0);
       for (std::int64_t i = 0; i < log.num_frames(); ++i) {
         const std::size_t u = static_cast<std::size_t>(i);
         fr.time = log.time[u];
@@ -538,6 +560,7 @@ void GameLogWriter::Close() {
         for (std::size_t r = 0; r < m.k; ++r) {
           fr.robots[r] = log.robots[u * m.k + r];
           fr.action[r] = log.action[u * m.k + r];
+          if (log.header.has_wheels) fr.wheels[r] = log.wheels[u * m.k + r];
         }
         w.Append(fr);
       }
@@ -588,6 +611,11 @@ GameLog ReadGameLog(const std::string& path) {
   }
 
   log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
+  if (log.header.has_wheels) {
+    const std::vector<double> w = ReadFrames<double>(root, "wheels", {-1, kk, 2}, n, 2 * k);
+    log.wheels.resize(static_cast<std::size_t>(n) * k);
+    for (std::size_t i = 0; i < log.wheels.size(); ++i) log.wheels[i] = {w[2 * i], w[2 * i + 1]};
+  }
 
   // /events: a compound of frame, kind and team, matched by member name.
   const h5::Object ev = root.Open("events");
@@ -635,6 +663,16 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
     throw DataError(path, "/robots",
                     "has " + std::to_string(log.robots.size()) +
                         " poses, expected frames x robots = " + std::to_string(n * k));
+  if (log.header.has_wheels ? log.wheels.size() != n * k : !log.wheels.empty())
+    throw DataError(path, "/wheels",
+                    "has " + std::to_string(log.wheels.size()) + " entries, expected " +
+                        (log.header.has_wheels ? "frames x robots = " + std::to_string(n * k)
+                                               : std::string("none (the header has no wheels)")));
+  for (std::size_t j = 0; j < log.wheels.size(); ++j)
+    if (!std::isfinite(log.wheels[j][0]) || !std::isfinite(log.wheels[j][1]))
+      throw DataError(path, "/wheels",
+                      FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
+                          std::to_string(j % k) + ": wheel speeds are not finite");
   if (!log.action.empty() && log.action.size() != n * k)
     throw DataError(path, "/action",
                     "has " + std::to_string(log.action.size()) +

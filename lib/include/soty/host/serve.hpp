@@ -52,7 +52,7 @@ struct ServeResult {
   std::vector<ServedGame> games;    ///< games finished by the built-in referee, in order
   ServeRefereeCounters referee;     ///< the built-in referee's counters
   double game_seconds = 0;          ///< simulated seconds served (frames * frame period)
-  double wall_seconds = 0;          ///< the run's wall time, seconds
+  double wall_seconds = 0;          ///< wall seconds from the first frame sent to the end
 };
 
 /// Runs until *stop, options.duration, or the end of the series (with the built-in referee:

@@ -29,20 +29,26 @@ struct PaceOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Wall pacing: the next frame is due one frame period / speed after the last one. A pacer
-/// far behind (the machine busy, or lockstep waiting for a client) does not burst to catch up.
+/// Wall pacing: the next frame is due one frame period / speed after the last one, counted
+/// from the first frame sent. A pacer far behind (the machine busy, or lockstep waiting for a
+/// client) does not burst to catch up.
 class ServePacer {
  public:
   using Clock = std::chrono::steady_clock;
   /// frame_period: seconds of game time per frame; speed as PaceOptions::speed.
-  ServePacer(double frame_period, double speed, Clock::time_point start);
-  /// Sleeps until the next frame is due (returns at once at speed max).
+  ServePacer(double frame_period, double speed);
+  /// Called right after each frame went out: sleeps until the next is due (returns at once
+  /// at speed max). The first call starts the clock.
   void WaitForNextFrame();
   /// The wall period between frames; zero at speed max.
   Clock::duration period() const { return period_; }
+  /// Wall seconds since the first frame went out (0 before it).
+  double seconds() const;
 
  private:
   Clock::duration period_{};
+  bool started_ = false;
+  Clock::time_point first_;
   Clock::time_point next_;
 };
 

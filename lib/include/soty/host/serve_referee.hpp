@@ -107,7 +107,8 @@ class ServeReferee {
 };
 
 /// Writes the games of a series as standard game logs (source "sim": soty's simulator; the
-/// clients' actions are unknown, -1). K = every robot of serve's world.
+/// clients' actions are unknown, -1) with /wheels: the wheel speeds each robot's team last
+/// sent. K = every robot of serve's world.
 class ServeRecorder {
  public:
   /// Nothing is written when options.record_dir is empty.
@@ -118,8 +119,10 @@ class ServeRecorder {
   void CheckPaths() const;
   /// Opens game g's log.
   void Open(int game, std::uint64_t seed, const std::string& notes);
-  /// One frame of the open game: time in seconds of the game, the snapshot's ball and poses.
-  void Append(double time, const sim::Snapshot& snapshot);
+  /// One frame of the open game: time in seconds of the game, the snapshot's ball and poses,
+  /// each robot's commanded wheel speeds (shape = [K], (left, right) rad/s).
+  void Append(double time, const sim::Snapshot& snapshot,
+              const std::vector<std::array<double, 2>>& wheels);
   /// Closes the open game's log with its events. Returns its path ("" if not recording).
   std::string Close(const std::vector<Event>& events);
 

@@ -31,6 +31,9 @@ struct GameLogHeader {
   std::vector<std::int32_t> robot_team;  ///< shape = [K], team index of each robot
   std::vector<std::int32_t> robot_id;    ///< shape = [K], id of each robot within its team
   std::string notes;                 ///< free text: opponent style, simulator settings, ...
+  /// The log holds /wheels: each robot's commanded wheel speeds (soty-play serve, whose
+  /// clients send wheel speeds). Set by the writer's caller; read from the file's datasets.
+  bool has_wheels = false;
   int num_robots() const { return static_cast<int>(robot_team.size()); }
   bool operator==(const GameLogHeader&) const = default;
 };
@@ -42,6 +45,8 @@ struct GameLog {
   std::vector<Vec2> ball;            ///< shape = [N], metres
   std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
   std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
+  /// shape = [N*K] with header.has_wheels, else empty: (left, right) wheel speeds, rad/s.
+  std::vector<std::array<double, 2>> wheels;
   std::vector<Event> events;
   std::int64_t num_frames() const { return static_cast<std::int64_t>(time.size()); }
   const Pose& robot(std::int64_t frame, int k) const {
@@ -57,6 +62,8 @@ struct FrameRecord {
   Vec2 ball;          ///< metres
   std::vector<Pose> robots;
   std::vector<std::int8_t> action;
+  /// shape = [K] when the header has_wheels (else ignored): (left, right) wheel speeds, rad/s.
+  std::vector<std::array<double, 2>> wheels;
 };
 
 /// How GameLogWriter stores and flushes. Defaults suit both the simulator (thousands of frames
