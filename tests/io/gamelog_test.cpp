@@ -29,6 +29,7 @@ void ExpectLogsEqual(const GameLog& a, const GameLog& b) {
   EXPECT_EQ(a.ball, b.ball);
   EXPECT_EQ(a.robots, b.robots);
   EXPECT_EQ(a.action, b.action);
+  EXPECT_EQ(a.wheels, b.wheels);
   EXPECT_EQ(a.events, b.events);
 }
 
@@ -57,6 +58,37 @@ TEST(GameLog, RoundTrip) {
   WriteLog(dir.Path("g.h5"), log);
   ExpectLogsEqual(ReadGameLog(dir.Path("g.h5")), log);
   EXPECT_EQ(ReadGameLogHeader(dir.Path("g.h5")), log.header);
+}
+
+// soty-play serve's logs carry /wheels: each robot's commanded wheel speeds. They round-trip,
+// survive the canonical rewrite after a flush (the same bytes), and other logs have none.
+TEST(GameLog, WheelsRoundTripAndStayOptional) {
+  TempDir dir;
+  GameLog log = SampleLog(3000);
+  log.header.has_wheels = true;
+  for (std::size_t i = 0; i < log.robots.size(); ++i) {
+    const double x = static_cast<double>(i);
+    log.wheels.push_back({std::sin(x), -12.5 + 0.001 * x});
+  }
+  WriteLog(dir.Path("w.h5"), log, NoTimedFlush());
+  ExpectLogsEqual(ReadGameLog(dir.Path("w.h5")), log);
+  EXPECT_TRUE(ReadGameLogHeader(dir.Path("w.h5")).has_wheels);
+  WriteLog(dir.Path("wf.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
+    if (i == 1500) w.Flush();
+  });
+  EXPECT_TRUE(ReadFile(dir.Path("w.h5")) == ReadFile(dir.Path("wf.h5")));
+  const GameLog plain = SampleLog(100);
+  WriteLog(dir.Path("p.h5"), plain);
+  const GameLog back = ReadGameLog(dir.Path("p.h5"));
+  EXPECT_FALSE(back.header.has_wheels);
+  EXPECT_TRUE(back.wheels.empty());
+  // A log in memory whose wheels do not match its header is refused, naming /wheels.
+  GameLog bad = log;
+  bad.wheels.pop_back();
+  ExpectDataError([&] { CheckGameLog(bad, "mem"); }, "mem", "/wheels");
+  bad = log;
+  bad.wheels[7][1] = std::numeric_limits<double>::quiet_NaN();
+  ExpectDataError([&] { CheckGameLog(bad, "mem"); }, "mem", "/wheels");
 }
 
 TEST(GameLog, RoundTripEveryHeaderField) {

@@ -92,6 +92,7 @@ inline void WriteLog(const std::string& path, const GameLog& log,
   FrameRecord fr;
   fr.robots.resize(k);
   fr.action.resize(k);
+  fr.wheels.resize(log.header.has_wheels ? k : 0);
   std::size_t next_event = 0;
   for (std::int64_t i = 0; i < log.num_frames(); ++i) {
     if (between) between(w, i);
@@ -101,6 +102,7 @@ inline void WriteLog(const std::string& path, const GameLog& log,
     for (std::size_t r = 0; r < k; ++r) {
       fr.robots[r] = log.robots[u * k + r];
       fr.action[r] = log.action[u * k + r];
+      if (log.header.has_wheels) fr.wheels[r] = log.wheels[u * k + r];
     }
     w.Append(fr);
     while (next_event < log.events.size() && log.events[next_event].frame <= i) {

@@ -40,7 +40,7 @@ void ServePacer::WaitForNextFrame() {
   if (period_ == Clock::duration::zero()) return;
   next_ += period_;
   // Far behind (machine busy, a client slow): start again from now rather than burst.
-  if (now - next_ > std::max(5 * period_, Clock::duration(std::chrono::milliseconds(20))))
+  if (now - next_ > std::max(5 * period_, Clock::duration(std::chrono::milliseconds(100))))
     next_ = now;
   std::this_thread::sleep_until(next_);
 }
