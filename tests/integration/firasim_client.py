@@ -7,7 +7,8 @@ protobuf package, no soty code.
 It listens for Environment datagrams on 127.0.0.1:VISION, and for every frame sends ONE Packet
 with a wheel command for each robot of its team to 127.0.0.1:COMMANDS: a deterministic chaser
 (turn towards the ball, drive when facing it). Before the first frame it sends a stop command
-every second ("I am up": serve's lockstep waits for a first packet of each client).
+every 3 s ("I am up": serve's lockstep waits for a first packet of each client; start serve
+first, so that the first one arrives: a late repeat would count as an answer to a frame).
 
 Every frame received is written to --out as one line: step, ball x y, then each robot
 (colour, id, x, y, orientation), floats as repr (exact). It exits after --idle seconds without
@@ -179,7 +180,7 @@ def main():
         while time.monotonic() - start < a.max_wall:
             now = time.monotonic()
             if last_frame is None:
-                if now - last_hello >= 1.0:
+                if now - last_hello >= 3.0:
                     sock.sendto(encode_packet(yellow, [(0, 0.0, 0.0)]), to)
                     last_hello = now
             elif now - last_frame > a.idle:

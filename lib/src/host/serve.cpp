@@ -9,8 +9,8 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "host/serve_games.hpp"
 #include "soty/host/host.hpp"
-#include "serve_games.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 

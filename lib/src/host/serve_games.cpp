@@ -1,5 +1,5 @@
 // ReceiveTeamPacket and ServeGames: lockstep and the built-in referee for RunServe.
-#include "serve_games.hpp"
+#include "host/serve_games.hpp"
 
 #include "soty/core/log.hpp"
 #include "soty/host/host.hpp"
