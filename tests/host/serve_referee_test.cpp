@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/host/serve.hpp"
 #include "soty/host/serve_clock.hpp"
@@ -287,8 +288,8 @@ TEST(ServeReferee, SeriesSeedsTheKickoffsAndEnds) {
 }
 
 TEST(ServeRecorder, WritesAGameLogPerGame) {
-  const fs::path dir = fs::temp_directory_path() / ("soty_serve_rec_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  soty::test::TempDir tmp;
+  const fs::path dir = tmp.Path("series");
   Served s;
   ServeRefereeOptions o = RefOptions();
   o.rules.duration = 1.0;
@@ -326,7 +327,6 @@ TEST(ServeRecorder, WritesAGameLogPerGame) {
   // Without --overwrite the next series refuses the existing log before playing.
   ServeRecorder again(o, s.def.field, s.def.frame_period, s.specs);
   EXPECT_THROW(again.CheckPaths(), UsageError);
-  fs::remove_all(dir);
 }
 
 }  // namespace
