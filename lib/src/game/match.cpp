@@ -11,6 +11,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
 
 namespace soty::game {
@@ -52,21 +53,26 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 648, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
 }
 
 void GameConfig::SetField(const FieldGeometry& f) {
-  world.field = f;
-  for (TeamConfig& t : teams) t.agent.field = f;
+  world.ApplyPreset(f);
+  for (TeamConfig& t : teams) {
+    t.robot.ApplyPreset(f);
+    t.agent.field = f;
+    t.agent.robot_size = world.robot_size;
+    t.agent.ball_radius = world.ball_radius;
+  }
 }
 
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2168, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
@@ -330,9 +336,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
   namespace fs = std::filesystem;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
+  io::CheckOutputFolder(o.out_dir, "--out");
   std::error_code ec;
-  if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
-    throw UsageError("--out " + o.out_dir + " exists and is not a folder");
   // Refuse before playing anything, so that no run stops half-way over old logs.
   if (!o.overwrite) {
     int existing = 0;
