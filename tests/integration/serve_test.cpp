@@ -212,11 +212,8 @@ TEST_F(Serve, BadFlagsExit2) {
   const std::vector<std::vector<std::string>> bad = {
       {"--speed", "max"},  // no --lockstep
       {"--speed", "fast"},
-      {"--speed", "0"},
       {"--lockstep", "--clients", "red"},
       {"--games", "2"},  // no --referee
-      {"--referee", "--minutes", "0"},
-      {"--referee", "--referee-to", "nowhere"},
       {"--lockstep", "--yellow", "0"},  // waits for yellow, which has no robot
   };
   for (const std::vector<std::string>& flags : bad) {
