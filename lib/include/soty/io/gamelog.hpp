@@ -32,6 +32,9 @@ struct GameLogHeader {
   std::vector<std::int32_t> robot_team;  ///< shape = [K], team index of each robot
   std::vector<std::int32_t> robot_id;    ///< shape = [K], id of each robot within its team
   std::string notes;                 ///< free text: opponent style, simulator settings, ...
+  /// The log holds /wheels: each robot's commanded wheel speeds (soty-play serve, whose
+  /// clients send wheel speeds). Set by the writer's caller; read from the file's datasets.
+  bool has_wheels = false;
   int num_robots() const { return static_cast<int>(robot_team.size()); }
   bool operator==(const GameLogHeader&) const = default;
 };
@@ -43,6 +46,8 @@ struct GameLog {
   std::vector<Vec2> ball;            ///< shape = [N], metres
   std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
   std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
+  /// shape = [N*K] with header.has_wheels, else empty: (left, right) wheel speeds, rad/s.
+  std::vector<std::array<double, 2>> wheels;
   std::vector<Event> events;
   /// True if the log has no `end` event: its writer stopped before closing it (a crash or
   /// kill -9). Its frames up to the last flush are intact and are used.
@@ -61,6 +66,8 @@ struct FrameRecord {
   Vec2 ball;          ///< metres
   std::vector<Pose> robots;
   std::vector<std::int8_t> action;
+  /// shape = [K] when the header has_wheels (else ignored): (left, right) wheel speeds, rad/s.
+  std::vector<std::array<double, 2>> wheels;
 };
 
 /// How GameLogWriter stores and flushes. Defaults suit both the simulator (thousands of frames
