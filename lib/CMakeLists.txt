@@ -4,6 +4,7 @@
 # rules: the game's rules that several modules share (readiness, stoppages, R and O, model
 # outputs, the teacher); see lib/include/soty/rules/. stats: Student's t, score statistics
 # and tables, JSON (nlohmann-json). host: the match host (docs/host.md).
+#   io -> vision (camera, colour classes, detector, renderer)
 
 # net's wire formats: the project's own .proto files (written from the protocol facts in
 # docs/host.md), compiled by Debian's protoc at build time into a library without the
@@ -31,6 +32,7 @@ soty_module(game DEPS soty_sim soty_agent soty_io soty_rules soty_stats)
 soty_module(view DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
+soty_module(vision DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_highgui)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
 soty_module(host DEPS soty_net soty_game soty_rules)
 

@@ -1,6 +1,8 @@
 // soty-record: game logs for training. `sim` plays the paper's training-data games in the
 // simulator (docs/simulator.md); flags -> game::RecordOptions -> game::RecordTrainingGames.
 // `udp` records a FIRASim-protocol vision feed without playing (docs/host.md).
+// `video`, `render`, `calibrate`, `compare`: the overhead camera (docs/vision.md); flags ->
+// vision:: options -> vision::RecordVideo, RenderVideo, RunCalibration, CompareToTruth.
 #include <cstdio>
 #include <map>
 #include <string>
@@ -10,12 +12,18 @@
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
 #include "soty/host/serve.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/vision/calibrate.hpp"
+#include "soty/vision/record.hpp"
+#include "soty/vision/render.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "soty-record: record game logs (GAME.h5) for labelling and training.\n"
       "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision\n"
-      "feed."};
+      "feed; `video` reads an overhead camera's video (or a live camera); `render` makes a\n"
+      "synthetic video of a logged game; `calibrate` makes the camera's CAL.yaml; `compare`\n"
+      "measures a log against its truth."};
   app.require_subcommand(1, 1);
 
   soty::game::RecordOptions o;
@@ -63,6 +71,99 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
 
+
+  // --- video -----------------------------------------------------------------------------
+  soty::vision::VideoRecordOptions vo;
+  CLI::App* video = app.add_subcommand(
+      "video",
+      "Read an overhead colour camera's video (or a live camera) frame by frame and write the\n"
+      "ball's and robots' poses as a game log with source `video`, times from the video's own\n"
+      "timestamps. An object not found in a frame is marked not observed (docs/formats.md).");
+  video->add_option("VIDEO", vo.video, "Video file (any that OpenCV's FFmpeg reads)");
+  video->add_option("--camera", vo.camera, "Camera index instead of a video file");
+  video->add_option("--calibration", vo.calibration, "CAL.yaml (soty-record calibrate)")
+      ->required();
+  video->add_option("--out", vo.out, "GAME.h5 to write")->required();
+  video->add_option("--max-frames", vo.max_frames, "Stop after N frames (0 = all)")
+      ->capture_default_str();
+  video->add_flag("--overwrite", vo.overwrite, "Replace an existing GAME.h5");
+
+  // --- render ----------------------------------------------------------------------------
+  soty::vision::RenderOptions ro;
+  std::string render_log, render_out, render_cal, render_truth;
+  CLI::App* render = app.add_subcommand(
+      "render",
+      "Render a synthetic overhead video of a logged game: camera height and tilt, lens\n"
+      "distortion, resolution, uneven light, flicker, noise, motion blur and compression set by\n"
+      "flags, seeded. The video's frame i shows log frame start + i.");
+  render->add_option("GAME", render_log, "Game log to render")->required();
+  render->add_option("--out", render_out, "Video to write (.avi; .mkv with --codec ffv1)")
+      ->required();
+  render->add_option("--calibration-out", render_cal, "Write the exact calibration (CAL.yaml)");
+  render->add_option("--truth-out", render_truth,
+                     "Write the rendered frames' truth as a game log (observed = visible)");
+  render->add_option("--width", ro.width, "Pixels")->capture_default_str();
+  render->add_option("--height", ro.height, "Pixels")->capture_default_str();
+  render->add_option("--camera-height", ro.camera_height, "Metres above the carpet")
+      ->capture_default_str();
+  render->add_option("--tilt", ro.tilt_deg, "Degrees from straight down")->capture_default_str();
+  render->add_option("--focal", ro.focal, "Pixels (0 = fit the field)")->capture_default_str();
+  render->add_option("--k1", ro.k1, "Radial distortion k1")->capture_default_str();
+  render->add_option("--k2", ro.k2, "Radial distortion k2")->capture_default_str();
+  render->add_option("--vignetting", ro.vignetting, "Light lost in the corners, [0, 0.9]")
+      ->capture_default_str();
+  render->add_option("--gradient", ro.gradient, "Light falling left to right, [0, 0.9]")
+      ->capture_default_str();
+  render->add_option("--flicker", ro.flicker, "Flicker amplitude, [0, 0.5]")->capture_default_str();
+  render->add_option("--flicker-hz", ro.flicker_hz, "Flicker frequency, Hz")->capture_default_str();
+  render->add_option("--noise", ro.noise, "Sensor noise, grey levels (sd)")->capture_default_str();
+  render->add_option("--exposure", ro.exposure, "Shutter time for motion blur, s (0 = none)")
+      ->capture_default_str();
+  render->add_option("--blur-samples", ro.blur_samples, "Sub-frames over the exposure")
+      ->capture_default_str();
+  render->add_option("--codec", ro.codec, "mjpg (lossy) or ffv1 (lossless)")
+      ->check(CLI::IsMember({"mjpg", "ffv1"}))
+      ->capture_default_str();
+  render->add_option("--quality", ro.quality, "JPEG quality for mjpg, [1, 100]")
+      ->capture_default_str();
+  render->add_option("--seed", ro.seed, "Seed of the noise and flicker")->capture_default_str();
+  render->add_option("--start", ro.start, "Seconds into the log")->capture_default_str();
+  render->add_option("--duration", ro.duration, "Seconds of video (0 = to the end)")
+      ->capture_default_str();
+  render->add_flag("--overwrite", ro.overwrite, "Replace existing output files");
+
+  // --- calibrate -------------------------------------------------------------------------
+  soty::vision::CalibrateOptions co;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "Make CAL.yaml in a window: click the field marks it asks for (corners, goal posts,\n"
+      "centre), then a patch of each colour class; keys: u undo, s skip a mark, q quit without\n"
+      "saving. --clicks FILE replays clicks from a file (docs/vision.md) and needs no person.");
+  calibrate->add_option("VIDEO", co.video, "Video file (its first frame, or --frame N)");
+  calibrate->add_option("--camera", co.camera, "Camera index instead of a video file");
+  calibrate->add_option("--out", co.out, "CAL.yaml to write")->required();
+  calibrate->add_option("--frame", co.frame, "Frame of the video to show")->capture_default_str();
+  calibrate->add_option("--clicks", co.clicks, "Replay clicks from this file");
+  calibrate->add_option("--screenshot", co.screenshot, "Save the final window image (PNG)");
+  calibrate->add_option("--field", co.field_name, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
+      ->capture_default_str();
+  calibrate->add_option("--robots", co.robots, "Robots per team to look for")
+      ->capture_default_str();
+  calibrate->add_option("--focal", co.focal, "Starting focal length guess, pixels (0 = width)")
+      ->capture_default_str();
+  calibrate->add_flag("--distortion", co.distortion, "Estimate radial distortion k1 too");
+  calibrate->add_flag("--overwrite", co.overwrite, "Replace an existing CAL.yaml");
+
+  // --- compare ---------------------------------------------------------------------------
+  std::string truth_path, measured_path;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Measure a game log from `video` against the truth `render --truth-out` wrote: position\n"
+      "and heading errors, the share of visible objects found, id swaps.");
+  compare->add_option("TRUTH", truth_path, "Truth log")->required();
+  compare->add_option("MEASURED", measured_path, "Measured log")->required();
+
   return soty::app::Main(app, argc, argv, [&] {
     if (udp->parsed()) {
       u.vision = soty::app::Endpoint("--vision", u_vision);
@@ -73,6 +174,44 @@ int main(int argc, char** argv) {
       const soty::host::RecordUdpResult r = soty::host::RecordUdp(u, &soty::app::g_stop);
       std::printf("recorded %lld frames of %lld datagrams to %s (%lld not logged)\n", r.frames,
                   r.datagrams, u.out.c_str(), r.dropped);
+      return soty::app::kExitOk;
+    }
+    if (video->parsed()) {
+      const soty::vision::VideoRecordSummary s = soty::vision::RecordVideo(vo);
+      std::printf("recorded %lld frames to %s: ball missed in %lld, nothing found in %lld; "
+                  "detection %.3f ms CPU per frame\n",
+                  static_cast<long long>(s.frames), vo.out.c_str(),
+                  static_cast<long long>(s.ball_missed), static_cast<long long>(s.empty_frames),
+                  1e3 * s.cpu_seconds_per_frame);
+      return soty::app::kExitOk;
+    }
+    if (render->parsed()) {
+      const soty::io::GameLog log = soty::io::ReadGameLog(render_log);
+      const soty::vision::RenderSummary s =
+          soty::vision::RenderVideo(log, render_out, ro, render_truth, render_cal);
+      std::printf("rendered %lld frames (log frames %lld-%lld) to %s in %.2f s\n",
+                  static_cast<long long>(s.frames), static_cast<long long>(s.first_log_frame),
+                  static_cast<long long>(s.first_log_frame + s.frames - 1), render_out.c_str(),
+                  s.seconds);
+      return soty::app::kExitOk;
+    }
+    if (calibrate->parsed()) {
+      const soty::vision::CalibrateSummary s = soty::vision::RunCalibration(co);
+      std::printf("wrote %s: %d field marks, reprojection error %.2f px, %d colour classes\n",
+                  co.out.c_str(), s.marks, s.reprojection_error, s.classes);
+      return soty::app::kExitOk;
+    }
+    if (compare->parsed()) {
+      const soty::vision::AccuracyReport r = soty::vision::CompareToTruth(
+          soty::io::ReadGameLog(truth_path), soty::io::ReadGameLog(measured_path));
+      std::printf("frames %lld; position error median %.2f mm, p99 %.2f mm; heading error "
+                  "median %.3f deg, p99 %.3f deg; found %lld of %lld visible (%.3f%%), %lld "
+                  "false, %lld swaps\n",
+                  static_cast<long long>(r.frames), 1e3 * r.position_median, 1e3 * r.position_p99,
+                  r.heading_median * 180.0 / 3.141592653589793,
+                  r.heading_p99 * 180.0 / 3.141592653589793, static_cast<long long>(r.found),
+                  static_cast<long long>(r.visible), 100.0 * r.found_ratio(),
+                  static_cast<long long>(r.false_found), static_cast<long long>(r.swaps));
       return soty::app::kExitOk;
     }
     o.field = *soty::FieldGeometry::FromName(field);

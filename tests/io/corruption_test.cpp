@@ -88,9 +88,23 @@ const Corruption kCorruptions[] = {
      [](const std::string& p) {
         { RawFile(p).DeleteAttribute("/", "format"); }
      }},
-    {"GameLog_WrongVersion", Format::kGameLog, "/@version", "version 2", false,
+    {"GameLog_WrongVersion", Format::kGameLog, "/@version", "version 3", false,
      [](const std::string& p) {
-        { RawFile(p).Object().WriteAttribute<std::int32_t>("version", 2); }
+        { RawFile(p).Object().WriteAttribute<std::int32_t>("version", 3); }
+     }},
+    {"GameLog_MissingObservedFlags", Format::kGameLog, "/robots_observed", "missing", false,
+     [](const std::string& p) {
+        { RawFile(p).Delete("/robots_observed"); }
+     }},
+    {"GameLog_ObservedFlagNotZeroOrOne", Format::kGameLog, "/ball_observed", "expected 0 or 1",
+     false,
+     [](const std::string& p) {
+        {
+          RawFile f(p);
+          f.Delete("/ball_observed");
+          const std::vector<std::uint8_t> bad(200, 2);
+          f.Object().WriteDataset<std::uint8_t>("ball_observed", bad, {200});
+        }
      }},
     {"GameLog_MissingAttribute", Format::kGameLog, "/@frame_period", "missing", false,
      [](const std::string& p) {

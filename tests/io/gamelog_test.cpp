@@ -80,6 +80,44 @@ TEST(GameLog, RoundTripEveryHeaderField) {
   EXPECT_EQ(back.RobotIndex(1, 5), -1);
 }
 
+TEST(GameLog, ObservedFlagsRoundTrip) {
+  TempDir dir;
+  GameLog log = SampleLog(2500);
+  log.ball_observed.assign(2500, 1);
+  log.robots_observed.assign(5000, 1);
+  log.ball_observed[7] = 0;
+  log.robots_observed[2 * 2000 + 1] = 0;
+  // Flushed mid-way, so the canonical rewrite at Close must carry the flags too.
+  WriteLog(dir.Path("g.h5"), log, NoTimedFlush(), [](GameLogWriter& w, std::int64_t i) {
+    if (i == 1500) w.Flush();
+  });
+  const GameLog back = ReadGameLog(dir.Path("g.h5"));
+  EXPECT_EQ(back.ball_observed, log.ball_observed);
+  EXPECT_EQ(back.robots_observed, log.robots_observed);
+  EXPECT_FALSE(back.BallObserved(7));
+  EXPECT_TRUE(back.BallObserved(8));
+  EXPECT_FALSE(back.RobotObserved(2000, 1));
+  EXPECT_TRUE(back.RobotObserved(2000, 0));
+  EXPECT_FALSE(back.FrameObserved(2000));
+  EXPECT_TRUE(back.FrameObserved(2001));
+}
+
+TEST(GameLog, Version1LogsReadAsAllObserved) {
+  TempDir dir;
+  const GameLog log = SampleLog(300);
+  WriteLog(dir.Path("g.h5"), log);
+  {  // what a version-1 writer made: no observed datasets
+    RawFile f(dir.Path("g.h5"));
+    f.Delete("/ball_observed");
+    f.Delete("/robots_observed");
+    f.Object().WriteAttribute<std::int32_t>("version", 1);
+  }
+  const GameLog back = ReadGameLog(dir.Path("g.h5"));
+  ExpectLogsEqual(back, log);
+  EXPECT_TRUE(back.ball_observed.empty());
+  for (std::int64_t i = 0; i < back.num_frames(); ++i) EXPECT_TRUE(back.FrameObserved(i));
+}
+
 TEST(GameLog, EmptyLogRoundTrip) {
   TempDir dir;
   const GameLog log = SampleLog(0);

@@ -74,7 +74,7 @@ with h5py.File(sys.argv[1], 'r') as f:
 )",
                              dir.Path("g.h5"));
   EXPECT_EQ(out.at("format"), "soty.gamelog");
-  EXPECT_EQ(out.at("version"), "1");
+  EXPECT_EQ(out.at("version"), "2");
   EXPECT_EQ(out.at("uuid"), log.header.uuid);
   EXPECT_EQ(out.at("team_names"), "R,O");
   EXPECT_EQ(out.at("team_sides"), "-1,1");

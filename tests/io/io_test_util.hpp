@@ -98,9 +98,12 @@ inline void WriteLog(const std::string& path, const GameLog& log,
     const auto u = static_cast<std::size_t>(i);
     fr.time = log.time[u];
     fr.ball = log.ball[u];
+    fr.ball_observed = log.BallObserved(i);
+    fr.robots_observed.assign(k, 1);
     for (std::size_t r = 0; r < k; ++r) {
       fr.robots[r] = log.robots[u * k + r];
       fr.action[r] = log.action[u * k + r];
+      fr.robots_observed[r] = log.RobotObserved(i, static_cast<int>(r)) ? 1 : 0;
     }
     w.Append(fr);
     while (next_event < log.events.size() && log.events[next_event].frame <= i) {

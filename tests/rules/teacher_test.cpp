@@ -327,6 +327,16 @@ TEST(Teacher, PlayableFrames) {
   }
 }
 
+TEST(Teacher, UnobservedFramesAreNotLive) {
+  io::GameLog log = MakeLog(50, &QuietScene);
+  log.ball_observed.assign(50, 1);
+  log.robots_observed.assign(100, 1);
+  log.ball_observed[10] = 0;
+  log.robots_observed[2 * 20 + 1] = 0;  // robot 1 in frame 20
+  const std::vector<bool> live = PlayableFrames(log, {0.0});
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(live[i], i != 10 && i != 20) << "frame " << i;
+}
+
 TEST(Teacher, FramesToIntervals) {
   constexpr LabelClass N = LabelClass::kNone, S = LabelClass::kSweepBall,
                        B = LabelClass::kBlock;

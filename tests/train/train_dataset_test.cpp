@@ -176,6 +176,26 @@ TEST(TrainDataset, SamplingIsSeededAndDeterministic) {
   EXPECT_EQ(only_b.frame, b_frames);
 }
 
+TEST(TrainDataset, UnobservedFramesAreNeverRows) {
+  LabelledLog l = Make("log-u", 100, {Interval(0, 99, LabelClass::kSweepBall)});
+  const std::size_t k = l.log.header.robot_team.size();
+  l.log.ball_observed.assign(100, 1);
+  l.log.robots_observed.assign(100 * k, 1);
+  for (int f = 40; f < 45; ++f) l.log.ball_observed[f] = 0;
+  l.log.robots_observed[70 * k] = 0;
+  const std::vector<bool> playable = rules::PlayableFrames(l.log, {0.0});
+  for (int f = 0; f < 100; ++f) EXPECT_EQ(playable[f], !(f >= 40 && f < 45) && f != 70) << f;
+  std::vector<LabelledLog> logs = {l};
+  for (bool skip : {true, false}) {
+    DatasetOptions o;
+    o.none_ratio = 0.0;
+    o.skip_stoppages = skip;
+    const io::Dataset ds = BuildDataset(logs, o);
+    EXPECT_EQ(ds.size(), 94u);
+    for (std::int64_t f : ds.frame) EXPECT_TRUE(playable[static_cast<std::size_t>(f)]) << f;
+  }
+}
+
 TEST(TrainDataset, StoppagesAreLeftOut) {
   LabelledLog l = Make("log-s", 600, {Interval(0, 599, LabelClass::kSweepBall)});
   l.log.events = {{0, io::EventKind::kKickoff, 0},

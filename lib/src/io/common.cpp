@@ -18,6 +18,11 @@ void WriteFormat(const h5::Object& root, std::string_view format, int version) {
 }
 
 void CheckFormat(const h5::Object& root, std::string_view format, int version) {
+  CheckFormatVersions(root, format, version, version);
+}
+
+int CheckFormatVersions(const h5::Object& root, std::string_view format, int min_version,
+                        int max_version) {
   if (!root.HasAttribute("format")) {
     throw DataError(root.file(), root.AttributeField("format"),
                     "missing (not a " + std::string(format) + " file)");
@@ -28,11 +33,16 @@ void CheckFormat(const h5::Object& root, std::string_view format, int version) {
                     "is '" + actual + "', expected '" + std::string(format) + "'");
   }
   const std::int32_t v = root.ReadAttribute<std::int32_t>("version");
-  if (v != version) {
+  if (v < min_version || v > max_version) {
+    const std::string range = min_version == max_version
+                                  ? std::to_string(max_version)
+                                  : std::to_string(min_version) + " to " +
+                                        std::to_string(max_version);
     throw DataError(root.file(), root.AttributeField("version"),
                     "version " + std::to_string(v) + " is not supported (this build reads " +
-                        std::string(format) + " version " + std::to_string(version) + ")");
+                        std::string(format) + " version " + range + ")");
   }
+  return v;
 }
 
 void RequireFinite(const std::string& file, const std::string& field,

@@ -16,6 +16,10 @@ namespace soty::io::detail {
 void WriteFormat(const h5::Object& root, std::string_view format, int version);
 /// Checks them: wrong format name or unsupported version -> DataError naming the attribute.
 void CheckFormat(const h5::Object& root, std::string_view format, int version);
+/// The same for a format whose readers accept versions [min_version, max_version]; returns the
+/// file's version.
+int CheckFormatVersions(const h5::Object& root, std::string_view format, int min_version,
+                        int max_version);
 
 /// Throws DataError(file, field, "element i is not finite") for the first NaN or infinity.
 void RequireFinite(const std::string& file, const std::string& field,

@@ -135,7 +135,7 @@ void WriteHeader(const h5::File& f, const GameLogHeader& h) {
 GameLogHeader ReadHeader(const h5::File& f) {
   const h5::Object& root = f.root();
   const std::string& file = f.path();
-  detail::CheckFormat(root, kGameLogFormat, kGameLogVersion);
+  detail::CheckFormatVersions(root, kGameLogFormat, 1, kGameLogVersion);
   GameLogHeader h;
   h.uuid = root.ReadStringAttribute("uuid");
   h.field.name = root.ReadStringAttribute("field_name");
@@ -207,6 +207,13 @@ std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
 
 }  // namespace
 
+bool GameLog::FrameObserved(std::int64_t frame) const {
+  if (!BallObserved(frame)) return false;
+  for (int k = 0; k < header.num_robots(); ++k)
+    if (!RobotObserved(frame, k)) return false;
+  return true;
+}
+
 int GameLog::RobotIndex(int team, int id) const {
   for (std::size_t k = 0; k < header.robot_team.size(); ++k) {
     if (header.robot_team[k] == team && header.robot_id[k] == id) return static_cast<int>(k);
@@ -238,12 +245,13 @@ struct GameLogWriter::Impl {
   GameLogWriterOptions options;
   std::size_t k = 0;  // robots
   h5::File file;
-  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds;
+  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds, ball_obs_ds, robots_obs_ds;
   h5::DatatypeHandle event_memory_type;
 
   // Frames accepted but not yet in the datasets.
   std::vector<double> time_buf, ball_buf, robots_buf;
   std::vector<std::int8_t> action_buf;
+  std::vector<std::uint8_t> ball_obs_buf, robots_obs_buf;
   std::vector<Event> events;  // every event added; events[0, events_written) are in the file
   std::int64_t appended = 0;  // frames passed to Append
   std::int64_t written = 0;   // frames in the datasets
@@ -310,6 +318,14 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
     robots_ds.WriteStringsAttribute("columns", {"x", "y", "heading"});
     action_ds = root.CreateDataset("action", H5T_STD_I8LE, d4, extendible({c, kk}));
     action_ds.WriteAttribute("description", kActionNames);
+    ball_obs_ds = root.CreateDataset("ball_observed", H5T_STD_U8LE, d1, extendible({c}));
+    ball_obs_ds.WriteAttribute("description",
+                               "1 = the ball was observed in the frame, 0 = not (its /ball row "
+                               "is then a placeholder)");
+    robots_obs_ds = root.CreateDataset("robots_observed", H5T_STD_U8LE, d4, extendible({c, kk}));
+    robots_obs_ds.WriteAttribute("description",
+                                 "1 = robot k was observed in the frame, 0 = not (its /robots "
+                                 "row is then a placeholder)");
     h5::DatatypeHandle event_file_type = EventFileType(path);
     h5::DatasetOptions ev = extendible({static_cast<hsize_t>(kEventChunk)});
     events_ds = root.CreateDataset("events", event_file_type.get(), d1, ev);
@@ -341,11 +357,15 @@ void GameLogWriter::Impl::WritePending() {
   ball_ds.AppendRows(H5T_NATIVE_DOUBLE, ball_buf.data(), old, n);
   robots_ds.AppendRows(H5T_NATIVE_DOUBLE, robots_buf.data(), old, n);
   action_ds.AppendRows(H5T_NATIVE_INT8, action_buf.data(), old, n);
+  ball_obs_ds.AppendRows(H5T_NATIVE_UINT8, ball_obs_buf.data(), old, n);
+  robots_obs_ds.AppendRows(H5T_NATIVE_UINT8, robots_obs_buf.data(), old, n);
   time_ds.AppendRows(H5T_NATIVE_DOUBLE, time_buf.data(), old, n);  // last: the authority
   time_buf.clear();
   ball_buf.clear();
   robots_buf.clear();
   action_buf.clear();
+  ball_obs_buf.clear();
+  robots_obs_buf.clear();
   written = appended;
   unflushed = true;
 }
@@ -419,6 +439,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   std::lock_guard<std::mutex> lock(m.mu);
   assert(!m.closed && "Append after Close");
   assert(frame.robots.size() == m.k && frame.action.size() == m.k);
+  assert(frame.robots_observed.empty() || frame.robots_observed.size() == m.k);
   m.CheckBackground();
   const std::int64_t i = m.appended;
   if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
@@ -452,6 +473,9 @@ void GameLogWriter::Append(const FrameRecord& frame) {
     m.robots_buf.push_back(p.heading);
   }
   m.action_buf.insert(m.action_buf.end(), frame.action.begin(), frame.action.end());
+  m.ball_obs_buf.push_back(frame.ball_observed ? 1 : 0);
+  for (std::size_t r = 0; r < m.k; ++r)
+    m.robots_obs_buf.push_back(frame.robots_observed.empty() || frame.robots_observed[r] ? 1 : 0);
   ++m.appended;
   if (m.appended % m.options.chunk_frames == 0) m.WritePending();
 }
@@ -507,6 +531,8 @@ void GameLogWriter::Close() {
     m.robots_ds.Close();
     m.action_ds.Close();
     m.events_ds.Close();
+    m.ball_obs_ds.Close();
+    m.robots_obs_ds.Close();
     m.file.Close();
   } catch (...) {
     m.time_ds.Close();
@@ -514,6 +540,8 @@ void GameLogWriter::Close() {
     m.robots_ds.Close();
     m.action_ds.Close();
     m.events_ds.Close();
+    m.ball_obs_ds.Close();
+    m.robots_obs_ds.Close();
     m.file.CloseQuietly();
     throw;
   }
@@ -535,9 +563,12 @@ void GameLogWriter::Close() {
         const std::size_t u = static_cast<std::size_t>(i);
         fr.time = log.time[u];
         fr.ball = log.ball[u];
+        fr.ball_observed = log.BallObserved(i);
+        fr.robots_observed.assign(m.k, 1);
         for (std::size_t r = 0; r < m.k; ++r) {
           fr.robots[r] = log.robots[u * m.k + r];
           fr.action[r] = log.action[u * m.k + r];
+          fr.robots_observed[r] = log.RobotObserved(i, static_cast<int>(r)) ? 1 : 0;
         }
         w.Append(fr);
       }
@@ -571,6 +602,7 @@ GameLog ReadGameLog(const std::string& path) {
   const h5::Object& root = f.root();
   GameLog log;
   log.header = ReadHeader(f);
+  const int version = root.ReadAttribute<std::int32_t>("version");
   const std::size_t k = log.header.robot_team.size();
   const long long kk = static_cast<long long>(k);
 
@@ -588,6 +620,21 @@ GameLog ReadGameLog(const std::string& path) {
   }
 
   log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
+
+  // Version 2: observed flags (version 1 logs: every object observed, the vectors stay empty).
+  if (version >= 2) {
+    log.ball_observed = ReadFrames<std::uint8_t>(root, "ball_observed", {-1}, n, 1);
+    log.robots_observed = ReadFrames<std::uint8_t>(root, "robots_observed", {-1, kk}, n, k);
+    for (const auto* flags : {&log.ball_observed, &log.robots_observed}) {
+      for (std::size_t i = 0; i < flags->size(); ++i) {
+        if ((*flags)[i] > 1) {
+          throw DataError(path, flags == &log.ball_observed ? "/ball_observed" : "/robots_observed",
+                          "element " + std::to_string(i) + " is " + std::to_string((*flags)[i]) +
+                              ", expected 0 or 1");
+        }
+      }
+    }
+  }
 
   // /events: a compound of frame, kind and team, matched by member name.
   const h5::Object ev = root.Open("events");

@@ -56,7 +56,16 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, const StoppageParams& p
         break;
     }
   }
+  for (std::int64_t f = 0; f < n; ++f)
+    if (!log.FrameObserved(f)) playable[static_cast<std::size_t>(f)] = false;
   return playable;
+}
+
+std::vector<bool> ObservedFrames(const io::GameLog& log) {
+  std::vector<bool> seen(static_cast<std::size_t>(log.num_frames()));
+  for (std::int64_t f = 0; f < log.num_frames(); ++f)
+    seen[static_cast<std::size_t>(f)] = log.FrameObserved(f);
+  return seen;
 }
 
 std::vector<std::size_t> PlacementStarts(const io::GameLog& log) {
@@ -66,6 +75,8 @@ std::vector<std::size_t> PlacementStarts(const io::GameLog& log) {
     if ((e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) && e.frame > 0 &&
         e.frame < n)
       starts.push_back(static_cast<std::size_t>(e.frame));
+  for (std::int64_t f = 1; f < n; ++f)
+    if (log.FrameObserved(f) && !log.FrameObserved(f - 1)) starts.push_back(static_cast<std::size_t>(f));
   std::sort(starts.begin(), starts.end());
   starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
   return starts;

@@ -136,9 +136,10 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     std::vector<LabelClass> cls;
     std::vector<bool> labelled;
     io::LabelsPerFrame(in.labels, n, &cls, &labelled);
+    // Unobserved frames (a camera's misses) are never rows, stoppages skipped or not.
     const std::vector<bool> playable = options.skip_stoppages
                                            ? rules::PlayableFrames(log, options.stoppage)
-                                           : std::vector<bool>(static_cast<std::size_t>(n), true);
+                                           : rules::ObservedFrames(log);
 
     std::vector<std::int64_t> rows;  // frames used, any class
     std::vector<std::int64_t> pool;  // unlabelled playable frames

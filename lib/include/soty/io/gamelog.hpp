@@ -13,7 +13,9 @@
 namespace soty::io {
 
 inline constexpr const char* kGameLogFormat = "soty.gamelog";
-inline constexpr int kGameLogVersion = 1;
+/// Version 2 added /ball_observed and /robots_observed; version 1 logs still read (every
+/// object observed in every frame).
+inline constexpr int kGameLogVersion = 2;
 
 /// The log's events are the referee's (soty/features/play.hpp).
 using soty::Event;
@@ -36,6 +38,8 @@ struct GameLogHeader {
 };
 
 /// A whole log in memory. Frame i: time[i], ball[i], robots[i*K + k], action[i*K + k].
+/// Where an object was not observed (a camera frame it was not found in), its observed flag is
+/// 0 and its position is a placeholder (the last observed value), never a measurement.
 struct GameLog {
   GameLogHeader header;
   std::vector<double> time;          ///< shape = [N], seconds since the log's start
@@ -43,10 +47,23 @@ struct GameLog {
   std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
   std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
   std::vector<Event> events;
+  /// shape = [N], 1 = the ball was observed in frame i, 0 = not; empty = observed in every frame
+  std::vector<std::uint8_t> ball_observed;
+  /// shape = [N*K], the same per robot; empty = every robot observed in every frame
+  std::vector<std::uint8_t> robots_observed;
   std::int64_t num_frames() const { return static_cast<std::int64_t>(time.size()); }
   const Pose& robot(std::int64_t frame, int k) const {
     return robots[static_cast<std::size_t>(frame) * header.robot_team.size() + k];
   }
+  bool BallObserved(std::int64_t frame) const {
+    return ball_observed.empty() || ball_observed[static_cast<std::size_t>(frame)] != 0;
+  }
+  bool RobotObserved(std::int64_t frame, int k) const {
+    return robots_observed.empty() ||
+           robots_observed[static_cast<std::size_t>(frame) * header.robot_team.size() + k] != 0;
+  }
+  /// True if the ball and every robot were observed in `frame`.
+  bool FrameObserved(std::int64_t frame) const;
   /// Index of the robot of `team` with `id`, or -1.
   int RobotIndex(int team, int id) const;
 };
@@ -57,6 +74,9 @@ struct FrameRecord {
   Vec2 ball;          ///< metres
   std::vector<Pose> robots;
   std::vector<std::int8_t> action;
+  bool ball_observed = true;  ///< false: `ball` is a placeholder (not found in this frame)
+  /// shape = [K] (1 observed, 0 not: the pose is a placeholder) or empty = all observed
+  std::vector<std::uint8_t> robots_observed;
 };
 
 /// How GameLogWriter stores and flushes. Defaults suit both the simulator (thousands of frames

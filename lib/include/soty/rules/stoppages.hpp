@@ -24,11 +24,18 @@ struct StoppageParams {
 ///    being placed);
 ///  - from a kick-off or free-ball event while less than `restart_seconds` have passed since
 ///    it (by the frames' own times, so a live log's uneven frame times count right);
-///  - from an end event on.
+///  - from an end event on;
+///  - where the ball or a robot was not observed (a camera's misses: ObservedFrames).
 std::vector<bool> PlayableFrames(const io::GameLog& log, const StoppageParams& params = {});
 
+/// Frames where the ball and every robot were observed (io::GameLog::FrameObserved), shape =
+/// [num_frames]; all of them in a simulated or version 1 log.
+std::vector<bool> ObservedFrames(const io::GameLog& log);
+
 /// The frames where the referee placed ball and robots (kick-off and free-ball events inside
-/// the log), sorted, with frame 0 first: velocity estimates never reach back across one.
+/// the log) and the first observed frame after each unobserved one (a camera's gap, where the
+/// positions were placeholders), sorted, with frame 0 first: velocity estimates never reach
+/// back across one.
 std::vector<std::size_t> PlacementStarts(const io::GameLog& log);
 
 }  // namespace soty::rules

@@ -53,7 +53,8 @@ struct LabelledLog {
 
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
 /// header.team_sides[home_team]), by ComputeSituationTrack with the log's kick-off and
-/// free-ball frames as segment starts (velocities never span a placement).
+/// free-ball frames and the first observed frame after each unobserved one as segment starts
+/// (velocities never span a placement or a gap of the camera's).
 /// Returns shape = [num_frames]. Throws DataError.
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
                                             const SituationParams& params, const std::string& path);

@@ -1,0 +1,133 @@
+#include "soty/vision/calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "soty/core/error.hpp"
+#include "soty/io/gamelog.hpp"
+#include "soty/vision/detector.hpp"
+#include "soty/vision/render.hpp"
+
+namespace soty::vision {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CalibrationFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("soty_calibration_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    io::GameLogHeader h;
+    h.robot_team = {0, 1};
+    h.robot_id = {0, 0};
+    RenderOptions o;
+    o.tilt_deg = 15;
+    o.k1 = -0.1;
+    cal_ = RenderCalibration(h, o);
+    path_ = (dir_ / "cal.yaml").string();
+    WriteCalibration(path_, cal_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Text() const {
+    std::ifstream in(path_);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  void Replace(const std::string& from, const std::string& to) {
+    std::string t = Text();
+    const std::size_t at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(path_) << t;
+  }
+  void ExpectError(const std::string& field, const std::string& fragment) {
+    try {
+      ReadCalibration(path_);
+      FAIL() << "no error";
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.file(), path_);
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+  Calibration cal_;
+  std::string path_;
+};
+
+TEST_F(CalibrationFile, RoundTrip) {
+  const Calibration c = ReadCalibration(path_);
+  EXPECT_EQ(c.classes, cal_.classes);
+  EXPECT_EQ(c.layout, cal_.layout);
+  EXPECT_EQ(c.field, cal_.field);
+  EXPECT_EQ(c.robot_team, cal_.robot_team);
+  EXPECT_EQ(c.robot_id, cal_.robot_id);
+  EXPECT_EQ(c.team_sides, cal_.team_sides);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(c.camera.rotation[i], cal_.camera.rotation[i], 1e-12);
+  EXPECT_NEAR(c.camera.fx, cal_.camera.fx, 1e-9);
+  EXPECT_NEAR(c.camera.dist[0], -0.1, 1e-12);
+}
+
+TEST_F(CalibrationFile, RefusesToOverwrite) {
+  EXPECT_THROW(WriteCalibration(path_, cal_), DataError);
+  EXPECT_NO_THROW(WriteCalibration(path_, cal_, true));
+}
+
+TEST_F(CalibrationFile, MissingFieldIsNamed) {
+  Replace("fy:", "fz:");
+  ExpectError("camera.fy", "missing");
+}
+
+TEST_F(CalibrationFile, WrongTypeIsNamed) {
+  Replace("patch_size: ", "patch_size: big #");
+  ExpectError("layout.patch_size", "not a number");
+}
+
+TEST_F(CalibrationFile, MissingColourClassIsNamed) {
+  Replace("name: pink", "name: rose");
+  // Only robots of id 0 here, so pink (id 1) is not needed; the ball's colour is.
+  EXPECT_NO_THROW(ReadCalibration(path_));
+  Replace("name: orange", "name: brown");
+  ExpectError("layout.ball_colour", "no colour class named 'orange'");
+}
+
+TEST_F(CalibrationFile, CorruptYamlIsAnError) {
+  std::ofstream(path_) << "%YAML:1.0\n---\nformat: [\"soty.calibration\"\n camera: {{{\n";
+  try {
+    ReadCalibration(path_);
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), path_);
+  }
+  std::ofstream(path_) << "";
+  EXPECT_THROW(ReadCalibration(path_), DataError);
+  EXPECT_THROW(ReadCalibration((dir_ / "none.yaml").string()), DataError);
+}
+
+TEST_F(CalibrationFile, WrongFormatOrVersion) {
+  Replace("format: \"soty.calibration\"", "format: other");
+  ExpectError("format", "soty.calibration");
+}
+
+TEST(CalibrationTest, DefaultClassesAreDistinctUnderTheirOwnRule) {
+  const std::vector<ColourClass> c = DefaultColourClasses();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    // Each reference colour, and its half-lit version, falls in its own class.
+    for (double s : {1.0, 0.5})
+      EXPECT_EQ(static_cast<int>(
+                    ColourLut::ClassOf(c, s * c[i].rgb[0], s * c[i].rgb[1], s * c[i].rgb[2])),
+                static_cast<int>(i) + 1)
+          << c[i].name << " at " << s;
+  }
+  // Carpet, white lines and grey robot sides are no class.
+  EXPECT_EQ(ColourLut::ClassOf(c, 22, 22, 22), 0);
+  EXPECT_EQ(ColourLut::ClassOf(c, 200, 200, 200), 0);
+  EXPECT_EQ(ColourLut::ClassOf(c, 55, 55, 55), 0);
+}
+
+}  // namespace
+}  // namespace soty::vision
