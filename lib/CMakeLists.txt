@@ -1,6 +1,6 @@
 # Module graph (lower modules never include higher ones):
 #   core, geometry -> link, features, nn -> io -> rules -> sim, agent ; stats -> game ;
-#   view -> label ; train ; core -> net (sockets, wire codecs) ; net, game -> host
+#   view -> label ; train ; core -> net (sockets, wire codecs) ; net, game, vision -> host
 # rules: the game's rules that several modules share (readiness, stoppages, R and O, model
 # outputs, the teacher); see lib/include/soty/rules/. stats: Student's t, score statistics
 # and tables, JSON (nlohmann-json). host: the match host (docs/host.md).
@@ -34,7 +34,7 @@ soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
 soty_module(vision DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_highgui)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
-soty_module(host DEPS soty_net soty_game soty_rules)
+soty_module(host DEPS soty_net soty_game soty_rules soty_vision)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -21,6 +21,7 @@
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
+#include "soty/vision/calibration.hpp"
 
 namespace {
 
@@ -150,12 +151,23 @@ struct HostArgs {
   std::string placement = "224.5.23.2:10004";
   std::string field = "vss3v3";
   double minutes = 5.0;
+  CLI::App* app = nullptr;
 };
 
 void AddHost(CLI::App* h, HostArgs& a) {
+  a.app = h;
   h->add_option("--vision", a.vision, "Where FIRASim's Environment datagrams arrive (multicast "
                                       "group or unicast address)")
       ->type_name("ADDR:PORT")->capture_default_str();
+  h->add_option("--camera", a.o.camera, "An overhead camera's index as the vision instead (the "
+                                        "paper's vision-based scheme; docs/vision.md)")
+      ->type_name("N")->excludes("--vision");
+  h->add_option("--video", a.o.video, "A video file as a stand-in camera, paced at its frame "
+                                      "rate; the host stops at its end")
+      ->type_name("VIDEO")->excludes("--vision")->excludes("--camera");
+  h->add_option("--calibration", a.o.calibration, "The camera's CAL.yaml (soty-record "
+                                                  "calibrate); its field is the default --field")
+      ->type_name("CAL.yaml");
   h->add_option("--commands", a.commands, "Where wheel-speed Commands and Replacements go")
       ->type_name("ADDR:PORT")->capture_default_str();
   h->add_flag("--no-commands", a.no_commands,
@@ -195,7 +207,8 @@ void AddHost(CLI::App* h, HostArgs& a) {
   h->add_option("--baud", a.o.baud, "Serial speed, bits per second (8N1)")->capture_default_str();
   h->add_option("--rf-udp", a.rf_udp, "Send the same frames as UDP datagrams (a radio bridge)")
       ->type_name("ADDR:PORT");
-  h->add_option("--record", a.o.record_path, "Write the live game log (source udp)")
+  h->add_option("--record", a.o.record_path,
+                "Write the live game log (source udp; video with a camera)")
       ->type_name("GAME.h5");
   h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record file");
   h->add_option("--duration", a.o.duration, "Seconds of wall time to run (0: until SIGINT / "
@@ -224,11 +237,16 @@ int RunHostCommand(HostArgs& a) {
   using soty::app::Endpoint;
   soty::host::HostOptions& o = a.o;
   o.vision = Endpoint("--vision", a.vision);
-  if (a.no_commands) o.commands.reset();
+  // With a camera there is no simulator: FIRASim Commands only when --commands is given.
+  const bool commands_given = a.app->count("--commands") > 0;
+  if (a.no_commands || (o.UsesCamera() && !commands_given)) o.commands.reset();
   else o.commands = Endpoint("--commands", a.commands);
   o.yellow = a.team == "yellow";
   o.defend = soty::app::DefendSide(a.defend);
-  o.field = soty::app::Field(a.field);
+  if (o.UsesCamera() && !o.calibration.empty() && a.app->count("--field") == 0)
+    o.field = soty::vision::ReadCalibration(o.calibration).field;
+  else
+    o.field = soty::app::Field(a.field);
   if (!a.referee.empty()) o.referee = Endpoint("--referee", a.referee);
   if (!a.referee_out.empty()) o.referee_out = Endpoint("--referee-out", a.referee_out);
   o.placement = Endpoint("--placement", a.placement);
@@ -393,6 +411,8 @@ int main(int argc, char** argv) {
       "The match host: play R live against a FIRASim-protocol simulator (FIRASim, or `soty-play "
       "serve`) or real robots. Each vision datagram: decode, R's ASM, the command out (FIRASim "
       "wheel speeds via the host-side firmware, serial frames, UDP frames), the frame logged. "
+      "With --camera N or --video FILE and --calibration CAL.yaml the vision is an overhead "
+      "camera instead (the paper's scheme, camera to commands on one machine). "
       "Stops R when vision goes stale; SIGINT / SIGTERM stop R and close the log. Prints the "
       "statistics as JSON on exit. See docs/host.md.");
   AddHost(host, host_args);

@@ -1,11 +1,13 @@
 // HostCore without sockets or clocks: garbage changes nothing, fail-safes, time from the
-// packets' step, the referee's states and placements, the self-referee, the live log.
+// packets' step, the referee's states and placements, the self-referee, the live log, frames
+// from a camera (OnFrame) deciding as datagrams do.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
 
+#include "soty/core/error.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/net/firasim.hpp"
@@ -256,6 +258,77 @@ TEST(HostCore, LiveLogIsAStandardGameLog) {
     EXPECT_GE(log.action[static_cast<std::size_t>(2 * i)], 1);
     EXPECT_EQ(log.action[static_cast<std::size_t>(2 * i + 1)], -1);
   }
+  fs::remove(path);
+}
+
+TEST(HostCore, CameraFramesDecideAsTheSameDatagramsDo) {
+  // A camera's frames (OnFrame, their own times) and the same frames as datagrams (OnVision,
+  // the same times as steps): the same commands, wheel speeds and actions, frame by frame.
+  HostCore net_core(Options()), camera_core(Options());
+  HostOutput a, b;
+  for (int i = 0; i < 240; ++i) {
+    const net::Environment e = Scene(i, /*with_r=*/i % 50 != 7, /*with_ball=*/i % 60 != 9);
+    const auto w = Wire(e);
+    const Verdict va = net_core.OnVision(w, w.size(), Now(i), &a);
+    const Verdict vb = camera_core.OnFrame(e, 1e-3 * (e.step - 1000), Now(i), &b);
+    ASSERT_EQ(va, vb) << "frame " << i;
+    EXPECT_EQ(a.packet, b.packet) << "frame " << i;
+    EXPECT_EQ(a.wheels, b.wheels) << "frame " << i;
+    EXPECT_EQ(a.decision.action, b.decision.action) << "frame " << i;
+  }
+  EXPECT_EQ(camera_core.counters().frames, net_core.counters().frames);
+  EXPECT_EQ(camera_core.counters().no_robot, 5);
+  EXPECT_EQ(camera_core.counters().no_ball, 4);
+  // A frame whose time is not after the last one's is dropped.
+  EXPECT_EQ(camera_core.OnFrame(Scene(240), 1.0, Now(240), &b), Verdict::kOld);
+  EXPECT_EQ(camera_core.counters().old, 1);
+}
+
+TEST(HostCore, CameraOptionsNeedACalibration) {
+  std::string why;
+  HostOptions o = Options();
+  o.video = "game.avi";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--calibration"), std::string::npos) << why;
+  o.calibration = "cal.yaml";
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.camera = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("not both"), std::string::npos) << why;
+  o = Options();
+  o.calibration = "cal.yaml";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--camera or --video"), std::string::npos) << why;
+  EXPECT_THROW(HostCore{o}, UsageError);
+}
+
+TEST(HostCore, LiveLogMarksAnAbsentOpponentNotObserved) {
+  const fs::path path =
+      fs::temp_directory_path() / ("soty_host_core_o_" + std::to_string(::getpid()) + ".h5");
+  fs::remove(path);
+  {
+    HostOptions o = Options();
+    o.record_path = path.string();
+    HostCore core(o);
+    HostOutput out;
+    for (int i = 0; i < 30; ++i) {
+      net::Environment e = Scene(i);
+      if (i >= 10 && i < 15) e.yellow.clear();  // O out of sight for five frames
+      if (core.OnFrame(e, i / 30.0, Now(i), &out) == Verdict::kFrame) core.RecordFrame();
+    }
+    core.CloseLog();
+  }
+  const io::GameLog log = io::ReadGameLog(path.string());
+  EXPECT_EQ(log.header.source, "udp");  // not a camera: the options name no video or camera
+  ASSERT_EQ(log.num_frames(), 30);
+  EXPECT_NEAR(log.time[29], 29 / 30.0, 1e-12);  // OnFrame's own times
+  for (std::int64_t i = 0; i < 30; ++i) {
+    EXPECT_TRUE(log.BallObserved(i));
+    EXPECT_TRUE(log.RobotObserved(i, 0));
+    EXPECT_EQ(log.RobotObserved(i, 1), i < 10 || i >= 15) << i;
+  }
+  // The placeholder is O's last observed pose, never a made-up one.
+  EXPECT_EQ(log.robot(12, 1).position, log.robot(9, 1).position);
   fs::remove(path);
 }
 

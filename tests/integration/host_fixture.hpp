@@ -79,7 +79,7 @@ class Process {
   bool done_ = false;
 };
 
-std::uint16_t FreePort() {
+[[maybe_unused]] std::uint16_t FreePort() {
   soty::net::UdpSocket s = soty::net::UdpSocket::Listen({"127.0.0.1", 0});
   return s.local_port();
 }

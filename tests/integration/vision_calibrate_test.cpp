@@ -2,10 +2,24 @@
 // clicked calibration against the renderer's exact one.
 #include "vision_test_util.hpp"
 
+#include <algorithm>
 #include <csignal>
 
 namespace vision_test {
 namespace {
+
+// True when an Xvfb program is on PATH (scripts/install-deps.sh installs it; CI has it).
+bool HaveXvfb() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const fs::path p = fs::path(dirs.substr(start, end - start)) / "Xvfb";
+    if (::access(p.c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
 
 // Starts Xvfb on a free display for the test; stops it after.
 class Xvfb {
@@ -51,6 +65,8 @@ class Xvfb {
 };
 
 TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
+  // Skipped only where Xvfb is not installed; one that is installed and fails to start fails.
+  if (!HaveXvfb()) GTEST_SKIP() << "Xvfb is not installed (scripts/install-deps.sh installs it)";
   // A rendered frame with known truth: click where the true camera shows each mark and patch.
   const fs::path v = dir_ / "cal.avi", truth_cal = dir_ / "cal-truth.yaml",
                  truth = dir_ / "cal.truth.h5";
@@ -99,7 +115,8 @@ TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
   EXPECT_TRUE(fs::exists(shot));
   // docs/img/calibrate-window.png is this screenshot:
   // SOTY_VISION_SCREENSHOT=docs/img/calibrate-window.png build/bin/test_vision_calibrate_test
-  if (const char* keep = std::getenv("SOTY_VISION_SCREENSHOT")) fs::copy_file(shot, keep, fs::copy_options::overwrite_existing);
+  if (const char* keep = std::getenv("SOTY_VISION_SCREENSHOT"))
+    fs::copy_file(shot, keep, fs::copy_options::overwrite_existing);
   // The clicked calibration puts the field where the true one does, to a fraction of a pixel.
   const soty::vision::Calibration cc = soty::vision::ReadCalibration(cal.string());
   for (double xx : {-0.6, 0.0, 0.6})

@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "common/test_util.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/vision/calibrate.hpp"
 #include "soty/vision/calibration.hpp"
@@ -33,21 +34,12 @@ struct AppRun {
   std::string out, err;
 };
 
-inline AppRun RunApp(const std::string& app, const std::string& args, const fs::path& dir,
-           const std::string& env = "") {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = env + std::string(SOTY_BIN_DIR "/") + app + " " + args + " >" +
-                          out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  AppRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+// soty::test::RunApp (tests/common) with its result as AppRun; `dir` is not used (kept for
+// the callers' shape).
+inline AppRun RunApp(const std::string& app, const std::string& args, const fs::path& /*dir*/,
+                     const std::string& env = "") {
+  const soty::test::RunResult r = soty::test::RunApp(app, args, env);
+  return AppRun{r.code, r.out, r.err};
 }
 
 class Vision : public ::testing::Test {

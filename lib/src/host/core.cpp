@@ -62,6 +62,11 @@ bool HostOptions::IsValid(std::string* why) const {
   if (!firmware.IsValid(&sub)) return fail("firmware: " + sub);
   if (!referee_def.IsValid(&sub)) return fail("referee: " + sub);
   if (!play && (self_referee || referee)) return fail("recording only: no referee");
+  if (!video.empty() && camera >= 0) return fail("give --camera or --video, not both");
+  if (UsesCamera() && calibration.empty())
+    return fail(std::string(video.empty() ? "--camera" : "--video") + " needs --calibration");
+  if (!UsesCamera() && !calibration.empty())
+    return fail("--calibration needs --camera or --video");
   return true;
 }
 
@@ -181,6 +186,10 @@ struct HostCore::Impl {
     return t;
   }
 
+  std::string VisionName() const {
+    return o.video.empty() ? "camera " + std::to_string(o.camera) : o.video;
+  }
+
   void AddEvent(EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
 
   void OpenLog(bool with_opponent) {
@@ -189,7 +198,7 @@ struct HostCore::Impl {
     io::GameLogHeader h;
     h.field = o.field;
     h.frame_period = 1.0 / 60.0;
-    h.source = "udp";
+    h.source = o.UsesCamera() ? "video" : "udp";
     h.team_names = {"R", "O"};
     h.team_sides = {o.defend, Opposite(o.defend)};
     h.created_at = NowIso();
@@ -280,6 +289,9 @@ struct HostCore::Impl {
     shadow->StepFrame();  // only the frame counter matters: everything is placed again
   }
 
+  Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
+                 double now, HostOutput* out);
+
   HostOutput StopOutput(Vec2 where) {
     HostOutput s;
     s.stop = true;
@@ -329,6 +341,32 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     ++m.counters.old;
     return Verdict::kOld;
   }
+  return m.Decide(*env, *t, first, previous, now, out);
+}
+
+Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now,
+                          HostOutput* out) {
+  Impl& m = *impl_;
+  ++m.counters.datagrams;
+  m.pending.reset();
+  if (m.have_time && !(time > m.last_time)) {
+    ++m.counters.old;
+    return Verdict::kOld;
+  }
+  const double previous = m.last_time;
+  const bool first = !m.have_time;
+  m.have_time = true;
+  m.last_time = time;
+  m.last_now = now;
+  return m.Decide(frame, time, first, previous, now, out);
+}
+
+// The frame's decision, whichever source it came from: `t` is its time (seconds), `previous`
+// the last frame's, `first` true for the first frame.
+Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool first,
+                               double previous, double now, HostOutput* out) {
+  Impl& m = *this;
+  const net::Environment* env = &frame;
   m.last_vision = now;
   if (env->has_field && !m.field_checked) {
     m.field_checked = true;
@@ -368,19 +406,19 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     m.have_o = true;
   }
   const bool has_opponent = opp != nullptr || (m.num_robots > 1 && m.have_o);
-  if (first) m.log_t0 = *t;
+  if (first) m.log_t0 = t;
 
   if (m.o.self_referee)
     m.SelfReferee(ball, {env->ball.vx, env->ball.vy}, self, m.have_o ? &other : nullptr, out);
 
   // Latency compensation: where everything will be `latency_ms` from now (velocities from the
   // packets' times, as the agent estimates them).
-  m.ball_v.Push(*t, ball);
-  m.self_v.Push(*t, self.position);
-  if (has_opponent) m.opp_v.Push(*t, other.position);
+  m.ball_v.Push(t, ball);
+  m.self_v.Push(t, self.position);
+  if (has_opponent) m.opp_v.Push(t, other.position);
   const double ahead = m.o.latency_ms * 1e-3;
   agent::Observation ob;
-  ob.time = *t;
+  ob.time = t;
   ob.state = m.state;
   ob.ball = ball + m.ball_v.Velocity() * ahead;
   ob.self = {self.position + m.self_v.Velocity() * ahead, self.heading};
@@ -388,12 +426,14 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
   ob.has_opponent = has_opponent;
 
   io::FrameRecord rec;
-  rec.time = *t - m.log_t0;
+  rec.time = t - m.log_t0;
   rec.ball = ball;
   rec.robots.push_back(self);
+  rec.robots_observed.push_back(1);
   rec.action.push_back(-1);
   if (m.num_robots > 1) {
-    rec.robots.push_back(other);
+    rec.robots.push_back(other);  // O's last pose when it is not in this frame: a placeholder
+    rec.robots_observed.push_back(opp != nullptr ? 1 : 0);
     rec.action.push_back(-1);
   }
   ++m.counters.frames;
@@ -424,7 +464,7 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     for (const net::RobotState& q : *team)
       if (&q != r) obstacles.push_back({{q.x, q.y}, q.orientation});
   const sim::IrReadings ir = sim::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
-  const double dt = first ? 1.0 / 60.0 : std::clamp(*t - previous, 1e-3, 0.1);
+  const double dt = first ? 1.0 / 60.0 : std::clamp(t - previous, 1e-3, 0.1);
   const sim::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
   out->wheels = {m.o.robot, m.o.yellow, w.left / m.o.wheel_radius, w.right / m.o.wheel_radius};
   return Verdict::kFrame;

@@ -1,4 +1,4 @@
-// RunHost: HostCore behind sockets, the serial port and the clock; RecordUdp.
+// RunHost: HostCore behind sockets (or a camera), the serial port and the clock; RecordUdp.
 #include <poll.h>
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include "soty/host/host.hpp"
 #include "soty/host/serial.hpp"
 #include "soty/host/serve.hpp"
+#include "soty/vision/source.hpp"
 
 namespace soty::host {
 
@@ -61,6 +62,88 @@ class Outputs {
   const HostOptions& o_;
   net::UdpSocket socket_;
   std::optional<SerialPort> serial_;
+};
+
+// An overhead camera (or a video file standing in for one) as the host's vision: frames through
+// the detector, turned into the frames FIRASim's datagrams give (R and O found by patch colour
+// and id, objects not found left out, as a simulator leaves out what is not on the field).
+class CameraVision {
+ public:
+  explicit CameraVision(const HostOptions& o) : source_(Options(o)) {
+    const vision::Calibration& cal = source_.calibration();
+    const FieldGeometry& f = o.field;
+    if (cal.field.name != f.name || std::abs(cal.field.length - f.length) > 1e-6 ||
+        std::abs(cal.field.width - f.width) > 1e-6)
+      throw DataError(o.calibration, "field.name",
+                      "is " + cal.field.name + " but the host plays on " + f.name + " (--field)");
+    for (std::size_t k = 0; k < cal.robot_team.size(); ++k) {
+      const std::string& colour = cal.layout.team_colours[cal.robot_team[k] == 0 ? 0 : 1];
+      if (colour != "blue" && colour != "yellow")
+        throw DataError(o.calibration, "layout.team_colours",
+                        "'" + colour + "' is neither blue nor yellow: the host finds R and O by "
+                        "their team patch's colour (--team)");
+      yellow_.push_back(colour == "yellow");
+    }
+    auto has = [&](bool yellow, std::uint32_t id) {
+      for (std::size_t k = 0; k < yellow_.size(); ++k)
+        if (yellow_[k] == yellow && cal.robot_id[k] == static_cast<std::int32_t>(id)) return true;
+      return false;
+    };
+    if (!has(o.yellow, o.robot))
+      throw DataError(o.calibration, "robots",
+                      std::string("no ") + (o.yellow ? "yellow" : "blue") + " robot with id " +
+                          std::to_string(o.robot) + " (--team, --robot) to look for");
+    if (!has(!o.yellow, o.opponent))
+      LogWarn(o.calibration + ": robots: no " + (o.yellow ? "blue" : "yellow") + " robot with id " +
+              std::to_string(o.opponent) + " (--opponent): R plays solo");
+  }
+
+  // The next frame into *env and *time (seconds: the video's timestamps or the camera's
+  // clock); false at the end of the video.
+  bool Next(net::Environment* env, double* time) {
+    if (!source_.Next(&obs_)) return false;
+    const vision::Calibration& cal = source_.calibration();
+    *env = net::Environment{};
+    env->has_frame = true;
+    env->has_ball = obs_.ball_observed;
+    env->ball.x = obs_.ball.x;
+    env->ball.y = obs_.ball.y;
+    for (std::size_t k = 0; k < obs_.robots.size(); ++k) {
+      if (!obs_.robots_observed[k]) continue;
+      net::RobotState r;
+      r.id = static_cast<std::uint32_t>(cal.robot_id[k]);
+      r.x = obs_.robots[k].position.x;
+      r.y = obs_.robots[k].position.y;
+      r.orientation = WrapAngle(obs_.robots[k].heading);
+      (yellow_[k] ? env->yellow : env->blue).push_back(r);
+    }
+    *time = obs_.time;
+    return true;
+  }
+  // How long until the next frame may be read (zero or less: now). A camera's read waits for
+  // its frame; a video file's frame i is due at `first` (frame 0's grab) + i frame periods.
+  Clock::duration Wait(Clock::time_point first, Clock::time_point now) const {
+    if (source_.live() || source_.frames() == 0) return Clock::duration::zero();
+    return first +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+               static_cast<double>(source_.frames()) * source_.frame_period())) -
+           now;
+  }
+  Clock::time_point grabbed() const { return source_.grabbed(); }
+  const vision::ObservationSource& source() const { return source_; }
+
+ private:
+  static vision::SourceOptions Options(const HostOptions& o) {
+    vision::SourceOptions s;
+    s.video = o.video;
+    s.camera = o.camera;
+    s.calibration = o.calibration;
+    s.video_flag = "--video";
+    return s;
+  }
+  vision::ObservationSource source_;
+  vision::FrameObservation obs_;
+  std::vector<bool> yellow_;  // shape = [K]: the calibration's robot k is yellow
 };
 
 std::string Fmt(const char* format, double v) {
@@ -128,7 +211,12 @@ std::string HostStatsJson(const HostResult& r) {
 HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   HostCore core(options);  // validates the options
   const HostOptions& o = core.options();
-  net::UdpSocket vision = ListenFor("--vision", o.vision);
+  std::optional<net::UdpSocket> vision;
+  std::optional<CameraVision> camera;
+  if (o.UsesCamera())
+    camera.emplace(o);
+  else
+    vision = ListenFor("--vision", o.vision);
   std::optional<net::UdpSocket> referee;
   if (o.referee) referee = ListenFor("--referee", *o.referee);
   Outputs outputs(o);
@@ -142,7 +230,20 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   Clock::time_point last_stop = start - std::chrono::hours(1);
   bool was_stale = false;
   HostOutput out;
-  LogInfo("match host: vision on " + o.vision.ToString() +
+  Clock::time_point first_frame = start;  // the camera's first frame, for a video's pacing
+  // A frame's outputs, whichever source it came from: received at `received`.
+  const auto Handle = [&](Verdict v, Clock::time_point received) {
+    if (v != Verdict::kFrame && v != Verdict::kNoRobot && v != Verdict::kNoBall) return;
+    outputs.Command(out, &counters);
+    if (v == Verdict::kFrame)
+      latency_us.push_back(
+          std::chrono::duration<double, std::micro>(Clock::now() - received).count());
+    outputs.Extras(out, &counters);
+    core.RecordFrame();
+  };
+  LogInfo("match host: vision " +
+          (camera ? "from " + camera->source().name() + " (calibration " + o.calibration + ")"
+                  : "on " + o.vision.ToString()) +
           (o.commands ? ", commands to " + o.commands->ToString() : std::string()) +
           (o.play ? "" : " (recording only)"));
 
@@ -165,22 +266,36 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
       was_stale = false;
     }
 
-    pollfd fds[2] = {{vision.fd(), POLLIN, 0}, {referee ? referee->fd() : -1, POLLIN, 0}};
-    const int r = ::poll(fds, referee ? 2 : 1, 10);  // 10 ms: the stop flag and stale checks
+    // Wait at most 10 ms (the stop flag and stale checks) for vision: a datagram, or the
+    // camera's next frame (a video file's when it is due), listening to the referee.
+    int timeout_ms = 10;
+    if (camera)
+      timeout_ms = static_cast<int>(std::clamp<long long>(
+          std::chrono::ceil<std::chrono::milliseconds>(camera->Wait(first_frame, Clock::now()))
+              .count(),
+          0, 10));
+    pollfd fds[2] = {{vision ? vision->fd() : -1, POLLIN, 0},
+                     {referee ? referee->fd() : -1, POLLIN, 0}};
+    const int r = ::poll(fds, referee ? 2 : 1, timeout_ms);
+    if (camera && camera->Wait(first_frame, Clock::now()) <= Clock::duration::zero()) {
+      net::Environment frame;
+      double time = 0;
+      if (!camera->Next(&frame, &time)) {
+        LogInfo("match host: " + camera->source().name() + " ended after " +
+                std::to_string(camera->source().frames()) + " frames");
+        break;
+      }
+      const Clock::time_point grabbed = camera->grabbed();
+      if (camera->source().frames() == 1) first_frame = grabbed;
+      Handle(core.OnFrame(frame, time, Seconds(grabbed), &out), grabbed);
+    }
     if (r <= 0) continue;
-    if (fds[0].revents & POLLIN) {
+    if (vision && (fds[0].revents & POLLIN)) {
       while (const std::optional<net::Datagram> d =
-                 vision.Receive(buffer, std::chrono::microseconds(0))) {
-        const Verdict v = core.OnVision(std::span(buffer.data(), d->size), d->wire_size,
-                                        Seconds(d->received), &out);
-        if (v == Verdict::kFrame || v == Verdict::kNoRobot || v == Verdict::kNoBall) {
-          outputs.Command(out, &counters);
-          if (v == Verdict::kFrame)
-            latency_us.push_back(
-                std::chrono::duration<double, std::micro>(Clock::now() - d->received).count());
-          outputs.Extras(out, &counters);
-          core.RecordFrame();
-        }
+                 vision->Receive(buffer, std::chrono::microseconds(0))) {
+        Handle(core.OnVision(std::span(buffer.data(), d->size), d->wire_size,
+                             Seconds(d->received), &out),
+               d->received);
       }
     }
     if (referee && (fds[1].revents & POLLIN)) {

@@ -6,6 +6,10 @@
 // host-side firmware; serial frames; UDP frames), the frame logged. One thread; the loop
 // never sleeps on a fixed period, it waits for the next datagram.
 //
+// The vision may instead be an overhead camera (the paper's vision-based scheme, camera to
+// commands on one machine): frames from a camera or a video file standing in for one, through
+// vision::ObservationSource, turned into the same frames the datagrams give.
+//
 // HostCore is the loop's logic without sockets or clocks (deterministic: same datagrams and
 // times in, same outputs); RunHost wraps it in sockets, the serial port and the clock.
 #include <atomic>
@@ -32,6 +36,14 @@ namespace soty::host {
 /// Everything `soty-play host` is told. Defaults are FIRASim's (docs/host.md).
 struct HostOptions {
   net::Endpoint vision{"224.0.0.1", 10002};  ///< where Environment datagrams arrive
+  /// A video file as a stand-in camera (frames paced at its frame rate), in place of the
+  /// datagrams; "" = none.
+  std::string video;
+  int camera = -1;          ///< a camera's index (cv::VideoCapture) in place of the datagrams
+  std::string calibration;  ///< CAL.yaml of `video` or `camera` (docs/vision.md)
+  /// With video or camera: R is the robot with --team's patch colour and id `robot` in the
+  /// calibration's robot list, O the other colour's robot `opponent`.
+  bool UsesCamera() const { return !video.empty() || camera >= 0; }
   /// Where wheel-speed Commands and Replacements go; nullopt sends none (serial only).
   std::optional<net::Endpoint> commands = net::Endpoint{"127.0.0.1", 20011};
   bool yellow = false;         ///< R's team colour: false = blue, true = yellow
@@ -89,7 +101,7 @@ enum class Verdict {
 
 /// Counters of a run (all since the start).
 struct HostCounters {
-  long long datagrams = 0;  ///< vision datagrams received
+  long long datagrams = 0;  ///< vision datagrams (or camera frames) received
   long long frames = 0;     ///< frames decided (Verdict::kFrame)
   long long oversized = 0;
   long long malformed = 0;
@@ -135,6 +147,10 @@ class HostCore {
   /// dropped. With kNoRobot / kNoBall *out is a stop.
   Verdict OnVision(std::span<const std::uint8_t> bytes, std::size_t wire_size, double now,
                    HostOutput* out);
+  /// One frame from a source that times its own frames (a camera: `time` in seconds, on its
+  /// own clock), received at `now`: from here on the same as OnVision (frame.step is ignored).
+  /// A frame whose time is not after the last one's is kOld.
+  Verdict OnFrame(const net::Environment& frame, double time, double now, HostOutput* out);
   /// One referee datagram. Returns true when it decoded; *out may then hold a placement.
   bool OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out);
   /// The stop command for R (counted in counters().stops); resets the firmware.
@@ -183,9 +199,12 @@ std::string HostStatsJson(const HostResult& result);
 net::UdpSocket ListenFor(const std::string& flag, const net::Endpoint& at);
 
 /// Runs the host until *stop becomes true (e.g. from a signal handler), options.duration
-/// passes, or the self-referee's game ends. Sends stops before returning and closes the log.
-/// Logs a summary through soty/core/log.hpp; writes options.stats_json if set. Throws
-/// UsageError for bad options, Error for sockets that cannot be opened, DataError for files.
+/// passes, the self-referee's game ends, or the video (options.video) ends. Sends stops before
+/// returning and closes the log. Logs a summary through soty/core/log.hpp; writes
+/// options.stats_json if set. Throws UsageError for bad options, Error for sockets that cannot
+/// be opened, DataError for files (a video or camera that cannot be opened, a calibration
+/// that cannot be read, is for another resolution or another field, or names a team colour
+/// other than blue and yellow: the message names the file and the field).
 HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop);
 
 }  // namespace soty::host

@@ -6,6 +6,7 @@
 
 #include "soty/io/gamelog.hpp"
 #include "soty/vision/detector.hpp"
+#include "soty/vision/source.hpp"
 
 namespace soty::vision {
 
@@ -17,6 +18,7 @@ struct VideoRecordOptions {
   bool overwrite = false;     ///< replace an existing GAME.h5
   std::int64_t max_frames = 0;  ///< stop after this many frames; 0 = to the end of the video
   DetectorOptions detector;
+  SourceOptions Source() const;  ///< what to read: video, camera, calibration, detector
   bool IsValid(std::string* why) const;
 };
 
