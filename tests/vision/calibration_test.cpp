@@ -108,6 +108,22 @@ TEST_F(CalibrationFile, CorruptYamlIsAnError) {
   EXPECT_THROW(ReadCalibration((dir_ / "none.yaml").string()), DataError);
 }
 
+TEST_F(CalibrationFile, TruncatedYamlNamesTheLine) {
+  // The file cut in the middle of a key: the parser's line is the field named.
+  std::string t = Text();
+  const std::size_t at = t.find("fx:");
+  ASSERT_NE(at, std::string::npos);
+  std::ofstream(path_) << t.substr(0, at + 1);
+  try {
+    ReadCalibration(path_);
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), path_);
+    EXPECT_EQ(e.field().rfind("line ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(CalibrationFile, WrongFormatOrVersion) {
   Replace("format: \"soty.calibration\"", "format: other");
   ExpectError("format", "soty.calibration");

@@ -158,6 +158,25 @@ std::vector<ColourClass> DefaultColourClasses() {
           {"green", {40, 200, 60}},   {"pink", {240, 60, 180}}, {"cyan", {30, 200, 210}}};
 }
 
+namespace {
+
+// OpenCV's parse errors carry "FILE(LINE): what" (in cv::Exception::func, as OpenCV 4.6
+// passes it): the field named is that line. Otherwise the file only.
+DataError YamlError(const std::string& path, const cv::Exception& e) {
+  const std::string& where = e.func;
+  const std::size_t open = where.rfind("): ");
+  if (open != std::string::npos) {
+    const std::size_t paren = where.rfind('(', open);
+    if (paren != std::string::npos && paren + 1 < open &&
+        where.find_first_not_of("0123456789", paren + 1) == open)
+      return DataError(path, "line " + where.substr(paren + 1, open - paren - 1),
+                       "not valid YAML: " + where.substr(open + 3));
+  }
+  return DataError(path, "", std::string("not valid YAML: ") + e.err);
+}
+
+}  // namespace
+
 Calibration ReadCalibration(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "no such file");
@@ -167,7 +186,7 @@ Calibration ReadCalibration(const std::string& path) {
     if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
       throw DataError(path, "", "cannot open as YAML");
   } catch (const cv::Exception& e) {
-    throw DataError(path, "", std::string("not valid YAML: ") + e.err);
+    throw YamlError(path, e);
   }
   const Reader r(path);
   Calibration c;
