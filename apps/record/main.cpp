@@ -3,9 +3,12 @@
 // `udp` records a FIRASim-protocol vision feed without playing (docs/host.md).
 // `video`, `render`, `calibrate`, `compare`: the overhead camera (docs/vision.md); flags ->
 // vision:: options -> vision::RecordVideo, RenderVideo, RunCalibration, CompareToTruth.
+// `repair` makes a log whose recorder was killed readable by h5py and h5dump
+// (io::RepairGameLog; docs/formats.md).
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "common/app_main.hpp"
 #include "common/live.hpp"
@@ -21,7 +24,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "soty-record: record game logs (GAME.h5) for labelling and training.\n"
       "Subcommand `sim` plays simulated one-on-one MiroSot games; `udp` records a live vision\n"
-      "feed; `video` reads an overhead camera's video (or a live camera); `render` makes a\n"
+      "feed; `repair` makes a log whose recorder was killed readable by h5py and h5dump;\n"
+      "`video` reads an overhead camera's video (or a live camera); `render` makes a\n"
       "synthetic video of a logged game; `calibrate` makes the camera's CAL.yaml; `compare`\n"
       "measures a log against its truth."};
   app.require_subcommand(1, 1);
@@ -40,12 +44,20 @@ int main(int argc, char** argv) {
   sim->add_option("--games", o.games, "Number of games (>= 1)")->capture_default_str();
   sim->add_option("--minutes", o.minutes, "Minutes of game time per game (> 0)")
       ->capture_default_str();
-  sim->add_option("--seed", o.seed, "Base seed of the run")->capture_default_str();
+  sim->add_option("--seed", o.seed, "Base seed of the run")
+      ->check(soty::app::NonNegativeInteger())
+      ->capture_default_str();
   sim->add_option("--out", o.out_dir, "Folder for the logs (created if missing)")->required();
   sim->add_option("--field", field, "Field preset")
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
       ->capture_default_str();
   sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
+  sim->add_option("--position-noise", o.position_noise,
+                  "Camera noise in the logs, std dev of observed positions (m, [0, 0.05])")
+      ->capture_default_str();
+  sim->add_option("--heading-noise", o.heading_noise,
+                  "Camera noise in the logs, std dev of observed headings (rad, [0, 0.5])")
+      ->capture_default_str();
 
   soty::host::RecordUdpOptions u;
   std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x",
@@ -64,9 +76,10 @@ int main(int argc, char** argv) {
   udp->add_option("--team", u_team, "R's colour")
       ->check(CLI::IsMember({"blue", "yellow"}))->capture_default_str();
   udp->add_option("--defend", u_defend, "The goal R defends: -x or +x")->capture_default_str();
-  udp->add_option("--robot", u.robot, "R's robot id")->capture_default_str();
+  udp->add_option("--robot", u.robot, "R's robot id")
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   udp->add_option("--opponent", u.opponent, "O's robot id in the other team")
-      ->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())->capture_default_str();
   udp->add_option("--field", u_field, "Field preset")
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
@@ -164,6 +177,15 @@ int main(int argc, char** argv) {
   compare->add_option("TRUTH", truth_path, "Truth log")->required();
   compare->add_option("MEASURED", measured_path, "Measured log")->required();
 
+  std::vector<std::string> repair_logs;
+  CLI::App* repair = app.add_subcommand(
+      "repair",
+      "Make game logs whose recorder died (kill -9, a crash, a power cut) readable by plain\n"
+      "HDF5 tools: clears the superblock's 'open for writing' marks in place, as h5clear -s\n"
+      "does. soty's own tools read such logs without it. The frames up to the writer's last\n"
+      "flush (at most the last 0.5 s of wall time is lost) are kept; nothing else changes.");
+  repair->add_option("logs", repair_logs, "Game logs GAME.h5")->required();
+
   return soty::app::Main(app, argc, argv, [&] {
     if (udp->parsed()) {
       u.vision = soty::app::Endpoint("--vision", u_vision);
@@ -212,6 +234,15 @@ int main(int argc, char** argv) {
                   r.heading_p99 * 180.0 / 3.141592653589793, static_cast<long long>(r.found),
                   static_cast<long long>(r.visible), 100.0 * r.found_ratio(),
                   static_cast<long long>(r.false_found), static_cast<long long>(r.swaps));
+      return soty::app::kExitOk;
+    }
+    if (repair->parsed()) {
+      for (const std::string& path : repair_logs) {
+        const soty::io::GameLog log = soty::io::RepairGameLog(path);
+        std::printf("repaired %s: %lld frames%s\n", path.c_str(),
+                    static_cast<long long>(log.num_frames()),
+                    log.cut ? " (cut: no end event)" : "");
+      }
       return soty::app::kExitOk;
     }
     o.field = *soty::FieldGeometry::FromName(field);

@@ -11,6 +11,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
 
 namespace soty::game {
@@ -52,21 +53,26 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 648, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
 }
 
 void GameConfig::SetField(const FieldGeometry& f) {
-  world.field = f;
-  for (TeamConfig& t : teams) t.agent.field = f;
+  world.ApplyPreset(f);
+  for (TeamConfig& t : teams) {
+    t.robot.ApplyPreset(f);
+    t.agent.field = f;
+    t.agent.robot_size = world.robot_size;
+    t.agent.ball_radius = world.ball_radius;
+  }
 }
 
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2168, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
@@ -87,8 +93,6 @@ bool GameConfig::IsValid(std::string* why) const {
     return fail("world.seed and referee.seed must stay 0: they derive from the game's seed");
   if (!(referee.duration > 0 && referee.duration <= 86400))
     return fail("referee.duration must be in (0, 86400] s");
-  if (!(world.position_noise < 0.1 && world.heading_noise < 1))
-    return fail("noise must be in [0, 0.1) m and [0, 1) rad");
   if (!solo && teams[0].agent.side == teams[1].agent.side)
     return fail("both teams defend the same goal (their agents' sides)");
   for (int t = 0; t < NumTeams(*this); ++t) {
@@ -315,6 +319,8 @@ bool RecordOptions::IsValid(std::string* why) const {
   if (out_dir.empty()) return fail("--out must name a folder");
   std::string sub;
   if (!field.IsValid(&sub)) return fail("--field: " + sub);
+  if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
+    return fail(p);
   return true;
 }
 
@@ -330,9 +336,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
   namespace fs = std::filesystem;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
+  io::CheckOutputFolder(o.out_dir, "--out");
   std::error_code ec;
-  if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
-    throw UsageError("--out " + o.out_dir + " exists and is not a folder");
   // Refuse before playing anything, so that no run stops half-way over old logs.
   if (!o.overwrite) {
     int existing = 0;
@@ -357,6 +362,8 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     GameConfig c = TrainingGame(o.field, o.seed, i, o.minutes * 60.0);
     c.record_path = RecordPath(o.out_dir, i, o.games);
     c.overwrite = o.overwrite;
+    c.world.position_noise = o.position_noise;
+    c.world.heading_noise = o.heading_noise;
     const GameResult r = RunGame(c);
     RecordedGame g;
     g.path = c.record_path;

@@ -79,7 +79,9 @@ struct GameConfig {
   io::GameLogWriter* writer = nullptr;
   bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
   std::string notes;              ///< appended to the log header's notes
-  /// The field preset for the world and both agents.
+  /// The field preset for the world and both agents, with its league's physics
+  /// (sim::WorldDef::ApplyPreset, sim::RobotDef::ApplyPreset: each team keeps its top speed;
+  /// the robots' acceleration and the ball, walls and link are the preset's).
   void SetField(const FieldGeometry& field);
   /// Team 0 defends the goal team 1 defended and the other way round.
   void SwapSides();
@@ -146,6 +148,11 @@ struct RecordOptions {
   FieldGeometry field;      ///< mirosot96 (default) or vss3v3
   bool overwrite = false;   ///< replace existing logs; without it, any existing log refuses
                             ///< the whole run before a single game is played
+  /// The camera's noise in the recorded games (what the log holds is what the camera saw, as
+  /// with a real camera): metres and radians, std dev; 0 = the exact poses (the default, as
+  /// the shipped datasets were made). sim::CameraNoiseProblem gives the ranges.
+  double position_noise = 0.0;
+  double heading_noise = 0.0;
   bool IsValid(std::string* why) const;
 };
 
