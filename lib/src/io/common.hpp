@@ -17,6 +17,10 @@ void WriteFormat(const h5::Object& root, std::string_view format, int version);
 /// expected ("is a labels file (soty.labels), not a game log (soty.gamelog)"); an unsupported
 /// version -> DataError naming /@version.
 void CheckFormat(const h5::Object& root, std::string_view format, int version);
+/// The same for a format whose readers accept versions [min_version, max_version]; returns the
+/// file's version.
+int CheckFormatVersions(const h5::Object& root, std::string_view format, int min_version,
+                        int max_version);
 /// "game log", "labels file", "dataset", "model" for a soty format name; "" for others.
 std::string KindOfFormat(std::string_view format);
 

@@ -137,7 +137,7 @@ void WriteHeader(const h5::File& f, const GameLogHeader& h) {
 GameLogHeader ReadHeader(const h5::File& f) {
   const h5::Object& root = f.root();
   const std::string& file = f.path();
-  detail::CheckFormat(root, kGameLogFormat, kGameLogVersion);
+  detail::CheckFormatVersions(root, kGameLogFormat, 1, kGameLogVersion);
   GameLogHeader h;
   h.uuid = root.ReadStringAttribute("uuid");
   h.field.name = root.ReadStringAttribute("field_name");
@@ -221,6 +221,13 @@ void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, c
 
 }  // namespace
 
+bool GameLog::FrameObserved(std::int64_t frame) const {
+  if (!BallObserved(frame)) return false;
+  for (int k = 0; k < header.num_robots(); ++k)
+    if (!RobotObserved(frame, k)) return false;
+  return true;
+}
+
 bool NearField(const FieldGeometry& field, Vec2 p) {
   return std::abs(p.x) <= field.HalfLength() + field.goal_depth + kMaxOffField &&
          std::abs(p.y) <= field.HalfWidth() + kMaxOffField;
@@ -257,12 +264,14 @@ struct GameLogWriter::Impl {
   GameLogWriterOptions options;
   std::size_t k = 0;  // robots
   h5::File file;
-  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds, wheels_ds;
+  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds, wheels_ds, ball_obs_ds,
+      robots_obs_ds;
   h5::DatatypeHandle event_memory_type;
 
   // Frames accepted but not yet in the datasets.
   std::vector<double> time_buf, ball_buf, robots_buf, wheels_buf;
   std::vector<std::int8_t> action_buf;
+  std::vector<std::uint8_t> ball_obs_buf, robots_obs_buf;
   std::vector<Event> events;  // every event added; events[0, events_written) are in the file
   std::int64_t appended = 0;  // frames passed to Append
   std::int64_t written = 0;   // frames in the datasets
@@ -337,6 +346,14 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
                                "each robot's commanded wheel speeds (latched, as sent by its "
                                "team's client)");
     }
+    ball_obs_ds = root.CreateDataset("ball_observed", H5T_STD_U8LE, d1, extendible({c}));
+    ball_obs_ds.WriteAttribute("description",
+                               "1 = the ball was observed in the frame, 0 = not (its /ball row "
+                               "is then a placeholder)");
+    robots_obs_ds = root.CreateDataset("robots_observed", H5T_STD_U8LE, d4, extendible({c, kk}));
+    robots_obs_ds.WriteAttribute("description",
+                                 "1 = robot k was observed in the frame, 0 = not (its /robots "
+                                 "row is then a placeholder)");
     h5::DatatypeHandle event_file_type = EventFileType(path);
     h5::DatasetOptions ev = extendible({static_cast<hsize_t>(kEventChunk)});
     events_ds = root.CreateDataset("events", event_file_type.get(), d1, ev);
@@ -369,12 +386,16 @@ void GameLogWriter::Impl::WritePending() {
   robots_ds.AppendRows(H5T_NATIVE_DOUBLE, robots_buf.data(), old, n);
   action_ds.AppendRows(H5T_NATIVE_INT8, action_buf.data(), old, n);
   if (header.has_wheels) wheels_ds.AppendRows(H5T_NATIVE_DOUBLE, wheels_buf.data(), old, n);
+  ball_obs_ds.AppendRows(H5T_NATIVE_UINT8, ball_obs_buf.data(), old, n);
+  robots_obs_ds.AppendRows(H5T_NATIVE_UINT8, robots_obs_buf.data(), old, n);
   time_ds.AppendRows(H5T_NATIVE_DOUBLE, time_buf.data(), old, n);  // last: the authority
   time_buf.clear();
   ball_buf.clear();
   robots_buf.clear();
   action_buf.clear();
   wheels_buf.clear();
+  ball_obs_buf.clear();
+  robots_obs_buf.clear();
   written = appended;
   unflushed = true;
 }
@@ -451,6 +472,8 @@ void GameLogWriter::Append(const FrameRecord& frame) {
              "a frame needs " + std::to_string(m.k) + " robots and actions");
   SOTY_CHECK(!m.header.has_wheels || frame.wheels.size() == m.k,
              "a log with /wheels needs " + std::to_string(m.k) + " wheel pairs a frame");
+  SOTY_CHECK(frame.robots_observed.empty() || frame.robots_observed.size() == m.k,
+             "a frame's robots_observed needs 0 or " + std::to_string(m.k) + " flags");
   m.CheckBackground();
   const std::int64_t i = m.appended;
   if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
@@ -495,6 +518,9 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   if (m.header.has_wheels)
     for (const std::array<double, 2>& w : frame.wheels)
       m.wheels_buf.insert(m.wheels_buf.end(), w.begin(), w.end());
+  m.ball_obs_buf.push_back(frame.ball_observed ? 1 : 0);
+  for (std::size_t r = 0; r < m.k; ++r)
+    m.robots_obs_buf.push_back(frame.robots_observed.empty() || frame.robots_observed[r] ? 1 : 0);
   ++m.appended;
   if (m.appended % m.options.chunk_frames == 0) m.WritePending();
 }
@@ -551,6 +577,8 @@ void GameLogWriter::Close() {
     m.action_ds.Close();
     m.wheels_ds.Close();
     m.events_ds.Close();
+    m.ball_obs_ds.Close();
+    m.robots_obs_ds.Close();
     m.file.Close();
   } catch (...) {
     m.time_ds.Close();
@@ -559,6 +587,8 @@ void GameLogWriter::Close() {
     m.action_ds.Close();
     m.wheels_ds.Close();
     m.events_ds.Close();
+    m.ball_obs_ds.Close();
+    m.robots_obs_ds.Close();
     m.file.CloseQuietly();
     throw;
   }
@@ -580,10 +610,13 @@ void GameLogWriter::Close() {
         const std::size_t u = static_cast<std::size_t>(i);
         fr.time = log.time[u];
         fr.ball = log.ball[u];
+        fr.ball_observed = log.BallObserved(i);
+        fr.robots_observed.assign(m.k, 1);
         for (std::size_t r = 0; r < m.k; ++r) {
           fr.robots[r] = log.robots[u * m.k + r];
           fr.action[r] = log.action[u * m.k + r];
           if (log.header.has_wheels) fr.wheels[r] = log.wheels[u * m.k + r];
+          fr.robots_observed[r] = log.RobotObserved(i, static_cast<int>(r)) ? 1 : 0;
         }
         w.Append(fr);
       }
@@ -616,6 +649,7 @@ GameLog ReadGameLogFrom(const h5::File& f) {
   const h5::Object& root = f.root();
   GameLog log;
   log.header = ReadHeader(f);
+  const int version = root.ReadAttribute<std::int32_t>("version");
   const std::size_t k = log.header.robot_team.size();
   const long long kk = static_cast<long long>(k);
 
@@ -637,6 +671,21 @@ GameLog ReadGameLogFrom(const h5::File& f) {
     const std::vector<double> w = ReadFrames<double>(root, "wheels", {-1, kk, 2}, n, 2 * k);
     log.wheels.resize(static_cast<std::size_t>(n) * k);
     for (std::size_t i = 0; i < log.wheels.size(); ++i) log.wheels[i] = {w[2 * i], w[2 * i + 1]};
+  }
+
+  // Version 2: observed flags (version 1 logs: every object observed, the vectors stay empty).
+  if (version >= 2) {
+    log.ball_observed = ReadFrames<std::uint8_t>(root, "ball_observed", {-1}, n, 1);
+    log.robots_observed = ReadFrames<std::uint8_t>(root, "robots_observed", {-1, kk}, n, k);
+    for (const auto* flags : {&log.ball_observed, &log.robots_observed}) {
+      for (std::size_t i = 0; i < flags->size(); ++i) {
+        if ((*flags)[i] > 1) {
+          throw DataError(path, flags == &log.ball_observed ? "/ball_observed" : "/robots_observed",
+                          "element " + std::to_string(i) + " is " + std::to_string((*flags)[i]) +
+                              ", expected 0 or 1");
+        }
+      }
+    }
   }
 
   // /events: a compound of frame, kind and team, matched by member name.
