@@ -180,7 +180,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
       {"{label} {G} --frame 99999999 --keys {D}/keys.txt --labels {D}/x.labels.h5", 0,
        "past the log's last frame", ""},
       // Messages in the user's words.
-      {"{record} video", 2, "unknown subcommand 'video'", ""},
+      {"{record} film", 2, "unknown subcommand 'film'", ""},
       {"{label} {G} --frame -5", 2, "--frame", "1797693"},
       {"{label} {G} --scale nan", 2, "[100, 3000]", "pixels_per_metre"},
       {"{label} agree {L} {L} --min-iou 0", 2, "(0, 1]", ""},

@@ -70,7 +70,7 @@ TEST(WritePng, WritesAndNamesTheFileOnFailure) {
   EXPECT_FALSE(test::ReadFile(dir.Path("a.png")).empty());
   EXPECT_FALSE(test::ReadFile(dir.Path("b.png")).empty());
   test::ExpectDataError([&] { WritePng(dir.Path("no/such/dir/c.png"), img); },
-                        dir.Path("no/such/dir/c.png"), "", "PNG");
+                        dir.Path("no/such/dir/c.png"), "", "cannot create a file");
 }
 
 }  // namespace
