@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "soty/core/error.hpp"
 #include "soty/io/gamelog.hpp"
@@ -122,6 +123,47 @@ TEST_F(CalibrationFile, TruncatedYamlNamesTheLine) {
     EXPECT_EQ(e.field().rfind("line ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
   }
+}
+
+// The in-memory reader (the fuzz harness's entry) reads what the file reader reads and names
+// the given name in its refusals.
+TEST_F(CalibrationFile, TextReaderAgreesWithTheFileReader) {
+  const Calibration a = ReadCalibration(path_);
+  const Calibration b = ReadCalibrationText(Text(), "mem.yaml");
+  EXPECT_EQ(a.classes, b.classes);
+  EXPECT_EQ(a.layout, b.layout);
+  EXPECT_EQ(a.field, b.field);
+  EXPECT_EQ(a.camera.rotation, b.camera.rotation);
+  EXPECT_EQ(a.camera.fx, b.camera.fx);
+  std::string t = Text();
+  t.replace(t.find("fy:"), 3, "fz:");
+  try {
+    ReadCalibrationText(t, "mem.yaml");
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), "mem.yaml");
+    EXPECT_EQ(e.field(), "camera.fy") << e.what();
+  }
+  for (const std::string& bad : std::vector<std::string>{std::string(), std::string("%YAML:1.0\n---\na: [\n"),
+                                std::string("format: x\0y", 12)}) {
+    EXPECT_THROW(ReadCalibrationText(bad, "mem.yaml"), DataError) << bad;
+  }
+}
+
+// fuzz/calibration_fuzz.cpp found a file on which OpenCV's parser throws std::length_error:
+// both readers refuse it as a DataError naming the file.
+TEST(CalibrationFuzzFinding, LengthErrorInTheParserIsARefusal) {
+  const std::string path = std::string(SOTY_SOURCE_DIR) + "/tests/vision/data/fuzz-length-error.yaml";
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  try {
+    ReadCalibration(path);
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), path);
+  }
+  EXPECT_THROW(ReadCalibrationText(text, "mem.yaml"), DataError);
 }
 
 TEST_F(CalibrationFile, WrongFormatOrVersion) {

@@ -177,6 +177,10 @@ DataError YamlError(const std::string& path, const cv::Exception& e) {
 
 }  // namespace
 
+namespace {
+Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& path);
+}  // namespace
+
 Calibration ReadCalibration(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "no such file");
@@ -187,7 +191,35 @@ Calibration ReadCalibration(const std::string& path) {
       throw DataError(path, "", "cannot open as YAML");
   } catch (const cv::Exception& e) {
     throw YamlError(path, e);
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets std::length_error and the like out on some broken files
+    // (found by fuzz/calibration_fuzz.cpp).
+    throw DataError(path, "", std::string("not valid YAML: ") + e.what());
   }
+  return ReadCalibrationFrom(fs, path);
+}
+
+Calibration ReadCalibrationText(std::string_view text, const std::string& name) {
+  if (text.empty()) throw DataError(name, "", "is empty");
+  // OpenCV's in-memory YAML parser reads up to a NUL; text with a NUL is not a YAML file.
+  if (text.find('\0') != std::string_view::npos)
+    throw DataError(name, "", "not valid YAML: contains a NUL byte");
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(std::string(text),
+                 cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML))
+      throw DataError(name, "", "cannot read as YAML");
+  } catch (const cv::Exception& e) {
+    throw YamlError(name, e);
+  } catch (const std::exception& e) {
+    throw DataError(name, "", std::string("not valid YAML: ") + e.what());
+  }
+  return ReadCalibrationFrom(fs, name);
+}
+
+namespace {
+
+Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& path) {
   const Reader r(path);
   Calibration c;
   try {
@@ -274,6 +306,10 @@ Calibration ReadCalibration(const std::string& path) {
     }
   } catch (const cv::Exception& e) {
     throw DataError(path, "", std::string("cannot read: ") + e.err);
+  } catch (const DataError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw DataError(path, "", std::string("cannot read: ") + e.what());
   }
   std::string why;
   if (!c.IsValid(&why)) {
@@ -282,6 +318,8 @@ Calibration ReadCalibration(const std::string& path) {
   }
   return c;
 }
+
+}  // namespace
 
 void WriteCalibration(const std::string& path, const Calibration& c, bool overwrite) {
   std::string why;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soty/geometry/field.hpp"
@@ -69,6 +70,8 @@ std::vector<ColourClass> DefaultColourClasses();
 /// Reads and validates CAL.yaml. Throws DataError naming the file and the field (a YAML path
 /// such as `camera.fx` or `classes[2].rgb`).
 Calibration ReadCalibration(const std::string& path);
+/// The same from the file's text held in memory (`name` stands for the file in messages).
+Calibration ReadCalibrationText(std::string_view text, const std::string& name);
 /// Writes it (atomically: PATH.tmp then rename). Throws DataError; refuses an existing file
 /// unless overwrite.
 void WriteCalibration(const std::string& path, const Calibration& calibration,
