@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_util.hpp"
 #include "soty/core/hash.hpp"
 #include "soty/io/dataset.hpp"
 #include "soty/io/gamelog.hpp"
@@ -29,24 +30,15 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
+// soty::test::Run with both streams in one, in the order written.
 Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, got);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const soty::test::RunResult r = soty::test::Run(cmd + " 2>&1");
+  return {r.code, r.out + r.err};
 }
 
 std::string App(const std::string& name) { return std::string(SOTY_BIN_DIR) + "/" + name; }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
+using soty::test::ReadFile;
 
 class BadInput : public ::testing::Test {
  protected:
@@ -141,7 +133,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
       "notes.txt", "keys.txt", "empty.h5", "none-only.h5", "no-rows.h5", "nine-inputs.h5",
       "three-outputs.h5", "far.h5"};
   std::map<std::string, std::string> before;
-  for (const auto& f : inputs) before[f] = ReadAll(d + "/" + f);
+  for (const auto& f : inputs) before[f] = ReadFile(d + "/" + f);
 
   const std::vector<Case> cases = {
       // Commands that destroyed a file.
@@ -223,7 +215,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
     EXPECT_EQ(r.out.find("HDF5-DIAG"), std::string::npos) << cmd << "\n" << r.out;
     EXPECT_LT(r.out.size(), 2000u) << cmd << "\n" << r.out;
   }
-  for (const auto& f : inputs) EXPECT_EQ(ReadAll(d + "/" + f), before[f]) << f << " changed";
+  for (const auto& f : inputs) EXPECT_EQ(ReadFile(d + "/" + f), before[f]) << f << " changed";
   // Nothing half-written is left behind.
   for (const auto& e : fs::recursive_directory_iterator(d)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
@@ -246,12 +238,12 @@ TEST_F(BadInput, LabelToolViewsALogInAReadOnlyFolder) {
     if (Shell("command -v setpriv").code != 0) GTEST_SKIP() << "needs setpriv to drop root";
     prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
   }
-  const std::string before = ReadAll(ro + "/game.h5");
+  const std::string before = ReadFile(ro + "/game.h5");
   const Result r = Shell(prefix + App("soty-label") + " " + ro + "/game.h5 --keys " + ro + "/keys.txt");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("viewing only"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--labels FILE"), std::string::npos) << r.out;
-  EXPECT_EQ(ReadAll(ro + "/game.h5"), before);
+  EXPECT_EQ(ReadFile(ro + "/game.h5"), before);
   EXPECT_FALSE(fs::exists(ro + "/game.labels.h5"));
   // Writing a file there fails with the OS reason in one line and no HDF5 dump.
   const Result w = Shell(prefix + App("soty-train") + " dataset " + dir_ + "/logs/game-000.h5 --out " + ro + "/ds.h5");

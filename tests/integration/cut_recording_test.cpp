@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_util.hpp"
 #include "soty/core/error.hpp"
 #include "soty/io/gamelog.hpp"
 
@@ -28,16 +29,10 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
+// soty::test::Run with both streams in one, in the order written.
 Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, got);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const soty::test::RunResult r = soty::test::Run(cmd + " 2>&1");
+  return {r.code, r.out + r.err};
 }
 
 std::string App(const std::string& name) { return std::string(SOTY_BIN_DIR) + "/" + name; }
