@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/app_main.hpp"
+#include "common/conditions.hpp"
 #include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
@@ -452,6 +453,7 @@ int main(int argc, char** argv) {
   match->add_option("--heading-noise", m.tournament.heading_noise,
                     "Camera noise, std dev of observed headings (rad)")
       ->capture_default_str();
+  soty::app::AddConditionFlags(match, &m.tournament.conditions);
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
   match->add_flag("--json", m.json,

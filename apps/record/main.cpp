@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/app_main.hpp"
+#include "common/conditions.hpp"
 #include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   sim->add_option("--heading-noise", o.heading_noise,
                   "Camera noise in the logs, std dev of observed headings (rad, [0, 0.5])")
       ->capture_default_str();
+  soty::app::AddConditionFlags(sim, &o.conditions);
 
   soty::host::RecordUdpOptions u;
   std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x",

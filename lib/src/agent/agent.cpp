@@ -28,6 +28,8 @@ bool AgentConfig::IsValid(std::string* why) const {
     return fail("intervention_threshold must lie in (0, 1]");
   if (min_hold_frames < 0) return fail("min_hold_frames must be >= 0");
   if (!(aggression >= 0.0 && aggression <= 1.0)) return fail("aggression must lie in [0, 1]");
+  if (!(std::isfinite(link_latency) && link_latency >= 0.0 && link_latency <= 1.0))
+    return fail("link_latency must lie in [0, 1] s");
   if (!actions.IsValid(&sub)) return fail("actions: " + sub);
   if (!supervisor.IsValid(&sub)) return fail("supervisor: " + sub);
   if (!intervention.IsValid(&sub)) return fail("intervention: " + sub);
@@ -75,6 +77,10 @@ struct Agent::Impl {
   // Velocity estimates restart when the referee places ball or robots (a jump no robot or
   // ball can make in one frame), when play is held, and when time does not advance.
   void Track(const Observation& o) {
+    // The same camera frame held (a slower camera, a lost frame): nothing new to track.
+    if (has_previous && o.state == PlayState::kPlay && previous.state == PlayState::kPlay &&
+        o.time == previous.time)
+      return;
     const double jump = config.supervisor.teleport_distance;
     const bool restart =
         o.state != PlayState::kPlay ||
@@ -91,6 +97,19 @@ struct Agent::Impl {
     has_previous = true;
   }
 
+  // Ball and robots moved along their velocity estimates by `horizon` seconds, kept inside the
+  // field (or a goal box).
+  void Predict(double horizon, Scene* s) const {
+    if (!(horizon > 0)) return;
+    const FieldGeometry& f = config.field;
+    s->ball = ClipToPlayable(f, s->ball + s->ball_velocity * horizon, config.ball_radius);
+    const double r = 0.5 * config.robot_size;
+    s->home.position = ClipToPlayable(f, s->home.position + s->home_velocity * horizon, r);
+    if (s->has_opponent)
+      s->opponent.position =
+          ClipToPlayable(f, s->opponent.position + s->opponent_velocity * horizon, r);
+  }
+
   Decision Step(const Observation& o) {
     Track(o);
     Scene world;
@@ -103,6 +122,7 @@ struct Agent::Impl {
       world.opponent = o.opponent;
       world.opponent_velocity = opponent_velocity.Velocity();
     }
+    if (config.predict) Predict(o.age + config.link_latency, &world);
 
     const auto sup =
         supervisor.Step(o.time, o.state, world, has_last_command ? &last_command : nullptr);
@@ -152,11 +172,13 @@ const AgentConfig& Agent::config() const { return impl_->config; }
 bool Agent::has_intervention() const { return impl_->intervention.enabled(); }
 
 void AgentConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(AgentConfig) == 592, "AgentConfig changed: hash the new field here");
+  static_assert(sizeof(AgentConfig) == 608, "AgentConfig changed: hash the new field here");
   field.Hash(h);
   h.I64(static_cast<int>(side)).F64(max_speed).F64(robot_size).F64(ball_radius);
   h.Bool(intervention_threshold.has_value()).F64(intervention_threshold.value_or(0.0));
   h.I64(min_hold_frames).F64(aggression);
+  // Only when on, so that logs without prediction keep the UUIDs they had before it existed.
+  if (predict) h.Str("predict").F64(link_latency);
   actions.Hash(h);
   supervisor.Hash(h);
   intervention.Hash(h);

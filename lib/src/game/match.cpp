@@ -13,6 +13,7 @@
 #include "soty/core/random.hpp"
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
+#include "soty/sim/sensing.hpp"
 
 namespace soty::game {
 
@@ -36,6 +37,9 @@ sim::RefereeDef EffectiveReferee(const GameConfig& c) {
   return r;
 }
 
+// Seconds a command takes to act: the link's delay in whole frames, as the world applies it.
+double LinkLatency(const sim::WorldDef& w) { return w.CommandDelayFrames() * w.frame_period; }
+
 int NumTeams(const GameConfig& c) { return c.solo ? 1 : 2; }
 
 // Shortest round-trip text of a double ("%.17g"), the same on every platform.
@@ -53,7 +57,7 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 696, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
@@ -69,10 +73,17 @@ void GameConfig::SetField(const FieldGeometry& f) {
   }
 }
 
+void GameConfig::SetPrediction(bool on) {
+  for (TeamConfig& t : teams) {
+    t.agent.predict = on;
+    t.agent.link_latency = on ? LinkLatency(world) : 0.0;
+  }
+}
+
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2328, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
@@ -113,12 +124,57 @@ bool GameConfig::IsValid(std::string* why) const {
                   " m/s: use TeamConfig::SetTopSpeed");
     if (tc.agent.robot_size != world.robot_size || tc.agent.ball_radius != world.ball_radius)
       return fail(team + "agent.robot_size and agent.ball_radius must be world's");
+    if (tc.agent.predict && tc.agent.link_latency != LinkLatency(world))
+      return fail(team + "agent.link_latency " + Num(tc.agent.link_latency) +
+                  " s is not the world's link delay " + Num(LinkLatency(world)) +
+                  " s: use GameConfig::SetPrediction");
   }
   if (!EffectiveReferee(*this).IsValid(&sub)) return fail(sub);
   if (!record_path.empty() && writer) return fail("give record_path or writer, not both");
   if (model && model->net.num_inputs() != kNumSituationVariables)
     return fail("model: the intervention model must take the 10 situation variables");
   return true;
+}
+
+bool Conditions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!preset.empty() && preset != "paper1997")
+    return fail("--preset must be paper1997 (got '" + preset + "')");
+  if (!sensing.IsValid(why)) return false;
+  if (rf_latency && !(std::isfinite(*rf_latency) && *rf_latency >= 0 && *rf_latency <= 1))
+    return fail("--rf-latency must be in [0, 1] s (got " + Num(*rf_latency) + ")");
+  if (!preset.empty() && (!sensing.IsIdeal() || rf_latency))
+    return fail("--preset " + preset +
+                " sets the sensing: give no --camera-period, --vision-latency, --frame-drop or "
+                "--rf-latency with it");
+  return true;
+}
+
+void Conditions::Apply(GameConfig* c) const {
+  std::string why;
+  if (!IsValid(&why)) throw UsageError(why);
+  if (preset == "paper1997") ApplyPaperPreset(c);
+  if (!sensing.IsIdeal()) c->world.sensing = sensing;
+  if (rf_latency) c->world.command_delay = *rf_latency;
+  c->SetPrediction(predict);
+}
+
+sim::RobotDef PaperRobot(double top_speed) {
+  sim::RobotDef r = sim::RobotDef::Preset(FieldGeometry::Mirosot96());
+  r.max_wheel_speed = top_speed;
+  r.max_wheel_acceleration = kPaperWheelPower / top_speed;
+  r.max_wheel_deceleration = r.max_wheel_acceleration;
+  return r;
+}
+
+void ApplyPaperPreset(GameConfig* c) {
+  if (!(c->world.field == FieldGeometry::Mirosot96())) c->SetField(FieldGeometry::Mirosot96());
+  c->world.sensing.camera_period = 0.15;
+  c->world.sensing.vision_latency = 0.15;
+  for (TeamConfig& t : c->teams) t.robot = PaperRobot(t.robot.max_wheel_speed);
 }
 
 io::GameLogHeader MakeLogHeader(const GameConfig& c) {
@@ -147,6 +203,12 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
   }
   if (c.solo) notes += "solo; ";
   notes += "noise " + Num(c.world.position_noise) + " m, " + Num(c.world.heading_noise) + " rad";
+  if (!c.world.sensing.IsIdeal())
+    notes += "; camera period " + Num(c.world.sensing.camera_period) + " s, vision latency " +
+             Num(c.world.sensing.vision_latency) + " s, frame drop " +
+             Num(c.world.sensing.frame_drop);
+  if (c.world.command_delay > 0) notes += "; link delay " + Num(c.world.command_delay) + " s";
+  if (c.teams[0].agent.predict) notes += "; agents predict forward";
   if (!c.notes.empty()) notes += "; " + c.notes;
   h.notes = notes;
   return h;
@@ -165,6 +227,8 @@ GameResult RunGame(const GameConfig& config) {
     specs.push_back(s);
   }
   sim::World world(wdef, specs);
+  sim::Camera camera(wdef.sensing, wdef.frame_period, wdef.seed);
+  const bool ideal_sensing = wdef.sensing.IsIdeal();
   sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
   std::vector<agent::Agent> agents;
   for (int t = 0; t < num_teams; ++t)
@@ -197,7 +261,6 @@ GameResult RunGame(const GameConfig& config) {
     log->action.reserve(n * num_teams);
   }
 
-  sim::Snapshot snap;
   io::FrameRecord record;
   record.robots.resize(num_teams);
   record.action.resize(num_teams);
@@ -218,16 +281,21 @@ GameResult RunGame(const GameConfig& config) {
       if (log) log->events.push_back(ev);
     }
 
-    world.Observe(&snap);
+    // The log holds what the camera measured in every frame; the host acts on what reached
+    // it (docs/simulator.md, "Sensing").
+    const sim::SensedFrame sensed = camera.Sense(world);
+    const sim::Snapshot& snap = *sensed.camera;
+    const sim::Snapshot& seen = *sensed.host;
     const PlayState state = referee.state();
     for (int k = 0; k < num_teams; ++k) {
       agent::Observation o;
-      o.time = snap.time;
+      o.time = seen.time;
       o.state = state;
-      o.ball = snap.ball;
-      o.self = snap.robots[k];
+      o.ball = seen.ball;
+      o.self = seen.robots[k];
       o.has_opponent = num_teams > 1;
-      if (o.has_opponent) o.opponent = snap.robots[1 - k];
+      if (o.has_opponent) o.opponent = seen.robots[1 - k];
+      o.age = sensed.age;
       const agent::Decision d = agents[k].Step(o);
       world.Send(k, link::Encode(config.world.field, d.command));
       const auto action = static_cast<std::int8_t>(d.action);
@@ -239,12 +307,21 @@ GameResult RunGame(const GameConfig& config) {
     record.time = snap.time;
     record.ball = snap.ball;
     for (int k = 0; k < num_teams; ++k) record.robots[k] = snap.robots[k];
+    if (!ideal_sensing) {
+      record.ball_observed = sensed.observed;
+      record.robots_observed.assign(static_cast<std::size_t>(num_teams), sensed.observed ? 1 : 0);
+    }
     if (writer) writer->Append(record);
     if (log) {
       log->time.push_back(record.time);
       log->ball.push_back(record.ball);
       log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
       log->action.insert(log->action.end(), record.action.begin(), record.action.end());
+      if (!ideal_sensing) {
+        log->ball_observed.push_back(record.ball_observed ? 1 : 0);
+        log->robots_observed.insert(log->robots_observed.end(), record.robots_observed.begin(),
+                                    record.robots_observed.end());
+      }
     }
     ++result.frames;
     if (referee.finished()) break;  // the last frame is logged, not stepped
@@ -321,6 +398,9 @@ bool RecordOptions::IsValid(std::string* why) const {
   if (!field.IsValid(&sub)) return fail("--field: " + sub);
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
+  if (!conditions.IsValid(why)) return false;
+  if (!conditions.preset.empty() && field.name != "mirosot96")
+    return fail("--preset " + conditions.preset + " plays on mirosot96, not --field " + field.name);
   return true;
 }
 
@@ -364,6 +444,7 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     c.overwrite = o.overwrite;
     c.world.position_noise = o.position_noise;
     c.world.heading_noise = o.heading_noise;
+    o.conditions.Apply(&c);
     const GameResult r = RunGame(c);
     RecordedGame g;
     g.path = c.record_path;

@@ -94,6 +94,9 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
+  if (!conditions.IsValid(why)) return false;
+  if (!conditions.preset.empty() && field != "mirosot96")
+    return fail("--preset " + conditions.preset + " plays on mirosot96, not --field " + field);
   return true;
 }
 
@@ -119,6 +122,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   }
   c.world.position_noise = options.position_noise;
   c.world.heading_noise = options.heading_noise;
+  options.conditions.Apply(&c);
   c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
   if (!options.record_dir.empty())
     c.record_path = RecordPath(options.record_dir, index, options.games);

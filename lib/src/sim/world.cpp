@@ -138,6 +138,7 @@ bool WorldDef::IsValid(std::string* why) const {
   if (!(command_delay >= 0 && command_delay <= 1)) return fail("command_delay must be in [0, 1] s");
   if (const std::string p = CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
+  if (!sensing.IsValid(&f)) return fail(f);
   if (!firmware.IsValid(&f)) return fail(f);
   return true;
 }
@@ -170,6 +171,7 @@ void WorldDef::ApplyPreset(const FieldGeometry& f) {
   position_noise = keep.position_noise;
   heading_noise = keep.heading_noise;
   seed = keep.seed;
+  sensing = keep.sensing;
   firmware = keep.firmware;
 }
 
@@ -573,7 +575,7 @@ void RobotDef::Hash(Hasher& h) const {
 }
 
 void WorldDef::Hash(Hasher& h) const {
-  static_assert(sizeof(WorldDef) == 336, "WorldDef changed: hash the new field here");
+  static_assert(sizeof(WorldDef) == 360, "WorldDef changed: hash the new field here");
   field.Hash(h);
   h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
   h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
@@ -581,6 +583,8 @@ void WorldDef::Hash(Hasher& h) const {
   h.F64(robot_friction).F64(position_noise).F64(heading_noise).U64(seed);
   h.F64(ball_robot_restitution).F64(ball_sliding_deceleration).F64(ball_roll_fraction);
   h.F64(turn_efficiency).F64(command_delay);
+  // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
+  if (!sensing.IsIdeal()) sensing.Hash(h);
   firmware.Hash(h);
 }
 

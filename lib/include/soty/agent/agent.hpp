@@ -27,6 +27,11 @@ struct Observation {
   Pose self;          ///< this agent's robot: metres, radians
   Pose opponent;      ///< the opponent robot: metres, radians
   bool has_opponent = true;  ///< false in solo play
+  /// Seconds since the frame was taken when the host acts on it (the vision's latency plus the
+  /// time the host has held it, sim::SensedFrame::age); 0 = taken now. A frame with the same
+  /// `time` as the previous one is the same camera frame held: it adds nothing to the
+  /// velocity estimates.
+  double age = 0.0;
 };
 
 /// Everything that tunes one agent; every field has a documented default.
@@ -44,6 +49,14 @@ struct AgentConfig {
   /// Style: 0 = cautious, 1 = aggressive (used to vary the opponent from game to game).
   /// At 0.5 the parameters below apply as they are; see docs/asm.md for what it scales.
   double aggression = 0.5;
+  /// Forward prediction (docs/asm.md, "Prediction"): when true the agent moves ball and robots
+  /// along their estimated velocities by the observation's age plus link_latency before it
+  /// decides, so that it acts on where they will be when its command acts. Headings are not
+  /// extrapolated.
+  bool predict = false;
+  /// Seconds the radio link takes to deliver a command (sim::WorldDef's command_delay in
+  /// whole frames); used only with predict.
+  double link_latency = 0.0;
   ActionParams actions;          ///< the six actions' run-time parameters
   SupervisorParams supervisor;   ///< kick-off, free ball, stuck detection
   InterventionParams intervention;  ///< the intervention module (with a model only)

@@ -83,6 +83,9 @@ struct GameConfig {
   /// (sim::WorldDef::ApplyPreset, sim::RobotDef::ApplyPreset: each team keeps its top speed;
   /// the robots' acceleration and the ball, walls and link are the preset's).
   void SetField(const FieldGeometry& field);
+  /// Both agents predict forward (AgentConfig::predict) over the frame's age and the world's
+  /// link delay (call after the world's sensing and link are set), or stop predicting.
+  void SetPrediction(bool on);
   /// Team 0 defends the goal team 1 defended and the other way round.
   void SwapSides();
   /// Everything valid, the two teams defending different goals, and each team's agent
@@ -95,6 +98,35 @@ struct GameConfig {
   /// the log goes). A new field that is not hashed fails to compile.
   void Hash(Hasher& h) const;
 };
+
+/// The conditions a game is played in beyond its field (docs/simulator.md, "Sensing" and "The
+/// paper preset"), as `soty-record sim` and `soty-play match` take them.
+struct Conditions {
+  /// "" (none) or "paper1997": the paper's field, vision and gearing (ApplyPaperPreset);
+  /// it sets the sensing, so `sensing` and `rf_latency` must then stay unset.
+  std::string preset;
+  sim::SensingDef sensing;  ///< camera period, vision latency, dropped frames
+  /// Seconds the radio link takes (sim::WorldDef::command_delay, whole frames); nullopt =
+  /// the field preset's (mirosot96 0, vss3v3 about 34 ms).
+  std::optional<double> rf_latency;
+  bool predict = false;     ///< both agents predict forward (GameConfig::SetPrediction)
+  /// Ranges, each message naming its flag (--preset, --camera-period, --vision-latency,
+  /// --frame-drop, --rf-latency).
+  bool IsValid(std::string* why) const;
+  /// Applies them to `c` after its field and teams are set (the paper preset gears each
+  /// team's robot for the top speed it has).
+  void Apply(GameConfig* c) const;
+};
+
+/// The robot of the paper's teams (section 6.1: equal hardware, different gear ratios) geared
+/// for `top_speed` m/s: the wheels' acceleration is kPaperWheelPower / top_speed (a gear that
+/// doubles the top speed halves the force at the wheel). Everything else is mirosot96's.
+inline constexpr double kPaperWheelPower = 0.9;  ///< m^2/s^3: top speed times acceleration
+sim::RobotDef PaperRobot(double top_speed);
+/// `--preset paper1997`: the field mirosot96, the paper's vision (a camera frame every
+/// 150 ms, each 150 ms old when the host has it), each team's robot PaperRobot(its top
+/// speed). docs/simulator.md, "The paper preset", says why each value.
+void ApplyPaperPreset(GameConfig* c);
 
 /// The log header RunGame writes for `config`: UUID from GameConfig::Hash (same config, same
 /// UUID; any setting changed, another UUID), created_at empty, source "sim", seed, team names
@@ -153,6 +185,7 @@ struct RecordOptions {
   /// the shipped datasets were made). sim::CameraNoiseProblem gives the ranges.
   double position_noise = 0.0;
   double heading_noise = 0.0;
+  Conditions conditions;    ///< sensing, link latency, prediction, the paper preset
   bool IsValid(std::string* why) const;
 };
 

@@ -90,6 +90,7 @@ struct TournamentOptions {
   /// both at 0 every game of a tournament is the same game.
   double position_noise = 0.002;  ///< metres, std dev of observed x and y
   double heading_noise = 0.02;    ///< radians, std dev of observed headings
+  Conditions conditions;          ///< sensing, link latency, prediction, the paper preset
   bool IsValid(std::string* why) const;
 };
 

@@ -58,6 +58,35 @@ inline constexpr double kMaxPositionNoise = 0.05;  ///< metres, std dev
 inline constexpr double kMaxHeadingNoise = 0.5;    ///< radians, std dev
 std::string CameraNoiseProblem(double position_noise, double heading_noise);
 
+/// What the host's sensing does to the world it sees besides the camera's noise
+/// (WorldDef::position_noise, heading_noise) and the radio link's latency
+/// (WorldDef::command_delay): a camera slower than the simulation, a vision pipeline that
+/// delivers each camera frame late, and camera frames lost on the way (docs/simulator.md,
+/// "Sensing"; sim::Camera plays it out). The defaults: the host sees every simulation frame at
+/// once, the game as it always was.
+inline constexpr double kMaxCameraPeriod = 1.0;   ///< seconds
+inline constexpr double kMaxVisionLatency = 1.0;  ///< seconds
+inline constexpr double kMaxFrameDrop = 0.9;      ///< probability
+
+struct SensingDef {
+  /// Seconds between camera frames; 0 = one camera frame every simulation frame. A camera
+  /// frame is taken in the first simulation frame at or after each multiple of it.
+  double camera_period = 0.0;
+  /// Seconds from a camera frame being taken to the host having it (whole simulation frames,
+  /// rounded); the host keeps acting on the last frame it has.
+  double vision_latency = 0.0;
+  /// Probability in [0, kMaxFrameDrop] that a camera frame is lost (seeded); the host keeps
+  /// the last one. The first camera frame of a game is never lost.
+  double frame_drop = 0.0;
+  /// True when the host sees every simulation frame at once (the defaults).
+  bool IsIdeal() const { return camera_period == 0 && vision_latency == 0 && frame_drop == 0; }
+  /// Feeds every field into `h` (a new field that is not hashed fails to compile).
+  void Hash(Hasher& h) const;
+  /// The ranges, each message naming its flag (--camera-period, --vision-latency,
+  /// --frame-drop) as every app takes them.
+  bool IsValid(std::string* why) const;
+};
+
 struct WorldDef {
   FieldGeometry field;                ///< preset mirosot96 (default) or vss3v3
   double frame_period = 1.0 / 60.0;   ///< seconds per frame (camera and host rate)
@@ -88,7 +117,8 @@ struct WorldDef {
   double robot_friction = 0.3;        ///< dimensionless Coulomb coefficient at contacts
   double position_noise = 0.0;        ///< metres, std dev of observed x and y (ball, robots)
   double heading_noise = 0.0;         ///< radians, std dev of observed robot headings
-  std::uint64_t seed = 0;             ///< seeds the observation noise
+  std::uint64_t seed = 0;             ///< seeds the observation noise (and the frame drops)
+  SensingDef sensing;                 ///< camera rate, vision latency, dropped frames
   FirmwareDef firmware;               ///< the robots' on-board behaviours
 
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not

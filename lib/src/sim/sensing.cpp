@@ -1,0 +1,87 @@
+#include "soty/sim/sensing.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "soty/core/error.hpp"
+
+namespace soty::sim {
+
+namespace {
+
+std::string Range(const char* flag, double v, const char* range, const char* unit) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s must be in %s%s (got %g)", flag, range, unit, v);
+  return buf;
+}
+
+}  // namespace
+
+bool SensingDef::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(std::isfinite(camera_period) && camera_period >= 0 && camera_period <= kMaxCameraPeriod))
+    return fail(Range("--camera-period", camera_period, "[0, 1]", " s"));
+  if (!(std::isfinite(vision_latency) && vision_latency >= 0 &&
+        vision_latency <= kMaxVisionLatency))
+    return fail(Range("--vision-latency", vision_latency, "[0, 1]", " s"));
+  if (!(std::isfinite(frame_drop) && frame_drop >= 0 && frame_drop <= kMaxFrameDrop))
+    return fail(Range("--frame-drop", frame_drop, "[0, 0.9]", ""));
+  return true;
+}
+
+void SensingDef::Hash(Hasher& h) const {
+  static_assert(sizeof(SensingDef) == 24, "SensingDef changed: hash the new field here");
+  h.Str("sensing").F64(camera_period).F64(vision_latency).F64(frame_drop);
+}
+
+Camera::Camera(const SensingDef& def, double frame_period, std::uint64_t seed)
+    : def_(def),
+      frame_period_(frame_period),
+      latency_frames_(static_cast<int>(std::lround(def.vision_latency / frame_period))),
+      rng_(Mix64(seed ^ 0x64726f7066726d73ULL)) {
+  std::string why;
+  if (!def.IsValid(&why)) throw UsageError("sensing: " + why);
+  if (!(frame_period > 0)) throw UsageError("sensing: frame_period must be positive");
+}
+
+bool Camera::CameraFrameAt(std::int64_t frame) const {
+  if (frame == 0 || !(def_.camera_period > 0)) return true;
+  // The first frame at or after each multiple of the period (a small tolerance so that a
+  // period of exactly k frames takes every k-th frame despite rounding).
+  auto index = [&](std::int64_t f) {
+    return static_cast<std::int64_t>(
+        std::floor(static_cast<double>(f) * frame_period_ / def_.camera_period + 1e-9));
+  };
+  return index(frame) > index(frame - 1);
+}
+
+SensedFrame Camera::Sense(World& world) {
+  world.Observe(&camera_);
+  const std::int64_t f = frame_++;
+  SensedFrame out;
+  out.camera = &camera_;
+  out.observed = CameraFrameAt(f);
+  // Drawn only when drops are on, and for every camera frame after the first (so the stream
+  // does not depend on which frames were dropped before).
+  if (out.observed && f > 0 && def_.frame_drop > 0 && Uniform01(rng_) < def_.frame_drop)
+    out.observed = false;
+  if (out.observed) in_flight_.emplace_back(f, camera_);
+  while (!in_flight_.empty() && in_flight_.front().first + latency_frames_ <= f) {
+    host_frame_ = in_flight_.front().first;
+    host_ = std::move(in_flight_.front().second);
+    in_flight_.pop_front();
+  }
+  if (host_frame_ < 0) {
+    // Before the first frame arrives the host has the first one (the view at the start).
+    host_frame_ = in_flight_.front().first;
+    host_ = in_flight_.front().second;
+  }
+  out.host = &host_;
+  out.age = static_cast<double>(f - host_frame_) * frame_period_;
+  return out;
+}
+
+}  // namespace soty::sim
