@@ -32,9 +32,10 @@ TEST(SensingInGames, SameSeedSameLogAndTheLogMarksUnobservedFrames) {
   ASSERT_EQ(log.robots_observed.size(), log.ball_observed.size() * 2);
   std::size_t observed = 0;
   for (std::uint8_t o : log.ball_observed) observed += o;
-  // A camera frame every 6 frames, a fifth of them lost.
-  const double expected = static_cast<double>(log.num_frames()) / 6.0 * 0.8;
-  EXPECT_NEAR(static_cast<double>(observed), expected, 0.2 * expected);
+  // A camera frame every 6 frames, a fifth of them lost: only those are unobserved.
+  const double lost = static_cast<double>(log.num_frames()) / 6.0 * 0.2;
+  EXPECT_NEAR(static_cast<double>(log.num_frames()) - static_cast<double>(observed), lost,
+              0.3 * lost);
   // Another sensing, another UUID; ideal sensing writes no flags.
   const GameResult ideal = RunGame(ShortGame({}));
   EXPECT_NE(ideal.uuid, a.uuid);

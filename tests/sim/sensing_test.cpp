@@ -25,6 +25,7 @@ struct Seen {
   std::vector<double> camera_time;
   std::vector<double> age;
   std::vector<bool> observed;
+  std::vector<bool> taken;
 };
 
 Seen SenseFrames(const SensingDef& s, int frames, std::uint64_t seed = 7) {
@@ -40,6 +41,7 @@ Seen SenseFrames(const SensingDef& s, int frames, std::uint64_t seed = 7) {
     out.camera_time.push_back(f.camera->time);
     out.age.push_back(f.age);
     out.observed.push_back(f.observed);
+    out.taken.push_back(f.taken);
     w.StepFrame();
   }
   return out;
@@ -93,7 +95,8 @@ TEST(Camera, ASlowCameraIsHeldBetweenItsFrames) {
   d.camera_period = 0.15;  // 9 frames of 1/60 s
   const Seen s = SenseFrames(d, 40);
   for (int i = 0; i < 40; ++i) {
-    EXPECT_EQ(s.observed[i], i % 9 == 0) << i;
+    EXPECT_EQ(s.taken[i], i % 9 == 0) << i;
+    EXPECT_TRUE(s.observed[i]) << i;  // not lost: the log has the camera's measurement
     EXPECT_NEAR(s.host_time[i], (i / 9) * 9 * kFrame, 1e-12) << i;
     EXPECT_NEAR(s.age[i], (i % 9) * kFrame, 1e-12) << i;
   }
@@ -118,6 +121,7 @@ TEST(Camera, DroppedFramesAreSeededAndHeld) {
   d.frame_drop = 0.3;
   const Seen a = SenseFrames(d, 600, 11), b = SenseFrames(d, 600, 11), c = SenseFrames(d, 600, 12);
   EXPECT_EQ(a.observed, b.observed);
+  EXPECT_EQ(a.observed, a.taken);
   EXPECT_NE(a.observed, c.observed);
   int lost = 0;
   for (int i = 0; i < 600; ++i) {

@@ -63,12 +63,13 @@ SensedFrame Camera::Sense(World& world) {
   const std::int64_t f = frame_++;
   SensedFrame out;
   out.camera = &camera_;
-  out.observed = CameraFrameAt(f);
-  // Drawn only when drops are on, and for every camera frame after the first (so the stream
-  // does not depend on which frames were dropped before).
-  if (out.observed && f > 0 && def_.frame_drop > 0 && Uniform01(rng_) < def_.frame_drop)
+  out.taken = CameraFrameAt(f);
+  // Drawn only when drops are on, once for every camera frame after the first.
+  if (out.taken && f > 0 && def_.frame_drop > 0 && Uniform01(rng_) < def_.frame_drop) {
+    out.taken = false;
     out.observed = false;
-  if (out.observed) in_flight_.emplace_back(f, camera_);
+  }
+  if (out.taken) in_flight_.emplace_back(f, camera_);
   while (!in_flight_.empty() && in_flight_.front().first + latency_frames_ <= f) {
     host_frame_ = in_flight_.front().first;
     host_ = std::move(in_flight_.front().second);

@@ -17,8 +17,12 @@ struct SensedFrame {
   /// What the camera measured in this simulation frame (truth plus noise): the game log's row.
   /// Measured in every frame, so that the noise does not depend on the camera's rate.
   const Snapshot* camera = nullptr;
-  /// True when this frame's measurement reaches the host (a camera frame was taken now and not
-  /// lost): the log's observed flags.
+  /// True when a camera frame was taken in this simulation frame (every frame at
+  /// camera_period 0) and not lost: it reaches the host, vision_latency later.
+  bool taken = true;
+  /// False when this frame's camera frame was lost (SensingDef::frame_drop): the log's
+  /// observed flags. Frames between camera frames (a camera slower than the simulation) stay
+  /// observed in the log: their rows are what the camera measured (docs/simulator.md).
   bool observed = true;
   /// What the host has now: the latest camera frame delivered (time = when it was taken).
   const Snapshot* host = nullptr;
