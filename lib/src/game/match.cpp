@@ -83,7 +83,7 @@ void GameConfig::SetPrediction(bool on) {
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2328, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2344, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
@@ -174,6 +174,9 @@ void ApplyPaperPreset(GameConfig* c) {
   if (!(c->world.field == FieldGeometry::Mirosot96())) c->SetField(FieldGeometry::Mirosot96());
   c->world.sensing.camera_period = 0.15;
   c->world.sensing.vision_latency = 0.15;
+  c->world.encoder_pose = true;
+  c->world.turn_efficiency = kPaperTurnEfficiency;
+  c->world.encoder_mismatch = kPaperEncoderMismatch;
   for (TeamConfig& t : c->teams) t.robot = PaperRobot(t.robot.max_wheel_speed);
 }
 

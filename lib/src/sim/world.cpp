@@ -136,6 +136,7 @@ bool WorldDef::IsValid(std::string* why) const {
   if (!(turn_efficiency > 0 && turn_efficiency <= 1))
     return fail("turn_efficiency must be in (0, 1]");
   if (!(command_delay >= 0 && command_delay <= 1)) return fail("command_delay must be in [0, 1] s");
+  if (!(std::abs(encoder_mismatch) <= 0.2)) return fail("encoder_mismatch must be in [-0.2, 0.2]");
   if (const std::string p = CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
   if (!sensing.IsValid(&f)) return fail(f);
@@ -217,6 +218,7 @@ struct World::Impl {
     std::optional<WheelSpeeds> override_targets;
     WheelSpeeds wheels;  // m/s, after acceleration limits
     IrReadings ir{};
+    Pose odometry;       // the firmware's dead reckoning (WorldDef::encoder_pose)
   };
 
   WorldDef def;
@@ -307,8 +309,9 @@ struct World::Impl {
     robots.push_back(Robot{spec, body,
                            Firmware(def.firmware, def.field, spec.def.max_wheel_speed,
                                     spec.def.max_wheel_deceleration, def.wheel_track),
-                           std::nullopt, WheelSpeeds{}, IrReadings{}});
+                           std::nullopt, WheelSpeeds{}, IrReadings{}, Pose{}});
     robots.back().ir.fill(kIrNothing);
+    robots.back().odometry = PoseOf(body);
   }
 
   Pose PoseOf(const b2Body* b) const {
@@ -356,7 +359,7 @@ struct World::Impl {
     } else if (r.override_targets) {
       target = *r.override_targets;
     } else {
-      target = r.firmware.Update(PoseOf(b), r.ir, h);
+      target = r.firmware.Update(def.encoder_pose ? r.odometry : PoseOf(b), r.ir, h);
     }
     const RobotDef& rd = r.spec.def;
     const double vmax = rd.max_wheel_speed;
@@ -383,6 +386,14 @@ struct World::Impl {
     const Vec2 mid{cd * fwd.x - sd * fwd.y, sd * fwd.x + cd * fwd.y};
     b->SetLinearVelocity(ToB2(mid * nu));
     b->SetAngularVelocity(static_cast<float>(nw));
+    if (def.encoder_pose) {
+      // The encoders see the wheels, not the body: the turn without turn_efficiency.
+      const double left = r.wheels.left * (1.0 + def.encoder_mismatch);
+      const double ow = (r.wheels.right - left) / track;
+      const double mh = r.odometry.heading + 0.5 * ow * h;
+      r.odometry.position += Vec2{std::cos(mh), std::sin(mh)} * (0.5 * (left + r.wheels.right) * h);
+      r.odometry.heading = WrapAngle(r.odometry.heading + ow * h);
+    }
   }
 
   void BallDrag(double h) {
@@ -558,6 +569,7 @@ void World::PlaceRobot(int k, const Pose& pose) {
   r.body->SetAngularVelocity(0.0f);
   r.body->SetAwake(true);
   r.wheels = {};
+  r.odometry = pose;
   r.firmware.Reset();
 }
 
@@ -575,7 +587,7 @@ void RobotDef::Hash(Hasher& h) const {
 }
 
 void WorldDef::Hash(Hasher& h) const {
-  static_assert(sizeof(WorldDef) == 360, "WorldDef changed: hash the new field here");
+  static_assert(sizeof(WorldDef) == 376, "WorldDef changed: hash the new field here");
   field.Hash(h);
   h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
   h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
@@ -585,6 +597,7 @@ void WorldDef::Hash(Hasher& h) const {
   h.F64(turn_efficiency).F64(command_delay);
   // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
   if (!sensing.IsIdeal()) sensing.Hash(h);
+  if (encoder_pose) h.Str("encoder_pose").F64(encoder_mismatch);
   firmware.Hash(h);
 }
 

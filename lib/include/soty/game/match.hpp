@@ -123,9 +123,15 @@ struct Conditions {
 /// doubles the top speed halves the force at the wheel). Everything else is mirosot96's.
 inline constexpr double kPaperWheelPower = 0.9;  ///< m^2/s^3: top speed times acceleration
 sim::RobotDef PaperRobot(double top_speed);
+/// The paper preset's wheel slip (sim::WorldDef::turn_efficiency): its robots steer by their
+/// encoders (sim::WorldDef::encoder_pose), so the slip is what makes them drift.
+inline constexpr double kPaperTurnEfficiency = 0.94;
+/// The paper preset's encoder error (sim::WorldDef::encoder_mismatch): wheels 1% apart.
+inline constexpr double kPaperEncoderMismatch = 0.01;
 /// `--preset paper1997`: the field mirosot96, the paper's vision (a camera frame every
 /// 150 ms, each 150 ms old when the host has it), each team's robot PaperRobot(its top
-/// speed). docs/simulator.md, "The paper preset", says why each value.
+/// speed), the robots steering by their encoders (kPaperTurnEfficiency,
+/// kPaperEncoderMismatch). docs/simulator.md, "The paper preset", says why each value.
 void ApplyPaperPreset(GameConfig* c);
 
 /// The log header RunGame writes for `config`: UUID from GameConfig::Hash (same config, same

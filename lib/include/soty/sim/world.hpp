@@ -111,6 +111,14 @@ struct WorldDef {
   double wheel_track = 0.065;         ///< metres, distance between the two wheels (tracks)
   double turn_efficiency = 1.0;       ///< dimensionless: the turn rate the wheels give over the
                                       ///< ideal (right - left) / wheel_track (wheel slip)
+  /// true: each robot's firmware steers by dead reckoning from its wheel encoders (the wheels'
+  /// speeds integrated with the nominal wheel_track, so wheel slip, turn_efficiency < 1, and
+  /// pushing make it drift), reset to the true pose whenever the referee places the robot;
+  /// false: by its true pose (no drift, the default).
+  bool encoder_pose = false;
+  /// dimensionless, with encoder_pose: the left wheel's encoder reads this fraction more than
+  /// the wheel travels (wheels of unequal diameter), so dead reckoning turns off course
+  double encoder_mismatch = 0.0;
   /// seconds the radio link takes: a Send or OverrideWheels acts this much later (whole
   /// frames, rounded). 0: a command sent after Observe acts from the next StepFrame's start.
   double command_delay = 0.0;
