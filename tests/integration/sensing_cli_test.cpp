@@ -68,11 +68,21 @@ TEST(SensingCli, LogsOfASlowLateLossyCameraLabelAndTrain) {
                     " --out " + dir.Path("model.h5") + " --epochs 2");
 }
 
-TEST(SensingCli, ThePaperPresetPlays) {
-  const std::string json = soty::test::RunOk(
-      std::string(SOTY_BIN_DIR) +
-      "/soty-play -q match --games 2 --minutes 1 --seed 3 --preset paper1997 --json");
-  EXPECT_NE(json.find("\"num_games\": 2"), std::string::npos) << json;
+int GoalsFor(const std::string& json) {
+  const std::size_t at = json.find("\"goals_for\": ");
+  EXPECT_NE(at, std::string::npos) << json;
+  return at == std::string::npos ? -1 : std::stoi(json.substr(at + 13));
+}
+
+TEST(SensingCli, ThePaperPresetPlaysAndScoresLessThanThePlainGame) {
+  const std::string run = std::string(SOTY_BIN_DIR) +
+                          "/soty-play -q match --solo --games 6 --minutes 5 --seed 1997 "
+                          "--threads 2 --json";
+  const std::string plain = soty::test::RunOk(run);
+  const std::string paper = soty::test::RunOk(run + " --preset paper1997");
+  // Measured (docs/simulator.md, "The paper preset"): 34 against 19 goals a game over 50.
+  EXPECT_LT(GoalsFor(paper), 0.75 * GoalsFor(plain)) << plain << "\n" << paper;
+  EXPECT_GT(GoalsFor(paper), 0);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "soty/core/error.hpp"
+#include "soty/link/command.hpp"
 
 namespace soty::sim {
 namespace {
@@ -151,6 +152,45 @@ TEST(Camera, DropsDoNotChangeTheCameraNoise) {
     w1.StepFrame();
     w2.StepFrame();
   }
+}
+
+}  // namespace
+}  // namespace soty::sim
+
+namespace soty::sim {
+namespace {
+
+// A robot told to drive 0.8 m straight: by its true pose it arrives; by encoders whose left
+// wheel reads 5% long it turns off course and misses.
+Vec2 DriveAcross(bool encoders, double mismatch) {
+  WorldDef def;
+  def.encoder_pose = encoders;
+  def.encoder_mismatch = mismatch;
+  World w(def, {RobotSpec{}});
+  w.PlaceRobot(0, {{-0.4, 0.0}, 0.0});
+  w.PlaceBall({0.0, 0.4});
+  link::RobotCommand c;
+  c.destination = {0.4, 0.0};
+  c.velocity_level = 5;
+  c.avoid_obstacles = false;
+  for (int i = 0; i < 240; ++i) {
+    w.Send(0, link::Encode(def.field, c));
+    w.StepFrame();
+  }
+  return w.robot(0).position;
+}
+
+TEST(EncoderPose, TruePoseArrivesAndAMismatchedEncoderDrifts) {
+  const Vec2 exact = DriveAcross(false, 0.0), perfect_encoders = DriveAcross(true, 0.0),
+             drifting = DriveAcross(true, 0.05);
+  EXPECT_LT(Distance(exact, {0.4, 0.0}), 0.03);
+  EXPECT_LT(Distance(perfect_encoders, exact), 0.01);
+  EXPECT_GT(Distance(drifting, {0.4, 0.0}), 0.03);
+  WorldDef bad;
+  bad.encoder_mismatch = 0.5;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("encoder_mismatch"), std::string::npos);
 }
 
 }  // namespace
