@@ -58,9 +58,9 @@ for name in "${harnesses[@]}"; do
   if ((rc != 0)); then
     # Where did it stop? The first stack frame that is not the sanitizer's, libFuzzer's or
     # libc's. Inside libhdf5 (a known bug of Debian's 1.10.8 that soty cannot avoid, listed
-    # in docs/errors.md) or inside OpenCV's YAML parser (a hang in libopencv_core 4.6 on
-    # some broken calibration files, listed there too, not yet avoided) it is reported but
-    # does not fail the run; anywhere else it does.
+    # in docs/errors.md) it is reported but does not fail the run; anywhere else, OpenCV's
+    # YAML parser included (soty checks a calibration file's outline before OpenCV parses
+    # it, so a stop there is a new finding), it does.
     first=$(grep -E '^ *#[0-9]+ 0x' "$log" |
             grep -vE '__sanitizer|__interceptor|__asan|__ubsan|fuzzer::|libc\.so|AlarmCallback|CrashCallback|DeathCallback|StaticCrashSignalCallback|MallocHook| in malloc | in calloc | in realloc | in operator new' |
             head -1 || true)
@@ -69,8 +69,6 @@ for name in "${harnesses[@]}"; do
       func=$(grep -E '^ *#[0-9]+ 0x' "$log" | grep libhdf5 | grep -oE 'in H5[A-Za-z0-9_]+' |
              head -1 || true)
       result="stopped inside libhdf5 (${func#in }; known, docs/errors.md; input in $art)"
-    elif [[ $first == *libopencv_core* ]]; then
-      result="stopped inside libopencv_core's YAML parser (known, docs/errors.md; input in $art)"
     else
       result="FAILED (exit $rc; see $log and $art)"
       status=1

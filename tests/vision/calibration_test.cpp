@@ -1,5 +1,6 @@
 #include "soty/vision/calibration.hpp"
 
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +8,8 @@
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "soty/core/error.hpp"
 #include "soty/io/gamelog.hpp"
@@ -164,6 +167,71 @@ TEST(CalibrationFuzzFinding, LengthErrorInTheParserIsARefusal) {
     EXPECT_EQ(e.file(), path);
   }
   EXPECT_THROW(ReadCalibrationText(text, "mem.yaml"), DataError);
+}
+
+// fuzz/calibration_fuzz.cpp found a 50-byte file on which OpenCV 4.6's parser never returns
+// (a top-level line that starts with '-' after the first collection ended early). The reader
+// checks the text's outline first and refuses it, naming the line. alarm() turns a hang
+// (a regression) into a failed test instead of a stuck CI job.
+TEST(CalibrationFuzzFinding, TextsThatHangOpenCvAreRefusedFirst) {
+  const std::string path = std::string(SOTY_SOURCE_DIR) + "/tests/vision/data/fuzz-opencv-hang.yaml";
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  alarm(60);
+  try {
+    ReadCalibration(path);
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.field(), "line 5") << e.what();
+  }
+  struct Case {
+    std::string text;
+    std::string field;
+  };
+  // Each of these hangs libopencv_core 4.6 when given to cv::FileStorage as it is (checked by
+  // hand with a bare cv::FileStorage::open under `timeout 1`); the last two are top levels a
+  // calibration file cannot have, refused by the same check.
+  const std::vector<Case> cases = {
+      {"%YAML:1.0\n i: N\nr: -\n ", "line 3"},       // the finding, reduced
+      {"%YAML:1.0\n  a: 1\nb: -\n\n", "line 3"},      // a key less indented than the first
+      {"%YAML:1.0\na: 1\n...\n-\n", "line 4"},       // a '-' after the document's end
+      {"%YAML:1.0\na: 1\n...-\n\n", "line 3"},       // the same on the '...' line
+      {"%YAML:1.0\n- a\n...-\n\n", "line 2"},        // a sequence as the top level
+      {"%YAML:1.0\n{a: 1}\n- \n", "line 2"},          // a flow map as the top level
+      {"%YAML:1.0\n---\na: 1\n---\n-\n", "line 4"},  // a second document
+  };
+  for (const Case& c : cases) {
+    try {
+      ReadCalibrationText(c.text, "mem.yaml");
+      ADD_FAILURE() << "no error for " << c.text;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.field(), c.field) << c.text << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("YAML"), std::string::npos) << e.what();
+    }
+  }
+  alarm(0);
+}
+
+// What the outline check lets through is still read as before: comments, blank lines, a
+// closing '...', CRLF line ends and a document at any indentation.
+TEST_F(CalibrationFile, OutlineCheckKeepsValidFiles) {
+  const Calibration a = ReadCalibrationText(Text(), "mem.yaml");
+  std::string crlf;
+  for (char ch : Text()) {
+    if (ch == '\n') crlf += '\r';
+    crlf += ch;
+  }
+  std::string commented = Text();
+  commented.insert(commented.find('\n') + 1, "# a comment\n\n");  // after %YAML:1.0
+  commented += "\n# end\n...\n\n# after\n";
+  for (const std::string& t : {commented, crlf}) {
+    const Calibration b = ReadCalibrationText(t, "mem.yaml");
+    EXPECT_EQ(a.classes, b.classes);
+    EXPECT_EQ(a.field, b.field);
+    EXPECT_EQ(a.camera.fx, b.camera.fx);
+  }
 }
 
 TEST_F(CalibrationFile, WrongFormatOrVersion) {

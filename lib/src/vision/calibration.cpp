@@ -1,13 +1,16 @@
 #include "soty/vision/calibration.hpp"
 
 #include <cmath>
+#include <cerrno>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <span>
 
 #include <opencv2/core.hpp>
 
 #include "soty/core/error.hpp"
+#include "soty/io/files.hpp"
 
 namespace soty::vision {
 namespace {
@@ -178,25 +181,95 @@ DataError YamlError(const std::string& path, const cv::Exception& e) {
 }  // namespace
 
 namespace {
+
 Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& path);
+
+// A calibration file is one YAML document whose top level is a block map. OpenCV 4.6's parser
+// loops for ever on some texts that are not (tests/vision/data/fuzz-opencv-hang.yaml:
+// after the first top-level collection ends before the end of the text, its stream loop
+// stops advancing on a line that starts with '-'), so the text's outline is checked here
+// first, by lines, and anything else is refused before OpenCV sees it:
+//  - before the first key only blank lines, comments, `%` directives and one `---`;
+//  - the first content line is a key (`name: ...`), not a sequence, flow collection or scalar;
+//  - no later content line is indented less than that first key (a second document), and
+//    no line that starts with `---` or `...` follows it (only blank lines and comments may
+//    follow a `...` line).
+// Files OpenCV writes (WriteCalibration) and hand-written maps pass unchanged.
+void CheckOneYamlMap(std::string_view text, const std::string& name) {
+  std::size_t first_indent = std::string_view::npos;
+  bool ended = false;  // a `...` line was seen
+  bool opened = false;  // a `---` line was seen before the first key
+  std::size_t line_no = 0;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string_view::npos) eol = text.size();
+    std::string_view line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string_view::npos || line[indent] == '#') continue;  // blank, comment
+    const std::string_view content = line.substr(indent);
+    const std::string where = "line " + std::to_string(line_no);
+    auto marker = [&](std::string_view m) {
+      if (content.substr(0, 3) != m) return false;
+      const std::size_t rest = content.find_first_not_of(' ', 3);
+      return rest == std::string_view::npos || content[rest] == '#';
+    };
+    if (ended)
+      throw DataError(name, where, "not valid YAML: text after the end of the document ('...')");
+    if (first_indent == std::string_view::npos) {
+      if (indent == 0 && content[0] == '%') continue;  // a directive such as %YAML:1.0
+      if (indent == 0 && marker("---")) {
+        if (opened) throw DataError(name, where, "not valid YAML: an empty document");
+        opened = true;
+        continue;
+      }
+      const char c = content[0];
+      if (c == '-' || c == '[' || c == '{' || c == '%' || content.find(':') == std::string_view::npos)
+        throw DataError(name, where,
+                        "not valid YAML for a calibration file: the top level must be a map of "
+                        "keys (name: value)");
+      first_indent = indent;
+      continue;
+    }
+    // OpenCV takes any line that starts with these three characters for the marker.
+    if (content.substr(0, 3) == "---")
+      throw DataError(name, where, "not valid YAML: a second document ('---') is not read");
+    if (content.substr(0, 3) == "...") {
+      if (!marker("..."))
+        throw DataError(name, where, "not valid YAML: text after the end of the document ('...')");
+      ended = true;
+      continue;
+    }
+    if (indent < first_indent)
+      throw DataError(name, where,
+                      "not valid YAML: indented less than the first key (a second top-level "
+                      "collection)");
+  }
+  if (first_indent == std::string_view::npos)
+    throw DataError(name, "", "not valid YAML: no key in the file");
+}
+
 }  // namespace
 
 Calibration ReadCalibration(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "no such file");
   if (std::filesystem::is_directory(path, ec)) throw DataError(path, "", "is a directory");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
-      throw DataError(path, "", "cannot open as YAML");
-  } catch (const cv::Exception& e) {
-    throw YamlError(path, e);
-  } catch (const std::exception& e) {
-    // OpenCV's parser also lets std::length_error and the like out on some broken files
-    // (found by fuzz/calibration_fuzz.cpp).
-    throw DataError(path, "", std::string("not valid YAML: ") + e.what());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(path, "", "cannot open: " + io::OsReason(errno));
+  // A calibration file is a few kilobytes; a huge one is not a calibration file.
+  constexpr std::streamsize kMaxBytes = std::streamsize{16} << 20;
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (static_cast<std::streamsize>(text.size()) > kMaxBytes)
+      throw DataError(path, "", "larger than 16 MiB: not a calibration file");
   }
-  return ReadCalibrationFrom(fs, path);
+  if (in.bad()) throw DataError(path, "", "cannot read: " + io::OsReason(errno));
+  return ReadCalibrationText(text, path);
 }
 
 Calibration ReadCalibrationText(std::string_view text, const std::string& name) {
@@ -204,6 +277,7 @@ Calibration ReadCalibrationText(std::string_view text, const std::string& name) 
   // OpenCV's in-memory YAML parser reads up to a NUL; text with a NUL is not a YAML file.
   if (text.find('\0') != std::string_view::npos)
     throw DataError(name, "", "not valid YAML: contains a NUL byte");
+  CheckOneYamlMap(text, name);
   cv::FileStorage fs;
   try {
     if (!fs.open(std::string(text),
@@ -212,6 +286,8 @@ Calibration ReadCalibrationText(std::string_view text, const std::string& name) 
   } catch (const cv::Exception& e) {
     throw YamlError(name, e);
   } catch (const std::exception& e) {
+    // OpenCV's parser also lets std::length_error and the like out on some broken files
+    // (found by fuzz/calibration_fuzz.cpp).
     throw DataError(name, "", std::string("not valid YAML: ") + e.what());
   }
   return ReadCalibrationFrom(fs, name);
