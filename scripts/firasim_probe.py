@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Measures a FIRASim-protocol simulator from the outside: FIRASim itself or `soty-play serve`.
 
-Only the documented protocol (docs/host.md, "Wire formats"; protobuf encoded by hand here, so
-nothing but Python's standard library is needed): Replacement and wheel Command packets go to
---commands, Environment datagrams are read from --vision. It drives blue robot 0 and the ball
+Only the documented protocol (docs/host.md, "Wire formats"; protobuf encoded by hand in
+scripts/firasim_wire.py, so nothing but Python's standard library is needed): Replacement
+and wheel Command packets go to --commands, Environment datagrams are read from --vision. It drives blue robot 0 and the ball
 the way issue 15 measured FIRASim and prints one JSON object with each figure next to
 FIRASim's (docs/simulator.md, "Presets"):
 
@@ -34,6 +34,8 @@ import struct
 import sys
 import time
 
+import firasim_wire as wire  # scripts/firasim_wire.py, next to this file
+
 WHEEL_RADIUS = 0.02  # m: rad/s times this is m/s
 
 # FIRASim's figures (issue 15) and the tolerance each is held to: (value, kind, tolerance).
@@ -52,104 +54,19 @@ FIRASIM = {
 }
 
 
-# --- protobuf by hand ---------------------------------------------------------------------
-def varint(n):
-    out = bytearray()
-    n &= (1 << 64) - 1
-    while True:
-        b = n & 0x7F
-        n >>= 7
-        if n:
-            out.append(b | 0x80)
-        else:
-            out.append(b)
-            return bytes(out)
-
-
-def f_double(field, v):
-    return varint(field << 3 | 1) + struct.pack("<d", float(v))
-
-
-def f_varint(field, v):
-    return varint(field << 3 | 0) + varint(int(v))
-
-
-def f_msg(field, body):
-    return varint(field << 3 | 2) + varint(len(body)) + body
-
-
-def parse(buf):
-    """One message level: {field: [values]} (ints, doubles as 8-byte bytes, or bytes)."""
-    out, i = {}, 0
-    while i < len(buf):
-        key, i = read_varint(buf, i)
-        field, wire = key >> 3, key & 7
-        if wire == 0:
-            v, i = read_varint(buf, i)
-        elif wire == 1:
-            v, i = buf[i:i + 8], i + 8
-        elif wire == 2:
-            n, i = read_varint(buf, i)
-            v, i = buf[i:i + n], i + n
-        elif wire == 5:
-            v, i = buf[i:i + 4], i + 4
-        else:
-            raise ValueError("wire type %d" % wire)
-        out.setdefault(field, []).append(v)
-    return out
-
-
-def read_varint(buf, i):
-    n, shift = 0, 0
-    while True:
-        b = buf[i]
-        i += 1
-        n |= (b & 0x7F) << shift
-        shift += 7
-        if not b & 0x80:
-            return n, i
-
-
-def dbl(m, field):
-    return struct.unpack("<d", m[field][0])[0] if field in m else 0.0
-
-
-def robot_msg(rid, x, y, orientation_deg):
-    return f_varint(1, rid) + f_double(2, x) + f_double(3, y) + f_double(4, orientation_deg)
-
-
-def packet(commands=(), ball=None, robots=()):
-    """commands: (id, yellow, left, right); ball: (x, y, vx, vy); robots: (id, yellow, x, y,
-    degrees, turnon)."""
-    body = b""
-    if commands:
-        cmds = b"".join(
-            f_msg(1, f_varint(1, i) + f_varint(2, y) + f_double(6, l) + f_double(7, r))
-            for i, y, l, r in commands)
-        body += f_msg(1, cmds)
-    if ball is not None or robots:
-        rep = b""
-        if ball is not None:
-            rep += f_msg(1, b"".join(f_double(k + 1, v) for k, v in enumerate(ball)))
-        for i, y, x, yy, deg, on in robots:
-            rep += f_msg(2, f_msg(1, robot_msg(i, x, yy, deg)) + f_varint(5, y) + f_varint(6, on))
-        body += f_msg(2, rep)
-    return body
-
-
 def decode_env(buf):
-    m = parse(buf)
-    if 2 not in m:
+    """The frame of an Environment datagram: time (s, from `step` in ms), ball (x, y) and each
+    team's robots {id: (x, y, orientation)}; None if the datagram has no frame."""
+    try:
+        env = wire.decode_environment(buf)
+    except ValueError:
         return None
-    fr = parse(m[2][0])
-    frame = {"t": (m[1][0] if 1 in m else 0) / 1000.0, "ball": None, "blue": {}, "yellow": {}}
-    if 1 in fr:
-        b = parse(fr[1][0])
-        frame["ball"] = (dbl(b, 1), dbl(b, 2))
-    for field, team in ((2, "yellow"), (3, "blue")):
-        for rb in fr.get(field, []):
-            r = parse(rb)
-            frame[team][r[1][0] if 1 in r else 0] = (dbl(r, 2), dbl(r, 3), dbl(r, 4))
+    frame = {"t": env["step"] / 1000.0, "ball": None, "blue": {}, "yellow": {}}
+    if env["ball"] is not None:
+        frame["ball"] = (env["ball"]["x"], env["ball"]["y"])
+    for team in ("yellow", "blue"):
+        for r in env[team]:
+            frame[team][r["id"]] = (r["x"], r["y"], r["orientation"])
     return frame
 
 
@@ -205,7 +122,7 @@ class Probe:
         self.link = link
 
     def wheels(self, left, right):
-        self.link.send(packet(commands=[(0, 0, left, right)]))
+        self.link.send(wire.encode_packet(commands=[(0, 0, left, right)]))
 
     def place(self, robot=None, ball=None, others=True):
         robots = []
@@ -215,7 +132,7 @@ class Probe:
             for team, ids in ((0, (1, 2)), (1, (0, 1, 2))):
                 for i in ids:
                     robots.append((i, team, -0.6 + 0.2 * (i + 3 * team), 0.6, 0.0, 0))
-        self.link.send(packet(commands=[(0, 0, 0.0, 0.0)], ball=ball, robots=robots))
+        self.link.send(wire.encode_packet(commands=[(0, 0, 0.0, 0.0)], ball=ball, robots=robots))
 
     def settle(self, frames=20):
         for _ in range(frames):
@@ -353,7 +270,7 @@ def main():
         print(e, file=sys.stderr)
         return 3
     finally:
-        link.send(packet(commands=[(0, 0, 0.0, 0.0)]))
+        link.send(wire.encode_packet(commands=[(0, 0, 0.0, 0.0)]))
     rows, ok = {}, True
     for name, (ref, kind, tol) in FIRASIM.items():
         v = got.get(name)

@@ -74,3 +74,8 @@ add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
          -DSOTY_CONFIG=$<CONFIG>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
 set_tests_properties(install_package PROPERTIES LABELS integration TIMEOUT 300)
+
+# The Python FIRASim peers' one codec (scripts/firasim_wire.py, shared by the probe and the
+# tests' team client) against FIRASim's own datagrams in tests/net/data/.
+add_test(NAME firasim_wire COMMAND ${SOTY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firasim_wire_test.py)
+set_tests_properties(firasim_wire PROPERTIES LABELS unit TIMEOUT 60)
