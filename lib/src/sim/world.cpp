@@ -388,7 +388,10 @@ struct World::Impl {
     b->SetAngularVelocity(static_cast<float>(nw));
     if (def.encoder_pose) {
       // The encoders see the wheels, not the body: the turn without turn_efficiency.
-      const double left = r.wheels.left * (1.0 + def.encoder_mismatch);
+      // Team 1's robot mirrors team 0's (its right encoder reads long), so neither side's
+      // drift favours it.
+      const double e = r.spec.team == 1 ? -def.encoder_mismatch : def.encoder_mismatch;
+      const double left = r.wheels.left * (1.0 + e);
       const double ow = (r.wheels.right - left) / track;
       const double mh = r.odometry.heading + 0.5 * ow * h;
       r.odometry.position += Vec2{std::cos(mh), std::sin(mh)} * (0.5 * (left + r.wheels.right) * h);

@@ -117,7 +117,8 @@ struct WorldDef {
   /// false: by its true pose (no drift, the default).
   bool encoder_pose = false;
   /// dimensionless, with encoder_pose: the left wheel's encoder reads this fraction more than
-  /// the wheel travels (wheels of unequal diameter), so dead reckoning turns off course
+  /// the wheel travels (wheels of unequal diameter), so dead reckoning turns off course; a
+  /// team 1 robot has the mirror error (its left encoder reads that fraction less)
   double encoder_mismatch = 0.0;
   /// seconds the radio link takes: a Send or OverrideWheels acts this much later (whole
   /// frames, rounded). 0: a command sent after Observe acts from the next StepFrame's start.
