@@ -34,7 +34,9 @@ soty_module(sim DEPS soty_geometry soty_link soty_features PRIVATE_LIBS box2d::b
 soty_module(rules DEPS soty_features soty_io soty_nn)
 soty_module(agent DEPS soty_features soty_nn soty_link soty_rules)
 soty_module(stats DEPS soty_core LIBS nlohmann_json::nlohmann_json)
-soty_module(game DEPS soty_sim soty_agent soty_io soty_rules soty_stats)
+# team: a team's controller (K robots) and its team play (issue 14).
+soty_module(team DEPS soty_agent soty_features soty_geometry soty_rules)
+soty_module(game DEPS soty_sim soty_agent soty_io soty_rules soty_stats soty_team)
 soty_module(view DEPS soty_io soty_agent LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)

@@ -237,7 +237,7 @@ struct HostCore::Impl {
     for (; events_seen < events.size(); ++events_seen) {
       const Event& e = events[events_seen];
       AddEvent(e.kind, e.team);
-      if (e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) {
+      if (IsPlacement(e.kind)) {
         placed = true;
         if (agent) agent->Reset();
         ball_v.Reset();

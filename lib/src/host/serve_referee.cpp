@@ -156,7 +156,7 @@ void ServeReferee::Update(sim::World& world, std::vector<net::RefereeCommand>* o
       const Event& e = events[events_seen_];
       if (e.kind == EventKind::kGoal) {
         after_goal_ = true;
-      } else if (e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) {
+      } else if (IsPlacement(e.kind)) {
         const Vec2 b = world.ball();  // soty's spot, already placed
         send(e.kind == EventKind::kKickoff
                  ? Command(net::Foul::kKickoff,

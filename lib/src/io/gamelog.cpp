@@ -26,7 +26,9 @@ namespace soty::io {
 namespace {
 
 constexpr std::int64_t kEventChunk = 256;
-constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end";
+// The largest known /events kind (features/play.hpp EventKind).
+constexpr std::int32_t kMaxEventKind = static_cast<std::int32_t>(EventKind::kGoalKick);
+constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end, 4 penalty_kick, 5 free_kick, 6 goal_kick";
 constexpr const char* kActionNames =
     "-1 unknown, 1 shoot, 2 intercept_ball, 3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block";
 
@@ -540,7 +542,7 @@ void GameLogWriter::AddEvent(const Event& event) {
     throw DataError(m.path, "/events", what + "events must be added in frame order");
   }
   const auto kind = static_cast<std::int32_t>(event.kind);
-  if (kind < 0 || kind > 3) throw DataError(m.path, "/events", what + "unknown kind");
+  if (kind < 0 || kind > kMaxEventKind) throw DataError(m.path, "/events", what + "unknown kind");
   if (event.team < -1 || event.team > 1) {
     throw DataError(m.path, "/events", what + "team must be -1, 0 or 1");
   }
@@ -819,7 +821,7 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
     if (i > 0 && e.frame < log.events[i - 1].frame)
       throw DataError(path, "/events", what + "events are not in frame order");
     const auto kind = static_cast<std::int32_t>(e.kind);
-    if (kind < 0 || kind > 3)
+    if (kind < 0 || kind > kMaxEventKind)
       throw DataError(path, "/events", what + "unknown kind " + std::to_string(kind));
     if (e.team < -1 || e.team > 1)
       throw DataError(path, "/events", what + "team " + std::to_string(e.team) +

@@ -40,7 +40,10 @@ std::vector<bool> PlayableFrames(const io::GameLog& log, const StoppageParams& p
         break;
       }
       case EventKind::kKickoff:
-      case EventKind::kFreeBall: {
+      case EventKind::kFreeBall:
+      case EventKind::kPenaltyKick:
+      case EventKind::kFreeKick:
+      case EventKind::kGoalKick: {
         const std::int64_t start = clamp(ev.frame);
         if (start >= n) break;
         const double t0 = log.time[static_cast<std::size_t>(start)];
@@ -72,7 +75,7 @@ std::vector<std::size_t> PlacementStarts(const io::GameLog& log) {
   const auto n = static_cast<std::int64_t>(log.num_frames());
   std::vector<std::size_t> starts{0};
   for (const io::Event& e : log.events)
-    if ((e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) && e.frame > 0 &&
+    if (IsPlacement(e.kind) && e.frame > 0 &&
         e.frame < n)
       starts.push_back(static_cast<std::size_t>(e.frame));
   for (std::int64_t f = 1; f < n; ++f)
