@@ -13,6 +13,7 @@
 #include "soty/core/random.hpp"
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
+#include "soty/team/independent.hpp"
 
 namespace soty::game {
 
@@ -53,7 +54,7 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 720, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
@@ -69,11 +70,18 @@ void GameConfig::SetField(const FieldGeometry& f) {
   }
 }
 
+void GameConfig::SetTeamSize(int k) {
+  team_size = k;
+  referee.fouls = k > 1;
+}
+
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2488, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
+  // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
+  if (team_size != 1) h.Str("team_size").I64(team_size).Str(controllers ? controller_name : "");
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
   h.Str(!model && policy ? policy_name : std::string());
@@ -93,6 +101,11 @@ bool GameConfig::IsValid(std::string* why) const {
     return fail("world.seed and referee.seed must stay 0: they derive from the game's seed");
   if (!(referee.duration > 0 && referee.duration <= 86400))
     return fail("referee.duration must be in (0, 86400] s");
+  if (team_size < 1 || team_size > 3)
+    return fail("team_size must be 1 (one on one) to 3, not " + std::to_string(team_size));
+  if (solo && team_size != 1) return fail("solo play has one robot (team_size 1)");
+  if (controllers && controller_name.empty())
+    return fail("controllers need a controller_name (the log header and UUID name them)");
   if (!solo && teams[0].agent.side == teams[1].agent.side)
     return fail("both teams defend the same goal (their agents' sides)");
   for (int t = 0; t < NumTeams(*this); ++t) {
@@ -133,10 +146,11 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
   h.team_names = {c.teams[0].name, c.teams[1].name};
   h.team_sides = Sides(c);
   h.created_at = "";
-  for (int t = 0; t < NumTeams(c); ++t) {
-    h.robot_team.push_back(t);
-    h.robot_id.push_back(0);
-  }
+  for (int t = 0; t < NumTeams(c); ++t)
+    for (int k = 0; k < c.team_size; ++k) {
+      h.robot_team.push_back(t);
+      h.robot_id.push_back(k);
+    }
   std::string notes;
   for (int t = 0; t < NumTeams(c); ++t) {
     const TeamConfig& tc = c.teams[t];
@@ -146,15 +160,52 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
              "; ";
   }
   if (c.solo) notes += "solo; ";
+  if (c.team_size != 1)
+    notes += std::to_string(c.team_size) + " a side, controllers " +
+             (c.controllers ? c.controller_name : std::string("independent")) + "; ";
   notes += "noise " + Num(c.world.position_noise) + " m, " + Num(c.world.heading_noise) + " rad";
   if (!c.notes.empty()) notes += "; " + c.notes;
   h.notes = notes;
   return h;
 }
 
+namespace {
+
+// Counts a placement event into the result.
+void CountRestart(const Event& e, GameResult* result) {
+  switch (e.kind) {
+    case EventKind::kKickoff: ++result->kickoffs; break;
+    case EventKind::kFreeBall: ++result->free_balls; break;
+    case EventKind::kPenaltyKick: ++result->penalty_kicks; break;
+    case EventKind::kFreeKick: ++result->free_kicks; break;
+    case EventKind::kGoalKick: ++result->goal_kicks; break;
+    case EventKind::kGoal:
+    case EventKind::kEnd: return;
+  }
+  if (e.kind != EventKind::kKickoff && e.kind != EventKind::kFreeBall && e.team >= 0)
+    ++result->fouls_for[static_cast<std::size_t>(e.team)];
+}
+
+// The baseline team: one agent per robot (team 0's with the model or the policy).
+std::unique_ptr<team::TeamController> IndependentTeam(const GameConfig& config, int t) {
+  std::vector<agent::Agent> agents;
+  for (int k = 0; k < config.team_size; ++k)
+    if (t == 0 && !config.model && config.policy)
+      agents.emplace_back(config.teams[0].agent, config.policy);
+    else
+      agents.emplace_back(config.teams[static_cast<std::size_t>(t)].agent,
+                          t == 0 ? config.model : std::optional<nn::Model>());
+  return std::make_unique<team::IndependentController>(std::move(agents));
+}
+
+GameResult RunTeamGame(const GameConfig& config);
+
+}  // namespace
+
 GameResult RunGame(const GameConfig& config) {
   std::string why;
   if (!config.IsValid(&why)) throw UsageError("game config: " + why);
+  if (config.team_size != 1) return RunTeamGame(config);
   const int num_teams = NumTeams(config);
   const sim::WorldDef wdef = EffectiveWorld(config);
   std::vector<sim::RobotSpec> specs;
@@ -208,9 +259,9 @@ GameResult RunGame(const GameConfig& config) {
     const auto& events = referee.events();
     for (; events_seen < events.size(); ++events_seen) {
       const Event& e = events[events_seen];
-      if (e.kind == EventKind::kKickoff || e.kind == EventKind::kFreeBall) {
+      if (IsPlacement(e.kind)) {
         for (agent::Agent& a : agents) a.Reset();  // the robots were placed: no history
-        ++(e.kind == EventKind::kKickoff ? result.kickoffs : result.free_balls);
+        CountRestart(e, &result);
       }
       const io::Event& ev = e;
       result.events.push_back(ev);
@@ -259,8 +310,158 @@ GameResult RunGame(const GameConfig& config) {
   result.goals = referee.score();
   for (int t = 0; t < 2; ++t) result.teams[t].goals = result.goals[t];
   result.duration = static_cast<double>(result.frames) * wdef.frame_period;
+  for (int k = 0; k < num_teams; ++k) {
+    RobotStats r;
+    r.team = k;
+    r.action_frames = result.teams[k].action_frames;
+    r.intervened_frames = result.teams[k].intervened_frames;
+    r.distance = result.teams[k].distance;
+    result.robots.push_back(r);
+  }
   return result;
 }
+
+namespace {
+
+// K robots a team, each team a TeamController (GameConfig::team_size > 1).
+GameResult RunTeamGame(const GameConfig& config) {
+  const int kk = config.team_size;
+  const sim::WorldDef wdef = EffectiveWorld(config);
+  std::vector<sim::RobotSpec> specs;
+  for (int t = 0; t < 2; ++t)
+    for (int k = 0; k < kk; ++k) {
+      sim::RobotSpec s;
+      s.team = t;
+      s.id = k;
+      s.def = config.teams[static_cast<std::size_t>(t)].robot;
+      specs.push_back(s);
+    }
+  const int n = static_cast<int>(specs.size());
+  sim::World world(wdef, specs);
+  sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
+  std::array<std::unique_ptr<team::TeamController>, 2> controllers;
+  for (int t = 0; t < 2; ++t) {
+    controllers[static_cast<std::size_t>(t)] =
+        config.controllers ? config.controllers(t, config) : IndependentTeam(config, t);
+    if (!controllers[static_cast<std::size_t>(t)])
+      throw UsageError("game config: controllers made no controller for team " + std::to_string(t));
+  }
+
+  const io::GameLogHeader header = MakeLogHeader(config);
+  std::unique_ptr<io::GameLogWriter> own_writer;
+  io::GameLogWriter* writer = config.writer;
+  if (!config.record_path.empty()) {
+    own_writer = std::make_unique<io::GameLogWriter>(config.record_path, header, config.overwrite);
+    writer = own_writer.get();
+  }
+  GameResult result;
+  result.uuid = header.uuid;
+  for (const sim::RobotSpec& s : specs) {
+    RobotStats r;
+    r.team = s.team;
+    r.id = s.id;
+    result.robots.push_back(r);
+  }
+  io::GameLog* log = nullptr;
+  if (config.keep_log) {
+    result.log.emplace();
+    log = &*result.log;
+    log->header = header;
+  }
+
+  sim::Snapshot snap;
+  io::FrameRecord record;
+  record.robots.resize(static_cast<std::size_t>(n));
+  record.action.resize(static_cast<std::size_t>(n));
+  std::vector<Vec2> last_position(static_cast<std::size_t>(n));
+  std::size_t events_seen = 0;
+  std::array<team::TeamObservation, 2> obs;
+  for (int t = 0; t < 2; ++t) {
+    obs[static_cast<std::size_t>(t)].team = t;
+    obs[static_cast<std::size_t>(t)].side = config.teams[static_cast<std::size_t>(t)].agent.side;
+    obs[static_cast<std::size_t>(t)].field = config.world.field;
+  }
+  while (!referee.finished()) {
+    referee.Update(world);
+    const auto& events = referee.events();
+    for (; events_seen < events.size(); ++events_seen) {
+      const Event& e = events[events_seen];
+      if (IsPlacement(e.kind)) {
+        for (auto& c : controllers) c->Reset();  // the robots were placed: no history
+        CountRestart(e, &result);
+      }
+      const io::Event& ev = e;
+      result.events.push_back(ev);
+      if (writer) writer->AddEvent(ev);
+      if (log) log->events.push_back(ev);
+    }
+
+    world.Observe(&snap);
+    for (int t = 0; t < 2; ++t) {
+      team::TeamObservation& o = obs[static_cast<std::size_t>(t)];
+      o.time = snap.time;
+      o.state = referee.state();
+      o.restart = referee.restart();
+      o.ball = snap.ball;
+      o.own.clear();
+      o.opponents.clear();
+      for (int k = 0; k < n; ++k)
+        (specs[static_cast<std::size_t>(k)].team == t ? o.own : o.opponents)
+            .push_back(snap.robots[static_cast<std::size_t>(k)]);
+    }
+    for (int t = 0; t < 2; ++t) {
+      const std::vector<agent::Decision> d =
+          controllers[static_cast<std::size_t>(t)]->Step(obs[static_cast<std::size_t>(t)]);
+      if (static_cast<int>(d.size()) != kk)
+        throw UsageError("team " + std::to_string(t) + "'s controller gave " +
+                         std::to_string(d.size()) + " decisions for " + std::to_string(kk) +
+                         " robots");
+      for (int i = 0; i < kk; ++i) {
+        const int k = t * kk + i;
+        const agent::Decision& di = d[static_cast<std::size_t>(i)];
+        world.Send(k, link::Encode(config.world.field, di.command));
+        const auto action = static_cast<std::int8_t>(di.action);
+        record.action[static_cast<std::size_t>(k)] = action;
+        const int a = action >= 1 && action <= 6 ? action : 0;
+        RobotStats& rs = result.robots[static_cast<std::size_t>(k)];
+        ++rs.action_frames[static_cast<std::size_t>(a)];
+        ++result.teams[static_cast<std::size_t>(t)].action_frames[static_cast<std::size_t>(a)];
+        if (di.intervened) {
+          ++rs.intervened_frames;
+          ++result.teams[static_cast<std::size_t>(t)].intervened_frames;
+        }
+      }
+    }
+    record.time = snap.time;
+    record.ball = snap.ball;
+    for (int k = 0; k < n; ++k)
+      record.robots[static_cast<std::size_t>(k)] = snap.robots[static_cast<std::size_t>(k)];
+    if (writer) writer->Append(record);
+    if (log) {
+      log->time.push_back(record.time);
+      log->ball.push_back(record.ball);
+      log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
+      log->action.insert(log->action.end(), record.action.begin(), record.action.end());
+    }
+    ++result.frames;
+    if (referee.finished()) break;  // the last frame is logged, not stepped
+
+    for (int k = 0; k < n; ++k) last_position[static_cast<std::size_t>(k)] = world.robot(k).position;
+    world.StepFrame();
+    for (int k = 0; k < n; ++k) {
+      const double d = Distance(world.robot(k).position, last_position[static_cast<std::size_t>(k)]);
+      result.robots[static_cast<std::size_t>(k)].distance += d;
+      result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(k)].team)].distance += d;
+    }
+  }
+  if (own_writer) own_writer->Close();
+  result.goals = referee.score();
+  for (int t = 0; t < 2; ++t) result.teams[static_cast<std::size_t>(t)].goals = result.goals[static_cast<std::size_t>(t)];
+  result.duration = static_cast<double>(result.frames) * wdef.frame_period;
+  return result;
+}
+
+}  // namespace
 
 std::uint64_t ContentHash(const io::GameLog& log) {
   Hasher h;
@@ -317,6 +518,8 @@ bool RecordOptions::IsValid(std::string* why) const {
     return fail("--minutes must be in (0, 1440], not " + Num(minutes));
   if (minutes * 60.0 < 1.0 / 60.0) return fail("--minutes gives less than one frame");
   if (out_dir.empty()) return fail("--out must name a folder");
+  if (team_size != 1 && team_size != 3)
+    return fail("--team-size must be 1 or 3, not " + std::to_string(team_size));
   std::string sub;
   if (!field.IsValid(&sub)) return fail("--field: " + sub);
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
@@ -364,6 +567,7 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     c.overwrite = o.overwrite;
     c.world.position_noise = o.position_noise;
     c.world.heading_noise = o.heading_noise;
+    if (o.team_size != 1) c.SetTeamSize(o.team_size);
     const GameResult r = RunGame(c);
     RecordedGame g;
     g.path = c.record_path;

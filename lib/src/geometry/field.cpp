@@ -5,7 +5,28 @@
 
 namespace soty {
 
+// The goal and penalty areas of the presets, chosen for soty (docs/simulator.md "Fouls"):
+// mirosot96 a goal area 0.15 x 0.50 m and a penalty area 0.30 x 0.70 m; vss3v3 a goal area
+// 0.15 x 0.70 m and a penalty area 0.35 x 0.80 m; the penalty mark a quarter of the length
+// from the goal line.
 FieldGeometry FieldGeometry::Mirosot96() { return FieldGeometry{}; }
+
+void FieldGeometry::AreasOfPreset() {
+  if (name == "vss3v3") {
+    goal_area_depth = 0.15;
+    goal_area_width = 0.70;
+    penalty_area_depth = 0.35;
+    penalty_area_width = 0.80;
+    penalty_mark = 0.375;
+  } else {
+    const FieldGeometry m;
+    goal_area_depth = m.goal_area_depth;
+    goal_area_width = m.goal_area_width;
+    penalty_area_depth = m.penalty_area_depth;
+    penalty_area_width = m.penalty_area_width;
+    penalty_mark = m.penalty_mark;
+  }
+}
 
 FieldGeometry FieldGeometry::Vss3v3() {
   FieldGeometry f;
@@ -16,6 +37,7 @@ FieldGeometry FieldGeometry::Vss3v3() {
   f.goal_depth = 0.10;
   f.corner = 0.07;
   f.centre_circle_radius = 0.20;
+  f.AreasOfPreset();
   return f;
 }
 
@@ -23,6 +45,23 @@ std::optional<FieldGeometry> FieldGeometry::FromName(std::string_view name) {
   if (name == "mirosot96") return Mirosot96();
   if (name == "vss3v3") return Vss3v3();
   return std::nullopt;
+}
+
+namespace {
+bool InArea(const FieldGeometry& f, Side side, Vec2 p, double depth, double width) {
+  if (std::abs(p.y) > 0.5 * width) return false;
+  const double from_line = f.HalfLength() - Sign(side) * p.x;  // < 0 inside the goal box
+  if (from_line < 0.0) return std::abs(p.y) <= 0.5 * f.goal_width && -from_line <= f.goal_depth;
+  return from_line <= depth && f.InPlayingArea(p);
+}
+}  // namespace
+
+bool FieldGeometry::InGoalArea(Side side, Vec2 p) const {
+  return InArea(*this, side, p, goal_area_depth, goal_area_width);
+}
+
+bool FieldGeometry::InPenaltyArea(Side side, Vec2 p) const {
+  return InArea(*this, side, p, penalty_area_depth, penalty_area_width);
 }
 
 bool FieldGeometry::InPlayingArea(Vec2 p) const {
@@ -58,6 +97,16 @@ bool FieldGeometry::IsValid(std::string* why) const {
   if (!(goal_depth > 0)) return fail("goal_depth must be positive");
   if (!(corner >= 0 && corner < 0.5 * width)) return fail("corner must be in [0, width/2)");
   if (!(wall_thickness > 0)) return fail("wall_thickness must be positive");
+  if (!(goal_area_depth > 0 && goal_area_depth <= penalty_area_depth &&
+        penalty_area_depth < HalfLength()))
+    return fail("the areas' depths must satisfy 0 < goal_area_depth <= penalty_area_depth < "
+                "length/2");
+  if (!(goal_area_width >= goal_width && goal_area_width <= penalty_area_width &&
+        penalty_area_width <= width))
+    return fail("the areas' widths must satisfy goal_width <= goal_area_width <= "
+                "penalty_area_width <= width");
+  if (!(penalty_mark > goal_area_depth && penalty_mark < HalfLength()))
+    return fail("penalty_mark must be in (goal_area_depth, length/2)");
   return true;
 }
 
@@ -107,9 +156,15 @@ bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
 }
 
 void FieldGeometry::Hash(Hasher& h) const {
-  static_assert(sizeof(FieldGeometry) == 88, "FieldGeometry changed: hash the new field here");
+  static_assert(sizeof(FieldGeometry) == 128, "FieldGeometry changed: hash the new field here");
   h.Str(name).F64(length).F64(width).F64(goal_width).F64(goal_depth).F64(corner);
   h.F64(wall_thickness).F64(centre_circle_radius);
+  FieldGeometry preset = *this;
+  preset.AreasOfPreset();
+  if (!(preset == *this)) {
+    h.Str("areas").F64(goal_area_depth).F64(goal_area_width).F64(penalty_area_depth);
+    h.F64(penalty_area_width).F64(penalty_mark);
+  }
 }
 
 }  // namespace soty

@@ -121,6 +121,11 @@ void WriteHeader(const h5::File& f, const GameLogHeader& h) {
   root.WriteAttribute("field_corner", h.field.corner);
   root.WriteAttribute("field_wall_thickness", h.field.wall_thickness);
   root.WriteAttribute("field_centre_circle_radius", h.field.centre_circle_radius);
+  root.WriteAttribute("field_goal_area_depth", h.field.goal_area_depth);
+  root.WriteAttribute("field_goal_area_width", h.field.goal_area_width);
+  root.WriteAttribute("field_penalty_area_depth", h.field.penalty_area_depth);
+  root.WriteAttribute("field_penalty_area_width", h.field.penalty_area_width);
+  root.WriteAttribute("field_penalty_mark", h.field.penalty_mark);
   root.WriteAttribute("frame_period", h.frame_period);
   root.WriteAttribute("source", h.source);
   root.WriteAttribute<std::uint64_t>("seed", h.seed);
@@ -153,6 +158,19 @@ GameLogHeader ReadHeader(const h5::File& f) {
       {"field_centre_circle_radius", &h.field.centre_circle_radius},
       {"frame_period", &h.frame_period}};
   for (const auto& [name, value] : lengths) {
+    *value = root.ReadAttribute<double>(name);
+    detail::RequireFinite(file, root.AttributeField(name), *value);
+  }
+  // The areas (added in place, still version 2): a log written before them has the preset's.
+  h.field.AreasOfPreset();
+  const std::pair<const char*, double*> areas[] = {
+      {"field_goal_area_depth", &h.field.goal_area_depth},
+      {"field_goal_area_width", &h.field.goal_area_width},
+      {"field_penalty_area_depth", &h.field.penalty_area_depth},
+      {"field_penalty_area_width", &h.field.penalty_area_width},
+      {"field_penalty_mark", &h.field.penalty_mark}};
+  for (const auto& [name, value] : areas) {
+    if (!root.HasAttribute(name)) continue;
     *value = root.ReadAttribute<double>(name);
     detail::RequireFinite(file, root.AttributeField(name), *value);
   }

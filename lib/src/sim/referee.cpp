@@ -24,6 +24,8 @@ bool RefereeDef::IsValid(std::string* why) const {
     return fail("referee: first_kickoff_team must be 0 or 1");
   if (!(solo_margin >= 0.05 && solo_margin <= 0.3 && solo_min_gap > 0 && solo_min_gap <= 0.5))
     return fail("referee: solo_margin must be in [0.05, 0.3] m and solo_min_gap in (0, 0.5] m");
+  if (!(crowd_time > 0 && crowd_time <= 60 && goal_kick_time > 0 && goal_kick_time <= 60))
+    return fail("referee: crowd_time and goal_kick_time must be in (0, 60] s");
   if (!(placement_jitter >= 0 && placement_jitter <= 0.02 && heading_jitter >= 0 &&
         heading_jitter <= 0.5))
     return fail("referee: jitter must be in [0, 0.02] m and [0, 0.5] rad");
@@ -40,17 +42,14 @@ Referee::Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Si
                          world_def.ball_radius + std::numbers::sqrt2 * def.placement_jitter;
   if (def.kickoff_distance <= min_gap || def.free_ball_distance <= min_gap)
     throw UsageError("referee: placement distances must keep robots clear of the ball");
-  const FieldGeometry& f = world_def.field;
-  const double qx = 0.25 * f.length, qy = 0.25 * f.width;
-  spots_ = {Vec2{-qx, -qy}, Vec2{qx, -qy}, Vec2{qx, qy}, Vec2{-qx, qy}};
+  spots_ = FreeBallSpots(world_def.field);
+  crowd_frames_ = std::max<std::int64_t>(1, std::llround(def.crowd_time / world_def.frame_period));
+  goal_kick_frames_ =
+      std::max<std::int64_t>(1, std::llround(def.goal_kick_time / world_def.frame_period));
   num_frames_ = std::max<std::int64_t>(1, std::llround(def.duration / world_def.frame_period));
   pause_frames_ = std::llround(def.restart_pause / world_def.frame_period);
   stuck_frames_ = std::max<std::int64_t>(1, std::llround(def.stuck_time / world_def.frame_period));
 }
-
-namespace {
-double Facing(Vec2 from, Vec2 to) { return (to - from).Angle(); }
-}  // namespace
 
 Pose Referee::Jitter(const Pose& p) const {
   if (def_.placement_jitter <= 0 && def_.heading_jitter <= 0) return p;
@@ -59,9 +58,17 @@ Pose Referee::Jitter(const Pose& p) const {
   return {{p.position.x + dx, p.position.y + dy}, WrapAngle(p.heading + dh)};
 }
 
-void Referee::PlaceKickoff(World& world, int kicker) const {
+PlacementGeometry Referee::placement_geometry() const {
+  PlacementGeometry g;
+  g.kickoff_distance = def_.kickoff_distance;
+  g.free_ball_distance = def_.free_ball_distance;
+  g.robot_size = world_def_.robot_size;
+  return g;
+}
+
+Vec2 Referee::Place(World& world, const Restart& restart, Vec2 where) const {
   const FieldGeometry& f = world_def_.field;
-  if (def_.solo_scatter && present_[0] != present_[1]) {
+  if (restart.kind == RestartKind::kKickoff && def_.solo_scatter && present_[0] != present_[1]) {
     // Solo: ball and robot at random spots, so that a restart is not a free shot.
     const double ax = f.HalfLength() - def_.solo_margin, ay = 0.5 * f.width - def_.solo_margin;
     const Vec2 ball{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
@@ -74,34 +81,52 @@ void Referee::PlaceKickoff(World& world, int kicker) const {
         p = {ball.x > 0.0 ? ball.x - def_.solo_min_gap : ball.x + def_.solo_min_gap, ball.y};
       world.PlaceRobot(k, {p, Uniform(rng_, -std::numbers::pi, std::numbers::pi)});
     }
-    return;
+    return ball;
   }
-  world.PlaceBall({0.0, 0.0});
-  for (int k = 0; k < world.num_robots(); ++k) {
-    const RobotSpec& r = world.robot_spec(k);
-    const double sgn = Sign(sides_[r.team]);  // own half
-    const double x = r.team == kicker ? sgn * def_.kickoff_distance
-                                      : sgn * (f.centre_circle_radius + 0.75 * world_def_.robot_size);
-    // Further robots of a team (not in one-on-one) stand beside the first.
-    const double y = 0.15 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
-    const Vec2 p{x, y};
-    world.PlaceRobot(k, Jitter({p, Facing(p, {0.0, 0.0})}));
-  }
+  std::vector<RobotSlot> slots;
+  for (int k = 0; k < world.num_robots(); ++k)
+    slots.push_back({world.robot_spec(k).team, world.robot_spec(k).id});
+  const Placement p = PlaceRestart(f, sides_, slots, restart, where, placement_geometry());
+  world.PlaceBall(p.ball);
+  for (int k = 0; k < world.num_robots(); ++k)
+    world.PlaceRobot(k, Jitter(p.robots[static_cast<std::size_t>(k)]));
+  return p.ball;
+}
+
+void Referee::PlaceKickoff(World& world, int kicker) const {
+  Place(world, {RestartKind::kKickoff, kicker}, world.ball());
 }
 
 Vec2 Referee::PlaceFreeBall(World& world, Vec2 ball) const {
-  Vec2 spot = spots_[0];
-  for (const Vec2& s : spots_)
-    if ((s - ball).SquaredNorm() < (spot - ball).SquaredNorm()) spot = s;
-  world.PlaceBall(spot);
+  return Place(world, {RestartKind::kFreeBall, -1}, ball);
+}
+
+std::optional<Restart> Referee::CallFoul(const World& world) {
+  const FieldGeometry& field = world_def_.field;
+  const Vec2 b = world.ball();
+  std::array<int, 2> in_goal_area{}, in_penalty_area{};
   for (int k = 0; k < world.num_robots(); ++k) {
-    const RobotSpec& r = world.robot_spec(k);
-    const double sgn = Sign(sides_[r.team]);  // towards the robot's own goal
-    const double y = 0.12 * static_cast<double>((r.id + 1) / 2) * (r.id % 2 ? 1.0 : -1.0);
-    const Vec2 p{spot.x + sgn * def_.free_ball_distance, spot.y + y};
-    world.PlaceRobot(k, Jitter({p, Facing(p, spot)}));
+    const int t = world.robot_spec(k).team;
+    const Vec2 p = world.robot(k).position;
+    if (field.InGoalArea(sides_[static_cast<std::size_t>(t)], p)) ++in_goal_area[static_cast<std::size_t>(t)];
+    if (field.InPenaltyArea(sides_[static_cast<std::size_t>(t)], p))
+      ++in_penalty_area[static_cast<std::size_t>(t)];
   }
-  return spot;
+  std::optional<Restart> foul;
+  for (int d = 0; d < 2; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const bool ball_in_area = field.InGoalArea(sides_[du], b);
+    ball_in_area_[du] = ball_in_area ? ball_in_area_[du] + 1 : 0;
+    crowded_[du] = in_penalty_area[du] >= 3 ? crowded_[du] + 1 : 0;
+    if (foul) continue;
+    if (ball_in_area && in_goal_area[du] >= 2)
+      foul = Restart{RestartKind::kPenaltyKick, 1 - d};
+    else if (crowded_[du] >= crowd_frames_)
+      foul = Restart{RestartKind::kFreeKick, 1 - d};
+    else if (ball_in_area_[du] >= goal_kick_frames_)
+      foul = Restart{RestartKind::kGoalKick, d};
+  }
+  return foul;
 }
 
 void Referee::Update(World& world) {
@@ -122,17 +147,27 @@ void Referee::Update(World& world) {
       PlaceKickoff(world, pending_kicker_);
       events_.push_back({f, EventKind::kKickoff, pending_kicker_});
       state_ = PlayState::kKickoff;
-    } else {
+      restart_ = Restart{RestartKind::kKickoff, pending_kicker_};
+    } else if (pending_ == Pending::kFreeBall) {
       PlaceFreeBall(world, world.ball());
       events_.push_back({f, EventKind::kFreeBall, -1});
       state_ = PlayState::kFreeBall;
+      restart_ = Restart{RestartKind::kFreeBall, -1};
+    } else {
+      Place(world, pending_foul_, world.ball());
+      events_.push_back({f, EventOf(pending_foul_.kind), pending_foul_.team});
+      state_ = PlayState::kFreeBall;
+      restart_ = pending_foul_;
     }
+    crowded_ = {};
+    ball_in_area_ = {};
     pending_ = Pending::kNone;
     hold_until_ = f + pause_frames_;
     world.SetHeld(true);
   }
   if (state_ != PlayState::kPlay && pending_ == Pending::kNone && f >= hold_until_) {
     state_ = PlayState::kPlay;
+    restart_.reset();
     world.SetHeld(false);
     anchor_ = world.ball();
     anchor_frame_ = f;
@@ -150,6 +185,12 @@ void Referee::Update(World& world) {
       pending_kicker_ = present_[conceding] ? conceding : scorer;
       state_ = PlayState::kKickoff;
       world.SetHeld(true);
+    } else if (const std::optional<Restart> foul =
+                   def_.fouls && present_[0] && present_[1] ? CallFoul(world) : std::nullopt) {
+      pending_ = Pending::kFoul;
+      pending_foul_ = *foul;
+      state_ = PlayState::kFreeBall;
+      world.SetHeld(true);
     } else if ((b - anchor_).SquaredNorm() > def_.stuck_radius * def_.stuck_radius) {
       anchor_ = b;
       anchor_frame_ = f;
@@ -166,10 +207,12 @@ void Referee::Update(World& world) {
 }
 
 void RefereeDef::Hash(Hasher& h) const {
-  static_assert(sizeof(RefereeDef) == 104, "RefereeDef changed: hash the new field here");
+  static_assert(sizeof(RefereeDef) == 128, "RefereeDef changed: hash the new field here");
   h.F64(duration).F64(restart_pause).F64(stuck_time).F64(stuck_radius).F64(kickoff_distance);
   h.F64(free_ball_distance).I64(first_kickoff_team).F64(placement_jitter).F64(heading_jitter);
   h.Bool(solo_scatter).F64(solo_margin).F64(solo_min_gap).U64(seed);
+  // The fouls only when on, so that every configuration made before them keeps its UUID.
+  if (fouls) h.Str("fouls").F64(crowd_time).F64(goal_kick_time);
 }
 
 }  // namespace soty::sim

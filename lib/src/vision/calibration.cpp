@@ -255,6 +255,7 @@ Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& pa
     c.field.corner = r.Number(fld, "field", "corner");
     c.field.wall_thickness = r.Number(fld, "field", "wall_thickness");
     c.field.centre_circle_radius = r.Number(fld, "field", "centre_circle_radius");
+    c.field.AreasOfPreset();  // the calibration file gives no areas: the preset's
 
     const cv::FileNode cls = r.Child(root, "", "classes");
     if (!cls.isSeq()) throw DataError(path, "classes", "must be a list");

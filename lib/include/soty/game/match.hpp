@@ -9,6 +9,8 @@
 // several RunGame calls on different threads at once.
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,8 +23,14 @@
 #include "soty/nn/model.hpp"
 #include "soty/sim/referee.hpp"
 #include "soty/sim/world.hpp"
+#include "soty/team/controller.hpp"
 
 namespace soty::game {
+
+struct GameConfig;
+/// Makes team `team`'s controller (K = config.team_size robots) for a game of `config`.
+using TeamControllerFactory =
+    std::function<std::unique_ptr<team::TeamController>(int team, const GameConfig& config)>;
 
 struct TeamConfig {
   std::string name;  ///< team name in the log header
@@ -79,6 +87,18 @@ struct GameConfig {
   io::GameLogWriter* writer = nullptr;
   bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
   std::string notes;              ///< appended to the log header's notes
+  /// Robots a team, K: 1 (one on one, the default: exactly the original game, its agents
+  /// and hashes) or 2-3 (three a side: each team plays a team::TeamController, the referee
+  /// calls the goal-area fouls; set it with SetTeamSize). Robot k of team t is the world's
+  /// robot t * K + k, id k within its team.
+  int team_size = 1;
+  /// With team_size > 1: makes each team's controller; empty = the baseline
+  /// team::IndependentController (one ASM per robot from the team's agent config; team 0's
+  /// robots each with `model` or `policy`). `controller_name` names it in the header and UUID.
+  TeamControllerFactory controllers;
+  std::string controller_name;
+  /// team_size = k, and the referee's goal-area fouls on for k > 1 (off for k = 1).
+  void SetTeamSize(int k);
   /// The field preset for the world and both agents, with its league's physics
   /// (sim::WorldDef::ApplyPreset, sim::RobotDef::ApplyPreset: each team keeps its top speed;
   /// the robots' acceleration and the ball, walls and link are the preset's).
@@ -110,13 +130,29 @@ struct TeamStats {
   double distance = 0.0;               ///< metres the robot travelled
 };
 
+/// One robot's share of its team's statistics.
+struct RobotStats {
+  int team = 0;  ///< 0 or 1
+  int id = 0;    ///< id within the team
+  /// Frames in which the robot had each action selected, by ActionId value. shape = [7]
+  std::array<std::int64_t, 7> action_frames{};
+  std::int64_t intervened_frames = 0;  ///< frames the intervention module overrode the motive
+  double distance = 0.0;               ///< metres the robot travelled
+};
+
 struct GameResult {
   std::array<int, 2> goals{};         ///< goals per team (team 0 = R, team 1 = O)
   std::int64_t frames = 0;            ///< frames played and logged
   double duration = 0.0;              ///< seconds of game time
   int kickoffs = 0;
   int free_balls = 0;
-  std::array<TeamStats, 2> teams;
+  int penalty_kicks = 0;              ///< the fouls' restarts (three a side)
+  int free_kicks = 0;
+  int goal_kicks = 0;
+  /// Penalty kicks, free kicks and goal kicks awarded to each team (taken by it).
+  std::array<int, 2> fouls_for{};
+  std::array<TeamStats, 2> teams;     ///< each team's robots summed
+  std::vector<RobotStats> robots;     ///< per robot, in the world's (and log's) order, shape = [N]
   std::vector<io::Event> events;      ///< the referee's events, as logged
   std::string uuid;                   ///< the log's UUID
   std::optional<io::GameLog> log;     ///< the whole log, when GameConfig::keep_log
@@ -153,6 +189,8 @@ struct RecordOptions {
   /// the shipped datasets were made). sim::CameraNoiseProblem gives the ranges.
   double position_noise = 0.0;
   double heading_noise = 0.0;
+  /// Robots a team (GameConfig::SetTeamSize): 1 (the paper's one-on-one games) or 3.
+  int team_size = 1;
   bool IsValid(std::string* why) const;
 };
 

@@ -25,6 +25,14 @@ struct FieldGeometry {
   double corner = 0.07;            ///< metres, leg of each 45-degree corner block
   double wall_thickness = 0.025;   ///< metres, for drawing and physics
   double centre_circle_radius = 0.20;  ///< metres, for drawing and kick-off placement
+  /// The areas in front of each goal, centred on it (three-a-side fouls, docs/simulator.md
+  /// "Fouls"): the goal area (where only one defender may be) and the larger penalty area;
+  /// depth along x from the goal line, width along y.
+  double goal_area_depth = 0.15;     ///< metres
+  double goal_area_width = 0.50;     ///< metres
+  double penalty_area_depth = 0.30;  ///< metres
+  double penalty_area_width = 0.70;  ///< metres
+  double penalty_mark = 0.325;       ///< metres from the goal line to the penalty kick's spot
 
   double HalfLength() const { return 0.5 * length; }
   double HalfWidth() const { return 0.5 * width; }
@@ -32,13 +40,22 @@ struct FieldGeometry {
   Vec2 GoalCentre(Side side) const { return {Sign(side) * HalfLength(), 0.0}; }
   /// True if `p` lies inside the playing area (corner blocks excluded), goal boxes excluded.
   bool InPlayingArea(Vec2 p) const;
+  /// True if `p` lies in the goal area (penalty area) in front of the goal defended from
+  /// `side`: inside the playing area, within the area's depth of the goal line and its half
+  /// width of the centre line (or inside that goal box).
+  bool InGoalArea(Side side, Vec2 p) const;
+  bool InPenaltyArea(Side side, Vec2 p) const;
   /// Closed outline of the playing area and both goal boxes, counter-clockwise, for walls
   /// and drawing: the walls of the field are the segments of this polygon.
   std::vector<Vec2> Outline() const;
 
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// hashed fails to compile (a size check). The areas are fed only when they differ from
+  /// those of the preset named `name` (AreasOfPreset), so that every configuration made before
+  /// they existed keeps its UUID.
   void Hash(Hasher& h) const;
+  /// Sets the five area lengths to those of the preset `name` (mirosot96's for another name).
+  void AreasOfPreset();
   /// Checks that all lengths are positive and consistent; on failure fills *why.
   bool IsValid(std::string* why) const;
   bool operator==(const FieldGeometry&) const = default;

@@ -3,9 +3,12 @@
 // kick-off placement (first kick-off by `first_kickoff_team`, then the conceding team after a
 // goal), goal detection (the whole ball past the goal line inside the goal mouth), free ball
 // when the ball makes no progress for `stuck_time`, and the game clock. Teams keep their
-// sides for the whole game (no half time).
+// sides for the whole game (no half time). With `fouls` (three a side) it also calls the
+// goal-area fouls: penalty kick, free kick and goal kick (docs/simulator.md "Fouls"). Every
+// placement is sim::PlaceRestart's (placement.hpp), plus the hand-placement jitter.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,7 @@
 #include "soty/core/random.hpp"
 #include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
+#include "soty/sim/placement.hpp"
 #include "soty/sim/world.hpp"
 
 namespace soty::sim {
@@ -38,6 +42,14 @@ struct RefereeDef {
   double solo_margin = 0.15;        ///< metres from the side and end walls
   double solo_min_gap = 0.25;       ///< metres between the ball and the robot's centre
   std::uint64_t seed = 0;           ///< seeds the placement jitter and the solo spots
+  /// The goal-area fouls (docs/simulator.md "Fouls"; three-a-side games turn them on): in
+  /// play, with the ball in team D's goal area and two or more of D's robots in it, a penalty
+  /// kick for the other team; three or more of D's robots in D's penalty area for
+  /// crowd_time, a free kick for the other team; the ball in D's goal area for
+  /// goal_kick_time, a goal kick for D. false: none of them (one on one, as before).
+  bool fouls = false;
+  double crowd_time = 1.0;       ///< seconds, with `fouls`
+  double goal_kick_time = 3.0;   ///< seconds, with `fouls`
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -58,7 +70,11 @@ class Referee {
   /// ball, runs the clock. Appends new events to events().
   void Update(World& world);
 
+  /// kKickoff while a kick-off is placed and held, kFreeBall while any other restart is
+  /// (restart() says which), kPlay in play.
   PlayState state() const { return state_; }
+  /// The restart being placed or held (kick-off, penalty kick, ...), nullopt in play.
+  const std::optional<Restart>& restart() const { return restart_; }
   bool finished() const { return finished_; }  ///< true once the kEnd event is out
   const std::array<int, 2>& score() const { return score_; }
   const std::vector<Event>& events() const { return events_; }
@@ -77,9 +93,17 @@ class Referee {
   /// Free ball: the ball at the spot nearest to `ball`, each robot free_ball_distance from it
   /// on its own side, facing it (give or take the placement jitter). Returns the spot.
   Vec2 PlaceFreeBall(World& world, Vec2 ball) const;
+  /// Any restart (PlaceRestart with the referee's distances, the placement jitter; a solo
+  /// kick-off scatters as PlaceKickoff). `where`: the ball's position at the stoppage.
+  /// Returns where the ball went.
+  Vec2 Place(World& world, const Restart& restart, Vec2 where) const;
+  /// The referee's and world's lengths for sim::PlaceRestart.
+  PlacementGeometry placement_geometry() const;
 
  private:
-  enum class Pending { kNone, kKickoff, kFreeBall };
+  enum class Pending { kNone, kKickoff, kFreeBall, kFoul };
+  // The foul called this frame in play, if any (with `fouls`).
+  std::optional<Restart> CallFoul(const World& world);
   RefereeDef def_;
   WorldDef world_def_;
   std::array<Side, 2> sides_;
@@ -98,6 +122,11 @@ class Referee {
   Vec2 anchor_;
   std::int64_t anchor_frame_ = 0;
   std::array<int, 2> score_{};
+  Restart pending_foul_;
+  std::optional<Restart> restart_;
+  std::int64_t crowd_frames_ = 0, goal_kick_frames_ = 0;  // from crowd_time, goal_kick_time
+  std::array<std::int64_t, 2> crowded_{};    // frames each team has crowded its penalty area
+  std::array<std::int64_t, 2> ball_in_area_{};  // frames the ball has been in each goal area
   mutable Rng rng_;
   std::vector<Event> events_;
 };
