@@ -105,6 +105,13 @@ int RunMatch(const MatchArgs& a) {
     std::fputs(soty::stats::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
     std::puts("");
     std::fputs(soty::stats::FormatStats(r.stats).c_str(), stdout);
+    if (r.info.team_size != 1) {
+      const soty::game::RestartCounts& k = r.info.restarts;
+      std::printf("%d a side; restarts: %lld kick-offs, %lld free balls, %lld penalty kicks, "
+                  "%lld free kicks, %lld goal kicks\n",
+                  r.info.team_size, k.kickoffs, k.free_balls, k.penalty_kicks, k.free_kicks,
+                  k.goal_kicks);
+    }
     if (!r.info.logs.empty())
       std::printf("logs: %s\n", a.tournament.record_dir.c_str());
   }
@@ -454,6 +461,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
+  match->add_option("--team-size", m.tournament.team_size,
+                    "Robots a team: 1 (one on one) or 3 (three a side with the goal-area fouls; "
+                    "each robot its own ASM, docs/simulator.md)")
+      ->capture_default_str();
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");

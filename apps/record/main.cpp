@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
       ->capture_default_str();
   sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
+  sim->add_option("--team-size", o.team_size,
+                  "Robots a team: 1 (the paper's one-on-one games) or 3 (three a side, each robot "
+                  "its own ASM, with the goal-area fouls; docs/simulator.md)")
+      ->capture_default_str();
   sim->add_option("--position-noise", o.position_noise,
                   "Camera noise in the logs, std dev of observed positions (m, [0, 0.05])")
       ->capture_default_str();

@@ -42,7 +42,22 @@ std::string TournamentJson(std::span<const GameScore> games, const TournamentSta
   j["ci95"] = d.ci ? Json::array({d.ci->low, d.ci->high}) : Json();
   j["ci95_defined"] = d.ci.has_value();
   if (!info.logs.empty()) j["logs"] = info.logs;
+  if (info.team_size != 1) {
+    j["team_size"] = info.team_size;
+    const RestartCounts& r = info.restarts;
+    j["restarts"] = {{"kickoff", r.kickoffs},         {"free_ball", r.free_balls},
+                     {"penalty_kick", r.penalty_kicks}, {"free_kick", r.free_kicks},
+                     {"goal_kick", r.goal_kicks}};
+  }
   return stats::JsonLine(j);
+}
+
+void RestartCounts::Add(const GameResult& r) {
+  kickoffs += r.kickoffs;
+  free_balls += r.free_balls;
+  penalty_kicks += r.penalty_kicks;
+  free_kicks += r.free_kicks;
+  goal_kicks += r.goal_kicks;
 }
 
 std::uint64_t GameSeed(std::uint64_t tournament_seed, int index) {
@@ -92,6 +107,9 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (!FieldGeometry::FromName(field))
     return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
   if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
+  if (team_size != 1 && team_size != 3)
+    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
+  if (team_size != 1 && solo) return fail("--solo plays one robot: not with --team-size 3");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
   return true;
@@ -123,6 +141,11 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   if (!options.record_dir.empty())
     c.record_path = RecordPath(options.record_dir, index, options.games);
   c.overwrite = options.overwrite;
+  if (options.team_size != 1) {
+    c.SetTeamSize(options.team_size);
+    c.controllers = options.controllers;
+    c.controller_name = options.controller_name;
+  }
   c.notes = "soty-play match: game " + std::to_string(index + 1) + " of " +
             std::to_string(options.games) + ", tournament seed " + std::to_string(options.seed) +
             (options.solo ? ", R solo" : "") + ", R " +
@@ -151,7 +174,9 @@ TournamentResult RunTournament(const TournamentOptions& options) {
   result.info.minutes = options.minutes;
   result.info.solo = options.solo;
   result.info.field = options.field;
+  result.info.team_size = options.team_size;
   std::vector<double> durations(options.games, 0.0);
+  std::vector<RestartCounts> restarts(static_cast<std::size_t>(options.games));
 
   RunGamesOptions run;
   run.num_games = options.games;
@@ -164,11 +189,19 @@ TournamentResult RunTournament(const TournamentOptions& options) {
     assert(config.seed == seed);
     const GameResult r = RunGame(config);
     durations[index] = r.duration;
+    restarts[static_cast<std::size_t>(index)].Add(r);
     return GameScore{r.goals[0], r.goals[1]};
   });
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (double d : durations) result.game_seconds += d;
+  for (const RestartCounts& r : restarts) {
+    result.info.restarts.kickoffs += r.kickoffs;
+    result.info.restarts.free_balls += r.free_balls;
+    result.info.restarts.penalty_kicks += r.penalty_kicks;
+    result.info.restarts.free_kicks += r.free_kicks;
+    result.info.restarts.goal_kicks += r.goal_kicks;
+  }
   result.stats = ComputeStats(result.games);
   if (!options.record_dir.empty()) {
     for (int i = 0; i < options.games; ++i)

@@ -18,6 +18,16 @@
 
 namespace soty::game {
 
+/// Restarts by kind, summed over games.
+struct RestartCounts {
+  long long kickoffs = 0;
+  long long free_balls = 0;
+  long long penalty_kicks = 0;
+  long long free_kicks = 0;
+  long long goal_kicks = 0;
+  void Add(const GameResult& r);
+};
+
 // The score types are the stats module's; named here too for the game API's users.
 using stats::GameScore;
 using stats::TournamentStats;
@@ -31,6 +41,10 @@ struct TournamentInfo {
   bool solo = false;             ///< R played alone
   std::string field = "mirosot96";  ///< field preset name
   std::vector<std::string> logs;    ///< shape = [n] or empty: log path of each game
+  int team_size = 1;                ///< robots a team
+  /// With team_size != 1: the restarts over all games, by kind (kick-offs, free balls,
+  /// penalty kicks, free kicks, goal kicks); JSON "restarts".
+  RestartCounts restarts;
 };
 
 /// One JSON object: "games": [{"home":..,"away":..}, ...], "wins", "draws", "losses",
@@ -90,6 +104,12 @@ struct TournamentOptions {
   /// both at 0 every game of a tournament is the same game.
   double position_noise = 0.002;  ///< metres, std dev of observed x and y
   double heading_noise = 0.02;    ///< radians, std dev of observed headings
+  /// Robots a team (GameConfig::SetTeamSize): 1 (one on one) or 3 (three a side, with the
+  /// goal-area fouls). `controllers` / `controller_name` as in GameConfig (empty: the
+  /// baseline team::IndependentController).
+  int team_size = 1;
+  TeamControllerFactory controllers;
+  std::string controller_name;
   bool IsValid(std::string* why) const;
 };
 
