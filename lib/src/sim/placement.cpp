@@ -138,7 +138,7 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
       out.ball = {sg * (hl - f.penalty_area_depth - 0.1), 0.0};
       break;
     case RestartKind::kGoalKick:
-      out.ball = {sg * (hl - f.goal_area_depth), 0.0};
+      out.ball = {sg * (hl - f.goal_area_depth + 0.03), 0.0};  // 3 cm inside the goal area
       break;
   }
   const Vec2 b = out.ball;
@@ -149,7 +149,6 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
     const bool taking = r.team == t;
     int& w = waiting[static_cast<std::size_t>(r.team)];
     Vec2 p;
-    bool face_ball = true;
     switch (restart.kind) {
       case RestartKind::kKickoff:
         if (slot == Slot::kKeeper) {
@@ -169,8 +168,9 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
         }
         if (slot == Slot::kTaker)
           p = {b.x + s * g.free_ball_distance, b.y};
-        else  // behind its taker, towards the field's centre line
-          p = {b.x + s * (g.free_ball_distance + 0.15), b.y - std::copysign(0.15, b.y) * (1 + w++)};
+        else  // 0.1 m nearer the centre line than the ball, across the field from it
+          p = {b.x - std::copysign(0.1, b.x),
+               b.y - std::copysign((r.team == 0 ? 0.2 : 0.35) + 0.3 * w++, b.y)};
         break;
       case RestartKind::kPenaltyKick:
         if (!taking && slot == Slot::kKeeper) {  // on its goal line
@@ -204,8 +204,10 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
         break;
       case RestartKind::kGoalKick:
         if (taking && (slot == Slot::kKeeper || size[static_cast<std::size_t>(r.team)] == 1)) {
-          p = {b.x + sg * g.kickoff_distance, 0.0};  // between ball and its goal
-          break;
+          // Between ball and its goal, its back in the goal mouth (not clipped).
+          p = {b.x + sg * g.kickoff_distance, 0.0};
+          out.robots.push_back({p, Facing(p, b)});
+          continue;
         }
         if (slot == Slot::kKeeper) {
           out.robots.push_back(keeper_spot(r.team));
@@ -218,7 +220,7 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
         break;
     }
     p = ClipToField(f, p, inset);
-    out.robots.push_back({p, face_ball ? Facing(p, b) : 0.0});
+    out.robots.push_back({p, Facing(p, b)});
   }
   return out;
 }
