@@ -375,6 +375,8 @@ int RunServeCommand(ServeArgs& a) {
   a.o.referee.placement = soty::app::Endpoint("--placement", a.placement);
   if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
   a.o.referee.rules.duration = a.minutes * 60.0;
+  // Three a side: the goal-area fouls (penalty kick, free kick, goal kick), as in soty's games.
+  a.o.referee.rules.fouls = a.o.blue_robots >= 3 && a.o.yellow_robots >= 3;
   a.o.referee.goal_placement_time = 2.0 * a.o.referee.placement_time;
   a.o.referee.seed = a.o.seed;
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");

@@ -3,6 +3,8 @@
 // from a camera (OnFrame) deciding as datagrams do.
 #include <gtest/gtest.h>
 
+#include "soty/sim/placement.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +145,40 @@ TEST(HostCore, DeterministicAndLatencyCompensationLooksAhead) {
     if (oa.packet != oc.packet) ++differ;
   }
   EXPECT_GT(differ, 10);  // aiming 150 ms ahead of a ball moving 0.6 m/s changes the commands
+}
+
+TEST(HostCore, AnswersTheLeagueRefereesFoulsWithSotysPlacement) {
+  HostOptions o = Options();
+  o.referee = net::Endpoint{"127.0.0.1", 10003};
+  o.referee_def.placement_jitter = 0;
+  o.referee_def.heading_jitter = 0;
+  HostCore core(o);
+  HostOutput out;
+  const auto w = Wire(Scene(0));
+  ASSERT_EQ(core.OnVision(w, w.size(), Now(0), &out), Verdict::kFrame);
+  auto send = [&](net::Foul f, net::TeamColor c) {
+    EXPECT_TRUE(core.OnReferee(net::EncodeRefereeCommand({f, c, 0, 1.0, 1}), &out));
+    return out;
+  };
+  const sim::PlacementGeometry g;
+  const FieldGeometry& f = o.field;
+  // R (blue, defends -x) takes a penalty kick: just behind O's penalty mark (+x).
+  HostOutput p = send(net::Foul::kPenaltyKick, net::TeamColor::kBlue);
+  ASSERT_TRUE(p.placement);
+  ASSERT_EQ(p.placement->robots.size(), 1u);
+  EXPECT_NEAR(p.placement->robots[0].x, f.HalfLength() - f.penalty_mark - g.kickoff_distance, 1e-6);  // float on the wire
+  EXPECT_NEAR(p.placement->robots[0].y, 0.0, 1e-6);
+  // O's goal kick: R waits outside O's penalty area, not at its own goal.
+  HostOutput k = send(net::Foul::kGoalKick, net::TeamColor::kYellow);
+  ASSERT_TRUE(k.placement);
+  EXPECT_GT(k.placement->robots[0].x, 0.0);
+  EXPECT_FALSE(f.InPenaltyArea(Side::kPosX, {k.placement->robots[0].x, k.placement->robots[0].y}));
+  // R's own free kick: behind the ball outside O's penalty area.
+  HostOutput fk = send(net::Foul::kFreeKick, net::TeamColor::kBlue);
+  ASSERT_TRUE(fk.placement);
+  EXPECT_NEAR(fk.placement->robots[0].x,
+              f.HalfLength() - f.penalty_area_depth - 0.1 - g.kickoff_distance, 1e-6);
+  EXPECT_EQ(core.counters().placements, 3);
 }
 
 TEST(HostCore, VssRefereeStatesAndPlacements) {

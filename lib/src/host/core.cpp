@@ -531,11 +531,16 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     case net::Foul::kPenaltyKick:
     case net::Foul::kGoalKick:
     case net::Foul::kFreeKick: {
-      // No soty rule for these: R waits in front of its own goal, facing the field.
+      // soty's placement of the foul (sim::PlaceRestart, the simulator's own): R takes its
+      // team's slot 0 (the taker; the goal-keeper slot has no robot with one robot a team).
+      const int taker = m.TeamOfColour(c->team);
+      const RestartKind kind = c->foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
+                               : c->foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
+                                                                  : RestartKind::kFreeKick;
       m.state = PlayState::kFreeBall;
-      const double s = Sign(m.o.defend);
-      place = Pose{{s * (m.o.field.HalfLength() - m.o.robot_size), 0.0},
-                   s > 0 ? std::numbers::pi : 0.0};
+      m.AddEvent(sim::EventOf(kind), taker);
+      m.referee->Place(*m.shadow, {kind, taker}, m.shadow->ball());
+      place = m.shadow->robot(0);
       break;
     }
   }

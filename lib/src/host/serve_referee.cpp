@@ -158,10 +158,15 @@ void ServeReferee::Update(sim::World& world, std::vector<net::RefereeCommand>* o
         after_goal_ = true;
       } else if (IsPlacement(e.kind)) {
         const Vec2 b = world.ball();  // soty's spot, already placed
-        send(e.kind == EventKind::kKickoff
-                 ? Command(net::Foul::kKickoff,
-                           e.team == 1 ? net::TeamColor::kYellow : net::TeamColor::kBlue, 0)
-                 : Command(net::Foul::kFreeBall, net::TeamColor::kNone, net::QuadrantOf(b.x, b.y)));
+        const net::TeamColor kicker = e.team == 1 ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+        switch (e.kind) {
+          case EventKind::kKickoff: send(Command(net::Foul::kKickoff, kicker, 0)); break;
+          case EventKind::kPenaltyKick: send(Command(net::Foul::kPenaltyKick, kicker, 0)); break;
+          case EventKind::kFreeKick: send(Command(net::Foul::kFreeKick, kicker, 0)); break;
+          case EventKind::kGoalKick: send(Command(net::Foul::kGoalKick, kicker, 0)); break;
+          default:
+            send(Command(net::Foul::kFreeBall, net::TeamColor::kNone, net::QuadrantOf(b.x, b.y)));
+        }
         phase_ = Phase::kPlacement;
         phase_end_ = frames_ + std::llround((after_goal_ ? o_.goal_placement_time
                                                          : o_.placement_time) /
