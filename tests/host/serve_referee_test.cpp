@@ -221,6 +221,40 @@ TEST(ServeReferee, KickoffPlacementStopGameOnThenAGoal) {
   EXPECT_EQ(quiet, 119);  // STOP in the 120th frame after the kick-off: 2 s
 }
 
+TEST(ServeReferee, ThreeASideSendsTheGoalAreaFoulsWithTheKickersColour) {
+  Served s;
+  s.specs.clear();
+  for (int t = 0; t < 2; ++t)
+    for (int k = 0; k < 3; ++k) s.specs.push_back({t, k, {}});
+  s.world = std::make_unique<sim::World>(s.def, s.specs);
+  for (int k = 0; k < 6; ++k) s.world->OverrideWheels(k, sim::WheelSpeeds{});
+  ServeRefereeOptions o = RefOptions();
+  o.rules.fouls = true;
+  o.placement_time = 0;
+  o.stop_time = 0;
+  ServeReferee r(o, s.def);
+  bool on = false;
+  for (int i = 0; i < 60 && !on; ++i)
+    for (const net::RefereeCommand& c : Frame(s, r)) on = on || c.foul == net::Foul::kGameOn;
+  ASSERT_TRUE(on);
+  // Two blue robots (blue defends -x) in blue's goal area with the ball: yellow's penalty.
+  s.world->PlaceRobot(0, {{-0.70, 0.15}, 0.0});
+  s.world->PlaceRobot(1, {{-0.70, -0.15}, 0.0});
+  s.world->PlaceBall({-0.66, 0.0});
+  // (The rules' own 0.25 s pause after the kick-off ends first.)
+  std::vector<net::RefereeCommand> c;
+  for (int i = 0; i < 40 && c.empty(); ++i)
+    for (const net::RefereeCommand& x : Frame(s, r))
+      if (x.foul != net::Foul::kGameOn) c.push_back(x);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].foul, net::Foul::kPenaltyKick);
+  EXPECT_EQ(c[0].team, net::TeamColor::kYellow);
+  EXPECT_EQ(r.events().back().kind, EventKind::kPenaltyKick);
+  // serve placed the ball on blue's penalty mark.
+  const FieldGeometry& f = s.def.field;
+  EXPECT_NEAR(s.world->ball().x, -(f.HalfLength() - f.penalty_mark), 1e-6);
+}
+
 TEST(ServeReferee, FreeBallCarriesTheQuadrant) {
   Served s;
   ServeRefereeOptions o = RefOptions();
