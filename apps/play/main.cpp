@@ -106,6 +106,13 @@ int RunMatch(const MatchArgs& a) {
     std::fputs(soty::stats::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
     std::puts("");
     std::fputs(soty::stats::FormatStats(r.stats).c_str(), stdout);
+    if (r.info.team_size != 1) {
+      const soty::game::RestartCounts& k = r.info.restarts;
+      std::printf("%d a side; restarts: %lld kick-offs, %lld free balls, %lld penalty kicks, "
+                  "%lld free kicks, %lld goal kicks\n",
+                  r.info.team_size, k.kickoffs, k.free_balls, k.penalty_kicks, k.free_kicks,
+                  k.goal_kicks);
+    }
     if (!r.info.logs.empty())
       std::printf("logs: %s\n", a.tournament.record_dir.c_str());
   }
@@ -369,6 +376,8 @@ int RunServeCommand(ServeArgs& a) {
   a.o.referee.placement = soty::app::Endpoint("--placement", a.placement);
   if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
   a.o.referee.rules.duration = a.minutes * 60.0;
+  // Three a side: the goal-area fouls (penalty kick, free kick, goal kick), as in soty's games.
+  a.o.referee.rules.fouls = a.o.blue_robots >= 3 && a.o.yellow_robots >= 3;
   a.o.referee.goal_placement_time = 2.0 * a.o.referee.placement_time;
   a.o.referee.seed = a.o.seed;
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
@@ -456,6 +465,10 @@ int main(int argc, char** argv) {
   soty::app::AddConditionFlags(match, &m.tournament.conditions);
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
+  match->add_option("--team-size", m.tournament.team_size,
+                    "Robots a team: 1 (one on one) or 3 (three a side with the goal-area fouls; "
+                    "each robot its own ASM, docs/simulator.md)")
+      ->capture_default_str();
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");

@@ -26,7 +26,9 @@ namespace soty::io {
 namespace {
 
 constexpr std::int64_t kEventChunk = 256;
-constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end";
+// The largest known /events kind (features/play.hpp EventKind).
+constexpr std::int32_t kMaxEventKind = static_cast<std::int32_t>(EventKind::kGoalKick);
+constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end, 4 penalty_kick, 5 free_kick, 6 goal_kick";
 constexpr const char* kActionNames =
     "-1 unknown, 1 shoot, 2 intercept_ball, 3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block";
 
@@ -119,6 +121,11 @@ void WriteHeader(const h5::File& f, const GameLogHeader& h) {
   root.WriteAttribute("field_corner", h.field.corner);
   root.WriteAttribute("field_wall_thickness", h.field.wall_thickness);
   root.WriteAttribute("field_centre_circle_radius", h.field.centre_circle_radius);
+  root.WriteAttribute("field_goal_area_depth", h.field.goal_area_depth);
+  root.WriteAttribute("field_goal_area_width", h.field.goal_area_width);
+  root.WriteAttribute("field_penalty_area_depth", h.field.penalty_area_depth);
+  root.WriteAttribute("field_penalty_area_width", h.field.penalty_area_width);
+  root.WriteAttribute("field_penalty_mark", h.field.penalty_mark);
   root.WriteAttribute("frame_period", h.frame_period);
   root.WriteAttribute("source", h.source);
   root.WriteAttribute<std::uint64_t>("seed", h.seed);
@@ -151,6 +158,19 @@ GameLogHeader ReadHeader(const h5::File& f) {
       {"field_centre_circle_radius", &h.field.centre_circle_radius},
       {"frame_period", &h.frame_period}};
   for (const auto& [name, value] : lengths) {
+    *value = root.ReadAttribute<double>(name);
+    detail::RequireFinite(file, root.AttributeField(name), *value);
+  }
+  // The areas (added in place, still version 2): a log written before them has the preset's.
+  h.field.AreasOfPreset();
+  const std::pair<const char*, double*> areas[] = {
+      {"field_goal_area_depth", &h.field.goal_area_depth},
+      {"field_goal_area_width", &h.field.goal_area_width},
+      {"field_penalty_area_depth", &h.field.penalty_area_depth},
+      {"field_penalty_area_width", &h.field.penalty_area_width},
+      {"field_penalty_mark", &h.field.penalty_mark}};
+  for (const auto& [name, value] : areas) {
+    if (!root.HasAttribute(name)) continue;
     *value = root.ReadAttribute<double>(name);
     detail::RequireFinite(file, root.AttributeField(name), *value);
   }
@@ -540,7 +560,7 @@ void GameLogWriter::AddEvent(const Event& event) {
     throw DataError(m.path, "/events", what + "events must be added in frame order");
   }
   const auto kind = static_cast<std::int32_t>(event.kind);
-  if (kind < 0 || kind > 3) throw DataError(m.path, "/events", what + "unknown kind");
+  if (kind < 0 || kind > kMaxEventKind) throw DataError(m.path, "/events", what + "unknown kind");
   if (event.team < -1 || event.team > 1) {
     throw DataError(m.path, "/events", what + "team must be -1, 0 or 1");
   }
@@ -819,7 +839,7 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
     if (i > 0 && e.frame < log.events[i - 1].frame)
       throw DataError(path, "/events", what + "events are not in frame order");
     const auto kind = static_cast<std::int32_t>(e.kind);
-    if (kind < 0 || kind > 3)
+    if (kind < 0 || kind > kMaxEventKind)
       throw DataError(path, "/events", what + "unknown kind " + std::to_string(kind));
     if (e.team < -1 || e.team > 1)
       throw DataError(path, "/events", what + "team " + std::to_string(e.team) +
