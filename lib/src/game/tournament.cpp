@@ -112,6 +112,9 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (team_size != 1 && solo) return fail("--solo plays one robot: not with --team-size 3");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
+  if (!conditions.IsValid(why)) return false;
+  if (!conditions.preset.empty() && field != "mirosot96")
+    return fail("--preset " + conditions.preset + " plays on mirosot96, not --field " + field);
   return true;
 }
 
@@ -137,6 +140,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   }
   c.world.position_noise = options.position_noise;
   c.world.heading_noise = options.heading_noise;
+  options.conditions.Apply(&c);
   c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
   if (!options.record_dir.empty())
     c.record_path = RecordPath(options.record_dir, index, options.games);
