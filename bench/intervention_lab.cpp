@@ -42,6 +42,7 @@ struct Options {
   bool teacher = false;
   bool shadow = false;
   bool swap_sides = false;
+  bool fixed_body_order = false;  // team 0's body always first (before the fix, issue 13)
   double position_noise = 0.002;  // metres, soty-play's default
   double heading_noise = 0.02;    // radians, soty-play's default
   std::vector<std::string> sets;  // name=value
@@ -124,6 +125,7 @@ int Run(const Options& o) {
     c.world.heading_noise = o.heading_noise;
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
+    if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
     for (auto& t : c.teams) t.agent.actions = knobs.actions;
     c.teams[0].agent.intervention = knobs.intervention;
     if (o.teacher) {
@@ -200,6 +202,8 @@ int main(int argc, char** argv) {
   app.add_flag("--teacher", o.teacher, "R plays the teacher's rules live");
   app.add_flag("--shadow", o.shadow, "With --model: the teacher judges every frame beside it");
   app.add_flag("--swap-sides", o.swap_sides, "R defends +x, O -x");
+  app.add_flag("--fixed-body-order", o.fixed_body_order,
+               "Team 0's physics body first in every game (the old, biased setting)");
   app.add_option("--position-noise", o.position_noise, "Camera noise, std dev of positions (m)")
       ->capture_default_str();
   app.add_option("--heading-noise", o.heading_noise, "Camera noise, std dev of headings (rad)")

@@ -6,8 +6,99 @@
 #   R with the teacher's rules played live (what the model learnt to imitate)
 # Usage: scripts/experiment.sh [BIN_DIR] [GAMES] [SEED]   (defaults build/bin 200 1997)
 # Prints each run's score table and statistics; exits non-zero if a run fails.
+#
+# Issue 13's conditions: each condition's own model, trained by the README's recipe
+# (scripts/make-datasets.sh: 6 training games seed 1, 2 held-out games seed 2, the teacher's
+# labels, --none-ratio 1, fit --seed 1) from games recorded in that condition, then the three
+# runs above with the condition's flags:
+#   scripts/experiment.sh --conditions [BIN_DIR] [GAMES] [SEED] [WORK_DIR]
+# Conditions: mirosot96, vss3v3, noise 5 mm / 0.05 rad, and, when soty-play and
+# soty-record have the flags (issue 13's sensing), vision latency 50 ms
+# (--vision-latency 0.05) and the paper preset (--preset paper1997); a condition whose flag
+# is missing is reported as skipped. SOTY_CONDITIONS="mirosot96 vss3v3" picks some.
+# WORK_DIR (default: a temporary folder, removed at the end) keeps the logs, labels,
+# datasets and models. Ends with one table: condition, control, own model, teacher (R - O
+# with its 95% CI), and the own model's held-out accuracy.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [[ "${1:-}" == "--conditions" ]]; then
+  shift
+  BIN=$(cd "${1:-$ROOT/build/bin}" && pwd)
+  GAMES=${2:-200}
+  SEED=${3:-1997}
+  WORK=${4:-}
+  THREADS=$(nproc 2>/dev/null || echo 2)
+  for app in soty-record soty-label soty-train soty-play; do
+    [[ -x "$BIN/$app" ]] || { echo "experiment.sh: $BIN/$app not found (build it, or pass BIN_DIR)" >&2; exit 2; }
+  done
+  export SOTY_NN_KERNEL=${SOTY_NN_KERNEL:-x86-64-v3}  # as scripts/make-datasets.sh
+  if [[ -z "$WORK" ]]; then
+    WORK=$(mktemp -d "${TMPDIR:-/tmp}/soty-conditions.XXXXXX")
+    trap 'rm -rf "$WORK"' EXIT
+  fi
+  mkdir -p "$WORK"
+  WORK=$(cd "$WORK" && pwd)
+  has_flag() {  # app subcommand flag
+    "$BIN/$1" "$2" --help 2>/dev/null | grep -q -- "$3"
+  }
+  flags_of() {  # condition -> the flags of soty-record sim and soty-play match, or "skip: why"
+    case $1 in
+      mirosot96) echo "" ;;
+      vss3v3) echo "--field vss3v3" ;;
+      noise5mm) echo "--position-noise 0.005 --heading-noise 0.05" ;;
+      latency50ms)
+        if has_flag soty-play match --vision-latency && has_flag soty-record sim --vision-latency; then
+          echo "--vision-latency 0.05"
+        else echo "skip: no --vision-latency flag yet"; fi ;;
+      paper1997)
+        if has_flag soty-play match --preset && has_flag soty-record sim --preset; then
+          echo "--preset paper1997"
+        else echo "skip: no --preset flag yet"; fi ;;
+      *) echo "skip: unknown condition" ;;
+    esac
+  }
+  ci_of() {  # soty-play output -> "+0.12 [-0.34, +0.56]"
+    sed -n 's/.*mean goal difference (R - O): \([-+0-9.]*\) per game, 95% CI \[\([-+0-9.]*\), \([-+0-9.]*\)\].*/\1 [\2, \3]/p' "$1"
+  }
+  summary=()
+  for cond in ${SOTY_CONDITIONS:-mirosot96 vss3v3 noise5mm latency50ms paper1997}; do
+    flags=$(flags_of "$cond")
+    if [[ $flags == skip:* ]]; then
+      echo "=== $cond: ${flags#skip: }, skipped"
+      summary+=("| $cond | skipped (${flags#skip: }) | | | |")
+      continue
+    fi
+    dir="$WORK/$cond"
+    mkdir -p "$dir"
+    echo "=== $cond (${flags:-defaults}): record, label, train"
+    for set in "train 6 1" "heldout 2 2"; do
+      read -r name games seed <<<"$set"
+      # shellcheck disable=SC2086  # flags are words
+      (cd "$dir" && "$BIN/soty-record" -q sim --games "$games" --minutes 5 --seed "$seed" \
+          --out "$name" --overwrite $flags &&
+        "$BIN/soty-label" auto "$name"/game-???.h5 > /dev/null &&
+        "$BIN/soty-train" dataset "$name"/game-???.h5 --out "$name.h5" --none-ratio 1 \
+          --seed "$seed" > /dev/null)
+    done
+    "$BIN/soty-train" -q fit "$dir/train.h5" --out "$dir/model.h5" --seed 1 > /dev/null
+    acc=$("$BIN/soty-train" evaluate "$dir/model.h5" "$dir/heldout.h5" --json |
+      sed -n 's/.*"accuracy": *\([0-9.]*\).*/\1/p' | head -1)
+    for run in "control" "model --model $dir/model.h5" "teacher --teacher"; do
+      read -r what extra <<<"$run"
+      echo "=== $cond: R $what"
+      # shellcheck disable=SC2086
+      "$BIN/soty-play" -q match --games "$GAMES" --minutes 5 --seed "$SEED" --threads "$THREADS" \
+        $flags $extra | tee "$dir/$what.txt"
+      echo
+    done
+    summary+=("| $cond | $(ci_of "$dir/control.txt") | $(ci_of "$dir/model.txt") | $(ci_of "$dir/teacher.txt") | ${acc:-?} |")
+  done
+  echo "=== R - O over $GAMES games, seed $SEED (95% CI)"
+  echo "| condition | control | own model | teacher live | own model's held-out accuracy |"
+  echo "|---|---|---|---|---|"
+  printf '%s\n' "${summary[@]}"
+  exit 0
+fi
 BIN=$(cd "${1:-$ROOT/build/bin}" && pwd)
 GAMES=${2:-200}
 SEED=${3:-1997}

@@ -524,8 +524,12 @@ int main(int argc, char** argv) {
     if (serve->parsed()) return RunServeCommand(serve_args);
     if (match->parsed()) {
       if (teacher) {
-        m.tournament.make_policy = [](const soty::FieldGeometry& field, soty::Side home_side) {
-          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(field, home_side));
+        // The teacher allows for the camera's noise as R's agent does (rules::NoiseMargin).
+        m.tournament.make_policy = [noise = m.tournament.position_noise](
+                                       const soty::FieldGeometry& field, soty::Side home_side) {
+          soty::rules::TeacherOptions t;
+          t.readiness.position_noise = noise;
+          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(field, home_side, t));
         };
         m.tournament.policy_name = "teacher";
       }

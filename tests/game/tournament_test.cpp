@@ -187,6 +187,43 @@ TEST(TournamentGame, ConfigOfEachGame) {
 
 // A rule given as make_policy is made for each game with that game's field and R's side
 // (the teacher played live must judge the field it plays on, from R's own goal).
+// Issue 13: Box2D favours the body created first (tests/sim/body_order_test.cpp), which gave
+// the plain ASM on team 0 +0.86 goals a game over itself on team 1 under 5 mm camera noise.
+// A tournament gives each team the first body in half the games, crossed with the first
+// kick-off, so each block of four games has all four combinations.
+TEST(TournamentGame, BodyOrderAndFirstKickoffAreBalanced) {
+  TournamentOptions o;
+  o.games = 8;
+  int count[2][2] = {};
+  for (int i = 0; i < o.games; ++i) {
+    const GameConfig g = TournamentGame(o, std::nullopt, i);
+    ASSERT_TRUE(g.first_body_team == 0 || g.first_body_team == 1);
+    ++count[g.first_body_team][g.referee.first_kickoff_team];
+  }
+  for (int b = 0; b < 2; ++b)
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(count[b][k], 2) << "first body " << b << ", kick-off " << k;
+  o.solo = true;  // alone, there is nothing to balance
+  EXPECT_EQ(TournamentGame(o, std::nullopt, 2).first_body_team, 0);
+}
+
+// The order is part of the game (a new UUID), but the default keeps the old UUIDs.
+TEST(TournamentGame, BodyOrderChangesTheGameOnlyWhenReversed) {
+  GameConfig c;
+  Hasher a, b, r;
+  c.Hash(a);
+  c.first_body_team = 0;
+  c.Hash(b);
+  EXPECT_EQ(a.value(), b.value());
+  c.first_body_team = 1;
+  c.Hash(r);
+  EXPECT_NE(a.value(), r.value());
+  std::string why;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  c.first_body_team = 2;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("first_body_team"), std::string::npos);
+}
+
 TEST(TournamentGame, RuleIsMadeForTheGamesFieldAndRsSide) {
   TournamentOptions o;
   o.field = "vss3v3";

@@ -53,7 +53,7 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 680, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 688, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
@@ -72,8 +72,9 @@ void GameConfig::SetField(const FieldGeometry& f) {
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2272, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2288, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
+  if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
   h.Str(!model && policy ? policy_name : std::string());
@@ -91,6 +92,7 @@ bool GameConfig::IsValid(std::string* why) const {
   if (!world.IsValid(&sub)) return fail("world: " + sub);
   if (world.seed != 0 || referee.seed != 0)
     return fail("world.seed and referee.seed must stay 0: they derive from the game's seed");
+  if (first_body_team != 0 && first_body_team != 1) return fail("first_body_team must be 0 or 1");
   if (!(referee.duration > 0 && referee.duration <= 86400))
     return fail("referee.duration must be in (0, 86400] s");
   if (!solo && teams[0].agent.side == teams[1].agent.side)
@@ -164,16 +166,20 @@ GameResult RunGame(const GameConfig& config) {
     s.def = config.teams[static_cast<std::size_t>(t)].robot;
     specs.push_back(s);
   }
-  sim::World world(wdef, specs);
+  sim::World world(wdef, specs, /*reverse_body_order=*/config.first_body_team == 1);
   sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
   std::vector<agent::Agent> agents;
-  for (int t = 0; t < num_teams; ++t)
+  for (int t = 0; t < num_teams; ++t) {
+    // An agent not told its camera's noise allows for the world's (rules::NoiseMargin).
+    agent::AgentConfig ac = config.teams[static_cast<std::size_t>(t)].agent;
+    if (ac.intervention.readiness.position_noise == 0.0)
+      ac.intervention.readiness.position_noise = config.world.position_noise;
     if (t == 0 && !config.model && config.policy) {
-      agents.emplace_back(config.teams[0].agent, config.policy);
+      agents.emplace_back(ac, config.policy);
     } else {
-      agents.emplace_back(config.teams[static_cast<std::size_t>(t)].agent,
-                          t == 0 ? config.model : std::optional<nn::Model>());
+      agents.emplace_back(ac, t == 0 ? config.model : std::optional<nn::Model>());
     }
+  }
 
   const io::GameLogHeader header = MakeLogHeader(config);
   std::unique_ptr<io::GameLogWriter> own_writer;

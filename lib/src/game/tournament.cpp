@@ -120,6 +120,9 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.world.position_noise = options.position_noise;
   c.world.heading_noise = options.heading_noise;
   c.referee.first_kickoff_team = options.solo ? 0 : index % 2;
+  // Whose body Box2D creates first, alternating in pairs of games so that it and the first
+  // kick-off are balanced together (GameConfig::first_body_team).
+  c.first_body_team = options.solo ? 0 : (index / 2) % 2;
   if (!options.record_dir.empty())
     c.record_path = RecordPath(options.record_dir, index, options.games);
   c.overwrite = options.overwrite;

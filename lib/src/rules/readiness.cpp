@@ -23,6 +23,13 @@ Vec2 Unit(Vec2 v, Vec2 fallback) {
 
 }  // namespace
 
+double FieldLengthScale(const FieldGeometry& field) { return field.length / kTunedFieldLength; }
+double GoalWidthScale(const FieldGeometry& field) { return field.goal_width / kTunedGoalWidth; }
+double NoiseMargin(double position_noise) { return 3.0 * std::numbers::sqrt2 * position_noise; }
+double ReadinessParams::EffectiveKeepMargin() const {
+  return std::max(keep_margin, NoiseMargin(position_noise));
+}
+
 bool ReadinessParams::IsValid(std::string* why) const {
   constexpr double kPi = std::numbers::pi;
   if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= kPi))
@@ -34,6 +41,8 @@ bool ReadinessParams::IsValid(std::string* why) const {
   if (!std::isfinite(block_clearance)) return Fail(why, "block_clearance must be finite (m)");
   if (!(std::isfinite(keep_margin) && keep_margin >= 0.0))
     return Fail(why, "keep_margin must be finite and >= 0 m");
+  if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
+    return Fail(why, "position_noise must lie in [0, 0.05] m");
   return true;
 }
 
@@ -58,7 +67,7 @@ bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bo
   const double limit = running ? params.sweep_keep_angle : params.sweep_ready_angle;
   if (SweepAngle(field, side, ball, robot) > limit) return false;
   const double upfield = -Sign(side) * (robot.x - ball.x);
-  return upfield <= params.sweep_goal_side + (running ? params.keep_margin : 0.0);
+  return upfield <= params.sweep_goal_side + (running ? params.EffectiveKeepMargin() : 0.0);
 }
 
 Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 ball_velocity,
@@ -74,7 +83,7 @@ Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 bal
   const Vec2 u = Unit(d, {1.0, 0.0});
   const double keep_off = ball_radius + 0.5 * body.size + 0.01;
   const double hi = std::max(dist - std::max(params.gap, keep_off), 0.0);
-  const double lo = std::min(params.distance, hi);
+  const double lo = std::min(params.distance * GoalWidthScale(field), hi);
   // A ball rolling towards the goal reaches points on the line in |B - P| / v; the robot must
   // get there first (with a turning allowance), else it runs beside the ball for ever: move
   // the point goalwards until it does.
@@ -96,7 +105,7 @@ Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 bal
 
 bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Vec2 block_point,
                 bool running, const ReadinessParams& params) {
-  const double loosen = running ? params.keep_margin : 0.0;
+  const double loosen = running ? params.EffectiveKeepMargin() : 0.0;
   const Vec2 goal = field.GoalCentre(side);
   const double ball_to_goal = Distance(ball, goal);
   return Distance(robot, goal) <= ball_to_goal - params.block_goal_side + loosen &&
@@ -104,9 +113,10 @@ bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Ve
 }
 
 void ReadinessParams::Hash(Hasher& h) const {
-  static_assert(sizeof(ReadinessParams) == 48, "ReadinessParams changed: hash the new field here");
+  static_assert(sizeof(ReadinessParams) == 56, "ReadinessParams changed: hash the new field here");
   h.F64(sweep_ready_angle).F64(sweep_keep_angle).F64(sweep_goal_side).F64(block_goal_side);
   h.F64(block_clearance).F64(keep_margin);
+  if (position_noise != 0.0) h.Str("position_noise").F64(position_noise);  // old UUIDs stay
 }
 
 void BlockPointParams::Hash(Hasher& h) const {

@@ -27,17 +27,22 @@ Frame ToHomeFrame(Side home_side, const Scene& scene) {
   return {scene.ball * m, scene.home.position * m, scene.opponent.position * m};
 }
 
+// The leads' and margins' loosening while a class holds: at least the camera's jitter.
+double HysteresisDistance(const TeacherOptions& o) {
+  return std::max(o.hysteresis_distance, NoiseMargin(o.readiness.position_noise));
+}
+
 // relax: 0 for a class that is not holding, 1 for the one that holds (its rule is relaxed).
 
 bool BlockHolds(const FieldGeometry& field, Side home_side, const Scene& scene,
                 const SituationVector& v, double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
-  const double loosen = relax * o.hysteresis_distance;
+  const double loosen = relax * HysteresisDistance(o);
   const double mouth = 0.5 * field.goal_width + o.block_mouth_margin;
   if (!(v[kDIRG] <= mouth * k                                 // O's line into R's mouth
         && v[kDBO] <= o.block_opponent_reach * k              // O about to play the ball
         && v[kDBO] <= v[kDBR] - o.block_lead + loosen         // O gets there first
-        && v[kDBRG] <= o.block_danger_distance * k            // within reach of R's goal
+        && v[kDBRG] <= o.block_danger_distance * FieldLengthScale(field) * k  // near R's goal
         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi)))
     return false;
   if (!o.check_readiness) return true;
@@ -51,9 +56,9 @@ bool BlockHolds(const FieldGeometry& field, Side home_side, const Scene& scene,
 bool SweepHolds(const FieldGeometry& field, Side home_side, const Scene& scene, const Frame& f,
                 const SituationVector& v, double relax, const TeacherOptions& o) {
   const double k = 1.0 + relax * o.hysteresis;
-  const double loosen = relax * o.hysteresis_distance;
+  const double loosen = relax * HysteresisDistance(o);
   if (!(f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
-        && v[kDBRG] <= o.sweep_danger_distance * k             // near R's goal
+        && v[kDBRG] <= o.sweep_danger_distance * FieldLengthScale(field) * k  // near R's goal
         && v[kDBO] <= o.sweep_opponent_reach * k               // O pressing
         && v[kDBR] <= o.sweep_reach * k                        // R close to the ball
         && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen))        // R not behind O in the race
@@ -103,6 +108,10 @@ std::string OptionsKey(const TeacherOptions& o) {
       std::snprintf(buf, sizeof buf, "/%.17g", v);
       key += buf;
     }
+  }
+  if (o.readiness.position_noise != 0.0) {  // widens the hysteresis; the default keeps its UUID
+    std::snprintf(buf, sizeof buf, "/noise=%.17g", o.readiness.position_noise);
+    key += buf;
   }
   return key;
 }

@@ -456,7 +456,7 @@ struct World::Impl {
   }
 };
 
-World::World(const WorldDef& def, std::vector<RobotSpec> robots) {
+World::World(const WorldDef& def, std::vector<RobotSpec> robots, bool reverse_body_order) {
   std::string why;
   if (!def.IsValid(&why)) throw UsageError("world: " + why);
   for (const RobotSpec& r : robots) {
@@ -464,7 +464,12 @@ World::World(const WorldDef& def, std::vector<RobotSpec> robots) {
     if (r.team < 0 || r.team > 1) throw UsageError("world: robot team must be 0 or 1");
   }
   impl_ = std::make_unique<Impl>(def);
-  for (std::size_t k = 0; k < robots.size(); ++k) impl_->AddRobot(robots[k], static_cast<int>(k));
+  if (reverse_body_order) {
+    for (std::size_t k = robots.size(); k-- > 0;) impl_->AddRobot(robots[k], static_cast<int>(k));
+    std::reverse(impl_->robots.begin(), impl_->robots.end());  // robot k stays robots[k]
+  } else {
+    for (std::size_t k = 0; k < robots.size(); ++k) impl_->AddRobot(robots[k], static_cast<int>(k));
+  }
 }
 
 World::~World() = default;

@@ -56,6 +56,12 @@ struct GameConfig {
   /// different games.
   std::uint64_t seed = 1;
   bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
+  /// The team whose robot's physics body is created first (0 or 1). Box2D's solver favours
+  /// the body created first in contested contacts, which shows under camera noise (team 0 won
+  /// +0.86 goals a game over the same ASM at 5 mm; docs/simulator.md "Body order"), so
+  /// tournaments alternate it (TournamentGame). Hashed only when 1, so games with the default
+  /// keep their UUIDs.
+  int first_body_team = 0;
   /// [0] = R, [1] = O. The goal each defends is its agent's side (R -x, O +x by default;
   /// SwapSides() exchanges them).
   std::array<TeamConfig, 2> teams = DefaultTeams();

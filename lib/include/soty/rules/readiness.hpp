@@ -16,6 +16,25 @@
 
 namespace soty::rules {
 
+// ---- Constants that follow the field and the camera (issue 13; docs/edge.md)
+// The rules' lengths were tuned on mirosot96. Lengths that describe "near R's goal" (the
+// teacher's danger distances) follow the field's length, those that describe the goal mouth
+// (the block point's distance from the goal centre) its goal width; lengths that describe the
+// robot and the ball (reaches, margins, the block point's gap) stay. Tolerances that keep a
+// running action from being cut short by the camera's jitter grow with the position noise.
+
+/// The field the constants were tuned on: mirosot96 (1.30 m long, goal mouth 0.40 m).
+inline constexpr double kTunedFieldLength = 1.30;  ///< metres
+inline constexpr double kTunedGoalWidth = 0.40;    ///< metres
+/// field.length / 1.30 m: 1 on mirosot96, 1.154 on vss3v3.
+double FieldLengthScale(const FieldGeometry& field);
+/// field.goal_width / 0.40 m: 1 on mirosot96 and vss3v3.
+double GoalWidthScale(const FieldGeometry& field);
+/// The jitter of the distance between two points each seen with position noise sigma
+/// (metres, per axis): 3 standard deviations of their difference, 3 sqrt(2) sigma. A
+/// tolerance below this is crossed by noise alone in about one frame in a hundred.
+double NoiseMargin(double position_noise);
+
 struct ReadinessParams {
   /// sweep_ball may start only while the angle between own goal centre -> ball and R -> ball
   /// is at most this (radians): R lined up for a straight run through the ball away from its
@@ -36,6 +55,12 @@ struct ReadinessParams {
   /// While an action runs, its distance limits loosen by this much (metres): sweep_goal_side
   /// for a sweep, block_goal_side and block_clearance for a block.
   double keep_margin = 0.03;
+  /// The camera's position noise the limits allow for (metres, std dev per axis; 0 = none):
+  /// the running margin is at least NoiseMargin(position_noise) (EffectiveKeepMargin). With
+  /// up to 7 mm (3 sqrt(2) x 7 mm = 0.03 m) keep_margin stands as it is. Hashed only when set.
+  double position_noise = 0.0;
+  /// max(keep_margin, NoiseMargin(position_noise)), metres.
+  double EffectiveKeepMargin() const;
 
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).

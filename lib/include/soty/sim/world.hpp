@@ -114,8 +114,13 @@ struct Snapshot {
 
 class World {
  public:
-  /// Throws UsageError if def or a robot's def is invalid.
-  World(const WorldDef& def, std::vector<RobotSpec> robots);
+  /// Throws UsageError if def or a robot's def is invalid. Robot k is robots[k] whatever
+  /// `reverse_body_order`, which only creates the Box2D bodies last robot first: Box2D's
+  /// solver visits bodies and contacts in creation order and, with the few iterations used
+  /// here, does not converge where robots shove each other and the ball, so the order decides
+  /// part of every such contest (the robot created first wins it more often; docs/simulator.md
+  /// "Body order"). game::GameConfig::first_body_team uses it to balance tournaments.
+  World(const WorldDef& def, std::vector<RobotSpec> robots, bool reverse_body_order = false);
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;

@@ -1,0 +1,91 @@
+// Issue 13: the rules' lengths follow the field and the goal, their running tolerances the
+// camera's noise; on mirosot96 without noise they are the constants tuned there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "soty/rules/readiness.hpp"
+#include "soty/rules/teacher.hpp"
+
+namespace soty::rules {
+namespace {
+
+TEST(Scale, MirosotIsTheTunedFieldAndVssIsLonger) {
+  EXPECT_EQ(FieldLengthScale(FieldGeometry::Mirosot96()), 1.0);
+  EXPECT_EQ(GoalWidthScale(FieldGeometry::Mirosot96()), 1.0);
+  EXPECT_DOUBLE_EQ(FieldLengthScale(FieldGeometry::Vss3v3()), 1.50 / 1.30);
+  EXPECT_EQ(GoalWidthScale(FieldGeometry::Vss3v3()), 1.0);
+  EXPECT_DOUBLE_EQ(NoiseMargin(0.005), 3.0 * std::sqrt(2.0) * 0.005);
+  EXPECT_EQ(NoiseMargin(0.0), 0.0);
+}
+
+// A frame where only the ball's distance to R's goal decides the block: O on the ball and
+// heading at it, its line into R's mouth, R farther from the ball.
+SituationVector BlockSituation(double ball_to_goal) {
+  SituationVector v{};
+  v[kThetaBO] = 0.2;
+  v[kDBR] = 0.30;
+  v[kDBO] = 0.05;
+  v[kDBRG] = ball_to_goal;
+  v[kDIRG] = 0.05;
+  return v;
+}
+
+TEST(Scale, TheTeachersDangerDistanceFollowsTheFieldLength) {
+  const TeacherOptions o;
+  Scene scene;  // only the ten variables count without check_readiness
+  scene.ball = {0.3, 0.0};
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    const double limit = o.block_danger_distance * FieldLengthScale(f);
+    EXPECT_EQ(JudgeFrame(f, Side::kNegX, scene, BlockSituation(limit - 0.005), LabelClass::kNone, o),
+              LabelClass::kBlock) << f.name;
+    EXPECT_EQ(JudgeFrame(f, Side::kNegX, scene, BlockSituation(limit + 0.005), LabelClass::kNone, o),
+              LabelClass::kNone) << f.name;
+  }
+  // 0.65 m from the goal: beyond mirosot96's 0.60 m, within vss3v3's 0.692 m.
+  EXPECT_EQ(JudgeFrame(FieldGeometry::Mirosot96(), Side::kNegX, scene, BlockSituation(0.65),
+                       LabelClass::kNone, o),
+            LabelClass::kNone);
+  EXPECT_EQ(JudgeFrame(FieldGeometry::Vss3v3(), Side::kNegX, scene, BlockSituation(0.65),
+                       LabelClass::kNone, o),
+            LabelClass::kBlock);
+}
+
+TEST(Scale, TheRunningMarginGrowsWithTheCameraNoiseOnly) {
+  ReadinessParams p;
+  EXPECT_EQ(p.EffectiveKeepMargin(), p.keep_margin);  // no noise: the constant
+  p.position_noise = 0.005;                             // 5 mm: 0.021 m < 0.03 m
+  EXPECT_EQ(p.EffectiveKeepMargin(), p.keep_margin);
+  p.position_noise = 0.01;                              // 1 cm: 0.042 m
+  EXPECT_DOUBLE_EQ(p.EffectiveKeepMargin(), NoiseMargin(0.01));
+  // A running sweep with R 0.07 m upfield of a ball beside the goal (lined up: 0.84 rad off
+  // the goal -> ball line): cut at 0 noise (0.03 + 0.03 m), kept at 1 cm (0.03 + 0.042 m).
+  const FieldGeometry f = FieldGeometry::Mirosot96();
+  const Vec2 ball{-0.5, 0.35}, robot{-0.43, 0.20};
+  ASSERT_LT(SweepAngle(f, Side::kNegX, ball, robot), ReadinessParams{}.sweep_keep_angle);
+  ReadinessParams quiet;
+  EXPECT_FALSE(SweepReady(f, Side::kNegX, ball, robot, true, quiet));
+  EXPECT_TRUE(SweepReady(f, Side::kNegX, ball, robot, true, p));
+  std::string why;
+  EXPECT_TRUE(p.IsValid(&why)) << why;
+  p.position_noise = -0.001;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_NE(why.find("position_noise"), std::string::npos);
+}
+
+TEST(Scale, TheBlockPointsDistanceFollowsTheGoalWidth) {
+  FieldGeometry wide = FieldGeometry::Mirosot96();
+  wide.goal_width = 0.60;
+  const BlockPointParams p;
+  const RobotBody body;
+  // R at the goal centre, the ball far out: the point sits at the minimum distance out.
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), wide}) {
+    const Vec2 g = f.GoalCentre(Side::kNegX);
+    const Vec2 point = BlockPoint(f, Side::kNegX, {0.0, 0.0}, {0.0, 0.0}, g + Vec2{0.05, 0.0},
+                                  0.02135, body, p);
+    EXPECT_NEAR(Distance(point, g), p.distance * GoalWidthScale(f), 1e-9) << f.goal_width;
+  }
+}
+
+}  // namespace
+}  // namespace soty::rules
