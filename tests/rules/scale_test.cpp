@@ -31,23 +31,27 @@ SituationVector BlockSituation(double ball_to_goal) {
   return v;
 }
 
-TEST(Scale, TheTeachersDangerDistanceFollowsTheFieldLength) {
+// The danger distances follow the goal mouth (a shot's range), not the field's length: scaled
+// by the length they lost vss3v3 more goals (docs/edge.md section 4). So they are the same on
+// mirosot96 and vss3v3 (both 0.40 m goals) and grow with a wider goal.
+TEST(Scale, TheTeachersDangerDistanceFollowsTheGoalWidth) {
   const TeacherOptions o;
   Scene scene;  // only the ten variables count without check_readiness
   scene.ball = {0.3, 0.0};
-  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
-    const double limit = o.block_danger_distance * FieldLengthScale(f);
+  FieldGeometry wide = FieldGeometry::Mirosot96();
+  wide.goal_width = 0.60;
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3(), wide}) {
+    const double limit = o.block_danger_distance * GoalWidthScale(f);
     EXPECT_EQ(JudgeFrame(f, Side::kNegX, scene, BlockSituation(limit - 0.005), LabelClass::kNone, o),
-              LabelClass::kBlock) << f.name;
+              LabelClass::kBlock) << f.name << " " << f.goal_width;
     EXPECT_EQ(JudgeFrame(f, Side::kNegX, scene, BlockSituation(limit + 0.005), LabelClass::kNone, o),
-              LabelClass::kNone) << f.name;
+              LabelClass::kNone) << f.name << " " << f.goal_width;
   }
-  // 0.65 m from the goal: beyond mirosot96's 0.60 m, within vss3v3's 0.692 m.
-  EXPECT_EQ(JudgeFrame(FieldGeometry::Mirosot96(), Side::kNegX, scene, BlockSituation(0.65),
-                       LabelClass::kNone, o),
-            LabelClass::kNone);
+  // 0.65 m from the goal: beyond the 0.60 m of a 0.40 m goal, within the 0.90 m of a 0.60 m one.
   EXPECT_EQ(JudgeFrame(FieldGeometry::Vss3v3(), Side::kNegX, scene, BlockSituation(0.65),
                        LabelClass::kNone, o),
+            LabelClass::kNone);
+  EXPECT_EQ(JudgeFrame(wide, Side::kNegX, scene, BlockSituation(0.65), LabelClass::kNone, o),
             LabelClass::kBlock);
 }
 

@@ -42,7 +42,7 @@ bool BlockHolds(const FieldGeometry& field, Side home_side, const Scene& scene,
   if (!(v[kDIRG] <= mouth * k                                 // O's line into R's mouth
         && v[kDBO] <= o.block_opponent_reach * k              // O about to play the ball
         && v[kDBO] <= v[kDBR] - o.block_lead + loosen         // O gets there first
-        && v[kDBRG] <= o.block_danger_distance * FieldLengthScale(field) * k  // near R's goal
+        && v[kDBRG] <= o.block_danger_distance * GoalWidthScale(field) * k  // near R's goal
         && v[kThetaBO] <= std::min(o.block_opponent_angle * k, std::numbers::pi)))
     return false;
   if (!o.check_readiness) return true;
@@ -58,7 +58,7 @@ bool SweepHolds(const FieldGeometry& field, Side home_side, const Scene& scene, 
   const double k = 1.0 + relax * o.hysteresis;
   const double loosen = relax * HysteresisDistance(o);
   if (!(f.ball.x <= o.sweep_ball_x + loosen                  // ball in R's half
-        && v[kDBRG] <= o.sweep_danger_distance * FieldLengthScale(field) * k  // near R's goal
+        && v[kDBRG] <= o.sweep_danger_distance * GoalWidthScale(field) * k  // near R's goal
         && v[kDBO] <= o.sweep_opponent_reach * k               // O pressing
         && v[kDBR] <= o.sweep_reach * k                        // R close to the ball
         && v[kDBR] <= v[kDBO] + o.sweep_lead + loosen))        // R not behind O in the race
