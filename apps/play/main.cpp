@@ -22,6 +22,8 @@
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
+#include "soty/view/team.hpp"
+#include "soty/team/roles.hpp"
 #include "soty/vision/calibration.hpp"
 
 namespace {
@@ -142,6 +144,27 @@ int RunFigures(FiguresArgs a) {
   soty::io::RequireFrames(log, a.log);
   const soty::view::FigurePaths p = soty::view::WriteFigures(log, a.options, a.out_dir, prefix);
   std::printf("wrote %s\nwrote %s\n", p.tracks.c_str(), p.actions.c_str());
+  return soty::app::kExitOk;
+}
+
+// soty-play areas: the team strategies' areas (docs/team.md).
+struct AreasArgs {
+  std::string out_dir = ".";
+  std::string field = "mirosot96";
+  std::string strategies;  // "" = the built-in models/strategies/strategies.json
+  double scale = 600.0;
+};
+
+int RunAreas(const AreasArgs& a) {
+  if (!(a.scale > 0.0)) throw UsageError("--scale must be > 0");
+  const auto field = soty::FieldGeometry::FromName(a.field);
+  if (!field) throw UsageError("--field: unknown preset " + a.field);
+  const soty::team::StrategyBook book = a.strategies.empty()
+                                            ? soty::team::BuiltinStrategies()
+                                            : soty::team::ReadStrategies(a.strategies);
+  for (const std::string& p : soty::view::WriteAreasFigures(*field, book, a.out_dir, a.scale)) {
+    std::printf("wrote %s\n", p.c_str());
+  }
   return soty::app::kExitOk;
 }
 
@@ -500,6 +523,22 @@ int main(int argc, char** argv) {
   figures->add_option("--plot-width", f.options.plot_width, "Fig. 23 width, pixels")
       ->capture_default_str();
 
+  AreasArgs areas_args;
+  CLI::App* areas = app.add_subcommand(
+      "areas",
+      "Draw each team strategy's areas and home spots (3-0-0, 1-1-1, 0-2-1; docs/team.md) as "
+      "OUT_DIR/areas-NAME.png.");
+  areas->add_option("--out-dir", areas_args.out_dir, "Folder for the PNGs")
+      ->type_name("DIR")
+      ->capture_default_str();
+  areas->add_option("--field", areas_args.field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
+      ->capture_default_str();
+  areas->add_option("--strategies", areas_args.strategies,
+                    "A strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
+  areas->add_option("--scale", areas_args.scale, "Pixels per metre")->capture_default_str();
+
   HostArgs host_args;
   CLI::App* host = app.add_subcommand(
       "host",
@@ -522,6 +561,7 @@ int main(int argc, char** argv) {
   return soty::app::Main(app, argc, argv, [&] {
     if (host->parsed()) return RunHostCommand(host_args);
     if (serve->parsed()) return RunServeCommand(serve_args);
+    if (areas->parsed()) return RunAreas(areas_args);
     if (match->parsed()) {
       if (teacher) {
         m.tournament.make_policy = [](const soty::FieldGeometry& field, soty::Side home_side) {

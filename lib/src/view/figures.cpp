@@ -68,26 +68,6 @@ std::string RobotName(const io::GameLog& log, int k) {
   return name;
 }
 
-void DrawField(cv::Mat& img, const FieldGeometry& field, const FieldTransform& tf) {
-  const std::vector<Vec2> outline = field.Outline();
-  std::vector<cv::Point> poly;
-  for (Vec2 p : outline) poly.push_back(Px(tf.ToPixel(p)));
-  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(246, 246, 246),
-               cv::LINE_AA);
-  // Goal lines across the mouths, centre line and circle.
-  const double hx = field.HalfLength(), gy = 0.5 * field.goal_width;
-  for (double s : {-1.0, 1.0}) {
-    cv::line(img, Px(tf.ToPixel({s * hx, -gy})), Px(tf.ToPixel({s * hx, gy})), kGrey, 1,
-             cv::LINE_AA);
-  }
-  cv::line(img, Px(tf.ToPixel({0, -field.HalfWidth()})), Px(tf.ToPixel({0, field.HalfWidth()})),
-           kGrey, 1, cv::LINE_AA);
-  cv::circle(img, Px(tf.ToPixel({0, 0})),
-             static_cast<int>(std::lround(field.centre_circle_radius * tf.pixels_per_metre)),
-             kGrey, 1, cv::LINE_AA);
-  cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, kBlack, 2, cv::LINE_AA);
-}
-
 // Square robot outline (side `size` metres) at `pose`, with a heading tick.
 void DrawRobot(cv::Mat& img, const FieldTransform& tf, const Pose& pose, double size,
                cv::Scalar colour, bool filled) {
@@ -139,6 +119,26 @@ void DrawTimeMarks(cv::Mat& img, const FieldTransform& tf, const io::GameLog& lo
 }
 
 }  // namespace
+
+void DrawFigureField(cv::Mat& img, const FieldGeometry& field, const FieldTransform& tf) {
+  const std::vector<Vec2> outline = field.Outline();
+  std::vector<cv::Point> poly;
+  for (Vec2 p : outline) poly.push_back(Px(tf.ToPixel(p)));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(246, 246, 246),
+               cv::LINE_AA);
+  // Goal lines across the mouths, centre line and circle.
+  const double hx = field.HalfLength(), gy = 0.5 * field.goal_width;
+  for (double s : {-1.0, 1.0}) {
+    cv::line(img, Px(tf.ToPixel({s * hx, -gy})), Px(tf.ToPixel({s * hx, gy})), cv::Scalar(150, 150, 150), 1,
+             cv::LINE_AA);
+  }
+  cv::line(img, Px(tf.ToPixel({0, -field.HalfWidth()})), Px(tf.ToPixel({0, field.HalfWidth()})),
+           cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+  cv::circle(img, Px(tf.ToPixel({0, 0})),
+             static_cast<int>(std::lround(field.centre_circle_radius * tf.pixels_per_metre)),
+             cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+}
 
 bool FigureOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {
@@ -201,7 +201,7 @@ cv::Mat DrawTracksFigure(const io::GameLog& log, const FigureOptions& options) {
   const int height = static_cast<int>(std::lround(
       kTitleBand + 2 * kMargin + 2 * (field.HalfWidth() + field.wall_thickness) * ppm));
   cv::Mat img(height, width, CV_8UC3, kWhite);
-  DrawField(img, field, tf);
+  DrawFigureField(img, field, tf);
 
   const int k_robots = log.header.num_robots();
   const double t0 = log.time[r.first], t1 = log.time[r.last];

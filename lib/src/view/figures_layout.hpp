@@ -19,4 +19,8 @@ struct ActionPlotLayout {
 };
 ActionPlotLayout ActionLayout(const io::GameLog& log, const FigureOptions& options);
 
+/// The field of Fig. 22 (and of the team figures) on a white page: playing area, goal lines,
+/// centre line and circle, outline.
+void DrawFigureField(cv::Mat& img, const FieldGeometry& field, const FieldTransform& tf);
+
 }  // namespace soty::view

@@ -1,0 +1,140 @@
+// The zone controllers on scripted frames: which robot runs its ASM, the goal-keeper's sweep,
+// positioning moves, the operator's strategy switch and set plays after a restart.
+#include <gtest/gtest.h>
+
+#include "soty/agent/actions.hpp"
+#include "soty/core/error.hpp"
+#include "soty/team/zone_controller.hpp"
+
+namespace soty::team {
+namespace {
+
+std::vector<agent::Agent> Agents(Side side, int n = 3) {
+  std::vector<agent::Agent> a;
+  agent::AgentConfig cfg;
+  cfg.side = side;
+  for (int i = 0; i < n; ++i) a.emplace_back(cfg);
+  return a;
+}
+
+ZoneController Make(const char* strategy, Zone zone, bool set_plays = false,
+                    Side side = Side::kNegX) {
+  ZoneControllerConfig c;
+  c.strategy = *BuiltinStrategies().Find(strategy);
+  c.zone = zone;
+  if (set_plays) c.set_plays = BuiltinSetPlays();
+  return ZoneController(c, Agents(side));
+}
+
+TeamObservation Obs(double t, Vec2 ball_uv, std::vector<Vec2> own_uv, Side side = Side::kNegX) {
+  TeamObservation o;
+  o.time = t;
+  o.field = FieldGeometry::Mirosot96();
+  o.side = side;
+  o.team = side == Side::kNegX ? 0 : 1;
+  o.ball = FromFractions(o.field, side, ball_uv);
+  for (Vec2 p : own_uv) o.own.push_back({FromFractions(o.field, side, p), 0.0});
+  o.opponents.push_back({FromFractions(o.field, side, {0.3, -0.3}), 0.0});
+  return o;
+}
+
+bool GoesForBall(agent::ActionId a) {
+  return a == agent::ActionId::kShoot || a == agent::ActionId::kInterceptBall ||
+         a == agent::ActionId::kPositionToShoot || a == agent::ActionId::kSweepBall;
+}
+
+TEST(ZoneController, PlainLetsTwoRobotsGoForABoundaryBallModifiedOne) {
+  for (Zone zone : {Zone::kPlain, Zone::kModified}) {
+    ZoneController c = Make("1-1-1", zone);
+    int chasers = 0;
+    for (int f = 0; f < 3; ++f) {
+      const auto d = c.Step(Obs(f / 60.0, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}}));
+      ASSERT_EQ(d.size(), 3u);
+      chasers = 0;
+      for (const auto& x : d) chasers += GoesForBall(x.action);
+    }
+    EXPECT_EQ(chasers, zone == Zone::kPlain ? 2 : 1) << ZoneName(zone);
+  }
+}
+
+TEST(ZoneController, PlainHoldsHomeSpotsModifiedGuardsTheGoal) {
+  const TeamObservation o = Obs(0.0, {0.3, 0.2}, {{-0.2, 0.1}, {-0.1, 0.1}, {0.12, -0.12}});
+  ZoneController plain = Make("1-1-1", Zone::kPlain);
+  const auto p = plain.Step(o);
+  const Vec2 keeper_home = HomeSpot(o.field, o.side, plain.strategy().robots[0].area);
+  EXPECT_NEAR((p[0].command.destination - keeper_home).Norm(), 0.0, 1e-9);
+  EXPECT_EQ(plain.assignments()[0].task, Task::kHold);
+  ZoneController mod = Make("1-1-1", Zone::kModified);
+  const auto m = mod.Step(o);
+  EXPECT_EQ(mod.assignments()[0].task, Task::kGuard);
+  EXPECT_EQ(m[0].action, agent::ActionId::kBlock);
+  EXPECT_GT(m[0].command.velocity_level, 0);
+}
+
+TEST(ZoneController, TheOperatorSwitchesTheStrategy) {
+  ZoneController c = Make("1-1-1", Zone::kModified);
+  const TeamObservation o = Obs(0.0, {-0.42, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}});
+  c.Step(o);
+  EXPECT_EQ(c.assignments()[0].task, Task::kSweep);  // the goal-keeper's area
+  c.SetStrategy(*BuiltinStrategies().Find("3-0-0"));
+  EXPECT_EQ(c.strategy().name, "3-0-0");
+  TeamObservation o2 = o;
+  o2.time = 1.0 / 60;
+  c.Step(o2);
+  EXPECT_EQ(c.assignments()[0].task, Task::kFree);  // no goal-keeper any more: the centre lane
+  EXPECT_EQ(c.assignments()[1].task, Task::kPlay);
+  Strategy two = c.strategy();
+  two.robots.pop_back();
+  EXPECT_THROW(c.SetStrategy(two), UsageError);
+}
+
+TEST(ZoneController, APenaltyAgainstUsIsSweptByTheGoalKeeper) {
+  for (bool with_plays : {false, true}) {
+    ZoneController c = Make("1-1-1", Zone::kModified, with_plays);
+    // The referee holds play for the penalty taken by the other team (1), ball on its spot.
+    TeamObservation held = Obs(0.0, {-0.25, 0.0}, {{-0.49, 0}, {0.1, 0.3}, {0.1, -0.3}});
+    held.state = PlayState::kKickoff;
+    held.restart = Restart{RestartKind::kPenaltyKick, 1};
+    for (int f = 0; f < 5; ++f) {
+      held.time = f / 60.0;
+      const auto d = c.Step(held);
+      for (const auto& x : d) EXPECT_EQ(x.command.velocity_level, 0);
+    }
+    TeamObservation go = held;
+    go.state = PlayState::kPlay;
+    go.restart.reset();
+    std::vector<agent::Decision> d;
+    for (int f = 5; f < 5 + 120; ++f) {  // 2 s of play, the ball lies still
+      go.time = f / 60.0;
+      d = c.Step(go);
+      EXPECT_EQ(c.set_play_active(), with_plays);
+    }
+    if (with_plays) {
+      EXPECT_EQ(d[0].action, agent::ActionId::kSweepBall);  // the play's "then"
+      EXPECT_EQ(d[2].action, agent::ActionId::kStop);       // the striker holds the centre
+      EXPECT_NEAR(d[2].command.destination.x, 0.0, 0.01);
+    } else {
+      // The ball (u = -0.25) lies in the defender's area: the defender plays it.
+      EXPECT_EQ(c.assignments()[1].task, Task::kPlay);
+    }
+  }
+}
+
+TEST(ZoneController, ASetPlayRunsForItsSecondsOnly) {
+  ZoneController c = Make("1-1-1", Zone::kModified, true);
+  TeamObservation o = Obs(0.0, {0.0, 0.0}, {{-0.46, 0}, {-0.2, 0.1}, {-0.06, 0.0}});
+  o.state = PlayState::kKickoff;
+  o.restart = Restart{RestartKind::kKickoff, 0};
+  c.Step(o);
+  o.state = PlayState::kPlay;
+  o.restart.reset();
+  const double seconds = BuiltinSetPlays().Select(RestartKind::kKickoff, Taker::kUs)->seconds;
+  for (int f = 1; f < 60 * 3; ++f) {
+    o.time = f / 60.0;
+    c.Step(o);
+    EXPECT_EQ(c.set_play_active(), o.time - 1.0 / 60 <= seconds + 1e-9) << o.time;
+  }
+}
+
+}  // namespace
+}  // namespace soty::team

@@ -1,0 +1,162 @@
+// Plain and modified zone defense on scripted scenes, and the modified one's conflict
+// resolution (never two robots going for the ball) over many random scenes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "soty/team/zone.hpp"
+
+namespace soty::team {
+namespace {
+
+int Chasers(const std::vector<Assignment>& a) {
+  int n = 0;
+  for (const Assignment& x : a) n += TaskChasesBall(x.task);
+  return n;
+}
+
+TeamView View(Side side, Vec2 ball_uv, std::vector<Vec2> own_uv, std::vector<Vec2> opp_uv = {},
+              FieldGeometry field = FieldGeometry::Mirosot96()) {
+  TeamView v;
+  v.field = field;
+  v.side = side;
+  v.ball = FromFractions(field, side, ball_uv);
+  for (Vec2 p : own_uv) v.own.push_back({FromFractions(field, side, p), 0.0});
+  for (Vec2 p : opp_uv) v.opponents.push_back({FromFractions(field, side, p), 0.0});
+  return v;
+}
+
+const Strategy& S(const char* name) { return *BuiltinStrategies().Find(name); }
+
+TEST(Zone, PlainActsOnlyInTheAreaAndHoldsHomeElsewhere) {
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    const TeamView v = View(side, {0.3, 0.1}, {{-0.46, 0}, {-0.25, 0}, {0.1, 0}});
+    const auto a = AssignPlain(S("1-1-1"), v);
+    EXPECT_EQ(a[2].task, Task::kPlay);
+    EXPECT_EQ(a[0].task, Task::kHold);
+    EXPECT_EQ(a[1].task, Task::kHold);
+    const Vec2 home = HomeSpot(v.field, side, S("1-1-1").robots[1].area);
+    EXPECT_NEAR((a[1].target - home).Norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Zone, PlainSendsTwoRobotsAtABallOnABoundaryAndModifiedOne) {
+  // u = 0 lies in the defender's and in the striker's area of 1-1-1: the paper's collision.
+  const TeamView v = View(Side::kNegX, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}});
+  const auto plain = AssignPlain(S("1-1-1"), v);
+  EXPECT_EQ(plain[1].task, Task::kPlay);
+  EXPECT_EQ(plain[2].task, Task::kPlay);
+  EXPECT_EQ(Chasers(plain), 2);
+  ModifiedZone zone;
+  const auto mod = zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(Chasers(mod), 1);
+  EXPECT_EQ(zone.owner(), 1);  // the defender is nearer
+  EXPECT_EQ(mod[0].task, Task::kGuard);
+  EXPECT_EQ(mod[2].task, Task::kFree);
+}
+
+TEST(Zone, TheGoalKeeperSweepsABallInItsArea) {
+  const TeamView v = View(Side::kPosX, {-0.42, 0.1}, {{-0.46, 0}, {-0.25, 0}, {0.1, 0}});
+  ModifiedZone zone;
+  const auto a = zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(a[0].task, Task::kSweep);
+  EXPECT_EQ(Chasers(a), 1);
+  EXPECT_EQ(AssignPlain(S("1-1-1"), v)[0].task, Task::kSweep);
+}
+
+TEST(Zone, ABallInNobodysAreaStallsPlainButNotModified) {
+  // 0-2-1 leaves the opponent's last 30% to nobody.
+  const TeamView v = View(Side::kNegX, {0.4, 0.0}, {{-0.46, 0}, {-0.22, 0.2}, {0.1, -0.2}});
+  EXPECT_EQ(Chasers(AssignPlain(S("0-2-1"), v)), 0);
+  ModifiedZone zone;
+  const auto a = zone.Assign(S("0-2-1"), v);
+  EXPECT_EQ(Chasers(a), 1);
+  EXPECT_EQ(a[2].task, Task::kPlay);  // the nearer defender
+  EXPECT_EQ(a[0].task, Task::kGuard);
+}
+
+TEST(Zone, ADefenderBlocksABallInTheOwnHalfItDoesNotOwn) {
+  // 0-2-1: ball on the left defender's side of the own half.
+  const TeamView v = View(Side::kNegX, {-0.15, 0.25}, {{-0.46, 0}, {-0.2, 0.2}, {-0.2, -0.2}});
+  ModifiedZone zone;
+  const auto a = zone.Assign(S("0-2-1"), v);
+  EXPECT_EQ(a[1].task, Task::kPlay);
+  EXPECT_EQ(a[2].task, Task::kBlock);
+  const ZoneParams p;
+  EXPECT_GE((a[2].target - v.ball).Norm(), p.ball_clearance - 1e-9);
+  // On the goal -> ball line.
+  const Vec2 g = v.field.GoalCentre(Side::kNegX);
+  EXPECT_NEAR(Cross(a[2].target - g, v.ball - g), 0.0, 1e-9);
+}
+
+TEST(Zone, TheOwnerKeepsThePriorityWhileItsAreaHoldsTheBall) {
+  ModifiedZone zone;
+  TeamView v = View(Side::kNegX, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.1, -0.1}});
+  v.ball_velocity = {0.3, 0.0};
+  zone.Assign(S("1-1-1"), v);
+  ASSERT_EQ(zone.owner(), 1);
+  // The striker comes nearer, the ball stays in both areas: no switch.
+  v.own[2].position = v.ball + Vec2{0.05, 0.0};
+  v.time += 0.1;
+  zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(zone.owner(), 1);
+  // The ball leaves the defender's area: the striker takes over.
+  v.ball = FromFractions(v.field, v.side, {0.2, 0.0});
+  v.time += 0.1;
+  zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(zone.owner(), 2);
+}
+
+TEST(Zone, ABlockedOwnerPassesThePriorityOn) {
+  ZoneParams p;
+  ModifiedZone zone(p);
+  // Striker on a still ball deep in the opponent's half, an opponent against it.
+  TeamView v = View(Side::kNegX, {0.4, 0.1}, {{-0.46, 0}, {-0.1, 0}, {0.36, 0.1}}, {{0.44, 0.1}});
+  int owner_before = -1;
+  bool switched = false;
+  for (int f = 0; f < 200; ++f) {
+    v.time = f / 60.0;
+    const auto a = zone.Assign(S("1-1-1"), v);
+    ASSERT_EQ(Chasers(a), 1);
+    if (f == 0) owner_before = zone.owner();
+    if (zone.owner() != owner_before) {
+      switched = true;
+      EXPECT_GE(v.time, p.relief_time - 1e-9);
+      EXPECT_EQ(zone.owner(), 1);  // the defender, not the goal-keeper
+      break;
+    }
+  }
+  EXPECT_EQ(owner_before, 2);
+  EXPECT_TRUE(switched);
+}
+
+TEST(Zone, ModifiedNeverAssignsTwoChasers) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.49, 0.49);
+  int scenes = 0;
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    for (const Strategy& s : BuiltinStrategies().strategies) {
+      for (Side side : {Side::kNegX, Side::kPosX}) {
+        ModifiedZone zone;
+        for (int k = 0; k < 300; ++k) {
+          TeamView v = View(side, {u(rng), u(rng)}, {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}},
+                            {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}}, f);
+          v.time = k / 60.0;
+          if (!BallPlayable(f, v.ball)) continue;
+          const auto a = zone.Assign(s, v);
+          ASSERT_EQ(Chasers(a), 1) << s.name << " scene " << k;
+          for (const Assignment& x : a) {
+            if (x.task == Task::kBlock || x.task == Task::kFree) {
+              EXPECT_GE((x.target - v.ball).Norm(), zone.params().ball_clearance - 1e-9);
+            }
+          }
+          ++scenes;
+        }
+      }
+    }
+  }
+  EXPECT_GT(scenes, 3000);
+}
+
+}  // namespace
+}  // namespace soty::team
