@@ -24,6 +24,7 @@
 #include "soty/view/render.hpp"
 #include "soty/view/team.hpp"
 #include "soty/team/roles.hpp"
+#include "soty/team/zone.hpp"
 #include "soty/vision/calibration.hpp"
 
 namespace {
@@ -41,6 +42,9 @@ struct MatchArgs {
   double scale = soty::view::ViewOptions{}.pixels_per_metre;
   bool no_trails = false;
   int max_columns = 10;
+  std::string zone = "modified";
+  std::string opponent_zone = "modified";
+  bool no_set_plays = false;
 };
 
 // --view / --render: replays game `replay_game` (the same seed, so the same game) in memory.
@@ -65,7 +69,10 @@ void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   }
 }
 
-int RunMatch(const MatchArgs& a) {
+int RunMatch(MatchArgs a) {
+  a.tournament.team_play.zone = *soty::team::ZoneFromName(a.zone);
+  a.tournament.team_play.opponent_zone = *soty::team::ZoneFromName(a.opponent_zone);
+  a.tournament.team_play.set_plays = !a.no_set_plays;
   std::string why;
   if (!a.tournament.IsValid(&why)) throw UsageError(why);
   if (a.render_every < 1) throw UsageError("--render-every must be at least 1");
@@ -91,7 +98,7 @@ int RunMatch(const MatchArgs& a) {
   soty::LogInfo(timing);
 
   if (a.json) {
-    std::puts(soty::game::TournamentJson(r.games, r.stats, r.info).c_str());
+    std::puts(soty::game::TournamentJson(r.games, r.stats, r.info, r.team_games).c_str());
   } else {
     const std::string r_desc =
         !a.tournament.model_path.empty()
@@ -107,6 +114,18 @@ int RunMatch(const MatchArgs& a) {
     std::fputs(soty::stats::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
     std::puts("");
     std::fputs(soty::stats::FormatStats(r.stats).c_str(), stdout);
+    if (!r.team_games.empty()) {
+      const auto& tp = a.tournament.team_play;
+      auto who = [&](const std::string& strategy, soty::team::Zone zone) {
+        return strategy.empty() ? std::string("independent ASMs")
+                                : strategy + ", " + std::string(soty::team::ZoneName(zone)) +
+                                      " zone" + (tp.set_plays ? ", set plays" : "");
+      };
+      std::printf("\n%d a side: R %s; O %s\n", tp.team_size, who(tp.strategy, tp.zone).c_str(),
+                  who(tp.opponent_strategy, tp.opponent_zone).c_str());
+      std::fputs(soty::game::FormatTeamSummary(soty::game::SummariseTeamGames(r.team_games)).c_str(),
+                 stdout);
+    }
     if (!r.info.logs.empty())
       std::printf("logs: %s\n", a.tournament.record_dir.c_str());
   }
@@ -477,6 +496,31 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
+  match->add_option("--opponent-speed", m.tournament.opponent_speed,
+                    "O's top speed, m/s (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
+  soty::game::TeamPlayOptions& tp = m.tournament.team_play;
+  match->add_option("--team-size", tp.team_size, "Robots a team: 1 or 3 (docs/team.md)")
+      ->capture_default_str();
+  match->add_option("--strategy", tp.strategy,
+                    "With --team-size 3: R's strategy (3-0-0, 1-1-1, 0-2-1); without it R's "
+                    "robots each play their own ASM (the independent baseline)");
+  match->add_option("--opponent-strategy", tp.opponent_strategy,
+                    "With --team-size 3: O's strategy; without it the independent baseline");
+  match->add_option("--zone", m.zone, "R's zone defense: plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))
+      ->capture_default_str();
+  match->add_option("--opponent-zone", m.opponent_zone, "O's zone defense: plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))
+      ->capture_default_str();
+  CLI::Option* set_plays_file =
+      match->add_option("--set-plays", tp.set_plays_path,
+                        "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
+          ->type_name("FILE");
+  match->add_flag("--no-set-plays", m.no_set_plays, "Teams with a strategy play no set plays")
+      ->excludes(set_plays_file);
+  match->add_option("--strategies", tp.strategies_path,
+                    "Strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");

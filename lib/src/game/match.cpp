@@ -1,5 +1,7 @@
 #include "soty/game/match.hpp"
 
+#include "soty/team/stalls.hpp"
+
 #include <bit>
 #include <chrono>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
 #include "soty/team/independent.hpp"
+#include "soty/team/stalls.hpp"
 
 namespace soty::game {
 
@@ -376,6 +379,17 @@ GameResult RunTeamGame(const GameConfig& config) {
   std::vector<Vec2> last_position(static_cast<std::size_t>(n));
   std::size_t events_seen = 0;
   std::array<team::TeamObservation, 2> obs;
+  // Stalls and teammate collisions (docs/team.md): per team, and per pair of teammates
+  // whether they touched after the last step.
+  std::array<team::StallCounter, 2> stalls;
+  std::vector<std::array<int, 2>> mates;
+  for (int t = 0; t < 2; ++t)
+    for (int i = 0; i < kk; ++i)
+      for (int j = i + 1; j < kk; ++j) mates.push_back({t * kk + i, t * kk + j});
+  // A collision is a touch after at least kApart seconds apart (contacts flicker while two
+  // robots push against each other).
+  constexpr double kApart = 0.5;
+  std::vector<double> last_touch(mates.size(), -1e300);
   for (int t = 0; t < 2; ++t) {
     obs[static_cast<std::size_t>(t)].team = t;
     obs[static_cast<std::size_t>(t)].side = config.teams[static_cast<std::size_t>(t)].agent.side;
@@ -408,6 +422,12 @@ GameResult RunTeamGame(const GameConfig& config) {
       for (int k = 0; k < n; ++k)
         (specs[static_cast<std::size_t>(k)].team == t ? o.own : o.opponents)
             .push_back(snap.robots[static_cast<std::size_t>(k)]);
+    }
+    // Stalls from the robots' true poses (the camera's noise would make a still robot move).
+    for (int t = 0; t < 2; ++t) {
+      std::vector<Pose> poses;
+      for (int i = 0; i < kk; ++i) poses.push_back(world.robot(t * kk + i));
+      stalls[static_cast<std::size_t>(t)].Push(snap.time, referee.state(), poses);
     }
     for (int t = 0; t < 2; ++t) {
       const std::vector<agent::Decision> d =
@@ -453,6 +473,18 @@ GameResult RunTeamGame(const GameConfig& config) {
       result.robots[static_cast<std::size_t>(k)].distance += d;
       result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(k)].team)].distance += d;
     }
+    for (std::size_t p = 0; p < mates.size(); ++p) {
+      if (!world.RobotsTouching(mates[p][0], mates[p][1])) continue;
+      if (snap.time - last_touch[p] > kApart)
+        ++result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(mates[p][0])].team)]
+              .teammate_collisions;
+      last_touch[p] = snap.time;
+    }
+  }
+  for (int t = 0; t < 2; ++t) {
+    result.teams[static_cast<std::size_t>(t)].stalls = stalls[static_cast<std::size_t>(t)].stalls();
+    result.teams[static_cast<std::size_t>(t)].stalled_seconds =
+        stalls[static_cast<std::size_t>(t)].stalled_seconds();
   }
   if (own_writer) own_writer->Close();
   result.goals = referee.score();

@@ -4,9 +4,11 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 
+#include "soty/core/check.hpp"
 #include "soty/core/error.hpp"
 #include "soty/rules/outputs.hpp"
 #include "soty/core/hash.hpp"
@@ -15,11 +17,15 @@
 #include "soty/features/situation.hpp"
 #include "soty/io/model_file.hpp"
 #include "soty/stats/json.hpp"
+#include "soty/team/independent.hpp"
+#include "soty/team/roles.hpp"
+#include "soty/team/set_plays.hpp"
+#include "soty/team/zone_controller.hpp"
 
 namespace soty::game {
 
 std::string TournamentJson(std::span<const GameScore> games, const TournamentStats& stats,
-                           const TournamentInfo& info) {
+                           const TournamentInfo& info, std::span<const TeamGameStats> team_games) {
   using stats::Json;
   const stats::MeanEstimate& d = stats.goal_difference;
   Json j;
@@ -42,7 +48,72 @@ std::string TournamentJson(std::span<const GameScore> games, const TournamentSta
   j["ci95"] = d.ci ? Json::array({d.ci->low, d.ci->high}) : Json();
   j["ci95_defined"] = d.ci.has_value();
   if (!info.logs.empty()) j["logs"] = info.logs;
+  if (!team_games.empty()) {
+    const TeamSummary t = SummariseTeamGames(team_games);
+    auto estimate = [](const stats::MeanEstimate& m) {
+      Json e;
+      e["mean"] = m.mean;
+      e["ci95"] = m.ci ? Json::array({m.ci->low, m.ci->high}) : Json();
+      return e;
+    };
+    auto both = [&](const std::array<stats::MeanEstimate, 2>& m) {
+      Json e;
+      e["R"] = estimate(m[0]);
+      e["O"] = estimate(m[1]);
+      return e;
+    };
+    j["team"] = {{"stalls", both(t.stalls)},
+                 {"teammate_collisions", both(t.teammate_collisions)},
+                 {"conceded_after_foul", both(t.conceded_after_foul)},
+                 {"fouls_for", both(t.fouls_for)}};
+    j["team_games"] = Json::array();
+    for (const TeamGameStats& g : team_games) {
+      j["team_games"].push_back({{"stalls", g.stalls},
+                                 {"teammate_collisions", g.teammate_collisions},
+                                 {"conceded_after_foul", g.conceded_after_foul},
+                                 {"fouls_for", g.fouls_for},
+                                 {"free_balls", g.free_balls}});
+    }
+  }
   return stats::JsonLine(j);
+}
+
+TeamSummary SummariseTeamGames(std::span<const TeamGameStats> games) {
+  SOTY_CHECK(!games.empty(), "no games");
+  TeamSummary out;
+  auto mean = [&](auto field, std::size_t t) {
+    std::vector<double> v;
+    for (const TeamGameStats& g : games) v.push_back(static_cast<double>(field(g)[t]));
+    return stats::EstimateMean(v);
+  };
+  for (std::size_t t = 0; t < 2; ++t) {
+    out.stalls[t] = mean([](const TeamGameStats& g) { return g.stalls; }, t);
+    out.teammate_collisions[t] = mean([](const TeamGameStats& g) { return g.teammate_collisions; }, t);
+    out.conceded_after_foul[t] = mean([](const TeamGameStats& g) { return g.conceded_after_foul; }, t);
+    out.fouls_for[t] = mean([](const TeamGameStats& g) { return g.fouls_for; }, t);
+  }
+  return out;
+}
+
+std::string FormatTeamSummary(const TeamSummary& s) {
+  auto line = [](const char* name, const std::array<stats::MeanEstimate, 2>& m) {
+    char buf[256];
+    auto one = [](const stats::MeanEstimate& e) {
+      char b[96];
+      if (e.ci)
+        std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f]", e.mean, e.ci->low, e.ci->high);
+      else
+        std::snprintf(b, sizeof b, "%.2f", e.mean);
+      return std::string(b);
+    };
+    std::snprintf(buf, sizeof buf, "%-36s R %-22s O %s\n", name, one(m[0]).c_str(),
+                  one(m[1]).c_str());
+    return std::string(buf);
+  };
+  return "per game, mean [95% CI]:\n" + line("stalls (all 3 idle > 2 s)", s.stalls) +
+         line("teammate collisions", s.teammate_collisions) +
+         line("goals conceded <= 5 s after a foul", s.conceded_after_foul) +
+         line("fouls awarded (penalty/free/goal kick)", s.fouls_for);
 }
 
 std::uint64_t GameSeed(std::uint64_t tournament_seed, int index) {
@@ -94,7 +165,49 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
+  if (opponent_speed && !(std::isfinite(*opponent_speed) && *opponent_speed >= 0.1 &&
+                          *opponent_speed <= 3.0))
+    return fail("--opponent-speed must be in [0.1, 3] m/s");
+  if (opponent_speed && solo) return fail("--opponent-speed needs an opponent (not --solo)");
+  if (!team_play.IsValid(why)) return false;
+  if (team_play.team_size > 1 && solo) return fail("--team-size 3 does not play --solo");
   return true;
+}
+
+bool TeamPlayOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (team_size != 1 && team_size != 3)
+    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
+  if (team_size == 1 && (!strategy.empty() || !opponent_strategy.empty()))
+    return fail("--strategy and --opponent-strategy need --team-size 3");
+  return true;
+}
+
+TeamGameStats ComputeTeamGameStats(const GameResult& r, double frame_period) {
+  TeamGameStats s;
+  for (int t = 0; t < 2; ++t) {
+    const TeamStats& ts = r.teams[static_cast<std::size_t>(t)];
+    s.stalls[static_cast<std::size_t>(t)] = ts.stalls;
+    s.stalled_seconds[static_cast<std::size_t>(t)] = ts.stalled_seconds;
+    s.teammate_collisions[static_cast<std::size_t>(t)] = ts.teammate_collisions;
+  }
+  s.fouls_for = r.fouls_for;
+  s.free_balls = r.free_balls;
+  double last_foul = -1e300;  // seconds of the latest foul restart
+  for (const io::Event& e : r.events) {
+    const double t = static_cast<double>(e.frame) * frame_period;
+    if (e.kind == EventKind::kPenaltyKick || e.kind == EventKind::kFreeKick ||
+        e.kind == EventKind::kGoalKick || e.kind == EventKind::kFreeBall) {
+      last_foul = t;
+    } else if (e.kind == EventKind::kGoal && (e.team == 0 || e.team == 1) &&
+               t - last_foul <= kConcededWindow) {
+      ++s.conceded_after_foul[static_cast<std::size_t>(1 - e.team)];
+    }
+  }
+  return s;
 }
 
 nn::Model LoadInterventionModel(const std::string& path) {
@@ -123,13 +236,69 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   if (!options.record_dir.empty())
     c.record_path = RecordPath(options.record_dir, index, options.games);
   c.overwrite = options.overwrite;
+  if (options.opponent_speed) c.teams[1].SetTopSpeed(*options.opponent_speed);
+  std::string team_notes;
+  if (const TeamPlayOptions& tp = options.team_play; tp.team_size > 1) {
+    c.SetTeamSize(tp.team_size);
+    team_notes = ", " + std::to_string(tp.team_size) + " a side";
+    if (!tp.strategy.empty() || !tp.opponent_strategy.empty()) {
+      const team::StrategyBook book =
+          tp.strategies_path.empty() ? team::BuiltinStrategies()
+                                     : team::ReadStrategies(tp.strategies_path, tp.team_size);
+      const std::string file =
+          tp.strategies_path.empty() ? std::string(team::kBuiltinStrategiesPath) : tp.strategies_path;
+      std::array<std::optional<team::Strategy>, 2> strategy;
+      const std::array<std::string, 2> names = {tp.strategy, tp.opponent_strategy};
+      const std::array<const char*, 2> flags = {"--strategy", "--opponent-strategy"};
+      for (std::size_t t = 0; t < 2; ++t) {
+        if (names[t].empty()) continue;
+        const team::Strategy* found = book.Find(names[t]);
+        if (!found)
+          throw UsageError(std::string(flags[t]) + ": '" + names[t] + "' is not a strategy of " +
+                           file + " (" + book.Names() + ")");
+        strategy[t] = *found;
+      }
+      std::optional<team::SetPlayBook> plays;
+      if (tp.set_plays) {
+        plays = tp.set_plays_path.empty() ? team::BuiltinSetPlays()
+                                          : team::ReadSetPlays(tp.set_plays_path);
+      }
+      const std::array<team::Zone, 2> zones = {tp.zone, tp.opponent_zone};
+      c.controllers = [strategy, plays, zones](int t, const GameConfig& g)
+          -> std::unique_ptr<team::TeamController> {
+        const std::size_t ti = static_cast<std::size_t>(t);
+        std::vector<agent::Agent> agents;
+        for (int k = 0; k < g.team_size; ++k) {
+          if (t == 0 && !g.model && g.policy)
+            agents.emplace_back(g.teams[0].agent, g.policy);
+          else
+            agents.emplace_back(g.teams[ti].agent, t == 0 ? g.model : std::optional<nn::Model>());
+        }
+        if (!strategy[ti]) return std::make_unique<team::IndependentController>(std::move(agents));
+        team::ZoneControllerConfig zc;
+        zc.strategy = *strategy[ti];
+        zc.zone = zones[ti];
+        zc.set_plays = plays;
+        return std::make_unique<team::ZoneController>(std::move(zc), std::move(agents));
+      };
+      auto describe = [&](std::size_t t) {
+        if (!strategy[t]) return std::string("independent");
+        return strategy[t]->name + " " + std::string(team::ZoneName(zones[t])) + " zone" +
+               (plays ? " with set plays" : "");
+      };
+      c.controller_name = "R " + describe(0) + ", O " + describe(1) +
+                          (tp.strategies_path.empty() ? "" : ", strategies " + tp.strategies_path) +
+                          (tp.set_plays_path.empty() ? "" : ", set plays " + tp.set_plays_path);
+      team_notes += " (" + c.controller_name + ")";
+    }
+  }
   c.notes = "soty-play match: game " + std::to_string(index + 1) + " of " +
             std::to_string(options.games) + ", tournament seed " + std::to_string(options.seed) +
             (options.solo ? ", R solo" : "") + ", R " +
             (model                ? "with intervention (" + options.model_path + ")"
              : options.make_policy ? "with intervention by rule (" + c.policy_name + ")"
                                    : "without intervention") +
-            ", O without intervention";
+            ", O without intervention" + team_notes;
   return c;
 }
 
@@ -159,11 +328,17 @@ TournamentResult RunTournament(const TournamentOptions& options) {
   run.seed = options.seed;
   run.task = options.solo ? "solo games" : "games";
   const auto start = std::chrono::steady_clock::now();
+  const bool teams = options.team_play.team_size > 1;
+  if (teams) result.team_games.resize(static_cast<std::size_t>(options.games));
   result.games = RunGames(run, [&](int index, [[maybe_unused]] std::uint64_t seed) {
     GameConfig config = TournamentGame(options, model, index);
     assert(config.seed == seed);
     const GameResult r = RunGame(config);
     durations[index] = r.duration;
+    if (teams) {
+      result.team_games[static_cast<std::size_t>(index)] =
+          ComputeTeamGameStats(r, config.world.frame_period);
+    }
     return GameScore{r.goals[0], r.goals[1]};
   });
   result.wall_seconds =

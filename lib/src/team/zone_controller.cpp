@@ -64,10 +64,10 @@ namespace {
 // A positioning move (hold, guard, block point, free place, set-play point): not one of the
 // six actions; it is logged as stop, or as block for a block or guard point.
 agent::Decision Move(const agent::AgentConfig& cfg, const Pose& self, Vec2 target, int level,
-                     agent::ActionId logged) {
+                     agent::ActionId logged, bool avoid) {
   agent::Decision d;
   d.command = agent::MoveTo(cfg, self, ClipToPlayable(cfg.field, target, 0.5 * cfg.robot_size),
-                            level, false);
+                            level, avoid);
   d.action = logged;
   d.internal_motive = logged;
   return d;
@@ -189,7 +189,8 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
       // Half the play's time at most to get there; then the action whatever.
       if (o.time - play_start_ > 0.5 * play_->seconds) arrived_[k] = true;
       if (!arrived_[k] || m->then == Then::kHold) {
-        out[k] = Move(cfg, o.own[k], point, p.position_level, agent::ActionId::kStop);
+        out[k] = Move(cfg, o.own[k], point, p.position_level, agent::ActionId::kStop,
+                      config_.avoid_teammates);
       } else {
         out[k] = Run(cfg, ThenAction(m->then), scenes[k], mine);
       }
@@ -205,11 +206,13 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
       case Task::kSweep: out[k] = Run(cfg, agent::ActionId::kSweepBall, scenes[k], mine); break;
       case Task::kGuard:
       case Task::kBlock:
-        out[k] = Move(cfg, o.own[k], a.target, p.block_level, agent::ActionId::kBlock);
+        out[k] = Move(cfg, o.own[k], a.target, p.block_level, agent::ActionId::kBlock,
+                      config_.avoid_teammates);
         break;
       case Task::kHold:
       case Task::kFree:
-        out[k] = Move(cfg, o.own[k], a.target, p.position_level, agent::ActionId::kStop);
+        out[k] = Move(cfg, o.own[k], a.target, p.position_level, agent::ActionId::kStop,
+                      config_.avoid_teammates);
         break;
     }
   }

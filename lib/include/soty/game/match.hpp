@@ -128,6 +128,13 @@ struct TeamStats {
   std::array<std::int64_t, 7> action_frames{};
   std::int64_t intervened_frames = 0;  ///< frames the intervention module overrode the motive
   double distance = 0.0;               ///< metres the robot travelled
+  /// Three a side (team_size > 1) only, else 0: stretches of play in which all the team's
+  /// robots were idle for more than 2 s (team::StallCounter, docs/team.md), count; the seconds
+  /// they lasted; and teammate collisions, the times two robots of the team started touching
+  /// (sim::World::RobotsTouching) after at least 0.5 s apart, count.
+  int stalls = 0;
+  double stalled_seconds = 0.0;
+  int teammate_collisions = 0;
 };
 
 /// One robot's share of its team's statistics.

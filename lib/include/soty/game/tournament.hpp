@@ -3,6 +3,7 @@
 // (soty::ParallelFor), then the statistics over them (soty/stats/scores.hpp: wins, draws,
 // losses, goals, mean goal difference with a Student-t 95% confidence interval), the score
 // table and a JSON summary. See docs/play.md.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -15,12 +16,55 @@
 #include "soty/game/match.hpp"
 #include "soty/nn/model.hpp"
 #include "soty/stats/scores.hpp"
+#include "soty/team/zone.hpp"
 
 namespace soty::game {
 
 // The score types are the stats module's; named here too for the game API's users.
 using stats::GameScore;
 using stats::TournamentStats;
+
+/// Three a side in soty-play match (docs/team.md): each team's strategy and zone defense.
+struct TeamPlayOptions {
+  int team_size = 1;  ///< robots a team: 1 (one on one) or 3
+  /// R's (team 0's) strategy by name (3-0-0, 1-1-1, 0-2-1 in the built-in file); "" = the
+  /// baseline team::IndependentController (one ASM per robot, no team play).
+  std::string strategy;
+  std::string opponent_strategy;  ///< O's (team 1's); "" = the IndependentController
+  team::Zone zone = team::Zone::kModified;           ///< R's zone defense
+  team::Zone opponent_zone = team::Zone::kModified;  ///< O's
+  bool set_plays = true;          ///< both teams with a strategy play set plays after restarts
+  std::string set_plays_path;     ///< set-play file; "" = models/strategies/set-plays.json
+  std::string strategies_path;    ///< strategies file; "" = models/strategies/strategies.json
+  bool IsValid(std::string* why) const;  ///< team_size 1 or 3; strategies only with 3
+};
+
+/// What three-a-side games count besides the score (per game, R = team 0, O = team 1).
+struct TeamGameStats {
+  std::array<int, 2> stalls{};               ///< count (game::TeamStats::stalls)
+  std::array<double, 2> stalled_seconds{};   ///< seconds
+  std::array<int, 2> teammate_collisions{};  ///< count
+  std::array<int, 2> fouls_for{};            ///< penalty, free and goal kicks awarded, count
+  int free_balls = 0;                        ///< count
+  /// Goals each team conceded within `kConcededWindow` seconds after a foul's restart
+  /// (penalty kick, free kick, goal kick or free ball, whoever took it), count.
+  std::array<int, 2> conceded_after_foul{};
+};
+inline constexpr double kConcededWindow = 5.0;  ///< seconds
+/// The statistics of one game's result (events and team stats; frame_period in seconds).
+TeamGameStats ComputeTeamGameStats(const GameResult& result, double frame_period);
+
+/// Means over the games with Student-t 95% CIs (stats::EstimateMean), [0] = R, [1] = O.
+struct TeamSummary {
+  std::array<stats::MeanEstimate, 2> stalls;               ///< per game, count
+  std::array<stats::MeanEstimate, 2> teammate_collisions;  ///< per game, count
+  std::array<stats::MeanEstimate, 2> conceded_after_foul;  ///< per game, count
+  std::array<stats::MeanEstimate, 2> fouls_for;            ///< per game, count
+};
+/// shape of `games` = [n >= 1].
+TeamSummary SummariseTeamGames(std::span<const TeamGameStats> games);
+/// Text lines for soty-play match: each statistic's mean and 95% CI for R and O.
+std::string FormatTeamSummary(const TeamSummary& summary);
 
 /// What the JSON summary states besides the games themselves.
 struct TournamentInfo {
@@ -38,8 +82,11 @@ struct TournamentInfo {
 /// "ci95": [low, high] (null when undefined), "ci95_defined", "model" (null without one),
 /// "policy" (R's rule in place of a model, null without one),
 /// "seed", "minutes", "solo", "field", "logs" (when recorded). No trailing newline.
+/// With `team_games` (three a side) also "team": {"stalls": {"R": {"mean", "ci95"}, "O": ...},
+/// "teammate_collisions", "conceded_after_foul", "fouls_for"} and per game "team_games".
 std::string TournamentJson(std::span<const GameScore> games, const TournamentStats& stats,
-                           const TournamentInfo& info);
+                           const TournamentInfo& info,
+                           std::span<const TeamGameStats> team_games = {});
 
 // ---------------------------------------------------------------------------------------------
 // Running games
@@ -90,6 +137,10 @@ struct TournamentOptions {
   /// both at 0 every game of a tournament is the same game.
   double position_noise = 0.002;  ///< metres, std dev of observed x and y
   double heading_noise = 0.02;    ///< radians, std dev of observed headings
+  /// O's top speed (m/s; TeamConfig::SetTopSpeed): a fast team ~0.8, a slow one ~0.4;
+  /// nullopt = the same as R (0.6).
+  std::optional<double> opponent_speed;
+  TeamPlayOptions team_play;      ///< three a side (docs/team.md)
   bool IsValid(std::string* why) const;
 };
 
@@ -110,6 +161,8 @@ struct TournamentResult {
   TournamentInfo info;           ///< model path, seed, minutes, solo, field, log paths
   double wall_seconds = 0.0;     ///< seconds of wall time the games took
   double game_seconds = 0.0;     ///< seconds of game time played in all
+  /// Three a side: per game, in game order (shape = [games]); empty one on one.
+  std::vector<TeamGameStats> team_games;
 };
 
 /// Plays the tournament: validates the options (UsageError), loads the model (DataError),

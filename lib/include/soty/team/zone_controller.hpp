@@ -29,6 +29,9 @@ struct ZoneControllerConfig {
   std::optional<SetPlayBook> set_plays;
   /// Metres: a set-play robot within this of its point runs its `then` action.
   double arrive_distance = 0.05;
+  /// Positioning moves (hold, guard, block point, free place) with the firmware's IR
+  /// obstacle avoidance (the robot steers round a robot in its way, docs/asm.md).
+  bool avoid_teammates = true;
   bool IsValid(std::string* why) const;
 };
 
