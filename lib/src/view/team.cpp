@@ -73,12 +73,23 @@ cv::Mat DrawAreasFigure(const FieldGeometry& field, const team::Strategy& strate
                     0.0, tinted);
     tinted.copyTo(img, mask);
   }
+  // Area outlines, clipped to the field like the tint; then the field's outline again on top.
+  cv::Mat lines = img.clone();
+  for (std::size_t i = 0; i < strategy.robots.size(); ++i) {
+    for (const team::Rect& r : strategy.robots[i].area.rects) {
+      cv::polylines(lines, std::vector<std::vector<cv::Point>>{rect_corners(r)}, true,
+                    AreaColour(static_cast<int>(i)) * 0.8, 2, cv::LINE_AA);
+    }
+  }
+  lines.copyTo(img, field_mask);
+  {
+    std::vector<cv::Point> poly;
+    for (Vec2 p : field.Outline()) poly.push_back(Px(tf.ToPixel(p)));
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(0, 0, 0), 2,
+                  cv::LINE_AA);
+  }
   for (std::size_t i = 0; i < strategy.robots.size(); ++i) {
     const cv::Scalar c = AreaColour(static_cast<int>(i));
-    for (const team::Rect& r : strategy.robots[i].area.rects) {
-      cv::polylines(img, std::vector<std::vector<cv::Point>>{rect_corners(r)}, true, c * 0.8, 2,
-                    cv::LINE_AA);
-    }
     const Vec2 home = team::HomeSpot(field, side, strategy.robots[i].area);
     const cv::Point p = Px(tf.ToPixel(home));
     const int half = static_cast<int>(std::lround(0.0375 * ppm));
