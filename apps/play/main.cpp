@@ -121,10 +121,17 @@ int RunMatch(MatchArgs a) {
                                 : strategy + ", " + std::string(soty::team::ZoneName(zone)) +
                                       " zone" + (tp.set_plays ? ", set plays" : "");
       };
-      std::printf("\n%d a side: R %s; O %s\n", tp.team_size, who(tp.strategy, tp.zone).c_str(),
+      std::printf("\n%d a side: R %s; O %s\n", a.tournament.team_size, who(tp.strategy, tp.zone).c_str(),
                   who(tp.opponent_strategy, tp.opponent_zone).c_str());
       std::fputs(soty::game::FormatTeamSummary(soty::game::SummariseTeamGames(r.team_games)).c_str(),
                  stdout);
+    }
+    if (r.info.team_size != 1) {
+      const soty::game::RestartCounts& k = r.info.restarts;
+      std::printf("%d a side; restarts: %lld kick-offs, %lld free balls, %lld penalty kicks, "
+                  "%lld free kicks, %lld goal kicks\n",
+                  r.info.team_size, k.kickoffs, k.free_balls, k.penalty_kicks, k.free_kicks,
+                  k.goal_kicks);
     }
     if (!r.info.logs.empty())
       std::printf("logs: %s\n", a.tournament.record_dir.c_str());
@@ -410,6 +417,8 @@ int RunServeCommand(ServeArgs& a) {
   a.o.referee.placement = soty::app::Endpoint("--placement", a.placement);
   if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
   a.o.referee.rules.duration = a.minutes * 60.0;
+  // Three a side: the goal-area fouls (penalty kick, free kick, goal kick), as in soty's games.
+  a.o.referee.rules.fouls = a.o.blue_robots >= 3 && a.o.yellow_robots >= 3;
   a.o.referee.goal_placement_time = 2.0 * a.o.referee.placement_time;
   a.o.referee.seed = a.o.seed;
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
@@ -496,11 +505,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
+  match->add_option("--team-size", m.tournament.team_size,
+                    "Robots a team: 1 (one on one) or 3 (three a side with the goal-area fouls; "
+                    "docs/team.md; without --strategy each robot its own ASM)")
+      ->capture_default_str();
   match->add_option("--opponent-speed", m.tournament.opponent_speed,
                     "O's top speed, m/s (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
   soty::game::TeamPlayOptions& tp = m.tournament.team_play;
-  match->add_option("--team-size", tp.team_size, "Robots a team: 1 or 3 (docs/team.md)")
-      ->capture_default_str();
   match->add_option("--strategy", tp.strategy,
                     "With --team-size 3: R's strategy (3-0-0, 1-1-1, 0-2-1); without it R's "
                     "robots each play their own ASM (the independent baseline)");

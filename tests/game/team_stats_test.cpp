@@ -37,24 +37,23 @@ TEST(TeamGameStats, CountsGoalsConcededWithinFiveSecondsOfAFoul) {
 }
 
 TEST(TeamPlayOptions, StrategiesNeedThreeASide) {
-  TeamPlayOptions o;
-  std::string why;
-  EXPECT_TRUE(o.IsValid(&why));
-  o.strategy = "1-1-1";
-  EXPECT_FALSE(o.IsValid(&why));
-  o.team_size = 3;
-  EXPECT_TRUE(o.IsValid(&why)) << why;
-  o.team_size = 2;
-  EXPECT_FALSE(o.IsValid(&why));
   TournamentOptions t;
-  t.team_play.team_size = 3;
+  std::string why;
+  EXPECT_TRUE(t.IsValid(&why));
+  t.team_play.strategy = "1-1-1";
+  EXPECT_FALSE(t.IsValid(&why));
+  t.team_size = 3;
+  EXPECT_TRUE(t.IsValid(&why)) << why;
+  t.team_size = 2;
+  EXPECT_FALSE(t.IsValid(&why));
+  t.team_size = 3;
   t.solo = true;
   EXPECT_FALSE(t.IsValid(&why));
 }
 
 TEST(TournamentGame, ThreeASideWithStrategiesNamesTheControllers) {
   TournamentOptions t;
-  t.team_play.team_size = 3;
+  t.team_size = 3;
   t.team_play.strategy = "0-2-1";
   t.opponent_speed = 0.4;
   const GameConfig c = TournamentGame(t, std::nullopt, 0);

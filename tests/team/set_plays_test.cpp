@@ -34,13 +34,13 @@ TEST(SetPlays, SelectionPrefersTheExactTaker) {
   EXPECT_EQ(free_us, book.Select(RestartKind::kFreeBall, Taker::kThem));
   // The goal-keeper sweeps a penalty against us.
   const Strategy& s = *BuiltinStrategies().Find("1-1-1");
-  const SetPlayMove* keeper = theirs->MoveFor(s, 0);
+  const SetPlayMove* keeper = theirs->MoveFor(s, 2);
   ASSERT_NE(keeper, nullptr);
   EXPECT_EQ(keeper->then, Then::kSweepBall);
   EXPECT_EQ(ThenAction(keeper->then), agent::ActionId::kSweepBall);
   // The striker shoots ours.
-  ASSERT_NE(ours->MoveFor(s, 2), nullptr);
-  EXPECT_EQ(ours->MoveFor(s, 2)->then, Then::kShoot);
+  ASSERT_NE(ours->MoveFor(s, 0), nullptr);
+  EXPECT_EQ(ours->MoveFor(s, 0)->then, Then::kShoot);
 }
 
 TEST(SetPlays, MovesGoToTheRobotOfTheirRoleAndRank) {
@@ -51,11 +51,11 @@ TEST(SetPlays, MovesGoToTheRobotOfTheirRoleAndRank) {
                                          "p.json");
   const SetPlay& play = book.plays.at(0);
   const Strategy& s021 = *BuiltinStrategies().Find("0-2-1");
+  ASSERT_NE(play.MoveFor(s021, 0), nullptr);
+  EXPECT_EQ(play.MoveFor(s021, 0)->then, Then::kBlock);  // the first defender
   ASSERT_NE(play.MoveFor(s021, 1), nullptr);
-  EXPECT_EQ(play.MoveFor(s021, 1)->then, Then::kBlock);  // the first defender
-  ASSERT_NE(play.MoveFor(s021, 2), nullptr);
-  EXPECT_EQ(play.MoveFor(s021, 2)->then, Then::kHold);   // the second
-  EXPECT_EQ(play.MoveFor(s021, 0), nullptr);             // no move for the goal-keeper
+  EXPECT_EQ(play.MoveFor(s021, 1)->then, Then::kHold);   // the second
+  EXPECT_EQ(play.MoveFor(s021, 2), nullptr);             // no move for the goal-keeper
   EXPECT_EQ(book.Select(RestartKind::kPenaltyKick, Taker::kThem), nullptr);
 }
 

@@ -31,12 +31,14 @@ TEST(Strategies, BuiltinHasThePapersThree) {
   ASSERT_TRUE(s300 && s111 && s021);
   for (const RobotRole& r : s300->robots) EXPECT_EQ(r.role, Role::kStriker);
   EXPECT_EQ(s300->GoalKeeper(), -1);
-  EXPECT_EQ(s111->robots[0].role, Role::kGoalKeeper);
+  // The goal-keeper is the last robot (id K-1: the referee places it in goal at restarts),
+  // the striker the first (id 0: the referee's taker).
+  EXPECT_EQ(s111->robots[2].role, Role::kGoalKeeper);
   EXPECT_EQ(s111->robots[1].role, Role::kDefender);
-  EXPECT_EQ(s111->robots[2].role, Role::kStriker);
+  EXPECT_EQ(s111->robots[0].role, Role::kStriker);
+  EXPECT_EQ(s021->robots[0].role, Role::kDefender);
   EXPECT_EQ(s021->robots[1].role, Role::kDefender);
-  EXPECT_EQ(s021->robots[2].role, Role::kDefender);
-  EXPECT_EQ(s021->GoalKeeper(), 0);
+  EXPECT_EQ(s021->GoalKeeper(), 2);
   EXPECT_EQ(book.Find("2-1-0"), nullptr);
 }
 
@@ -61,8 +63,8 @@ TEST(Strategies, EveryPointOfTheFieldIsInSomeAreaOf111And300) {
 TEST(Areas, MembershipFollowsTheTeamsSide) {
   const FieldGeometry f = FieldGeometry::Mirosot96();
   const Strategy& s = *BuiltinStrategies().Find("1-1-1");
-  const Area& keeper = s.robots[0].area;
-  const Area& striker = s.robots[2].area;
+  const Area& keeper = s.robots[2].area;
+  const Area& striker = s.robots[0].area;
   // In front of the -x goal: the goal-keeper's area of the team defending -x, not of the other.
   const Vec2 near_neg_goal{-0.6, 0.05};
   EXPECT_TRUE(InArea(f, Side::kNegX, keeper, near_neg_goal));

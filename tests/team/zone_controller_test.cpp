@@ -48,7 +48,7 @@ TEST(ZoneController, PlainLetsTwoRobotsGoForABoundaryBallModifiedOne) {
     ZoneController c = Make("1-1-1", zone);
     int chasers = 0;
     for (int f = 0; f < 3; ++f) {
-      const auto d = c.Step(Obs(f / 60.0, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}}));
+      const auto d = c.Step(Obs(f / 60.0, {0.0, 0.0}, {{0.12, -0.12}, {-0.1, 0.1}, {-0.46, 0}}));
       ASSERT_EQ(d.size(), 3u);
       chasers = 0;
       for (const auto& x : d) chasers += GoesForBall(x.action);
@@ -58,31 +58,31 @@ TEST(ZoneController, PlainLetsTwoRobotsGoForABoundaryBallModifiedOne) {
 }
 
 TEST(ZoneController, PlainHoldsHomeSpotsModifiedGuardsTheGoal) {
-  const TeamObservation o = Obs(0.0, {0.3, 0.2}, {{-0.2, 0.1}, {-0.1, 0.1}, {0.12, -0.12}});
+  const TeamObservation o = Obs(0.0, {0.3, 0.2}, {{0.12, -0.12}, {-0.1, 0.1}, {-0.2, 0.1}});
   ZoneController plain = Make("1-1-1", Zone::kPlain);
   const auto p = plain.Step(o);
-  const Vec2 keeper_home = HomeSpot(o.field, o.side, plain.strategy().robots[0].area);
-  EXPECT_NEAR((p[0].command.destination - keeper_home).Norm(), 0.0, 1e-9);
-  EXPECT_EQ(plain.assignments()[0].task, Task::kHold);
+  const Vec2 keeper_home = HomeSpot(o.field, o.side, plain.strategy().robots[2].area);
+  EXPECT_NEAR((p[2].command.destination - keeper_home).Norm(), 0.0, 1e-9);
+  EXPECT_EQ(plain.assignments()[2].task, Task::kHold);
   ZoneController mod = Make("1-1-1", Zone::kModified);
   const auto m = mod.Step(o);
-  EXPECT_EQ(mod.assignments()[0].task, Task::kGuard);
-  EXPECT_EQ(m[0].action, agent::ActionId::kBlock);
-  EXPECT_GT(m[0].command.velocity_level, 0);
+  EXPECT_EQ(mod.assignments()[2].task, Task::kGuard);
+  EXPECT_EQ(m[2].action, agent::ActionId::kBlock);
+  EXPECT_GT(m[2].command.velocity_level, 0);
 }
 
 TEST(ZoneController, TheOperatorSwitchesTheStrategy) {
   ZoneController c = Make("1-1-1", Zone::kModified);
-  const TeamObservation o = Obs(0.0, {-0.42, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}});
+  const TeamObservation o = Obs(0.0, {-0.42, 0.0}, {{0.12, -0.12}, {-0.1, 0.1}, {-0.46, 0}});
   c.Step(o);
-  EXPECT_EQ(c.assignments()[0].task, Task::kSweep);  // the goal-keeper's area
+  EXPECT_EQ(c.assignments()[2].task, Task::kSweep);  // the goal-keeper's area
   c.SetStrategy(*BuiltinStrategies().Find("3-0-0"));
   EXPECT_EQ(c.strategy().name, "3-0-0");
   TeamObservation o2 = o;
   o2.time = 1.0 / 60;
   c.Step(o2);
-  EXPECT_EQ(c.assignments()[0].task, Task::kFree);  // no goal-keeper any more: the centre lane
-  EXPECT_EQ(c.assignments()[1].task, Task::kPlay);
+  EXPECT_EQ(c.assignments()[2].task, Task::kFree);  // no goal-keeper any more
+  EXPECT_EQ(c.assignments()[1].task, Task::kPlay);   // the centre lane's striker
   Strategy two = c.strategy();
   two.robots.pop_back();
   EXPECT_THROW(c.SetStrategy(two), UsageError);
@@ -92,7 +92,7 @@ TEST(ZoneController, APenaltyAgainstUsIsSweptByTheGoalKeeper) {
   for (bool with_plays : {false, true}) {
     ZoneController c = Make("1-1-1", Zone::kModified, with_plays);
     // The referee holds play for the penalty taken by the other team (1), ball on its spot.
-    TeamObservation held = Obs(0.0, {-0.25, 0.0}, {{-0.49, 0}, {0.1, 0.3}, {0.1, -0.3}});
+    TeamObservation held = Obs(0.0, {-0.25, 0.0}, {{0.1, -0.3}, {0.1, 0.3}, {-0.49, 0}});
     held.state = PlayState::kKickoff;
     held.restart = Restart{RestartKind::kPenaltyKick, 1};
     for (int f = 0; f < 5; ++f) {
@@ -110,9 +110,9 @@ TEST(ZoneController, APenaltyAgainstUsIsSweptByTheGoalKeeper) {
       EXPECT_EQ(c.set_play_active(), with_plays);
     }
     if (with_plays) {
-      EXPECT_EQ(d[0].action, agent::ActionId::kSweepBall);  // the play's "then"
-      EXPECT_EQ(d[2].action, agent::ActionId::kStop);       // the striker holds the centre
-      EXPECT_NEAR(d[2].command.destination.x, 0.0, 0.01);
+      EXPECT_EQ(d[2].action, agent::ActionId::kSweepBall);  // the play's "then"
+      EXPECT_EQ(d[0].action, agent::ActionId::kStop);       // the striker holds the centre
+      EXPECT_NEAR(d[0].command.destination.x, 0.0, 0.01);
     } else {
       // The ball (u = -0.25) lies in the defender's area: the defender plays it.
       EXPECT_EQ(c.assignments()[1].task, Task::kPlay);
@@ -122,7 +122,7 @@ TEST(ZoneController, APenaltyAgainstUsIsSweptByTheGoalKeeper) {
 
 TEST(ZoneController, ASetPlayRunsForItsSecondsOnly) {
   ZoneController c = Make("1-1-1", Zone::kModified, true);
-  TeamObservation o = Obs(0.0, {0.0, 0.0}, {{-0.46, 0}, {-0.2, 0.1}, {-0.06, 0.0}});
+  TeamObservation o = Obs(0.0, {0.0, 0.0}, {{-0.06, 0.0}, {-0.2, 0.1}, {-0.46, 0}});
   o.state = PlayState::kKickoff;
   o.restart = Restart{RestartKind::kKickoff, 0};
   c.Step(o);

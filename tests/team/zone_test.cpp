@@ -30,10 +30,10 @@ const Strategy& S(const char* name) { return *BuiltinStrategies().Find(name); }
 
 TEST(Zone, PlainActsOnlyInTheAreaAndHoldsHomeElsewhere) {
   for (Side side : {Side::kNegX, Side::kPosX}) {
-    const TeamView v = View(side, {0.3, 0.1}, {{-0.46, 0}, {-0.25, 0}, {0.1, 0}});
+    const TeamView v = View(side, {0.3, 0.1}, {{0.1, 0}, {-0.25, 0}, {-0.46, 0}});
     const auto a = AssignPlain(S("1-1-1"), v);
-    EXPECT_EQ(a[2].task, Task::kPlay);
-    EXPECT_EQ(a[0].task, Task::kHold);
+    EXPECT_EQ(a[0].task, Task::kPlay);
+    EXPECT_EQ(a[2].task, Task::kHold);
     EXPECT_EQ(a[1].task, Task::kHold);
     const Vec2 home = HomeSpot(v.field, side, S("1-1-1").robots[1].area);
     EXPECT_NEAR((a[1].target - home).Norm(), 0.0, 1e-12);
@@ -42,61 +42,62 @@ TEST(Zone, PlainActsOnlyInTheAreaAndHoldsHomeElsewhere) {
 
 TEST(Zone, PlainSendsTwoRobotsAtABallOnABoundaryAndModifiedOne) {
   // u = 0 lies in the defender's and in the striker's area of 1-1-1: the paper's collision.
-  const TeamView v = View(Side::kNegX, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.12, -0.12}});
+  const TeamView v = View(Side::kNegX, {0.0, 0.0}, {{0.12, -0.12}, {-0.1, 0.1}, {-0.46, 0}});
   const auto plain = AssignPlain(S("1-1-1"), v);
   EXPECT_EQ(plain[1].task, Task::kPlay);
-  EXPECT_EQ(plain[2].task, Task::kPlay);
+  EXPECT_EQ(plain[0].task, Task::kPlay);
   EXPECT_EQ(Chasers(plain), 2);
   ModifiedZone zone;
   const auto mod = zone.Assign(S("1-1-1"), v);
   EXPECT_EQ(Chasers(mod), 1);
   EXPECT_EQ(zone.owner(), 1);  // the defender is nearer
-  EXPECT_EQ(mod[0].task, Task::kGuard);
-  EXPECT_EQ(mod[2].task, Task::kFree);
+  EXPECT_EQ(mod[2].task, Task::kGuard);
+  EXPECT_EQ(mod[0].task, Task::kFree);
 }
 
 TEST(Zone, TheGoalKeeperSweepsABallInItsArea) {
-  const TeamView v = View(Side::kPosX, {-0.42, 0.1}, {{-0.46, 0}, {-0.25, 0}, {0.1, 0}});
+  const TeamView v = View(Side::kPosX, {-0.42, 0.1}, {{0.1, 0}, {-0.25, 0}, {-0.46, 0}});
   ModifiedZone zone;
   const auto a = zone.Assign(S("1-1-1"), v);
-  EXPECT_EQ(a[0].task, Task::kSweep);
+  EXPECT_EQ(a[2].task, Task::kSweep);
   EXPECT_EQ(Chasers(a), 1);
-  EXPECT_EQ(AssignPlain(S("1-1-1"), v)[0].task, Task::kSweep);
+  EXPECT_EQ(AssignPlain(S("1-1-1"), v)[2].task, Task::kSweep);
 }
 
 TEST(Zone, ABallInNobodysAreaStallsPlainButNotModified) {
   // 0-2-1 leaves the opponent's last 30% to nobody.
-  const TeamView v = View(Side::kNegX, {0.4, 0.0}, {{-0.46, 0}, {-0.22, 0.2}, {0.1, -0.2}});
+  const TeamView v = View(Side::kNegX, {0.4, 0.0}, {{-0.22, 0.2}, {0.1, -0.2}, {-0.46, 0}});
   EXPECT_EQ(Chasers(AssignPlain(S("0-2-1"), v)), 0);
   ModifiedZone zone;
   const auto a = zone.Assign(S("0-2-1"), v);
   EXPECT_EQ(Chasers(a), 1);
-  EXPECT_EQ(a[2].task, Task::kPlay);  // the nearer defender
-  EXPECT_EQ(a[0].task, Task::kGuard);
+  EXPECT_EQ(a[1].task, Task::kPlay);  // the nearer defender
+  EXPECT_EQ(a[2].task, Task::kGuard);
 }
 
 TEST(Zone, ADefenderBlocksABallInTheOwnHalfItDoesNotOwn) {
   // 0-2-1: ball on the left defender's side of the own half.
-  const TeamView v = View(Side::kNegX, {-0.15, 0.25}, {{-0.46, 0}, {-0.2, 0.2}, {-0.2, -0.2}});
+  const TeamView v = View(Side::kNegX, {-0.15, 0.25}, {{-0.2, 0.2}, {-0.2, -0.2}, {-0.46, 0}});
   ModifiedZone zone;
   const auto a = zone.Assign(S("0-2-1"), v);
-  EXPECT_EQ(a[1].task, Task::kPlay);
-  EXPECT_EQ(a[2].task, Task::kBlock);
+  EXPECT_EQ(a[0].task, Task::kPlay);
+  EXPECT_EQ(a[1].task, Task::kBlock);
   const ZoneParams p;
-  EXPECT_GE((a[2].target - v.ball).Norm(), p.ball_clearance - 1e-9);
+  EXPECT_GE((a[1].target - v.ball).Norm(), p.ball_clearance - 1e-9);
+  EXPECT_FALSE(v.field.InGoalArea(v.side, a[1].target));
   // On the goal -> ball line.
   const Vec2 g = v.field.GoalCentre(Side::kNegX);
-  EXPECT_NEAR(Cross(a[2].target - g, v.ball - g), 0.0, 1e-9);
+  EXPECT_NEAR(Cross(a[1].target - g, v.ball - g), 0.0, 1e-9);
 }
 
 TEST(Zone, TheOwnerKeepsThePriorityWhileItsAreaHoldsTheBall) {
   ModifiedZone zone;
-  TeamView v = View(Side::kNegX, {0.0, 0.0}, {{-0.46, 0}, {-0.1, 0.1}, {0.1, -0.1}});
+  TeamView v = View(Side::kNegX, {0.0, 0.0}, {{0.12, -0.12}, {-0.1, 0.1}, {-0.46, 0}});
   v.ball_velocity = {0.3, 0.0};
   zone.Assign(S("1-1-1"), v);
   ASSERT_EQ(zone.owner(), 1);
   // The striker comes nearer, the ball stays in both areas: no switch.
-  v.own[2].position = v.ball + Vec2{0.05, 0.0};
+  v.own[0].position = v.ball + Vec2{0.05, 0.0};
   v.time += 0.1;
   zone.Assign(S("1-1-1"), v);
   EXPECT_EQ(zone.owner(), 1);
@@ -104,14 +105,14 @@ TEST(Zone, TheOwnerKeepsThePriorityWhileItsAreaHoldsTheBall) {
   v.ball = FromFractions(v.field, v.side, {0.2, 0.0});
   v.time += 0.1;
   zone.Assign(S("1-1-1"), v);
-  EXPECT_EQ(zone.owner(), 2);
+  EXPECT_EQ(zone.owner(), 0);
 }
 
 TEST(Zone, ABlockedOwnerPassesThePriorityOn) {
   ZoneParams p;
   ModifiedZone zone(p);
   // Striker on a still ball deep in the opponent's half, an opponent against it.
-  TeamView v = View(Side::kNegX, {0.4, 0.1}, {{-0.46, 0}, {-0.1, 0}, {0.36, 0.1}}, {{0.44, 0.1}});
+  TeamView v = View(Side::kNegX, {0.4, 0.1}, {{0.36, 0.1}, {-0.1, 0}, {-0.46, 0}}, {{0.44, 0.1}});
   int owner_before = -1;
   bool switched = false;
   for (int f = 0; f < 200; ++f) {
@@ -126,8 +127,23 @@ TEST(Zone, ABlockedOwnerPassesThePriorityOn) {
       break;
     }
   }
-  EXPECT_EQ(owner_before, 2);
+  EXPECT_EQ(owner_before, 0);
   EXPECT_TRUE(switched);
+}
+
+TEST(Zone, ABallInTheOwnGoalAreaIsTheGoalKeepersAlone) {
+  // 1-1-1: the defender's corner strip reaches the goal area's side; the defender is nearer.
+  const TeamView v = View(Side::kNegX, {-0.46, 0.27}, {{0.1, 0}, {-0.44, 0.3}, {-0.46, -0.1}});
+  ASSERT_TRUE(v.field.InGoalArea(v.side, v.ball));
+  ModifiedZone zone;
+  const auto a = zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(a[2].task, Task::kSweep);
+  EXPECT_EQ(Chasers(a), 1);
+  for (const Assignment& x : a) {
+    if (x.task == Task::kFree) {
+      EXPECT_FALSE(v.field.InPenaltyArea(v.side, x.target));
+    }
+  }
 }
 
 TEST(Zone, ModifiedNeverAssignsTwoChasers) {

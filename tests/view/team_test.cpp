@@ -23,12 +23,12 @@ TEST(AreasFigure, TintsEachAreaInItsRobotsColour) {
     const int y = static_cast<int>(std::lround(64 + 30 + (half_h - p.y) * ppm));
     return img.at<cv::Vec3b>(y, x);
   };
-  // Dominant channel of the tint: goal-keeper green (index 0), defender blue, striker red
-  // (BGR colours of AreaColour).
+  // Dominant channel of the tint (BGR colours of AreaColour: robot index 0 green, 1 blue,
+  // 2 red).
   auto dominant = [](cv::Vec3b c) { return c[0] > c[1] && c[0] > c[2] ? 0 : c[1] > c[2] ? 1 : 2; };
-  EXPECT_EQ(dominant(pixel({-0.55, 0.1})), 1);  // G channel: the goal-keeper
-  EXPECT_EQ(dominant(pixel({-0.2, 0.3})), 0);   // B channel: the defender
-  EXPECT_EQ(dominant(pixel({0.4, -0.3})), 2);   // R channel: the striker
+  EXPECT_EQ(dominant(pixel({-0.55, 0.1})), 2);  // R channel: the goal-keeper (robot 3)
+  EXPECT_EQ(dominant(pixel({-0.2, 0.3})), 0);   // B channel: the defender (robot 2)
+  EXPECT_EQ(dominant(pixel({0.4, -0.3})), 1);   // G channel: the striker (robot 1)
   const cv::Mat again = DrawAreasFigure(f, s, ppm);
   EXPECT_EQ(cv::norm(img, again, cv::NORM_INF), 0.0);
 }

@@ -75,6 +75,13 @@ std::string TournamentJson(std::span<const GameScore> games, const TournamentSta
                                  {"free_balls", g.free_balls}});
     }
   }
+  if (info.team_size != 1) {
+    j["team_size"] = info.team_size;
+    const RestartCounts& r = info.restarts;
+    j["restarts"] = {{"kickoff", r.kickoffs},         {"free_ball", r.free_balls},
+                     {"penalty_kick", r.penalty_kicks}, {"free_kick", r.free_kicks},
+                     {"goal_kick", r.goal_kicks}};
+  }
   return stats::JsonLine(j);
 }
 
@@ -114,6 +121,14 @@ std::string FormatTeamSummary(const TeamSummary& s) {
          line("teammate collisions", s.teammate_collisions) +
          line("goals conceded <= 5 s after a foul", s.conceded_after_foul) +
          line("fouls awarded (penalty/free/goal kick)", s.fouls_for);
+}
+
+void RestartCounts::Add(const GameResult& r) {
+  kickoffs += r.kickoffs;
+  free_balls += r.free_balls;
+  penalty_kicks += r.penalty_kicks;
+  free_kicks += r.free_kicks;
+  goal_kicks += r.goal_kicks;
 }
 
 std::uint64_t GameSeed(std::uint64_t tournament_seed, int index) {
@@ -163,26 +178,29 @@ bool TournamentOptions::IsValid(std::string* why) const {
   if (!FieldGeometry::FromName(field))
     return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
   if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
+  if (team_size != 1 && team_size != 3)
+    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
+  if (team_size != 1 && solo) return fail("--solo plays one robot: not with --team-size 3");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
   if (opponent_speed && !(std::isfinite(*opponent_speed) && *opponent_speed >= 0.1 &&
                           *opponent_speed <= 3.0))
     return fail("--opponent-speed must be in [0.1, 3] m/s");
   if (opponent_speed && solo) return fail("--opponent-speed needs an opponent (not --solo)");
-  if (!team_play.IsValid(why)) return false;
-  if (team_play.team_size > 1 && solo) return fail("--team-size 3 does not play --solo");
+  if (!team_play.IsValid(team_size, static_cast<bool>(controllers), why)) return false;
   return true;
 }
 
-bool TeamPlayOptions::IsValid(std::string* why) const {
+bool TeamPlayOptions::IsValid(int team_size, bool controllers, std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
-  if (team_size != 1 && team_size != 3)
-    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
-  if (team_size == 1 && (!strategy.empty() || !opponent_strategy.empty()))
+  const bool strategies = !strategy.empty() || !opponent_strategy.empty();
+  if (team_size == 1 && strategies)
     return fail("--strategy and --opponent-strategy need --team-size 3");
+  if (controllers && strategies)
+    return fail("--strategy and --opponent-strategy make the controllers: not with controllers");
   return true;
 }
 
@@ -238,13 +256,15 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.overwrite = options.overwrite;
   if (options.opponent_speed) c.teams[1].SetTopSpeed(*options.opponent_speed);
   std::string team_notes;
-  if (const TeamPlayOptions& tp = options.team_play; tp.team_size > 1) {
-    c.SetTeamSize(tp.team_size);
-    team_notes = ", " + std::to_string(tp.team_size) + " a side";
+  if (const TeamPlayOptions& tp = options.team_play; options.team_size > 1) {
+    c.SetTeamSize(options.team_size);
+    c.controllers = options.controllers;
+    c.controller_name = options.controller_name;
+    team_notes = ", " + std::to_string(options.team_size) + " a side";
     if (!tp.strategy.empty() || !tp.opponent_strategy.empty()) {
       const team::StrategyBook book =
           tp.strategies_path.empty() ? team::BuiltinStrategies()
-                                     : team::ReadStrategies(tp.strategies_path, tp.team_size);
+                                     : team::ReadStrategies(tp.strategies_path, options.team_size);
       const std::string file =
           tp.strategies_path.empty() ? std::string(team::kBuiltinStrategiesPath) : tp.strategies_path;
       std::array<std::optional<team::Strategy>, 2> strategy;
@@ -320,7 +340,9 @@ TournamentResult RunTournament(const TournamentOptions& options) {
   result.info.minutes = options.minutes;
   result.info.solo = options.solo;
   result.info.field = options.field;
+  result.info.team_size = options.team_size;
   std::vector<double> durations(options.games, 0.0);
+  std::vector<RestartCounts> restarts(static_cast<std::size_t>(options.games));
 
   RunGamesOptions run;
   run.num_games = options.games;
@@ -328,7 +350,7 @@ TournamentResult RunTournament(const TournamentOptions& options) {
   run.seed = options.seed;
   run.task = options.solo ? "solo games" : "games";
   const auto start = std::chrono::steady_clock::now();
-  const bool teams = options.team_play.team_size > 1;
+  const bool teams = options.team_size > 1;
   if (teams) result.team_games.resize(static_cast<std::size_t>(options.games));
   result.games = RunGames(run, [&](int index, [[maybe_unused]] std::uint64_t seed) {
     GameConfig config = TournamentGame(options, model, index);
@@ -339,11 +361,19 @@ TournamentResult RunTournament(const TournamentOptions& options) {
       result.team_games[static_cast<std::size_t>(index)] =
           ComputeTeamGameStats(r, config.world.frame_period);
     }
+    restarts[static_cast<std::size_t>(index)].Add(r);
     return GameScore{r.goals[0], r.goals[1]};
   });
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (double d : durations) result.game_seconds += d;
+  for (const RestartCounts& r : restarts) {
+    result.info.restarts.kickoffs += r.kickoffs;
+    result.info.restarts.free_balls += r.free_balls;
+    result.info.restarts.penalty_kicks += r.penalty_kicks;
+    result.info.restarts.free_kicks += r.free_kicks;
+    result.info.restarts.goal_kicks += r.goal_kicks;
+  }
   result.stats = ComputeStats(result.games);
   if (!options.record_dir.empty()) {
     for (int i = 0; i < options.games; ++i)

@@ -84,11 +84,16 @@ std::optional<Vec2> ZoneBlockPoint(const FieldGeometry& field, Side side, Vec2 b
   const double dist = (d).Norm();
   const double far = dist - params.ball_clearance;
   if (far < params.block_min_distance) return std::nullopt;
-  const double s = std::clamp(0.5 * dist, params.block_min_distance, far);
-  const Vec2 p = ClipToField(field, g + d * (s / dist), params.wall_inset);
-  // Clipping at a wall may bring it nearer the ball: then there is no room to block.
-  if ((p - ball).Norm() < params.ball_clearance) return std::nullopt;
-  return p;
+  // Outside the own goal area (only the goal-keeper may stand there: the referee's penalty
+  // rule, docs/simulator.md "Fouls"), stepping out along the line when needed.
+  for (double s = std::clamp(0.5 * dist, params.block_min_distance, far); s <= far + 1e-12;
+       s += 0.01) {
+    const Vec2 p = ClipToField(field, g + d * (s / dist), params.wall_inset);
+    // Clipping at a wall may bring it nearer the ball: then there is no room to block.
+    if ((p - ball).Norm() < params.ball_clearance) return std::nullopt;
+    if (!field.InGoalArea(side, p)) return p;
+  }
+  return std::nullopt;
 }
 
 std::vector<Assignment> AssignPlain(const Strategy& strategy, const TeamView& view) {
@@ -161,7 +166,13 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
     return best;
   };
   int owner = -1;
-  if (relief_owner_ >= 0 && view.time < relief_until_) {
+  const bool ball_in_goal_area = view.field.InGoalArea(view.side, view.ball);
+  if (keeper >= 0 && ball_in_goal_area) {
+    // The goal area is the goal-keeper's alone: a second robot in it with the ball there is
+    // a penalty kick.
+    owner = keeper;
+    relief_owner_ = -1;
+  } else if (relief_owner_ >= 0 && view.time < relief_until_) {
     owner = relief_owner_;
   } else {
     relief_owner_ = -1;
@@ -175,7 +186,7 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
   // opponent). After relief_time the priority passes to the nearest other robot that is not
   // the goal-keeper, for relief_time.
   const bool still = (view.ball_velocity).Norm() < params_.still_ball_speed;
-  if (still && dist_to_ball(owner) < params_.owner_near) {
+  if (still && dist_to_ball(owner) < params_.owner_near && !(keeper >= 0 && ball_in_goal_area)) {
     if (still_since_ < 0.0) still_since_ = view.time;
     if (view.time - still_since_ >= params_.relief_time) {
       std::vector<int> others;
@@ -219,7 +230,10 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
     // already given, clear of the ball, not too far from the robot's home spot.
     const Vec2 home = HomeSpot(view.field, view.side, strategy.robots[i].area);
     auto score = [&](Vec2 p) {
-      if ((p - view.ball).Norm() < params_.ball_clearance) {
+      // Clear of the ball, and out of the own penalty area (three robots in it are a free
+      // kick; the goal-keeper is there already).
+      if ((p - view.ball).Norm() < params_.ball_clearance ||
+          view.field.InPenaltyArea(view.side, p)) {
         return -std::numeric_limits<double>::infinity();
       }
       double room = 0.35;

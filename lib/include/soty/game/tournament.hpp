@@ -20,13 +20,22 @@
 
 namespace soty::game {
 
+/// Restarts by kind, summed over games.
+struct RestartCounts {
+  long long kickoffs = 0;
+  long long free_balls = 0;
+  long long penalty_kicks = 0;
+  long long free_kicks = 0;
+  long long goal_kicks = 0;
+  void Add(const GameResult& r);
+};
+
 // The score types are the stats module's; named here too for the game API's users.
 using stats::GameScore;
 using stats::TournamentStats;
 
 /// Three a side in soty-play match (docs/team.md): each team's strategy and zone defense.
 struct TeamPlayOptions {
-  int team_size = 1;  ///< robots a team: 1 (one on one) or 3
   /// R's (team 0's) strategy by name (3-0-0, 1-1-1, 0-2-1 in the built-in file); "" = the
   /// baseline team::IndependentController (one ASM per robot, no team play).
   std::string strategy;
@@ -36,7 +45,9 @@ struct TeamPlayOptions {
   bool set_plays = true;          ///< both teams with a strategy play set plays after restarts
   std::string set_plays_path;     ///< set-play file; "" = models/strategies/set-plays.json
   std::string strategies_path;    ///< strategies file; "" = models/strategies/strategies.json
-  bool IsValid(std::string* why) const;  ///< team_size 1 or 3; strategies only with 3
+  /// With TournamentOptions::team_size 3 only, the strategies (and not with
+  /// TournamentOptions::controllers).
+  bool IsValid(int team_size, bool controllers, std::string* why) const;
 };
 
 /// What three-a-side games count besides the score (per game, R = team 0, O = team 1).
@@ -75,6 +86,10 @@ struct TournamentInfo {
   bool solo = false;             ///< R played alone
   std::string field = "mirosot96";  ///< field preset name
   std::vector<std::string> logs;    ///< shape = [n] or empty: log path of each game
+  int team_size = 1;                ///< robots a team
+  /// With team_size != 1: the restarts over all games, by kind (kick-offs, free balls,
+  /// penalty kicks, free kicks, goal kicks); JSON "restarts".
+  RestartCounts restarts;
 };
 
 /// One JSON object: "games": [{"home":..,"away":..}, ...], "wins", "draws", "losses",
@@ -137,6 +152,12 @@ struct TournamentOptions {
   /// both at 0 every game of a tournament is the same game.
   double position_noise = 0.002;  ///< metres, std dev of observed x and y
   double heading_noise = 0.02;    ///< radians, std dev of observed headings
+  /// Robots a team (GameConfig::SetTeamSize): 1 (one on one) or 3 (three a side, with the
+  /// goal-area fouls). `controllers` / `controller_name` as in GameConfig (empty: the
+  /// baseline team::IndependentController).
+  int team_size = 1;
+  TeamControllerFactory controllers;
+  std::string controller_name;
   /// O's top speed (m/s; TeamConfig::SetTopSpeed): a fast team ~0.8, a slow one ~0.4;
   /// nullopt = the same as R (0.6).
   std::optional<double> opponent_speed;

@@ -11,9 +11,11 @@
 // Modified zone defense: the robot in whose area the ball is (the one nearest the ball when
 // several areas hold it, the current owner kept while its area still does) has the priority
 // of action selection, and only it goes for the ball; when no area holds the ball the
-// nearest robot that is not the goal-keeper takes it. The others choose tasks that do not
+// nearest robot that is not the goal-keeper takes it; a ball in the own goal area is always
+// the goal-keeper's (a second robot there is a penalty kick). The others choose tasks that do not
 // conflict: the goal-keeper guards its goal line; a defender between the ball and its goal
-// blocks (keeping clear of the ball); everyone else moves to a free place. When the ball has
+// blocks (keeping clear of the ball, outside the goal area); everyone else moves to a free
+// place (outside the own penalty area). When the ball has
 // lain still for `relief_time` while the owner is on it (blocked, the paper's stall), the
 // priority passes to the next robot, which comes at the ball from elsewhere.
 #include <string>
