@@ -23,6 +23,9 @@
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/render.hpp"
+#include "soty/view/team.hpp"
+#include "soty/team/roles.hpp"
+#include "soty/team/zone.hpp"
 #include "soty/vision/calibration.hpp"
 
 namespace {
@@ -40,6 +43,9 @@ struct MatchArgs {
   double scale = soty::view::ViewOptions{}.pixels_per_metre;
   bool no_trails = false;
   int max_columns = 10;
+  std::string zone = "modified";
+  std::string opponent_zone = "modified";
+  bool no_set_plays = false;
 };
 
 // --view / --render: replays game `replay_game` (the same seed, so the same game) in memory.
@@ -64,7 +70,10 @@ void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   }
 }
 
-int RunMatch(const MatchArgs& a) {
+int RunMatch(MatchArgs a) {
+  a.tournament.team_play.zone = *soty::team::ZoneFromName(a.zone);
+  a.tournament.team_play.opponent_zone = *soty::team::ZoneFromName(a.opponent_zone);
+  a.tournament.team_play.set_plays = !a.no_set_plays;
   std::string why;
   if (!a.tournament.IsValid(&why)) throw UsageError(why);
   if (a.render_every < 1) throw UsageError("--render-every must be at least 1");
@@ -90,7 +99,7 @@ int RunMatch(const MatchArgs& a) {
   soty::LogInfo(timing);
 
   if (a.json) {
-    std::puts(soty::game::TournamentJson(r.games, r.stats, r.info).c_str());
+    std::puts(soty::game::TournamentJson(r.games, r.stats, r.info, r.team_games).c_str());
   } else {
     const std::string r_desc =
         !a.tournament.model_path.empty()
@@ -106,6 +115,18 @@ int RunMatch(const MatchArgs& a) {
     std::fputs(soty::stats::FormatScoreTable(r.games, a.max_columns).c_str(), stdout);
     std::puts("");
     std::fputs(soty::stats::FormatStats(r.stats).c_str(), stdout);
+    if (!r.team_games.empty()) {
+      const auto& tp = a.tournament.team_play;
+      auto who = [&](const std::string& strategy, soty::team::Zone zone) {
+        return strategy.empty() ? std::string("independent ASMs")
+                                : strategy + ", " + std::string(soty::team::ZoneName(zone)) +
+                                      " zone" + (tp.set_plays ? ", set plays" : "");
+      };
+      std::printf("\n%d a side: R %s; O %s\n", a.tournament.team_size, who(tp.strategy, tp.zone).c_str(),
+                  who(tp.opponent_strategy, tp.opponent_zone).c_str());
+      std::fputs(soty::game::FormatTeamSummary(soty::game::SummariseTeamGames(r.team_games)).c_str(),
+                 stdout);
+    }
     if (r.info.team_size != 1) {
       const soty::game::RestartCounts& k = r.info.restarts;
       std::printf("%d a side; restarts: %lld kick-offs, %lld free balls, %lld penalty kicks, "
@@ -150,6 +171,27 @@ int RunFigures(FiguresArgs a) {
   soty::io::RequireFrames(log, a.log);
   const soty::view::FigurePaths p = soty::view::WriteFigures(log, a.options, a.out_dir, prefix);
   std::printf("wrote %s\nwrote %s\n", p.tracks.c_str(), p.actions.c_str());
+  return soty::app::kExitOk;
+}
+
+// soty-play areas: the team strategies' areas (docs/team.md).
+struct AreasArgs {
+  std::string out_dir = ".";
+  std::string field = "mirosot96";
+  std::string strategies;  // "" = the built-in models/strategies/strategies.json
+  double scale = 600.0;
+};
+
+int RunAreas(const AreasArgs& a) {
+  if (!(a.scale > 0.0)) throw UsageError("--scale must be > 0");
+  const auto field = soty::FieldGeometry::FromName(a.field);
+  if (!field) throw UsageError("--field: unknown preset " + a.field);
+  const soty::team::StrategyBook book = a.strategies.empty()
+                                            ? soty::team::BuiltinStrategies()
+                                            : soty::team::ReadStrategies(a.strategies);
+  for (const std::string& p : soty::view::WriteAreasFigures(*field, book, a.out_dir, a.scale)) {
+    std::printf("wrote %s\n", p.c_str());
+  }
   return soty::app::kExitOk;
 }
 
@@ -467,8 +509,31 @@ int main(int argc, char** argv) {
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
   match->add_option("--team-size", m.tournament.team_size,
                     "Robots a team: 1 (one on one) or 3 (three a side with the goal-area fouls; "
-                    "each robot its own ASM, docs/simulator.md)")
+                    "docs/team.md; without --strategy each robot its own ASM)")
       ->capture_default_str();
+  match->add_option("--opponent-speed", m.tournament.opponent_speed,
+                    "O's top speed, m/s (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
+  soty::game::TeamPlayOptions& tp = m.tournament.team_play;
+  match->add_option("--strategy", tp.strategy,
+                    "With --team-size 3: R's strategy (3-0-0, 1-1-1, 0-2-1); without it R's "
+                    "robots each play their own ASM (the independent baseline)");
+  match->add_option("--opponent-strategy", tp.opponent_strategy,
+                    "With --team-size 3: O's strategy; without it the independent baseline");
+  match->add_option("--zone", m.zone, "R's zone defense: plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))
+      ->capture_default_str();
+  match->add_option("--opponent-zone", m.opponent_zone, "O's zone defense: plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))
+      ->capture_default_str();
+  CLI::Option* set_plays_file =
+      match->add_option("--set-plays", tp.set_plays_path,
+                        "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
+          ->type_name("FILE");
+  match->add_flag("--no-set-plays", m.no_set_plays, "Teams with a strategy play no set plays")
+      ->excludes(set_plays_file);
+  match->add_option("--strategies", tp.strategies_path,
+                    "Strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");
@@ -515,6 +580,22 @@ int main(int argc, char** argv) {
   figures->add_option("--plot-width", f.options.plot_width, "Fig. 23 width, pixels")
       ->capture_default_str();
 
+  AreasArgs areas_args;
+  CLI::App* areas = app.add_subcommand(
+      "areas",
+      "Draw each team strategy's areas and home spots (3-0-0, 1-1-1, 0-2-1; docs/team.md) as "
+      "OUT_DIR/areas-NAME.png.");
+  areas->add_option("--out-dir", areas_args.out_dir, "Folder for the PNGs")
+      ->type_name("DIR")
+      ->capture_default_str();
+  areas->add_option("--field", areas_args.field, "Field preset")
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
+      ->capture_default_str();
+  areas->add_option("--strategies", areas_args.strategies,
+                    "A strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
+  areas->add_option("--scale", areas_args.scale, "Pixels per metre")->capture_default_str();
+
   HostArgs host_args;
   CLI::App* host = app.add_subcommand(
       "host",
@@ -537,6 +618,7 @@ int main(int argc, char** argv) {
   return soty::app::Main(app, argc, argv, [&] {
     if (host->parsed()) return RunHostCommand(host_args);
     if (serve->parsed()) return RunServeCommand(serve_args);
+    if (areas->parsed()) return RunAreas(areas_args);
     if (match->parsed()) {
       if (teacher) {
         // The teacher allows for the camera's noise as R's agent does (rules::NoiseMargin).
