@@ -38,8 +38,9 @@ if [[ "${1:-}" == "--conditions" ]]; then
   fi
   mkdir -p "$WORK"
   WORK=$(cd "$WORK" && pwd)
-  has_flag() {  # app subcommand flag
-    "$BIN/$1" "$2" --help 2>/dev/null | grep -q -- "$3"
+  has_flag() {  # app subcommand flag (grep reads all of --help: with -q it would stop early
+    # and, under pipefail, the app's SIGPIPE would make the flag look missing)
+    "$BIN/$1" "$2" --help 2>/dev/null | grep -- "$3" >/dev/null
   }
   flags_of() {  # condition -> the flags of soty-record sim and soty-play match, or "skip: why"
     case $1 in
