@@ -271,6 +271,15 @@ std::unique_ptr<team::TeamController> IndependentTeam(const GameConfig& config, 
   return std::make_unique<team::IndependentController>(std::move(agents));
 }
 
+// Where a game's frames go: a new log at config.record_path (kept alive by `own`), else
+// config.writer (the caller's, or nullptr: nowhere).
+io::GameLogWriter* OpenWriter(const GameConfig& config, const io::GameLogHeader& header,
+                              std::unique_ptr<io::GameLogWriter>& own) {
+  if (config.record_path.empty()) return config.writer;
+  own = std::make_unique<io::GameLogWriter>(config.record_path, header, config.overwrite);
+  return own.get();
+}
+
 GameResult RunTeamGame(const GameConfig& config);
 
 }  // namespace
@@ -307,11 +316,7 @@ GameResult RunGame(const GameConfig& config) {
 
   const io::GameLogHeader header = MakeLogHeader(config);
   std::unique_ptr<io::GameLogWriter> own_writer;
-  io::GameLogWriter* writer = config.writer;
-  if (!config.record_path.empty()) {
-    own_writer = std::make_unique<io::GameLogWriter>(config.record_path, header, config.overwrite);
-    writer = own_writer.get();
-  }
+  io::GameLogWriter* writer = OpenWriter(config, header, own_writer);
 
   GameResult result;
   result.uuid = header.uuid;
@@ -441,11 +446,7 @@ GameResult RunTeamGame(const GameConfig& config) {
 
   const io::GameLogHeader header = MakeLogHeader(config);
   std::unique_ptr<io::GameLogWriter> own_writer;
-  io::GameLogWriter* writer = config.writer;
-  if (!config.record_path.empty()) {
-    own_writer = std::make_unique<io::GameLogWriter>(config.record_path, header, config.overwrite);
-    writer = own_writer.get();
-  }
+  io::GameLogWriter* writer = OpenWriter(config, header, own_writer);
   GameResult result;
   result.uuid = header.uuid;
   for (const sim::RobotSpec& s : specs) {

@@ -111,19 +111,12 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
 
   // Every robot's own ASM runs every frame (its velocity estimates, supervisor and held
   // action stay current); robot k's O is the opponent nearest to the ball.
-  const int opp = NearestToBall(o.opponents, o.ball);
+  const int opp = NearestToBall(o.opponents, o.ball);  // robot k's O, as RobotObservation's
   std::vector<agent::Decision> asm_decisions;
   asm_decisions.reserve(n);
   std::vector<Scene> scenes(n);
   for (std::size_t k = 0; k < n; ++k) {
-    agent::Observation a;
-    a.time = o.time;
-    a.state = o.state;
-    a.ball = o.ball;
-    a.self = o.own[k];
-    a.has_opponent = opp >= 0;
-    if (opp >= 0) a.opponent = o.opponents[static_cast<std::size_t>(opp)];
-    asm_decisions.push_back(agents_[k].Step(a));
+    asm_decisions.push_back(agents_[k].Step(RobotObservation(o, k)));
     Scene& s = scenes[k];
     s.ball = o.ball;
     s.ball_velocity = ball_track_.Velocity();

@@ -28,6 +28,15 @@ struct TeamObservation {
   FieldGeometry field;
 };
 
+/// Index of the robot nearest to `ball` (the lowest index on a tie), -1 when there is none.
+int NearestToBall(const std::vector<Pose>& robots, Vec2 ball);
+
+/// Robot k's Observation for its own ASM (the one rule of who is O for each robot of a team;
+/// every controller uses it): self = own[k]; its O (the opponent of the ten situation
+/// variables and of the actions) is the opponent nearest to the ball this frame (ties: the
+/// lowest id); with no opponents, has_opponent = false. k < own.size().
+agent::Observation RobotObservation(const TeamObservation& observation, std::size_t k);
+
 class TeamController {
  public:
   virtual ~TeamController();

@@ -1,8 +1,7 @@
 #pragma once
 // The baseline team: every robot runs its own one-on-one ASM (agent::Agent) and knows nothing
-// of its teammates. Robot k's Observation: self = own[k]; its O (the opponent of the ten
-// situation variables and of the actions) is the opponent robot nearest to the ball this frame
-// (ties: the lowest id); with no opponents, has_opponent = false. The team's roles and zone
+// of its teammates. Robot k sees team::RobotObservation (controller.hpp): its O is the
+// opponent robot nearest to the ball this frame. The team's roles and zone
 // defenses (team/roles.hpp, team/zones.hpp) replace this.
 #include <vector>
 
@@ -10,9 +9,6 @@
 #include "soty/team/controller.hpp"
 
 namespace soty::team {
-
-/// Index of the opponent nearest to `ball` (the lowest index on a tie), -1 when none.
-int NearestToBall(const std::vector<Pose>& robots, Vec2 ball);
 
 class IndependentController : public TeamController {
  public:

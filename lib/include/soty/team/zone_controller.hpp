@@ -6,7 +6,7 @@
 // the ball. See docs/team.md.
 //
 // Robot k's ten situation variables (its intervention module): R is robot k itself, O the
-// opponent robot nearest to the ball this frame (team::NearestToBall, as in the
+// opponent robot nearest to the ball this frame (team::RobotObservation, as in the
 // IndependentController).
 #include <optional>
 #include <string>
