@@ -259,6 +259,25 @@ void CountRestart(const Event& e, GameResult* result) {
     ++result->fouls_for[static_cast<std::size_t>(e.team)];
 }
 
+// Hands the referee's new events (from *seen on) to the result, the writer and the log, and
+// calls on_placement() at each placement (the robots were placed: their history is void).
+template <typename OnPlacement>
+void ForwardEvents(const sim::Referee& referee, std::size_t* seen, GameResult* result,
+                   io::GameLogWriter* writer, io::GameLog* log, OnPlacement&& on_placement) {
+  const auto& events = referee.events();
+  for (; *seen < events.size(); ++*seen) {
+    const Event& e = events[*seen];
+    if (IsPlacement(e.kind)) {
+      on_placement();
+      CountRestart(e, result);
+    }
+    const io::Event& ev = e;
+    result->events.push_back(ev);
+    if (writer) writer->AddEvent(ev);
+    if (log) log->events.push_back(ev);
+  }
+}
+
 // The baseline team: one agent per robot (team 0's with the model or the policy).
 std::unique_ptr<team::TeamController> IndependentTeam(const GameConfig& config, int t) {
   std::vector<agent::Agent> agents;
@@ -339,18 +358,9 @@ GameResult RunGame(const GameConfig& config) {
   std::size_t events_seen = 0;
   while (!referee.finished()) {
     referee.Update(world);
-    const auto& events = referee.events();
-    for (; events_seen < events.size(); ++events_seen) {
-      const Event& e = events[events_seen];
-      if (IsPlacement(e.kind)) {
-        for (agent::Agent& a : agents) a.Reset();  // the robots were placed: no history
-        CountRestart(e, &result);
-      }
-      const io::Event& ev = e;
-      result.events.push_back(ev);
-      if (writer) writer->AddEvent(ev);
-      if (log) log->events.push_back(ev);
-    }
+    ForwardEvents(referee, &events_seen, &result, writer, log, [&] {
+      for (agent::Agent& a : agents) a.Reset();
+    });
 
     // The log holds what the camera measured in every frame; the host acts on what reached
     // it (docs/simulator.md, "Sensing").
@@ -487,18 +497,9 @@ GameResult RunTeamGame(const GameConfig& config) {
   }
   while (!referee.finished()) {
     referee.Update(world);
-    const auto& events = referee.events();
-    for (; events_seen < events.size(); ++events_seen) {
-      const Event& e = events[events_seen];
-      if (IsPlacement(e.kind)) {
-        for (auto& c : controllers) c->Reset();  // the robots were placed: no history
-        CountRestart(e, &result);
-      }
-      const io::Event& ev = e;
-      result.events.push_back(ev);
-      if (writer) writer->AddEvent(ev);
-      if (log) log->events.push_back(ev);
-    }
+    ForwardEvents(referee, &events_seen, &result, writer, log, [&] {
+      for (auto& c : controllers) c->Reset();
+    });
 
     world.Observe(&snap);
     for (int t = 0; t < 2; ++t) {
