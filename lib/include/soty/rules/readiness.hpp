@@ -26,7 +26,8 @@ namespace soty::rules {
 /// The field the constants were tuned on: mirosot96 (1.30 m long, goal mouth 0.40 m).
 inline constexpr double kTunedFieldLength = 1.30;  ///< metres
 inline constexpr double kTunedGoalWidth = 0.40;    ///< metres
-/// field.length / 1.30 m: 1 on mirosot96, 1.154 on vss3v3.
+/// field.length / 1.30 m: 1 on mirosot96, 1.154 on vss3v3. No rule uses it now (scaling the
+/// danger distances by it lost on vss3v3, docs/edge.md); kept for the next attempt.
 double FieldLengthScale(const FieldGeometry& field);
 /// field.goal_width / 0.40 m: 1 on mirosot96 and vss3v3.
 double GoalWidthScale(const FieldGeometry& field);

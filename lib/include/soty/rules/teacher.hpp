@@ -50,7 +50,8 @@ struct TeacherOptions {
   double block_opponent_reach = 0.15;
   /// O nearer the ball than R by at least this: D_BO <= D_BR - block_lead (metres).
   double block_lead = 0.02;
-  /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
+  /// The ball within this distance of R's goal centre, times rules::GoalWidthScale(field)
+  /// (1 on both presets: the distance follows the goal's width): D_BRG <= this (metres).
   double block_danger_distance = 0.60;
   /// O heading (or moving) at the ball: theta_BO <= this (radians).
   double block_opponent_angle = 1.0;
@@ -63,7 +64,8 @@ struct TeacherOptions {
   double sweep_reach = 0.30;
   /// R no farther from the ball than O plus this: D_BR <= D_BO + sweep_lead (metres).
   double sweep_lead = 0.05;
-  /// The ball within this distance of R's goal centre: D_BRG <= this (metres).
+  /// The ball within this distance of R's goal centre, times rules::GoalWidthScale(field):
+  /// D_BRG <= this (metres).
   double sweep_danger_distance = 0.45;
   // ---- readiness
   /// Also require R's readiness in the labels (rules::SweepReady, rules::BlockReady, the same
