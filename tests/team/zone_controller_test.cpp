@@ -138,3 +138,70 @@ TEST(ZoneController, ASetPlayRunsForItsSecondsOnly) {
 
 }  // namespace
 }  // namespace soty::team
+
+namespace soty::team {
+namespace {
+
+TEST(ZoneController, TheGoalKeeperSweepsTheBallOutTowardsTheOpponent) {
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    ZoneController c = Make("1-1-1", Zone::kModified, false, side);
+    // Ball in the keeper's area, the keeper between it and the own goal.
+    std::vector<agent::Decision> d;
+    for (int f = 0; f < 3; ++f) {
+      d = c.Step(Obs(f / 60.0, {-0.4, 0.1}, {{0.1, 0}, {-0.25, -0.2}, {-0.47, 0.08}}, side));
+    }
+    ASSERT_EQ(c.assignments()[2].task, Task::kSweep);
+    EXPECT_EQ(d[2].action, agent::ActionId::kSweepBall);
+    const FieldGeometry f = FieldGeometry::Mirosot96();
+    const double ball_u = ToFractions(f, side, FromFractions(f, side, {-0.4, 0.1})).x;
+    const double dest_u = ToFractions(f, side, d[2].command.destination).x;
+    EXPECT_GT(dest_u, ball_u) << "the sweep goes away from the own goal";
+  }
+}
+
+TEST(ZoneController, ModifiedKeepsFieldRobotsOutOfTheOwnGoalArea) {
+  // Balls round the own goal area; the field robots' destinations never lie in it (a second
+  // robot there with the ball in it is a penalty kick), the plain zone's may.
+  const FieldGeometry f = FieldGeometry::Mirosot96();
+  const std::vector<Vec2> balls = {{-0.47, -0.4}, {-0.47, 0.38}, {-0.4, 0.0}, {-0.44, 0.3}};
+  bool plain_enters = false;
+  for (Zone zone : {Zone::kModified, Zone::kPlain}) {
+    for (Vec2 b : balls) {
+      ZoneController c = Make("1-1-1", zone);
+      for (int fr = 0; fr < 30; ++fr) {
+        const auto d = c.Step(Obs(fr / 60.0, b, {{0.1, 0}, {-0.47, 0.1}, {-0.46, -0.05}}));
+        for (int k = 0; k < 2; ++k) {
+          const bool in = f.InGoalArea(Side::kNegX, d[k].command.destination);
+          if (zone == Zone::kModified) {
+            EXPECT_FALSE(in) << "robot " << k << " ball " << b.x << "," << b.y;
+          }
+          plain_enters = plain_enters || in;
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(plain_enters);  // the scenes are ones that lead a field robot in
+}
+
+TEST(ZoneController, ARobotWaitingAtItsSpotIsNotBackedOffAsStuck) {
+  // The striker has a ball far upfield; the defender waits at its block point and the keeper
+  // at its guard point. Their own ASMs would send them elsewhere: the supervisor must watch
+  // the command they were sent (stand still), not its own, or it backs them off as stuck.
+  ZoneController c = Make("1-1-1", Zone::kModified);
+  TeamObservation o = Obs(0.0, {0.3, 0.2}, {{0.0, 0.2}, {-0.25, 0.0}, {-0.46, 0.0}});
+  c.Step(o);
+  o.own[1].position = c.assignments()[1].target;
+  o.own[2].position = c.assignments()[2].target;
+  bool striker_stuck = false;
+  for (int f = 1; f < 180; ++f) {
+    o.time = f / 60.0;
+    const auto d = c.Step(o);
+    EXPECT_FALSE(d[1].stuck) << o.time;
+    EXPECT_FALSE(d[2].stuck) << o.time;
+    striker_stuck = striker_stuck || d[0].stuck;  // told to move, it does not: stuck
+  }
+  EXPECT_TRUE(striker_stuck);
+}
+
+}  // namespace
+}  // namespace soty::team

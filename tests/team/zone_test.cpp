@@ -2,8 +2,10 @@
 // resolution (never two robots going for the ball) over many random scenes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
+#include "soty/agent/actions.hpp"
 #include "soty/team/zone.hpp"
 
 namespace soty::team {
@@ -108,27 +110,137 @@ TEST(Zone, TheOwnerKeepsThePriorityWhileItsAreaHoldsTheBall) {
   EXPECT_EQ(zone.owner(), 0);
 }
 
-TEST(Zone, ABlockedOwnerPassesThePriorityOn) {
+TEST(Zone, ABlockedOwnerKeepsThePriorityAndATeammateComesToSupportIt) {
   ZoneParams p;
   ModifiedZone zone(p);
-  // Striker on a still ball deep in the opponent's half, an opponent against it.
+  // Striker on a still ball deep in the opponent's half, an opponent against it: the paper's
+  // stall. Nobody else may go for the ball; the defender comes to support after relief_time.
   TeamView v = View(Side::kNegX, {0.4, 0.1}, {{0.36, 0.1}, {-0.1, 0}, {-0.46, 0}}, {{0.44, 0.1}});
-  int owner_before = -1;
-  bool switched = false;
+  bool supported = false;
   for (int f = 0; f < 200; ++f) {
     v.time = f / 60.0;
+    // The ball shakes on the spot (pushed from both sides) but goes nowhere.
+    v.ball = FromFractions(v.field, v.side, {0.4 + 0.01 * (f % 2), 0.1});
     const auto a = zone.Assign(S("1-1-1"), v);
     ASSERT_EQ(Chasers(a), 1);
-    if (f == 0) owner_before = zone.owner();
-    if (zone.owner() != owner_before) {
-      switched = true;
-      EXPECT_GE(v.time, p.relief_time - 1e-9);
-      EXPECT_EQ(zone.owner(), 1);  // the defender, not the goal-keeper
-      break;
+    ASSERT_EQ(zone.owner(), 0);
+    EXPECT_EQ(a[2].task, Task::kGuard);
+    const bool near = a[1].task == Task::kFree &&
+                      std::abs((a[1].target - v.ball).Norm() - p.support_distance) < 0.02;
+    if (v.time < p.relief_time - 1e-9) {
+      EXPECT_FALSE(near) << v.time;
+    }
+    if (v.time > p.relief_time + 1e-9) {
+      EXPECT_TRUE(near) << v.time;
+      EXPECT_GE(DistanceToOwnerPath(v.field, v.side, v.own[0].position, v.ball, a[1].target),
+                p.path_clearance - 1e-9);
+      supported = true;
     }
   }
-  EXPECT_EQ(owner_before, 0);
-  EXPECT_TRUE(switched);
+  EXPECT_TRUE(supported);
+  // The ball moves on: no more support.
+  v.ball = FromFractions(v.field, v.side, {0.3, -0.2});
+  v.own[0].position = v.ball + Vec2{-0.05, 0.0};
+  v.time += 1.0 / 60;
+  const auto a = zone.Assign(S("1-1-1"), v);
+  EXPECT_NE(a[1].task, Task::kFree);  // the defender is back at its block
+}
+
+TEST(Zone, TheGoalKeeperFinishesItsSweepInThePenaltyArea) {
+  ModifiedZone zone;
+  TeamView v = View(Side::kNegX, {-0.42, 0.1}, {{0.1, 0}, {-0.25, 0.0}, {-0.46, 0.08}});
+  zone.Assign(S("1-1-1"), v);
+  ASSERT_EQ(zone.owner(), 2);
+  // The sweep carries the ball out of the keeper's area, still in the penalty area, the
+  // keeper nearer than the defender: it keeps the ball.
+  v.ball = FromFractions(v.field, v.side, {-0.33, 0.1});
+  v.own[2].position = FromFractions(v.field, v.side, {-0.37, 0.1});
+  v.time += 1.0 / 60;
+  zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(zone.owner(), 2);
+  // Out of the penalty area: the defender's.
+  v.ball = FromFractions(v.field, v.side, {-0.2, 0.1});
+  v.time += 1.0 / 60;
+  zone.Assign(S("1-1-1"), v);
+  EXPECT_EQ(zone.owner(), 1);
+}
+
+TEST(Zone, TheGuardStepsAsideForAnOwnerOnTheGoalLine) {
+  // 1-1-1: the defender plays a ball in its corner strip by the goal line; the goal-keeper's
+  // guard point (the post nearest the ball) would be in its way.
+  const ZoneParams p;
+  const TeamView v = View(Side::kNegX, {-0.47, -0.4}, {{0.1, 0}, {-0.46, -0.2}, {-0.46, 0}});
+  ModifiedZone zone(p);
+  const auto a = zone.Assign(S("1-1-1"), v);
+  ASSERT_EQ(zone.owner(), 1);
+  ASSERT_EQ(a[2].task, Task::kGuard);
+  EXPECT_GE((a[2].target - v.own[1].position).Norm(), p.path_clearance - 1e-9);
+  // Still on the guard line, in the goal mouth.
+  const Vec2 g = GuardPoint(v.field, v.side, v.ball, p, 0.075);
+  EXPECT_NEAR(a[2].target.x, g.x, 1e-9);
+  EXPECT_LE(std::abs(a[2].target.y), 0.5 * v.field.goal_width);
+}
+
+TEST(Zone, WaysOutOfAndAroundTheOwnGoalArea) {
+  const FieldGeometry f = FieldGeometry::Mirosot96();
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    const agent::OwnFrame own{side};
+    const double front = -f.HalfLength() + f.goal_area_depth;
+    // Inside, near the front edge: out through the front.
+    const Vec2 in = own.Point({front - 0.02, 0.05});
+    ASSERT_TRUE(f.InGoalArea(side, in));
+    const Vec2 out = OutOfGoalArea(f, side, in, 0.03);
+    EXPECT_NEAR(own.Point(out).x, front + 0.03, 1e-9);
+    EXPECT_FALSE(NearGoalArea(f, side, out, 0.03 - 1e-9));
+    // Beside the area (at the goal line) heading for the front: the way leads round its corner.
+    const Vec2 from = own.Point({-f.HalfLength() + 0.03, -0.5 * f.goal_area_width - 0.06});
+    const Vec2 to = own.Point({front + 0.1, 0.1});
+    const Vec2 w = AroundGoalArea(f, side, from, to, 0.03);
+    EXPECT_NEAR(own.Point(w).x, front + 0.03, 1e-9);
+    EXPECT_NEAR(own.Point(w).y, -0.5 * f.goal_area_width - 0.03, 1e-9);
+    // A clear way stays as it is.
+    const Vec2 clear = own.Point({front + 0.2, 0.3});
+    EXPECT_NEAR((AroundGoalArea(f, side, to, clear, 0.03) - clear).Norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Zone, NonOwnersKeepOutOfTheOwnersPathAndTheGoalArea) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.49, 0.49);
+  int blocks = 0, frees = 0;
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    for (const Strategy& s : BuiltinStrategies().strategies) {
+      for (Side side : {Side::kNegX, Side::kPosX}) {
+        for (int k = 0; k < 200; ++k) {
+          ModifiedZone zone;  // no history: the targets of one scene
+          const TeamView v =
+              View(side, {u(rng), u(rng)}, {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}},
+                   {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}}, f);
+          if (!BallPlayable(f, v.ball)) continue;
+          const auto a = zone.Assign(s, v);
+          const int owner = zone.owner();
+          for (int i = 0; i < 3; ++i) {
+            if (i == owner) continue;
+            const Vec2 t = a[i].target;
+            if (a[i].task == Task::kBlock) {
+              ++blocks;
+              EXPECT_GE(DistanceToOwnerPath(f, side, v.own[owner].position, v.ball, t),
+                        zone.params().path_clearance - 1e-9);
+            }
+            if (a[i].task == Task::kFree) {
+              ++frees;
+              EXPECT_TRUE(InArea(f, side, s.robots[i].area, t)) << s.name << " robot " << i;
+            }
+            if (i != s.GoalKeeper()) {
+              EXPECT_FALSE(f.InGoalArea(side, t)) << s.name;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(blocks, 100);
+  EXPECT_GT(frees, 1000);
 }
 
 TEST(Zone, ABallInTheOwnGoalAreaIsTheGoalKeepersAlone) {

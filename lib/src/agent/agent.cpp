@@ -168,6 +168,10 @@ Agent& Agent::operator=(Agent&&) noexcept = default;
 
 Decision Agent::Step(const Observation& observation) { return impl_->Step(observation); }
 void Agent::Reset() { impl_->Reset(); }
+void Agent::CommandSent(const link::RobotCommand& command) {
+  impl_->last_command = command;
+  impl_->has_last_command = true;
+}
 const AgentConfig& Agent::config() const { return impl_->config; }
 bool Agent::has_intervention() const { return impl_->intervention.enabled(); }
 

@@ -209,6 +209,21 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
         break;
     }
   }
+  // Modified zone defense: the own goal area is the goal-keeper's; every other robot's
+  // destination keeps its centre out of it (the referee's goal-area rule is a penalty kick).
+  if (config_.zone == Zone::kModified && in_play) {
+    const int keeper = strategy.GoalKeeper();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (static_cast<int>(k) == keeper) continue;
+      const double c = config_.params.goal_area_clearance;
+      out[k].command.destination = AroundGoalArea(
+          o.field, o.side, o.own[k].position,
+          OutOfGoalArea(o.field, o.side, out[k].command.destination, c), c);
+    }
+  }
+  // Each agent's supervisor watches the command its robot was sent (a robot waiting at its
+  // spot is not stuck because its own ASM wanted it elsewhere).
+  for (std::size_t k = 0; k < n; ++k) agents_[k].CommandSent(out[k].command);
   return out;
 }
 

@@ -100,6 +100,10 @@ class Agent {
   Decision Step(const Observation& observation);
   /// Forget all history (velocity estimates, held action), e.g. after a kick-off.
   void Reset();
+  /// The command the robot was actually sent this frame, when a team controller sent another
+  /// than Step's (a positioning move, docs/team.md): the supervisor's stuck detection then
+  /// watches what the robot was told to do. Call after Step, before the next Step.
+  void CommandSent(const link::RobotCommand& command);
   const AgentConfig& config() const;
   bool has_intervention() const;
 

@@ -1,24 +1,23 @@
 #pragma once
-// Stalls (Shim, Kim et al. 1997, section 6.2: with the plain zone defense "the others stand
-// still and the game stalls"): a stall is a stretch of play in which every robot of a team is
-// idle, slower than `idle_speed`, for more than `min_seconds`. Counted once per stretch; held
-// play (kick-off, free ball, any restart) is never a stall and ends one. See docs/team.md.
+// Stalls (Shim, Kim et al. 1997, section 6.2: with the plain zone defense, when the striker is
+// blocked in the opponent's half "the others stand still and the game stalls"): a stall is a
+// stretch of play longer than `min_seconds` in which no robot of the team makes progress:
+// every robot stays within `progress_radius` of where it stood when the stretch began. A
+// blocked robot pushing against another, or jiggling on the spot, makes no progress though it
+// is not at rest. Counted once per stretch; held play (kick-off, free ball, any restart) is
+// never a stall and ends one. This is the one stall rule; see docs/team.md.
 #include <string>
 #include <vector>
 
 #include "soty/features/play.hpp"
-#include "soty/features/situation.hpp"
 #include "soty/geometry/vec2.hpp"
 
 namespace soty::team {
 
 struct StallParams {
-  /// m/s: a robot slower than this is idle (the situation variables' still_speed: a robot
-  /// that slow "moves in its heading direction", i.e. does not move).
-  double idle_speed = SituationParams{}.still_speed;
-  double min_seconds = 2.0;  ///< seconds all robots must be idle for a stall
-  /// Seconds over which a robot's speed is estimated (the situation variables' window).
-  double velocity_window = SituationParams{}.velocity_window;
+  /// Metres: a robot that stays this close to where the stretch began makes no progress.
+  double progress_radius = 0.05;
+  double min_seconds = 2.0;  ///< seconds without progress for a stall
   bool IsValid(std::string* why) const;
 };
 
@@ -34,9 +33,9 @@ class StallCounter {
 
  private:
   StallParams params_;
-  std::vector<VelocityTracker> tracks_;
-  double idle_since_ = -1.0;  ///< seconds; -1 while some robot moves
-  bool counted_ = false;      ///< the current idle stretch is already a stall
+  std::vector<Vec2> anchor_;  ///< metres: each robot where the current stretch began
+  double since_ = -1.0;       ///< seconds; start of the stretch, -1 for none
+  bool counted_ = false;      ///< the current stretch is already a stall
   int stalls_ = 0;
   double stalled_ = 0.0;      ///< seconds of finished stalls
   double open_ = 0.0;         ///< seconds of the running stall

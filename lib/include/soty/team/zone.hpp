@@ -13,11 +13,12 @@
 // of action selection, and only it goes for the ball; when no area holds the ball the
 // nearest robot that is not the goal-keeper takes it; a ball in the own goal area is always
 // the goal-keeper's (a second robot there is a penalty kick). The others choose tasks that do not
-// conflict: the goal-keeper guards its goal line; a defender between the ball and its goal
-// blocks (keeping clear of the ball, outside the goal area); everyone else moves to a free
-// place (outside the own penalty area). When the ball has
-// lain still for `relief_time` while the owner is on it (blocked, the paper's stall), the
-// priority passes to the next robot, which comes at the ball from elsewhere.
+// conflict: the goal-keeper guards its goal line; a defender stands between the ball and its
+// goal (keeping clear of the ball and out of the owner's path, outside the goal area); everyone
+// else moves to a free place in its own area, out of the owner's path (outside the own penalty
+// area). When the owner has been on the ball for `relief_time` without moving it on by
+// `blocked_ball_distance` (blocked, the paper's stall), it keeps the priority and the nearest
+// other field robot comes to support it (support_distance from the ball, out of its path).
 #include <string>
 #include <string_view>
 #include <optional>
@@ -69,16 +70,29 @@ struct ZoneParams {
   double guard_depth = 0.06;
   /// Metres: the block point lies at least this far from the own goal centre.
   double block_min_distance = 0.18;
-  /// m/s: a ball slower than this lies still (for the relief of a blocked owner).
-  double still_ball_speed = 0.05;
+  /// Metres: the owner is blocked while the ball stays this close to where it lay when the
+  /// owner came onto it (low progress, though owner and ball may shake on the spot).
+  double blocked_ball_distance = 0.05;
   /// Metres: the owner is "on" the ball within this distance of it.
   double owner_near = 0.15;
-  /// Seconds the ball must lie still with the owner on it before the priority passes on.
+  /// Seconds the owner must be on the ball without moving it on before a teammate comes to
+  /// support it.
   double relief_time = 1.5;
+  /// Metres from the ball to the supporter's point.
+  double support_distance = 0.25;
   /// Metres: a new free place replaces the current one only if it scores this much better.
   double free_hysteresis = 0.05;
   /// Metres: a robot's half size plus this from the walls bounds every target.
   double wall_inset = 0.06;
+  /// Metres: a ball within this of the own goal area is the goal-keeper's (a second robot
+  /// following it in is a penalty kick: the referee's goal-area rule).
+  double keeper_margin = 0.06;
+  /// Metres: a robot other than the goal-keeper keeps its centre this far outside the own
+  /// goal area (modified zone defense; ZoneController clips its destinations).
+  double goal_area_clearance = 0.03;
+  /// Metres: a non-owner's block point or free place keeps this far from the owner's path
+  /// (owner -> ball -> the opponent's goal centre).
+  double path_clearance = 0.15;
   bool IsValid(std::string* why) const;
 };
 
@@ -104,9 +118,8 @@ class ModifiedZone {
  private:
   ZoneParams params_;
   int owner_ = -1;
-  double still_since_ = -1.0;  ///< seconds; -1 while the ball moves or the owner is away
-  int relief_owner_ = -1;      ///< the robot the priority passed to, -1 for none
-  double relief_until_ = -1.0;  ///< seconds, end of that relief
+  double still_since_ = -1.0;  ///< seconds; -1 while the ball moves on or the owner is away
+  Vec2 still_ball_;            ///< metres: the ball when still_since_ began
   std::vector<Vec2> free_;     ///< current free place per robot
   std::vector<bool> has_free_;
 };
@@ -120,5 +133,19 @@ Vec2 GuardPoint(const FieldGeometry& field, Side side, Vec2 ball, const ZonePara
 /// the ball is too near the goal for both). Field frame, metres.
 std::optional<Vec2> ZoneBlockPoint(const FieldGeometry& field, Side side, Vec2 ball,
                                    const ZoneParams& params);
+/// True when `p` (metres) lies in the own goal area of the team defending `side` grown by
+/// `margin` metres on its open sides (the referee's goal area, FieldGeometry::InGoalArea, for
+/// margin 0).
+bool NearGoalArea(const FieldGeometry& field, Side side, Vec2 p, double margin);
+/// `p` moved to the nearest point `clearance` outside the own goal area (p itself when it is
+/// that far out already). Field frame, metres.
+Vec2 OutOfGoalArea(const FieldGeometry& field, Side side, Vec2 p, double clearance);
+/// Where a robot other than the goal-keeper at `from` heads for `to` (field frame, metres)
+/// without crossing the own goal area grown by `clearance`: `to` when the straight way is
+/// clear; from inside it the nearest way out; else the grown area's corner on its side.
+Vec2 AroundGoalArea(const FieldGeometry& field, Side side, Vec2 from, Vec2 to, double clearance);
+/// Metres from `p` to the owner's path: the segments owner -> ball -> the opponent's goal
+/// centre (the team defends `side`).
+double DistanceToOwnerPath(const FieldGeometry& field, Side side, Vec2 owner, Vec2 ball, Vec2 p);
 
 }  // namespace soty::team
