@@ -61,7 +61,7 @@ mv "$TMP/train.h5" "datasets/train.h5"
 mv "$TMP/heldout.h5" "datasets/heldout.h5"
 
 echo "== fit models/default.h5 (seed $FIT_SEED, defaults otherwise)"
-"$BIN/soty-train" fit "datasets/train.h5" --out "models/default.h5" --seed "$FIT_SEED"
+"$BIN/soty-train" fit "datasets/train.h5" --out "models/default.h5" --seed "$FIT_SEED" --overwrite
 
 echo "== reference outputs on the held-out rows -> models/default.reference.csv"
 "$PY" - models/default.h5 datasets/heldout.h5 models/default.reference.csv <<'PYEOF'

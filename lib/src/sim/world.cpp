@@ -590,8 +590,15 @@ std::int64_t World::ball_rescues() const { return impl_->ball_rescues; }
 
 void RobotDef::Hash(Hasher& h) const {
   static_assert(sizeof(RobotDef) == 56, "RobotDef changed: hash the new field here");
-  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(max_wheel_deceleration);
-  h.F64(wheel_linear_speed).F64(wheel_peak_speed).F64(wheel_peak_command).F64(mass);
+  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(mass);
+  // The motor's response and braking (issue 15) only when they differ from the drive before
+  // them (braking at the acceleration limit, every command met), so that the games of that
+  // drive keep the UUIDs they had, and scripts/make-datasets.sh regenerates the shipped data.
+  if (max_wheel_deceleration != max_wheel_acceleration || wheel_linear_speed != 0.0 ||
+      wheel_peak_speed != 0.0 || wheel_peak_command != 0.0) {
+    h.Str("motor").F64(max_wheel_deceleration).F64(wheel_linear_speed);
+    h.F64(wheel_peak_speed).F64(wheel_peak_command);
+  }
 }
 
 void WorldDef::Hash(Hasher& h) const {
@@ -601,8 +608,14 @@ void WorldDef::Hash(Hasher& h) const {
   h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
   h.F64(ball_restitution).F64(ball_friction).F64(robot_size).F64(wheel_track);
   h.F64(robot_friction).F64(position_noise).F64(heading_noise).U64(seed);
-  h.F64(ball_robot_restitution).F64(ball_sliding_deceleration).F64(ball_roll_fraction);
-  h.F64(turn_efficiency).F64(command_delay);
+  // Issue 15's contact and link model only when it differs from the world before it (one
+  // restitution for walls and robots, a rolling ball, no wheel slip, no link delay): the
+  // games of that world keep their UUIDs (see RobotDef::Hash).
+  if (ball_robot_restitution != ball_restitution || ball_sliding_deceleration != 0.0 ||
+      turn_efficiency != 1.0 || command_delay != 0.0) {
+    h.Str("contacts").F64(ball_robot_restitution).F64(ball_sliding_deceleration);
+    h.F64(ball_roll_fraction).F64(turn_efficiency).F64(command_delay);
+  }
   // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
   if (!sensing.IsIdeal()) sensing.Hash(h);
   if (encoder_pose) h.Str("encoder_pose").F64(encoder_mismatch);
