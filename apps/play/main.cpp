@@ -208,6 +208,9 @@ struct HostArgs {
   std::string placement = "224.5.23.2:10004";
   std::string field = "vss3v3";
   double minutes = 5.0;
+  std::string zone = "modified";
+  bool no_set_plays = false;
+  std::string operator_port;
   CLI::App* app = nullptr;
 };
 
@@ -287,8 +290,31 @@ void AddHost(CLI::App* h, HostArgs& a) {
       ->capture_default_str();
   h->add_option("--wheel-radius", a.o.wheel_radius, "Metres; wheel rad/s = track m/s / this")
       ->capture_default_str();
-  h->add_option("--wheel-track", a.o.wheel_track, "Metres between the wheels")
-      ->capture_default_str();
+  h->add_option("--wheel-track", a.o.wheel_track,
+                "Metres between the wheels (default: the --field preset's)");
+  h->add_option("--team-size", a.o.team_size,
+                "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a team "
+                "controller; docs/host.md)")
+      ->check(CLI::IsMember({1, 3}))->capture_default_str();
+  soty::game::TeamPlayOptions& tp = a.o.team_play;
+  h->add_option("--strategy", tp.strategy,
+                "With --team-size 3: the team's strategy (3-0-0, 1-1-1, 0-2-1); without it "
+                "each robot its own ASM");
+  h->add_option("--zone", a.zone, "With --strategy: the zone defense, plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))->capture_default_str();
+  CLI::Option* set_plays_file =
+      h->add_option("--set-plays", tp.set_plays_path,
+                    "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
+          ->type_name("FILE");
+  h->add_flag("--no-set-plays", a.no_set_plays, "The team plays no set plays")
+      ->excludes(set_plays_file);
+  h->add_option("--strategies", tp.strategies_path,
+                "Strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
+  h->add_option("--operator", a.operator_port,
+                "Listen for the operator's commands here (`strategy 0-2-1`, `zone plain`; one "
+                "a datagram)")
+      ->type_name("ADDR:PORT");
 }
 
 int RunHostCommand(HostArgs& a) {
@@ -301,10 +327,22 @@ int RunHostCommand(HostArgs& a) {
   else o.commands = Endpoint("--commands", a.commands);
   o.yellow = a.team == "yellow";
   o.defend = soty::app::DefendSide(a.defend);
+  // The robots' and ball's sizes and the drive follow the field's preset; --wheel-track
+  // overrides the preset's track.
+  const double wheel_track = o.wheel_track;
   if (o.UsesCamera() && !o.calibration.empty() && a.app->count("--field") == 0)
-    o.field = soty::vision::ReadCalibration(o.calibration).field;
+    o.UsePreset(soty::vision::ReadCalibration(o.calibration).field);
   else
-    o.field = soty::app::Field(a.field);
+    o.UsePreset(soty::app::Field(a.field));
+  if (a.app->count("--wheel-track") > 0) o.wheel_track = wheel_track;
+  o.team_play.zone = *soty::team::ZoneFromName(a.zone);
+  o.team_play.set_plays = !a.no_set_plays;
+  if (a.o.team_size == 1 && (!o.team_play.strategy.empty() || a.app->count("--zone") > 0 ||
+                             a.no_set_plays || !o.team_play.set_plays_path.empty() ||
+                             !o.team_play.strategies_path.empty()))
+    throw UsageError("--strategy, --zone, --set-plays, --no-set-plays and --strategies need "
+                     "--team-size 3");
+  if (!a.operator_port.empty()) o.operator_port = Endpoint("--operator", a.operator_port);
   if (!a.referee.empty()) o.referee = Endpoint("--referee", a.referee);
   if (!a.referee_out.empty()) o.referee_out = Endpoint("--referee-out", a.referee_out);
   o.placement = Endpoint("--placement", a.placement);

@@ -447,5 +447,231 @@ TEST(HostCore, LiveLogMarksAnAbsentOpponentNotObserved) {
   fs::remove(path);
 }
 
+// Three a side: blue 0..2 (the host's team, defending -x) and yellow 0..2, the ball rolling.
+net::Environment TeamScene(int i, bool with_robot_2 = true) {
+  net::Environment e;
+  e.step = static_cast<std::uint32_t>(1000 + 16 * i);
+  e.has_frame = true;
+  e.has_ball = true;
+  e.ball = {0.1 + 0.002 * i, 0.05 - 0.001 * i, 0.0215, 0.12, -0.06, 0};
+  e.blue.push_back({0, -0.2 + 0.001 * i, 0.1, 0.2, 0, 0, 0});
+  e.blue.push_back({1, -0.4, -0.3, 0, 0, 0, 0});
+  if (with_robot_2) e.blue.push_back({2, -0.65, 0.0, 0, 0, 0, 0});
+  e.yellow.push_back({2, 0.65, 0.0, 3.1, 0, 0, 0});  // out of id order on the wire
+  e.yellow.push_back({0, 0.3, -0.05, 3.0, 0, 0, 0});
+  e.yellow.push_back({1, 0.4, 0.3, 3.0, 0, 0, 0});
+  return e;
+}
+
+HostOptions TeamOptions(const std::string& strategy = "1-1-1") {
+  HostOptions o = Options();
+  o.team_size = 3;
+  o.team_play.strategy = strategy;
+  return o;
+}
+
+TEST(HostCore, ATeamOfThreeDrivesEveryRobotInOnePacket) {
+  HostCore core(TeamOptions());
+  HostOutput out;
+  bool moved[3] = {false, false, false};
+  for (int i = 0; i < 120; ++i) {
+    const auto w = Wire(TeamScene(i));
+    ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    ASSERT_EQ(out.team_wheels.size(), 3u);
+    ASSERT_EQ(out.team_packets.size(), 3u);
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(out.team_wheels[k].id, k);
+      EXPECT_FALSE(out.team_wheels[k].yellow);
+      moved[k] = moved[k] || out.team_wheels[k].wheel_left != 0.0 || out.team_wheels[k].wheel_right != 0.0;
+    }
+    EXPECT_EQ(out.wheels, out.team_wheels[0]);
+  }
+  EXPECT_GE(moved[0] + moved[1] + moved[2], 2);
+  EXPECT_EQ(core.strategy_name(), "1-1-1");
+  // A robot missing from a frame is stopped, the others play on.
+  const auto w = Wire(TeamScene(120, /*with_robot_2=*/false));
+  ASSERT_EQ(core.OnVision(w, w.size(), Now(120), &out), Verdict::kFrame);
+  ASSERT_EQ(out.team_wheels.size(), 3u);
+  EXPECT_EQ(out.team_wheels[2].wheel_left, 0.0);
+  EXPECT_EQ(out.team_wheels[2].wheel_right, 0.0);
+  EXPECT_EQ(core.counters().no_robot, 1);
+  // A stop stops all three.
+  const HostOutput s = core.Stop();
+  ASSERT_EQ(s.team_wheels.size(), 3u);
+  for (const net::WheelCommand& c : s.team_wheels) EXPECT_EQ(c.wheel_left, 0.0);
+}
+
+TEST(HostCore, ATeamAnswersEveryFoulWithAPlacementOfAllItsRobots) {
+  HostOptions o = TeamOptions();
+  o.referee = net::Endpoint{"127.0.0.1", 10003};
+  HostCore core(o);
+  HostOutput out;
+  auto frame = [&](int i) {
+    const auto w = Wire(TeamScene(i));
+    EXPECT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    return out;
+  };
+  frame(0);
+  const sim::PlacementGeometry g;  // the referee's defaults, as the host's shadow referee
+  std::vector<sim::RobotSlot> slots = {{0, 0}, {0, 1}, {0, 2}};
+  int placements = 0;
+  for (const net::Foul foul : {net::Foul::kKickoff, net::Foul::kPenaltyKick, net::Foul::kFreeKick,
+                               net::Foul::kGoalKick, net::Foul::kFreeBall}) {
+    for (const net::TeamColor colour : {net::TeamColor::kBlue, net::TeamColor::kYellow}) {
+      const int quadrant = foul == net::Foul::kFreeBall ? 3 : 0;
+      ASSERT_TRUE(core.OnReferee(net::EncodeRefereeCommand({foul, colour, quadrant, 1.0, 0}), &out));
+      ++placements;
+      ASSERT_TRUE(out.placement);
+      EXPECT_EQ(out.placement->team, net::TeamColor::kBlue);
+      ASSERT_EQ(out.placement->robots.size(), 3u);
+      const RestartKind kind = foul == net::Foul::kKickoff       ? RestartKind::kKickoff
+                               : foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
+                               : foul == net::Foul::kFreeKick    ? RestartKind::kFreeKick
+                               : foul == net::Foul::kGoalKick    ? RestartKind::kGoalKick
+                                                                 : RestartKind::kFreeBall;
+      const int team = kind == RestartKind::kFreeBall ? -1
+                       : colour == net::TeamColor::kBlue ? 0
+                                                         : 1;
+      const Vec2 where = sim::FreeBallSpots(o.field)[0];  // quadrant 3 is (-x, -y)
+      const sim::Placement want = sim::PlaceRestart(o.field, {Side::kNegX, Side::kPosX}, slots,
+                                                    {kind, team}, where, g);
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(out.placement->robots[k].id, k);
+        EXPECT_NEAR(out.placement->robots[k].x, want.robots[k].position.x, 1e-9);
+        EXPECT_NEAR(out.placement->robots[k].y, want.robots[k].position.y, 1e-9);
+        EXPECT_NEAR(out.placement->robots[k].orientation,
+                    net::DegreesFromRadians(want.robots[k].heading), 1e-9);
+      }
+      // Every robot is held until GAME_ON.
+      const HostOutput held = frame(placements);
+      ASSERT_EQ(held.team_wheels.size(), 3u);
+      for (const net::WheelCommand& c : held.team_wheels) EXPECT_EQ(c.wheel_left, 0.0);
+    }
+  }
+  EXPECT_EQ(core.counters().placements, placements);
+  // The goal-keeper (id 2 of 1-1-1) defends in its own goal area at the opponent's penalty.
+  ASSERT_TRUE(core.OnReferee(
+      net::EncodeRefereeCommand({net::Foul::kPenaltyKick, net::TeamColor::kYellow, 0, 1.0, 0}), &out));
+  EXPECT_LT(out.placement->robots[2].x, -0.6);
+  ASSERT_TRUE(core.OnReferee(
+      net::EncodeRefereeCommand({net::Foul::kGameOn, net::TeamColor::kNone, 0, 1.0, 0}), &out));
+  EXPECT_FALSE(out.placement);
+  bool moving = false;
+  for (int i = 100; i < 130; ++i) {
+    const HostOutput f = frame(i);
+    EXPECT_FALSE(f.stop);
+    for (const net::WheelCommand& c : f.team_wheels) moving = moving || c.wheel_left != 0.0;
+  }
+  EXPECT_TRUE(moving);
+}
+
+TEST(HostCore, TheOperatorSwitchesStrategyAndZoneAtRunTime) {
+  HostCore core(TeamOptions("1-1-1"));
+  HostOutput out;
+  for (int i = 0; i < 30; ++i) {
+    const auto w = Wire(TeamScene(i));
+    ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+  }
+  EXPECT_EQ(core.OnOperator("strategy 0-2-1\n"), "");
+  EXPECT_EQ(core.strategy_name(), "0-2-1");
+  EXPECT_EQ(core.OnOperator("zone plain"), "");
+  EXPECT_NE(core.OnOperator("strategy 9-9-9"), "");  // not in the strategies file
+  EXPECT_NE(core.OnOperator("zone diagonal"), "");
+  EXPECT_NE(core.OnOperator("formation 3-0-0"), "");
+  EXPECT_NE(core.OnOperator("strategy"), "");
+  EXPECT_EQ(core.strategy_name(), "0-2-1");
+  EXPECT_EQ(core.counters().operator_commands, 2);
+  EXPECT_EQ(core.counters().operator_refused, 4);
+  for (int i = 30; i < 60; ++i) {
+    const auto w = Wire(TeamScene(i));
+    ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    ASSERT_EQ(out.team_wheels.size(), 3u);
+  }
+  // The switch changes what the team does: the same frames under 3-0-0 and 0-2-1 differ.
+  // Switched before the first frame, a team plays exactly as one started with the strategy.
+  HostCore a(TeamOptions("3-0-0")), b(TeamOptions("1-1-1")), c(TeamOptions("1-1-1"));
+  EXPECT_EQ(b.OnOperator("strategy 3-0-0"), "");
+  HostOutput oa, ob, oc;
+  int differ = 0;
+  for (int i = 0; i < 60; ++i) {
+    const auto w = Wire(TeamScene(i));
+    a.OnVision(w, w.size(), Now(i), &oa);
+    b.OnVision(w, w.size(), Now(i), &ob);
+    c.OnVision(w, w.size(), Now(i), &oc);
+    EXPECT_EQ(oa.team_wheels, ob.team_wheels) << "frame " << i;
+    differ += oa.team_wheels != oc.team_wheels;
+  }
+  EXPECT_GT(differ, 0);  // and 3-0-0 is not 1-1-1
+  // One robot (or a team without a strategy) refuses the operator.
+  HostCore one(Options());
+  EXPECT_NE(one.OnOperator("strategy 0-2-1"), "");
+  HostCore independent(TeamOptions(""));
+  EXPECT_NE(independent.OnOperator("zone plain"), "");
+  EXPECT_EQ(independent.strategy_name(), "");
+}
+
+TEST(HostCore, TeamOptionsAreChecked) {
+  std::string why;
+  HostOptions o = TeamOptions();
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.team_size = 2;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = TeamOptions();
+  o.self_referee = true;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--self-referee"), std::string::npos) << why;
+  o = TeamOptions();
+  o.robot = 1;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = Options();
+  o.team_play.strategy = "1-1-1";
+  EXPECT_FALSE(o.IsValid(&why));  // a strategy needs three robots
+  o = TeamOptions("4-4-2");
+  EXPECT_THROW(HostCore core(o), UsageError);
+}
+
+TEST(HostCore, TheHostsSizesAndDriveAreTheFieldPresets) {
+  const HostOptions d;
+  const sim::WorldDef w = sim::WorldDef::Preset(FieldGeometry::Vss3v3());
+  EXPECT_EQ(d.wheel_track, w.wheel_track);
+  EXPECT_EQ(d.robot_size, w.robot_size);
+  EXPECT_EQ(d.ball_radius, w.ball_radius);
+  EXPECT_EQ(d.max_acceleration,
+            sim::RobotDef::Preset(FieldGeometry::Vss3v3()).max_wheel_deceleration);
+  HostOptions m;
+  m.UsePreset(FieldGeometry::Mirosot96());
+  EXPECT_EQ(m.field.name, "mirosot96");
+  EXPECT_EQ(m.wheel_track, sim::WorldDef::Preset(FieldGeometry::Mirosot96()).wheel_track);
+  EXPECT_EQ(m.ball_radius, sim::WorldDef::Preset(FieldGeometry::Mirosot96()).ball_radius);
+}
+
+TEST(HostCore, ATeamsLiveLogHoldsBothTeams) {
+  const fs::path dir = fs::temp_directory_path() / ("soty_host_team_log_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  HostOptions o = TeamOptions();
+  o.record_path = (dir / "team.h5").string();
+  {
+    HostCore core(o);
+    HostOutput out;
+    for (int i = 0; i < 40; ++i) {
+      const auto w = Wire(TeamScene(i, /*with_robot_2=*/i != 20));
+      ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+      core.RecordFrame();
+    }
+    core.CloseLog();
+  }
+  const io::GameLog g = io::ReadGameLog(o.record_path);
+  ASSERT_EQ(g.header.num_robots(), 6);
+  EXPECT_EQ(g.header.robot_team, (std::vector<std::int32_t>{0, 0, 0, 1, 1, 1}));
+  EXPECT_EQ(g.header.robot_id, (std::vector<std::int32_t>{0, 1, 2, 0, 1, 2}));
+  EXPECT_EQ(g.num_frames(), 40);
+  EXPECT_NEAR(g.robot(0, 3).position.x, 0.3, 1e-6);  // yellow 0, sorted by id
+  ASSERT_FALSE(g.robots_observed.empty());
+  EXPECT_EQ(g.robots_observed[20 * 6 + 2], 0);  // blue 2 missing in frame 20
+  EXPECT_EQ(g.robots_observed[21 * 6 + 2], 1);
+  for (int k = 0; k < 3; ++k) EXPECT_GE(g.action[static_cast<std::size_t>(5 * 6 + k)], 0);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace soty::host

@@ -231,6 +231,39 @@ TeamGameStats ComputeTeamGameStats(const GameResult& r, double frame_period) {
   return s;
 }
 
+team::StrategyBook LoadStrategyBook(const TeamPlayOptions& tp, int team_size) {
+  return tp.strategies_path.empty() ? team::BuiltinStrategies()
+                                    : team::ReadStrategies(tp.strategies_path, team_size);
+}
+
+const team::Strategy& FindStrategy(const team::StrategyBook& book, const TeamPlayOptions& tp,
+                                   const std::string& name, const std::string& flag) {
+  const team::Strategy* found = book.Find(name);
+  if (!found) {
+    const std::string file =
+        tp.strategies_path.empty() ? std::string(team::kBuiltinStrategiesPath) : tp.strategies_path;
+    throw UsageError(flag + ": '" + name + "' is not a strategy of " + file + " (" +
+                     book.Names() + ")");
+  }
+  return *found;
+}
+
+std::optional<team::SetPlayBook> LoadSetPlays(const TeamPlayOptions& tp) {
+  if (!tp.set_plays) return std::nullopt;
+  return tp.set_plays_path.empty() ? team::BuiltinSetPlays() : team::ReadSetPlays(tp.set_plays_path);
+}
+
+std::unique_ptr<team::TeamController> MakeTeamController(
+    const std::optional<team::Strategy>& strategy, team::Zone zone,
+    const std::optional<team::SetPlayBook>& plays, std::vector<agent::Agent> agents) {
+  if (!strategy) return std::make_unique<team::IndependentController>(std::move(agents));
+  team::ZoneControllerConfig zc;
+  zc.strategy = *strategy;
+  zc.zone = zone;
+  zc.set_plays = plays;
+  return std::make_unique<team::ZoneController>(std::move(zc), std::move(agents));
+}
+
 nn::Model LoadInterventionModel(const std::string& path) {
   nn::Model model = io::ReadModel(path);  // io checks the file first (RequireInputFile)
   rules::CheckInterventionModel(model, path);
@@ -269,27 +302,13 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
     c.controller_name = options.controller_name;
     team_notes = ", " + std::to_string(options.team_size) + " a side";
     if (!tp.strategy.empty() || !tp.opponent_strategy.empty()) {
-      const team::StrategyBook book =
-          tp.strategies_path.empty() ? team::BuiltinStrategies()
-                                     : team::ReadStrategies(tp.strategies_path, options.team_size);
-      const std::string file =
-          tp.strategies_path.empty() ? std::string(team::kBuiltinStrategiesPath) : tp.strategies_path;
+      const team::StrategyBook book = LoadStrategyBook(tp, options.team_size);
       std::array<std::optional<team::Strategy>, 2> strategy;
       const std::array<std::string, 2> names = {tp.strategy, tp.opponent_strategy};
       const std::array<const char*, 2> flags = {"--strategy", "--opponent-strategy"};
-      for (std::size_t t = 0; t < 2; ++t) {
-        if (names[t].empty()) continue;
-        const team::Strategy* found = book.Find(names[t]);
-        if (!found)
-          throw UsageError(std::string(flags[t]) + ": '" + names[t] + "' is not a strategy of " +
-                           file + " (" + book.Names() + ")");
-        strategy[t] = *found;
-      }
-      std::optional<team::SetPlayBook> plays;
-      if (tp.set_plays) {
-        plays = tp.set_plays_path.empty() ? team::BuiltinSetPlays()
-                                          : team::ReadSetPlays(tp.set_plays_path);
-      }
+      for (std::size_t t = 0; t < 2; ++t)
+        if (!names[t].empty()) strategy[t] = FindStrategy(book, tp, names[t], flags[t]);
+      const std::optional<team::SetPlayBook> plays = LoadSetPlays(tp);
       const std::array<team::Zone, 2> zones = {tp.zone, tp.opponent_zone};
       c.controllers = [strategy, plays, zones](int t, const GameConfig& g)
           -> std::unique_ptr<team::TeamController> {
@@ -301,12 +320,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
           else
             agents.emplace_back(g.teams[ti].agent, t == 0 ? g.model : std::optional<nn::Model>());
         }
-        if (!strategy[ti]) return std::make_unique<team::IndependentController>(std::move(agents));
-        team::ZoneControllerConfig zc;
-        zc.strategy = *strategy[ti];
-        zc.zone = zones[ti];
-        zc.set_plays = plays;
-        return std::make_unique<team::ZoneController>(std::move(zc), std::move(agents));
+        return MakeTeamController(strategy[ti], zones[ti], plays, std::move(agents));
       };
       auto describe = [&](std::size_t t) {
         if (!strategy[t]) return std::string("independent");

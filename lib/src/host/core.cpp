@@ -4,13 +4,16 @@
 #include <ctime>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/files.hpp"
+#include "soty/sim/placement.hpp"
 #include "soty/sim/world.hpp"
+#include "soty/team/zone_controller.hpp"
 
 namespace soty::host {
 
@@ -69,7 +72,25 @@ bool HostOptions::IsValid(std::string* why) const {
     return fail(std::string(video.empty() ? "--camera" : "--video") + " needs --calibration");
   if (!UsesCamera() && !calibration.empty())
     return fail("--calibration needs --camera or --video");
+  if (team_size != 1 && team_size != 3)
+    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
+  if (!team_play.IsValid(team_size, false, &sub)) return fail(sub);
+  if (team_size > 1 && self_referee)
+    return fail("--self-referee plays one robot a side; a team of 3 plays under the league's "
+                "referee (--referee)");
+  if (team_size > 1 && robot != 0)
+    return fail("--robot picks the robot of --team-size 1; a team of 3 plays ids 0, 1, 2");
+  if (team_size > 1 && !play) return fail("recording only: one robot (team_size 1)");
   return true;
+}
+
+void HostOptions::UsePreset(const FieldGeometry& preset_field) {
+  field = preset_field;
+  const sim::WorldDef w = sim::WorldDef::Preset(preset_field);
+  wheel_track = w.wheel_track;
+  robot_size = w.robot_size;
+  ball_radius = w.ball_radius;
+  max_acceleration = sim::RobotDef::Preset(preset_field).max_wheel_deceleration;
 }
 
 struct HostCore::Impl {
@@ -115,6 +136,19 @@ struct HostCore::Impl {
   Pose last_o;
   bool have_o = false;
 
+  // Three a side (team_size > 1): the team's controller, one firmware per robot.
+  std::unique_ptr<team::TeamController> controller;
+  team::ZoneController* zone = nullptr;  // `controller` when it is a zone controller
+  team::StrategyBook book;               // for the operator's `strategy NAME`
+  std::vector<sim::Firmware> team_firmware;  // shape = [K]
+  std::vector<Pose> own_last;                // shape = [K], each robot's last pose in vision
+  std::vector<bool> own_seen;                // shape = [K]
+  std::vector<VelocityTracker> own_v;        // shape = [K], for latency compensation
+  std::optional<Restart> restart;            // the restart the league referee called
+  Vec2 last_ball;                            // metres, the ball in the last frame
+  std::vector<std::uint32_t> log_opponents;  // the other team's ids in the log (first frame)
+  std::vector<Pose> opp_last;                // their last poses (placeholders when absent)
+
   explicit Impl(const HostOptions& options)
       : o(options),
         firmware(options.firmware, options.field, options.max_speed, options.max_acceleration,
@@ -128,13 +162,115 @@ struct HostCore::Impl {
       c.ball_radius = o.ball_radius;
       std::string why;
       if (!c.IsValid(&why)) throw UsageError("agent: " + why);
-      if (o.policy)
-        agent.emplace(c, o.policy);
-      else
-        agent.emplace(c, o.model);
+      if (o.team_size == 1) {
+        if (o.policy)
+          agent.emplace(c, o.policy);
+        else
+          agent.emplace(c, o.model);
+      } else {
+        MakeTeam(c);
+      }
     }
     held = o.referee.has_value() || o.self_referee;  // only GAME_ON (or the referee) allows play
     if (o.referee) state = PlayState::kKickoff;
+  }
+
+  // The team's controller, as soty-play match makes it (game::MakeTeamController): every
+  // robot's agent with R's model or rule.
+  void MakeTeam(const agent::AgentConfig& c) {
+    const int k = o.team_size;
+    std::vector<agent::Agent> agents;
+    for (int i = 0; i < k; ++i) {
+      if (o.policy)
+        agents.emplace_back(c, o.policy);
+      else
+        agents.emplace_back(c, o.model);
+    }
+    std::optional<team::Strategy> strategy;
+    if (!o.team_play.strategy.empty()) {
+      book = game::LoadStrategyBook(o.team_play, k);
+      strategy = game::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
+    }
+    controller = game::MakeTeamController(strategy, o.team_play.zone, game::LoadSetPlays(o.team_play),
+                                    std::move(agents));
+    zone = dynamic_cast<team::ZoneController*>(controller.get());
+    for (int i = 0; i < k; ++i)
+      team_firmware.emplace_back(o.firmware, o.field, o.max_speed, o.max_acceleration,
+                                 o.wheel_track);
+    own_last.assign(static_cast<std::size_t>(k), Pose{});
+    own_seen.assign(static_cast<std::size_t>(k), false);
+    own_v.assign(static_cast<std::size_t>(k), VelocityTracker());
+  }
+
+  // After a placement: the robots were moved, so every history restarts.
+  void ResetTeam() {
+    if (controller) controller->Reset();
+    for (sim::Firmware& f : team_firmware) f.Reset();
+    for (VelocityTracker& v : own_v) v.Reset();
+    ball_v.Reset();
+    opp_v.Reset();
+  }
+
+  Verdict DecideTeam(const net::Environment& env, double t, bool first, double previous,
+                     HostOutput* out);
+
+  // Three a side: the league referee's command; a foul is answered with a placement of every
+  // robot of the team (sim::PlaceRestart: the slots by id, 0 the taker, K-1 the goal-keeper).
+  void RefereeTeam(const net::RefereeCommand& c, HostOutput* out) {
+    held = c.foul != net::Foul::kGameOn;  // only GAME_ON allows play
+    std::optional<Restart> called;
+    switch (c.foul) {
+      case net::Foul::kGameOn:
+        state = PlayState::kPlay;
+        restart.reset();
+        break;
+      case net::Foul::kStop:
+      case net::Foul::kHalt:
+        break;
+      case net::Foul::kKickoff:
+        called = Restart{RestartKind::kKickoff, TeamOfColour(c.team)};
+        state = PlayState::kKickoff;
+        break;
+      case net::Foul::kFreeBall:
+        called = Restart{RestartKind::kFreeBall, -1};
+        state = PlayState::kFreeBall;
+        break;
+      case net::Foul::kPenaltyKick:
+      case net::Foul::kGoalKick:
+      case net::Foul::kFreeKick:
+        called = Restart{c.foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
+                         : c.foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
+                                                           : RestartKind::kFreeKick,
+                         TeamOfColour(c.team)};
+        state = PlayState::kFreeBall;
+        break;
+    }
+    if (!called) return;
+    restart = called;
+    AddEvent(sim::EventOf(called->kind), called->team);
+    Vec2 where = last_ball;
+    if (called->kind == RestartKind::kFreeBall && c.quadrant >= 1 && c.quadrant <= 4) {
+      // The quadrant's free-ball spot (1 is +x,+y, then counter-clockwise; FreeBallSpots is
+      // (-,-), (+,-), (+,+), (-,+)).
+      static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
+      where = sim::FreeBallSpots(o.field)[static_cast<std::size_t>(
+          kSpotOfQuadrant[static_cast<std::size_t>(c.quadrant - 1)])];
+    }
+    std::vector<sim::RobotSlot> slots;
+    for (int k = 0; k < o.team_size; ++k) slots.push_back({0, k});
+    const sim::Placement placed =
+        sim::PlaceRestart(o.field, {o.defend, Opposite(o.defend)}, slots, *called, where,
+                          referee->placement_geometry());
+    ResetTeam();
+    net::Placement p;
+    p.team = o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+    for (int k = 0; k < o.team_size; ++k) {
+      const Pose& q = placed.robots[static_cast<std::size_t>(k)];
+      p.robots.push_back({static_cast<std::uint32_t>(k), q.position.x, q.position.y,
+                          net::DegreesFromRadians(q.heading)});
+    }
+    out->placement = p;
+    ++counters.placements;
   }
 
   int TeamOfColour(net::TeamColor c) const {
@@ -199,6 +335,49 @@ struct HostCore::Impl {
   void OpenLog(bool with_opponent) {
     num_robots = with_opponent ? 2 : 1;
     if (o.record_path.empty() || writer || log_failed) return;
+    std::vector<std::int32_t> teams, ids;
+    for (int k = 0; k < num_robots; ++k) {
+      teams.push_back(k);
+      ids.push_back(static_cast<std::int32_t>(k == 0 ? o.robot : o.opponent));
+    }
+    const std::string colour = o.yellow ? "yellow" : "blue";
+    WriteHeader(teams, ids,
+                "match host: R is " + colour + " " + std::to_string(o.robot) + ", O is " +
+                    (o.yellow ? "blue " : "yellow ") + std::to_string(o.opponent));
+  }
+
+  // Three a side: the team's K robots (team 0, ids 0..K-1), then the other team's robots in
+  // the first frame (team 1, by id).
+  void OpenTeamLog(const std::vector<net::RobotState>& theirs) {
+    num_robots = o.team_size + static_cast<int>(theirs.size());
+    for (const net::RobotState& q : theirs) {
+      log_opponents.push_back(q.id);
+      opp_last.push_back({{q.x, q.y}, q.orientation});
+    }
+    if (o.record_path.empty() || writer || log_failed) return;
+    std::vector<std::int32_t> teams, ids;
+    for (int k = 0; k < o.team_size; ++k) {
+      teams.push_back(0);
+      ids.push_back(k);
+    }
+    for (std::uint32_t id : log_opponents) {
+      teams.push_back(1);
+      ids.push_back(static_cast<std::int32_t>(id));
+    }
+    const std::string colour = o.yellow ? "yellow" : "blue";
+    WriteHeader(teams, ids,
+                "match host, " + std::to_string(o.team_size) + " a side: R's team is " + colour +
+                    " ids 0-" + std::to_string(o.team_size - 1) + " (" +
+                    (zone ? zone->strategy().name + " " +
+                                std::string(team::ZoneName(zone->config().zone)) + " zone" +
+                                (zone->config().set_plays ? " with set plays" : "")
+                          : std::string("independent ASMs")) +
+                    "), O's team " + (o.yellow ? "blue" : "yellow") + " (" +
+                    std::to_string(log_opponents.size()) + " robots)");
+  }
+
+  void WriteHeader(const std::vector<std::int32_t>& teams, const std::vector<std::int32_t>& ids,
+                   const std::string& who) {
     io::GameLogHeader h;
     h.field = o.field;
     h.frame_period = 1.0 / 60.0;
@@ -206,14 +385,9 @@ struct HostCore::Impl {
     h.team_names = {"R", "O"};
     h.team_sides = {o.defend, Opposite(o.defend)};
     h.created_at = NowIso();
-    for (int k = 0; k < num_robots; ++k) {
-      h.robot_team.push_back(k);
-      h.robot_id.push_back(static_cast<std::int32_t>(k == 0 ? o.robot : o.opponent));
-    }
-    const std::string colour = o.yellow ? "yellow" : "blue";
-    h.notes = "match host: R is " + colour + " " + std::to_string(o.robot) + ", O is " +
-              (o.yellow ? "blue " : "yellow ") + std::to_string(o.opponent) + "; vision " +
-              o.vision.ToString() +
+    h.robot_team = teams;
+    h.robot_id = ids;
+    h.notes = who + "; vision " + o.vision.ToString() +
               (!o.play    ? "; recorded only"
                : o.model  ? "; R's intervention model " + o.model->uuid
                : o.policy ? "; R's intervention rule " + o.policy_name
@@ -305,6 +479,11 @@ struct HostCore::Impl {
     s.packet = link::Encode(o.field, s.command);
     s.wheels = {o.robot, o.yellow, 0.0, 0.0};
     firmware.Reset();
+    for (int k = 0; k < static_cast<int>(team_firmware.size()); ++k) {
+      team_firmware[static_cast<std::size_t>(k)].Reset();
+      s.team_wheels.push_back({static_cast<std::uint32_t>(k), o.yellow, 0.0, 0.0});
+      s.team_packets.push_back(s.packet);
+    }
     ++counters.stops;
     return s;
   }
@@ -400,6 +579,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
               std::to_string(f.length) + " x " + std::to_string(f.width) +
               " m: R plays on --field's geometry");
   }
+  if (m.controller) return m.DecideTeam(*env, t, first, previous, out);
   const auto& ours = m.o.yellow ? env->yellow : env->blue;
   const auto& theirs = m.o.yellow ? env->blue : env->yellow;
   const net::RobotState* r = Find(ours, m.o.robot);
@@ -489,6 +669,139 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   return Verdict::kFrame;
 }
 
+// Three a side: the team's controller decides every robot; each robot's firmware runs here.
+Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool first,
+                                   double previous, HostOutput* out) {
+  const int kk = o.team_size;
+  const auto& ours = o.yellow ? env.yellow : env.blue;
+  std::vector<net::RobotState> theirs = o.yellow ? env.blue : env.yellow;
+  std::sort(theirs.begin(), theirs.end(),
+            [](const net::RobotState& a, const net::RobotState& b) { return a.id < b.id; });
+  *out = HostOutput{};
+  std::vector<bool> found(static_cast<std::size_t>(kk), false);
+  bool any = false, all = true;
+  for (int k = 0; k < kk; ++k) {
+    const auto ki = static_cast<std::size_t>(k);
+    if (const net::RobotState* q = Find(ours, static_cast<std::uint32_t>(k))) {
+      own_last[ki] = {{q->x, q->y}, q->orientation};
+      own_seen[ki] = true;
+      found[ki] = true;
+      any = true;
+    } else {
+      all = false;
+    }
+  }
+  if (!env.has_ball) {
+    ++counters.no_ball;
+    *out = StopOutput(found[0] ? own_last[0].position : Vec2{});
+    return Verdict::kNoBall;
+  }
+  if (!any) {
+    ++counters.no_robot;
+    *out = StopOutput({});
+    return Verdict::kNoRobot;
+  }
+  // A robot missing from this frame is stopped (the others play); the controller sees it
+  // where it was last (a robot never seen yet: the centre of its own goal line).
+  if (!all) ++counters.no_robot;
+  if (num_robots == 0) OpenTeamLog(theirs);
+  if (first) log_t0 = t;
+  const Vec2 ball{env.ball.x, env.ball.y};
+  last_ball = ball;
+
+  // Latency compensation of the ball and the team's robots (velocities from the same times).
+  const double ahead = o.latency_ms * 1e-3;
+  ball_v.Push(t, ball);
+  team::TeamObservation ob;
+  ob.time = t;
+  ob.state = state;
+  if (state != PlayState::kPlay) ob.restart = restart;
+  ob.ball = ball + ball_v.Velocity() * ahead;
+  for (int k = 0; k < kk; ++k) {
+    const auto ki = static_cast<std::size_t>(k);
+    if (!own_seen[ki]) {
+      ob.own.push_back({{Sign(o.defend) * o.field.HalfLength(), 0.0}, 0.0});
+      continue;
+    }
+    if (found[ki]) own_v[ki].Push(t, own_last[ki].position);
+    ob.own.push_back({own_last[ki].position + own_v[ki].Velocity() * ahead, own_last[ki].heading});
+  }
+  for (const net::RobotState& q : theirs) ob.opponents.push_back({{q.x, q.y}, q.orientation});
+  ob.team = 0;
+  ob.side = o.defend;
+  ob.field = o.field;
+
+  io::FrameRecord rec;
+  rec.time = t - log_t0;
+  rec.ball = ball;
+  for (int k = 0; k < kk; ++k) {
+    rec.robots.push_back(ob.own[static_cast<std::size_t>(k)]);
+    rec.robots_observed.push_back(found[static_cast<std::size_t>(k)] ? 1 : 0);
+    rec.action.push_back(-1);
+  }
+  for (std::size_t j = 0; j < log_opponents.size(); ++j) {
+    const net::RobotState* q = Find(theirs, log_opponents[j]);
+    if (q) opp_last[j] = {{q->x, q->y}, q->orientation};
+    rec.robots.push_back(opp_last[j]);  // its last pose when it is not in this frame
+    rec.robots_observed.push_back(q ? 1 : 0);
+    rec.action.push_back(-1);
+  }
+  ++counters.frames;
+
+  const std::vector<agent::Decision> d = controller->Step(ob);
+  if (static_cast<int>(d.size()) != kk)
+    throw UsageError("match host: the team's controller gave " + std::to_string(d.size()) +
+                     " decisions for " + std::to_string(kk) + " robots");
+  for (int k = 0; k < kk; ++k)
+    rec.action[static_cast<std::size_t>(k)] =
+        static_cast<std::int8_t>(d[static_cast<std::size_t>(k)].action);
+  pending = std::move(rec);
+  if (held) {
+    ++counters.held;
+    *out = StopOutput(ob.own[0].position);
+    out->decision = d[0];
+    --counters.stops;  // a hold is counted in `held`, not as a fail-safe stop
+    return Verdict::kFrame;
+  }
+  out->decision = d[0];
+  std::vector<Pose> everyone;  // for the IR sensors: every robot in the frame
+  for (const auto* side : {&env.blue, &env.yellow})
+    for (const net::RobotState& q : *side) everyone.push_back({{q.x, q.y}, q.orientation});
+  const double dt = first ? 1.0 / 60.0 : std::clamp(t - previous, 1e-3, 0.1);
+  const HostOutput stop_cmd = [&] {
+    HostOutput s;
+    s.command.velocity_level = 0;
+    s.command.exit_action = true;
+    return s;
+  }();
+  for (int k = 0; k < kk; ++k) {
+    const auto ki = static_cast<std::size_t>(k);
+    sim::Firmware& fw = team_firmware[ki];
+    if (!found[ki]) {  // not in this frame: stopped
+      fw.Reset();
+      link::RobotCommand c = stop_cmd.command;
+      c.destination = ob.own[ki].position;
+      out->team_packets.push_back(link::Encode(o.field, c));
+      out->team_wheels.push_back({static_cast<std::uint32_t>(k), o.yellow, 0.0, 0.0});
+      continue;
+    }
+    const link::Packet packet = link::Encode(o.field, d[ki].command);
+    fw.Receive(packet);
+    std::vector<Pose> obstacles;
+    for (const Pose& q : everyone)
+      if (Distance(q.position, own_last[ki].position) > 1e-9) obstacles.push_back(q);
+    const sim::IrReadings ir = sim::SenseIr(ob.own[ki], o.robot_size, obstacles, o.robot_size);
+    const sim::WheelSpeeds w = fw.Update(ob.own[ki], ir, dt);
+    out->team_packets.push_back(packet);
+    out->team_wheels.push_back({static_cast<std::uint32_t>(k), o.yellow, w.left / o.wheel_radius,
+                                w.right / o.wheel_radius});
+  }
+  out->command = d[0].command;
+  out->packet = out->team_packets[0];
+  out->wheels = out->team_wheels[0];
+  return Verdict::kFrame;
+}
+
 bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
   Impl& m = *impl_;
   *out = HostOutput{};
@@ -499,6 +812,10 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
   }
   ++m.counters.referee_commands;
   m.EnsureShadow(2);
+  if (m.controller) {
+    m.RefereeTeam(*c, out);
+    return true;
+  }
   // Only GAME_ON allows play; every foul stops the robots until it.
   m.held = c->foul != net::Foul::kGameOn;
   std::optional<Pose> place;
@@ -554,6 +871,42 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     ++m.counters.placements;
   }
   return true;
+}
+
+std::string HostCore::OnOperator(std::string_view line) {
+  Impl& m = *impl_;
+  std::istringstream in{std::string(line)};
+  std::string verb, arg, extra;
+  in >> verb >> arg >> extra;
+  std::string text(line);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  auto refuse = [&](const std::string& why) {
+    ++m.counters.operator_refused;
+    LogWarn("match host: operator command '" + text + "' refused: " + why);
+    return why;
+  };
+  if (verb != "strategy" && verb != "zone")
+    return refuse("not a command (strategy NAME, zone plain|modified)");
+  if (arg.empty() || !extra.empty()) return refuse(verb + " takes one argument");
+  if (!m.zone)
+    return refuse(m.controller ? "the team plays without a strategy (start it with --strategy S)"
+                         : "one robot plays no strategy (--team-size 3 --strategy S)");
+  if (verb == "strategy") {
+    const team::Strategy* s = m.book.Find(arg);
+    if (!s) return refuse("'" + arg + "' is not a strategy (" + m.book.Names() + ")");
+    m.zone->SetStrategy(*s);
+  } else {
+    const std::optional<team::Zone> z = team::ZoneFromName(arg);
+    if (!z) return refuse("the zone is plain or modified");
+    m.zone->SetZone(*z);
+  }
+  ++m.counters.operator_commands;
+  LogInfo("match host: operator: " + verb + " " + arg + " from the next frame on");
+  return "";
+}
+
+std::string HostCore::strategy_name() const {
+  return impl_->zone ? impl_->zone->strategy().name : std::string();
 }
 
 HostOutput HostCore::Stop() {

@@ -36,14 +36,24 @@ class Outputs {
   void Command(const HostOutput& out, HostCounters* c) {
     if (!o_.play) return;
     if (o_.commands) {
-      net::TeamPacket p;
-      p.commands.push_back(out.wheels);
+      net::TeamPacket p;  // a team's robots in one packet
+      if (out.team_wheels.empty())
+        p.commands.push_back(out.wheels);
+      else
+        p.commands = out.team_wheels;
       if (!socket_.SendTo(*o_.commands, net::EncodeTeamPacket(p))) ++c->send_failures;
     }
     if (serial_ || o_.rf_udp) {
-      const SerialFrame f = EncodeSerialFrame(static_cast<std::uint8_t>(o_.robot), out.packet);
-      if (serial_ && !serial_->Write(f)) ++c->send_failures;
-      if (o_.rf_udp && !socket_.SendTo(*o_.rf_udp, f)) ++c->send_failures;
+      auto send = [&](std::uint8_t id, const link::Packet& packet) {
+        const SerialFrame f = EncodeSerialFrame(id, packet);
+        if (serial_ && !serial_->Write(f)) ++c->send_failures;
+        if (o_.rf_udp && !socket_.SendTo(*o_.rf_udp, f)) ++c->send_failures;
+      };
+      if (out.team_packets.empty())
+        send(static_cast<std::uint8_t>(o_.robot), out.packet);
+      else
+        for (std::size_t k = 0; k < out.team_packets.size(); ++k)
+          send(static_cast<std::uint8_t>(k), out.team_packets[k]);
     }
   }
   // Placements and referee decisions.
@@ -202,7 +212,10 @@ std::string HostStatsJson(const HostResult& r) {
        ", \"stops\": " + i(c.stops) + ", \"stale_periods\": " + i(c.stale_periods) +
        ", \"referee_commands\": " + i(c.referee_commands) +
        ", \"referee_malformed\": " + i(c.referee_malformed) +
-       ", \"placements\": " + i(c.placements) + ", \"send_failures\": " + i(c.send_failures);
+       ", \"placements\": " + i(c.placements) + ", \"send_failures\": " + i(c.send_failures) +
+       ", \"operator_commands\": " + i(c.operator_commands) +
+       ", \"operator_refused\": " + i(c.operator_refused);
+  j += ", \"team_size\": " + std::to_string(r.team_size) + ", \"strategy\": \"" + r.strategy + "\"";
   j += ", \"score\": [" + std::to_string(r.score[0]) + ", " + std::to_string(r.score[1]) + "]";
   j += ", \"wall_seconds\": " + Fmt("%.3f", r.wall_seconds) + "}";
   return j;
@@ -219,6 +232,8 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
     vision = ListenFor("--vision", o.vision);
   std::optional<net::UdpSocket> referee;
   if (o.referee) referee = ListenFor("--referee", *o.referee);
+  std::optional<net::UdpSocket> operator_commands;
+  if (o.operator_port) operator_commands = ListenFor("--operator", *o.operator_port);
   Outputs outputs(o);
   HostCounters& counters = core.counters();
 
@@ -274,9 +289,10 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
           std::chrono::ceil<std::chrono::milliseconds>(camera->Wait(first_frame, Clock::now()))
               .count(),
           0, 10));
-    pollfd fds[2] = {{vision ? vision->fd() : -1, POLLIN, 0},
-                     {referee ? referee->fd() : -1, POLLIN, 0}};
-    const int r = ::poll(fds, referee ? 2 : 1, timeout_ms);
+    pollfd fds[3] = {{vision ? vision->fd() : -1, POLLIN, 0},
+                     {referee ? referee->fd() : -1, POLLIN, 0},
+                     {operator_commands ? operator_commands->fd() : -1, POLLIN, 0}};
+    const int r = ::poll(fds, 3, timeout_ms);
     if (camera && camera->Wait(first_frame, Clock::now()) <= Clock::duration::zero()) {
       net::Environment frame;
       double time = 0;
@@ -308,6 +324,16 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
         if (core.OnReferee(std::span(buffer.data(), d->size), &out)) outputs.Extras(out, &counters);
       }
     }
+    if (operator_commands && (fds[2].revents & POLLIN)) {
+      while (const std::optional<net::Datagram> d =
+                 operator_commands->Receive(buffer, std::chrono::microseconds(0))) {
+        if (d->oversized()) {
+          ++counters.operator_refused;
+          continue;
+        }
+        core.OnOperator(std::string_view(reinterpret_cast<const char*>(buffer.data()), d->size));
+      }
+    }
   }
   if (o.play)
     for (int i = 0; i < kExitStops; ++i) outputs.Command(core.Stop(), &counters);
@@ -317,6 +343,8 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   result.counters = counters;
   result.latency = ComputeLatency(std::move(latency_us), o.late_ms * 1e3);
   result.score = core.score();
+  result.team_size = o.team_size;
+  result.strategy = core.strategy_name();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const LatencyStats& l = result.latency;
   char line[320];

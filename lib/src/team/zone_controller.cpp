@@ -59,6 +59,11 @@ void ZoneController::SetStrategy(const Strategy& strategy) {
   modified_.Reset();
 }
 
+void ZoneController::SetZone(Zone zone) {
+  config_.zone = zone;
+  modified_.Reset();
+}
+
 namespace {
 
 // A positioning move (hold, guard, block point, free place, set-play point): not one of the

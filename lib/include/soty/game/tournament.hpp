@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -16,6 +17,9 @@
 #include "soty/game/match.hpp"
 #include "soty/nn/model.hpp"
 #include "soty/stats/scores.hpp"
+#include "soty/team/controller.hpp"
+#include "soty/team/roles.hpp"
+#include "soty/team/set_plays.hpp"
 #include "soty/team/zone.hpp"
 
 namespace soty::game {
@@ -49,6 +53,21 @@ struct TeamPlayOptions {
   /// TournamentOptions::controllers).
   bool IsValid(int team_size, bool controllers, std::string* why) const;
 };
+
+/// The strategies of `tp.strategies_path` (or the built-in file) for teams of `team_size`.
+team::StrategyBook LoadStrategyBook(const TeamPlayOptions& tp, int team_size);
+/// The strategy called `name` in `book` (read from tp's strategies file); UsageError naming
+/// `flag`, the file and the strategies it has when there is none.
+const team::Strategy& FindStrategy(const team::StrategyBook& book, const TeamPlayOptions& tp,
+                                   const std::string& name, const std::string& flag);
+/// tp's set plays (its file or the built-in one); nullopt when tp.set_plays is false.
+std::optional<team::SetPlayBook> LoadSetPlays(const TeamPlayOptions& tp);
+/// A team's controller as soty-play match makes it: team::ZoneController with `strategy`,
+/// `zone` and `plays`, or the baseline team::IndependentController without a strategy. One
+/// agent per robot, shape = [K].
+std::unique_ptr<team::TeamController> MakeTeamController(
+    const std::optional<team::Strategy>& strategy, team::Zone zone,
+    const std::optional<team::SetPlayBook>& plays, std::vector<agent::Agent> agents);
 
 /// What three-a-side games count besides the score (per game, R = team 0, O = team 1).
 struct TeamGameStats {

@@ -18,9 +18,11 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soty/agent/agent.hpp"
+#include "soty/game/tournament.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/link/command.hpp"
@@ -30,6 +32,7 @@
 #include "soty/nn/model.hpp"
 #include "soty/sim/firmware.hpp"
 #include "soty/sim/referee.hpp"
+#include "soty/sim/world.hpp"
 
 namespace soty::host {
 
@@ -48,8 +51,18 @@ struct HostOptions {
   std::optional<net::Endpoint> commands = net::Endpoint{"127.0.0.1", 20011};
   bool yellow = false;         ///< R's team colour: false = blue, true = yellow
   Side defend = Side::kNegX;   ///< the goal R defends
-  std::uint32_t robot = 0;     ///< R's robot id in its team
+  std::uint32_t robot = 0;     ///< R's robot id in its team (team_size 1)
   std::uint32_t opponent = 0;  ///< O's robot id in the other team (absent: solo play)
+  /// Robots the host plays: 1 (R, id `robot`) or 3 (ids 0..2 of --team, one
+  /// team::TeamController: the strategy's zone controller, or one ASM per robot without
+  /// team_play.strategy; every robot of the other colour is an opponent).
+  int team_size = 1;
+  /// With team_size 3: the strategy, zone defense, set plays and files, as soty-play match's
+  /// --strategy, --zone, --set-plays / --no-set-plays, --strategies (opponent_* unused).
+  game::TeamPlayOptions team_play;
+  /// Operator commands (`strategy 0-2-1`, `zone plain`: one a datagram) arrive here; nullopt:
+  /// none (docs/host.md "The operator").
+  std::optional<net::Endpoint> operator_port;
   /// Intervention model for R; nullopt (and no policy) = the ASM without intervention.
   std::optional<nn::Model> model;
   std::string model_path;            ///< for the log's notes
@@ -78,11 +91,19 @@ struct HostOptions {
   std::string stats_json;               ///< write the run's statistics here; "" = none
   FieldGeometry field = FieldGeometry::Vss3v3();  ///< the field (FIRASim: 1.50 x 1.30 m)
   double max_speed = 0.6;                         ///< m/s, R's wheel speed at velocity level 7
-  double max_acceleration = 4.0;                  ///< m/s^2, the firmware brakes in time for this
-  double wheel_radius = 0.02;   ///< metres: wheel speed rad/s = track speed m/s / this
-  double wheel_track = 0.08;    ///< metres between the wheels (FIRASim: 0.08)
-  double robot_size = 0.075;    ///< metres, side of every robot
-  double ball_radius = 0.0215;  ///< metres
+  double wheel_radius = 0.02;  ///< metres: wheel speed rad/s = track speed m/s / this
+  // The robots' and the ball's sizes and the drive: the field's league preset
+  // (sim::WorldDef::Preset, sim::RobotDef::Preset; UsePreset), vss3v3's by default.
+  /// m/s^2, the firmware brakes in time for this (the preset robot's wheel deceleration)
+  double max_acceleration = sim::RobotDef::Preset(FieldGeometry::Vss3v3()).max_wheel_deceleration;
+  /// metres between the wheels (vss3v3, FIRASim's: 0.08)
+  double wheel_track = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).wheel_track;
+  /// metres, side of every robot
+  double robot_size = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).robot_size;
+  /// metres
+  double ball_radius = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).ball_radius;
+  /// Sets `field` and the four values above from that field's preset.
+  void UsePreset(const FieldGeometry& preset_field);
   sim::FirmwareDef firmware;    ///< the host-side firmware for FIRASim's wheel commands
   /// false: record only (soty-record udp): no agent, nothing sent, actions logged as unknown.
   bool play = true;
@@ -115,6 +136,8 @@ struct HostCounters {
   long long referee_malformed = 0;  ///< referee datagrams that did not decode
   long long placements = 0;         ///< placements sent (VSSRef_Placement or Replacement)
   long long send_failures = 0;      ///< datagrams or serial frames the kernel refused
+  long long operator_commands = 0;  ///< operator commands applied
+  long long operator_refused = 0;   ///< operator commands refused (unknown, not applicable)
 };
 
 /// The outputs of one frame (or of a stop).
@@ -130,6 +153,10 @@ struct HostOutput {
   std::optional<net::RefereeCommand> referee_out;
   /// A placement answering a VSSReferee foul, or nullopt.
   std::optional<net::Placement> placement;
+  /// With team_size 3: every robot's wheel speeds and 3-byte command, shape = [K] in id order
+  /// (robot 0's are also `wheels` and `packet`); empty with one robot.
+  std::vector<net::WheelCommand> team_wheels;
+  std::vector<link::Packet> team_packets;
 };
 
 /// The output rule of every soty command (io::CheckOutputFile), before any socket opens:
@@ -160,7 +187,15 @@ class HostCore {
   Verdict OnFrame(const net::Environment& frame, double time, double now, HostOutput* out);
   /// One referee datagram. Returns true when it decoded; *out may then hold a placement.
   bool OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out);
-  /// The stop command for R (counted in counters().stops); resets the firmware.
+  /// One operator command (docs/host.md "The operator"): `strategy NAME` (a strategy of the
+  /// strategies file, through team::ZoneController::SetStrategy) or `zone plain|modified`,
+  /// from the next frame on. Returns "" when applied, else why it was refused (counted in
+  /// operator_commands / operator_refused).
+  std::string OnOperator(std::string_view line);
+  /// The current strategy's name ("" without a zone controller).
+  std::string strategy_name() const;
+  /// The stop command for R (for every robot with team_size 3; counted in counters().stops);
+  /// resets the firmware.
   HostOutput Stop();
   /// Appends the last kFrame frame (and pending events) to the live log, if recording.
   /// Called after the command went out, so logging never delays it.
@@ -196,6 +231,8 @@ struct HostResult {
   LatencyStats latency;
   std::array<int, 2> score{};  ///< self-referee goals: R, O
   double wall_seconds = 0;
+  int team_size = 1;     ///< robots the host played
+  std::string strategy;  ///< the team's strategy at the end ("" without one)
 };
 
 /// The statistics as one JSON object (docs/host.md lists the keys).

@@ -47,6 +47,9 @@ class ZoneController : public TeamController {
   /// The operator's switch at run time: from the next frame on the team plays `strategy`
   /// (same team size, else UsageError). The zone's memory (owner, free places) restarts.
   void SetStrategy(const Strategy& strategy);
+  /// The operator's switch of the zone defense at run time (from the next frame on); the
+  /// zone's memory restarts as with SetStrategy.
+  void SetZone(Zone zone);
   const Strategy& strategy() const { return config_.strategy; }
   const ZoneControllerConfig& config() const { return config_; }
   /// The tasks of the last Step, shape = [K] (empty before the first).
