@@ -163,6 +163,24 @@ std::vector<std::uint8_t> PlacementBytes(net::TeamColor team, double x, double y
   return net::EncodePlacement(p);
 }
 
+// A robot may be placed in a goal box (soty's own goal-kick placement puts the goal-keeper
+// there, sim::PlaceRestart), not beside the goal behind the goal line.
+TEST(ServeReferee, APlacementInTheGoalMouthIsTakenOneBesideTheGoalIsRefused) {
+  Served s;
+  ServeReferee r(RefOptions(), s.def);
+  Frame(s, r);  // the kick-off
+  const FieldGeometry& f = s.def.field;
+  const double keeper_x = -(f.HalfLength() - f.goal_area_depth + 0.03 + 0.09);  // PlaceRestart's
+  ASSERT_GT(std::abs(keeper_x), f.HalfLength() - 0.5 * s.def.robot_size);  // past the old check
+  r.OnPlacement(PlacementBytes(net::TeamColor::kBlue, keeper_x, 0.0, 0));
+  r.OnPlacement(PlacementBytes(net::TeamColor::kYellow, f.HalfLength() + 0.05,
+                               0.5 * f.goal_width + 0.05, 180));  // behind the goal line, beside
+  for (int i = 1; i <= 60; ++i) Frame(s, r);
+  EXPECT_EQ(r.counters().robots_placed, 1);
+  EXPECT_EQ(r.counters().robots_refused, 1);
+  EXPECT_NEAR(s.world->robot(0).position.x, keeper_x, 1e-6);
+}
+
 TEST(ServeReferee, KickoffPlacementStopGameOnThenAGoal) {
   Served s;
   ServeReferee r(RefOptions(), s.def);

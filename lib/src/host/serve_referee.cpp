@@ -115,10 +115,14 @@ void ServeReferee::Apply(sim::World& world) {
       for (int i = 0; i < world.num_robots(); ++i)
         if (world.robot_spec(i).team == t && world.robot_spec(i).id == static_cast<int>(r.id))
           k = i;
+      // Half a robot inside the walls: of the playing area, or of a goal box (where soty's own
+      // placement puts a goal-keeper taking a goal kick, sim::PlaceRestart).
+      const bool in_field =
+          std::abs(r.x) <= f.HalfLength() - half && std::abs(r.y) <= 0.5 * f.width - half;
+      const bool in_goal = std::abs(r.x) <= f.HalfLength() + f.goal_depth - half &&
+                           std::abs(r.y) <= 0.5 * f.goal_width - half;
       const bool inside = std::isfinite(r.x) && std::isfinite(r.y) &&
-                          std::isfinite(r.orientation) &&
-                          std::abs(r.x) <= f.HalfLength() - half &&
-                          std::abs(r.y) <= 0.5 * f.width - half;
+                          std::isfinite(r.orientation) && (in_field || in_goal);
       if (k < 0 || !inside) {
         ++counters_.robots_refused;
         continue;
