@@ -22,10 +22,12 @@
 #include "soty/rules/teacher.hpp"
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
+#include "soty/view/live.hpp"
 #include "soty/view/render.hpp"
 #include "soty/view/team.hpp"
 #include "soty/team/roles.hpp"
 #include "soty/team/zone.hpp"
+#include "soty/team/zone_controller.hpp"
 #include "soty/vision/calibration.hpp"
 
 namespace {
@@ -46,25 +48,70 @@ struct MatchArgs {
   std::string zone = "modified";
   std::string opponent_zone = "modified";
   bool no_set_plays = false;
+  std::string keys;  // --keys: scripted keys for the live view
 };
+
+// Three a side with R's strategy and --view: game `replay_game` played again while the window
+// shows it, R's zone controller wrapped so that the operator's key (s) cycles its strategy
+// (soty/view/live.hpp). Returns the game's result.
+soty::game::GameResult PlayLive(const MatchArgs& a, soty::game::GameConfig config,
+                                const soty::view::ViewOptions& view) {
+  const soty::game::TournamentOptions& t = a.tournament;
+  soty::view::LiveViewOptions lv;
+  lv.title = "soty-play: game " + std::to_string(a.replay_game) + " (s: R's next strategy, q closes)";
+  lv.speed = a.speed;
+  lv.view = view;
+  if (!a.keys.empty()) lv.keys = soty::view::ReadScriptedKeys(a.keys);
+  const soty::team::StrategyBook book = soty::game::LoadStrategyBook(t.team_play, t.team_size);
+  const soty::game::TeamControllerFactory inner = config.controllers;
+  soty::view::LiveReport report;  // outlives the controller, which the game owns
+  bool live = false;
+  config.controllers = [&](int team, const soty::game::GameConfig& g)
+      -> std::unique_ptr<soty::team::TeamController> {
+    std::unique_ptr<soty::team::TeamController> c = inner(team, g);
+    auto* zone = dynamic_cast<soty::team::ZoneController*>(c.get());
+    if (team != 0 || zone == nullptr) return c;
+    c.release();
+    soty::io::GameLogHeader h;
+    h.field = g.world.field;
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < g.team_size; ++k) {
+        h.robot_team.push_back(side);
+        h.robot_id.push_back(k);
+      }
+    auto wrapped = std::make_unique<soty::view::LiveStrategyController>(
+        std::unique_ptr<soty::team::ZoneController>(zone), book, h, lv, &report);
+    live = true;
+    return wrapped;
+  };
+  config.keep_log = true;
+  soty::game::GameResult r = soty::game::RunGame(config);
+  if (live)
+    soty::LogInfo("live view: game " + std::to_string(a.replay_game) + " played with " +
+                  std::to_string(report.switches.size()) + " strategy switch(es), R ends with " +
+                  (report.switches.empty() ? t.team_play.strategy : report.switches.back().to) +
+                  "; R " + std::to_string(r.goals[0]) + " : " + std::to_string(r.goals[1]) + " O");
+  return r;
+}
 
 // --view / --render: replays game `replay_game` (the same seed, so the same game) in memory.
 void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   soty::game::TournamentOptions t = a.tournament;
   t.record_dir.clear();
   soty::game::GameConfig config = soty::game::TournamentGame(t, model, a.replay_game - 1);
-  config.keep_log = true;
-  const soty::game::GameResult r = soty::game::RunGame(config);
-  const soty::io::GameLog& log = *r.log;
   soty::view::ViewOptions view;
   view.trails = !a.no_trails;
   view.pixels_per_metre = a.scale;
+  const bool live = a.view && t.team_size > 1 && !t.team_play.strategy.empty();
+  config.keep_log = true;
+  const soty::game::GameResult r = live ? PlayLive(a, config, view) : soty::game::RunGame(config);
+  const soty::io::GameLog& log = *r.log;
   if (!a.render_dir.empty()) {
     const std::int64_t n = soty::view::WriteFramePngs(log, a.render_dir, a.render_every, view);
     soty::LogInfo("wrote " + std::to_string(n) + " frames of game " +
                   std::to_string(a.replay_game) + " to " + a.render_dir);
   }
-  if (a.view) {
+  if (a.view && !live) {
     soty::view::ShowGame(log, view, a.speed,
                          "soty-play: game " + std::to_string(a.replay_game) + " (q quits)");
   }
@@ -80,6 +127,10 @@ int RunMatch(MatchArgs a) {
   if (a.replay_game < 1 || a.replay_game > a.tournament.games)
     throw UsageError("--replay-game must be in [1, --games]");
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
+  if (!a.keys.empty() && !(a.view && a.tournament.team_size > 1 &&
+                           !a.tournament.team_play.strategy.empty()))
+    throw UsageError("--keys drives the live view of three a side: it needs --view, --team-size 3 "
+                     "and --strategy");
   if (!(a.speed > 0.0)) throw UsageError("--speed must be positive");
   if (!(a.scale >= 100.0 && a.scale <= 3000.0)) throw UsageError("--scale must be in [100, 3000]");
   // Fail before playing anything when the window cannot open or an output cannot be written.
@@ -594,6 +645,10 @@ int main(int argc, char** argv) {
   match->add_option("--scale", m.scale, "Pixels per metre of --view / --render frames")
       ->capture_default_str();
   match->add_flag("--no-trails", m.no_trails, "Draw no trails in --view / --render frames");
+  match->add_option("--keys", m.keys,
+                    "With --view --team-size 3 --strategy: scripted keys, one `FRAME KEY` a line "
+                    "(s at a frame switches R's strategy then), besides the window's")
+      ->type_name("FILE");
 
   FiguresArgs f;
   CLI::App* figures = app.add_subcommand(

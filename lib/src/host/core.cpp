@@ -735,8 +735,9 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
   rec.time = t - log_t0;
   rec.ball = ball;
   for (int k = 0; k < kk; ++k) {
-    rec.robots.push_back(ob.own[static_cast<std::size_t>(k)]);
-    rec.robots_observed.push_back(found[static_cast<std::size_t>(k)] ? 1 : 0);
+    const auto ki = static_cast<std::size_t>(k);
+    rec.robots.push_back(own_seen[ki] ? own_last[ki] : ob.own[ki]);  // as seen, not predicted
+    rec.robots_observed.push_back(found[ki] ? 1 : 0);
     rec.action.push_back(-1);
   }
   for (std::size_t j = 0; j < log_opponents.size(); ++j) {
