@@ -28,5 +28,3 @@ for s in 3-0-0 1-1-1 0-2-1; do
     run "strategy-$s-vs-$speed" --strategy "$s" --opponent-strategy 1-1-1 --opponent-speed "$speed"
   done
 done
-# Plain against plain (the fault counts of both teams under plain zone defense).
-run zone-plain-vs-plain --strategy 1-1-1 --zone plain --opponent-strategy 1-1-1 --opponent-zone plain
