@@ -117,7 +117,7 @@ std::string FormatTeamSummary(const TeamSummary& s) {
                   one(m[1]).c_str());
     return std::string(buf);
   };
-  return "per game, mean [95% CI]:\n" + line("stalls (all 3 idle > 2 s)", s.stalls) +
+  return "per game, mean [95% CI]:\n" + line("stalls (no progress > 2 s)", s.stalls) +
          line("teammate collisions", s.teammate_collisions) +
          line("goals conceded <= 5 s after a foul", s.conceded_after_foul) +
          line("fouls awarded (penalty/free/goal kick)", s.fouls_for);
