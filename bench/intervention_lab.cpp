@@ -46,6 +46,10 @@ struct Options {
   double position_noise = 0.002;  // metres, soty-play's default
   double heading_noise = 0.02;    // radians, soty-play's default
   std::vector<std::string> sets;  // name=value
+  std::string field = "mirosot96";  // field preset (with its dynamics), as soty-play --field
+  double vision_latency = 0.0;      // seconds, as soty-play --vision-latency
+  bool predict = false;             // both ASMs predict forward (soty-play --predict)
+  std::string preset;               // "" or paper1997 (soty-play --preset)
 };
 
 // The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
@@ -86,6 +90,14 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"block_clearance", &k->intervention.readiness.block_clearance},
       {"sweep_through", &k->actions.sweep_through},
       {"dribble_through", &k->actions.dribble_through},
+      {"block_distance", &k->actions.block_point.distance},
+      {"block_gap", &k->actions.block_point.gap},
+      {"block_engage_distance", &k->actions.block_engage_distance},
+      {"hysteresis", &k->intervention.hysteresis},
+      {"t.still_speed", &t.situation.still_speed},
+      {"still_speed", &k->intervention.situation.still_speed},
+      {"velocity_window", &k->intervention.situation.velocity_window},
+      {"t.velocity_window", &t.situation.velocity_window},
   };
   if (name == "t.check_readiness") {
     t.check_readiness = v != 0.0;
@@ -108,6 +120,7 @@ int Run(const Options& o) {
   if (o.games < 1 || o.threads < 1) throw UsageError("--games and --threads must be >= 1");
   if (o.teacher && !o.model.empty()) throw UsageError("--teacher and --model exclude each other");
   if (o.shadow && o.model.empty()) throw UsageError("--shadow needs --model");
+  if (!FieldGeometry::FromName(o.field)) throw UsageError("--field: mirosot96 or vss3v3");
   Knobs knobs;
   for (const std::string& s : o.sets) Apply(s, &knobs);
   std::optional<nn::Model> model;
@@ -119,10 +132,16 @@ int Run(const Options& o) {
   std::vector<std::array<std::int64_t, 7>> frames(scores.size());
   ParallelFor(o.games, o.threads, [&](int i) {
     game::GameConfig c;
+    c.SetField(*FieldGeometry::FromName(o.field));
     c.seed = game::GameSeed(o.seed, i);
     c.referee.duration = o.minutes * 60.0;
     c.world.position_noise = o.position_noise;
     c.world.heading_noise = o.heading_noise;
+    game::Conditions conditions;
+    conditions.preset = o.preset;
+    conditions.sensing.vision_latency = o.vision_latency;
+    conditions.predict = o.predict;
+    conditions.Apply(&c);
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
@@ -208,6 +227,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--heading-noise", o.heading_noise, "Camera noise, std dev of headings (rad)")
       ->capture_default_str();
+  app.add_option("--field", o.field, "Field preset with its dynamics (mirosot96, vss3v3)")
+      ->capture_default_str();
+  app.add_option("--vision-latency", o.vision_latency, "Seconds each camera frame is late")
+      ->capture_default_str();
+  app.add_flag("--predict", o.predict, "Both ASMs predict forward by the frame's age");
+  app.add_option("--preset", o.preset, "\"\" or paper1997");
   app.add_option("--set", o.sets,
                  "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
                  "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "

@@ -9,7 +9,8 @@
 #
 # Issue 13's conditions: each condition's own model, trained by the README's recipe
 # (scripts/make-datasets.sh: 6 training games seed 1, 2 held-out games seed 2, the teacher's
-# labels, --none-ratio 1, fit --seed 1) from games recorded in that condition, then the three
+# labels, --none-ratio 1, fit --seed 1) from games recorded in that condition (the noise
+# condition tells soty-label and soty-train dataset the camera's noise), then the three
 # runs above with the condition's flags:
 #   scripts/experiment.sh --conditions [BIN_DIR] [GAMES] [SEED] [WORK_DIR]
 # Conditions: mirosot96, vss3v3, noise 5 mm / 0.05 rad, and, when soty-play and
@@ -58,12 +59,20 @@ if [[ "${1:-}" == "--conditions" ]]; then
       *) echo "skip: unknown condition" ;;
     esac
   }
+  label_flags_of() {  # condition -> the flags of soty-label auto and soty-train dataset: the
+    # camera noise the labels' situation variables allow for (rules::NoiseAwareSituation)
+    case $1 in
+      noise5mm) echo "--position-noise 0.005" ;;
+      *) echo "" ;;
+    esac
+  }
   ci_of() {  # soty-play output -> "+0.12 [-0.34, +0.56]"
     sed -n 's/.*mean goal difference (R - O): \([-+0-9.]*\) per game, 95% CI \[\([-+0-9.]*\), \([-+0-9.]*\)\].*/\1 [\2, \3]/p' "$1"
   }
   summary=()
   for cond in ${SOTY_CONDITIONS:-mirosot96 vss3v3 noise5mm latency50ms paper1997}; do
     flags=$(flags_of "$cond")
+    lflags=$(label_flags_of "$cond")
     if [[ $flags == skip:* ]]; then
       echo "=== $cond: ${flags#skip: }, skipped"
       summary+=("| $cond | skipped (${flags#skip: }) | | | |")
@@ -77,8 +86,8 @@ if [[ "${1:-}" == "--conditions" ]]; then
       # shellcheck disable=SC2086  # flags are words
       (cd "$dir" && "$BIN/soty-record" -q sim --games "$games" --minutes 5 --seed "$seed" \
           --out "$name" --overwrite $flags &&
-        "$BIN/soty-label" auto "$name"/game-???.h5 > /dev/null &&
-        "$BIN/soty-train" dataset "$name"/game-???.h5 --out "$name.h5" --none-ratio 1 \
+        "$BIN/soty-label" auto $lflags "$name"/game-???.h5 > /dev/null &&
+        "$BIN/soty-train" dataset "$name"/game-???.h5 --out "$name.h5" --none-ratio 1 $lflags \
           --seed "$seed" > /dev/null)
     done
     "$BIN/soty-train" -q fit "$dir/train.h5" --out "$dir/model.h5" --seed 1 > /dev/null

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "soty/rules/readiness.hpp"
 #include "soty/rules/teacher.hpp"
@@ -89,6 +90,36 @@ TEST(Scale, TheBlockPointsDistanceFollowsTheGoalWidth) {
                                   0.02135, body, p);
     EXPECT_NEAR(Distance(point, g), p.distance * GoalWidthScale(f), 1e-9) << f.goal_width;
   }
+}
+
+}  // namespace
+}  // namespace soty::rules
+
+namespace soty::rules {
+namespace {
+
+// The still speed follows the camera's noise beyond the tuned 2 mm: a standing O whose
+// velocity estimate is camera noise (0.08 m/s, pointing away from the ball) faces the ball,
+// and theta_BO is its heading's angle (0), not the noise's (pi).
+TEST(Scale, TheStillSpeedFollowsTheCameraNoise) {
+  const SituationParams tuned;
+  EXPECT_EQ(NoiseAwareSituation(tuned, 0.0).still_speed, tuned.still_speed);
+  EXPECT_EQ(NoiseAwareSituation(tuned, kTunedPositionNoise).still_speed, tuned.still_speed);
+  EXPECT_DOUBLE_EQ(NoiseAwareSituation(tuned, 0.005).still_speed,
+                   NoiseMargin(0.003) / tuned.velocity_window);
+  Scene scene;
+  scene.ball = {0.0, 0.0};
+  scene.home.position = {-0.3, 0.0};
+  scene.has_opponent = true;
+  scene.opponent.position = {0.1, 0.0};
+  scene.opponent.heading = std::numbers::pi;  // facing the ball
+  scene.opponent_velocity = {0.08, 0.0};      // "moving" away from it: noise
+  const FieldGeometry field = FieldGeometry::Mirosot96();
+  EXPECT_NEAR(ComputeSituation(field, Side::kNegX, scene, tuned)[kThetaBO], std::numbers::pi,
+              1e-9);
+  EXPECT_NEAR(ComputeSituation(field, Side::kNegX, scene, NoiseAwareSituation(tuned, 0.005))
+                  [kThetaBO],
+              0.0, 1e-9);
 }
 
 }  // namespace

@@ -164,8 +164,12 @@ InterventionOutput Intervention::Step(const Scene& world) {
     active_ = ActionId::kUnknown;
     return out;
   }
-  out.situation = ComputeSituation(config_.field, config_.side, world,
-                                   config_.intervention.situation);
+  // The still speed follows the camera's noise (rules::NoiseAwareSituation; the world's noise,
+  // RunGame gives it to the agent): the same variables the teacher labels a noisy log with.
+  out.situation = ComputeSituation(
+      config_.field, config_.side, world,
+      rules::NoiseAwareSituation(config_.intervention.situation,
+                                 config_.intervention.readiness.position_noise));
   if (model_) {
     std::array<double, 2> raw{};
     model_->Predict(out.situation, raw);

@@ -26,6 +26,12 @@ Vec2 Unit(Vec2 v, Vec2 fallback) {
 double FieldLengthScale(const FieldGeometry& field) { return field.length / kTunedFieldLength; }
 double GoalWidthScale(const FieldGeometry& field) { return field.goal_width / kTunedGoalWidth; }
 double NoiseMargin(double position_noise) { return 3.0 * std::numbers::sqrt2 * position_noise; }
+SituationParams NoiseAwareSituation(const SituationParams& situation, double position_noise) {
+  SituationParams s = situation;
+  const double excess = std::max(position_noise - kTunedPositionNoise, 0.0);
+  s.still_speed = std::max(s.still_speed, NoiseMargin(excess) / s.velocity_window);
+  return s;
+}
 double ReadinessParams::EffectiveKeepMargin() const {
   return std::max(keep_margin, NoiseMargin(position_noise));
 }

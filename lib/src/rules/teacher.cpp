@@ -267,6 +267,9 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
   // Velocities never span a placement by the referee.
   const std::vector<std::size_t> starts = PlacementStarts(log);
 
+  // The still speed follows the camera's noise when the options name it (docs/edge.md).
+  const SituationParams situation =
+      NoiseAwareSituation(options.situation, options.readiness.position_noise);
   TeacherTrace trace;
   trace.live = PlayableFrames(log, options.stoppage);
   trace.situation.reserve(n);
@@ -276,8 +279,8 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
   for (std::size_t i = 0; i < n; ++i) {
     while (seg + 1 < starts.size() && starts[seg + 1] <= i) ++seg;
     const Scene scene =
-        SceneFromTracks(log.time, log.ball, home, opp, i, options.situation, starts[seg]);
-    const SituationVector v = ComputeSituation(field, home_side, scene, options.situation);
+        SceneFromTracks(log.time, log.ball, home, opp, i, situation, starts[seg]);
+    const SituationVector v = ComputeSituation(field, home_side, scene, situation);
     trace.situation.push_back(v);
     current = trace.live[i] ? JudgeFrame(field, home_side, scene, v, current, options)
                             : LabelClass::kNone;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "soty/core/hash.hpp"
+#include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
@@ -35,6 +36,15 @@ double GoalWidthScale(const FieldGeometry& field);
 /// (metres, per axis): 3 standard deviations of their difference, 3 sqrt(2) sigma. A
 /// tolerance below this is crossed by noise alone in about one frame in a hundred.
 double NoiseMargin(double position_noise);
+/// The camera noise the tuned constants already allow for: the default camera's 2 mm, with
+/// which the teacher's labels and models/default.h5 were made (metres, per axis).
+inline constexpr double kTunedPositionNoise = 0.002;
+/// `situation` with its still speed (below it a robot's moving direction is its heading, see
+/// features/situation.hpp) raised to the speed a standing robot shows through camera noise
+/// beyond the tuned camera's: NoiseMargin(position_noise - kTunedPositionNoise) / velocity
+/// window (0.127 m/s at 5 mm, 0.34 m/s at 1 cm), so that theta_BO of a standing robot is its
+/// heading, not noise. Unchanged up to 2 mm. position_noise in metres (0 = not known).
+SituationParams NoiseAwareSituation(const SituationParams& situation, double position_noise);
 
 struct ReadinessParams {
   /// sweep_ball may start only while the angle between own goal centre -> ball and R -> ball
