@@ -74,15 +74,31 @@ int GoalsFor(const std::string& json) {
   return at == std::string::npos ? -1 : std::stoi(json.substr(at + 13));
 }
 
-TEST(SensingCli, ThePaperPresetPlaysAndScoresLessThanThePlainGame) {
+double MeanGoals(const std::string& json, int games) {
+  const std::size_t at = json.find("\"goals_against\": ");
+  EXPECT_NE(at, std::string::npos) << json;
+  if (at == std::string::npos) return -1;
+  return (GoalsFor(json) + std::stoi(json.substr(at + 17))) / static_cast<double>(games);
+}
+
+TEST(SensingCli, ThePaperPresetScoresAtThePapersRates) {
+  // Calibrated (docs/simulator.md, "The paper preset"): a solo R about 5 goals in 5 minutes
+  // (the paper: 3 to 5; 18.8 before the host at the camera's rate, the firmware finishing its
+  // moves and the restarts by hand; 34 without the preset), a one-on-one game about 3.5
+  // (Table 1: 2.8). Bands a regression to either old rate would leave.
   const std::string run = std::string(SOTY_BIN_DIR) +
-                          "/soty-play -q match --solo --games 6 --minutes 5 --seed 1997 "
-                          "--threads 2 --json";
-  const std::string plain = soty::test::RunOk(run);
-  const std::string paper = soty::test::RunOk(run + " --preset paper1997");
-  // Measured (docs/simulator.md, "The paper preset"): 34 against 19 goals a game over 50.
-  EXPECT_LT(GoalsFor(paper), 0.75 * GoalsFor(plain)) << plain << "\n" << paper;
-  EXPECT_GT(GoalsFor(paper), 0);
+                          "/soty-play -q match --minutes 5 --seed 1997 --threads 2 --json "
+                          "--preset paper1997";
+  const double solo = MeanGoals(soty::test::RunOk(run + " --solo --games 20"), 20);
+  EXPECT_GE(solo, 3.5);
+  EXPECT_LE(solo, 7.0);
+  const double duel = MeanGoals(soty::test::RunOk(run + " --games 12"), 12);
+  EXPECT_GE(duel, 2.0);
+  EXPECT_LE(duel, 5.5);
+  const std::string plain = soty::test::RunOk(
+      std::string(SOTY_BIN_DIR) +
+      "/soty-play -q match --solo --games 4 --minutes 5 --seed 1997 --threads 2 --json");
+  EXPECT_GT(MeanGoals(plain, 4), 3 * solo);
 }
 
 }  // namespace

@@ -158,6 +158,54 @@ TEST(Firmware, StopsOnPassingTheDestination) {
   EXPECT_EQ(f.mode(), MoveMode::kRotate);
 }
 
+TEST(Firmware, FinishMovesRunsEachMoveToItsEndUnlessToldToExit) {
+  // FirmwareDef::finish_moves (the paper preset): a new destination waits for the move's end.
+  FirmwareDef def;
+  def.finish_moves = true;
+  const FieldGeometry field;
+  IrReadings none;
+  none.fill(kIrNothing);
+  const double dt = 1.0 / 240;
+  Firmware f(def, field, 0.6, 4.0, 0.065);
+  const link::RobotCommand first = Move({0.2, 0.0});
+  f.Receive(link::Encode(field, first));
+  f.Update({{0.0, 0.0}, 0.0}, none, dt);
+  ASSERT_EQ(f.mode(), MoveMode::kRun);
+  // A new destination (same flags) while running: the robot keeps going to the first one.
+  const link::RobotCommand second = Move({0.0, 0.3});
+  f.Receive(link::Encode(field, second));
+  f.Update({{0.05, 0.0}, 0.0}, none, dt);
+  EXPECT_EQ(f.mode(), MoveMode::kRun);
+  EXPECT_NEAR(f.command().destination.x, first.destination.x, 0.01);
+  // At the first destination it takes the newest command received meanwhile.
+  const WheelSpeeds at_end = f.Update({{0.2, 0.0}, 0.0}, none, dt);
+  EXPECT_EQ(f.mode(), MoveMode::kIdle);
+  EXPECT_EQ(at_end.left, 0.0);
+  f.Update({{0.2, 0.0}, 0.0}, none, dt);
+  EXPECT_EQ(f.mode(), MoveMode::kRotate);
+  EXPECT_NEAR(f.command().destination.y, second.destination.y, 0.01);
+  // The exit bit ends a move at once.
+  link::RobotCommand third = Move({-0.3, 0.0});
+  third.exit_action = true;
+  f.Receive(link::Encode(field, third));
+  f.Update({{0.2, 0.0}, 0.0}, none, dt);
+  EXPECT_NEAR(f.command().destination.x, third.destination.x, 0.01);
+  // Without finish_moves the same sequence updates the run on the fly.
+  Firmware g(FirmwareDef{}, field, 0.6, 4.0, 0.065);
+  g.Receive(link::Encode(field, first));
+  g.Update({{0.0, 0.0}, 0.0}, none, dt);
+  g.Receive(link::Encode(field, second));
+  EXPECT_NEAR(g.command().destination.y, second.destination.y, 0.01);
+  // Hashed only when on, so every log before it keeps its UUID.
+  Hasher ha, hb, hc;
+  FirmwareDef{}.Hash(ha);
+  def.Hash(hb);
+  def.finish_moves = false;
+  def.Hash(hc);
+  EXPECT_NE(ha.value(), hb.value());
+  EXPECT_EQ(ha.value(), hc.value());
+}
+
 TEST(Firmware, VelocityLevelZeroStops) {
   Firmware f(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   f.Receive(link::Encode(FieldGeometry{}, Move({0.3, 0.3}, 0)));

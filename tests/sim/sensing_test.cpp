@@ -27,6 +27,7 @@ struct Seen {
   std::vector<double> age;
   std::vector<bool> observed;
   std::vector<bool> taken;
+  std::vector<bool> delivered;
 };
 
 Seen SenseFrames(const SensingDef& s, int frames, std::uint64_t seed = 7) {
@@ -43,6 +44,7 @@ Seen SenseFrames(const SensingDef& s, int frames, std::uint64_t seed = 7) {
     out.age.push_back(f.age);
     out.observed.push_back(f.observed);
     out.taken.push_back(f.taken);
+    out.delivered.push_back(f.delivered);
     w.StepFrame();
   }
   return out;
@@ -115,6 +117,41 @@ TEST(Camera, LatencyDelaysWhatTheHostHas) {
   // Before the first frame arrives the host has the first one.
   EXPECT_EQ(s.host_time[0], 0.0);
   EXPECT_EQ(s.host_time[2], 0.0);
+}
+
+TEST(Camera, DeliveredMarksTheFramesInWhichANewPictureReachesTheHost) {
+  // The paper preset's camera: a frame every 150 ms (9 frames), each 150 ms late. The host
+  // has a new picture in frame 0 (the first, shown at once) and 9 frames after each one is
+  // taken; SensingDef::control_on_frames decides only then.
+  SensingDef d;
+  d.camera_period = 0.15;
+  d.vision_latency = 0.15;
+  const Seen s = SenseFrames(d, 60);
+  for (int i = 0; i < 60; ++i) {
+    const bool arrives = i == 0 || (i >= 9 && i % 9 == 0);
+    EXPECT_EQ(s.delivered[i], arrives) << i;
+    if (arrives && i > 0) {
+      EXPECT_NEAR(s.host_time[i], (i - 9) * kFrame, 1e-12) << i;
+    }
+  }
+  // Ideal sensing: every frame is new.
+  const Seen ideal = SenseFrames({}, 10);
+  for (int i = 0; i < 10; ++i) EXPECT_TRUE(ideal.delivered[i]) << i;
+}
+
+TEST(SensingDef, ControlOnFramesIsHashedOnlyWhenOn) {
+  WorldDef a;
+  a.sensing.camera_period = 0.15;
+  WorldDef b = a;
+  b.sensing.control_on_frames = true;
+  Hasher ha, hb, hc;
+  a.Hash(ha);
+  b.Hash(hb);
+  EXPECT_NE(ha.value(), hb.value());
+  WorldDef c = a;
+  c.sensing.control_on_frames = false;
+  c.Hash(hc);
+  EXPECT_EQ(ha.value(), hc.value());
 }
 
 TEST(Camera, DroppedFramesAreSeededAndHeld) {

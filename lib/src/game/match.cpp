@@ -92,7 +92,7 @@ void GameConfig::SetTeamSize(int k) {
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2576, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2592, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
   // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
@@ -199,6 +199,13 @@ void ApplyPaperPreset(GameConfig* c) {
   c->world.turn_efficiency = kPaperTurnEfficiency;
   c->world.encoder_mismatch = kPaperEncoderMismatch;
   for (TeamConfig& t : c->teams) t.robot = PaperRobot(t.robot.max_wheel_speed);
+  c->world.sensing.control_on_frames = true;
+  c->world.firmware.finish_moves = true;
+  c->referee.restart_pause = kPaperHandRestart;
+  // Shoving robots decide more of a game here (fewer goals, longer contests): a solver that
+  // converges keeps the body order from deciding them (docs/simulator.md, "Body order").
+  c->world.velocity_iterations = kPaperVelocityIterations;
+  c->world.position_iterations = kPaperPositionIterations;
 }
 
 io::GameLogHeader MakeLogHeader(const GameConfig& c) {
@@ -235,6 +242,8 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
     notes += "; camera period " + Num(c.world.sensing.camera_period) + " s, vision latency " +
              Num(c.world.sensing.vision_latency) + " s, frame drop " +
              Num(c.world.sensing.frame_drop);
+  if (c.world.sensing.control_on_frames) notes += "; host decides per camera frame";
+  if (c.world.firmware.finish_moves) notes += "; moves run to their end";
   if (c.world.command_delay > 0) notes += "; link delay " + Num(c.world.command_delay) + " s";
   if (c.teams[0].agent.predict) notes += "; agents predict forward";
   if (!c.notes.empty()) notes += "; " + c.notes;
@@ -354,6 +363,7 @@ GameResult RunGame(const GameConfig& config) {
   io::FrameRecord record;
   record.robots.resize(num_teams);
   record.action.resize(num_teams);
+  std::vector<bool> intervened(num_teams, false);
   std::vector<Vec2> last_position(num_teams);
   std::size_t events_seen = 0;
   while (!referee.finished()) {
@@ -368,7 +378,10 @@ GameResult RunGame(const GameConfig& config) {
     const sim::Snapshot& snap = *sensed.camera;
     const sim::Snapshot& seen = *sensed.host;
     const PlayState state = referee.state();
-    for (int k = 0; k < num_teams; ++k) {
+    // A host whose loop runs at the camera's rate decides only when a frame reaches it; the
+    // robots carry on with the last command, and the log repeats the last action.
+    const bool decide = !wdef.sensing.control_on_frames || sensed.delivered;
+    for (int k = 0; k < num_teams && decide; ++k) {
       agent::Observation o;
       o.time = seen.time;
       o.state = state;
@@ -379,11 +392,14 @@ GameResult RunGame(const GameConfig& config) {
       o.age = sensed.age;
       const agent::Decision d = agents[k].Step(o);
       world.Send(k, link::Encode(config.world.field, d.command));
-      const auto action = static_cast<std::int8_t>(d.action);
-      record.action[k] = action;
+      record.action[k] = static_cast<std::int8_t>(d.action);
+      intervened[k] = d.intervened;
+    }
+    for (int k = 0; k < num_teams; ++k) {
+      const std::int8_t action = record.action[k];
       TeamStats& st = result.teams[k];
       ++st.action_frames[action >= 1 && action <= 6 ? action : 0];
-      if (d.intervened) ++st.intervened_frames;
+      if (intervened[k]) ++st.intervened_frames;
     }
     record.time = snap.time;
     record.ball = snap.ball;

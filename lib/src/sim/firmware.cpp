@@ -129,13 +129,23 @@ double Firmware::LevelSpeed(int level) const {
 
 void Firmware::Reset() {
   has_command_ = false;
+  has_pending_ = false;
   mode_ = MoveMode::kIdle;
   avoid_time_ = 0;
 }
 
 void Firmware::Receive(const link::Packet& packet) {
   const bool exit_bit = (packet[2] & link::kFlagExit) != 0;
-  if (has_command_ && packet == packet_ && !exit_bit) return;  // the same command: carry on
+  if (has_command_ && packet == packet_ && !exit_bit) {  // the same command: carry on
+    has_pending_ = false;
+    return;
+  }
+  if (def_.finish_moves && has_command_ && !exit_bit && mode_ != MoveMode::kIdle) {
+    pending_ = packet;  // taken when the current move ends
+    has_pending_ = true;
+    return;
+  }
+  has_pending_ = false;
   const link::RobotCommand previous = command_;
   const bool had = has_command_;
   packet_ = packet;
@@ -184,6 +194,7 @@ WheelSpeeds Firmware::Drive(double direction, double speed, double error) const 
 }
 
 WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) {
+  if (has_pending_ && mode_ == MoveMode::kIdle) Receive(pending_);
   if (!has_command_ || command_.velocity_level == 0) {
     mode_ = MoveMode::kIdle;
     return {};
@@ -288,10 +299,12 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
 }
 
 void FirmwareDef::Hash(Hasher& h) const {
-  static_assert(sizeof(FirmwareDef) == 88, "FirmwareDef changed: hash the new field here");
+  static_assert(sizeof(FirmwareDef) == 96, "FirmwareDef changed: hash the new field here");
   h.F64(align_tolerance).F64(realign_angle).F64(arrive_distance).F64(near_distance);
   h.F64(turn_gain).F64(steer_gain).F64(min_speed).F64(avoid_trigger).F64(avoid_turn_min);
   h.F64(avoid_run).F64(avoid_timeout);
+  // Only when on, so that every log before it keeps its UUID.
+  if (finish_moves) h.Str("finish_moves");
 }
 
 }  // namespace soty::sim

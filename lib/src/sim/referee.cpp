@@ -14,8 +14,8 @@ bool RefereeDef::IsValid(std::string* why) const {
     return false;
   };
   if (!(duration > 0 && duration <= 86400)) return fail("referee: duration must be in (0, 86400] s");
-  if (!(restart_pause >= 0 && restart_pause <= 10))
-    return fail("referee: restart_pause must be in [0, 10] s");
+  if (!(restart_pause >= 0 && restart_pause <= 60))
+    return fail("referee: restart_pause must be in [0, 60] s");
   if (!(stuck_time > 0)) return fail("referee: stuck_time must be positive");
   if (!(stuck_radius > 0)) return fail("referee: stuck_radius must be positive");
   if (!(kickoff_distance > 0 && free_ball_distance > 0))

@@ -33,8 +33,10 @@ bool SensingDef::IsValid(std::string* why) const {
 }
 
 void SensingDef::Hash(Hasher& h) const {
-  static_assert(sizeof(SensingDef) == 24, "SensingDef changed: hash the new field here");
+  static_assert(sizeof(SensingDef) == 32, "SensingDef changed: hash the new field here");
   h.Str("sensing").F64(camera_period).F64(vision_latency).F64(frame_drop);
+  // Only when on, so that the logs of the sensing conditions keep the UUIDs they had.
+  if (control_on_frames) h.Str("control_on_frames");
 }
 
 Camera::Camera(const SensingDef& def, double frame_period, std::uint64_t seed)
@@ -70,7 +72,9 @@ SensedFrame Camera::Sense(World& world) {
     out.observed = false;
   }
   if (out.taken) in_flight_.emplace_back(f, camera_);
+  out.delivered = f == 0;
   while (!in_flight_.empty() && in_flight_.front().first + latency_frames_ <= f) {
+    out.delivered = true;
     host_frame_ = in_flight_.front().first;
     host_ = std::move(in_flight_.front().second);
     in_flight_.pop_front();

@@ -595,7 +595,7 @@ void RobotDef::Hash(Hasher& h) const {
 }
 
 void WorldDef::Hash(Hasher& h) const {
-  static_assert(sizeof(WorldDef) == 416, "WorldDef changed: hash the new field here");
+  static_assert(sizeof(WorldDef) == 432, "WorldDef changed: hash the new field here");
   field.Hash(h);
   h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
   h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);

@@ -154,10 +154,23 @@ sim::RobotDef PaperRobot(double top_speed);
 inline constexpr double kPaperTurnEfficiency = 0.94;
 /// The paper preset's encoder error (sim::WorldDef::encoder_mismatch): wheels 1% apart.
 inline constexpr double kPaperEncoderMismatch = 0.01;
+/// The paper preset's restarts (sim::RefereeDef::restart_pause, seconds): placed by hand with
+/// the clock running, every kick-off and free ball holds play this long. The paper gives no
+/// figure; 15 s is the wait a robot league (RoboCup's humanoid league) sets for robots placed
+/// and started by hand at each stoppage (docs/simulator.md, "The paper preset").
+inline constexpr double kPaperHandRestart = 15.0;
+/// The paper preset's Box2D solver iterations per step (sim::WorldDef): with the default 6
+/// and 2 the order in which the bodies were created decided about 1.3 goals a game between
+/// the two halves of a tournament (docs/simulator.md, "The paper preset").
+inline constexpr int kPaperVelocityIterations = 24;
+inline constexpr int kPaperPositionIterations = 8;
 /// `--preset paper1997`: the field mirosot96, the paper's vision (a camera frame every
-/// 150 ms, each 150 ms old when the host has it), each team's robot PaperRobot(its top
-/// speed), the robots steering by their encoders (kPaperTurnEfficiency,
-/// kPaperEncoderMismatch). docs/simulator.md, "The paper preset", says why each value.
+/// 150 ms, each 150 ms old when the host has it) with the host deciding only when a frame
+/// arrives (sim::SensingDef::control_on_frames), each team's robot PaperRobot(its top speed),
+/// the robots steering by their encoders (kPaperTurnEfficiency, kPaperEncoderMismatch) and
+/// running each move to its end unless told to exit (sim::FirmwareDef::finish_moves),
+/// restarts by hand (kPaperHandRestart). docs/simulator.md, "The paper preset", says why
+/// each value and what each does to the goal rates.
 void ApplyPaperPreset(GameConfig* c);
 
 /// The log header RunGame writes for `config`: UUID from GameConfig::Hash (same config, same

@@ -60,6 +60,11 @@ struct FirmwareDef {
   double avoid_turn_min = 0.5235987755982988;  ///< rad (30 degrees): least turn away
   double avoid_run = 0.12;  ///< metres driven forwards after turning away, before re-aiming
   double avoid_timeout = 1.5;  ///< seconds: longest avoidance manoeuvre
+  /// true: a move runs to its end (arrived, passed, stopped) before the robot takes a new
+  /// destination; only the exit bit ends it early (the paper's Fig. 4 command: "exit from the
+  /// current action"). The newest command received meanwhile is taken when the move ends.
+  /// false: a new destination with the same flags updates the move on the fly.
+  bool finish_moves = false;
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -107,6 +112,8 @@ class Firmware {
   double max_accel_;
   double track_;
   link::Packet packet_{};
+  link::Packet pending_{};    // with finish_moves: the newest packet waiting for the move's end
+  bool has_pending_ = false;
   link::RobotCommand command_;
   bool has_command_ = false;
   MoveMode mode_ = MoveMode::kIdle;

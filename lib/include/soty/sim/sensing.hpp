@@ -27,6 +27,9 @@ struct SensedFrame {
   /// What the host has now: the latest camera frame delivered (time = when it was taken).
   const Snapshot* host = nullptr;
   double age = 0.0;  ///< seconds: how old `host` is now (latency plus the time it was held)
+  /// True when `host` is new in this simulation frame: a camera frame reached the host now
+  /// (and in the first frame of a game). SensingDef::control_on_frames decides only then.
+  bool delivered = false;
 };
 
 /// The sensing pipeline of one game: call Sense once per simulation frame, in order, before

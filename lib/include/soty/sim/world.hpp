@@ -78,6 +78,11 @@ struct SensingDef {
   /// Probability in [0, kMaxFrameDrop] that a camera frame is lost (seeded); the host keeps
   /// the last one. The first camera frame of a game is never lost.
   double frame_drop = 0.0;
+  /// true: the host's control loop runs at the camera's rate, as a host that computes and
+  /// sends a command only when a camera frame reaches it (game::RunGame); between frames the
+  /// robots carry on with the last command. false: the host decides and sends every
+  /// simulation frame (on the last frame it has). Makes no difference with an ideal camera.
+  bool control_on_frames = false;
   /// True when the host sees every simulation frame at once (the defaults).
   bool IsIdeal() const { return camera_period == 0 && vision_latency == 0 && frame_drop == 0; }
   /// Feeds every field into `h` (a new field that is not hashed fails to compile).
