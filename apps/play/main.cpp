@@ -22,10 +22,12 @@
 #include "soty/rules/teacher.hpp"
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
+#include "soty/view/live.hpp"
 #include "soty/view/render.hpp"
 #include "soty/view/team.hpp"
 #include "soty/team/roles.hpp"
 #include "soty/team/zone.hpp"
+#include "soty/team/zone_controller.hpp"
 #include "soty/vision/calibration.hpp"
 
 namespace {
@@ -46,25 +48,70 @@ struct MatchArgs {
   std::string zone = "modified";
   std::string opponent_zone = "modified";
   bool no_set_plays = false;
+  std::string keys;  // --keys: scripted keys for the live view
 };
+
+// Three a side with R's strategy and --view: game `replay_game` played again while the window
+// shows it, R's zone controller wrapped so that the operator's key (s) cycles its strategy
+// (soty/view/live.hpp). Returns the game's result.
+soty::game::GameResult PlayLive(const MatchArgs& a, soty::game::GameConfig config,
+                                const soty::view::ViewOptions& view) {
+  const soty::game::TournamentOptions& t = a.tournament;
+  soty::view::LiveViewOptions lv;
+  lv.title = "soty-play: game " + std::to_string(a.replay_game) + " (s: R's next strategy, q closes)";
+  lv.speed = a.speed;
+  lv.view = view;
+  if (!a.keys.empty()) lv.keys = soty::view::ReadScriptedKeys(a.keys);
+  const soty::team::StrategyBook book = soty::game::LoadStrategyBook(t.team_play, t.team_size);
+  const soty::game::TeamControllerFactory inner = config.controllers;
+  soty::view::LiveReport report;  // outlives the controller, which the game owns
+  bool live = false;
+  config.controllers = [&](int team, const soty::game::GameConfig& g)
+      -> std::unique_ptr<soty::team::TeamController> {
+    std::unique_ptr<soty::team::TeamController> c = inner(team, g);
+    auto* zone = dynamic_cast<soty::team::ZoneController*>(c.get());
+    if (team != 0 || zone == nullptr) return c;
+    c.release();
+    soty::io::GameLogHeader h;
+    h.field = g.world.field;
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < g.team_size; ++k) {
+        h.robot_team.push_back(side);
+        h.robot_id.push_back(k);
+      }
+    auto wrapped = std::make_unique<soty::view::LiveStrategyController>(
+        std::unique_ptr<soty::team::ZoneController>(zone), book, h, lv, &report);
+    live = true;
+    return wrapped;
+  };
+  config.keep_log = true;
+  soty::game::GameResult r = soty::game::RunGame(config);
+  if (live)
+    soty::LogInfo("live view: game " + std::to_string(a.replay_game) + " played with " +
+                  std::to_string(report.switches.size()) + " strategy switch(es), R ends with " +
+                  (report.switches.empty() ? t.team_play.strategy : report.switches.back().to) +
+                  "; R " + std::to_string(r.goals[0]) + " : " + std::to_string(r.goals[1]) + " O");
+  return r;
+}
 
 // --view / --render: replays game `replay_game` (the same seed, so the same game) in memory.
 void Replay(const MatchArgs& a, const std::optional<soty::nn::Model>& model) {
   soty::game::TournamentOptions t = a.tournament;
   t.record_dir.clear();
   soty::game::GameConfig config = soty::game::TournamentGame(t, model, a.replay_game - 1);
-  config.keep_log = true;
-  const soty::game::GameResult r = soty::game::RunGame(config);
-  const soty::io::GameLog& log = *r.log;
   soty::view::ViewOptions view;
   view.trails = !a.no_trails;
   view.pixels_per_metre = a.scale;
+  const bool live = a.view && t.team_size > 1 && !t.team_play.strategy.empty();
+  config.keep_log = true;
+  const soty::game::GameResult r = live ? PlayLive(a, config, view) : soty::game::RunGame(config);
+  const soty::io::GameLog& log = *r.log;
   if (!a.render_dir.empty()) {
     const std::int64_t n = soty::view::WriteFramePngs(log, a.render_dir, a.render_every, view);
     soty::LogInfo("wrote " + std::to_string(n) + " frames of game " +
                   std::to_string(a.replay_game) + " to " + a.render_dir);
   }
-  if (a.view) {
+  if (a.view && !live) {
     soty::view::ShowGame(log, view, a.speed,
                          "soty-play: game " + std::to_string(a.replay_game) + " (q quits)");
   }
@@ -80,6 +127,10 @@ int RunMatch(MatchArgs a) {
   if (a.replay_game < 1 || a.replay_game > a.tournament.games)
     throw UsageError("--replay-game must be in [1, --games]");
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
+  if (!a.keys.empty() && !(a.view && a.tournament.team_size > 1 &&
+                           !a.tournament.team_play.strategy.empty()))
+    throw UsageError("--keys drives the live view of three a side: it needs --view, --team-size 3 "
+                     "and --strategy");
   if (!(a.speed > 0.0)) throw UsageError("--speed must be positive");
   if (!(a.scale >= 100.0 && a.scale <= 3000.0)) throw UsageError("--scale must be in [100, 3000]");
   // Fail before playing anything when the window cannot open or an output cannot be written.
@@ -208,6 +259,9 @@ struct HostArgs {
   std::string placement = "224.5.23.2:10004";
   std::string field = "vss3v3";
   double minutes = 5.0;
+  std::string zone = "modified";
+  bool no_set_plays = false;
+  std::string operator_port;
   CLI::App* app = nullptr;
 };
 
@@ -287,8 +341,31 @@ void AddHost(CLI::App* h, HostArgs& a) {
       ->capture_default_str();
   h->add_option("--wheel-radius", a.o.wheel_radius, "Metres; wheel rad/s = track m/s / this")
       ->capture_default_str();
-  h->add_option("--wheel-track", a.o.wheel_track, "Metres between the wheels")
-      ->capture_default_str();
+  h->add_option("--wheel-track", a.o.wheel_track,
+                "Metres between the wheels (default: the --field preset's)");
+  h->add_option("--team-size", a.o.team_size,
+                "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a team "
+                "controller; docs/host.md)")
+      ->check(CLI::IsMember({1, 3}))->capture_default_str();
+  soty::game::TeamPlayOptions& tp = a.o.team_play;
+  h->add_option("--strategy", tp.strategy,
+                "With --team-size 3: the team's strategy (3-0-0, 1-1-1, 0-2-1); without it "
+                "each robot its own ASM");
+  h->add_option("--zone", a.zone, "With --strategy: the zone defense, plain or modified")
+      ->check(CLI::IsMember({"plain", "modified"}))->capture_default_str();
+  CLI::Option* set_plays_file =
+      h->add_option("--set-plays", tp.set_plays_path,
+                    "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
+          ->type_name("FILE");
+  h->add_flag("--no-set-plays", a.no_set_plays, "The team plays no set plays")
+      ->excludes(set_plays_file);
+  h->add_option("--strategies", tp.strategies_path,
+                "Strategies file (default: the built-in models/strategies/strategies.json)")
+      ->type_name("FILE");
+  h->add_option("--operator", a.operator_port,
+                "Listen for the operator's commands here (`strategy 0-2-1`, `zone plain`; one "
+                "a datagram)")
+      ->type_name("ADDR:PORT");
 }
 
 int RunHostCommand(HostArgs& a) {
@@ -301,10 +378,22 @@ int RunHostCommand(HostArgs& a) {
   else o.commands = Endpoint("--commands", a.commands);
   o.yellow = a.team == "yellow";
   o.defend = soty::app::DefendSide(a.defend);
+  // The robots' and ball's sizes and the drive follow the field's preset; --wheel-track
+  // overrides the preset's track.
+  const double wheel_track = o.wheel_track;
   if (o.UsesCamera() && !o.calibration.empty() && a.app->count("--field") == 0)
-    o.field = soty::vision::ReadCalibration(o.calibration).field;
+    o.UsePreset(soty::vision::ReadCalibration(o.calibration).field);
   else
-    o.field = soty::app::Field(a.field);
+    o.UsePreset(soty::app::Field(a.field));
+  if (a.app->count("--wheel-track") > 0) o.wheel_track = wheel_track;
+  o.team_play.zone = *soty::team::ZoneFromName(a.zone);
+  o.team_play.set_plays = !a.no_set_plays;
+  if (a.o.team_size == 1 && (!o.team_play.strategy.empty() || a.app->count("--zone") > 0 ||
+                             a.no_set_plays || !o.team_play.set_plays_path.empty() ||
+                             !o.team_play.strategies_path.empty()))
+    throw UsageError("--strategy, --zone, --set-plays, --no-set-plays and --strategies need "
+                     "--team-size 3");
+  if (!a.operator_port.empty()) o.operator_port = Endpoint("--operator", a.operator_port);
   if (!a.referee.empty()) o.referee = Endpoint("--referee", a.referee);
   if (!a.referee_out.empty()) o.referee_out = Endpoint("--referee-out", a.referee_out);
   o.placement = Endpoint("--placement", a.placement);
@@ -556,6 +645,10 @@ int main(int argc, char** argv) {
   match->add_option("--scale", m.scale, "Pixels per metre of --view / --render frames")
       ->capture_default_str();
   match->add_flag("--no-trails", m.no_trails, "Draw no trails in --view / --render frames");
+  match->add_option("--keys", m.keys,
+                    "With --view --team-size 3 --strategy: scripted keys, one `FRAME KEY` a line "
+                    "(s at a frame switches R's strategy then), besides the window's")
+      ->type_name("FILE");
 
   FiguresArgs f;
   CLI::App* figures = app.add_subcommand(
