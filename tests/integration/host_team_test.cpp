@@ -86,10 +86,24 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
                     Count(g.events, soty::io::EventKind::kFreeBall);
   const int restarts = kickoffs + fouls;
   ASSERT_GE(kickoffs, 1);
-  EXPECT_EQ(bs["placements"].get<int>(), restarts) << Slurp(dir_ / "blue.txt");
-  EXPECT_EQ(ys["placements"].get<int>(), restarts) << Slurp(dir_ / "yellow.txt");
-  EXPECT_EQ(s["placements"].get<int>(), 2 * restarts) << text;  // one answer a team a foul
-  EXPECT_EQ(s["robots_placed"].get<int>(), 6 * restarts) << text;
+  // A restart called in the game's last seconds may end with the game before its command
+  // reaches the hosts or their answer reaches serve (the game runs in real time, 10x): every
+  // restart called at least `kSettle` game seconds (placement 1 s + stop 1 s + margin) before
+  // the end must have been answered by both hosts and taken; a later one may or may not.
+  constexpr double kSettle = 4.0;
+  int settled = 0;
+  for (const auto& e : g.events)
+    if (e.kind != soty::io::EventKind::kGoal && e.kind != soty::io::EventKind::kEnd &&
+        g.time[static_cast<std::size_t>(e.frame)] <= g.time.back() - kSettle)
+      ++settled;
+  ASSERT_GE(settled, 1);
+  for (const auto& [h, log] : {std::pair{&bs, "blue.txt"}, std::pair{&ys, "yellow.txt"}}) {
+    EXPECT_GE((*h)["placements"].get<int>(), settled) << Slurp(dir_ / log);
+    EXPECT_LE((*h)["placements"].get<int>(), restarts) << Slurp(dir_ / log);
+  }
+  EXPECT_GE(s["placements"].get<int>(), 2 * settled) << text;  // one answer a team a foul
+  EXPECT_LE(s["placements"].get<int>(), 2 * restarts) << text;
+  EXPECT_EQ(s["robots_placed"].get<int>(), 3 * s["placements"].get<int>()) << text;
   EXPECT_EQ(s["robots_refused"].get<int>(), 0);
 
   // Both teams' three robots moved, driven by their host's wheel commands.
@@ -110,12 +124,15 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
   const int goals = Count(g.events, soty::io::EventKind::kGoal);
   EXPECT_GE(goals, 1) << text;
   EXPECT_EQ(goals, s["games"][0]["blue"].get<int>() + s["games"][0]["yellow"].get<int>());
-  EXPECT_EQ(kickoffs, goals + 1);  // the first and one after each goal
+  // The first kick-off and one after each goal (but a goal in the very last frames may end
+  // the game before its kick-off).
+  EXPECT_GE(kickoffs, goals);
+  EXPECT_LE(kickoffs, goals + 1);
 
   // The hosts' statistics and the blue host's live log agree with serve's game.
   for (const nlohmann::json* h : {&bs, &ys}) {
     EXPECT_EQ((*h)["team_size"].get<int>(), 3);
-    EXPECT_GE((*h)["referee_commands"].get<int>(), 3 * restarts);  // foul, STOP, GAME_ON each
+    EXPECT_GE((*h)["referee_commands"].get<int>(), 3 * settled);  // foul, STOP, GAME_ON each
     EXPECT_GT((*h)["frames"].get<long long>(), 6000);              // two minutes of game time
     EXPECT_LT((*h)["held"].get<long long>(), (*h)["frames"].get<long long>());  // played
     EXPECT_EQ((*h)["malformed"].get<long long>(), 0);
@@ -134,7 +151,8 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
   int live_restarts = 0;
   for (const auto& e : live.events)
     live_restarts += e.kind != soty::io::EventKind::kGoal && e.kind != soty::io::EventKind::kEnd;
-  EXPECT_EQ(live_restarts, restarts);
+  EXPECT_GE(live_restarts, settled);
+  EXPECT_LE(live_restarts, restarts);
   EXPECT_EQ(live.events.back().kind, soty::io::EventKind::kEnd);
   // Every robot of the host's team has its actions logged.
   for (int k = 0; k < 3; ++k) {
