@@ -97,6 +97,23 @@ nlohmann::json ReadJson(const fs::path& p) {
   return nlohmann::json::parse(Slurp(p));
 }
 
+[[maybe_unused]] std::vector<std::string> Lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// The last line of a program's output that is a JSON object (serve's and the host's
+// summaries).
+[[maybe_unused]] nlohmann::json LastJson(const fs::path& p) {
+  const std::vector<std::string> lines = Lines(p);
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it)
+    if (!it->empty() && it->front() == '{') return nlohmann::json::parse(*it);
+  ADD_FAILURE() << "no JSON line in " << p << ":\n" << Slurp(p);
+  return {};
+}
+
 const std::string kPlay = SOTY_BIN_DIR "/soty-play";
 
 class Host : public ::testing::Test {

@@ -8,22 +8,6 @@
 
 namespace {
 
-std::vector<std::string> Lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
-
-// The last line of a program's output that is a JSON object (serve's and host's summaries).
-nlohmann::json LastJson(const fs::path& p) {
-  const std::vector<std::string> lines = Lines(p);
-  for (auto it = lines.rbegin(); it != lines.rend(); ++it)
-    if (!it->empty() && it->front() == '{') return nlohmann::json::parse(*it);
-  ADD_FAILURE() << "no JSON line in " << p << ":\n" << Slurp(p);
-  return {};
-}
-
 int Count(const std::vector<soty::io::Event>& events, soty::io::EventKind kind) {
   int n = 0;
   for (const auto& e : events) n += e.kind == kind;

@@ -11,22 +11,6 @@ namespace {
 const std::string kPython = SOTY_PYTHON;
 const std::string kClient = SOTY_SOURCE_DIR "/tests/integration/firasim_client.py";
 
-std::vector<std::string> Lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
-
-// The last line of serve's output: its JSON summary.
-nlohmann::json ServeJson(const fs::path& p) {
-  const std::vector<std::string> lines = Lines(p);
-  for (auto it = lines.rbegin(); it != lines.rend(); ++it)
-    if (!it->empty() && it->front() == '{') return nlohmann::json::parse(*it);
-  ADD_FAILURE() << "no JSON line in " << p << ":\n" << Slurp(p);
-  return {};
-}
-
 class Serve : public Host {
  protected:
   // One lockstep game between two Python clients; returns the blue client's frames.
@@ -55,7 +39,7 @@ class Serve : public Host {
     EXPECT_EQ(serve.Wait(70s), 0) << Slurp(out);
     EXPECT_EQ(blue.Wait(20s), 0) << Slurp(dir_ / (tag + "_blue.log"));
     EXPECT_EQ(yellow.Wait(20s), 0) << Slurp(dir_ / (tag + "_yellow.log"));
-    *summary = ServeJson(out);
+    *summary = LastJson(out);
     // Both clients saw the same frames.
     EXPECT_EQ(Lines(fb), Lines(fy));
     return Lines(fb);
@@ -118,7 +102,7 @@ TEST_F(Serve, TwoHostsPlayThroughServesReferee) {
   ASSERT_EQ(r.Wait(10s), 0) << Slurp(dir_ / "r.txt");
   ASSERT_EQ(o.Wait(10s), 0) << Slurp(dir_ / "o.txt");
   const std::string text = Slurp(dir_ / "serve.txt");
-  const nlohmann::json s = ServeJson(dir_ / "serve.txt");
+  const nlohmann::json s = LastJson(dir_ / "serve.txt");
   ASSERT_EQ(s["games"].size(), 1u) << text;  // the game ended (not the --duration bound)
   EXPECT_NE(text.find("Game"), std::string::npos) << text;  // the score table
   EXPECT_NE(text.find("blue"), std::string::npos);
@@ -182,7 +166,7 @@ TEST_F(Serve, SeriesWritesEveryGameAndTheTable) {
   EXPECT_EQ(blue.Wait(20s), 0);
   EXPECT_EQ(yellow.Wait(20s), 0);
   const std::string text = Slurp(dir_ / "serve.txt");
-  const nlohmann::json s = ServeJson(dir_ / "serve.txt");
+  const nlohmann::json s = LastJson(dir_ / "serve.txt");
   ASSERT_EQ(s["games"].size(), 3u) << text;
   EXPECT_NE(text.find("mean goal difference"), std::string::npos) << text;
   for (int i = 0; i < 3; ++i) {
