@@ -146,6 +146,30 @@ TEST(Zone, ABlockedOwnerKeepsThePriorityAndATeammateComesToSupportIt) {
   EXPECT_NE(a[1].task, Task::kFree);  // the defender is back at its block
 }
 
+TEST(Zone, NoThirdRobotIsSentIntoACrowdedOwnPenaltyArea) {
+  ZoneParams p;
+  ModifiedZone zone(p);
+  // The defender is blocked on a still ball at the edge of its own penalty area, standing in
+  // it with the goal-keeper: the striker comes to support, but not into the penalty area
+  // (three robots there are a free kick against the team, the sim referee's rule).
+  TeamView v = View(Side::kNegX, {-0.24, 0.25}, {{0.2, 0.0}, {-0.285, 0.25}, {-0.46, 0.0}},
+                    {{-0.20, 0.25}});
+  ASSERT_TRUE(v.field.InPenaltyArea(v.side, v.own[1].position));
+  ASSERT_TRUE(v.field.InPenaltyArea(v.side, v.own[2].position));
+  bool supported = false;
+  for (int f = 0; f < 200; ++f) {
+    v.time = f / 60.0;
+    v.ball = FromFractions(v.field, v.side, {-0.24 + 0.01 * (f % 2), 0.25});
+    const auto a = zone.Assign(S("1-1-1"), v);
+    ASSERT_EQ(Chasers(a), 1);
+    ASSERT_EQ(zone.owner(), 1);
+    EXPECT_FALSE(v.field.InPenaltyArea(v.side, a[0].target)) << "frame " << f;
+    supported = supported || (a[0].task == Task::kFree &&
+                              (a[0].target - v.ball).Norm() < p.support_distance + 0.1);
+  }
+  EXPECT_TRUE(supported);
+}
+
 TEST(Zone, TheGoalKeeperFinishesItsSweepInThePenaltyArea) {
   ModifiedZone zone;
   TeamView v = View(Side::kNegX, {-0.42, 0.1}, {{0.1, 0}, {-0.25, 0.0}, {-0.46, 0.08}});

@@ -294,8 +294,17 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
     supporter = nearest(others, owner);
   }
   const bool ball_own_half = ToFractions(view.field, view.side, view.ball).x < 0.0;
+  // Three robots of a team in its own penalty area are a free kick (the sim referee's
+  // rule): a place there is for robot i only while at most one teammate stands in it.
+  auto penalty_area_full = [&](int i) {
+    int in = 0;
+    for (int k = 0; k < n; ++k)
+      in += k != i && view.field.InPenaltyArea(view.side, view.own[k].position);
+    return in >= 2;
+  };
   for (int i = 0; i < n; ++i) {
     if (i == owner || i == keeper) continue;
+    const bool crowded = penalty_area_full(i);
     const Vec2 home = HomeSpot(view.field, view.side, strategy.robots[i].area);
     if (i == supporter) {
       // Support the blocked owner: support_distance from the ball, on the side of the own
@@ -313,7 +322,8 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
             params_.goal_area_clearance);
         const double short_by = std::max(0.0, params_.path_clearance - path_distance(p)) +
                                 std::max(0.0, params_.ball_clearance - (p - view.ball).Norm());
-        const double cost = 10.0 * short_by + std::abs(angle);
+        const double cost = 10.0 * short_by + std::abs(angle) +
+                            (crowded && view.field.InPenaltyArea(view.side, p) ? 100.0 : 0.0);
         if (cost < best_cost) best_cost = cost, best = p;
       }
       out[i] = {Task::kFree, best};
@@ -344,7 +354,8 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
         }
         b = OutOfGoalArea(view.field, view.side, b, params_.goal_area_clearance);
         if (path_distance(b) >= params_.path_clearance &&
-            (b - view.ball).Norm() >= params_.ball_clearance) {
+            (b - view.ball).Norm() >= params_.ball_clearance &&
+            !(crowded && view.field.InPenaltyArea(view.side, b))) {
           out[i] = {Task::kBlock, b};
           taken.push_back(b);
           blocking = true;
