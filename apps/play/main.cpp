@@ -11,6 +11,7 @@
 #include "common/app_main.hpp"
 #include "common/conditions.hpp"
 #include "common/live.hpp"
+#include "common/team_flags.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/game/match.hpp"
@@ -353,15 +354,7 @@ void AddHost(CLI::App* h, HostArgs& a) {
                 "each robot its own ASM");
   h->add_option("--zone", a.zone, "With --strategy: the zone defense, plain or modified")
       ->check(CLI::IsMember({"plain", "modified"}))->capture_default_str();
-  CLI::Option* set_plays_file =
-      h->add_option("--set-plays", tp.set_plays_path,
-                    "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
-          ->type_name("FILE");
-  h->add_flag("--no-set-plays", a.no_set_plays, "The team plays no set plays")
-      ->excludes(set_plays_file);
-  h->add_option("--strategies", tp.strategies_path,
-                "Strategies file (default: the built-in models/strategies/strategies.json)")
-      ->type_name("FILE");
+  soty::app::AddTeamFileFlags(h, &tp, &a.no_set_plays, "The team plays");
   h->add_option("--operator", a.operator_port,
                 "Listen for the operator's commands here (`strategy 0-2-1`, `zone plain`; one "
                 "a datagram)")
@@ -614,15 +607,7 @@ int main(int argc, char** argv) {
   match->add_option("--opponent-zone", m.opponent_zone, "O's zone defense: plain or modified")
       ->check(CLI::IsMember({"plain", "modified"}))
       ->capture_default_str();
-  CLI::Option* set_plays_file =
-      match->add_option("--set-plays", tp.set_plays_path,
-                        "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
-          ->type_name("FILE");
-  match->add_flag("--no-set-plays", m.no_set_plays, "Teams with a strategy play no set plays")
-      ->excludes(set_plays_file);
-  match->add_option("--strategies", tp.strategies_path,
-                    "Strategies file (default: the built-in models/strategies/strategies.json)")
-      ->type_name("FILE");
+  soty::app::AddTeamFileFlags(match, &tp, &m.no_set_plays, "Teams with a strategy play");
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");
