@@ -14,8 +14,9 @@ namespace soty::app {
 inline void AddTeamFileFlags(CLI::App* cmd, game::TeamPlayOptions* tp, bool* no_set_plays,
                              const std::string& who) {
   CLI::Option* set_plays_file =
-      cmd->add_option("--set-plays", tp->set_plays_path,
-                      "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
+      cmd->add_option(
+             "--set-plays", tp->set_plays_path,
+             "Set-play rules file (default: the built-in models/strategies/set-plays.json)")
           ->type_name("FILE");
   cmd->add_flag("--no-set-plays", *no_set_plays, who + " no set plays")->excludes(set_plays_file);
   cmd->add_option("--strategies", tp->strategies_path,
