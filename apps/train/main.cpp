@@ -17,7 +17,6 @@
 #include "soty/io/model_file.hpp"
 #include "soty/nn/trainer.hpp"
 #include "soty/rules/outputs.hpp"
-#include "soty/rules/readiness.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
 #include "soty/train/export.hpp"
@@ -187,8 +186,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool dataset_overwrite = false;
   ds->add_flag("--overwrite", dataset_overwrite, "Replace an existing --out file");
-  double dataset_noise = 0.0;
-  ds->add_option("--position-noise", dataset_noise,
+  ds->add_option("--position-noise", dopt.position_noise,
                  "The logs' camera noise (m, std dev per axis): the still speed of the situation "
                  "variables follows it as the agent's does (rules::NoiseAwareSituation)")
       ->check(CLI::Range(0.0, 0.05));
@@ -257,7 +255,6 @@ int main(int argc, char** argv) {
   return soty::app::Main(app, argc, argv, [&] {
     if (ds->parsed()) {
       dopt.skip_stoppages = !keep_stoppages;
-      dopt.situation = soty::rules::NoiseAwareSituation(dopt.situation, dataset_noise);
       return RunDataset(logs, dataset_out, dopt, dataset_overwrite);
     }
     if (fit->parsed()) {

@@ -287,6 +287,22 @@ void ForwardEvents(const sim::Referee& referee, std::size_t* seen, GameResult* r
   }
 }
 
+// Hands one frame to the writer and the log (both runners). The observed flags go into the
+// log only when the frame has them (sensing that is not ideal).
+void StoreFrame(const io::FrameRecord& record, io::GameLogWriter* writer, io::GameLog* log) {
+  if (writer) writer->Append(record);
+  if (!log) return;
+  log->time.push_back(record.time);
+  log->ball.push_back(record.ball);
+  log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
+  log->action.insert(log->action.end(), record.action.begin(), record.action.end());
+  if (!record.robots_observed.empty()) {
+    log->ball_observed.push_back(record.ball_observed ? 1 : 0);
+    log->robots_observed.insert(log->robots_observed.end(), record.robots_observed.begin(),
+                                record.robots_observed.end());
+  }
+}
+
 // The baseline team: one agent per robot (team 0's with the model or the policy).
 std::unique_ptr<team::TeamController> IndependentTeam(const GameConfig& config, int t) {
   std::vector<agent::Agent> agents;
@@ -408,18 +424,7 @@ GameResult RunGame(const GameConfig& config) {
       record.ball_observed = sensed.observed;
       record.robots_observed.assign(static_cast<std::size_t>(num_teams), sensed.observed ? 1 : 0);
     }
-    if (writer) writer->Append(record);
-    if (log) {
-      log->time.push_back(record.time);
-      log->ball.push_back(record.ball);
-      log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
-      log->action.insert(log->action.end(), record.action.begin(), record.action.end());
-      if (!ideal_sensing) {
-        log->ball_observed.push_back(record.ball_observed ? 1 : 0);
-        log->robots_observed.insert(log->robots_observed.end(), record.robots_observed.begin(),
-                                    record.robots_observed.end());
-      }
-    }
+    StoreFrame(record, writer, log);
     ++result.frames;
     if (referee.finished()) break;  // the last frame is logged, not stepped
 
@@ -563,13 +568,7 @@ GameResult RunTeamGame(const GameConfig& config) {
     record.ball = snap.ball;
     for (int k = 0; k < n; ++k)
       record.robots[static_cast<std::size_t>(k)] = snap.robots[static_cast<std::size_t>(k)];
-    if (writer) writer->Append(record);
-    if (log) {
-      log->time.push_back(record.time);
-      log->ball.push_back(record.ball);
-      log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
-      log->action.insert(log->action.end(), record.action.begin(), record.action.end());
-    }
+    StoreFrame(record, writer, log);
     ++result.frames;
     if (referee.finished()) break;  // the last frame is logged, not stepped
 

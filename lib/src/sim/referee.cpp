@@ -117,9 +117,10 @@ std::optional<Restart> Referee::CallFoul(const World& world) {
     const auto du = static_cast<std::size_t>(d);
     const bool ball_in_area = field.InGoalArea(sides_[du], b);
     ball_in_area_[du] = ball_in_area ? ball_in_area_[du] + 1 : 0;
-    crowded_[du] = in_penalty_area[du] >= 3 ? crowded_[du] + 1 : 0;
+    crowded_[du] =
+        in_penalty_area[du] >= FieldGeometry::kPenaltyAreaFoulRobots ? crowded_[du] + 1 : 0;
     if (foul) continue;
-    if (ball_in_area && in_goal_area[du] >= 2)
+    if (ball_in_area && in_goal_area[du] >= FieldGeometry::kGoalAreaFoulRobots)
       foul = Restart{RestartKind::kPenaltyKick, 1 - d};
     else if (crowded_[du] >= crowd_frames_)
       foul = Restart{RestartKind::kFreeKick, 1 - d};

@@ -294,13 +294,13 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
     supporter = nearest(others, owner);
   }
   const bool ball_own_half = ToFractions(view.field, view.side, view.ball).x < 0.0;
-  // Three robots of a team in its own penalty area are a free kick (the sim referee's
-  // rule): a place there is for robot i only while at most one teammate stands in it.
+  // FieldGeometry::kPenaltyAreaFoulRobots of a team in its own penalty area are a free kick
+  // (the sim referee's rule): a place there is for robot i only while it would not make them.
   auto penalty_area_full = [&](int i) {
     int in = 0;
     for (int k = 0; k < n; ++k)
       in += k != i && view.field.InPenaltyArea(view.side, view.own[k].position);
-    return in >= 2;
+    return in + 1 >= FieldGeometry::kPenaltyAreaFoulRobots;
   };
   for (int i = 0; i < n; ++i) {
     if (i == owner || i == keeper) continue;

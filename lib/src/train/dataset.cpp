@@ -14,6 +14,7 @@
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
 #include "soty/rules/outputs.hpp"
+#include "soty/rules/readiness.hpp"
 #include "soty/rules/roles.hpp"
 
 namespace soty::train {
@@ -30,6 +31,8 @@ bool DatasetOptions::IsValid(std::string* why) const {
   if (!stoppage.IsValid(&stop)) return fail("stoppage: " + stop);
   std::string sit;
   if (!situation.IsValid(&sit)) return fail("situation parameters: " + sit);
+  if (!(std::isfinite(position_noise) && position_noise >= 0.0))
+    return fail("--position-noise must be a finite number >= 0 m");
   return true;
 }
 
@@ -109,6 +112,8 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
   if (logs.empty()) throw UsageError("no game logs given");
+  const SituationParams situation =
+      rules::NoiseAwareSituation(options.situation, options.position_noise);
 
   io::Dataset ds;
   ds.feature_names.assign(kSituationNames.begin(), kSituationNames.end());
@@ -176,7 +181,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
               " labelled frames in stoppages (goal, kick-off, free ball, end)");
 
     const std::vector<SituationVector> track =
-        SituationTrack(log, options.home_team, options.situation, in.path);
+        SituationTrack(log, options.home_team, situation, in.path);
     const auto source = static_cast<std::int32_t>(ds.sources.size());
     ds.sources.push_back(uuid);
     for (std::int64_t f : rows) {
@@ -195,9 +200,9 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
         << " seed=" << options.seed << " home_team=" << options.home_team
         << " skip_stoppages=" << (options.skip_stoppages ? 1 : 0)
         << " restart_seconds=" << FormatRatio(options.stoppage.restart_seconds)
-        << " velocity_window=" << FormatRatio(options.situation.velocity_window)
-        << " still_speed=" << FormatRatio(options.situation.still_speed)
-        << " max_intercept_distance=" << FormatRatio(options.situation.max_intercept_distance)
+        << " velocity_window=" << FormatRatio(situation.velocity_window)
+        << " still_speed=" << FormatRatio(situation.still_speed)
+        << " max_intercept_distance=" << FormatRatio(situation.max_intercept_distance)
         << "; logs:";
   for (const LabelledLog& in : logs) notes << " " << in.path;
   ds.notes = notes.str();

@@ -45,6 +45,12 @@ struct FieldGeometry {
   /// width of the centre line (or inside that goal box).
   bool InGoalArea(Side side, Vec2 p) const;
   bool InPenaltyArea(Side side, Vec2 p) const;
+  /// The goal-area fouls' counts (sim::Referee calls the fouls; team::ModifiedZone keeps out
+  /// of them): this many robots of the defending team in its goal area while the ball is in
+  /// it give a penalty kick, and kPenaltyAreaFoulRobots of a team in its own penalty area
+  /// (for RefereeDef::crowd_time) a free kick.
+  static constexpr int kGoalAreaFoulRobots = 2;
+  static constexpr int kPenaltyAreaFoulRobots = 3;
   /// Closed outline of the playing area and both goal boxes, counter-clockwise, for walls
   /// and drawing: the walls of the field are the segments of this polygon.
   std::vector<Vec2> Outline() const;

@@ -41,6 +41,10 @@ struct DatasetOptions {
   /// What counts as a stoppage (rules::PlayableFrames, the teacher's mask too).
   rules::StoppageParams stoppage;
   SituationParams situation;  ///< edge-case caps and the velocity window (seconds)
+  /// metres, std dev per axis of the logs' camera noise (a log does not record it): the still
+  /// speed of the situation variables follows it as the agent's does
+  /// (rules::NoiseAwareSituation); 0 = the tuned 2 mm camera.
+  double position_noise = 0.0;
   bool IsValid(std::string* why) const;
 };
 
