@@ -106,7 +106,8 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
 
   // Goals are scored and counted: serve's table, its log's goals and the kick-offs after them.
   const int goals = Count(g.events, soty::io::EventKind::kGoal);
-  EXPECT_GE(goals, 1) << text;
+  // No floor on the number: a real-time two-minute game may end 0:0 (it did, once in a loaded
+  // CI run); what must hold is that serve's table, its log and the kick-offs agree.
   EXPECT_EQ(goals, s["games"][0]["blue"].get<int>() + s["games"][0]["yellow"].get<int>());
   // The first kick-off and one after each goal (but a goal in the very last frames may end
   // the game before its kick-off).
