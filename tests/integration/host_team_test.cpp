@@ -3,7 +3,8 @@
 // yellow 0-2-1 plain zone) play `soty-play serve --blue 3 --yellow 3` under serve's built-in
 // referee; the operator switches blue's strategy and zone during the game; bad team flags
 // exit 2. Behaviour only (who moves, placements, goals, the logs and stats agree), never
-// wall-clock speed.
+// wall-clock speed. serve plays in lockstep (a frame waits for both hosts' commands), so a
+// loaded machine slows the game down instead of making the hosts miss frames.
 #include "host_fixture.hpp"
 
 namespace {
@@ -25,19 +26,20 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
                 "blue", "--defend=-x", "--team-size", "3", "--strategy", "1-1-1", "--model",
                 SOTY_SOURCE_DIR "/models/default.h5", "--referee", Local(rb), "--placement",
                 Local(placement), "--operator", Local(op), "--record", blog.string(),
-                "--duration", "40", "--stats-json", bstats.string()},
+                "--duration", "100", "--stats-json", bstats.string()},
                dir_ / "blue.txt");
   Process yellow({kPlay, "host", "--vision", Local(vy), "--commands", Local(commands), "--team",
                   "yellow", "--defend=+x", "--team-size", "3", "--strategy", "0-2-1", "--zone",
                   "plain", "--referee", Local(ry), "--placement", Local(placement),
-                  "--duration", "40", "--stats-json", ystats.string()},
+                  "--duration", "100", "--stats-json", ystats.string()},
                  dir_ / "yellow.txt");
   std::this_thread::sleep_for(300ms);  // the hosts listen before the first kick-off
   Process serve({kPlay, "serve", "--vision", Local(vb), "--vision", Local(vy), "--commands",
-                 Local(commands), "--blue", "3", "--yellow", "3", "--speed", "10", "--referee",
+                 Local(commands), "--blue", "3", "--yellow", "3", "--speed", "10", "--lockstep",
+                 "--clients", "blue,yellow", "--referee",
                  "--referee-to", Local(rb), "--referee-to", Local(ry), "--placement",
                  Local(placement), "--minutes", "2", "--placement-time", "1", "--stop-time",
-                 "1", "--record", record.string(), "--seed", "4", "--duration", "30"},
+                 "1", "--record", record.string(), "--seed", "4", "--duration", "90"},
                 dir_ / "serve.txt");
   // The operator, a few seconds into the game: two switches and one command it refuses.
   std::this_thread::sleep_for(3s);
@@ -48,7 +50,7 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
                                                  line.size())));
     std::this_thread::sleep_for(100ms);
   }
-  ASSERT_EQ(serve.Wait(40s), 0) << Slurp(dir_ / "serve.txt");
+  ASSERT_EQ(serve.Wait(100s), 0) << Slurp(dir_ / "serve.txt");
   blue.Signal(SIGTERM);
   yellow.Signal(SIGTERM);
   ASSERT_EQ(blue.Wait(10s), 0) << Slurp(dir_ / "blue.txt");
@@ -71,8 +73,8 @@ TEST_F(Team, ThreeAgainstThreeThroughServesReferee) {
   const int restarts = kickoffs + fouls;
   ASSERT_GE(kickoffs, 1);
   // A restart called in the game's last seconds may end with the game before its command
-  // reaches the hosts or their answer reaches serve (the game runs in real time, 10x): every
-  // restart called at least `kSettle` game seconds (placement 1 s + stop 1 s + margin) before
+  // reaches the hosts or their answer reaches serve (a frame waits for the hosts' commands,
+  // not for their placements): every restart called at least `kSettle` game seconds (placement 1 s + stop 1 s + margin) before
   // the end must have been answered by both hosts and taken; a later one may or may not.
   constexpr double kSettle = 4.0;
   int settled = 0;
