@@ -52,6 +52,8 @@ struct Options {
   double vision_latency = 0.0;      // seconds, as soty-play --vision-latency
   bool predict = false;             // both ASMs predict forward (soty-play --predict)
   std::string preset;               // "" or paper1997 (soty-play --preset)
+  std::optional<double> rf_latency; // seconds, as soty-play --rf-latency (the link's delay)
+  std::string record;               // folder for the games' logs (game-NNN.h5), or ""
 };
 
 // The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
@@ -95,12 +97,21 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"block_distance", &k->actions.block_point.distance},
       {"block_gap", &k->actions.block_point.gap},
       {"block_engage_distance", &k->actions.block_engage_distance},
+      {"block_turn_time", &k->actions.block_point.turn_time},
+      {"behind_distance", &k->actions.behind_distance},
+      {"straight_push_range", &k->actions.straight_push_range},
       {"hysteresis", &k->intervention.hysteresis},
       {"t.still_speed", &t.situation.still_speed},
       {"still_speed", &k->intervention.situation.still_speed},
       {"velocity_window", &k->intervention.situation.velocity_window},
       {"t.velocity_window", &t.situation.velocity_window},
   };
+  const std::map<std::string, int*> levels = {{"sweep_level", &k->actions.sweep_level},
+                                              {"block_level", &k->actions.block_level}};
+  if (const auto lv = levels.find(name); lv != levels.end()) {
+    *lv->second = static_cast<int>(v);
+    return;
+  }
   if (name == "t.check_readiness") {
     t.check_readiness = v != 0.0;
     return;
@@ -143,7 +154,10 @@ int Run(const Options& o) {
     conditions.preset = o.preset;
     conditions.sensing.vision_latency = o.vision_latency;
     conditions.predict = o.predict;
+    conditions.rf_latency = o.rf_latency;
     conditions.Apply(&c);
+    if (!o.record.empty())
+      c.record_path = o.record + "/game-" + std::to_string(1000 + i).substr(1) + ".h5";
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
@@ -235,10 +249,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--predict", o.predict, "Both ASMs predict forward by the frame's age");
   app.add_option("--preset", o.preset, "\"\" or paper1997");
+  app.add_option("--rf-latency", o.rf_latency, "Seconds of the link's command delay (vss3v3: 2/60)");
+  app.add_option("--record", o.record, "Record game i to FOLDER/game-iii.h5 (the folder must exist)");
   app.add_option("--set", o.sets,
                  "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
                  "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
-                 "preconditions), sweep_through, dribble_through (both teams)");
+                 "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
+                 "block_distance, block_gap, block_turn_time, behind_distance (both teams)");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(o);

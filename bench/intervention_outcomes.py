@@ -1,0 +1,252 @@
+#!/usr/bin/python3
+"""Where R's interventions leave the ball (issue 13, docs/edge.md; Debian's /usr/bin/python3).
+
+  intervention_outcomes.py [--within S] GAME.h5...
+
+Logs of R (robot 0, team 0) against O (the other robot), recorded with `soty-play match
+--record`. For every start of sweep_ball (4) and block (6) in R's action column (and, for
+comparison, of shoot, intercept and position_to_shoot), until the action ends (at most S
+seconds, default 2; never across a kick-off):
+  - how long it ran, R's peak speed and the ball's peak speed during it;
+  - which robot touched the ball first after the start and last before the end (a robot
+    "touches" when its centre is within 0.065 m of the ball's: half the robot side plus the
+    ball's radius plus a few millimetres);
+  - how far the ball moved away from R's goal centre by the action's end and 1 s after it
+    (metres, positive = away);
+  - who is nearer the ball 0.5 s after the end, and the goals within 3 s of the start.
+Positions in R's frame (R's goal at -x), taken from the log's `team_sides`.
+
+  intervention_outcomes.py danger GAME.h5...
+
+The counterfactual: at every start of one of the teacher's intervals beside each log
+(GAME.labels.h5, `soty-label auto`: the danger the teacher marks, whatever R then did), the
+goals within 3 s and R's actions over the interval; on logs of the control (no
+intervention) and of the teacher live alike, so the same situations compare. Also the share
+of block starts with R goal-side (nearer its goal centre than the ball by 0.05 m, BlockReady's
+block_goal_side) and O's goal rate in each part.
+
+  intervention_outcomes.py against GAME.h5...
+
+O's goals: R's action 1.5, 1, 0.5 and 1/6 s before each, whether R's centre was within 0.06 m
+of the ball's way into the goal (the segment from the ball to where it crossed the goal line)
+1, 0.5 and 1/6 s before, and the ball's speed over the last 1/6 s.
+"""
+import sys
+
+import h5py
+import numpy as np
+
+NAMES = {1: "shoot", 2: "intercept", 3: "position", 4: "sweep_ball", 6: "block"}
+TOUCH = 0.065  # metres centre to centre
+
+
+def first_touch(d_r, d_o):
+    """0 = R, 1 = O, -1 = nobody; both within reach on the same frame counts as O's."""
+    for a, b in zip(d_r, d_o):
+        if b <= TOUCH:
+            return 1
+        if a <= TOUCH:
+            return 0
+    return -1
+
+
+def frame_of_r(f):
+    """ball, R, O positions in R's frame and the half length."""
+    m = 1.0 if float(f.attrs["team_sides"][0]) < 0 else -1.0
+    team = f["robot_team"][:]
+    rob = f["robots"][:]
+    o_idx = int(np.flatnonzero(team != team[0])[0])
+    return (f["ball"][:] * m, rob[:, 0, :2] * m, rob[:, o_idx, :2] * m,
+            float(f.attrs["field_length"]) / 2)
+
+
+def seg_distance(p, a, b):
+    ab = b - a
+    t = np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0)
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def against(paths):
+    acts = [[], [], [], []]
+    in_way = [[], [], []]
+    speed = []
+    for p in paths:
+        with h5py.File(p, "r") as f:
+            t = f["time"][:]
+            act = f["action"][:][:, 0]
+            ev = f["events"][:]
+            b, r, _, half = frame_of_r(f)
+        fps = 1.0 / float(t[1] - t[0])
+        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+            g = int(e["frame"])
+            back = [int(round(x * fps)) for x in (1.5, 1.0, 0.5, 1 / 6)]
+            if g - back[0] < 0:
+                continue
+            for j, k in enumerate(back):
+                acts[j].append(int(act[g - k]))
+            mouth = np.array([-half, b[g, 1]])
+            for j, k in enumerate(back[1:]):
+                in_way[j].append(seg_distance(r[g - k], b[g - k], mouth) < 0.06)
+            speed.append(float(np.linalg.norm(b[g] - b[g - back[3]])) / (1 / 6))
+    n = len(speed)
+    print(f"{len(paths)} games, {n} goals of O")
+    for j, when in enumerate(("1.5 s", "1 s", "0.5 s", "1/6 s")):
+        a = np.array(acts[j])
+        share = ", ".join(f"{NAMES.get(int(k), str(int(k)))} {100 * (a == k).mean():.0f} %"
+                          for k in np.unique(a))
+        print(f"R's action {when} before: {share}")
+    print("R in the ball's way 1 / 0.5 / 1/6 s before: " +
+          " / ".join(f"{100 * np.mean(w):.1f} %" for w in in_way) +
+          f"; the ball's speed over the last 1/6 s {np.mean(speed):.2f} m/s")
+    return 0
+
+
+def danger(paths):
+    out = {1: [0, 0, 0, 0], 2: [0, 0, 0, 0]}  # starts, O scores, R scores, frames R intervened
+    frames = {1: 0, 2: 0}
+    side = [[0, 0], [0, 0]]  # block starts [R not goal-side, goal-side]: [starts, O scores]
+    for p in paths:
+        with h5py.File(p, "r") as f:
+            b, r, _, half = frame_of_r(f)
+        with h5py.File(p, "r") as f:
+            t = f["time"][:]
+            act = f["action"][:][:, 0]
+            ev = f["events"][:]
+        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
+            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        period = float(t[1] - t[0])
+        kick = np.sort(ev["frame"][ev["kind"] == 0])
+        g = ev[ev["kind"] == 1]
+        gf, gt = g["frame"], g["team"]
+        for a, e, c in zip(st, en, cl):
+            c = int(c)
+            if c not in out:
+                continue
+            nxt = kick[kick > a]
+            end = min(a + int(round(3.0 / period)), int(nxt[0]) if len(nxt) else len(act))
+            m = (gf >= a) & (gf <= end)
+            out[c][0] += 1
+            out[c][1] += int((m & (gt == 1)).any())
+            out[c][2] += int((m & (gt == 0)).any())
+            out[c][3] += int(np.isin(act[a:e + 1], (4, 6)).sum())
+            frames[c] += int(e - a + 1)
+            if c == 2:
+                goal = np.array([-half, 0.0])
+                gs = int(np.linalg.norm(r[a] - goal) < np.linalg.norm(b[a] - goal) - 0.05)
+                side[gs][0] += 1
+                side[gs][1] += int((m & (gt == 1)).any())
+    n = len(paths)
+    print(f"{n} games; at the starts of the teacher's labels:")
+    print("| label | starts a game | O scores within 3 s (per 100) | R scores (per 100) | "
+          "frames R sweeps or blocks (%) |")
+    print("|---|---|---|---|---|")
+    for c, name in ((1, "sweep_ball"), (2, "block")):
+        k = max(out[c][0], 1)
+        print(f"| {name} | {out[c][0] / n:.1f} | {100 * out[c][1] / k:.1f} | "
+              f"{100 * out[c][2] / k:.1f} | {100 * out[c][3] / max(frames[c], 1):.0f} |")
+    k = max(side[0][0] + side[1][0], 1)
+    print(f"block starts with R goal-side: {100 * side[1][0] / k:.1f} %; O scores within 3 s "
+          f"{100 * side[1][1] / max(side[1][0], 1):.0f} per 100 then, "
+          f"{100 * side[0][1] / max(side[0][0], 1):.0f} otherwise")
+    return 0
+
+
+def main(argv):
+    if argv and argv[0] == "danger":
+        return danger(argv[1:])
+    if argv and argv[0] == "against":
+        return against(argv[1:])
+    within = 2.0
+    if argv and argv[0] == "--within":
+        within = float(argv[1])
+        argv = argv[2:]
+    if not argv:
+        print(__doc__)
+        return 2
+    rows = {a: [] for a in NAMES}
+    for p in argv:
+        with h5py.File(p, "r") as f:
+            t = f["time"][:]
+            ball = f["ball"][:]
+            rob = f["robots"][:]
+            act = f["action"][:][:, 0]
+            ev = f["events"][:]
+            team = f["robot_team"][:]
+            sides = f.attrs["team_sides"]
+            half = float(f.attrs["field_length"]) / 2 if "field_length" in f.attrs else None
+        period = float(t[1] - t[0])
+        s = float(sides[0])  # -1: R's goal at -x
+        m = 1.0 if s < 0 else -1.0
+        ball = ball * m
+        r = rob[:, 0, :2] * m
+        o_idx = int(np.flatnonzero(team != team[0])[0])
+        o = rob[:, o_idx, :2] * m
+        if half is None:
+            half = float(np.max(np.abs(ball[:, 0])))
+        goal = np.array([-half, 0.0])
+        kick = np.sort(ev["frame"][ev["kind"] == 0])
+        g = ev[ev["kind"] == 1]
+        gf, gt = g["frame"], g["team"]
+        d_r = np.linalg.norm(r - ball, axis=1)
+        d_o = np.linalg.norm(o - ball, axis=1)
+        d_g = np.linalg.norm(ball - goal, axis=1)
+        v_r = np.r_[0.0, np.linalg.norm(np.diff(r, axis=0), axis=1) / period]
+        v_b = np.r_[0.0, np.linalg.norm(np.diff(ball, axis=0), axis=1) / period]
+        w = int(round(within / period))
+        n = len(act)
+        begin = np.flatnonzero(np.diff(act.astype(np.int16)) != 0) + 1
+        for i in begin:
+            a = int(act[i])
+            if a not in NAMES:
+                continue
+            nxt = kick[kick > i]
+            stop = int(nxt[0]) if len(nxt) else n
+            e = i
+            while e + 1 < min(stop, i + w, n) and act[e + 1] == a:
+                e += 1
+            after = min(e + int(round(1.0 / period)), stop - 1, n - 1)
+            half_s = min(e + int(round(0.5 / period)), stop - 1, n - 1)
+            lst = -1
+            for k in range(e, i - 1, -1):
+                if d_o[k] <= TOUCH or d_r[k] <= TOUCH:
+                    lst = 1 if d_o[k] <= d_r[k] else 0
+                    break
+            g3 = min(i + int(round(3.0 / period)), stop)
+            mm = (gf >= i) & (gf <= g3)
+            rows[a].append((
+                (e - i + 1) * period,
+                float(v_r[i:e + 1].max()),
+                float(v_b[i + 1:e + 1].max()) if e > i else 0.0,
+                first_touch(d_r[i:e + 1], d_o[i:e + 1]),
+                lst,
+                float(d_g[e] - d_g[i]),
+                float(d_g[after] - d_g[i]),
+                1 if d_o[half_s] < d_r[half_s] else 0,
+                int((mm & (gt == 1)).any()),
+                int((mm & (gt == 0)).any()),
+                float(ball[i, 0]),
+            ))
+    ng = len(argv)
+    print(f"{ng} games; touch = centre within {TOUCH} m of the ball's")
+    print("| R's action | starts a game | mean s | R peak m/s | ball peak m/s | first touch R / O / none (%) "
+          "| last touch R / O (%) | ball away from R's goal at end / +1 s (m) | O nearer 0.5 s after (%) "
+          "| O scores / R scores within 3 s (per 100) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for a, name in NAMES.items():
+        x = rows[a]
+        if not x:
+            continue
+        arr = np.array(x)
+        k = len(x)
+        ft = arr[:, 3]
+        lt = arr[:, 4]
+        print(f"| {name} | {k / ng:.1f} | {arr[:, 0].mean():.2f} | {arr[:, 1].mean():.2f} | "
+              f"{arr[:, 2].mean():.2f} | {100 * (ft == 0).mean():.0f} / {100 * (ft == 1).mean():.0f} / "
+              f"{100 * (ft == -1).mean():.0f} | {100 * (lt == 0).mean():.0f} / {100 * (lt == 1).mean():.0f} | "
+              f"{arr[:, 5].mean():+.3f} / {arr[:, 6].mean():+.3f} | {100 * arr[:, 7].mean():.0f} | "
+              f"{100 * arr[:, 8].mean():.1f} / {100 * arr[:, 9].mean():.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
