@@ -52,8 +52,8 @@ struct Options {
   double vision_latency = 0.0;      // seconds, as soty-play --vision-latency
   bool predict = false;             // both ASMs predict forward (soty-play --predict)
   std::string preset;               // "" or paper1997 (soty-play --preset)
-  std::optional<double> rf_latency; // seconds, as soty-play --rf-latency (the link's delay)
-  std::string record;               // folder for the games' logs (game-NNN.h5), or ""
+  std::optional<double> rf_latency;  // seconds, as soty-play --rf-latency (the link's delay)
+  std::string record;                // folder for the games' logs (game-NNN.h5), or ""
 };
 
 // The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
@@ -249,8 +249,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--predict", o.predict, "Both ASMs predict forward by the frame's age");
   app.add_option("--preset", o.preset, "\"\" or paper1997");
-  app.add_option("--rf-latency", o.rf_latency, "Seconds of the link's command delay (vss3v3: 2/60)");
-  app.add_option("--record", o.record, "Record game i to FOLDER/game-iii.h5 (the folder must exist)");
+  app.add_option("--rf-latency", o.rf_latency,
+                 "Seconds of the link's command delay (vss3v3: 2/60)");
+  app.add_option("--record", o.record,
+                 "Record game i to FOLDER/game-iii.h5 (the folder must exist)");
   app.add_option("--set", o.sets,
                  "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
                  "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
