@@ -60,6 +60,7 @@ struct Knobs {
   rules::TeacherOptions teacher;
   agent::InterventionParams intervention;
   agent::ActionParams actions;
+  int min_hold_frames = agent::AgentConfig{}.min_hold_frames;  // both teams, at 60 Hz
 };
 
 void Apply(const std::string& assignment, Knobs* k) {
@@ -105,6 +106,14 @@ void Apply(const std::string& assignment, Knobs* k) {
     t.check_readiness = v != 0.0;
     return;
   }
+  if (name == "min_hold_frames") {  // both teams; RunGame scales it to the host's loop rate
+    k->min_hold_frames = static_cast<int>(v);
+    return;
+  }
+  if (name == "exit_on_switch") {  // both teams: the exit bit on every change of action
+    k->actions.exit_on_switch = v != 0.0;
+    return;
+  }
   const auto it = fields.find(name);
   if (it == fields.end()) throw UsageError("--set: unknown name " + name);
   *it->second = v;
@@ -147,7 +156,10 @@ int Run(const Options& o) {
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
-    for (auto& t : c.teams) t.agent.actions = knobs.actions;
+    for (auto& t : c.teams) {
+      t.agent.actions = knobs.actions;
+      t.agent.min_hold_frames = knobs.min_hold_frames;
+    }
     c.teams[0].agent.intervention = knobs.intervention;
     if (o.teacher) {
       c.policy = rules::LivePolicy(c.world.field, home_side, knobs.teacher);

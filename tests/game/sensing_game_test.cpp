@@ -51,5 +51,38 @@ TEST(SensingInGames, LatencyChangesThePlayButNotTheCamera) {
   for (std::uint8_t o : b.log->ball_observed) EXPECT_EQ(o, 1);
 }
 
+// Switches of R's action that the anti-chattering hold governs: the new action is not shoot
+// (which may always start) and neither run is the supervisor's stop. Returns how many came
+// after the old action had run less than `frames` simulation frames.
+int ShortHeldSwitches(const io::GameLog& log, std::int64_t frames) {
+  const auto k = static_cast<std::size_t>(log.header.num_robots());
+  int n = 0;
+  std::int64_t start = 0;
+  for (std::int64_t i = 1; i < log.num_frames(); ++i) {
+    const int prev = log.action[static_cast<std::size_t>(i - 1) * k];
+    const int now = log.action[static_cast<std::size_t>(i) * k];
+    if (now == prev) continue;
+    const bool governed = now != 1 && now != 5 && prev != 5 && prev > 0;
+    if (governed && i - start < frames) ++n;
+    start = i;
+  }
+  return n;
+}
+
+TEST(SensingInGames, TheHoldLastsTheSameTimeWhenTheHostDecidesPerCameraFrame) {
+  // The final selection's hold is 6 decisions of 60 Hz (0.1 s). A host deciding only on the
+  // paper's 150 ms camera frames holds one decision (rules::DecisionsFor), not six (0.9 s).
+  GameConfig c;
+  c.seed = 5;
+  ApplyPaperPreset(&c);
+  c.referee.duration = 120.0;
+  c.keep_log = true;
+  const GameResult r = RunGame(c);
+  EXPECT_GT(ShortHeldSwitches(*r.log, 54), 0);
+  for (TeamConfig& t : c.teams) t.agent.min_hold_frames = 54;  // 0.9 s: the old hold
+  const GameResult old = RunGame(c);
+  EXPECT_EQ(ShortHeldSwitches(*old.log, 54), 0);
+}
+
 }  // namespace
 }  // namespace soty::game

@@ -15,6 +15,7 @@
 #include "soty/core/random.hpp"
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
+#include "soty/rules/readiness.hpp"
 #include "soty/sim/sensing.hpp"
 #include "soty/team/independent.hpp"
 #include "soty/team/stalls.hpp"
@@ -101,6 +102,9 @@ void GameConfig::Hash(Hasher& h) const {
   h.Str(model ? model->uuid : std::string("none"));
   h.Str(!model && policy ? policy_name : std::string());
   world.Hash(h);
+  // Since the hold of the final selection follows the host's loop rate (RunGame,
+  // rules::DecisionsFor), a host deciding per camera frame plays other games than before.
+  if (world.sensing.control_on_frames) h.Str("hold-in-seconds");
   referee.Hash(h);
   h.Str(notes);
 }
@@ -351,6 +355,10 @@ GameResult RunGame(const GameConfig& config) {
     agent::AgentConfig ac = config.teams[static_cast<std::size_t>(t)].agent;
     if (ac.intervention.readiness.position_noise == 0.0)
       ac.intervention.readiness.position_noise = config.world.position_noise;
+    // Its anti-chattering hold lasts the same time whatever the host's loop rate.
+    ac.min_hold_frames = rules::DecisionsFor(
+        ac.min_hold_frames, rules::DecisionPeriod(wdef.frame_period, wdef.sensing.camera_period,
+                                                  wdef.sensing.control_on_frames));
     if (t == 0 && !config.model && config.policy) {
       agents.emplace_back(ac, config.policy);
     } else {

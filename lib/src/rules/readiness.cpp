@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "soty/core/check.hpp"
+
 namespace soty::rules {
 namespace {
 
@@ -26,6 +28,20 @@ Vec2 Unit(Vec2 v, Vec2 fallback) {
 double FieldLengthScale(const FieldGeometry& field) { return field.length / kTunedFieldLength; }
 double GoalWidthScale(const FieldGeometry& field) { return field.goal_width / kTunedGoalWidth; }
 double NoiseMargin(double position_noise) { return 3.0 * std::numbers::sqrt2 * position_noise; }
+
+double DecisionPeriod(double frame_period, double camera_period, bool control_on_frames) {
+  return control_on_frames ? std::max(frame_period, camera_period) : frame_period;
+}
+
+int DecisionsFor(int tuned_decisions, double decision_period) {
+  SOTY_CHECK(tuned_decisions >= 0 && decision_period > 0.0,
+             "decisions must be >= 0 and the decision period > 0 s");
+  if (tuned_decisions == 0) return 0;
+  const double seconds = static_cast<double>(tuned_decisions) * kTunedDecisionPeriod;
+  // The tolerance keeps 6 x (1/60 s) / (1/60 s) at 6 despite rounding.
+  const double n = std::ceil(seconds / decision_period - 1e-9);
+  return std::max(1, static_cast<int>(n));
+}
 SituationParams NoiseAwareSituation(const SituationParams& situation, double position_noise) {
   SituationParams s = situation;
   const double excess = std::max(position_noise - kTunedPositionNoise, 0.0);

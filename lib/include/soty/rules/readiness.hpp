@@ -46,6 +46,19 @@ inline constexpr double kTunedPositionNoise = 0.002;
 /// heading, not noise. Unchanged up to 2 mm. position_noise in metres (0 = not known).
 SituationParams NoiseAwareSituation(const SituationParams& situation, double position_noise);
 
+/// The host loop the agent's counts of decisions were tuned at: one decision every simulation
+/// frame of the default 60 Hz (seconds).
+inline constexpr double kTunedDecisionPeriod = 1.0 / 60.0;
+/// Seconds between the host's decisions: every simulation frame (`frame_period`), or, when the
+/// host decides only on camera frames (sim::SensingDef::control_on_frames), every camera frame
+/// (`camera_period`, when longer than a simulation frame). Seconds in, seconds out.
+double DecisionPeriod(double frame_period, double camera_period, bool control_on_frames);
+/// A count of decisions tuned at kTunedDecisionPeriod (the final selection's min_hold_frames,
+/// 6 = 0.1 s) for a host deciding every `decision_period` seconds: the same time, rounded up
+/// to whole decisions, at least 1 (0 stays 0). Unchanged at 60 Hz; 1 at the paper's 150 ms
+/// camera (docs/edge.md).
+int DecisionsFor(int tuned_decisions, double decision_period);
+
 struct ReadinessParams {
   /// sweep_ball may start only while the angle between own goal centre -> ball and R -> ball
   /// is at most this (radians): R lined up for a straight run through the ball away from its
