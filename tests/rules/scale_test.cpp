@@ -127,13 +127,13 @@ TEST(Scale, TheStillSpeedFollowsTheCameraNoise) {
 TEST(Scale, TheHoldFollowsTheHostsLoopRate) {
   EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.0, false), 1.0 / 60.0);
   EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.15, false), 1.0 / 60.0);  // decides every frame
-  EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.15, true), 0.15);          // only on camera frames
-  EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.0, true), 1.0 / 60.0);     // ideal camera
+  EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.15, true), 0.15);         // only on camera frames
+  EXPECT_EQ(DecisionPeriod(1.0 / 60.0, 0.0, true), 1.0 / 60.0);    // ideal camera
   EXPECT_EQ(DecisionsFor(6, kTunedDecisionPeriod), 6);
   EXPECT_EQ(DecisionsFor(6, 1.0 / 60.0), 6);
-  EXPECT_EQ(DecisionsFor(6, 0.15), 1);   // the paper's camera: 0.15 s >= 0.1 s
-  EXPECT_EQ(DecisionsFor(6, 0.05), 2);   // 20 Hz: 0.1 s
-  EXPECT_EQ(DecisionsFor(6, 0.04), 3);   // 25 Hz: 0.12 s, never shorter than tuned
+  EXPECT_EQ(DecisionsFor(6, 0.15), 1);  // the paper's camera: 0.15 s >= 0.1 s
+  EXPECT_EQ(DecisionsFor(6, 0.05), 2);  // 20 Hz: 0.1 s
+  EXPECT_EQ(DecisionsFor(6, 0.04), 3);  // 25 Hz: 0.12 s, never shorter than tuned
   EXPECT_EQ(DecisionsFor(54, 0.15), 6);
   EXPECT_EQ(DecisionsFor(0, 0.15), 0);
   EXPECT_EQ(DecisionsFor(1, 0.15), 1);
