@@ -61,6 +61,7 @@ struct Knobs {
   agent::InterventionParams intervention;
   agent::ActionParams actions;
   int min_hold_frames = agent::AgentConfig{}.min_hold_frames;  // both teams, at 60 Hz
+  std::optional<bool> encoder_pose;  // the world's (sim::WorldDef::encoder_pose), after --preset
 };
 
 void Apply(const std::string& assignment, Knobs* k) {
@@ -110,6 +111,10 @@ void Apply(const std::string& assignment, Knobs* k) {
     k->min_hold_frames = static_cast<int>(v);
     return;
   }
+  if (name == "encoder_pose") {  // 0: the firmware steers by its true pose even in the preset
+    k->encoder_pose = v != 0.0;
+    return;
+  }
   if (name == "exit_on_switch") {  // both teams: the exit bit on every change of action
     k->actions.exit_on_switch = v != 0.0;
     return;
@@ -153,6 +158,7 @@ int Run(const Options& o) {
     conditions.sensing.vision_latency = o.vision_latency;
     conditions.predict = o.predict;
     conditions.Apply(&c);
+    if (knobs.encoder_pose) c.world.encoder_pose = *knobs.encoder_pose;
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
