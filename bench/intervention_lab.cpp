@@ -62,6 +62,8 @@ struct Knobs {
   rules::TeacherOptions teacher;
   agent::InterventionParams intervention;
   agent::ActionParams actions;
+  int min_hold_frames = agent::AgentConfig{}.min_hold_frames;  // both teams, at 60 Hz
+  std::optional<bool> encoder_pose;  // the world's (sim::WorldDef::encoder_pose), after --preset
 };
 
 void Apply(const std::string& assignment, Knobs* k) {
@@ -116,6 +118,18 @@ void Apply(const std::string& assignment, Knobs* k) {
     t.check_readiness = v != 0.0;
     return;
   }
+  if (name == "min_hold_frames") {  // both teams; RunGame scales it to the host's loop rate
+    k->min_hold_frames = static_cast<int>(v);
+    return;
+  }
+  if (name == "encoder_pose") {  // 0: the firmware steers by its true pose even in the preset
+    k->encoder_pose = v != 0.0;
+    return;
+  }
+  if (name == "exit_on_switch") {  // both teams: the exit bit on every change of action
+    k->actions.exit_on_switch = v != 0.0;
+    return;
+  }
   const auto it = fields.find(name);
   if (it == fields.end()) throw UsageError("--set: unknown name " + name);
   *it->second = v;
@@ -156,12 +170,19 @@ int Run(const Options& o) {
     conditions.predict = o.predict;
     conditions.rf_latency = o.rf_latency;
     conditions.Apply(&c);
+<<<<<<< HEAD
     if (!o.record.empty())
       c.record_path = o.record + "/game-" + std::to_string(1000 + i).substr(1) + ".h5";
+=======
+    if (knobs.encoder_pose) c.world.encoder_pose = *knobs.encoder_pose;
+>>>>>>> h-paper3
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
-    for (auto& t : c.teams) t.agent.actions = knobs.actions;
+    for (auto& t : c.teams) {
+      t.agent.actions = knobs.actions;
+      t.agent.min_hold_frames = knobs.min_hold_frames;
+    }
     c.teams[0].agent.intervention = knobs.intervention;
     if (o.teacher) {
       c.policy = rules::LivePolicy(c.world.field, home_side, knobs.teacher);
