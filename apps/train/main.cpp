@@ -190,6 +190,18 @@ int main(int argc, char** argv) {
                  "The logs' camera noise (m, std dev per axis): the still speed of the situation "
                  "variables follows it as the agent's does (rules::NoiseAwareSituation)")
       ->check(CLI::Range(0.0, 0.05));
+  ds->add_option("--vision-latency", dopt.host_view.vision_latency,
+                 "Seconds the agent's camera frames were late in the logs' games (soty-record "
+                 "--vision-latency): each row is the scene the agent acted on in its frame, "
+                 "with that frame's label (rules::HostView)")
+      ->check(CLI::Range(0.0, 1.0));
+  ds->add_flag("--predict", dopt.host_view.predict,
+               "The agent predicted forward (soty-record --predict): rows are moved forward "
+               "as the agent's view was (rules::PredictScene)");
+  ds->add_option("--link-latency", dopt.host_view.link_latency,
+                 "With --predict: seconds the link took to deliver a command (the world's "
+                 "command delay; 0 on mirosot96)")
+      ->check(CLI::Range(0.0, 1.0));
   ds->add_option("--home-team", dopt.home_team, "Team (0 or 1) whose robot is R")
       ->capture_default_str();
   ds->add_flag("--keep-stoppages", keep_stoppages,

@@ -7,6 +7,7 @@
 #include "soty/agent/modules.hpp"
 #include "soty/core/error.hpp"
 #include "soty/features/situation.hpp"
+#include "soty/rules/host_view.hpp"
 
 namespace soty::agent {
 
@@ -97,19 +98,6 @@ struct Agent::Impl {
     has_previous = true;
   }
 
-  // Ball and robots moved along their velocity estimates by `horizon` seconds, kept inside the
-  // field (or a goal box).
-  void Predict(double horizon, Scene* s) const {
-    if (!(horizon > 0)) return;
-    const FieldGeometry& f = config.field;
-    s->ball = ClipToPlayable(f, s->ball + s->ball_velocity * horizon, config.ball_radius);
-    const double r = 0.5 * config.robot_size;
-    s->home.position = ClipToPlayable(f, s->home.position + s->home_velocity * horizon, r);
-    if (s->has_opponent)
-      s->opponent.position =
-          ClipToPlayable(f, s->opponent.position + s->opponent_velocity * horizon, r);
-  }
-
   Decision Step(const Observation& o) {
     Track(o);
     Scene world;
@@ -122,7 +110,10 @@ struct Agent::Impl {
       world.opponent = o.opponent;
       world.opponent_velocity = opponent_velocity.Velocity();
     }
-    if (config.predict) Predict(o.age + config.link_latency, &world);
+    // rules::PredictScene: the rule soty-train dataset --predict applies to the rows too.
+    if (config.predict)
+      world = rules::PredictScene(config.field, world, o.age + config.link_latency,
+                                  config.ball_radius, config.robot_size);
 
     const auto sup =
         supervisor.Step(o.time, o.state, world, has_last_command ? &last_command : nullptr);

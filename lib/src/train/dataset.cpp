@@ -13,6 +13,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/rules/host_view.hpp"
 #include "soty/rules/outputs.hpp"
 #include "soty/rules/readiness.hpp"
 #include "soty/rules/roles.hpp"
@@ -33,6 +34,7 @@ bool DatasetOptions::IsValid(std::string* why) const {
   if (!situation.IsValid(&sit)) return fail("situation parameters: " + sit);
   if (!(std::isfinite(position_noise) && position_noise >= 0.0))
     return fail("--position-noise must be a finite number >= 0 m");
+  if (!host_view.IsValid(why)) return false;
   return true;
 }
 
@@ -76,7 +78,10 @@ nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
 
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
                                             const SituationParams& params,
-                                            const std::string& path) {
+                                            const std::string& path,
+                                            const rules::HostView& view) {
+  std::string why;
+  if (!view.IsValid(&why)) throw UsageError(why);
   const auto [r, o] = rules::HomeAndOpponent(log.header, home_team, path);
   io::CheckGameLog(log, path);
   const std::size_t n = static_cast<std::size_t>(log.num_frames());
@@ -88,8 +93,33 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
   // Velocities never reach back across a placement by the referee.
   const std::vector<std::size_t> segment_starts = rules::PlacementStarts(log);
   const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
-  std::vector<SituationVector> out = ComputeSituationTrack(
-      log.header.field, home_side, log.time, log.ball, home, opp, segment_starts, params);
+  std::vector<SituationVector> out;
+  if (view.IsOnTime()) {
+    out = ComputeSituationTrack(log.header.field, home_side, log.time, log.ball, home, opp,
+                                segment_starts, params);
+  } else {
+    // Frame f's row is what the agent acted on in frame f: the scene of the camera frame the
+    // host had then (rules::HostSceneFrame), its velocities from the frames up to it, moved
+    // forward by its age plus the link's delay when the agent predicts (rules::PredictScene).
+    const double fp = log.header.frame_period;
+    std::vector<Scene> scenes(n);
+    std::size_t seg = 0;  // index into segment_starts of the latest start <= i
+    for (std::size_t i = 0; i < n; ++i) {
+      while (seg + 1 < segment_starts.size() && segment_starts[seg + 1] <= i) ++seg;
+      scenes[i] = SceneFromTracks(log.time, log.ball, home, opp, i, params, segment_starts[seg]);
+    }
+    out.reserve(n);
+    for (std::size_t f = 0; f < n; ++f) {
+      const auto g = static_cast<std::size_t>(
+          rules::HostSceneFrame(view, static_cast<std::int64_t>(f), fp));
+      Scene s = scenes[g];
+      if (view.predict)
+        s = rules::PredictScene(log.header.field, s,
+                                static_cast<double>(f - g) * fp + view.link_latency,
+                                view.ball_radius, view.robot_size);
+      out.push_back(ComputeSituation(log.header.field, home_side, s, params));
+    }
+  }
   for (std::size_t i = 0; i < out.size(); ++i)
     for (double v : out[i])
       if (!std::isfinite(v))
@@ -181,7 +211,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
               " labelled frames in stoppages (goal, kick-off, free ball, end)");
 
     const std::vector<SituationVector> track =
-        SituationTrack(log, options.home_team, situation, in.path);
+        SituationTrack(log, options.home_team, situation, in.path, options.host_view);
     const auto source = static_cast<std::int32_t>(ds.sources.size());
     ds.sources.push_back(uuid);
     for (std::int64_t f : rows) {
@@ -202,8 +232,16 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
         << " restart_seconds=" << FormatRatio(options.stoppage.restart_seconds)
         << " velocity_window=" << FormatRatio(situation.velocity_window)
         << " still_speed=" << FormatRatio(situation.still_speed)
-        << " max_intercept_distance=" << FormatRatio(situation.max_intercept_distance)
-        << "; logs:";
+        << " max_intercept_distance=" << FormatRatio(situation.max_intercept_distance);
+  // Only when the rows are not the log's own frames, so that other datasets keep their UUIDs.
+  if (!options.host_view.IsOnTime()) {
+    notes << " vision_latency=" << FormatRatio(options.host_view.vision_latency);
+    if (options.host_view.predict)
+      notes << " predict=1 link_latency=" << FormatRatio(options.host_view.link_latency)
+            << " ball_radius=" << FormatRatio(options.host_view.ball_radius)
+            << " robot_size=" << FormatRatio(options.host_view.robot_size);
+  }
+  notes << "; logs:";
   for (const LabelledLog& in : logs) notes << " " << in.path;
   ds.notes = notes.str();
   // The UUID names the content (logs, labels, options), not the paths.

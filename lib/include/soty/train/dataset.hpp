@@ -22,6 +22,7 @@
 #include "soty/io/gamelog.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/nn/mlp.hpp"
+#include "soty/rules/host_view.hpp"
 #include "soty/rules/outputs.hpp"
 #include "soty/rules/stoppages.hpp"
 
@@ -45,6 +46,10 @@ struct DatasetOptions {
   /// speed of the situation variables follows it as the agent's does
   /// (rules::NoiseAwareSituation); 0 = the tuned 2 mm camera.
   double position_noise = 0.0;
+  /// How the agent saw the logs' frames (a log holds the camera's on-time measurements): with
+  /// vision latency (and prediction) a row is the scene the agent acted on in its frame,
+  /// paired with that frame's label (rules::HostView, docs/edge.md). Default: the log's frames.
+  rules::HostView host_view;
   bool IsValid(std::string* why) const;
 };
 
@@ -58,10 +63,13 @@ struct LabelledLog {
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
 /// header.team_sides[home_team]), by ComputeSituationTrack with the log's kick-off and
 /// free-ball frames and the first observed frame after each unobserved one as segment starts
-/// (velocities never span a placement or a gap of the camera's).
-/// Returns shape = [num_frames]. Throws DataError.
+/// (velocities never span a placement or a gap of the camera's). With a `view` that is not
+/// on time, frame f's variables are those of the scene the agent acted on in frame f: the
+/// frame rules::HostSceneFrame names, moved forward by rules::PredictScene when it predicts.
+/// Returns shape = [num_frames]. Throws DataError (UsageError for an invalid view).
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
-                                            const SituationParams& params, const std::string& path);
+                                            const SituationParams& params, const std::string& path,
+                                            const rules::HostView& view = {});
 
 /// Rows of every log in order (within a log, by frame). Each log's labels must belong to it
 /// (log_uuid) and a log may appear only once. Throws DataError naming the log's path, or
