@@ -10,12 +10,14 @@
 # Issue 13's conditions: each condition's own model, trained by the README's recipe
 # (scripts/make-datasets.sh: 6 training games seed 1, 2 held-out games seed 2, the teacher's
 # labels, --none-ratio 1, fit --seed 1) from games recorded in that condition (the noise
-# condition tells soty-label and soty-train dataset the camera's noise), then the three
+# condition tells soty-label and soty-train dataset the camera's noise; the latency
+# condition's agents predict forward, and soty-train dataset builds its rows as they saw
+# the frames, --vision-latency 0.05 --predict), then the three
 # runs above with the condition's flags:
 #   scripts/experiment.sh --conditions [BIN_DIR] [GAMES] [SEED] [WORK_DIR]
 # Conditions: mirosot96, vss3v3, noise 5 mm / 0.05 rad, and, when soty-play and
 # soty-record have the flags (issue 13's sensing), vision latency 50 ms
-# (--vision-latency 0.05) and the paper preset (--preset paper1997); a condition whose flag
+# (--vision-latency 0.05 --predict) and the paper preset (--preset paper1997); a condition whose flag
 # is missing is reported as skipped. SOTY_CONDITIONS="mirosot96 vss3v3" picks some.
 # WORK_DIR (default: a temporary folder, removed at the end) keeps the logs, labels,
 # datasets and models. Ends with one table: condition, control, own model, teacher (R - O
@@ -48,9 +50,9 @@ if [[ "${1:-}" == "--conditions" ]]; then
       mirosot96) echo "" ;;
       vss3v3) echo "--field vss3v3" ;;
       noise5mm) echo "--position-noise 0.005 --heading-noise 0.05" ;;
-      latency50ms)
+      latency50ms)  # both ASMs predict forward over the frame's age (docs/edge.md section 7)
         if has_flag soty-play match --vision-latency && has_flag soty-record sim --vision-latency; then
-          echo "--vision-latency 0.05"
+          echo "--vision-latency 0.05 --predict"
         else echo "skip: no --vision-latency flag yet"; fi ;;
       paper1997)
         if has_flag soty-play match --preset && has_flag soty-record sim --preset; then
@@ -66,6 +68,13 @@ if [[ "${1:-}" == "--conditions" ]]; then
       *) echo "" ;;
     esac
   }
+  dataset_flags_of() {  # condition -> soty-train dataset's flags beyond label_flags_of: how
+    # the agent saw the recorded frames (rules::HostView: late, predicted forward)
+    case $1 in
+      latency50ms) echo "--vision-latency 0.05 --predict" ;;
+      *) echo "" ;;
+    esac
+  }
   ci_of() {  # soty-play output -> "+0.12 [-0.34, +0.56]"
     sed -n 's/.*mean goal difference (R - O): \([-+0-9.]*\) per game, 95% CI \[\([-+0-9.]*\), \([-+0-9.]*\)\].*/\1 [\2, \3]/p' "$1"
   }
@@ -73,6 +82,7 @@ if [[ "${1:-}" == "--conditions" ]]; then
   for cond in ${SOTY_CONDITIONS:-mirosot96 vss3v3 noise5mm latency50ms paper1997}; do
     flags=$(flags_of "$cond")
     lflags=$(label_flags_of "$cond")
+    dflags=$(dataset_flags_of "$cond")
     if [[ $flags == skip:* ]]; then
       echo "=== $cond: ${flags#skip: }, skipped"
       summary+=("| $cond | skipped (${flags#skip: }) | | | |")
@@ -88,7 +98,7 @@ if [[ "${1:-}" == "--conditions" ]]; then
           --out "$name" --overwrite $flags &&
         "$BIN/soty-label" auto $lflags "$name"/game-???.h5 > /dev/null &&
         "$BIN/soty-train" dataset "$name"/game-???.h5 --out "$name.h5" --none-ratio 1 $lflags \
-          --seed "$seed" > /dev/null)
+          $dflags --seed "$seed" > /dev/null)
     done
     "$BIN/soty-train" -q fit "$dir/train.h5" --out "$dir/model.h5" --seed 1 > /dev/null
     acc=$("$BIN/soty-train" evaluate "$dir/model.h5" "$dir/heldout.h5" --json |

@@ -85,9 +85,13 @@ void ExpectRowsAreWhatTheAgentSaw(bool predict) {
   }
 }
 
-TEST(HostViewDataset, RowsAreTheLateFramesTheAgentActedOn) { ExpectRowsAreWhatTheAgentSaw(false); }
+TEST(HostViewDataset, RowsAreTheLateFramesTheAgentActedOn) {
+  ExpectRowsAreWhatTheAgentSaw(false);
+}
 
-TEST(HostViewDataset, RowsAreTheFramesTheAgentPredicted) { ExpectRowsAreWhatTheAgentSaw(true); }
+TEST(HostViewDataset, RowsAreTheFramesTheAgentPredicted) {
+  ExpectRowsAreWhatTheAgentSaw(true);
+}
 
 TEST(HostViewDataset, TheDatasetNamesTheViewAndTheDefaultKeepsItsName) {
   auto seen = std::make_shared<Seen>();

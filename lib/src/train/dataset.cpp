@@ -77,8 +77,7 @@ nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
 }
 
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
-                                            const SituationParams& params,
-                                            const std::string& path,
+                                            const SituationParams& params, const std::string& path,
                                             const rules::HostView& view) {
   std::string why;
   if (!view.IsValid(&why)) throw UsageError(why);
@@ -110,8 +109,8 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
     }
     out.reserve(n);
     for (std::size_t f = 0; f < n; ++f) {
-      const auto g = static_cast<std::size_t>(
-          rules::HostSceneFrame(view, static_cast<std::int64_t>(f), fp));
+      const auto g =
+          static_cast<std::size_t>(rules::HostSceneFrame(view, static_cast<std::int64_t>(f), fp));
       Scene s = scenes[g];
       if (view.predict)
         s = rules::PredictScene(log.header.field, s,

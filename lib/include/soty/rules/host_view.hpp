@@ -30,7 +30,7 @@ struct HostView {
   /// The agent predicts forward (agent::AgentConfig::predict) by the frame's age plus
   /// link_latency.
   bool predict = false;
-  double link_latency = 0.0;    ///< seconds the link takes to deliver a command (predict only)
+  double link_latency = 0.0;     ///< seconds the link takes to deliver a command (predict only)
   double ball_radius = 0.02135;  ///< metres, the default ball's (a log does not record it)
   double robot_size = 0.075;     ///< metres, the default robot's side
   /// True when the agent acts on the on-time frame as it is (the rows are the log's frames).
