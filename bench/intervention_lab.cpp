@@ -92,6 +92,8 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
       {"block_goal_side", &k->intervention.readiness.block_goal_side},
       {"block_clearance", &k->intervention.readiness.block_clearance},
+      {"block_acceleration", &k->actions.block_point.acceleration},
+      {"t.block_acceleration", &t.block_point.acceleration},
       {"sweep_through", &k->actions.sweep_through},
       {"dribble_through", &k->actions.dribble_through},
       {"block_distance", &k->actions.block_point.distance},

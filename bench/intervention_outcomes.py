@@ -30,6 +30,14 @@ block_goal_side) and O's goal rate in each part.
 O's goals: R's action 1.5, 1, 0.5 and 1/6 s before each, whether R's centre was within 0.06 m
 of the ball's way into the goal (the segment from the ball to where it crossed the goal line)
 1, 0.5 and 1/6 s before, and the ball's speed over the last 1/6 s.
+  intervention_outcomes.py arrivals GAME.h5...
+
+What happens once a block has got R into the ball's way: the first frame of each run of R's
+block action where R is goal-side (nearer its goal centre than the ball by 0.05 m) and its
+centre within 0.06 m of the segment from the ball to R's goal centre. From there: O's goals
+within 3 s, R's mean speed over the next 0.5 s, how far R and the ball move towards R's goal
+over the next 1 s (positive = goalwards: R pushed back), who touches the ball first, and R's
+action 0.5 s later.
 """
 import sys
 
@@ -151,11 +159,78 @@ def danger(paths):
     return 0
 
 
+def arrivals(paths):
+    rows = []
+    for p in paths:
+        with h5py.File(p, "r") as f:
+            b, r, o, half = frame_of_r(f)
+            t = f["time"][:]
+            act = f["action"][:][:, 0]
+            ev = f["events"][:]
+        period = float(t[1] - t[0])
+        goal = np.array([-half, 0.0])
+        kick = np.sort(ev["frame"][ev["kind"] == 0])
+        g = ev[ev["kind"] == 1]
+        gf, gt = g["frame"], g["team"]
+        n = len(act)
+        d_rg = np.linalg.norm(r - goal, axis=1)
+        d_bg = np.linalg.norm(b - goal, axis=1)
+        d_r = np.linalg.norm(r - b, axis=1)
+        d_o = np.linalg.norm(o - b, axis=1)
+        i = 0
+        while i < n:
+            if act[i] != 6:
+                i += 1
+                continue
+            j = i
+            while j + 1 < n and act[j + 1] == 6:
+                j += 1
+            for k in range(i, j + 1):
+                if d_rg[k] < d_bg[k] - 0.05 and seg_distance(r[k], b[k], goal) < 0.06:
+                    nxt = kick[kick > k]
+                    stop = int(nxt[0]) if len(nxt) else n
+                    s1 = min(k + int(round(1.0 / period)), stop - 1)
+                    h = min(k + int(round(0.5 / period)), stop - 1)
+                    g3 = min(k + int(round(3.0 / period)), stop)
+                    mm = (gf >= k) & (gf <= g3)
+                    v = np.linalg.norm(np.diff(r[k:h + 1], axis=0), axis=1).sum() / max(
+                        (h - k) * period, period)
+                    rows.append((int((mm & (gt == 1)).any()), v, d_rg[k] - d_rg[s1],
+                                 d_bg[k] - d_bg[s1],
+                                 first_touch(d_r[k:s1 + 1], d_o[k:s1 + 1]), int(act[h]),
+                                 d_o[k], d_bg[k]))
+                    break
+            i = j + 1
+    a = np.array(rows) if rows else np.zeros((0, 8))
+    k = max(len(rows), 1)
+    print(f"{len(paths)} games, {len(rows)} blocks that got R into the ball's way "
+          f"({len(rows) / len(paths):.2f} a game)")
+    if not rows:
+        return 0
+    print(f"O scores within 3 s: {100 * a[:, 0].mean():.1f} per 100; R's mean speed over the "
+          f"next 0.5 s {a[:, 1].mean():.2f} m/s (below 0.1 m/s: {100 * (a[:, 1] < 0.1).mean():.0f} %)")
+    print(f"over the next 1 s R moves {a[:, 2].mean():+.3f} m goalwards, the ball {a[:, 3].mean():+.3f} m;"
+          f" R pushed back > 0.05 m in {100 * (a[:, 2] > 0.05).mean():.0f} %")
+    print(f"first touch R / O / none: {100 * (a[:, 4] == 0).mean():.0f} / "
+          f"{100 * (a[:, 4] == 1).mean():.0f} / {100 * (a[:, 4] == -1).mean():.0f} %; at arrival "
+          f"D_BO {a[:, 6].mean():.2f} m, ball {a[:, 7].mean():.2f} m from R's goal")
+    acts = a[:, 5]
+    print("R's action 0.5 s later: " + ", ".join(
+        f"{NAMES.get(int(x), str(int(x)))} {100 * (acts == x).mean():.0f} %" for x in np.unique(acts)))
+    goals = a[a[:, 0] == 1]
+    if len(goals):
+        print(f"when O scores: R's speed {goals[:, 1].mean():.2f} m/s, R moves {goals[:, 2].mean():+.3f} m "
+              f"goalwards, first touch O {100 * (goals[:, 4] == 1).mean():.0f} %")
+    return 0
+
+
 def main(argv):
     if argv and argv[0] == "danger":
         return danger(argv[1:])
     if argv and argv[0] == "against":
         return against(argv[1:])
+    if argv and argv[0] == "arrivals":
+        return arrivals(argv[1:])
     within = 2.0
     if argv and argv[0] == "--within":
         within = float(argv[1])

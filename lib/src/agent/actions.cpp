@@ -28,12 +28,6 @@ double RobotInset(const AgentConfig& c, const ActionParams& p) {
 
 double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p);
 
-// The robot as the block point's rule sees it.
-rules::RobotBody Body(const AgentConfig& c) {
-  const ActionParams p = EffectiveActionParams(c);
-  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p)};
-}
-
 // Everything below works in the own frame (own goal at -x, opponent goal at +x).
 struct Own {
   const AgentConfig& c;
@@ -193,7 +187,7 @@ struct Own {
   // The blocking point (rules::BlockPoint, in the own frame).
   Vec2 BlockPoint() const {
     return rules::BlockPoint(c.field, Side::kNegX, w.ball, w.ball_velocity, w.home.position,
-                             c.ball_radius, Body(c), p.block_point);
+                             c.ball_radius, BlockBody(c), p.block_point);
   }
 
   // block's destination this frame: the blocking point, reached around the ball when the
@@ -375,6 +369,11 @@ bool SweepReady(const AgentConfig& config, const Scene& world) {
 Vec2 BlockTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.BlockPoint());
+}
+
+rules::RobotBody BlockBody(const AgentConfig& c) {
+  const ActionParams p = EffectiveActionParams(c);
+  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p), LevelSpeed(c, p.block_level)};
 }
 
 // ---------------------------------------------------------------------------------------

@@ -186,8 +186,13 @@ InterventionOutput Intervention::Step(const Scene& world) {
   if (!rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
                          active_ == ActionId::kSweepBall, ready))
     usable[0] = 0.0;
-  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,
-                         BlockTarget(config_, world), active_ == ActionId::kBlock, ready))
+  const Vec2 block_point = BlockTarget(config_, world);
+  const bool blocking = active_ == ActionId::kBlock;
+  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position, block_point,
+                         blocking, ready) &&
+      !rules::BlockReachFirst(config_.field, config_.side, world.ball, world.ball_velocity,
+                              world.home.position, block_point, BlockBody(config_),
+                              EffectiveActionParams(config_).block_point, blocking, ready))
     usable[1] = 0.0;
   const double strongest = std::max(usable[0], usable[1]);
   const ActionId best = usable[1] > usable[0] ? ActionId::kBlock : ActionId::kSweepBall;

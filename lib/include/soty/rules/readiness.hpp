@@ -90,6 +90,15 @@ struct BlockPointParams {
   /// speed, plus turn_time seconds for turning).
   double gap = 0.12;
   double turn_time = 0.15;  ///< seconds
+  /// The race to the block point (m/s^2; 0 = off, the point and the readiness as they always
+  /// were). When set, R is taken to start from rest and speed up at this rate to its approach
+  /// speed (RunTime), and the ball to come along the line to the goal centre at its speed
+  /// towards the goal but at least the approach speed (an opponent's dribble); the point is
+  /// the one nearest the ball that R reaches first by a straight way clear of the ball, and R
+  /// may block from beside or upfield of the ball when it wins that race (BlockReachFirst).
+  /// Set to the robot's acceleration where dribbles are slow and the ramp long (vss3v3,
+  /// docs/edge.md section 8). Hashed only when set.
+  double acceleration = 0.0;
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -102,6 +111,10 @@ struct RobotBody {
   double size = 0.075;          ///< metres, side of the square robot
   double wall_inset = 0.0425;   ///< metres from the walls that the robot's centre keeps
   double approach_speed = 0.45; ///< m/s, the speed R is assumed to run at to the block point
+  /// m/s, R's top speed in the race to the block point (BlockPointParams::acceleration; the
+  /// ramp replaces the mean speed's allowance for it); 0 = approach_speed.
+  double top_speed = 0.0;
+  double RaceSpeed() const { return top_speed > 0.0 ? top_speed : approach_speed; }
 };
 
 /// The angle (radians, [0, pi]) at the ball between the direction own goal centre -> ball and
@@ -129,5 +142,18 @@ Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velo
 /// by keep_margin while `running`).
 bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Vec2 block_point,
                 bool running, const ReadinessParams& params);
+
+/// The seconds a robot starting from rest needs to run `distance` metres, speeding up at
+/// `acceleration` (m/s^2, > 0) to `speed` (m/s, > 0) and then holding it.
+double RunTime(double distance, double speed, double acceleration);
+
+/// True when R wins the race to `block_point` (BlockPointParams::acceleration; false when it
+/// is 0): its straight way there passes the ball at least block_clearance off (loosened by
+/// keep_margin while `running`) and R's RunTime there at body.RaceSpeed() plus turn_time is
+/// at most the ball's time to it, the ball running along the line to the goal centre at
+/// max(its speed towards the goal, body.approach_speed). Field frame; ball_velocity in m/s.
+bool BlockReachFirst(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velocity,
+                     Vec2 robot, Vec2 block_point, const RobotBody& body,
+                     const BlockPointParams& point, bool running, const ReadinessParams& params);
 
 }  // namespace soty::rules
