@@ -23,11 +23,12 @@ TEST(BlockRace, RunTimeRampsThenHoldsTheSpeed) {
 TEST(BlockRace, OffByDefaultKeepsThePointAndTheReadiness) {
   const FieldGeometry f = FieldGeometry::Vss3v3();
   const Vec2 g = f.GoalCentre(Side::kNegX);
-  const Vec2 ball = g + Vec2{0.45, 0.0};
-  const Vec2 robot = g + Vec2{0.30, 0.20};  // beside the ball's way, not goal-side
+  const Vec2 ball = g + Vec2{0.60, 0.0};
+  const Vec2 robot = g + Vec2{0.55, 0.10};  // beside the ball, not goal-side
   const BlockPointParams off;
   BlockPointParams on;
   on.acceleration = 1.25;
+  on.turn_time = 0.0;
   const RobotBody body{0.075, 0.0425, 0.45, 0.6};
   const RobotBody old_body{0.075, 0.0425, 0.45};
   const Vec2 v{-0.43, 0.0};  // a dribble towards the goal
