@@ -172,12 +172,9 @@ int Run(const Options& o) {
     conditions.predict = o.predict;
     conditions.rf_latency = o.rf_latency;
     conditions.Apply(&c);
-<<<<<<< HEAD
     if (!o.record.empty())
       c.record_path = o.record + "/game-" + std::to_string(1000 + i).substr(1) + ".h5";
-=======
     if (knobs.encoder_pose) c.world.encoder_pose = *knobs.encoder_pose;
->>>>>>> h-paper3
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
