@@ -14,6 +14,7 @@
 //   conditions: --field, --position-noise, --vision-latency, --predict, --preset (docs/edge.md)
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -28,6 +29,7 @@
 #include "soty/core/parallel.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
+#include "soty/link/odometry.hpp"
 #include "soty/rules/teacher.hpp"
 #include "soty/stats/scores.hpp"
 
@@ -54,6 +56,34 @@ struct Options {
   std::string preset;               // "" or paper1997 (soty-play --preset)
   std::optional<double> rf_latency;  // seconds, as soty-play --rf-latency (the link's delay)
   std::string record;                // folder for the games' logs (game-NNN.h5), or ""
+  bool odometry_report = false;      // R's dead-reckoning error by seconds since release
+  bool solo = false;                 // R alone (the goals line counts R's own goals as O's)
+};
+
+// R's dead-reckoning error (sim::World::odometry against its true pose), frames binned by
+// the seconds since R was last released after a placement.
+struct Drift {
+  static constexpr int kBins = 8;
+  static constexpr double kBinSeconds = 5.0;
+  std::mutex mutex;
+  std::array<double, kBins> position{}, heading{};
+  std::array<long, kBins> frames{}, far{};  // far: position error over 5 cm
+  std::array<double, kBins> tracked_position{}, tracked_heading{};  // the replay's error
+  std::array<long, kBins> tracked{};
+  void Add(double since, double dp, double dh, double tp, double th, bool has_tracker) {
+    const auto b = static_cast<std::size_t>(
+        std::min(kBins - 1, static_cast<int>(since / kBinSeconds)));
+    std::lock_guard lock(mutex);
+    position[b] += dp;
+    heading[b] += dh;
+    ++frames[b];
+    if (dp > 0.05) ++far[b];
+    if (has_tracker) {
+      tracked_position[b] += tp;
+      tracked_heading[b] += th;
+      ++tracked[b];
+    }
+  }
 };
 
 // The knobs --set understands: teacher options (t.*), R's intervention preconditions (R's
@@ -64,6 +94,9 @@ struct Knobs {
   agent::ActionParams actions;
   int min_hold_frames = agent::AgentConfig{}.min_hold_frames;  // both teams, at 60 Hz
   std::optional<bool> encoder_pose;  // the world's (sim::WorldDef::encoder_pose), after --preset
+  std::optional<bool> track_odometry;  // the hosts' (sim::SensingDef::track_odometry)
+  std::optional<double> turn_efficiency, encoder_mismatch;  // the world's, after --preset
+  std::optional<double> restart_pause;  // seconds, the referee's (sim::RefereeDef)
 };
 
 void Apply(const std::string& assignment, Knobs* k) {
@@ -126,6 +159,22 @@ void Apply(const std::string& assignment, Knobs* k) {
     k->encoder_pose = v != 0.0;
     return;
   }
+  if (name == "turn_efficiency") {
+    k->turn_efficiency = v;
+    return;
+  }
+  if (name == "restart_pause") {
+    k->restart_pause = v;
+    return;
+  }
+  if (name == "encoder_mismatch") {
+    k->encoder_mismatch = v;
+    return;
+  }
+  if (name == "track_odometry") {  // both hosts keep their robots' dead reckoning
+    k->track_odometry = v != 0.0;
+    return;
+  }
   if (name == "exit_on_switch") {  // both teams: the exit bit on every change of action
     k->actions.exit_on_switch = v != 0.0;
     return;
@@ -154,9 +203,11 @@ int Run(const Options& o) {
   if (!o.model.empty()) model = game::LoadInterventionModel(o.model);
   const Side home_side = o.swap_sides ? Side::kPosX : Side::kNegX;
   Shadow shadow;
+  Drift drift;
 
   std::vector<stats::GameScore> scores(static_cast<std::size_t>(o.games));
   std::vector<std::array<std::int64_t, 7>> frames(scores.size());
+  std::vector<int> free_balls(scores.size());
   ParallelFor(o.games, o.threads, [&](int i) {
     game::GameConfig c;
     c.SetField(*FieldGeometry::FromName(o.field));
@@ -170,12 +221,44 @@ int Run(const Options& o) {
     conditions.predict = o.predict;
     conditions.rf_latency = o.rf_latency;
     conditions.Apply(&c);
-<<<<<<< HEAD
     if (!o.record.empty())
       c.record_path = o.record + "/game-" + std::to_string(1000 + i).substr(1) + ".h5";
-=======
     if (knobs.encoder_pose) c.world.encoder_pose = *knobs.encoder_pose;
->>>>>>> h-paper3
+    if (knobs.track_odometry) c.world.sensing.track_odometry = *knobs.track_odometry;
+    if (knobs.turn_efficiency) c.world.turn_efficiency = *knobs.turn_efficiency;
+    if (knobs.encoder_mismatch) c.world.encoder_mismatch = *knobs.encoder_mismatch;
+    if (knobs.restart_pause) c.referee.restart_pause = *knobs.restart_pause;
+    c.solo = o.solo;
+    if (o.odometry_report) {
+      // R's dead-reckoning error against the seconds since it was last released (its
+      // odometry equals its true pose from a placement until it first moves).
+      // Beside it, the error of a host's replay (link::OdometryTracker) seeing R's true pose
+      // every camera frame (without the latency).
+      const sim::WorldDef& wd = c.world;
+      const int every = std::max(1, static_cast<int>(std::lround(
+                                        wd.sensing.camera_period / wd.frame_period)));
+      c.on_frame = [&drift, since = 0.0, every,
+                    tracker = link::OdometryTracker(link::EncoderCalibration{
+                        wd.wheel_track, wd.turn_efficiency, wd.encoder_mismatch})](
+                       const sim::World& w) mutable {
+        const Pose b = w.odometry(0), t = w.robot(0);
+        const double dp = Distance(b.position, t.position);
+        const double dh = std::abs(WrapAngle(b.heading - t.heading));
+        if (dp < 1e-6 && dh < 1e-5) {  // placed and held (float rounding of the body's angle)
+          since = 0.0;
+          tracker.Reset(w.time());
+          return;
+        }
+        since += w.def().frame_period;
+        if (w.frame() % every == 0) tracker.Observe(w.time(), t);
+        double tp = 0.0, th = 0.0;
+        if (tracker.tracking() && w.frame() % every == 0) {
+          tp = Distance(tracker.believed().position, b.position);
+          th = std::abs(WrapAngle(tracker.believed().heading - b.heading));
+        }
+        drift.Add(since, dp, dh, tp, th, tracker.tracking() && w.frame() % every == 0);
+      };
+    }
     if (o.swap_sides) c.SwapSides();
     c.referee.first_kickoff_team = i % 2;
     if (!o.fixed_body_order) c.first_body_team = (i / 2) % 2;  // as game::TournamentGame
@@ -213,6 +296,7 @@ int Run(const Options& o) {
     const game::GameResult r = game::RunGame(c);
     scores[static_cast<std::size_t>(i)] = {r.goals[0], r.goals[1]};
     frames[static_cast<std::size_t>(i)] = r.teams[0].action_frames;
+    free_balls[static_cast<std::size_t>(i)] = r.free_balls;
   });
 
   std::printf("R: %s; O: the ASM without intervention; %d games of %g min, seed %llu%s\n",
@@ -230,6 +314,24 @@ int Run(const Options& o) {
               "stop %.3f, block %.3f\n",
               sum[1] / total, sum[2] / total, sum[3] / total, sum[4] / total, sum[5] / total,
               sum[6] / total);
+  double fb = 0.0;
+  for (int n : free_balls) fb += n;
+  std::printf("free balls a game: %.2f\n", fb / static_cast<double>(o.games));
+  if (o.odometry_report) {
+    std::printf("R's odometry error by seconds since release: frames, mean position error "
+                "(m), share over 5 cm, mean heading error (rad)\n");
+    for (std::size_t b = 0; b < Drift::kBins; ++b) {
+      const double n = std::max(1.0, static_cast<double>(drift.frames[b]));
+      std::printf("  %4.0f-%s s: %8ld %.4f %.3f %.4f\n", Drift::kBinSeconds * static_cast<double>(b),
+                  b + 1 == Drift::kBins ? "   "
+                                        : std::to_string(static_cast<int>(Drift::kBinSeconds * static_cast<double>(b + 1))).c_str(),
+                  drift.frames[b], drift.position[b] / n, static_cast<double>(drift.far[b]) / n,
+                  drift.heading[b] / n);
+      const double m = std::max(1.0, static_cast<double>(drift.tracked[b]));
+      std::printf("           a host's replay of it: %.4f m, %.4f rad off\n",
+                  drift.tracked_position[b] / m, drift.tracked_heading[b] / m);
+    }
+  }
   if (o.shadow) {
     std::printf("live frames, teacher (rows: none, sweep_ball, block) x model (columns):\n");
     for (const auto& row : shadow.confusion)
@@ -274,11 +376,16 @@ int main(int argc, char** argv) {
                  "Seconds of the link's command delay (vss3v3: 2/60)");
   app.add_option("--record", o.record,
                  "Record game i to FOLDER/game-iii.h5 (the folder must exist)");
+  app.add_flag("--solo", o.solo, "R plays alone (O's goals: R's own goals)");
+  app.add_flag("--odometry-report", o.odometry_report,
+               "R's dead-reckoning error by seconds since its last release");
   app.add_option("--set", o.sets,
                  "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
                  "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
                  "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
-                 "block_distance, block_gap, block_turn_time, behind_distance (both teams)");
+                 "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
+                 "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
+                 "world, both hosts, the referee)");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(o);

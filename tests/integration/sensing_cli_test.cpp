@@ -82,19 +82,20 @@ double MeanGoals(const std::string& json, int games) {
 }
 
 TEST(SensingCli, ThePaperPresetScoresAtThePapersRates) {
-  // Calibrated (docs/simulator.md, "The paper preset"): a solo R about 5 goals in 5 minutes
+  // Calibrated (docs/simulator.md, "The paper preset"): a solo R about 4.4 goals in 5 minutes
   // (the paper: 3 to 5; 18.8 before the host at the camera's rate, the firmware finishing its
-  // moves and the restarts by hand; 34 without the preset), a one-on-one game about 3.5
-  // (Table 1: 2.8). Bands a regression to either old rate would leave.
+  // moves and the restarts by hand; 8.2 with the hosts tracking the dead reckoning and 15 s
+  // restarts; 34 without the preset), a one-on-one game about 2.9 (Table 1: 2.8; 4.7 with 15 s
+  // restarts). Bands a regression to either old rate would leave.
   const std::string run = std::string(SOTY_BIN_DIR) +
                           "/soty-play -q match --minutes 5 --seed 1997 --threads 2 --json "
                           "--preset paper1997";
   const double solo = MeanGoals(soty::test::RunOk(run + " --solo --games 20"), 20);
-  EXPECT_GE(solo, 3.5);
-  EXPECT_LE(solo, 7.0);
+  EXPECT_GE(solo, 3.0);
+  EXPECT_LE(solo, 6.5);
   const double duel = MeanGoals(soty::test::RunOk(run + " --games 12"), 12);
-  EXPECT_GE(duel, 2.0);
-  EXPECT_LE(duel, 5.5);
+  EXPECT_GE(duel, 1.8);
+  EXPECT_LE(duel, 4.0);
   const std::string plain = soty::test::RunOk(
       std::string(SOTY_BIN_DIR) +
       "/soty-play -q match --solo --games 4 --minutes 5 --seed 1997 --threads 2 --json");

@@ -230,5 +230,28 @@ TEST(EncoderPose, TruePoseArrivesAndAMismatchedEncoderDrifts) {
   EXPECT_NE(why.find("encoder_mismatch"), std::string::npos);
 }
 
+// A robot driving into a wall: its wheels stop with the body (the drive takes its wheel speeds
+// from the body's motion), so its encoders stop counting too. Before 2026-12-23 the encoders
+// counted each physics step's acceleration from the stall, a·h per step (0.033 m/s here, a
+// figure of the step size, not of the robot), and the odometry ran on through the wall.
+TEST(EncoderPose, EncodersStopWithAWallStoppedBody) {
+  WorldDef def;
+  def.encoder_pose = true;
+  World w(def, {RobotSpec{}});
+  w.PlaceRobot(0, {{0.3, 0.0}, 0.0});
+  w.PlaceBall({-0.3, 0.3});
+  link::RobotCommand c;
+  c.destination = {0.9, 0.0};  // behind the goal's back wall: the robot pushes the wall
+  c.velocity_level = 7;
+  c.avoid_obstacles = false;
+  c.turn = false;
+  for (int i = 0; i < 300; ++i) {  // 5 s, most of them against the wall
+    w.Send(0, link::Encode(def.field, c));
+    w.StepFrame();
+  }
+  EXPECT_LT(w.robot(0).position.x, 0.82);  // it stopped at the back of the goal
+  EXPECT_LT(Distance(w.odometry(0).position, w.robot(0).position), 0.01);
+}
+
 }  // namespace
 }  // namespace soty::sim

@@ -15,6 +15,7 @@
 #include "soty/core/random.hpp"
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
+#include "soty/link/odometry.hpp"
 #include "soty/rules/readiness.hpp"
 #include "soty/sim/sensing.hpp"
 #include "soty/team/independent.hpp"
@@ -93,7 +94,7 @@ void GameConfig::SetTeamSize(int k) {
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2592, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2624, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
   // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
@@ -204,6 +205,7 @@ void ApplyPaperPreset(GameConfig* c) {
   c->world.encoder_mismatch = kPaperEncoderMismatch;
   for (TeamConfig& t : c->teams) t.robot = PaperRobot(t.robot.max_wheel_speed);
   c->world.sensing.control_on_frames = true;
+  c->world.sensing.track_odometry = true;
   c->world.firmware.finish_moves = true;
   c->referee.restart_pause = kPaperHandRestart;
   // Shoving robots decide more of a game here (fewer goals, longer contests): a solver that
@@ -390,10 +392,21 @@ GameResult RunGame(const GameConfig& config) {
   std::vector<bool> intervened(num_teams, false);
   std::vector<Vec2> last_position(num_teams);
   std::size_t events_seen = 0;
+  // Hosts that keep their robots' dead reckoning (sim::SensingDef::track_odometry), both
+  // teams alike, each with its own robot's mismatch (team 1's mirrors team 0's, as in
+  // sim::World).
+  std::vector<link::OdometryTracker> odometry;
+  if (wdef.encoder_pose && wdef.sensing.track_odometry)
+    for (int t = 0; t < num_teams; ++t)
+      odometry.emplace_back(link::EncoderCalibration{
+          wdef.wheel_track, wdef.turn_efficiency,
+          t == 1 ? -wdef.encoder_mismatch : wdef.encoder_mismatch});
   while (!referee.finished()) {
     referee.Update(world);
+    bool placed = false;
     ForwardEvents(referee, &events_seen, &result, writer, log, [&] {
       for (agent::Agent& a : agents) a.Reset();
+      placed = true;
     });
 
     // The log holds what the camera measured in every frame; the host acts on what reached
@@ -401,6 +414,10 @@ GameResult RunGame(const GameConfig& config) {
     const sim::SensedFrame sensed = camera.Sense(world);
     const sim::Snapshot& snap = *sensed.camera;
     const sim::Snapshot& seen = *sensed.host;
+    for (std::size_t k = 0; k < odometry.size(); ++k) {
+      if (placed) odometry[k].Reset(snap.time);
+      if (sensed.delivered) odometry[k].Observe(seen.time, seen.robots[k]);
+    }
     const PlayState state = referee.state();
     // A host whose loop runs at the camera's rate decides only when a frame reaches it; the
     // robots carry on with the last command, and the log repeats the last action.
@@ -415,7 +432,8 @@ GameResult RunGame(const GameConfig& config) {
       if (o.has_opponent) o.opponent = seen.robots[1 - k];
       o.age = sensed.age;
       const agent::Decision d = agents[k].Step(o);
-      world.Send(k, link::Encode(config.world.field, d.command));
+      world.Send(k, link::Encode(config.world.field,
+                                 odometry.empty() ? d.command : odometry[k].Shift(d.command)));
       record.action[k] = static_cast<std::int8_t>(d.action);
       intervened[k] = d.intervened;
     }
@@ -440,6 +458,7 @@ GameResult RunGame(const GameConfig& config) {
     world.StepFrame();
     for (int k = 0; k < num_teams; ++k)
       result.teams[k].distance += Distance(world.robot(k).position, last_position[k]);
+    if (config.on_frame) config.on_frame(world);
   }
   if (own_writer) own_writer->Close();
 

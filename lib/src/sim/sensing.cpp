@@ -37,6 +37,7 @@ void SensingDef::Hash(Hasher& h) const {
   h.Str("sensing").F64(camera_period).F64(vision_latency).F64(frame_drop);
   // Only when on, so that the logs of the sensing conditions keep the UUIDs they had.
   if (control_on_frames) h.Str("control_on_frames");
+  if (track_odometry) h.Str("track_odometry");
 }
 
 Camera::Camera(const SensingDef& def, double frame_period, std::uint64_t seed)

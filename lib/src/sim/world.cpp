@@ -353,6 +353,19 @@ struct World::Impl {
     const double u = Dot(v, fwd);
     const double ww = w / def.turn_efficiency;  // the wheels' difference behind the turn
     WheelSpeeds now{u - 0.5 * ww * track, u + 0.5 * ww * track};
+    if (def.encoder_pose) {
+      // The encoders count the wheels' turning over the last step, and the wheels turned with
+      // the body (the speeds `now`: a robot a wall or a shove stopped had its wheels stopped
+      // with it, as the drive below assumes), the turn seen through the slip and the
+      // mismatched encoder. Team 1's robot mirrors team 0's (its right encoder reads long),
+      // so neither side's drift favours it.
+      const double e = r.spec.team == 1 ? -def.encoder_mismatch : def.encoder_mismatch;
+      const double left = now.left * (1.0 + e);
+      const double ow = (now.right - left) / track;
+      const double mh = r.odometry.heading + 0.5 * ow * h;
+      r.odometry.position += Vec2{std::cos(mh), std::sin(mh)} * (0.5 * (left + now.right) * h);
+      r.odometry.heading = WrapAngle(r.odometry.heading + ow * h);
+    }
     WheelSpeeds target;
     if (held) {
       target = {};
@@ -386,17 +399,6 @@ struct World::Impl {
     const Vec2 mid{cd * fwd.x - sd * fwd.y, sd * fwd.x + cd * fwd.y};
     b->SetLinearVelocity(ToB2(mid * nu));
     b->SetAngularVelocity(static_cast<float>(nw));
-    if (def.encoder_pose) {
-      // The encoders see the wheels, not the body: the turn without turn_efficiency.
-      // Team 1's robot mirrors team 0's (its right encoder reads long), so neither side's
-      // drift favours it.
-      const double e = r.spec.team == 1 ? -def.encoder_mismatch : def.encoder_mismatch;
-      const double left = r.wheels.left * (1.0 + e);
-      const double ow = (r.wheels.right - left) / track;
-      const double mh = r.odometry.heading + 0.5 * ow * h;
-      r.odometry.position += Vec2{std::cos(mh), std::sin(mh)} * (0.5 * (left + r.wheels.right) * h);
-      r.odometry.heading = WrapAngle(r.odometry.heading + ow * h);
-    }
   }
 
   void BallDrag(double h) {
@@ -518,6 +520,10 @@ double World::robot_angular_velocity(int k) const {
 }
 WheelSpeeds World::wheels(int k) const { return impl_->robots.at(k).wheels; }
 const Firmware& World::firmware(int k) const { return impl_->robots.at(k).firmware; }
+Pose World::odometry(int k) const {
+  const auto& r = impl_->robots.at(k);
+  return impl_->def.encoder_pose ? r.odometry : impl_->PoseOf(r.body);
+}
 
 IrReadings World::ReadIr(int k) const {
   std::vector<Pose> others;
@@ -618,7 +624,8 @@ void WorldDef::Hash(Hasher& h) const {
   }
   // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
   if (!sensing.IsIdeal()) sensing.Hash(h);
-  if (encoder_pose) h.Str("encoder_pose").F64(encoder_mismatch);
+  // "/2": the encoders count the wheels as the body moved them (since 2026-12-23).
+  if (encoder_pose) h.Str("encoder_pose/2").F64(encoder_mismatch);
   firmware.Hash(h);
 }
 

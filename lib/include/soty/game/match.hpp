@@ -92,6 +92,10 @@ struct GameConfig {
   /// must outlive the call; open it with MakeLogHeader(config)). RunGame does not close it.
   io::GameLogWriter* writer = nullptr;
   bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
+  /// Called after every frame RunGame steps (one on one), with the world: for diagnostics
+  /// and tests that look at what the log does not hold (e.g. sim::World::odometry). Not
+  /// hashed: it watches the game, it does not change it.
+  std::function<void(const sim::World&)> on_frame;
   std::string notes;              ///< appended to the log header's notes
   /// Robots a team, K: 1 (one on one, the default: exactly the original game, its agents
   /// and hashes) or 2-3 (three a side: each team plays a team::TeamController, the referee
@@ -156,9 +160,12 @@ inline constexpr double kPaperTurnEfficiency = 0.94;
 inline constexpr double kPaperEncoderMismatch = 0.01;
 /// The paper preset's restarts (sim::RefereeDef::restart_pause, seconds): placed by hand with
 /// the clock running, every kick-off and free ball holds play this long. The paper gives no
-/// figure; 15 s is the wait a robot league (RoboCup's humanoid league) sets for robots placed
-/// and started by hand at each stoppage (docs/simulator.md, "The paper preset").
-inline constexpr double kPaperHandRestart = 15.0;
+/// figure, so this is the preset's one fitted value: since the hosts keep their robots' dead
+/// reckoning (sim::SensingDef::track_odometry), 35 s puts a solo R at the paper's 3 to 5 goals
+/// in five minutes and a one-on-one game at Table 1's 2.8 goals (docs/simulator.md, "The
+/// paper preset"; before, 15 s, the wait RoboCup's humanoid league sets for robots placed by
+/// hand).
+inline constexpr double kPaperHandRestart = 35.0;
 /// The paper preset's Box2D solver iterations per step (sim::WorldDef): with the default 6
 /// and 2 the order in which the bodies were created decided about 1.3 goals a game between
 /// the two halves of a tournament (docs/simulator.md, "The paper preset").
@@ -167,7 +174,8 @@ inline constexpr int kPaperPositionIterations = 8;
 /// `--preset paper1997`: the field mirosot96, the paper's vision (a camera frame every
 /// 150 ms, each 150 ms old when the host has it) with the host deciding only when a frame
 /// arrives (sim::SensingDef::control_on_frames), each team's robot PaperRobot(its top speed),
-/// the robots steering by their encoders (kPaperTurnEfficiency, kPaperEncoderMismatch) and
+/// the robots steering by their encoders (kPaperTurnEfficiency, kPaperEncoderMismatch) with
+/// hosts that keep their dead reckoning (sim::SensingDef::track_odometry) and
 /// running each move to its end unless told to exit (sim::FirmwareDef::finish_moves),
 /// restarts by hand (kPaperHandRestart). docs/simulator.md, "The paper preset", says why
 /// each value and what each does to the goal rates.

@@ -83,6 +83,12 @@ struct SensingDef {
   /// robots carry on with the last command. false: the host decides and sends every
   /// simulation frame (on the last frame it has). Makes no difference with an ideal camera.
   bool control_on_frames = false;
+  /// true, with WorldDef::encoder_pose: each host keeps its robots' dead reckoning from the
+  /// camera (link::OdometryTracker, calibrated with the world's turn_efficiency,
+  /// encoder_mismatch and wheel_track) and sends destinations in the robot's believed frame,
+  /// as game::RunGame does for both teams. false: destinations in the field's frame. Nothing
+  /// changes without encoder_pose.
+  bool track_odometry = false;
   /// True when the host sees every simulation frame at once (the defaults).
   bool IsIdeal() const { return camera_period == 0 && vision_latency == 0 && frame_drop == 0; }
   /// Feeds every field into `h` (a new field that is not hashed fails to compile).
@@ -198,6 +204,9 @@ class World {
   double robot_angular_velocity(int k) const;  ///< rad/s
   WheelSpeeds wheels(int k) const;  ///< m/s, the wheel speeds now (after acceleration limits)
   const Firmware& firmware(int k) const;
+  /// The pose robot k's firmware steers by (metres, radians): its dead reckoning with
+  /// WorldDef::encoder_pose, else its true pose.
+  Pose odometry(int k) const;
   /// Robot k's IR readings now (other robots are the obstacles).
   IrReadings ReadIr(int k) const;
   /// True while robots a and b touch.
