@@ -67,12 +67,12 @@ struct Drift {
   static constexpr double kBinSeconds = 5.0;
   std::mutex mutex;
   std::array<double, kBins> position{}, heading{};
-  std::array<long, kBins> frames{}, far{};  // far: position error over 5 cm
+  std::array<long, kBins> frames{}, far{};                          // far: position error over 5 cm
   std::array<double, kBins> tracked_position{}, tracked_heading{};  // the replay's error
   std::array<long, kBins> tracked{};
   void Add(double since, double dp, double dh, double tp, double th, bool has_tracker) {
-    const auto b = static_cast<std::size_t>(
-        std::min(kBins - 1, static_cast<int>(since / kBinSeconds)));
+    const auto b =
+        static_cast<std::size_t>(std::min(kBins - 1, static_cast<int>(since / kBinSeconds)));
     std::lock_guard lock(mutex);
     position[b] += dp;
     heading[b] += dh;
@@ -235,8 +235,8 @@ int Run(const Options& o) {
       // Beside it, the error of a host's replay (link::OdometryTracker) seeing R's true pose
       // every camera frame (without the latency).
       const sim::WorldDef& wd = c.world;
-      const int every = std::max(1, static_cast<int>(std::lround(
-                                        wd.sensing.camera_period / wd.frame_period)));
+      const int every =
+          std::max(1, static_cast<int>(std::lround(wd.sensing.camera_period / wd.frame_period)));
       c.on_frame = [&drift, since = 0.0, every,
                     tracker = link::OdometryTracker(link::EncoderCalibration{
                         wd.wheel_track, wd.turn_efficiency, wd.encoder_mismatch})](
@@ -318,15 +318,19 @@ int Run(const Options& o) {
   for (int n : free_balls) fb += n;
   std::printf("free balls a game: %.2f\n", fb / static_cast<double>(o.games));
   if (o.odometry_report) {
-    std::printf("R's odometry error by seconds since release: frames, mean position error "
-                "(m), share over 5 cm, mean heading error (rad)\n");
+    std::printf(
+        "R's odometry error by seconds since release: frames, mean position error "
+        "(m), share over 5 cm, mean heading error (rad)\n");
     for (std::size_t b = 0; b < Drift::kBins; ++b) {
       const double n = std::max(1.0, static_cast<double>(drift.frames[b]));
-      std::printf("  %4.0f-%s s: %8ld %.4f %.3f %.4f\n", Drift::kBinSeconds * static_cast<double>(b),
-                  b + 1 == Drift::kBins ? "   "
-                                        : std::to_string(static_cast<int>(Drift::kBinSeconds * static_cast<double>(b + 1))).c_str(),
-                  drift.frames[b], drift.position[b] / n, static_cast<double>(drift.far[b]) / n,
-                  drift.heading[b] / n);
+      std::printf(
+          "  %4.0f-%s s: %8ld %.4f %.3f %.4f\n", Drift::kBinSeconds * static_cast<double>(b),
+          b + 1 == Drift::kBins
+              ? "   "
+              : std::to_string(static_cast<int>(Drift::kBinSeconds * static_cast<double>(b + 1)))
+                    .c_str(),
+          drift.frames[b], drift.position[b] / n, static_cast<double>(drift.far[b]) / n,
+          drift.heading[b] / n);
       const double m = std::max(1.0, static_cast<double>(drift.tracked[b]));
       std::printf("           a host's replay of it: %.4f m, %.4f rad off\n",
                   drift.tracked_position[b] / m, drift.tracked_heading[b] / m);
@@ -379,13 +383,14 @@ int main(int argc, char** argv) {
   app.add_flag("--solo", o.solo, "R plays alone (O's goals: R's own goals)");
   app.add_flag("--odometry-report", o.odometry_report,
                "R's dead-reckoning error by seconds since its last release");
-  app.add_option("--set", o.sets,
-                 "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
-                 "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
-                 "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
-                 "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
-                 "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
-                 "world, both hosts, the referee)");
+  app.add_option(
+      "--set", o.sets,
+      "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
+      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
+      "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
+      "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
+      "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
+      "world, both hosts, the referee)");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(o);

@@ -15,16 +15,16 @@ namespace {
 WorldDef PaperEncoders() {
   WorldDef def;
   def.encoder_pose = true;
-  def.turn_efficiency = 0.94;  // game::kPaperTurnEfficiency
-  def.encoder_mismatch = 0.01; // game::kPaperEncoderMismatch
+  def.turn_efficiency = 0.94;   // game::kPaperTurnEfficiency
+  def.encoder_mismatch = 0.01;  // game::kPaperEncoderMismatch
   return def;
 }
 
 struct Tour {
-  double worst_miss = 0.0;       // m: the farthest the robot stopped from a waypoint
-  double drift = 0.0;            // m: odometry against the true pose at the end
-  double tracker_position = 0.0; // m: the tracker's believed position against the odometry's
-  double tracker_heading = 0.0;  // rad
+  double worst_miss = 0.0;        // m: the farthest the robot stopped from a waypoint
+  double drift = 0.0;             // m: odometry against the true pose at the end
+  double tracker_position = 0.0;  // m: the tracker's believed position against the odometry's
+  double tracker_heading = 0.0;   // rad
 };
 
 // Robot `team` driven round a tour of waypoints, one move each, the host seeing its true pose
@@ -38,8 +38,9 @@ Tour DriveTour(bool shift, int team) {
   World w(def, {spec});
   w.PlaceRobot(0, {{-0.4, 0.0}, 0.0});
   w.PlaceBall({0.62, 0.42});  // in a corner, out of the tour's way
-  link::OdometryTracker tracker(link::EncoderCalibration{
-      def.wheel_track, def.turn_efficiency, team == 1 ? -def.encoder_mismatch : def.encoder_mismatch});
+  link::OdometryTracker tracker(
+      link::EncoderCalibration{def.wheel_track, def.turn_efficiency,
+                               team == 1 ? -def.encoder_mismatch : def.encoder_mismatch});
   tracker.Reset(w.time());
   // Away from the walls, which would stall the wheels (the encoders count the wheels' turning,
   // the camera sees no motion: a drift no host can replay).

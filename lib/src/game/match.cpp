@@ -398,9 +398,9 @@ GameResult RunGame(const GameConfig& config) {
   std::vector<link::OdometryTracker> odometry;
   if (wdef.encoder_pose && wdef.sensing.track_odometry)
     for (int t = 0; t < num_teams; ++t)
-      odometry.emplace_back(link::EncoderCalibration{
-          wdef.wheel_track, wdef.turn_efficiency,
-          t == 1 ? -wdef.encoder_mismatch : wdef.encoder_mismatch});
+      odometry.emplace_back(
+          link::EncoderCalibration{wdef.wheel_track, wdef.turn_efficiency,
+                                   t == 1 ? -wdef.encoder_mismatch : wdef.encoder_mismatch});
   while (!referee.finished()) {
     referee.Update(world);
     bool placed = false;

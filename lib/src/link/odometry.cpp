@@ -28,7 +28,8 @@ void OdometryTracker::Observe(double time, const Pose& seen) {
   // The wheels behind it (the slip: the body turns turn_efficiency of their difference) and
   // what the encoders count (sim::World's dead reckoning: the left one reads long).
   const double wheel_turn = turn / cal_.turn_efficiency;
-  const double left = (travel - 0.5 * wheel_turn * cal_.wheel_track) * (1.0 + cal_.encoder_mismatch);
+  const double left =
+      (travel - 0.5 * wheel_turn * cal_.wheel_track) * (1.0 + cal_.encoder_mismatch);
   const double right = travel + 0.5 * wheel_turn * cal_.wheel_track;
   const double counted_turn = (right - left) / cal_.wheel_track;
   const double bmid = believed_.heading + 0.5 * counted_turn;

@@ -19,9 +19,9 @@ namespace soty::link {
 /// A robot's encoders as its host has calibrated them (sim::WorldDef's fields of the same
 /// names, with the sign of the robot's own encoder mismatch).
 struct EncoderCalibration {
-  double wheel_track = 0.065;    ///< metres between the wheels
-  double turn_efficiency = 1.0;  ///< dimensionless: the body's turn over the wheels' ideal turn
-  double encoder_mismatch = 0.0; ///< dimensionless: the left encoder reads this fraction long
+  double wheel_track = 0.065;     ///< metres between the wheels
+  double turn_efficiency = 1.0;   ///< dimensionless: the body's turn over the wheels' ideal turn
+  double encoder_mismatch = 0.0;  ///< dimensionless: the left encoder reads this fraction long
 };
 
 class OdometryTracker {
