@@ -282,6 +282,44 @@ TEST(Zone, ABallInTheOwnGoalAreaIsTheGoalKeepersAlone) {
   }
 }
 
+TEST(Zone, AFieldRobotOnTheBallBesideTheGoalAreaKeepsItTillTheBallIsIn) {
+  // 1-1-1: the defender plays a ball in its corner strip by the own goal line; the ball rolls
+  // to the goal area's side (the goal-keeper's ground, outside the goal area): the defender,
+  // still on it, keeps the priority (handed over, the goal-keeper's sweep ran through it);
+  // in the goal area the ball is the goal-keeper's.
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    for (double sign : {1.0, -1.0}) {
+      TeamView v = View(side, {-0.45, sign * 0.40}, {{0.1, 0}, {-0.40, sign * 0.42}, {-0.46, 0}});
+      ModifiedZone zone;
+      zone.Assign(S("1-1-1"), v);
+      ASSERT_EQ(zone.owner(), 1);
+      v.ball = FromFractions(v.field, side, {-0.45, sign * 0.29});
+      v.own[1].position = FromFractions(v.field, side, {-0.40, sign * 0.33});
+      ASSERT_FALSE(v.field.InGoalArea(side, v.ball));
+      ASSERT_TRUE(NearGoalArea(v.field, side, v.ball, ZoneParams{}.keeper_margin));
+      v.time += 1.0 / 60;
+      auto a = zone.Assign(S("1-1-1"), v);
+      EXPECT_EQ(zone.owner(), 1);
+      EXPECT_EQ(a[1].task, Task::kPlay);
+      EXPECT_EQ(a[2].task, Task::kGuard);
+      EXPECT_EQ(Chasers(a), 1);
+      // A robot not on the ball does not keep it: the goal-keeper's.
+      ModifiedZone fresh;
+      TeamView far = v;
+      far.own[1].position = FromFractions(v.field, side, {-0.2, 0.0});
+      fresh.Assign(S("1-1-1"), far);
+      EXPECT_EQ(fresh.owner(), 2);
+      // Into the goal area: the goal-keeper's alone.
+      v.ball = FromFractions(v.field, side, {-0.45, sign * 0.25});
+      ASSERT_TRUE(v.field.InGoalArea(side, v.ball));
+      v.time += 1.0 / 60;
+      a = zone.Assign(S("1-1-1"), v);
+      EXPECT_EQ(zone.owner(), 2);
+      EXPECT_EQ(a[2].task, Task::kSweep);
+    }
+  }
+}
+
 TEST(Zone, ModifiedNeverAssignsTwoChasers) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.49, 0.49);

@@ -215,7 +215,16 @@ std::vector<Assignment> ModifiedZone::Assign(const Strategy& strategy, const Tea
   const bool ball_in_goal_area =
       keeper >= 0 && (NearGoalArea(view.field, view.side, view.ball, params_.keeper_margin) ||
                       InArea(view.field, view.side, strategy.robots[keeper].area, view.ball));
-  if (keeper >= 0 && ball_in_goal_area) {
+  // The goal-mouth's negotiation: a field robot on the ball (within owner_near) in its own
+  // area keeps the priority while the ball lies beside the goal area, not in it (the
+  // goal-keeper's ground above, where 1-1-1's corner strips of the defender meet the
+  // goal-keeper's area): handed to the goal-keeper there, the goal-keeper's sweep went
+  // through the field robot still on the ball (docs/team.md, "Teammate collisions").
+  const bool field_owner_keeps =
+      keeper >= 0 && owner_ >= 0 && owner_ < n && owner_ != keeper &&
+      dist_to_ball(owner_) < params_.owner_near && !view.field.InGoalArea(view.side, view.ball) &&
+      InArea(view.field, view.side, strategy.robots[owner_].area, view.ball);
+  if (keeper >= 0 && ball_in_goal_area && !field_owner_keeps) {
     // The goal area is the goal-keeper's alone: a second robot in it with the ball there is
     // a penalty kick.
     owner = keeper;
