@@ -159,6 +159,36 @@ TEST(ZoneController, TheGoalKeeperSweepsTheBallOutTowardsTheOpponent) {
   }
 }
 
+TEST(ZoneController, TheGoalKeeperSteersRoundATeammateInItsWay) {
+  // The ball in the goal-keeper's area: it sweeps. The defender (leaving, not on the ball)
+  // stands between it and the ball: the sweep steers round it (IR obstacle avoidance on);
+  // with the defender off its way, or the ball coming at the goal, it goes straight.
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    const Vec2 ball{-0.38, 0.0};
+    struct Case {
+      Vec2 defender;
+      Vec2 ball_step;  ///< fractions of the field a frame
+      bool avoid;
+    };
+    for (const Case& k :
+         {Case{{-0.425, 0.03}, {0.0, 0.0}, true}, Case{{-0.3, 0.25}, {0.0, 0.0}, false},
+          Case{{-0.425, 0.03}, {-0.002, 0.0}, false}}) {
+      ZoneController c = Make("1-1-1", Zone::kModified, false, side);
+      std::vector<agent::Decision> d;
+      for (int f = 0; f < 6; ++f) {
+        const Vec2 b = ball + k.ball_step * f;
+        d = c.Step(Obs(f / 60.0, b, {{0.1, 0}, k.defender, {-0.47, 0.0}}, side));
+      }
+      ASSERT_EQ(c.assignments()[2].task, Task::kSweep);
+      EXPECT_EQ(d[2].action, agent::ActionId::kSweepBall);
+      EXPECT_EQ(d[2].command.avoid_obstacles, k.avoid)
+          << "side " << static_cast<int>(side) << " defender " << k.defender.x << ","
+          << k.defender.y;
+      EXPECT_GT(d[2].command.velocity_level, 0);
+    }
+  }
+}
+
 TEST(ZoneController, ModifiedKeepsFieldRobotsOutOfTheOwnGoalArea) {
   // Balls round the own goal area; the field robots' destinations never lie in it (a second
   // robot there with the ball in it is a penalty kick), the plain zone's may.

@@ -320,6 +320,22 @@ TEST(Zone, AFieldRobotOnTheBallBesideTheGoalAreaKeepsItTillTheBallIsIn) {
   }
 }
 
+TEST(Zone, TheTeammateInAWayIsTheNearestAheadWithinTheLookAhead) {
+  // Robot 0 at the origin heading for (1, 0): robot 1 ahead and 0.05 m off the way, robot 2
+  // ahead but 0.3 m off, robot 3 behind on the line.
+  std::vector<Pose> own = {
+      {{0.0, 0.0}, 0.0}, {{0.15, 0.05}, 0.0}, {{0.1, 0.3}, 0.0}, {{-0.08, 0.0}, 0.0}};
+  EXPECT_EQ(TeammateInWay(own, 0, {1.0, 0.0}, 0.12, 0.2), 1);
+  EXPECT_EQ(TeammateInWay(own, 0, {-1.0, 0.0}, 0.12, 0.2), 3);  // now robot 3 is ahead
+  EXPECT_EQ(TeammateInWay(own, 0, {0.0, 1.0}, 0.12, 0.2), -1);  // 1 is 0.15 m off, 2 0.14 m
+  own[1].position = {0.45, 0.05};  // beyond the look-ahead (but within the way's end)
+  EXPECT_EQ(TeammateInWay(own, 0, {1.0, 0.0}, 0.12, 0.2), -1);
+  EXPECT_EQ(TeammateInWay(own, 0, {1.0, 0.0}, 0.12, 0.5), 1);
+  own[2].position = {0.1, -0.02};  // nearer, also in the way
+  EXPECT_EQ(TeammateInWay(own, 0, {1.0, 0.0}, 0.12, 0.5), 2);
+  EXPECT_EQ(TeammateInWay(own, 0, own[0].position, 0.12, 0.5), -1);  // no way at all
+}
+
 TEST(Zone, ModifiedNeverAssignsTwoChasers) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.49, 0.49);

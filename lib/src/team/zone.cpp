@@ -35,10 +35,11 @@ bool ZoneParams::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  const double values[] = {ball_clearance, guard_depth,   block_min_distance, blocked_ball_distance,
-                           owner_near,     relief_time,   free_hysteresis,    wall_inset,
-                           keeper_margin,  goal_area_clearance, path_clearance,
-                           support_distance};
+  const double values[] = {ball_clearance,        guard_depth,      block_min_distance,
+                           blocked_ball_distance, owner_near,       relief_time,
+                           free_hysteresis,       wall_inset,       keeper_margin,
+                           goal_area_clearance,   path_clearance,   support_distance,
+                           yield_clearance,       yield_look_ahead, yield_ball_speed};
   for (double v : values) {
     if (!std::isfinite(v) || v < 0.0) return fail("zone parameters must be finite and >= 0");
   }
@@ -133,6 +134,27 @@ Vec2 AroundGoalArea(const FieldGeometry& field, Side side, Vec2 from, Vec2 to, d
   const double front = -field.HalfLength() + field.goal_area_depth + clearance;
   const double flank = 0.5 * field.goal_area_width + clearance;
   return own.Point({front, f.y < 0.0 ? -flank : flank});
+}
+
+int TeammateInWay(const std::vector<Pose>& own, int self, Vec2 to, double clearance,
+                  double look_ahead) {
+  const Vec2 from = own[static_cast<std::size_t>(self)].position;
+  const Vec2 way = to - from;
+  const double length = way.Norm();
+  if (length <= 0.0) return -1;
+  const Vec2 dir = way * (1.0 / length);
+  const Vec2 end = from + dir * std::min(length, look_ahead);
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < static_cast<int>(own.size()); ++k) {
+    if (k == self) continue;
+    const Vec2 q = own[static_cast<std::size_t>(k)].position;
+    const Vec2 r = q - from;
+    if (r.x * dir.x + r.y * dir.y <= 0.0) continue;  // behind: moving away from it
+    const double d = SegmentDistance(q, from, end);
+    if (d < clearance && r.Norm() < best_d) best_d = r.Norm(), best = k;
+  }
+  return best;
 }
 
 double DistanceToOwnerPath(const FieldGeometry& field, Side side, Vec2 owner, Vec2 ball, Vec2 p) {

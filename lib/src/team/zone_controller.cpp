@@ -225,6 +225,19 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
           o.field, o.side, o.own[k].position,
           OutOfGoalArea(o.field, o.side, out[k].command.destination, c), c);
     }
+    // The goal-keeper gives way: on its zone task (sweep or guard) it steers round a teammate
+    // standing in its next steps (the firmware's IR obstacle avoidance), unless the ball is
+    // coming at the own goal. The teammate, not on the ball, is leaving; before, the
+    // goal-keeper's sweep or its way back to the goal line ran through it (docs/team.md).
+    if (keeper >= 0 && !moves[static_cast<std::size_t>(keeper)] &&
+        (assignments_[keeper].task == Task::kSweep || assignments_[keeper].task == Task::kGuard) &&
+        agent::OwnFrame{o.side}.Vector(view.ball_velocity).x > -config_.params.yield_ball_speed) {
+      agent::Decision& d = out[static_cast<std::size_t>(keeper)];
+      if (TeammateInWay(o.own, keeper, d.command.destination, config_.params.yield_clearance,
+                        config_.params.yield_look_ahead) >= 0) {
+        d.command.avoid_obstacles = true;
+      }
+    }
   }
   // Each agent's supervisor watches the command its robot was sent (a robot waiting at its
   // spot is not stuck because its own ASM wanted it elsewhere).

@@ -93,6 +93,14 @@ struct ZoneParams {
   /// Metres: a non-owner's block point or free place keeps this far from the owner's path
   /// (owner -> ball -> the opponent's goal centre).
   double path_clearance = 0.15;
+  /// Metres: the goal-keeper gives way (modified zone defense; ZoneController): on its sweep
+  /// or guard it steers round (IR obstacle avoidance) a teammate whose centre lies within
+  /// this of the next `yield_look_ahead` of its way.
+  double yield_clearance = 0.12;
+  /// Metres of the goal-keeper's way checked for a teammate.
+  double yield_look_ahead = 0.2;
+  /// m/s: it does not give way while the ball comes at the own goal faster than this.
+  double yield_ball_speed = 0.1;
   bool IsValid(std::string* why) const;
 };
 
@@ -146,6 +154,11 @@ Vec2 OutOfGoalArea(const FieldGeometry& field, Side side, Vec2 p, double clearan
 Vec2 AroundGoalArea(const FieldGeometry& field, Side side, Vec2 from, Vec2 to, double clearance);
 /// Metres from `p` to the owner's path: the segments owner -> ball -> the opponent's goal
 /// centre (the team defends `side`).
+/// The teammate (index into `own`, not `self`) whose centre lies within `clearance` of the
+/// first `look_ahead` metres of the straight way from own[self] to `to`, ahead of own[self]
+/// (the nearest such; -1 when there is none). Metres, field frame.
+int TeammateInWay(const std::vector<Pose>& own, int self, Vec2 to, double clearance,
+                  double look_ahead);
 double DistanceToOwnerPath(const FieldGeometry& field, Side side, Vec2 owner, Vec2 ball, Vec2 p);
 
 }  // namespace soty::team
