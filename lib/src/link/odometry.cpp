@@ -4,6 +4,17 @@
 
 namespace soty::link {
 
+Pose DeadReckon(const Pose& pose, double left, double right, double dt, double wheel_track,
+                double left_mismatch) {
+  const double counted_left = left * (1.0 + left_mismatch);
+  const double turn_rate = (right - counted_left) / wheel_track;
+  const double mid = pose.heading + 0.5 * turn_rate * dt;
+  Pose out = pose;
+  out.position += Vec2{std::cos(mid), std::sin(mid)} * (0.5 * (counted_left + right) * dt);
+  out.heading = WrapAngle(pose.heading + turn_rate * dt);
+  return out;
+}
+
 OdometryTracker::OdometryTracker(const EncoderCalibration& calibration) : cal_(calibration) {}
 
 void OdometryTracker::Reset(double time) {
@@ -28,13 +39,9 @@ void OdometryTracker::Observe(double time, const Pose& seen) {
   // The wheels behind it (the slip: the body turns turn_efficiency of their difference) and
   // what the encoders count (sim::World's dead reckoning: the left one reads long).
   const double wheel_turn = turn / cal_.turn_efficiency;
-  const double left =
-      (travel - 0.5 * wheel_turn * cal_.wheel_track) * (1.0 + cal_.encoder_mismatch);
+  const double left = travel - 0.5 * wheel_turn * cal_.wheel_track;
   const double right = travel + 0.5 * wheel_turn * cal_.wheel_track;
-  const double counted_turn = (right - left) / cal_.wheel_track;
-  const double bmid = believed_.heading + 0.5 * counted_turn;
-  believed_.position += Vec2{std::cos(bmid), std::sin(bmid)} * (0.5 * (left + right));
-  believed_.heading = WrapAngle(believed_.heading + counted_turn);
+  believed_ = DeadReckon(believed_, left, right, 1.0, cal_.wheel_track, cal_.encoder_mismatch);
   seen_ = seen;
 }
 

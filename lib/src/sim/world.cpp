@@ -11,6 +11,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
+#include "soty/link/odometry.hpp"
 #include "sim/angle.hpp"
 
 namespace soty::sim {
@@ -360,11 +361,7 @@ struct World::Impl {
       // mismatched encoder. Team 1's robot mirrors team 0's (its right encoder reads long),
       // so neither side's drift favours it.
       const double e = r.spec.team == 1 ? -def.encoder_mismatch : def.encoder_mismatch;
-      const double left = now.left * (1.0 + e);
-      const double ow = (now.right - left) / track;
-      const double mh = r.odometry.heading + 0.5 * ow * h;
-      r.odometry.position += Vec2{std::cos(mh), std::sin(mh)} * (0.5 * (left + now.right) * h);
-      r.odometry.heading = WrapAngle(r.odometry.heading + ow * h);
+      r.odometry = link::DeadReckon(r.odometry, now.left, now.right, h, track, e);
     }
     WheelSpeeds target;
     if (held) {

@@ -24,6 +24,13 @@ struct EncoderCalibration {
   double encoder_mismatch = 0.0;  ///< dimensionless: the left encoder reads this fraction long
 };
 
+/// The one dead-reckoning rule (the firmware's in sim::World, the host's replay in
+/// OdometryTracker): `pose` (metres, radians) moved by wheels running `left` and `right` (m/s)
+/// for `dt` seconds as the encoders count them, the left one reading `left_mismatch`
+/// (dimensionless) long, `wheel_track` metres apart; one arc along the mid heading.
+Pose DeadReckon(const Pose& pose, double left, double right, double dt, double wheel_track,
+                double left_mismatch);
+
 class OdometryTracker {
  public:
   explicit OdometryTracker(const EncoderCalibration& calibration);
