@@ -127,6 +127,7 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
       {"block_goal_side", &k->intervention.readiness.block_goal_side},
       {"block_clearance", &k->intervention.readiness.block_clearance},
+      {"keep_margin", &k->intervention.readiness.keep_margin},
       {"block_acceleration", &k->actions.block_point.acceleration},
       {"t.block_acceleration", &t.block_point.acceleration},
       {"sweep_through", &k->actions.sweep_through},
@@ -388,7 +389,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--set", o.sets,
       "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
-      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
+      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance, keep_margin (R's "
       "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
       "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
       "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "

@@ -38,6 +38,13 @@ centre within 0.06 m of the segment from the ball to R's goal centre. From there
 within 3 s, R's mean speed over the next 0.5 s, how far R and the ball move towards R's goal
 over the next 1 s (positive = goalwards: R pushed back), who touches the ball first, and R's
 action 0.5 s later.
+  intervention_outcomes.py before GAME.h5...
+
+O's goals and the play before them (needs GAME.labels.h5 beside each log): the share of O's
+goals with one of the teacher's labels within 3 s before, the share of frames R is not held
+(live play), and 3, 2, 1 and 0.5 s before each goal the ball's distance from R's goal centre,
+whether R is goal-side (nearer its goal centre than the ball by 0.05 m), D_BR, D_BO and
+whether R is nearer the ball than O.
 """
 import sys
 
@@ -224,6 +231,46 @@ def arrivals(paths):
     return 0
 
 
+def before(paths):
+    rows, n, labelled, live, total = [], 0, 0, 0, 0
+    secs = (3.0, 2.0, 1.0, 0.5)
+    for p in paths:
+        with h5py.File(p, "r") as f:
+            t = f["time"][:]
+            act = f["action"][:][:, 0]
+            ev = f["events"][:]
+            b, r, o, half = frame_of_r(f)
+        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
+            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        fps = 1.0 / float(t[1] - t[0])
+        goal = np.array([-half, 0.0])
+        total += len(act)
+        live += int((act != 5).sum())
+        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+            g = int(e["frame"])
+            n += 1
+            labelled += int(((en >= g - 3 * fps) & (st <= g) & (cl > 0)).any())
+            for k, sec in enumerate(secs):
+                i = g - int(round(sec * fps))
+                if i < 0:
+                    continue
+                d_rg, d_bg = np.linalg.norm(r[i] - goal), np.linalg.norm(b[i] - goal)
+                rows.append((k, d_bg, d_rg < d_bg - 0.05, np.linalg.norm(r[i] - b[i]),
+                             np.linalg.norm(o[i] - b[i])))
+    a = np.array(rows) if rows else np.zeros((0, 5))
+    print(f"{len(paths)} games, {n} goals of O; a teacher's label within 3 s before "
+          f"{100 * labelled / max(n, 1):.0f} %; R not held in {100 * live / max(total, 1):.1f} % "
+          f"of the frames")
+    for k, sec in enumerate(secs):
+        m = a[a[:, 0] == k]
+        if not len(m):
+            continue
+        print(f"{sec:g} s before: ball {np.median(m[:, 1]):.2f} m from R's goal (median), R "
+              f"goal-side {100 * m[:, 2].mean():.0f} %, D_BR {np.median(m[:, 3]):.2f} m, D_BO "
+              f"{np.median(m[:, 4]):.2f} m, R nearer the ball {100 * (m[:, 3] < m[:, 4]).mean():.0f} %")
+    return 0
+
+
 def main(argv):
     if argv and argv[0] == "danger":
         return danger(argv[1:])
@@ -231,6 +278,8 @@ def main(argv):
         return against(argv[1:])
     if argv and argv[0] == "arrivals":
         return arrivals(argv[1:])
+    if argv and argv[0] == "before":
+        return before(argv[1:])
     within = 2.0
     if argv and argv[0] == "--within":
         within = float(argv[1])
