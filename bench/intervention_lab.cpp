@@ -125,6 +125,12 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"sweep_ready_angle", &k->intervention.readiness.sweep_ready_angle},
       {"sweep_keep_angle", &k->intervention.readiness.sweep_keep_angle},
       {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
+      {"sweep_side_angle", &k->intervention.readiness.sweep_side_angle},
+      {"sweep_side_reach", &k->intervention.readiness.sweep_side_reach},
+      {"sweep_side_mouth_margin", &k->intervention.readiness.sweep_side_mouth_margin},
+      {"sweep_side_for_block", &k->intervention.readiness.sweep_side_for_block},
+      {"t.sweep_side_angle", &t.readiness.sweep_side_angle},
+      {"t.sweep_side_reach", &t.readiness.sweep_side_reach},
       {"block_goal_side", &k->intervention.readiness.block_goal_side},
       {"block_clearance", &k->intervention.readiness.block_clearance},
       {"block_acceleration", &k->actions.block_point.acceleration},
@@ -388,7 +394,8 @@ int main(int argc, char** argv) {
   app.add_option(
       "--set", o.sets,
       "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
-      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance (R's "
+      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance, "
+      "sweep_side_angle, sweep_side_reach, sweep_side_mouth_margin, sweep_side_for_block (R's "
       "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
       "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
       "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "

@@ -38,6 +38,17 @@ centre within 0.06 m of the segment from the ball to R's goal centre. From there
 within 3 s, R's mean speed over the next 0.5 s, how far R and the ball move towards R's goal
 over the next 1 s (positive = goalwards: R pushed back), who touches the ball first, and R's
 action 0.5 s later.
+
+  intervention_outcomes.py beside GAME.h5...
+
+The room for a sweep from beside the ball (docs/edge.md 12.x): at O's goals (1.5, 1, 0.5 and
+1/6 s before, and at any frame from 1.5 to 1/6 s before) and at the starts of the teacher's
+labels (GAME.labels.h5, `soty-label auto`) and over their frames, where R stands: "lined up"
+(SweepAngle, the angle at the ball between R's goal centre -> ball and R -> ball, at most 0.8
+rad and R at most 0.03 m upfield of the ball: SweepReady), "beside" (the angle in (0.8, 1.8]
+rad and R within 0.3 m of the ball), and of those beside, "clear" when the ray from the ball
+along R -> ball does not cross R's goal line within the mouth widened by 0.04 m (a run
+through the ball would not push it at the goal).
 """
 import sys
 
@@ -224,6 +235,94 @@ def arrivals(paths):
     return 0
 
 
+def sweep_angle(b, r, half):
+    """SweepAngle in R's frame, per frame (arrays of shape (n, 2))."""
+    away = b - np.array([-half, 0.0])
+    line = b - r
+    a = np.arctan2(line[:, 1], line[:, 0]) - np.arctan2(away[:, 1], away[:, 0])
+    return np.abs((a + np.pi) % (2 * np.pi) - np.pi)
+
+
+def run_clear(b, r, half, mouth):
+    """True where the ray from the ball along R -> ball misses R's mouth (|y| <= mouth)."""
+    u = b - r
+    n = np.maximum(np.linalg.norm(u, axis=1), 1e-9)
+    ux, uy = u[:, 0] / n, u[:, 1] / n
+    goalwards = ux < -1e-6
+    t = np.where(goalwards, (-half - b[:, 0]) / np.where(goalwards, ux, -1.0), 0.0)
+    y = b[:, 1] + uy * t
+    return ~(goalwards & (np.abs(y) <= mouth))
+
+
+def beside(paths):
+    kinds = ("lined up", "beside", "beside, clear")
+    at_goal = {k: [[], [], [], []] for k in kinds}
+    any_goal = {k: [] for k in kinds}
+    lab = {c: {"n": 0, "o": {k: [0, 0] for k in kinds}, "frames": 0,
+               "ff": {k: 0 for k in kinds}, "anyf": {k: 0 for k in kinds}} for c in (1, 2)}
+    for p in paths:
+        with h5py.File(p, "r") as f:
+            b, r, _, half = frame_of_r(f)
+            t = f["time"][:]
+            ev = f["events"][:]
+            gw = float(f.attrs["goal_width"]) if "goal_width" in f.attrs else 0.40
+        fps = 1.0 / float(t[1] - t[0])
+        mouth = 0.5 * gw + 0.04
+        ang = sweep_angle(b, r, half)
+        d_r = np.linalg.norm(b - r, axis=1)
+        lined = (ang <= 0.8) & (r[:, 0] <= b[:, 0] + 0.03)
+        side = (ang > 0.8) & (ang <= 1.8) & (d_r <= 0.3)
+        clear = side & run_clear(b, r, half, mouth)
+        masks = {"lined up": lined, "beside": side, "beside, clear": clear}
+        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+            g = int(e["frame"])
+            back = [int(round(x * fps)) for x in (1.5, 1.0, 0.5, 1 / 6)]
+            if g - back[0] < 0:
+                continue
+            for k in kinds:
+                for j, q in enumerate(back):
+                    at_goal[k][j].append(bool(masks[k][g - q]))
+                any_goal[k].append(bool(masks[k][g - back[0]:g - back[3] + 1].any()))
+        kick = np.sort(ev["frame"][ev["kind"] == 0])
+        gl = ev[ev["kind"] == 1]
+        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
+            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        for a, e, c in zip(st, en, cl):
+            c = int(c)
+            if c not in lab:
+                continue
+            a, e = int(a), int(e)
+            nxt = kick[kick > a]
+            end = min(a + int(round(3.0 * fps)), int(nxt[0]) if len(nxt) else len(b))
+            o_goal = bool(((gl["frame"] >= a) & (gl["frame"] <= end) & (gl["team"] == 1)).any())
+            L = lab[c]
+            L["n"] += 1
+            L["frames"] += e - a + 1
+            for k in kinds:
+                if masks[k][a]:
+                    L["o"][k][0] += 1
+                    L["o"][k][1] += int(o_goal)
+                L["ff"][k] += int(masks[k][a:e + 1].sum())
+                L["anyf"][k] += int(masks[k][a:e + 1].any())
+    n = len(any_goal["beside"])
+    print(f"{len(paths)} games, {n} goals of O; R's place (share of the goals):")
+    print("| R | 1.5 s before | 1 s | 0.5 s | 1/6 s | any frame 1.5 to 1/6 s before |")
+    print("|---|---|---|---|---|---|")
+    for k in kinds:
+        cells = " | ".join(f"{100 * np.mean(at_goal[k][j]):.1f} %" for j in range(4))
+        print(f"| {k} | {cells} | {100 * np.mean(any_goal[k]):.1f} % |")
+    for c, name in ((1, "sweep_ball"), (2, "block")):
+        L = lab[c]
+        m = max(L["n"], 1)
+        print(f"{name} labels: {L['n']} ({L['n'] / len(paths):.1f} a game), {L['frames']} frames")
+        for k in kinds:
+            s0, s1 = L["o"][k]
+            print(f"  {k}: at the start {100 * s0 / m:.1f} % (O scores within 3 s after "
+                  f"{100 * s1 / max(s0, 1):.0f} per 100 of those), in any frame "
+                  f"{100 * L['anyf'][k] / m:.1f} %, of the frames {100 * L['ff'][k] / max(L['frames'], 1):.1f} %")
+    return 0
+
+
 def main(argv):
     if argv and argv[0] == "danger":
         return danger(argv[1:])
@@ -231,6 +330,8 @@ def main(argv):
         return against(argv[1:])
     if argv and argv[0] == "arrivals":
         return arrivals(argv[1:])
+    if argv and argv[0] == "beside":
+        return beside(argv[1:])
     within = 2.0
     if argv and argv[0] == "--within":
         within = float(argv[1])

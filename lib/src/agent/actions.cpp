@@ -174,9 +174,15 @@ struct Own {
     return rules::SweepAngle(c.field, Side::kNegX, w.ball, w.home.position) <=
            c.intervention.readiness.sweep_keep_angle;
   }
+  // From beside the ball (rules::SweepFromSide, off unless sweep_side_angle is set): a run
+  // through the ball that knocks it off the opponent's line, never at the own goal mouth.
+  bool SweepFromSide() const {
+    return rules::SweepFromSide(c.field, Side::kNegX, w.ball, w.home.position, true,
+                                c.intervention.readiness);
+  }
   Vec2 SweepDestination() const {
     const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
-    if (SweepIsReady()) {
+    if (SweepIsReady() || SweepFromSide()) {
       const Vec2 line = Unit(w.ball - w.home.position, away);
       return ClipRobot(w.ball + line * p.sweep_through);
     }

@@ -110,7 +110,7 @@ void SupervisorParams::Hash(Hasher& h) const {
 }
 
 void InterventionParams::Hash(Hasher& h) const {
-  static_assert(sizeof(InterventionParams) == 88, "InterventionParams changed: hash the new field here");
+  static_assert(sizeof(InterventionParams) == 120, "InterventionParams changed: hash the new field here");
   h.F64(hysteresis);
   readiness.Hash(h);
   situation.Hash(h);

@@ -65,6 +65,14 @@ bool ReadinessParams::IsValid(std::string* why) const {
     return Fail(why, "keep_margin must be finite and >= 0 m");
   if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
     return Fail(why, "position_noise must lie in [0, 0.05] m");
+  if (!(std::isfinite(sweep_side_angle) && sweep_side_angle >= 0.0 && sweep_side_angle <= kPi))
+    return Fail(why, "sweep_side_angle must lie in [0, pi] rad");
+  if (!(std::isfinite(sweep_side_reach) && sweep_side_reach > 0.0))
+    return Fail(why, "sweep_side_reach must be finite and > 0 m");
+  if (!std::isfinite(sweep_side_mouth_margin))
+    return Fail(why, "sweep_side_mouth_margin must be finite (m)");
+  if (!(sweep_side_for_block == 0.0 || sweep_side_for_block == 1.0))
+    return Fail(why, "sweep_side_for_block must be 0 or 1");
 
   return true;
 }
@@ -87,12 +95,32 @@ double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot) 
   return std::abs(WrapAngle(line.Angle() - away.Angle()));
 }
 
+bool SweepFromSide(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 robot_field,
+                   bool running, const ReadinessParams& params) {
+  if (!params.SweepSideOn()) return false;
+  const double angle = params.sweep_side_angle +
+                       (running ? params.sweep_keep_angle - params.sweep_ready_angle : 0.0);
+  if (SweepAngle(field, side, ball_field, robot_field) > angle) return false;
+  const double reach = params.sweep_side_reach + (running ? params.EffectiveKeepMargin() : 0.0);
+  if (Distance(ball_field, robot_field) > reach) return false;
+  // The run's ray from the ball, in the own frame (own goal line at x = -hx).
+  const Vec2 ball = Own(side, ball_field), robot = Own(side, robot_field);
+  const Vec2 u = Unit(ball - robot, {1.0, 0.0});
+  if (u.x >= -1e-9) return true;  // runs upfield or along the goal line: never at the mouth
+  const double hx = field.HalfLength();
+  const double y = ball.y + u.y * (-hx - ball.x) / u.x;
+  return std::abs(y) > 0.5 * field.goal_width + params.sweep_side_mouth_margin;
+}
+
 bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
                 const ReadinessParams& params) {
   const double limit = running ? params.sweep_keep_angle : params.sweep_ready_angle;
-  if (SweepAngle(field, side, ball, robot) > limit) return false;
-  const double upfield = -Sign(side) * (robot.x - ball.x);
-  return upfield <= params.sweep_goal_side + (running ? params.EffectiveKeepMargin() : 0.0);
+  if (SweepAngle(field, side, ball, robot) <= limit) {
+    const double upfield = -Sign(side) * (robot.x - ball.x);
+    if (upfield <= params.sweep_goal_side + (running ? params.EffectiveKeepMargin() : 0.0))
+      return true;
+  }
+  return SweepFromSide(field, side, ball, robot, running, params);
 }
 
 Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 ball_velocity,
@@ -176,10 +204,14 @@ bool BlockReachFirst(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball
 }
 
 void ReadinessParams::Hash(Hasher& h) const {
-  static_assert(sizeof(ReadinessParams) == 56, "ReadinessParams changed: hash the new field here");
+  static_assert(sizeof(ReadinessParams) == 88, "ReadinessParams changed: hash the new field here");
   h.F64(sweep_ready_angle).F64(sweep_keep_angle).F64(sweep_goal_side).F64(block_goal_side);
   h.F64(block_clearance).F64(keep_margin);
   if (position_noise != 0.0) h.Str("position_noise").F64(position_noise);  // old UUIDs stay
+  if (SweepSideOn()) {  // old UUIDs stay
+    h.Str("sweep_side").F64(sweep_side_angle).F64(sweep_side_reach);
+    h.F64(sweep_side_mouth_margin).F64(sweep_side_for_block);
+  }
 }
 
 void BlockPointParams::Hash(Hasher& h) const {

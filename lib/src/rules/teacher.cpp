@@ -111,6 +111,15 @@ std::string OptionsKey(const TeacherOptions& o) {
       key += buf;
     }
   }
+  if (o.check_readiness && o.readiness.SweepSideOn()) {  // the sweep from the side
+    const rules::ReadinessParams& r = o.readiness;
+    std::snprintf(buf, sizeof buf, "/side=%.17g", r.sweep_side_angle);
+    key += buf;
+    for (double v : {r.sweep_side_reach, r.sweep_side_mouth_margin}) {
+      std::snprintf(buf, sizeof buf, "/%.17g", v);
+      key += buf;
+    }
+  }
   if (o.check_readiness && o.block_point.acceleration != 0.0) {
     std::snprintf(buf, sizeof buf, "/reach=%.17g", o.block_point.acceleration);
     key += buf;

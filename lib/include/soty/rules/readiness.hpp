@@ -86,6 +86,24 @@ struct ReadinessParams {
   /// max(keep_margin, NoiseMargin(position_noise)), metres.
   double EffectiveKeepMargin() const;
 
+  // ---- The sweep from beside the ball (SweepFromSide; docs/edge.md 12.x, vss3v3)
+  /// sweep_ball may also start from beside the ball: SweepAngle up to this (radians, beyond
+  /// sweep_ready_angle; 0 = off, the readiness as it always was; hashed only when set). While
+  /// it runs the limit grows by sweep_keep_angle - sweep_ready_angle.
+  double sweep_side_angle = 0.0;
+  /// ... R within this of the ball (metres; + keep margin while running) ...
+  double sweep_side_reach = 0.30;
+  /// ... and R's straight run through the ball (along R -> ball) not heading into R's own
+  /// goal mouth widened by this beyond each post (metres): it knocks the ball off O's line
+  /// to the side, never at the goal. No goal-side condition.
+  double sweep_side_mouth_margin = 0.04;
+  /// A block danger R cannot block from where it stands (BlockReady and BlockReachFirst
+  /// refuse) is swept from the side instead when SweepFromSide allows it (1; 0 = only the
+  /// sweep's own dangers). Only with sweep_side_angle set.
+  double sweep_side_for_block = 1.0;
+  /// True when the sweep from the side is on (sweep_side_angle > 0).
+  bool SweepSideOn() const { return sweep_side_angle > 0.0; }
+
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -135,9 +153,18 @@ struct RobotBody {
 /// 0 when R or the goal centre coincides with the ball.
 double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot);
 
+/// True when R (defending `side`) may sweep from beside the ball (ReadinessParams::
+/// sweep_side_angle; false when it is 0): SweepAngle within sweep_side_angle (+
+/// sweep_keep_angle - sweep_ready_angle while `running`), R within sweep_side_reach (+ the
+/// keep margin while running) of the ball, and the ray from the ball along R -> ball not
+/// crossing R's goal line within goal_width / 2 + sweep_side_mouth_margin of its centre.
+bool SweepFromSide(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
+                   const ReadinessParams& params);
+
 /// True when R (defending `side`) is lined up for sweep_ball: SweepAngle within
 /// sweep_ready_angle (sweep_keep_angle while `running`) and R at most sweep_goal_side
-/// (+ keep_margin while running) upfield of the ball.
+/// (+ keep_margin while running) upfield of the ball; or, when sweep_side_angle is set,
+/// SweepFromSide.
 bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
                 const ReadinessParams& params);
 
