@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The block's danger fired earlier: how often is R ready then? (issue 13, docs/edge.md 12.x)
+"""The block's danger fired earlier: how often is R ready then? (issue 13, docs/edge.md section 13)
 
   early_danger.py GAME.h5...
 
