@@ -97,6 +97,7 @@ struct Knobs {
   std::optional<bool> track_odometry;  // the hosts' (sim::SensingDef::track_odometry)
   std::optional<double> turn_efficiency, encoder_mismatch;  // the world's, after --preset
   std::optional<double> restart_pause;  // seconds, the referee's (sim::RefereeDef)
+  std::optional<double> both_velocity_window;  // seconds, both agents' velocity estimates
 };
 
 void Apply(const std::string& assignment, Knobs* k) {
@@ -170,6 +171,10 @@ void Apply(const std::string& assignment, Knobs* k) {
   }
   if (name == "turn_efficiency") {
     k->turn_efficiency = v;
+    return;
+  }
+  if (name == "both_velocity_window") {  // both agents (R's and O's scene velocities)
+    k->both_velocity_window = v;
     return;
   }
   if (name == "restart_pause") {
@@ -276,6 +281,8 @@ int Run(const Options& o) {
       t.agent.min_hold_frames = knobs.min_hold_frames;
     }
     c.teams[0].agent.intervention = knobs.intervention;
+    if (knobs.both_velocity_window)
+      for (auto& t : c.teams) t.agent.intervention.situation.velocity_window = *knobs.both_velocity_window;
     if (o.teacher) {
       c.policy = rules::LivePolicy(c.world.field, home_side, knobs.teacher);
       c.policy_name = "teacher";
@@ -399,7 +406,7 @@ int main(int argc, char** argv) {
       "sweep_side_angle, sweep_side_reach, sweep_side_mouth_margin, sweep_side_for_block (R's "
       "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
       "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
-      "encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
+      "both_velocity_window (both agents), encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
       "world, both hosts, the referee)");
   CLI11_PARSE(app, argc, argv);
   try {
