@@ -149,6 +149,8 @@ int WorldDef::CommandDelayFrames() const {
   return static_cast<int>(std::lround(command_delay / frame_period));
 }
 
+double RobotEncoderMismatch(const WorldDef& def, int /*team*/) { return def.encoder_mismatch; }
+
 void WorldDef::ApplyPreset(const FieldGeometry& f) {
   const WorldDef keep = *this;
   *this = WorldDef{};  // mirosot96: the paper's ball, robots and walls, no link delay
@@ -358,9 +360,8 @@ struct World::Impl {
       // The encoders count the wheels' turning over the last step, and the wheels turned with
       // the body (the speeds `now`: a robot a wall or a shove stopped had its wheels stopped
       // with it, as the drive below assumes), the turn seen through the slip and the
-      // mismatched encoder. Team 1's robot mirrors team 0's (its right encoder reads long),
-      // so neither side's drift favours it.
-      const double e = r.spec.team == 1 ? -def.encoder_mismatch : def.encoder_mismatch;
+      // mismatched encoder, the same robot on both teams (RobotEncoderMismatch).
+      const double e = RobotEncoderMismatch(def, r.spec.team);
       r.odometry = link::DeadReckon(r.odometry, now.left, now.right, h, track, e);
     }
     WheelSpeeds target;
@@ -622,7 +623,7 @@ void WorldDef::Hash(Hasher& h) const {
   // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
   if (!sensing.IsIdeal()) sensing.Hash(h);
   // "/2": the encoders count the wheels as the body moved them (since 2026-12-23).
-  if (encoder_pose) h.Str("encoder_pose/2").F64(encoder_mismatch);
+  if (encoder_pose) h.Str("encoder_pose/3").F64(encoder_mismatch);
   firmware.Hash(h);
 }
 
