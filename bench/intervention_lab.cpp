@@ -282,7 +282,8 @@ int Run(const Options& o) {
     }
     c.teams[0].agent.intervention = knobs.intervention;
     if (knobs.both_velocity_window)
-      for (auto& t : c.teams) t.agent.intervention.situation.velocity_window = *knobs.both_velocity_window;
+      for (auto& t : c.teams)
+        t.agent.intervention.situation.velocity_window = *knobs.both_velocity_window;
     if (o.teacher) {
       c.policy = rules::LivePolicy(c.world.field, home_side, knobs.teacher);
       c.policy_name = "teacher";
@@ -406,8 +407,8 @@ int main(int argc, char** argv) {
       "sweep_side_angle, sweep_side_reach, sweep_side_mouth_margin, sweep_side_for_block (R's "
       "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
       "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
-      "both_velocity_window (both agents), encoder_pose, turn_efficiency, encoder_mismatch, track_odometry, restart_pause (the "
-      "world, both hosts, the referee)");
+      "both_velocity_window (both agents), encoder_pose, turn_efficiency, encoder_mismatch, "
+      "track_odometry, restart_pause (the world, both hosts, the referee)");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(o);

@@ -2,8 +2,8 @@
 // symmetry that swaps the teams is the half turn about the centre spot (each team's own
 // frame), so a team 1 robot driven the half-turned way must drift the half-turned way.
 // Team 1 with the mirror error (its right encoder long, before the fix) drifted to the other
-// side and made the paper preset's control lean against team 0 (docs/edge.md, "the
-// mirrored encoder").
+// side and made the paper preset's control lean against team 0 (docs/edge.md section
+// 17).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,7 +52,6 @@ TEST(EncoderSymmetry, BothTeamsRobotsDriftTheHalfTurnedWay) {
   EXPECT_LT(std::abs(WrapAngle(t1.heading - t0.heading - std::numbers::pi)), 0.01);
   EXPECT_LT(Distance(o1.position, HalfTurn(o0.position)), 0.005);
   EXPECT_LT(std::abs(WrapAngle(o1.heading - o0.heading - std::numbers::pi)), 0.01);
-  EXPECT_EQ(RobotEncoderMismatch(def, 0), RobotEncoderMismatch(def, 1));
 }
 
 }  // namespace

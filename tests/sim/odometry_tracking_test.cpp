@@ -40,7 +40,7 @@ Tour DriveTour(bool shift, int team) {
   w.PlaceBall({0.62, 0.42});  // in a corner, out of the tour's way
   link::OdometryTracker tracker(
       link::EncoderCalibration{def.wheel_track, def.turn_efficiency,
-                               RobotEncoderMismatch(def, team)});
+                               def.encoder_mismatch});
   tracker.Reset(w.time());
   // Away from the walls, which would stall the wheels (the encoders count the wheels' turning,
   // the camera sees no motion: a drift no host can replay).

@@ -393,13 +393,13 @@ GameResult RunGame(const GameConfig& config) {
   std::vector<Vec2> last_position(num_teams);
   std::size_t events_seen = 0;
   // Hosts that keep their robots' dead reckoning (sim::SensingDef::track_odometry), both
-  // teams alike, each with its robot's mismatch (sim::RobotEncoderMismatch, as sim::World).
+  // teams alike, each with its robot's mismatch (WorldDef::encoder_mismatch, as sim::World).
   std::vector<link::OdometryTracker> odometry;
   if (wdef.encoder_pose && wdef.sensing.track_odometry)
     for (int t = 0; t < num_teams; ++t)
       odometry.emplace_back(
           link::EncoderCalibration{wdef.wheel_track, wdef.turn_efficiency,
-                                   sim::RobotEncoderMismatch(wdef, t)});
+                                   wdef.encoder_mismatch});
   while (!referee.finished()) {
     referee.Update(world);
     bool placed = false;

@@ -149,8 +149,6 @@ int WorldDef::CommandDelayFrames() const {
   return static_cast<int>(std::lround(command_delay / frame_period));
 }
 
-double RobotEncoderMismatch(const WorldDef& def, int /*team*/) { return def.encoder_mismatch; }
-
 void WorldDef::ApplyPreset(const FieldGeometry& f) {
   const WorldDef keep = *this;
   *this = WorldDef{};  // mirosot96: the paper's ball, robots and walls, no link delay
@@ -360,9 +358,9 @@ struct World::Impl {
       // The encoders count the wheels' turning over the last step, and the wheels turned with
       // the body (the speeds `now`: a robot a wall or a shove stopped had its wheels stopped
       // with it, as the drive below assumes), the turn seen through the slip and the
-      // mismatched encoder, the same robot on both teams (RobotEncoderMismatch).
-      const double e = RobotEncoderMismatch(def, r.spec.team);
-      r.odometry = link::DeadReckon(r.odometry, now.left, now.right, h, track, e);
+      // mismatched encoder, the same robot on both teams (WorldDef::encoder_mismatch).
+      r.odometry =
+          link::DeadReckon(r.odometry, now.left, now.right, h, track, def.encoder_mismatch);
     }
     WheelSpeeds target;
     if (held) {

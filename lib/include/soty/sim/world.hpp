@@ -129,7 +129,10 @@ struct WorldDef {
   bool encoder_pose = false;
   /// dimensionless, with encoder_pose: the left wheel's encoder reads this fraction more than
   /// the wheel travels (wheels of unequal diameter), so dead reckoning turns off course; every
-  /// robot of both teams alike (RobotEncoderMismatch)
+  /// robot of both teams alike. The symmetry that swaps the teams is the half turn about the
+  /// centre spot (each team's own frame), which keeps a robot's handedness: a team 1 robot
+  /// with the mirror error would be another robot, and made the paper preset's control lean
+  /// -0.04 goals a game against team 0 (docs/edge.md section 17)
   double encoder_mismatch = 0.0;
   /// seconds the radio link takes: a Send or OverrideWheels acts this much later (whole
   /// frames, rounded). 0: a command sent after Observe acts from the next StepFrame's start.
@@ -154,15 +157,6 @@ struct WorldDef {
   int CommandDelayFrames() const;  ///< command_delay in whole frames
   bool IsValid(std::string* why) const;
 };
-
-/// The encoder mismatch of a robot of `team` (WorldDef::encoder_mismatch): the same for both
-/// teams. The symmetry that swaps the teams is the half turn about the centre spot (each
-/// team's own frame, as the ASM and the situation variables take it), which keeps a robot's
-/// handedness: a team 1 robot with the mirror error (its right encoder long) is another robot,
-/// and made the paper preset's control lean -0.04 goals a game against team 0 (docs/edge.md,
-/// "the mirrored encoder"). The one place the world and the hosts (link::OdometryTracker)
-/// take it from.
-double RobotEncoderMismatch(const WorldDef& def, int team);
 
 /// What the overhead camera sees in one frame (with noise when configured).
 struct Snapshot {
