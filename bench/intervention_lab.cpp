@@ -126,17 +126,9 @@ void Apply(const std::string& assignment, Knobs* k) {
       {"sweep_ready_angle", &k->intervention.readiness.sweep_ready_angle},
       {"sweep_keep_angle", &k->intervention.readiness.sweep_keep_angle},
       {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
-      {"sweep_side_angle", &k->intervention.readiness.sweep_side_angle},
-      {"sweep_side_reach", &k->intervention.readiness.sweep_side_reach},
-      {"sweep_side_mouth_margin", &k->intervention.readiness.sweep_side_mouth_margin},
-      {"sweep_side_for_block", &k->intervention.readiness.sweep_side_for_block},
-      {"t.sweep_side_angle", &t.readiness.sweep_side_angle},
-      {"t.sweep_side_reach", &t.readiness.sweep_side_reach},
       {"block_goal_side", &k->intervention.readiness.block_goal_side},
       {"block_clearance", &k->intervention.readiness.block_clearance},
       {"keep_margin", &k->intervention.readiness.keep_margin},
-      {"block_acceleration", &k->actions.block_point.acceleration},
-      {"t.block_acceleration", &t.block_point.acceleration},
       {"sweep_through", &k->actions.sweep_through},
       {"dribble_through", &k->actions.dribble_through},
       {"block_distance", &k->actions.block_point.distance},
@@ -403,8 +395,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--set", o.sets,
       "name=value: t.<teacher option> (t.check_readiness=1 too), sweep_ready_angle, "
-      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance, keep_margin, "
-      "sweep_side_angle, sweep_side_reach, sweep_side_mouth_margin, sweep_side_for_block (R's "
+      "sweep_keep_angle, sweep_goal_side, block_goal_side, block_clearance, keep_margin (R's "
       "preconditions), sweep_through, dribble_through, sweep_level, block_level, "
       "block_distance, block_gap, block_turn_time, behind_distance (both teams), "
       "both_velocity_window (both agents), encoder_pose, turn_efficiency, encoder_mismatch, "

@@ -297,19 +297,6 @@ TEST(Sweep, GetsGoalSideFirstWhenInFrontOfTheBall) {
   ExpectNear(SweepTarget(c, w), {-0.37, 0.117});
 }
 
-TEST(Sweep, FromBesideTheBallRunsThroughItWhenTheSideSweepIsOn) {
-  AgentConfig c = Config();
-  // R at (-0.35, 0.2) beside the ball at (-0.3, 0): 1.33 rad off, not lined up.
-  const Scene w = World({-0.35, 0.2}, {-0.3, 0.0});
-  EXPECT_FALSE(SweepReady(c, w));
-  const Vec2 plain = SweepTarget(c, w);
-  c.intervention.readiness.sweep_side_angle = 1.8;
-  // Through the ball along R -> B = (0.05, -0.2), 0.20 m past it: off O's line to the side.
-  const double n = std::hypot(0.05, 0.2);
-  ExpectNear(SweepTarget(c, w), {-0.3 + 0.2 * 0.05 / n, -0.2 * 0.2 / n});
-  EXPECT_GT(Distance(plain, SweepTarget(c, w)), 0.05);  // off: round to the goal side
-}
-
 TEST(Sweep, MirroredForTheAgentDefendingPlusX) {
   const AgentConfig c = Config(Side::kPosX);
   const Scene w = World({0.5, -0.05}, {0.3, 0.0});

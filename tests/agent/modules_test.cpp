@@ -405,31 +405,6 @@ TEST(Intervention, SweepPreconditionIsMirroredForTheOtherSide) {
   EXPECT_EQ(iv.Step(d).action, ActionId::kUnknown);
 }
 
-TEST(Intervention, ABlockDangerIsSweptFromTheSideWhenTheSideSweepIsOn) {
-  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 10);
-  Eigen::VectorXd b(2);
-  b << -4.0, 4.0;  // block 0.982
-  // R beside the ball (-0.2, 0): R -> B = (0.05, -0.2), 1.33 rad off G_R -> B, 0.21 m away;
-  // farther from its goal than the ball, so it cannot block.
-  const Scene beside = Duel({-0.1, 0.0}, {-0.25, 0.2});
-  Intervention plain(Config(), HandModel(w, b));
-  EXPECT_EQ(plain.Step(beside).action, ActionId::kUnknown);
-  AgentConfig side = Config();
-  side.intervention.readiness.sweep_side_angle = 1.8;
-  Intervention iv(side, HandModel(w, b));
-  EXPECT_EQ(iv.Step(beside).action, ActionId::kSweepBall);
-  // Only the block's own readiness keeps the block: goal-side, it blocks as before.
-  iv.Reset();
-  EXPECT_EQ(iv.Step(Duel({-0.1, 0.0})).action, ActionId::kBlock);
-  // sweep_side_for_block = 0: the side sweep only for the sweep's own dangers.
-  side.intervention.readiness.sweep_side_for_block = 0.0;
-  Intervention sweep_only(side, HandModel(w, b));
-  EXPECT_EQ(sweep_only.Step(beside).action, ActionId::kUnknown);
-  b << 4.0, -4.0;  // sweep 0.982
-  Intervention sweeps(side, HandModel(w, b));
-  EXPECT_EQ(sweeps.Step(beside).action, ActionId::kSweepBall);
-}
-
 TEST(Intervention, BlockOnlyWithAClearWayBack) {
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 10);
   Eigen::VectorXd b(2);

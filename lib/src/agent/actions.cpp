@@ -28,6 +28,12 @@ double RobotInset(const AgentConfig& c, const ActionParams& p) {
 
 double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p);
 
+// The robot as the block point's rule sees it.
+rules::RobotBody Body(const AgentConfig& c) {
+  const ActionParams p = EffectiveActionParams(c);
+  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p)};
+}
+
 // Everything below works in the own frame (own goal at -x, opponent goal at +x).
 struct Own {
   const AgentConfig& c;
@@ -174,15 +180,9 @@ struct Own {
     return rules::SweepAngle(c.field, Side::kNegX, w.ball, w.home.position) <=
            c.intervention.readiness.sweep_keep_angle;
   }
-  // From beside the ball (rules::SweepFromSide, off unless sweep_side_angle is set): a run
-  // through the ball that knocks it off the opponent's line, never at the own goal mouth.
-  bool SweepFromSide() const {
-    return rules::SweepFromSide(c.field, Side::kNegX, w.ball, w.home.position, true,
-                                c.intervention.readiness);
-  }
   Vec2 SweepDestination() const {
     const Vec2 away = Unit(w.ball - OwnGoal(), {1.0, 0.0});
-    if (SweepIsReady() || SweepFromSide()) {
+    if (SweepIsReady()) {
       const Vec2 line = Unit(w.ball - w.home.position, away);
       return ClipRobot(w.ball + line * p.sweep_through);
     }
@@ -193,7 +193,7 @@ struct Own {
   // The blocking point (rules::BlockPoint, in the own frame).
   Vec2 BlockPoint() const {
     return rules::BlockPoint(c.field, Side::kNegX, w.ball, w.ball_velocity, w.home.position,
-                             c.ball_radius, BlockBody(c), p.block_point);
+                             c.ball_radius, Body(c), p.block_point);
   }
 
   // block's destination this frame: the blocking point, reached around the ball when the
@@ -375,11 +375,6 @@ bool SweepReady(const AgentConfig& config, const Scene& world) {
 Vec2 BlockTarget(const AgentConfig& config, const Scene& world) {
   const Own o(config, world);
   return o.ToField(o.BlockPoint());
-}
-
-rules::RobotBody BlockBody(const AgentConfig& c) {
-  const ActionParams p = EffectiveActionParams(c);
-  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p), LevelSpeed(c, p.block_level)};
 }
 
 // ---------------------------------------------------------------------------------------

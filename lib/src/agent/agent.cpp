@@ -167,7 +167,7 @@ const AgentConfig& Agent::config() const { return impl_->config; }
 bool Agent::has_intervention() const { return impl_->intervention.enabled(); }
 
 void AgentConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(AgentConfig) == 696, "AgentConfig changed: hash the new field here");
+  static_assert(sizeof(AgentConfig) == 656, "AgentConfig changed: hash the new field here");
   field.Hash(h);
   h.I64(static_cast<int>(side)).F64(max_speed).F64(robot_size).F64(ball_radius);
   h.Bool(intervention_threshold.has_value()).F64(intervention_threshold.value_or(0.0));

@@ -186,21 +186,9 @@ InterventionOutput Intervention::Step(const Scene& world) {
   if (!rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
                          active_ == ActionId::kSweepBall, ready))
     usable[0] = 0.0;
-  const Vec2 block_point = BlockTarget(config_, world);
-  const bool blocking = active_ == ActionId::kBlock;
-  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position, block_point,
-                         blocking, ready) &&
-      !rules::BlockReachFirst(config_.field, config_.side, world.ball, world.ball_velocity,
-                              world.home.position, block_point, BlockBody(config_),
-                              EffectiveActionParams(config_).block_point, blocking, ready)) {
+  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,
+                         BlockTarget(config_, world), active_ == ActionId::kBlock, ready))
     usable[1] = 0.0;
-    // A block danger R cannot block from where it stands: knocked off O's line from the side
-    // when the sweep from the side is on (ReadinessParams::sweep_side_for_block).
-    if (ready.SweepSideOn() && ready.sweep_side_for_block != 0.0 &&
-        rules::SweepFromSide(config_.field, config_.side, world.ball, world.home.position,
-                             active_ == ActionId::kSweepBall, ready))
-      usable[0] = std::max(usable[0], out.outputs[1]);
-  }
   const double strongest = std::max(usable[0], usable[1]);
   const ActionId best = usable[1] > usable[0] ? ActionId::kBlock : ActionId::kSweepBall;
   const double level =

@@ -86,7 +86,7 @@ bool InterventionParams::IsValid(std::string* why) const {
 }
 
 void ActionParams::Hash(Hasher& h) const {
-  static_assert(sizeof(ActionParams) == 280, "ActionParams changed: hash the new field here");
+  static_assert(sizeof(ActionParams) == 272, "ActionParams changed: hash the new field here");
   h.F64(shoot_post_margin).F64(shoot_keep_margin).F64(shoot_max_distance).F64(shoot_overshoot);
   h.I64(shoot_level);
   h.F64(intercept_speed_fraction).F64(intercept_max_time).F64(intercept_cone).F64(intercept_near);
@@ -110,7 +110,7 @@ void SupervisorParams::Hash(Hasher& h) const {
 }
 
 void InterventionParams::Hash(Hasher& h) const {
-  static_assert(sizeof(InterventionParams) == 120, "InterventionParams changed: hash the new field here");
+  static_assert(sizeof(InterventionParams) == 88, "InterventionParams changed: hash the new field here");
   h.F64(hysteresis);
   readiness.Hash(h);
   situation.Hash(h);

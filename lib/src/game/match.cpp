@@ -63,7 +63,7 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
 }
 
 void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 784, "TeamConfig changed: hash the new field here");
+  static_assert(sizeof(TeamConfig) == 744, "TeamConfig changed: hash the new field here");
   h.Str(name);
   robot.Hash(h);
   agent.Hash(h);
@@ -94,7 +94,7 @@ void GameConfig::SetTeamSize(int k) {
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
 void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2704, "GameConfig changed: hash the new field here");
+  static_assert(sizeof(GameConfig) == 2624, "GameConfig changed: hash the new field here");
   h.Str("soty-sim/2").U64(seed).Bool(solo);
   if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
   // Three a side only: a one-on-one configuration keeps the UUID it had before teams.

@@ -65,15 +65,6 @@ bool ReadinessParams::IsValid(std::string* why) const {
     return Fail(why, "keep_margin must be finite and >= 0 m");
   if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
     return Fail(why, "position_noise must lie in [0, 0.05] m");
-  if (!(std::isfinite(sweep_side_angle) && sweep_side_angle >= 0.0 && sweep_side_angle <= kPi))
-    return Fail(why, "sweep_side_angle must lie in [0, pi] rad");
-  if (!(std::isfinite(sweep_side_reach) && sweep_side_reach > 0.0))
-    return Fail(why, "sweep_side_reach must be finite and > 0 m");
-  if (!std::isfinite(sweep_side_mouth_margin))
-    return Fail(why, "sweep_side_mouth_margin must be finite (m)");
-  if (!(sweep_side_for_block == 0.0 || sweep_side_for_block == 1.0))
-    return Fail(why, "sweep_side_for_block must be 0 or 1");
-
   return true;
 }
 
@@ -83,8 +74,6 @@ bool BlockPointParams::IsValid(std::string* why) const {
   if (!(std::isfinite(gap) && gap >= 0.0)) return Fail(why, "block gap must be finite and >= 0 m");
   if (!(std::isfinite(turn_time) && turn_time >= 0.0))
     return Fail(why, "block turn time must be finite and >= 0 s");
-  if (!(std::isfinite(acceleration) && acceleration >= 0.0))
-    return Fail(why, "block acceleration must be finite and >= 0 m/s^2");
   return true;
 }
 
@@ -95,32 +84,12 @@ double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot) 
   return std::abs(WrapAngle(line.Angle() - away.Angle()));
 }
 
-bool SweepFromSide(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 robot_field,
-                   bool running, const ReadinessParams& params) {
-  if (!params.SweepSideOn()) return false;
-  const double angle = params.sweep_side_angle +
-                       (running ? params.sweep_keep_angle - params.sweep_ready_angle : 0.0);
-  if (SweepAngle(field, side, ball_field, robot_field) > angle) return false;
-  const double reach = params.sweep_side_reach + (running ? params.EffectiveKeepMargin() : 0.0);
-  if (Distance(ball_field, robot_field) > reach) return false;
-  // The run's ray from the ball, in the own frame (own goal line at x = -hx).
-  const Vec2 ball = Own(side, ball_field), robot = Own(side, robot_field);
-  const Vec2 u = Unit(ball - robot, {1.0, 0.0});
-  if (u.x >= -1e-9) return true;  // runs upfield or along the goal line: never at the mouth
-  const double hx = field.HalfLength();
-  const double y = ball.y + u.y * (-hx - ball.x) / u.x;
-  return std::abs(y) > 0.5 * field.goal_width + params.sweep_side_mouth_margin;
-}
-
 bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
                 const ReadinessParams& params) {
   const double limit = running ? params.sweep_keep_angle : params.sweep_ready_angle;
-  if (SweepAngle(field, side, ball, robot) <= limit) {
-    const double upfield = -Sign(side) * (robot.x - ball.x);
-    if (upfield <= params.sweep_goal_side + (running ? params.EffectiveKeepMargin() : 0.0))
-      return true;
-  }
-  return SweepFromSide(field, side, ball, robot, running, params);
+  if (SweepAngle(field, side, ball, robot) > limit) return false;
+  const double upfield = -Sign(side) * (robot.x - ball.x);
+  return upfield <= params.sweep_goal_side + (running ? params.EffectiveKeepMargin() : 0.0);
 }
 
 Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 ball_velocity,
@@ -147,25 +116,6 @@ Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball_field, Vec2 bal
     const Vec2 q = g + u * at;
     return Distance(q, r) / speed + params.turn_time <= (dist - at) / towards;
   };
-  if (params.acceleration > 0.0) {
-    // The race (BlockPointParams::acceleration): the point nearest the ball on the line that
-    // R reaches first by a straight way clear of the ball, the ball coming at least at a
-    // dribble's speed; none: the point as without the race.
-    const double ball_speed = std::max(towards, speed);
-    constexpr int kRaceSteps = 16;
-    for (int i = 0; i <= kRaceSteps; ++i) {
-      const double at = hi - (hi - lo) * i / kRaceSteps;
-      const Vec2 q = g + u * at;
-      if (SegmentDistance(ball, r, q) < keep_off) continue;
-      const double t_robot =
-          RunTime(Distance(q, r), body.RaceSpeed(), params.acceleration) + params.turn_time;
-      if (t_robot <= (dist - at) / ball_speed) {
-        Vec2 t = q;
-        t.x = std::max(t.x, -hx + body.wall_inset);
-        return Own(side, ClipToField(field, t, body.wall_inset));
-      }
-    }
-  }
   double s = std::clamp(Dot(r - g, u), lo, hi);
   constexpr int kSteps = 8;
   const double step = (s - lo) / kSteps;
@@ -184,41 +134,17 @@ bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Ve
          SegmentDistance(ball, robot, block_point) >= params.block_clearance - loosen;
 }
 
-double RunTime(double distance, double speed, double acceleration) {
-  const double ramp = speed * speed / (2.0 * acceleration);  // metres to reach `speed`
-  if (distance <= ramp) return std::sqrt(2.0 * distance / acceleration);
-  return (distance - ramp) / speed + speed / acceleration;
-}
-
-bool BlockReachFirst(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velocity,
-                     Vec2 robot, Vec2 block_point, const RobotBody& body,
-                     const BlockPointParams& point, bool running, const ReadinessParams& params) {
-  if (!(point.acceleration > 0.0)) return false;
-  const double loosen = running ? params.EffectiveKeepMargin() : 0.0;
-  if (SegmentDistance(ball, robot, block_point) < params.block_clearance - loosen) return false;
-  const Vec2 to_goal = Unit(field.GoalCentre(side) - ball, {-Sign(side), 0.0});
-  const double ball_speed = std::max(Dot(ball_velocity, to_goal), body.approach_speed);
-  const double robot_time =
-      RunTime(Distance(robot, block_point), body.RaceSpeed(), point.acceleration) + point.turn_time;
-  return robot_time <= (Distance(ball, block_point) + loosen) / ball_speed;
-}
-
 void ReadinessParams::Hash(Hasher& h) const {
-  static_assert(sizeof(ReadinessParams) == 88, "ReadinessParams changed: hash the new field here");
+  static_assert(sizeof(ReadinessParams) == 56, "ReadinessParams changed: hash the new field here");
   h.F64(sweep_ready_angle).F64(sweep_keep_angle).F64(sweep_goal_side).F64(block_goal_side);
   h.F64(block_clearance).F64(keep_margin);
   if (position_noise != 0.0) h.Str("position_noise").F64(position_noise);  // old UUIDs stay
-  if (SweepSideOn()) {  // old UUIDs stay
-    h.Str("sweep_side").F64(sweep_side_angle).F64(sweep_side_reach);
-    h.F64(sweep_side_mouth_margin).F64(sweep_side_for_block);
-  }
 }
 
 void BlockPointParams::Hash(Hasher& h) const {
-  static_assert(sizeof(BlockPointParams) == 32,
+  static_assert(sizeof(BlockPointParams) == 24,
                 "BlockPointParams changed: hash the new field here");
   h.F64(distance).F64(gap).F64(turn_time);
-  if (acceleration != 0.0) h.Str("acceleration").F64(acceleration);  // old UUIDs stay
 }
 
 }  // namespace soty::rules

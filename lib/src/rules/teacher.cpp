@@ -50,9 +50,7 @@ bool BlockHolds(const FieldGeometry& field, Side home_side, const Scene& scene,
   const Vec2 point = BlockPoint(field, home_side, scene.ball, scene.ball_velocity,
                                 scene.home.position, o.ball_radius, o.body, o.block_point);
   return BlockReady(field, home_side, scene.ball, scene.home.position, point, relax > 0.0,
-                    o.readiness) ||
-         BlockReachFirst(field, home_side, scene.ball, scene.ball_velocity, scene.home.position,
-                         point, o.body, o.block_point, relax > 0.0, o.readiness);
+                    o.readiness);
 }
 
 bool SweepHolds(const FieldGeometry& field, Side home_side, const Scene& scene, const Frame& f,
@@ -110,19 +108,6 @@ std::string OptionsKey(const TeacherOptions& o) {
       std::snprintf(buf, sizeof buf, "/%.17g", v);
       key += buf;
     }
-  }
-  if (o.check_readiness && o.readiness.SweepSideOn()) {  // the sweep from the side
-    const rules::ReadinessParams& r = o.readiness;
-    std::snprintf(buf, sizeof buf, "/side=%.17g", r.sweep_side_angle);
-    key += buf;
-    for (double v : {r.sweep_side_reach, r.sweep_side_mouth_margin}) {
-      std::snprintf(buf, sizeof buf, "/%.17g", v);
-      key += buf;
-    }
-  }
-  if (o.check_readiness && o.block_point.acceleration != 0.0) {
-    std::snprintf(buf, sizeof buf, "/reach=%.17g", o.block_point.acceleration);
-    key += buf;
   }
   if (o.readiness.position_noise != 0.0) {  // widens the hysteresis; the default keeps its UUID
     std::snprintf(buf, sizeof buf, "/noise=%.17g", o.readiness.position_noise);

@@ -112,10 +112,6 @@ bool SweepReady(const AgentConfig& config, const Scene& world);
 /// half size in front of the goal line and clipped to the field. Field frame.
 Vec2 BlockTarget(const AgentConfig& config, const Scene& world);
 
-/// The robot as the block point's rules see it (rules::BlockPoint, rules::BlockReachFirst):
-/// its size, its centre's wall inset and its intercept speed (m/s) as approach speed.
-rules::RobotBody BlockBody(const AgentConfig& config);
-
 // ---------------------------------------------------------------------------------------
 // all actions
 

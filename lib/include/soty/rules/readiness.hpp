@@ -86,24 +86,6 @@ struct ReadinessParams {
   /// max(keep_margin, NoiseMargin(position_noise)), metres.
   double EffectiveKeepMargin() const;
 
-  // ---- The sweep from beside the ball (SweepFromSide; docs/edge.md 14, vss3v3)
-  /// sweep_ball may also start from beside the ball: SweepAngle up to this (radians, beyond
-  /// sweep_ready_angle; 0 = off, the readiness as it always was; hashed only when set). While
-  /// it runs the limit grows by sweep_keep_angle - sweep_ready_angle.
-  double sweep_side_angle = 0.0;
-  /// ... R within this of the ball (metres; + keep margin while running) ...
-  double sweep_side_reach = 0.30;
-  /// ... and R's straight run through the ball (along R -> ball) not heading into R's own
-  /// goal mouth widened by this beyond each post (metres): it knocks the ball off O's line
-  /// to the side, never at the goal. No goal-side condition.
-  double sweep_side_mouth_margin = 0.04;
-  /// A block danger R cannot block from where it stands (BlockReady and BlockReachFirst
-  /// refuse) is swept from the side instead when SweepFromSide allows it (1; 0 = only the
-  /// sweep's own dangers). Only with sweep_side_angle set.
-  double sweep_side_for_block = 1.0;
-  /// True when the sweep from the side is on (sweep_side_angle > 0).
-  bool SweepSideOn() const { return sweep_side_angle > 0.0; }
-
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -121,15 +103,6 @@ struct BlockPointParams {
   /// speed, plus turn_time seconds for turning).
   double gap = 0.12;
   double turn_time = 0.15;  ///< seconds
-  /// The race to the block point (m/s^2; 0 = off, the point and the readiness as they always
-  /// were). When set, R is taken to start from rest and speed up at this rate to its approach
-  /// speed (RunTime), and the ball to come along the line to the goal centre at its speed
-  /// towards the goal but at least the approach speed (an opponent's dribble); the point is
-  /// the one nearest the ball that R reaches first by a straight way clear of the ball, and R
-  /// may block from beside or upfield of the ball when it wins that race (BlockReachFirst).
-  /// Set to the robot's acceleration where dribbles are slow and the ramp long (vss3v3,
-  /// docs/edge.md section 10). Hashed only when set.
-  double acceleration = 0.0;
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
   void Hash(Hasher& h) const;
@@ -142,10 +115,6 @@ struct RobotBody {
   double size = 0.075;          ///< metres, side of the square robot
   double wall_inset = 0.0425;   ///< metres from the walls that the robot's centre keeps
   double approach_speed = 0.45; ///< m/s, the speed R is assumed to run at to the block point
-  /// m/s, R's top speed in the race to the block point (BlockPointParams::acceleration; the
-  /// ramp replaces the mean speed's allowance for it); 0 = approach_speed.
-  double top_speed = 0.0;
-  double RaceSpeed() const { return top_speed > 0.0 ? top_speed : approach_speed; }
 };
 
 /// The angle (radians, [0, pi]) at the ball between the direction own goal centre -> ball and
@@ -153,18 +122,9 @@ struct RobotBody {
 /// 0 when R or the goal centre coincides with the ball.
 double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot);
 
-/// True when R (defending `side`) may sweep from beside the ball (ReadinessParams::
-/// sweep_side_angle; false when it is 0): SweepAngle within sweep_side_angle (+
-/// sweep_keep_angle - sweep_ready_angle while `running`), R within sweep_side_reach (+ the
-/// keep margin while running) of the ball, and the ray from the ball along R -> ball not
-/// crossing R's goal line within goal_width / 2 + sweep_side_mouth_margin of its centre.
-bool SweepFromSide(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
-                   const ReadinessParams& params);
-
 /// True when R (defending `side`) is lined up for sweep_ball: SweepAngle within
 /// sweep_ready_angle (sweep_keep_angle while `running`) and R at most sweep_goal_side
-/// (+ keep_margin while running) upfield of the ball; or, when sweep_side_angle is set,
-/// SweepFromSide.
+/// (+ keep_margin while running) upfield of the ball.
 bool SweepReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, bool running,
                 const ReadinessParams& params);
 
@@ -182,18 +142,5 @@ Vec2 BlockPoint(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velo
 /// by keep_margin while `running`).
 bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Vec2 block_point,
                 bool running, const ReadinessParams& params);
-
-/// The seconds a robot starting from rest needs to run `distance` metres, speeding up at
-/// `acceleration` (m/s^2, > 0) to `speed` (m/s, > 0) and then holding it.
-double RunTime(double distance, double speed, double acceleration);
-
-/// True when R wins the race to `block_point` (BlockPointParams::acceleration; false when it
-/// is 0): its straight way there passes the ball at least block_clearance off (loosened by
-/// keep_margin while `running`) and R's RunTime there at body.RaceSpeed() plus turn_time is
-/// at most the ball's time to it, the ball running along the line to the goal centre at
-/// max(its speed towards the goal, body.approach_speed). Field frame; ball_velocity in m/s.
-bool BlockReachFirst(const FieldGeometry& field, Side side, Vec2 ball, Vec2 ball_velocity,
-                     Vec2 robot, Vec2 block_point, const RobotBody& body,
-                     const BlockPointParams& point, bool running, const ReadinessParams& params);
 
 }  // namespace soty::rules
