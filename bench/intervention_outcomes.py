@@ -78,13 +78,38 @@ def first_touch(d_r, d_o):
 
 
 def frame_of_r(f):
-    """ball, R, O positions in R's frame and the half length."""
+    """ball, R, O positions in R's frame and the half length (the ball's farthest x when the
+    log does not say its field's length)."""
     m = 1.0 if float(f.attrs["team_sides"][0]) < 0 else -1.0
     team = f["robot_team"][:]
     rob = f["robots"][:]
     o_idx = int(np.flatnonzero(team != team[0])[0])
-    return (f["ball"][:] * m, rob[:, 0, :2] * m, rob[:, o_idx, :2] * m,
-            float(f.attrs["field_length"]) / 2)
+    ball = f["ball"][:] * m
+    if "field_length" in f.attrs:
+        half = float(f.attrs["field_length"]) / 2
+    else:
+        half = float(np.max(np.abs(ball[:, 0])))
+    return ball, rob[:, 0, :2] * m, rob[:, o_idx, :2] * m, half
+
+
+class Log:
+    """One game log in R's frame: t (s), act (R's action column), ev (events), b, r, o (ball,
+    R, O positions), half (the half length), gw (the goal width, 0.40 m when not recorded);
+    with labels=True also the teacher's intervals beside it (GAME.labels.h5): st, en, cl."""
+
+
+def read_log(path, labels=False):
+    log = Log()
+    with h5py.File(path, "r") as f:
+        log.t = f["time"][:]
+        log.act = f["action"][:][:, 0]
+        log.ev = f["events"][:]
+        log.b, log.r, log.o, log.half = frame_of_r(f)
+        log.gw = float(f.attrs["goal_width"]) if "goal_width" in f.attrs else 0.40
+    if labels:
+        with h5py.File(path[:-3] + ".labels.h5", "r") as f:
+            log.st, log.en, log.cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+    return log
 
 
 def seg_distance(p, a, b):
@@ -98,11 +123,8 @@ def against(paths):
     in_way = [[], [], []]
     speed = []
     for p in paths:
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
-            b, r, _, half = frame_of_r(f)
+        lg = read_log(p)
+        t, act, ev, b, r, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.half
         fps = 1.0 / float(t[1] - t[0])
         for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
             g = int(e["frame"])
@@ -133,14 +155,9 @@ def danger(paths):
     frames = {1: 0, 2: 0}
     side = [[0, 0], [0, 0]]  # block starts [R not goal-side, goal-side]: [starts, O scores]
     for p in paths:
-        with h5py.File(p, "r") as f:
-            b, r, _, half = frame_of_r(f)
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
-        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
-            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        lg = read_log(p, labels=True)
+        t, act, ev, b, r, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.half
+        st, en, cl = lg.st, lg.en, lg.cl
         period = float(t[1] - t[0])
         kick = np.sort(ev["frame"][ev["kind"] == 0])
         g = ev[ev["kind"] == 1]
@@ -181,11 +198,8 @@ def danger(paths):
 def arrivals(paths):
     rows = []
     for p in paths:
-        with h5py.File(p, "r") as f:
-            b, r, o, half = frame_of_r(f)
-            t = f["time"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
+        lg = read_log(p)
+        t, act, ev, b, r, o, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.o, lg.half
         period = float(t[1] - t[0])
         goal = np.array([-half, 0.0])
         kick = np.sort(ev["frame"][ev["kind"] == 0])
@@ -247,13 +261,9 @@ def before(paths):
     rows, n, labelled, live, total = [], 0, 0, 0, 0
     secs = (3.0, 2.0, 1.0, 0.5)
     for p in paths:
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
-            b, r, o, half = frame_of_r(f)
-        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
-            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        lg = read_log(p, labels=True)
+        t, act, ev, b, r, o, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.o, lg.half
+        st, en, cl = lg.st, lg.en, lg.cl
         fps = 1.0 / float(t[1] - t[0])
         goal = np.array([-half, 0.0])
         total += len(act)
@@ -309,11 +319,9 @@ def beside(paths):
     lab = {c: {"n": 0, "o": {k: [0, 0] for k in kinds}, "frames": 0,
                "ff": {k: 0 for k in kinds}, "anyf": {k: 0 for k in kinds}} for c in (1, 2)}
     for p in paths:
-        with h5py.File(p, "r") as f:
-            b, r, _, half = frame_of_r(f)
-            t = f["time"][:]
-            ev = f["events"][:]
-            gw = float(f.attrs["goal_width"]) if "goal_width" in f.attrs else 0.40
+        lg = read_log(p, labels=True)
+        t, ev, b, r, half, gw = lg.t, lg.ev, lg.b, lg.r, lg.half, lg.gw
+        st, en, cl = lg.st, lg.en, lg.cl
         fps = 1.0 / float(t[1] - t[0])
         mouth = 0.5 * gw + 0.04
         ang = sweep_angle(b, r, half)
@@ -333,8 +341,6 @@ def beside(paths):
                 any_goal[k].append(bool(masks[k][g - back[0]:g - back[3] + 1].any()))
         kick = np.sort(ev["frame"][ev["kind"] == 0])
         gl = ev[ev["kind"] == 1]
-        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
-            st, en, cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
         for a, e, c in zip(st, en, cl):
             c = int(c)
             if c not in lab:
@@ -391,24 +397,9 @@ def main(argv):
         return 2
     rows = {a: [] for a in NAMES}
     for p in argv:
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            ball = f["ball"][:]
-            rob = f["robots"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
-            team = f["robot_team"][:]
-            sides = f.attrs["team_sides"]
-            half = float(f.attrs["field_length"]) / 2 if "field_length" in f.attrs else None
+        lg = read_log(p)
+        t, act, ev, ball, r, o, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.o, lg.half
         period = float(t[1] - t[0])
-        s = float(sides[0])  # -1: R's goal at -x
-        m = 1.0 if s < 0 else -1.0
-        ball = ball * m
-        r = rob[:, 0, :2] * m
-        o_idx = int(np.flatnonzero(team != team[0])[0])
-        o = rob[:, o_idx, :2] * m
-        if half is None:
-            half = float(np.max(np.abs(ball[:, 0])))
         goal = np.array([-half, 0.0])
         kick = np.sort(ev["frame"][ev["kind"] == 0])
         g = ev[ev["kind"] == 1]
