@@ -15,3 +15,7 @@ endforeach()
 # The experiment driver behind the README's "How it got there" (issue 5): not a benchmark.
 add_executable(intervention_lab intervention_lab.cpp)
 target_link_libraries(intervention_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
+
+# Labels from branched replays (docs/edge.md section 19): an experiment driver, not a benchmark.
+add_executable(rollout_lab rollout_lab.cpp)
+target_link_libraries(rollout_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
