@@ -67,6 +67,11 @@ struct Options {
   double margin = 0.0;    // an action is labelled only when it beats the recorded play by more
   double tie_keep = 1.0;  // fraction of tie rows (none, every value equal) kept, seeded
   bool check = false;     // rollout: also branch with R's own play and verify it is the log
+  // rollout: a fourth branch, R made to sweep for this many frames only (the anti-chattering
+  // hold makes it min_hold_frames): a perturbation with no intended effect, whose outcome is
+  // the reference for the chaotic part of every branch's (0: none)
+  int placebo = 0;
+  std::string reference = "base";  // dataset: the value an action must beat, base or placebo
 };
 
 game::GameConfig Config(const Options& o, int index) {
@@ -165,15 +170,15 @@ int Rollout(const Options& o) {
   if (o.out.empty()) throw UsageError("rollout: --out CSV");
   std::ofstream csv(o.out);
   if (!csv) throw DataError(o.out, "", "cannot write");
-  csv << "game,frame,goals_base,goals_sweep,goals_block,progress_base,progress_sweep,"
-         "progress_block\n";
+  csv << "game,frame,goals_base,goals_sweep,goals_block,goals_placebo,progress_base,"
+         "progress_sweep,progress_block,progress_placebo\n";
   long mismatches = 0, checked = 0;
   for (int g = 0; g < o.games; ++g) {
     const Recorded rec = Record(o, g);
     const auto hold = static_cast<std::int64_t>(std::lround(o.hold / rec.frame_period));
     const auto window = static_cast<std::int64_t>(std::lround(o.horizon / rec.frame_period));
     const std::vector<std::int64_t> frames = BranchFrames(rec, o.stride, window);
-    std::vector<std::array<Outcome, 3>> outcomes(frames.size());
+    std::vector<std::array<Outcome, 4>> outcomes(frames.size());
     std::mutex mutex;
     int done = 0;
     ParallelFor(static_cast<int>(frames.size()), o.threads, [&](int i) {
@@ -190,6 +195,7 @@ int Rollout(const Options& o) {
       oc[0].reached = true;
       oc[1] = Branch(o, g, f, f + window, 0, hold);
       oc[2] = Branch(o, g, f, f + window, 1, hold);
+      oc[3] = o.placebo > 0 ? Branch(o, g, f, f + window, 0, o.placebo) : oc[0];
       if (o.check && i % 50 == 0) {
         const Outcome same = Branch(o, g, f, f + window, -1, hold);
         std::lock_guard lock(mutex);
@@ -234,8 +240,8 @@ int Rollout(const Options& o) {
 struct Row {
   int game = 0;
   std::int64_t frame = 0;
-  std::array<int, 3> goals{};
-  std::array<double, 3> progress{};
+  std::array<int, 4> goals{};
+  std::array<double, 4> progress{};
 };
 
 std::vector<Row> ReadCsv(const std::string& path) {
@@ -248,8 +254,9 @@ std::vector<Row> ReadCsv(const std::string& path) {
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream s(line);
     Row r;
-    s >> r.game >> r.frame >> r.goals[0] >> r.goals[1] >> r.goals[2] >> r.progress[0] >>
-        r.progress[1] >> r.progress[2];
+    s >> r.game >> r.frame;
+    for (int& x : r.goals) s >> x;
+    for (double& x : r.progress) s >> x;
     if (!s) throw DataError(path, "", "bad row: " + line);
     rows.push_back(r);
   }
@@ -274,10 +281,11 @@ int Dataset(const Options& o) {
     ds.sources.push_back(rec.log.header.uuid);
     for (const Row& r : rows) {
       if (r.game != g) continue;
-      std::array<double, 3> v{};
-      for (int a = 0; a < 3; ++a)
+      std::array<double, 4> v{};
+      for (int a = 0; a < 4; ++a)
         v[static_cast<std::size_t>(a)] =
             r.goals[static_cast<std::size_t>(a)] + o.lambda * r.progress[static_cast<std::size_t>(a)];
+      if (o.reference == "placebo") v[0] = v[3];
       LabelClass y = LabelClass::kNone;
       if (v[1] > v[0] + o.margin && v[1] >= v[2]) y = LabelClass::kSweepBall;
       else if (v[2] > v[0] + o.margin && v[2] > v[1]) y = LabelClass::kBlock;
@@ -327,12 +335,14 @@ int main(int argc, char** argv) {
   roll->add_option("--stride", o.stride, "Frames between branched frames");
   roll->add_option("--hold", o.hold, "Seconds R is made to sweep or block");
   roll->add_option("--horizon", o.horizon, "Seconds after the branch over which goals count");
+  roll->add_option("--placebo", o.placebo, "Frames of a placebo sweep branch (0: none)");
   roll->add_flag("--check", o.check, "Also branch with R's own play: must equal the log");
   CLI::App* data = app.add_subcommand("dataset", "Label the branched frames, write a dataset");
   common(data);
   data->add_option("--csv", o.csv, "rollout's CSV");
   data->add_option("--lambda", o.lambda, "Weight of the ball's progress (per metre)");
   data->add_option("--margin", o.margin, "How much an action must beat the recorded play by");
+  data->add_option("--reference", o.reference, "base or placebo: the value to beat");
   data->add_option("--tie-keep", o.tie_keep, "Fraction of all-equal rows kept (as none)");
   CLI11_PARSE(app, argc, argv);
   try {
