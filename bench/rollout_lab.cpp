@@ -36,6 +36,7 @@
 #include "soty/core/parallel.hpp"
 #include "soty/core/random.hpp"
 #include "soty/game/match.hpp"
+#include "soty/game/tournament.hpp"
 #include "soty/io/dataset.hpp"
 #include "soty/rules/readiness.hpp"
 #include "soty/rules/stoppages.hpp"
@@ -53,8 +54,10 @@ struct Options {
   std::string preset;
   double vision_latency = 0.0;
   bool predict = false;
-  double position_noise = 0.0;
-  double heading_noise = 0.0;
+  // The camera's noise, metres and radians; below 0: the games' own (training games 0, as
+  // soty-record sim; tournament games 2 mm / 0.02 rad, as soty-play match and the lab)
+  double position_noise = -1.0;
+  double heading_noise = -1.0;
   std::string base = "none";  // R's intervention in the recorded game: none or teacher
   int stride = 10;            // frames between branched frames
   double hold = 1.0;          // seconds R is made to sweep or block
@@ -71,14 +74,29 @@ struct Options {
   // hold makes it min_hold_frames): a perturbation with no intended effect, whose outcome is
   // the reference for the chaotic part of every branch's (0: none)
   int placebo = 0;
+  // rollout: branch only the frames with a goal in their window (what the leverage of
+  // docs/edge.md section 19 counts), and play tournament games (the lab's: default teams,
+  // game::GameSeed, 2 mm / 0.02 rad camera, alternating kick-offs and body order) instead of
+  // the recipe's training games
+  bool before_goals = false;
+  bool tournament = false;
   std::string reference = "base";  // dataset: the value an action must beat, base or placebo
 };
 
 game::GameConfig Config(const Options& o, int index) {
   const FieldGeometry field = *FieldGeometry::FromName(o.field);
-  game::GameConfig c = game::TrainingGame(field, o.seed, index, 300.0);
-  c.world.position_noise = o.position_noise;
-  c.world.heading_noise = o.heading_noise;
+  game::GameConfig c;
+  if (o.tournament) {  // as intervention_lab's games
+    c.SetField(field);
+    c.seed = game::GameSeed(o.seed, index);
+    c.referee.duration = 300.0;
+    c.referee.first_kickoff_team = index % 2;
+    c.first_body_team = (index / 2) % 2;
+  } else {
+    c = game::TrainingGame(field, o.seed, index, 300.0);
+  }
+  c.world.position_noise = o.position_noise >= 0 ? o.position_noise : o.tournament ? 0.002 : 0.0;
+  c.world.heading_noise = o.heading_noise >= 0 ? o.heading_noise : o.tournament ? 0.02 : 0.0;
   game::Conditions conditions;
   conditions.preset = o.preset;
   conditions.sensing.vision_latency = o.vision_latency;
@@ -158,11 +176,17 @@ Recorded Record(const Options& o, int index) {
   return rec;
 }
 
-std::vector<std::int64_t> BranchFrames(const Recorded& rec, int stride, std::int64_t window) {
+std::vector<std::int64_t> BranchFrames(const Recorded& rec, int stride, std::int64_t window,
+                                       bool before_goals) {
   std::vector<std::int64_t> frames;
   const auto n = static_cast<std::int64_t>(rec.playable.size());
-  for (std::int64_t f = stride; f + window < n; f += stride)
-    if (rec.playable[static_cast<std::size_t>(f)]) frames.push_back(f);
+  for (std::int64_t f = stride; f + window < n; f += stride) {
+    if (!rec.playable[static_cast<std::size_t>(f)]) continue;
+    bool goal = false;
+    for (const Event& e : rec.log.events)
+      goal = goal || (e.kind == EventKind::kGoal && e.frame > f && e.frame <= f + window);
+    if (goal || !before_goals) frames.push_back(f);
+  }
   return frames;
 }
 
@@ -177,7 +201,7 @@ int Rollout(const Options& o) {
     const Recorded rec = Record(o, g);
     const auto hold = static_cast<std::int64_t>(std::lround(o.hold / rec.frame_period));
     const auto window = static_cast<std::int64_t>(std::lround(o.horizon / rec.frame_period));
-    const std::vector<std::int64_t> frames = BranchFrames(rec, o.stride, window);
+    const std::vector<std::int64_t> frames = BranchFrames(rec, o.stride, window, o.before_goals);
     std::vector<std::array<Outcome, 4>> outcomes(frames.size());
     std::mutex mutex;
     int done = 0;
@@ -271,7 +295,7 @@ int Dataset(const Options& o) {
   rules::HostView view;
   view.vision_latency = o.vision_latency;
   view.predict = o.predict;
-  SituationParams params = rules::NoiseAwareSituation(SituationParams{}, o.position_noise);
+  SituationParams params = rules::NoiseAwareSituation(SituationParams{}, std::max(0.0, o.position_noise));
   std::array<long, 3> counts{};
   Rng rng(Mix64(o.seed ^ 0x9e3779b97f4a7c15ULL));
   for (int g = 0; g < o.games; ++g) {
@@ -326,6 +350,7 @@ int main(int argc, char** argv) {
     s->add_flag("--predict", o.predict, "Both ASMs predict forward");
     s->add_option("--position-noise", o.position_noise, "Camera noise (m)");
     s->add_option("--heading-noise", o.heading_noise, "Camera noise (rad)");
+    s->add_flag("--tournament", o.tournament, "Tournament games (the lab's), not training games");
     s->add_option("--base", o.base, "R's intervention in the recorded games: none or teacher");
     s->add_option("--threads", o.threads, "Worker threads");
     s->add_option("--out", o.out, "Output file");
@@ -336,6 +361,7 @@ int main(int argc, char** argv) {
   roll->add_option("--hold", o.hold, "Seconds R is made to sweep or block");
   roll->add_option("--horizon", o.horizon, "Seconds after the branch over which goals count");
   roll->add_option("--placebo", o.placebo, "Frames of a placebo sweep branch (0: none)");
+  roll->add_flag("--before-goals", o.before_goals, "Branch only frames with a goal in the window");
   roll->add_flag("--check", o.check, "Also branch with R's own play: must equal the log");
   CLI::App* data = app.add_subcommand("dataset", "Label the branched frames, write a dataset");
   common(data);
