@@ -159,6 +159,9 @@ struct Recorded {
   io::GameLog log;
   std::vector<bool> playable;
   double frame_period = 1.0 / 60.0;
+  // The ball's true x towards O's goal after each frame, metres (R's frame): the log holds
+  // what the camera saw, the branches measure the world.
+  std::vector<double> progress;
 };
 
 Recorded Record(const Options& o, int index) {
@@ -166,10 +169,15 @@ Recorded Record(const Options& o, int index) {
   auto clock = std::make_shared<Clock>();
   c.policy = BasePolicy(o, c);
   c.policy_name = "rollout";
-  c.on_frame = [clock](const sim::World& w) { clock->frame = w.frame(); };
+  Recorded rec;
+  const double sign = c.teams[0].agent.side == Side::kNegX ? 1.0 : -1.0;
+  c.on_frame = [clock, &rec, sign](const sim::World& w) {
+    clock->frame = w.frame();
+    rec.progress.resize(static_cast<std::size_t>(w.frame()) + 1);
+    rec.progress[static_cast<std::size_t>(w.frame())] = sign * w.ball().x;
+  };
   c.keep_log = true;
   game::GameResult r = game::RunGame(c);
-  Recorded rec;
   rec.log = std::move(*r.log);
   rec.playable = rules::PlayableFrames(rec.log);
   rec.frame_period = c.world.frame_period;
@@ -214,8 +222,7 @@ int Rollout(const Options& o) {
         if (e.kind == EventKind::kGoal && e.frame > f && e.frame <= f + window)
           gd += e.team == 0 ? 1 : -1;
       oc[0].goal_difference = gd;
-      const double sign = rec.log.header.team_sides[0] == Side::kNegX ? 1.0 : -1.0;
-      oc[0].progress = sign * rec.log.ball[static_cast<std::size_t>(f + window)].x;
+      oc[0].progress = rec.progress.at(static_cast<std::size_t>(f + window));
       oc[0].reached = true;
       oc[1] = Branch(o, g, f, f + window, 0, hold);
       oc[2] = Branch(o, g, f, f + window, 1, hold);
