@@ -34,6 +34,10 @@ def main():
     ap.add_argument("--stride", type=int, default=10, help="the rollout's --stride (frames)")
     a = ap.parse_args()
     rows = list(csv.DictReader(open(a.csv)))
+    complete = [r for r in rows if None not in r.values()]
+    if len(complete) < len(rows):  # a rollout still writing: its last line is cut
+        print(f"{a.csv}: {len(rows) - len(complete)} incomplete row(s) left out")
+    rows = complete
     if not rows:
         raise SystemExit(f"{a.csv}: no rows")
     actions = ["sweep", "block", "sweep|block"] + (["placebo"] if "goals_placebo" in rows[0] else [])
