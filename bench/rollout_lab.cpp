@@ -10,7 +10,10 @@
 //   rollout_lab rollout --games 6 --seed 1 --field vss3v3 --out values.csv
 //     plays the recipe's training games (game::TrainingGame, as soty-record sim) and writes a
 //     row per branched frame: game, frame, the goal difference R - O in the window for the
-//     recorded game, the sweep and the block, and the ball's progress (R's frame, metres).
+//     recorded game, the sweep, the block and the placebo (--placebo N: R made to sweep for N
+//     frames, a perturbation with no intended effect; without it, the recorded game's), and
+//     the ball's progress (R's frame, metres) at the window's end for each. --tournament plays
+//     the lab's games instead, --before-goals branches only frames with a goal in the window.
 //   rollout_lab dataset --csv values.csv --games 6 --seed 1 --field vss3v3 --out train.h5
 //     labels each branched frame with the action that did best (ties: none) and writes a
 //     soty-train dataset of those frames, with the situation variables the recipe's dataset
@@ -257,9 +260,10 @@ int Rollout(const Options& o) {
       changed_b += oc[2].goal_difference != oc[0].goal_difference;
       better_b += oc[2].goal_difference > oc[0].goal_difference;
     }
-    std::printf("game %d: %zu branched frames; sweep changes the goals at %ld (better %ld), "
-                "block at %ld (better %ld)\n",
-                g, frames.size(), changed_s, better_s, changed_b, better_b);
+    std::printf(
+        "game %d: %zu branched frames; sweep changes the goals at %ld (better %ld), "
+        "block at %ld (better %ld)\n",
+        g, frames.size(), changed_s, better_s, changed_b, better_b);
     std::fflush(stdout);
   }
   if (o.check)
@@ -302,7 +306,8 @@ int Dataset(const Options& o) {
   rules::HostView view;
   view.vision_latency = o.vision_latency;
   view.predict = o.predict;
-  SituationParams params = rules::NoiseAwareSituation(SituationParams{}, std::max(0.0, o.position_noise));
+  SituationParams params =
+      rules::NoiseAwareSituation(SituationParams{}, std::max(0.0, o.position_noise));
   std::array<long, 3> counts{};
   Rng rng(Mix64(o.seed ^ 0x9e3779b97f4a7c15ULL));
   for (int g = 0; g < o.games; ++g) {
@@ -314,12 +319,14 @@ int Dataset(const Options& o) {
       if (r.game != g) continue;
       std::array<double, 4> v{};
       for (int a = 0; a < 4; ++a)
-        v[static_cast<std::size_t>(a)] =
-            r.goals[static_cast<std::size_t>(a)] + o.lambda * r.progress[static_cast<std::size_t>(a)];
+        v[static_cast<std::size_t>(a)] = r.goals[static_cast<std::size_t>(a)] +
+                                         o.lambda * r.progress[static_cast<std::size_t>(a)];
       if (o.reference == "placebo") v[0] = v[3];
       LabelClass y = LabelClass::kNone;
-      if (v[1] > v[0] + o.margin && v[1] >= v[2]) y = LabelClass::kSweepBall;
-      else if (v[2] > v[0] + o.margin && v[2] > v[1]) y = LabelClass::kBlock;
+      if (v[1] > v[0] + o.margin && v[1] >= v[2])
+        y = LabelClass::kSweepBall;
+      else if (v[2] > v[0] + o.margin && v[2] > v[1])
+        y = LabelClass::kBlock;
       const bool tie = v[0] == v[1] && v[1] == v[2];
       if (tie && Uniform(rng, 0.0, 1.0) >= o.tie_keep) continue;
       ds.X.push_back(X[static_cast<std::size_t>(r.frame)]);
@@ -332,8 +339,7 @@ int Dataset(const Options& o) {
   std::ostringstream notes;
   notes << "rollout_lab dataset: csv=" << o.csv << " lambda=" << o.lambda << " margin=" << o.margin
         << " tie_keep=" << o.tie_keep << " field=" << o.field << " preset=" << o.preset
-        << " vision_latency=" << o.vision_latency << " predict=" << o.predict
-        << " base=" << o.base;
+        << " vision_latency=" << o.vision_latency << " predict=" << o.predict << " base=" << o.base;
   ds.notes = notes.str();
   ds.uuid = NameUuid(ds.notes + "/" + std::to_string(ds.size()));
   io::WriteDataset(o.out, ds);
