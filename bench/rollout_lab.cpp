@@ -13,7 +13,8 @@
 //     recorded game, the sweep, the block and the placebo (--placebo N: R made to sweep for N
 //     frames, a perturbation with no intended effect; without it, the recorded game's), and
 //     the ball's progress (R's frame, metres) at the window's end for each. --tournament plays
-//     the lab's games instead, --before-goals branches only frames with a goal in the window.
+//     soty-play match's games instead (game::TournamentGame), --before-goals branches only frames
+//     with a goal in the window.
 //   rollout_lab dataset --csv values.csv --games 6 --seed 1 --field vss3v3 --out train.h5
 //     labels each branched frame with the action that did best (ties: none) and writes a
 //     soty-train dataset of those frames, with the situation variables the recipe's dataset
@@ -24,7 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -78,8 +78,8 @@ struct Options {
   // the reference for the chaotic part of every branch's (0: none)
   int placebo = 0;
   // rollout: branch only the frames with a goal in their window (what the leverage of
-  // docs/edge.md section 19 counts), and play tournament games (the lab's: default teams,
-  // game::GameSeed, 2 mm / 0.02 rad camera, alternating kick-offs and body order) instead of
+  // docs/edge.md section 19 counts), and play soty-play match's games (game::TournamentGame:
+  // default teams, 2 mm / 0.02 rad camera, alternating kick-offs and body order) instead of
   // the recipe's training games
   bool before_goals = false;
   bool tournament = false;
@@ -87,23 +87,23 @@ struct Options {
 };
 
 game::GameConfig Config(const Options& o, int index) {
-  const FieldGeometry field = *FieldGeometry::FromName(o.field);
-  game::GameConfig c;
-  if (o.tournament) {  // as intervention_lab's games
-    c.SetField(field);
-    c.seed = game::GameSeed(o.seed, index);
-    c.referee.duration = 300.0;
-    c.referee.first_kickoff_team = index % 2;
-    c.first_body_team = (index / 2) % 2;
-  } else {
-    c = game::TrainingGame(field, o.seed, index, 300.0);
-  }
-  c.world.position_noise = o.position_noise >= 0 ? o.position_noise : o.tournament ? 0.002 : 0.0;
-  c.world.heading_noise = o.heading_noise >= 0 ? o.heading_noise : o.tournament ? 0.02 : 0.0;
   game::Conditions conditions;
   conditions.preset = o.preset;
   conditions.sensing.vision_latency = o.vision_latency;
   conditions.predict = o.predict;
+  if (o.tournament) {  // soty-play match's games
+    game::TournamentOptions t;
+    t.field = o.field;
+    t.seed = o.seed;
+    t.games = o.games;
+    if (o.position_noise >= 0) t.position_noise = o.position_noise;
+    if (o.heading_noise >= 0) t.heading_noise = o.heading_noise;
+    t.conditions = conditions;
+    return game::TournamentGame(t, std::nullopt, index);
+  }
+  game::GameConfig c = game::TrainingGame(*FieldGeometry::FromName(o.field), o.seed, index, 300.0);
+  c.world.position_noise = std::max(0.0, o.position_noise);
+  c.world.heading_noise = std::max(0.0, o.heading_noise);
   conditions.Apply(&c);
   return c;
 }
@@ -121,8 +121,23 @@ struct Clock {
 struct Outcome {
   int goal_difference = 0;  // R - O in (from, to]
   double progress = 0.0;    // the ball's x towards O's goal at `to`, metres (R's frame)
-  bool reached = false;     // the game reached frame `to`
 };
+
+// Goals of each team (R, O) in frames (from, to].
+std::array<int, 2> WindowGoals(const std::vector<Event>& events, std::int64_t from,
+                               std::int64_t to) {
+  std::array<int, 2> goals{};
+  for (const Event& e : events)
+    if (e.kind == EventKind::kGoal && e.frame > from && e.frame <= to &&
+        (e.team == 0 || e.team == 1))
+      ++goals[static_cast<std::size_t>(e.team)];
+  return goals;
+}
+
+int GoalDifference(const std::vector<Event>& events, std::int64_t from, std::int64_t to) {
+  const std::array<int, 2> g = WindowGoals(events, from, to);
+  return g[0] - g[1];
+}
 
 // Plays game `index` to frame `to` with R forced to `forced` (0 sweep, 1 block, -1 none) from
 // frame `from` for `hold_frames` frames. Counts the goals of (from, to].
@@ -146,15 +161,9 @@ Outcome Branch(const Options& o, int index, std::int64_t from, std::int64_t to, 
   Outcome out;
   c.on_frame = [clock, &out, to, sign](const sim::World& w) {
     clock->frame = w.frame();
-    if (w.frame() == to) {
-      out.progress = sign * w.ball().x;
-      out.reached = true;
-    }
+    if (w.frame() == to) out.progress = sign * w.ball().x;
   };
-  const game::GameResult r = game::RunGame(c);
-  for (const Event& e : r.events)
-    if (e.kind == EventKind::kGoal && e.frame > from && e.frame <= to)
-      out.goal_difference += e.team == 0 ? 1 : -1;
+  out.goal_difference = GoalDifference(game::RunGame(c).events, from, to);
   return out;
 }
 
@@ -193,10 +202,8 @@ std::vector<std::int64_t> BranchFrames(const Recorded& rec, int stride, std::int
   const auto n = static_cast<std::int64_t>(rec.playable.size());
   for (std::int64_t f = stride; f + window < n; f += stride) {
     if (!rec.playable[static_cast<std::size_t>(f)]) continue;
-    bool goal = false;
-    for (const Event& e : rec.log.events)
-      goal = goal || (e.kind == EventKind::kGoal && e.frame > f && e.frame <= f + window);
-    if (goal || !before_goals) frames.push_back(f);
+    const std::array<int, 2> goals = WindowGoals(rec.log.events, f, f + window);
+    if (!before_goals || goals[0] + goals[1] > 0) frames.push_back(f);
   }
   return frames;
 }
@@ -220,13 +227,8 @@ int Rollout(const Options& o) {
       const std::int64_t f = frames[static_cast<std::size_t>(i)];
       auto& oc = outcomes[static_cast<std::size_t>(i)];
       // The recorded game's window, from the log (the same game: see --check).
-      int gd = 0;
-      for (const Event& e : rec.log.events)
-        if (e.kind == EventKind::kGoal && e.frame > f && e.frame <= f + window)
-          gd += e.team == 0 ? 1 : -1;
-      oc[0].goal_difference = gd;
+      oc[0].goal_difference = GoalDifference(rec.log.events, f, f + window);
       oc[0].progress = rec.progress.at(static_cast<std::size_t>(f + window));
-      oc[0].reached = true;
       oc[1] = Branch(o, g, f, f + window, 0, hold);
       oc[2] = Branch(o, g, f, f + window, 1, hold);
       oc[3] = o.placebo > 0 ? Branch(o, g, f, f + window, 0, o.placebo) : oc[0];
@@ -240,7 +242,7 @@ int Rollout(const Options& o) {
       }
       std::lock_guard lock(mutex);
       if (++done % 200 == 0)
-        std::fprintf(stderr, "game %d: %d of %zu branched frames\n", g + 1, done, frames.size());
+        std::fprintf(stderr, "game %d: %d of %zu branched frames\n", g, done, frames.size());
     });
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const auto& oc = outcomes[i];
@@ -363,7 +365,7 @@ int main(int argc, char** argv) {
     s->add_flag("--predict", o.predict, "Both ASMs predict forward");
     s->add_option("--position-noise", o.position_noise, "Camera noise (m)");
     s->add_option("--heading-noise", o.heading_noise, "Camera noise (rad)");
-    s->add_flag("--tournament", o.tournament, "Tournament games (the lab's), not training games");
+    s->add_flag("--tournament", o.tournament, "soty-play match's games, not training games");
     s->add_option("--base", o.base, "R's intervention in the recorded games: none or teacher");
     s->add_option("--threads", o.threads, "Worker threads");
     s->add_option("--out", o.out, "Output file");
