@@ -96,7 +96,7 @@ struct Knobs {
   std::optional<bool> encoder_pose;  // the world's (sim::WorldDef::encoder_pose), after --preset
   std::optional<bool> track_odometry;  // the hosts' (sim::SensingDef::track_odometry)
   std::optional<double> turn_efficiency, encoder_mismatch;  // the world's, after --preset
-  std::optional<double> restart_pause;  // seconds, the referee's (sim::RefereeDef)
+  std::optional<double> restart_pause;  // seconds, the referee's (rules::RefereeDef)
   std::optional<double> both_velocity_window;  // seconds, both agents' velocity estimates
 };
 

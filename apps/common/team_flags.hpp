@@ -11,7 +11,7 @@ namespace soty::app {
 
 /// --set-plays FILE, --no-set-plays (into *no_set_plays; `who` says whose set plays it turns
 /// off) and --strategies FILE, into `tp`.
-inline void AddTeamFileFlags(CLI::App* cmd, game::TeamPlayOptions* tp, bool* no_set_plays,
+inline void AddTeamFileFlags(CLI::App* cmd, team::TeamPlayOptions* tp, bool* no_set_plays,
                              const std::string& who) {
   CLI::Option* set_plays_file =
       cmd->add_option(

@@ -63,7 +63,7 @@ soty::game::GameResult PlayLive(const MatchArgs& a, soty::game::GameConfig confi
   lv.speed = a.speed;
   lv.view = view;
   if (!a.keys.empty()) lv.keys = soty::view::ReadScriptedKeys(a.keys);
-  const soty::team::StrategyBook book = soty::game::LoadStrategyBook(t.team_play, t.team_size);
+  const soty::team::StrategyBook book = soty::team::LoadStrategyBook(t.team_play, t.team_size);
   const soty::game::TeamControllerFactory inner = config.controllers;
   soty::view::LiveReport report;  // outlives the controller, which the game owns
   bool live = false;
@@ -348,7 +348,7 @@ void AddHost(CLI::App* h, HostArgs& a) {
                 "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a team "
                 "controller; docs/host.md)")
       ->check(CLI::IsMember({1, 3}))->capture_default_str();
-  soty::game::TeamPlayOptions& tp = a.o.team_play;
+  soty::team::TeamPlayOptions& tp = a.o.team_play;
   h->add_option("--strategy", tp.strategy,
                 "With --team-size 3: the team's strategy (3-0-0, 1-1-1, 0-2-1); without it "
                 "each robot its own ASM");
@@ -595,7 +595,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   match->add_option("--opponent-speed", m.tournament.opponent_speed,
                     "O's top speed, m/s (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
-  soty::game::TeamPlayOptions& tp = m.tournament.team_play;
+  soty::team::TeamPlayOptions& tp = m.tournament.team_play;
   match->add_option("--strategy", tp.strategy,
                     "With --team-size 3: R's strategy (3-0-0, 1-1-1, 0-2-1); without it R's "
                     "robots each play their own ASM (the independent baseline)");

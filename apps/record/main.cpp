@@ -15,7 +15,7 @@
 #include "common/live.hpp"
 #include "soty/core/error.hpp"
 #include "soty/game/match.hpp"
-#include "soty/host/serve.hpp"
+#include "soty/host/host.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/vision/calibrate.hpp"
 #include "soty/vision/record.hpp"

@@ -7,7 +7,8 @@
 #include <cstdio>
 
 #include "soty/game/match.hpp"
-#include "soty/sim/referee.hpp"
+#include "soty/game/world_rules.hpp"
+#include "soty/rules/referee.hpp"
 #include "soty/sim/world.hpp"
 
 namespace soty::game {
@@ -24,18 +25,20 @@ std::uint64_t SimOnlyHash() {
   o.team = 1;
   o.def.max_wheel_speed = 0.8;
   sim::World world(wd, {r, o});
-  sim::RefereeDef rd;
+  rules::RefereeDef rd;
   rd.duration = 40.0;
   rd.stuck_time = 4.0;
   rd.seed = 78;
-  sim::Referee referee(rd, wd, {Side::kNegX, Side::kPosX});
+  rules::Referee referee(rd, PitchOf(wd), {Side::kNegX, Side::kPosX});
+  WorldHands hands(world);
+  rules::PitchState pitch;
   io::GameLog log;
   log.header.robot_team = {0, 1};
   log.header.robot_id = {0, 0};
   sim::Snapshot s;
   while (!referee.finished()) {
     const std::size_t n = referee.events().size();
-    referee.Update(world);
+    referee.Update(ReadPitch(world, &pitch), hands);
     for (std::size_t i = n; i < referee.events().size(); ++i) {
       const Event& e = referee.events()[i];
       log.events.push_back({e.frame, static_cast<io::EventKind>(e.kind), e.team});

@@ -86,3 +86,45 @@ TEST(SensingInGames, TheHoldLastsTheSameTimeWhenTheHostDecidesPerCameraFrame) {
 
 }  // namespace
 }  // namespace soty::game
+
+namespace soty::game {
+namespace {
+
+// Three a side plays the same frame pipeline as one on one (pipeline::FrameLoop): the
+// sensing flags work for it too, and a seeded game repeats exactly.
+GameConfig TeamGame(const SensingDef& s, bool predict) {
+  GameConfig c;
+  c.SetField(FieldGeometry::Vss3v3());
+  c.SetTeamSize(3);
+  c.seed = 11;
+  c.referee.duration = 15.0;
+  c.world.position_noise = 0.005;
+  c.world.heading_noise = 0.05;
+  c.world.sensing = s;
+  c.SetPrediction(predict);
+  c.keep_log = true;
+  return c;
+}
+
+TEST(SensingInGames, ThreeASideTakesTheSensingAndRepeatsExactly) {
+  SensingDef late;
+  late.vision_latency = 0.05;
+  late.frame_drop = 0.1;
+  const GameResult a = RunGame(TeamGame(late, true)), b = RunGame(TeamGame(late, true));
+  ASSERT_TRUE(a.log && b.log);
+  EXPECT_EQ(ContentHash(*a.log), ContentHash(*b.log));
+  EXPECT_EQ(a.log->ball_observed, b.log->ball_observed);
+  EXPECT_EQ(a.goals, b.goals);
+  // Six robots, each frame's observed flags logged; some frames lost.
+  EXPECT_EQ(a.log->robots_observed.size(), a.log->ball_observed.size() * 6);
+  std::size_t lost = 0;
+  for (std::uint8_t o : a.log->ball_observed) lost += o == 0;
+  EXPECT_GT(lost, 0u);
+  // The late view changes the play.
+  const GameResult ideal = RunGame(TeamGame({}, false));
+  EXPECT_NE(ContentHash(*ideal.log), ContentHash(*a.log));
+  EXPECT_NE(ideal.uuid, a.uuid);
+}
+
+}  // namespace
+}  // namespace soty::game

@@ -3,7 +3,7 @@
 // from a camera (OnFrame) deciding as datagrams do.
 #include <gtest/gtest.h>
 
-#include "soty/sim/placement.hpp"
+#include "soty/rules/placement.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -160,7 +160,7 @@ TEST(HostCore, AnswersTheLeagueRefereesFoulsWithSotysPlacement) {
     EXPECT_TRUE(core.OnReferee(net::EncodeRefereeCommand({f, c, 0, 1.0, 1}), &out));
     return out;
   };
-  const sim::PlacementGeometry g;
+  const rules::PlacementGeometry g;
   const FieldGeometry& f = o.field;
   // R (blue, defends -x) takes a penalty kick: just behind O's penalty mark (+x).
   HostOutput p = send(net::Foul::kPenaltyKick, net::TeamColor::kBlue);
@@ -512,8 +512,8 @@ TEST(HostCore, ATeamAnswersEveryFoulWithAPlacementOfAllItsRobots) {
     return out;
   };
   frame(0);
-  const sim::PlacementGeometry g;  // the referee's defaults, as the host's shadow referee
-  std::vector<sim::RobotSlot> slots = {{0, 0}, {0, 1}, {0, 2}};
+  const rules::PlacementGeometry g;  // the referee's defaults, as the host's shadow referee
+  std::vector<rules::RobotSlot> slots = {{0, 0}, {0, 1}, {0, 2}};
   int placements = 0;
   for (const net::Foul foul : {net::Foul::kKickoff, net::Foul::kPenaltyKick, net::Foul::kFreeKick,
                                net::Foul::kGoalKick, net::Foul::kFreeBall}) {
@@ -532,8 +532,8 @@ TEST(HostCore, ATeamAnswersEveryFoulWithAPlacementOfAllItsRobots) {
       const int team = kind == RestartKind::kFreeBall ? -1
                        : colour == net::TeamColor::kBlue ? 0
                                                          : 1;
-      const Vec2 where = sim::FreeBallSpots(o.field)[0];  // quadrant 3 is (-x, -y)
-      const sim::Placement want = sim::PlaceRestart(o.field, {Side::kNegX, Side::kPosX}, slots,
+      const Vec2 where = rules::FreeBallSpots(o.field)[0];  // quadrant 3 is (-x, -y)
+      const rules::Placement want = rules::PlaceRestart(o.field, {Side::kNegX, Side::kPosX}, slots,
                                                     {kind, team}, where, g);
       for (std::size_t k = 0; k < 3; ++k) {
         EXPECT_EQ(out.placement->robots[k].id, k);
@@ -630,19 +630,20 @@ TEST(HostCore, TeamOptionsAreChecked) {
   EXPECT_THROW(HostCore core(o), UsageError);
 }
 
-TEST(HostCore, TheHostsSizesAndDriveAreTheFieldPresets) {
+TEST(HostCore, TheHostsSizesAndDriveAreTheLeaguesHardware) {
+  // The simulator builds the same hardware (tests/sim/vss3v3_test.cpp checks its presets).
   const HostOptions d;
-  const sim::WorldDef w = sim::WorldDef::Preset(FieldGeometry::Vss3v3());
-  EXPECT_EQ(d.wheel_track, w.wheel_track);
-  EXPECT_EQ(d.robot_size, w.robot_size);
-  EXPECT_EQ(d.ball_radius, w.ball_radius);
-  EXPECT_EQ(d.max_acceleration,
-            sim::RobotDef::Preset(FieldGeometry::Vss3v3()).max_wheel_deceleration);
+  const link::LeagueHardware v = link::HardwareOf(FieldGeometry::Vss3v3());
+  EXPECT_EQ(d.wheel_track, v.wheel_track);
+  EXPECT_EQ(d.robot_size, v.robot_size);
+  EXPECT_EQ(d.ball_radius, v.ball_radius);
+  EXPECT_EQ(d.max_acceleration, v.max_wheel_deceleration);
   HostOptions m;
   m.UsePreset(FieldGeometry::Mirosot96());
   EXPECT_EQ(m.field.name, "mirosot96");
-  EXPECT_EQ(m.wheel_track, sim::WorldDef::Preset(FieldGeometry::Mirosot96()).wheel_track);
-  EXPECT_EQ(m.ball_radius, sim::WorldDef::Preset(FieldGeometry::Mirosot96()).ball_radius);
+  EXPECT_EQ(m.wheel_track, link::HardwareOf(FieldGeometry::Mirosot96()).wheel_track);
+  EXPECT_EQ(m.ball_radius, link::HardwareOf(FieldGeometry::Mirosot96()).ball_radius);
+  EXPECT_NE(m.ball_radius, d.ball_radius);
 }
 
 TEST(HostCore, ATeamsLiveLogHoldsBothTeams) {

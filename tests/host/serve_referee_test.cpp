@@ -134,7 +134,7 @@ struct Served {
     def.field = FieldGeometry::Vss3v3();
     def.ball_radius = 0.0215;
     world = std::make_unique<sim::World>(def, specs);
-    for (int k = 0; k < 2; ++k) world->OverrideWheels(k, sim::WheelSpeeds{});
+    for (int k = 0; k < 2; ++k) world->OverrideWheels(k, link::WheelSpeeds{});
   }
 };
 
@@ -164,7 +164,7 @@ std::vector<std::uint8_t> PlacementBytes(net::TeamColor team, double x, double y
 }
 
 // A robot may be placed in a goal box (soty's own goal-kick placement puts the goal-keeper
-// there, sim::PlaceRestart), not beside the goal behind the goal line.
+// there, rules::PlaceRestart), not beside the goal behind the goal line.
 TEST(ServeReferee, APlacementInTheGoalMouthIsTakenOneBesideTheGoalIsRefused) {
   Served s;
   ServeReferee r(RefOptions(), s.def);
@@ -245,7 +245,7 @@ TEST(ServeReferee, ThreeASideSendsTheGoalAreaFoulsWithTheKickersColour) {
   for (int t = 0; t < 2; ++t)
     for (int k = 0; k < 3; ++k) s.specs.push_back({t, k, {}});
   s.world = std::make_unique<sim::World>(s.def, s.specs);
-  for (int k = 0; k < 6; ++k) s.world->OverrideWheels(k, sim::WheelSpeeds{});
+  for (int k = 0; k < 6; ++k) s.world->OverrideWheels(k, link::WheelSpeeds{});
   ServeRefereeOptions o = RefOptions();
   o.rules.fouls = true;
   o.placement_time = 0;

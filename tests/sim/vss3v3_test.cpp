@@ -171,6 +171,20 @@ TEST(Vss3v3Preset, PresetsAreValidAndMirosotKeepsThePapersRobots) {
   EXPECT_NE(why.find("wheel_peak_command"), std::string::npos) << why;
 }
 
+TEST(Vss3v3Preset, TheWorldsRobotsAndBallAreTheLeaguesHardware) {
+  // One place for the league's sizes and braking (link::HardwareOf), which the live host
+  // takes without the physics.
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    const link::LeagueHardware h = link::HardwareOf(f);
+    const WorldDef w = WorldDef::Preset(f);
+    EXPECT_EQ(w.robot_size, h.robot_size) << f.name;
+    EXPECT_EQ(w.ball_radius, h.ball_radius) << f.name;
+    EXPECT_EQ(w.wheel_track, h.wheel_track) << f.name;
+    EXPECT_EQ(RobotDef::Preset(f).max_wheel_deceleration, h.max_wheel_deceleration) << f.name;
+  }
+  EXPECT_EQ(WorldDef::Preset(FieldGeometry::Mirosot96()).ball_radius, WorldDef{}.ball_radius);
+}
+
 TEST(Vss3v3Preset, MotorResponse) {
   const RobotDef r = RobotDef::Preset(FieldGeometry::Vss3v3());
   EXPECT_DOUBLE_EQ(r.Response(0.5), 0.5);

@@ -13,6 +13,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/random.hpp"
+#include "soty/game/world_rules.hpp"
 #include "soty/io/files.hpp"
 #include "soty/link/command.hpp"
 #include "soty/link/odometry.hpp"
@@ -37,8 +38,8 @@ sim::WorldDef EffectiveWorld(const GameConfig& c) {
   return w;
 }
 
-sim::RefereeDef EffectiveReferee(const GameConfig& c) {
-  sim::RefereeDef r = c.referee;
+rules::RefereeDef EffectiveReferee(const GameConfig& c) {
+  rules::RefereeDef r = c.referee;
   r.seed = Mix64(c.seed ^ 0x7265666572656521ULL);  // independent of the noise stream
   return r;
 }
@@ -125,9 +126,6 @@ bool GameConfig::IsValid(std::string* why) const {
   if (team_size < 1 || team_size > 3)
     return fail("team_size must be 1 (one on one) to 3, not " + std::to_string(team_size));
   if (solo && team_size != 1) return fail("solo play has one robot (team_size 1)");
-  if (team_size != 1 && (!world.sensing.IsIdeal() || world.encoder_pose))
-    return fail("the sensing (--camera-period, --vision-latency, --frame-drop, --preset) is "
-                "for one-on-one games only (team_size 1)");
   if (controllers && controller_name.empty())
     return fail("controllers need a controller_name (the log header and UUID name them)");
   if (!solo && teams[0].agent.side == teams[1].agent.side)
@@ -259,67 +257,36 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
 
 namespace {
 
-// Counts a placement event into the result.
-void CountRestart(const Event& e, GameResult* result) {
-  switch (e.kind) {
-    case EventKind::kKickoff: ++result->kickoffs; break;
-    case EventKind::kFreeBall: ++result->free_balls; break;
-    case EventKind::kPenaltyKick: ++result->penalty_kicks; break;
-    case EventKind::kFreeKick: ++result->free_kicks; break;
-    case EventKind::kGoalKick: ++result->goal_kicks; break;
-    case EventKind::kGoal:
-    case EventKind::kEnd: return;
-  }
-  if (e.kind != EventKind::kKickoff && e.kind != EventKind::kFreeBall && e.team >= 0)
-    ++result->fouls_for[static_cast<std::size_t>(e.team)];
-}
+pipeline::View ViewOf(const sim::Snapshot& s) { return {s.time, s.ball, s.robots}; }
 
-// Hands the referee's new events (from *seen on) to the result, the writer and the log, and
-// calls on_placement() at each placement (the robots were placed: their history is void).
-template <typename OnPlacement>
-void ForwardEvents(const sim::Referee& referee, std::size_t* seen, GameResult* result,
-                   io::GameLogWriter* writer, io::GameLog* log, OnPlacement&& on_placement) {
-  const auto& events = referee.events();
-  for (; *seen < events.size(); ++*seen) {
-    const Event& e = events[*seen];
-    if (IsPlacement(e.kind)) {
-      on_placement();
-      CountRestart(e, result);
-    }
-    const io::Event& ev = e;
-    result->events.push_back(ev);
-    if (writer) writer->AddEvent(ev);
-    if (log) log->events.push_back(ev);
+// The simulator as the frame pipeline's source: its truth for the referee, its camera model
+// (sim::Camera: period, latency, drops, noise) for the hosts, its radio link for the
+// commands, its teleports for the placements.
+class SimSource final : public pipeline::FrameSource {
+ public:
+  SimSource(sim::World& world, const sim::WorldDef& def)
+      : world_(world), hands_(world), camera_(def.sensing, def.frame_period, def.seed) {}
+  const rules::PitchState& Truth() override { return ReadPitch(world_, &state_); }
+  pipeline::Sensed Sense() override {
+    const sim::SensedFrame s = camera_.Sense(world_);
+    camera_view_ = ViewOf(*s.camera);
+    host_view_ = ViewOf(*s.host);
+    return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
   }
-}
-
-// Hands one frame to the writer and the log (both runners). The observed flags go into the
-// log only when the frame has them (sensing that is not ideal).
-void StoreFrame(const io::FrameRecord& record, io::GameLogWriter* writer, io::GameLog* log) {
-  if (writer) writer->Append(record);
-  if (!log) return;
-  log->time.push_back(record.time);
-  log->ball.push_back(record.ball);
-  log->robots.insert(log->robots.end(), record.robots.begin(), record.robots.end());
-  log->action.insert(log->action.end(), record.action.begin(), record.action.end());
-  if (!record.robots_observed.empty()) {
-    log->ball_observed.push_back(record.ball_observed ? 1 : 0);
-    log->robots_observed.insert(log->robots_observed.end(), record.robots_observed.begin(),
-                                record.robots_observed.end());
+  void Send(int k, const link::RobotCommand& command) override {
+    world_.Send(k, link::Encode(world_.def().field, command));
   }
-}
+  void PlaceBall(Vec2 position) override { hands_.PlaceBall(position); }
+  void PlaceRobot(int k, const Pose& pose) override { hands_.PlaceRobot(k, pose); }
+  void SetHeld(bool held) override { hands_.SetHeld(held); }
 
-// The baseline team: one agent per robot (team 0's with the model or the policy).
-std::unique_ptr<team::TeamController> IndependentTeam(const GameConfig& config, int t) {
-  std::vector<agent::Agent> agents;
-  for (int k = 0; k < config.team_size; ++k)
-    if (t == 0 && !config.model && config.policy)
-      agents.emplace_back(config.teams[0].agent, config.policy);
-    else
-      agents.emplace_back(config.teams[static_cast<std::size_t>(t)].agent,
-                          t == 0 ? config.model : std::optional<nn::Model>());
-  return std::make_unique<team::IndependentController>(std::move(agents));
-}
+ private:
+  sim::World& world_;
+  WorldHands hands_;
+  sim::Camera camera_;
+  rules::PitchState state_;
+  pipeline::View camera_view_, host_view_;
+};
 
 // Where a game's frames go: a new log at config.record_path (kept alive by `own`), else
 // config.writer (the caller's, or nullptr: nowhere).
@@ -330,159 +297,16 @@ io::GameLogWriter* OpenWriter(const GameConfig& config, const io::GameLogHeader&
   return own.get();
 }
 
-GameResult RunTeamGame(const GameConfig& config);
-
 }  // namespace
 
 GameResult RunGame(const GameConfig& config) {
   std::string why;
   if (!config.IsValid(&why)) throw UsageError("game config: " + why);
-  if (config.team_size != 1) return RunTeamGame(config);
   const int num_teams = NumTeams(config);
-  const sim::WorldDef wdef = EffectiveWorld(config);
-  std::vector<sim::RobotSpec> specs;
-  for (int t = 0; t < num_teams; ++t) {
-    sim::RobotSpec s;
-    s.team = t;
-    s.def = config.teams[static_cast<std::size_t>(t)].robot;
-    specs.push_back(s);
-  }
-  sim::World world(wdef, specs, /*reverse_body_order=*/config.first_body_team == 1);
-  sim::Camera camera(wdef.sensing, wdef.frame_period, wdef.seed);
-  const bool ideal_sensing = wdef.sensing.IsIdeal();
-  sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
-  std::vector<agent::Agent> agents;
-  for (int t = 0; t < num_teams; ++t) {
-    // An agent not told its camera's noise allows for the world's (rules::NoiseMargin).
-    agent::AgentConfig ac = config.teams[static_cast<std::size_t>(t)].agent;
-    if (ac.intervention.readiness.position_noise == 0.0)
-      ac.intervention.readiness.position_noise = config.world.position_noise;
-    // Its anti-chattering hold lasts the same time whatever the host's loop rate.
-    ac.min_hold_frames = rules::DecisionsFor(
-        ac.min_hold_frames, rules::DecisionPeriod(wdef.frame_period, wdef.sensing.camera_period,
-                                                  wdef.sensing.control_on_frames));
-    if (t == 0 && !config.model && config.policy) {
-      agents.emplace_back(ac, config.policy);
-    } else {
-      agents.emplace_back(ac, t == 0 ? config.model : std::optional<nn::Model>());
-    }
-  }
-
-  const io::GameLogHeader header = MakeLogHeader(config);
-  std::unique_ptr<io::GameLogWriter> own_writer;
-  io::GameLogWriter* writer = OpenWriter(config, header, own_writer);
-
-  GameResult result;
-  result.uuid = header.uuid;
-  io::GameLog* log = nullptr;
-  if (config.keep_log) {
-    result.log.emplace();
-    log = &*result.log;
-    log->header = header;
-    const auto n = static_cast<std::size_t>(referee.num_frames());
-    log->time.reserve(n);
-    log->ball.reserve(n);
-    log->robots.reserve(n * num_teams);
-    log->action.reserve(n * num_teams);
-  }
-
-  io::FrameRecord record;
-  record.robots.resize(num_teams);
-  record.action.resize(num_teams);
-  std::vector<bool> intervened(num_teams, false);
-  std::vector<Vec2> last_position(num_teams);
-  std::size_t events_seen = 0;
-  // Hosts that keep their robots' dead reckoning (sim::SensingDef::track_odometry), both
-  // teams alike, each with its robot's mismatch (WorldDef::encoder_mismatch, as sim::World).
-  std::vector<link::OdometryTracker> odometry;
-  if (wdef.encoder_pose && wdef.sensing.track_odometry)
-    for (int t = 0; t < num_teams; ++t)
-      odometry.emplace_back(
-          link::EncoderCalibration{wdef.wheel_track, wdef.turn_efficiency,
-                                   wdef.encoder_mismatch});
-  while (!referee.finished()) {
-    referee.Update(world);
-    bool placed = false;
-    ForwardEvents(referee, &events_seen, &result, writer, log, [&] {
-      for (agent::Agent& a : agents) a.Reset();
-      placed = true;
-    });
-
-    // The log holds what the camera measured in every frame; the host acts on what reached
-    // it (docs/simulator.md, "Sensing").
-    const sim::SensedFrame sensed = camera.Sense(world);
-    const sim::Snapshot& snap = *sensed.camera;
-    const sim::Snapshot& seen = *sensed.host;
-    for (std::size_t k = 0; k < odometry.size(); ++k) {
-      if (placed) odometry[k].Reset(snap.time);
-      if (sensed.delivered) odometry[k].Observe(seen.time, seen.robots[k]);
-    }
-    const PlayState state = referee.state();
-    // A host whose loop runs at the camera's rate decides only when a frame reaches it; the
-    // robots carry on with the last command, and the log repeats the last action.
-    const bool decide = !wdef.sensing.control_on_frames || sensed.delivered;
-    for (int k = 0; k < num_teams && decide; ++k) {
-      agent::Observation o;
-      o.time = seen.time;
-      o.state = state;
-      o.ball = seen.ball;
-      o.self = seen.robots[k];
-      o.has_opponent = num_teams > 1;
-      if (o.has_opponent) o.opponent = seen.robots[1 - k];
-      o.age = sensed.age;
-      const agent::Decision d = agents[k].Step(o);
-      world.Send(k, link::Encode(config.world.field,
-                                 odometry.empty() ? d.command : odometry[k].Shift(d.command)));
-      record.action[k] = static_cast<std::int8_t>(d.action);
-      intervened[k] = d.intervened;
-    }
-    for (int k = 0; k < num_teams; ++k) {
-      const std::int8_t action = record.action[k];
-      TeamStats& st = result.teams[k];
-      ++st.action_frames[action >= 1 && action <= 6 ? action : 0];
-      if (intervened[k]) ++st.intervened_frames;
-    }
-    record.time = snap.time;
-    record.ball = snap.ball;
-    for (int k = 0; k < num_teams; ++k) record.robots[k] = snap.robots[k];
-    if (!ideal_sensing) {
-      record.ball_observed = sensed.observed;
-      record.robots_observed.assign(static_cast<std::size_t>(num_teams), sensed.observed ? 1 : 0);
-    }
-    StoreFrame(record, writer, log);
-    ++result.frames;
-    if (referee.finished()) break;  // the last frame is logged, not stepped
-
-    for (int k = 0; k < num_teams; ++k) last_position[k] = world.robot(k).position;
-    world.StepFrame();
-    for (int k = 0; k < num_teams; ++k)
-      result.teams[k].distance += Distance(world.robot(k).position, last_position[k]);
-    if (config.on_frame) config.on_frame(world);
-  }
-  if (own_writer) own_writer->Close();
-
-  result.goals = referee.score();
-  for (int t = 0; t < 2; ++t) result.teams[t].goals = result.goals[t];
-  result.duration = static_cast<double>(result.frames) * wdef.frame_period;
-  for (int k = 0; k < num_teams; ++k) {
-    RobotStats r;
-    r.team = k;
-    r.action_frames = result.teams[k].action_frames;
-    r.intervened_frames = result.teams[k].intervened_frames;
-    r.distance = result.teams[k].distance;
-    result.robots.push_back(r);
-  }
-  return result;
-}
-
-namespace {
-
-// K robots a team, each team a TeamController (GameConfig::team_size > 1).
-GameResult RunTeamGame(const GameConfig& config) {
   const int kk = config.team_size;
   const sim::WorldDef wdef = EffectiveWorld(config);
   std::vector<sim::RobotSpec> specs;
-  for (int t = 0; t < 2; ++t)
+  for (int t = 0; t < num_teams; ++t)
     for (int k = 0; k < kk; ++k) {
       sim::RobotSpec s;
       s.team = t;
@@ -492,112 +316,65 @@ GameResult RunTeamGame(const GameConfig& config) {
     }
   const int n = static_cast<int>(specs.size());
   sim::World world(wdef, specs, /*reverse_body_order=*/config.first_body_team == 1);
-  sim::Referee referee(EffectiveReferee(config), wdef, Sides(config));
-  std::array<std::unique_ptr<team::TeamController>, 2> controllers;
-  for (int t = 0; t < 2; ++t) {
-    controllers[static_cast<std::size_t>(t)] =
-        config.controllers ? config.controllers(t, config) : IndependentTeam(config, t);
-    if (!controllers[static_cast<std::size_t>(t)])
-      throw UsageError("game config: controllers made no controller for team " + std::to_string(t));
+  SimSource source(world, wdef);
+
+  // Each team's agents as its host runs them (pipeline::ForHost), for the baseline team and
+  // for the controllers a factory makes.
+  GameConfig hosted = config;
+  for (TeamConfig& t : hosted.teams)
+    t.agent = pipeline::ForHost(t.agent, config.world.position_noise, wdef.frame_period,
+                                wdef.sensing.camera_period, wdef.sensing.control_on_frames);
+  const pipeline::Intervention intervention{config.model, config.policy};
+  pipeline::LoopConfig lc;
+  lc.referee = EffectiveReferee(config);
+  lc.pitch = PitchOf(wdef);
+  lc.sides = Sides(config);
+  for (const sim::RobotSpec& s : specs) lc.slots.push_back({s.team, s.id});
+  for (int t = 0; t < num_teams; ++t) {
+    auto& c = lc.controllers[static_cast<std::size_t>(t)];
+    c = kk > 1 && config.controllers
+            ? config.controllers(t, hosted)
+            : pipeline::IndependentTeam(hosted.teams[static_cast<std::size_t>(t)].agent, t, kk,
+                                        intervention);
+    if (!c)
+      throw UsageError("game config: controllers made no controller for team " +
+                       std::to_string(t));
   }
+  lc.control_on_frames = wdef.sensing.control_on_frames;
+  // Hosts that keep their robots' dead reckoning (sim::SensingDef::track_odometry), both
+  // teams alike, each with its robot's mismatch (WorldDef::encoder_mismatch, as sim::World).
+  if (wdef.encoder_pose && wdef.sensing.track_odometry)
+    lc.odometry =
+        link::EncoderCalibration{wdef.wheel_track, wdef.turn_efficiency, wdef.encoder_mismatch};
+  lc.log_observed = !wdef.sensing.IsIdeal();
+  lc.count_stalls = kk > 1;
 
   const io::GameLogHeader header = MakeLogHeader(config);
   std::unique_ptr<io::GameLogWriter> own_writer;
-  io::GameLogWriter* writer = OpenWriter(config, header, own_writer);
-  GameResult result;
-  result.uuid = header.uuid;
-  for (const sim::RobotSpec& s : specs) {
-    RobotStats r;
-    r.team = s.team;
-    r.id = s.id;
-    result.robots.push_back(r);
-  }
-  io::GameLog* log = nullptr;
+  lc.writer = OpenWriter(config, header, own_writer);
+  std::optional<io::GameLog> kept;
   if (config.keep_log) {
-    result.log.emplace();
-    log = &*result.log;
-    log->header = header;
+    kept.emplace();
+    kept->header = header;
+    lc.log = &*kept;
   }
+  pipeline::FrameLoop loop(std::move(lc));
+  GameResult& result = loop.result();
 
-  sim::Snapshot snap;
-  io::FrameRecord record;
-  record.robots.resize(static_cast<std::size_t>(n));
-  record.action.resize(static_cast<std::size_t>(n));
-  std::vector<Vec2> last_position(static_cast<std::size_t>(n));
-  std::size_t events_seen = 0;
-  std::array<team::TeamObservation, 2> obs;
-  // Stalls and teammate collisions (docs/team.md): per team, and per pair of teammates
-  // whether they touched after the last step.
-  std::array<team::StallCounter, 2> stalls;
+  // Teammate collisions (docs/team.md): a touch after at least kApart seconds apart
+  // (contacts flicker while two robots push against each other).
   std::vector<std::array<int, 2>> mates;
-  for (int t = 0; t < 2; ++t)
-    for (int i = 0; i < kk; ++i)
-      for (int j = i + 1; j < kk; ++j) mates.push_back({t * kk + i, t * kk + j});
-  // A collision is a touch after at least kApart seconds apart (contacts flicker while two
-  // robots push against each other).
+  if (kk > 1)
+    for (int t = 0; t < num_teams; ++t)
+      for (int i = 0; i < kk; ++i)
+        for (int j = i + 1; j < kk; ++j) mates.push_back({t * kk + i, t * kk + j});
   constexpr double kApart = 0.5;
   std::vector<double> last_touch(mates.size(), -1e300);
-  for (int t = 0; t < 2; ++t) {
-    obs[static_cast<std::size_t>(t)].team = t;
-    obs[static_cast<std::size_t>(t)].side = config.teams[static_cast<std::size_t>(t)].agent.side;
-    obs[static_cast<std::size_t>(t)].field = config.world.field;
-  }
-  while (!referee.finished()) {
-    referee.Update(world);
-    ForwardEvents(referee, &events_seen, &result, writer, log, [&] {
-      for (auto& c : controllers) c->Reset();
-    });
-
-    world.Observe(&snap);
-    for (int t = 0; t < 2; ++t) {
-      team::TeamObservation& o = obs[static_cast<std::size_t>(t)];
-      o.time = snap.time;
-      o.state = referee.state();
-      o.restart = referee.restart();
-      o.ball = snap.ball;
-      o.own.clear();
-      o.opponents.clear();
-      for (int k = 0; k < n; ++k)
-        (specs[static_cast<std::size_t>(k)].team == t ? o.own : o.opponents)
-            .push_back(snap.robots[static_cast<std::size_t>(k)]);
-    }
-    // Stalls from the robots' true poses (the camera's noise would make a still robot move).
-    for (int t = 0; t < 2; ++t) {
-      std::vector<Pose> poses;
-      for (int i = 0; i < kk; ++i) poses.push_back(world.robot(t * kk + i));
-      stalls[static_cast<std::size_t>(t)].Push(snap.time, referee.state(), poses);
-    }
-    for (int t = 0; t < 2; ++t) {
-      const std::vector<agent::Decision> d =
-          controllers[static_cast<std::size_t>(t)]->Step(obs[static_cast<std::size_t>(t)]);
-      if (static_cast<int>(d.size()) != kk)
-        throw UsageError("team " + std::to_string(t) + "'s controller gave " +
-                         std::to_string(d.size()) + " decisions for " + std::to_string(kk) +
-                         " robots");
-      for (int i = 0; i < kk; ++i) {
-        const int k = t * kk + i;
-        const agent::Decision& di = d[static_cast<std::size_t>(i)];
-        world.Send(k, link::Encode(config.world.field, di.command));
-        const auto action = static_cast<std::int8_t>(di.action);
-        record.action[static_cast<std::size_t>(k)] = action;
-        const int a = action >= 1 && action <= 6 ? action : 0;
-        RobotStats& rs = result.robots[static_cast<std::size_t>(k)];
-        ++rs.action_frames[static_cast<std::size_t>(a)];
-        ++result.teams[static_cast<std::size_t>(t)].action_frames[static_cast<std::size_t>(a)];
-        if (di.intervened) {
-          ++rs.intervened_frames;
-          ++result.teams[static_cast<std::size_t>(t)].intervened_frames;
-        }
-      }
-    }
-    record.time = snap.time;
-    record.ball = snap.ball;
-    for (int k = 0; k < n; ++k)
-      record.robots[static_cast<std::size_t>(k)] = snap.robots[static_cast<std::size_t>(k)];
-    StoreFrame(record, writer, log);
-    ++result.frames;
-    if (referee.finished()) break;  // the last frame is logged, not stepped
-
+  std::vector<Vec2> last_position(static_cast<std::size_t>(n));
+  while (!loop.finished()) {
+    loop.Step(source);
+    if (loop.finished()) break;  // the last frame is logged, not stepped
+    const double time = world.time();
     for (int k = 0; k < n; ++k) last_position[static_cast<std::size_t>(k)] = world.robot(k).position;
     world.StepFrame();
     for (int k = 0; k < n; ++k) {
@@ -607,25 +384,19 @@ GameResult RunTeamGame(const GameConfig& config) {
     }
     for (std::size_t p = 0; p < mates.size(); ++p) {
       if (!world.RobotsTouching(mates[p][0], mates[p][1])) continue;
-      if (snap.time - last_touch[p] > kApart)
+      if (time - last_touch[p] > kApart)
         ++result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(mates[p][0])].team)]
               .teammate_collisions;
-      last_touch[p] = snap.time;
+      last_touch[p] = time;
     }
-  }
-  for (int t = 0; t < 2; ++t) {
-    result.teams[static_cast<std::size_t>(t)].stalls = stalls[static_cast<std::size_t>(t)].stalls();
-    result.teams[static_cast<std::size_t>(t)].stalled_seconds =
-        stalls[static_cast<std::size_t>(t)].stalled_seconds();
+    if (config.on_frame) config.on_frame(world);
   }
   if (own_writer) own_writer->Close();
-  result.goals = referee.score();
-  for (int t = 0; t < 2; ++t) result.teams[static_cast<std::size_t>(t)].goals = result.goals[static_cast<std::size_t>(t)];
-  result.duration = static_cast<double>(result.frames) * wdef.frame_period;
-  return result;
+  GameResult out = std::move(result);
+  out.uuid = header.uuid;
+  out.log = std::move(kept);
+  return out;
 }
-
-}  // namespace
 
 std::uint64_t ContentHash(const io::GameLog& log) {
   Hasher h;

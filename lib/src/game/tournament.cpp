@@ -194,19 +194,6 @@ bool TournamentOptions::IsValid(std::string* why) const {
   return true;
 }
 
-bool TeamPlayOptions::IsValid(int team_size, bool controllers, std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  const bool strategies = !strategy.empty() || !opponent_strategy.empty();
-  if (team_size == 1 && strategies)
-    return fail("--strategy and --opponent-strategy need --team-size 3");
-  if (controllers && strategies)
-    return fail("--strategy and --opponent-strategy make the controllers: not with controllers");
-  return true;
-}
-
 TeamGameStats ComputeTeamGameStats(const GameResult& r, double frame_period) {
   TeamGameStats s;
   for (int t = 0; t < 2; ++t) {
@@ -229,39 +216,6 @@ TeamGameStats ComputeTeamGameStats(const GameResult& r, double frame_period) {
     }
   }
   return s;
-}
-
-team::StrategyBook LoadStrategyBook(const TeamPlayOptions& tp, int team_size) {
-  return tp.strategies_path.empty() ? team::BuiltinStrategies()
-                                    : team::ReadStrategies(tp.strategies_path, team_size);
-}
-
-const team::Strategy& FindStrategy(const team::StrategyBook& book, const TeamPlayOptions& tp,
-                                   const std::string& name, const std::string& flag) {
-  const team::Strategy* found = book.Find(name);
-  if (!found) {
-    const std::string file =
-        tp.strategies_path.empty() ? std::string(team::kBuiltinStrategiesPath) : tp.strategies_path;
-    throw UsageError(flag + ": '" + name + "' is not a strategy of " + file + " (" +
-                     book.Names() + ")");
-  }
-  return *found;
-}
-
-std::optional<team::SetPlayBook> LoadSetPlays(const TeamPlayOptions& tp) {
-  if (!tp.set_plays) return std::nullopt;
-  return tp.set_plays_path.empty() ? team::BuiltinSetPlays() : team::ReadSetPlays(tp.set_plays_path);
-}
-
-std::unique_ptr<team::TeamController> MakeTeamController(
-    const std::optional<team::Strategy>& strategy, team::Zone zone,
-    const std::optional<team::SetPlayBook>& plays, std::vector<agent::Agent> agents) {
-  if (!strategy) return std::make_unique<team::IndependentController>(std::move(agents));
-  team::ZoneControllerConfig zc;
-  zc.strategy = *strategy;
-  zc.zone = zone;
-  zc.set_plays = plays;
-  return std::make_unique<team::ZoneController>(std::move(zc), std::move(agents));
 }
 
 nn::Model LoadInterventionModel(const std::string& path) {
@@ -296,19 +250,19 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
   c.overwrite = options.overwrite;
   if (options.opponent_speed) c.teams[1].SetTopSpeed(*options.opponent_speed);
   std::string team_notes;
-  if (const TeamPlayOptions& tp = options.team_play; options.team_size > 1) {
+  if (const team::TeamPlayOptions& tp = options.team_play; options.team_size > 1) {
     c.SetTeamSize(options.team_size);
     c.controllers = options.controllers;
     c.controller_name = options.controller_name;
     team_notes = ", " + std::to_string(options.team_size) + " a side";
     if (!tp.strategy.empty() || !tp.opponent_strategy.empty()) {
-      const team::StrategyBook book = LoadStrategyBook(tp, options.team_size);
+      const team::StrategyBook book = team::LoadStrategyBook(tp, options.team_size);
       std::array<std::optional<team::Strategy>, 2> strategy;
       const std::array<std::string, 2> names = {tp.strategy, tp.opponent_strategy};
       const std::array<const char*, 2> flags = {"--strategy", "--opponent-strategy"};
       for (std::size_t t = 0; t < 2; ++t)
-        if (!names[t].empty()) strategy[t] = FindStrategy(book, tp, names[t], flags[t]);
-      const std::optional<team::SetPlayBook> plays = LoadSetPlays(tp);
+        if (!names[t].empty()) strategy[t] = team::FindStrategy(book, tp, names[t], flags[t]);
+      const std::optional<team::SetPlayBook> plays = team::LoadSetPlays(tp);
       const std::array<team::Zone, 2> zones = {tp.zone, tp.opponent_zone};
       c.controllers = [strategy, plays, zones](int t, const GameConfig& g)
           -> std::unique_ptr<team::TeamController> {
@@ -320,7 +274,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
           else
             agents.emplace_back(g.teams[ti].agent, t == 0 ? g.model : std::optional<nn::Model>());
         }
-        return MakeTeamController(strategy[ti], zones[ti], plays, std::move(agents));
+        return team::MakeTeamController(strategy[ti], zones[ti], plays, std::move(agents));
       };
       auto describe = [&](std::size_t t) {
         if (!strategy[t]) return std::string("independent");

@@ -11,8 +11,7 @@
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/files.hpp"
-#include "soty/sim/placement.hpp"
-#include "soty/sim/world.hpp"
+#include "soty/rules/placement.hpp"
 #include "soty/team/zone_controller.hpp"
 
 namespace soty::host {
@@ -86,17 +85,45 @@ bool HostOptions::IsValid(std::string* why) const {
 
 void HostOptions::UsePreset(const FieldGeometry& preset_field) {
   field = preset_field;
-  const sim::WorldDef w = sim::WorldDef::Preset(preset_field);
-  wheel_track = w.wheel_track;
-  robot_size = w.robot_size;
-  ball_radius = w.ball_radius;
-  max_acceleration = sim::RobotDef::Preset(preset_field).max_wheel_deceleration;
+  const link::LeagueHardware hw = link::HardwareOf(preset_field);
+  wheel_track = hw.wheel_track;
+  robot_size = hw.robot_size;
+  ball_radius = hw.ball_radius;
+  max_acceleration = hw.max_wheel_deceleration;
+}
+
+// soty's referee's hands in the live host: it keeps what was placed (the placement goes out as
+// a Replacement to the simulator, or to a person) and whether the robots are held.
+struct PlacementHands final : rules::Hands {
+  bool placed = false;  // a placement in this frame
+  Vec2 ball;            // metres, where the ball was placed
+  std::vector<Pose> robots;
+  bool held = false;
+  void PlaceBall(Vec2 position) override {
+    placed = true;
+    ball = position;
+  }
+  void PlaceRobot(int k, const Pose& pose) override {
+    placed = true;
+    robots.at(static_cast<std::size_t>(k)) = pose;
+  }
+  void SetHeld(bool h) override { held = h; }
+};
+
+// The free ball's `where` for rules::PlaceRestart when the league's referee names a quadrant
+// (1 is +x,+y, then counter-clockwise): that quadrant's spot (FreeBallSpots is (-,-), (+,-),
+// (+,+), (-,+)); without one, where the ball is.
+Vec2 FreeBallWhere(const FieldGeometry& field, int quadrant, Vec2 ball) {
+  if (quadrant < 1 || quadrant > 4) return ball;
+  static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
+  return rules::FreeBallSpots(field)[static_cast<std::size_t>(
+      kSpotOfQuadrant[static_cast<std::size_t>(quadrant - 1)])];
 }
 
 struct HostCore::Impl {
   HostOptions o;
   std::optional<agent::Agent> agent;
-  sim::Firmware firmware;
+  link::Firmware firmware;
   HostCounters counters;
 
   // Time from the packets' step (simulated milliseconds).
@@ -109,10 +136,11 @@ struct HostCore::Impl {
   // Latency compensation: velocities from the same times.
   VelocityTracker ball_v, self_v, opp_v;
 
-  // Shadow world for soty's referee and placement rules (never stepped for physics' sake:
-  // each frame it is set from vision before the referee looks at it).
-  std::unique_ptr<sim::World> shadow;
-  std::unique_ptr<sim::Referee> referee;
+  // soty's referee (--self-referee) on each frame's plain state from vision; its hands keep
+  // what it placed, which goes out as a Replacement.
+  std::unique_ptr<rules::Referee> referee;
+  rules::PitchState pitch;
+  PlacementHands hands;
   std::size_t events_seen = 0;
   int replace_left = 0;
   net::TeamPacket last_replacement;
@@ -140,7 +168,7 @@ struct HostCore::Impl {
   std::unique_ptr<team::TeamController> controller;
   team::ZoneController* zone = nullptr;  // `controller` when it is a zone controller
   team::StrategyBook book;               // for the operator's `strategy NAME`
-  std::vector<sim::Firmware> team_firmware;  // shape = [K]
+  std::vector<link::Firmware> team_firmware;  // shape = [K]
   std::vector<Pose> own_last;                // shape = [K], each robot's last pose in vision
   std::vector<bool> own_seen;                // shape = [K]
   std::vector<VelocityTracker> own_v;        // shape = [K], for latency compensation
@@ -175,7 +203,7 @@ struct HostCore::Impl {
     if (o.referee) state = PlayState::kKickoff;
   }
 
-  // The team's controller, as soty-play match makes it (game::MakeTeamController): every
+  // The team's controller, as soty-play match makes it (team::MakeTeamController): every
   // robot's agent with R's model or rule.
   void MakeTeam(const agent::AgentConfig& c) {
     const int k = o.team_size;
@@ -188,10 +216,10 @@ struct HostCore::Impl {
     }
     std::optional<team::Strategy> strategy;
     if (!o.team_play.strategy.empty()) {
-      book = game::LoadStrategyBook(o.team_play, k);
-      strategy = game::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
+      book = team::LoadStrategyBook(o.team_play, k);
+      strategy = team::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
     }
-    controller = game::MakeTeamController(strategy, o.team_play.zone, game::LoadSetPlays(o.team_play),
+    controller = team::MakeTeamController(strategy, o.team_play.zone, team::LoadSetPlays(o.team_play),
                                     std::move(agents));
     zone = dynamic_cast<team::ZoneController*>(controller.get());
     for (int i = 0; i < k; ++i)
@@ -204,8 +232,10 @@ struct HostCore::Impl {
 
   // After a placement: the robots were moved, so every history restarts.
   void ResetTeam() {
+    if (agent) agent->Reset();
     if (controller) controller->Reset();
-    for (sim::Firmware& f : team_firmware) f.Reset();
+    self_v.Reset();
+    for (link::Firmware& f : team_firmware) f.Reset();
     for (VelocityTracker& v : own_v) v.Reset();
     ball_v.Reset();
     opp_v.Reset();
@@ -214,10 +244,11 @@ struct HostCore::Impl {
   Verdict DecideTeam(const net::Environment& env, double t, bool first, double previous,
                      HostOutput* out);
 
-  // Three a side: the league referee's command; a foul is answered with a placement of every
-  // robot of the team (sim::PlaceRestart: the slots by id, 0 the taker, K-1 the goal-keeper).
-  void RefereeTeam(const net::RefereeCommand& c, HostOutput* out) {
-    held = c.foul != net::Foul::kGameOn;  // only GAME_ON allows play
+  // The league referee's command: only GAME_ON allows play; a restart is answered with a
+  // placement of every robot of the team where soty's rules put them (rules::PlaceRestart:
+  // the slots by id, 0 the taker, K-1 the goal-keeper), and every history restarts.
+  void AnswerReferee(const net::RefereeCommand& c, HostOutput* out) {
+    held = c.foul != net::Foul::kGameOn;
     std::optional<Restart> called;
     switch (c.foul) {
       case net::Foul::kGameOn:
@@ -247,27 +278,22 @@ struct HostCore::Impl {
     }
     if (!called) return;
     restart = called;
-    AddEvent(sim::EventOf(called->kind), called->team);
-    Vec2 where = last_ball;
-    if (called->kind == RestartKind::kFreeBall && c.quadrant >= 1 && c.quadrant <= 4) {
-      // The quadrant's free-ball spot (1 is +x,+y, then counter-clockwise; FreeBallSpots is
-      // (-,-), (+,-), (+,+), (-,+)).
-      static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
-      where = sim::FreeBallSpots(o.field)[static_cast<std::size_t>(
-          kSpotOfQuadrant[static_cast<std::size_t>(c.quadrant - 1)])];
-    }
-    std::vector<sim::RobotSlot> slots;
+    AddEvent(rules::EventOf(called->kind), called->team);
+    const Vec2 where = called->kind == RestartKind::kFreeBall
+                           ? FreeBallWhere(o.field, c.quadrant, last_ball)
+                           : last_ball;
+    std::vector<rules::RobotSlot> slots;
     for (int k = 0; k < o.team_size; ++k) slots.push_back({0, k});
-    const sim::Placement placed =
-        sim::PlaceRestart(o.field, {o.defend, Opposite(o.defend)}, slots, *called, where,
-                          referee->placement_geometry());
+    const rules::Placement placed =
+        rules::PlaceRestart(o.field, {o.defend, Opposite(o.defend)}, slots, *called, where,
+                            placement_geometry());
     ResetTeam();
     net::Placement p;
     p.team = o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
     for (int k = 0; k < o.team_size; ++k) {
       const Pose& q = placed.robots[static_cast<std::size_t>(k)];
-      p.robots.push_back({static_cast<std::uint32_t>(k), q.position.x, q.position.y,
-                          net::DegreesFromRadians(q.heading)});
+      p.robots.push_back({o.team_size == 1 ? o.robot : static_cast<std::uint32_t>(k), q.position.x,
+                          q.position.y, net::DegreesFromRadians(q.heading)});
     }
     out->placement = p;
     ++counters.placements;
@@ -282,18 +308,28 @@ struct HostCore::Impl {
     return yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
   }
 
-  void EnsureShadow(int k) {
-    if (shadow) return;
-    sim::WorldDef w;
-    w.field = o.field;
-    w.robot_size = o.robot_size;
-    w.ball_radius = o.ball_radius;
-    w.wheel_track = std::min(o.wheel_track, o.robot_size);
-    std::vector<sim::RobotSpec> specs;
-    for (int t = 0; t < k; ++t) specs.push_back({t, 0, {}});
-    shadow = std::make_unique<sim::World>(w, specs);
-    referee = std::make_unique<sim::Referee>(o.referee_def, w,
-                                             std::array<Side, 2>{o.defend, Opposite(o.defend)});
+  // The placement lengths of soty's rules (the referee's distances, the robots' size).
+  rules::PlacementGeometry placement_geometry() const {
+    rules::PlacementGeometry g;
+    g.kickoff_distance = o.referee_def.kickoff_distance;
+    g.free_ball_distance = o.referee_def.free_ball_distance;
+    g.robot_size = o.robot_size;
+    return g;
+  }
+
+  // soty's referee for a game of k robots (R, and O when there is one).
+  void EnsureReferee(int k) {
+    if (referee) return;
+    rules::PitchDef p;
+    p.field = o.field;
+    p.robot_size = o.robot_size;
+    p.ball_radius = o.ball_radius;
+    referee = std::make_unique<rules::Referee>(o.referee_def, p,
+                                               std::array<Side, 2>{o.defend, Opposite(o.defend)});
+    pitch.robots.assign(static_cast<std::size_t>(k), Pose{});
+    pitch.slots.clear();
+    for (int t = 0; t < k; ++t) pitch.slots.push_back({t, 0});
+    hands.robots.assign(static_cast<std::size_t>(k), Pose{});
   }
 
   // The packet's time in seconds: from its step when the sender counts steps, else from the
@@ -397,22 +433,22 @@ struct HostCore::Impl {
     writer = std::make_unique<io::GameLogWriter>(o.record_path, h, wo);
   }
 
-  // Sets the shadow world from vision, lets soty's referee act, and turns its placements into
-  // a Replacement and its decisions into referee commands.
-  void SelfReferee(Vec2 ball, Vec2 ball_velocity, const Pose& r, const Pose* opp, HostOutput* out) {
-    EnsureShadow(num_robots);
-    shadow->PlaceBall(ball, ball_velocity);
-    shadow->PlaceRobot(0, r);
-    if (num_robots > 1) shadow->PlaceRobot(1, opp ? *opp : last_o);
+  // Lets soty's referee act on the frame from vision, and turns its placements into a
+  // Replacement and its decisions into referee commands.
+  void SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, HostOutput* out) {
+    EnsureReferee(num_robots);
+    pitch.ball = ball;
+    pitch.robots[0] = r;
+    if (num_robots > 1) pitch.robots[1] = opp ? *opp : last_o;
+    hands.placed = false;
     const PlayState before = referee->state();
-    referee->Update(*shadow);
+    referee->Update(pitch, hands);
+    ++pitch.frame;
     const auto& events = referee->events();
-    bool placed = false;
     for (; events_seen < events.size(); ++events_seen) {
       const Event& e = events[events_seen];
       AddEvent(e.kind, e.team);
       if (IsPlacement(e.kind)) {
-        placed = true;
         if (agent) agent->Reset();
         ball_v.Reset();
         self_v.Reset();
@@ -420,20 +456,19 @@ struct HostCore::Impl {
         net::RefereeCommand rc;
         rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
         rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
-        const Vec2 b = shadow->ball();
-        rc.quadrant = net::QuadrantOf(b.x, b.y);
+        rc.quadrant = net::QuadrantOf(hands.ball.x, hands.ball.y);
         out->referee_out = rc;
       } else if (e.kind == EventKind::kEnd) {
         finished = true;
         out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
       }
     }
-    if (placed) {
+    if (hands.placed) {
       net::TeamPacket p;
       p.has_replacement = true;
-      p.ball = net::BallPlacement{shadow->ball().x, shadow->ball().y, 0, 0};
+      p.ball = net::BallPlacement{hands.ball.x, hands.ball.y, 0, 0};
       for (int k = 0; k < num_robots; ++k) {
-        const Pose q = shadow->robot(k);
+        const Pose& q = hands.robots[static_cast<std::size_t>(k)];
         net::RobotPlacement rp;
         rp.position.id = k == 0 ? o.robot : o.opponent;
         rp.position.x = q.position.x;
@@ -463,8 +498,7 @@ struct HostCore::Impl {
       frames_since_out = 0;
     }
     state = referee->state();
-    held = shadow->held();
-    shadow->StepFrame();  // only the frame counter matters: everything is placed again
+    held = hands.held;
   }
 
   Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
@@ -598,6 +632,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   if (m.num_robots == 0) m.OpenLog(opp != nullptr);
   const Pose self{{r->x, r->y}, r->orientation};
   const Vec2 ball{env->ball.x, env->ball.y};
+  m.last_ball = ball;
   Pose other = m.last_o;
   if (opp) {
     other = {{opp->x, opp->y}, opp->orientation};
@@ -608,7 +643,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   if (first) m.log_t0 = t;
 
   if (m.o.self_referee)
-    m.SelfReferee(ball, {env->ball.vx, env->ball.vy}, self, m.have_o ? &other : nullptr, out);
+    m.SelfReferee(ball, self, m.have_o ? &other : nullptr, out);
 
   // Latency compensation: where everything will be `latency_ms` from now (velocities from the
   // packets' times, as the agent estimates them).
@@ -662,9 +697,9 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   for (const auto* team : {&env->blue, &env->yellow})
     for (const net::RobotState& q : *team)
       if (&q != r) obstacles.push_back({{q.x, q.y}, q.orientation});
-  const sim::IrReadings ir = sim::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
+  const link::IrReadings ir = link::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
   const double dt = first ? 1.0 / 60.0 : std::clamp(t - previous, 1e-3, 0.1);
-  const sim::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
+  const link::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
   out->wheels = {m.o.robot, m.o.yellow, w.left / m.o.wheel_radius, w.right / m.o.wheel_radius};
   return Verdict::kFrame;
 }
@@ -777,7 +812,7 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
   }();
   for (int k = 0; k < kk; ++k) {
     const auto ki = static_cast<std::size_t>(k);
-    sim::Firmware& fw = team_firmware[ki];
+    link::Firmware& fw = team_firmware[ki];
     if (!found[ki]) {  // not in this frame: stopped
       fw.Reset();
       link::RobotCommand c = stop_cmd.command;
@@ -791,8 +826,8 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
     std::vector<Pose> obstacles;
     for (const Pose& q : everyone)
       if (Distance(q.position, own_last[ki].position) > 1e-9) obstacles.push_back(q);
-    const sim::IrReadings ir = sim::SenseIr(ob.own[ki], o.robot_size, obstacles, o.robot_size);
-    const sim::WheelSpeeds w = fw.Update(ob.own[ki], ir, dt);
+    const link::IrReadings ir = link::SenseIr(ob.own[ki], o.robot_size, obstacles, o.robot_size);
+    const link::WheelSpeeds w = fw.Update(ob.own[ki], ir, dt);
     out->team_packets.push_back(packet);
     out->team_wheels.push_back({static_cast<std::uint32_t>(k), o.yellow, w.left / o.wheel_radius,
                                 w.right / o.wheel_radius});
@@ -812,65 +847,7 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     return false;
   }
   ++m.counters.referee_commands;
-  m.EnsureShadow(2);
-  if (m.controller) {
-    m.RefereeTeam(*c, out);
-    return true;
-  }
-  // Only GAME_ON allows play; every foul stops the robots until it.
-  m.held = c->foul != net::Foul::kGameOn;
-  std::optional<Pose> place;
-  switch (c->foul) {
-    case net::Foul::kGameOn:
-      m.state = PlayState::kPlay;
-      break;
-    case net::Foul::kStop:
-    case net::Foul::kHalt:
-      break;
-    case net::Foul::kKickoff: {
-      const int kicker = m.TeamOfColour(c->team);
-      m.state = PlayState::kKickoff;
-      m.AddEvent(EventKind::kKickoff, kicker);
-      m.referee->PlaceKickoff(*m.shadow, kicker);
-      place = m.shadow->robot(0);
-      break;
-    }
-    case net::Foul::kFreeBall: {
-      m.state = PlayState::kFreeBall;
-      m.AddEvent(EventKind::kFreeBall, -1);
-      // The free-ball spot of the quadrant (1 is +x,+y, then counter-clockwise).
-      const double q = c->quadrant;
-      Vec2 near = m.shadow->ball();
-      if (q >= 1) near = {q == 1 || q == 4 ? 0.3 : -0.3, q <= 2 ? 0.3 : -0.3};
-      m.referee->PlaceFreeBall(*m.shadow, near);
-      place = m.shadow->robot(0);
-      break;
-    }
-    case net::Foul::kPenaltyKick:
-    case net::Foul::kGoalKick:
-    case net::Foul::kFreeKick: {
-      // soty's placement of the foul (sim::PlaceRestart, the simulator's own): R takes its
-      // team's slot 0 (the taker; the goal-keeper slot has no robot with one robot a team).
-      const int taker = m.TeamOfColour(c->team);
-      const RestartKind kind = c->foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
-                               : c->foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
-                                                                  : RestartKind::kFreeKick;
-      m.state = PlayState::kFreeBall;
-      m.AddEvent(sim::EventOf(kind), taker);
-      m.referee->Place(*m.shadow, {kind, taker}, m.shadow->ball());
-      place = m.shadow->robot(0);
-      break;
-    }
-  }
-  if (place) {
-    if (m.agent) m.agent->Reset();
-    net::Placement p;
-    p.team = m.o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-    p.robots.push_back(
-        {m.o.robot, place->position.x, place->position.y, net::DegreesFromRadians(place->heading)});
-    out->placement = p;
-    ++m.counters.placements;
-  }
+  m.AnswerReferee(*c, out);
   return true;
 }
 

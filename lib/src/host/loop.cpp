@@ -10,7 +10,6 @@
 #include "soty/core/log.hpp"
 #include "soty/host/host.hpp"
 #include "soty/host/serial.hpp"
-#include "soty/host/serve.hpp"
 #include "soty/io/files.hpp"
 #include "soty/vision/source.hpp"
 

@@ -84,7 +84,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
     const double side = members[k].yellow ? 1.0 : -1.0;
     world.PlaceRobot(k, {{side * (0.25 + 0.15 * members[k].id), 0.1 * members[k].id},
                          members[k].yellow ? std::numbers::pi : 0.0});
-    world.OverrideWheels(k, sim::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
+    world.OverrideWheels(k, link::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
   }
   world.PlaceBall({0, 0});
 
@@ -129,9 +129,9 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         }
         const int k = it->second;
         games.Commanded(k, c);
-        world.OverrideWheels(k, members[k].on ? sim::WheelSpeeds{c.wheel_left * o.wheel_radius,
+        world.OverrideWheels(k, members[k].on ? link::WheelSpeeds{c.wheel_left * o.wheel_radius,
                                                                  c.wheel_right * o.wheel_radius}
-                                              : sim::WheelSpeeds{});
+                                              : link::WheelSpeeds{});
       }
       if (p->has_replacement) {
         ++r.replacements;
@@ -147,7 +147,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           world.SetRobotEnabled(k, rp.turn_on);  // off: out of play, no longer an obstacle
           world.PlaceRobot(k, {{rp.position.x, rp.position.y},
                                net::RadiansFromDegrees(rp.position.orientation)});
-          world.OverrideWheels(k, sim::WheelSpeeds{});
+          world.OverrideWheels(k, link::WheelSpeeds{});
         }
       }
     }

@@ -7,6 +7,7 @@
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 #include "soty/game/match.hpp"
+#include "soty/game/world_rules.hpp"
 #include "soty/net/firasim.hpp"
 
 namespace soty::host {
@@ -54,11 +55,11 @@ std::array<Side, 2> ServeReferee::sides() const {
 
 void ServeReferee::NextGame() {
   ++game_;
-  sim::RefereeDef def = o_.rules;
+  rules::RefereeDef def = o_.rules;
   def.seed = game_seed();
   Rng rng(def.seed ^ 0x6b69636b6f6666ULL);  // the kick-off draw, apart from the jitter's stream
   def.first_kickoff_team = static_cast<int>(UniformIndex(rng, 2));
-  rules_ = std::make_unique<sim::Referee>(def, world_def_, sides());
+  rules_ = std::make_unique<rules::Referee>(def, game::PitchOf(world_def_), sides());
   frames_ = 0;
   events_seen_ = 0;
   phase_ = Phase::kRules;
@@ -116,7 +117,7 @@ void ServeReferee::Apply(sim::World& world) {
         if (world.robot_spec(i).team == t && world.robot_spec(i).id == static_cast<int>(r.id))
           k = i;
       // Half a robot inside the walls: of the playing area, or of a goal box (where soty's own
-      // placement puts a goal-keeper taking a goal kick, sim::PlaceRestart).
+      // placement puts a goal-keeper taking a goal kick, rules::PlaceRestart).
       const bool in_field =
           std::abs(r.x) <= f.HalfLength() - half && std::abs(r.y) <= 0.5 * f.width - half;
       const bool in_goal = std::abs(r.x) <= f.HalfLength() + f.goal_depth - half &&
@@ -154,7 +155,8 @@ void ServeReferee::Update(sim::World& world, std::vector<net::RefereeCommand>* o
   if (phase_ == Phase::kRules) {
     // The rules' own pause after a placement is shorter than the window and the stop: by
     // now it is over, and this Update releases the hold (or calls the next foul).
-    rules_->Update(world);
+    game::WorldHands hands(world);
+    rules_->Update(game::ReadPitch(world, &pitch_), hands);
     const std::vector<Event>& events = rules_->events();
     for (; events_seen_ < events.size(); ++events_seen_) {
       const Event& e = events[events_seen_];

@@ -12,7 +12,6 @@
 #include "soty/core/error.hpp"
 #include "soty/core/random.hpp"
 #include "soty/link/odometry.hpp"
-#include "sim/angle.hpp"
 
 namespace soty::sim {
 
@@ -34,9 +33,6 @@ Vec2 FromB2(const b2Vec2& v) {
 // Box2D's restitution threshold is 1 m/s by default, far above the speeds of this game.
 const float kRestitutionThreshold = L(0.01);  // 1 cm/s
 
-// FIRASim's robot brakes from 0.8 m/s to below 10% of it within 0.13 s of the command; two
-// frames of that are the link's delay, so the wheels themselves brake at about 0.72 / 0.097.
-constexpr double kVss3v3Braking = 7.4;  // m/s^2
 // A robot driving at 0.5 m/s into a still ball sends it off at about 0.51 m/s.
 constexpr double kVss3v3BallRobotRestitution = 0.1;
 
@@ -84,7 +80,7 @@ RobotDef RobotDef::Preset(const FieldGeometry& field) {
     // FIRASim's default VSS robot, measured through its vision (issue 15; docs/simulator.md).
     r.max_wheel_speed = 1.2;         // 60 rad/s: more gives nothing (the motor's peak)
     r.max_wheel_acceleration = 1.25;  // the ramp from rest: 0.02 m/s per 16 ms frame
-    r.max_wheel_deceleration = kVss3v3Braking;
+    r.max_wheel_deceleration = link::HardwareOf(field).max_wheel_deceleration;
     r.wheel_linear_speed = 0.8;      // 40 rad/s
     r.wheel_peak_speed = 0.95;
     r.wheel_peak_command = 1.2;
@@ -153,16 +149,18 @@ void WorldDef::ApplyPreset(const FieldGeometry& f) {
   const WorldDef keep = *this;
   *this = WorldDef{};  // mirosot96: the paper's ball, robots and walls, no link delay
   field = f;
+  const link::LeagueHardware hw = link::HardwareOf(f);
+  ball_radius = hw.ball_radius;
+  robot_size = hw.robot_size;
+  wheel_track = hw.wheel_track;
   if (f.name == "vss3v3") {
     // FIRASim's 3v3 defaults, measured through its vision (issue 15; docs/simulator.md).
-    ball_radius = 0.0215;
     ball_rolling_drag = 0.075;        // 0.705 to 0.618 m/s over 1.15 s
     ball_linear_damping = 0.0;
     ball_restitution = 0.32;          // 0.75 m/s in, 0.24 m/s out
     ball_robot_restitution = kVss3v3BallRobotRestitution;
     ball_sliding_deceleration = 4.0;  // 1.0 m/s to 0.70 m/s well within 0.1 s
     ball_roll_fraction = 0.70;
-    wheel_track = 0.08;
     turn_efficiency = 0.94;           // 4.7 rad/s where the track gives 5.0
     command_delay = 2.0 / 60.0;       // about 34 ms from a command to the vision frame showing it
   }
@@ -209,16 +207,16 @@ struct World::Impl {
     int robot = 0;
     bool is_override = false;
     link::Packet packet{};
-    std::optional<WheelSpeeds> wheels;
+    std::optional<link::WheelSpeeds> wheels;
   };
 
   struct Robot {
     RobotSpec spec;
     b2Body* body = nullptr;
-    Firmware firmware;
-    std::optional<WheelSpeeds> override_targets;
-    WheelSpeeds wheels;  // m/s, after acceleration limits
-    IrReadings ir{};
+    link::Firmware firmware;
+    std::optional<link::WheelSpeeds> override_targets;
+    link::WheelSpeeds wheels;  // m/s, after acceleration limits
+    link::IrReadings ir{};
     Pose odometry;       // the firmware's dead reckoning (WorldDef::encoder_pose)
   };
 
@@ -308,34 +306,34 @@ struct World::Impl {
     fd.restitutionThreshold = kRestitutionThreshold;
     body->CreateFixture(&fd);
     robots.push_back(Robot{spec, body,
-                           Firmware(def.firmware, def.field, spec.def.max_wheel_speed,
+                           link::Firmware(def.firmware, def.field, spec.def.max_wheel_speed,
                                     spec.def.max_wheel_deceleration, def.wheel_track),
-                           std::nullopt, WheelSpeeds{}, IrReadings{}, Pose{}});
-    robots.back().ir.fill(kIrNothing);
+                           std::nullopt, link::WheelSpeeds{}, link::IrReadings{}, Pose{}});
+    robots.back().ir.fill(link::kIrNothing);
     robots.back().odometry = PoseOf(body);
   }
 
   Pose PoseOf(const b2Body* b) const {
-    return {FromB2(b->GetPosition()), FastWrap(static_cast<double>(b->GetAngle()))};
+    return {FromB2(b->GetPosition()), FastWrapAngle(static_cast<double>(b->GetAngle()))};
   }
 
   void SenseAll() {
     if (robots.size() < 2) {
-      for (Robot& r : robots) r.ir.fill(kIrNothing);
+      for (Robot& r : robots) r.ir.fill(link::kIrNothing);
       return;
     }
     for (std::size_t k = 0; k < robots.size(); ++k) {
       // Only a robot whose firmware may act on the readings needs them (a saving of a few
       // per cent of the frame); ReadIr() still answers for any robot.
-      const Firmware& fw = robots[k].firmware;
+      const link::Firmware& fw = robots[k].firmware;
       if (!fw.has_command() || !fw.command().avoid_obstacles || robots[k].override_targets) {
-        robots[k].ir.fill(kIrNothing);
+        robots[k].ir.fill(link::kIrNothing);
         continue;
       }
       scratch_poses.clear();
       for (std::size_t j = 0; j < robots.size(); ++j)
         if (j != k && robots[j].body->IsEnabled()) scratch_poses.push_back(PoseOf(robots[j].body));
-      robots[k].ir = SenseIr(PoseOf(robots[k].body), def.robot_size, scratch_poses,
+      robots[k].ir = link::SenseIr(PoseOf(robots[k].body), def.robot_size, scratch_poses,
                              def.robot_size);
     }
   }
@@ -353,7 +351,7 @@ struct World::Impl {
     const double track = def.wheel_track;
     const double u = Dot(v, fwd);
     const double ww = w / def.turn_efficiency;  // the wheels' difference behind the turn
-    WheelSpeeds now{u - 0.5 * ww * track, u + 0.5 * ww * track};
+    link::WheelSpeeds now{u - 0.5 * ww * track, u + 0.5 * ww * track};
     if (def.encoder_pose) {
       // The encoders count the wheels' turning over the last step, and the wheels turned with
       // the body (the speeds `now`: a robot a wall or a shove stopped had its wheels stopped
@@ -362,7 +360,7 @@ struct World::Impl {
       r.odometry =
           link::DeadReckon(r.odometry, now.left, now.right, h, track, def.encoder_mismatch);
     }
-    WheelSpeeds target;
+    link::WheelSpeeds target;
     if (held) {
       target = {};
     } else if (r.override_targets) {
@@ -433,7 +431,7 @@ struct World::Impl {
   }
 
   void Deliver(int k, bool is_override, const link::Packet& packet,
-               std::optional<WheelSpeeds> wheels) {
+               std::optional<link::WheelSpeeds> wheels) {
     if (is_override)
       robots.at(k).override_targets = wheels;
     else
@@ -441,7 +439,7 @@ struct World::Impl {
   }
 
   void Queue(int k, bool is_override, const link::Packet& packet,
-             std::optional<WheelSpeeds> wheels) {
+             std::optional<link::WheelSpeeds> wheels) {
     (void)robots.at(k);  // a bad index fails now, not when the command arrives
     const int delay = def.CommandDelayFrames();
     if (delay == 0) {
@@ -497,7 +495,7 @@ std::int64_t World::frame() const { return impl_->frame; }
 double World::time() const { return static_cast<double>(impl_->frame) * impl_->def.frame_period; }
 
 void World::Send(int k, const link::Packet& packet) { impl_->Queue(k, false, packet, {}); }
-void World::OverrideWheels(int k, std::optional<WheelSpeeds> targets) {
+void World::OverrideWheels(int k, std::optional<link::WheelSpeeds> targets) {
   if (targets && !(std::isfinite(targets->left) && std::isfinite(targets->right))) {
     throw UsageError("world: OverrideWheels: wheel targets must be finite");
   }
@@ -514,18 +512,18 @@ Vec2 World::robot_velocity(int k) const {
 double World::robot_angular_velocity(int k) const {
   return static_cast<double>(impl_->robots.at(k).body->GetAngularVelocity());
 }
-WheelSpeeds World::wheels(int k) const { return impl_->robots.at(k).wheels; }
-const Firmware& World::firmware(int k) const { return impl_->robots.at(k).firmware; }
+link::WheelSpeeds World::wheels(int k) const { return impl_->robots.at(k).wheels; }
+const link::Firmware& World::firmware(int k) const { return impl_->robots.at(k).firmware; }
 Pose World::odometry(int k) const {
   const auto& r = impl_->robots.at(k);
   return impl_->def.encoder_pose ? r.odometry : impl_->PoseOf(r.body);
 }
 
-IrReadings World::ReadIr(int k) const {
+link::IrReadings World::ReadIr(int k) const {
   std::vector<Pose> others;
   for (int j = 0; j < num_robots(); ++j)
     if (j != k && robot_enabled(j)) others.push_back(robot(j));
-  return SenseIr(robot(k), impl_->def.robot_size, others, impl_->def.robot_size);
+  return link::SenseIr(robot(k), impl_->def.robot_size, others, impl_->def.robot_size);
 }
 
 bool World::RobotsTouching(int a, int b) const {

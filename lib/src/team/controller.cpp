@@ -24,6 +24,7 @@ agent::Observation RobotObservation(const TeamObservation& o, std::size_t k) {
   a.self = o.own.at(k);
   a.has_opponent = opp >= 0;
   if (opp >= 0) a.opponent = o.opponents[static_cast<std::size_t>(opp)];
+  a.age = o.age;
   return a;
 }
 

@@ -21,7 +21,8 @@
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/nn/model.hpp"
-#include "soty/sim/referee.hpp"
+#include "soty/pipeline/frame_loop.hpp"
+#include "soty/rules/referee.hpp"
 #include "soty/sim/world.hpp"
 #include "soty/team/controller.hpp"
 
@@ -85,7 +86,7 @@ struct GameConfig {
   sim::WorldDef world;
   /// Referee settings: the game's length (referee.duration, seconds; the paper's 5-minute
   /// game by default), restarts, free balls.
-  sim::RefereeDef referee;
+  rules::RefereeDef referee;
   std::string record_path;        ///< game log to write; "" writes none
   bool overwrite = false;         ///< allow replacing an existing record_path
   /// Alternative to record_path: frames and events are appended to this writer (not owned,
@@ -158,7 +159,7 @@ sim::RobotDef PaperRobot(double top_speed);
 inline constexpr double kPaperTurnEfficiency = 0.94;
 /// The paper preset's encoder error (sim::WorldDef::encoder_mismatch): wheels 1% apart.
 inline constexpr double kPaperEncoderMismatch = 0.01;
-/// The paper preset's restarts (sim::RefereeDef::restart_pause, seconds): placed by hand with
+/// The paper preset's restarts (rules::RefereeDef::restart_pause, seconds): placed by hand with
 /// the clock running, every kick-off and free ball holds play this long. The paper gives no
 /// figure, so this is the preset's one fitted value: since the hosts keep their robots' dead
 /// reckoning (sim::SensingDef::track_odometry), 35 s puts a solo R at the paper's 3 to 5 goals
@@ -176,7 +177,7 @@ inline constexpr int kPaperPositionIterations = 8;
 /// arrives (sim::SensingDef::control_on_frames), each team's robot PaperRobot(its top speed),
 /// the robots steering by their encoders (kPaperTurnEfficiency, kPaperEncoderMismatch) with
 /// hosts that keep their dead reckoning (sim::SensingDef::track_odometry) and
-/// running each move to its end unless told to exit (sim::FirmwareDef::finish_moves),
+/// running each move to its end unless told to exit (link::FirmwareDef::finish_moves),
 /// restarts by hand (kPaperHandRestart). docs/simulator.md, "The paper preset", says why
 /// each value and what each does to the goal rates.
 void ApplyPaperPreset(GameConfig* c);
@@ -186,49 +187,10 @@ void ApplyPaperPreset(GameConfig* c);
 /// and sides.
 io::GameLogHeader MakeLogHeader(const GameConfig& config);
 
-struct TeamStats {
-  int goals = 0;
-  /// Frames in which the team's robot had each action selected, indexed by ActionId value
-  /// (index 0 counts kUnknown). shape = [7]
-  std::array<std::int64_t, 7> action_frames{};
-  std::int64_t intervened_frames = 0;  ///< frames the intervention module overrode the motive
-  double distance = 0.0;               ///< metres the robot travelled
-  /// Three a side (team_size > 1) only, else 0: stretches of play in which all the team's
-  /// robots were idle for more than 2 s (team::StallCounter, docs/team.md), count; the seconds
-  /// they lasted; and teammate collisions, the times two robots of the team started touching
-  /// (sim::World::RobotsTouching) after at least 0.5 s apart, count.
-  int stalls = 0;
-  double stalled_seconds = 0.0;
-  int teammate_collisions = 0;
-};
-
-/// One robot's share of its team's statistics.
-struct RobotStats {
-  int team = 0;  ///< 0 or 1
-  int id = 0;    ///< id within the team
-  /// Frames in which the robot had each action selected, by ActionId value. shape = [7]
-  std::array<std::int64_t, 7> action_frames{};
-  std::int64_t intervened_frames = 0;  ///< frames the intervention module overrode the motive
-  double distance = 0.0;               ///< metres the robot travelled
-};
-
-struct GameResult {
-  std::array<int, 2> goals{};         ///< goals per team (team 0 = R, team 1 = O)
-  std::int64_t frames = 0;            ///< frames played and logged
-  double duration = 0.0;              ///< seconds of game time
-  int kickoffs = 0;
-  int free_balls = 0;
-  int penalty_kicks = 0;              ///< the fouls' restarts (three a side)
-  int free_kicks = 0;
-  int goal_kicks = 0;
-  /// Penalty kicks, free kicks and goal kicks awarded to each team (taken by it).
-  std::array<int, 2> fouls_for{};
-  std::array<TeamStats, 2> teams;     ///< each team's robots summed
-  std::vector<RobotStats> robots;     ///< per robot, in the world's (and log's) order, shape = [N]
-  std::vector<io::Event> events;      ///< the referee's events, as logged
-  std::string uuid;                   ///< the log's UUID
-  std::optional<io::GameLog> log;     ///< the whole log, when GameConfig::keep_log
-};
+// A game's statistics: the frame pipeline's (pipeline/frame_loop.hpp), which every runner fills.
+using TeamStats = pipeline::TeamStats;
+using RobotStats = pipeline::RobotStats;
+using GameResult = pipeline::GameResult;
 
 /// Plays one game. Throws UsageError for an invalid config, DataError if the log cannot be
 /// written (e.g. record_path exists and overwrite is false).

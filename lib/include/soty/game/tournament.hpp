@@ -18,6 +18,7 @@
 #include "soty/nn/model.hpp"
 #include "soty/stats/scores.hpp"
 #include "soty/team/controller.hpp"
+#include "soty/team/play_options.hpp"
 #include "soty/team/roles.hpp"
 #include "soty/team/set_plays.hpp"
 #include "soty/team/zone.hpp"
@@ -37,37 +38,6 @@ struct RestartCounts {
 // The score types are the stats module's; named here too for the game API's users.
 using stats::GameScore;
 using stats::TournamentStats;
-
-/// Three a side in soty-play match (docs/team.md): each team's strategy and zone defense.
-struct TeamPlayOptions {
-  /// R's (team 0's) strategy by name (3-0-0, 1-1-1, 0-2-1 in the built-in file); "" = the
-  /// baseline team::IndependentController (one ASM per robot, no team play).
-  std::string strategy;
-  std::string opponent_strategy;  ///< O's (team 1's); "" = the IndependentController
-  team::Zone zone = team::Zone::kModified;           ///< R's zone defense
-  team::Zone opponent_zone = team::Zone::kModified;  ///< O's
-  bool set_plays = true;          ///< both teams with a strategy play set plays after restarts
-  std::string set_plays_path;     ///< set-play file; "" = models/strategies/set-plays.json
-  std::string strategies_path;    ///< strategies file; "" = models/strategies/strategies.json
-  /// With TournamentOptions::team_size 3 only, the strategies (and not with
-  /// TournamentOptions::controllers).
-  bool IsValid(int team_size, bool controllers, std::string* why) const;
-};
-
-/// The strategies of `tp.strategies_path` (or the built-in file) for teams of `team_size`.
-team::StrategyBook LoadStrategyBook(const TeamPlayOptions& tp, int team_size);
-/// The strategy called `name` in `book` (read from tp's strategies file); UsageError naming
-/// `flag`, the file and the strategies it has when there is none.
-const team::Strategy& FindStrategy(const team::StrategyBook& book, const TeamPlayOptions& tp,
-                                   const std::string& name, const std::string& flag);
-/// tp's set plays (its file or the built-in one); nullopt when tp.set_plays is false.
-std::optional<team::SetPlayBook> LoadSetPlays(const TeamPlayOptions& tp);
-/// A team's controller as soty-play match makes it: team::ZoneController with `strategy`,
-/// `zone` and `plays`, or the baseline team::IndependentController without a strategy. One
-/// agent per robot, shape = [K].
-std::unique_ptr<team::TeamController> MakeTeamController(
-    const std::optional<team::Strategy>& strategy, team::Zone zone,
-    const std::optional<team::SetPlayBook>& plays, std::vector<agent::Agent> agents);
 
 /// What three-a-side games count besides the score (per game, R = team 0, O = team 1).
 struct TeamGameStats {
@@ -181,7 +151,7 @@ struct TournamentOptions {
   /// O's top speed (m/s; TeamConfig::SetTopSpeed): a fast team ~0.8, a slow one ~0.4;
   /// nullopt = the same as R (0.6).
   std::optional<double> opponent_speed;
-  TeamPlayOptions team_play;      ///< three a side (docs/team.md)
+  team::TeamPlayOptions team_play;      ///< three a side (docs/team.md)
   bool IsValid(std::string* why) const;
 };
 

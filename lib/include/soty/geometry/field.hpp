@@ -45,7 +45,7 @@ struct FieldGeometry {
   /// width of the centre line (or inside that goal box).
   bool InGoalArea(Side side, Vec2 p) const;
   bool InPenaltyArea(Side side, Vec2 p) const;
-  /// The goal-area fouls' counts (sim::Referee calls the fouls; team::ModifiedZone keeps out
+  /// The goal-area fouls' counts (rules::Referee calls the fouls; team::ModifiedZone keeps out
   /// of them): this many robots of the defending team in its goal area while the ball is in
   /// it give a penalty kick, and kPenaltyAreaFoulRobots of a team in its own penalty area
   /// (for RefereeDef::crowd_time) a free kick.

@@ -52,6 +52,20 @@ inline double WrapAngle(double a) {
   return a;
 }
 
+/// WrapAngle for the common case |a| <= 3 pi by one or two subtractions (the hot loops:
+/// firmware ticks, body poses); falls back to WrapAngle otherwise. Result in (-pi, pi].
+inline double FastWrapAngle(double a) {
+  constexpr double kPi = std::numbers::pi, kTwoPi = 2.0 * std::numbers::pi;
+  if (a > kPi) {
+    a -= kTwoPi;
+    if (a > kPi) return WrapAngle(a);
+  } else if (a <= -kPi) {
+    a += kTwoPi;
+    if (a <= -kPi) return WrapAngle(a);
+  }
+  return a;
+}
+
 /// A planar pose: position and heading.
 struct Pose {
   Vec2 position;         ///< metres, field frame

@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "soty/agent/agent.hpp"
-#include "soty/game/tournament.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/link/command.hpp"
@@ -30,9 +29,9 @@
 #include "soty/net/udp.hpp"
 #include "soty/net/vssref.hpp"
 #include "soty/nn/model.hpp"
-#include "soty/sim/firmware.hpp"
-#include "soty/sim/referee.hpp"
-#include "soty/sim/world.hpp"
+#include "soty/link/firmware.hpp"
+#include "soty/rules/referee.hpp"
+#include "soty/team/play_options.hpp"
 
 namespace soty::host {
 
@@ -59,7 +58,7 @@ struct HostOptions {
   int team_size = 1;
   /// With team_size 3: the strategy, zone defense, set plays and files, as soty-play match's
   /// --strategy, --zone, --set-plays / --no-set-plays, --strategies (opponent_* unused).
-  game::TeamPlayOptions team_play;
+  team::TeamPlayOptions team_play;
   /// Operator commands (`strategy 0-2-1`, `zone plain`: one a datagram) arrive here; nullopt:
   /// none (docs/host.md "The operator").
   std::optional<net::Endpoint> operator_port;
@@ -78,7 +77,7 @@ struct HostOptions {
   /// With self_referee: publish the referee's decisions as VSSRef_Command datagrams here, so
   /// the other team's host (run with --referee) knows the play state too.
   std::optional<net::Endpoint> referee_out;
-  sim::RefereeDef referee_def;          ///< the self-referee's settings (duration = game length)
+  rules::RefereeDef referee_def;          ///< the self-referee's settings (duration = game length)
   std::string rf_device;                ///< serial device for 3-byte frames; "" = none
   int baud = 115200;                    ///< bits per second on rf_device
   std::optional<net::Endpoint> rf_udp;  ///< the same frames as UDP datagrams; nullopt = none
@@ -93,18 +92,18 @@ struct HostOptions {
   double max_speed = 0.6;                         ///< m/s, R's wheel speed at velocity level 7
   double wheel_radius = 0.02;  ///< metres: wheel speed rad/s = track speed m/s / this
   // The robots' and the ball's sizes and the drive: the field's league preset
-  // (sim::WorldDef::Preset, sim::RobotDef::Preset; UsePreset), vss3v3's by default.
+  // (link::HardwareOf; UsePreset), vss3v3's by default.
   /// m/s^2, the firmware brakes in time for this (the preset robot's wheel deceleration)
-  double max_acceleration = sim::RobotDef::Preset(FieldGeometry::Vss3v3()).max_wheel_deceleration;
+  double max_acceleration = link::HardwareOf(FieldGeometry::Vss3v3()).max_wheel_deceleration;
   /// metres between the wheels (vss3v3, FIRASim's: 0.08)
-  double wheel_track = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).wheel_track;
+  double wheel_track = link::HardwareOf(FieldGeometry::Vss3v3()).wheel_track;
   /// metres, side of every robot
-  double robot_size = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).robot_size;
+  double robot_size = link::HardwareOf(FieldGeometry::Vss3v3()).robot_size;
   /// metres
-  double ball_radius = sim::WorldDef::Preset(FieldGeometry::Vss3v3()).ball_radius;
+  double ball_radius = link::HardwareOf(FieldGeometry::Vss3v3()).ball_radius;
   /// Sets `field` and the four values above from that field's preset.
   void UsePreset(const FieldGeometry& preset_field);
-  sim::FirmwareDef firmware;    ///< the host-side firmware for FIRASim's wheel commands
+  link::FirmwareDef firmware;    ///< the host-side firmware for FIRASim's wheel commands
   /// false: record only (soty-record udp): no agent, nothing sent, actions logged as unknown.
   bool play = true;
   bool IsValid(std::string* why) const;
@@ -250,5 +249,23 @@ net::UdpSocket ListenFor(const std::string& flag, const net::Endpoint& at);
 /// that cannot be read, is for another resolution or another field, or names a team colour
 /// other than blue and yellow: the message names the file and the field).
 HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop);
+
+/// `soty-record udp`: records a vision feed without playing.
+struct RecordUdpOptions {
+  net::Endpoint vision{"224.0.0.1", 10002};
+  std::string out;  ///< GAME.h5
+  bool overwrite = false;
+  double duration = 0.0;       ///< seconds of wall time; 0 = until stopped
+  bool yellow = false;         ///< R's colour (team 0 of the log)
+  Side defend = Side::kNegX;   ///< the goal R defends
+  std::uint32_t robot = 0;     ///< R's id
+  std::uint32_t opponent = 0;  ///< O's id in the other team
+  FieldGeometry field = FieldGeometry::Vss3v3();
+  bool IsValid(std::string* why) const;
+};
+struct RecordUdpResult {
+  long long datagrams = 0, frames = 0, dropped = 0;  ///< received, logged, not loggable
+};
+RecordUdpResult RecordUdp(const RecordUdpOptions& options, const std::atomic<bool>* stop);
 
 }  // namespace soty::host

@@ -61,22 +61,4 @@ struct ServeResult {
 /// options.referee.games games). Throws UsageError / Error as RunHost does.
 ServeResult RunServe(const ServeOptions& options, const std::atomic<bool>* stop);
 
-/// `soty-record udp`: records a vision feed without playing.
-struct RecordUdpOptions {
-  net::Endpoint vision{"224.0.0.1", 10002};
-  std::string out;  ///< GAME.h5
-  bool overwrite = false;
-  double duration = 0.0;       ///< seconds of wall time; 0 = until stopped
-  bool yellow = false;         ///< R's colour (team 0 of the log)
-  Side defend = Side::kNegX;   ///< the goal R defends
-  std::uint32_t robot = 0;     ///< R's id
-  std::uint32_t opponent = 0;  ///< O's id in the other team
-  FieldGeometry field = FieldGeometry::Vss3v3();
-  bool IsValid(std::string* why) const;
-};
-struct RecordUdpResult {
-  long long datagrams = 0, frames = 0, dropped = 0;  ///< received, logged, not loggable
-};
-RecordUdpResult RecordUdp(const RecordUdpOptions& options, const std::atomic<bool>* stop);
-
 }  // namespace soty::host

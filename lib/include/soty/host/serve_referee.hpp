@@ -1,6 +1,6 @@
 #pragma once
 // The league's referee built into `soty-play serve` (docs/serve.md): soty's own rules
-// (sim::Referee: kick-offs, goals, the stuck ball's free ball, the clock; one rule, one place)
+// (rules::Referee: kick-offs, goals, the stuck ball's free ball, the clock; one rule, one place)
 // run on serve's world, and their decisions go out as VSSReferee does it: a VSSRef_Command
 // for the foul (KICKOFF with the kicker's colour, FREE_BALL with the quadrant), the teams'
 // VSSRef_Placement replies taken for `placement_time` (twice that after a goal), the robots
@@ -23,7 +23,7 @@
 #include "soty/io/gamelog.hpp"
 #include "soty/net/udp.hpp"
 #include "soty/net/vssref.hpp"
-#include "soty/sim/referee.hpp"
+#include "soty/rules/referee.hpp"
 #include "soty/sim/world.hpp"
 
 namespace soty::host {
@@ -36,7 +36,7 @@ struct ServeRefereeOptions {
   net::Endpoint placement{"224.5.23.2", 10004};
   /// soty's rules: duration (seconds of game time per game), stuck ball, placement spots.
   /// Its seed is ignored: game g (0-based) plays with seed + g.
-  sim::RefereeDef rules;
+  rules::RefereeDef rules;
   Side blue_defends = Side::kNegX;  ///< blue (team 0) defends this goal, yellow the other
   double placement_time = 4.0;  ///< seconds of game time the teams have to answer a foul
   double goal_placement_time = 8.0;  ///< seconds of game time after a goal (VSSReferee: 8)
@@ -73,7 +73,7 @@ class ServeReferee {
   void Update(sim::World& world, std::vector<net::RefereeCommand>* out);
   /// One datagram from the placement port (decoded here; kept when a window is open).
   void OnPlacement(std::span<const std::uint8_t> bytes);
-  /// Starts the next game of the series (after game_over()): a fresh sim::Referee seeded
+  /// Starts the next game of the series (after game_over()): a fresh rules::Referee seeded
   /// seed + game, its first kick-off by a team drawn from that seed.
   void NextGame();
 
@@ -94,7 +94,8 @@ class ServeReferee {
 
   ServeRefereeOptions o_;
   sim::WorldDef world_def_;
-  std::unique_ptr<sim::Referee> rules_;
+  std::unique_ptr<rules::Referee> rules_;
+  rules::PitchState pitch_;  // the world as the referee reads it each frame
   int game_ = 0;
   std::int64_t frames_ = 0;      // frames of this game
   std::size_t events_seen_ = 0;  // of rules_->events()

@@ -14,7 +14,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
-#include "soty/sim/firmware.hpp"
+#include "soty/link/firmware.hpp"
 
 namespace soty::sim {
 
@@ -142,7 +142,7 @@ struct WorldDef {
   double heading_noise = 0.0;         ///< radians, std dev of observed robot headings
   std::uint64_t seed = 0;             ///< seeds the observation noise (and the frame drops)
   SensingDef sensing;                 ///< camera rate, vision latency, dropped frames
-  FirmwareDef firmware;               ///< the robots' on-board behaviours
+  link::FirmwareDef firmware;               ///< the robots' on-board behaviours
 
   /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
   /// hashed fails to compile (a size check).
@@ -190,7 +190,7 @@ class World {
   void Send(int k, const link::Packet& packet);
   /// Bypasses robot k's firmware with fixed wheel targets (tests, scripted robots);
   /// nullopt hands control back to the firmware. Throws UsageError for non-finite targets.
-  void OverrideWheels(int k, std::optional<WheelSpeeds> targets);
+  void OverrideWheels(int k, std::optional<link::WheelSpeeds> targets);
   /// Advances one frame: firmware ticks, wheel limits, `substeps` physics steps.
   void StepFrame();
 
@@ -205,13 +205,13 @@ class World {
   Pose robot(int k) const;          ///< metres, radians
   Vec2 robot_velocity(int k) const; ///< m/s
   double robot_angular_velocity(int k) const;  ///< rad/s
-  WheelSpeeds wheels(int k) const;  ///< m/s, the wheel speeds now (after acceleration limits)
-  const Firmware& firmware(int k) const;
+  link::WheelSpeeds wheels(int k) const;  ///< m/s, the wheel speeds now (after acceleration limits)
+  const link::Firmware& firmware(int k) const;
   /// The pose robot k's firmware steers by (metres, radians): its dead reckoning with
   /// WorldDef::encoder_pose, else its true pose.
   Pose odometry(int k) const;
   /// Robot k's IR readings now (other robots are the obstacles).
-  IrReadings ReadIr(int k) const;
+  link::IrReadings ReadIr(int k) const;
   /// True while robots a and b touch.
   bool RobotsTouching(int a, int b) const;
 

@@ -26,6 +26,9 @@ struct TeamObservation {
   int team = 0;                 ///< this team's index (0 or 1), as in Restart::team
   Side side = Side::kNegX;      ///< the goal this team defends
   FieldGeometry field;
+  /// Seconds: how old this view is when the team's host acts on it (vision latency and the
+  /// frames it was held; agent::Observation::age).
+  double age = 0.0;
 };
 
 /// Index of the robot nearest to `ball` (the lowest index on a tie), -1 when there is none.

@@ -1,4 +1,4 @@
-#include "soty/sim/firmware.hpp"
+#include "soty/link/firmware.hpp"
 
 #include <gtest/gtest.h>
 

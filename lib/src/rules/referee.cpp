@@ -1,4 +1,4 @@
-#include "soty/sim/referee.hpp"
+#include "soty/rules/referee.hpp"
 
 #include <cassert>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "soty/core/error.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 
 bool RefereeDef::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {
@@ -32,23 +32,26 @@ bool RefereeDef::IsValid(std::string* why) const {
   return true;
 }
 
-Referee::Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Side, 2> sides)
-    : def_(def), world_def_(world_def), sides_(sides), rng_(def.seed) {
+Hands::~Hands() = default;
+
+Referee::Referee(const RefereeDef& def, const PitchDef& pitch, std::array<Side, 2> sides)
+    : def_(def), pitch_(pitch), sides_(sides), rng_(def.seed) {
   std::string why;
   if (!def.IsValid(&why)) throw UsageError(why);
   if (sides[0] == sides[1]) throw UsageError("referee: the two teams must defend different goals");
+  if (!(pitch.frame_period > 0)) throw UsageError("referee: frame_period must be positive");
   // Room for the robot's corner (half diagonal) and the jitter.
-  const double min_gap = 0.5 * std::numbers::sqrt2 * world_def.robot_size +
-                         world_def.ball_radius + std::numbers::sqrt2 * def.placement_jitter;
+  const double min_gap = 0.5 * std::numbers::sqrt2 * pitch.robot_size + pitch.ball_radius +
+                         std::numbers::sqrt2 * def.placement_jitter;
   if (def.kickoff_distance <= min_gap || def.free_ball_distance <= min_gap)
     throw UsageError("referee: placement distances must keep robots clear of the ball");
-  spots_ = FreeBallSpots(world_def.field);
-  crowd_frames_ = std::max<std::int64_t>(1, std::llround(def.crowd_time / world_def.frame_period));
+  spots_ = FreeBallSpots(pitch.field);
+  crowd_frames_ = std::max<std::int64_t>(1, std::llround(def.crowd_time / pitch.frame_period));
   goal_kick_frames_ =
-      std::max<std::int64_t>(1, std::llround(def.goal_kick_time / world_def.frame_period));
-  num_frames_ = std::max<std::int64_t>(1, std::llround(def.duration / world_def.frame_period));
-  pause_frames_ = std::llround(def.restart_pause / world_def.frame_period);
-  stuck_frames_ = std::max<std::int64_t>(1, std::llround(def.stuck_time / world_def.frame_period));
+      std::max<std::int64_t>(1, std::llround(def.goal_kick_time / pitch.frame_period));
+  num_frames_ = std::max<std::int64_t>(1, std::llround(def.duration / pitch.frame_period));
+  pause_frames_ = std::llround(def.restart_pause / pitch.frame_period);
+  stuck_frames_ = std::max<std::int64_t>(1, std::llround(def.stuck_time / pitch.frame_period));
 }
 
 Pose Referee::Jitter(const Pose& p) const {
@@ -62,55 +65,59 @@ PlacementGeometry Referee::placement_geometry() const {
   PlacementGeometry g;
   g.kickoff_distance = def_.kickoff_distance;
   g.free_ball_distance = def_.free_ball_distance;
-  g.robot_size = world_def_.robot_size;
+  g.robot_size = pitch_.robot_size;
   return g;
 }
 
-Vec2 Referee::Place(World& world, const Restart& restart, Vec2 where) const {
-  const FieldGeometry& f = world_def_.field;
+Placement Referee::Place(const PitchState& state, Hands& hands, const Restart& restart,
+                         Vec2 where) const {
+  const FieldGeometry& f = pitch_.field;
+  const int n = static_cast<int>(state.robots.size());
+  Placement p;
   if (restart.kind == RestartKind::kKickoff && def_.solo_scatter && present_[0] != present_[1]) {
     // Solo: ball and robot at random spots, so that a restart is not a free shot.
     const double ax = f.HalfLength() - def_.solo_margin, ay = 0.5 * f.width - def_.solo_margin;
     const Vec2 ball{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
-    world.PlaceBall(ball);
-    for (int k = 0; k < world.num_robots(); ++k) {
-      Vec2 p{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
-      for (int tries = 0; tries < 64 && Distance(p, ball) < def_.solo_min_gap; ++tries)
-        p = {Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
-      if (Distance(p, ball) < def_.solo_min_gap)  // cannot happen on a real field; be safe
-        p = {ball.x > 0.0 ? ball.x - def_.solo_min_gap : ball.x + def_.solo_min_gap, ball.y};
-      world.PlaceRobot(k, {p, Uniform(rng_, -std::numbers::pi, std::numbers::pi)});
+    p.ball = ball;
+    hands.PlaceBall(ball);
+    for (int k = 0; k < n; ++k) {
+      Vec2 q{Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
+      for (int tries = 0; tries < 64 && Distance(q, ball) < def_.solo_min_gap; ++tries)
+        q = {Uniform(rng_, -ax, ax), Uniform(rng_, -ay, ay)};
+      if (Distance(q, ball) < def_.solo_min_gap)  // cannot happen on a real field; be safe
+        q = {ball.x > 0.0 ? ball.x - def_.solo_min_gap : ball.x + def_.solo_min_gap, ball.y};
+      p.robots.push_back({q, Uniform(rng_, -std::numbers::pi, std::numbers::pi)});
+      hands.PlaceRobot(k, p.robots.back());
     }
-    return ball;
+    return p;
   }
-  std::vector<RobotSlot> slots;
-  for (int k = 0; k < world.num_robots(); ++k)
-    slots.push_back({world.robot_spec(k).team, world.robot_spec(k).id});
-  const Placement p = PlaceRestart(f, sides_, slots, restart, where, placement_geometry());
-  world.PlaceBall(p.ball);
-  for (int k = 0; k < world.num_robots(); ++k)
-    world.PlaceRobot(k, Jitter(p.robots[static_cast<std::size_t>(k)]));
-  return p.ball;
+  p = PlaceRestart(f, sides_, state.slots, restart, where, placement_geometry());
+  hands.PlaceBall(p.ball);
+  for (int k = 0; k < n; ++k) {
+    Pose& q = p.robots[static_cast<std::size_t>(k)];
+    q = Jitter(q);
+    hands.PlaceRobot(k, q);
+  }
+  return p;
 }
 
-void Referee::PlaceKickoff(World& world, int kicker) const {
-  Place(world, {RestartKind::kKickoff, kicker}, world.ball());
+Placement Referee::PlaceKickoff(const PitchState& state, Hands& hands, int kicker) const {
+  return Place(state, hands, {RestartKind::kKickoff, kicker}, state.ball);
 }
 
-Vec2 Referee::PlaceFreeBall(World& world, Vec2 ball) const {
-  return Place(world, {RestartKind::kFreeBall, -1}, ball);
+Placement Referee::PlaceFreeBall(const PitchState& state, Hands& hands, Vec2 ball) const {
+  return Place(state, hands, {RestartKind::kFreeBall, -1}, ball);
 }
 
-std::optional<Restart> Referee::CallFoul(const World& world) {
-  const FieldGeometry& field = world_def_.field;
-  const Vec2 b = world.ball();
+std::optional<Restart> Referee::CallFoul(const PitchState& state) {
+  const FieldGeometry& field = pitch_.field;
+  const Vec2 b = state.ball;
   std::array<int, 2> in_goal_area{}, in_penalty_area{};
-  for (int k = 0; k < world.num_robots(); ++k) {
-    const int t = world.robot_spec(k).team;
-    const Vec2 p = world.robot(k).position;
-    if (field.InGoalArea(sides_[static_cast<std::size_t>(t)], p)) ++in_goal_area[static_cast<std::size_t>(t)];
-    if (field.InPenaltyArea(sides_[static_cast<std::size_t>(t)], p))
-      ++in_penalty_area[static_cast<std::size_t>(t)];
+  for (std::size_t k = 0; k < state.robots.size(); ++k) {
+    const auto t = static_cast<std::size_t>(state.slots[k].team);
+    const Vec2 p = state.robots[k].position;
+    if (field.InGoalArea(sides_[t], p)) ++in_goal_area[t];
+    if (field.InPenaltyArea(sides_[t], p)) ++in_penalty_area[t];
   }
   std::optional<Restart> foul;
   for (int d = 0; d < 2; ++d) {
@@ -130,14 +137,19 @@ std::optional<Restart> Referee::CallFoul(const World& world) {
   return foul;
 }
 
-void Referee::Update(World& world) {
+void Referee::Update(const PitchState& state, Hands& hands) {
   if (finished_) return;
-  if (!started_) start_frame_ = world.frame();
-  const std::int64_t f = world.frame() - start_frame_;
+  if (state.slots.size() != state.robots.size())
+    throw UsageError("referee: the state has " + std::to_string(state.robots.size()) +
+                     " robots and " + std::to_string(state.slots.size()) + " slots");
+  if (!started_) start_frame_ = state.frame;
+  const std::int64_t f = state.frame - start_frame_;
+  // The ball as the referee last knows it: the state's, or where it has just placed it.
+  Vec2 ball = state.ball;
   if (!started_) {
     started_ = true;
     bool present[2] = {false, false};
-    for (int k = 0; k < world.num_robots(); ++k) present[world.robot_spec(k).team] = true;
+    for (const RobotSlot& s : state.slots) present[s.team] = true;
     present_ = {present[0], present[1]};
     pending_ = Pending::kKickoff;
     pending_kicker_ = present_[def_.first_kickoff_team] ? def_.first_kickoff_team
@@ -145,17 +157,17 @@ void Referee::Update(World& world) {
   }
   if (pending_ != Pending::kNone) {
     if (pending_ == Pending::kKickoff) {
-      PlaceKickoff(world, pending_kicker_);
+      ball = PlaceKickoff(state, hands, pending_kicker_).ball;
       events_.push_back({f, EventKind::kKickoff, pending_kicker_});
       state_ = PlayState::kKickoff;
       restart_ = Restart{RestartKind::kKickoff, pending_kicker_};
     } else if (pending_ == Pending::kFreeBall) {
-      PlaceFreeBall(world, world.ball());
+      ball = PlaceFreeBall(state, hands, state.ball).ball;
       events_.push_back({f, EventKind::kFreeBall, -1});
       state_ = PlayState::kFreeBall;
       restart_ = Restart{RestartKind::kFreeBall, -1};
     } else {
-      Place(world, pending_foul_, world.ball());
+      ball = Place(state, hands, pending_foul_, state.ball).ball;
       events_.push_back({f, EventOf(pending_foul_.kind), pending_foul_.team});
       state_ = PlayState::kFreeBall;
       restart_ = pending_foul_;
@@ -164,18 +176,18 @@ void Referee::Update(World& world) {
     ball_in_area_ = {};
     pending_ = Pending::kNone;
     hold_until_ = f + pause_frames_;
-    world.SetHeld(true);
+    hands.SetHeld(true);
   }
   if (state_ != PlayState::kPlay && pending_ == Pending::kNone && f >= hold_until_) {
     state_ = PlayState::kPlay;
     restart_.reset();
-    world.SetHeld(false);
-    anchor_ = world.ball();
+    hands.SetHeld(false);
+    anchor_ = ball;
     anchor_frame_ = f;
   } else if (state_ == PlayState::kPlay) {
-    const FieldGeometry& field = world_def_.field;
-    const Vec2 b = world.ball();
-    if (std::abs(b.x) >= field.HalfLength() + world_def_.ball_radius &&
+    const FieldGeometry& field = pitch_.field;
+    const Vec2 b = state.ball;
+    if (std::abs(b.x) >= field.HalfLength() + pitch_.ball_radius &&
         std::abs(b.y) <= 0.5 * field.goal_width) {
       const Side goal = b.x > 0 ? Side::kPosX : Side::kNegX;
       const int conceding = sides_[0] == goal ? 0 : 1;
@@ -185,20 +197,20 @@ void Referee::Update(World& world) {
       pending_ = Pending::kKickoff;
       pending_kicker_ = present_[conceding] ? conceding : scorer;
       state_ = PlayState::kKickoff;
-      world.SetHeld(true);
+      hands.SetHeld(true);
     } else if (const std::optional<Restart> foul =
-                   def_.fouls && present_[0] && present_[1] ? CallFoul(world) : std::nullopt) {
+                   def_.fouls && present_[0] && present_[1] ? CallFoul(state) : std::nullopt) {
       pending_ = Pending::kFoul;
       pending_foul_ = *foul;
       state_ = PlayState::kFreeBall;
-      world.SetHeld(true);
+      hands.SetHeld(true);
     } else if ((b - anchor_).SquaredNorm() > def_.stuck_radius * def_.stuck_radius) {
       anchor_ = b;
       anchor_frame_ = f;
     } else if (f - anchor_frame_ >= stuck_frames_) {
       pending_ = Pending::kFreeBall;
       state_ = PlayState::kFreeBall;
-      world.SetHeld(true);
+      hands.SetHeld(true);
     }
   }
   if (f >= num_frames_ - 1) {
@@ -216,4 +228,4 @@ void RefereeDef::Hash(Hasher& h) const {
   if (fouls) h.Str("fouls").F64(crowd_time).F64(goal_kick_time);
 }
 
-}  // namespace soty::sim
+}  // namespace soty::rules

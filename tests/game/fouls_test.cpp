@@ -1,18 +1,26 @@
 // The referee's goal-area fouls (RefereeDef::fouls): penalty kick, free kick, goal kick.
 #include <gtest/gtest.h>
 
-#include "soty/sim/referee.hpp"
+#include "soty/rules/referee.hpp"
+#include "soty/game/world_rules.hpp"
 
 namespace soty::sim {
 namespace {
+
+using rules::Referee;
+using rules::RefereeDef;
 
 constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
 
 struct Game {
   World world;
   Referee referee;
-  explicit Game(bool fouls) : world(WorldDef{}, Robots()), referee(Def(fouls), WorldDef{}, kSides) {
-    referee.Update(world);  // the kick-off
+  game::WorldHands hands{world};
+  rules::PitchState pitch;
+  // The referee on the world's truth, placing through its hands (as game::RunGame does).
+  void Update() { referee.Update(game::ReadPitch(world, &pitch), hands); }
+  explicit Game(bool fouls) : world(WorldDef{}, Robots()), referee(Def(fouls), game::PitchOf(WorldDef{}), kSides) {
+    Update();  // the kick-off
     for (int i = 0; i < 30 && referee.state() != PlayState::kPlay; ++i) Frame();
   }
   static RefereeDef Def(bool fouls) {
@@ -29,7 +37,7 @@ struct Game {
     return r;
   }
   void Frame() {
-    referee.Update(world);
+    Update();
     world.StepFrame();
   }
   // Frames until an event after the first `seen`, at most n; the new events.

@@ -14,7 +14,7 @@
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 
-namespace soty::sim {
+namespace soty::link {
 
 inline constexpr int kNumIrSensors = 8;
 /// What an IR sensor reports: the nearest obstacle lies within 5, 10 or 20 cm, or nothing.
@@ -44,6 +44,19 @@ struct WheelSpeeds {
   double left = 0.0;   ///< m/s, left wheel (track) speed, positive forwards
   double right = 0.0;  ///< m/s
 };
+
+/// The league's robots and ball as the simulator builds them and a host's firmware drives
+/// them (mirosot96: the paper's; vss3v3: FIRASim's default robot, measured through its vision,
+/// docs/simulator.md "Presets"). sim::WorldDef::ApplyPreset and sim::RobotDef::Preset take
+/// these; the live host takes them without the physics.
+struct LeagueHardware {
+  double robot_size = 0.075;            ///< metres, side of the square robot
+  double ball_radius = 0.02135;         ///< metres
+  double wheel_track = 0.065;           ///< metres, distance between the two wheels
+  double max_wheel_deceleration = 4.0;  ///< m/s^2, each wheel's braking limit
+};
+/// The hardware of `field`'s league (by the field's preset name).
+LeagueHardware HardwareOf(const FieldGeometry& field);
 
 struct FirmwareDef {
   double align_tolerance = 0.017453292519943295;  ///< rad (1 degree): rotate until this aligned
@@ -125,4 +138,4 @@ class Firmware {
   double avoid_time_ = 0;   // seconds in the current manoeuvre
 };
 
-}  // namespace soty::sim
+}  // namespace soty::link

@@ -1,11 +1,11 @@
 #pragma once
-// The referee of the simulated one-on-one game (MiroSot rules, simplified; docs/simulator.md):
+// The referee (MiroSot rules, simplified; docs/simulator.md):
 // kick-off placement (first kick-off by `first_kickoff_team`, then the conceding team after a
 // goal), goal detection (the whole ball past the goal line inside the goal mouth), free ball
 // when the ball makes no progress for `stuck_time`, and the game clock. Teams keep their
 // sides for the whole game (no half time). With `fouls` (three a side) it also calls the
 // goal-area fouls: penalty kick, free kick and goal kick (docs/simulator.md "Fouls"). Every
-// placement is sim::PlaceRestart's (placement.hpp), plus the hand-placement jitter.
+// placement is rules::PlaceRestart's (placement.hpp), plus the hand-placement jitter.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -16,10 +16,10 @@
 #include "soty/core/random.hpp"
 #include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
-#include "soty/sim/placement.hpp"
-#include "soty/sim/world.hpp"
+#include "soty/geometry/vec2.hpp"
+#include "soty/rules/placement.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 
 struct RefereeDef {
   double duration = 300.0;      ///< seconds of game time (the paper's 5-minute game)
@@ -56,19 +56,49 @@ struct RefereeDef {
   bool IsValid(std::string* why) const;
 };
 
+/// What the referee knows of the game it judges beyond RefereeDef.
+struct PitchDef {
+  FieldGeometry field;
+  double frame_period = 1.0 / 60.0;  ///< seconds per frame
+  double robot_size = 0.075;         ///< metres, side of the square robot
+  double ball_radius = 0.02135;      ///< metres
+};
+
+/// One frame as the referee sees it: plain state from a simulator's truth or a vision feed.
+struct PitchState {
+  /// Frames since the source started (a source may serve several games in turn: the
+  /// referee counts a game's frames from its first Update).
+  std::int64_t frame = 0;
+  Vec2 ball;                     ///< metres
+  std::vector<Pose> robots;      ///< shape = [N], metres / radians
+  std::vector<RobotSlot> slots;  ///< shape = [N]: each robot's team and id
+};
+
+/// The referee's hands: how its placements are carried out (a teleport in the simulator,
+/// Replacement packets to FIRASim, a request to a person). Robot k is PitchState::robots[k].
+class Hands {
+ public:
+  virtual ~Hands();
+  virtual void PlaceBall(Vec2 position) = 0;             ///< metres
+  virtual void PlaceRobot(int k, const Pose& pose) = 0;  ///< metres, radians
+  /// While held, every robot stands still (the referee is placing or waiting).
+  virtual void SetHeld(bool held) = 0;
+};
+
 class Referee {
  public:
-  /// sides: the goal each team defends. The world's robots belong to teams by RobotSpec::team;
-  /// a team with no robot (solo play) never kicks off.
-  Referee(const RefereeDef& def, const WorldDef& world_def, std::array<Side, 2> sides);
+  /// sides: the goal each team defends. The robots belong to teams by PitchState::slots; a
+  /// team with no robot (solo play) never kicks off.
+  Referee(const RefereeDef& def, const PitchDef& pitch, std::array<Side, 2> sides);
 
   /// Frames in the game: round(duration / frame_period).
   std::int64_t num_frames() const { return num_frames_; }
-  /// Call once per frame before the host observes it. The game's frames count from the first
-  /// call (a world may serve several games in turn: soty-play serve --games); events() carry
-  /// those frames. Places robots and ball (kick-off, free ball), detects goals and the stuck
-  /// ball, runs the clock. Appends new events to events().
-  void Update(World& world);
+  /// Call once per frame before the host observes it, with the frame's state. The game's
+  /// frames count from the first call (a world may serve several games in turn: soty-play
+  /// serve --games); events() carry those frames. Places robots and ball (kick-off, free ball)
+  /// through `hands`, detects goals and the stuck ball, runs the clock. Appends new events to
+  /// events().
+  void Update(const PitchState& state, Hands& hands);
 
   /// kKickoff while a kick-off is placed and held, kFreeBall while any other restart is
   /// (restart() says which), kPlay in play.
@@ -89,23 +119,25 @@ class Referee {
   /// Where a kick-off puts ball and robots: the kicker just behind the ball in its half,
   /// the other team's robot in its half outside the centre circle, both facing the ball
   /// (give or take the placement jitter).
-  void PlaceKickoff(World& world, int kicker) const;
+  /// Returns the placement (ball and every robot of `state`), carried out through `hands`.
+  Placement PlaceKickoff(const PitchState& state, Hands& hands, int kicker) const;
   /// Free ball: the ball at the spot nearest to `ball`, each robot free_ball_distance from it
-  /// on its own side, facing it (give or take the placement jitter). Returns the spot.
-  Vec2 PlaceFreeBall(World& world, Vec2 ball) const;
+  /// on its own side, facing it (give or take the placement jitter).
+  Placement PlaceFreeBall(const PitchState& state, Hands& hands, Vec2 ball) const;
   /// Any restart (PlaceRestart with the referee's distances, the placement jitter; a solo
   /// kick-off scatters as PlaceKickoff). `where`: the ball's position at the stoppage.
-  /// Returns where the ball went.
-  Vec2 Place(World& world, const Restart& restart, Vec2 where) const;
-  /// The referee's and world's lengths for sim::PlaceRestart.
+  /// Returns the placement carried out through `hands`.
+  Placement Place(const PitchState& state, Hands& hands, const Restart& restart,
+                  Vec2 where) const;
+  /// The referee's and world's lengths for rules::PlaceRestart.
   PlacementGeometry placement_geometry() const;
 
  private:
   enum class Pending { kNone, kKickoff, kFreeBall, kFoul };
   // The foul called this frame in play, if any (with `fouls`).
-  std::optional<Restart> CallFoul(const World& world);
+  std::optional<Restart> CallFoul(const PitchState& state);
   RefereeDef def_;
-  WorldDef world_def_;
+  PitchDef pitch_;
   std::array<Side, 2> sides_;
   std::array<Vec2, 4> spots_;
   std::int64_t num_frames_ = 0;
@@ -113,7 +145,7 @@ class Referee {
   std::int64_t stuck_frames_ = 0;
   std::array<bool, 2> present_{};  // which teams have a robot
   bool started_ = false;
-  std::int64_t start_frame_ = 0;  // world.frame() at the first Update
+  std::int64_t start_frame_ = 0;  // PitchState::frame at the first Update
   bool finished_ = false;
   PlayState state_ = PlayState::kKickoff;
   Pending pending_ = Pending::kNone;
@@ -131,4 +163,4 @@ class Referee {
   std::vector<Event> events_;
 };
 
-}  // namespace soty::sim
+}  // namespace soty::rules

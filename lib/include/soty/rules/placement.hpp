@@ -17,9 +17,9 @@
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 
-/// The lengths a placement keeps (the referee's, sim::RefereeDef; the world's robot size).
+/// The lengths a placement keeps (the referee's, rules::RefereeDef; the world's robot size).
 struct PlacementGeometry {
   double kickoff_distance = 0.09;    ///< metres from the ball to a kicker's centre
   double free_ball_distance = 0.15;  ///< metres from the ball to each robot taking a free ball
@@ -56,4 +56,4 @@ Placement PlaceRestart(const FieldGeometry& field, std::array<Side, 2> sides,
 RestartKind RestartOf(EventKind kind);  ///< UsageError for kGoal and kEnd
 EventKind EventOf(RestartKind kind);
 
-}  // namespace soty::sim
+}  // namespace soty::rules

@@ -1,4 +1,5 @@
-#include "soty/sim/referee.hpp"
+#include "soty/rules/referee.hpp"
+#include "soty/game/world_rules.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,13 +10,20 @@
 namespace soty::sim {
 namespace {
 
+using rules::Referee;
+using rules::RefereeDef;
+
 constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
 
 struct Game {
   World world;
   Referee referee;
+  game::WorldHands hands{world};
+  rules::PitchState pitch;
+  // The referee on the world's truth, placing through its hands (as game::RunGame does).
+  void Update() { referee.Update(game::ReadPitch(world, &pitch), hands); }
   explicit Game(bool solo = false, RefereeDef def = Exact())
-      : world(WorldDef{}, Robots(solo)), referee(def, WorldDef{}, kSides) {}
+      : world(WorldDef{}, Robots(solo)), referee(def, game::PitchOf(WorldDef{}), kSides) {}
   static RefereeDef Exact() {
     RefereeDef d;
     d.placement_jitter = 0;
@@ -30,7 +38,7 @@ struct Game {
   }
   // One frame as the game runner does it: the referee, then the physics.
   void Frame() {
-    referee.Update(world);
+    Update();
     world.StepFrame();
   }
   void Frames(int n) {
@@ -50,13 +58,13 @@ TEST(RefereeDef, Validation) {
   EXPECT_FALSE(d.IsValid(&why));
   d = {};
   d.kickoff_distance = 0.03;  // the kicker would overlap the ball
-  EXPECT_THROW(Referee(d, WorldDef{}, kSides), UsageError);
-  EXPECT_THROW(Referee(RefereeDef{}, WorldDef{}, {Side::kNegX, Side::kNegX}), UsageError);
+  EXPECT_THROW(Referee(d, game::PitchOf(WorldDef{}), kSides), UsageError);
+  EXPECT_THROW(Referee(RefereeDef{}, game::PitchOf(WorldDef{}), {Side::kNegX, Side::kNegX}), UsageError);
 }
 
 TEST(Referee, KickoffPlacesBallAndRobotsInTheirHalves) {
   Game g;
-  g.referee.Update(g.world);
+  g.Update();
   ASSERT_EQ(g.referee.events().size(), 1u);
   EXPECT_EQ(g.referee.events()[0], (Event{0, EventKind::kKickoff, 0}));
   EXPECT_EQ(g.referee.state(), PlayState::kKickoff);
@@ -87,12 +95,12 @@ TEST(Referee, PlacementJitterIsSeededAndBounded) {
     RefereeDef d;
     d.seed = seed;
     Game g(false, d);
-    g.referee.Update(g.world);
+    g.Update();
     return std::array<Pose, 2>{g.world.robot(0), g.world.robot(1)};
   };
   const auto exact = [] {
     Game g;
-    g.referee.Update(g.world);
+    g.Update();
     return std::array<Pose, 2>{g.world.robot(0), g.world.robot(1)};
   }();
   EXPECT_EQ(kickoff(1), kickoff(1));
@@ -109,7 +117,7 @@ TEST(Referee, PlacementJitterIsSeededAndBounded) {
 
 TEST(Referee, HeldRobotsDoNotMove) {
   Game g;
-  g.referee.Update(g.world);
+  g.Update();
   const Pose before = g.world.robot(0);
   g.world.OverrideWheels(0, WheelSpeeds{0.5, 0.5});
   g.world.StepFrame();
@@ -155,7 +163,7 @@ TEST(Referee, BallBeyondTheLineOutsideTheMouthIsNoGoal) {
   g.Frames(30);
   const FieldGeometry f;
   g.world.PlaceBall({f.HalfLength() + 0.03, 0.5 * f.goal_width + 0.03});
-  g.referee.Update(g.world);
+  g.Update();
   EXPECT_EQ(g.referee.score()[0], 0);
   EXPECT_EQ(g.referee.state(), PlayState::kPlay);
 }
@@ -225,7 +233,7 @@ TEST(Referee, SoloKickoffsScatterBallAndRobot) {
   Game g(true);
   std::vector<Vec2> balls;
   for (int goal = 0; goal < 5; ++goal) {
-    g.referee.Update(g.world);  // the kick-off placement
+    g.Update();  // the kick-off placement
     const Vec2 b = g.world.ball(), r = g.world.robot(0).position;
     EXPECT_LE(std::abs(b.x), f.HalfLength() - 0.15 + 1e-12);
     EXPECT_LE(std::abs(b.y), 0.5 * f.width - 0.15 + 1e-12);
@@ -243,11 +251,11 @@ TEST(Referee, SoloKickoffsScatterBallAndRobot) {
   RefereeDef centre = Game::Exact();
   centre.solo_scatter = false;
   Game c(true, centre);
-  c.referee.Update(c.world);
+  c.Update();
   EXPECT_NEAR(c.world.ball().Norm(), 0.0, 1e-12);
   // Two-team games keep the centre kick-off whatever the setting.
   Game two(false);
-  two.referee.Update(two.world);
+  two.Update();
   EXPECT_NEAR(two.world.ball().Norm(), 0.0, 1e-12);
 }
 
@@ -255,7 +263,7 @@ TEST(Referee, SoloRobotKicksOffAfterEveryGoal) {
   RefereeDef d = Game::Exact();
   d.first_kickoff_team = 1;  // absent in solo play: team 0 kicks off instead
   Game g(true, d);
-  g.referee.Update(g.world);
+  g.Update();
   EXPECT_EQ(g.referee.events().back().team, 0);
   g.world.StepFrame();
   g.Frames(30);

@@ -1,5 +1,5 @@
-// Every restart's placement (sim::PlaceRestart): one on one as before, three a side legal.
-#include "soty/sim/placement.hpp"
+// Every restart's placement (rules::PlaceRestart): one on one as before, three a side legal.
+#include "soty/rules/placement.hpp"
 
 #include <gtest/gtest.h>
 

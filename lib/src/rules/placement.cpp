@@ -1,4 +1,4 @@
-#include "soty/sim/placement.hpp"
+#include "soty/rules/placement.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "soty/core/error.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 
 std::array<Vec2, 4> FreeBallSpots(const FieldGeometry& f) {
   const double qx = 0.25 * f.length, qy = 0.25 * f.width;
@@ -225,4 +225,4 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
   return out;
 }
 
-}  // namespace soty::sim
+}  // namespace soty::rules

@@ -1,13 +1,12 @@
-#include "soty/sim/firmware.hpp"
+#include "soty/link/firmware.hpp"
 
-#include "sim/angle.hpp"
 #include "soty/core/check.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace soty::sim {
+namespace soty::link {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
@@ -202,10 +201,10 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
   const link::RobotCommand& c = command_;
   const double travel = TravelAngle(c.backwards);
   const double dir = c.backwards ? -1.0 : 1.0;
-  const double heading = FastWrap(pose.heading + travel);  // the way the robot travels
+  const double heading = FastWrapAngle(pose.heading + travel);  // the way the robot travels
   const Vec2 to = c.destination - pose.position;
   const double dist = std::sqrt(to.SquaredNorm());
-  const double error = FastWrap(to.Angle() - heading);
+  const double error = FastWrapAngle(to.Angle() - heading);
   const double level_speed = LevelSpeed(c.velocity_level);
 
   // Readings of the travel face, and the closest on each side of the travel direction
@@ -239,7 +238,7 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
       }
       return Turn(error, level_speed);
     case MoveMode::kAvoidTurn: {
-      const double turned = std::abs(FastWrap(pose.heading - avoid_start_heading_));
+      const double turned = std::abs(FastWrapAngle(pose.heading - avoid_start_heading_));
       if ((turned >= def_.avoid_turn_min && ahead == kIrNothing) || turned >= kAvoidTurnMax) {
         mode_ = MoveMode::kAvoidRun;
         avoid_run_start_ = pose.position;
@@ -307,4 +306,16 @@ void FirmwareDef::Hash(Hasher& h) const {
   if (finish_moves) h.Str("finish_moves");
 }
 
-}  // namespace soty::sim
+LeagueHardware HardwareOf(const FieldGeometry& field) {
+  LeagueHardware h;  // mirosot96: the paper's golf ball and robots
+  if (field.name == "vss3v3") {
+    h.ball_radius = 0.0215;
+    h.wheel_track = 0.08;
+    // FIRASim's robot brakes from 0.8 m/s to below 10% of it within 0.13 s of the command; two
+    // frames of that are the link's delay, so the wheels themselves brake at about 0.72 / 0.097.
+    h.max_wheel_deceleration = 7.4;
+  }
+  return h;
+}
+
+}  // namespace soty::link
