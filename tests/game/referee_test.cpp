@@ -119,7 +119,7 @@ TEST(Referee, HeldRobotsDoNotMove) {
   Game g;
   g.Update();
   const Pose before = g.world.robot(0);
-  g.world.OverrideWheels(0, WheelSpeeds{0.5, 0.5});
+  g.world.OverrideWheels(0, link::WheelSpeeds{0.5, 0.5});
   g.world.StepFrame();
   EXPECT_EQ(g.world.robot(0), before);
 }

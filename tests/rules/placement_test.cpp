@@ -8,7 +8,7 @@
 
 #include "soty/core/error.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 namespace {
 
 constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
@@ -130,4 +130,4 @@ TEST(FieldGeometry, AreasOfThePresets) {
 }
 
 }  // namespace
-}  // namespace soty::sim
+}  // namespace soty::rules

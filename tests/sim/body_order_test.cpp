@@ -29,8 +29,8 @@ double ShovingMatch(bool reverse_body_order, int frames, double dy = 0.0, double
   w.PlaceRobot(1, {{gap, 0.0}, std::numbers::pi - dh});
   const double v = a.def.max_wheel_speed;
   for (int i = 0; i < frames; ++i) {
-    w.OverrideWheels(0, WheelSpeeds{v, v});
-    w.OverrideWheels(1, WheelSpeeds{v, v});
+    w.OverrideWheels(0, link::WheelSpeeds{v, v});
+    w.OverrideWheels(1, link::WheelSpeeds{v, v});
     w.StepFrame();
   }
   return w.ball().x;

@@ -62,7 +62,7 @@ class Rig {
   }
   World& world() { return world_; }
   void Wheels(double left_rad_s, double right_rad_s) {
-    world_.OverrideWheels(0, WheelSpeeds{left_rad_s * kWheelRadius, right_rad_s * kWheelRadius});
+    world_.OverrideWheels(0, link::WheelSpeeds{left_rad_s * kWheelRadius, right_rad_s * kWheelRadius});
   }
   // Steps `frames` frames; returns the snapshots seen, the current one (the reference,
   // time 0) first.

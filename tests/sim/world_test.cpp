@@ -130,7 +130,7 @@ TEST(World, NonFiniteInputsNeverReachBox2D) {
   EXPECT_THROW(w.PlaceBall({0.0, 0.0}, {0.0, INFINITY}), UsageError);
   EXPECT_THROW(w.PlaceRobot(0, {{0.0, nan}, 0.0}), UsageError);
   EXPECT_THROW(w.PlaceRobot(0, {{0.0, 0.0}, nan}), UsageError);
-  EXPECT_THROW(w.OverrideWheels(0, WheelSpeeds{nan, 0.0}), UsageError);
+  EXPECT_THROW(w.OverrideWheels(0, link::WheelSpeeds{nan, 0.0}), UsageError);
   w.StepFrame();
   EXPECT_NEAR(w.ball().x, 0.1, 1e-6);
   EXPECT_NEAR(w.ball().y, 0.2, 1e-6);
@@ -143,7 +143,7 @@ TEST(World, DifferentialDriveWithAccelerationLimit) {
   r.def.max_wheel_acceleration = 2.0;
   World w(Def(), {r});
   w.PlaceRobot(0, {{-0.3, 0.0}, 0.0});
-  w.OverrideWheels(0, WheelSpeeds{1.0, 1.0});  // more than the top speed
+  w.OverrideWheels(0, link::WheelSpeeds{1.0, 1.0});  // more than the top speed
   w.StepFrame();
   // One frame at 2 m/s^2 gives 2/60 m/s.
   EXPECT_NEAR(w.wheels(0).left, 2.0 / 60.0, 1e-6);
@@ -153,7 +153,7 @@ TEST(World, DifferentialDriveWithAccelerationLimit) {
   EXPECT_NEAR(w.robot(0).heading, 0.0, 1e-4);
   // Spin on the spot: equal and opposite wheels.
   w.PlaceRobot(0, {{0.0, 0.0}, 0.0});
-  w.OverrideWheels(0, WheelSpeeds{-0.3, 0.3});
+  w.OverrideWheels(0, link::WheelSpeeds{-0.3, 0.3});
   for (int i = 0; i < 60; ++i) w.StepFrame();
   EXPECT_NEAR(w.robot_angular_velocity(0), 0.6 / Def().wheel_track, 1e-2);
   EXPECT_LT(w.robot(0).position.Norm(), 1e-3);
@@ -166,7 +166,7 @@ TEST(World, NoSidewaysSkid) {
   World w(Def(), {spec});
   const double l = 0.4, r = 0.5, track = Def().wheel_track;
   w.PlaceRobot(0, {{0.0, -0.1}, 0.0});
-  w.OverrideWheels(0, WheelSpeeds{l, r});
+  w.OverrideWheels(0, link::WheelSpeeds{l, r});
   for (int i = 0; i < 30; ++i) w.StepFrame();  // reach the wheel speeds
   const double radius = 0.5 * track * (r + l) / (r - l);
   const Pose p0 = w.robot(0);
@@ -187,7 +187,7 @@ TEST(World, RobotPushesTheBall) {
   World w(Def(), {r});
   w.PlaceRobot(0, {{-0.3, 0.0}, 0.0});
   w.PlaceBall({-0.15, 0.0});
-  w.OverrideWheels(0, WheelSpeeds{0.6, 0.6});
+  w.OverrideWheels(0, link::WheelSpeeds{0.6, 0.6});
   for (int i = 0; i < 60; ++i) w.StepFrame();
   EXPECT_GT(w.ball().x, 0.0);
   EXPECT_NEAR(w.ball().y, 0.0, 0.01);
@@ -197,7 +197,7 @@ TEST(World, WallStopsARobot) {
   RobotSpec r;
   World w(Def(), {r});
   w.PlaceRobot(0, {{0.0, 0.3}, kPi / 2});
-  w.OverrideWheels(0, WheelSpeeds{0.6, 0.6});
+  w.OverrideWheels(0, link::WheelSpeeds{0.6, 0.6});
   for (int i = 0; i < 120; ++i) w.StepFrame();
   EXPECT_LE(w.robot(0).position.y, Def().field.HalfWidth() - 0.5 * Def().robot_size + 0.005);
   EXPECT_NEAR(w.robot_velocity(0).Norm(), 0.0, 0.05);
@@ -214,8 +214,8 @@ TEST(World, SameSeedSameTrajectoryAndNoiseIsSeeded) {
     World w(d, {a, b});
     w.PlaceRobot(0, {{-0.3, 0.05}, 0.0});
     w.PlaceRobot(1, {{0.3, 0.0}, kPi});
-    w.OverrideWheels(0, WheelSpeeds{0.6, 0.55});
-    w.OverrideWheels(1, WheelSpeeds{0.5, 0.6});
+    w.OverrideWheels(0, link::WheelSpeeds{0.6, 0.55});
+    w.OverrideWheels(1, link::WheelSpeeds{0.5, 0.6});
     w.PlaceBall({0.0, 0.0}, {0.1, 0.3});
     std::vector<double> trace;
     Snapshot s;

@@ -47,21 +47,21 @@ Trace Drive(World& w, int k, const link::RobotCommand& c, int frames) {
       t.first_move_frame = i;
       t.heading_at_move = w.robot(k).heading;
     }
-    if (t.idle_frame < 0 && i > 0 && w.firmware(k).mode() == MoveMode::kIdle) t.idle_frame = i;
+    if (t.idle_frame < 0 && i > 0 && w.firmware(k).mode() == link::MoveMode::kIdle) t.idle_frame = i;
   }
   return t;
 }
 
 TEST(Firmware, DefaultsValid) {
   std::string why;
-  EXPECT_TRUE(FirmwareDef{}.IsValid(&why)) << why;
-  FirmwareDef d;
+  EXPECT_TRUE(link::FirmwareDef{}.IsValid(&why)) << why;
+  link::FirmwareDef d;
   d.align_tolerance = 1.0;  // larger than realign_angle
   EXPECT_FALSE(d.IsValid(&why));
 }
 
 TEST(Firmware, VelocityLevelsMapLinearlyToWheelSpeed) {
-  Firmware f(FirmwareDef{}, FieldGeometry{}, 0.7, 4.0, 0.065);
+  link::Firmware f(link::FirmwareDef{}, FieldGeometry{}, 0.7, 4.0, 0.065);
   for (int l = 0; l <= 7; ++l) EXPECT_NEAR(f.LevelSpeed(l), 0.1 * l, 1e-12);
 }
 
@@ -128,61 +128,61 @@ TEST(Firmware, TurnFlagTurnsOnTheSpotOnly) {
   EXPECT_EQ(t.first_move_frame, -1);
   EXPECT_LT(Distance(w.robot(0).position, {0.1, 0.1}), 0.003);
   EXPECT_NEAR(w.robot(0).heading, -kPi / 2, 3 * kDeg);
-  EXPECT_EQ(w.firmware(0).mode(), MoveMode::kIdle);
+  EXPECT_EQ(w.firmware(0).mode(), link::MoveMode::kIdle);
 }
 
 TEST(Firmware, StopsOnPassingTheDestination) {
   // Firmware alone, fed a pose that has run past the destination: it must stop, not turn back.
-  Firmware f(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
+  link::Firmware f(link::FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   link::RobotCommand c = Move({0.2, 0.0});
   f.Receive(link::Encode(FieldGeometry{}, c));
-  IrReadings none;
-  none.fill(kIrNothing);
-  WheelSpeeds s = f.Update({{0.0, 0.0}, 0.0}, none, 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kRun);
+  link::IrReadings none;
+  none.fill(link::kIrNothing);
+  link::WheelSpeeds s = f.Update({{0.0, 0.0}, 0.0}, none, 1.0 / 240);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRun);
   EXPECT_GT(s.left, 0.0);
   s = f.Update({{0.1, 0.0}, 0.0}, none, 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kRun);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRun);
   s = f.Update({{0.25, 0.02}, 0.0}, none, 1.0 / 240);  // overshot, off to one side
-  EXPECT_EQ(f.mode(), MoveMode::kIdle);
+  EXPECT_EQ(f.mode(), link::MoveMode::kIdle);
   EXPECT_EQ(s.left, 0.0);
   EXPECT_EQ(s.right, 0.0);
   // The same command again does not restart the move...
   f.Receive(link::Encode(FieldGeometry{}, c));
   f.Update({{0.25, 0.02}, 0.0}, none, 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kIdle);
+  EXPECT_EQ(f.mode(), link::MoveMode::kIdle);
   // ...the exit bit does.
   c.exit_action = true;
   f.Receive(link::Encode(FieldGeometry{}, c));
   f.Update({{0.25, 0.02}, 0.0}, none, 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kRotate);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRotate);
 }
 
 TEST(Firmware, FinishMovesRunsEachMoveToItsEndUnlessToldToExit) {
   // FirmwareDef::finish_moves (the paper preset): a new destination waits for the move's end.
-  FirmwareDef def;
+  link::FirmwareDef def;
   def.finish_moves = true;
   const FieldGeometry field;
-  IrReadings none;
-  none.fill(kIrNothing);
+  link::IrReadings none;
+  none.fill(link::kIrNothing);
   const double dt = 1.0 / 240;
-  Firmware f(def, field, 0.6, 4.0, 0.065);
+  link::Firmware f(def, field, 0.6, 4.0, 0.065);
   const link::RobotCommand first = Move({0.2, 0.0});
   f.Receive(link::Encode(field, first));
   f.Update({{0.0, 0.0}, 0.0}, none, dt);
-  ASSERT_EQ(f.mode(), MoveMode::kRun);
+  ASSERT_EQ(f.mode(), link::MoveMode::kRun);
   // A new destination (same flags) while running: the robot keeps going to the first one.
   const link::RobotCommand second = Move({0.0, 0.3});
   f.Receive(link::Encode(field, second));
   f.Update({{0.05, 0.0}, 0.0}, none, dt);
-  EXPECT_EQ(f.mode(), MoveMode::kRun);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRun);
   EXPECT_NEAR(f.command().destination.x, first.destination.x, 0.01);
   // At the first destination it takes the newest command received meanwhile.
-  const WheelSpeeds at_end = f.Update({{0.2, 0.0}, 0.0}, none, dt);
-  EXPECT_EQ(f.mode(), MoveMode::kIdle);
+  const link::WheelSpeeds at_end = f.Update({{0.2, 0.0}, 0.0}, none, dt);
+  EXPECT_EQ(f.mode(), link::MoveMode::kIdle);
   EXPECT_EQ(at_end.left, 0.0);
   f.Update({{0.2, 0.0}, 0.0}, none, dt);
-  EXPECT_EQ(f.mode(), MoveMode::kRotate);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRotate);
   EXPECT_NEAR(f.command().destination.y, second.destination.y, 0.01);
   // The exit bit ends a move at once.
   link::RobotCommand third = Move({-0.3, 0.0});
@@ -191,14 +191,14 @@ TEST(Firmware, FinishMovesRunsEachMoveToItsEndUnlessToldToExit) {
   f.Update({{0.2, 0.0}, 0.0}, none, dt);
   EXPECT_NEAR(f.command().destination.x, third.destination.x, 0.01);
   // Without finish_moves the same sequence updates the run on the fly.
-  Firmware g(FirmwareDef{}, field, 0.6, 4.0, 0.065);
+  link::Firmware g(link::FirmwareDef{}, field, 0.6, 4.0, 0.065);
   g.Receive(link::Encode(field, first));
   g.Update({{0.0, 0.0}, 0.0}, none, dt);
   g.Receive(link::Encode(field, second));
   EXPECT_NEAR(g.command().destination.y, second.destination.y, 0.01);
   // Hashed only when on, so every log before it keeps its UUID.
   Hasher ha, hb, hc;
-  FirmwareDef{}.Hash(ha);
+  link::FirmwareDef{}.Hash(ha);
   def.Hash(hb);
   def.finish_moves = false;
   def.Hash(hc);
@@ -207,13 +207,13 @@ TEST(Firmware, FinishMovesRunsEachMoveToItsEndUnlessToldToExit) {
 }
 
 TEST(Firmware, VelocityLevelZeroStops) {
-  Firmware f(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
+  link::Firmware f(link::FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   f.Receive(link::Encode(FieldGeometry{}, Move({0.3, 0.3}, 0)));
-  IrReadings none;
-  none.fill(kIrNothing);
-  const WheelSpeeds s = f.Update({{0.0, 0.0}, 0.0}, none, 1.0 / 240);
+  link::IrReadings none;
+  none.fill(link::kIrNothing);
+  const link::WheelSpeeds s = f.Update({{0.0, 0.0}, 0.0}, none, 1.0 / 240);
   EXPECT_EQ(s.left, 0.0);
-  EXPECT_EQ(f.mode(), MoveMode::kIdle);
+  EXPECT_EQ(f.mode(), link::MoveMode::kIdle);
 }
 
 TEST(IrSensors, ReadTheBinsOfTheNearestObstacle) {
@@ -221,35 +221,35 @@ TEST(IrSensors, ReadTheBinsOfTheNearestObstacle) {
   const Pose self{{0.0, 0.0}, 0.0};
   auto read = [&](Vec2 at) {
     const Pose ob{at, 0.0};
-    return SenseIr(self, size, std::span(&ob, 1), size);
+    return link::SenseIr(self, size, std::span(&ob, 1), size);
   };
   // Obstacle straight ahead, faces 4 cm apart: front sensors read 5 cm, others nothing.
-  IrReadings r = read({2 * h + 0.04, 0.0});
+  link::IrReadings r = read({2 * h + 0.04, 0.0});
   EXPECT_EQ(r[4], 0.05);
   EXPECT_EQ(r[5], 0.05);
-  EXPECT_EQ(r[6], kIrNothing);
-  EXPECT_EQ(r[7], kIrNothing);
-  EXPECT_EQ(r[1], kIrNothing);  // the left-rear sensor looks sideways, past the obstacle
+  EXPECT_EQ(r[6], link::kIrNothing);
+  EXPECT_EQ(r[7], link::kIrNothing);
+  EXPECT_EQ(r[1], link::kIrNothing);  // the left-rear sensor looks sideways, past the obstacle
   r = read({2 * h + 0.08, 0.0});
   EXPECT_EQ(r[4], 0.10);
   r = read({2 * h + 0.15, 0.0});
   EXPECT_EQ(r[4], 0.20);
   r = read({2 * h + 0.25, 0.0});
-  EXPECT_EQ(r[4], kIrNothing);
+  EXPECT_EQ(r[4], link::kIrNothing);
   // On the left, 7 cm away: the left sensors read 10 cm.
   r = read({0.0, 2 * h + 0.07});
   EXPECT_EQ(r[0], 0.10);
   EXPECT_EQ(r[1], 0.10);
-  EXPECT_EQ(r[2], kIrNothing);
-  EXPECT_EQ(r[3], kIrNothing);
+  EXPECT_EQ(r[2], link::kIrNothing);
+  EXPECT_EQ(r[3], link::kIrNothing);
   // Behind on the right: the back and right sensors.
   r = read({-(2 * h + 0.03), -0.03});
   EXPECT_EQ(r[7], 0.05);
-  EXPECT_EQ(r[4], kIrNothing);
+  EXPECT_EQ(r[4], link::kIrNothing);
   // Rotating the robot rotates what it sees.
   const Pose turned{{0.0, 0.0}, kPi / 2};
   const Pose ob{{0.0, 2 * h + 0.04}, 0.3};
-  r = SenseIr(turned, size, std::span(&ob, 1), size);
+  r = link::SenseIr(turned, size, std::span(&ob, 1), size);
   EXPECT_EQ(r[4], 0.05);
   EXPECT_EQ(r[5], 0.05);
 }
@@ -266,7 +266,7 @@ AvoidRun DriveAroundObstacle(bool avoid) {
   World w(WorldDef{}, {mover, parked});
   w.PlaceRobot(0, {{-0.4, 0.01}, 0.0});
   w.PlaceRobot(1, {{0.0, 0.0}, 0.0});
-  w.OverrideWheels(1, WheelSpeeds{0.0, 0.0});
+  w.OverrideWheels(1, link::WheelSpeeds{0.0, 0.0});
   link::RobotCommand c = Move({0.4, 0.0}, 5);
   c.avoid_obstacles = avoid;
   const link::Packet p = link::Encode(w.def().field, c);
@@ -275,8 +275,8 @@ AvoidRun DriveAroundObstacle(bool avoid) {
     w.Send(0, p);
     w.StepFrame();
     out.touched |= w.RobotsTouching(0, 1);
-    const MoveMode m = w.firmware(0).mode();
-    out.avoided |= m == MoveMode::kAvoidTurn || m == MoveMode::kAvoidRun;
+    const link::MoveMode m = w.firmware(0).mode();
+    out.avoided |= m == link::MoveMode::kAvoidTurn || m == link::MoveMode::kAvoidRun;
   }
   out.final_distance = Distance(w.robot(0).position, {0.4, 0.0});
   return out;
@@ -294,36 +294,36 @@ TEST(Firmware, Fig9AvoidanceGoesAroundTheObstacle) {
 
 TEST(Firmware, AvoidanceTurnsAwayFromTheCloserSide) {
   // Obstacle ahead and a little to the left: the robot must turn right (heading decreases).
-  Firmware f(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
+  link::Firmware f(link::FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   link::RobotCommand c = Move({0.5, 0.0});
   c.avoid_obstacles = true;
   f.Receive(link::Encode(FieldGeometry{}, c));
   const Pose self = Aimed({0.0, 0.0}, c);
   const Pose ob{{0.11, 0.04}, 0.0};
-  const IrReadings ir = SenseIr(self, 0.075, std::span(&ob, 1), 0.075);
+  const link::IrReadings ir = link::SenseIr(self, 0.075, std::span(&ob, 1), 0.075);
   ASSERT_EQ(ir[4], 0.05);  // the front-left sensor reads closer than the front-right
   ASSERT_EQ(ir[5], 0.10);
-  const WheelSpeeds s = f.Update(self, ir, 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kAvoidTurn);
+  const link::WheelSpeeds s = f.Update(self, ir, 1.0 / 240);
+  EXPECT_EQ(f.mode(), link::MoveMode::kAvoidTurn);
   EXPECT_GT(s.left, s.right);  // clockwise: to the right
   // Mirrored: obstacle to the right, turn left.
-  Firmware g(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
+  link::Firmware g(link::FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   g.Receive(link::Encode(FieldGeometry{}, c));
   const Pose ob2{{0.11, -0.04}, 0.0};
-  const WheelSpeeds s2 = g.Update(self, SenseIr(self, 0.075, std::span(&ob2, 1), 0.075), 1.0 / 240);
-  EXPECT_EQ(g.mode(), MoveMode::kAvoidTurn);
+  const link::WheelSpeeds s2 = g.Update(self, link::SenseIr(self, 0.075, std::span(&ob2, 1), 0.075), 1.0 / 240);
+  EXPECT_EQ(g.mode(), link::MoveMode::kAvoidTurn);
   EXPECT_LT(s2.left, s2.right);
 }
 
 TEST(Firmware, NoAvoidanceForAnObstacleBeyondTheDestination) {
-  Firmware f(FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
+  link::Firmware f(link::FirmwareDef{}, FieldGeometry{}, 0.6, 4.0, 0.065);
   link::RobotCommand c = Move({0.05, 0.0});
   c.avoid_obstacles = true;
   f.Receive(link::Encode(FieldGeometry{}, c));
   const Pose self = Aimed({0.0, 0.0}, c);
   const Pose ob{{0.16, 0.0}, 0.0};  // 8.5 cm ahead, the destination only 5 cm ahead
-  f.Update(self, SenseIr(self, 0.075, std::span(&ob, 1), 0.075), 1.0 / 240);
-  EXPECT_EQ(f.mode(), MoveMode::kRun);
+  f.Update(self, link::SenseIr(self, 0.075, std::span(&ob, 1), 0.075), 1.0 / 240);
+  EXPECT_EQ(f.mode(), link::MoveMode::kRun);
 }
 
 }  // namespace
