@@ -1,9 +1,13 @@
 # Module graph (lower modules never include higher ones):
-#   core, geometry -> link, features, nn -> io -> rules -> sim, agent ; stats -> game ;
-#   view -> label ; train ; core -> net (sockets, wire codecs) ; net, game, vision -> host
-# rules: the game's rules that several modules share (readiness, stoppages, R and O, model
-# outputs, the teacher); see lib/include/soty/rules/. stats: Student's t, score statistics
-# and tables, JSON (nlohmann-json). host: the match host (docs/host.md).
+#   core, geometry -> link, features, nn -> io -> rules -> sim, agent -> team -> pipeline ;
+#   stats -> game (sim + pipeline) ; view -> label ; train ; core -> net (sockets, wire
+#   codecs) ; net, game, vision -> host
+# rules: the game's rules on plain state that several modules share (the referee and its
+# placements, readiness, stoppages, R and O, model outputs, the teacher); see
+# lib/include/soty/rules/. link: the radio link both ways (3-byte commands, the robots'
+# firmware, the league's hardware). pipeline: the frame loop every runner shares (Box2D-free).
+# stats: Student's t, score statistics and tables, JSON (nlohmann-json). host: the match host
+# (docs/host.md).
 #   io -> vision (camera, colour classes, detector, renderer)
 # DEPS are the only modules whose headers a module may include: the `walls` test
 # (cmake/CheckWalls.cmake) reads them back from the targets and fails on any other include.

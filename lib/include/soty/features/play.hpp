@@ -35,7 +35,7 @@ constexpr bool IsPlacement(EventKind k) {
 }
 
 /// The restarts the referee places ball and robots for (MiroSot / VSS rules, simplified;
-/// docs/simulator.md "Fouls"). sim/placement.hpp places each of them.
+/// docs/simulator.md "Fouls"). rules/placement.hpp places each of them.
 enum class RestartKind : std::int32_t {
   kKickoff = 0,
   kPenaltyKick = 1,
