@@ -1,7 +1,7 @@
 # Module graph (lower modules never include higher ones):
 #   core, geometry -> link, features, nn -> io -> rules -> sim, agent -> team -> pipeline ;
 #   stats -> game (sim + pipeline) ; view -> label ; train ; core -> net (sockets, wire
-#   codecs) ; net, game, vision -> host
+#   codecs) ; net, team, vision -> host (no physics) ; net, game -> serve
 # rules: the game's rules on plain state that several modules share (the referee and its
 # placements, readiness, stoppages, R and O, model outputs, the teacher); see
 # lib/include/soty/rules/. link: the radio link both ways (3-byte commands, the robots'
@@ -65,7 +65,11 @@ soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
 soty_module(vision DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_highgui)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
-soty_module(host DEPS soty_net soty_game soty_rules soty_io soty_vision)
+# host: the live match host (FIRASim, real robots, a camera); links no physics (the walls
+# test and tests/walls check that it reaches neither Box2D nor sim). serve: soty's simulator
+# behind FIRASim's protocol, its own module over sim and game.
+soty_module(host DEPS soty_net soty_team soty_agent soty_rules soty_link soty_io soty_vision)
+soty_module(serve DEPS soty_net soty_game soty_sim soty_rules soty_io)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

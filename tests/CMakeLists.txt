@@ -60,7 +60,10 @@ add_test(NAME walls_selftest COMMAND ${CMAKE_COMMAND} -DSOTY_ROOT=${PROJECT_SOUR
          -DSOTY_DEPS_FILE=${PROJECT_BINARY_DIR}/soty_module_deps.cmake
          -DSOTY_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/walls_selftest
          -P ${CMAKE_CURRENT_SOURCE_DIR}/walls/selftest.cmake)
-set_tests_properties(walls walls_selftest PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME no_physics COMMAND ${CMAKE_COMMAND}
+         -DSOTY_DEPS_FILE=${PROJECT_BINARY_DIR}/soty_module_deps.cmake
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/walls/no_physics.cmake)
+set_tests_properties(walls walls_selftest no_physics PROPERTIES LABELS unit TIMEOUT 120)
 
 # An outside CMake project (tests/install/) finds an install of this build in a temporary
 # prefix with find_package(soty CONFIG REQUIRED), links soty::lib and runs.

@@ -17,7 +17,7 @@
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
 #include "soty/host/host.hpp"
-#include "soty/host/serve.hpp"
+#include "soty/serve/serve.hpp"
 #include "soty/io/files.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/rules/teacher.hpp"
@@ -408,7 +408,7 @@ int RunHostCommand(HostArgs& a) {
 }
 
 struct ServeArgs {
-  soty::host::ServeOptions o;
+  soty::serve::ServeOptions o;
   std::vector<std::string> vision{"224.0.0.1:10002"};
   std::string commands = "127.0.0.1:20011";
   std::string field = "vss3v3";
@@ -488,10 +488,10 @@ int RunServeCommand(ServeArgs& a) {
   a.o.commands = soty::app::Endpoint("--commands", a.commands);
   a.o.field = soty::app::Field(a.field);
   std::string why;
-  const std::optional<double> speed = soty::host::ParseSpeed(a.speed, &why);
+  const std::optional<double> speed = soty::serve::ParseSpeed(a.speed, &why);
   if (!speed) throw UsageError(why);
   a.o.pace.speed = *speed;
-  const auto clients = soty::host::ParseClients(a.clients, &why);
+  const auto clients = soty::serve::ParseClients(a.clients, &why);
   if (!clients) throw UsageError(why);
   a.o.pace.clients = *clients;
   a.o.referee.commands_to.clear();
@@ -506,10 +506,10 @@ int RunServeCommand(ServeArgs& a) {
   a.o.referee.seed = a.o.seed;
   if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   soty::app::InstallStopSignals();
-  const soty::host::ServeResult r = soty::host::RunServe(a.o, &soty::app::g_stop);
+  const soty::serve::ServeResult r = soty::serve::RunServe(a.o, &soty::app::g_stop);
   if (!r.games.empty()) {
     std::vector<soty::stats::GameScore> scores;
-    for (const soty::host::ServedGame& g : r.games) scores.push_back({g.blue, g.yellow});
+    for (const soty::serve::ServedGame& g : r.games) scores.push_back({g.blue, g.yellow});
     std::printf("%zu game(s) of %g min served, seed %llu (blue is the first row)\n\n",
                 r.games.size(), a.minutes, static_cast<unsigned long long>(a.o.seed));
     std::fputs(soty::stats::FormatScoreTable(scores, a.max_columns, "blue", "yellow").c_str(),
@@ -521,7 +521,7 @@ int RunServeCommand(ServeArgs& a) {
     if (!a.o.referee.record_dir.empty()) std::printf("logs: %s\n", a.o.referee.record_dir.c_str());
   }
   std::string games = "[";
-  for (const soty::host::ServedGame& g : r.games)
+  for (const soty::serve::ServedGame& g : r.games)
     games += (games.size() > 1 ? ", " : "") + std::string("{\"blue\": ") + std::to_string(g.blue) +
              ", \"yellow\": " + std::to_string(g.yellow) + ", \"seed\": " + std::to_string(g.seed) +
              ", \"frames\": " + std::to_string(g.frames) + "}";

@@ -163,17 +163,6 @@ std::string Fmt(const char* format, double v) {
 
 }  // namespace
 
-net::UdpSocket ListenFor(const std::string& flag, const net::Endpoint& at) {
-  try {
-    return net::UdpSocket::Listen(at);
-  } catch (const UsageError&) {
-    throw;
-  } catch (const Error& e) {
-    // A port in use or an address not on this machine: the user's to fix, exit code 2.
-    throw UsageError(flag + " " + at.ToString() + ": " + e.what());
-  }
-}
-
 LatencyStats ComputeLatency(std::vector<double> s, double late_us) {
   LatencyStats l;
   l.frames = static_cast<long long>(s.size());
@@ -228,11 +217,11 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   if (o.UsesCamera())
     camera.emplace(o);
   else
-    vision = ListenFor("--vision", o.vision);
+    vision = net::ListenFor("--vision", o.vision);
   std::optional<net::UdpSocket> referee;
-  if (o.referee) referee = ListenFor("--referee", *o.referee);
+  if (o.referee) referee = net::ListenFor("--referee", *o.referee);
   std::optional<net::UdpSocket> operator_commands;
-  if (o.operator_port) operator_commands = ListenFor("--operator", *o.operator_port);
+  if (o.operator_port) operator_commands = net::ListenFor("--operator", *o.operator_port);
   Outputs outputs(o);
   HostCounters& counters = core.counters();
 

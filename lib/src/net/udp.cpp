@@ -142,4 +142,15 @@ std::uint16_t UdpSocket::local_port() const {
   return ntohs(a.sin_port);
 }
 
+UdpSocket ListenFor(const std::string& flag, const Endpoint& at) {
+  try {
+    return UdpSocket::Listen(at);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    // A port in use or an address not on this machine: the user's to fix, exit code 2.
+    throw UsageError(flag + " " + at.ToString() + ": " + e.what());
+  }
+}
+
 }  // namespace soty::net

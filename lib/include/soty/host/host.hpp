@@ -237,10 +237,6 @@ struct HostResult {
 /// The statistics as one JSON object (docs/host.md lists the keys).
 std::string HostStatsJson(const HostResult& result);
 
-/// Binds a receiving socket for option `flag`; a bind that fails (port in use, address not on
-/// this machine) throws UsageError naming the flag and the address.
-net::UdpSocket ListenFor(const std::string& flag, const net::Endpoint& at);
-
 /// Runs the host until *stop becomes true (e.g. from a signal handler), options.duration
 /// passes, the self-referee's game ends, or the video (options.video) ends. Sends stops before
 /// returning and closes the log. Logs a summary through soty/core/log.hpp; writes

@@ -63,4 +63,8 @@ class UdpSocket {
   int fd_ = -1;
 };
 
+/// Binds a receiving socket for option `flag`; a bind that fails (port in use, address not on
+/// this machine) throws UsageError naming the flag and the address.
+UdpSocket ListenFor(const std::string& flag, const Endpoint& at);
+
 }  // namespace soty::net

@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-namespace soty::host {
+namespace soty::serve {
 
 /// How serve paces its frames.
 struct PaceOptions {
@@ -90,4 +90,4 @@ std::optional<double> ParseSpeed(const std::string& text, std::string* why);
 /// "blue", "yellow", "blue,yellow" (either order); nullopt (with *why) otherwise.
 std::optional<std::array<bool, 2>> ParseClients(const std::string& text, std::string* why);
 
-}  // namespace soty::host
+}  // namespace soty::serve

@@ -1,5 +1,5 @@
 // ServeReferee (soty's rules behind VSSReferee's commands) and ServeRecorder (a series' logs).
-#include "soty/host/serve_referee.hpp"
+#include "soty/serve/referee.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "soty/game/world_rules.hpp"
 #include "soty/net/firasim.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 namespace {
 // Seconds of game time between repeats of GAME_ON during play.
@@ -259,4 +259,4 @@ std::string ServeRecorder::Close(const std::vector<Event>& events) {
   return path_;
 }
 
-}  // namespace soty::host
+}  // namespace soty::serve

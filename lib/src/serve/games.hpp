@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "soty/host/serve.hpp"
-#include "soty/host/serve_clock.hpp"
-#include "soty/host/serve_referee.hpp"
+#include "soty/serve/serve.hpp"
+#include "soty/serve/clock.hpp"
+#include "soty/serve/referee.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/net/udp.hpp"
 #include "soty/sim/world.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 /// The next team packet on `in`: waits while the gate waits (lockstep), in slices of 10 ms so
 /// that *stop and `end` are seen, and never past `end`; otherwise only drains what is there.
@@ -62,4 +62,4 @@ class ServeGames {
   long long send_failures_ = 0;
 };
 
-}  // namespace soty::host
+}  // namespace soty::serve

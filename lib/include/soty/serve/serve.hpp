@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "soty/geometry/field.hpp"
-#include "soty/host/serve_clock.hpp"
-#include "soty/host/serve_referee.hpp"
+#include "soty/serve/clock.hpp"
+#include "soty/serve/referee.hpp"
 #include "soty/net/udp.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 struct ServeOptions {
   /// Vision goes to each of these (multicast or unicast; tests use 127.0.0.1 ports).
@@ -61,4 +61,4 @@ struct ServeResult {
 /// options.referee.games games). Throws UsageError / Error as RunHost does.
 ServeResult RunServe(const ServeOptions& options, const std::atomic<bool>* stop);
 
-}  // namespace soty::host
+}  // namespace soty::serve

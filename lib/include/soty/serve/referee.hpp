@@ -26,7 +26,7 @@
 #include "soty/rules/referee.hpp"
 #include "soty/sim/world.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 struct ServeRefereeOptions {
   bool enabled = false;  ///< run the built-in referee (--referee); a series needs it
@@ -134,4 +134,4 @@ class ServeRecorder {
   std::string path_;
 };
 
-}  // namespace soty::host
+}  // namespace soty::serve

@@ -1,5 +1,5 @@
 // RunServe: soty's simulator behind FIRASim's protocol in real time.
-#include "soty/host/serve.hpp"
+#include "soty/serve/serve.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,12 +9,11 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
-#include "host/serve_games.hpp"
-#include "soty/host/host.hpp"
+#include "serve/games.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 namespace {
 
@@ -88,7 +87,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   }
   world.PlaceBall({0, 0});
 
-  net::UdpSocket in = ListenFor("--commands", o.commands);
+  net::UdpSocket in = net::ListenFor("--commands", o.commands);
   ServeGames games(o, def, specs);
   net::UdpSocket out;
   std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);
@@ -199,4 +198,4 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   return r;
 }
 
-}  // namespace soty::host
+}  // namespace soty::serve

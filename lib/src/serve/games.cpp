@@ -1,10 +1,9 @@
 // ReceiveTeamPacket and ServeGames: lockstep and the built-in referee for RunServe.
-#include "host/serve_games.hpp"
+#include "serve/games.hpp"
 
 #include "soty/core/log.hpp"
-#include "soty/host/host.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 using Clock = std::chrono::steady_clock;
 
@@ -49,7 +48,7 @@ ServeGames::ServeGames(const ServeOptions& o, const sim::WorldDef& world_def,
   recorder_ = std::make_unique<ServeRecorder>(o.referee, world_def.field, world_def.frame_period,
                                               robots);
   recorder_->CheckPaths();
-  placements_ = ListenFor("--placement", o.referee.placement);
+  placements_ = net::ListenFor("--placement", o.referee.placement);
   referee_ = std::make_unique<ServeReferee>(o.referee, world_def);
   recorder_->Open(0, referee_->game_seed(), SeriesNotes(o, 0, referee_->game_seed()));
   LogInfo("serve: referee commands to " + o.referee.commands_to[0].ToString() +
@@ -121,4 +120,4 @@ void ServeGames::Finish(ServeResult* r) {
     LogWarn("serve: " + std::to_string(send_failures_) + " referee datagrams refused by the kernel");
 }
 
-}  // namespace soty::host
+}  // namespace soty::serve

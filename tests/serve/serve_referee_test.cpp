@@ -10,13 +10,13 @@
 
 #include "common/test_util.hpp"
 #include "soty/core/error.hpp"
-#include "soty/host/serve.hpp"
-#include "soty/host/serve_clock.hpp"
-#include "soty/host/serve_referee.hpp"
+#include "soty/serve/serve.hpp"
+#include "soty/serve/clock.hpp"
+#include "soty/serve/referee.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/net/vssref.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 namespace {
 
 namespace fs = std::filesystem;
@@ -382,4 +382,4 @@ TEST(ServeRecorder, WritesAGameLogPerGame) {
 }
 
 }  // namespace
-}  // namespace soty::host
+}  // namespace soty::serve

@@ -1,5 +1,5 @@
 // ServePacer and LockstepGate: the pace of soty-play serve.
-#include "soty/host/serve_clock.hpp"
+#include "soty/serve/clock.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-namespace soty::host {
+namespace soty::serve {
 
 bool PaceOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -121,4 +121,4 @@ std::optional<std::array<bool, 2>> ParseClients(const std::string& text, std::st
   return c;
 }
 
-}  // namespace soty::host
+}  // namespace soty::serve

@@ -1,0 +1,23 @@
+cmake_minimum_required(VERSION 3.25)
+# The modules that must not reach the physics (issue 25): the rules of the game, the frame
+# pipeline and the live host. Fails when sim (Box2D's only user) is in the closure of their
+# declared dependencies (the `walls` test holds every include to those declarations).
+include(${SOTY_DEPS_FILE})
+foreach(m rules pipeline host)
+  set(seen "")
+  set(todo ${m})
+  while(todo)
+    list(POP_FRONT todo cur)
+    if(cur IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${cur})
+    list(APPEND todo ${SOTY_WALL_DEPS_${cur}})
+  endwhile()
+  foreach(bad sim serve game)
+    if(bad IN_LIST seen)
+      message(FATAL_ERROR "module ${m} reaches ${bad} (and so Box2D) through its dependencies: ${seen}")
+    endif()
+  endforeach()
+  message(STATUS "${m}: ${seen}")
+endforeach()
