@@ -62,7 +62,7 @@ class Rig {
   }
   World& world() { return world_; }
   void Wheels(double left_rad_s, double right_rad_s) {
-    world_.OverrideWheels(0, WheelSpeeds{left_rad_s * kWheelRadius, right_rad_s * kWheelRadius});
+    world_.OverrideWheels(0, link::WheelSpeeds{left_rad_s * kWheelRadius, right_rad_s * kWheelRadius});
   }
   // Steps `frames` frames; returns the snapshots seen, the current one (the reference,
   // time 0) first.
@@ -169,6 +169,20 @@ TEST(Vss3v3Preset, PresetsAreValidAndMirosotKeepsThePapersRobots) {
   bad.wheel_peak_command = 0.5;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("wheel_peak_command"), std::string::npos) << why;
+}
+
+TEST(Vss3v3Preset, TheWorldsRobotsAndBallAreTheLeaguesHardware) {
+  // One place for the league's sizes and braking (link::HardwareOf), which the live host
+  // takes without the physics.
+  for (const FieldGeometry& f : {FieldGeometry::Mirosot96(), FieldGeometry::Vss3v3()}) {
+    const link::LeagueHardware h = link::HardwareOf(f);
+    const WorldDef w = WorldDef::Preset(f);
+    EXPECT_EQ(w.robot_size, h.robot_size) << f.name;
+    EXPECT_EQ(w.ball_radius, h.ball_radius) << f.name;
+    EXPECT_EQ(w.wheel_track, h.wheel_track) << f.name;
+    EXPECT_EQ(RobotDef::Preset(f).max_wheel_deceleration, h.max_wheel_deceleration) << f.name;
+  }
+  EXPECT_EQ(WorldDef::Preset(FieldGeometry::Mirosot96()).ball_radius, WorldDef{}.ball_radius);
 }
 
 TEST(Vss3v3Preset, MotorResponse) {

@@ -1,5 +1,5 @@
-// Every restart's placement (sim::PlaceRestart): one on one as before, three a side legal.
-#include "soty/sim/placement.hpp"
+// Every restart's placement (rules::PlaceRestart): one on one as before, three a side legal.
+#include "soty/rules/placement.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "soty/core/error.hpp"
 
-namespace soty::sim {
+namespace soty::rules {
 namespace {
 
 constexpr std::array<Side, 2> kSides{Side::kNegX, Side::kPosX};
@@ -130,4 +130,4 @@ TEST(FieldGeometry, AreasOfThePresets) {
 }
 
 }  // namespace
-}  // namespace soty::sim
+}  // namespace soty::rules

@@ -1,5 +1,5 @@
 // RunServe: soty's simulator behind FIRASim's protocol in real time.
-#include "soty/host/serve.hpp"
+#include "soty/serve/serve.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,12 +9,11 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
-#include "host/serve_games.hpp"
-#include "soty/host/host.hpp"
+#include "serve/games.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 
-namespace soty::host {
+namespace soty::serve {
 
 namespace {
 
@@ -84,11 +83,11 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
     const double side = members[k].yellow ? 1.0 : -1.0;
     world.PlaceRobot(k, {{side * (0.25 + 0.15 * members[k].id), 0.1 * members[k].id},
                          members[k].yellow ? std::numbers::pi : 0.0});
-    world.OverrideWheels(k, sim::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
+    world.OverrideWheels(k, link::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
   }
   world.PlaceBall({0, 0});
 
-  net::UdpSocket in = ListenFor("--commands", o.commands);
+  net::UdpSocket in = net::ListenFor("--commands", o.commands);
   ServeGames games(o, def, specs);
   net::UdpSocket out;
   std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);
@@ -129,9 +128,9 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         }
         const int k = it->second;
         games.Commanded(k, c);
-        world.OverrideWheels(k, members[k].on ? sim::WheelSpeeds{c.wheel_left * o.wheel_radius,
+        world.OverrideWheels(k, members[k].on ? link::WheelSpeeds{c.wheel_left * o.wheel_radius,
                                                                  c.wheel_right * o.wheel_radius}
-                                              : sim::WheelSpeeds{});
+                                              : link::WheelSpeeds{});
       }
       if (p->has_replacement) {
         ++r.replacements;
@@ -147,7 +146,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           world.SetRobotEnabled(k, rp.turn_on);  // off: out of play, no longer an obstacle
           world.PlaceRobot(k, {{rp.position.x, rp.position.y},
                                net::RadiansFromDegrees(rp.position.orientation)});
-          world.OverrideWheels(k, sim::WheelSpeeds{});
+          world.OverrideWheels(k, link::WheelSpeeds{});
         }
       }
     }
@@ -199,4 +198,4 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   return r;
 }
 
-}  // namespace soty::host
+}  // namespace soty::serve
