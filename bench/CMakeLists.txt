@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 # bench/*_bench.cpp: one Google Benchmark binary each (bin/NAME), linking soty::lib.
-# scripts/bench.sh builds and runs them all.
+# scripts/bench.sh builds and runs them all. The experiment drivers (labs) and their analyses
+# are in research/.
 file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(f ${files})
   get_filename_component(stem ${f} NAME_WE)
@@ -11,11 +12,3 @@ foreach(f ${files})
     target_link_libraries(${stem} PRIVATE doublefann)  # double precision, as soty
   endif()
 endforeach()
-
-# The experiment driver behind the README's "How it got there" (issue 5): not a benchmark.
-add_executable(intervention_lab intervention_lab.cpp)
-target_link_libraries(intervention_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
-
-# Labels from branched replays (docs/edge.md section 19): an experiment driver, not a benchmark.
-add_executable(rollout_lab rollout_lab.cpp)
-target_link_libraries(rollout_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)

@@ -1,8 +1,10 @@
-// rollout_lab: labels from outcomes instead of the teacher's rules (docs/edge.md section 19).
+// rollout_lab: labels from outcomes instead of the teacher's rules (notebook section 19,
+// research/notebook/sections-17-19.md).
 //
 // The simulator is deterministic given a game's seed, so a recorded game can be played again
-// and branched at any frame: from frame f, R is made to sweep (or block) for `hold` seconds and
-// then plays on as before; the goals of the next `horizon` seconds (and where the ball is at
+// and branched at any frame (game::Branch, soty/game/branch.hpp, which `soty-label outcomes`
+// uses too): from frame f, R is made to sweep (or block) for `hold` seconds and then plays on
+// as before; the goals of the next `horizon` seconds (and where the ball is at
 // its end) are compared with the recorded game's. Each branch replays the game from its start
 // (the world has no snapshot), which costs about half a game per branch; a 5-minute vss3v3
 // game plays in 0.08 s, so a game's 1,500 branches take a few minutes.
@@ -12,7 +14,8 @@
 //     row per branched frame: game, frame, the goal difference R - O in the window for the
 //     recorded game, the sweep, the block and the placebo (--placebo N: R made to sweep for N
 //     frames, a perturbation with no intended effect; without it, the recorded game's), and
-//     the ball's progress (R's frame, metres) at the window's end for each. --tournament plays
+//     the ball's progress (R's frame, metres) at the window's end for each. --minutes sets the
+//     training games' length (5 by default, as the recipe). --tournament plays
 //     soty-play match's games instead (game::TournamentGame), --before-goals branches only frames
 //     with a goal in the window.
 //   rollout_lab dataset --csv values.csv --games 6 --seed 1 --field vss3v3 --out train.h5
@@ -38,6 +41,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/parallel.hpp"
 #include "soty/core/random.hpp"
+#include "soty/game/branch.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
 #include "soty/io/dataset.hpp"
@@ -52,6 +56,7 @@ namespace {
 
 struct Options {
   int games = 6;
+  double minutes = 5.0;  // training games' length (tournament games: soty-play match's 5)
   std::uint64_t seed = 1;
   std::string field = "mirosot96";
   std::string preset;
@@ -101,7 +106,8 @@ game::GameConfig Config(const Options& o, int index) {
     t.conditions = conditions;
     return game::TournamentGame(t, std::nullopt, index);
   }
-  game::GameConfig c = game::TrainingGame(*FieldGeometry::FromName(o.field), o.seed, index, 300.0);
+  game::GameConfig c =
+      game::TrainingGame(*FieldGeometry::FromName(o.field), o.seed, index, o.minutes * 60.0);
   c.world.position_noise = std::max(0.0, o.position_noise);
   c.world.heading_noise = std::max(0.0, o.heading_noise);
   conditions.Apply(&c);
@@ -113,58 +119,38 @@ agent::InterventionPolicy BasePolicy(const Options& o, const game::GameConfig& c
   return [](const Scene&, const SituationVector&) { return std::array<double, 2>{0.0, 0.0}; };
 }
 
-// The frame the world has stepped to, shared by the game's on_frame and R's policy.
-struct Clock {
-  std::int64_t frame = 0;
-};
-
 struct Outcome {
   int goal_difference = 0;  // R - O in (from, to]
   double progress = 0.0;    // the ball's x towards O's goal at `to`, metres (R's frame)
 };
 
-// Goals of each team (R, O) in frames (from, to].
-std::array<int, 2> WindowGoals(const std::vector<Event>& events, std::int64_t from,
-                               std::int64_t to) {
-  std::array<int, 2> goals{};
-  for (const Event& e : events)
-    if (e.kind == EventKind::kGoal && e.frame > from && e.frame <= to &&
-        (e.team == 0 || e.team == 1))
-      ++goals[static_cast<std::size_t>(e.team)];
-  return goals;
-}
+using game::WindowGoals;
 
 int GoalDifference(const std::vector<Event>& events, std::int64_t from, std::int64_t to) {
   const std::array<int, 2> g = WindowGoals(events, from, to);
   return g[0] - g[1];
 }
 
-// Plays game `index` to frame `to` with R forced to `forced` (0 sweep, 1 block, -1 none) from
-// frame `from` for `hold_frames` frames. Counts the goals of (from, to].
-Outcome Branch(const Options& o, int index, std::int64_t from, std::int64_t to, int forced,
-               std::int64_t hold_frames) {
+// The recorded game's config with R's own intervention (BasePolicy).
+game::GameConfig BaseConfig(const Options& o, int index) {
   game::GameConfig c = Config(o, index);
-  const double fp = c.world.frame_period;
-  c.referee.duration = std::min(c.referee.duration, static_cast<double>(to + 2) * fp);
-  auto clock = std::make_shared<Clock>();
-  agent::InterventionPolicy base = BasePolicy(o, c);
-  c.policy = [clock, base, from, forced, hold_frames](const Scene& s, const SituationVector& v) {
-    if (forced >= 0 && clock->frame >= from && clock->frame < from + hold_frames) {
-      std::array<double, 2> out{0.0, 0.0};
-      out[static_cast<std::size_t>(forced)] = 1.0;
-      return out;
-    }
-    return base(s, v);
-  };
+  c.policy = BasePolicy(o, c);
   c.policy_name = "rollout";
-  const double sign = c.teams[0].agent.side == Side::kNegX ? 1.0 : -1.0;
-  Outcome out;
-  c.on_frame = [clock, &out, to, sign](const sim::World& w) {
-    clock->frame = w.frame();
-    if (w.frame() == to) out.progress = sign * w.ball().x;
-  };
-  out.goal_difference = GoalDifference(game::RunGame(c).events, from, to);
-  return out;
+  return c;
+}
+
+// Plays game `index` to frame `to` with R forced to `forced` (sweep_ball or block; none: R's
+// own play) from frame `from` for `hold_frames` frames (game::Branch). Counts the goals of
+// (from, to].
+Outcome Branch(const Options& o, int index, std::int64_t from, std::int64_t to, LabelClass forced,
+               std::int64_t hold_frames) {
+  game::BranchSpec spec;
+  spec.from = from;
+  spec.to = to;
+  spec.forced = forced;
+  spec.hold_frames = forced == LabelClass::kNone ? 0 : hold_frames;
+  const game::BranchResult r = game::Branch(BaseConfig(o, index), spec);
+  return {GoalDifference(r.events, from, to), r.progress};
 }
 
 struct Recorded {
@@ -177,14 +163,10 @@ struct Recorded {
 };
 
 Recorded Record(const Options& o, int index) {
-  game::GameConfig c = Config(o, index);
-  auto clock = std::make_shared<Clock>();
-  c.policy = BasePolicy(o, c);
-  c.policy_name = "rollout";
+  game::GameConfig c = BaseConfig(o, index);
   Recorded rec;
   const double sign = c.teams[0].agent.side == Side::kNegX ? 1.0 : -1.0;
-  c.on_frame = [clock, &rec, sign](const sim::World& w) {
-    clock->frame = w.frame();
+  c.on_frame = [&rec, sign](const sim::World& w) {
     rec.progress.resize(static_cast<std::size_t>(w.frame()) + 1);
     rec.progress[static_cast<std::size_t>(w.frame())] = sign * w.ball().x;
   };
@@ -229,11 +211,12 @@ int Rollout(const Options& o) {
       // The recorded game's window, from the log (the same game: see --check).
       oc[0].goal_difference = GoalDifference(rec.log.events, f, f + window);
       oc[0].progress = rec.progress.at(static_cast<std::size_t>(f + window));
-      oc[1] = Branch(o, g, f, f + window, 0, hold);
-      oc[2] = Branch(o, g, f, f + window, 1, hold);
-      oc[3] = o.placebo > 0 ? Branch(o, g, f, f + window, 0, o.placebo) : oc[0];
+      oc[1] = Branch(o, g, f, f + window, LabelClass::kSweepBall, hold);
+      oc[2] = Branch(o, g, f, f + window, LabelClass::kBlock, hold);
+      oc[3] =
+          o.placebo > 0 ? Branch(o, g, f, f + window, LabelClass::kSweepBall, o.placebo) : oc[0];
       if (o.check && i % 50 == 0) {
-        const Outcome same = Branch(o, g, f, f + window, -1, hold);
+        const Outcome same = Branch(o, g, f, f + window, LabelClass::kNone, hold);
         std::lock_guard lock(mutex);
         ++checked;
         if (same.goal_difference != oc[0].goal_difference ||
@@ -358,6 +341,7 @@ int main(int argc, char** argv) {
   Options o;
   auto common = [&o](CLI::App* s) {
     s->add_option("--games", o.games, "Training games (game::TrainingGame)");
+    s->add_option("--minutes", o.minutes, "Minutes a training game (not --tournament's)");
     s->add_option("--seed", o.seed, "Training seed (as soty-record sim --seed)");
     s->add_option("--field", o.field, "mirosot96 or vss3v3");
     s->add_option("--preset", o.preset, "\"\" or paper1997");

@@ -1,0 +1,24 @@
+# research/: the experiment drivers (labs) and analyses the README's figures rest on, and the
+# lab notebook (research/README.md). Not product tools: each lab has a smoke test in CTest
+# (label `research`) that builds it, runs it on tiny games and runs its Python analyses on
+# what it wrote, so that CI keeps them working.
+
+# The driver behind the README's "How it got there" (issue 5) and most of the notebook.
+add_executable(intervention_lab intervention_lab.cpp)
+target_link_libraries(intervention_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
+
+# Labels from branched replays (notebook section 19); its branching is game::Branch, the one
+# soty-label outcomes uses too.
+add_executable(rollout_lab rollout_lab.cpp)
+target_link_libraries(rollout_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
+
+foreach(lab intervention_lab rollout_lab)
+  add_test(NAME research_${lab}
+           COMMAND ${CMAKE_COMMAND} -DLAB=${lab} -DSOTY_BIN_DIR=${PROJECT_BINARY_DIR}/bin
+                   -DSOTY_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DSOTY_PYTHON=${Python3_EXECUTABLE}
+                   -DSOTY_PYTHONPATH=${SOTY_PYTHON_BUILD_DIR}
+                   -DSOTY_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/smoke_${lab}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
+  set_tests_properties(research_${lab} PROPERTIES LABELS research TIMEOUT 300)
+endforeach()

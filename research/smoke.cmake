@@ -1,0 +1,76 @@
+# CTest tests research_intervention_lab and research_rollout_lab: each lab on tiny games, then
+# the Python analyses (with the package soty from the build tree) on what it wrote. A step
+# that exits non-zero, or a file a step should write that is missing or empty, fails the test.
+cmake_minimum_required(VERSION 3.25)
+set(work ${SOTY_WORK_DIR})
+file(REMOVE_RECURSE ${work})
+file(MAKE_DIRECTORY ${work})
+set(bin ${SOTY_BIN_DIR})
+set(research ${SOTY_SOURCE_DIR}/research)
+set(ENV{PYTHONPATH} ${SOTY_PYTHONPATH})
+
+function(run what)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${work} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("== ${what}\n${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${LAB} smoke test: ${what} failed (exit ${rc})")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+
+function(expect_file path)
+  if(NOT EXISTS ${path})
+    message(FATAL_ERROR "${LAB} smoke test: ${path} was not written")
+  endif()
+  file(SIZE ${path} size)
+  if(size EQUAL 0)
+    message(FATAL_ERROR "${LAB} smoke test: ${path} is empty")
+  endif()
+endfunction()
+
+function(expect_output fragment)
+  string(FIND "${last_out}" "${fragment}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "${LAB} smoke test: the output lacks '${fragment}'")
+  endif()
+endfunction()
+
+if(LAB STREQUAL "intervention_lab")
+  # Two 20-second games with the teacher live, logged; the teacher's labels beside each log.
+  run("intervention_lab" ${bin}/intervention_lab --games 2 --minutes 0.34 --seed 11 --threads 1
+      --teacher --record ${work}/logs)
+  expect_output("R: teacher rules live")
+  set(logs ${work}/logs/game-000.h5 ${work}/logs/game-001.h5)
+  foreach(log ${logs})
+    expect_file(${log})
+    run("soty-label auto ${log}" ${bin}/soty-label auto ${log})
+  endforeach()
+  expect_file(${work}/logs/game-000.labels.h5)
+  set(py ${SOTY_PYTHON})
+  run("intervention_goals.py labels" ${py} ${research}/intervention_goals.py labels ${logs})
+  run("intervention_goals.py goals" ${py} ${research}/intervention_goals.py goals ${logs})
+  run("intervention_outcomes.py" ${py} ${research}/intervention_outcomes.py ${logs})
+  foreach(sub danger against arrivals before beside)
+    run("intervention_outcomes.py ${sub}" ${py} ${research}/intervention_outcomes.py ${sub} ${logs})
+  endforeach()
+  run("block_race.py" ${py} ${research}/block_race.py 0.1 0.2 0.08 ${logs})
+  run("early_danger.py" ${py} ${research}/early_danger.py ${logs})
+elseif(LAB STREQUAL "rollout_lab")
+  # One 20-second training game branched every 60th frame, with a placebo and the check that a
+  # branch with R's own play is the recorded game; a dataset of its frames; the leverage.
+  run("rollout_lab rollout" ${bin}/rollout_lab rollout --games 1 --minutes 0.34 --seed 1
+      --stride 60 --placebo 6 --check --threads 1 --out ${work}/values.csv)
+  expect_output("check: 0 of")
+  expect_file(${work}/values.csv)
+  run("rollout_lab dataset" ${bin}/rollout_lab dataset --games 1 --minutes 0.34 --seed 1
+      --csv ${work}/values.csv --out ${work}/train.h5)
+  expect_file(${work}/train.h5)
+  run("soty-train evaluate on it" ${bin}/soty-train evaluate
+      ${SOTY_SOURCE_DIR}/models/default.h5 ${work}/train.h5)
+  run("rollout_leverage.py" ${SOTY_PYTHON} ${research}/rollout_leverage.py ${work}/values.csv
+      --stride 60)
+else()
+  message(FATAL_ERROR "smoke.cmake: unknown LAB '${LAB}'")
+endif()
+message("${LAB} smoke test: every step ran")
