@@ -8,6 +8,8 @@ if(NOT DEFINED Python3_ROOT_DIR AND EXISTS /usr/bin/python3)
 endif()
 set(Python3_FIND_VIRTUALENV STANDARD)
 find_package(Python3 COMPONENTS Interpreter)
+set(SOTY_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE INTERNAL
+    "The Python that runs the package's tests and research/'s analyses")
 
 file(GLOB soty_py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/soty/*.py)
 set(SOTY_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL

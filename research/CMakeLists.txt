@@ -16,7 +16,7 @@ foreach(lab intervention_lab rollout_lab)
   add_test(NAME research_${lab}
            COMMAND ${CMAKE_COMMAND} -DLAB=${lab} -DSOTY_BIN_DIR=${PROJECT_BINARY_DIR}/bin
                    -DSOTY_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   -DSOTY_PYTHON=${Python3_EXECUTABLE}
+                   -DSOTY_PYTHON=${SOTY_PYTHON_EXECUTABLE}
                    -DSOTY_PYTHONPATH=${SOTY_PYTHON_BUILD_DIR}
                    -DSOTY_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/smoke_${lab}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)

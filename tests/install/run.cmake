@@ -1,6 +1,7 @@
 # CTest test install_package: installs the build in SOTY_BUILD_DIR into a temporary prefix,
 # configures and builds the outside project tests/install/ against it
-# (find_package(soty CONFIG REQUIRED), soty::lib), and runs it.
+# (find_package(soty CONFIG REQUIRED), soty::lib), and runs it; imports the installed Python
+# package soty from the prefix.
 cmake_minimum_required(VERSION 3.25)
 set(prefix ${SOTY_WORK_DIR}/prefix)
 set(build ${SOTY_WORK_DIR}/consumer-build)
@@ -35,6 +36,21 @@ foreach(f include/soty/io/hdf5.hpp include/soty/nn/mlp_impl.hpp)
     message(FATAL_ERROR "install_package: private header ${f} was installed")
   endif()
 endforeach()
+# The Python package soty: in the prefix's Python site folder (python/CMakeLists.txt computes
+# it from the found Python's sysconfig), importable from there alone with the build tree's
+# copy out of the way, and reading a file.
+load_cache(${SOTY_BUILD_DIR} READ_WITH_PREFIX soty_ SOTY_PYTHON_INSTALL_DIR _Python3_EXECUTABLE)
+set(site ${prefix}/${soty_SOTY_PYTHON_INSTALL_DIR})
+if(NOT soty_SOTY_PYTHON_INSTALL_DIR OR NOT EXISTS ${site}/soty/__init__.py
+   OR NOT EXISTS ${site}/soty/_schema.py)
+  message(FATAL_ERROR "install_package: the Python package soty is not in '${site}'")
+endif()
+set(ENV{PYTHONPATH} ${site})
+run("import soty from ${site}" ${soty__Python3_EXECUTABLE} -c
+    "import soty, sys; assert soty.__file__.startswith(sys.argv[1]), soty.__file__; m = soty.open_model(sys.argv[2]); print(soty.__file__, m.layer_sizes, len(soty.open_dataset(sys.argv[3])))"
+    ${site} ${SOTY_SOURCE_DIR}/models/default.h5 ${SOTY_SOURCE_DIR}/datasets/heldout.h5)
+unset(ENV{PYTHONPATH})
+
 file(GLOB_RECURSE targets_files ${prefix}/lib/cmake/soty/*.cmake)
 foreach(f IN LISTS targets_files)
   file(READ ${f} text)
