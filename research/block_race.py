@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Can R win the race to a point on the ball's way? (issue 13, docs/edge.md section 10)
+"""Can R win the race to a point on the ball's way? (issue 13, research/README.md section 10)
 
   block_race.py TURN BALL_SPEED CLEARANCE GAME.h5...
 
@@ -13,8 +13,9 @@ share of starts with such a point and O's goals within 3 s in each part. Debian'
 """
 import sys
 
-import h5py
 import numpy as np
+
+import soty  # python/soty: PYTHONPATH=build/python, or installed by cmake --install
 
 from intervention_outcomes import frame_of_r, seg_distance
 
@@ -33,20 +34,19 @@ def main(argv):
     turn, floor, clear = (float(x) for x in argv[:3])
     rows = []
     for p in argv[3:]:
-        with h5py.File(p, "r") as f:
-            b, r, _, half = frame_of_r(f)
-            t = f["time"][:]
-            ev = f["events"][:]
-        with h5py.File(p[:-3] + ".labels.h5", "r") as f:
-            st, cl = f["start_frame"][:], f["class"][:]
+        f = soty.open_log(p)
+        b, r, _, half = frame_of_r(f)
+        t, ev = f.time, f.events
+        lab = soty.open_labels(f.labels_path, f)
+        st, cl = lab.start, lab.cls
         per = float(t[1] - t[0])
         goal = np.array([-half, 0.0])
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == soty.EVENT_KINDS["kickoff"]])
+        g = ev[ev["kind"] == soty.EVENT_KINDS["goal"]]
         gf, gt = g["frame"], g["team"]
         w = int(round(1 / 6 / per))
         for a, c in zip(st, cl):
-            if int(c) != 2 or a < w:
+            if int(c) != soty.CLASSES["block"] or a < w:
                 continue
             v = (b[a] - b[a - w]) / (w * per)
             d = goal - b[a]

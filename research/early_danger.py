@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The block's danger fired earlier: how often is R ready then? (issue 13, docs/edge.md section 13)
+"""The block's danger fired earlier: how often is R ready then? (issue 13, research/README.md section 13)
 
   early_danger.py GAME.h5...
 
@@ -18,8 +18,9 @@ Also the share of all danger frames with BlockReady. Debian's python.
 """
 import sys
 
-import h5py
 import numpy as np
+
+import soty  # python/soty: PYTHONPATH=build/python, or installed by cmake --install
 
 from intervention_outcomes import frame_of_r
 
@@ -46,14 +47,14 @@ def seg(p, a, b):
 def main(paths):
     acc = {k: [0, 0, 0, 0, 0, 0, 0] for k in RULES}  # starts, gs, clear, ready, O goals, frames, ready frames
     for p in paths:
-        with h5py.File(p, "r") as f:
-            b, r, o, half = frame_of_r(f)
-            m = 1.0 if float(f.attrs["team_sides"][0]) < 0 else -1.0
-            team = f["robot_team"][:]
-            oi = int(np.flatnonzero(team != team[0])[0])
-            oh = f["robots"][:][:, oi, 2] + (0.0 if m > 0 else np.pi)
-            t = f["time"][:]
-            ev = f["events"][:]
+        f = soty.open_log(p)
+        b, r, o, half = frame_of_r(f)
+        m = 1.0 if float(f.team_sides[0]) < 0 else -1.0
+        team = f.robot_team
+        oi = int(np.flatnonzero(team != team[0])[0])
+        oh = f.robots[:, oi, 2] + (0.0 if m > 0 else np.pi)
+        t = f.time
+        ev = f.events
         per = float(t[1] - t[0])
         n = len(t)
         goal = np.array([-half, 0.0])
@@ -74,8 +75,8 @@ def main(paths):
         dirg = np.where((ob[:, 0] < 0) & (s > 0), np.abs(yi), np.inf)
         # live play
         live = np.ones(n, bool)
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == soty.EVENT_KINDS["kickoff"]])
+        g = ev[ev["kind"] == soty.EVENT_KINDS["goal"]]
         gf, gt = g["frame"], g["team"]
         for fr in gf:
             nxt = kick[kick > fr]

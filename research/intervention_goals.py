@@ -1,36 +1,39 @@
 #!/usr/bin/python3
-"""Issue 13's measurements behind docs/edge.md (run with Debian's /usr/bin/python3: h5py, numpy).
+"""Issue 13's measurements behind the notebook (research/README.md; Debian's /usr/bin/python3 with
+the package soty: PYTHONPATH=build/python).
 
   intervention_goals.py labels GAME.h5...   # the teacher's labels beside each log: per game,
                                             # intervals and frames of sweep_ball and block
   intervention_goals.py goals [--within S] GAME.h5...
       # logs of R (robot 0, team 0) with an intervention (soty-play match --record): every
-      # start of sweep_ball (4) or block (6) in R's action column, and how many of them are
+      # start of sweep_ball or block in R's action column, and how many of them are
       # followed within S seconds (default 3) by a goal against R or by R's goal; against it,
       # the same counts from every other frame's start of R's internal motive's shoot
       # (1), intercept (2) and position_to_shoot (3) runs, for comparison.
 """
 import sys
 
-import h5py
 import numpy as np
 
-NAMES = {1: "shoot", 2: "intercept", 3: "position", 4: "sweep_ball", 5: "stop", 6: "block"}
+import soty  # python/soty: PYTHONPATH=build/python, or installed by cmake --install
+
+A, C = soty.ACTIONS, soty.CLASSES
+NAMES = {A["shoot"]: "shoot", A["intercept_ball"]: "intercept", A["position_to_shoot"]: "position",
+         A["sweep_ball"]: "sweep_ball", A["stop"]: "stop", A["block"]: "block"}
+SWEEP, BLOCK = C["sweep_ball"], C["block"]
 
 
 def labels(paths):
-    tot = {1: [0, 0], 2: [0, 0]}
+    tot = {SWEEP: [0, 0], BLOCK: [0, 0]}
     frames = 0
     for p in paths:
-        lp = p[:-3] + ".labels.h5"
-        with h5py.File(p, "r") as g:
-            n = len(g["time"])
-            field = g.attrs.get("field_name", g.attrs.get("field", b"?"))
+        log = soty.open_log(p)
+        n = log.num_frames
         frames += n
-        with h5py.File(lp, "r") as f:
-            s, e, c = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        lab = soty.open_labels(log.labels_path, log)
+        s, e, c = lab.start, lab.end, lab.cls
         row = []
-        for k in (1, 2):
+        for k in (SWEEP, BLOCK):
             m = c == k
             tot[k][0] += int(m.sum())
             tot[k][1] += int((e[m] - s[m] + 1).sum())
@@ -38,9 +41,9 @@ def labels(paths):
         print(f"{p}: {n} frames; sweep_ball {row[0]}; block {row[1]}")
     g = len(paths)
     print(f"per game ({g} games, {frames / g:.0f} frames each): "
-          f"sweep_ball {tot[1][0] / g:.1f} intervals, {tot[1][1] / g:.0f} frames "
-          f"({100 * tot[1][1] / frames:.2f} %); block {tot[2][0] / g:.1f} intervals, "
-          f"{tot[2][1] / g:.0f} frames ({100 * tot[2][1] / frames:.2f} %)")
+          f"sweep_ball {tot[SWEEP][0] / g:.1f} intervals, {tot[SWEEP][1] / g:.0f} frames "
+          f"({100 * tot[SWEEP][1] / frames:.2f} %); block {tot[BLOCK][0] / g:.1f} intervals, "
+          f"{tot[BLOCK][1] / g:.0f} frames ({100 * tot[BLOCK][1] / frames:.2f} %)")
 
 
 def goals(paths, within):
@@ -49,14 +52,12 @@ def goals(paths, within):
     scored = {a: 0 for a in NAMES}
     goals_for = goals_against = 0
     for p in paths:
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            act = f["action"][:][:, 0]
-            ev = f["events"][:]
+        log = soty.open_log(p)
+        t, act, ev = log.time, log.action[:, 0], log.events
         period = float(t[1] - t[0])
         w = int(round(within / period))
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == soty.EVENT_KINDS["kickoff"]])
+        g = ev[ev["kind"] == soty.EVENT_KINDS["goal"]]
         gf, gt = g["frame"], g["team"]
         goals_for += int((gt == 0).sum())
         goals_against += int((gt == 1).sum())
@@ -78,7 +79,7 @@ def goals(paths, within):
     print("| action | starts a game | O scores (per 100) | R scores (per 100) |")
     print("|---|---|---|---|")
     for a, name in NAMES.items():
-        if starts[a] == 0 or a == 5:
+        if starts[a] == 0 or a == A["stop"]:
             continue
         print(f"| {name} | {starts[a] / n:.1f} | {100 * against[a] / starts[a]:.1f} | "
               f"{100 * scored[a] / starts[a]:.1f} |")

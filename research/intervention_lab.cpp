@@ -11,7 +11,7 @@
 //   build/bin/intervention_lab --games 100 --seed 100 --model M.h5 --shadow
 //   build/bin/intervention_lab --games 800 --seed 100 --teacher --set dribble_through=0.2
 //   build/bin/intervention_lab --games 200 --seed 11 --teacher --field vss3v3   # issue 13's
-//   conditions: --field, --position-noise, --vision-latency, --predict, --preset (docs/edge.md)
+//   conditions: --field, --position-noise, --vision-latency, --predict, --preset (research/README.md)
 #include <algorithm>
 #include <array>
 #include <cmath>

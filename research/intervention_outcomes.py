@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Where R's interventions leave the ball (issue 13, docs/edge.md; Debian's /usr/bin/python3).
+"""Where R's interventions leave the ball (issue 13, research/README.md; Debian's /usr/bin/python3).
 
   intervention_outcomes.py [--within S] GAME.h5...
 
@@ -49,7 +49,7 @@ whether R is nearer the ball than O.
 
   intervention_outcomes.py beside GAME.h5...
 
-The room for a sweep from beside the ball (docs/edge.md section 14): at O's goals (1.5, 1, 0.5 and
+The room for a sweep from beside the ball (research/README.md section 14): at O's goals (1.5, 1, 0.5 and
 1/6 s before, and at any frame from 1.5 to 1/6 s before) and at the starts of the teacher's
 labels (GAME.labels.h5, `soty-label auto`) and over their frames, where R stands: "lined up"
 (SweepAngle, the angle at the ball between R's goal centre -> ball and R -> ball, at most 0.8
@@ -60,10 +60,15 @@ through the ball would not push it at the goal).
 """
 import sys
 
-import h5py
 import numpy as np
 
-NAMES = {1: "shoot", 2: "intercept", 3: "position", 4: "sweep_ball", 6: "block"}
+import soty  # python/soty: PYTHONPATH=build/python, or installed by cmake --install
+
+A, K, C = soty.ACTIONS, soty.EVENT_KINDS, soty.CLASSES
+SWEEP, BLOCK = A["sweep_ball"], A["block"]
+GOAL, KICKOFF = K["goal"], K["kickoff"]
+NAMES = {A["shoot"]: "shoot", A["intercept_ball"]: "intercept", A["position_to_shoot"]: "position",
+         SWEEP: "sweep_ball", BLOCK: "block"}
 TOUCH = 0.065  # metres centre to centre
 
 
@@ -79,12 +84,12 @@ def first_touch(d_r, d_o):
 
 def frame_of_r(f):
     """ball, R, O positions in R's frame and the half length (the ball's farthest x when the
-    log does not say its field's length)."""
-    m = 1.0 if float(f.attrs["team_sides"][0]) < 0 else -1.0
-    team = f["robot_team"][:]
-    rob = f["robots"][:]
+    log does not say its field's length), from a soty.GameLog."""
+    m = 1.0 if float(f.team_sides[0]) < 0 else -1.0
+    team = f.robot_team
+    rob = f.robots
     o_idx = int(np.flatnonzero(team != team[0])[0])
-    ball = f["ball"][:] * m
+    ball = f.ball * m
     if "field_length" in f.attrs:
         half = float(f.attrs["field_length"]) / 2
     else:
@@ -100,15 +105,15 @@ class Log:
 
 def read_log(path, labels=False):
     log = Log()
-    with h5py.File(path, "r") as f:
-        log.t = f["time"][:]
-        log.act = f["action"][:][:, 0]
-        log.ev = f["events"][:]
-        log.b, log.r, log.o, log.half = frame_of_r(f)
-        log.gw = float(f.attrs["goal_width"]) if "goal_width" in f.attrs else 0.40
+    f = soty.open_log(path)
+    log.t = f.time
+    log.act = f.action[:, 0]
+    log.ev = f.events
+    log.b, log.r, log.o, log.half = frame_of_r(f)
+    log.gw = float(f.attrs.get("field_goal_width", 0.40))
     if labels:
-        with h5py.File(path[:-3] + ".labels.h5", "r") as f:
-            log.st, log.en, log.cl = f["start_frame"][:], f["end_frame"][:], f["class"][:]
+        lab = soty.open_labels(f.labels_path, f)
+        log.st, log.en, log.cl = lab.start, lab.end, lab.cls
     return log
 
 
@@ -126,7 +131,7 @@ def against(paths):
         lg = read_log(p)
         t, act, ev, b, r, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.half
         fps = 1.0 / float(t[1] - t[0])
-        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+        for e in ev[(ev["kind"] == GOAL) & (ev["team"] == 1)]:
             g = int(e["frame"])
             back = [int(round(x * fps)) for x in (1.5, 1.0, 0.5, 1 / 6)]
             if g - back[0] < 0:
@@ -151,16 +156,16 @@ def against(paths):
 
 
 def danger(paths):
-    out = {1: [0, 0, 0, 0], 2: [0, 0, 0, 0]}  # starts, O scores, R scores, frames R intervened
-    frames = {1: 0, 2: 0}
+    out = {C["sweep_ball"]: [0, 0, 0, 0], C["block"]: [0, 0, 0, 0]}  # starts, O scores, R scores, frames R intervened
+    frames = {C["sweep_ball"]: 0, C["block"]: 0}
     side = [[0, 0], [0, 0]]  # block starts [R not goal-side, goal-side]: [starts, O scores]
     for p in paths:
         lg = read_log(p, labels=True)
         t, act, ev, b, r, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.half
         st, en, cl = lg.st, lg.en, lg.cl
         period = float(t[1] - t[0])
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == KICKOFF])
+        g = ev[ev["kind"] == GOAL]
         gf, gt = g["frame"], g["team"]
         for a, e, c in zip(st, en, cl):
             c = int(c)
@@ -172,9 +177,9 @@ def danger(paths):
             out[c][0] += 1
             out[c][1] += int((m & (gt == 1)).any())
             out[c][2] += int((m & (gt == 0)).any())
-            out[c][3] += int(np.isin(act[a:e + 1], (4, 6)).sum())
+            out[c][3] += int(np.isin(act[a:e + 1], (SWEEP, BLOCK)).sum())
             frames[c] += int(e - a + 1)
-            if c == 2:
+            if c == C["block"]:
                 goal = np.array([-half, 0.0])
                 gs = int(np.linalg.norm(r[a] - goal) < np.linalg.norm(b[a] - goal) - 0.05)
                 side[gs][0] += 1
@@ -184,7 +189,7 @@ def danger(paths):
     print("| label | starts a game | O scores within 3 s (per 100) | R scores (per 100) | "
           "frames R sweeps or blocks (%) |")
     print("|---|---|---|---|---|")
-    for c, name in ((1, "sweep_ball"), (2, "block")):
+    for c, name in ((C["sweep_ball"], "sweep_ball"), (C["block"], "block")):
         k = max(out[c][0], 1)
         print(f"| {name} | {out[c][0] / n:.1f} | {100 * out[c][1] / k:.1f} | "
               f"{100 * out[c][2] / k:.1f} | {100 * out[c][3] / max(frames[c], 1):.0f} |")
@@ -202,8 +207,8 @@ def arrivals(paths):
         t, act, ev, b, r, o, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.o, lg.half
         period = float(t[1] - t[0])
         goal = np.array([-half, 0.0])
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == KICKOFF])
+        g = ev[ev["kind"] == GOAL]
         gf, gt = g["frame"], g["team"]
         n = len(act)
         d_rg = np.linalg.norm(r - goal, axis=1)
@@ -212,11 +217,11 @@ def arrivals(paths):
         d_o = np.linalg.norm(o - b, axis=1)
         i = 0
         while i < n:
-            if act[i] != 6:
+            if act[i] != BLOCK:
                 i += 1
                 continue
             j = i
-            while j + 1 < n and act[j + 1] == 6:
+            while j + 1 < n and act[j + 1] == BLOCK:
                 j += 1
             for k in range(i, j + 1):
                 if d_rg[k] < d_bg[k] - 0.05 and seg_distance(r[k], b[k], goal) < 0.06:
@@ -267,11 +272,11 @@ def before(paths):
         fps = 1.0 / float(t[1] - t[0])
         goal = np.array([-half, 0.0])
         total += len(act)
-        live += int((act != 5).sum())
-        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+        live += int((act != A["stop"]).sum())
+        for e in ev[(ev["kind"] == GOAL) & (ev["team"] == 1)]:
             g = int(e["frame"])
             n += 1
-            labelled += int(((en >= g - 3 * fps) & (st <= g) & (cl > 0)).any())
+            labelled += int(((en >= g - 3 * fps) & (st <= g) & (cl != C["none"])).any())
             for k, sec in enumerate(secs):
                 i = g - int(round(sec * fps))
                 if i < 0:
@@ -317,7 +322,7 @@ def beside(paths):
     at_goal = {k: [[], [], [], []] for k in kinds}
     any_goal = {k: [] for k in kinds}
     lab = {c: {"n": 0, "o": {k: [0, 0] for k in kinds}, "frames": 0,
-               "ff": {k: 0 for k in kinds}, "anyf": {k: 0 for k in kinds}} for c in (1, 2)}
+               "ff": {k: 0 for k in kinds}, "anyf": {k: 0 for k in kinds}} for c in (C["sweep_ball"], C["block"])}
     for p in paths:
         lg = read_log(p, labels=True)
         t, ev, b, r, half, gw = lg.t, lg.ev, lg.b, lg.r, lg.half, lg.gw
@@ -330,7 +335,7 @@ def beside(paths):
         side = (ang > 0.8) & (ang <= 1.8) & (d_r <= 0.3)
         clear = side & run_clear(b, r, half, mouth)
         masks = {"lined up": lined, "beside": side, "beside, clear": clear}
-        for e in ev[(ev["kind"] == 1) & (ev["team"] == 1)]:
+        for e in ev[(ev["kind"] == GOAL) & (ev["team"] == 1)]:
             g = int(e["frame"])
             back = [int(round(x * fps)) for x in (1.5, 1.0, 0.5, 1 / 6)]
             if g - back[0] < 0:
@@ -339,8 +344,8 @@ def beside(paths):
                 for j, q in enumerate(back):
                     at_goal[k][j].append(bool(masks[k][g - q]))
                 any_goal[k].append(bool(masks[k][g - back[0]:g - back[3] + 1].any()))
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        gl = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == KICKOFF])
+        gl = ev[ev["kind"] == GOAL]
         for a, e, c in zip(st, en, cl):
             c = int(c)
             if c not in lab:
@@ -365,7 +370,7 @@ def beside(paths):
     for k in kinds:
         cells = " | ".join(f"{100 * np.mean(at_goal[k][j]):.1f} %" for j in range(4))
         print(f"| {k} | {cells} | {100 * np.mean(any_goal[k]):.1f} % |")
-    for c, name in ((1, "sweep_ball"), (2, "block")):
+    for c, name in ((C["sweep_ball"], "sweep_ball"), (C["block"], "block")):
         L = lab[c]
         m = max(L["n"], 1)
         print(f"{name} labels: {L['n']} ({L['n'] / len(paths):.1f} a game), {L['frames']} frames")
@@ -401,8 +406,8 @@ def main(argv):
         t, act, ev, ball, r, o, half = lg.t, lg.act, lg.ev, lg.b, lg.r, lg.o, lg.half
         period = float(t[1] - t[0])
         goal = np.array([-half, 0.0])
-        kick = np.sort(ev["frame"][ev["kind"] == 0])
-        g = ev[ev["kind"] == 1]
+        kick = np.sort(ev["frame"][ev["kind"] == KICKOFF])
+        g = ev[ev["kind"] == GOAL]
         gf, gt = g["frame"], g["team"]
         d_r = np.linalg.norm(r - ball, axis=1)
         d_o = np.linalg.norm(o - ball, axis=1)

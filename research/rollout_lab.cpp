@@ -83,7 +83,7 @@ struct Options {
   // the reference for the chaotic part of every branch's (0: none)
   int placebo = 0;
   // rollout: branch only the frames with a goal in their window (what the leverage of
-  // docs/edge.md section 19 counts), and play soty-play match's games (game::TournamentGame:
+  // research/README.md section 19 counts), and play soty-play match's games (game::TournamentGame:
   // default teams, 2 mm / 0.02 rad camera, alternating kick-offs and body order) instead of
   // the recipe's training games
   bool before_goals = false;

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""What the branches of bench/rollout_lab say (docs/edge.md section 19).
+"""What the branches of bench/rollout_lab say (research/README.md section 19).
 
-    /usr/bin/python3 bench/rollout_leverage.py T.csv [--stride 10]
+    /usr/bin/python3 research/rollout_leverage.py T.csv [--stride 10]
 
 Per goal window (the branched frames of a game whose 4 s window holds one of O's goals, or one
 of R's, runs of them merged when they are at most a stride apart), the share of branches that

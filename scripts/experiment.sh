@@ -50,7 +50,7 @@ if [[ "${1:-}" == "--conditions" ]]; then
       mirosot96) echo "" ;;
       vss3v3) echo "--field vss3v3" ;;
       noise5mm) echo "--position-noise 0.005 --heading-noise 0.05" ;;
-      latency50ms)  # both ASMs predict forward over the frame's age (docs/edge.md section 9)
+      latency50ms)  # both ASMs predict forward over the frame's age (research/README.md section 9)
         if has_flag soty-play match --vision-latency && has_flag soty-record sim --vision-latency; then
           echo "--vision-latency 0.05 --predict"
         else echo "skip: no --vision-latency flag yet"; fi ;;

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   auto_cmd
       ->add_option("--position-noise", autolabel.teacher.readiness.position_noise,
                    "The logs' camera noise (m, std dev per axis): the still speed and the "
-                   "hysteresis follow it as the agent's do (docs/edge.md)")
+                   "hysteresis follow it as the agent's do (research/README.md)")
       ->check(CLI::Range(0.0, 0.05));
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
       ->check(CLI::IsMember({0, 1}));

@@ -33,7 +33,7 @@ SituationVector BlockSituation(double ball_to_goal) {
 }
 
 // The danger distances follow the goal mouth (a shot's range), not the field's length: scaled
-// by the length they lost vss3v3 more goals (docs/edge.md section 4). So they are the same on
+// by the length they lost vss3v3 more goals (research/README.md section 4). So they are the same on
 // mirosot96 and vss3v3 (both 0.40 m goals) and grow with a wider goal.
 TEST(Scale, TheTeachersDangerDistanceFollowsTheGoalWidth) {
   const TeacherOptions o;

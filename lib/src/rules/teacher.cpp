@@ -267,7 +267,7 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
   // Velocities never span a placement by the referee.
   const std::vector<std::size_t> starts = PlacementStarts(log);
 
-  // The still speed follows the camera's noise when the options name it (docs/edge.md).
+  // The still speed follows the camera's noise when the options name it (research/README.md).
   const SituationParams situation =
       NoiseAwareSituation(options.situation, options.readiness.position_noise);
   TeacherTrace trace;

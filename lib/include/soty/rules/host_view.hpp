@@ -5,7 +5,7 @@
 // one place of the prediction rule: agent::Agent predicts with PredictScene, and `soty-train
 // dataset --vision-latency S [--predict]` computes each training row from the scene the agent
 // would have acted on in that frame (HostSceneFrame, PredictScene), so that a model is trained
-// on the variables it plays with and on the label of what happened in that frame (docs/edge.md).
+// on the variables it plays with and on the label of what happened in that frame (research/README.md).
 #include <cstdint>
 #include <string>
 

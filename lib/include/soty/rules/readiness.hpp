@@ -17,7 +17,7 @@
 
 namespace soty::rules {
 
-// ---- Constants that follow the field and the camera (issue 13; docs/edge.md)
+// ---- Constants that follow the field and the camera (issue 13; research/README.md)
 // The rules' lengths were tuned on mirosot96. Lengths that describe "near R's goal" (the
 // teacher's danger distances) follow the field's length, those that describe the goal mouth
 // (the block point's distance from the goal centre) its goal width; lengths that describe the
@@ -28,7 +28,7 @@ namespace soty::rules {
 inline constexpr double kTunedFieldLength = 1.30;  ///< metres
 inline constexpr double kTunedGoalWidth = 0.40;    ///< metres
 /// field.length / 1.30 m: 1 on mirosot96, 1.154 on vss3v3. No rule uses it now (scaling the
-/// danger distances by it lost on vss3v3, docs/edge.md); kept for the next attempt.
+/// danger distances by it lost on vss3v3, research/README.md); kept for the next attempt.
 double FieldLengthScale(const FieldGeometry& field);
 /// field.goal_width / 0.40 m: 1 on mirosot96 and vss3v3.
 double GoalWidthScale(const FieldGeometry& field);
@@ -56,7 +56,7 @@ double DecisionPeriod(double frame_period, double camera_period, bool control_on
 /// A count of decisions tuned at kTunedDecisionPeriod (the final selection's min_hold_frames,
 /// 6 = 0.1 s) for a host deciding every `decision_period` seconds: the same time, rounded up
 /// to whole decisions, at least 1 (0 stays 0). Unchanged at 60 Hz; 1 at the paper's 150 ms
-/// camera (docs/edge.md).
+/// camera (research/README.md).
 int DecisionsFor(int tuned_decisions, double decision_period);
 
 struct ReadinessParams {

@@ -48,7 +48,7 @@ struct DatasetOptions {
   double position_noise = 0.0;
   /// How the agent saw the logs' frames (a log holds the camera's on-time measurements): with
   /// vision latency (and prediction) a row is the scene the agent acted on in its frame,
-  /// paired with that frame's label (rules::HostView, docs/edge.md). Default: the log's frames.
+  /// paired with that frame's label (rules::HostView, research/README.md). Default: the log's frames.
   rules::HostView host_view;
   bool IsValid(std::string* why) const;
 };
