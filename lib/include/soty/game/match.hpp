@@ -63,7 +63,7 @@ struct GameConfig {
   /// from it: world.seed and referee.seed stay 0); names the log. Different seeds give
   /// different games.
   std::uint64_t seed = 1;
-  bool solo = false;  ///< true: team 0 plays alone (no robot for team 1)
+  bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
   /// The team whose robot's physics body is created first (0 or 1); tournaments alternate it
   /// (TournamentGame; why: research/README.md "From the headers"). Hashed only when 1, so
   /// games with the default keep their UUIDs.
@@ -84,17 +84,17 @@ struct GameConfig {
   /// Referee settings: the game's length (referee.duration, seconds; the paper's 5-minute
   /// game by default), restarts, free balls.
   sim::RefereeDef referee;
-  std::string record_path;  ///< game log to write; "" writes none
-  bool overwrite = false;   ///< allow replacing an existing record_path
+  std::string record_path;        ///< game log to write; "" writes none
+  bool overwrite = false;         ///< allow replacing an existing record_path
   /// Alternative to record_path: frames and events are appended to this writer (not owned,
   /// must outlive the call; open it with MakeLogHeader(config)). RunGame does not close it.
   io::GameLogWriter* writer = nullptr;
-  bool keep_log = false;  ///< true: GameResult::log holds the whole log in memory
+  bool keep_log = false;          ///< true: GameResult::log holds the whole log in memory
   /// Called after every frame RunGame steps (one on one), with the world: for diagnostics
   /// and tests that look at what the log does not hold (e.g. sim::World::odometry). Not
   /// hashed: it watches the game, it does not change it.
   std::function<void(const sim::World&)> on_frame;
-  std::string notes;  ///< appended to the log header's notes
+  std::string notes;              ///< appended to the log header's notes
   /// Robots a team, K: 1 (one on one, the default: exactly the original game, its agents
   /// and hashes) or 2-3 (three a side: each team plays a team::TeamController, the referee
   /// calls the goal-area fouls; set it with SetTeamSize). Robot k of team t is the world's
@@ -137,7 +137,7 @@ struct Conditions {
   /// Seconds the radio link takes (sim::WorldDef::command_delay, whole frames); nullopt =
   /// the field preset's (mirosot96 0, vss3v3 about 34 ms).
   std::optional<double> rf_latency;
-  bool predict = false;  ///< both agents predict forward (GameConfig::SetPrediction)
+  bool predict = false;     ///< both agents predict forward (GameConfig::SetPrediction)
   /// Ranges, each message naming its flag (--preset, --camera-period, --vision-latency,
   /// --frame-drop, --rf-latency).
   bool IsValid(std::string* why) const;
@@ -207,21 +207,21 @@ struct RobotStats {
 };
 
 struct GameResult {
-  std::array<int, 2> goals{};  ///< goals per team (team 0 = R, team 1 = O)
-  std::int64_t frames = 0;     ///< frames played and logged
-  double duration = 0.0;       ///< seconds of game time
+  std::array<int, 2> goals{};         ///< goals per team (team 0 = R, team 1 = O)
+  std::int64_t frames = 0;            ///< frames played and logged
+  double duration = 0.0;              ///< seconds of game time
   int kickoffs = 0;
   int free_balls = 0;
-  int penalty_kicks = 0;  ///< the fouls' restarts (three a side)
+  int penalty_kicks = 0;              ///< the fouls' restarts (three a side)
   int free_kicks = 0;
   int goal_kicks = 0;
   /// Penalty kicks, free kicks and goal kicks awarded to each team (taken by it).
   std::array<int, 2> fouls_for{};
-  std::array<TeamStats, 2> teams;  ///< each team's robots summed
-  std::vector<RobotStats> robots;  ///< per robot, in the world's (and log's) order, shape = [N]
-  std::vector<io::Event> events;   ///< the referee's events, as logged
-  std::string uuid;                ///< the log's UUID
-  std::optional<io::GameLog> log;  ///< the whole log, when GameConfig::keep_log
+  std::array<TeamStats, 2> teams;     ///< each team's robots summed
+  std::vector<RobotStats> robots;     ///< per robot, in the world's (and log's) order, shape = [N]
+  std::vector<io::Event> events;      ///< the referee's events, as logged
+  std::string uuid;                   ///< the log's UUID
+  std::optional<io::GameLog> log;     ///< the whole log, when GameConfig::keep_log
 };
 
 /// Plays one game. Throws UsageError for an invalid config, DataError if the log cannot be
@@ -236,25 +236,26 @@ std::uint64_t ContentHash(const io::GameLog& log);
 /// intervention; R keeps the default speed and style while O's vary from game to game,
 /// alternating a fast and a slow team with a seeded aggression. Game `index`'s seed is
 /// derived from `seed` and `index`. docs/simulator.md lists the ranges.
-GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int index, double duration);
+GameConfig TrainingGame(const FieldGeometry& field, std::uint64_t seed, int index,
+                        double duration);
 /// The seed of training game `index` of a run with base seed `seed`.
 std::uint64_t TrainingGameSeed(std::uint64_t seed, int index);
 
 /// `soty-record sim`: the paper's training-data games, one log per game.
 struct RecordOptions {
-  int games = 10;          ///< number of games, >= 1
-  double minutes = 5.0;    ///< minutes of game time per game (the paper: 5)
-  std::uint64_t seed = 1;  ///< base seed; game i plays TrainingGame(field, seed, i, ...)
-  std::string out_dir;     ///< folder for game-000.h5, game-001.h5, ... (created if missing)
-  FieldGeometry field;     ///< mirosot96 (default) or vss3v3
-  bool overwrite = false;  ///< replace existing logs; without it, any existing log refuses
-                           ///< the whole run before a single game is played
+  int games = 10;           ///< number of games, >= 1
+  double minutes = 5.0;     ///< minutes of game time per game (the paper: 5)
+  std::uint64_t seed = 1;   ///< base seed; game i plays TrainingGame(field, seed, i, ...)
+  std::string out_dir;      ///< folder for game-000.h5, game-001.h5, ... (created if missing)
+  FieldGeometry field;      ///< mirosot96 (default) or vss3v3
+  bool overwrite = false;   ///< replace existing logs; without it, any existing log refuses
+                            ///< the whole run before a single game is played
   /// The camera's noise in the recorded games (what the log holds is what the camera saw, as
   /// with a real camera): metres and radians, std dev; 0 = the exact poses (the default, as
   /// the shipped datasets were made). sim::CameraNoiseProblem gives the ranges.
   double position_noise = 0.0;
   double heading_noise = 0.0;
-  Conditions conditions;  ///< sensing, link latency, prediction, the paper preset
+  Conditions conditions;    ///< sensing, link latency, prediction, the paper preset
   /// Robots a team (GameConfig::SetTeamSize): 1 (the paper's one-on-one games) or 3.
   int team_size = 1;
   bool IsValid(std::string* why) const;
