@@ -38,6 +38,7 @@ endfunction()
 
 if(LAB STREQUAL "intervention_lab")
   # Two 20-second games with the teacher live, logged; the teacher's labels beside each log.
+  file(MAKE_DIRECTORY ${work}/logs)
   run("intervention_lab" ${bin}/intervention_lab --games 2 --minutes 0.34 --seed 11 --threads 1
       --teacher --record ${work}/logs)
   expect_output("R: teacher rules live")
