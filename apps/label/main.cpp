@@ -21,12 +21,11 @@
 namespace {
 
 std::string KeyMapText() {
-  std::string s =
-      "Keys (the window opens paused at frame 0; every completed edit is saved at once\n"
-      "to GAME.labels.h5 beside the log):\n";
+  std::string s = "Keys (the window opens paused at frame 0; every completed edit is saved at once\n"
+                  "to GAME.labels.h5 beside the log):\n";
   for (const soty::label::KeyHelp& k : soty::label::KeyMap()) {
-    s += "  " + k.keys + std::string(k.keys.size() < 20 ? 20 - k.keys.size() : 1, ' ') + k.action +
-         "\n";
+    s += "  " + k.keys + std::string(k.keys.size() < 20 ? 20 - k.keys.size() : 1, ' ') +
+         k.action + "\n";
   }
   s += "\nWith --keys FILE: one key a line; a printable key is its character, the others are\n"
        "space left right pageup pagedown home end enter esc delete backspace; 'wait' is a\n"
@@ -45,9 +44,8 @@ std::string DefaultAnnotator() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "soty-label: replay a game log in 2D and label the situations where the "
-      "opponent's disturbance calls for sweep_ball or block."};
+  CLI::App app{"soty-label: replay a game log in 2D and label the situations where the "
+               "opponent's disturbance calls for sweep_ball or block."};
   app.footer(KeyMapText());
   app.require_subcommand(0, 1);
 
@@ -67,7 +65,8 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   app.add_option("--render", tool.render_dir, "Write every displayed frame as PNG into DIR")
       ->type_name("DIR");
-  app.add_option("--key-delay", tool.key_delay, "Seconds to wait after each key of --keys (pacing)")
+  app.add_option("--key-delay", tool.key_delay,
+                 "Seconds to wait after each key of --keys (pacing)")
       ->check(soty::app::InRange(0.0, 60.0));
   app.add_option("--frame", tool.start_frame, "Open at this frame instead of 0")
       ->check(soty::app::NonNegativeInteger());
@@ -78,18 +77,16 @@ int main(int argc, char** argv) {
 
   soty::label::AutoLabelOptions autolabel;
   CLI::App* auto_cmd = app.add_subcommand(
-      "auto",
-      "Pre-label logs with the rule-based teacher (annotator \"teacher\"; docs/teacher.md)");
+      "auto", "Pre-label logs with the rule-based teacher (annotator \"teacher\"; docs/teacher.md)");
   auto_cmd->add_option("logs", autolabel.log_paths, "Game logs GAME.h5")->required();
   auto_cmd->add_flag("--force", autolabel.force, "Replace labels made by a person");
   auto_cmd->add_flag("--check-readiness", autolabel.teacher.check_readiness,
                      "Also require R's readiness (goal-side, lined up, clear way back) in the "
                      "labels; by default they mark the danger alone and the ASM checks readiness "
                      "itself (docs/teacher.md)");
-  auto_cmd
-      ->add_option("--position-noise", autolabel.teacher.readiness.position_noise,
-                   "The logs' camera noise (m, std dev per axis): the still speed and the "
-                   "hysteresis follow it as the agent's do (research/README.md)")
+  auto_cmd->add_option("--position-noise", autolabel.teacher.readiness.position_noise,
+                      "The logs' camera noise (m, std dev per axis): the still speed and the "
+                      "hysteresis follow it as the agent's do (research/README.md)")
       ->check(CLI::Range(0.0, 0.05));
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
       ->check(CLI::IsMember({0, 1}));
@@ -97,11 +94,9 @@ int main(int argc, char** argv) {
   soty::label::ExportOptions exporting;
   CLI::App* export_cmd = app.add_subcommand("export", "Write a log's labels as CSV");
   export_cmd->add_option("log", exporting.log_path, "Game log GAME.h5")->required();
-  export_cmd
-      ->add_option("--csv", exporting.csv_path,
-                   "Output CSV (header class,start_frame,end_frame,...)")
-      ->required()
-      ->type_name("FILE");
+  export_cmd->add_option("--csv", exporting.csv_path,
+                         "Output CSV (header class,start_frame,end_frame,...)")
+      ->required()->type_name("FILE");
   export_cmd->add_flag("--overwrite", exporting.overwrite, "Replace an existing --csv file");
   export_cmd->add_flag("--per-frame", exporting.per_frame,
                        "One row per frame: frame,time,class,labelled");
@@ -112,9 +107,8 @@ int main(int argc, char** argv) {
       "agree", "Agreement of two annotators: frame-level Cohen's kappa and interval F1");
   agree_cmd->add_option("a", agree_a, "Reference labels A.labels.h5")->required();
   agree_cmd->add_option("b", agree_b, "Labels B.labels.h5 of the same log")->required();
-  agree_cmd
-      ->add_option("--min-iou", agreement.min_iou,
-                   "Intersection over union an interval match needs")
+  agree_cmd->add_option("--min-iou", agreement.min_iou,
+                        "Intersection over union an interval match needs")
       ->check(soty::app::InRange(0.0, 1.0, /*open_lo=*/true));
   agree_cmd->add_flag("--include-none", agreement.include_none_intervals,
                       "Also match explicit none intervals");
@@ -159,13 +153,12 @@ int main(int argc, char** argv) {
   return soty::app::Main(app, argc, argv, [&] {
     if (auto_cmd->parsed()) {
       for (const auto& r : soty::label::AutoLabel(autolabel)) {
-        std::printf(
-            "%s: %lld sweep_ball (%lld frames), %lld block (%lld frames) of %lld frames"
-            " -> %s\n",
-            r.log_path.c_str(), static_cast<long long>(r.intervals[1]),
-            static_cast<long long>(r.frames[1]), static_cast<long long>(r.intervals[2]),
-            static_cast<long long>(r.frames[2]), static_cast<long long>(r.num_frames),
-            r.labels_path.c_str());
+        std::printf("%s: %lld sweep_ball (%lld frames), %lld block (%lld frames) of %lld frames"
+                    " -> %s\n",
+                    r.log_path.c_str(), static_cast<long long>(r.intervals[1]),
+                    static_cast<long long>(r.frames[1]), static_cast<long long>(r.intervals[2]),
+                    static_cast<long long>(r.frames[2]), static_cast<long long>(r.num_frames),
+                    r.labels_path.c_str());
       }
       return soty::app::kExitOk;
     }
