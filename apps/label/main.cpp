@@ -3,6 +3,7 @@
 //   soty-label auto GAME.h5... [--force]                                  teacher pre-labels
 //   soty-label export GAME.h5 --csv FILE [--per-frame]                    labels as CSV
 //   soty-label agree A.labels.h5 B.labels.h5                              kappa and F1
+//   soty-label outcomes GAME.h5 [--window S] [--out CSV]                  did the labels matter?
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "common/app_main.hpp"
+#include "soty/game/branch.hpp"
+#include "soty/io/files.hpp"
 #include "soty/io/labels.hpp"
 #include "soty/label/agreement.hpp"
 #include "soty/label/keys.hpp"
@@ -83,7 +86,7 @@ int main(int argc, char** argv) {
                      "itself (docs/teacher.md)");
   auto_cmd->add_option("--position-noise", autolabel.teacher.readiness.position_noise,
                       "The logs' camera noise (m, std dev per axis): the still speed and the "
-                      "hysteresis follow it as the agent's do (docs/edge.md)")
+                      "hysteresis follow it as the agent's do (research/README.md)")
       ->check(CLI::Range(0.0, 0.05));
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
       ->check(CLI::IsMember({0, 1}));
@@ -110,8 +113,42 @@ int main(int argc, char** argv) {
   agree_cmd->add_flag("--include-none", agreement.include_none_intervals,
                       "Also match explicit none intervals");
 
+  std::string outcomes_log, outcomes_labels, outcomes_out;
+  bool outcomes_overwrite = false;
+  soty::game::OutcomeOptions outcomes;
+  CLI::App* outcomes_cmd = app.add_subcommand(
+      "outcomes",
+      "Did the labels matter? Replay a simulated game exactly and branch it at every labelled "
+      "interval: R takes the labelled intervention, or plays its own ASM; goals in the window "
+      "after (docs/labelling.md)");
+  outcomes_cmd->add_option("log", outcomes_log, "Simulated game log GAME.h5 (soty-record sim)")
+      ->required();
+  outcomes_cmd
+      ->add_option("--labels", outcomes_labels,
+                   "Labels file (default: GAME.labels.h5 beside the log)")
+      ->type_name("FILE");
+  outcomes_cmd
+      ->add_option("--window", outcomes.window,
+                   "Seconds after each interval's start over which goals count")
+      ->capture_default_str()
+      ->check(soty::app::InRange(0.0, 600.0, /*open_lo=*/true));
+  outcomes_cmd
+      ->add_option("--placebo-frames", outcomes.placebo_frames,
+                   "Frames of the placebo branch's sweep (a perturbation with no "
+                   "intended effect; the ASM's minimum hold lengthens it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 600));
+  outcomes_cmd
+      ->add_option("--threads", outcomes.threads,
+                   "Worker threads (the output does not depend on them)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  outcomes_cmd->add_option("--out", outcomes_out, "Output CSV (default: standard output)")
+      ->type_name("CSV");
+  outcomes_cmd->add_flag("--overwrite", outcomes_overwrite, "Replace an existing --out file");
+
   // --quiet / --verbose (added by Main) also work after a subcommand.
-  for (CLI::App* sub : {auto_cmd, export_cmd, agree_cmd}) sub->fallthrough();
+  for (CLI::App* sub : {auto_cmd, export_cmd, agree_cmd, outcomes_cmd}) sub->fallthrough();
 
   return soty::app::Main(app, argc, argv, [&] {
     if (auto_cmd->parsed()) {
@@ -137,6 +174,23 @@ int main(int argc, char** argv) {
       if (!agreement.IsValid(&why)) throw soty::UsageError(why);
       const auto result = soty::label::CompareLabels(a, b, agreement, agree_a, agree_b);
       std::fputs(soty::label::FormatAgreement(result, agree_a, agree_b).c_str(), stdout);
+      return soty::app::kExitOk;
+    }
+    if (outcomes_cmd->parsed()) {
+      soty::io::RequireInputFile(outcomes_log, "a game log");
+      if (outcomes_labels.empty()) outcomes_labels = soty::io::LabelsPathFor(outcomes_log);
+      const std::vector<std::string> inputs{outcomes_log, outcomes_labels};
+      if (!outcomes_out.empty())
+        soty::io::CheckOutputFile(outcomes_out, "--out", inputs, outcomes_overwrite);
+      const soty::game::OutcomeReport report =
+          soty::game::LabelOutcomes(outcomes_log, outcomes_labels, outcomes);
+      const std::string csv = soty::game::OutcomeCsv(report);
+      if (outcomes_out.empty())
+        std::fputs(csv.c_str(), stdout);
+      else
+        soty::io::WriteTextFileAtomically(outcomes_out, csv);
+      std::fflush(stdout);
+      soty::LogInfo(soty::game::OutcomeSummary(report));
       return soty::app::kExitOk;
     }
     if (tool.log_path.empty()) throw soty::UsageError("give a game log GAME.h5 (see --help)");

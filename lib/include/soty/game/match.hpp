@@ -65,11 +65,9 @@ struct GameConfig {
   /// different games.
   std::uint64_t seed = 1;
   bool solo = false;              ///< true: team 0 plays alone (no robot for team 1)
-  /// The team whose robot's physics body is created first (0 or 1). Box2D's solver favours
-  /// the body created first in contested contacts, which shows under camera noise (team 0 won
-  /// +0.86 goals a game over the same ASM at 5 mm; docs/simulator.md "Body order"), so
-  /// tournaments alternate it (TournamentGame). Hashed only when 1, so games with the default
-  /// keep their UUIDs.
+  /// The team whose robot's physics body is created first (0 or 1); tournaments alternate it
+  /// (TournamentGame; why: research/README.md "From the headers"). Hashed only when 1, so
+  /// games with the default keep their UUIDs.
   int first_body_team = 0;
   /// [0] = R, [1] = O. The goal each defends is its agent's side (R -x, O +x by default;
   /// SwapSides() exchanges them).
@@ -160,12 +158,8 @@ inline constexpr double kPaperTurnEfficiency = 0.94;
 /// The paper preset's encoder error (sim::WorldDef::encoder_mismatch): wheels 1% apart.
 inline constexpr double kPaperEncoderMismatch = 0.01;
 /// The paper preset's restarts (rules::RefereeDef::restart_pause, seconds): placed by hand with
-/// the clock running, every kick-off and free ball holds play this long. The paper gives no
-/// figure, so this is the preset's one fitted value: since the hosts keep their robots' dead
-/// reckoning (sim::SensingDef::track_odometry), 35 s puts a solo R at the paper's 3 to 5 goals
-/// in five minutes and a one-on-one game at Table 1's 2.8 goals (docs/simulator.md, "The
-/// paper preset"; before, 15 s, the wait RoboCup's humanoid league sets for robots placed by
-/// hand).
+/// the clock running, every kick-off and free ball holds play this long; the preset's one
+/// fitted value (how it was fitted: research/README.md "From the headers").
 inline constexpr double kPaperHandRestart = 35.0;
 /// The paper preset's Box2D solver iterations per step (sim::WorldDef): with the default 6
 /// and 2 the order in which the bodies were created decided about 1.3 goals a game between
