@@ -232,6 +232,7 @@ struct AreasArgs {
   std::string field = "mirosot96";
   std::string strategies;  // "" = the built-in models/strategies/strategies.json
   double scale = 600.0;
+  bool overwrite = false;
 };
 
 int RunAreas(const AreasArgs& a) {
@@ -241,6 +242,14 @@ int RunAreas(const AreasArgs& a) {
   const soty::team::StrategyBook book = a.strategies.empty()
                                             ? soty::team::BuiltinStrategies()
                                             : soty::team::ReadStrategies(a.strategies);
+  // Every picture is checked before the first is drawn: an existing one refuses the run
+  // (exit 2, naming it) unless --overwrite, as `figures`.
+  std::vector<std::string> inputs;
+  if (!a.strategies.empty()) inputs.push_back(a.strategies);
+  for (const soty::team::Strategy& s : book.strategies)
+    soty::io::CheckOutputFile(
+        (std::filesystem::path(a.out_dir) / ("areas-" + s.name + ".png")).string(), "--out-dir",
+        inputs, a.overwrite, /*create_folder=*/true);
   for (const std::string& p : soty::view::WriteAreasFigures(*field, book, a.out_dir, a.scale)) {
     std::printf("wrote %s\n", p.c_str());
   }
@@ -451,7 +460,8 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->capture_default_str();
   s->add_flag("--lockstep", a.o.pace.lockstep,
               "Advance one frame only when every --clients team sent its command for the last "
-              "frame (or after --lockstep-timeout)");
+              "frame (or after --lockstep-timeout); the first frame goes out again every 50 ms "
+              "until every client answered it, so clients may start in any order");
   s->add_option("--clients", a.clients, "The teams lockstep waits for: blue, yellow or blue,yellow")
       ->capture_default_str();
   s->add_option("--lockstep-timeout", a.o.pace.timeout,
@@ -526,14 +536,15 @@ int RunServeCommand(ServeArgs& a) {
              ", \"yellow\": " + std::to_string(g.yellow) + ", \"seed\": " + std::to_string(g.seed) +
              ", \"frames\": " + std::to_string(g.frames) + "}";
   games += "]";
-  std::printf("{\"frames\": %lld, \"packets\": %lld, \"malformed\": %lld, \"unknown_robot\": "
-              "%lld, \"replacements\": %lld, \"lockstep_timeouts\": %lld, \"game_seconds\": %.3f, "
-              "\"wall_seconds\": %.3f, \"referee_commands\": %lld, \"placements\": %lld, "
-              "\"robots_placed\": %lld, \"robots_refused\": %lld, \"games\": %s}\n",
-              r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements,
-              r.lockstep_timeouts, r.game_seconds, r.wall_seconds, r.referee.commands,
-              r.referee.placements, r.referee.robots_placed, r.referee.robots_refused,
-              games.c_str());
+  std::printf(
+      "{\"frames\": %lld, \"packets\": %lld, \"malformed\": %lld, \"unknown_robot\": "
+      "%lld, \"replacements\": %lld, \"lockstep_timeouts\": %lld, \"repeats\": %lld, "
+      "\"game_seconds\": %.3f, \"startup_seconds\": %.3f, \"wall_seconds\": %.3f, "
+      "\"referee_commands\": %lld, \"placements\": %lld, "
+      "\"robots_placed\": %lld, \"robots_refused\": %lld, \"games\": %s}\n",
+      r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements, r.lockstep_timeouts,
+      r.repeats, r.game_seconds, r.startup_seconds, r.wall_seconds, r.referee.commands,
+      r.referee.placements, r.referee.robots_placed, r.referee.robots_refused, games.c_str());
   return soty::app::kExitOk;
 }
 
@@ -673,6 +684,7 @@ int main(int argc, char** argv) {
                     "A strategies file (default: the built-in models/strategies/strategies.json)")
       ->type_name("FILE");
   areas->add_option("--scale", areas_args.scale, "Pixels per metre")->capture_default_str();
+  areas->add_flag("--overwrite", areas_args.overwrite, "Replace existing areas-NAME.png files");
 
   HostArgs host_args;
   CLI::App* host = app.add_subcommand(

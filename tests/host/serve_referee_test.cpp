@@ -23,40 +23,67 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-TEST(LockstepGate, WaitsForEveryExpectedClientThenTimesOut) {
+TEST(LockstepGate, RepeatsTheFirstFrameUntilEveryClientAnsweredThenTimesOut) {
   PaceOptions p;
   p.lockstep = true;
   p.timeout = 0.05;
+  p.repeat = 0.02;
   LockstepGate g(p);
   const Clock::time_point t0 = Clock::now();
-  // Before the first frame: waits (in slices) until each client sent a first packet.
-  EXPECT_TRUE(g.waiting());
-  EXPECT_FALSE(g.started());
-  EXPECT_EQ(g.Remaining(t0 + 10s, 10ms), 10ms);  // no timeout before the start
-  EXPECT_FALSE(g.TimedOut(t0 + 10s));
-  g.Answered(0);
-  EXPECT_TRUE(g.waiting());
-  g.Answered(1);
-  EXPECT_FALSE(g.waiting());
-  EXPECT_TRUE(g.started());
+  // Before the first frame: no wait (clients wait for vision), a packet counts for nothing.
+  EXPECT_FALSE(g.waiting(t0));
   EXPECT_EQ(g.Remaining(t0, 10ms), 0us);
-  // A frame sent: both again.
+  g.Answered(0, t0);
+  g.Answered(1, t0);
+  EXPECT_FALSE(g.started());
+  // The first frame: waits without limit, the frame due again every 20 ms.
   g.FrameSent(t0);
-  EXPECT_TRUE(g.waiting());
-  g.Answered(1);
-  EXPECT_TRUE(g.waiting());
-  EXPECT_GT(g.Remaining(t0, 10ms), 0us);
-  EXPECT_LE(g.Remaining(t0, 10ms), 10ms);
-  EXPECT_FALSE(g.TimedOut(t0 + 10ms));
-  EXPECT_EQ(g.Remaining(t0 + 60ms, 10ms), 0us);
-  EXPECT_TRUE(g.TimedOut(t0 + 60ms));
+  EXPECT_TRUE(g.waiting(t0));
+  EXPECT_FALSE(g.RepeatDue(t0 + 19ms));
+  EXPECT_EQ(g.Remaining(t0 + 15ms, 10ms), 5ms);  // until the copy is due
+  EXPECT_TRUE(g.RepeatDue(t0 + 20ms));
+  EXPECT_EQ(g.Remaining(t0 + 20ms, 10ms), 0us);
+  EXPECT_FALSE(g.TimedOut(t0 + 10s));  // no timeout before the start
+  g.Repeated(t0 + 20ms);
+  EXPECT_FALSE(g.RepeatDue(t0 + 30ms));
+  EXPECT_TRUE(g.RepeatDue(t0 + 40ms));
+  EXPECT_EQ(g.repeats(), 1);
+  // Blue answers an early copy, yellow a later one: both count (copies are the same frame).
+  g.Answered(0, t0 + 25ms);
+  g.Repeated(t0 + 40ms);
+  EXPECT_TRUE(g.waiting(t0 + 45ms));
+  EXPECT_FALSE(g.started());
+  g.Answered(1, t0 + 45ms);
+  EXPECT_TRUE(g.started());
+  EXPECT_FALSE(g.RepeatDue(t0 + 80ms));  // no copy after the start
+  // Settling: one repeat period for the answers to the last copy still on their way.
+  EXPECT_TRUE(g.waiting(t0 + 60ms));
+  EXPECT_EQ(g.Remaining(t0 + 60ms, 10ms), 5ms);
+  EXPECT_FALSE(g.TimedOut(t0 + 64ms));
+  g.Answered(0, t0 + 62ms);  // blue's answer to the copy at 40 ms: still the first frame's
+  EXPECT_FALSE(g.waiting(t0 + 65ms));
+  EXPECT_NEAR(g.startup_seconds(), 0.065, 1e-9);
+  EXPECT_EQ(g.repeats(), 2);
+  // The second frame: both again, with the timeout now.
+  const Clock::time_point t1 = t0 + 70ms;
+  g.FrameSent(t1);
+  EXPECT_TRUE(g.waiting(t1));
+  EXPECT_FALSE(g.RepeatDue(t1 + 1s));
+  g.Answered(1, t1);
+  EXPECT_TRUE(g.waiting(t1));
+  EXPECT_GT(g.Remaining(t1, 10ms), 0us);
+  EXPECT_LE(g.Remaining(t1, 10ms), 10ms);
+  EXPECT_FALSE(g.TimedOut(t1 + 10ms));
+  EXPECT_EQ(g.Remaining(t1 + 60ms, 10ms), 0us);
+  EXPECT_TRUE(g.TimedOut(t1 + 60ms));
   EXPECT_EQ(g.timeouts(), 1);
-  EXPECT_FALSE(g.waiting());
-  g.FrameSent(t0 + 60ms);
-  g.Answered(0);
-  g.Answered(1);
-  EXPECT_FALSE(g.waiting());
+  EXPECT_FALSE(g.waiting(t1 + 60ms));
+  g.FrameSent(t1 + 60ms);
+  g.Answered(0, t1 + 61ms);
+  g.Answered(1, t1 + 61ms);
+  EXPECT_FALSE(g.waiting(t1 + 61ms));
   EXPECT_EQ(g.timeouts(), 1);
+  EXPECT_EQ(g.repeats(), 2);
 }
 
 TEST(LockstepGate, OneClientAndDisabled) {
@@ -64,16 +91,22 @@ TEST(LockstepGate, OneClientAndDisabled) {
   p.lockstep = true;
   p.clients = {false, true};
   LockstepGate g(p);
-  g.Answered(0);
-  EXPECT_TRUE(g.waiting());  // blue is not expected
-  g.Answered(1);
-  EXPECT_FALSE(g.waiting());
+  const Clock::time_point t0 = Clock::now();
+  g.FrameSent(t0);
+  g.Answered(0, t0);
+  EXPECT_TRUE(g.waiting(t0));  // blue is not expected
+  EXPECT_FALSE(g.started());
+  g.Answered(1, t0);
+  EXPECT_TRUE(g.started());
+  EXPECT_FALSE(g.waiting(t0 + 1s));
   p.lockstep = false;
   LockstepGate off(p);
-  EXPECT_FALSE(off.waiting());
-  off.FrameSent(Clock::now());
-  EXPECT_FALSE(off.waiting());
-  EXPECT_EQ(off.Remaining(Clock::now(), 10ms), 0us);
+  EXPECT_FALSE(off.waiting(t0));
+  off.FrameSent(t0);
+  EXPECT_FALSE(off.waiting(t0));
+  EXPECT_FALSE(off.RepeatDue(t0 + 1s));
+  EXPECT_EQ(off.Remaining(t0, 10ms), 0us);
+  EXPECT_EQ(off.startup_seconds(), 0.0);
 }
 
 TEST(ServePace, FlagsParseAndValidate) {

@@ -4,15 +4,17 @@
 docs/host.md, "Wire formats") and encodes and decodes protobuf's wire format by hand
 (scripts/firasim_wire.py, shared with the probe): no protobuf package, no soty code.
 
-It listens for Environment datagrams on 127.0.0.1:VISION, and for every frame sends ONE Packet
-with a wheel command for each robot of its team to 127.0.0.1:COMMANDS: a deterministic chaser
-(turn towards the ball, drive when facing it). Before the first frame it sends a stop command
-every 3 s ("I am up": serve's lockstep waits for a first packet of each client; start serve
-first, so that the first one arrives: a late repeat would count as an answer to a frame).
+It behaves as the league's team codes do: it sends nothing before its first frame (it waits
+for vision), may be started before or after serve, and for every Environment datagram that
+arrives on 127.0.0.1:VISION sends ONE Packet with a wheel command for each robot of its team
+to 127.0.0.1:COMMANDS: a deterministic chaser (turn towards the ball, drive when facing it).
+It answers every datagram, copies too: serve's lockstep sends the first frame again until
+every client answered it (docs/serve.md), and the same frame gets the same command.
 
-Every frame received is written to --out as one line: step, ball x y, then each robot
-(colour, id, x, y, orientation), floats as repr (exact). It exits after --idle seconds without
-a frame (once frames came), after --frames frames, or after --max-wall seconds.
+Every frame received is written to --out as one line, a frame's copies once: step, ball x y,
+then each robot (colour, id, x, y, orientation), floats as repr (exact). It exits after --idle
+seconds without a frame (once frames came), after --frames distinct frames, or after
+--max-wall seconds.
 """
 import argparse
 import math
@@ -58,17 +60,14 @@ def main():
     to = ("127.0.0.1", a.commands)
     start = time.monotonic()
     last_frame = None
-    last_hello = -1.0
+    last_step = None
     frames = 0
+    copies = 0
     malformed = 0
     with open(a.out, "w") as out:
         while time.monotonic() - start < a.max_wall:
             now = time.monotonic()
-            if last_frame is None:
-                if now - last_hello >= 3.0:
-                    sock.sendto(encode_packet(yellow, [(0, 0.0, 0.0)]), to)
-                    last_hello = now
-            elif now - last_frame > a.idle:
+            if last_frame is not None and now - last_frame > a.idle:
                 break
             sock.settimeout(0.05)
             try:
@@ -81,12 +80,16 @@ def main():
                 malformed += 1
                 continue
             last_frame = time.monotonic()
-            frames += 1
             mine = env["yellow"] if yellow else env["blue"]
             wheels = []
             if env["ball"] is not None:
                 wheels = [(r["id"],) + chase(r, env["ball"]) for r in mine]
             sock.sendto(encode_packet(yellow, wheels or [(0, 0.0, 0.0)]), to)
+            if env["step"] == last_step:
+                copies += 1  # a copy of the frame before: answered again, logged once
+                continue
+            last_step = env["step"]
+            frames += 1
             b = env["ball"] or {"x": 0.0, "y": 0.0}
             parts = [str(env["step"]), repr(b["x"]), repr(b["y"])]
             for colour in ("blue", "yellow"):
@@ -96,7 +99,7 @@ def main():
             out.write(" ".join(parts) + "\n")
             if a.frames and frames >= a.frames:
                 break
-    print("frames %d malformed %d" % (frames, malformed), file=sys.stderr)
+    print("frames %d copies %d malformed %d" % (frames, copies, malformed), file=sys.stderr)
     return 0 if frames > 0 else 1
 
 

@@ -1,9 +1,13 @@
 // soty-play serve for outside clients, over loopback UDP (127.0.0.1 only), every process
 // bounded: a FIRASim-protocol client written outside soty (tests/integration/
-// firasim_client.py, protobuf's wire format by hand) plays `--speed max --lockstep` and gets
-// the same frames again with the same seed; two `soty-play host`s play through serve's
-// built-in referee; a series writes its logs and its score table; bad flags exit 2.
-// Behaviour only: speeds are measured by scripts/serve-bench.sh (docs/serve.md).
+// firasim_client.py, protobuf's wire format by hand), started after serve and silent until
+// its first frame as the league's team codes are, plays `--speed max --lockstep` and gets
+// the same frames again with the same seed whatever the clients' start order; two `soty-play host`s
+// play through serve's built-in referee; a series writes its logs and its score table; bad flags
+// exit 2. Behaviour only: speeds are measured by scripts/serve-bench.sh (docs/serve.md).
+#include <algorithm>
+#include <optional>
+
 #include "host_fixture.hpp"
 
 namespace {
@@ -13,9 +17,12 @@ const std::string kClient = SOTY_SOURCE_DIR "/tests/integration/firasim_client.p
 
 class Serve : public Host {
  protected:
-  // One lockstep game between two Python clients; returns the blue client's frames.
+  // One lockstep game between two Python clients, each started `*_delay` after serve (they
+  // send nothing before their first frame); returns the blue client's frames.
   std::vector<std::string> PlayPython(const std::string& tag, const std::string& seed,
-                                      nlohmann::json* summary) {
+                                      nlohmann::json* summary,
+                                      std::chrono::milliseconds blue_delay = 1000ms,
+                                      std::chrono::milliseconds yellow_delay = 1300ms) {
     const std::uint16_t vb = FreePort(), vy = FreePort(), commands = FreePort(),
                         ref = FreePort(), placement = FreePort();
     const fs::path out = dir_ / (tag + "_serve.txt");
@@ -26,19 +33,39 @@ class Serve : public Host {
                    "--placement-time", "0.5", "--stop-time", "0.5", "--position-noise",
                    "0.002", "--seed", seed, "--duration", "60"},
                   out);
-    std::this_thread::sleep_for(200ms);  // serve binds its ports; the clients say hello
+    // serve sends its first frame at once, to ports nobody has bound yet, then again every
+    // 50 ms until both clients answered it.
     const fs::path fb = dir_ / (tag + "_blue.txt"), fy = dir_ / (tag + "_yellow.txt");
-    Process blue({kPython, kClient, "--vision", std::to_string(vb), "--commands",
-                  std::to_string(commands), "--team", "blue", "--out", fb.string(), "--idle",
-                  "1", "--max-wall", "60"},
-                 dir_ / (tag + "_blue.log"));
-    Process yellow({kPython, kClient, "--vision", std::to_string(vy), "--commands",
-                    std::to_string(commands), "--team", "yellow", "--out", fy.string(),
-                    "--idle", "1", "--max-wall", "60"},
-                   dir_ / (tag + "_yellow.log"));
+    const std::vector<std::string> blue_args{kPython,      kClient,
+                                             "--vision",   std::to_string(vb),
+                                             "--commands", std::to_string(commands),
+                                             "--team",     "blue",
+                                             "--out",      fb.string(),
+                                             "--idle",     "1",
+                                             "--max-wall", "60"};
+    const std::vector<std::string> yellow_args{kPython,      kClient,
+                                               "--vision",   std::to_string(vy),
+                                               "--commands", std::to_string(commands),
+                                               "--team",     "yellow",
+                                               "--out",      fy.string(),
+                                               "--idle",     "1",
+                                               "--max-wall", "60"};
+    const bool blue_first = blue_delay <= yellow_delay;
+    std::optional<Process> blue, yellow;
+    std::this_thread::sleep_for(std::min(blue_delay, yellow_delay));
+    if (blue_first)
+      blue.emplace(blue_args, dir_ / (tag + "_blue.log"));
+    else
+      yellow.emplace(yellow_args, dir_ / (tag + "_yellow.log"));
+    std::this_thread::sleep_for(std::max(blue_delay, yellow_delay) -
+                                std::min(blue_delay, yellow_delay));
+    if (blue_first)
+      yellow.emplace(yellow_args, dir_ / (tag + "_yellow.log"));
+    else
+      blue.emplace(blue_args, dir_ / (tag + "_blue.log"));
     EXPECT_EQ(serve.Wait(70s), 0) << Slurp(out);
-    EXPECT_EQ(blue.Wait(20s), 0) << Slurp(dir_ / (tag + "_blue.log"));
-    EXPECT_EQ(yellow.Wait(20s), 0) << Slurp(dir_ / (tag + "_yellow.log"));
+    EXPECT_EQ(blue->Wait(20s), 0) << Slurp(dir_ / (tag + "_blue.log"));
+    EXPECT_EQ(yellow->Wait(20s), 0) << Slurp(dir_ / (tag + "_yellow.log"));
     *summary = LastJson(out);
     // Both clients saw the same frames.
     EXPECT_EQ(Lines(fb), Lines(fy));
@@ -46,14 +73,21 @@ class Serve : public Host {
   }
 };
 
-// The issue's bar: an outside client at --speed max --lockstep, the same frames on a rerun.
+// The issue's bar (26): outside clients that wait for vision, started after `serve --speed max
+// --lockstep --clients blue,yellow`, play the game; the same seed gives the same frames again,
+// the other client started first this time.
 TEST_F(Serve, OutsideClientInLockstepGetsTheSameFramesAgain) {
   nlohmann::json s1, s2, s3;
-  const std::vector<std::string> a = PlayPython("a", "7", &s1);
-  const std::vector<std::string> b = PlayPython("b", "7", &s2);
-  const std::vector<std::string> c = PlayPython("c", "8", &s3);
-  ASSERT_GE(a.size(), 900u);  // a 15-second game, 60 frames a second
+  const std::vector<std::string> a = PlayPython("a", "7", &s1, 1000ms, 1300ms);
+  const std::vector<std::string> b = PlayPython("b", "7", &s2, 600ms, 200ms);
+  const std::vector<std::string> c = PlayPython("c", "8", &s3, 300ms, 300ms);
+  ASSERT_GE(a.size(), 900u);  // a 15-second game, 60 frames a second (the issue asks 600)
+  // The first frame went out again while the clients were not up (every 50 ms; how many
+  // copies depends on how fast the clients start).
+  EXPECT_GE(s1["repeats"].get<long long>(), 1) << s1;
+  EXPECT_GT(s1["startup_seconds"].get<double>(), 0.0) << s1;
   EXPECT_EQ(s1["lockstep_timeouts"].get<long long>(), 0);
+  EXPECT_EQ(s2["lockstep_timeouts"].get<long long>(), 0);
   EXPECT_EQ(s1["malformed"].get<long long>(), 0);
   ASSERT_EQ(s1["games"].size(), 1u);
   EXPECT_EQ(static_cast<std::size_t>(s1["frames"].get<long long>()), a.size());

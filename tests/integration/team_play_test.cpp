@@ -71,6 +71,18 @@ TEST(TeamPlay, AreasWritesAFigurePerStrategy) {
   for (const char* s : {"3-0-0", "1-1-1", "0-2-1"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.Path(std::string("img/areas-") + s + ".png"))) << s;
   }
+  // A second run refuses the existing pictures (exit 2, naming one), as `figures`; nothing is
+  // touched; --overwrite replaces them.
+  const auto before = std::filesystem::last_write_time(dir.Path("img/areas-3-0-0.png"));
+  const auto again =
+      RunApp("soty-play", "areas --field vss3v3 --out-dir '" + dir.Path("img") + "'");
+  EXPECT_EQ(again.code, 2) << again.all();
+  EXPECT_NE(again.err.find("areas-3-0-0.png"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(std::filesystem::last_write_time(dir.Path("img/areas-3-0-0.png")), before);
+  const auto forced =
+      RunApp("soty-play", "areas --field vss3v3 --overwrite --out-dir '" + dir.Path("img") + "'");
+  EXPECT_EQ(forced.code, 0) << forced.all();
 }
 
 }  // namespace

@@ -1,15 +1,16 @@
 // RunServe: soty's simulator behind FIRASim's protocol in real time.
 #include "soty/host/serve.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <thread>
 
+#include "host/serve_games.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
-#include "host/serve_games.hpp"
 #include "soty/host/host.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
@@ -42,8 +43,8 @@ bool ServeOptions::IsValid(std::string* why) const {
   if (const std::string p = sim::CameraNoiseProblem(position_noise, 0.0); !p.empty())
     return fail(p);
   if (!pace.IsValid(&sub)) return fail(sub);
-  if (pace.lockstep && ((pace.clients[0] && blue_robots == 0) ||
-                        (pace.clients[1] && yellow_robots == 0)))
+  if (pace.lockstep &&
+      ((pace.clients[0] && blue_robots == 0) || (pace.clients[1] && yellow_robots == 0)))
     return fail("--clients: lockstep waits for a team that has no robot (--blue, --yellow)");
   if (!referee.IsValid(&sub)) return fail(sub);
   return true;
@@ -101,18 +102,25 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           ", commands on " + o.commands.ToString() + ", vision to " + o.vision[0].ToString() +
           (o.vision.size() > 1 ? " and " + std::to_string(o.vision.size() - 1) + " more" : ""));
   if (o.pace.lockstep)
-    LogInfo(std::string("serve: lockstep: waiting for the first packet of ") +
-            (o.pace.clients[0] && o.pace.clients[1] ? "blue and yellow"
-             : o.pace.clients[0]                    ? "blue"
-                                                    : "yellow"));
-  const Clock::time_point end =
-      o.duration > 0 ? start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(o.duration))
-                     : Clock::time_point::max();
+    LogInfo(std::string("serve: lockstep: the first frame goes out every ") +
+            std::to_string(static_cast<int>(std::lround(o.pace.repeat * 1000))) + " ms until " +
+            (o.pace.clients[0] && o.pace.clients[1] ? "blue and yellow answer it"
+             : o.pace.clients[0]                    ? "blue answers it"
+                                                    : "yellow answers it"));
+  std::vector<std::uint8_t> bytes;  // the frame last sent
+  const auto send = [&] {
+    for (const net::Endpoint& e : o.vision) out.SendTo(e, bytes);
+  };
+  bool announced = false;
+  const Clock::time_point end = o.duration > 0
+                                    ? start + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(o.duration))
+                                    : Clock::time_point::max();
   while (!(stop && stop->load())) {
     if (Clock::now() >= end) break;
     // Everything the teams sent since the last frame; commands are latched.
-    while (const std::optional<net::Datagram> d = ReceiveTeamPacket(in, buffer, gate, stop, end)) {
+    while (const std::optional<net::Datagram> d =
+               ReceiveTeamPacket(in, buffer, gate, stop, end, send)) {
       ++r.packets;
       const std::optional<net::TeamPacket> p =
           d->oversized() ? std::nullopt : net::DecodeTeamPacket(std::span(buffer.data(), d->size));
@@ -120,7 +128,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         ++r.malformed;
         continue;
       }
-      for (const net::WheelCommand& c : p->commands) gate.Answered(c.yellow ? 1 : 0);
+      for (const net::WheelCommand& c : p->commands) gate.Answered(c.yellow ? 1 : 0, Clock::now());
       for (const net::WheelCommand& c : p->commands) {
         const auto it = index.find({c.yellow, c.id});
         if (it == index.end()) {
@@ -150,6 +158,11 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
           world.OverrideWheels(k, sim::WheelSpeeds{});
         }
       }
+    }
+    if (gate.started() && !announced) {
+      announced = true;
+      LogInfo("serve: lockstep: every client answered the first frame after " +
+              std::to_string(gate.repeats()) + " repeat(s); play starts");
     }
     world.StepFrame();
     games.Referee(world);
@@ -182,8 +195,8 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
                  0,
                  0,
                  0};
-    const std::vector<std::uint8_t> bytes = net::EncodeEnvironment(env);
-    for (const net::Endpoint& e : o.vision) out.SendTo(e, bytes);
+    bytes = net::EncodeEnvironment(env);
+    send();
     gate.FrameSent(Clock::now());
     ++r.frames;
     if (!games.Record(snap)) break;  // the series is over
@@ -191,8 +204,10 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   }
   games.Finish(&r);
   r.lockstep_timeouts = gate.timeouts();
+  r.repeats = gate.repeats();
   r.game_seconds = static_cast<double>(r.frames) * def.frame_period;
-  r.wall_seconds = pacer.seconds();
+  r.startup_seconds = gate.startup_seconds();
+  r.wall_seconds = std::max(0.0, pacer.seconds() - r.startup_seconds);
   LogInfo("serve: " + std::to_string(r.frames) + " frames sent, " + std::to_string(r.packets) +
           " team packets (" + std::to_string(r.malformed) + " malformed, " +
           std::to_string(r.replacements) + " replacements)");

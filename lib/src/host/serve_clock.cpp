@@ -22,6 +22,8 @@ bool PaceOptions::IsValid(std::string* why) const {
     return fail("--clients: lockstep needs at least one client (blue, yellow)");
   if (!(timeout >= 0.001 && timeout <= 60))
     return fail("--lockstep-timeout must be in [0.001, 60] s");
+  if (!(repeat >= 0.001 && repeat <= 10))
+    return fail("lockstep: the first frame's repeat period must be in [0.001, 10] s");
   return true;
 }
 
@@ -52,23 +54,32 @@ double ServePacer::seconds() const {
 LockstepGate::LockstepGate(const PaceOptions& o)
     : enabled_(o.lockstep),
       expected_(o.clients),
-      timeout_(std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(o.timeout))) {}
+      timeout_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout))),
+      repeat_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.repeat))) {}
 
 void LockstepGate::FrameSent(Clock::time_point now) {
   answered_ = {false, false};
   deadline_ = now + timeout_;
+  if (!sent_) {
+    sent_ = true;
+    first_ = last_copy_ = now;
+  }
 }
 
-void LockstepGate::Answered(int team) {
-  if (team != 0 && team != 1) return;
+void LockstepGate::Answered(int team, Clock::time_point now) {
+  if ((team != 0 && team != 1) || !sent_) return;
   answered_[team] = true;
-  if (!started_ && (answered_[0] || !expected_[0]) && (answered_[1] || !expected_[1]))
+  if (!started_ && (answered_[0] || !expected_[0]) && (answered_[1] || !expected_[1])) {
     started_ = true;
+    settled_ = now + repeat_;
+  }
 }
 
-bool LockstepGate::waiting() const {
-  if (!enabled_) return false;
+bool LockstepGate::waiting(Clock::time_point now) const {
+  if (!enabled_ || !sent_) return false;
+  if (!started_ || now < settled_) return true;
   for (int t = 0; t < 2; ++t)
     if (expected_[t] && !answered_[t]) return true;
   return false;
@@ -76,17 +87,35 @@ bool LockstepGate::waiting() const {
 
 std::chrono::microseconds LockstepGate::Remaining(Clock::time_point now,
                                                   std::chrono::microseconds cap) const {
-  if (!waiting()) return std::chrono::microseconds(0);
-  if (!started_) return cap;
-  if (now >= deadline_) return std::chrono::microseconds(0);
-  return std::min(cap, std::chrono::ceil<std::chrono::microseconds>(deadline_ - now));
+  using std::chrono::microseconds;
+  if (!waiting(now)) return microseconds(0);
+  const auto until = [&](Clock::time_point t) {
+    return now >= t ? microseconds(0) : std::min(cap, std::chrono::ceil<microseconds>(t - now));
+  };
+  if (!started_) return until(last_copy_ + repeat_);
+  if (now < settled_) return until(settled_);
+  return until(deadline_);
+}
+
+bool LockstepGate::RepeatDue(Clock::time_point now) const {
+  return enabled_ && sent_ && !started_ && now >= last_copy_ + repeat_;
+}
+
+void LockstepGate::Repeated(Clock::time_point now) {
+  last_copy_ = now;
+  ++repeats_;
 }
 
 bool LockstepGate::TimedOut(Clock::time_point now) {
-  if (!waiting() || !started_ || now < deadline_) return false;
+  if (!waiting(now) || !started_ || now < settled_ || now < deadline_) return false;
   ++timeouts_;
   answered_ = expected_;  // advance without them
   return true;
+}
+
+double LockstepGate::startup_seconds() const {
+  if (!enabled_ || !started_) return 0.0;
+  return std::chrono::duration<double>(settled_ - first_).count();
 }
 
 std::optional<double> ParseSpeed(const std::string& text, std::string* why) {

@@ -10,16 +10,28 @@ using Clock = std::chrono::steady_clock;
 
 std::optional<net::Datagram> ReceiveTeamPacket(net::UdpSocket& in, std::span<std::uint8_t> buffer,
                                                LockstepGate& gate, const std::atomic<bool>* stop,
-                                               Clock::time_point end) {
+                                               Clock::time_point end,
+                                               const std::function<void()>& repeat) {
   constexpr std::chrono::microseconds kSlice(10000);
   for (;;) {
-    const Clock::time_point now = Clock::now();
+    Clock::time_point now = Clock::now();
+    if (gate.RepeatDue(now)) {
+      repeat();
+      gate.Repeated(now);
+      if (gate.repeats() == 20)  // a second at the default period
+        LogInfo(
+            "serve: lockstep: still waiting for a client's first command; the first frame "
+            "goes out again until every client of --clients answered it");
+    }
     std::chrono::microseconds wait = gate.Remaining(now, kSlice);
-    if (now >= end) wait = std::chrono::microseconds(0);
-    else if (end - now < wait) wait = std::chrono::ceil<std::chrono::microseconds>(end - now);
+    if (now >= end)
+      wait = std::chrono::microseconds(0);
+    else if (end - now < wait)
+      wait = std::chrono::ceil<std::chrono::microseconds>(end - now);
     if (std::optional<net::Datagram> d = in.Receive(buffer, wait)) return d;
-    if (!gate.waiting() || (stop && stop->load()) || Clock::now() >= end) return std::nullopt;
-    if (gate.TimedOut(Clock::now())) {
+    now = Clock::now();
+    if (!gate.waiting(now) || (stop && stop->load()) || now >= end) return std::nullopt;
+    if (gate.TimedOut(now)) {
       if (gate.timeouts() <= 3 || gate.timeouts() % 1000 == 0)
         LogWarn("serve: lockstep timeout: a client sent no command for the last frame (" +
                 std::to_string(gate.timeouts()) + " so far); the frame advances without it");
@@ -46,8 +58,8 @@ ServeGames::ServeGames(const ServeOptions& o, const sim::WorldDef& world_def,
       buffer_(net::kMaxDatagram + 1),
       wheels_(robots.size(), std::array<double, 2>{0.0, 0.0}) {
   if (!o.referee.enabled) return;
-  recorder_ = std::make_unique<ServeRecorder>(o.referee, world_def.field, world_def.frame_period,
-                                              robots);
+  recorder_ =
+      std::make_unique<ServeRecorder>(o.referee, world_def.field, world_def.frame_period, robots);
   recorder_->CheckPaths();
   placements_ = ListenFor("--placement", o.referee.placement);
   referee_ = std::make_unique<ServeReferee>(o.referee, world_def);
@@ -118,7 +130,8 @@ void ServeGames::Finish(ServeResult* r) {
   r->games = games_;
   r->referee = referee_->counters();
   if (send_failures_ > 0)
-    LogWarn("serve: " + std::to_string(send_failures_) + " referee datagrams refused by the kernel");
+    LogWarn("serve: " + std::to_string(send_failures_) +
+            " referee datagrams refused by the kernel");
 }
 
 }  // namespace soty::host

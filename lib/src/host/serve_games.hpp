@@ -4,6 +4,7 @@
 // series' game logs.
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -21,11 +22,13 @@ namespace soty::host {
 
 /// The next team packet on `in`: waits while the gate waits (lockstep), in slices of 10 ms so
 /// that *stop and `end` are seen, and never past `end`; otherwise only drains what is there.
-/// nullopt when nothing more is to be taken before the next frame (a lockstep timeout is
-/// counted by the gate).
+/// Calls `repeat` (send the frame last sent again) whenever the gate says the first frame is
+/// due again. nullopt when nothing more is to be taken before the next frame (a lockstep
+/// timeout is counted by the gate).
 std::optional<net::Datagram> ReceiveTeamPacket(net::UdpSocket& in, std::span<std::uint8_t> buffer,
                                                LockstepGate& gate, const std::atomic<bool>* stop,
-                                               std::chrono::steady_clock::time_point end);
+                                               std::chrono::steady_clock::time_point end,
+                                               const std::function<void()>& repeat);
 
 /// The built-in referee over a series of games, with its sockets and logs. Does nothing
 /// without options.referee.enabled.

@@ -45,16 +45,21 @@ struct ServedGame {
 };
 
 struct ServeResult {
-  long long frames = 0;         ///< Environment datagrams sent (per destination)
-  long long packets = 0;        ///< team packets received
-  long long malformed = 0;      ///< team packets that did not decode
-  long long unknown_robot = 0;  ///< commands for a robot that is not in the simulation
-  long long replacements = 0;   ///< replacement messages applied
+  long long frames = 0;             ///< Environment datagrams sent (per destination)
+  long long packets = 0;            ///< team packets received
+  long long malformed = 0;          ///< team packets that did not decode
+  long long unknown_robot = 0;      ///< commands for a robot that is not in the simulation
+  long long replacements = 0;       ///< replacement messages applied
   long long lockstep_timeouts = 0;  ///< frames advanced without every expected client
+  long long repeats = 0;            ///< copies of the first frame sent while lockstep waited
   std::vector<ServedGame> games;    ///< games finished by the built-in referee, in order
   ServeRefereeCounters referee;     ///< the built-in referee's counters
   double game_seconds = 0;          ///< simulated seconds served (frames * frame period)
-  double wall_seconds = 0;          ///< wall seconds from the first frame sent to the end
+  /// Wall seconds lockstep waited for its clients at the start: from the first frame to the
+  /// end of the start's settling (LockstepGate); 0 without lockstep.
+  double startup_seconds = 0;
+  double wall_seconds =
+      0;  ///< wall seconds of play: from the first frame to the end, less startup_seconds
 };
 
 /// Runs until *stop, options.duration, or the end of the series (with the built-in referee:
