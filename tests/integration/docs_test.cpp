@@ -17,7 +17,8 @@ namespace {
 TEST(Docs, EveryShellBlockRunsOrSaysWhyNot) {
   const test::TempDir dir;
   const std::string log = dir.Path("docs_test.log");
-  const std::string command = std::string(SOTY_PYTHON) + " " SOTY_SOURCE_DIR
+  const std::string command = std::string(SOTY_PYTHON) +
+                              " " SOTY_SOURCE_DIR
                               "/tests/integration/docs_test.py --source " SOTY_SOURCE_DIR
                               " --bin " SOTY_BIN_DIR " --work '" +
                               dir.Path("work") + "' > '" + log + "' 2>&1";

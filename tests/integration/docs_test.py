@@ -3,13 +3,13 @@
 
 Each block runs as it is written, under `bash` with `set -euo pipefail`. The blocks of one
 page run in order in one folder (a page is one session: a later block may use what an earlier
-one made), a fresh folder per page under --work (a new or empty folder) that looks like the
-top of a clone to it: `build/bin` (this build's apps
-and benches), `models/`, `datasets/`, `scripts/`, `fuzz/` and `tests/` are links to the real
-ones, `build/bin` is first on PATH (the README says to put it there), and everything a block
-writes lands in its folder. Nothing is written into the source tree (docs/ is not linked, so a
-command that writes into docs/img fails). A block that leaves a process running (5 s after its
-end) fails, and its processes are killed; a block is stopped after --timeout seconds.
+one made): a fresh folder per page under --work (a new or empty folder) that looks like the
+top of a clone to it: `build/bin` (this build's apps and benches), `models/`, `datasets/`,
+`scripts/`, `fuzz/` and `tests/` are links to the real ones, `build/bin` is first on PATH (the
+README says to put it there), and everything a block writes lands in its folder. Nothing is
+written into the source tree (docs/ is not linked, so a command that writes into docs/img
+fails). A block that leaves a process running (5 s after its end) fails, and its processes
+are killed; a block is stopped after --timeout seconds.
 
 A block is not run when a line of it reads `# not run in the docs test: REASON` (hardware,
 FIRASim, a display, over a minute, ...): from that line to the end of the block, so a block
@@ -18,6 +18,9 @@ with smaller sizes, substituted below in SIZES (each substitution is printed); t
 figures are from the full sizes, with the command that made them. Files that other work owns
 are covered through OVERRIDES. Synopses (`soty-play match [--model M] ...`) are not commands:
 they go in ```text blocks.
+
+A page's pictures: a block that draws the pictures of docs/img writes them into its folder's
+img/ (then copied by hand); each must be byte for byte the docs/img file of the same name.
 
 A block (untagged or ```text) whose first line is `$ COMMAND` is a transcript: COMMAND runs
 the same way and its standard output must be the rest of the block, line for line.
@@ -258,6 +261,22 @@ def main():
             with open(log, encoding="utf-8", errors="replace") as h:
                 tail = h.read()[-3000:]
             failures.append("%s: %s\n%s" % (where, problem, tail))
+    # The pictures the blocks drew are the docs' own.
+    for img in sorted(glob.glob(os.path.join(work, "*", "img", "*"))):
+        doc = os.path.join(source, "docs", "img", os.path.basename(img))
+        page = os.path.basename(os.path.dirname(os.path.dirname(img)))
+        if not os.path.isfile(doc):
+            failures.append("%s drew img/%s, which docs/img does not have" %
+                            (page, os.path.basename(img)))
+            continue
+        with open(img, "rb") as a_, open(doc, "rb") as b_:
+            same = a_.read() == b_.read()
+        print("picture %s/img/%s: %s" % (page, os.path.basename(img),
+                                          "the same as docs/img's" if same else "DIFFERS"))
+        if not same:
+            failures.append("%s: img/%s differs from docs/img/%s (redraw it, or say which "
+                            "commit drew it)" % (page, os.path.basename(img),
+                                                 os.path.basename(img)))
     if not o.list and not o.only:
         for k, (sf, when, pattern, repl) in enumerate(SIZES):
             if k not in used:
