@@ -159,7 +159,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         }
       }
     }
-    if (gate.started() && !announced) {
+    if (o.pace.lockstep && gate.started() && !announced) {
       announced = true;
       LogInfo("serve: lockstep: every client answered the first frame after " +
               std::to_string(gate.repeats()) + " repeat(s); play starts");
