@@ -33,8 +33,15 @@ class Serve : public Host {
                    "--placement-time", "0.5", "--stop-time", "0.5", "--position-noise",
                    "0.002", "--seed", seed, "--duration", "60"},
                   out);
-    // serve sends its first frame at once, to ports nobody has bound yet, then again every
-    // 50 ms until both clients answered it.
+    // serve sends its first frame at once (right after this line of its log), to ports nobody
+    // has bound yet, then again every 50 ms until both clients answered it. The delays count
+    // from that line: on a loaded machine serve itself may take a second to start.
+    bool first_frame = false;
+    for (int i = 0; i < 3000 && !first_frame; ++i) {
+      first_frame = Slurp(out).find("lockstep: the first frame goes out") != std::string::npos;
+      if (!first_frame) std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_TRUE(first_frame) << Slurp(out);
     const fs::path fb = dir_ / (tag + "_blue.txt"), fy = dir_ / (tag + "_yellow.txt");
     const std::vector<std::string> blue_args{kPython,      kClient,
                                              "--vision",   std::to_string(vb),
