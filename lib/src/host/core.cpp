@@ -6,12 +6,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "host/referee_adapter.hpp"
+#include "host/vision_clock.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/files.hpp"
-#include "soty/rules/placement.hpp"
 #include "soty/team/zone_controller.hpp"
 
 namespace soty::host {
@@ -32,11 +33,6 @@ const net::RobotState* Find(const std::vector<net::RobotState>& team, std::uint3
     if (r.id == id) return &r;
   return nullptr;
 }
-
-// Frames the self-referee's placement is sent again after the first, in case one is lost.
-constexpr int kPlacementRepeats = 3;
-// Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
-constexpr int kRefereeRepeatFrames = 30;
 
 }  // namespace
 
@@ -92,44 +88,13 @@ void HostOptions::UsePreset(const FieldGeometry& preset_field) {
   max_acceleration = hw.max_wheel_deceleration;
 }
 
-// soty's referee's hands in the live host: it keeps what was placed (the placement goes out as
-// a Replacement to the simulator, or to a person) and whether the robots are held.
-struct PlacementHands final : rules::Hands {
-  bool placed = false;  // a placement in this frame
-  Vec2 ball;            // metres, where the ball was placed
-  std::vector<Pose> robots;
-  bool held = false;
-  void PlaceBall(Vec2 position) override {
-    placed = true;
-    ball = position;
-  }
-  void PlaceRobot(int k, const Pose& pose) override {
-    placed = true;
-    robots.at(static_cast<std::size_t>(k)) = pose;
-  }
-  void SetHeld(bool h) override { held = h; }
-};
-
-// The free ball's `where` for rules::PlaceRestart when the league's referee names a quadrant
-// (1 is +x,+y, then counter-clockwise): that quadrant's spot (FreeBallSpots is (-,-), (+,-),
-// (+,+), (-,+)); without one, where the ball is.
-Vec2 FreeBallWhere(const FieldGeometry& field, int quadrant, Vec2 ball) {
-  if (quadrant < 1 || quadrant > 4) return ball;
-  static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
-  return rules::FreeBallSpots(field)[static_cast<std::size_t>(
-      kSpotOfQuadrant[static_cast<std::size_t>(quadrant - 1)])];
-}
-
 struct HostCore::Impl {
   HostOptions o;
   std::optional<agent::Agent> agent;
   link::Firmware firmware;
   HostCounters counters;
 
-  // Time from the packets' step (simulated milliseconds).
-  bool have_time = false;
-  std::uint32_t base_step = 0, last_step = 0;
-  double base_time = 0, last_time = 0, last_now = 0;
+  VisionClock clock;  // time from the packets' step (simulated milliseconds)
   std::optional<double> last_vision;
   bool field_checked = false;  // the simulator's field compared with --field once
 
@@ -138,19 +103,9 @@ struct HostCore::Impl {
 
   // soty's referee (--self-referee) on each frame's plain state from vision; its hands keep
   // what it placed, which goes out as a Replacement.
-  std::unique_ptr<rules::Referee> referee;
-  rules::PitchState pitch;
-  PlacementHands hands;
-  std::size_t events_seen = 0;
-  int replace_left = 0;
-  net::TeamPacket last_replacement;
-  std::optional<net::RefereeCommand> current_out;
-  int frames_since_out = 0;
 
-  // Play state from the referee (self or VSSReferee).
-  PlayState state = PlayState::kPlay;
-  bool held = false;
-  bool finished = false;
+  // The referee: soty's (--self-referee) or the league's, and the play state it gives.
+  RefereeAdapter ref{o, counters};
 
   // Live log.
   std::unique_ptr<io::GameLogWriter> writer;
@@ -172,7 +127,6 @@ struct HostCore::Impl {
   std::vector<Pose> own_last;                // shape = [K], each robot's last pose in vision
   std::vector<bool> own_seen;                // shape = [K]
   std::vector<VelocityTracker> own_v;        // shape = [K], for latency compensation
-  std::optional<Restart> restart;            // the restart the league referee called
   Vec2 last_ball;                            // metres, the ball in the last frame
   std::vector<std::uint32_t> log_opponents;  // the other team's ids in the log (first frame)
   std::vector<Pose> opp_last;                // their last poses (placeholders when absent)
@@ -199,8 +153,6 @@ struct HostCore::Impl {
         MakeTeam(c);
       }
     }
-    held = o.referee.has_value() || o.self_referee;  // only GAME_ON (or the referee) allows play
-    if (o.referee) state = PlayState::kKickoff;
   }
 
   // The team's controller, as soty-play match makes it (team::MakeTeamController): every
@@ -244,129 +196,10 @@ struct HostCore::Impl {
   Verdict DecideTeam(const net::Environment& env, double t, bool first, double previous,
                      HostOutput* out);
 
-  // The league referee's command: only GAME_ON allows play; a restart is answered with a
-  // placement of every robot of the team where soty's rules put them (rules::PlaceRestart:
-  // the slots by id, 0 the taker, K-1 the goal-keeper), and every history restarts.
-  void AnswerReferee(const net::RefereeCommand& c, HostOutput* out) {
-    held = c.foul != net::Foul::kGameOn;
-    std::optional<Restart> called;
-    switch (c.foul) {
-      case net::Foul::kGameOn:
-        state = PlayState::kPlay;
-        restart.reset();
-        break;
-      case net::Foul::kStop:
-      case net::Foul::kHalt:
-        break;
-      case net::Foul::kKickoff:
-        called = Restart{RestartKind::kKickoff, TeamOfColour(c.team)};
-        state = PlayState::kKickoff;
-        break;
-      case net::Foul::kFreeBall:
-        called = Restart{RestartKind::kFreeBall, -1};
-        state = PlayState::kFreeBall;
-        break;
-      case net::Foul::kPenaltyKick:
-      case net::Foul::kGoalKick:
-      case net::Foul::kFreeKick:
-        called = Restart{c.foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
-                         : c.foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
-                                                           : RestartKind::kFreeKick,
-                         TeamOfColour(c.team)};
-        state = PlayState::kFreeBall;
-        break;
-    }
-    if (!called) return;
-    restart = called;
-    AddEvent(rules::EventOf(called->kind), called->team);
-    const Vec2 where = called->kind == RestartKind::kFreeBall
-                           ? FreeBallWhere(o.field, c.quadrant, last_ball)
-                           : last_ball;
-    std::vector<rules::RobotSlot> slots;
-    for (int k = 0; k < o.team_size; ++k) slots.push_back({0, k});
-    const rules::Placement placed =
-        rules::PlaceRestart(o.field, {o.defend, Opposite(o.defend)}, slots, *called, where,
-                            placement_geometry());
-    ResetTeam();
-    net::Placement p;
-    p.team = o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-    for (int k = 0; k < o.team_size; ++k) {
-      const Pose& q = placed.robots[static_cast<std::size_t>(k)];
-      p.robots.push_back({o.team_size == 1 ? o.robot : static_cast<std::uint32_t>(k), q.position.x,
-                          q.position.y, net::DegreesFromRadians(q.heading)});
-    }
-    out->placement = p;
-    ++counters.placements;
-  }
-
-  int TeamOfColour(net::TeamColor c) const {
-    const bool yellow = c == net::TeamColor::kYellow;
-    return yellow == o.yellow ? 0 : 1;
-  }
-  net::TeamColor ColourOfTeam(int team) const {
-    const bool yellow = team == 0 ? o.yellow : !o.yellow;
-    return yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-  }
-
-  // The placement lengths of soty's rules (the referee's distances, the robots' size).
-  rules::PlacementGeometry placement_geometry() const {
-    rules::PlacementGeometry g;
-    g.kickoff_distance = o.referee_def.kickoff_distance;
-    g.free_ball_distance = o.referee_def.free_ball_distance;
-    g.robot_size = o.robot_size;
-    return g;
-  }
-
-  // soty's referee for a game of k robots (R, and O when there is one).
-  void EnsureReferee(int k) {
-    if (referee) return;
-    rules::PitchDef p;
-    p.field = o.field;
-    p.robot_size = o.robot_size;
-    p.ball_radius = o.ball_radius;
-    referee = std::make_unique<rules::Referee>(o.referee_def, p,
-                                               std::array<Side, 2>{o.defend, Opposite(o.defend)});
-    pitch.robots.assign(static_cast<std::size_t>(k), Pose{});
-    pitch.slots.clear();
-    for (int t = 0; t < k; ++t) pitch.slots.push_back({t, 0});
-    hands.robots.assign(static_cast<std::size_t>(k), Pose{});
-  }
-
-  // The packet's time in seconds: from its step when the sender counts steps, else from the
-  // receive clock. nullopt for a step that is not after the last one.
-  std::optional<double> FrameTime(std::uint32_t step, double now) {
-    if (!have_time) {
-      have_time = true;
-      base_step = last_step = step;
-      base_time = last_time = 0;
-      last_now = now;
-      return 0.0;
-    }
-    double t = 0;
-    if (step > last_step) {
-      t = base_time + static_cast<double>(step - base_step) * 1e-3;
-    } else if (step == last_step && step != 0) {
-      return std::nullopt;  // a duplicate (or a truncated copy that still parsed)
-    } else if (step != 0 && last_step - step < 1000) {
-      return std::nullopt;  // reordered: an older frame arriving late
-    } else {
-      // The sender restarted (its step went back by more than a second) or does not count
-      // steps: continue on the receive clock, at least a millisecond on.
-      base_step = step;
-      base_time = last_time + std::max(now - last_now, 1e-3);
-      t = base_time;
-    }
-    last_step = step;
-    last_time = t;
-    last_now = now;
-    return t;
-  }
-
   std::string VisionName() const {
     return o.video.empty() ? "camera " + std::to_string(o.camera) : o.video;
   }
 
-  void AddEvent(EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
 
   void OpenLog(bool with_opponent) {
     num_robots = with_opponent ? 2 : 1;
@@ -431,74 +264,6 @@ struct HostCore::Impl {
     io::GameLogWriterOptions wo;
     wo.overwrite = o.overwrite;
     writer = std::make_unique<io::GameLogWriter>(o.record_path, h, wo);
-  }
-
-  // Lets soty's referee act on the frame from vision, and turns its placements into a
-  // Replacement and its decisions into referee commands.
-  void SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, HostOutput* out) {
-    EnsureReferee(num_robots);
-    pitch.ball = ball;
-    pitch.robots[0] = r;
-    if (num_robots > 1) pitch.robots[1] = opp ? *opp : last_o;
-    hands.placed = false;
-    const PlayState before = referee->state();
-    referee->Update(pitch, hands);
-    ++pitch.frame;
-    const auto& events = referee->events();
-    for (; events_seen < events.size(); ++events_seen) {
-      const Event& e = events[events_seen];
-      AddEvent(e.kind, e.team);
-      if (IsPlacement(e.kind)) {
-        if (agent) agent->Reset();
-        ball_v.Reset();
-        self_v.Reset();
-        opp_v.Reset();
-        net::RefereeCommand rc;
-        rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
-        rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
-        rc.quadrant = net::QuadrantOf(hands.ball.x, hands.ball.y);
-        out->referee_out = rc;
-      } else if (e.kind == EventKind::kEnd) {
-        finished = true;
-        out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
-      }
-    }
-    if (hands.placed) {
-      net::TeamPacket p;
-      p.has_replacement = true;
-      p.ball = net::BallPlacement{hands.ball.x, hands.ball.y, 0, 0};
-      for (int k = 0; k < num_robots; ++k) {
-        const Pose& q = hands.robots[static_cast<std::size_t>(k)];
-        net::RobotPlacement rp;
-        rp.position.id = k == 0 ? o.robot : o.opponent;
-        rp.position.x = q.position.x;
-        rp.position.y = q.position.y;
-        rp.position.orientation = net::DegreesFromRadians(q.heading);
-        rp.yellow = k == 0 ? o.yellow : !o.yellow;
-        rp.turn_on = true;
-        p.robots.push_back(rp);
-      }
-      last_replacement = p;
-      replace_left = kPlacementRepeats;
-      out->replacement = p;
-      ++counters.placements;
-    } else if (replace_left > 0) {
-      --replace_left;
-      out->replacement = last_replacement;
-    }
-    if (before != PlayState::kPlay && referee->state() == PlayState::kPlay && !out->referee_out)
-      out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
-    // Repeat the current decision now and then, so a host that starts late or lost a datagram
-    // learns the state.
-    if (out->referee_out) {
-      current_out = *out->referee_out;
-      frames_since_out = 0;
-    } else if (++frames_since_out >= kRefereeRepeatFrames && current_out) {
-      out->referee_out = current_out;
-      frames_since_out = 0;
-    }
-    state = referee->state();
-    held = hands.held;
   }
 
   Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
@@ -566,9 +331,9 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     ++m.counters.malformed;
     return Verdict::kMalformed;
   }
-  const double previous = m.last_time;
-  const bool first = !m.have_time;
-  const std::optional<double> t = m.FrameTime(env->step, now);
+  const double previous = m.clock.last();
+  const bool first = !m.clock.started();
+  const std::optional<double> t = m.clock.FromStep(env->step, now);
   if (!t) {
     ++m.counters.old;
     return Verdict::kOld;
@@ -581,15 +346,12 @@ Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now
   Impl& m = *impl_;
   ++m.counters.datagrams;
   m.pending.reset();
-  if (m.have_time && !(time > m.last_time)) {
+  const double previous = m.clock.last();
+  const bool first = !m.clock.started();
+  if (!m.clock.FromTime(time, now)) {
     ++m.counters.old;
     return Verdict::kOld;
   }
-  const double previous = m.last_time;
-  const bool first = !m.have_time;
-  m.have_time = true;
-  m.last_time = time;
-  m.last_now = now;
   return m.Decide(frame, time, first, previous, now, out);
 }
 
@@ -642,8 +404,10 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   const bool has_opponent = opp != nullptr || (m.num_robots > 1 && m.have_o);
   if (first) m.log_t0 = t;
 
-  if (m.o.self_referee)
-    m.SelfReferee(ball, self, m.have_o ? &other : nullptr, out);
+  if (m.o.self_referee &&
+      m.ref.SelfReferee(ball, self, m.have_o ? &other : nullptr, m.last_o, m.num_robots, out,
+                        &m.pending_events))
+    m.ResetTeam();
 
   // Latency compensation: where everything will be `latency_ms` from now (velocities from the
   // packets' times, as the agent estimates them).
@@ -653,7 +417,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   const double ahead = m.o.latency_ms * 1e-3;
   agent::Observation ob;
   ob.time = t;
-  ob.state = m.state;
+  ob.state = m.ref.state();
   ob.ball = ball + m.ball_v.Velocity() * ahead;
   ob.self = {self.position + m.self_v.Velocity() * ahead, self.heading};
   ob.opponent = {other.position + m.opp_v.Velocity() * ahead, other.heading};
@@ -679,7 +443,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   out->decision = m.agent->Step(ob);
   rec.action[0] = static_cast<std::int8_t>(out->decision.action);
   m.pending = std::move(rec);
-  if (m.held) {
+  if (m.ref.held()) {
     ++m.counters.held;
     HostOutput s = m.StopOutput(self.position);
     s.decision = out->decision;
@@ -749,8 +513,8 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
   ball_v.Push(t, ball);
   team::TeamObservation ob;
   ob.time = t;
-  ob.state = state;
-  if (state != PlayState::kPlay) ob.restart = restart;
+  ob.state = ref.state();
+  if (ref.state() != PlayState::kPlay) ob.restart = ref.restart();
   ob.ball = ball + ball_v.Velocity() * ahead;
   for (int k = 0; k < kk; ++k) {
     const auto ki = static_cast<std::size_t>(k);
@@ -792,7 +556,7 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
     rec.action[static_cast<std::size_t>(k)] =
         static_cast<std::int8_t>(d[static_cast<std::size_t>(k)].action);
   pending = std::move(rec);
-  if (held) {
+  if (ref.held()) {
     ++counters.held;
     *out = StopOutput(ob.own[0].position);
     out->decision = d[0];
@@ -847,7 +611,7 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     return false;
   }
   ++m.counters.referee_commands;
-  m.AnswerReferee(*c, out);
+  if (m.ref.Answer(*c, m.last_ball, out, &m.pending_events)) m.ResetTeam();
   return true;
 }
 
@@ -945,7 +709,7 @@ std::optional<double> HostCore::last_vision() const {
   return impl_->last_vision;
 }
 bool HostCore::finished() const {
-  return impl_->finished;
+  return impl_->ref.finished();
 }
 const HostCounters& HostCore::counters() const {
   return impl_->counters;
@@ -954,7 +718,7 @@ HostCounters& HostCore::counters() {
   return impl_->counters;
 }
 std::array<int, 2> HostCore::score() const {
-  return impl_->referee ? impl_->referee->score() : std::array<int, 2>{0, 0};
+  return impl_->ref.score();
 }
 const HostOptions& HostCore::options() const {
   return impl_->o;

@@ -38,13 +38,24 @@ namespace {
 // Counts a placement event into the result.
 void CountRestart(const Event& e, GameResult* result) {
   switch (e.kind) {
-    case EventKind::kKickoff: ++result->kickoffs; break;
-    case EventKind::kFreeBall: ++result->free_balls; break;
-    case EventKind::kPenaltyKick: ++result->penalty_kicks; break;
-    case EventKind::kFreeKick: ++result->free_kicks; break;
-    case EventKind::kGoalKick: ++result->goal_kicks; break;
+    case EventKind::kKickoff:
+      ++result->kickoffs;
+      break;
+    case EventKind::kFreeBall:
+      ++result->free_balls;
+      break;
+    case EventKind::kPenaltyKick:
+      ++result->penalty_kicks;
+      break;
+    case EventKind::kFreeKick:
+      ++result->free_kicks;
+      break;
+    case EventKind::kGoalKick:
+      ++result->goal_kicks;
+      break;
     case EventKind::kGoal:
-    case EventKind::kEnd: return;
+    case EventKind::kEnd:
+      return;
   }
   if (e.kind != EventKind::kKickoff && e.kind != EventKind::kFreeBall && e.team >= 0)
     ++result->fouls_for[static_cast<std::size_t>(e.team)];
@@ -164,8 +175,8 @@ void FrameLoop::Step(FrameSource& source) {
       const std::vector<agent::Decision> d = c_.controllers[tu]->Step(o);
       if (static_cast<int>(d.size()) != count_[tu])
         throw UsageError("team " + std::to_string(t) + "'s controller gave " +
-                         std::to_string(d.size()) + " decisions for " +
-                         std::to_string(count_[tu]) + " robots");
+                         std::to_string(d.size()) + " decisions for " + std::to_string(count_[tu]) +
+                         " robots");
       for (int i = 0; i < count_[tu]; ++i) {
         const int k = first_[tu] + i;
         const auto ku = static_cast<std::size_t>(k);

@@ -65,8 +65,8 @@ class FrameSource : public rules::Hands {
 /// R's intervention module, or a rule in its place, or neither (the plain ASM). The one
 /// place where the home team (team 0) gets it: every runner and the host build agents here.
 struct Intervention {
-  std::optional<nn::Model> model;   ///< the trained module
-  agent::InterventionPolicy policy; ///< a rule in place of a model (used without a model)
+  std::optional<nn::Model> model;    ///< the trained module
+  agent::InterventionPolicy policy;  ///< a rule in place of a model (used without a model)
   /// Team `team`'s agent: team 0 (R) with the model, else the policy, else neither; the
   /// other team the plain ASM.
   agent::Agent MakeAgent(const agent::AgentConfig& config, int team) const;
@@ -81,8 +81,7 @@ agent::AgentConfig ForHost(agent::AgentConfig config, double position_noise, dou
 /// The baseline team (team::IndependentController): one agent per robot, each
 /// Intervention::MakeAgent(config, team). K >= 1; one on one is a team of one.
 std::unique_ptr<team::TeamController> IndependentTeam(const agent::AgentConfig& config, int team,
-                                                      int robots,
-                                                      const Intervention& intervention);
+                                                      int robots, const Intervention& intervention);
 
 struct TeamStats {
   int goals = 0;
@@ -111,21 +110,21 @@ struct RobotStats {
 };
 
 struct GameResult {
-  std::array<int, 2> goals{};         ///< goals per team (team 0 = R, team 1 = O)
-  std::int64_t frames = 0;            ///< frames played and logged
-  double duration = 0.0;              ///< seconds of game time
+  std::array<int, 2> goals{};  ///< goals per team (team 0 = R, team 1 = O)
+  std::int64_t frames = 0;     ///< frames played and logged
+  double duration = 0.0;       ///< seconds of game time
   int kickoffs = 0;
   int free_balls = 0;
-  int penalty_kicks = 0;              ///< the fouls' restarts (three a side)
+  int penalty_kicks = 0;  ///< the fouls' restarts (three a side)
   int free_kicks = 0;
   int goal_kicks = 0;
   /// Penalty kicks, free kicks and goal kicks awarded to each team (taken by it).
   std::array<int, 2> fouls_for{};
-  std::array<TeamStats, 2> teams;     ///< each team's robots summed
-  std::vector<RobotStats> robots;     ///< per robot, in the world's (and log's) order, shape = [N]
-  std::vector<io::Event> events;      ///< the referee's events, as logged
-  std::string uuid;                   ///< the log's UUID
-  std::optional<io::GameLog> log;     ///< the whole log, when kept
+  std::array<TeamStats, 2> teams;  ///< each team's robots summed
+  std::vector<RobotStats> robots;  ///< per robot, in the world's (and log's) order, shape = [N]
+  std::vector<io::Event> events;   ///< the referee's events, as logged
+  std::string uuid;                ///< the log's UUID
+  std::optional<io::GameLog> log;  ///< the whole log, when kept
 };
 
 struct LoopConfig {

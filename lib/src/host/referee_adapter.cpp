@@ -1,0 +1,200 @@
+#include "host/referee_adapter.hpp"
+
+#include "soty/rules/placement.hpp"
+
+namespace soty::host {
+
+namespace {
+
+// Frames the self-referee's placement is sent again after the first, in case one is lost.
+constexpr int kPlacementRepeats = 3;
+// Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
+constexpr int kRefereeRepeatFrames = 30;
+
+// The free ball's `where` for rules::PlaceRestart when the league's referee names a quadrant
+// (1 is +x,+y, then counter-clockwise): that quadrant's spot (FreeBallSpots is (-,-), (+,-),
+// (+,+), (-,+)); without one, where the ball is.
+Vec2 FreeBallWhere(const FieldGeometry& field, int quadrant, Vec2 ball) {
+  if (quadrant < 1 || quadrant > 4) return ball;
+  static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
+  return rules::FreeBallSpots(
+      field)[static_cast<std::size_t>(kSpotOfQuadrant[static_cast<std::size_t>(quadrant - 1)])];
+}
+
+}  // namespace
+
+// soty's referee's hands in the live host: it keeps what was placed (the placement goes out as
+// a Replacement to the simulator, or to a person) and whether the robots are held.
+struct RefereeAdapter::Hands final : rules::Hands {
+  bool placed = false;  // a placement in this frame
+  Vec2 ball;            // metres, where the ball was placed
+  std::vector<Pose> robots;
+  bool held = false;
+  void PlaceBall(Vec2 position) override {
+    placed = true;
+    ball = position;
+  }
+  void PlaceRobot(int k, const Pose& pose) override {
+    placed = true;
+    robots.at(static_cast<std::size_t>(k)) = pose;
+  }
+  void SetHeld(bool h) override { held = h; }
+};
+
+RefereeAdapter::RefereeAdapter(const HostOptions& options, HostCounters& counters)
+    : o_(options), counters_(counters), hands_(std::make_unique<Hands>()) {
+  held_ = o_.referee.has_value() || o_.self_referee;  // only GAME_ON (or the referee) allows play
+  if (o_.referee) state_ = PlayState::kKickoff;
+}
+
+RefereeAdapter::~RefereeAdapter() = default;
+
+int RefereeAdapter::TeamOfColour(net::TeamColor c) const {
+  const bool yellow = c == net::TeamColor::kYellow;
+  return yellow == o_.yellow ? 0 : 1;
+}
+
+net::TeamColor RefereeAdapter::ColourOfTeam(int team) const {
+  const bool yellow = team == 0 ? o_.yellow : !o_.yellow;
+  return yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+}
+
+std::array<int, 2> RefereeAdapter::score() const {
+  return referee_ ? referee_->score() : std::array<int, 2>{0, 0};
+}
+
+void RefereeAdapter::EnsureReferee(int robots) {
+  if (referee_) return;
+  rules::PitchDef p;
+  p.field = o_.field;
+  p.robot_size = o_.robot_size;
+  p.ball_radius = o_.ball_radius;
+  referee_ = std::make_unique<rules::Referee>(o_.referee_def, p,
+                                              std::array<Side, 2>{o_.defend, Opposite(o_.defend)});
+  pitch_.robots.assign(static_cast<std::size_t>(robots), Pose{});
+  pitch_.slots.clear();
+  for (int t = 0; t < robots; ++t) pitch_.slots.push_back({t, 0});
+  hands_->robots.assign(static_cast<std::size_t>(robots), Pose{});
+}
+
+bool RefereeAdapter::SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, const Pose& last_o,
+                                 int robots, HostOutput* out, std::vector<io::Event>* events) {
+  EnsureReferee(robots);
+  Hands& hands = *hands_;
+  pitch_.ball = ball;
+  pitch_.robots[0] = r;
+  if (robots > 1) pitch_.robots[1] = opp ? *opp : last_o;
+  hands.placed = false;
+  const PlayState before = referee_->state();
+  referee_->Update(pitch_, hands);
+  ++pitch_.frame;
+  const auto& called = referee_->events();
+  for (; events_seen_ < called.size(); ++events_seen_) {
+    const Event& e = called[events_seen_];
+    events->push_back({0, e.kind, e.team});
+    if (IsPlacement(e.kind)) {
+      net::RefereeCommand rc;
+      rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
+      rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
+      rc.quadrant = net::QuadrantOf(hands.ball.x, hands.ball.y);
+      out->referee_out = rc;
+    } else if (e.kind == EventKind::kEnd) {
+      finished_ = true;
+      out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
+    }
+  }
+  if (hands.placed) {
+    net::TeamPacket p;
+    p.has_replacement = true;
+    p.ball = net::BallPlacement{hands.ball.x, hands.ball.y, 0, 0};
+    for (int k = 0; k < robots; ++k) {
+      const Pose& q = hands.robots[static_cast<std::size_t>(k)];
+      net::RobotPlacement rp;
+      rp.position.id = k == 0 ? o_.robot : o_.opponent;
+      rp.position.x = q.position.x;
+      rp.position.y = q.position.y;
+      rp.position.orientation = net::DegreesFromRadians(q.heading);
+      rp.yellow = k == 0 ? o_.yellow : !o_.yellow;
+      rp.turn_on = true;
+      p.robots.push_back(rp);
+    }
+    last_replacement_ = p;
+    replace_left_ = kPlacementRepeats;
+    out->replacement = p;
+    ++counters_.placements;
+  } else if (replace_left_ > 0) {
+    --replace_left_;
+    out->replacement = last_replacement_;
+  }
+  if (before != PlayState::kPlay && referee_->state() == PlayState::kPlay && !out->referee_out)
+    out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
+  // Repeat the current decision now and then, so a host that starts late or lost a datagram
+  // learns the state.
+  if (out->referee_out) {
+    current_out_ = *out->referee_out;
+    frames_since_out_ = 0;
+  } else if (++frames_since_out_ >= kRefereeRepeatFrames && current_out_) {
+    out->referee_out = current_out_;
+    frames_since_out_ = 0;
+  }
+  state_ = referee_->state();
+  held_ = hands.held;
+  return hands.placed;
+}
+
+bool RefereeAdapter::Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput* out,
+                            std::vector<io::Event>* events) {
+  held_ = c.foul != net::Foul::kGameOn;
+  std::optional<Restart> called;
+  switch (c.foul) {
+    case net::Foul::kGameOn:
+      state_ = PlayState::kPlay;
+      restart_.reset();
+      break;
+    case net::Foul::kStop:
+    case net::Foul::kHalt:
+      break;
+    case net::Foul::kKickoff:
+      called = Restart{RestartKind::kKickoff, TeamOfColour(c.team)};
+      state_ = PlayState::kKickoff;
+      break;
+    case net::Foul::kFreeBall:
+      called = Restart{RestartKind::kFreeBall, -1};
+      state_ = PlayState::kFreeBall;
+      break;
+    case net::Foul::kPenaltyKick:
+    case net::Foul::kGoalKick:
+    case net::Foul::kFreeKick:
+      called = Restart{c.foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
+                       : c.foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
+                                                         : RestartKind::kFreeKick,
+                       TeamOfColour(c.team)};
+      state_ = PlayState::kFreeBall;
+      break;
+  }
+  if (!called) return false;
+  restart_ = called;
+  events->push_back({0, rules::EventOf(called->kind), called->team});
+  const Vec2 where =
+      called->kind == RestartKind::kFreeBall ? FreeBallWhere(o_.field, c.quadrant, ball) : ball;
+  std::vector<rules::RobotSlot> slots;
+  for (int k = 0; k < o_.team_size; ++k) slots.push_back({0, k});
+  rules::PlacementGeometry g;
+  g.kickoff_distance = o_.referee_def.kickoff_distance;
+  g.free_ball_distance = o_.referee_def.free_ball_distance;
+  g.robot_size = o_.robot_size;
+  const rules::Placement placed =
+      rules::PlaceRestart(o_.field, {o_.defend, Opposite(o_.defend)}, slots, *called, where, g);
+  net::Placement p;
+  p.team = o_.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
+  for (int k = 0; k < o_.team_size; ++k) {
+    const Pose& q = placed.robots[static_cast<std::size_t>(k)];
+    p.robots.push_back({o_.team_size == 1 ? o_.robot : static_cast<std::uint32_t>(k), q.position.x,
+                        q.position.y, net::DegreesFromRadians(q.heading)});
+  }
+  out->placement = p;
+  ++counters_.placements;
+  return true;
+}
+
+}  // namespace soty::host
