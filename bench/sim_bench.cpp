@@ -2,6 +2,11 @@
 // where named, log writing) on one core. Counters: games_per_s and x_real_time (game seconds
 // per wall second). Goal: 3,000x real time (under 0.1 s a game); rSim does about 25x.
 // Run: build/bin/sim_bench (or scripts/bench.sh). Results: docs/simulator.md.
+//
+// BM_RecordTrainingGames is `soty-record sim --games 4 --minutes 5 --seed 7` without the
+// process around it: game::RecordTrainingGames with its four logs written. Goal (issue 25):
+// 4,000x real time per CPU second of the whole process, log flusher thread included, so the
+// case measures process CPU time; its counter x_real_time is 1,200 game seconds per CPU second.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -18,8 +23,7 @@ constexpr double kGameSeconds = 300.0;
 void Counters(benchmark::State& state, double game_seconds) {
   const double n = static_cast<double>(state.iterations());
   state.counters["games_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
-  state.counters["x_real_time"] =
-      benchmark::Counter(n * game_seconds, benchmark::Counter::kIsRate);
+  state.counters["x_real_time"] = benchmark::Counter(n * game_seconds, benchmark::Counter::kIsRate);
 }
 
 // arg 0: substeps per frame; arg 1: 1 = write the log to a file.
@@ -69,6 +73,32 @@ void BM_SoloGame(benchmark::State& state) {
 }
 BENCHMARK(BM_SoloGame)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
+// soty-record sim --games 4 --minutes 5 --seed 7 in process (the app's defaults otherwise).
+void BM_RecordTrainingGames(benchmark::State& state) {
+  const fs::path dir = fs::temp_directory_path() / "soty_sim_bench_record";
+  soty::game::RecordOptions o;
+  o.games = 4;
+  o.minutes = 5.0;
+  o.seed = 7;
+  o.out_dir = dir.string();
+  o.overwrite = true;
+  int goals = 0;
+  for (auto _ : state) {
+    const soty::game::RecordSummary s = soty::game::RecordTrainingGames(o);
+    goals += s.goals[0] + s.goals[1];
+  }
+  state.counters["goals_per_run"] =
+      static_cast<double>(goals) / static_cast<double>(state.iterations());
+  Counters(state, o.games * o.minutes * 60.0);
+  state.counters["games_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * o.games, benchmark::Counter::kIsRate);
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_RecordTrainingGames)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0);
+
 // Physics and firmware only: two robots chasing the ball and a point, 5 minutes of frames.
 void BM_PhysicsOnly(benchmark::State& state) {
   soty::sim::WorldDef d;
@@ -93,8 +123,13 @@ void BM_PhysicsOnly(benchmark::State& state) {
   }
   Counters(state, kGameSeconds);
 }
-BENCHMARK(BM_PhysicsOnly)->ArgName("substeps")->Arg(1)->Arg(2)->Arg(4)
-    ->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PhysicsOnly)
+    ->ArgName("substeps")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 }  // namespace
 
