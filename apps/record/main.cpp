@@ -5,7 +5,18 @@
 // vision:: options -> vision::RecordVideo, RenderVideo, RunCalibration, CompareToTruth.
 // `repair` makes a log whose recorder was killed readable by h5py and h5dump
 // (io::RepairGameLog; docs/formats.md).
+//
+// Built twice. soty-record-full runs every subcommand. soty-record (SOTY_RECORD_EXEC_FULL)
+// runs `sim` and `repair` itself and hands `udp`, `video`, `render`, `calibrate` and
+// `compare` to soty-record-full beside it (execv, the same arguments): those five link
+// OpenCV (lib vision, and lib host through it), and loading its ~220 shared libraries cost
+// every run of `soty-record sim` about 0.15 s of CPU (docs/simulator.md, "Speed").
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,6 +31,25 @@
 #include "soty/vision/calibrate.hpp"
 #include "soty/vision/record.hpp"
 #include "soty/vision/render.hpp"
+
+namespace {
+
+#ifdef SOTY_RECORD_EXEC_FULL
+// Replaces this process by soty-record-full from this program's folder with the same argv.
+[[noreturn]] void ExecFull(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path full =
+      (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "soty-record-full";
+  std::fflush(nullptr);
+  ::execv(full.c_str(), argv);
+  throw soty::UnavailableError(full.string() + ": cannot run it (" + std::strerror(errno) +
+                               "); soty-record runs udp, video, render, calibrate and compare "
+                               "through it, installed beside soty-record");
+}
+#endif
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -193,6 +223,12 @@ int main(int argc, char** argv) {
   repair->add_option("logs", repair_logs, "Game logs GAME.h5")->required();
 
   return soty::app::Main(app, argc, argv, [&] {
+#ifdef SOTY_RECORD_EXEC_FULL
+    if (udp->parsed() || video->parsed() || render->parsed() || calibrate->parsed() ||
+        compare->parsed()) {
+      ExecFull(argv);
+    }
+#else
     if (udp->parsed()) {
       u.vision = soty::app::Endpoint("--vision", u_vision);
       u.yellow = u_team == "yellow";
@@ -242,6 +278,7 @@ int main(int argc, char** argv) {
                   static_cast<long long>(r.false_found), static_cast<long long>(r.swaps));
       return soty::app::kExitOk;
     }
+#endif
     if (repair->parsed()) {
       for (const std::string& path : repair_logs) {
         const soty::io::GameLog log = soty::io::RepairGameLog(path);
