@@ -228,13 +228,17 @@ std::vector<T> ReadFrames(const h5::Object& root, const char* name,
 
 std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
 
-// Refuses a position more than kMaxOffField outside the field (goal depth included).
+// Refuses a position more than kMaxOffField outside the field (goal depth included); the
+// message names `frame` (and `robot` when >= 0). It runs for every frame written and read, so
+// the text is made only when the check fails.
 void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
-                  const std::string& where) {
+                  std::int64_t frame, std::int64_t robot = -1) {
   if (!NearField(field, p)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field",
                   p.x, p.y, kMaxOffField, field.length, field.width);
+    const std::string where =
+        FrameText(frame) + (robot >= 0 ? ", robot " + std::to_string(robot) : std::string());
     throw DataError(file, what, where + ": " + buf);
   }
 }
@@ -504,7 +508,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
   if (!std::isfinite(frame.ball.x) || !std::isfinite(frame.ball.y)) {
     throw DataError(m.path, "/ball", FrameText(i) + ": ball position is not finite");
   }
-  CheckOnField(m.header.field, frame.ball, m.path, "/ball", FrameText(i));
+  CheckOnField(m.header.field, frame.ball, m.path, "/ball", i);
   for (std::size_t r = 0; r < m.k; ++r) {
     const Pose& p = frame.robots[r];
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
@@ -512,8 +516,7 @@ void GameLogWriter::Append(const FrameRecord& frame) {
       throw DataError(m.path, "/robots",
                       FrameText(i) + ": robot " + std::to_string(r) + " pose is not finite");
     }
-    CheckOnField(m.header.field, p.position, m.path, "/robots",
-                 FrameText(i) + ", robot " + std::to_string(r));
+    CheckOnField(m.header.field, p.position, m.path, "/robots", i, static_cast<std::int64_t>(r));
     if (!ValidAction(frame.action[r])) {
       throw DataError(m.path, "/action",
                       FrameText(i) + ": robot " + std::to_string(r) + ": action " +
@@ -811,7 +814,7 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
       throw DataError(path, "/time", FrameText(f) + ": time does not increase");
     if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
       throw DataError(path, "/ball", FrameText(f) + ": ball position is not finite");
-    CheckOnField(log.header.field, log.ball[i], path, "/ball", FrameText(f));
+    CheckOnField(log.header.field, log.ball[i], path, "/ball", f);
   }
   for (std::size_t j = 0; j < log.robots.size(); ++j) {
     const Pose& p = log.robots[j];
@@ -819,8 +822,8 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
       throw DataError(path, "/robots",
                       FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
                           std::to_string(j % k) + ": pose is not finite");
-    CheckOnField(log.header.field, p.position, path, "/robots",
-                 FrameText(static_cast<std::int64_t>(j / k)) + ", robot " + std::to_string(j % k));
+    CheckOnField(log.header.field, p.position, path, "/robots", static_cast<std::int64_t>(j / k),
+                 static_cast<std::int64_t>(j % k));
   }
   for (std::size_t i = 0; i < log.action.size(); ++i) {
     if (!ValidAction(log.action[i]))
