@@ -1,6 +1,7 @@
 // The simulator's speed: a whole 5-minute one-on-one game (physics, referee, both ASMs and,
 // where named, log writing) on one core. Counters: games_per_s and x_real_time (game seconds
-// per CPU second of the benchmark's thread; of the whole process for BM_RecordTrainingGames). Goal: 3,000x real time (under 0.1 s a game); rSim does about 25x.
+// per CPU second of the benchmark's thread; of the whole process for BM_RecordTrainingGames).
+// Goal: 3,000x real time (under 0.1 s a game); rSim does about 25x.
 // Run: build/bin/sim_bench (or scripts/bench.sh). Results: docs/simulator.md.
 //
 // BM_RecordTrainingGames is `soty-record sim --games 4 --minutes 5 --seed 7` without the
