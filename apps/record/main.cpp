@@ -240,6 +240,12 @@ int main(int argc, char** argv) {
                   r.heading_p99 * 180.0 / 3.141592653589793, static_cast<long long>(r.found),
                   static_cast<long long>(r.visible), 100.0 * r.found_ratio(),
                   static_cast<long long>(r.false_found), static_cast<long long>(r.swaps));
+      std::printf("robots: median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%); ball: "
+                  "median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%)\n",
+                  1e3 * r.robot_median, 1e3 * r.robot_p99, static_cast<long long>(r.robots_found),
+                  static_cast<long long>(r.robots_visible), 100.0 * r.robots_found_ratio(),
+                  1e3 * r.ball_median, 1e3 * r.ball_p99, static_cast<long long>(r.ball_found),
+                  static_cast<long long>(r.ball_visible), 100.0 * r.ball_found_ratio());
       return soty::app::kExitOk;
     }
     if (repair->parsed()) {

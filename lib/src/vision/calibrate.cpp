@@ -14,6 +14,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "vision/quiet_decoder.hpp"
 
 namespace soty::vision {
 
@@ -34,10 +35,14 @@ bool CalibrateOptions::IsValid(std::string* why) const {
 
 std::vector<FieldMark> CalibrationMarks(const FieldGeometry& f) {
   const double x = f.HalfLength(), y = f.HalfWidth(), g = 0.5 * f.goal_width, c = f.corner;
-  return {{"left goal, lower post", {-x, -g}},   {"left goal, upper post", {-x, g}},
-          {"right goal, lower post", {x, -g}},   {"right goal, upper post", {x, g}},
-          {"centre spot", {0.0, 0.0}},           {"centre line, lower end", {0.0, -y}},
-          {"centre line, upper end", {0.0, y}},  {"lower left corner block, wall end", {-x + c, -y}},
+  return {{"left goal, lower post", {-x, -g}},
+          {"left goal, upper post", {-x, g}},
+          {"right goal, lower post", {x, -g}},
+          {"right goal, upper post", {x, g}},
+          {"centre spot", {0.0, 0.0}},
+          {"centre line, lower end", {0.0, -y}},
+          {"centre line, upper end", {0.0, y}},
+          {"lower left corner block, wall end", {-x + c, -y}},
           {"upper left corner block, wall end", {-x + c, y}},
           {"lower right corner block, wall end", {x - c, -y}},
           {"upper right corner block, wall end", {x - c, y}}};
@@ -83,7 +88,9 @@ CalibrationSession::CalibrationSession(const FieldGeometry& field, const PatchLa
 
 CalibrationSession::~CalibrationSession() = default;
 
-bool CalibrationSession::Done() const { return impl_->steps.size() >= impl_->total(); }
+bool CalibrationSession::Done() const {
+  return impl_->steps.size() >= impl_->total();
+}
 
 int CalibrationSession::marks_clicked() const {
   int n = 0;
@@ -99,7 +106,8 @@ void CalibrationSession::Click(Vec2 pixel) {
   s.pixel = pixel;
   if (m.steps.size() >= m.marks.size()) {
     // A colour sample: the mean of the 5x5 pixels around the click.
-    const int x = static_cast<int>(std::lround(pixel.x)), y = static_cast<int>(std::lround(pixel.y));
+    const int x = static_cast<int>(std::lround(pixel.x)),
+              y = static_cast<int>(std::lround(pixel.y));
     const cv::Rect r = cv::Rect(x - 2, y - 2, 5, 5) & cv::Rect(0, 0, m.image.cols, m.image.rows);
     if (r.area() == 0) return;
     const cv::Scalar mean = cv::mean(m.image(r));
@@ -141,7 +149,8 @@ void CalibrationSession::Draw(cv::Mat* out) const {
         const Vec2 p = a + (b - a) * (j / 20.0);
         Vec2 px;
         if (m.fitted.Project({p.x, p.y, 0.0}, &px))
-          pts.emplace_back(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y)));
+          pts.emplace_back(static_cast<int>(std::lround(px.x)),
+                           static_cast<int>(std::lround(px.y)));
       }
     }
     cv::polylines(*out, pts, true, green, 1, cv::LINE_AA);
@@ -149,7 +158,8 @@ void CalibrationSession::Draw(cv::Mat* out) const {
   for (std::size_t i = 0; i < m.steps.size(); ++i) {
     const Impl::Step& s = m.steps[i];
     if (s.skipped) continue;
-    const cv::Point p(static_cast<int>(std::lround(s.pixel.x)), static_cast<int>(std::lround(s.pixel.y)));
+    const cv::Point p(static_cast<int>(std::lround(s.pixel.x)),
+                      static_cast<int>(std::lround(s.pixel.y)));
     if (i < m.marks.size()) {
       cv::drawMarker(*out, p, red, cv::MARKER_CROSS, 10, 1, cv::LINE_AA);
       cv::putText(*out, std::to_string(i + 1), p + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.35,
@@ -172,8 +182,10 @@ Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
   std::vector<cv::Point2f> image;
   for (std::size_t i = 0; i < m.marks.size(); ++i) {
     if (m.steps[i].skipped) continue;
-    object.emplace_back(static_cast<float>(m.marks[i].at.x), static_cast<float>(m.marks[i].at.y), 0.f);
-    image.emplace_back(static_cast<float>(m.steps[i].pixel.x), static_cast<float>(m.steps[i].pixel.y));
+    object.emplace_back(static_cast<float>(m.marks[i].at.x), static_cast<float>(m.marks[i].at.y),
+                        0.f);
+    image.emplace_back(static_cast<float>(m.steps[i].pixel.x),
+                       static_cast<float>(m.steps[i].pixel.y));
   }
   if (object.size() < 6)
     throw UsageError("calibration: " + std::to_string(object.size()) +
@@ -236,7 +248,8 @@ namespace {
 constexpr const char* kWindow = "soty-record calibrate";
 
 void OnMouse(int event, int x, int y, int, void* user) {
-  if (event == cv::EVENT_LBUTTONDOWN) static_cast<CalibrationSession*>(user)->Click({double(x), double(y)});
+  if (event == cv::EVENT_LBUTTONDOWN)
+    static_cast<CalibrationSession*>(user)->Click({double(x), double(y)});
 }
 
 // The clicks file: one event per line, `X Y` (a click at pixel X, Y), `skip` or `undo`;
@@ -289,9 +302,12 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
   cv::Mat image;
   {
     cv::VideoCapture cap;
+    QuietVideoDecoder();
     try {
-      if (o.video.empty()) cap.open(o.camera);
-      else cap.open(o.video, cv::CAP_FFMPEG);
+      if (o.video.empty())
+        cap.open(o.camera);
+      else
+        cap.open(o.video, cv::CAP_FFMPEG);
     } catch (const cv::Exception& e) {
       throw DataError(source, "", std::string("cannot open: ") + e.err);
     }
@@ -308,7 +324,8 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
     cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE);
   } catch (const cv::Exception& e) {
     throw UsageError(std::string("calibrate: cannot open a window (no display? run under "
-                                 "xvfb-run): ") + e.err);
+                                 "xvfb-run): ") +
+                     e.err);
   }
   cv::setMouseCallback(kWindow, OnMouse, &session);
   std::size_t next = 0;
@@ -317,8 +334,9 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
     if (!o.clicks.empty()) {
       if (next >= script.size()) {
         cv::destroyWindow(kWindow);
-        throw DataError(o.clicks, "", "ends before every mark and colour was clicked (next: " +
-                                          session.Prompt() + ")");
+        throw DataError(
+            o.clicks, "",
+            "ends before every mark and colour was clicked (next: " + session.Prompt() + ")");
       }
       const ScriptEvent& e = script[next++];
       if (e.kind == ScriptEvent::kClick) session.Click(e.at);

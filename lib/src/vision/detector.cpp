@@ -87,7 +87,9 @@ struct BlobFinder::Impl {
 BlobFinder::BlobFinder(const std::vector<ColourClass>& classes)
     : impl_(std::make_unique<Impl>(classes)) {}
 BlobFinder::~BlobFinder() = default;
-const ColourLut& BlobFinder::lut() const { return impl_->lut; }
+const ColourLut& BlobFinder::lut() const {
+  return impl_->lut;
+}
 
 Vec2 OccludedDiscCentre(Vec2 visible_centroid, double f, double r, Vec2 u) {
   if (!(f < 1.0) || f <= 0.0) return visible_centroid;
@@ -288,6 +290,14 @@ struct Track {
     heading = heading_now;
     seen = true;
   }
+  // Starts the track again at `p` (a placement moved the object): no velocity from the jump.
+  void Reseed(Vec2 p, double t, double heading_now) {
+    position = p;
+    velocity = {};
+    time = t;
+    heading = heading_now;
+    seen = true;
+  }
 };
 
 // A blob on the field: its position on its plane and its area there.
@@ -312,8 +322,7 @@ struct Detector::Impl {
   std::vector<Spot> spots;
   std::vector<double> plane_of_class;  // metres: the height each class is seen at
 
-  Impl(const Calibration& c, const DetectorOptions& o)
-      : cal(c), options(o), finder(c.classes) {
+  Impl(const Calibration& c, const DetectorOptions& o) : cal(c), options(o), finder(c.classes) {
     ball_class = cal.ClassIndex(cal.layout.ball_colour);
     for (int t = 0; t < 2; ++t) team_class[t] = cal.ClassIndex(cal.layout.team_colours[t]);
     for (std::size_t k = 0; k < cal.robot_team.size(); ++k)
@@ -365,8 +374,7 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
     Vec2 px, py;
     double weight = b.area;
     const Vec2 centre = RefineCentroid(frame, b, m.finder.lut(), &weight);
-    if (!cam.BackProject(centre, h, &s.at) ||
-        !cam.BackProject(centre + Vec2{1.0, 0.0}, h, &px) ||
+    if (!cam.BackProject(centre, h, &s.at) || !cam.BackProject(centre + Vec2{1.0, 0.0}, h, &px) ||
         !cam.BackProject(centre + Vec2{0.0, 1.0}, h, &py))
       continue;
     s.area = weight * std::abs(Cross(px - s.at, py - s.at));
@@ -388,8 +396,9 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
     const Track& tr = m.robot_tracks[r];
     const bool tracking = tr.seen && time - tr.time <= o.lost_after;
     double best_cost = std::numeric_limits<double>::infinity();
-    Pose best_pose;
-    int bt = -1, bi = -1;
+    Pose best_pose, only_pose;
+    int bt = -1, bi = -1, ot = -1, oi = -1;
+    int candidates = 0;  // pairs of this robot's colours at the layout's separation, gate or not
     for (std::size_t a = 0; a < m.spots.size(); ++a) {
       if (m.spots[a].colour != tc || used[a]) continue;
       for (std::size_t b = 0; b < m.spots.size(); ++b) {
@@ -402,9 +411,14 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
         // The midpoint of the two patches averages both centroids' errors.
         p.position = (m.spots[a].at + m.spots[b].at) * 0.5 -
                      Rotate((lay.team_offset + lay.id_offset) * 0.5, p.heading);
+        ++candidates;
+        only_pose = p;
+        ot = static_cast<int>(a);
+        oi = static_cast<int>(b);
         if (!tr.Gate(p.position, time, o.gate_radius, o.robot_max_speed, o.lost_after)) continue;
-        const double cost = std::abs(d - sep) / sep +
-                            (tracking ? Distance(p.position, tr.Predict(time)) / o.gate_radius : 0.0);
+        const double cost =
+            std::abs(d - sep) / sep +
+            (tracking ? Distance(p.position, tr.Predict(time)) / o.gate_radius : 0.0);
         if (cost < best_cost) {
           best_cost = cost;
           best_pose = p;
@@ -418,27 +432,41 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
       out.robots[r] = best_pose;
       out.robots_observed[r] = 1;
       m.robot_tracks[r].Update(best_pose.position, time, best_pose.heading);
+    } else if (candidates == 1) {
+      // Unambiguous (the robot's two colours, one pair of them in the frame) but outside the
+      // gate: a placement moved it. Take it and start the track there.
+      used[ot] = used[oi] = true;
+      out.robots[r] = only_pose;
+      out.robots_observed[r] = 1;
+      m.robot_tracks[r].Reseed(only_pose.position, time, only_pose.heading);
+      ++out.reseeded;
     } else {
+      if (candidates > 0) ++out.gated;
       out.robots[r] = {m.robot_tracks[r].position, m.robot_tracks[r].heading};
     }
   }
   // Ball: the orange spot nearest the prediction inside the gate (largest if no track).
   {
-    int best = -1;
+    int best = -1, only = -1, candidates = 0;
     double best_cost = std::numeric_limits<double>::infinity();
     const Track& tr = m.ball_track;
     const bool tracking = tr.seen && time - tr.time <= o.lost_after;
     for (std::size_t i = 0; i < m.spots.size(); ++i) {
       const Spot& s = m.spots[i];
       if (s.colour != m.ball_class) continue;
+      ++candidates;
+      only = static_cast<int>(i);
       if (!tr.Gate(s.at, time, o.gate_radius, o.ball_max_speed, o.lost_after)) continue;
-      const double cost =
-          tracking ? Distance(s.at, tr.Predict(time)) : -s.area;
+      const double cost = tracking ? Distance(s.at, tr.Predict(time)) : -s.area;
       if (cost < best_cost) {
         best_cost = cost;
         best = static_cast<int>(i);
       }
     }
+    // One ball-coloured spot in the whole frame, outside the gate: the ball was placed.
+    const bool reseed = best < 0 && candidates == 1;
+    if (reseed) best = only;
+    if (best < 0 && candidates > 0) ++out.gated;
     if (best >= 0) {
       out.ball = m.spots[best].at;
       // Partly hidden by a robot nearer the camera: the centre of the whole ball.
@@ -454,7 +482,12 @@ FrameObservation Detector::Process(const cv::Mat& frame, double time) {
         }
       }
       out.ball_observed = true;
-      m.ball_track.Update(out.ball, time, 0.0);
+      if (reseed) {
+        m.ball_track.Reseed(out.ball, time, 0.0);
+        ++out.reseeded;
+      } else {
+        m.ball_track.Update(out.ball, time, 0.0);
+      }
     } else {
       out.ball = m.ball_track.position;
     }

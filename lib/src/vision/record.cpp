@@ -12,8 +12,8 @@ namespace {
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
-  const auto i = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0,
-                                                     static_cast<double>(v.size() - 1)));
+  const auto i = static_cast<std::size_t>(
+      std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
   return v[i];
 }
@@ -83,6 +83,9 @@ VideoRecordSummary RecordVideo(const VideoRecordOptions& o) {
     if (source.total_frames() > 0)
       ReportProgress({"video", summary.frames, source.total_frames(), source.name()});
   }
+  // The end event marks a log closed on purpose (without it a reader calls it cut).
+  if (writer.frames_written() > 0)
+    writer.AddEvent({writer.frames_written() - 1, EventKind::kEnd, -1});
   writer.Close();
   summary.empty_frames = source.empty_frames();
   summary.cpu_seconds_per_frame =
@@ -101,9 +104,12 @@ AccuracyReport CompareToTruth(const io::GameLog& truth, const io::GameLog& measu
     const auto u = static_cast<std::size_t>(i);
     if (truth.BallObserved(i)) {
       ++rep.visible;
+      ++rep.ball_visible;
       if (measured.BallObserved(i)) {
         ++rep.found;
+        ++rep.ball_found;
         rep.position_errors.push_back(Distance(truth.ball[u], measured.ball[u]));
+        rep.ball_errors.push_back(rep.position_errors.back());
       }
     } else if (measured.BallObserved(i)) {
       ++rep.false_found;
@@ -116,12 +122,15 @@ AccuracyReport CompareToTruth(const io::GameLog& truth, const io::GameLog& measu
         continue;
       }
       ++rep.visible;
+      ++rep.robots_visible;
       if (!seen) continue;
       ++rep.found;
+      ++rep.robots_found;
       const Pose& a = truth.robot(i, r);
       const Pose& b = measured.robot(i, m);
       const double d = Distance(a.position, b.position);
       rep.position_errors.push_back(d);
+      rep.robot_errors.push_back(d);
       rep.heading_errors.push_back(std::abs(WrapAngle(a.heading - b.heading)));
       for (int q = 0; q < kt; ++q)
         if (q != r && Distance(truth.robot(i, q).position, b.position) < d) ++rep.swaps;
@@ -131,6 +140,10 @@ AccuracyReport CompareToTruth(const io::GameLog& truth, const io::GameLog& measu
   rep.position_p99 = Quantile(rep.position_errors, 0.99);
   rep.heading_median = Quantile(rep.heading_errors, 0.5);
   rep.heading_p99 = Quantile(rep.heading_errors, 0.99);
+  rep.robot_median = Quantile(rep.robot_errors, 0.5);
+  rep.robot_p99 = Quantile(rep.robot_errors, 0.99);
+  rep.ball_median = Quantile(rep.ball_errors, 0.5);
+  rep.ball_p99 = Quantile(rep.ball_errors, 0.99);
   return rep;
 }
 

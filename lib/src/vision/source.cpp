@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -11,6 +12,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
+#include "vision/quiet_decoder.hpp"
 
 namespace soty::vision {
 namespace {
@@ -23,7 +25,23 @@ double ThreadCpuSeconds() {
 
 constexpr int kMaxFrameWarnings = 10;
 
+// Why a frame gave nothing: the tracker, or no blob that made an object.
+std::string NothingFoundWhy(const FrameObservation& o) {
+  const std::string blobs = std::to_string(o.blobs) + " candidate blob" + (o.blobs == 1 ? "" : "s");
+  if (o.gated > 0)
+    return ": the tracker rejected the candidates of " + std::to_string(o.gated) + " object" +
+           (o.gated == 1 ? "" : "s") +
+           " (more than one each, all outside the gate around the track's prediction; " + blobs +
+           ")";
+  return " (" + blobs + ", none of them making the ball or a robot)";
+}
+
 }  // namespace
+
+void QuietVideoDecoder() {
+  static const bool done = [] { return ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0) == 0; }();
+  (void)done;
+}
 
 bool SourceOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -77,6 +95,7 @@ ObservationSource::ObservationSource(const SourceOptions& options)
   std::error_code ec;
   if (!live && !std::filesystem::is_regular_file(options.video, ec))
     throw DataError(options.video, "", "no such file");
+  QuietVideoDecoder();
   try {
     if (live)
       m.cap.open(options.camera);
@@ -149,7 +168,7 @@ bool ObservationSource::Next(FrameObservation* out) {
     ++m.empty;
     if (m.empty <= kMaxFrameWarnings)
       LogWarn(m.name + ": frame " + std::to_string(i) + " (t = " + std::to_string(t) +
-              " s): nothing found (" + std::to_string(out->blobs) + " candidate blobs)" +
+              " s): nothing found" + NothingFoundWhy(*out) +
               (m.empty == kMaxFrameWarnings ? "; further such warnings left out" : ""));
   }
   return true;

@@ -38,10 +38,10 @@ class ColourLut {
 
 /// One connected component of one class (4-connected).
 struct Blob {
-  int colour = 0;            ///< class index into Calibration::classes
-  int area = 0;              ///< pixels
-  Vec2 centroid;             ///< pixels
-  double elongation = 1.0;   ///< sqrt of the ratio of the covariance's eigenvalues, >= 1
+  int colour = 0;                      ///< class index into Calibration::classes
+  int area = 0;                        ///< pixels
+  Vec2 centroid;                       ///< pixels
+  double elongation = 1.0;             ///< sqrt of the ratio of the covariance's eigenvalues, >= 1
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< bounding box, pixels, inclusive
 };
 
@@ -79,24 +79,33 @@ Vec2 OccludedDiscCentre(Vec2 visible_centroid, double visible_fraction, double r
 
 /// What one frame gave.
 struct FrameObservation {
-  double time = 0.0;                    ///< seconds
-  Vec2 ball;                            ///< metres (placeholder when !ball_observed)
+  double time = 0.0;  ///< seconds
+  Vec2 ball;          ///< metres (placeholder when !ball_observed)
   bool ball_observed = false;
-  std::vector<Pose> robots;             ///< shape = [K], Calibration robot order
+  std::vector<Pose> robots;                   ///< shape = [K], Calibration robot order
   std::vector<std::uint8_t> robots_observed;  ///< shape = [K], 1 = found
-  int blobs = 0;                        ///< blobs that passed the pixel-area floor
+  int blobs = 0;                              ///< blobs that passed the pixel-area floor
+  /// Objects not found although candidates of theirs were in the frame: the tracker's gate
+  /// rejected all of them (more than one, each too far from the object's track).
+  int gated = 0;
+  /// Objects found outside the gate and their track started again there: the only candidate
+  /// of its kind in the frame (a placement by the referee moves objects further than the
+  /// gate allows).
+  int reseeded = 0;
 };
 
 struct DetectorOptions {
-  int min_blob_pixels = 6;          ///< pixels; smaller blobs are noise
-  double min_area_ratio = 0.35;     ///< dimensionless: blob area / expected area, lower bound
-  double max_area_ratio = 2.5;      ///< dimensionless, upper bound
-  double max_elongation = 3.0;      ///< dimensionless, patches and ball
-  double pair_tolerance = 0.35;     ///< dimensionless: |separation - expected| / expected
-  double gate_radius = 0.10;        ///< metres around the prediction, plus max_speed * gap
-  double ball_max_speed = 4.0;      ///< metres per second, widens the ball's gate while unseen
-  double robot_max_speed = 2.0;     ///< metres per second, the same for robots
-  double lost_after = 0.5;          ///< seconds unseen after which an object may reappear anywhere
+  int min_blob_pixels = 6;       ///< pixels; smaller blobs are noise
+  double min_area_ratio = 0.35;  ///< dimensionless: blob area / expected area, lower bound
+  double max_area_ratio = 2.5;   ///< dimensionless, upper bound
+  double max_elongation = 3.0;   ///< dimensionless, patches and ball
+  double pair_tolerance = 0.35;  ///< dimensionless: |separation - expected| / expected
+  double gate_radius = 0.10;     ///< metres around the prediction, plus max_speed * gap
+  double ball_max_speed = 4.0;   ///< metres per second, widens the ball's gate while unseen
+  double robot_max_speed = 2.0;  ///< metres per second, the same for robots
+  double lost_after = 0.5;       ///< seconds unseen after which an object may reappear anywhere
+  // (An object whose only candidate in the frame lies outside the gate is taken at once and
+  // its track restarted there: FrameObservation::reseeded.)
   /// A ball showing less than this share of its area next to a robot is taken as partly
   /// hidden by it, and its centre corrected (OccludedDiscCentre); dimensionless.
   double occluded_below = 0.93;
