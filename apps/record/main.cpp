@@ -66,8 +66,7 @@ int main(int argc, char** argv) {
   soty::app::AddConditionFlags(sim, &o.conditions);
 
   soty::host::RecordUdpOptions u;
-  std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x",
-              u_field = "vss3v3";
+  std::string u_vision = "224.0.0.1:10002", u_team = "blue", u_defend = "-x", u_field = "vss3v3";
   CLI::App* udp = app.add_subcommand(
       "udp",
       "Record a FIRASim-protocol vision feed (Environment datagrams) as a game log (source udp)\n"
@@ -75,21 +74,25 @@ int main(int argc, char** argv) {
       "--team's robot --robot, O the other team's --opponent. Stops after --duration seconds\n"
       "or on SIGINT / SIGTERM, closing the log. See docs/host.md.");
   udp->add_option("--vision", u_vision, "Where the Environment datagrams arrive")
-      ->type_name("ADDR:PORT")->capture_default_str();
+      ->type_name("ADDR:PORT")
+      ->capture_default_str();
   udp->add_option("--out", u.out, "The game log to write")->required()->type_name("GAME.h5");
   udp->add_option("--duration", u.duration, "Seconds of wall time (0: until stopped)")
       ->capture_default_str();
   udp->add_option("--team", u_team, "R's colour")
-      ->check(CLI::IsMember({"blue", "yellow"}))->capture_default_str();
+      ->check(CLI::IsMember({"blue", "yellow"}))
+      ->capture_default_str();
   udp->add_option("--defend", u_defend, "The goal R defends: -x or +x")->capture_default_str();
   udp->add_option("--robot", u.robot, "R's robot id")
-      ->check(soty::app::NonNegativeInteger())->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())
+      ->capture_default_str();
   udp->add_option("--opponent", u.opponent, "O's robot id in the other team")
-      ->check(soty::app::NonNegativeInteger())->capture_default_str();
+      ->check(soty::app::NonNegativeInteger())
+      ->capture_default_str();
   udp->add_option("--field", u_field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
+      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
+      ->capture_default_str();
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
-
 
   // --- video -----------------------------------------------------------------------------
   soty::vision::VideoRecordOptions vo;
@@ -155,9 +158,12 @@ int main(int argc, char** argv) {
   soty::vision::CalibrateOptions co;
   CLI::App* calibrate = app.add_subcommand(
       "calibrate",
-      "Make CAL.yaml in a window: click the field marks it asks for (corners, goal posts,\n"
-      "centre), then a patch of each colour class; keys: u undo, s skip a mark, q quit without\n"
-      "saving. --clicks FILE replays clicks from a file (docs/vision.md) and needs no person.");
+      "Make CAL.yaml in a window: click the eleven field marks it asks for (the four goal posts,\n"
+      "the centre spot, both ends of the centre line, and the four points where the corner\n"
+      "blocks meet the side walls), then a patch of each colour class; keys: u undo, s skip a\n"
+      "mark, q quit without saving. Each clicked mark is refined on the image's edges before\n"
+      "the camera is fitted; a fit off by more than --max-reprojection-error is refused (a\n"
+      "wrong --field). --clicks FILE replays clicks from a file (docs/vision.md).");
   calibrate->add_option("VIDEO", co.video, "Video file (its first frame, or --frame N)");
   calibrate->add_option("--camera", co.camera, "Camera index instead of a video file");
   calibrate->add_option("--out", co.out, "CAL.yaml to write")->required();
@@ -169,8 +175,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   calibrate->add_option("--robots", co.robots, "Robots per team to look for")
       ->capture_default_str();
-  calibrate->add_option("--focal", co.focal, "Starting focal length guess, pixels (0 = width)")
+  calibrate
+      ->add_option("--focal", co.focal,
+                   "Focal length, pixels, held fixed in the fit (0 = estimate it)")
       ->capture_default_str();
+  calibrate->add_option("--layout", co.layout,
+                        "YAML file whose `layout` map sets the robots' patch layout (a CAL.yaml "
+                        "will do; default: docs/vision.md's)");
+  calibrate
+      ->add_option("--max-reprojection-error", co.max_reprojection_error,
+                   "Refuse a fit whose RMS reprojection error exceeds this, pixels")
+      ->capture_default_str();
+  calibrate->add_flag("--no-refine{false}", co.refine,
+                      "Fit the marks as clicked, without refining them on the image");
   calibrate->add_flag("--distortion", co.distortion, "Estimate radial distortion k1 too");
   calibrate->add_flag("--overwrite", co.overwrite, "Replace an existing CAL.yaml");
 
@@ -206,11 +223,11 @@ int main(int argc, char** argv) {
     }
     if (video->parsed()) {
       const soty::vision::VideoRecordSummary s = soty::vision::RecordVideo(vo);
-      std::printf("recorded %lld frames to %s: ball missed in %lld, nothing found in %lld; "
-                  "detection %.3f ms CPU per frame\n",
-                  static_cast<long long>(s.frames), vo.out.c_str(),
-                  static_cast<long long>(s.ball_missed), static_cast<long long>(s.empty_frames),
-                  1e3 * s.cpu_seconds_per_frame);
+      std::printf(
+          "recorded %lld frames to %s: ball missed in %lld, nothing found in %lld; "
+          "detection %.3f ms CPU per frame\n",
+          static_cast<long long>(s.frames), vo.out.c_str(), static_cast<long long>(s.ball_missed),
+          static_cast<long long>(s.empty_frames), 1e3 * s.cpu_seconds_per_frame);
       return soty::app::kExitOk;
     }
     if (render->parsed()) {
@@ -225,27 +242,33 @@ int main(int argc, char** argv) {
     }
     if (calibrate->parsed()) {
       const soty::vision::CalibrateSummary s = soty::vision::RunCalibration(co);
-      std::printf("wrote %s: %d field marks, reprojection error %.2f px, %d colour classes\n",
-                  co.out.c_str(), s.marks, s.reprojection_error, s.classes);
+      std::printf(
+          "wrote %s: %d field marks (%d refined on the image), reprojection error "
+          "%.2f px (as clicked: %.2f px), %d colour classes; positions at the robots' "
+          "top uncertain by %.2f mm median, %.2f mm at worst over the field\n",
+          co.out.c_str(), s.marks, s.refined, s.reprojection_error, s.clicks_error, s.classes,
+          1e3 * s.uncertainty.median, 1e3 * s.uncertainty.max);
       return soty::app::kExitOk;
     }
     if (compare->parsed()) {
       const soty::vision::AccuracyReport r = soty::vision::CompareToTruth(
           soty::io::ReadGameLog(truth_path), soty::io::ReadGameLog(measured_path));
-      std::printf("frames %lld; position error median %.2f mm, p99 %.2f mm; heading error "
-                  "median %.3f deg, p99 %.3f deg; found %lld of %lld visible (%.3f%%), %lld "
-                  "false, %lld swaps\n",
-                  static_cast<long long>(r.frames), 1e3 * r.position_median, 1e3 * r.position_p99,
-                  r.heading_median * 180.0 / 3.141592653589793,
-                  r.heading_p99 * 180.0 / 3.141592653589793, static_cast<long long>(r.found),
-                  static_cast<long long>(r.visible), 100.0 * r.found_ratio(),
-                  static_cast<long long>(r.false_found), static_cast<long long>(r.swaps));
-      std::printf("robots: median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%); ball: "
-                  "median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%)\n",
-                  1e3 * r.robot_median, 1e3 * r.robot_p99, static_cast<long long>(r.robots_found),
-                  static_cast<long long>(r.robots_visible), 100.0 * r.robots_found_ratio(),
-                  1e3 * r.ball_median, 1e3 * r.ball_p99, static_cast<long long>(r.ball_found),
-                  static_cast<long long>(r.ball_visible), 100.0 * r.ball_found_ratio());
+      std::printf(
+          "frames %lld; position error median %.2f mm, p99 %.2f mm; heading error "
+          "median %.3f deg, p99 %.3f deg; found %lld of %lld visible (%.3f%%), %lld "
+          "false, %lld swaps\n",
+          static_cast<long long>(r.frames), 1e3 * r.position_median, 1e3 * r.position_p99,
+          r.heading_median * 180.0 / 3.141592653589793, r.heading_p99 * 180.0 / 3.141592653589793,
+          static_cast<long long>(r.found), static_cast<long long>(r.visible),
+          100.0 * r.found_ratio(), static_cast<long long>(r.false_found),
+          static_cast<long long>(r.swaps));
+      std::printf(
+          "robots: median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%); ball: "
+          "median %.2f mm, p99 %.2f mm, found %lld of %lld (%.3f%%)\n",
+          1e3 * r.robot_median, 1e3 * r.robot_p99, static_cast<long long>(r.robots_found),
+          static_cast<long long>(r.robots_visible), 100.0 * r.robots_found_ratio(),
+          1e3 * r.ball_median, 1e3 * r.ball_p99, static_cast<long long>(r.ball_found),
+          static_cast<long long>(r.ball_visible), 100.0 * r.ball_found_ratio());
       return soty::app::kExitOk;
     }
     if (repair->parsed()) {

@@ -30,6 +30,8 @@ bool CalibrateOptions::IsValid(std::string* why) const {
   if (!FieldGeometry::FromName(field_name)) return fail("--field: unknown preset");
   if (robots < 1 || robots > 3) return fail("--robots: in [1, 3]");
   if (!(focal >= 0.0 && std::isfinite(focal))) return fail("--focal: must be >= 0 pixels");
+  if (!(max_reprojection_error > 0.0 && std::isfinite(max_reprojection_error)))
+    return fail("--max-reprojection-error: must be > 0 pixels");
   return true;
 }
 
@@ -55,6 +57,214 @@ std::vector<std::string> SampledClasses(const PatchLayout& l, int robots) {
   return v;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Refining the clicked marks on the image
+
+namespace {
+
+// One field line through a mark: the rays from the mark along it (unit directions, metres of
+// the line on each) and what the line is: the edge of the carpet against a white wall (the
+// carpet on the side of `carpet`, a unit normal) or the white centre line (a ridge).
+struct MarkLine {
+  std::vector<std::pair<Vec2, double>> rays;
+  bool ridge = false;
+  Vec2 carpet;
+};
+
+std::vector<MarkLine> MarkLines(const FieldGeometry& f, int mark) {
+  const double hx = f.HalfLength(), hy = f.HalfWidth(), g = 0.5 * f.goal_width, c = f.corner;
+  const double centre_reach = std::min(0.15, 0.9 * f.centre_circle_radius);
+  const double r2 = 1.0 / std::sqrt(2.0);
+  auto edge = [](Vec2 dir, double len, Vec2 carpet) {
+    return MarkLine{{{dir, len}}, false, carpet};
+  };
+  switch (mark) {
+    case 0:
+    case 1:
+    case 2:
+    case 3: {  // goal posts: the side wall and the goal box's side
+      const double sx = mark < 2 ? -1.0 : 1.0, sy = mark % 2 == 0 ? -1.0 : 1.0;
+      return {edge({0.0, sy}, hy - c - g, {-sx, 0.0}), edge({sx, 0.0}, f.goal_depth, {0.0, -sy})};
+    }
+    case 4:  // the centre spot: on the centre line only
+      return {MarkLine{{{{0.0, 1.0}, centre_reach}, {{0.0, -1.0}, centre_reach}}, true, {}}};
+    case 5:
+    case 6: {  // the centre line's ends: the line and the wall it meets
+      const double sy = mark == 5 ? -1.0 : 1.0;
+      return {MarkLine{{{{0.0, -sy}, hy - f.centre_circle_radius}}, true, {}},
+              MarkLine{{{{1.0, 0.0}, hx - c}, {{-1.0, 0.0}, hx - c}}, false, {0.0, -sy}}};
+    }
+    default: {  // corner blocks' wall ends: the side wall and the block's diagonal
+      const int i = mark - 7;
+      const double sx = i < 2 ? -1.0 : 1.0, sy = i % 2 == 0 ? -1.0 : 1.0;
+      return {edge({-sx, 0.0}, f.length - 2.0 * c, {0.0, -sy}),
+              edge({sx * r2, -sy * r2}, c * std::sqrt(2.0), {-sx * r2, -sy * r2})};
+    }
+  }
+}
+
+// Bilinear grey level at a pixel (OpenCV's coordinates); -1 outside the image.
+double Grey(const cv::Mat& grey, Vec2 p) {
+  if (!(p.x >= 0.0 && p.y >= 0.0 && p.x <= grey.cols - 1.001 && p.y <= grey.rows - 1.001))
+    return -1.0;
+  const int x = static_cast<int>(p.x), y = static_cast<int>(p.y);
+  const double ax = p.x - x, ay = p.y - y;
+  const float* r0 = grey.ptr<float>(y);
+  const float* r1 = grey.ptr<float>(y + 1);
+  return (1 - ay) * ((1 - ax) * r0[x] + ax * r0[x + 1]) + ay * ((1 - ax) * r1[x] + ax * r1[x + 1]);
+}
+
+constexpr double kStep = 0.25;  // pixels between the samples of a profile
+
+// Where along `n` (a unit image direction, from the carpet to the wall) around `p` the edge is:
+// the strongest rise, then its half-contrast crossing. False if there is none clear.
+bool FindEdge(const cv::Mat& grey, Vec2 p, Vec2 n, double search, Vec2* at) {
+  const int m = static_cast<int>(std::ceil(search / kStep));
+  std::vector<double> g(static_cast<std::size_t>(2 * m + 1));
+  for (int i = -m; i <= m; ++i) {
+    g[i + m] = Grey(grey, p + n * (i * kStep));
+    if (g[i + m] < 0.0) return false;
+  }
+  int best = -1;
+  double rise = 0.0;
+  const int d = static_cast<int>(1.0 / kStep);  // a pixel apart
+  for (int i = d; i + d < static_cast<int>(g.size()); ++i)
+    if (g[i + d] - g[i - d] > rise) {
+      rise = g[i + d] - g[i - d];
+      best = i;
+    }
+  if (best < 0) return false;
+  const int w = static_cast<int>(3.0 / kStep);  // the levels: within 3 pixels either side
+  double lo = g[best], hi = g[best];
+  for (int i = std::max(0, best - w); i <= best; ++i) lo = std::min(lo, g[i]);
+  for (int i = best; i <= std::min(static_cast<int>(g.size()) - 1, best + w); ++i)
+    hi = std::max(hi, g[i]);
+  if (hi - lo < 40.0) return false;
+  const double mid = 0.5 * (lo + hi);
+  int i = best;
+  while (i > 0 && g[i] > mid) --i;
+  while (i + 1 < static_cast<int>(g.size()) && g[i + 1] <= mid) ++i;
+  if (i + 1 >= static_cast<int>(g.size()) || g[i + 1] == g[i]) return false;
+  const double s = (i + (mid - g[i]) / (g[i + 1] - g[i]) - m) * kStep;
+  *at = p + n * s;
+  return true;
+}
+
+// The centre of a thin bright line crossing the profile along `n` around `p`.
+bool FindRidge(const cv::Mat& grey, Vec2 p, Vec2 n, double search, Vec2* at) {
+  const int m = static_cast<int>(std::ceil(search / kStep));
+  std::vector<double> g(static_cast<std::size_t>(2 * m + 1));
+  for (int i = -m; i <= m; ++i) {
+    g[i + m] = Grey(grey, p + n * (i * kStep));
+    if (g[i + m] < 0.0) return false;
+  }
+  std::vector<double> sorted = g;
+  std::nth_element(sorted.begin(), sorted.begin() + m, sorted.end());
+  const double base = sorted[m];
+  const int best = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
+  const double peak = g[best] - base;
+  if (peak < 30.0) return false;
+  const int w = static_cast<int>(2.0 / kStep);
+  double sw = 0.0, ss = 0.0;
+  for (int i = std::max(0, best - w); i <= std::min(2 * m, best + w); ++i) {
+    const double v = std::max(0.0, g[i] - base - 0.2 * peak);
+    sw += v;
+    ss += v * (i - m) * kStep;
+  }
+  if (sw <= 0.0) return false;
+  *at = p + n * (ss / sw);
+  return true;
+}
+
+// A straight line through points (total least squares), with one pass dropping outliers.
+bool FitLine(std::vector<Vec2> pts, Vec2* point, Vec2* dir) {
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pts.size() < 4) return false;
+    Vec2 c;
+    for (Vec2 q : pts) c = c + q;
+    c = c / static_cast<double>(pts.size());
+    double sxx = 0, syy = 0, sxy = 0;
+    for (Vec2 q : pts) {
+      sxx += (q.x - c.x) * (q.x - c.x);
+      syy += (q.y - c.y) * (q.y - c.y);
+      sxy += (q.x - c.x) * (q.y - c.y);
+    }
+    const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    *point = c;
+    *dir = {std::cos(angle), std::sin(angle)};
+    const Vec2 nrm{-dir->y, dir->x};
+    std::vector<double> res;
+    for (Vec2 q : pts) res.push_back(std::abs(Dot(q - c, nrm)));
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double cut = std::max(0.5, 3.0 * sorted[sorted.size() / 2]);
+    std::vector<Vec2> kept;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (res[i] <= cut) kept.push_back(pts[i]);
+    if (kept.size() == pts.size()) return true;
+    pts = std::move(kept);
+  }
+  return pts.size() >= 4;
+}
+
+}  // namespace
+
+bool RefineMark(const cv::Mat& image, const CameraModel& rough, const FieldGeometry& field,
+                int mark, double search, Vec2* refined) {
+  const std::vector<FieldMark> marks = CalibrationMarks(field);
+  if (mark < 0 || mark >= static_cast<int>(marks.size()) || image.empty()) return false;
+  cv::Mat grey;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(grey, CV_32F);
+  } else {
+    image.convertTo(grey, CV_32F);
+  }
+  const Vec2 at = marks[mark].at;
+  auto project = [&](Vec2 q, Vec2* px) { return rough.Project({q.x, q.y, 0.0}, px); };
+  Vec2 mark_px;
+  if (!project(at, &mark_px)) return false;
+  std::vector<std::pair<Vec2, Vec2>> lines;  // (point, direction), pixels
+  for (const MarkLine& line : MarkLines(field, mark)) {
+    std::vector<Vec2> found;
+    for (const auto& [dir, len] : line.rays) {
+      for (double d = 0.015; d <= std::min(0.12, len - 0.01); d += 0.004) {
+        const Vec2 q = at + dir * d;
+        Vec2 p, a, b;
+        if (!project(q, &p) || !project(q - dir * 0.002, &a) || !project(q + dir * 0.002, &b))
+          continue;
+        const Vec2 t = (b - a) / (b - a).Norm();
+        Vec2 n{-t.y, t.x};
+        if (!line.ridge) {
+          Vec2 c;
+          if (!project(q + line.carpet * 0.005, &c)) continue;
+          if (Dot(n, p - c) < 0.0) n = n * -1.0;  // from the carpet towards the wall
+        }
+        Vec2 e;
+        if (line.ridge ? FindRidge(grey, p, n, search, &e) : FindEdge(grey, p, n, search, &e))
+          found.push_back(e);
+      }
+    }
+    Vec2 point, dir;
+    if (!FitLine(found, &point, &dir)) return false;
+    lines.emplace_back(point, dir);
+  }
+  Vec2 out;
+  if (lines.size() == 1) {  // onto the line, nearest to where the rough camera puts the mark
+    const auto& [p, u] = lines[0];
+    out = p + u * Dot(mark_px - p, u);
+  } else {
+    const auto& [p, u] = lines[0];
+    const auto& [q, v] = lines[1];
+    const double den = Cross(u, v);
+    if (std::abs(den) < 0.2) return false;  // nearly parallel in the image
+    out = p + u * (Cross(q - p, v) / den);
+  }
+  if (Distance(out, mark_px) > search + 1.0) return false;
+  *refined = out;
+  return true;
+}
+
 struct CalibrationSession::Impl {
   FieldGeometry field;
   PatchLayout layout;
@@ -71,6 +281,10 @@ struct CalibrationSession::Impl {
   std::vector<Step> steps;
   CameraModel fitted;
   bool has_fit = false;
+  double clicks_rms = 0.0;                  // pixels, the fit to the raw clicks
+  int refined = 0;                          // marks refined by the last Solve
+  std::vector<cv::Point2f> refined_pixels;  // where they went
+  PositionUncertainty uncertainty;
 
   std::size_t total() const { return marks.size() + colours.size(); }
 };
@@ -90,6 +304,16 @@ CalibrationSession::~CalibrationSession() = default;
 
 bool CalibrationSession::Done() const {
   return impl_->steps.size() >= impl_->total();
+}
+
+int CalibrationSession::marks_refined() const {
+  return impl_->refined;
+}
+double CalibrationSession::clicks_reprojection_error() const {
+  return impl_->clicks_rms;
+}
+PositionUncertainty CalibrationSession::uncertainty() const {
+  return impl_->uncertainty;
 }
 
 int CalibrationSession::marks_clicked() const {
@@ -175,22 +399,12 @@ void CalibrationSession::Draw(cv::Mat* out) const {
               cv::LINE_AA);
 }
 
-Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
-  Impl& m = *impl_;
-  if (!Done()) throw UsageError("calibration: not every mark and colour has been clicked");
-  std::vector<cv::Point3f> object;
-  std::vector<cv::Point2f> image;
-  for (std::size_t i = 0; i < m.marks.size(); ++i) {
-    if (m.steps[i].skipped) continue;
-    object.emplace_back(static_cast<float>(m.marks[i].at.x), static_cast<float>(m.marks[i].at.y),
-                        0.f);
-    image.emplace_back(static_cast<float>(m.steps[i].pixel.x),
-                       static_cast<float>(m.steps[i].pixel.y));
-  }
-  if (object.size() < 6)
-    throw UsageError("calibration: " + std::to_string(object.size()) +
-                     " field marks clicked, at least 6 are needed");
-  const int w = m.image.cols, h = m.image.rows;
+namespace {
+
+// One planar view's camera by cv::calibrateCamera: the pose, the focal length unless fixed,
+// k1 if asked; principal point at the image centre, square pixels.
+CameraModel FitCamera(const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image,
+                      int w, int h, const CalibrateOptions& o, double* rms) {
   const double f0 = o.focal > 0.0 ? o.focal : static_cast<double>(w);
   cv::Mat k = (cv::Mat_<double>(3, 3) << f0, 0, 0.5 * (w - 1), 0, f0, 0.5 * (h - 1), 0, 0, 1);
   cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);
@@ -219,6 +433,156 @@ Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
   for (int i = 0; i < 5; ++i) cam.dist[i] = dist.at<double>(0, i);
   for (int i = 0; i < 9; ++i) cam.rotation[i] = r.at<double>(i / 3, i % 3);
   for (int i = 0; i < 3; ++i) cam.translation[i] = tvecs[0].at<double>(i, 0);
+  return cam;
+}
+
+// The camera with its free parameters moved by `dp`: rotation vector (3), translation (3),
+// then the focal length and k1 when they were fitted.
+CameraModel Perturbed(const CameraModel& cam, const std::vector<double>& dp, bool focal, bool k1) {
+  CameraModel c = cam;
+  cv::Mat r(3, 3, CV_64F), rv;
+  for (int i = 0; i < 9; ++i) r.at<double>(i / 3, i % 3) = cam.rotation[i];
+  cv::Rodrigues(r, rv);
+  for (int i = 0; i < 3; ++i) rv.at<double>(i, 0) += dp[i];
+  cv::Rodrigues(rv, r);
+  for (int i = 0; i < 9; ++i) c.rotation[i] = r.at<double>(i / 3, i % 3);
+  for (int i = 0; i < 3; ++i) c.translation[i] += dp[3 + i];
+  std::size_t j = 6;
+  if (focal) {
+    c.fx += dp[j];
+    c.fy += dp[j++];
+  }
+  if (k1) c.dist[0] += dp[j];
+  return c;
+}
+
+// What the residuals of the fit leave uncertain at `height` (PositionUncertainty).
+PositionUncertainty Uncertainty(const CameraModel& cam, const std::vector<cv::Point3f>& object,
+                                double rms, bool focal, bool k1, const FieldGeometry& field,
+                                double height) {
+  const int m = 6 + (focal ? 1 : 0) + (k1 ? 1 : 0);
+  const int n = 2 * static_cast<int>(object.size());
+  PositionUncertainty u;
+  if (n <= m) return u;
+  const double sigma2 = rms * rms * n / (n - m);  // per coordinate, unbiased
+  const std::vector<double> steps{1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-3, 1e-6};
+  auto step = [&](int i) { return i < 6 ? steps[i] : (focal && i == 6 ? 1e-3 : 1e-6); };
+  // J: d(pixels of the marks) / d(parameters), by central differences.
+  cv::Mat jac(n, m, CV_64F);
+  for (int i = 0; i < m; ++i) {
+    std::vector<double> dp(static_cast<std::size_t>(m), 0.0);
+    dp[i] = step(i);
+    const CameraModel a = Perturbed(cam, dp, focal, k1);
+    dp[i] = -step(i);
+    const CameraModel b = Perturbed(cam, dp, focal, k1);
+    for (std::size_t k = 0; k < object.size(); ++k) {
+      Vec2 pa, pb;
+      a.Project({object[k].x, object[k].y, 0.0}, &pa);
+      b.Project({object[k].x, object[k].y, 0.0}, &pb);
+      jac.at<double>(static_cast<int>(2 * k), i) = (pa.x - pb.x) / (2 * step(i));
+      jac.at<double>(static_cast<int>(2 * k + 1), i) = (pa.y - pb.y) / (2 * step(i));
+    }
+  }
+  cv::Mat cov;
+  if (cv::invert(jac.t() * jac, cov, cv::DECOMP_SVD) <= 0.0) return u;
+  cov *= sigma2;
+  std::vector<double> sds;
+  for (double fx = -0.9; fx <= 0.91; fx += 0.15)
+    for (double fy = -0.9; fy <= 0.91; fy += 0.15) {
+      const Vec2 q{fx * field.HalfLength(), fy * field.HalfWidth()};
+      Vec2 px;
+      if (!cam.Project({q.x, q.y, height}, &px)) continue;
+      // G: d(position where the ray through px meets the plane) / d(parameters).
+      cv::Mat g(2, m, CV_64F);
+      bool ok = true;
+      for (int i = 0; i < m && ok; ++i) {
+        std::vector<double> dp(static_cast<std::size_t>(m), 0.0);
+        dp[i] = step(i);
+        Vec2 qa, qb;
+        ok = Perturbed(cam, dp, focal, k1).BackProject(px, height, &qa);
+        dp[i] = -step(i);
+        ok = ok && Perturbed(cam, dp, focal, k1).BackProject(px, height, &qb);
+        g.at<double>(0, i) = (qa.x - qb.x) / (2 * step(i));
+        g.at<double>(1, i) = (qa.y - qb.y) / (2 * step(i));
+      }
+      if (!ok) continue;
+      const cv::Mat c = g * cov * g.t();
+      sds.push_back(std::sqrt(std::max(0.0, c.at<double>(0, 0) + c.at<double>(1, 1))));
+    }
+  if (sds.empty()) return u;
+  std::sort(sds.begin(), sds.end());
+  u.median = sds[sds.size() / 2];
+  u.max = sds.back();
+  return u;
+}
+
+std::string OtherPresets(const std::string& name) {
+  std::string s;
+  for (const char* p : {"mirosot96", "vss3v3"})
+    if (name != p) s += (s.empty() ? "--field " : " or --field ") + std::string(p);
+  return s;
+}
+
+}  // namespace
+
+Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
+  Impl& m = *impl_;
+  if (!Done()) throw UsageError("calibration: not every mark and colour has been clicked");
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  std::vector<int> index;  // mark of each point
+  for (std::size_t i = 0; i < m.marks.size(); ++i) {
+    if (m.steps[i].skipped) continue;
+    object.emplace_back(static_cast<float>(m.marks[i].at.x), static_cast<float>(m.marks[i].at.y),
+                        0.f);
+    image.emplace_back(static_cast<float>(m.steps[i].pixel.x),
+                       static_cast<float>(m.steps[i].pixel.y));
+    index.push_back(static_cast<int>(i));
+  }
+  if (object.size() < 6)
+    throw UsageError("calibration: " + std::to_string(object.size()) +
+                     " field marks clicked, at least 6 are needed");
+  const int w = m.image.cols, h = m.image.rows;
+  auto refuse = [&](double err, const char* what) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.2f px, more than %.2f px", err, o.max_reprojection_error);
+    throw UsageError("calibration: the " + std::string(what) + " do not fit a " + m.field.name +
+                     " field: reprojection error " + buf + ". Is it another field (" +
+                     OtherPresets(m.field.name) +
+                     ")? Otherwise a mark was clicked in the wrong place or order (u undoes)" +
+                     (o.distortion ? "" : ", or the lens bends the lines (--distortion)"));
+  };
+  CameraModel cam = FitCamera(object, image, w, h, o, &m.clicks_rms);
+  *rms = m.clicks_rms;
+  m.refined = 0;
+  if (m.clicks_rms > o.max_reprojection_error) refuse(m.clicks_rms, "clicked marks");
+  if (o.refine) {
+    // Twice: the second search around the first refined fit's prediction, narrower.
+    double search = std::clamp(3.0 * m.clicks_rms + 3.0, 4.0, 10.0);
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<cv::Point2f> refined = image;
+      int n = 0;
+      for (std::size_t k = 0; k < index.size(); ++k) {
+        Vec2 px;
+        if (RefineMark(m.image, cam, m.field, index[k], search, &px)) {
+          refined[k] = cv::Point2f(static_cast<float>(px.x), static_cast<float>(px.y));
+          ++n;
+        }
+      }
+      if (n == 0) break;
+      double err = 0.0;
+      const CameraModel c = FitCamera(object, refined, w, h, o, &err);
+      if (err > *rms && pass > 0) break;  // no better than the first pass: keep it
+      cam = c;
+      *rms = err;
+      m.refined = n;
+      m.refined_pixels = refined;
+      search = std::clamp(3.0 * err + 2.0, 3.0, search);
+    }
+  }
+  if (*rms > o.max_reprojection_error) refuse(*rms, "refined marks");
+  m.uncertainty =
+      Uncertainty(cam, object, *rms, o.focal <= 0.0, o.distortion, m.field, m.layout.robot_height);
   m.fitted = cam;
   m.has_fit = true;
 
@@ -317,8 +681,12 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
         throw DataError(source, "frame " + std::to_string(o.frame), "cannot read that frame");
     }
   }
-  CalibrationSession session(*FieldGeometry::FromName(o.field_name), PatchLayout{}, o.robots,
-                             image);
+  const PatchLayout layout = o.layout.empty() ? PatchLayout{} : ReadPatchLayout(o.layout);
+  if (o.robots > static_cast<int>(layout.id_colours.size()))
+    throw DataError(o.layout, "layout.id_colours",
+                    "names " + std::to_string(layout.id_colours.size()) +
+                        " id colours, fewer than --robots " + std::to_string(o.robots));
+  CalibrationSession session(*FieldGeometry::FromName(o.field_name), layout, o.robots, image);
   cv::Mat shown;
   try {
     cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE);
@@ -365,6 +733,9 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
     throw DataError(o.screenshot, "", "cannot write the screenshot");
   WriteCalibration(o.out, cal, o.overwrite);
   summary.marks = session.marks_clicked();
+  summary.refined = session.marks_refined();
+  summary.clicks_error = session.clicks_reprojection_error();
+  summary.uncertainty = session.uncertainty();
   summary.classes = static_cast<int>(cal.classes.size());
   return summary;
 }

@@ -1,7 +1,7 @@
 #include "soty/vision/calibration.hpp"
 
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -92,6 +92,19 @@ void WriteStrings(cv::FileStorage& fs, const std::string& key, std::span<const s
   fs << "]";
 }
 
+bool LayoutIsValid(const PatchLayout& l, std::string* why) {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  for (double v : {l.patch_size, l.robot_size, l.robot_height, l.ball_radius})
+    if (!(v > 0.0 && v < 1.0)) return fail("layout: sizes must be in (0, 1) metres");
+  if (Distance(l.team_offset, l.id_offset) < 0.5 * l.patch_size)
+    return fail("layout: team_offset and id_offset are too close to give a heading");
+  if (l.id_colours.empty()) return fail("layout.id_colours: names no colour");
+  return true;
+}
+
 }  // namespace
 
 int Calibration::ClassIndex(const std::string& name) const {
@@ -126,10 +139,7 @@ bool Calibration::IsValid(std::string* why) const {
       return fail(at + ".min_brightness, max_brightness: need 0 <= min < max <= 255");
   }
   const PatchLayout& l = layout;
-  for (double v : {l.patch_size, l.robot_size, l.robot_height, l.ball_radius})
-    if (!(v > 0.0 && v < 1.0)) return fail("layout: sizes must be in (0, 1) metres");
-  if (Distance(l.team_offset, l.id_offset) < 0.5 * l.patch_size)
-    return fail("layout: team_offset and id_offset are too close to give a heading");
+  if (!LayoutIsValid(l, why)) return false;
   auto need = [&](const std::string& colour, const std::string& field_name) {
     if (ClassIndex(colour) < 0) {
       if (why) *why = field_name + ": no colour class named '" + colour + "' in classes";
@@ -183,6 +193,7 @@ DataError YamlError(const std::string& path, const cv::Exception& e) {
 namespace {
 
 Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& path);
+PatchLayout ReadLayoutNode(const Reader& r, const cv::FileNode& lay);
 
 // A calibration file is one YAML document whose top level is a block map. OpenCV 4.6's parser
 // loops for ever on some texts that are not (tests/vision/data/fuzz-opencv-hang.yaml:
@@ -197,7 +208,7 @@ Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& pa
 // Files OpenCV writes (WriteCalibration) and hand-written maps pass unchanged.
 void CheckOneYamlMap(std::string_view text, const std::string& name) {
   std::size_t first_indent = std::string_view::npos;
-  bool ended = false;  // a `...` line was seen
+  bool ended = false;   // a `...` line was seen
   bool opened = false;  // a `---` line was seen before the first key
   std::size_t line_no = 0;
   for (std::size_t pos = 0; pos <= text.size();) {
@@ -226,7 +237,8 @@ void CheckOneYamlMap(std::string_view text, const std::string& name) {
         continue;
       }
       const char c = content[0];
-      if (c == '-' || c == '[' || c == '{' || c == '%' || content.find(':') == std::string_view::npos)
+      if (c == '-' || c == '[' || c == '{' || c == '%' ||
+          content.find(':') == std::string_view::npos)
         throw DataError(name, where,
                         "not valid YAML for a calibration file: the top level must be a map of "
                         "keys (name: value)");
@@ -253,7 +265,9 @@ void CheckOneYamlMap(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-Calibration ReadCalibration(const std::string& path) {
+namespace {
+
+std::string ReadYamlFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw DataError(path, "", "no such file");
   if (std::filesystem::is_directory(path, ec)) throw DataError(path, "", "is a directory");
@@ -269,16 +283,16 @@ Calibration ReadCalibration(const std::string& path) {
       throw DataError(path, "", "larger than 16 MiB: not a calibration file");
   }
   if (in.bad()) throw DataError(path, "", "cannot read: " + io::OsReason(errno));
-  return ReadCalibrationText(text, path);
+  return text;
 }
 
-Calibration ReadCalibrationText(std::string_view text, const std::string& name) {
+// The checked text as an OpenCV FileStorage (READ | MEMORY).
+void OpenYaml(std::string_view text, const std::string& name, cv::FileStorage& fs) {
   if (text.empty()) throw DataError(name, "", "is empty");
   // OpenCV's in-memory YAML parser reads up to a NUL; text with a NUL is not a YAML file.
   if (text.find('\0') != std::string_view::npos)
     throw DataError(name, "", "not valid YAML: contains a NUL byte");
   CheckOneYamlMap(text, name);
-  cv::FileStorage fs;
   try {
     if (!fs.open(std::string(text),
                  cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML))
@@ -290,10 +304,57 @@ Calibration ReadCalibrationText(std::string_view text, const std::string& name) 
     // (found by fuzz/calibration_fuzz.cpp).
     throw DataError(name, "", std::string("not valid YAML: ") + e.what());
   }
+}
+
+}  // namespace
+
+Calibration ReadCalibration(const std::string& path) {
+  return ReadCalibrationText(ReadYamlFile(path), path);
+}
+
+Calibration ReadCalibrationText(std::string_view text, const std::string& name) {
+  cv::FileStorage fs;
+  OpenYaml(text, name, fs);
   return ReadCalibrationFrom(fs, name);
 }
 
+PatchLayout ReadPatchLayout(const std::string& path) {
+  cv::FileStorage fs;
+  OpenYaml(ReadYamlFile(path), path, fs);
+  const Reader r(path);
+  PatchLayout l;
+  try {
+    l = ReadLayoutNode(r, r.Child(fs.root(), "", "layout"));
+  } catch (const cv::Exception& e) {
+    throw DataError(path, "layout", std::string("cannot read: ") + e.err);
+  }
+  std::string why;
+  if (!LayoutIsValid(l, &why)) {
+    const std::size_t colon = why.find(": ");
+    throw DataError(path, why.substr(0, colon), why.substr(colon + 2));
+  }
+  return l;
+}
+
 namespace {
+
+PatchLayout ReadLayoutNode(const Reader& r, const cv::FileNode& lay) {
+  PatchLayout l;
+  const std::vector<double> to = r.Numbers(lay, "layout", "team_offset", 2);
+  const std::vector<double> io = r.Numbers(lay, "layout", "id_offset", 2);
+  l.team_offset = {to[0], to[1]};
+  l.id_offset = {io[0], io[1]};
+  l.patch_size = r.Number(lay, "layout", "patch_size");
+  l.robot_size = r.Number(lay, "layout", "robot_size");
+  l.robot_height = r.Number(lay, "layout", "robot_height");
+  l.ball_radius = r.Number(lay, "layout", "ball_radius");
+  const std::vector<std::string> tc = r.Strings(lay, "layout", "team_colours");
+  if (tc.size() != 2) throw DataError(r.file(), "layout.team_colours", "must name 2 classes");
+  l.team_colours = {tc[0], tc[1]};
+  l.id_colours = r.Strings(lay, "layout", "id_colours");
+  l.ball_colour = r.String(lay, "layout", "ball_colour");
+  return l;
+}
 
 Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& path) {
   const Reader r(path);
@@ -305,7 +366,8 @@ Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& pa
     const int version = r.Int(root, "", "version");
     if (version != kCalibrationVersion)
       throw DataError(path, "version",
-                      "version " + std::to_string(version) + " is not supported (this build reads " +
+                      "version " + std::to_string(version) +
+                          " is not supported (this build reads " +
                           std::to_string(kCalibrationVersion) + ")");
     const cv::FileNode cam = r.Child(root, "", "camera");
     CameraModel& m = c.camera;
@@ -349,21 +411,7 @@ Calibration ReadCalibrationFrom(const cv::FileStorage& fs, const std::string& pa
       c.classes.push_back(cc);
     }
 
-    const cv::FileNode lay = r.Child(root, "", "layout");
-    PatchLayout& l = c.layout;
-    const std::vector<double> to = r.Numbers(lay, "layout", "team_offset", 2);
-    const std::vector<double> io = r.Numbers(lay, "layout", "id_offset", 2);
-    l.team_offset = {to[0], to[1]};
-    l.id_offset = {io[0], io[1]};
-    l.patch_size = r.Number(lay, "layout", "patch_size");
-    l.robot_size = r.Number(lay, "layout", "robot_size");
-    l.robot_height = r.Number(lay, "layout", "robot_height");
-    l.ball_radius = r.Number(lay, "layout", "ball_radius");
-    const std::vector<std::string> tc = r.Strings(lay, "layout", "team_colours");
-    if (tc.size() != 2) throw DataError(path, "layout.team_colours", "must name 2 classes");
-    l.team_colours = {tc[0], tc[1]};
-    l.id_colours = r.Strings(lay, "layout", "id_colours");
-    l.ball_colour = r.String(lay, "layout", "ball_colour");
+    c.layout = ReadLayoutNode(r, r.Child(root, "", "layout"));
 
     const cv::FileNode robots = r.Child(root, "", "robots");
     if (!robots.isSeq()) throw DataError(path, "robots", "must be a list");
@@ -410,7 +458,8 @@ void WriteCalibration(const std::string& path, const Calibration& c, bool overwr
     if (!fs.isOpened()) throw DataError(path, "", "cannot write");
     fs << "format" << kCalibrationFormat << "version" << kCalibrationVersion;
     const CameraModel& m = c.camera;
-    fs << "camera" << "{";
+    fs << "camera"
+       << "{";
     fs << "image_width" << m.width << "image_height" << m.height;
     fs << "fx" << m.fx << "fy" << m.fy << "cx" << m.cx << "cy" << m.cy;
     WriteNumbers(fs, "dist_coeffs", m.dist);
@@ -419,22 +468,26 @@ void WriteCalibration(const std::string& path, const Calibration& c, bool overwr
     const std::array<double, 9> h = m.GroundHomography();
     WriteNumbers(fs, "ground_homography", h);  // derived, for readers; ignored when read
     fs << "}";
-    fs << "field" << "{";
+    fs << "field"
+       << "{";
     fs << "name" << c.field.name << "length" << c.field.length << "width" << c.field.width
        << "goal_width" << c.field.goal_width << "goal_depth" << c.field.goal_depth << "corner"
        << c.field.corner << "wall_thickness" << c.field.wall_thickness << "centre_circle_radius"
        << c.field.centre_circle_radius;
     fs << "}";
-    fs << "classes" << "[";
+    fs << "classes"
+       << "[";
     for (const ColourClass& cc : c.classes) {
-      fs << "{" << "name" << cc.name;
+      fs << "{"
+         << "name" << cc.name;
       WriteNumbers(fs, "rgb", cc.rgb);
       fs << "chroma_radius" << cc.chroma_radius << "min_brightness" << cc.min_brightness
          << "max_brightness" << cc.max_brightness << "}";
     }
     fs << "]";
     const PatchLayout& l = c.layout;
-    fs << "layout" << "{";
+    fs << "layout"
+       << "{";
     const double to[2] = {l.team_offset.x, l.team_offset.y};
     const double io[2] = {l.id_offset.x, l.id_offset.y};
     WriteNumbers(fs, "team_offset", to);
@@ -445,9 +498,11 @@ void WriteCalibration(const std::string& path, const Calibration& c, bool overwr
     WriteStrings(fs, "id_colours", l.id_colours);
     fs << "ball_colour" << l.ball_colour;
     fs << "}";
-    fs << "robots" << "[";
+    fs << "robots"
+       << "[";
     for (std::size_t k = 0; k < c.robot_team.size(); ++k)
-      fs << "{:" << "team" << c.robot_team[k] << "id" << c.robot_id[k] << "}";
+      fs << "{:"
+         << "team" << c.robot_team[k] << "id" << c.robot_id[k] << "}";
     fs << "]";
     WriteStrings(fs, "team_names", c.team_names);
     const double sides[2] = {Sign(c.team_sides[0]), Sign(c.team_sides[1])};

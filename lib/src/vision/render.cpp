@@ -28,7 +28,9 @@ const cv::Scalar kLine(200, 200, 200);
 const cv::Scalar kRobotSide(55, 55, 55);
 const cv::Scalar kRobotTop(32, 32, 32);
 
-cv::Scalar Bgr(const std::array<double, 3>& rgb) { return cv::Scalar(rgb[2], rgb[1], rgb[0]); }
+cv::Scalar Bgr(const std::array<double, 3>& rgb) {
+  return cv::Scalar(rgb[2], rgb[1], rgb[0]);
+}
 
 // Projects a field polyline at height z, each edge cut into pieces of at most `step` metres so
 // that the lens's curvature shows; points in drawing coordinates (kShift bits).
@@ -135,10 +137,20 @@ Scene SceneAt(const io::GameLog& log, double t) {
 
 class Painter {
  public:
-  Painter(const Calibration& cal, const io::GameLogHeader& header)
-      : cal_(cal), header_(header) {
-    const CameraModel& cam = cal_.camera;
-    background_ = cv::Mat(cam.height, cam.width, CV_8UC3, kFloor);
+  Painter(const Calibration& cal, const io::GameLogHeader& header) : cal_(cal), header_(header) {
+    // The field is drawn once, at kSuper times the resolution without anti-aliasing, then
+    // averaged down: each pixel gets the share of it each surface covers. (OpenCV's
+    // anti-aliased fill grows a polygon by about half a pixel, which moved the carpet's edge
+    // against the walls outwards by that much.)
+    constexpr int kSuper = 4;
+    CameraModel cam = cal_.camera;
+    cam.width *= kSuper;
+    cam.height *= kSuper;
+    cam.fx *= kSuper;
+    cam.fy *= kSuper;
+    cam.cx = (cam.cx + 0.5) * kSuper - 0.5;  // pixel centres at integers in both images
+    cam.cy = (cam.cy + 0.5) * kSuper - 0.5;
+    cv::Mat big(cam.height, cam.width, CV_8UC3, kFloor);
     const FieldGeometry& f = cal_.field;
     const std::vector<Vec2> outline = f.Outline();
     // Walls: a band along the outline, then the carpet inside it.
@@ -148,25 +160,29 @@ class Painter {
     cam.Project({a.x, a.y, 0}, &px0);
     cam.Project({a.x + f.wall_thickness, a.y, 0}, &px1);
     const int thick = std::max(1, static_cast<int>(std::lround(2.0 * Distance(px0, px1))));
-    cv::polylines(background_, wall, true, kWall, thick, cv::LINE_AA, kShift);
-    FillPath(background_, wall, kCarpet);
-    // Centre line and circle, 3 mm of white.
-    std::vector<Vec2> line{{-0.0015, -f.HalfWidth()}, {0.0015, -f.HalfWidth()},
-                           {0.0015, f.HalfWidth()}, {-0.0015, f.HalfWidth()}};
-    FillPath(background_, ProjectPath(cam, line, 0.0, 0.02, true), kLine);
+    cv::polylines(big, wall, true, kWall, thick, cv::LINE_8, kShift);
+    FillPath(big, wall, kCarpet, false);
+    // Centre line and circle, 3 mm of white; the circle a pixel wide.
+    std::vector<Vec2> line{{-0.0015, -f.HalfWidth()},
+                           {0.0015, -f.HalfWidth()},
+                           {0.0015, f.HalfWidth()},
+                           {-0.0015, f.HalfWidth()}};
+    FillPath(big, ProjectPath(cam, line, 0.0, 0.02, true), kLine, false);
     std::vector<Vec2> circle;
     for (int i = 0; i < 96; ++i) {
       const double t = 2.0 * std::numbers::pi * i / 96;
       circle.push_back(FromPolar(f.centre_circle_radius, t));
     }
-    cv::polylines(background_, ProjectPath(cam, circle, 0.0, 0.01, true), true, kLine, 1,
-                  cv::LINE_AA, kShift);
+    cv::polylines(big, ProjectPath(cam, circle, 0.0, 0.01, true), true, kLine, kSuper, cv::LINE_8,
+                  kShift);
+    cv::resize(big, background_, cv::Size(cal_.camera.width, cal_.camera.height), 0, 0,
+               cv::INTER_AREA);
     ball_colour_ = Bgr(cal_.classes[cal_.ClassIndex(cal_.layout.ball_colour)].rgb);
     for (std::size_t k = 0; k < header_.robot_team.size(); ++k) {
-      team_colour_.push_back(Bgr(
-          cal_.classes[cal_.ClassIndex(cal_.layout.team_colours[header_.robot_team[k]])].rgb));
-      id_colour_.push_back(Bgr(
-          cal_.classes[cal_.ClassIndex(cal_.layout.id_colours[header_.robot_id[k]])].rgb));
+      team_colour_.push_back(
+          Bgr(cal_.classes[cal_.ClassIndex(cal_.layout.team_colours[header_.robot_team[k]])].rgb));
+      id_colour_.push_back(
+          Bgr(cal_.classes[cal_.ClassIndex(cal_.layout.id_colours[header_.robot_id[k]])].rgb));
     }
   }
 
@@ -182,13 +198,11 @@ class Painter {
     };
     std::vector<Item> items;
     const double rb = cal_.layout.ball_radius;
-    auto depth = [&](Vec2 p, double z) {
-      return std::hypot(p.x - e.x, p.y - e.y, z - e.z);
-    };
+    auto depth = [&](Vec2 p, double z) { return std::hypot(p.x - e.x, p.y - e.y, z - e.z); };
     items.push_back({depth(s.ball, rb), -1});
     for (std::size_t k = 0; k < s.robots.size(); ++k)
-      items.push_back({depth(s.robots[k].position, 0.5 * cal_.layout.robot_height),
-                       static_cast<int>(k)});
+      items.push_back(
+          {depth(s.robots[k].position, 0.5 * cal_.layout.robot_height), static_cast<int>(k)});
     std::sort(items.begin(), items.end(),
               [](const Item& a, const Item& b) { return a.depth > b.depth; });
     for (const Item& it : items) {
@@ -224,8 +238,8 @@ class Painter {
         continue;
       std::vector<cv::Point> hull_in;
       for (double z : {0.0, cal_.layout.robot_height}) {
-        const auto c = ProjectPath(cam, Square(s.robots[k], {}, cal_.layout.robot_size), z, 1.0,
-                                   true);
+        const auto c =
+            ProjectPath(cam, Square(s.robots[k], {}, cal_.layout.robot_size), z, 1.0, true);
         hull_in.insert(hull_in.end(), c.begin(), c.end());
       }
       std::vector<cv::Point> hull;
@@ -261,8 +275,8 @@ class Painter {
       if (Dot(normal, Vec2{e.x, e.y} - mid) <= 0.0) continue;
       std::vector<cv::Point> face;
       Vec2 px;
-      for (const Vec3& q : {Vec3{a.x, a.y, 0.0}, Vec3{b.x, b.y, 0.0}, Vec3{b.x, b.y, l.robot_height},
-                            Vec3{a.x, a.y, l.robot_height}}) {
+      for (const Vec3& q : {Vec3{a.x, a.y, 0.0}, Vec3{b.x, b.y, 0.0},
+                            Vec3{b.x, b.y, l.robot_height}, Vec3{a.x, a.y, l.robot_height}}) {
         if (!cam.Project(q, &px)) return;
         face.emplace_back(static_cast<int>(std::lround(px.x * kScale)),
                           static_cast<int>(std::lround(px.y * kScale)));
@@ -270,9 +284,11 @@ class Painter {
       FillPath(*img, face, kRobotSide);
     }
     FillPath(*img, ProjectPath(cam, base, l.robot_height, 1.0, true), kRobotTop);
-    FillPath(*img, ProjectPath(cam, Square(p, l.team_offset, l.patch_size), l.robot_height, 1.0, true),
+    FillPath(*img,
+             ProjectPath(cam, Square(p, l.team_offset, l.patch_size), l.robot_height, 1.0, true),
              team_colour_[k]);
-    FillPath(*img, ProjectPath(cam, Square(p, l.id_offset, l.patch_size), l.robot_height, 1.0, true),
+    FillPath(*img,
+             ProjectPath(cam, Square(p, l.id_offset, l.patch_size), l.robot_height, 1.0, true),
              id_colour_[k]);
   }
 
@@ -297,7 +313,8 @@ bool RenderOptions::IsValid(std::string* why) const {
   };
   if (width < 64 || height < 48 || width > 4096 || height > 4096)
     return fail("--width, --height: must be in [64, 4096] x [48, 4096] pixels");
-  if (!(camera_height > 0.3 && camera_height < 20.0)) return fail("--camera-height: in (0.3, 20) m");
+  if (!(camera_height > 0.3 && camera_height < 20.0))
+    return fail("--camera-height: in (0.3, 20) m");
   if (!(tilt_deg >= 0.0 && tilt_deg < 60.0)) return fail("--tilt: in [0, 60) degrees");
   if (!(focal >= 0.0 && std::isfinite(focal))) return fail("--focal: must be >= 0 pixels");
   if (!(margin >= 0.0 && margin < 0.5)) return fail("--margin: in [0, 0.5)");
@@ -338,8 +355,10 @@ Calibration RenderCalibration(const io::GameLogHeader& header, const RenderOptio
       Vec2 n;
       unit.Project({c.x, c.y, 0.0}, &n);
       const Vec2 d = n - Vec2{unit.cx, unit.cy};
-      if (std::abs(d.x) > 0) focal = std::min(focal, 0.5 * o.width * (1.0 - o.margin) / std::abs(d.x));
-      if (std::abs(d.y) > 0) focal = std::min(focal, 0.5 * o.height * (1.0 - o.margin) / std::abs(d.y));
+      if (std::abs(d.x) > 0)
+        focal = std::min(focal, 0.5 * o.width * (1.0 - o.margin) / std::abs(d.x));
+      if (std::abs(d.y) > 0)
+        focal = std::min(focal, 0.5 * o.height * (1.0 - o.margin) / std::abs(d.y));
     }
   }
   cal.camera = LookAt(o.width, o.height, focal, centre, target);
@@ -366,8 +385,8 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
 
   // Frames [first, last).
   const double t_start = log.time[0] + o.start;
-  std::int64_t first = std::lower_bound(log.time.begin(), log.time.end(), t_start - 1e-9) -
-                       log.time.begin();
+  std::int64_t first =
+      std::lower_bound(log.time.begin(), log.time.end(), t_start - 1e-9) - log.time.begin();
   std::int64_t last = n;
   if (o.duration > 0.0)
     last = std::lower_bound(log.time.begin(), log.time.end(), t_start + o.duration - 1e-9) -
@@ -405,7 +424,8 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
       g[x] = cv::Vec3f(v, v, v);
     }
   }
-  const double phase = 2.0 * std::numbers::pi * static_cast<double>(Mix64(o.seed) >> 11) * 0x1.0p-53;
+  const double phase =
+      2.0 * std::numbers::pi * static_cast<double>(Mix64(o.seed) >> 11) * 0x1.0p-53;
   cv::Mat sub, acc, noise(o.height, o.width, CV_32FC3), out;
   const std::size_t k = log.header.robot_team.size();
 
@@ -426,7 +446,8 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
       cv::accumulate(sub, acc);
     }
     const double light =
-        1.0 + o.flicker * std::sin(2.0 * std::numbers::pi * o.flicker_hz * (t - log.time[first]) + phase);
+        1.0 +
+        o.flicker * std::sin(2.0 * std::numbers::pi * o.flicker_hz * (t - log.time[first]) + phase);
     cv::multiply(acc, gain, acc, light / samples);
     if (o.noise > 0.0) {
       cv::RNG rng(Mix64(o.seed ^ Mix64(static_cast<std::uint64_t>(i) + 1)));
@@ -452,7 +473,8 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
   }
   writer.release();
   for (const io::Event& e : log.events)
-    if (e.frame >= first && e.frame < last) truth.events.push_back({e.frame - first, e.kind, e.team});
+    if (e.frame >= first && e.frame < last)
+      truth.events.push_back({e.frame - first, e.kind, e.team});
 
   if (!truth_path.empty()) {
     io::GameLogWriterOptions wo;
@@ -475,8 +497,7 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
     w.Close();
   }
   if (!calibration_path.empty()) WriteCalibration(calibration_path, cal, o.overwrite);
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return summary;
 }
 

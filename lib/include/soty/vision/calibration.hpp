@@ -21,11 +21,11 @@ inline constexpr int kCalibrationVersion = 1;
 /// so vignetting and flicker leave the class alone (the paper's normalised RGB), and the
 /// lookup table (ColourLut) makes it one memory read per pixel (ssl-vision's way).
 struct ColourClass {
-  std::string name;                 ///< e.g. "orange"; referred to by the layout
-  std::array<double, 3> rgb{};      ///< reference colour R, G, B in [0, 255]
-  double chroma_radius = 0.07;      ///< max distance in (r, g) chromaticity, dimensionless
-  double min_brightness = 30.0;     ///< grey levels [0, 255]
-  double max_brightness = 255.0;    ///< grey levels [0, 255]
+  std::string name;               ///< e.g. "orange"; referred to by the layout
+  std::array<double, 3> rgb{};    ///< reference colour R, G, B in [0, 255]
+  double chroma_radius = 0.07;    ///< max distance in (r, g) chromaticity, dimensionless
+  double min_brightness = 30.0;   ///< grey levels [0, 255]
+  double max_brightness = 255.0;  ///< grey levels [0, 255]
   bool operator==(const ColourClass&) const = default;
 };
 
@@ -40,7 +40,7 @@ struct PatchLayout {
   double robot_size = 0.075;        ///< metres, side of the square robot top
   double robot_height = 0.075;      ///< metres, height of the top above the carpet
   double ball_radius = 0.02135;     ///< metres
-  std::array<std::string, 2> team_colours{"blue", "yellow"};  ///< class of team 0, team 1
+  std::array<std::string, 2> team_colours{"blue", "yellow"};     ///< class of team 0, team 1
   std::vector<std::string> id_colours{"green", "pink", "cyan"};  ///< class of id 0, 1, 2, ...
   std::string ball_colour = "orange";
   bool operator==(const PatchLayout&) const = default;
@@ -72,6 +72,9 @@ std::vector<ColourClass> DefaultColourClasses();
 Calibration ReadCalibration(const std::string& path);
 /// The same from the file's text held in memory (`name` stands for the file in messages).
 Calibration ReadCalibrationText(std::string_view text, const std::string& name);
+/// The `layout` map of a YAML file (the keys of CAL.yaml's; a CAL.yaml will do), checked
+/// (sizes in (0, 1) m, offsets apart). Throws DataError naming the file and the field.
+PatchLayout ReadPatchLayout(const std::string& path);
 /// Writes it (atomically: PATH.tmp then rename). Throws DataError; refuses an existing file
 /// unless overwrite.
 void WriteCalibration(const std::string& path, const Calibration& calibration,
