@@ -70,10 +70,11 @@ TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
   // A rendered frame with known truth: click where the true camera shows each mark and patch.
   const fs::path v = dir_ / "cal.avi", truth_cal = dir_ / "cal-truth.yaml",
                  truth = dir_ / "cal.truth.h5";
-  ASSERT_EQ(RunApp("soty-record", "render " + game_ + " --out " + v.string() + " --calibration-out " +
-                                   truth_cal.string() + " --truth-out " + truth.string() +
-                                   " --codec ffv1 --tilt 10 --duration 0.2",
-                dir_)
+  ASSERT_EQ(RunApp("soty-record",
+                   "render " + game_ + " --out " + v.string() + " --calibration-out " +
+                       truth_cal.string() + " --truth-out " + truth.string() +
+                       " --codec ffv1 --tilt 10 --duration 0.2",
+                   dir_)
                 .code,
             0);
   const soty::vision::Calibration tc = soty::vision::ReadCalibration(truth_cal.string());
@@ -106,10 +107,10 @@ TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
   const fs::path cal = dir_ / "clicked.yaml", shot = dir_ / "calibrate.png";
   const double f = tc.camera.fx;
   AppRun r = RunApp("soty-record",
-                 "calibrate " + v.string() + " --out " + cal.string() + " --clicks " +
-                     (dir_ / "clicks.txt").string() + " --screenshot " + shot.string() +
-                     " --focal " + std::to_string(f),
-                 dir_, "DISPLAY=" + x.display() + " ");
+                    "calibrate " + v.string() + " --out " + cal.string() + " --clicks " +
+                        (dir_ / "clicks.txt").string() + " --screenshot " + shot.string() +
+                        " --focal " + std::to_string(f),
+                    dir_, "DISPLAY=" + x.display() + " ");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("11 field marks"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(shot));
@@ -128,19 +129,31 @@ TEST_F(Vision, CalibrationWindowDrivenByAClicksFileUnderXvfb) {
     }
   EXPECT_EQ(cc.classes.size(), 4u);
   // And it reads the video as well as the exact calibration does.
-  r = RunApp("soty-record", "video " + v.string() + " --calibration " + cal.string() + " --out " +
-                             (dir_ / "clicked.h5").string(),
-          dir_);
+  r = RunApp("soty-record",
+             "video " + v.string() + " --calibration " + cal.string() + " --out " +
+                 (dir_ / "clicked.h5").string(),
+             dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto a = soty::vision::CompareToTruth(t, ReadGameLog((dir_ / "clicked.h5").string()));
   EXPECT_GE(a.found_ratio(), 0.995);
   EXPECT_LE(a.position_median, 0.003);
+  // The same clicks fitted as another field's marks: refused, exit 2, naming the error and
+  // the field preset that fits; nothing written.
+  r = RunApp("soty-record",
+             "calibrate " + v.string() + " --out " + (dir_ / "wrong.yaml").string() + " --clicks " +
+                 (dir_ / "clicks.txt").string() + " --field vss3v3 --focal " + std::to_string(f),
+             dir_, "DISPLAY=" + x.display() + " ");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find("do not fit a vss3v3 field: reprojection error"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--field mirosot96"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "wrong.yaml"));
   // A clicks file that stops early is an error naming it.
   std::ofstream(dir_ / "short.txt") << "10 10\nskip\n";
   r = RunApp("soty-record",
-          "calibrate " + v.string() + " --out " + (dir_ / "short.yaml").string() + " --clicks " +
-              (dir_ / "short.txt").string(),
-          dir_, "DISPLAY=" + x.display() + " ");
+             "calibrate " + v.string() + " --out " + (dir_ / "short.yaml").string() + " --clicks " +
+                 (dir_ / "short.txt").string(),
+             dir_, "DISPLAY=" + x.display() + " ");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("short.txt"), std::string::npos) << r.err;
 }

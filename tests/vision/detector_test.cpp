@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,7 +17,9 @@
 namespace soty::vision {
 namespace {
 
-cv::Scalar Bgr(const ColourClass& c) { return cv::Scalar(c.rgb[2], c.rgb[1], c.rgb[0]); }
+cv::Scalar Bgr(const ColourClass& c) {
+  return cv::Scalar(c.rgb[2], c.rgb[1], c.rgb[0]);
+}
 
 TEST(ColourLutTest, TableHoldsTheRuleAtCellCentres) {
   const std::vector<ColourClass> classes = DefaultColourClasses();
@@ -121,6 +125,58 @@ TEST(DetectorTest, TrackerGatesADecoyAndNeverInventsTheBall) {
   o = d.Process(Frame(cal, {-0.3, -0.2}, nullptr), t);
   ASSERT_TRUE(o.ball_observed);
   EXPECT_LT(Distance(o.ball, {-0.3, -0.2}), 0.002);
+}
+
+// Draws robot k's two patches (team colour and id colour) at `pose` into `img`.
+void DrawRobot(const Calibration& cal, int k, const Pose& pose, cv::Mat* img) {
+  const PatchLayout& l = cal.layout;
+  const std::string colours[2] = {l.team_colours[cal.robot_team[k]], l.id_colours[cal.robot_id[k]]};
+  const Vec2 offsets[2] = {l.team_offset, l.id_offset};
+  for (int i = 0; i < 2; ++i) {
+    std::vector<cv::Point> pts;
+    const double h = 0.5 * l.patch_size;
+    for (Vec2 c : {Vec2{-h, -h}, Vec2{h, -h}, Vec2{h, h}, Vec2{-h, h}}) {
+      const Vec2 q = pose.position + Rotate(offsets[i] + c, pose.heading);
+      Vec2 px;
+      cal.camera.Project({q.x, q.y, l.robot_height}, &px);
+      pts.emplace_back(static_cast<int>(px.x * 256), static_cast<int>(px.y * 256));
+    }
+    cv::fillConvexPoly(*img, pts, Bgr(cal.classes[cal.ClassIndex(colours[i])]), cv::LINE_AA, 8);
+  }
+}
+
+TEST(DetectorTest, APlacementReseedsTheTracksAtOnce) {
+  const Calibration cal = StraightDown();
+  Detector d(cal);
+  double t = 0.0;
+  // Play: the ball rolls, robot 0 drives; then the referee places both (0.4 m and more away,
+  // far outside the gates) and the next frame shows them there.
+  for (int i = 0; i < 6; ++i, t += 1.0 / 60.0) {
+    cv::Mat img = Frame(cal, {0.3 + 0.5 * t, 0.1}, nullptr);
+    DrawRobot(cal, 0, {{-0.2 + 0.3 * t, -0.1}, 0.3}, &img);
+    const FrameObservation o = d.Process(img, t);
+    ASSERT_TRUE(o.ball_observed && o.robots_observed[0]) << i;
+    EXPECT_EQ(o.reseeded, 0) << i;
+  }
+  const Vec2 ball{0.0, 0.0};
+  const Pose robot{{-0.35, 0.0}, 0.0};
+  for (int i = 0; i < 3; ++i, t += 1.0 / 60.0) {
+    cv::Mat img = Frame(cal, ball, nullptr);
+    DrawRobot(cal, 0, robot, &img);
+    const FrameObservation o = d.Process(img, t);
+    ASSERT_TRUE(o.ball_observed) << i;
+    ASSERT_TRUE(o.robots_observed[0]) << i;
+    EXPECT_LT(Distance(o.ball, ball), 0.002) << i;
+    EXPECT_LT(Distance(o.robots[0].position, robot.position), 0.002) << i;
+    EXPECT_EQ(o.reseeded, i == 0 ? 2 : 0) << i;  // then tracked as usual: no jump velocity
+    EXPECT_EQ(o.gated, 0);
+  }
+  // Two balls far from the track: ambiguous, so the gate holds and says so.
+  const Vec2 decoy{0.5, -0.3};
+  const FrameObservation o = d.Process(Frame(cal, {-0.5, 0.3}, &decoy), t);
+  EXPECT_FALSE(o.ball_observed);
+  EXPECT_EQ(o.gated, 1);
+  EXPECT_EQ(o.reseeded, 0);
 }
 
 TEST(DetectorTest, OccludedDiscCentreUndoesTheSegmentsShift) {
