@@ -181,7 +181,7 @@ TEST(CalibrationSessionTest, TheWrongFieldIsRefusedNamingTheErrorAndTheOtherPres
   try {
     s.Solve(Fixed(truth), &rms);
     FAIL() << "accepted";
-  } catch (const UsageError& e) {
+  } catch (const DataError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("do not fit a mirosot96 field"), std::string::npos) << m;
     EXPECT_NE(m.find("reprojection error"), std::string::npos) << m;

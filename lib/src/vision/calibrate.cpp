@@ -546,11 +546,15 @@ Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
   auto refuse = [&](double err, const char* what) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.2f px, more than %.2f px", err, o.max_reprojection_error);
-    throw UsageError("calibration: the " + std::string(what) + " do not fit a " + m.field.name +
-                     " field: reprojection error " + buf + ". Is it another field (" +
-                     OtherPresets(m.field.name) +
-                     ")? Otherwise a mark was clicked in the wrong place or order (u undoes)" +
-                     (o.distortion ? "" : ", or the lens bends the lines (--distortion)"));
+    const std::string source = !o.clicks.empty()  ? o.clicks
+                               : !o.video.empty() ? o.video
+                                                  : "camera " + std::to_string(o.camera);
+    throw DataError(source, "",
+                    "the " + std::string(what) + " do not fit a " + m.field.name +
+                        " field: reprojection error " + buf + ". Is it another field (" +
+                        OtherPresets(m.field.name) +
+                        ")? Otherwise a mark was clicked in the wrong place or order (u undoes)" +
+                        (o.distortion ? "" : ", or the lens bends the lines (--distortion)"));
   };
   CameraModel cam = FitCamera(object, image, w, h, o, &m.clicks_rms);
   *rms = m.clicks_rms;

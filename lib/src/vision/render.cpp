@@ -475,6 +475,11 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
   for (const io::Event& e : log.events)
     if (e.frame >= first && e.frame < last)
       truth.events.push_back({e.frame - first, e.kind, e.team});
+  // A clip that stops before the log's end still ends: its truth is closed, not cut.
+  if (truth.num_frames() > 0 &&
+      std::none_of(truth.events.begin(), truth.events.end(),
+                   [](const io::Event& e) { return e.kind == EventKind::kEnd; }))
+    truth.events.push_back({truth.num_frames() - 1, EventKind::kEnd, -1});
 
   if (!truth_path.empty()) {
     io::GameLogWriterOptions wo;

@@ -87,8 +87,9 @@ class CalibrationSession {
   void Draw(cv::Mat* out) const;
   /// Fits the camera and returns the calibration (Done() must hold): a first fit to the clicks,
   /// then (options.refine) every mark refined on the image (RefineMark) and the fit again.
-  /// Throws UsageError if fewer than 6 marks were clicked, the fit fails, or its reprojection
-  /// error exceeds options.max_reprojection_error (naming it and the other field presets).
+  /// Throws UsageError if fewer than 6 marks were clicked or the fit fails; DataError (the
+  /// clicks file, or the video) if its reprojection error exceeds
+  /// options.max_reprojection_error, naming it and the other field presets.
   /// `*rms` gets the final fit's reprojection error.
   Calibration Solve(const CalibrateOptions& options, double* rms);
   int marks_clicked() const;
