@@ -1,11 +1,16 @@
 // Game log writing and reading speed: a 5-minute one-on-one game (18,000 frames at 60 Hz,
 // 2 robots). The simulator's budget for a whole game, log included, is well under 0.1 s.
+// And Append's latency while the file is being flushed (the live host's 60 Hz loop).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "soty/io/gamelog.hpp"
 
@@ -53,9 +58,9 @@ void BM_WriteGame5min(benchmark::State& state) {
   o.overwrite = true;
   o.deflate = static_cast<int>(state.range(0));
   for (auto _ : state) WriteGame(path, o);
-  state.counters["ns_per_frame"] = benchmark::Counter(
-      static_cast<double>(kFrames) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_frame"] =
+      benchmark::Counter(static_cast<double>(kFrames) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["file_kB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e3;
   std::filesystem::remove(path);
 }
@@ -73,6 +78,66 @@ void BM_ReadGame5min(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_ReadGame5min)->Unit(benchmark::kMillisecond);
+
+// Append's latency while background flushes happen: the live host's case (frames paced in wall
+// time, the flusher writing and flushing the file meanwhile). Three a side (6 robots), gzip 1,
+// a flush every 0.05 s, one frame every 200 us of wall time (12,500 frames, 2.5 s, about 50
+// flushes and 12 whole chunks). Each Append is timed with steady_clock; the counters are its
+// p50, p99 and max in microseconds. Pacing sleeps (as the host's loop does), so run it unpinned:
+// `build/bin/gamelog_bench --benchmark_filter=AppendLatency` (scripts/bench.sh pins every
+// benchmark to one core, where the writer and the producer take turns).
+void BM_AppendLatencyWhileFlushing(benchmark::State& state) {
+  constexpr std::int64_t kPacedFrames = 12500;
+  constexpr auto kPeriod = std::chrono::microseconds(200);
+  const std::string path = TempPath("latency.h5");
+  soty::io::GameLogHeader h = Header();
+  h.robot_team = {0, 0, 0, 1, 1, 1};
+  h.robot_id = {0, 1, 2, 0, 1, 2};
+  soty::io::GameLogWriterOptions o;
+  o.overwrite = true;
+  o.flush_interval = 0.05;
+  std::vector<double> us;
+  us.reserve(kPacedFrames);
+  for (auto _ : state) {
+    us.clear();
+    soty::io::GameLogWriter w(path, h, o);
+    soty::io::FrameRecord f;
+    f.robots.resize(6);
+    f.action.assign(6, 1);
+    f.robots_observed.assign(6, 1);
+    auto next = std::chrono::steady_clock::now();
+    for (std::int64_t i = 0; i < kPacedFrames; ++i) {
+      const double t = static_cast<double>(i) / 60.0;
+      f.time = t;
+      f.ball = {0.6 * std::sin(0.7 * t), 0.4 * std::cos(0.9 * t)};
+      for (int r = 0; r < 6; ++r) {
+        const double s = 0.1 * (r + 1);
+        f.robots[r] = {{0.5 * std::cos(s * t), 0.3 * std::sin(1.1 * s * t)},
+                       soty::WrapAngle(s * t)};
+      }
+      const auto a = std::chrono::steady_clock::now();
+      w.Append(f);
+      const auto b = std::chrono::steady_clock::now();
+      us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+      next += kPeriod;
+      std::this_thread::sleep_until(next);
+    }
+    w.Close();
+  }
+  std::sort(us.begin(), us.end());
+  auto at = [&](double q) {
+    return us[static_cast<std::size_t>(q * static_cast<double>(us.size() - 1))];
+  };
+  state.counters["p50_us"] = at(0.5);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["p999_us"] = at(0.999);
+  state.counters["max_us"] = us.back();
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_AppendLatencyWhileFlushing)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
