@@ -64,7 +64,12 @@ void BM_WriteGame5min(benchmark::State& state) {
   state.counters["file_kB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e3;
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_WriteGame5min)->Arg(0)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WriteGame5min)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(4)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ReadGame5min(benchmark::State& state) {
   const std::string path = TempPath("read.h5");
@@ -83,9 +88,10 @@ BENCHMARK(BM_ReadGame5min)->Unit(benchmark::kMillisecond);
 // time, the flusher writing and flushing the file meanwhile). Three a side (6 robots), gzip 1,
 // a flush every 0.05 s, one frame every 200 us of wall time (12,500 frames, 2.5 s, about 50
 // flushes and 12 whole chunks). Each Append is timed with steady_clock; the counters are its
-// p50, p99 and max in microseconds. Pacing sleeps (as the host's loop does), so run it unpinned:
-// `build/bin/gamelog_bench --benchmark_filter=AppendLatency` (scripts/bench.sh pins every
-// benchmark to one core, where the writer and the producer take turns).
+// p50, p99, p99.9 and max in microseconds; idle_max_us is the longest of the same clock reads
+// around nothing (the machine's own scheduling noise). Pacing sleeps (as the host's loop does), so
+// run it unpinned: `build/bin/gamelog_bench --benchmark_filter=AppendLatency` (scripts/bench.sh
+// pins every benchmark to one core, where the writer and the producer take turns).
 void BM_AppendLatencyWhileFlushing(benchmark::State& state) {
   constexpr std::int64_t kPacedFrames = 12500;
   constexpr auto kPeriod = std::chrono::microseconds(200);
@@ -96,10 +102,12 @@ void BM_AppendLatencyWhileFlushing(benchmark::State& state) {
   soty::io::GameLogWriterOptions o;
   o.overwrite = true;
   o.flush_interval = 0.05;
-  std::vector<double> us;
+  std::vector<double> us, idle;
   us.reserve(kPacedFrames);
+  idle.reserve(kPacedFrames);
   for (auto _ : state) {
     us.clear();
+    idle.clear();
     soty::io::GameLogWriter w(path, h, o);
     soty::io::FrameRecord f;
     f.robots.resize(6);
@@ -119,6 +127,10 @@ void BM_AppendLatencyWhileFlushing(benchmark::State& state) {
       w.Append(f);
       const auto b = std::chrono::steady_clock::now();
       us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+      // The same two clock reads around nothing: what the machine's scheduling alone gives.
+      const auto c = std::chrono::steady_clock::now();
+      const auto d = std::chrono::steady_clock::now();
+      idle.push_back(std::chrono::duration<double, std::micro>(d - c).count());
       next += kPeriod;
       std::this_thread::sleep_until(next);
     }
@@ -132,6 +144,8 @@ void BM_AppendLatencyWhileFlushing(benchmark::State& state) {
   state.counters["p99_us"] = at(0.99);
   state.counters["p999_us"] = at(0.999);
   state.counters["max_us"] = us.back();
+  std::sort(idle.begin(), idle.end());
+  state.counters["idle_max_us"] = idle.back();
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_AppendLatencyWhileFlushing)

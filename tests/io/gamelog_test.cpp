@@ -17,10 +17,10 @@ namespace soty::io {
 namespace {
 
 using soty::test::ExpectDataError;
-using testing::RawFile;
 using soty::test::ReadFile;
-using testing::SampleLog;
 using soty::test::TempDir;
+using testing::RawFile;
+using testing::SampleLog;
 using testing::WriteLog;
 
 void ExpectLogsEqual(const GameLog& a, const GameLog& b) {
@@ -211,7 +211,90 @@ TEST(GameLog, BadOptionsAreUsageErrors) {
   o = {};
   o.flush_interval = 2.0;
   EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.queue_frames = o.chunk_frames - 1;  // the queue must hold a whole batch
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("queue_frames"), std::string::npos);
   EXPECT_TRUE(GameLogWriterOptions{}.IsValid(&why));
+}
+
+// --- the writer thread -----------------------------------------------------------------------
+
+// A queue of one frame, handed over frame by frame: the writer thread (an HDF5 write per frame)
+// falls behind the caller, and the queue never holds more than its bound; the log is whole.
+TEST(GameLogWriterThread, QueueStaysBoundedAndLosesNothing) {
+  TempDir dir;
+  const GameLog log = SampleLog(400);
+  GameLogWriterOptions o = NoTimedFlush();
+  o.chunk_frames = 1;
+  o.queue_frames = 1;
+  GameLogWriterStats stats;
+  {
+    GameLogWriter w(dir.Path("g.h5"), log.header, o);
+    const std::size_t k = log.header.robot_team.size();
+    FrameRecord fr;
+    fr.robots.resize(k);
+    fr.action.resize(k);
+    std::size_t next_event = 0;
+    for (std::int64_t i = 0; i < log.num_frames(); ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      fr.time = log.time[u];
+      fr.ball = log.ball[u];
+      for (std::size_t r = 0; r < k; ++r) {
+        fr.robots[r] = log.robots[u * k + r];
+        fr.action[r] = log.action[u * k + r];
+      }
+      w.Append(fr);
+      while (next_event < log.events.size() && log.events[next_event].frame <= i)
+        w.AddEvent(log.events[next_event++]);
+      stats = w.stats();
+      ASSERT_LE(stats.max_queued_frames, 1);
+    }
+    w.Close();
+    stats = w.stats();
+  }
+  EXPECT_EQ(stats.flushes, 0);
+  EXPECT_GE(stats.max_queued_frames, 1);
+  EXPECT_EQ(stats.queue_waits > 0, stats.queue_wait_seconds > 0.0);
+  ExpectLogsEqual(ReadGameLog(dir.Path("g.h5")), log);
+  // The same bytes as a writer with the default queue.
+  WriteLog(dir.Path("default.h5"), log, [] {
+    GameLogWriterOptions d = NoTimedFlush();
+    d.chunk_frames = 1;
+    return d;
+  }());
+  EXPECT_TRUE(ReadFile(dir.Path("g.h5")) == ReadFile(dir.Path("default.h5")));
+}
+
+// Flush() returns once the writer thread has flushed; with nothing new it does nothing.
+TEST(GameLogWriterThread, FlushWaitsForTheWriterAndCountsOnlyRealFlushes) {
+  TempDir dir;
+  const GameLog log = SampleLog(300);
+  GameLogWriter w(dir.Path("g.h5"), log.header, NoTimedFlush());
+  FrameRecord fr;
+  fr.robots.resize(2);
+  fr.action.resize(2);
+  for (std::int64_t i = 0; i < 300; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    fr.time = log.time[u];
+    fr.ball = log.ball[u];
+    for (std::size_t r = 0; r < 2; ++r) {
+      fr.robots[r] = log.robots[u * 2 + r];
+      fr.action[r] = log.action[u * 2 + r];
+    }
+    w.Append(fr);
+  }
+  EXPECT_EQ(w.stats().flushes, 0);
+  w.Flush();
+  EXPECT_EQ(w.stats().flushes, 1);
+  // Flushed: a copy of the file now holds all 300 frames.
+  std::filesystem::copy_file(dir.Path("g.h5"), dir.Path("copy.h5"));
+  EXPECT_EQ(ReadGameLog(dir.Path("copy.h5")).num_frames(), 300);
+  w.Flush();  // nothing new
+  EXPECT_EQ(w.stats().flushes, 1);
+  for (const Event& e : log.events) w.AddEvent(e);
+  w.Close();
+  ExpectLogsEqual(ReadGameLog(dir.Path("g.h5")), log);
 }
 
 TEST(GameLog, WriterRejectsBadHeader) {
@@ -225,8 +308,7 @@ TEST(GameLog, WriterRejectsBadHeader) {
                   "/@frame_period");
   h = SampleLog(1).header;
   h.team_sides = {Side::kNegX, Side::kNegX};
-  ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), h); }, dir.Path("g.h5"),
-                  "/@team_sides");
+  ExpectDataError([&] { GameLogWriter w(dir.Path("g.h5"), h); }, dir.Path("g.h5"), "/@team_sides");
   EXPECT_FALSE(std::filesystem::exists(dir.Path("g.h5")));
 }
 
@@ -253,10 +335,16 @@ TEST(GameLog, WriterRejectsBadFrames) {
   w.Append(f);
   ExpectDataError([&] { w.AddEvent({5, EventKind::kGoal, 0}); }, dir.Path("g.h5"), "/events");
   w.AddEvent({1, EventKind::kGoal, 0});
-  ExpectDataError([&] { w.AddEvent({0, EventKind::kGoal, 0}); }, dir.Path("g.h5"), "/events",
-                  "order");
-  ExpectDataError([&] { w.AddEvent({1, EventKind::kGoal, 4}); }, dir.Path("g.h5"), "/events",
-                  "team");
+  ExpectDataError(
+      [&] {
+        w.AddEvent({0, EventKind::kGoal, 0});
+      },
+      dir.Path("g.h5"), "/events", "order");
+  ExpectDataError(
+      [&] {
+        w.AddEvent({1, EventKind::kGoal, 4});
+      },
+      dir.Path("g.h5"), "/events", "team");
   w.Close();
   const GameLog back = ReadGameLog(dir.Path("g.h5"));
   EXPECT_EQ(back.num_frames(), 2);
@@ -468,7 +556,6 @@ TEST(GameLogCrash, ReadableWhileBeingWritten) {
 }
 
 // Validation on read: tests/io/corruption_test.cpp.
-
 
 }  // namespace
 }  // namespace soty::io

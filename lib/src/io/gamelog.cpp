@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <deque>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -21,6 +23,7 @@
 #include "soty/core/hash.hpp"
 #include "soty/core/log.hpp"
 #include "soty/io/files.hpp"
+#include "soty/io/schema.hpp"
 
 namespace soty::io {
 namespace {
@@ -28,9 +31,8 @@ namespace {
 constexpr std::int64_t kEventChunk = 256;
 // The largest known /events kind (features/play.hpp EventKind).
 constexpr std::int32_t kMaxEventKind = static_cast<std::int32_t>(EventKind::kGoalKick);
-constexpr const char* kEventKindNames = "0 kickoff, 1 goal, 2 free_ball, 3 end, 4 penalty_kick, 5 free_kick, 6 goal_kick";
-constexpr const char* kActionNames =
-    "-1 unknown, 1 shoot, 2 intercept_ball, 3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block";
+constexpr const char* kEventKindNames =
+    "0 kickoff, 1 goal, 2 free_ball, 3 end, 4 penalty_kick, 5 free_kick, 6 goal_kick";
 
 // One row of /events, in memory.
 struct EventRow {
@@ -50,8 +52,7 @@ h5::DatatypeHandle EventFileType(const std::string& file) {
 
 h5::DatatypeHandle EventMemoryType(const std::string& file) {
   const char* what = "cannot make the event type";
-  h5::DatatypeHandle t(
-      h5::Check(H5Tcreate(H5T_COMPOUND, sizeof(EventRow)), file, "/events", what));
+  h5::DatatypeHandle t(h5::Check(H5Tcreate(H5T_COMPOUND, sizeof(EventRow)), file, "/events", what));
   h5::CheckStatus(H5Tinsert(t.get(), "frame", offsetof(EventRow, frame), H5T_NATIVE_INT64), file,
                   "/events", what);
   h5::CheckStatus(H5Tinsert(t.get(), "kind", offsetof(EventRow, kind), H5T_NATIVE_INT32), file,
@@ -61,9 +62,13 @@ h5::DatatypeHandle EventMemoryType(const std::string& file) {
   return t;
 }
 
-bool ValidAction(std::int8_t a) { return a == -1 || (a >= 1 && a <= 6); }
+bool ValidAction(std::int8_t a) {
+  return a == -1 || (a >= 1 && a <= 6);
+}
 
-int SideValue(Side s) { return static_cast<int>(s); }
+int SideValue(Side s) {
+  return static_cast<int>(s);
+}
 
 // Checks every header field; `file` names the file in messages.
 void ValidateHeader(const GameLogHeader& h, const std::string& file) {
@@ -109,6 +114,25 @@ void ValidateHeader(const GameLogHeader& h, const std::string& file) {
   }
 }
 
+// Splits "x, y, heading" into its names.
+std::vector<std::string> SplitColumns(std::string_view s) {
+  std::vector<std::string> out;
+  while (!s.empty()) {
+    const std::size_t comma = s.find(", ");
+    out.emplace_back(s.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    s.remove_prefix(comma + 2);
+  }
+  return out;
+}
+
+// A dataset's metadata attributes from its entry: units, columns, description, in that order.
+void WriteEntryAttributes(const h5::Object& d, const SchemaEntry& e, bool description = true) {
+  if (!e.unit.empty()) d.WriteAttribute("units", e.unit);
+  if (!e.columns.empty()) d.WriteStringsAttribute("columns", SplitColumns(e.columns));
+  if (description && !e.description.empty()) d.WriteAttribute("description", e.description);
+}
+
 void WriteHeader(const h5::File& f, const GameLogHeader& h) {
   const h5::Object& root = f.root();
   detail::WriteFormat(root, kGameLogFormat, kGameLogVersion);
@@ -135,10 +159,10 @@ void WriteHeader(const h5::File& f, const GameLogHeader& h) {
   root.WriteAttribute("created_at", h.created_at);
   root.WriteAttribute("notes", h.notes);
   const hsize_t k = h.robot_team.size();
-  root.WriteDataset<std::int32_t>("robot_team", h.robot_team, {k})
-      .WriteAttribute("description", "team index (0, 1) of each robot");
-  root.WriteDataset<std::int32_t>("robot_id", h.robot_id, {k})
-      .WriteAttribute("description", "id of each robot within its team");
+  WriteEntryAttributes(root.WriteDataset<std::int32_t>("robot_team", h.robot_team, {k}),
+                       *FindEntry(GameLogSchema(), "robot_team"));
+  WriteEntryAttributes(root.WriteDataset<std::int32_t>("robot_id", h.robot_id, {k}),
+                       *FindEntry(GameLogSchema(), "robot_id"));
 }
 
 GameLogHeader ReadHeader(const h5::File& f) {
@@ -189,9 +213,9 @@ GameLogHeader ReadHeader(const h5::File& f) {
   }
   for (int t = 0; t < 2; ++t) {
     if (sides[t] != -1 && sides[t] != 1) {
-      throw DataError(file, "/@team_sides",
-                      "team " + std::to_string(t) + ": " + std::to_string(sides[t]) +
-                          " is not -1 or +1");
+      throw DataError(
+          file, "/@team_sides",
+          "team " + std::to_string(t) + ": " + std::to_string(sides[t]) + " is not -1 or +1");
     }
     h.team_sides[t] = static_cast<Side>(sides[t]);
   }
@@ -204,39 +228,303 @@ GameLogHeader ReadHeader(const h5::File& f) {
   return h;
 }
 
-// Reads `name` with `cols` values per frame; /time (n frames) is the authority on the frame
-// count: a writer killed between flushes can leave other datasets longer, never shorter.
-template <class T>
-std::vector<T> ReadFrames(const h5::Object& root, const char* name,
-                          std::initializer_list<long long> shape, std::int64_t n,
-                          std::size_t values_per_frame) {
-  std::vector<hsize_t> dims;
-  std::vector<T> v = root.ReadDataset<T>(name, shape, &dims);
-  const std::string field = root.ChildPath(name);
-  if (static_cast<std::int64_t>(dims[0]) < n) {
-    throw DataError(root.file(), field,
-                    "wrong shape: " + std::to_string(dims[0]) + " frames, but /time has " +
-                        std::to_string(n));
+std::string FrameText(std::int64_t i) {
+  return "frame " + std::to_string(i);
+}
+
+// Refuses a position more than kMaxOffField outside the field (goal depth included); `where`
+// gives the frame (and robot) for the message, made only on failure.
+template <class Where>
+void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
+                  Where&& where) {
+  if (!NearField(field, p)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field", p.x, p.y,
+                  kMaxOffField, field.length, field.width);
+    throw DataError(file, what, where() + ": " + buf);
   }
-  if (static_cast<std::int64_t>(dims[0]) > n) {
-    LogWarn(root.file() + ": " + field + ": " + std::to_string(dims[0] - n) +
-            " frame(s) beyond /time ignored (the writer stopped between flushes)");
-    v.resize(static_cast<std::size_t>(n) * values_per_frame);
-  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The frame datasets: the entries of GameLogSchema() whose first dimension is "frames". Their
+// storage (type, shape, chunks, attributes), the order they are written in, reading them back
+// and checking their sizes all come from the table; a codec below says only how one column's
+// values get from a FrameRecord into file rows and from file rows into a GameLog.
+
+using Bytes = std::vector<unsigned char>;
+
+template <class V>
+void Put(Bytes& out, V v) {
+  const auto* p = reinterpret_cast<const unsigned char*>(&v);
+  out.insert(out.end(), p, p + sizeof(V));
+}
+
+template <class V>
+std::vector<V> Take(const Bytes& in) {
+  std::vector<V> v(in.size() / sizeof(V));
+  if (!v.empty()) std::memcpy(v.data(), in.data(), v.size() * sizeof(V));
   return v;
 }
 
-std::string FrameText(std::int64_t i) { return "frame " + std::to_string(i); }
+struct FrameCodec {
+  std::string_view path;
+  bool per_robot;     // GameLog holds one element per frame and robot (else one per frame)
+  bool may_be_empty;  // an empty GameLog vector stands for a default (no actions; all observed)
+  // Whether a log with this header has the dataset (its format version having it). nullptr:
+  // every log has it.
+  bool (*in_log)(const GameLogHeader& h);
+  const char* absent_why;  // the message when in_log is false but GameLog holds values
+  // Appends frame `f`'s values (one row of the dataset) to `out`; k robots.
+  void (*put)(const FrameRecord& f, std::size_t k, Bytes& out);
+  // Stores the n rows read from the file into `log`.
+  void (*take)(const Bytes& rows, GameLog& log);
+  // Elements `log` holds.
+  std::size_t (*held)(const GameLog& log);
+};
 
-// Refuses a position more than kMaxOffField outside the field (goal depth included).
-void CheckOnField(const FieldGeometry& field, Vec2 p, const std::string& file, const char* what,
-                  const std::string& where) {
-  if (!NearField(field, p)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is more than %.1f m outside the %.2f x %.2f m field",
-                  p.x, p.y, kMaxOffField, field.length, field.width);
-    throw DataError(file, what, where + ": " + buf);
+constexpr FrameCodec kCodecs[] = {
+    {"time", false, false, nullptr, "",
+     [](const FrameRecord& f, std::size_t, Bytes& out) { Put(out, f.time); },
+     [](const Bytes& rows, GameLog& log) { log.time = Take<double>(rows); },
+     [](const GameLog& log) { return log.time.size(); }},
+    {"ball", false, false, nullptr, "",
+     [](const FrameRecord& f, std::size_t, Bytes& out) {
+       Put(out, f.ball.x);
+       Put(out, f.ball.y);
+     },
+     [](const Bytes& rows, GameLog& log) {
+       const std::vector<double> v = Take<double>(rows);
+       log.ball.resize(v.size() / 2);
+       for (std::size_t i = 0; i < log.ball.size(); ++i) log.ball[i] = {v[2 * i], v[2 * i + 1]};
+     },
+     [](const GameLog& log) { return log.ball.size(); }},
+    {"robots", true, false, nullptr, "",
+     [](const FrameRecord& f, std::size_t, Bytes& out) {
+       for (const Pose& p : f.robots) {
+         Put(out, p.position.x);
+         Put(out, p.position.y);
+         Put(out, p.heading);
+       }
+     },
+     [](const Bytes& rows, GameLog& log) {
+       const std::vector<double> v = Take<double>(rows);
+       log.robots.resize(v.size() / 3);
+       for (std::size_t i = 0; i < log.robots.size(); ++i)
+         log.robots[i] = {{v[3 * i], v[3 * i + 1]}, v[3 * i + 2]};
+     },
+     [](const GameLog& log) { return log.robots.size(); }},
+    {"action", true, true, nullptr, "",
+     [](const FrameRecord& f, std::size_t, Bytes& out) {
+       for (std::int8_t a : f.action) Put(out, a);
+     },
+     [](const Bytes& rows, GameLog& log) { log.action = Take<std::int8_t>(rows); },
+     [](const GameLog& log) { return log.action.size(); }},
+    {"wheels", true, false, [](const GameLogHeader& h) { return h.has_wheels; },
+     "the header has no wheels",
+     [](const FrameRecord& f, std::size_t, Bytes& out) {
+       for (const std::array<double, 2>& w : f.wheels) {
+         Put(out, w[0]);
+         Put(out, w[1]);
+       }
+     },
+     [](const Bytes& rows, GameLog& log) {
+       const std::vector<double> v = Take<double>(rows);
+       log.wheels.resize(v.size() / 2);
+       for (std::size_t i = 0; i < log.wheels.size(); ++i) log.wheels[i] = {v[2 * i], v[2 * i + 1]};
+     },
+     [](const GameLog& log) { return log.wheels.size(); }},
+    {"ball_observed", false, true, nullptr, "",
+     [](const FrameRecord& f, std::size_t, Bytes& out) {
+       Put<std::uint8_t>(out, f.ball_observed ? 1 : 0);
+     },
+     [](const Bytes& rows, GameLog& log) { log.ball_observed = Take<std::uint8_t>(rows); },
+     [](const GameLog& log) { return log.ball_observed.size(); }},
+    {"robots_observed", true, true, nullptr, "",
+     [](const FrameRecord& f, std::size_t k, Bytes& out) {
+       for (std::size_t r = 0; r < k; ++r)
+         Put<std::uint8_t>(out, f.robots_observed.empty() || f.robots_observed[r] ? 1 : 0);
+     },
+     [](const Bytes& rows, GameLog& log) { log.robots_observed = Take<std::uint8_t>(rows); },
+     [](const GameLog& log) { return log.robots_observed.size(); }},
+};
+
+h5::TypeInfo NumericType(SchemaType t) {
+  switch (t) {
+    case SchemaType::kFloat64:
+      return h5::TypeOf<double>();
+    case SchemaType::kInt8:
+      return h5::TypeOf<std::int8_t>();
+    case SchemaType::kUint8:
+      return h5::TypeOf<std::uint8_t>();
+    case SchemaType::kInt32:
+      return h5::TypeOf<std::int32_t>();
+    case SchemaType::kInt64:
+      return h5::TypeOf<std::int64_t>();
+    case SchemaType::kUint64:
+      return h5::TypeOf<std::uint64_t>();
+    case SchemaType::kString:
+    case SchemaType::kEvents:
+      break;
   }
+  SOTY_CHECK(false, "not a numeric schema type");
+  return {};
+}
+
+// One frame dataset: its table entry, its codec and its element type.
+struct FrameColumn {
+  const SchemaEntry* entry;
+  const FrameCodec* codec;
+  h5::TypeInfo type;
+  std::string name;   // "time"
+  std::string field;  // "/time", for messages
+  bool is_time;       // the frame count: written last, read first
+  bool InLog(const GameLogHeader& h) const { return !codec->in_log || codec->in_log(h); }
+  // The dataset's shape: -1 (any) for frames, K for robots, the extent of a fixed dimension.
+  std::vector<long long> Shape(std::size_t k) const {
+    std::vector<long long> s;
+    for (int d = 0; d < entry->rank; ++d) {
+      const SchemaDim& dim = entry->shape[d];
+      s.push_back(dim.name == "frames"   ? -1
+                  : dim.name == "robots" ? static_cast<long long>(k)
+                                         : dim.extent);
+    }
+    return s;
+  }
+  std::size_t ValuesPerFrame(std::size_t k) const {
+    std::size_t v = 1;
+    for (long long e : Shape(k))
+      if (e >= 0) v *= static_cast<std::size_t>(e);
+    return v;
+  }
+};
+
+// The table's frame datasets, in file order, each with its codec.
+const std::vector<FrameColumn>& FrameColumns() {
+  static const std::vector<FrameColumn> columns = [] {
+    std::vector<FrameColumn> c;
+    for (const SchemaEntry& e : GameLogSchema().entries) {
+      if (e.kind != SchemaKind::kDataset || e.rank == 0 || e.shape[0].name != "frames") continue;
+      const FrameCodec* codec = nullptr;
+      for (const FrameCodec& x : kCodecs)
+        if (x.path == e.path) codec = &x;
+      SOTY_CHECK(codec != nullptr, "game log column without a codec: " + std::string(e.path));
+      c.push_back({&e, codec, NumericType(e.type), std::string(e.path), "/" + std::string(e.path),
+                   e.path == "time"});
+    }
+    SOTY_CHECK(c.size() == std::size(kCodecs) && c.front().is_time,
+               "every game log codec needs a frame column of the schema, /time first");
+    return c;
+  }();
+  return columns;
+}
+
+h5::DatasetOptions Extendible(std::span<const hsize_t> chunk, int deflate) {
+  h5::DatasetOptions d;
+  d.chunk.assign(chunk.begin(), chunk.end());
+  d.max_dims = d.chunk;
+  d.max_dims[0] = H5S_UNLIMITED;
+  d.deflate = deflate;
+  d.shuffle = deflate > 0;
+  return d;
+}
+
+// Reads frame dataset `c` (of a log with k robots and n frames, n from /time); rows beyond n,
+// which a writer killed between flushes can leave, are dropped with a warning.
+Bytes ReadFrameRows(const h5::Object& root, const FrameColumn& c, std::int64_t n, std::size_t k) {
+  const std::vector<long long> shape = c.Shape(k);
+  std::vector<hsize_t> dims;
+  Bytes rows;
+  auto read = [&]<class V>(V) {
+    const std::vector<V> v = root.ReadDataset<V>(c.name, shape, &dims);
+    rows.resize(v.size() * sizeof(V));
+    if (!v.empty()) std::memcpy(rows.data(), v.data(), rows.size());
+  };
+  switch (c.entry->type) {
+    case SchemaType::kFloat64:
+      read(double{});
+      break;
+    case SchemaType::kInt8:
+      read(std::int8_t{});
+      break;
+    case SchemaType::kUint8:
+      read(std::uint8_t{});
+      break;
+    default:
+      SOTY_CHECK(false, "unsupported frame column type");
+  }
+  if (c.is_time) return rows;
+  if (static_cast<std::int64_t>(dims[0]) < n) {
+    throw DataError(
+        root.file(), c.field,
+        "wrong shape: " + std::to_string(dims[0]) + " frames, but /time has " + std::to_string(n));
+  }
+  if (static_cast<std::int64_t>(dims[0]) > n) {
+    LogWarn(root.file() + ": " + c.field + ": " + std::to_string(dims[0] - n) +
+            " frame(s) beyond /time ignored (the writer stopped between flushes)");
+    rows.resize(static_cast<std::size_t>(n) * c.ValuesPerFrame(k) * c.type.size);
+  }
+  return rows;
+}
+
+// The checks of one frame's values, the same for the writer (a FrameRecord) and every reader
+// (CheckGameLog): finite times increasing strictly, finite positions near the field, finite
+// headings and wheel speeds, action ids -1 or 1-6.
+struct FrameView {
+  std::int64_t index;
+  double time;
+  const double* previous_time;  // nullptr for frame 0
+  Vec2 ball;
+  std::span<const Pose> robots;
+  std::span<const std::int8_t> action;            // empty: none given
+  std::span<const std::array<double, 2>> wheels;  // empty: none
+};
+
+void CheckFrame(const FieldGeometry& field, const FrameView& f, const std::string& path) {
+  auto at = [&] { return FrameText(f.index); };
+  if (!std::isfinite(f.time))
+    throw DataError(path, "/time", at() + ": time " + std::to_string(f.time) + " s is not finite");
+  if (f.previous_time && !(f.time > *f.previous_time))
+    throw DataError(path, "/time",
+                    at() + ": time " + std::to_string(f.time) +
+                        " s does not increase (not after the previous frame's " +
+                        std::to_string(*f.previous_time) + " s)");
+  if (!std::isfinite(f.ball.x) || !std::isfinite(f.ball.y))
+    throw DataError(path, "/ball", at() + ": ball position is not finite");
+  CheckOnField(field, f.ball, path, "/ball", at);
+  for (std::size_t r = 0; r < f.robots.size(); ++r) {
+    const Pose& p = f.robots[r];
+    auto who = [&] { return at() + ", robot " + std::to_string(r); };
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.heading))
+      throw DataError(path, "/robots", who() + ": pose is not finite");
+    CheckOnField(field, p.position, path, "/robots", who);
+  }
+  for (std::size_t r = 0; r < f.action.size(); ++r)
+    if (!ValidAction(f.action[r]))
+      throw DataError(path, "/action",
+                      at() + ", robot " + std::to_string(r) + ": action " +
+                          std::to_string(f.action[r]) + " is not -1 or 1-6");
+  for (std::size_t r = 0; r < f.wheels.size(); ++r)
+    if (!std::isfinite(f.wheels[r][0]) || !std::isfinite(f.wheels[r][1]))
+      throw DataError(path, "/wheels",
+                      at() + ", robot " + std::to_string(r) + ": wheel speeds are not finite");
+}
+
+// The checks of one event, `index` in the log's order, against the frames there are.
+void CheckEvent(const Event& e, std::size_t index, std::int64_t frames, const Event* previous,
+                const std::string& path) {
+  const std::string what =
+      "event " + std::to_string(index) + " at frame " + std::to_string(e.frame) + ": ";
+  if (e.frame < 0 || e.frame >= frames)
+    throw DataError(path, "/events", what + "frame must be in [0, " + std::to_string(frames) + ")");
+  if (previous && e.frame < previous->frame)
+    throw DataError(path, "/events", what + "events must be in frame order");
+  const auto kind = static_cast<std::int32_t>(e.kind);
+  if (kind < 0 || kind > kMaxEventKind)
+    throw DataError(path, "/events", what + "unknown kind " + std::to_string(kind));
+  if (e.team < -1 || e.team > 1)
+    throw DataError(path, "/events",
+                    what + "team " + std::to_string(e.team) + " is not -1, 0 or 1");
 }
 
 }  // namespace
@@ -272,52 +560,107 @@ bool GameLogWriterOptions::IsValid(std::string* why) const {
     return fail("chunk_frames must be in [1, 1048576]");
   }
   if (deflate < 0 || deflate > 9) return fail("deflate must be in [0, 9]");
+  if (queue_frames < chunk_frames || queue_frames > (1 << 24)) {
+    return fail("queue_frames must be in [chunk_frames, 16777216]");
+  }
   return true;
 }
 
 // ---------------------------------------------------------------------------------------------
 // GameLogWriter
+//
+// Two sides. The caller's (Append, AddEvent, Flush under `mu`) checks each frame and puts its
+// rows into the open batch; every chunk_frames frames it hands the batch to the writer thread
+// (the `ready` queue) and takes an empty one. The writer thread owns the file: it writes each
+// batch (one HDF5 write per dataset), flushes on its timer or on Flush(), and never holds `mu`
+// during an HDF5 call. So Append waits only for the queue's lock, held for a swap, or when the
+// queue is full (GameLogWriterStats). The HDF5 calls are those of one thread writing a chunk
+// at a time, so the bytes are those of a writer without a thread.
+
+namespace {
+
+// Rows of consecutive frames, column by column (FrameColumns() order), and the events added
+// while they were the open batch.
+struct Batch {
+  std::vector<Bytes> columns;
+  std::int64_t frames = 0;
+  std::vector<Event> events;
+  void Clear() {
+    for (Bytes& c : columns) c.clear();
+    frames = 0;
+    events.clear();
+  }
+};
+
+}  // namespace
 
 struct GameLogWriter::Impl {
+  // Fixed at Open.
   std::string path;
   GameLogHeader header;
   GameLogWriterOptions options;
-  std::size_t k = 0;  // robots
-  h5::File file;
-  h5::Object time_ds, ball_ds, robots_ds, action_ds, events_ds, wheels_ds, ball_obs_ds,
-      robots_obs_ds;
-  h5::DatatypeHandle event_memory_type;
+  std::size_t k = 0;                        // robots
+  std::vector<const FrameColumn*> columns;  // the frame datasets this log has
+  std::vector<std::size_t> values_per_frame;
 
-  // Frames accepted but not yet in the datasets.
-  std::vector<double> time_buf, ball_buf, robots_buf, wheels_buf;
-  std::vector<std::int8_t> action_buf;
-  std::vector<std::uint8_t> ball_obs_buf, robots_obs_buf;
-  std::vector<Event> events;  // every event added; events[0, events_written) are in the file
+  // The caller's side, under mu.
+  mutable std::mutex mu;
+  std::condition_variable to_writer;  // a batch is ready, a flush is asked for, stop
+  std::condition_variable to_caller;  // room in the queue, a flush done, an error
+  Batch open;
+  std::deque<Batch> ready;
+  std::vector<Batch> spare;
+  std::int64_t ready_frames = 0;
   std::int64_t appended = 0;  // frames passed to Append
-  std::int64_t written = 0;   // frames in the datasets
-  std::size_t events_written = 0;
+  std::int64_t events_added = 0;
   double last_time = 0.0;
-  std::int64_t last_event_frame = 0;
-  bool unflushed = false;  // data given to HDF5 or buffered since the last flush
-  bool irregular = false;  // a flush happened: the layout depends on its moment
-  bool closed = false;
-
-  std::mutex mu;
-  std::condition_variable cv;
+  Event last_event{};
+  std::uint64_t flush_asked = 0, flush_done = 0;
   bool stop = false;
-  std::thread flusher;
-  std::exception_ptr background_error;
+  bool closed = false;
+  std::exception_ptr error;  // the writer thread's failure; every later call throws it
+  GameLogWriterStats stats;
+
+  // The writer's side: its thread only (the caller's once it has been joined).
+  h5::File file;
+  std::vector<h5::Object> datasets;  // parallel to columns
+  h5::Object events_ds;
+  h5::DatatypeHandle event_memory_type;
+  std::int64_t written = 0;   // frames in the datasets
+  std::vector<Event> events;  // every event taken from a batch; [0, events_written) in the file
+  std::size_t events_written = 0;
+  bool unflushed = false;  // data given to HDF5 since the last flush
+  bool irregular = false;  // a flush happened: the layout depends on its moment
+  std::thread writer;
 
   void Open(const std::string& p, const GameLogHeader& h, const GameLogWriterOptions& o);
-  void CheckBackground() {
-    if (background_error) std::rethrow_exception(std::exchange(background_error, nullptr));
+  Batch NewBatch();
+  void ThrowIfFailed() const {
+    if (error) std::rethrow_exception(error);
   }
-  void WritePending();
+  void HandOff(std::unique_lock<std::mutex>& lock);
+  void WriteBatch(const Batch& b);
   void WriteEvents(bool all);
-  void FlushLocked();
-  void FlusherLoop();
-  void StopFlusher(std::unique_lock<std::mutex>& lock);
+  bool FlushFile();
+  void WriterLoop();
+  void CloseDatasets();
+  static void RewriteCanonical(const std::string& from, const std::string& to,
+                               const GameLogWriterOptions& options);
 };
+
+Batch GameLogWriter::Impl::NewBatch() {
+  if (!spare.empty()) {
+    Batch b = std::move(spare.back());
+    spare.pop_back();
+    return b;
+  }
+  Batch b;
+  b.columns.resize(columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    b.columns[c].reserve(static_cast<std::size_t>(options.chunk_frames) * values_per_frame[c] *
+                         columns[c]->type.size);
+  return b;
+}
 
 void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
                                const GameLogWriterOptions& o) {
@@ -329,95 +672,84 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
   if (header.uuid.empty()) header.uuid = RandomUuid();
   ValidateHeader(header, path);
   k = header.robot_team.size();
+  for (const FrameColumn& c : FrameColumns()) {
+    if (!c.InLog(header)) continue;
+    columns.push_back(&c);
+    values_per_frame.push_back(c.ValuesPerFrame(k));
+  }
 
   file = h5::File::Create(path, {.overwrite = options.overwrite});
   try {
     WriteHeader(file, header);
     const h5::Object& root = file.root();
-    const hsize_t c = static_cast<hsize_t>(options.chunk_frames);
-    const hsize_t kk = k;
-    auto extendible = [&](std::initializer_list<hsize_t> chunk) {
-      h5::DatasetOptions d;
-      d.chunk = chunk;
-      d.max_dims.assign(chunk.size(), 0);
-      for (std::size_t i = 0; i < chunk.size(); ++i) d.max_dims[i] = chunk.begin()[i];
-      d.max_dims[0] = H5S_UNLIMITED;
-      d.deflate = options.deflate;
-      d.shuffle = options.deflate > 0;
-      return d;
-    };
-    const hsize_t d1[] = {0}, d2[] = {0, 2}, d3[] = {0, kk, 3}, d4[] = {0, kk}, d3w[] = {0, kk, 2};
-    time_ds = root.CreateDataset("time", H5T_IEEE_F64LE, d1, extendible({c}));
-    time_ds.WriteAttribute("units", "s");
-    time_ds.WriteAttribute("description", "time of each frame since the start of the log");
-    ball_ds = root.CreateDataset("ball", H5T_IEEE_F64LE, d2, extendible({c, 2}));
-    ball_ds.WriteAttribute("units", "m");
-    ball_ds.WriteStringsAttribute("columns", {"x", "y"});
-    robots_ds = root.CreateDataset("robots", H5T_IEEE_F64LE, d3, extendible({c, kk, 3}));
-    robots_ds.WriteAttribute("units", "m, m, rad");
-    robots_ds.WriteStringsAttribute("columns", {"x", "y", "heading"});
-    action_ds = root.CreateDataset("action", H5T_STD_I8LE, d4, extendible({c, kk}));
-    action_ds.WriteAttribute("description", kActionNames);
-    if (header.has_wheels) {
-      wheels_ds = root.CreateDataset("wheels", H5T_IEEE_F64LE, d3w, extendible({c, kk, 2}));
-      wheels_ds.WriteAttribute("units", "rad/s");
-      wheels_ds.WriteStringsAttribute("columns", {"left", "right"});
-      wheels_ds.WriteAttribute("description",
-                               "each robot's commanded wheel speeds (latched, as sent by its "
-                               "team's client)");
+    for (const FrameColumn* c : columns) {
+      // Empty, growing along frames, one chunk = chunk_frames frames.
+      std::vector<hsize_t> dims, chunk;
+      for (long long e : c->Shape(k)) {
+        dims.push_back(e < 0 ? 0 : static_cast<hsize_t>(e));
+        chunk.push_back(e < 0 ? static_cast<hsize_t>(options.chunk_frames)
+                              : static_cast<hsize_t>(e));
+      }
+      datasets.push_back(
+          root.CreateDataset(c->name, c->type.file, dims, Extendible(chunk, options.deflate)));
+      WriteEntryAttributes(datasets.back(), *c->entry);
     }
-    ball_obs_ds = root.CreateDataset("ball_observed", H5T_STD_U8LE, d1, extendible({c}));
-    ball_obs_ds.WriteAttribute("description",
-                               "1 = the ball was observed in the frame, 0 = not (its /ball row "
-                               "is then a placeholder)");
-    robots_obs_ds = root.CreateDataset("robots_observed", H5T_STD_U8LE, d4, extendible({c, kk}));
-    robots_obs_ds.WriteAttribute("description",
-                                 "1 = robot k was observed in the frame, 0 = not (its /robots "
-                                 "row is then a placeholder)");
+    const SchemaEntry& ev = *FindEntry(GameLogSchema(), "events");
     h5::DatatypeHandle event_file_type = EventFileType(path);
-    h5::DatasetOptions ev = extendible({static_cast<hsize_t>(kEventChunk)});
-    events_ds = root.CreateDataset("events", event_file_type.get(), d1, ev);
+    const hsize_t ev_dims[] = {0}, ev_chunk[] = {static_cast<hsize_t>(kEventChunk)};
+    events_ds = root.CreateDataset("events", event_file_type.get(), ev_dims,
+                                   Extendible(ev_chunk, options.deflate));
     events_ds.WriteAttribute("kinds", kEventKindNames);
-    events_ds.WriteAttribute("description",
-                             "frame index, kind, team (the scorer of a goal, the kicker of a "
-                             "kickoff, -1 where no team applies)");
+    WriteEntryAttributes(events_ds, ev);
     event_memory_type = EventMemoryType(path);
     // From here on, readers may open the file while it grows (SWMR).
     file.StartSwmrWrite();
   } catch (...) {
+    datasets.clear();
+    events_ds.Close();
     file.CloseQuietly();
     std::error_code ec;
     std::filesystem::remove(path, ec);
     throw;
   }
-  const std::size_t reserve = static_cast<std::size_t>(options.chunk_frames);
-  time_buf.reserve(reserve);
-  ball_buf.reserve(2 * reserve);
-  robots_buf.reserve(3 * k * reserve);
-  action_buf.reserve(k * reserve);
-  if (options.flush_interval > 0.0) flusher = std::thread([this] { FlusherLoop(); });
+  open = NewBatch();
+  writer = std::thread([this] { WriterLoop(); });
 }
 
-void GameLogWriter::Impl::WritePending() {
-  const hsize_t n = static_cast<hsize_t>(appended - written);
-  if (n == 0) return;
-  const hsize_t old = static_cast<hsize_t>(written);
-  ball_ds.AppendRows(H5T_NATIVE_DOUBLE, ball_buf.data(), old, n);
-  robots_ds.AppendRows(H5T_NATIVE_DOUBLE, robots_buf.data(), old, n);
-  action_ds.AppendRows(H5T_NATIVE_INT8, action_buf.data(), old, n);
-  if (header.has_wheels) wheels_ds.AppendRows(H5T_NATIVE_DOUBLE, wheels_buf.data(), old, n);
-  ball_obs_ds.AppendRows(H5T_NATIVE_UINT8, ball_obs_buf.data(), old, n);
-  robots_obs_ds.AppendRows(H5T_NATIVE_UINT8, robots_obs_buf.data(), old, n);
-  time_ds.AppendRows(H5T_NATIVE_DOUBLE, time_buf.data(), old, n);  // last: the authority
-  time_buf.clear();
-  ball_buf.clear();
-  robots_buf.clear();
-  action_buf.clear();
-  wheels_buf.clear();
-  ball_obs_buf.clear();
-  robots_obs_buf.clear();
-  written = appended;
-  unflushed = true;
+// Caller side, under the lock: the open batch goes to the writer (waiting while the queue is
+// full), an empty one takes its place.
+void GameLogWriter::Impl::HandOff(std::unique_lock<std::mutex>& lock) {
+  if (ready_frames + open.frames > options.queue_frames) {
+    ++stats.queue_waits;
+    const auto start = std::chrono::steady_clock::now();
+    to_caller.wait(lock,
+                   [&] { return error || ready_frames + open.frames <= options.queue_frames; });
+    stats.queue_wait_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ThrowIfFailed();
+  }
+  ready_frames += open.frames;
+  stats.max_queued_frames = std::max(stats.max_queued_frames, ready_frames);
+  ready.push_back(std::move(open));
+  open = NewBatch();
+  to_writer.notify_one();
+}
+
+void GameLogWriter::Impl::WriteBatch(const Batch& b) {
+  if (b.frames > 0) {
+    const auto old = static_cast<hsize_t>(written);
+    const auto n = static_cast<hsize_t>(b.frames);
+    // Every dataset but /time, then /time: the authority on the frame count, written last.
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (!columns[c]->is_time)
+        datasets[c].AppendRows(columns[c]->type.memory, b.columns[c].data(), old, n);
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (columns[c]->is_time)
+        datasets[c].AppendRows(columns[c]->type.memory, b.columns[c].data(), old, n);
+    written += b.frames;
+    unflushed = true;
+  }
+  events.insert(events.end(), b.events.begin(), b.events.end());
 }
 
 void GameLogWriter::Impl::WriteEvents(bool all) {
@@ -434,37 +766,78 @@ void GameLogWriter::Impl::WriteEvents(bool all) {
   unflushed = true;
 }
 
-void GameLogWriter::Impl::FlushLocked() {
-  if (!unflushed && appended == written && events_written == events.size()) return;
-  WritePending();
+// Writer side, after every batch there is has been written: the events whose frames are in
+// the file, then H5Fflush; nothing if nothing is new.
+bool GameLogWriter::Impl::FlushFile() {
+  if (!unflushed && events_written == events.size()) return false;
   WriteEvents(false);
   file.Flush();
   unflushed = false;
   irregular = true;
+  return true;
 }
 
-void GameLogWriter::Impl::FlusherLoop() {
+void GameLogWriter::Impl::WriterLoop() {
   h5::SilenceErrors();
-  const auto period = std::chrono::duration<double>(options.flush_interval);
+  const bool timed = options.flush_interval > 0.0;
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options.flush_interval));
+  auto next_flush = std::chrono::steady_clock::now() + period;
+  std::deque<Batch> work;
   std::unique_lock<std::mutex> lock(mu);
-  while (!stop) {
-    cv.wait_for(lock, period, [this] { return stop; });
-    if (stop || closed || background_error) break;
-    try {
-      FlushLocked();
-    } catch (...) {
-      background_error = std::current_exception();
+  while (true) {
+    auto due = [&] { return stop || !ready.empty() || flush_asked != flush_done; };
+    if (timed) {
+      to_writer.wait_until(lock, next_flush, due);
+    } else {
+      to_writer.wait(lock, due);
     }
+    if (stop) return;  // Close writes what is left
+    const std::uint64_t asked = flush_asked;
+    const bool timer = timed && std::chrono::steady_clock::now() >= next_flush;
+    const bool flush = asked != flush_done || timer;
+    std::swap(work, ready);
+    ready_frames = 0;
+    if (flush && (open.frames > 0 || !open.events.empty())) {
+      work.push_back(std::move(open));
+      open = NewBatch();
+    }
+    to_caller.notify_all();  // room in the queue
+    lock.unlock();
+    std::exception_ptr failed;
+    bool flushed = false;
+    try {
+      for (const Batch& b : work) WriteBatch(b);
+      if (flush) flushed = FlushFile();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    lock.lock();
+    for (Batch& b : work) {
+      b.Clear();
+      spare.push_back(std::move(b));
+    }
+    work.clear();
+    if (flushed) ++stats.flushes;
+    flush_done = asked;
+    if (timer) next_flush = std::chrono::steady_clock::now() + period;
+    if (failed) {
+      error = failed;
+      to_caller.notify_all();
+      return;
+    }
+    to_caller.notify_all();
   }
 }
 
-void GameLogWriter::Impl::StopFlusher(std::unique_lock<std::mutex>& lock) {
-  if (!flusher.joinable()) return;
-  stop = true;
-  cv.notify_all();
-  lock.unlock();
-  flusher.join();
-  lock.lock();
+void GameLogWriter::Impl::CloseDatasets() {
+  // /events before the observed flags: the order of the writer before the table (the partial
+  // last chunks reach the file as each dataset closes, so the order sets the bytes).
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c]->entry->since > 1) events_ds.Close();
+    datasets[c].Close();
+  }
+  events_ds.Close();
 }
 
 GameLogWriter::GameLogWriter(const std::string& path, const GameLogHeader& header, bool overwrite)
@@ -486,7 +859,7 @@ GameLogWriter::~GameLogWriter() {
 
 void GameLogWriter::Append(const FrameRecord& frame) {
   Impl& m = *impl_;
-  std::lock_guard<std::mutex> lock(m.mu);
+  std::unique_lock<std::mutex> lock(m.mu);
   SOTY_CHECK(!m.closed, "Append after Close");
   SOTY_CHECK(frame.robots.size() == m.k && frame.action.size() == m.k,
              "a frame needs " + std::to_string(m.k) + " robots and actions");
@@ -494,155 +867,123 @@ void GameLogWriter::Append(const FrameRecord& frame) {
              "a log with /wheels needs " + std::to_string(m.k) + " wheel pairs a frame");
   SOTY_CHECK(frame.robots_observed.empty() || frame.robots_observed.size() == m.k,
              "a frame's robots_observed needs 0 or " + std::to_string(m.k) + " flags");
-  m.CheckBackground();
+  m.ThrowIfFailed();
   const std::int64_t i = m.appended;
-  if (!std::isfinite(frame.time) || (i > 0 && !(frame.time > m.last_time))) {
-    throw DataError(m.path, "/time",
-                    FrameText(i) + ": time " + std::to_string(frame.time) +
-                        " s is not finite or not after the previous frame's");
-  }
-  if (!std::isfinite(frame.ball.x) || !std::isfinite(frame.ball.y)) {
-    throw DataError(m.path, "/ball", FrameText(i) + ": ball position is not finite");
-  }
-  CheckOnField(m.header.field, frame.ball, m.path, "/ball", FrameText(i));
-  for (std::size_t r = 0; r < m.k; ++r) {
-    const Pose& p = frame.robots[r];
-    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
-        !std::isfinite(p.heading)) {
-      throw DataError(m.path, "/robots",
-                      FrameText(i) + ": robot " + std::to_string(r) + " pose is not finite");
-    }
-    CheckOnField(m.header.field, p.position, m.path, "/robots",
-                 FrameText(i) + ", robot " + std::to_string(r));
-    if (!ValidAction(frame.action[r])) {
-      throw DataError(m.path, "/action",
-                      FrameText(i) + ": robot " + std::to_string(r) + ": action " +
-                          std::to_string(frame.action[r]) + " is not -1 or 1-6");
-    }
-  }
-  if (m.header.has_wheels)
-    for (std::size_t r = 0; r < m.k; ++r)
-      if (!std::isfinite(frame.wheels[r][0]) || !std::isfinite(frame.wheels[r][1]))
-        throw DataError(m.path, "/wheels",
-                        FrameText(i) + ": robot " + std::to_string(r) + " wheel speeds are not finite");
+  CheckFrame(m.header.field,
+             {i, frame.time, i > 0 ? &m.last_time : nullptr, frame.ball, frame.robots, frame.action,
+              m.header.has_wheels ? std::span<const std::array<double, 2>>(frame.wheels)
+                                  : std::span<const std::array<double, 2>>()},
+             m.path);
+  for (std::size_t c = 0; c < m.columns.size(); ++c)
+    m.columns[c]->codec->put(frame, m.k, m.open.columns[c]);
+  ++m.open.frames;
   m.last_time = frame.time;
-  m.time_buf.push_back(frame.time);
-  m.ball_buf.push_back(frame.ball.x);
-  m.ball_buf.push_back(frame.ball.y);
-  for (const Pose& p : frame.robots) {
-    m.robots_buf.push_back(p.position.x);
-    m.robots_buf.push_back(p.position.y);
-    m.robots_buf.push_back(p.heading);
-  }
-  m.action_buf.insert(m.action_buf.end(), frame.action.begin(), frame.action.end());
-  if (m.header.has_wheels)
-    for (const std::array<double, 2>& w : frame.wheels)
-      m.wheels_buf.insert(m.wheels_buf.end(), w.begin(), w.end());
-  m.ball_obs_buf.push_back(frame.ball_observed ? 1 : 0);
-  for (std::size_t r = 0; r < m.k; ++r)
-    m.robots_obs_buf.push_back(frame.robots_observed.empty() || frame.robots_observed[r] ? 1 : 0);
   ++m.appended;
-  if (m.appended % m.options.chunk_frames == 0) m.WritePending();
+  if (m.appended % m.options.chunk_frames == 0) m.HandOff(lock);
 }
 
 void GameLogWriter::AddEvent(const Event& event) {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
   SOTY_CHECK(!m.closed, "AddEvent after Close");
-  m.CheckBackground();
-  const std::string what = "event " + std::to_string(m.events.size()) + " at frame " +
-                           std::to_string(event.frame) + ": ";
-  if (event.frame < 0 || event.frame > m.appended) {
-    throw DataError(m.path, "/events",
-                    what + "frame must be in [0, " + std::to_string(m.appended) + "]");
-  }
-  if (!m.events.empty() && event.frame < m.last_event_frame) {
-    throw DataError(m.path, "/events", what + "events must be added in frame order");
-  }
-  const auto kind = static_cast<std::int32_t>(event.kind);
-  if (kind < 0 || kind > kMaxEventKind) throw DataError(m.path, "/events", what + "unknown kind");
-  if (event.team < -1 || event.team > 1) {
-    throw DataError(m.path, "/events", what + "team must be -1, 0 or 1");
-  }
-  m.events.push_back(event);
-  m.last_event_frame = event.frame;
+  m.ThrowIfFailed();
+  // Inside the frames appended so far or the one about to be.
+  CheckEvent(event, static_cast<std::size_t>(m.events_added), m.appended + 1,
+             m.events_added > 0 ? &m.last_event : nullptr, m.path);
+  m.open.events.push_back(event);
+  m.last_event = event;
+  ++m.events_added;
 }
 
 void GameLogWriter::Flush() {
   Impl& m = *impl_;
-  std::lock_guard<std::mutex> lock(m.mu);
+  std::unique_lock<std::mutex> lock(m.mu);
   SOTY_CHECK(!m.closed, "Flush after Close");
-  m.CheckBackground();
-  m.FlushLocked();
+  m.ThrowIfFailed();
+  const std::uint64_t ticket = ++m.flush_asked;
+  m.to_writer.notify_one();
+  m.to_caller.wait(lock, [&] { return m.error || m.flush_done >= ticket; });
+  m.ThrowIfFailed();
+}
+
+GameLogWriterStats GameLogWriter::stats() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->stats;
+}
+
+namespace {
+GameLog ReadGameLogFrom(const h5::File& f, std::vector<Bytes>* rows);
+}  // namespace
+
+// Rewrites the finished log `from` into `to` in the layout of a writer that never flushed
+// before Close: the rows as read, handed to a new writer a chunk at a time as Append does,
+// then the events.
+void GameLogWriter::Impl::RewriteCanonical(const std::string& from, const std::string& to,
+                                           const GameLogWriterOptions& options) {
+  std::vector<Bytes> rows;
+  const GameLog log = ReadGameLogFrom(h5::File::OpenRead(from, /*swmr=*/true, "game log"), &rows);
+  GameLogWriterOptions o = options;
+  o.overwrite = true;
+  o.flush_interval = 0.0;
+  o.canonical_on_close = false;
+  GameLogWriter w(to, log.header, o);
+  Impl& n = *w.impl_;
+  const std::int64_t frames = log.num_frames();
+  for (std::int64_t start = 0; start < frames; start += o.chunk_frames) {
+    const std::int64_t count = std::min<std::int64_t>(o.chunk_frames, frames - start);
+    std::unique_lock<std::mutex> lock(n.mu);
+    for (std::size_t c = 0; c < n.columns.size(); ++c) {
+      const Bytes& src = rows[static_cast<std::size_t>(n.columns[c] - FrameColumns().data())];
+      const std::size_t row = n.values_per_frame[c] * n.columns[c]->type.size;
+      const auto from_byte = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(start) * row);
+      const auto to_byte =
+          static_cast<std::ptrdiff_t>(static_cast<std::size_t>(start + count) * row);
+      n.open.columns[c].insert(n.open.columns[c].end(), src.begin() + from_byte,
+                               src.begin() + to_byte);
+    }
+    n.open.frames += count;
+    n.appended += count;
+    n.last_time = log.time[static_cast<std::size_t>(start + count - 1)];
+    if (n.appended % o.chunk_frames == 0) n.HandOff(lock);
+  }
+  for (const Event& e : log.events) w.AddEvent(e);
+  w.Close();
 }
 
 void GameLogWriter::Close() {
   Impl& m = *impl_;
-  std::unique_lock<std::mutex> lock(m.mu);
-  if (m.closed) return;
-  m.StopFlusher(lock);
-  m.closed = true;
+  {
+    std::unique_lock<std::mutex> lock(m.mu);
+    if (m.closed) return;
+    m.closed = true;
+    m.stop = true;
+    m.to_writer.notify_all();
+  }
+  if (m.writer.joinable()) m.writer.join();
+  // The writer thread has stopped: this thread owns the file now.
   try {
-    m.CheckBackground();
-    m.WritePending();
+    m.ThrowIfFailed();
+    for (const Batch& b : m.ready) m.WriteBatch(b);
+    m.WriteBatch(m.open);
+    m.ready.clear();
     if (!m.events.empty() && m.events.back().frame >= m.written) {
       throw DataError(m.path, "/events",
                       "event at frame " + std::to_string(m.events.back().frame) +
                           " lies beyond the last frame " + std::to_string(m.written - 1));
     }
     m.WriteEvents(true);
-    m.time_ds.Close();
-    m.ball_ds.Close();
-    m.robots_ds.Close();
-    m.action_ds.Close();
-    m.wheels_ds.Close();
-    m.events_ds.Close();
-    m.ball_obs_ds.Close();
-    m.robots_obs_ds.Close();
+    m.CloseDatasets();
     m.file.Close();
   } catch (...) {
-    m.time_ds.Close();
-    m.ball_ds.Close();
-    m.robots_ds.Close();
-    m.action_ds.Close();
-    m.wheels_ds.Close();
-    m.events_ds.Close();
-    m.ball_obs_ds.Close();
-    m.robots_obs_ds.Close();
+    m.CloseDatasets();
     m.file.CloseQuietly();
     throw;
   }
   if (m.irregular && m.options.canonical_on_close) {
     // Flushes happened at moments set by the wall clock, and HDF5's layout depends on them.
     // Rewrite the finished log without them, so that its bytes depend only on its content.
-    const GameLog log = ReadGameLog(m.path);
-    WriteFileAtomically(m.path, [&](const std::string& tmp) {
-      GameLogWriterOptions o = m.options;
-      o.overwrite = true;
-      o.flush_interval = 0.0;
-      o.canonical_on_close = false;
-      GameLogWriter w(tmp, log.header, o);
-      FrameRecord fr;
-      fr.robots.resize(m.k);
-      fr.action.resize(m.k);
-      fr.wheels.resize(log.header.has_wheels ? m.k : 0);
-      for (std::int64_t i = 0; i < log.num_frames(); ++i) {
-        const std::size_t u = static_cast<std::size_t>(i);
-        fr.time = log.time[u];
-        fr.ball = log.ball[u];
-        fr.ball_observed = log.BallObserved(i);
-        fr.robots_observed.assign(m.k, 1);
-        for (std::size_t r = 0; r < m.k; ++r) {
-          fr.robots[r] = log.robots[u * m.k + r];
-          fr.action[r] = log.action[u * m.k + r];
-          if (log.header.has_wheels) fr.wheels[r] = log.wheels[u * m.k + r];
-          fr.robots_observed[r] = log.RobotObserved(i, static_cast<int>(r)) ? 1 : 0;
-        }
-        w.Append(fr);
-      }
-      for (const Event& e : log.events) w.AddEvent(e);
-      w.Close();
-    });
+    WriteFileAtomically(
+        m.path, [&](const std::string& tmp) { Impl::RewriteCanonical(m.path, tmp, m.options); });
   }
 }
 
@@ -651,8 +992,12 @@ std::int64_t GameLogWriter::frames_written() const {
   return impl_->appended;
 }
 
-const std::string& GameLogWriter::uuid() const { return impl_->header.uuid; }
-const std::string& GameLogWriter::path() const { return impl_->path; }
+const std::string& GameLogWriter::uuid() const {
+  return impl_->header.uuid;
+}
+const std::string& GameLogWriter::path() const {
+  return impl_->path;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Readers
@@ -664,49 +1009,28 @@ GameLogHeader ReadGameLogHeader(const std::string& path) {
 
 namespace {
 
-GameLog ReadGameLogFrom(const h5::File& f) {
+// Reads and checks a whole log; the frame datasets' rows as read go to *rows (one per
+// FrameColumns() entry, empty for those the log has not) if given.
+GameLog ReadGameLogFrom(const h5::File& f, std::vector<Bytes>* rows) {
   const std::string& path = f.path();
   const h5::Object& root = f.root();
   GameLog log;
   log.header = ReadHeader(f);
   const int version = root.ReadAttribute<std::int32_t>("version");
   const std::size_t k = log.header.robot_team.size();
-  const long long kk = static_cast<long long>(k);
 
-  log.time = root.ReadDataset<double>("time", {-1});
-  const std::int64_t n = static_cast<std::int64_t>(log.time.size());
-
-  const std::vector<double> ball = ReadFrames<double>(root, "ball", {-1, 2}, n, 2);
-  log.ball.resize(static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < log.ball.size(); ++i) log.ball[i] = {ball[2 * i], ball[2 * i + 1]};
-
-  const std::vector<double> robots = ReadFrames<double>(root, "robots", {-1, kk, 3}, n, 3 * k);
-  log.robots.resize(static_cast<std::size_t>(n) * k);
-  for (std::size_t i = 0; i < log.robots.size(); ++i) {
-    log.robots[i] = {{robots[3 * i], robots[3 * i + 1]}, robots[3 * i + 2]};
+  // /time first: it gives the frame count. A column newer than the file's version is absent
+  // (version 1: no observed flags, so every object observed; the GameLog vectors stay empty).
+  std::vector<Bytes> read(FrameColumns().size());
+  std::int64_t n = 0;
+  for (std::size_t c = 0; c < FrameColumns().size(); ++c) {
+    const FrameColumn& col = FrameColumns()[c];
+    if (col.entry->since > version || !col.InLog(log.header)) continue;
+    read[c] = ReadFrameRows(root, col, n, k);
+    col.codec->take(read[c], log);
+    if (col.is_time) n = log.num_frames();
   }
-
-  log.action = ReadFrames<std::int8_t>(root, "action", {-1, kk}, n, k);
-  if (log.header.has_wheels) {
-    const std::vector<double> w = ReadFrames<double>(root, "wheels", {-1, kk, 2}, n, 2 * k);
-    log.wheels.resize(static_cast<std::size_t>(n) * k);
-    for (std::size_t i = 0; i < log.wheels.size(); ++i) log.wheels[i] = {w[2 * i], w[2 * i + 1]};
-  }
-
-  // Version 2: observed flags (version 1 logs: every object observed, the vectors stay empty).
-  if (version >= 2) {
-    log.ball_observed = ReadFrames<std::uint8_t>(root, "ball_observed", {-1}, n, 1);
-    log.robots_observed = ReadFrames<std::uint8_t>(root, "robots_observed", {-1, kk}, n, k);
-    for (const auto* flags : {&log.ball_observed, &log.robots_observed}) {
-      for (std::size_t i = 0; i < flags->size(); ++i) {
-        if ((*flags)[i] > 1) {
-          throw DataError(path, flags == &log.ball_observed ? "/ball_observed" : "/robots_observed",
-                          "element " + std::to_string(i) + " is " + std::to_string((*flags)[i]) +
-                              ", expected 0 or 1");
-        }
-      }
-    }
-  }
+  if (rows) *rows = std::move(read);
 
   // /events: a compound of frame, kind and team, matched by member name.
   const h5::Object ev = root.Open("events");
@@ -729,21 +1053,23 @@ GameLog ReadGameLogFrom(const h5::File& f) {
     }
   }
   const std::vector<hsize_t> ev_dims = ev.CheckShape({-1});
-  std::vector<EventRow> rows(static_cast<std::size_t>(ev_dims[0]));
-  if (!rows.empty()) {
+  std::vector<EventRow> event_rows(static_cast<std::size_t>(ev_dims[0]));
+  if (!event_rows.empty()) {
     const h5::DatatypeHandle mem = EventMemoryType(path);
-    ev.ReadAll(mem.get(), rows.data());
+    ev.ReadAll(mem.get(), event_rows.data());
   }
-  log.events.reserve(rows.size());
-  for (const EventRow& r : rows) {
+  log.events.reserve(event_rows.size());
+  for (const EventRow& r : event_rows) {
     log.events.push_back({r.frame, static_cast<EventKind>(r.kind), r.team});
   }
   CheckGameLog(log, path);
   log.cut = std::none_of(log.events.begin(), log.events.end(),
                          [](const Event& e) { return e.kind == EventKind::kEnd; });
   if (log.cut) {
-    LogWarn(path + ": the recording was cut (no end event: its writer stopped before closing "
-            "it); using its " + std::to_string(n) + " frames");
+    LogWarn(path +
+            ": the recording was cut (no end event: its writer stopped before closing "
+            "it); using its " +
+            std::to_string(n) + " frames");
   }
   return log;
 }
@@ -751,11 +1077,11 @@ GameLog ReadGameLogFrom(const h5::File& f) {
 }  // namespace
 
 GameLog ReadGameLog(const std::string& path) {
-  return ReadGameLogFrom(h5::File::OpenRead(path, /*swmr=*/true, "game log"));
+  return ReadGameLogFrom(h5::File::OpenRead(path, /*swmr=*/true, "game log"), nullptr);
 }
 
 GameLog ReadGameLogImage(std::span<const std::uint8_t> image, const std::string& name) {
-  return ReadGameLogFrom(h5::File::OpenImage(image, name));
+  return ReadGameLogFrom(h5::File::OpenImage(image, name), nullptr);
 }
 
 void RequireFrames(const GameLog& log, const std::string& path) {
@@ -771,9 +1097,9 @@ GameLog RepairGameLog(const std::string& path) {
   h5::File::ClearWriterMarks(path);
   GameLog after = ReadGameLog(path);
   if (after.num_frames() != before.num_frames() || after.events != before.events) {
-    throw DataError(path, "", "reads differently after the repair (" +
-                                  std::to_string(before.num_frames()) + " frames before, " +
-                                  std::to_string(after.num_frames()) + " after)");
+    throw DataError(path, "",
+                    "reads differently after the repair (" + std::to_string(before.num_frames()) +
+                        " frames before, " + std::to_string(after.num_frames()) + " after)");
   }
   return after;
 }
@@ -782,68 +1108,43 @@ void CheckGameLog(const GameLog& log, const std::string& path) {
   ValidateHeader(log.header, path);
   const std::size_t n = log.time.size();
   const std::size_t k = log.header.robot_team.size();
-  if (log.ball.size() != n)
-    throw DataError(path, "/ball",
-                    "has " + std::to_string(log.ball.size()) + " frames, /time " +
-                        std::to_string(n));
-  if (log.robots.size() != n * k)
-    throw DataError(path, "/robots",
-                    "has " + std::to_string(log.robots.size()) +
-                        " poses, expected frames x robots = " + std::to_string(n * k));
-  if (log.header.has_wheels ? log.wheels.size() != n * k : !log.wheels.empty())
-    throw DataError(path, "/wheels",
-                    "has " + std::to_string(log.wheels.size()) + " entries, expected " +
-                        (log.header.has_wheels ? "frames x robots = " + std::to_string(n * k)
-                                               : std::string("none (the header has no wheels)")));
-  for (std::size_t j = 0; j < log.wheels.size(); ++j)
-    if (!std::isfinite(log.wheels[j][0]) || !std::isfinite(log.wheels[j][1]))
-      throw DataError(path, "/wheels",
-                      FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
-                          std::to_string(j % k) + ": wheel speeds are not finite");
-  if (!log.action.empty() && log.action.size() != n * k)
-    throw DataError(path, "/action",
-                    "has " + std::to_string(log.action.size()) +
-                        " entries, expected frames x robots = " + std::to_string(n * k));
+  // Every frame dataset's length, from the table: one element a frame, or one a frame and
+  // robot; none where the log has not the dataset; an empty vector where that means a default.
+  for (const FrameColumn& c : FrameColumns()) {
+    if (c.is_time) continue;
+    const std::size_t held = c.codec->held(log);
+    const bool in_log = c.InLog(log.header);
+    const std::size_t want = in_log ? (c.codec->per_robot ? n * k : n) : 0;
+    if (held == want || (held == 0 && c.codec->may_be_empty)) continue;
+    throw DataError(path, c.field,
+                    "has " + std::to_string(held) + " entries, expected " +
+                        (!in_log              ? std::string("none (") + c.codec->absent_why + ")"
+                         : c.codec->per_robot ? "frames x robots = " + std::to_string(want)
+                                              : "one a frame = " + std::to_string(want)));
+  }
+  for (const auto* flags : {&log.ball_observed, &log.robots_observed}) {
+    for (std::size_t i = 0; i < flags->size(); ++i) {
+      if ((*flags)[i] > 1) {
+        throw DataError(path, flags == &log.ball_observed ? "/ball_observed" : "/robots_observed",
+                        "element " + std::to_string(i) + " is " + std::to_string((*flags)[i]) +
+                            ", expected 0 or 1");
+      }
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    const auto f = static_cast<std::int64_t>(i);
-    if (!std::isfinite(log.time[i])) throw DataError(path, "/time", FrameText(f) + ": not finite");
-    if (i > 0 && !(log.time[i] > log.time[i - 1]))
-      throw DataError(path, "/time", FrameText(f) + ": time does not increase");
-    if (!std::isfinite(log.ball[i].x) || !std::isfinite(log.ball[i].y))
-      throw DataError(path, "/ball", FrameText(f) + ": ball position is not finite");
-    CheckOnField(log.header.field, log.ball[i], path, "/ball", FrameText(f));
-  }
-  for (std::size_t j = 0; j < log.robots.size(); ++j) {
-    const Pose& p = log.robots[j];
-    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.heading))
-      throw DataError(path, "/robots",
-                      FrameText(static_cast<std::int64_t>(j / k)) + ", robot " +
-                          std::to_string(j % k) + ": pose is not finite");
-    CheckOnField(log.header.field, p.position, path, "/robots",
-                 FrameText(static_cast<std::int64_t>(j / k)) + ", robot " + std::to_string(j % k));
-  }
-  for (std::size_t i = 0; i < log.action.size(); ++i) {
-    if (!ValidAction(log.action[i]))
-      throw DataError(path, "/action",
-                      FrameText(static_cast<std::int64_t>(i / k)) + ", robot " +
-                          std::to_string(i % k) + ": action " + std::to_string(log.action[i]) +
-                          " is not -1 or 1-6");
+    CheckFrame(
+        log.header.field,
+        {static_cast<std::int64_t>(i), log.time[i], i > 0 ? &log.time[i - 1] : nullptr, log.ball[i],
+         std::span<const Pose>(log.robots).subspan(i * k, k),
+         log.action.empty() ? std::span<const std::int8_t>()
+                            : std::span<const std::int8_t>(log.action).subspan(i * k, k),
+         log.wheels.empty() ? std::span<const std::array<double, 2>>()
+                            : std::span<const std::array<double, 2>>(log.wheels).subspan(i * k, k)},
+        path);
   }
   for (std::size_t i = 0; i < log.events.size(); ++i) {
-    const Event& e = log.events[i];
-    const std::string what = "event " + std::to_string(i) + ": ";
-    if (e.frame < 0 || e.frame >= static_cast<std::int64_t>(n))
-      throw DataError(path, "/events",
-                      what + "frame " + std::to_string(e.frame) + " is outside [0, " +
-                          std::to_string(n) + ")");
-    if (i > 0 && e.frame < log.events[i - 1].frame)
-      throw DataError(path, "/events", what + "events are not in frame order");
-    const auto kind = static_cast<std::int32_t>(e.kind);
-    if (kind < 0 || kind > kMaxEventKind)
-      throw DataError(path, "/events", what + "unknown kind " + std::to_string(kind));
-    if (e.team < -1 || e.team > 1)
-      throw DataError(path, "/events", what + "team " + std::to_string(e.team) +
-                                           " is not -1, 0 or 1");
+    CheckEvent(log.events[i], i, static_cast<std::int64_t>(n), i > 0 ? &log.events[i - 1] : nullptr,
+               path);
   }
 }
 

@@ -31,7 +31,7 @@ std::string ShapeText(std::span<const hsize_t> dims) {
   return s + "]";
 }
 
-std::string ExpectedShapeText(std::initializer_list<long long> shape) {
+std::string ExpectedShapeText(std::span<const long long> shape) {
   std::string s = "[";
   std::size_t i = 0;
   for (long long e : shape) {
@@ -342,7 +342,7 @@ void Object::CheckType(const TypeInfo& type) const {
   CheckTypeOf(t.get(), type, file_, path_);
 }
 
-std::vector<hsize_t> Object::CheckShape(std::initializer_list<long long> shape) const {
+std::vector<hsize_t> Object::CheckShape(std::span<const long long> shape) const {
   const std::vector<hsize_t> dims = Shape();
   bool ok = dims.size() == shape.size();
   std::size_t i = 0;

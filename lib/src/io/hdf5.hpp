@@ -223,6 +223,12 @@ class Object {
   template <class T>
   std::vector<T> ReadDataset(std::string_view name, std::initializer_list<long long> shape,
                              std::vector<hsize_t>* dims = nullptr) const {
+    return ReadDataset<T>(name, std::span<const long long>(shape.begin(), shape.size()), dims);
+  }
+  /// The same with the shape as a span (a shape made at run time).
+  template <class T>
+  std::vector<T> ReadDataset(std::string_view name, std::span<const long long> shape,
+                             std::vector<hsize_t>* dims = nullptr) const {
     Object d = Open(name);
     d.CheckType(TypeOf<T>());
     const std::vector<hsize_t> actual = d.CheckShape(shape);
@@ -249,7 +255,10 @@ class Object {
   [[noreturn]] void RefuseSize() const;
 
   /// Checks this dataset's shape against `shape` (-1 = any extent); returns the actual shape.
-  std::vector<hsize_t> CheckShape(std::initializer_list<long long> shape) const;
+  std::vector<hsize_t> CheckShape(std::initializer_list<long long> shape) const {
+    return CheckShape(std::span<const long long>(shape.begin(), shape.size()));
+  }
+  std::vector<hsize_t> CheckShape(std::span<const long long> shape) const;
 
  private:
   ObjectHandle handle_;

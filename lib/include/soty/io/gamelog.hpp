@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "soty/geometry/field.hpp"
 #include "soty/features/play.hpp"
+#include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
 namespace soty::io {
@@ -30,10 +30,10 @@ struct GameLogHeader {
   std::uint64_t seed = 0;            ///< simulator seed (0 where not applicable)
   std::array<std::string, 2> team_names{"R", "O"};
   std::array<Side, 2> team_sides{Side::kNegX, Side::kPosX};  ///< goal each team defends
-  std::string created_at;            ///< ISO 8601 UTC, or "" (seeded logs leave it empty)
+  std::string created_at;                ///< ISO 8601 UTC, or "" (seeded logs leave it empty)
   std::vector<std::int32_t> robot_team;  ///< shape = [K], team index of each robot
   std::vector<std::int32_t> robot_id;    ///< shape = [K], id of each robot within its team
-  std::string notes;                 ///< free text: opponent style, simulator settings, ...
+  std::string notes;                     ///< free text: opponent style, simulator settings, ...
   /// The log holds /wheels: each robot's commanded wheel speeds (soty-play serve, whose
   /// clients send wheel speeds). Set by the writer's caller; read from the file's datasets.
   bool has_wheels = false;
@@ -46,10 +46,10 @@ struct GameLogHeader {
 /// 0 and its position is a placeholder (the last observed value), never a measurement.
 struct GameLog {
   GameLogHeader header;
-  std::vector<double> time;          ///< shape = [N], seconds since the log's start
-  std::vector<Vec2> ball;            ///< shape = [N], metres
-  std::vector<Pose> robots;          ///< shape = [N*K], metres / radians
-  std::vector<std::int8_t> action;   ///< shape = [N*K], agent::ActionId, -1 unknown
+  std::vector<double> time;         ///< shape = [N], seconds since the log's start
+  std::vector<Vec2> ball;           ///< shape = [N], metres
+  std::vector<Pose> robots;         ///< shape = [N*K], metres / radians
+  std::vector<std::int8_t> action;  ///< shape = [N*K], agent::ActionId, -1 unknown
   /// shape = [N*K] with header.has_wheels, else empty: (left, right) wheel speeds, rad/s.
   std::vector<std::array<double, 2>> wheels;
   std::vector<Event> events;
@@ -102,20 +102,37 @@ struct GameLogWriterOptions {
   /// If any flush happened before Close (their moments depend on wall time), rewrite the file
   /// at Close so that its bytes depend only on the header, frames and events.
   bool canonical_on_close = true;
+  /// The most frames handed to the writer thread and not yet written, >= chunk_frames. When
+  /// the writer falls that far behind (the disk stalls), Append waits for it (counted in
+  /// GameLogWriterStats): frames are never dropped. 65,536 frames are 18 minutes at 60 Hz and
+  /// about 20 MB with six robots.
+  int queue_frames = 1 << 16;
   bool IsValid(std::string* why) const;
+};
+
+/// What a GameLogWriter's writer thread did so far (wall-time dependent: never in the file).
+struct GameLogWriterStats {
+  std::int64_t flushes = 0;            ///< H5Fflush calls (timed and Flush())
+  std::int64_t max_queued_frames = 0;  ///< the most frames handed over and not yet written
+  std::int64_t queue_waits = 0;        ///< Appends that waited because the queue was full
+  double queue_wait_seconds = 0.0;     ///< their total wait, seconds of wall time
 };
 
 /// Appends frames to a new log file; chunked and compressed; flushed at least once a second
 /// of wall time, so a crash loses at most the last second. The file is complete (readable by
 /// ReadGameLog) after every flush. Given the same header and frames, the bytes are identical.
 ///
-/// How: frames are buffered in memory and written a whole chunk at a time (one HDF5 write per
-/// dataset per chunk_frames frames, never per frame). The file is in SWMR mode, so a viewer can
-/// read it while it grows and a killed writer leaves a readable file. A background thread
-/// flushes every flush_interval seconds of wall time while there is new data. HDF5's layout
-/// depends on when flushes happen, so if any happened, Close rewrites the finished file
-/// (PATH.canonical.tmp, fsync, rename) into the layout of a run without flushes: the bytes
-/// depend only on the content. See docs/formats.md. Thread-safe; one writer per file.
+/// How: Append checks a frame and adds it to an in-memory batch; every chunk_frames frames the
+/// batch goes through a queue to the writer's own thread, which writes it (one HDF5 write per
+/// dataset per chunk_frames frames, never per frame) and flushes the file every
+/// flush_interval seconds of wall time while there is new data. Append never waits for HDF5:
+/// only for the queue's lock (held for a swap, never during an HDF5 call), or, when
+/// queue_frames frames are waiting, for the writer (GameLogWriterStats). The file is in SWMR
+/// mode, so a viewer can read it while it grows and a killed writer leaves a readable file.
+/// HDF5's layout depends on when flushes happen, so if any happened, Close rewrites the
+/// finished file (a temporary, fsync, rename) into the layout of a run without flushes: the
+/// bytes depend only on the content. See docs/formats.md. Thread-safe; one writer per file.
+/// A failure of the writer thread is thrown by every later Append, AddEvent, Flush and Close.
 class GameLogWriter {
  public:
   /// Creates `path` (fails if it exists unless overwrite). Throws DataError.
@@ -128,18 +145,21 @@ class GameLogWriter {
   GameLogWriter& operator=(const GameLogWriter&) = delete;
 
   /// Adds the next frame. robots and action must have K entries (asserted). Throws DataError
-  /// (naming /time, /ball, /robots or /action and the frame) for a time that is not finite or
-  /// not after the previous frame's, a non-finite position or heading, or an action id that is
-  /// not -1 or 1-6; the frame is then not added.
+  /// (naming /time, /ball, /robots, /action or /wheels and the frame) for a time that is not
+  /// finite or not after the previous frame's, a non-finite position or heading, a position
+  /// more than kMaxOffField off the field, or an action id that is not -1 or 1-6; the frame
+  /// is then not added.
   void Append(const FrameRecord& frame);
   /// Adds an event at a frame already appended or the one about to be (frames_written()), in
   /// frame order. Throws DataError (/events) otherwise, or for an unknown kind or team.
   void AddEvent(const Event& event);
-  /// Writes everything appended so far and flushes the file now (also done in the background).
+  /// Writes everything appended so far and flushes the file now (also done in the background);
+  /// returns when the writer thread has done it.
   void Flush();
-  void Close();  ///< flushes and closes; throws DataError on failure
+  void Close();                         ///< writes the rest and closes; throws DataError on failure
   std::int64_t frames_written() const;  ///< frames passed to Append so far
-  const std::string& uuid() const;       ///< the log's UUID (generated if the header had none)
+  GameLogWriterStats stats() const;
+  const std::string& uuid() const;  ///< the log's UUID (generated if the header had none)
   const std::string& path() const;
 
  private:
