@@ -792,7 +792,12 @@ void GameLogWriter::Impl::WriterLoop() {
     } else {
       to_writer.wait(lock, due);
     }
-    if (stop) return;  // Close writes what is left
+    if (stop) {
+      // Close writes what is left; a Flush() still waiting is answered by it.
+      flush_done = flush_asked;
+      to_caller.notify_all();
+      return;
+    }
     const std::uint64_t asked = flush_asked;
     const bool timer = timed && std::chrono::steady_clock::now() >= next_flush;
     const bool flush = asked != flush_done || timer;
