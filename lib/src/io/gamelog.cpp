@@ -133,98 +133,193 @@ void WriteEntryAttributes(const h5::Object& d, const SchemaEntry& e, bool descri
   if (description && !e.description.empty()) d.WriteAttribute("description", e.description);
 }
 
+// The header: the table's root attributes and its two robot datasets, each with how it is
+// written from a GameLogHeader and read (and checked) into one. WriteHeader and ReadHeader go
+// through the table in its order.
+struct HeaderCodec {
+  std::string_view path;
+  void (*write)(const h5::Object& root, const char* name, const GameLogHeader& h);
+  void (*read)(const h5::Object& root, const char* name, GameLogHeader& h);
+  // For an optional entry the file lacks: what the header takes instead.
+  void (*absent)(GameLogHeader& h) = nullptr;
+};
+
+double ReadFinite(const h5::Object& root, const char* name) {
+  const double v = root.ReadAttribute<double>(name);
+  detail::RequireFinite(root.file(), root.AttributeField(name), v);
+  return v;
+}
+
+template <double FieldGeometry::*M>
+constexpr HeaderCodec FieldLength(std::string_view path) {
+  return {path,
+          [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+            root.WriteAttribute(name, h.field.*M);
+          },
+          [](const h5::Object& root, const char* name, GameLogHeader& h) {
+            h.field.*M = ReadFinite(root, name);
+          },
+          // An area written before the areas were: the preset's (FieldGeometry::AreasOfPreset).
+          [](GameLogHeader& h) {
+            FieldGeometry preset;
+            preset.name = h.field.name;
+            preset.AreasOfPreset();
+            h.field.*M = preset.*M;
+          }};
+}
+
+template <std::string GameLogHeader::*M>
+constexpr HeaderCodec Text(std::string_view path) {
+  return {path,
+          [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+            root.WriteAttribute(name, h.*M);
+          },
+          [](const h5::Object& root, const char* name, GameLogHeader& h) {
+            h.*M = root.ReadStringAttribute(name);
+          }};
+}
+
+template <std::vector<std::int32_t> GameLogHeader::*M>
+constexpr HeaderCodec RobotTable(std::string_view path) {
+  return {path,
+          [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+            const hsize_t k = (h.*M).size();
+            WriteEntryAttributes(root.WriteDataset<std::int32_t>(name, h.*M, {k}),
+                                 *FindEntry(GameLogSchema(), name));
+          },
+          [](const h5::Object& root, const char* name, GameLogHeader& h) {
+            h.*M = root.ReadDataset<std::int32_t>(name, {-1});
+          }};
+}
+
+const HeaderCodec kHeaderCodecs[] = {
+    {"format",
+     [](const h5::Object& root, const char* name, const GameLogHeader&) {
+       root.WriteAttribute(name, kGameLogFormat);
+     },
+     [](const h5::Object&, const char*, GameLogHeader&) {}},  // checked first, with the version
+    {"version",
+     [](const h5::Object& root, const char* name, const GameLogHeader&) {
+       root.WriteAttribute<std::int32_t>(name, kGameLogVersion);
+     },
+     [](const h5::Object&, const char*, GameLogHeader&) {}},
+    Text<&GameLogHeader::uuid>("uuid"),
+    {"field_name",
+     [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+       root.WriteAttribute(name, h.field.name);
+     },
+     [](const h5::Object& root, const char* name, GameLogHeader& h) {
+       h.field.name = root.ReadStringAttribute(name);
+     }},
+    FieldLength<&FieldGeometry::length>("field_length"),
+    FieldLength<&FieldGeometry::width>("field_width"),
+    FieldLength<&FieldGeometry::goal_width>("field_goal_width"),
+    FieldLength<&FieldGeometry::goal_depth>("field_goal_depth"),
+    FieldLength<&FieldGeometry::corner>("field_corner"),
+    FieldLength<&FieldGeometry::wall_thickness>("field_wall_thickness"),
+    FieldLength<&FieldGeometry::centre_circle_radius>("field_centre_circle_radius"),
+    FieldLength<&FieldGeometry::goal_area_depth>("field_goal_area_depth"),
+    FieldLength<&FieldGeometry::goal_area_width>("field_goal_area_width"),
+    FieldLength<&FieldGeometry::penalty_area_depth>("field_penalty_area_depth"),
+    FieldLength<&FieldGeometry::penalty_area_width>("field_penalty_area_width"),
+    FieldLength<&FieldGeometry::penalty_mark>("field_penalty_mark"),
+    {"frame_period",
+     [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+       root.WriteAttribute(name, h.frame_period);
+     },
+     [](const h5::Object& root, const char* name, GameLogHeader& h) {
+       h.frame_period = ReadFinite(root, name);
+     }},
+    Text<&GameLogHeader::source>("source"),
+    {"seed",
+     [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+       root.WriteAttribute<std::uint64_t>(name, h.seed);
+     },
+     [](const h5::Object& root, const char* name, GameLogHeader& h) {
+       h.seed = root.ReadAttribute<std::uint64_t>(name);
+     }},
+    {"team_names",
+     [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+       root.WriteStringsAttribute(name, {h.team_names[0], h.team_names[1]});
+     },
+     [](const h5::Object& root, const char* name, GameLogHeader& h) {
+       const std::vector<std::string> names = root.ReadStringsAttribute(name);
+       if (names.size() != 2) {
+         throw DataError(root.file(), root.AttributeField(name),
+                         "has " + std::to_string(names.size()) + " names, expected 2");
+       }
+       h.team_names = {names[0], names[1]};
+     }},
+    {"team_sides",
+     [](const h5::Object& root, const char* name, const GameLogHeader& h) {
+       const std::int32_t sides[2] = {SideValue(h.team_sides[0]), SideValue(h.team_sides[1])};
+       root.WriteArrayAttribute<std::int32_t>(name, sides);
+     },
+     [](const h5::Object& root, const char* name, GameLogHeader& h) {
+       const std::vector<std::int32_t> sides = root.ReadArrayAttribute<std::int32_t>(name);
+       if (sides.size() != 2) {
+         throw DataError(root.file(), root.AttributeField(name),
+                         "has " + std::to_string(sides.size()) + " values, expected 2");
+       }
+       for (int t = 0; t < 2; ++t) {
+         if (sides[t] != -1 && sides[t] != 1) {
+           throw DataError(
+               root.file(), root.AttributeField(name),
+               "team " + std::to_string(t) + ": " + std::to_string(sides[t]) + " is not -1 or +1");
+         }
+         h.team_sides[t] = static_cast<Side>(sides[t]);
+       }
+     }},
+    Text<&GameLogHeader::created_at>("created_at"),
+    Text<&GameLogHeader::notes>("notes"),
+    RobotTable<&GameLogHeader::robot_team>("robot_team"),
+    RobotTable<&GameLogHeader::robot_id>("robot_id"),
+};
+
+// The table's header entries (every root attribute, and the datasets before the frames), in
+// file order, each with its codec.
+const std::vector<std::pair<const SchemaEntry*, const HeaderCodec*>>& HeaderEntries() {
+  static const auto entries = [] {
+    std::vector<std::pair<const SchemaEntry*, const HeaderCodec*>> v;
+    for (const SchemaEntry& e : GameLogSchema().entries) {
+      if (e.path.find('@') != std::string_view::npos) continue;  // an object's attribute
+      if (e.kind == SchemaKind::kDataset && e.path != "robot_team" && e.path != "robot_id")
+        continue;  // the frames and events
+      const HeaderCodec* codec = nullptr;
+      for (const HeaderCodec& c : kHeaderCodecs)
+        if (c.path == e.path) codec = &c;
+      SOTY_CHECK(codec != nullptr, "game log header entry without a codec: " + std::string(e.path));
+      SOTY_CHECK((!e.optional && e.since == 1) || codec->absent,
+                 "optional or newer header entry without a default: " + std::string(e.path));
+      v.emplace_back(&e, codec);
+    }
+    SOTY_CHECK(v.size() == std::size(kHeaderCodecs), "a header codec without a schema entry");
+    return v;
+  }();
+  return entries;
+}
+
 void WriteHeader(const h5::File& f, const GameLogHeader& h) {
-  const h5::Object& root = f.root();
-  detail::WriteFormat(root, kGameLogFormat, kGameLogVersion);
-  root.WriteAttribute("uuid", h.uuid);
-  root.WriteAttribute("field_name", h.field.name);
-  root.WriteAttribute("field_length", h.field.length);
-  root.WriteAttribute("field_width", h.field.width);
-  root.WriteAttribute("field_goal_width", h.field.goal_width);
-  root.WriteAttribute("field_goal_depth", h.field.goal_depth);
-  root.WriteAttribute("field_corner", h.field.corner);
-  root.WriteAttribute("field_wall_thickness", h.field.wall_thickness);
-  root.WriteAttribute("field_centre_circle_radius", h.field.centre_circle_radius);
-  root.WriteAttribute("field_goal_area_depth", h.field.goal_area_depth);
-  root.WriteAttribute("field_goal_area_width", h.field.goal_area_width);
-  root.WriteAttribute("field_penalty_area_depth", h.field.penalty_area_depth);
-  root.WriteAttribute("field_penalty_area_width", h.field.penalty_area_width);
-  root.WriteAttribute("field_penalty_mark", h.field.penalty_mark);
-  root.WriteAttribute("frame_period", h.frame_period);
-  root.WriteAttribute("source", h.source);
-  root.WriteAttribute<std::uint64_t>("seed", h.seed);
-  root.WriteStringsAttribute("team_names", {h.team_names[0], h.team_names[1]});
-  const std::int32_t sides[2] = {SideValue(h.team_sides[0]), SideValue(h.team_sides[1])};
-  root.WriteArrayAttribute<std::int32_t>("team_sides", sides);
-  root.WriteAttribute("created_at", h.created_at);
-  root.WriteAttribute("notes", h.notes);
-  const hsize_t k = h.robot_team.size();
-  WriteEntryAttributes(root.WriteDataset<std::int32_t>("robot_team", h.robot_team, {k}),
-                       *FindEntry(GameLogSchema(), "robot_team"));
-  WriteEntryAttributes(root.WriteDataset<std::int32_t>("robot_id", h.robot_id, {k}),
-                       *FindEntry(GameLogSchema(), "robot_id"));
+  for (const auto& [entry, codec] : HeaderEntries())
+    codec->write(f.root(), std::string(entry->path).c_str(), h);
 }
 
 GameLogHeader ReadHeader(const h5::File& f) {
   const h5::Object& root = f.root();
-  const std::string& file = f.path();
-  detail::CheckFormatVersions(root, kGameLogFormat, 1, kGameLogVersion);
+  const int version = detail::CheckFormatVersions(root, kGameLogFormat, 1, kGameLogVersion);
   GameLogHeader h;
-  h.uuid = root.ReadStringAttribute("uuid");
-  h.field.name = root.ReadStringAttribute("field_name");
-  const std::pair<const char*, double*> lengths[] = {
-      {"field_length", &h.field.length},
-      {"field_width", &h.field.width},
-      {"field_goal_width", &h.field.goal_width},
-      {"field_goal_depth", &h.field.goal_depth},
-      {"field_corner", &h.field.corner},
-      {"field_wall_thickness", &h.field.wall_thickness},
-      {"field_centre_circle_radius", &h.field.centre_circle_radius},
-      {"frame_period", &h.frame_period}};
-  for (const auto& [name, value] : lengths) {
-    *value = root.ReadAttribute<double>(name);
-    detail::RequireFinite(file, root.AttributeField(name), *value);
-  }
-  // The areas (added in place, still version 2): a log written before them has the preset's.
-  h.field.AreasOfPreset();
-  const std::pair<const char*, double*> areas[] = {
-      {"field_goal_area_depth", &h.field.goal_area_depth},
-      {"field_goal_area_width", &h.field.goal_area_width},
-      {"field_penalty_area_depth", &h.field.penalty_area_depth},
-      {"field_penalty_area_width", &h.field.penalty_area_width},
-      {"field_penalty_mark", &h.field.penalty_mark}};
-  for (const auto& [name, value] : areas) {
-    if (!root.HasAttribute(name)) continue;
-    *value = root.ReadAttribute<double>(name);
-    detail::RequireFinite(file, root.AttributeField(name), *value);
-  }
-  h.source = root.ReadStringAttribute("source");
-  h.seed = root.ReadAttribute<std::uint64_t>("seed");
-  const std::vector<std::string> names = root.ReadStringsAttribute("team_names");
-  if (names.size() != 2) {
-    throw DataError(file, "/@team_names",
-                    "has " + std::to_string(names.size()) + " names, expected 2");
-  }
-  h.team_names = {names[0], names[1]};
-  const std::vector<std::int32_t> sides = root.ReadArrayAttribute<std::int32_t>("team_sides");
-  if (sides.size() != 2) {
-    throw DataError(file, "/@team_sides",
-                    "has " + std::to_string(sides.size()) + " values, expected 2");
-  }
-  for (int t = 0; t < 2; ++t) {
-    if (sides[t] != -1 && sides[t] != 1) {
-      throw DataError(
-          file, "/@team_sides",
-          "team " + std::to_string(t) + ": " + std::to_string(sides[t]) + " is not -1 or +1");
+  for (const auto& [entry, codec] : HeaderEntries()) {
+    const std::string name(entry->path);
+    // An entry newer than the file, or optional, may be absent: the header takes its default.
+    if ((entry->optional || entry->since > version) &&
+        !(entry->kind == SchemaKind::kDataset ? root.Has(name) : root.HasAttribute(name))) {
+      codec->absent(h);
+      continue;
     }
-    h.team_sides[t] = static_cast<Side>(sides[t]);
+    codec->read(root, name.c_str(), h);
   }
-  h.created_at = root.ReadStringAttribute("created_at");
-  h.notes = root.ReadStringAttribute("notes");
-  h.robot_team = root.ReadDataset<std::int32_t>("robot_team", {-1});
-  h.robot_id = root.ReadDataset<std::int32_t>("robot_id", {-1});
   h.has_wheels = root.Has("wheels");  // optional (soty-play serve's logs)
-  ValidateHeader(h, file);
+  ValidateHeader(h, f.path());
   return h;
 }
 
