@@ -1,9 +1,13 @@
 # Module graph (lower modules never include higher ones):
-#   core, geometry -> link, features, nn -> io -> rules -> sim, agent ; stats -> game ;
-#   view -> label ; train ; core -> net (sockets, wire codecs) ; net, game, vision -> host
-# rules: the game's rules that several modules share (readiness, stoppages, R and O, model
-# outputs, the teacher); see lib/include/soty/rules/. stats: Student's t, score statistics
-# and tables, JSON (nlohmann-json). host: the match host (docs/host.md).
+#   core, geometry -> link, features, nn -> io -> rules -> sim, agent -> team -> pipeline ;
+#   stats -> game (sim + pipeline) ; view -> label ; train ; core -> net (sockets, wire
+#   codecs) ; net, team, vision -> host (no physics) ; net, game -> serve
+# rules: the game's rules on plain state that several modules share (the referee and its
+# placements, readiness, stoppages, R and O, model outputs, the teacher); see
+# lib/include/soty/rules/. link: the radio link both ways (3-byte commands, the robots'
+# firmware, the league's hardware). pipeline: the frame loop every runner shares (Box2D-free).
+# stats: Student's t, score statistics and tables, JSON (nlohmann-json). host: the match host
+# (docs/host.md).
 #   io -> vision (camera, colour classes, detector, renderer)
 # DEPS are the only modules whose headers a module may include: the `walls` test
 # (cmake/CheckWalls.cmake) reads them back from the targets and fails on any other include.
@@ -26,7 +30,7 @@ target_link_libraries(soty_net_proto PUBLIC protobuf::libprotobuf)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/net_proto)
 soty_module(core LIBS Threads::Threads)
 soty_module(geometry DEPS soty_core)
-soty_module(link DEPS soty_geometry)
+soty_module(link DEPS soty_geometry soty_core)
 soty_module(features DEPS soty_geometry)
 soty_module(nn DEPS soty_core LIBS Eigen3::Eigen)
 soty_module(io DEPS soty_geometry soty_nn soty_features PRIVATE_LIBS hdf5::hdf5)
@@ -52,13 +56,20 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/team_builtin/team_builtin.inc
      CONTENT "${soty_team_inc}" @ONLY)
 target_include_directories(soty_team PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/team_builtin)
 target_link_libraries(soty_team PRIVATE nlohmann_json::nlohmann_json)
-soty_module(game DEPS soty_sim soty_agent soty_io soty_rules soty_stats soty_team)
+# pipeline: the frame loop every runner shares (source, referee, sensing, controllers, link,
+# log); Box2D-free, so the live host runs it without the physics.
+soty_module(pipeline DEPS soty_rules soty_agent soty_team soty_io soty_link)
+soty_module(game DEPS soty_sim soty_pipeline soty_agent soty_io soty_rules soty_stats soty_team)
 soty_module(view DEPS soty_io soty_agent soty_team LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 soty_module(label DEPS soty_view soty_features soty_rules)
 soty_module(train DEPS soty_io soty_features soty_nn soty_view soty_rules soty_stats)
 soty_module(vision DEPS soty_io LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_highgui)
 soty_module(net DEPS soty_core LIBS soty_net_proto)
-soty_module(host DEPS soty_net soty_game soty_rules soty_io soty_vision)
+# host: the live match host (FIRASim, real robots, a camera); links no physics (the walls
+# test and tests/walls check that it reaches neither Box2D nor sim). serve: soty's simulator
+# behind FIRASim's protocol, its own module over sim and game.
+soty_module(host DEPS soty_net soty_team soty_agent soty_rules soty_link soty_io soty_vision)
+soty_module(serve DEPS soty_net soty_game soty_sim soty_rules soty_io)
 
 add_library(soty_lib INTERFACE)
 target_link_libraries(soty_lib INTERFACE ${SOTY_MODULES})

@@ -6,13 +6,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "host/referee_adapter.hpp"
+#include "host/vision_clock.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/files.hpp"
-#include "soty/sim/placement.hpp"
-#include "soty/sim/world.hpp"
 #include "soty/team/zone_controller.hpp"
 
 namespace soty::host {
@@ -33,11 +33,6 @@ const net::RobotState* Find(const std::vector<net::RobotState>& team, std::uint3
     if (r.id == id) return &r;
   return nullptr;
 }
-
-// Frames the self-referee's placement is sent again after the first, in case one is lost.
-constexpr int kPlacementRepeats = 3;
-// Frames between repeats of the self-referee's current decision on referee_out (0.5 s).
-constexpr int kRefereeRepeatFrames = 30;
 
 }  // namespace
 
@@ -86,43 +81,31 @@ bool HostOptions::IsValid(std::string* why) const {
 
 void HostOptions::UsePreset(const FieldGeometry& preset_field) {
   field = preset_field;
-  const sim::WorldDef w = sim::WorldDef::Preset(preset_field);
-  wheel_track = w.wheel_track;
-  robot_size = w.robot_size;
-  ball_radius = w.ball_radius;
-  max_acceleration = sim::RobotDef::Preset(preset_field).max_wheel_deceleration;
+  const link::LeagueHardware hw = link::HardwareOf(preset_field);
+  wheel_track = hw.wheel_track;
+  robot_size = hw.robot_size;
+  ball_radius = hw.ball_radius;
+  max_acceleration = hw.max_wheel_deceleration;
 }
 
 struct HostCore::Impl {
   HostOptions o;
   std::optional<agent::Agent> agent;
-  sim::Firmware firmware;
+  link::Firmware firmware;
   HostCounters counters;
 
-  // Time from the packets' step (simulated milliseconds).
-  bool have_time = false;
-  std::uint32_t base_step = 0, last_step = 0;
-  double base_time = 0, last_time = 0, last_now = 0;
+  VisionClock clock;  // time from the packets' step (simulated milliseconds)
   std::optional<double> last_vision;
   bool field_checked = false;  // the simulator's field compared with --field once
 
   // Latency compensation: velocities from the same times.
   VelocityTracker ball_v, self_v, opp_v;
 
-  // Shadow world for soty's referee and placement rules (never stepped for physics' sake:
-  // each frame it is set from vision before the referee looks at it).
-  std::unique_ptr<sim::World> shadow;
-  std::unique_ptr<sim::Referee> referee;
-  std::size_t events_seen = 0;
-  int replace_left = 0;
-  net::TeamPacket last_replacement;
-  std::optional<net::RefereeCommand> current_out;
-  int frames_since_out = 0;
+  // soty's referee (--self-referee) on each frame's plain state from vision; its hands keep
+  // what it placed, which goes out as a Replacement.
 
-  // Play state from the referee (self or VSSReferee).
-  PlayState state = PlayState::kPlay;
-  bool held = false;
-  bool finished = false;
+  // The referee: soty's (--self-referee) or the league's, and the play state it gives.
+  RefereeAdapter ref{o, counters};
 
   // Live log.
   std::unique_ptr<io::GameLogWriter> writer;
@@ -140,11 +123,10 @@ struct HostCore::Impl {
   std::unique_ptr<team::TeamController> controller;
   team::ZoneController* zone = nullptr;  // `controller` when it is a zone controller
   team::StrategyBook book;               // for the operator's `strategy NAME`
-  std::vector<sim::Firmware> team_firmware;  // shape = [K]
+  std::vector<link::Firmware> team_firmware;  // shape = [K]
   std::vector<Pose> own_last;                // shape = [K], each robot's last pose in vision
   std::vector<bool> own_seen;                // shape = [K]
   std::vector<VelocityTracker> own_v;        // shape = [K], for latency compensation
-  std::optional<Restart> restart;            // the restart the league referee called
   Vec2 last_ball;                            // metres, the ball in the last frame
   std::vector<std::uint32_t> log_opponents;  // the other team's ids in the log (first frame)
   std::vector<Pose> opp_last;                // their last poses (placeholders when absent)
@@ -171,11 +153,9 @@ struct HostCore::Impl {
         MakeTeam(c);
       }
     }
-    held = o.referee.has_value() || o.self_referee;  // only GAME_ON (or the referee) allows play
-    if (o.referee) state = PlayState::kKickoff;
   }
 
-  // The team's controller, as soty-play match makes it (game::MakeTeamController): every
+  // The team's controller, as soty-play match makes it (team::MakeTeamController): every
   // robot's agent with R's model or rule.
   void MakeTeam(const agent::AgentConfig& c) {
     const int k = o.team_size;
@@ -188,10 +168,10 @@ struct HostCore::Impl {
     }
     std::optional<team::Strategy> strategy;
     if (!o.team_play.strategy.empty()) {
-      book = game::LoadStrategyBook(o.team_play, k);
-      strategy = game::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
+      book = team::LoadStrategyBook(o.team_play, k);
+      strategy = team::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
     }
-    controller = game::MakeTeamController(strategy, o.team_play.zone, game::LoadSetPlays(o.team_play),
+    controller = team::MakeTeamController(strategy, o.team_play.zone, team::LoadSetPlays(o.team_play),
                                     std::move(agents));
     zone = dynamic_cast<team::ZoneController*>(controller.get());
     for (int i = 0; i < k; ++i)
@@ -204,8 +184,10 @@ struct HostCore::Impl {
 
   // After a placement: the robots were moved, so every history restarts.
   void ResetTeam() {
+    if (agent) agent->Reset();
     if (controller) controller->Reset();
-    for (sim::Firmware& f : team_firmware) f.Reset();
+    self_v.Reset();
+    for (link::Firmware& f : team_firmware) f.Reset();
     for (VelocityTracker& v : own_v) v.Reset();
     ball_v.Reset();
     opp_v.Reset();
@@ -214,123 +196,10 @@ struct HostCore::Impl {
   Verdict DecideTeam(const net::Environment& env, double t, bool first, double previous,
                      HostOutput* out);
 
-  // Three a side: the league referee's command; a foul is answered with a placement of every
-  // robot of the team (sim::PlaceRestart: the slots by id, 0 the taker, K-1 the goal-keeper).
-  void RefereeTeam(const net::RefereeCommand& c, HostOutput* out) {
-    held = c.foul != net::Foul::kGameOn;  // only GAME_ON allows play
-    std::optional<Restart> called;
-    switch (c.foul) {
-      case net::Foul::kGameOn:
-        state = PlayState::kPlay;
-        restart.reset();
-        break;
-      case net::Foul::kStop:
-      case net::Foul::kHalt:
-        break;
-      case net::Foul::kKickoff:
-        called = Restart{RestartKind::kKickoff, TeamOfColour(c.team)};
-        state = PlayState::kKickoff;
-        break;
-      case net::Foul::kFreeBall:
-        called = Restart{RestartKind::kFreeBall, -1};
-        state = PlayState::kFreeBall;
-        break;
-      case net::Foul::kPenaltyKick:
-      case net::Foul::kGoalKick:
-      case net::Foul::kFreeKick:
-        called = Restart{c.foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
-                         : c.foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
-                                                           : RestartKind::kFreeKick,
-                         TeamOfColour(c.team)};
-        state = PlayState::kFreeBall;
-        break;
-    }
-    if (!called) return;
-    restart = called;
-    AddEvent(sim::EventOf(called->kind), called->team);
-    Vec2 where = last_ball;
-    if (called->kind == RestartKind::kFreeBall && c.quadrant >= 1 && c.quadrant <= 4) {
-      // The quadrant's free-ball spot (1 is +x,+y, then counter-clockwise; FreeBallSpots is
-      // (-,-), (+,-), (+,+), (-,+)).
-      static constexpr std::array<int, 4> kSpotOfQuadrant = {2, 3, 0, 1};
-      where = sim::FreeBallSpots(o.field)[static_cast<std::size_t>(
-          kSpotOfQuadrant[static_cast<std::size_t>(c.quadrant - 1)])];
-    }
-    std::vector<sim::RobotSlot> slots;
-    for (int k = 0; k < o.team_size; ++k) slots.push_back({0, k});
-    const sim::Placement placed =
-        sim::PlaceRestart(o.field, {o.defend, Opposite(o.defend)}, slots, *called, where,
-                          referee->placement_geometry());
-    ResetTeam();
-    net::Placement p;
-    p.team = o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-    for (int k = 0; k < o.team_size; ++k) {
-      const Pose& q = placed.robots[static_cast<std::size_t>(k)];
-      p.robots.push_back({static_cast<std::uint32_t>(k), q.position.x, q.position.y,
-                          net::DegreesFromRadians(q.heading)});
-    }
-    out->placement = p;
-    ++counters.placements;
-  }
-
-  int TeamOfColour(net::TeamColor c) const {
-    const bool yellow = c == net::TeamColor::kYellow;
-    return yellow == o.yellow ? 0 : 1;
-  }
-  net::TeamColor ColourOfTeam(int team) const {
-    const bool yellow = team == 0 ? o.yellow : !o.yellow;
-    return yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-  }
-
-  void EnsureShadow(int k) {
-    if (shadow) return;
-    sim::WorldDef w;
-    w.field = o.field;
-    w.robot_size = o.robot_size;
-    w.ball_radius = o.ball_radius;
-    w.wheel_track = std::min(o.wheel_track, o.robot_size);
-    std::vector<sim::RobotSpec> specs;
-    for (int t = 0; t < k; ++t) specs.push_back({t, 0, {}});
-    shadow = std::make_unique<sim::World>(w, specs);
-    referee = std::make_unique<sim::Referee>(o.referee_def, w,
-                                             std::array<Side, 2>{o.defend, Opposite(o.defend)});
-  }
-
-  // The packet's time in seconds: from its step when the sender counts steps, else from the
-  // receive clock. nullopt for a step that is not after the last one.
-  std::optional<double> FrameTime(std::uint32_t step, double now) {
-    if (!have_time) {
-      have_time = true;
-      base_step = last_step = step;
-      base_time = last_time = 0;
-      last_now = now;
-      return 0.0;
-    }
-    double t = 0;
-    if (step > last_step) {
-      t = base_time + static_cast<double>(step - base_step) * 1e-3;
-    } else if (step == last_step && step != 0) {
-      return std::nullopt;  // a duplicate (or a truncated copy that still parsed)
-    } else if (step != 0 && last_step - step < 1000) {
-      return std::nullopt;  // reordered: an older frame arriving late
-    } else {
-      // The sender restarted (its step went back by more than a second) or does not count
-      // steps: continue on the receive clock, at least a millisecond on.
-      base_step = step;
-      base_time = last_time + std::max(now - last_now, 1e-3);
-      t = base_time;
-    }
-    last_step = step;
-    last_time = t;
-    last_now = now;
-    return t;
-  }
-
   std::string VisionName() const {
     return o.video.empty() ? "camera " + std::to_string(o.camera) : o.video;
   }
 
-  void AddEvent(EventKind kind, int team) { pending_events.push_back({0, kind, team}); }
 
   void OpenLog(bool with_opponent) {
     num_robots = with_opponent ? 2 : 1;
@@ -395,76 +264,6 @@ struct HostCore::Impl {
     io::GameLogWriterOptions wo;
     wo.overwrite = o.overwrite;
     writer = std::make_unique<io::GameLogWriter>(o.record_path, h, wo);
-  }
-
-  // Sets the shadow world from vision, lets soty's referee act, and turns its placements into
-  // a Replacement and its decisions into referee commands.
-  void SelfReferee(Vec2 ball, Vec2 ball_velocity, const Pose& r, const Pose* opp, HostOutput* out) {
-    EnsureShadow(num_robots);
-    shadow->PlaceBall(ball, ball_velocity);
-    shadow->PlaceRobot(0, r);
-    if (num_robots > 1) shadow->PlaceRobot(1, opp ? *opp : last_o);
-    const PlayState before = referee->state();
-    referee->Update(*shadow);
-    const auto& events = referee->events();
-    bool placed = false;
-    for (; events_seen < events.size(); ++events_seen) {
-      const Event& e = events[events_seen];
-      AddEvent(e.kind, e.team);
-      if (IsPlacement(e.kind)) {
-        placed = true;
-        if (agent) agent->Reset();
-        ball_v.Reset();
-        self_v.Reset();
-        opp_v.Reset();
-        net::RefereeCommand rc;
-        rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
-        rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
-        const Vec2 b = shadow->ball();
-        rc.quadrant = net::QuadrantOf(b.x, b.y);
-        out->referee_out = rc;
-      } else if (e.kind == EventKind::kEnd) {
-        finished = true;
-        out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
-      }
-    }
-    if (placed) {
-      net::TeamPacket p;
-      p.has_replacement = true;
-      p.ball = net::BallPlacement{shadow->ball().x, shadow->ball().y, 0, 0};
-      for (int k = 0; k < num_robots; ++k) {
-        const Pose q = shadow->robot(k);
-        net::RobotPlacement rp;
-        rp.position.id = k == 0 ? o.robot : o.opponent;
-        rp.position.x = q.position.x;
-        rp.position.y = q.position.y;
-        rp.position.orientation = net::DegreesFromRadians(q.heading);
-        rp.yellow = k == 0 ? o.yellow : !o.yellow;
-        rp.turn_on = true;
-        p.robots.push_back(rp);
-      }
-      last_replacement = p;
-      replace_left = kPlacementRepeats;
-      out->replacement = p;
-      ++counters.placements;
-    } else if (replace_left > 0) {
-      --replace_left;
-      out->replacement = last_replacement;
-    }
-    if (before != PlayState::kPlay && referee->state() == PlayState::kPlay && !out->referee_out)
-      out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
-    // Repeat the current decision now and then, so a host that starts late or lost a datagram
-    // learns the state.
-    if (out->referee_out) {
-      current_out = *out->referee_out;
-      frames_since_out = 0;
-    } else if (++frames_since_out >= kRefereeRepeatFrames && current_out) {
-      out->referee_out = current_out;
-      frames_since_out = 0;
-    }
-    state = referee->state();
-    held = shadow->held();
-    shadow->StepFrame();  // only the frame counter matters: everything is placed again
   }
 
   Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
@@ -532,9 +331,9 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
     ++m.counters.malformed;
     return Verdict::kMalformed;
   }
-  const double previous = m.last_time;
-  const bool first = !m.have_time;
-  const std::optional<double> t = m.FrameTime(env->step, now);
+  const double previous = m.clock.last();
+  const bool first = !m.clock.started();
+  const std::optional<double> t = m.clock.FromStep(env->step, now);
   if (!t) {
     ++m.counters.old;
     return Verdict::kOld;
@@ -547,15 +346,12 @@ Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now
   Impl& m = *impl_;
   ++m.counters.datagrams;
   m.pending.reset();
-  if (m.have_time && !(time > m.last_time)) {
+  const double previous = m.clock.last();
+  const bool first = !m.clock.started();
+  if (!m.clock.FromTime(time, now)) {
     ++m.counters.old;
     return Verdict::kOld;
   }
-  const double previous = m.last_time;
-  const bool first = !m.have_time;
-  m.have_time = true;
-  m.last_time = time;
-  m.last_now = now;
   return m.Decide(frame, time, first, previous, now, out);
 }
 
@@ -598,6 +394,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   if (m.num_robots == 0) m.OpenLog(opp != nullptr);
   const Pose self{{r->x, r->y}, r->orientation};
   const Vec2 ball{env->ball.x, env->ball.y};
+  m.last_ball = ball;
   Pose other = m.last_o;
   if (opp) {
     other = {{opp->x, opp->y}, opp->orientation};
@@ -607,8 +404,10 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   const bool has_opponent = opp != nullptr || (m.num_robots > 1 && m.have_o);
   if (first) m.log_t0 = t;
 
-  if (m.o.self_referee)
-    m.SelfReferee(ball, {env->ball.vx, env->ball.vy}, self, m.have_o ? &other : nullptr, out);
+  if (m.o.self_referee &&
+      m.ref.SelfReferee(ball, self, m.have_o ? &other : nullptr, m.last_o, m.num_robots, out,
+                        &m.pending_events))
+    m.ResetTeam();
 
   // Latency compensation: where everything will be `latency_ms` from now (velocities from the
   // packets' times, as the agent estimates them).
@@ -618,7 +417,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   const double ahead = m.o.latency_ms * 1e-3;
   agent::Observation ob;
   ob.time = t;
-  ob.state = m.state;
+  ob.state = m.ref.state();
   ob.ball = ball + m.ball_v.Velocity() * ahead;
   ob.self = {self.position + m.self_v.Velocity() * ahead, self.heading};
   ob.opponent = {other.position + m.opp_v.Velocity() * ahead, other.heading};
@@ -644,7 +443,7 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   out->decision = m.agent->Step(ob);
   rec.action[0] = static_cast<std::int8_t>(out->decision.action);
   m.pending = std::move(rec);
-  if (m.held) {
+  if (m.ref.held()) {
     ++m.counters.held;
     HostOutput s = m.StopOutput(self.position);
     s.decision = out->decision;
@@ -662,9 +461,9 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
   for (const auto* team : {&env->blue, &env->yellow})
     for (const net::RobotState& q : *team)
       if (&q != r) obstacles.push_back({{q.x, q.y}, q.orientation});
-  const sim::IrReadings ir = sim::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
+  const link::IrReadings ir = link::SenseIr(ob.self, m.o.robot_size, obstacles, m.o.robot_size);
   const double dt = first ? 1.0 / 60.0 : std::clamp(t - previous, 1e-3, 0.1);
-  const sim::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
+  const link::WheelSpeeds w = m.firmware.Update(ob.self, ir, dt);
   out->wheels = {m.o.robot, m.o.yellow, w.left / m.o.wheel_radius, w.right / m.o.wheel_radius};
   return Verdict::kFrame;
 }
@@ -714,8 +513,8 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
   ball_v.Push(t, ball);
   team::TeamObservation ob;
   ob.time = t;
-  ob.state = state;
-  if (state != PlayState::kPlay) ob.restart = restart;
+  ob.state = ref.state();
+  if (ref.state() != PlayState::kPlay) ob.restart = ref.restart();
   ob.ball = ball + ball_v.Velocity() * ahead;
   for (int k = 0; k < kk; ++k) {
     const auto ki = static_cast<std::size_t>(k);
@@ -757,7 +556,7 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
     rec.action[static_cast<std::size_t>(k)] =
         static_cast<std::int8_t>(d[static_cast<std::size_t>(k)].action);
   pending = std::move(rec);
-  if (held) {
+  if (ref.held()) {
     ++counters.held;
     *out = StopOutput(ob.own[0].position);
     out->decision = d[0];
@@ -777,7 +576,7 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
   }();
   for (int k = 0; k < kk; ++k) {
     const auto ki = static_cast<std::size_t>(k);
-    sim::Firmware& fw = team_firmware[ki];
+    link::Firmware& fw = team_firmware[ki];
     if (!found[ki]) {  // not in this frame: stopped
       fw.Reset();
       link::RobotCommand c = stop_cmd.command;
@@ -791,8 +590,8 @@ Verdict HostCore::Impl::DecideTeam(const net::Environment& env, double t, bool f
     std::vector<Pose> obstacles;
     for (const Pose& q : everyone)
       if (Distance(q.position, own_last[ki].position) > 1e-9) obstacles.push_back(q);
-    const sim::IrReadings ir = sim::SenseIr(ob.own[ki], o.robot_size, obstacles, o.robot_size);
-    const sim::WheelSpeeds w = fw.Update(ob.own[ki], ir, dt);
+    const link::IrReadings ir = link::SenseIr(ob.own[ki], o.robot_size, obstacles, o.robot_size);
+    const link::WheelSpeeds w = fw.Update(ob.own[ki], ir, dt);
     out->team_packets.push_back(packet);
     out->team_wheels.push_back({static_cast<std::uint32_t>(k), o.yellow, w.left / o.wheel_radius,
                                 w.right / o.wheel_radius});
@@ -812,65 +611,7 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     return false;
   }
   ++m.counters.referee_commands;
-  m.EnsureShadow(2);
-  if (m.controller) {
-    m.RefereeTeam(*c, out);
-    return true;
-  }
-  // Only GAME_ON allows play; every foul stops the robots until it.
-  m.held = c->foul != net::Foul::kGameOn;
-  std::optional<Pose> place;
-  switch (c->foul) {
-    case net::Foul::kGameOn:
-      m.state = PlayState::kPlay;
-      break;
-    case net::Foul::kStop:
-    case net::Foul::kHalt:
-      break;
-    case net::Foul::kKickoff: {
-      const int kicker = m.TeamOfColour(c->team);
-      m.state = PlayState::kKickoff;
-      m.AddEvent(EventKind::kKickoff, kicker);
-      m.referee->PlaceKickoff(*m.shadow, kicker);
-      place = m.shadow->robot(0);
-      break;
-    }
-    case net::Foul::kFreeBall: {
-      m.state = PlayState::kFreeBall;
-      m.AddEvent(EventKind::kFreeBall, -1);
-      // The free-ball spot of the quadrant (1 is +x,+y, then counter-clockwise).
-      const double q = c->quadrant;
-      Vec2 near = m.shadow->ball();
-      if (q >= 1) near = {q == 1 || q == 4 ? 0.3 : -0.3, q <= 2 ? 0.3 : -0.3};
-      m.referee->PlaceFreeBall(*m.shadow, near);
-      place = m.shadow->robot(0);
-      break;
-    }
-    case net::Foul::kPenaltyKick:
-    case net::Foul::kGoalKick:
-    case net::Foul::kFreeKick: {
-      // soty's placement of the foul (sim::PlaceRestart, the simulator's own): R takes its
-      // team's slot 0 (the taker; the goal-keeper slot has no robot with one robot a team).
-      const int taker = m.TeamOfColour(c->team);
-      const RestartKind kind = c->foul == net::Foul::kPenaltyKick ? RestartKind::kPenaltyKick
-                               : c->foul == net::Foul::kGoalKick  ? RestartKind::kGoalKick
-                                                                  : RestartKind::kFreeKick;
-      m.state = PlayState::kFreeBall;
-      m.AddEvent(sim::EventOf(kind), taker);
-      m.referee->Place(*m.shadow, {kind, taker}, m.shadow->ball());
-      place = m.shadow->robot(0);
-      break;
-    }
-  }
-  if (place) {
-    if (m.agent) m.agent->Reset();
-    net::Placement p;
-    p.team = m.o.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
-    p.robots.push_back(
-        {m.o.robot, place->position.x, place->position.y, net::DegreesFromRadians(place->heading)});
-    out->placement = p;
-    ++m.counters.placements;
-  }
+  if (m.ref.Answer(*c, m.last_ball, out, &m.pending_events)) m.ResetTeam();
   return true;
 }
 
@@ -968,7 +709,7 @@ std::optional<double> HostCore::last_vision() const {
   return impl_->last_vision;
 }
 bool HostCore::finished() const {
-  return impl_->finished;
+  return impl_->ref.finished();
 }
 const HostCounters& HostCore::counters() const {
   return impl_->counters;
@@ -977,7 +718,7 @@ HostCounters& HostCore::counters() {
   return impl_->counters;
 }
 std::array<int, 2> HostCore::score() const {
-  return impl_->referee ? impl_->referee->score() : std::array<int, 2>{0, 0};
+  return impl_->ref.score();
 }
 const HostOptions& HostCore::options() const {
   return impl_->o;
