@@ -43,7 +43,6 @@ GAME_LOG = [  # one dict per HDF5 dataset or attribute, in file order
     {"path": "ball_observed", "kind": "dataset", "dtype": "uint8", "shape": ("frames",), "unit": "", "since": 2, "optional": False},
     {"path": "robots_observed", "kind": "dataset", "dtype": "uint8", "shape": ("frames", "robots"), "unit": "", "since": 2, "optional": False},
     {"path": "events", "kind": "dataset", "dtype": "compound", "shape": ("events",), "unit": "", "since": 1, "optional": False, "fields": (("frame", "int64"), ("kind", "int32"), ("team", "int32"))},
-    {"path": "events@kinds", "kind": "attribute", "dtype": "str", "shape": (), "unit": "", "since": 1, "optional": False},
 ]
 
 LABELS = [  # one dict per HDF5 dataset or attribute, in file order

@@ -221,6 +221,10 @@ void ExpectFileMatches(const std::string& path, const SchemaTable& table, bool w
     // The dataset's metadata attributes are those its entry gives, with its values.
     const std::pair<const char*, std::string_view> meta[] = {
         {"units", e.unit}, {"columns", e.columns}, {"description", e.description}};
+    if (e.type == SchemaType::kEvents) {
+      EXPECT_EQ(w.found.count(p + "@kinds"), 1u) << p;
+      expected.insert(p + "@kinds");
+    }
     for (const auto& [name, value] : meta) {
       const std::string a = p + "@" + name;
       EXPECT_EQ(w.found.count(a), value.empty() ? 0u : 1u) << a;

@@ -176,9 +176,6 @@ constexpr SchemaEntry kGameLog[] = {
      "",
      "frame index, kind, team (the scorer of a goal, the kicker of a kickoff, -1 where no team "
      "applies)"},
-    Attr("events@kinds", T::kString, "", 1,
-         "the kinds' names: 0 kickoff, 1 goal, 2 free_ball, 3 end, 4 penalty_kick, "
-         "5 free_kick, 6 goal_kick"),
 };
 
 constexpr SchemaEntry kLabels[] = {

@@ -17,7 +17,8 @@ enum class SchemaKind {
   kDataset,
 };
 
-/// Element types. kEvents is /events' compound: frame int64, kind int32, team int32.
+/// Element types. kEvents is /events' compound: frame int64, kind int32, team int32; such a
+/// dataset also carries a string attribute `kinds` naming the event kinds.
 enum class SchemaType { kFloat64, kInt8, kUint8, kInt32, kInt64, kUint64, kString, kEvents };
 
 /// One dimension of a shape: a fixed extent, or (name != "") a named one ("frames", "robots").
