@@ -52,10 +52,11 @@ TEST(CutRecording, KilledRecorderLeavesALogEveryToolReads) {
   fs::remove_all(dir);
   const std::string log = dir + "/logs/game-000.h5";
 
-  // A 2-hour game: far longer than the test waits, so the kill always cuts it.
+  // A 24-hour game (the longest soty-record takes): far longer than the test waits (the
+  // recorder plays about 3,000 game seconds a wall second), so the kill always cuts it.
   const std::string bin = App("soty-record");
   const std::string out = dir + "/logs";
-  const char* argv[] = {bin.c_str(), "-q", "sim", "--games", "1", "--minutes", "120",
+  const char* argv[] = {bin.c_str(), "-q", "sim", "--games", "1", "--minutes", "1440",
                         "--seed", "5", "--out", out.c_str(), nullptr};
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, const_cast<char**>(argv), environ), 0);
