@@ -5,7 +5,7 @@
 # per CPU second of the median. Each COMMAND is soty-record's path, with anything to put
 # before it (e.g. "env FOO=1 build/bin/soty-record").
 #   bash bench/record_cpu.sh [-n N] COMMAND...
-# Used for docs/simulator.md, "Speed" (against a build of 6e81199 in a second worktree).
+# Used for docs/speed.md, "Speed" (against a build of 6e81199 in a second worktree).
 set -euo pipefail
 n=11
 if [[ "${1:-}" == "-n" ]]; then

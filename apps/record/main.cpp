@@ -10,7 +10,7 @@
 // runs `sim` and `repair` itself and hands `udp`, `video`, `render`, `calibrate` and
 // `compare` to soty-record-full beside it (execv, the same arguments): those five link
 // OpenCV (lib vision, and lib host through it), and loading its ~220 shared libraries cost
-// every run of `soty-record sim` about 0.15 s of CPU (docs/simulator.md, "Speed").
+// every run of `soty-record sim` about 0.15 s of CPU (docs/speed.md, "Speed").
 #include <unistd.h>
 
 #include <cerrno>

@@ -51,8 +51,8 @@ SIZES = [
     ("docs/asm.md", r"intervention_lab", r"--games 100", "--games 2"),
     ("docs/host.md", r"--self-referee --minutes 1", r"--minutes 1\b", "--minutes 0.2"),  # real time
     ("docs/training.md", r"--games 10", r"--minutes 5", "--minutes 0.5"),
-    ("docs/simulator.md", r"--preset paper1997", r"--games \d+", "--games 2"),  # 50 and 200
-    ("docs/simulator.md", r"--team-size 3 --games 50", r"--games 50", "--games 2"),
+    ("docs/paper-preset.md", r"--preset paper1997", r"--games \d+", "--games 2"),  # 50 and 200
+    ("docs/rules-and-robots.md", r"--team-size 3 --games 50", r"--games 50", "--games 2"),
 ]
 
 # Files the docs' owner cannot edit here: (file, a line of the block) -> reason; the block is

@@ -82,7 +82,7 @@ double MeanGoals(const std::string& json, int games) {
 }
 
 TEST(SensingCli, ThePaperPresetScoresAtThePapersRates) {
-  // Calibrated (docs/simulator.md, "The paper preset"): a solo R about 4.4 goals in 5 minutes
+  // Calibrated (docs/paper-preset.md, "The paper preset"): a solo R about 4.4 goals in 5 minutes
   // (the paper: 3 to 5; 18.8 before the host at the camera's rate, the firmware finishing its
   // moves and the restarts by hand; 8.2 with the hosts tracking the dead reckoning and 15 s
   // restarts; 34 without the preset), a one-on-one game about 2.9 (Table 1: 2.8; 4.7 with 15 s

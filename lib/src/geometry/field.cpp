@@ -5,7 +5,7 @@
 
 namespace soty {
 
-// The goal and penalty areas of the presets, chosen for soty (docs/simulator.md "Fouls"):
+// The goal and penalty areas of the presets, chosen for soty (docs/rules-and-robots.md "Fouls"):
 // mirosot96 a goal area 0.15 x 0.50 m and a penalty area 0.30 x 0.70 m; vss3v3 a goal area
 // 0.15 x 0.70 m and a penalty area 0.35 x 0.80 m; the penalty mark a quarter of the length
 // from the goal line.

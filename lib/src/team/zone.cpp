@@ -89,7 +89,7 @@ std::optional<Vec2> ZoneBlockPoint(const FieldGeometry& field, Side side, Vec2 b
   const double far = dist - params.ball_clearance;
   if (far < params.block_min_distance) return std::nullopt;
   // Outside the own goal area (only the goal-keeper may stand there: the referee's penalty
-  // rule, docs/simulator.md "Fouls"), stepping out along the line when needed.
+  // rule, docs/rules-and-robots.md "Fouls"), stepping out along the line when needed.
   for (double s = std::clamp(0.5 * dist, params.block_min_distance, far); s <= far + 1e-12;
        s += 0.01) {
     const Vec2 p = ClipToField(field, g + d * (s / dist), params.wall_inset);

@@ -8,7 +8,7 @@
 namespace soty {
 
 /// A referee event in a game log (/events kind column): the values are the file format's.
-/// Kinds 4-6 are the fouls' restarts of three-a-side play (docs/simulator.md "Fouls"); a
+/// Kinds 4-6 are the fouls' restarts of three-a-side play (docs/rules-and-robots.md "Fouls"); a
 /// one-on-one game logs only kinds 0-3.
 enum class EventKind : std::int32_t {
   kKickoff = 0,
@@ -35,7 +35,7 @@ constexpr bool IsPlacement(EventKind k) {
 }
 
 /// The restarts the referee places ball and robots for (MiroSot / VSS rules, simplified;
-/// docs/simulator.md "Fouls"). rules/placement.hpp places each of them.
+/// docs/rules-and-robots.md "Fouls"). rules/placement.hpp places each of them.
 enum class RestartKind : std::int32_t {
   kKickoff = 0,
   kPenaltyKick = 1,

@@ -163,7 +163,7 @@ inline constexpr double kPaperEncoderMismatch = 0.01;
 inline constexpr double kPaperHandRestart = 35.0;
 /// The paper preset's Box2D solver iterations per step (sim::WorldDef): with the default 6
 /// and 2 the order in which the bodies were created decided about 1.3 goals a game between
-/// the two halves of a tournament (docs/simulator.md, "The paper preset").
+/// the two halves of a tournament (docs/paper-preset.md, "The paper preset").
 inline constexpr int kPaperVelocityIterations = 24;
 inline constexpr int kPaperPositionIterations = 8;
 /// `--preset paper1997`: the field mirosot96, the paper's vision (a camera frame every
@@ -172,7 +172,7 @@ inline constexpr int kPaperPositionIterations = 8;
 /// the robots steering by their encoders (kPaperTurnEfficiency, kPaperEncoderMismatch) with
 /// hosts that keep their dead reckoning (sim::SensingDef::track_odometry) and
 /// running each move to its end unless told to exit (link::FirmwareDef::finish_moves),
-/// restarts by hand (kPaperHandRestart). docs/simulator.md, "The paper preset", says why
+/// restarts by hand (kPaperHandRestart). docs/paper-preset.md, "The paper preset", says why
 /// each value and what each does to the goal rates.
 void ApplyPaperPreset(GameConfig* c);
 

@@ -60,7 +60,7 @@ struct HostOptions {
   /// --strategy, --zone, --set-plays / --no-set-plays, --strategies (opponent_* unused).
   team::TeamPlayOptions team_play;
   /// Operator commands (`strategy 0-2-1`, `zone plain`: one a datagram) arrive here; nullopt:
-  /// none (docs/host.md "The operator").
+  /// none (docs/host-team.md "The operator").
   std::optional<net::Endpoint> operator_port;
   /// Intervention model for R; nullopt (and no policy) = the ASM without intervention.
   std::optional<nn::Model> model;
@@ -186,7 +186,7 @@ class HostCore {
   Verdict OnFrame(const net::Environment& frame, double time, double now, HostOutput* out);
   /// One referee datagram. Returns true when it decoded; *out may then hold a placement.
   bool OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out);
-  /// One operator command (docs/host.md "The operator"): `strategy NAME` (a strategy of the
+  /// One operator command (docs/host-team.md "The operator"): `strategy NAME` (a strategy of the
   /// strategies file, through team::ZoneController::SetStrategy) or `zone plain|modified`,
   /// from the next frame on. Returns "" when applied, else why it was refused (counted in
   /// operator_commands / operator_refused).

@@ -1,7 +1,7 @@
 #pragma once
 // The paper's 3-byte host-to-robot command (Fig. 4).
 //  byte 0: destination x, byte 1: destination y (quantised over the field, see
-//          docs/simulator.md, "Link protocol")
+//          docs/rules-and-robots.md, "Link protocol")
 //  byte 2: flags — bits 6-4 velocity level (0..7), bit 3 direction (1 = backwards),
 //          bit 2 straight (0) or turn (1), bit 1 obstacle avoidance on, bit 0 exit current action.
 //          Bit 7 is reserved: Encode writes 0, Decode ignores it.

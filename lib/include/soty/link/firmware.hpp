@@ -3,7 +3,7 @@
 // each robot decodes the host's 3-byte command (lib link) and runs the move behaviour and
 // obstacle avoidance with eight side IR sensors. The host only sends destinations; the
 // robot knows its own pose from its wheel encoders (in the simulator: the true pose of its
-// body, without encoder drift). See docs/simulator.md, "Robot firmware".
+// body, without encoder drift). See docs/rules-and-robots.md, "Robot firmware".
 #include <array>
 #include <cstdint>
 #include <limits>

@@ -1,6 +1,6 @@
 #pragma once
 // The host's estimate of a robot's dead reckoning, and destinations sent in the robot's own
-// frame (docs/simulator.md, "Robot firmware"; research/README.md section 11).
+// frame (docs/rules-and-robots.md, "Robot firmware"; research/README.md section 11).
 //
 // A firmware that steers by its wheel encoders (sim::WorldDef::encoder_pose) drifts from the
 // pose it was placed at: with wheel slip its encoders count more turn than the body makes,

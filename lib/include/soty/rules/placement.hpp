@@ -1,6 +1,6 @@
 #pragma once
 // Where the referee puts ball and robots for each restart (MiroSot / VSS rules, simplified;
-// docs/simulator.md "Fouls"): the one placement rule that the simulator's referee, the
+// docs/rules-and-robots.md "Fouls"): the one placement rule that the simulator's referee, the
 // built-in referee of `soty-play serve` and the match host's answer to the league referee's
 // fouls (VSSRef_Placement) all use. Pure geometry: no jitter (the simulator's referee adds its
 // hand-placement jitter), no world.

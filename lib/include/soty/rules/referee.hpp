@@ -4,7 +4,7 @@
 // goal), goal detection (the whole ball past the goal line inside the goal mouth), free ball
 // when the ball makes no progress for `stuck_time`, and the game clock. Teams keep their
 // sides for the whole game (no half time). With `fouls` (three a side) it also calls the
-// goal-area fouls: penalty kick, free kick and goal kick (docs/simulator.md "Fouls"). Every
+// goal-area fouls: penalty kick, free kick and goal kick (docs/rules-and-robots.md "Fouls"). Every
 // placement is rules::PlaceRestart's (placement.hpp), plus the hand-placement jitter.
 #include <array>
 #include <cstdint>
@@ -42,7 +42,7 @@ struct RefereeDef {
   double solo_margin = 0.15;        ///< metres from the side and end walls
   double solo_min_gap = 0.25;       ///< metres between the ball and the robot's centre
   std::uint64_t seed = 0;           ///< seeds the placement jitter and the solo spots
-  /// The goal-area fouls (docs/simulator.md "Fouls"; three-a-side games turn them on): in
+  /// The goal-area fouls (docs/rules-and-robots.md "Fouls"; three-a-side games turn them on): in
   /// play, with the ball in team D's goal area and two or more of D's robots in it, a penalty
   /// kick for the other team; three or more of D's robots in D's penalty area for
   /// crowd_time, a free kick for the other team; the ball in D's goal area for
