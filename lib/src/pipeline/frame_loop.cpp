@@ -110,7 +110,7 @@ FrameLoop::~FrameLoop() = default;
 
 // Hands the referee's new events to the result, the writer and the log; at each placement
 // the teams forget their history (the robots were placed).
-void FrameLoop::ForwardEvents(double) {
+void FrameLoop::ForwardEvents() {
   const auto& events = referee_.events();
   for (; events_seen_ < events.size(); ++events_seen_) {
     const Event& e = events[events_seen_];
@@ -132,7 +132,7 @@ void FrameLoop::Step(FrameSource& source) {
   // 1. The referee on the truth; its placements through the source's hands.
   referee_.Update(source.Truth(), source);
   placed_ = false;
-  ForwardEvents(0.0);
+  ForwardEvents();
 
   // 2. Sensing: the log holds what the camera measured in every frame; the hosts act on what
   // reached them (docs/simulator.md, "Sensing").

@@ -171,7 +171,7 @@ class FrameLoop {
   std::int64_t num_frames() const { return referee_.num_frames(); }
 
  private:
-  void ForwardEvents(double time);
+  void ForwardEvents();
   LoopConfig c_;
   rules::Referee referee_;
   int num_teams_ = 0;
