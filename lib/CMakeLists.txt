@@ -68,7 +68,7 @@ soty_module(net DEPS soty_core LIBS soty_net_proto)
 # host: the live match host (FIRASim, real robots, a camera); links no physics (the walls
 # test and tests/walls check that it reaches neither Box2D nor sim). serve: soty's simulator
 # behind FIRASim's protocol, its own module over sim and game.
-soty_module(host DEPS soty_net soty_team soty_agent soty_rules soty_link soty_io soty_vision)
+soty_module(host DEPS soty_net soty_pipeline soty_team soty_agent soty_rules soty_link soty_io soty_vision)
 soty_module(serve DEPS soty_net soty_game soty_sim soty_rules soty_io)
 
 add_library(soty_lib INTERFACE)

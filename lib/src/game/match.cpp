@@ -257,7 +257,12 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
 
 namespace {
 
-pipeline::View ViewOf(const sim::Snapshot& s) { return {s.time, s.ball, s.robots}; }
+// The camera's snapshot into a pipeline view, reusing the view's storage.
+void CopyView(const sim::Snapshot& s, pipeline::View* v) {
+  v->time = s.time;
+  v->ball = s.ball;
+  v->robots.assign(s.robots.begin(), s.robots.end());
+}
 
 // The simulator as the frame pipeline's source: its truth for the referee, its camera model
 // (sim::Camera: period, latency, drops, noise) for the hosts, its radio link for the
@@ -269,8 +274,8 @@ class SimSource final : public pipeline::FrameSource {
   const rules::PitchState& Truth() override { return ReadPitch(world_, &state_); }
   pipeline::Sensed Sense() override {
     const sim::SensedFrame s = camera_.Sense(world_);
-    camera_view_ = ViewOf(*s.camera);
-    host_view_ = ViewOf(*s.host);
+    CopyView(*s.camera, &camera_view_);
+    CopyView(*s.host, &host_view_);
     return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
   }
   void Send(int k, const link::RobotCommand& command) override {

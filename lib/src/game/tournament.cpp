@@ -267,13 +267,10 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
       c.controllers = [strategy, plays, zones](int t, const GameConfig& g)
           -> std::unique_ptr<team::TeamController> {
         const std::size_t ti = static_cast<std::size_t>(t);
+        const pipeline::Intervention intervention{g.model, g.policy};
         std::vector<agent::Agent> agents;
-        for (int k = 0; k < g.team_size; ++k) {
-          if (t == 0 && !g.model && g.policy)
-            agents.emplace_back(g.teams[0].agent, g.policy);
-          else
-            agents.emplace_back(g.teams[ti].agent, t == 0 ? g.model : std::optional<nn::Model>());
-        }
+        for (int k = 0; k < g.team_size; ++k)
+          agents.push_back(intervention.MakeAgent(g.teams[ti].agent, t));
         return team::MakeTeamController(strategy[ti], zones[ti], plays, std::move(agents));
       };
       auto describe = [&](std::size_t t) {

@@ -13,6 +13,7 @@
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/files.hpp"
+#include "soty/pipeline/frame_loop.hpp"
 #include "soty/team/zone_controller.hpp"
 
 namespace soty::host {
@@ -145,10 +146,7 @@ struct HostCore::Impl {
       std::string why;
       if (!c.IsValid(&why)) throw UsageError("agent: " + why);
       if (o.team_size == 1) {
-        if (o.policy)
-          agent.emplace(c, o.policy);
-        else
-          agent.emplace(c, o.model);
+        agent.emplace(pipeline::Intervention{o.model, o.policy}.MakeAgent(c, 0));
       } else {
         MakeTeam(c);
       }
@@ -159,13 +157,9 @@ struct HostCore::Impl {
   // robot's agent with R's model or rule.
   void MakeTeam(const agent::AgentConfig& c) {
     const int k = o.team_size;
+    const pipeline::Intervention intervention{o.model, o.policy};
     std::vector<agent::Agent> agents;
-    for (int i = 0; i < k; ++i) {
-      if (o.policy)
-        agents.emplace_back(c, o.policy);
-      else
-        agents.emplace_back(c, o.model);
-    }
+    for (int i = 0; i < k; ++i) agents.push_back(intervention.MakeAgent(c, 0));
     std::optional<team::Strategy> strategy;
     if (!o.team_play.strategy.empty()) {
       book = team::LoadStrategyBook(o.team_play, k);

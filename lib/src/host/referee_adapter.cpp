@@ -179,12 +179,9 @@ bool RefereeAdapter::Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput*
       called->kind == RestartKind::kFreeBall ? FreeBallWhere(o_.field, c.quadrant, ball) : ball;
   std::vector<rules::RobotSlot> slots;
   for (int k = 0; k < o_.team_size; ++k) slots.push_back({0, k});
-  rules::PlacementGeometry g;
-  g.kickoff_distance = o_.referee_def.kickoff_distance;
-  g.free_ball_distance = o_.referee_def.free_ball_distance;
-  g.robot_size = o_.robot_size;
   const rules::Placement placed =
-      rules::PlaceRestart(o_.field, {o_.defend, Opposite(o_.defend)}, slots, *called, where, g);
+      rules::PlaceRestart(o_.field, {o_.defend, Opposite(o_.defend)}, slots, *called, where,
+                          rules::PlacementGeometryOf(o_.referee_def, o_.robot_size));
   net::Placement p;
   p.team = o_.yellow ? net::TeamColor::kYellow : net::TeamColor::kBlue;
   for (int k = 0; k < o_.team_size; ++k) {

@@ -61,12 +61,16 @@ Pose Referee::Jitter(const Pose& p) const {
   return {{p.position.x + dx, p.position.y + dy}, WrapAngle(p.heading + dh)};
 }
 
-PlacementGeometry Referee::placement_geometry() const {
+PlacementGeometry PlacementGeometryOf(const RefereeDef& def, double robot_size) {
   PlacementGeometry g;
-  g.kickoff_distance = def_.kickoff_distance;
-  g.free_ball_distance = def_.free_ball_distance;
-  g.robot_size = pitch_.robot_size;
+  g.kickoff_distance = def.kickoff_distance;
+  g.free_ball_distance = def.free_ball_distance;
+  g.robot_size = robot_size;
   return g;
+}
+
+PlacementGeometry Referee::placement_geometry() const {
+  return PlacementGeometryOf(def_, pitch_.robot_size);
 }
 
 Placement Referee::Place(const PitchState& state, Hands& hands, const Restart& restart,

@@ -85,6 +85,9 @@ class Hands {
   virtual void SetHeld(bool held) = 0;
 };
 
+/// The lengths a placement by these rules keeps: the referee's distances, the robots' size.
+PlacementGeometry PlacementGeometryOf(const RefereeDef& def, double robot_size);
+
 class Referee {
  public:
   /// sides: the goal each team defends. The robots belong to teams by PitchState::slots; a
