@@ -257,42 +257,6 @@ io::GameLogHeader MakeLogHeader(const GameConfig& c) {
 
 namespace {
 
-// The camera's snapshot into a pipeline view, reusing the view's storage.
-void CopyView(const sim::Snapshot& s, pipeline::View* v) {
-  v->time = s.time;
-  v->ball = s.ball;
-  v->robots.assign(s.robots.begin(), s.robots.end());
-}
-
-// The simulator as the frame pipeline's source: its truth for the referee, its camera model
-// (sim::Camera: period, latency, drops, noise) for the hosts, its radio link for the
-// commands, its teleports for the placements.
-class SimSource final : public pipeline::FrameSource {
- public:
-  SimSource(sim::World& world, const sim::WorldDef& def)
-      : world_(world), hands_(world), camera_(def.sensing, def.frame_period, def.seed) {}
-  const rules::PitchState& Truth() override { return ReadPitch(world_, &state_); }
-  pipeline::Sensed Sense() override {
-    const sim::SensedFrame s = camera_.Sense(world_);
-    CopyView(*s.camera, &camera_view_);
-    CopyView(*s.host, &host_view_);
-    return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
-  }
-  void Send(int k, const link::RobotCommand& command) override {
-    world_.Send(k, link::Encode(world_.def().field, command));
-  }
-  void PlaceBall(Vec2 position) override { hands_.PlaceBall(position); }
-  void PlaceRobot(int k, const Pose& pose) override { hands_.PlaceRobot(k, pose); }
-  void SetHeld(bool held) override { hands_.SetHeld(held); }
-
- private:
-  sim::World& world_;
-  WorldHands hands_;
-  sim::Camera camera_;
-  rules::PitchState state_;
-  pipeline::View camera_view_, host_view_;
-};
-
 // Where a game's frames go: a new log at config.record_path (kept alive by `own`), else
 // config.writer (the caller's, or nullptr: nowhere).
 io::GameLogWriter* OpenWriter(const GameConfig& config, const io::GameLogHeader& header,
@@ -366,35 +330,14 @@ GameResult RunGame(const GameConfig& config) {
   pipeline::FrameLoop loop(std::move(lc));
   GameResult& result = loop.result();
 
-  // Teammate collisions (docs/team.md): a touch after at least kApart seconds apart
-  // (contacts flicker while two robots push against each other).
-  std::vector<std::array<int, 2>> mates;
-  if (kk > 1)
-    for (int t = 0; t < num_teams; ++t)
-      for (int i = 0; i < kk; ++i)
-        for (int j = i + 1; j < kk; ++j) mates.push_back({t * kk + i, t * kk + j});
-  constexpr double kApart = 0.5;
-  std::vector<double> last_touch(mates.size(), -1e300);
-  std::vector<Vec2> last_position(static_cast<std::size_t>(n));
-  while (!loop.finished()) {
-    loop.Step(source);
-    if (loop.finished()) break;  // the last frame is logged, not stepped
-    const double time = world.time();
-    for (int k = 0; k < n; ++k) last_position[static_cast<std::size_t>(k)] = world.robot(k).position;
-    world.StepFrame();
-    for (int k = 0; k < n; ++k) {
-      const double d = Distance(world.robot(k).position, last_position[static_cast<std::size_t>(k)]);
-      result.robots[static_cast<std::size_t>(k)].distance += d;
-      result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(k)].team)].distance += d;
-    }
-    for (std::size_t p = 0; p < mates.size(); ++p) {
-      if (!world.RobotsTouching(mates[p][0], mates[p][1])) continue;
-      if (time - last_touch[p] > kApart)
-        ++result.teams[static_cast<std::size_t>(specs[static_cast<std::size_t>(mates[p][0])].team)]
-              .teammate_collisions;
-      last_touch[p] = time;
-    }
+  loop.Run(source, [&] {
     if (config.on_frame) config.on_frame(world);
+  });
+  for (int k = 0; k < n; ++k)
+    result.robots[static_cast<std::size_t>(k)].distance = source.distances()[static_cast<std::size_t>(k)];
+  for (std::size_t t = 0; t < 2; ++t) {
+    result.teams[t].distance = source.team_distances()[t];
+    result.teams[t].teammate_collisions = source.teammate_collisions()[t];
   }
   if (own_writer) own_writer->Close();
   GameResult out = std::move(result);

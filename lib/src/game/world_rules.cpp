@@ -1,5 +1,7 @@
 #include "soty/game/world_rules.hpp"
 
+#include "soty/link/command.hpp"
+
 namespace soty::game {
 
 rules::PitchDef PitchOf(const sim::WorldDef& w) {
@@ -23,6 +25,65 @@ const rules::PitchState& ReadPitch(const sim::World& world, rules::PitchState* s
   s->ball = world.ball();
   for (std::size_t k = 0; k < n; ++k) s->robots[k] = world.robot(static_cast<int>(k));
   return *s;
+}
+
+namespace {
+
+// The camera's snapshot into a pipeline view, reusing the view's storage.
+void CopyView(const sim::Snapshot& s, pipeline::View* v) {
+  v->time = s.time;
+  v->ball = s.ball;
+  v->robots.assign(s.robots.begin(), s.robots.end());
+}
+
+}  // namespace
+
+SimSource::SimSource(sim::World& world, const sim::WorldDef& def)
+    : world_(world),
+      hands_(world),
+      camera_(def.sensing, def.frame_period, def.seed),
+      last_position_(static_cast<std::size_t>(world.num_robots())),
+      distance_(static_cast<std::size_t>(world.num_robots()), 0.0) {
+  for (int i = 0; i < world_.num_robots(); ++i)
+    for (int j = i + 1; j < world_.num_robots(); ++j)
+      if (world_.robot_spec(i).team == world_.robot_spec(j).team) mates_.push_back({i, j});
+  last_touch_.assign(mates_.size(), -1e300);
+}
+
+const rules::PitchState& SimSource::Truth() {
+  return ReadPitch(world_, &state_);
+}
+
+pipeline::Sensed SimSource::Sense() {
+  const sim::SensedFrame s = camera_.Sense(world_);
+  CopyView(*s.camera, &camera_view_);
+  CopyView(*s.host, &host_view_);
+  return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
+}
+
+void SimSource::Send(int k, const link::RobotCommand& command) {
+  world_.Send(k, link::Encode(world_.def().field, command));
+}
+
+void SimSource::Advance() {
+  constexpr double kApart = 0.5;  // seconds apart before a touch counts again
+  const double time = world_.time();
+  const int n = world_.num_robots();
+  for (int k = 0; k < n; ++k)
+    last_position_[static_cast<std::size_t>(k)] = world_.robot(k).position;
+  world_.StepFrame();
+  for (int k = 0; k < n; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const double d = Distance(world_.robot(k).position, last_position_[ku]);
+    distance_[ku] += d;
+    team_distance_[static_cast<std::size_t>(world_.robot_spec(k).team)] += d;
+  }
+  for (std::size_t p = 0; p < mates_.size(); ++p) {
+    if (!world_.RobotsTouching(mates_[p][0], mates_[p][1])) continue;
+    if (time - last_touch_[p] > kApart)
+      ++collisions_[static_cast<std::size_t>(world_.robot_spec(mates_[p][0]).team)];
+    last_touch_[p] = time;
+  }
 }
 
 }  // namespace soty::game

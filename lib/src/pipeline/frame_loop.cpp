@@ -235,4 +235,13 @@ void FrameLoop::Step(FrameSource& source) {
   }
 }
 
+void FrameLoop::Run(FrameSource& source, const std::function<void()>& after_frame) {
+  for (;;) {
+    Step(source);
+    if (finished()) return;  // the last frame is logged, not stepped
+    source.Advance();
+    if (after_frame) after_frame();
+  }
+}
+
 }  // namespace soty::pipeline

@@ -11,6 +11,7 @@
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "serve/games.hpp"
+#include "soty/game/world_rules.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
 
@@ -87,6 +88,9 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
     world.OverrideWheels(k, link::WheelSpeeds{});  // FIRASim's robots wait for wheel speeds
   }
   world.PlaceBall({0, 0});
+  // The world moves as every game's does, through the simulator's frame source; the teams'
+  // commands are wheel speeds that reach the world directly (OverrideWheels).
+  game::SimSource source(world, def);
 
   net::UdpSocket in = net::ListenFor("--commands", o.commands);
   ServeGames games(o, def, specs);
@@ -163,7 +167,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
       LogInfo("serve: lockstep: every client answered the first frame after " +
               std::to_string(gate.repeats()) + " repeat(s); play starts");
     }
-    world.StepFrame();
+    source.Advance();
     games.Referee(world);
     world.Observe(&snap);
     net::Environment env;

@@ -15,6 +15,7 @@
 // source, so what it links is Box2D-free.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,9 @@ class FrameSource : public rules::Hands {
   virtual Sensed Sense() = 0;
   /// Robot k's command for this frame (k in the source's robot order).
   virtual void Send(int k, const link::RobotCommand& command) = 0;
+  /// On to the next frame: the simulator steps its world (the one place a world is stepped
+  /// outside sim: game::SimSource).
+  virtual void Advance() = 0;
 };
 
 /// R's intervention module, or a rule in its place, or neither (the plain ASM). The one
@@ -164,6 +168,9 @@ class FrameLoop {
   /// their hosts see, the commands out through the source, the frame logged. Call until
   /// finished(); the last frame is logged and not to be stepped by the source.
   void Step(FrameSource& source);
+  /// The whole game: Step, then the source's Advance, until finished(); `after_frame` (if set)
+  /// runs after each Advance.
+  void Run(FrameSource& source, const std::function<void()>& after_frame = {});
   bool finished() const { return referee_.finished(); }
   const rules::Referee& referee() const { return referee_; }
   /// The statistics so far (goals, restarts, actions, stalls; the source adds distances).
