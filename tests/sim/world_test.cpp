@@ -263,5 +263,25 @@ TEST(World, MovesKeepTheWorldUsable) {
   EXPECT_NEAR(b.time(), 1.0 / 60.0, 1e-15);
 }
 
+// Box2D's wall-clock profile timers are off (lib/src/sim/world.cpp): a world that moved many
+// frames has a zero profile. Fails where the dynamic linker binds libbox2d's timers inside the
+// library, which would cost a quarter of a recording's CPU (docs/speed.md).
+TEST(World, Box2DReadsNoClock) {
+  // Two robots driving into each other and a ball among them, 10 s: with the timers on, the
+  // wall clock's microseconds show in many of these steps' phases (2.3 ms in all, measured).
+  World w(Def(), {RobotSpec{0, 0, RobotDef{}}, RobotSpec{1, 0, RobotDef{}}});
+  w.PlaceRobot(0, {{-0.2, 0.0}, 0.0});
+  w.PlaceRobot(1, {{0.2, 0.0}, kPi});
+  w.PlaceBall({0.0, 0.01}, {0.0, 0.5});
+  double profile = 0.0;
+  for (int i = 0; i < 600; ++i) {
+    w.OverrideWheels(0, link::WheelSpeeds{0.6, 0.5});
+    w.OverrideWheels(1, link::WheelSpeeds{0.5, 0.6});
+    w.StepFrame();
+    profile += w.Box2DProfileMs();
+  }
+  EXPECT_EQ(profile, 0.0);
+}
+
 }  // namespace
 }  // namespace soty::sim

@@ -21,17 +21,30 @@ int LevelSpeedLevel(int level) { return std::clamp(level, 0, 7); }
 
 double LevelSpeed(const AgentConfig& c, int level) { return link::LevelSpeed(level, c.max_speed); }
 
+// EffectiveActionParams one value at a time, for the tests made every frame that need one or
+// two (copying all the parameters was 2% of a recording's CPU): the aggression's scale of
+// distances and cones, and its shift of velocity levels.
+double AggressionScale(const AgentConfig& c) { return 0.7 + 0.6 * c.aggression; }
+int AggressiveLevel(const AgentConfig& c, int level) {
+  const int shift = static_cast<int>(std::lround(4.0 * (c.aggression - 0.5)));
+  return std::clamp(level + shift, 1, 7);
+}
+
 // Inset from the walls for a robot centre.
 double RobotInset(const AgentConfig& c, const ActionParams& p) {
   return 0.5 * c.robot_size + p.wall_margin;
 }
 
+// The intercept's speed at velocity level `level` (m/s, at least 1 mm/s).
+double InterceptSpeedAt(const AgentConfig& c, int level) {
+  return std::max(LevelSpeed(c, level) * c.actions.intercept_speed_fraction, 1e-3);
+}
 double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p);
 
 // The robot as the block point's rule sees it.
 rules::RobotBody Body(const AgentConfig& c) {
-  const ActionParams p = EffectiveActionParams(c);
-  return {c.robot_size, RobotInset(c, p), InterceptSpeedOf(c, p)};
+  return {c.robot_size, RobotInset(c, c.actions),
+          InterceptSpeedAt(c, AggressiveLevel(c, c.actions.intercept_level))};
 }
 
 // Everything below works in the own frame (own goal at -x, opponent goal at +x).
@@ -220,7 +233,7 @@ struct Own {
 };
 
 double InterceptSpeedOf(const AgentConfig& c, const ActionParams& p) {
-  return std::max(LevelSpeed(c, p.intercept_level) * p.intercept_speed_fraction, 1e-3);
+  return InterceptSpeedAt(c, p.intercept_level);
 }
 
 }  // namespace
@@ -236,15 +249,19 @@ Scene OwnFrame::Of(const Scene& w) const {
   return o;
 }
 
+double EffectiveShootMaxDistance(const AgentConfig& c) {
+  return c.actions.shoot_max_distance * AggressionScale(c);
+}
+double EffectiveInterceptCone(const AgentConfig& c) {
+  return c.actions.intercept_cone * AggressionScale(c);
+}
+
 ActionParams EffectiveActionParams(const AgentConfig& config) {
   ActionParams p = config.actions;
-  const double a = config.aggression;
-  const double scale = 0.7 + 0.6 * a;
-  p.shoot_max_distance *= scale;
-  p.intercept_cone *= scale;
-  const int shift = static_cast<int>(std::lround(4.0 * (a - 0.5)));
-  p.position_level = std::clamp(p.position_level + shift, 1, 7);
-  p.intercept_level = std::clamp(p.intercept_level + shift, 1, 7);
+  p.shoot_max_distance = EffectiveShootMaxDistance(config);
+  p.intercept_cone = EffectiveInterceptCone(config);
+  p.position_level = AggressiveLevel(config, p.position_level);
+  p.intercept_level = AggressiveLevel(config, p.intercept_level);
   return p;
 }
 
@@ -266,7 +283,7 @@ ShootGeometry ComputeShootGeometry(const AgentConfig& config, Vec2 robot, Vec2 b
 }
 
 bool ShootFeasible(const AgentConfig& config, const Scene& world, bool keep) {
-  const ActionParams p = EffectiveActionParams(config);
+  const ActionParams& p = config.actions;  // the margins; the distance is aggression's
   if (!BallPlayable(config.field, world.ball)) return false;
   // ComputeShootGeometry's angle test without the arc tangents: with the ball in front of the
   // goal line both post directions point to +x, so theta_l <= theta_b <= theta_h holds iff
@@ -276,7 +293,7 @@ bool ShootFeasible(const AgentConfig& config, const Scene& world, bool keep) {
   const Vec2 r = f.Point(world.home.position), b = f.Point(world.ball);
   const double hx = config.field.HalfLength();
   const double gy = 0.5 * config.field.goal_width - (keep ? p.shoot_keep_margin : p.shoot_post_margin);
-  const double max_distance = p.shoot_max_distance * (keep ? 1.25 : 1.0);
+  const double max_distance = EffectiveShootMaxDistance(config) * (keep ? 1.25 : 1.0);
   const Vec2 d = b - r;
   const double dist2 = d.SquaredNorm();
   if (!(b.x < hx) || d.x <= 0.0 || dist2 <= 1e-12 || dist2 > max_distance * max_distance)
@@ -385,7 +402,7 @@ bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& wor
     case ActionId::kShoot: return ShootFeasible(config, world);
     case ActionId::kInterceptBall:
       return in_play &&
-             InterceptPushesForward(config, world, EffectiveActionParams(config).intercept_cone);
+             InterceptPushesForward(config, world, EffectiveInterceptCone(config));
     case ActionId::kPositionToShoot: return in_play;
     case ActionId::kSweepBall:
     case ActionId::kBlock: return in_play;

@@ -128,9 +128,9 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const Scene& world,
                               ActionId current) {
   if (!BallPlayable(config.field, world.ball)) return ActionId::kStop;
   if (ShootFeasible(config, world, current == ActionId::kShoot)) return ActionId::kShoot;
-  const ActionParams p = EffectiveActionParams(config);
-  const double cone = p.intercept_cone +
-                      (current == ActionId::kInterceptBall ? p.intercept_cone_keep : 0.0);
+  const double cone = EffectiveInterceptCone(config) +
+                      (current == ActionId::kInterceptBall ? config.actions.intercept_cone_keep
+                                                           : 0.0);
   if (InterceptPushesForward(config, world, cone)) return ActionId::kInterceptBall;
   return ActionId::kPositionToShoot;
 }

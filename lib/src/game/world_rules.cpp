@@ -29,11 +29,9 @@ const rules::PitchState& ReadPitch(const sim::World& world, rules::PitchState* s
 
 namespace {
 
-// The camera's snapshot into a pipeline view, reusing the view's storage.
-void CopyView(const sim::Snapshot& s, pipeline::View* v) {
-  v->time = s.time;
-  v->ball = s.ball;
-  v->robots.assign(s.robots.begin(), s.robots.end());
+// A pipeline view of the camera's snapshot (pointing into it, valid until the next Sense).
+pipeline::View ViewOf(const sim::Snapshot& s) {
+  return {s.time, s.ball, s.robots};
 }
 
 }  // namespace
@@ -56,8 +54,8 @@ const rules::PitchState& SimSource::Truth() {
 
 pipeline::Sensed SimSource::Sense() {
   const sim::SensedFrame s = camera_.Sense(world_);
-  CopyView(*s.camera, &camera_view_);
-  CopyView(*s.host, &host_view_);
+  camera_view_ = ViewOf(*s.camera);
+  host_view_ = ViewOf(*s.host);
   return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
 }
 

@@ -13,6 +13,24 @@
 #include "soty/core/random.hpp"
 #include "soty/link/odometry.hpp"
 
+// Box2D's profile timers, off. Box2D 2.4's b2World::Step times its phases for
+// b2World::GetProfile() with b2Timer: about 24.6 wall-clock reads a physics step, 3.5 million
+// in `soty-record sim --games 4 --minutes 5 --seed 7`, at 225-270 ns a read on this project's
+// kvm-clock machines: a quarter of that command's CPU (docs/speed.md). Debian's libbox2d has
+// no switch for them, soty never reads the profile, and the simulator must not depend on the
+// wall clock. So lib sim defines b2Timer's three members as no-ops, and the dynamic linker
+// binds libbox2d's calls to these definitions of the executable ahead of the library's own
+// (ELF symbol preemption, the mechanism malloc replacements use; in ISO C++ terms a second
+// definition of one function, which the standard leaves to the platform). They change only
+// the profile's numbers (0) and the time; the physics never reads them (the golden hashes are
+// the same with and without). Should a platform bind the calls inside the library (a Box2D
+// linked with -Bsymbolic, or statically), the speed-up is lost and nothing else:
+// World::Box2DProfileMs() then reads above 0, which tests/sim/world_test.cpp checks so that the
+// loss does not go unseen.
+b2Timer::b2Timer() {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace soty::sim {
 
 namespace {
@@ -502,6 +520,11 @@ void World::OverrideWheels(int k, std::optional<link::WheelSpeeds> targets) {
   impl_->Queue(k, true, {}, targets);
 }
 void World::StepFrame() { impl_->StepFrame(); }
+double World::Box2DProfileMs() const {
+  const b2Profile& p = impl_->world->GetProfile();
+  return static_cast<double>(p.step) + p.collide + p.solve + p.solveInit + p.solveVelocity +
+         p.solvePosition + p.broadphase + p.solveTOI;
+}
 
 Vec2 World::ball() const { return FromB2(impl_->ball->GetPosition()); }
 Vec2 World::ball_velocity() const { return FromB2(impl_->ball->GetLinearVelocity()); }

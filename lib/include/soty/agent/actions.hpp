@@ -29,6 +29,10 @@ struct OwnFrame {
 /// shoot_max_distance and intercept_cone scale by 0.7 + 0.6 a; the position and intercept
 /// velocity levels move by round(4 (a - 0.5)) within 1..7.
 ActionParams EffectiveActionParams(const AgentConfig& config);
+/// EffectiveActionParams(config).shoot_max_distance and .intercept_cone (metres, radians),
+/// without copying the rest: for the tests made every frame.
+double EffectiveShootMaxDistance(const AgentConfig& config);
+double EffectiveInterceptCone(const AgentConfig& config);
 
 // ---------------------------------------------------------------------------------------
 // shoot (1)

@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,11 +35,11 @@
 
 namespace soty::pipeline {
 
-/// What the camera saw in one frame.
+/// What the camera saw in one frame. The source owns the poses (valid until its next Sense).
 struct View {
-  double time = 0.0;         ///< seconds since the source's start
-  Vec2 ball;                 ///< metres
-  std::vector<Pose> robots;  ///< shape = [N], metres / radians, in the source's robot order
+  double time = 0.0;             ///< seconds since the source's start
+  Vec2 ball;                     ///< metres
+  std::span<const Pose> robots;  ///< shape = [N], metres / radians, in the source's robot order
 };
 
 /// One frame's sensing: what the camera measured (logged) and what the hosts have now.

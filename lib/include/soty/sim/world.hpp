@@ -193,6 +193,10 @@ class World {
   void OverrideWheels(int k, std::optional<link::WheelSpeeds> targets);
   /// Advances one frame: firmware ticks, wheel limits, `substeps` physics steps.
   void StepFrame();
+  /// Box2D's own timing of its last physics step (b2Profile's phases summed, milliseconds; the
+  /// wall clock's microseconds, so a fast step reads 0 even when timed): 0 while lib sim keeps
+  /// Box2D's wall-clock timers off (lib/src/sim/world.cpp), as it should.
+  double Box2DProfileMs() const;
 
   /// A disabled robot is out of play: it touches nothing and no IR sensor sees it (FIRASim's
   /// `turnon` false). Robots start enabled.
