@@ -610,6 +610,51 @@ TEST(HostCore, TheOperatorSwitchesStrategyAndZoneAtRunTime) {
   EXPECT_EQ(independent.strategy_name(), "");
 }
 
+// Three a side under soty's referee: the kick-off places all six robots (the team's ids 0-2,
+// the other team's by their own ids), the team holds until play starts, then drives; a goal
+// is counted and the next kick-off placed.
+TEST(HostCore, ATeamOfThreeTakesTheSelfReferee) {
+  HostOptions o = TeamOptions();
+  o.self_referee = true;
+  HostCore core(o);
+  HostOutput out;
+  auto w = Wire(TeamScene(0));
+  ASSERT_EQ(core.OnVision(w, w.size(), Now(0), &out), Verdict::kFrame);
+  ASSERT_TRUE(out.replacement);
+  ASSERT_EQ(out.replacement->robots.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const net::RobotPlacement& p = out.replacement->robots[k];
+    EXPECT_EQ(p.yellow, k >= 3) << k;
+    EXPECT_EQ(p.position.id, static_cast<std::uint32_t>(k % 3)) << k;
+    // Each team in its own half (blue defends -x).
+    if (k < 3)
+      EXPECT_LT(p.position.x, 0.0) << k;
+    else
+      EXPECT_GT(p.position.x, 0.0) << k;
+  }
+  EXPECT_TRUE(out.stop);
+  ASSERT_EQ(out.team_wheels.size(), 3u);
+  int i = 1;
+  bool moving = false;
+  for (; i < 240 && !moving; ++i) {
+    w = Wire(TeamScene(i));
+    ASSERT_EQ(core.OnVision(w, w.size(), Now(i), &out), Verdict::kFrame);
+    for (const net::WheelCommand& c : out.team_wheels)
+      moving = moving || c.wheel_left != 0.0 || c.wheel_right != 0.0;
+  }
+  EXPECT_TRUE(moving) << "the team never played after the kick-off";
+  net::Environment g = TeamScene(i);
+  g.ball.x = o.field.HalfLength() + 0.05;
+  g.ball.y = 0.0;
+  w = Wire(g);
+  core.OnVision(w, w.size(), Now(i), &out);
+  EXPECT_EQ(core.score()[0], 1);
+  w = Wire(TeamScene(i + 1));
+  core.OnVision(w, w.size(), Now(i + 1), &out);
+  ASSERT_TRUE(out.replacement);
+  EXPECT_EQ(out.replacement->robots.size(), 6u);
+}
+
 TEST(HostCore, TeamOptionsAreChecked) {
   std::string why;
   HostOptions o = TeamOptions();
@@ -617,9 +662,8 @@ TEST(HostCore, TeamOptionsAreChecked) {
   o.team_size = 2;
   EXPECT_FALSE(o.IsValid(&why));
   o = TeamOptions();
-  o.self_referee = true;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--self-referee"), std::string::npos) << why;
+  o.self_referee = true;  // three a side under soty's referee too
+  EXPECT_TRUE(o.IsValid(&why)) << why;
   o = TeamOptions();
   o.robot = 1;
   EXPECT_FALSE(o.IsValid(&why));

@@ -155,7 +155,6 @@ TEST_F(Team, BadTeamFlagsExit2) {
       {"--team-size", "2"},
       {"--strategy", "1-1-1"},                              // needs --team-size 3
       {"--team-size", "3", "--strategy", "4-4-2"},          // not a strategy
-      {"--team-size", "3", "--self-referee"},               // one robot a side only
       {"--team-size", "3", "--robot", "1"},
       {"--team-size", "3", "--zone", "diagonal"},
       {"--team-size", "3", "--strategy", "1-1-1", "--strategies", "/nonexistent/s.json"},

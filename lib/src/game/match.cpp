@@ -89,7 +89,7 @@ void GameConfig::SetPrediction(bool on) {
 
 void GameConfig::SetTeamSize(int k) {
   team_size = k;
-  referee.fouls = k > 1;
+  referee.fouls = rules::FoulsCalled(k);
 }
 
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }

@@ -21,6 +21,22 @@ Vec2 FreeBallWhere(const FieldGeometry& field, int quadrant, Vec2 ball) {
       field)[static_cast<std::size_t>(kSpotOfQuadrant[static_cast<std::size_t>(quadrant - 1)])];
 }
 
+// The league's name (VSSRef) of a restart soty's referee called.
+net::Foul ForeignFoul(EventKind kind) {
+  switch (kind) {
+    case EventKind::kKickoff:
+      return net::Foul::kKickoff;
+    case EventKind::kPenaltyKick:
+      return net::Foul::kPenaltyKick;
+    case EventKind::kFreeKick:
+      return net::Foul::kFreeKick;
+    case EventKind::kGoalKick:
+      return net::Foul::kGoalKick;
+    default:
+      return net::Foul::kFreeBall;
+  }
+}
+
 }  // namespace
 
 // soty's referee's hands in the live host: it keeps what was placed (the placement goes out as
@@ -63,27 +79,36 @@ std::array<int, 2> RefereeAdapter::score() const {
   return referee_ ? referee_->score() : std::array<int, 2>{0, 0};
 }
 
-void RefereeAdapter::EnsureReferee(int robots) {
+void RefereeAdapter::EnsureReferee(std::span<const std::uint32_t> ids, int own) {
   if (referee_) return;
   rules::PitchDef p;
   p.field = o_.field;
   p.robot_size = o_.robot_size;
   p.ball_radius = o_.ball_radius;
-  referee_ = std::make_unique<rules::Referee>(o_.referee_def, p,
+  rules::RefereeDef def = o_.referee_def;
+  def.fouls = rules::FoulsCalled(o_.team_size);
+  referee_ = std::make_unique<rules::Referee>(def, p,
                                               std::array<Side, 2>{o_.defend, Opposite(o_.defend)});
-  pitch_.robots.assign(static_cast<std::size_t>(robots), Pose{});
+  ids_.assign(ids.begin(), ids.end());
+  own_ = own;
+  const auto n = ids.size();
+  pitch_.robots.assign(n, Pose{});
   pitch_.slots.clear();
-  for (int t = 0; t < robots; ++t) pitch_.slots.push_back({t, 0});
-  hands_->robots.assign(static_cast<std::size_t>(robots), Pose{});
+  for (std::size_t k = 0; k < n; ++k) {
+    const int team = static_cast<int>(k) < own ? 0 : 1;
+    pitch_.slots.push_back({team, team == 0 ? static_cast<int>(k) : static_cast<int>(k) - own});
+  }
+  hands_->robots.assign(n, Pose{});
 }
 
-bool RefereeAdapter::SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, const Pose& last_o,
-                                 int robots, HostOutput* out, std::vector<io::Event>* events) {
-  EnsureReferee(robots);
+bool RefereeAdapter::SelfReferee(Vec2 ball, std::span<const Pose> robots,
+                                 std::span<const std::uint32_t> ids, int own, HostOutput* out,
+                                 std::vector<io::Event>* events) {
+  EnsureReferee(ids, own);
   Hands& hands = *hands_;
   pitch_.ball = ball;
-  pitch_.robots[0] = r;
-  if (robots > 1) pitch_.robots[1] = opp ? *opp : last_o;
+  for (std::size_t k = 0; k < pitch_.robots.size() && k < robots.size(); ++k)
+    pitch_.robots[k] = robots[k];
   hands.placed = false;
   const PlayState before = referee_->state();
   referee_->Update(pitch_, hands);
@@ -94,8 +119,8 @@ bool RefereeAdapter::SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, cons
     events->push_back({0, e.kind, e.team});
     if (IsPlacement(e.kind)) {
       net::RefereeCommand rc;
-      rc.foul = e.kind == EventKind::kKickoff ? net::Foul::kKickoff : net::Foul::kFreeBall;
-      rc.team = e.kind == EventKind::kKickoff ? ColourOfTeam(e.team) : net::TeamColor::kNone;
+      rc.foul = ForeignFoul(e.kind);
+      rc.team = e.kind == EventKind::kFreeBall ? net::TeamColor::kNone : ColourOfTeam(e.team);
       rc.quadrant = net::QuadrantOf(hands.ball.x, hands.ball.y);
       out->referee_out = rc;
     } else if (e.kind == EventKind::kEnd) {
@@ -107,14 +132,14 @@ bool RefereeAdapter::SelfReferee(Vec2 ball, const Pose& r, const Pose* opp, cons
     net::TeamPacket p;
     p.has_replacement = true;
     p.ball = net::BallPlacement{hands.ball.x, hands.ball.y, 0, 0};
-    for (int k = 0; k < robots; ++k) {
-      const Pose& q = hands.robots[static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      const Pose& q = hands.robots[k];
       net::RobotPlacement rp;
-      rp.position.id = k == 0 ? o_.robot : o_.opponent;
+      rp.position.id = ids_[k];
       rp.position.x = q.position.x;
       rp.position.y = q.position.y;
       rp.position.orientation = net::DegreesFromRadians(q.heading);
-      rp.yellow = k == 0 ? o_.yellow : !o_.yellow;
+      rp.yellow = static_cast<int>(k) < own_ ? o_.yellow : !o_.yellow;
       rp.turn_on = true;
       p.robots.push_back(rp);
     }

@@ -6,6 +6,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "soty/features/play.hpp"
@@ -21,12 +22,14 @@ class RefereeAdapter {
   RefereeAdapter(const HostOptions& options, HostCounters& counters);
   ~RefereeAdapter();
 
-  /// soty's referee on the frame from vision: R at `r`, O at `o` (nullptr: solo, or not seen:
-  /// `last_o`), `robots` = 1 or 2 (fixed at the first frame). Its events go to *events, its
-  /// placement (as a Replacement, repeated a few frames) and commands to *out. Returns true
-  /// when it placed the robots (the caller's histories restart).
-  bool SelfReferee(Vec2 ball, const Pose& r, const Pose* o, const Pose& last_o, int robots,
-                   HostOutput* out, std::vector<io::Event>* events);
+  /// soty's referee on the frame from vision: `robots` are the log's (fixed at the first
+  /// frame): the team's `own` robots (team 0), then the others (team 1), each where vision
+  /// shows it or last showed it; `ids` their vision ids. One robot a side or three (the fouls
+  /// three a side, as soty-play match's games). Its events go to *events, its placement (as a
+  /// Replacement, repeated a few frames) and commands to *out. Returns true when it placed the
+  /// robots (the caller's histories restart).
+  bool SelfReferee(Vec2 ball, std::span<const Pose> robots, std::span<const std::uint32_t> ids,
+                   int own, HostOutput* out, std::vector<io::Event>* events);
   /// The league referee's command: only GAME_ON allows play; a restart is answered with a
   /// placement of every robot of the team where soty's rules put them (rules::PlaceRestart:
   /// the slots by id, 0 the taker, K-1 the goal-keeper) in out->placement, a free ball at the
@@ -45,7 +48,7 @@ class RefereeAdapter {
  private:
   int TeamOfColour(net::TeamColor c) const;
   net::TeamColor ColourOfTeam(int team) const;
-  void EnsureReferee(int robots);
+  void EnsureReferee(std::span<const std::uint32_t> ids, int own);
 
   struct Hands;
   const HostOptions& o_;
@@ -53,6 +56,8 @@ class RefereeAdapter {
   std::unique_ptr<rules::Referee> referee_;
   rules::PitchState pitch_;
   std::unique_ptr<Hands> hands_;
+  std::vector<std::uint32_t> ids_;  // the log's robots' vision ids
+  int own_ = 0;                     // the team's robots among them (the first)
   std::size_t events_seen_ = 0;
   int replace_left_ = 0;
   net::TeamPacket last_replacement_;

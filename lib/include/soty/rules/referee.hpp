@@ -21,6 +21,11 @@
 
 namespace soty::rules {
 
+/// Whether a game of `team_size` robots a side has the goal-area fouls called
+/// (RefereeDef::fouls): three a side does, one on one does not. soty-play match's games
+/// (game::GameConfig::SetTeamSize) and the live host's self-referee take it from here.
+inline bool FoulsCalled(int team_size) { return team_size > 1; }
+
 struct RefereeDef {
   double duration = 300.0;      ///< seconds of game time (the paper's 5-minute game)
   double restart_pause = 0.25;  ///< seconds robots are held still after a placement
