@@ -56,7 +56,7 @@ pipeline::Sensed SimSource::Sense() {
   const sim::SensedFrame s = camera_.Sense(world_);
   camera_view_ = ViewOf(*s.camera);
   host_view_ = ViewOf(*s.host);
-  return {&camera_view_, &host_view_, s.observed, s.age, s.delivered};
+  return {&camera_view_, &host_view_, s.observed, s.age, s.delivered, {}};
 }
 
 void SimSource::Send(int k, const link::RobotCommand& command) {

@@ -81,9 +81,11 @@ struct HostCore::Impl {
   RefereeAdapter ref{o, counters};
   TeamDriver team{o};
   LiveLog log{o};
-  Vec2 last_ball;                      // metres, the ball in the last frame
-  std::vector<std::uint32_t> log_ids;  // the log's robots' vision ids (the team's, then O's)
-  std::vector<Pose> log_poses;         // their poses this frame (the others' last seen)
+  // The frame loop (pipeline::FrameLoop: referee, sensing, the team's controller, link),
+  // made at the first frame with the team and the ball, when the log's robots are known.
+  std::unique_ptr<pipeline::FrameLoop> loop;
+  std::size_t events_seen = 0;  // the loop's events handed to the log
+  Vec2 last_ball;               // metres, the ball in the last frame
 
   explicit Impl(const HostOptions& options) : o(options) {}
 
@@ -95,22 +97,27 @@ struct HostCore::Impl {
     return team.Stop(where);
   }
 
-  // The log's robots, at the first frame with the team and the ball: the team's, then the
-  // others seen then (one on one: O if it is there).
-  void OpenLog(const TeamFrame& f) {
+  // The loop's (and the log's) robots, at the first frame with the team and the ball: the
+  // team's, then the others seen then (one on one: O if it is there).
+  void StartLoop(const TeamFrame& f) {
     const int kk = o.team_size;
     std::vector<std::int32_t> teams, ids;
+    std::vector<std::uint32_t> vision_ids;
+    std::vector<std::size_t> layout;
     for (int k = 0; k < kk; ++k) {
       teams.push_back(0);
       ids.push_back(static_cast<std::int32_t>(team.ids()[static_cast<std::size_t>(k)]));
-      log_ids.push_back(team.ids()[static_cast<std::size_t>(k)]);
+      vision_ids.push_back(team.ids()[static_cast<std::size_t>(k)]);
     }
     for (std::size_t j = 0; j < f.opponent_ids.size(); ++j) {
       if (!f.opponents_found[j]) continue;
       teams.push_back(1);
       ids.push_back(static_cast<std::int32_t>(f.opponent_ids[j]));
-      log_ids.push_back(f.opponent_ids[j]);
+      vision_ids.push_back(f.opponent_ids[j]);
+      layout.push_back(j);
     }
+    team.SetLayout(layout);
+    ref.SetRobots(vision_ids, kk);
     const std::string colour = o.yellow ? "yellow" : "blue";
     const std::string other = o.yellow ? "blue" : "yellow";
     team::ZoneController* zone = team.zone();
@@ -124,9 +131,21 @@ struct HostCore::Impl {
                                        " zone" +
                                        (zone->config().set_plays ? " with set plays" : "")
                                  : std::string("independent ASMs")) +
-                           "), O's team " + other + " (" +
-                           std::to_string(ids.size() - static_cast<std::size_t>(kk)) +
+                           "), O's team " + other + " (" + std::to_string(layout.size()) +
                            " robots)");
+    pipeline::LoopConfig lc;
+    lc.referee_stage = &ref;
+    lc.pitch.field = o.field;
+    lc.pitch.frame_period = 1.0 / 60.0;
+    lc.pitch.robot_size = o.robot_size;
+    lc.pitch.ball_radius = o.ball_radius;
+    lc.sides = {o.defend, Opposite(o.defend)};
+    for (int k = 0; k < kk; ++k) lc.slots.push_back({0, k});
+    for (std::size_t j = 0; j < layout.size(); ++j) lc.slots.push_back({1, static_cast<int>(j)});
+    lc.driven = {o.play, false};
+    lc.controllers[0] = team.TakeController();
+    lc.log_observed = true;
+    loop = std::make_unique<pipeline::FrameLoop>(std::move(lc));
   }
 
   Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
@@ -201,7 +220,9 @@ Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now
 }
 
 // The frame's decision, whichever source it came from: `t` is its time (seconds), `previous`
-// the last frame's, `first` true for the first frame. One on one and three a side alike.
+// the last frame's, `first` true for the first frame. One on one and three a side alike: the
+// frame loop's stages on vision's frame (referee, what the team sees, its controller, the
+// commands), then each robot's firmware here and the frame to the live log.
 Verdict HostCore::Impl::Decide(const net::Environment& env, double t, bool first,
                                double previous, double now, HostOutput* out) {
   last_vision = now;
@@ -218,7 +239,8 @@ Verdict HostCore::Impl::Decide(const net::Environment& env, double t, bool first
               std::to_string(f.length) + " x " + std::to_string(f.width) +
               " m: R plays on --field's geometry");
   }
-  const TeamFrame& f = team.Read(env);
+  if (first) log.t0 = t;
+  const TeamFrame& f = team.Read(env, t - log.t0);
   const int kk = o.team_size;
   *out = HostOutput{};
   if (!env.has_ball) {
@@ -234,55 +256,32 @@ Verdict HostCore::Impl::Decide(const net::Environment& env, double t, bool first
   // A robot missing from this frame is stopped (the others play); the controller sees it
   // where it was last (a robot never seen yet: the centre of its own goal line).
   if (f.found_count < kk) ++counters.no_robot;
-  if (!log.opened()) OpenLog(f);
-  if (first) log.t0 = t;
   last_ball = f.ball;
-
-  // The log's robots this frame: the team's as seen (not predicted), the others where seen
-  // now or last.
-  log_poses.assign(f.own.begin(), f.own.end());
-  io::FrameRecord rec;
-  rec.time = t - log.t0;
-  rec.ball = f.ball;
-  rec.robots = f.own;
-  for (int k = 0; k < kk; ++k) {
-    rec.robots_observed.push_back(f.found[static_cast<std::size_t>(k)] ? 1 : 0);
-    rec.action.push_back(-1);
-  }
-  for (std::size_t j = static_cast<std::size_t>(kk); j < log_ids.size(); ++j) {
-    const auto at = std::find(f.opponent_ids.begin(), f.opponent_ids.end(), log_ids[j]);
-    const auto q = static_cast<std::size_t>(at - f.opponent_ids.begin());
-    log_poses.push_back(f.opponents[q]);
-    rec.robots.push_back(f.opponents[q]);  // its last pose when it is not in this frame
-    rec.robots_observed.push_back(f.opponents_found[q] ? 1 : 0);
-    rec.action.push_back(-1);
-  }
-  ++counters.frames;
-
-  if (o.self_referee &&
-      ref.SelfReferee(f.ball, log_poses, log_ids, kk, out, log.events()))
-    ResetTeam();
-  if (!team.plays()) {
-    log.SetPending(std::move(rec));
+  if (!loop) StartLoop(f);
+  if (loop->finished()) {  // soty's referee ended the game: the robots stand
+    *out = StopOutput(f.own[0].position);
     return Verdict::kFrame;
   }
-
-  const std::vector<agent::Decision> d = team.Decide(t, ref.state(), ref.restart());
-  for (int k = 0; k < kk; ++k)
-    rec.action[static_cast<std::size_t>(k)] =
-        static_cast<std::int8_t>(d[static_cast<std::size_t>(k)].action);
-  log.SetPending(std::move(rec));
+  loop->Step(team);
+  ++counters.frames;
+  ref.TakeOutputs(out);
+  const auto& events = loop->result().events;
+  for (; events_seen < events.size(); ++events_seen) log.events()->push_back(events[events_seen]);
+  log.SetPending(loop->record());
+  if (!team.plays()) return Verdict::kFrame;
+  const agent::Decision& d0 = loop->decision(0);
   if (ref.held()) {
     ++counters.held;
     HostOutput s = team.Stop(f.own[0].position);  // a hold is counted in `held`, not as a stop
-    s.decision = d[0];
-    s.replacement = out->replacement;
+    s.decision = d0;
+    s.replacement = std::move(out->replacement);
     s.referee_out = out->referee_out;
-    *out = s;
+    *out = std::move(s);
     return Verdict::kFrame;
   }
+  out->decision = d0;
   const double dt = first ? 1.0 / 60.0 : std::clamp(t - previous, 1e-3, 0.1);
-  team.Drive(d, dt, out);
+  team.Drive(dt, out);
   return Verdict::kFrame;
 }
 
@@ -295,7 +294,7 @@ bool HostCore::OnReferee(std::span<const std::uint8_t> bytes, HostOutput* out) {
     return false;
   }
   ++m.counters.referee_commands;
-  if (m.ref.Answer(*c, m.last_ball, out, m.log.events())) m.ResetTeam();
+  if (m.ref.Answer(*c, m.last_ball, out)) m.ResetTeam();
   return true;
 }
 

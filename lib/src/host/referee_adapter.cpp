@@ -79,8 +79,8 @@ std::array<int, 2> RefereeAdapter::score() const {
   return referee_ ? referee_->score() : std::array<int, 2>{0, 0};
 }
 
-void RefereeAdapter::EnsureReferee(std::span<const std::uint32_t> ids, int own) {
-  if (referee_) return;
+void RefereeAdapter::SetRobots(std::span<const std::uint32_t> ids, int own) {
+  if (referee_ || !o_.self_referee) return;
   rules::PitchDef p;
   p.field = o_.field;
   p.robot_size = o_.robot_size;
@@ -91,41 +91,39 @@ void RefereeAdapter::EnsureReferee(std::span<const std::uint32_t> ids, int own) 
                                               std::array<Side, 2>{o_.defend, Opposite(o_.defend)});
   ids_.assign(ids.begin(), ids.end());
   own_ = own;
-  const auto n = ids.size();
-  pitch_.robots.assign(n, Pose{});
-  pitch_.slots.clear();
-  for (std::size_t k = 0; k < n; ++k) {
-    const int team = static_cast<int>(k) < own ? 0 : 1;
-    pitch_.slots.push_back({team, team == 0 ? static_cast<int>(k) : static_cast<int>(k) - own});
-  }
-  hands_->robots.assign(n, Pose{});
+  hands_->robots.assign(ids.size(), Pose{});
 }
 
-bool RefereeAdapter::SelfReferee(Vec2 ball, std::span<const Pose> robots,
-                                 std::span<const std::uint32_t> ids, int own, HostOutput* out,
-                                 std::vector<io::Event>* events) {
-  EnsureReferee(ids, own);
+const std::vector<Event>& RefereeAdapter::events() const {
+  return referee_ ? referee_->events() : league_events_;
+}
+
+void RefereeAdapter::TakeOutputs(HostOutput* out) {
+  if (replacement_out_) out->replacement = std::move(replacement_out_);
+  if (referee_out_) out->referee_out = referee_out_;
+  replacement_out_.reset();
+  referee_out_.reset();
+}
+
+void RefereeAdapter::Update(const rules::PitchState& truth, rules::Hands& source) {
+  if (!referee_) return;
   Hands& hands = *hands_;
-  pitch_.ball = ball;
-  for (std::size_t k = 0; k < pitch_.robots.size() && k < robots.size(); ++k)
-    pitch_.robots[k] = robots[k];
   hands.placed = false;
   const PlayState before = referee_->state();
-  referee_->Update(pitch_, hands);
-  ++pitch_.frame;
+  referee_->Update(truth, hands);
+  std::optional<net::RefereeCommand> out;
   const auto& called = referee_->events();
   for (; events_seen_ < called.size(); ++events_seen_) {
     const Event& e = called[events_seen_];
-    events->push_back({0, e.kind, e.team});
     if (IsPlacement(e.kind)) {
       net::RefereeCommand rc;
       rc.foul = ForeignFoul(e.kind);
       rc.team = e.kind == EventKind::kFreeBall ? net::TeamColor::kNone : ColourOfTeam(e.team);
       rc.quadrant = net::QuadrantOf(hands.ball.x, hands.ball.y);
-      out->referee_out = rc;
+      out = rc;
     } else if (e.kind == EventKind::kEnd) {
       finished_ = true;
-      out->referee_out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
+      out = net::RefereeCommand{net::Foul::kHalt, net::TeamColor::kNone, 0, 0, 0};
     }
   }
   if (hands.placed) {
@@ -145,30 +143,35 @@ bool RefereeAdapter::SelfReferee(Vec2 ball, std::span<const Pose> robots,
     }
     last_replacement_ = p;
     replace_left_ = kPlacementRepeats;
-    out->replacement = p;
+    replacement_out_ = p;
     ++counters_.placements;
+    // The team driver learns of the placement (its histories restart).
+    source.PlaceBall(hands.ball);
+    for (std::size_t k = 0; k < ids_.size(); ++k)
+      source.PlaceRobot(static_cast<int>(k), hands.robots[k]);
   } else if (replace_left_ > 0) {
     --replace_left_;
-    out->replacement = last_replacement_;
+    replacement_out_ = last_replacement_;
   }
-  if (before != PlayState::kPlay && referee_->state() == PlayState::kPlay && !out->referee_out)
-    out->referee_out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
+  if (before != PlayState::kPlay && referee_->state() == PlayState::kPlay && !out)
+    out = net::RefereeCommand{net::Foul::kGameOn, net::TeamColor::kNone, 0, 0, 0};
   // Repeat the current decision now and then, so a host that starts late or lost a datagram
   // learns the state.
-  if (out->referee_out) {
-    current_out_ = *out->referee_out;
+  if (out) {
+    current_out_ = *out;
     frames_since_out_ = 0;
   } else if (++frames_since_out_ >= kRefereeRepeatFrames && current_out_) {
-    out->referee_out = current_out_;
+    out = current_out_;
     frames_since_out_ = 0;
   }
+  if (out) referee_out_ = out;
   state_ = referee_->state();
+  restart_ = referee_->restart();
   held_ = hands.held;
-  return hands.placed;
+  source.SetHeld(held_);
 }
 
-bool RefereeAdapter::Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput* out,
-                            std::vector<io::Event>* events) {
+bool RefereeAdapter::Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput* out) {
   held_ = c.foul != net::Foul::kGameOn;
   std::optional<Restart> called;
   switch (c.foul) {
@@ -199,7 +202,7 @@ bool RefereeAdapter::Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput*
   }
   if (!called) return false;
   restart_ = called;
-  events->push_back({0, rules::EventOf(called->kind), called->team});
+  league_events_.push_back({0, rules::EventOf(called->kind), called->team});
   const Vec2 where =
       called->kind == RestartKind::kFreeBall ? FreeBallWhere(o_.field, c.quadrant, ball) : ball;
   std::vector<rules::RobotSlot> slots;

@@ -12,49 +12,57 @@
 #include "soty/features/play.hpp"
 #include "soty/host/host.hpp"
 #include "soty/io/gamelog.hpp"
+#include "soty/pipeline/frame_loop.hpp"
 #include "soty/rules/referee.hpp"
 
 namespace soty::host {
 
-class RefereeAdapter {
+/// The frame loop's referee stage in the live host (pipeline::RefereeStage).
+class RefereeAdapter final : public pipeline::RefereeStage {
  public:
   /// `counters` (placements) must outlive the adapter.
   RefereeAdapter(const HostOptions& options, HostCounters& counters);
   ~RefereeAdapter();
 
-  /// soty's referee on the frame from vision: `robots` are the log's (fixed at the first
-  /// frame): the team's `own` robots (team 0), then the others (team 1), each where vision
-  /// shows it or last showed it; `ids` their vision ids. One robot a side or three (the fouls
-  /// three a side, as soty-play match's games). Its events go to *events, its placement (as a
-  /// Replacement, repeated a few frames) and commands to *out. Returns true when it placed the
-  /// robots (the caller's histories restart).
-  bool SelfReferee(Vec2 ball, std::span<const Pose> robots, std::span<const std::uint32_t> ids,
-                   int own, HostOutput* out, std::vector<io::Event>* events);
+  /// The robots soty's referee judges, fixed at the first frame: the team's `own` robots
+  /// (team 0, ids 0..own-1 in the pitch's slots), then the others (team 1); `ids` their
+  /// vision ids (for the Replacement). One robot a side or three (the fouls three a side, as
+  /// soty-play match's games).
+  void SetRobots(std::span<const std::uint32_t> ids, int own);
+  /// With --self-referee: soty's referee on the frame from vision (`truth`: the robots of
+  /// SetRobots, where vision shows them or last showed them). Its placement goes out as a
+  /// Replacement (repeated a few frames), and to `hands` (the team driver forgets its
+  /// histories; held: stopped); its commands wait for TakeOutputs. Without it: nothing (the
+  /// league's commands arrive through Answer).
+  void Update(const rules::PitchState& truth, rules::Hands& hands) override;
+  /// This frame's Replacement and referee command into *out.
+  void TakeOutputs(HostOutput* out);
+  const std::vector<Event>& events() const override;
   /// The league referee's command: only GAME_ON allows play; a restart is answered with a
   /// placement of every robot of the team where soty's rules put them (rules::PlaceRestart:
   /// the slots by id, 0 the taker, K-1 the goal-keeper) in out->placement, a free ball at the
   /// quadrant's spot or else where the ball is (`ball`). Returns true for a restart (the
   /// caller's histories restart).
-  bool Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput* out,
-              std::vector<io::Event>* events);
+  bool Answer(const net::RefereeCommand& c, Vec2 ball, HostOutput* out);
 
-  PlayState state() const { return state_; }
-  bool held() const { return held_; }          ///< the robots must stand still
-  bool finished() const { return finished_; }  ///< soty's referee ended the game
-  /// The restart the league's referee called, while it is being taken.
-  const std::optional<Restart>& restart() const { return restart_; }
-  std::array<int, 2> score() const;  ///< soty's referee's; 0:0 without it
+  PlayState state() const override { return state_; }
+  bool held() const { return held_; }                   ///< the robots must stand still
+  bool finished() const override { return finished_; }  ///< soty's referee ended the game
+  /// The restart being taken (the league's referee's call, or soty's referee's).
+  const std::optional<Restart>& restart() const override { return restart_; }
+  std::array<int, 2> score() const override;  ///< soty's referee's; 0:0 without it
 
  private:
   int TeamOfColour(net::TeamColor c) const;
   net::TeamColor ColourOfTeam(int team) const;
-  void EnsureReferee(std::span<const std::uint32_t> ids, int own);
 
   struct Hands;
   const HostOptions& o_;
   HostCounters& counters_;
   std::unique_ptr<rules::Referee> referee_;
-  rules::PitchState pitch_;
+  std::vector<Event> league_events_;  // the league's calls, as events
+  std::optional<net::TeamPacket> replacement_out_;
+  std::optional<net::RefereeCommand> referee_out_;
   std::unique_ptr<Hands> hands_;
   std::vector<std::uint32_t> ids_;  // the log's robots' vision ids
   int own_ = 0;                     // the team's robots among them (the first)

@@ -30,7 +30,8 @@ TeamDriver::TeamDriver(const HostOptions& o) : o_(o) {
   for (int i = 0; i < k; ++i)
     firmware_.emplace_back(o.firmware, o.field, o.max_speed, o.max_acceleration, o.wheel_track);
   own_v_.assign(static_cast<std::size_t>(k), VelocityTracker());
-  ahead_own_.assign(static_cast<std::size_t>(k), Pose{});
+  commands_.assign(static_cast<std::size_t>(k), link::RobotCommand{});
+  truth_.frame = -1;
   if (!o.play) return;
   agent::AgentConfig c;
   c.field = o.field;
@@ -60,8 +61,9 @@ TeamDriver::TeamDriver(const HostOptions& o) : o_(o) {
 
 TeamDriver::~TeamDriver() = default;
 
-const TeamFrame& TeamDriver::Read(const net::Environment& env) {
+const TeamFrame& TeamDriver::Read(const net::Environment& env, double t) {
   TeamFrame* f = &frame_;
+  t_ = t;
   const auto& ours = o_.yellow ? env.yellow : env.blue;
   const auto& theirs = o_.yellow ? env.blue : env.yellow;
   const std::size_t k = ids_.size();
@@ -95,10 +97,10 @@ const TeamFrame& TeamDriver::Read(const net::Environment& env) {
         const auto j = at - f->opponent_ids.begin();
         f->opponent_ids.insert(at, q.id);
         f->opponents.insert(f->opponents.begin() + j, Pose{});
-        opponent_v_.insert(opponent_v_.begin() + j, VelocityTracker());
+        for (std::size_t& l : layout_)
+          if (l >= static_cast<std::size_t>(j)) ++l;
       }
   }
-  opponent_v_.resize(f->opponent_ids.size());
   f->opponents_found.assign(f->opponent_ids.size(), false);
   for (std::size_t j = 0; j < f->opponent_ids.size(); ++j)
     if (const net::RobotState* q = Find(theirs, f->opponent_ids[j])) {
@@ -108,75 +110,93 @@ const TeamFrame& TeamDriver::Read(const net::Environment& env) {
   f->everyone.clear();
   for (const auto* side : {&env.blue, &env.yellow})
     for (const net::RobotState& q : *side) f->everyone.push_back(PoseOf(q));
+  ++truth_.frame;
+  truth_.ball = f->ball;
+  for (std::size_t i = 0; i < truth_.robots.size(); ++i)
+    truth_.robots[i] = i < k ? f->own[i] : f->opponents[layout_[i - k]];
+  placed_ = false;
   return frame_;
+}
+
+void TeamDriver::SetLayout(std::vector<std::size_t> opponents) {
+  layout_ = std::move(opponents);
+  const std::size_t k = ids_.size();
+  const std::size_t n = k + layout_.size();
+  truth_.slots.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    truth_.slots.push_back({i < k ? 0 : 1, static_cast<int>(i < k ? i : i - k)});
+  truth_.robots.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    truth_.robots[i] = i < k ? frame_.own[i] : frame_.opponents[layout_[i - k]];
+  camera_poses_.resize(n);
+  host_poses_.resize(n);
+  observed_.resize(n);
+  opponent_v_.assign(layout_.size(), VelocityTracker());
 }
 
 Pose TeamDriver::Ahead(const Pose& p, const VelocityTracker& v) const {
   return {p.position + v.Velocity() * (o_.latency_ms * 1e-3), p.heading};
 }
 
-std::vector<agent::Decision> TeamDriver::Decide(double t, PlayState state,
-                                                const std::optional<Restart>& restart) {
+pipeline::Sensed TeamDriver::Sense() {
+  if (placed_) Reset();  // the referee placed the robots: every history restarts
   const TeamFrame& f = frame_;
   const std::size_t k = ids_.size();
   // Latency compensation: where everything will be latency_ms from now (velocities from the
-  // frames' times, as the agents estimate them).
-  ball_v_.Push(t, f.ball);
-  team::TeamObservation ob;
-  ob.time = t;
-  ob.state = state;
-  if (state != PlayState::kPlay) ob.restart = restart;
-  ob.ball = f.ball + ball_v_.Velocity() * (o_.latency_ms * 1e-3);
-  for (std::size_t i = 0; i < k; ++i) {
-    if (f.found[i]) own_v_[i].Push(t, f.own[i].position);
-    ahead_own_[i] = f.seen[i] ? Ahead(f.own[i], own_v_[i]) : f.own[i];
+  // frames' times, as the agents estimate them). An opponent not in this frame stands where
+  // it was last seen (its velocity decays to 0).
+  ball_v_.Push(t_, f.ball);
+  for (std::size_t i = 0; i < truth_.robots.size(); ++i) {
+    const Pose& p = truth_.robots[i];
+    camera_poses_[i] = p;
+    if (i < k) {
+      if (f.found[i]) own_v_[i].Push(t_, p.position);
+      host_poses_[i] = f.seen[i] ? Ahead(p, own_v_[i]) : p;
+      observed_[i] = f.found[i] ? 1 : 0;
+    } else {
+      opponent_v_[i - k].Push(t_, p.position);
+      host_poses_[i] = Ahead(p, opponent_v_[i - k]);
+      observed_[i] = f.opponents_found[layout_[i - k]] ? 1 : 0;
+    }
   }
-  ob.own = ahead_own_;
-  // An opponent not in this frame stands where it was last seen (its velocity decays to 0).
-  for (std::size_t j = 0; j < f.opponents.size(); ++j) {
-    opponent_v_[j].Push(t, f.opponents[j].position);
-    ob.opponents.push_back(Ahead(f.opponents[j], opponent_v_[j]));
-  }
-  ob.team = 0;
-  ob.side = o_.defend;
-  ob.field = o_.field;
-  std::vector<agent::Decision> d = controller_->Step(ob);
-  if (d.size() != k)
-    throw UsageError("match host: the team's controller gave " + std::to_string(d.size()) +
-                     " decisions for " + std::to_string(k) + " robots");
-  return d;
+  camera_ = {t_, f.ball, camera_poses_};
+  host_ = {t_, f.ball + ball_v_.Velocity() * (o_.latency_ms * 1e-3), host_poses_};
+  return {&camera_, &host_, true, 0.0, true, observed_};
 }
 
-void TeamDriver::Drive(const std::vector<agent::Decision>& d, double dt, HostOutput* out) {
+void TeamDriver::Send(int k, const link::RobotCommand& command) {
+  commands_.at(static_cast<std::size_t>(k)) = command;
+}
+
+void TeamDriver::Drive(double dt, HostOutput* out) {
   const TeamFrame& f = frame_;
   const std::size_t k = ids_.size();
   std::vector<net::WheelCommand> wheels;
   std::vector<link::Packet> packets;
   for (std::size_t i = 0; i < k; ++i) {
     link::Firmware& fw = firmware_[i];
+    const Pose& ahead = host_poses_[i];
     if (!f.found[i]) {  // not in this frame: stopped
       fw.Reset();
       link::RobotCommand c;
-      c.destination = ahead_own_[i].position;
+      c.destination = ahead.position;
       c.velocity_level = 0;
       c.exit_action = true;
       packets.push_back(link::Encode(o_.field, c));
       wheels.push_back({ids_[i], o_.yellow, 0.0, 0.0});
       continue;
     }
-    const link::Packet packet = link::Encode(o_.field, d[i].command);
+    const link::Packet packet = link::Encode(o_.field, commands_[i]);
     fw.Receive(packet);
     std::vector<Pose> obstacles;
     for (const Pose& q : f.everyone)
       if (Distance(q.position, f.own[i].position) > 1e-9) obstacles.push_back(q);
-    const link::IrReadings ir =
-        link::SenseIr(ahead_own_[i], o_.robot_size, obstacles, o_.robot_size);
-    const link::WheelSpeeds w = fw.Update(ahead_own_[i], ir, dt);
+    const link::IrReadings ir = link::SenseIr(ahead, o_.robot_size, obstacles, o_.robot_size);
+    const link::WheelSpeeds w = fw.Update(ahead, ir, dt);
     packets.push_back(packet);
     wheels.push_back({ids_[i], o_.yellow, w.left / o_.wheel_radius, w.right / o_.wheel_radius});
   }
-  out->decision = d[0];
-  out->command = d[0].command;
+  out->command = commands_[0];
   out->packet = packets[0];
   out->wheels = wheels[0];
   if (k > 1) {
@@ -203,7 +223,6 @@ HostOutput TeamDriver::Stop(Vec2 where) {
 }
 
 void TeamDriver::Reset() {
-  if (controller_) controller_->Reset();
   for (link::Firmware& f : firmware_) f.Reset();
   for (VelocityTracker& v : own_v_) v.Reset();
   for (VelocityTracker& v : opponent_v_) v.Reset();

@@ -14,6 +14,7 @@
 #include "soty/features/situation.hpp"
 #include "soty/host/host.hpp"
 #include "soty/link/firmware.hpp"
+#include "soty/pipeline/frame_loop.hpp"
 #include "soty/team/controller.hpp"
 #include "soty/team/strategy.hpp"
 #include "soty/team/zone_controller.hpp"
@@ -35,32 +36,47 @@ struct TeamFrame {
   std::vector<Pose> everyone;               ///< every robot in this frame (for the IR sensors)
 };
 
-class TeamDriver {
+/// The frame loop's source in the live host (pipeline::FrameSource): vision's frame as truth
+/// and as what the team sees (moved forward by latency_ms), the commands to each robot's
+/// firmware, the referee's placements as the moment every history restarts.
+class TeamDriver final : public pipeline::FrameSource {
  public:
   /// The team of options.team_size robots; with options.play its controller, else none
   /// (recording only). Throws UsageError for an invalid agent or strategy.
   explicit TeamDriver(const HostOptions& options);
-  ~TeamDriver();
+  ~TeamDriver() override;
 
   /// The team's ids: one on one --robot, a team 0..K-1. shape = [K]
   const std::vector<std::uint32_t>& ids() const { return ids_; }
-  /// Reads `env`: the team's frame from now on (a robot not in it is where it was last seen).
-  const TeamFrame& Read(const net::Environment& env);
+  /// Reads `env`, taken at `t` (seconds since the log's start): the team's frame from now on
+  /// (a robot not in it is where it was last seen).
+  const TeamFrame& Read(const net::Environment& env, double t);
   const TeamFrame& frame() const { return frame_; }
-  /// The controller's decisions on the frame read last, taken at `t` (seconds), moved forward
-  /// by the host's latency (latency_ms). Needs plays(). shape = [K]
-  std::vector<agent::Decision> Decide(double t, PlayState state,
-                                      const std::optional<Restart>& restart);
-  /// Each robot's firmware on `decisions` into out's command, packet and wheels (robot 0's)
-  /// and, with more than one robot, team_packets and team_wheels; a robot not in the frame
-  /// stops. `dt`: seconds since the last frame.
-  void Drive(const std::vector<agent::Decision>& decisions, double dt, HostOutput* out);
+  /// The robots of the frame loop, fixed at the first frame: the team's, then the others
+  /// `opponents` (indices into frame().opponent_ids).
+  void SetLayout(std::vector<std::size_t> opponents);
+  /// The team's controller, for the frame loop (once; null when recording only).
+  std::unique_ptr<team::TeamController> TakeController() { return std::move(controller_); }
+
+  // pipeline::FrameSource
+  const rules::PitchState& Truth() override { return truth_; }
+  pipeline::Sensed Sense() override;
+  void Send(int k, const link::RobotCommand& command) override;
+  void Advance() override {}  // the next frame comes from the network
+  void PlaceBall(Vec2) override { placed_ = true; }
+  void PlaceRobot(int, const Pose&) override { placed_ = true; }
+  void SetHeld(bool) override {}  // the host stops the robots while the referee holds them
+
+  /// Each robot's firmware on the loop's commands of this frame into out's command, packet
+  /// and wheels (robot 0's) and, with more than one robot, team_packets and team_wheels; a
+  /// robot not in the frame stops. `dt`: seconds since the last frame.
+  void Drive(double dt, HostOutput* out);
   /// A stop for every robot (robot 0 at `where`); the firmware forgets its move.
   HostOutput Stop(Vec2 where);
-  /// After a placement: every history restarts.
+  /// After a placement: every history restarts (the controller's is the loop's).
   void Reset();
 
-  bool plays() const { return controller_ != nullptr; }
+  bool plays() const { return o_.play; }
   team::ZoneController* zone() const { return zone_; }
   const team::StrategyBook& book() const { return book_; }
 
@@ -70,14 +86,21 @@ class TeamDriver {
   const HostOptions& o_;
   std::vector<std::uint32_t> ids_;
   TeamFrame frame_;
+  double t_ = 0.0;                   // seconds since the log's start, the frame read last
+  std::vector<std::size_t> layout_;  // the loop's other robots, indices into opponent_ids
+  rules::PitchState truth_;          // the loop's robots as vision shows them
+  pipeline::View camera_, host_;     // ... and as the team sees them
+  std::vector<Pose> camera_poses_, host_poses_;
+  std::vector<std::uint8_t> observed_;
+  bool placed_ = false;  // the referee placed the robots this frame
   std::unique_ptr<team::TeamController> controller_;
-  team::ZoneController* zone_ = nullptr;  // controller_ when it is a zone controller
-  team::StrategyBook book_;               // for the operator's `strategy NAME`
-  std::vector<link::Firmware> firmware_;  // shape = [K]
+  team::ZoneController* zone_ = nullptr;      // the controller when it is a zone controller
+  team::StrategyBook book_;                   // for the operator's `strategy NAME`
+  std::vector<link::Firmware> firmware_;      // shape = [K]
+  std::vector<link::RobotCommand> commands_;  // shape = [K], this frame's
   VelocityTracker ball_v_;
   std::vector<VelocityTracker> own_v_;       // shape = [K]
   std::vector<VelocityTracker> opponent_v_;  // shape = [M]
-  std::vector<Pose> ahead_own_;              // shape = [K]: the last decision's positions
 };
 
 }  // namespace soty::host

@@ -10,6 +10,24 @@
 namespace soty::pipeline {
 
 FrameSource::~FrameSource() = default;
+RefereeStage::~RefereeStage() = default;
+
+// The loop's own referee as a stage.
+class FrameLoop::OwnReferee final : public RefereeStage {
+ public:
+  explicit OwnReferee(rules::Referee& r) : r_(r) {}
+  void Update(const rules::PitchState& truth, rules::Hands& hands) override {
+    r_.Update(truth, hands);
+  }
+  PlayState state() const override { return r_.state(); }
+  const std::optional<Restart>& restart() const override { return r_.restart(); }
+  const std::vector<Event>& events() const override { return r_.events(); }
+  bool finished() const override { return r_.finished(); }
+  std::array<int, 2> score() const override { return r_.score(); }
+
+ private:
+  rules::Referee& r_;
+};
 
 agent::Agent Intervention::MakeAgent(const agent::AgentConfig& config, int team) const {
   if (team == 0 && !model && policy) return agent::Agent(config, policy);
@@ -64,7 +82,14 @@ void CountRestart(const Event& e, GameResult* result) {
 }  // namespace
 
 FrameLoop::FrameLoop(LoopConfig config)
-    : c_(std::move(config)), referee_(c_.referee, c_.pitch, c_.sides) {
+    : c_(std::move(config)) {
+  if (c_.referee_stage) {
+    referee_ = c_.referee_stage;
+  } else {
+    own_ = std::make_unique<rules::Referee>(c_.referee, c_.pitch, c_.sides);
+    own_stage_ = std::make_unique<OwnReferee>(*own_);
+    referee_ = own_stage_.get();
+  }
   const int n = static_cast<int>(c_.slots.size());
   if (n == 0) throw UsageError("frame loop: no robots");
   first_ = {-1, -1};
@@ -80,14 +105,19 @@ FrameLoop::FrameLoop(LoopConfig config)
   for (int t = 0; t < 2; ++t) {
     const auto tu = static_cast<std::size_t>(t);
     if (count_[tu] > 0) num_teams_ = t + 1;
-    if (count_[tu] > 0 && !c_.controllers[tu])
+    if (count_[tu] > 0 && c_.driven[tu] && !c_.controllers[tu])
       throw UsageError("frame loop: team " + std::to_string(t) + " has robots and no controller");
     obs_[tu].team = t;
     obs_[tu].side = c_.sides[tu];
     obs_[tu].field = c_.pitch.field;
   }
   record_.robots.resize(static_cast<std::size_t>(n));
+  // Actions before a team first decides: 0 (unknown); a team not driven: -1 (not known here).
   record_.action.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    record_.action[static_cast<std::size_t>(k)] =
+        c_.driven[static_cast<std::size_t>(c_.slots[static_cast<std::size_t>(k)].team)] ? 0 : -1;
+  decisions_.resize(static_cast<std::size_t>(n));
   intervened_.assign(static_cast<std::size_t>(n), false);
   for (const rules::RobotSlot& s : c_.slots) {
     RobotStats r;
@@ -97,8 +127,8 @@ FrameLoop::FrameLoop(LoopConfig config)
   }
   if (c_.odometry)
     for (int k = 0; k < n; ++k) odometry_.emplace_back(*c_.odometry);
-  if (c_.log) {
-    const auto frames = static_cast<std::size_t>(referee_.num_frames());
+  if (c_.log && own_) {
+    const auto frames = static_cast<std::size_t>(own_->num_frames());
     c_.log->time.reserve(frames);
     c_.log->ball.reserve(frames);
     c_.log->robots.reserve(frames * static_cast<std::size_t>(n));
@@ -111,7 +141,7 @@ FrameLoop::~FrameLoop() = default;
 // Hands the referee's new events to the result, the writer and the log; at each placement
 // the teams forget their history (the robots were placed).
 void FrameLoop::ForwardEvents() {
-  const auto& events = referee_.events();
+  const auto& events = referee_->events();
   for (; events_seen_ < events.size(); ++events_seen_) {
     const Event& e = events[events_seen_];
     if (IsPlacement(e.kind)) {
@@ -130,7 +160,7 @@ void FrameLoop::ForwardEvents() {
 void FrameLoop::Step(FrameSource& source) {
   if (finished()) throw UsageError("frame loop: the game is over");
   // 1. The referee on the truth; its placements through the source's hands.
-  referee_.Update(source.Truth(), source);
+  referee_->Update(source.Truth(), source);
   placed_ = false;
   ForwardEvents();
 
@@ -151,7 +181,7 @@ void FrameLoop::Step(FrameSource& source) {
       const auto tu = static_cast<std::size_t>(t);
       std::vector<Pose> poses(truth.robots.begin() + first_[tu],
                               truth.robots.begin() + first_[tu] + count_[tu]);
-      stalls_[tu].Push(snap.time, referee_.state(), poses);
+      stalls_[tu].Push(snap.time, referee_->state(), poses);
     }
   }
 
@@ -160,10 +190,11 @@ void FrameLoop::Step(FrameSource& source) {
   if (!c_.control_on_frames || sensed.delivered) {
     for (int t = 0; t < num_teams_; ++t) {
       const auto tu = static_cast<std::size_t>(t);
+      if (!c_.driven[tu] || count_[tu] == 0) continue;
       team::TeamObservation& o = obs_[tu];
       o.time = seen.time;
-      o.state = referee_.state();
-      o.restart = referee_.restart();
+      o.state = referee_->state();
+      o.restart = referee_->restart();
       o.ball = seen.ball;
       o.age = sensed.age;
       o.own.assign(seen.robots.begin() + first_[tu], seen.robots.begin() + first_[tu] + count_[tu]);
@@ -183,6 +214,7 @@ void FrameLoop::Step(FrameSource& source) {
         const agent::Decision& di = d[static_cast<std::size_t>(i)];
         source.Send(k, odometry_.empty() ? di.command : odometry_[ku].Shift(di.command));
         record_.action[ku] = static_cast<std::int8_t>(di.action);
+        decisions_[ku] = di;
         intervened_[ku] = di.intervened;
       }
     }
@@ -207,7 +239,10 @@ void FrameLoop::Step(FrameSource& source) {
   for (std::size_t k = 0; k < record_.robots.size(); ++k) record_.robots[k] = snap.robots[k];
   if (c_.log_observed) {
     record_.ball_observed = sensed.observed;
-    record_.robots_observed.assign(static_cast<std::size_t>(n), sensed.observed ? 1 : 0);
+    if (sensed.robots_observed.empty())
+      record_.robots_observed.assign(static_cast<std::size_t>(n), sensed.observed ? 1 : 0);
+    else
+      record_.robots_observed.assign(sensed.robots_observed.begin(), sensed.robots_observed.end());
   }
   if (c_.writer) c_.writer->Append(record_);
   if (io::GameLog* log = c_.log) {
@@ -224,7 +259,7 @@ void FrameLoop::Step(FrameSource& source) {
   ++result_.frames;
 
   if (finished()) {
-    result_.goals = referee_.score();
+    result_.goals = referee_->score();
     for (int t = 0; t < 2; ++t) {
       const auto tu = static_cast<std::size_t>(t);
       result_.teams[tu].goals = result_.goals[tu];

@@ -49,6 +49,9 @@ struct Sensed {
   bool observed = true;          ///< the camera frame of this frame was taken and not lost
   double age = 0.0;              ///< seconds: how old `host` is now
   bool delivered = true;         ///< a camera frame reached the hosts in this frame
+  /// Per robot, when the camera saw some robots and not others (a live host's vision): 1 seen,
+  /// 0 not (its pose is the last seen). Empty: every robot as `observed`. shape = [N] or [0]
+  std::span<const std::uint8_t> robots_observed;
 };
 
 /// Where frames come from and where commands go: the simulator's world behind its camera
@@ -65,6 +68,20 @@ class FrameSource : public rules::Hands {
   /// On to the next frame: the simulator steps its world (the one place a world is stepped
   /// outside sim: game::SimSource).
   virtual void Advance() = 0;
+};
+
+/// The referee stage when it is not the loop's own rules::Referee: a live host's referee,
+/// which is soty's on live vision or the league's (its commands arrive between frames).
+class RefereeStage {
+ public:
+  virtual ~RefereeStage();
+  /// This frame's truth; placements through `hands` (or the stage's own).
+  virtual void Update(const rules::PitchState& truth, rules::Hands& hands) = 0;
+  virtual PlayState state() const = 0;
+  virtual const std::optional<Restart>& restart() const = 0;
+  virtual const std::vector<Event>& events() const = 0;  ///< every event so far, in order
+  virtual bool finished() const = 0;
+  virtual std::array<int, 2> score() const = 0;
 };
 
 /// R's intervention module, or a rule in its place, or neither (the plain ASM). The one
@@ -134,12 +151,17 @@ struct GameResult {
 
 struct LoopConfig {
   rules::RefereeDef referee;    ///< the game's rules (its seed set)
+  /// Another referee in place of rules::Referee(referee) (not owned; must outlive the loop).
+  RefereeStage* referee_stage = nullptr;
+  /// Whether the loop drives each team (a controller, commands through the source); a team
+  /// not driven (the other team of a live host) is only seen and logged (action -1).
+  std::array<bool, 2> driven{true, true};
   rules::PitchDef pitch;        ///< field, frame period, sizes
   std::array<Side, 2> sides{};  ///< the goal each team defends
   /// Each robot's team and id, in the source's (and the log's) order: team t's robots are
   /// contiguous, in id order. shape = [N]
   std::vector<rules::RobotSlot> slots;
-  /// The teams' controllers (a team with no robot, solo play, has none).
+  /// The teams' controllers (a team with no robot or not driven has none).
   std::array<std::unique_ptr<team::TeamController>, 2> controllers;
   /// A host whose loop runs at the camera's rate decides only when a frame reaches it; the
   /// robots carry on with the last command, and the log repeats the last action.
@@ -172,16 +194,24 @@ class FrameLoop {
   /// The whole game: Step, then the source's Advance, until finished(); `after_frame` (if set)
   /// runs after each Advance.
   void Run(FrameSource& source, const std::function<void()>& after_frame = {});
-  bool finished() const { return referee_.finished(); }
-  const rules::Referee& referee() const { return referee_; }
+  bool finished() const { return referee_->finished(); }
+  const RefereeStage& referee() const { return *referee_; }
+  /// This frame's record (what the log got) and each robot's decision (driven teams).
+  const io::FrameRecord& record() const { return record_; }
+  const agent::Decision& decision(int k) const { return decisions_.at(static_cast<std::size_t>(k)); }
   /// The statistics so far (goals, restarts, actions, stalls; the source adds distances).
   GameResult& result() { return result_; }
-  std::int64_t num_frames() const { return referee_.num_frames(); }
+  /// The game's frames (rules::Referee::num_frames); 0 with a referee_stage (open-ended).
+  std::int64_t num_frames() const { return own_ ? own_->num_frames() : 0; }
 
  private:
   void ForwardEvents();
+  class OwnReferee;
   LoopConfig c_;
-  rules::Referee referee_;
+  std::unique_ptr<rules::Referee> own_;
+  std::unique_ptr<RefereeStage> own_stage_;
+  RefereeStage* referee_ = nullptr;
+  std::vector<agent::Decision> decisions_;
   int num_teams_ = 0;
   std::array<int, 2> first_{};  // index of each team's first robot
   std::array<int, 2> count_{};  // robots of each team
