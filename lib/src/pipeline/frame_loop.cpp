@@ -203,7 +203,8 @@ void FrameLoop::Step(FrameSource& source) {
       if (count_[other] > 0)
         o.opponents.assign(seen.robots.begin() + first_[other],
                            seen.robots.begin() + first_[other] + count_[other]);
-      const std::vector<agent::Decision> d = c_.controllers[tu]->Step(o);
+      std::vector<agent::Decision>& d = step_decisions_;
+      c_.controllers[tu]->StepInto(o, &d);
       if (static_cast<int>(d.size()) != count_[tu])
         throw UsageError("team " + std::to_string(t) + "'s controller gave " +
                          std::to_string(d.size()) + " decisions for " + std::to_string(count_[tu]) +

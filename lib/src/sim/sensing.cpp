@@ -72,6 +72,17 @@ SensedFrame Camera::Sense(World& world) {
     out.taken = false;
     out.observed = false;
   }
+  if (out.taken && latency_frames_ == 0) {
+    // No latency: the frame reaches the host at once (the queue below, without its copies).
+    host_frame_ = f;
+    host_.time = camera_.time;
+    host_.ball = camera_.ball;
+    host_.robots.assign(camera_.robots.begin(), camera_.robots.end());
+    out.delivered = true;
+    out.host = &host_;
+    out.age = 0.0;
+    return out;
+  }
   if (out.taken) in_flight_.emplace_back(f, camera_);
   out.delivered = f == 0;
   while (!in_flight_.empty() && in_flight_.front().first + latency_frames_ <= f) {

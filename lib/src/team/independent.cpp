@@ -14,14 +14,18 @@ IndependentController::IndependentController(std::vector<agent::Agent> agents)
 IndependentController::~IndependentController() = default;
 
 std::vector<agent::Decision> IndependentController::Step(const TeamObservation& o) {
+  std::vector<agent::Decision> out;
+  StepInto(o, &out);
+  return out;
+}
+
+void IndependentController::StepInto(const TeamObservation& o, std::vector<agent::Decision>* out) {
   if (o.own.size() != agents_.size())
     throw UsageError("team: the observation holds " + std::to_string(o.own.size()) +
                      " own robots, the controller " + std::to_string(agents_.size()));
-  std::vector<agent::Decision> out;
-  out.reserve(agents_.size());
+  out->resize(agents_.size());
   for (std::size_t k = 0; k < agents_.size(); ++k)
-    out.push_back(agents_[k].Step(RobotObservation(o, k)));
-  return out;
+    (*out)[k] = agents_[k].Step(RobotObservation(o, k));
 }
 
 void IndependentController::Reset() {

@@ -212,6 +212,7 @@ class FrameLoop {
   std::unique_ptr<RefereeStage> own_stage_;
   RefereeStage* referee_ = nullptr;
   std::vector<agent::Decision> decisions_;
+  std::vector<agent::Decision> step_decisions_;  // a team's, reused every frame
   int num_teams_ = 0;
   std::array<int, 2> first_{};  // index of each team's first robot
   std::array<int, 2> count_{};  // robots of each team

@@ -46,6 +46,10 @@ class TeamController {
   /// One control step; call once per frame, in time order. Returns one Decision per own robot,
   /// shape = [K], in the order of TeamObservation::own.
   virtual std::vector<agent::Decision> Step(const TeamObservation& observation) = 0;
+  /// The same step into *decisions (its storage reused: the frame loop's, every frame).
+  virtual void StepInto(const TeamObservation& observation, std::vector<agent::Decision>* decisions) {
+    *decisions = Step(observation);
+  }
   /// Forget all history (velocity estimates, held actions), e.g. after a placement.
   virtual void Reset() = 0;
 };

@@ -17,6 +17,8 @@ class IndependentController : public TeamController {
   ~IndependentController() override;
   /// Throws UsageError when observation.own does not hold K robots.
   std::vector<agent::Decision> Step(const TeamObservation& observation) override;
+  void StepInto(const TeamObservation& observation,
+                std::vector<agent::Decision>* decisions) override;
   void Reset() override;
   int num_robots() const { return static_cast<int>(agents_.size()); }
   const agent::Agent& agent(int k) const { return agents_.at(static_cast<std::size_t>(k)); }
