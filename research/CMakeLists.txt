@@ -12,7 +12,11 @@ target_link_libraries(intervention_lab PRIVATE soty::lib CLI11::CLI11 soty_warni
 add_executable(rollout_lab rollout_lab.cpp)
 target_link_libraries(rollout_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
 
-foreach(lab intervention_lab rollout_lab)
+# Candidate interventions' leverage before O's goals (notebook sections 20-21, issue 29).
+add_executable(leverage_lab leverage_lab.cpp)
+target_link_libraries(leverage_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
+
+foreach(lab intervention_lab rollout_lab leverage_lab)
   add_test(NAME research_${lab}
            COMMAND ${CMAKE_COMMAND} -DLAB=${lab} -DSOTY_BIN_DIR=${PROJECT_BINARY_DIR}/bin
                    -DSOTY_SOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -12,6 +12,7 @@
 #include "soty/core/parallel.hpp"
 #include "soty/io/files.hpp"
 #include "soty/rules/outputs.hpp"
+#include "soty/team/controller.hpp"
 
 namespace soty::game {
 
@@ -40,10 +41,75 @@ std::string Num(double v) {
 
 }  // namespace
 
+namespace {
+
+// R's team in a branch: each robot the agent the baseline team gives it
+// (pipeline::Intervention::MakeAgent, as team::IndependentController steps them), robot
+// `spec.robot` sent the spec's command over the forced stretch.
+class BranchTeam final : public team::TeamController {
+ public:
+  BranchTeam(std::vector<agent::Agent> agents, std::shared_ptr<const Clock> clock, BranchSpec spec)
+      : agents_(std::move(agents)), clock_(std::move(clock)), spec_(std::move(spec)) {}
+  std::vector<agent::Decision> Step(const team::TeamObservation& o) override {
+    if (o.own.size() != agents_.size())
+      throw UsageError("game::Branch: the observation holds " + std::to_string(o.own.size()) +
+                       " own robots, the team " + std::to_string(agents_.size()));
+    std::vector<agent::Decision> out;
+    out.reserve(agents_.size());
+    for (std::size_t k = 0; k < agents_.size(); ++k)
+      out.push_back(agents_[k].Step(team::RobotObservation(o, k)));
+    const std::int64_t f = clock_->frame;
+    if (spec_.command && f >= spec_.from && f < spec_.from + spec_.hold_frames &&
+        o.state == PlayState::kPlay) {
+      const auto k = static_cast<std::size_t>(spec_.robot);
+      const link::RobotCommand cmd =
+          spec_.command(agents_[k].config(), team::RobotObservation(o, k));
+      out[k].command = cmd;
+      agents_[k].CommandSent(cmd);
+    }
+    return out;
+  }
+  void Reset() override {
+    for (agent::Agent& a : agents_) a.Reset();
+  }
+
+ private:
+  std::vector<agent::Agent> agents_;
+  std::shared_ptr<const Clock> clock_;
+  BranchSpec spec_;
+};
+
+// R's intervention outside the forced stretch: its rule, or none (both outputs 0, which
+// plays as the ASM without intervention); `forced`'s outputs over it.
+agent::InterventionPolicy ForcedPolicy(std::shared_ptr<const Clock> clock,
+                                       agent::InterventionPolicy base, const BranchSpec& spec) {
+  const std::array<double, 2> forced = rules::EncodeTarget(spec.forced);
+  return [clock, base, forced, from = spec.from, hold = spec.hold_frames](
+             const Scene& s, const SituationVector& v) {
+    if (clock->frame >= from && clock->frame < from + hold) return forced;
+    if (base) return base(s, v);
+    return std::array<double, 2>{0.0, 0.0};
+  };
+}
+
+}  // namespace
+
 BranchResult Branch(const GameConfig& config, const BranchSpec& spec) {
-  if (config.team_size != 1) throw UsageError("game::Branch plays one-on-one games only");
+  if (config.team_size != 1 && config.controllers)
+    throw UsageError(
+        "game::Branch plays three a side with the baseline teams only (GameConfig::controllers "
+        "empty)");
   if (spec.from < 0 || spec.hold_frames < 0 || spec.to < spec.from)
     throw UsageError("game::Branch: need 0 <= from <= to and hold_frames >= 0");
+  if (spec.robot < 0 || spec.robot >= config.team_size)
+    throw UsageError("game::Branch: robot " + std::to_string(spec.robot) + " is not one of R's " +
+                     std::to_string(config.team_size));
+  if (spec.command && spec.forced != LabelClass::kNone)
+    throw UsageError("game::Branch: a forced command or a forced class, not both");
+  if (config.model && (spec.hold_frames > 0 || spec.command || config.team_size != 1))
+    throw UsageError(
+        "game::Branch forces R through an intervention policy; a game with a model cannot be "
+        "branched (give the model's rule as GameConfig::policy)");
   GameConfig c = config;
   c.record_path.clear();
   c.writer = nullptr;
@@ -51,21 +117,27 @@ BranchResult Branch(const GameConfig& config, const BranchSpec& spec) {
   const double fp = c.world.frame_period;
   c.referee.duration = std::min(c.referee.duration, static_cast<double>(spec.to + 2) * fp);
   auto clock = std::make_shared<Clock>();
-  if (spec.hold_frames > 0) {
-    if (config.model)
-      throw UsageError(
-          "game::Branch forces R through an intervention policy; a game with a model cannot be "
-          "branched (give the model's rule as GameConfig::policy)");
-    // R's own intervention outside the forced stretch: its rule, or none (both outputs 0,
-    // which plays as the ASM without intervention).
-    agent::InterventionPolicy base = config.policy;
-    const std::array<double, 2> forced = rules::EncodeTarget(spec.forced);
-    c.policy = [clock, base, forced, from = spec.from, hold = spec.hold_frames](
-                   const Scene& s, const SituationVector& v) {
-      if (clock->frame >= from && clock->frame < from + hold) return forced;
-      if (base) return base(s, v);
-      return std::array<double, 2>{0.0, 0.0};
+  const bool own_team = spec.command || config.team_size != 1;
+  if (own_team) {
+    // R's team through BranchTeam, O's as the game plays it (the baseline team).
+    c.controllers = [clock, spec](int t,
+                                  const GameConfig& g) -> std::unique_ptr<team::TeamController> {
+      const auto ti = static_cast<std::size_t>(t);
+      const pipeline::Intervention own{g.model, g.policy};
+      if (t != 0) return pipeline::IndependentTeam(g.teams[ti].agent, t, g.team_size, own);
+      std::vector<agent::Agent> agents;
+      for (int k = 0; k < g.team_size; ++k) {
+        const bool forced = k == spec.robot && spec.hold_frames > 0 && !spec.command;
+        const pipeline::Intervention i =
+            forced ? pipeline::Intervention{std::nullopt, ForcedPolicy(clock, g.policy, spec)}
+                   : own;
+        agents.push_back(i.MakeAgent(g.teams[ti].agent, t));
+      }
+      return std::make_unique<BranchTeam>(std::move(agents), clock, spec);
     };
+    c.controller_name = "branch";
+  } else if (spec.hold_frames > 0) {
+    c.policy = ForcedPolicy(clock, config.policy, spec);
     if (c.policy_name.empty()) c.policy_name = "branch";
   }
   const double sign = c.teams[0].agent.side == Side::kNegX ? 1.0 : -1.0;

@@ -100,6 +100,7 @@ void GameConfig::Hash(Hasher& h) const {
   if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
   // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
   if (team_size != 1) h.Str("team_size").I64(team_size).Str(controllers ? controller_name : "");
+  else if (controllers) h.Str("controllers").Str(controller_name);
   for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
   h.Str(model ? model->uuid : std::string("none"));
   h.Str(!model && policy ? policy_name : std::string());
@@ -337,7 +338,7 @@ GameResult RunGame(const GameConfig& config) {
   for (const sim::RobotSpec& s : specs) lc.slots.push_back({s.team, s.id});
   for (int t = 0; t < num_teams; ++t) {
     auto& c = lc.controllers[static_cast<std::size_t>(t)];
-    c = kk > 1 && config.controllers
+    c = config.controllers
             ? config.controllers(t, hosted)
             : pipeline::IndependentTeam(hosted.teams[static_cast<std::size_t>(t)].agent, t, kk,
                                         intervention);

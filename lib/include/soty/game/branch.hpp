@@ -7,6 +7,7 @@
 // game from its start (the world has no snapshot).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,26 @@ namespace soty::game {
 std::array<int, 2> WindowGoals(const std::vector<io::Event>& events, std::int64_t from,
                                std::int64_t to);
 
+/// A forced move: the command R's robot is sent this frame in place of its own decision's,
+/// from its agent's config and its observation (team::RobotObservation), e.g.
+/// agent::DefenceCommand.
+using ForcedCommand =
+    std::function<link::RobotCommand(const agent::AgentConfig&, const agent::Observation&)>;
+
 /// One branch of a game: R plays `config`'s own intervention (its model or policy, or none)
 /// except over frames [from, from + hold_frames), where its intervention outputs are forced to
 /// `forced` (sweep_ball or block: that output 1 and the other 0; none: both 0). The ASM still
 /// checks R's readiness before a forced sweep or block fires (docs/asm.md "Preconditions").
+/// With `command`, R's robot is instead sent that command over the stretch (its agent still
+/// steps and is told the command sent, agent::Agent::CommandSent). Three a side (the baseline
+/// teams, GameConfig::controllers empty, as soty-record sim --team-size 3 plays), the stretch
+/// forces R's robot `robot` only; its teammates play on.
 struct BranchSpec {
   std::int64_t from = 0;         ///< first forced frame, >= 0
   std::int64_t hold_frames = 0;  ///< frames forced; 0 = R's own play throughout (a replay)
   LabelClass forced = LabelClass::kNone;
+  ForcedCommand command;  ///< in place of `forced` when set (forced must then be none)
+  int robot = 0;          ///< R's robot the stretch forces, 0..team_size-1 (its id)
   std::int64_t to = 0;    ///< the last frame that counts; the game stops soon after it, >= from
   bool keep_log = false;  ///< keep the branch's whole log (BranchResult::log)
 };
@@ -41,8 +54,11 @@ struct BranchResult {
   std::optional<io::GameLog> log;  ///< with BranchSpec::keep_log
 };
 
-/// Plays `config` (one on one, no log file: record_path and writer are ignored) as `spec`
-/// says. Thread-safe (RunGame is). Throws UsageError for an invalid config or spec.
+/// Plays `config` (one on one, or three a side with the baseline teams; no log file:
+/// record_path and writer are ignored) as `spec` says. A spec with a command, and every
+/// three-a-side branch, plays R's robots through a controller of the branch's own (each robot
+/// the agent the baseline team gives it), which with nothing forced plays the game itself.
+/// Thread-safe (RunGame is). Throws UsageError for an invalid config or spec.
 BranchResult Branch(const GameConfig& config, const BranchSpec& spec);
 
 /// The config of a game that `soty-record sim` recorded (game::TrainingGame with its field,

@@ -101,9 +101,10 @@ struct GameConfig {
   /// calls the goal-area fouls; set it with SetTeamSize). Robot k of team t is the world's
   /// robot t * K + k, id k within its team.
   int team_size = 1;
-  /// With team_size > 1: makes each team's controller; empty = the baseline
-  /// team::IndependentController (one ASM per robot from the team's agent config; team 0's
-  /// robots each with `model` or `policy`). `controller_name` names it in the header and UUID.
+  /// Makes each team's controller (one on one too: a team of one, e.g. game::Branch's);
+  /// empty = the baseline team::IndependentController (one ASM per robot from the team's
+  /// agent config; team 0's robots each with `model` or `policy`). `controller_name` names it
+  /// in the header and UUID.
   TeamControllerFactory controllers;
   std::string controller_name;
   /// team_size = k, and the referee's goal-area fouls on for k > 1 (off for k = 1).
