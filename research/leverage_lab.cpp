@@ -9,7 +9,8 @@
 //
 //   game,frame,candidate,robot,base_for,base_against,for,against
 //
-// ("for" = R's goals, "against" = O's, in the window; base_ = the recorded game's). The
+// ("for" = R's goals, "against" = O's, in the window; base_ = the recorded game's), and beside
+// it OUT.games.csv a row per game (game,goals_for,goals_against,branched_frames). The
 // candidates (--candidates, comma-separated; all of them by default):
 //   placebo      R's robot made to sweep_ball for --placebo frames (the anti-chattering hold
 //                lengthens it to 0.1 s): a perturbation with no intended effect, the chaos
@@ -18,13 +19,15 @@
 //   guard        agent::DefenceMove::kGuard: stand on the ball-goal line 0.30 m out
 //   keeper_out   agent::DefenceMove::kKeeperOut: step out along it to 0.12 m short of the ball
 //   clear_wing   agent::DefenceMove::kClearWing: kick the ball towards the nearer touchline
+//   stop         the robot stands where it is (velocity level 0): a second control, what
+//                taking R's own play away alone does
 //   (three a side only)
 //   second_back  a second robot (the one nearest R's goal besides the chaser) takes the guard
 //                spot while the chaser plays on
 //   swap_block   that second robot blocks (the paper's block, forced) while the chaser plays on
 // Which of R's robots a candidate moves (three a side): sweep, block, clear_wing and the
-// placebo the chaser (R's robot nearest the ball in the recorded frame, the one in the play);
-// guard and keeper_out the robot nearest R's goal; second_back and swap_block the robot
+// placebo and stop the chaser (R's robot nearest the ball in the recorded frame, the one in the
+// play); guard and keeper_out the robot nearest R's goal; second_back and swap_block the robot
 // nearest R's goal among the other two. One on one every candidate moves R's one robot.
 //
 //   leverage_lab --games 100 --seed 1 --field vss3v3 --stride 20 --out L.csv
@@ -80,23 +83,31 @@ enum class Robot { kChaser, kLast, kSecond };
 struct Candidate {
   std::string name;
   Robot robot = Robot::kChaser;
-  LabelClass forced = LabelClass::kNone;   // sweep_ball or block through the outputs
-  std::optional<agent::DefenceMove> move;  // or a defence move's command
-  bool placebo = false;                    // hold = --placebo frames
+  LabelClass forced = LabelClass::kNone;                  // sweep_ball or block through the outputs
+  std::optional<agent::DefenceMove> move = std::nullopt;  // or a defence move's command
+  bool placebo = false;                                   // hold = --placebo frames
+  bool stop = false;                                      // or stand still (velocity level 0)
   bool three_only = false;
 };
 
 const std::vector<Candidate>& AllCandidates() {
+  using agent::DefenceMove;
   static const std::vector<Candidate> all = {
-      {"placebo", Robot::kChaser, LabelClass::kSweepBall, std::nullopt, true, false},
-      {"sweep", Robot::kChaser, LabelClass::kSweepBall, std::nullopt, false, false},
-      {"block", Robot::kChaser, LabelClass::kBlock, std::nullopt, false, false},
-      {"guard", Robot::kLast, LabelClass::kNone, agent::DefenceMove::kGuard, false, false},
-      {"keeper_out", Robot::kLast, LabelClass::kNone, agent::DefenceMove::kKeeperOut, false, false},
-      {"clear_wing", Robot::kChaser, LabelClass::kNone, agent::DefenceMove::kClearWing, false,
-       false},
-      {"second_back", Robot::kSecond, LabelClass::kNone, agent::DefenceMove::kGuard, false, true},
-      {"swap_block", Robot::kSecond, LabelClass::kBlock, std::nullopt, false, true},
+      {.name = "placebo", .forced = LabelClass::kSweepBall, .placebo = true},
+      {.name = "sweep", .forced = LabelClass::kSweepBall},
+      {.name = "block", .forced = LabelClass::kBlock},
+      {.name = "guard", .robot = Robot::kLast, .move = DefenceMove::kGuard},
+      {.name = "keeper_out", .robot = Robot::kLast, .move = DefenceMove::kKeeperOut},
+      {.name = "clear_wing", .move = DefenceMove::kClearWing},
+      {.name = "stop", .stop = true},
+      {.name = "second_back",
+       .robot = Robot::kSecond,
+       .move = DefenceMove::kGuard,
+       .three_only = true},
+      {.name = "swap_block",
+       .robot = Robot::kSecond,
+       .forced = LabelClass::kBlock,
+       .three_only = true},
   };
   return all;
 }
@@ -168,6 +179,10 @@ int Run(const Options& o) {
   std::ofstream csv(o.out);
   if (!csv) throw DataError(o.out, "", "cannot write");
   csv << "game,frame,candidate,robot,base_for,base_against,for,against\n";
+  const std::string games_path = o.out + ".games.csv";
+  std::ofstream games_csv(games_path);
+  if (!games_csv) throw DataError(games_path, "", "cannot write");
+  games_csv << "game,goals_for,goals_against,branched_frames\n";
   long checked = 0, mismatches = 0;
   std::array<long, 2> goals{};
   for (int g = o.first_game; g < o.first_game + o.games; ++g) {
@@ -204,6 +219,13 @@ int Run(const Options& o) {
       spec.robot = cell.robot;
       spec.hold_frames = cand.placebo ? o.placebo : hold;
       spec.forced = cand.forced;
+      if (cand.stop)
+        spec.command = [](const agent::AgentConfig&, const agent::Observation& obs) {
+          link::RobotCommand c;
+          c.destination = obs.self.position;
+          c.velocity_level = 0;
+          return c;
+        };
       if (cand.move) {
         const agent::DefenceMove move = *cand.move;
         spec.command = [move](const agent::AgentConfig& a, const agent::Observation& obs) {
@@ -245,6 +267,9 @@ int Run(const Options& o) {
           << cells[i].goals[1] << '\n';
     }
     csv.flush();
+    games_csv << g << ',' << played.goals[0] << ',' << played.goals[1] << ',' << frames.size()
+              << '\n';
+    games_csv.flush();
     std::printf("game %d: R %d : %d O, %zu branched frames before O's goals\n", g, played.goals[0],
                 played.goals[1], frames.size());
     std::fflush(stdout);
