@@ -12,6 +12,7 @@
 #include "soty/core/error.hpp"
 #include "soty/game/branch.hpp"
 #include "soty/game/match.hpp"
+#include "soty/rules/stoppages.hpp"
 
 namespace soty::game {
 namespace {
@@ -73,7 +74,7 @@ TEST(Branch, ForcedStretchBypassesTheOwnRuleOverItsFramesOnly) {
   EXPECT_LE(calls->back(), spec.to + 2);
 }
 
-TEST(Branch, RefusesAModelAndThreeASide) {
+TEST(Branch, RefusesAModelTeamControllersAndBadSpecs) {
   GameConfig c = ShortGame();
   c.model = nn::Model{};
   BranchSpec spec;
@@ -82,7 +83,105 @@ TEST(Branch, RefusesAModelAndThreeASide) {
   EXPECT_THROW(Branch(c, spec), UsageError);
   GameConfig t = ShortGame();
   t.SetTeamSize(3);
+  t.controllers = [](int, const GameConfig&) { return std::unique_ptr<team::TeamController>(); };
+  t.controller_name = "someone's";
   EXPECT_THROW(Branch(t, BranchSpec{}), UsageError);
+  BranchSpec robot;
+  robot.to = 20;
+  robot.robot = 1;
+  EXPECT_THROW(Branch(ShortGame(), robot), UsageError) << "one on one has robot 0 only";
+  BranchSpec both = spec;
+  both.forced = LabelClass::kBlock;
+  both.command = [](const agent::AgentConfig&, const agent::Observation& o) {
+    link::RobotCommand cmd;
+    cmd.destination = o.self.position;
+    return cmd;
+  };
+  EXPECT_THROW(Branch(ShortGame(), both), UsageError);
+}
+
+// A command that keeps the robot where it stands.
+link::RobotCommand Stand(const agent::AgentConfig&, const agent::Observation& o) {
+  link::RobotCommand cmd;
+  cmd.destination = o.self.position;
+  cmd.velocity_level = 0;
+  return cmd;
+}
+
+// Branches with a command play R's team through the branch's own controller: over an empty
+// stretch that is the game itself, one on one and three a side; over a stretch the robot
+// stands (in play) and the game goes another way.
+TEST(Branch, ACommandForcesOneRobotOverItsStretchOnly) {
+  for (int k : {1, 3}) {
+    GameConfig c = ShortGame(10.0);
+    if (k == 3) c.SetTeamSize(3);
+    c.keep_log = true;
+    const GameResult game = RunGame(c);
+    ASSERT_TRUE(game.log);
+    BranchSpec same;
+    same.to = game.frames + 1;
+    same.keep_log = true;
+    same.command = Stand;
+    same.robot = k - 1;
+    const BranchResult r = Branch(c, same);
+    ASSERT_TRUE(r.log);
+    EXPECT_EQ(ContentHash(*r.log), ContentHash(*game.log)) << k << " a side";
+
+    BranchSpec stand = same;
+    stand.from = 200;
+    stand.hold_frames = 60;
+    const BranchResult s = Branch(c, stand);
+    ASSERT_TRUE(s.log);
+    // The firmware brakes within a few frames; then the robot stays (pushed at most), seen
+    // through the camera's 2 mm noise. In the game itself it moves on.
+    const std::vector<bool> playable = rules::PlayableFrames(*s.log);
+    std::int64_t first = -1, last = -1;
+    for (std::int64_t f = 215; f < 260; ++f)
+      if (playable[static_cast<std::size_t>(f)]) {
+        if (first < 0) first = f;
+        last = f;
+      }
+    ASSERT_GT(last - first, 20) << k << " a side";
+    auto travel = [&](const io::GameLog& log) {
+      double d = 0;
+      for (std::int64_t f = first; f < last; ++f)
+        d += Distance(log.robot(f, k - 1).position, log.robot(f + 1, k - 1).position);
+      return d;
+    };
+    const double path =
+        Distance(s.log->robot(first, k - 1).position, s.log->robot(last, k - 1).position);
+    EXPECT_LT(path, 0.02) << k << " a side: the forced robot went " << path << " m";
+    EXPECT_GT(travel(*game.log), 0.1) << k << " a side: the robot moves in the game itself";
+    EXPECT_NE(ContentHash(*s.log), ContentHash(*game.log)) << k << " a side";
+    for (std::int64_t f = 0; f <= 200; ++f)  // untouched before the stretch
+      ASSERT_EQ(s.log->ball[static_cast<std::size_t>(f)],
+                game.log->ball[static_cast<std::size_t>(f)]);
+  }
+}
+
+// Three a side, a forced class reaches only the chosen robot's intervention outputs.
+TEST(Branch, ThreeASideForcesTheChosenRobotsClass) {
+  GameConfig c = ShortGame(10.0);
+  c.SetTeamSize(3);
+  c.keep_log = true;
+  const GameResult game = RunGame(c);
+  BranchSpec spec;
+  spec.from = 150;
+  spec.hold_frames = 120;
+  spec.forced = LabelClass::kBlock;
+  spec.robot = 2;
+  spec.to = 400;
+  spec.keep_log = true;
+  const BranchResult r = Branch(c, spec);
+  ASSERT_TRUE(r.log);
+  int blocks[3] = {0, 0, 0};
+  for (std::int64_t f = 160; f < 270; ++f)
+    for (int k = 0; k < 3; ++k)
+      blocks[k] += r.log->action[static_cast<std::size_t>(f) * 6 + k] ==
+                   static_cast<std::int8_t>(agent::ActionId::kBlock);
+  EXPECT_GT(blocks[2], 0);
+  EXPECT_EQ(blocks[0] + blocks[1], 0) << "only robot 2 is forced (the ASM itself never blocks)";
+  (void)game;
 }
 
 struct Case {
