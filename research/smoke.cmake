@@ -1,5 +1,5 @@
-# CTest tests research_intervention_lab and research_rollout_lab: each lab on tiny games, then
-# the Python analyses (with the package soty from the build tree) on what it wrote. A step
+# CTest tests research_intervention_lab, research_rollout_lab and research_leverage_lab: each
+# lab on tiny games, then the Python analyses (with the package soty from the build tree) on what it wrote. A step
 # that exits non-zero, or a file a step should write that is missing or empty, fails the test.
 cmake_minimum_required(VERSION 3.25)
 set(work ${SOTY_WORK_DIR})
@@ -71,6 +71,59 @@ elseif(LAB STREQUAL "rollout_lab")
       ${SOTY_SOURCE_DIR}/models/default.h5 ${work}/train.h5)
   run("rollout_leverage.py" ${SOTY_PYTHON} ${research}/rollout_leverage.py ${work}/values.csv
       --stride 60)
+elseif(LAB STREQUAL "leverage_lab")
+  # Half-minute training games (mirosot96: goals come quicker than on vss3v3), one on one and
+  # three a side, every 60th frame before O's goals branched per candidate, with the check that
+  # the branch's own controller with nothing forced is the recorded game; then the table.
+  set(header "game,frame,candidate,robot,base_for,base_against,for,against")
+  foreach(k 1 3)
+    if(k EQUAL 1)
+      set(games 2)
+    else()
+      set(games 1)
+    endif()
+    set(csv ${work}/leverage-${k}.csv)
+    run("leverage_lab --team-size ${k}" ${bin}/leverage_lab --games ${games} --minutes 0.5
+        --field mirosot96 --seed 2 --team-size ${k} --stride 60 --check --threads 1 --out ${csv})
+    expect_output("check: 0 of")
+    expect_file(${csv})
+    expect_file(${csv}.games.csv)
+    file(STRINGS ${csv} lines)
+    list(GET lines 0 first)
+    if(NOT first STREQUAL header)
+      message(FATAL_ERROR "${LAB} smoke test: ${csv} starts '${first}', not '${header}'")
+    endif()
+    list(LENGTH lines n)
+    if(n LESS 2)
+      message(FATAL_ERROR "${LAB} smoke test: ${csv} has no branch rows")
+    endif()
+    foreach(line ${lines})
+      if(NOT line STREQUAL header AND NOT line MATCHES "^[0-9]+,[0-9]+,[a-z_]+,[0-2],[0-9]+,[0-9]+,[0-9]+,[0-9]+$")
+        message(FATAL_ERROR "${LAB} smoke test: ${csv}: bad row '${line}'")
+      endif()
+    endforeach()
+    set(cands placebo sweep block guard keeper_out clear_wing stop)
+    if(k EQUAL 3)
+      list(APPEND cands second_back swap_block)
+    endif()
+    foreach(c ${cands})
+      string(FIND "${lines}" ",${c}," pos)
+      if(pos EQUAL -1)
+        message(FATAL_ERROR "${LAB} smoke test: ${csv} has no ${c} rows")
+      endif()
+    endforeach()
+    run("leverage_table.py --team-size ${k}" ${SOTY_PYTHON} ${research}/leverage_table.py ${csv}
+        --boot 50)
+    foreach(c ${cands} "sweep|block" "net random-moment leverage above 0.3")
+      expect_output("${c}")
+    endforeach()
+  endforeach()
+  # A table needs its placebo: the lab refuses candidates without it (exit 2, naming it).
+  execute_process(COMMAND ${bin}/leverage_lab --games 1 --minutes 0.1 --candidates sweep,block
+                  --out ${work}/no-placebo.csv RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "placebo")
+    message(FATAL_ERROR "${LAB} smoke test: --candidates without placebo gave exit ${rc}: ${err}")
+  endif()
 else()
   message(FATAL_ERROR "smoke.cmake: unknown LAB '${LAB}'")
 endif()
