@@ -21,17 +21,20 @@
 //   clear_wing   agent::DefenceMove::kClearWing: kick the ball towards the nearer touchline
 //   stop         the robot stands where it is (velocity level 0): a second control, what
 //                taking R's own play away alone does
+//   wander       the robot drives at full speed to a point of the field drawn for the game
+//                and frame: a third control, a perturbation as large as a move's with no aim
 //   (three a side only)
 //   second_back  a second robot (the one nearest R's goal besides the chaser) takes the guard
 //                spot while the chaser plays on
 //   swap_block   that second robot blocks (the paper's block, forced) while the chaser plays on
 // Which of R's robots a candidate moves (three a side): sweep, block, clear_wing and the
-// placebo and stop the chaser (R's robot nearest the ball in the recorded frame, the one in the
-// play); guard and keeper_out the robot nearest R's goal; second_back and swap_block the robot
+// placebo, stop and wander the chaser (R's robot nearest the ball in the recorded frame, the one in
+// the play); guard and keeper_out the robot nearest R's goal; second_back and swap_block the robot
 // nearest R's goal among the other two. One on one every candidate moves R's one robot.
 //
 //   leverage_lab --games 100 --seed 1 --field vss3v3 --stride 20 --out L.csv
 //   /usr/bin/python3 research/leverage_table.py L.csv
+// --before R branches the frames before R's goals instead (what the moves cost R there).
 // --check also branches with R's own play through the branch's controller (a forced command
 // over an empty stretch) on every 50th frame and verifies it is the recorded game.
 // Not a product tool: an experiment driver, as rollout_lab.
@@ -48,9 +51,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "soty/agent/actions.hpp"
 #include "soty/agent/defence.hpp"
 #include "soty/core/error.hpp"
+#include "soty/core/hash.hpp"
 #include "soty/core/parallel.hpp"
+#include "soty/core/random.hpp"
 #include "soty/game/branch.hpp"
 #include "soty/game/match.hpp"
 #include "soty/rules/stoppages.hpp"
@@ -75,6 +81,7 @@ struct Options {
   std::string candidates;       // comma-separated; empty = all for the team size
   int threads = 1;
   bool check = false;
+  std::string before = "O";  // the team whose goals the branched windows hold: O or R
   std::string out;
 };
 
@@ -87,6 +94,7 @@ struct Candidate {
   std::optional<agent::DefenceMove> move = std::nullopt;  // or a defence move's command
   bool placebo = false;                                   // hold = --placebo frames
   bool stop = false;                                      // or stand still (velocity level 0)
+  bool wander = false;                                    // or drive to a random point of the field
   bool three_only = false;
 };
 
@@ -100,6 +108,7 @@ const std::vector<Candidate>& AllCandidates() {
       {.name = "keeper_out", .robot = Robot::kLast, .move = DefenceMove::kKeeperOut},
       {.name = "clear_wing", .move = DefenceMove::kClearWing},
       {.name = "stop", .stop = true},
+      {.name = "wander", .wander = true},
       {.name = "second_back",
        .robot = Robot::kSecond,
        .move = DefenceMove::kGuard,
@@ -174,6 +183,7 @@ int Run(const Options& o) {
   if (o.out.empty()) throw UsageError("--out CSV");
   if (o.team_size != 1 && o.team_size != 3) throw UsageError("--team-size must be 1 or 3");
   if (o.stride < 1) throw UsageError("--stride must be >= 1");
+  if (o.before != "O" && o.before != "R") throw UsageError("--before must be O or R");
   if (!FieldGeometry::FromName(o.field)) throw UsageError("--field: mirosot96 or vss3v3");
   const std::vector<Candidate> candidates = Chosen(o);
   std::ofstream csv(o.out);
@@ -200,7 +210,7 @@ int Run(const Options& o) {
     std::vector<std::int64_t> frames;
     for (std::int64_t f = o.stride; f + window < log.num_frames(); f += o.stride)
       if (playable[static_cast<std::size_t>(f)] &&
-          game::WindowGoals(log.events, f, f + window)[1] > 0)
+          game::WindowGoals(log.events, f, f + window)[o.before == "R" ? 0 : 1] > 0)
         frames.push_back(f);
     struct Cell {
       int robot = 0;
@@ -226,6 +236,17 @@ int Run(const Options& o) {
           c.velocity_level = 0;
           return c;
         };
+      if (cand.wander) {
+        // A point drawn for this game and frame, 0.1 m inside the walls.
+        Rng rng(Mix64(o.seed ^ Mix64(static_cast<std::uint64_t>(g) * 1000003ULL +
+                                     static_cast<std::uint64_t>(f))));
+        const FieldGeometry& field = config.world.field;
+        const Vec2 to{Uniform(rng, -field.HalfLength() + 0.1, field.HalfLength() - 0.1),
+                      Uniform(rng, -field.HalfWidth() + 0.1, field.HalfWidth() - 0.1)};
+        spec.command = [to](const agent::AgentConfig& a, const agent::Observation& obs) {
+          return agent::MoveTo(a, obs.self, to, 7, false);
+        };
+      }
       if (cand.move) {
         const agent::DefenceMove move = *cand.move;
         spec.command = [move](const agent::AgentConfig& a, const agent::Observation& obs) {
@@ -270,8 +291,8 @@ int Run(const Options& o) {
     games_csv << g << ',' << played.goals[0] << ',' << played.goals[1] << ',' << frames.size()
               << '\n';
     games_csv.flush();
-    std::printf("game %d: R %d : %d O, %zu branched frames before O's goals\n", g, played.goals[0],
-                played.goals[1], frames.size());
+    std::printf("game %d: R %d : %d O, %zu branched frames before %s's goals\n", g, played.goals[0],
+                played.goals[1], frames.size(), o.before.c_str());
     std::fflush(stdout);
   }
   std::printf("games %d: R %ld : %ld O (O's goals a game %.3f)\n", o.games, goals[0], goals[1],
@@ -302,6 +323,7 @@ int main(int argc, char** argv) {
   app.add_option("--candidates", o.candidates, "Comma-separated candidates (default: all)");
   app.add_option("--threads", o.threads, "Worker threads");
   app.add_flag("--check", o.check, "Also branch with R's own play: must equal the log");
+  app.add_option("--before", o.before, "Branch before O's goals (O, the leverage) or R's (R)");
   app.add_option("--out", o.out, "Output CSV");
   CLI11_PARSE(app, argc, argv);
   try {

@@ -10,7 +10,9 @@ it beside) a row per game played (game, goals_for, goals_against), games without
 included. A goal window is a run of branched frames of one game whose windows hold one of O's
 goals, merged when they are at most a stride apart (as research/rollout_leverage.py). A branch
 undoes the window's goal when its goal difference R - O in the window is above the recorded
-game's. Per candidate c and window w: u(c, w) the share of w's frames whose branch undoes it (a
+game's. With --before R (the lab's --before R: windows before R's goals) the same for R's goals:
+a branch undoes one when R - O is below the recorded game's, and the "leverage" is what the
+move costs R there, in R's goals a game. Per candidate c and window w: u(c, w) the share of w's frames whose branch undoes it (a
 random moment of the 4 s before the goal), b(c, w) = 1 when any does (the best moment, an
 oracle's pick). Leverage, in goals a game, net of the placebo:
 
@@ -60,7 +62,10 @@ def windows_of(rows, stride):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("csv")
+    ap.add_argument("csv", nargs="+", help="the lab's CSVs (runs of the same games and frames, "
+                    "e.g. more candidates, merge: a branch is one per game, frame and candidate)")
+    ap.add_argument("--before", choices=("O", "R"), default="O",
+                    help="the lab's --before: O's goals (leverage) or R's (what a move costs)")
     ap.add_argument("--games-csv", help="the games' goals (default: CSV.games.csv)")
     ap.add_argument("--lab-log", help="read the games' goals from the lab's output instead")
     ap.add_argument("--stride", type=int, help="the lab's --stride (default: from the frames)")
@@ -70,9 +75,16 @@ def main():
                     help="candidates whose union gets a row ('' for none)")
     ap.add_argument("--markdown", action="store_true", help="the table as Markdown")
     a = ap.parse_args()
-    rows = read_rows(a.csv)
+    seen, rows = set(), []
+    for path in a.csv:
+        for r in read_rows(path):
+            key = (r["game"], r["frame"], r["candidate"])
+            if key not in seen:
+                seen.add(key)
+                rows.append(r)
+    name = " + ".join(a.csv)
     if not rows:
-        raise SystemExit(f"{a.csv}: no rows")
+        raise SystemExit(f"{name}: no rows")
     if a.lab_log:  # the lab's output: "game G: R a : b O, ..."
         games = {}
         with open(a.lab_log) as f:
@@ -81,16 +93,16 @@ def main():
                 if m:
                     games[int(m[1])] = (int(m[2]), int(m[3]))
     else:
-        games_csv = a.games_csv or a.csv + ".games.csv"
+        games_csv = a.games_csv or a.csv[0] + ".games.csv"
         if not os.path.exists(games_csv):
             raise SystemExit(f"{games_csv}: missing (the games' goals; give --games-csv)")
         games = {int(r["game"]): (int(r["goals_for"]), int(r["goals_against"]))
                  for r in read_rows(games_csv)}
     if not games:
-        raise SystemExit(f"{a.csv}: no games' goals")
+        raise SystemExit(f"{name}: no games' goals")
     cands = list(dict.fromkeys(r["candidate"] for r in rows))
     if "placebo" not in cands:
-        raise SystemExit(f"{a.csv}: no placebo rows: every leverage is net of the placebo")
+        raise SystemExit(f"{name}: no placebo rows: every leverage is net of the placebo")
     stride = a.stride
     if stride is None:
         diffs = collections.Counter()
@@ -107,21 +119,22 @@ def main():
     robot = collections.defaultdict(collections.Counter)
     for r in rows:
         base = int(r["base_for"]) - int(r["base_against"])
+        diff = int(r["for"]) - int(r["against"])
         undone[(int(r["game"]), int(r["frame"]), r["candidate"])] = (
-            int(r["for"]) - int(r["against"]) > base)
+            diff > base if a.before == "O" else diff < base)
         robot[r["candidate"]][r["robot"]] += 1
     union = [c for c in a.union.split(",") if c]
     if union and all(c in cands for c in union):
-        name = "|".join(union)
+        joined = "|".join(union)
         for (g, f, c) in list(undone):
             if c == union[0]:
-                undone[(g, f, name)] = any(undone.get((g, f, u), False) for u in union)
-        cands.append(name)
+                undone[(g, f, joined)] = any(undone.get((g, f, u), False) for u in union)
+        cands.append(joined)
     wins = windows_of(rows, stride)
     # Per game: its windows' (u, b) per candidate.
     game_ids = sorted(games)
     n_games = len(game_ids)
-    o_goals = np.array([games[g][1] for g in game_ids], dtype=float)
+    o_goals = np.array([games[g][1 if a.before == "O" else 0] for g in game_ids], dtype=float)
     per_game = {c: [] for c in cands}
     for g in game_ids:
         for c in cands:
@@ -142,9 +155,10 @@ def main():
         return d.mean() * o_goals[idx].mean()
 
     everything = np.arange(n_games)
-    print(f"{a.csv}: {n_games} games, O's goals a game {o_goals.mean():.3f}, "
-          f"R's {np.mean([games[g][0] for g in game_ids]):.3f}; {n_windows} goal windows "
-          f"(stride {stride}), {len(rows)} branches")
+    print(f"{name}: {n_games} games, O's goals a game "
+          f"{np.mean([games[g][1] for g in game_ids]):.3f}, R's "
+          f"{np.mean([games[g][0] for g in game_ids]):.3f}; {n_windows} windows before "
+          f"{a.before}'s goals (stride {stride}), {len(rows)} branches")
     head = ("candidate", "robot(s)", "undone: random", "best", "net random", "SE", "95% CI",
             "net best", "SE", "95% CI", "windows")
     table = []
@@ -172,6 +186,8 @@ def main():
         print("  ".join(h.ljust(w) for h, w in zip(head, widths)))
         for row in table:
             print("  ".join(x.ljust(w) for x, w in zip(row, widths)))
+    if a.before == "R":
+        return
     clear = [r[0] for r in table if r[0] != "placebo" and float(r[4]) > 0.3]
     sure = [r[0] for r in table if r[0] != "placebo" and float(r[6].split(",")[0][1:]) > 0.3]
     print("net random-moment leverage above 0.3 goals a game: " + (", ".join(clear) or "none") +

@@ -1,6 +1,7 @@
 # CTest tests research_intervention_lab, research_rollout_lab and research_leverage_lab: each
-# lab on tiny games, then the Python analyses (with the package soty from the build tree) on what it wrote. A step
-# that exits non-zero, or a file a step should write that is missing or empty, fails the test.
+# lab on tiny games, then the Python analyses (with the package soty from the build tree) on
+# what it wrote. A step that exits non-zero, or a file a step should write that is missing or
+# empty, fails the test.
 cmake_minimum_required(VERSION 3.25)
 set(work ${SOTY_WORK_DIR})
 file(REMOVE_RECURSE ${work})
@@ -102,7 +103,7 @@ elseif(LAB STREQUAL "leverage_lab")
         message(FATAL_ERROR "${LAB} smoke test: ${csv}: bad row '${line}'")
       endif()
     endforeach()
-    set(cands placebo sweep block guard keeper_out clear_wing stop)
+    set(cands placebo sweep block guard keeper_out clear_wing stop wander)
     if(k EQUAL 3)
       list(APPEND cands second_back swap_block)
     endif()
@@ -118,6 +119,13 @@ elseif(LAB STREQUAL "leverage_lab")
       expect_output("${c}")
     endforeach()
   endforeach()
+  # Before R's goals: what the moves cost R.
+  run("leverage_lab --before R" ${bin}/leverage_lab --games 2 --minutes 0.5 --field mirosot96
+      --seed 2 --stride 60 --before R --threads 1 --out ${work}/cost.csv)
+  expect_file(${work}/cost.csv)
+  run("leverage_table.py --before R" ${SOTY_PYTHON} ${research}/leverage_table.py
+      ${work}/cost.csv --before R --boot 50)
+  expect_output("windows before R's goals")
   # A table needs its placebo: the lab refuses candidates without it (exit 2, naming it).
   execute_process(COMMAND ${bin}/leverage_lab --games 1 --minutes 0.1 --candidates sweep,block
                   --out ${work}/no-placebo.csv RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
