@@ -7,9 +7,11 @@
 // branched once per candidate (game::Branch, soty/game/branch.hpp): from that frame one of R's
 // robots plays the candidate for --hold seconds, then its own ASM again. A row per branch:
 //
-//   game,frame,candidate,robot,base_for,base_against,for,against
+//   game,frame,candidate,robot,base_for,base_against,for,against,fired
 //
-// ("for" = R's goals, "against" = O's, in the window; base_ = the recorded game's), and beside
+// ("for" = R's goals, "against" = O's, in the window; base_ = the recorded game's; fired = the
+// frames of the stretch in which the robot ran the forced sweep_ball or block, which R's
+// readiness gates, -1 for a move sent as a command), and beside
 // it OUT.games.csv a row per game (game,goals_for,goals_against,branched_frames). The
 // candidates (--candidates, comma-separated; all of them by default):
 //   placebo      R's robot made to sweep_ball for --placebo frames (the anti-chattering hold
@@ -188,7 +190,7 @@ int Run(const Options& o) {
   const std::vector<Candidate> candidates = Chosen(o);
   std::ofstream csv(o.out);
   if (!csv) throw DataError(o.out, "", "cannot write");
-  csv << "game,frame,candidate,robot,base_for,base_against,for,against\n";
+  csv << "game,frame,candidate,robot,base_for,base_against,for,against,fired\n";
   const std::string games_path = o.out + ".games.csv";
   std::ofstream games_csv(games_path);
   if (!games_csv) throw DataError(games_path, "", "cannot write");
@@ -215,6 +217,7 @@ int Run(const Options& o) {
     struct Cell {
       int robot = 0;
       std::array<int, 2> goals{};
+      int fired = -1;  // frames of the stretch R's robot ran the forced class (-1: a command)
     };
     std::vector<Cell> cells(frames.size() * candidates.size());
     std::mutex mutex;
@@ -253,7 +256,19 @@ int Run(const Options& o) {
           return agent::DefenceCommand(move, a, obs);
         };
       }
-      cell.goals = game::WindowGoals(game::Branch(config, spec).events, f, f + window);
+      spec.keep_log = cand.forced != LabelClass::kNone;
+      const game::BranchResult branch = game::Branch(config, spec);
+      cell.goals = game::WindowGoals(branch.events, f, f + window);
+      if (branch.log) {
+        const auto robots = static_cast<std::size_t>(branch.log->header.num_robots());
+        const auto id = static_cast<std::int8_t>(cand.forced == LabelClass::kBlock
+                                                     ? agent::ActionId::kBlock
+                                                     : agent::ActionId::kSweepBall);
+        cell.fired = 0;
+        for (std::int64_t t = f; t < f + spec.hold_frames && t < branch.log->num_frames(); ++t)
+          cell.fired += branch.log->action[static_cast<std::size_t>(t) * robots +
+                                           static_cast<std::size_t>(cell.robot)] == id;
+      }
       if (o.check && cand.placebo && (i / static_cast<int>(candidates.size())) % 50 == 0) {
         game::BranchSpec same;
         same.from = f;
@@ -285,7 +300,7 @@ int Run(const Options& o) {
       const std::array<int, 2> base = game::WindowGoals(log.events, f, f + window);
       csv << g << ',' << f << ',' << candidates[i % candidates.size()].name << ',' << cells[i].robot
           << ',' << base[0] << ',' << base[1] << ',' << cells[i].goals[0] << ','
-          << cells[i].goals[1] << '\n';
+          << cells[i].goals[1] << ',' << cells[i].fired << '\n';
     }
     csv.flush();
     games_csv << g << ',' << played.goals[0] << ',' << played.goals[1] << ',' << frames.size()

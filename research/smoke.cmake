@@ -76,7 +76,7 @@ elseif(LAB STREQUAL "leverage_lab")
   # Half-minute training games (mirosot96: goals come quicker than on vss3v3), one on one and
   # three a side, every 60th frame before O's goals branched per candidate, with the check that
   # the branch's own controller with nothing forced is the recorded game; then the table.
-  set(header "game,frame,candidate,robot,base_for,base_against,for,against")
+  set(header "game,frame,candidate,robot,base_for,base_against,for,against,fired")
   foreach(k 1 3)
     if(k EQUAL 1)
       set(games 2)
@@ -99,7 +99,7 @@ elseif(LAB STREQUAL "leverage_lab")
       message(FATAL_ERROR "${LAB} smoke test: ${csv} has no branch rows")
     endif()
     foreach(line ${lines})
-      if(NOT line STREQUAL header AND NOT line MATCHES "^[0-9]+,[0-9]+,[a-z_]+,[0-2],[0-9]+,[0-9]+,[0-9]+,[0-9]+$")
+      if(NOT line STREQUAL header AND NOT line MATCHES "^[0-9]+,[0-9]+,[a-z_]+,[0-2],[0-9]+,[0-9]+,[0-9]+,[0-9]+,-?[0-9]+$")
         message(FATAL_ERROR "${LAB} smoke test: ${csv}: bad row '${line}'")
       endif()
     endforeach()
