@@ -21,6 +21,8 @@ oracle's pick). Leverage, in goals a game, net of the placebo:
 
 (section 19's formula), each with its standard error and a 95% percentile interval from a
 bootstrap over games (games drawn with replacement, their windows and goals together).
+"fires": the share of a forced sweep_ball's or block's branches in which R's robot ran it at all
+(R's readiness gates them; the lab's fired column), "-" for moves sent as commands.
 --union adds a row for "any of these candidates" at the same frame (section 19's "either").
 """
 import argparse
@@ -117,12 +119,15 @@ def main():
     rows = [r for r in rows if int(r["game"]) in games]
     undone = {}  # (game, frame, candidate) -> bool
     robot = collections.defaultdict(collections.Counter)
+    fired = collections.defaultdict(list)  # candidate -> [ran the forced class at all]
     for r in rows:
         base = int(r["base_for"]) - int(r["base_against"])
         diff = int(r["for"]) - int(r["against"])
         undone[(int(r["game"]), int(r["frame"]), r["candidate"])] = (
             diff > base if a.before == "O" else diff < base)
         robot[r["candidate"]][r["robot"]] += 1
+        if r.get("fired") not in (None, "", "-1"):
+            fired[r["candidate"]].append(int(r["fired"]) > 0)
     union = [c for c in a.union.split(",") if c]
     if union and all(c in cands for c in union):
         joined = "|".join(union)
@@ -160,7 +165,7 @@ def main():
           f"{np.mean([games[g][0] for g in game_ids]):.3f}; {n_windows} windows before "
           f"{a.before}'s goals (stride {stride}), {len(rows)} branches")
     head = ("candidate", "robot(s)", "undone: random", "best", "net random", "SE", "95% CI",
-            "net best", "SE", "95% CI", "windows")
+            "net best", "SE", "95% CI", "windows", "fires")
     table = []
     for c in cands:
         share_r = np.concatenate([per_game[c][i][0] for i in everything]).mean()
@@ -175,6 +180,7 @@ def main():
             lo, hi = (np.percentile(boot, [2.5, 97.5]) if boot.size else (float("nan"),) * 2)
             out += [f"{point:+.3f}", f"{se:.3f}", f"[{lo:+.3f}, {hi:+.3f}]"]
         out.append(str(n_windows))
+        out.append(f"{np.mean(fired[c]):.2f}" if fired.get(c) else "-")
         table.append(out)
     if a.markdown:
         print("| " + " | ".join(head) + " |")
