@@ -76,6 +76,9 @@ def main():
     ap.add_argument("--union", default="sweep,block",
                     help="candidates whose union gets a row ('' for none)")
     ap.add_argument("--markdown", action="store_true", help="the table as Markdown")
+    ap.add_argument("--reference", default="placebo",
+                    help="the candidate every leverage is net of (placebo; or a control of the "
+                    "moves' size, e.g. wander)")
     a = ap.parse_args()
     seen, rows = set(), []
     for path in a.csv:
@@ -95,16 +98,22 @@ def main():
                 if m:
                     games[int(m[1])] = (int(m[2]), int(m[3]))
     else:
-        games_csv = a.games_csv or a.csv[0] + ".games.csv"
-        if not os.path.exists(games_csv):
-            raise SystemExit(f"{games_csv}: missing (the games' goals; give --games-csv)")
-        games = {int(r["game"]): (int(r["goals_for"]), int(r["goals_against"]))
-                 for r in read_rows(games_csv)}
+        # The games every run finished (a run still going has written fewer).
+        paths = [a.games_csv] if a.games_csv else [p + ".games.csv" for p in a.csv]
+        games = None
+        for games_csv in paths:
+            if not os.path.exists(games_csv):
+                raise SystemExit(f"{games_csv}: missing (the games' goals; give --games-csv)")
+            these = {int(r["game"]): (int(r["goals_for"]), int(r["goals_against"]))
+                     for r in read_rows(games_csv)}
+            games = these if games is None else {g: v for g, v in games.items() if g in these}
     if not games:
         raise SystemExit(f"{name}: no games' goals")
     cands = list(dict.fromkeys(r["candidate"] for r in rows))
     if "placebo" not in cands:
         raise SystemExit(f"{name}: no placebo rows: every leverage is net of the placebo")
+    if a.reference not in cands:
+        raise SystemExit(f"{name}: no {a.reference} rows (--reference)")
     stride = a.stride
     if stride is None:
         diffs = collections.Counter()
@@ -154,13 +163,13 @@ def main():
     draws = [rng.integers(0, n_games, n_games) for _ in range(a.boot)]
 
     def leverage(c, idx, which):
-        d = np.concatenate([per_game[c][i][which] - per_game["placebo"][i][which] for i in idx])
+        d = np.concatenate([per_game[c][i][which] - per_game[a.reference][i][which] for i in idx])
         if d.size == 0:
             return float("nan")
         return d.mean() * o_goals[idx].mean()
 
     everything = np.arange(n_games)
-    print(f"{name}: {n_games} games, O's goals a game "
+    print(f"net of {a.reference}; {name}: {n_games} games, O's goals a game "
           f"{np.mean([games[g][1] for g in game_ids]):.3f}, R's "
           f"{np.mean([games[g][0] for g in game_ids]):.3f}; {n_windows} windows before "
           f"{a.before}'s goals (stride {stride}), {len(rows)} branches")
@@ -194,9 +203,9 @@ def main():
             print("  ".join(x.ljust(w) for x, w in zip(row, widths)))
     if a.before == "R":
         return
-    clear = [r[0] for r in table if r[0] != "placebo" and float(r[4]) > 0.3]
-    sure = [r[0] for r in table if r[0] != "placebo" and float(r[6].split(",")[0][1:]) > 0.3]
-    print("net random-moment leverage above 0.3 goals a game: " + (", ".join(clear) or "none") +
+    clear = [r[0] for r in table if r[0] != a.reference and float(r[4]) > 0.3]
+    sure = [r[0] for r in table if r[0] != a.reference and float(r[6].split(",")[0][1:]) > 0.3]
+    print(f"net of {a.reference}, random-moment leverage above 0.3 goals a game: " + (", ".join(clear) or "none") +
           "; with the 95% CI above 0.3: " + (", ".join(sure) or "none"))
 
 

@@ -115,7 +115,7 @@ elseif(LAB STREQUAL "leverage_lab")
     endforeach()
     run("leverage_table.py --team-size ${k}" ${SOTY_PYTHON} ${research}/leverage_table.py ${csv}
         --boot 50)
-    foreach(c ${cands} "sweep|block" "net random-moment leverage above 0.3")
+    foreach(c ${cands} "sweep|block" "net of placebo, random-moment leverage above 0.3")
       expect_output("${c}")
     endforeach()
   endforeach()
