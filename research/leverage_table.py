@@ -191,11 +191,15 @@ def main():
         out.append(str(n_windows))
         out.append(f"{np.mean(fired[c]):.2f}" if fired.get(c) else "-")
         table.append(out)
-    if a.markdown:
-        print("| " + " | ".join(head) + " |")
-        print("|" + "---|" * len(head))
-        for row in table:
-            print("| " + " | ".join(row) + " |")
+    if a.markdown:  # compact: point, its SE and the interval in one cell
+        mh = ("candidate", "robot(s)", "undone at a random moment / at the best",
+              f"net of {a.reference}, random moment (SE) [95%]", "best moment (SE) [95%]",
+              "fires")
+        print("| " + " | ".join(mh) + " |")
+        print("|" + "---|" * len(mh))
+        for r in table:
+            print(f"| {r[0].replace('|', ' or ')} | {r[1]} | {r[2]} / {r[3]} | {r[4]} ({r[5]}) {r[6]} | "
+                  f"{r[7]} ({r[8]}) {r[9]} | {r[11]} |")
     else:
         widths = [max(len(h), *(len(r[i]) for r in table)) for i, h in enumerate(head)]
         print("  ".join(h.ljust(w) for h, w in zip(head, widths)))
