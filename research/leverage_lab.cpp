@@ -308,6 +308,9 @@ int Run(const Options& o) {
     games_csv.flush();
     std::printf("game %d: R %d : %d O, %zu branched frames before %s's goals\n", g, played.goals[0],
                 played.goals[1], frames.size(), o.before.c_str());
+    if (o.check)
+      std::printf("  check so far: %ld of %ld branches with R's own play differ\n", mismatches,
+                  checked);
     std::fflush(stdout);
   }
   std::printf("games %d: R %ld : %ld O (O's goals a game %.3f)\n", o.games, goals[0], goals[1],
