@@ -26,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include "soty/core/error.hpp"
+#include "soty/core/options.hpp"
 #include "soty/core/parallel.hpp"
 #include "soty/game/match.hpp"
 #include "soty/game/tournament.hpp"
@@ -105,54 +106,8 @@ void Apply(const std::string& assignment, Knobs* k) {
   if (eq == std::string::npos) throw UsageError("--set wants name=value, got " + assignment);
   const std::string name = assignment.substr(0, eq);
   const double v = std::stod(assignment.substr(eq + 1));
-  rules::TeacherOptions& t = k->teacher;
-  const std::map<std::string, double*> fields = {
-      {"t.block_mouth_margin", &t.block_mouth_margin},
-      {"t.block_opponent_reach", &t.block_opponent_reach},
-      {"t.block_lead", &t.block_lead},
-      {"t.block_danger_distance", &t.block_danger_distance},
-      {"t.block_opponent_angle", &t.block_opponent_angle},
-      {"t.block_goal_side", &t.readiness.block_goal_side},
-      {"t.block_clearance", &t.readiness.block_clearance},
-      {"t.sweep_ball_x", &t.sweep_ball_x},
-      {"t.sweep_opponent_reach", &t.sweep_opponent_reach},
-      {"t.sweep_reach", &t.sweep_reach},
-      {"t.sweep_lead", &t.sweep_lead},
-      {"t.sweep_goal_side", &t.readiness.sweep_goal_side},
-      {"t.sweep_danger_distance", &t.sweep_danger_distance},
-      {"t.sweep_ready_angle", &t.readiness.sweep_ready_angle},
-      {"t.hysteresis", &t.hysteresis},
-      {"t.hysteresis_distance", &t.hysteresis_distance},
-      {"sweep_ready_angle", &k->intervention.readiness.sweep_ready_angle},
-      {"sweep_keep_angle", &k->intervention.readiness.sweep_keep_angle},
-      {"sweep_goal_side", &k->intervention.readiness.sweep_goal_side},
-      {"block_goal_side", &k->intervention.readiness.block_goal_side},
-      {"block_clearance", &k->intervention.readiness.block_clearance},
-      {"keep_margin", &k->intervention.readiness.keep_margin},
-      {"sweep_through", &k->actions.sweep_through},
-      {"dribble_through", &k->actions.dribble_through},
-      {"block_distance", &k->actions.block_point.distance},
-      {"block_gap", &k->actions.block_point.gap},
-      {"block_engage_distance", &k->actions.block_engage_distance},
-      {"block_turn_time", &k->actions.block_point.turn_time},
-      {"behind_distance", &k->actions.behind_distance},
-      {"straight_push_range", &k->actions.straight_push_range},
-      {"hysteresis", &k->intervention.hysteresis},
-      {"t.still_speed", &t.situation.still_speed},
-      {"still_speed", &k->intervention.situation.still_speed},
-      {"velocity_window", &k->intervention.situation.velocity_window},
-      {"t.velocity_window", &t.situation.velocity_window},
-  };
-  const std::map<std::string, int*> levels = {{"sweep_level", &k->actions.sweep_level},
-                                              {"block_level", &k->actions.block_level}};
-  if (const auto lv = levels.find(name); lv != levels.end()) {
-    *lv->second = static_cast<int>(v);
-    return;
-  }
-  if (name == "t.check_readiness") {
-    t.check_readiness = v != 0.0;
-    return;
-  }
+  // The world's, the referee's and both teams' knobs (applied after --preset and to both
+  // agents, so they are no field of one options struct here).
   if (name == "min_hold_frames") {  // both teams; RunGame scales it to the host's loop rate
     k->min_hold_frames = static_cast<int>(v);
     return;
@@ -181,13 +136,19 @@ void Apply(const std::string& assignment, Knobs* k) {
     k->track_odometry = v != 0.0;
     return;
   }
-  if (name == "exit_on_switch") {  // both teams: the exit bit on every change of action
-    k->actions.exit_on_switch = v != 0.0;
-    return;
-  }
-  const auto it = fields.find(name);
-  if (it == fields.end()) throw UsageError("--set: unknown name " + name);
-  *it->second = v;
+  // Every option of the teacher (t.NAME), R's intervention module and both teams' actions, by
+  // the name in its table (soty::opt::Table: a nested struct's field by its own name or as
+  // sub.name). The block point's fields keep their short names here: block_distance, ...
+  if (name.rfind("t.", 0) == 0 && opt::SetNumber(k->teacher, name.substr(2), v)) return;
+  const std::map<std::string, std::string> aliases = {{"block_distance", "block_point.distance"},
+                                                      {"block_gap", "block_point.gap"},
+                                                      {"block_turn_time", "block_point.turn_time"}};
+  const auto alias = aliases.find(name);
+  const std::string option = alias == aliases.end() ? name : alias->second;
+  if (opt::SetNumber(k->intervention, option, v) || opt::SetNumber(k->actions, option, v)) return;
+  throw UsageError("--set: unknown name " + name +
+                   " (an option of agent::InterventionParams or agent::ActionParams, t.NAME one "
+                   "of rules::TeacherOptions, or a knob above)");
 }
 
 // Where the model's false sweeps (teacher: none) happen: ball x in ten bins along the field

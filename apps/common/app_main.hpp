@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/options.hpp"
+
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
 #include "soty/core/version.hpp"
@@ -36,7 +38,8 @@ inline void InstallStderrSinks(const Verbosity* v) {
     const char* tag = level == LogLevel::kError  ? "error: "
                       : level == LogLevel::kWarn ? "warning: "
                                                  : "";
-    std::fprintf(stderr, "%s%.*s\n", tag, static_cast<int>(m.size()), m.data());
+    const std::string text = WithFlags(m);
+    std::fprintf(stderr, "%s%s\n", tag, text.c_str());
   });
   const bool tty = isatty(2) != 0;
   SetProgressSink([v, tty, last = -1LL](const ProgressEvent& e) mutable {
@@ -78,27 +81,7 @@ inline CLI::Validator NonNegativeInteger() {
 
 // A number in [lo, hi], or (lo, hi] with open_lo; NaN is refused (CLI11's Range lets it pass).
 inline CLI::Validator InRange(double lo, double hi, bool open_lo = false) {
-  auto text = [](double v) {
-    std::ostringstream o;
-    o << v;
-    return o.str();
-  };
-  const std::string range =
-      std::string(open_lo ? "(" : "[") + text(lo) + ", " + text(hi) + "]";
-  return CLI::Validator(
-      [=](std::string& s) -> std::string {
-        double v = 0.0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(s, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != s.size() || !(open_lo ? v > lo : v >= lo) || !(v <= hi))
-          return "must be in " + range + ", not " + s;
-        return "";
-      },
-      "in " + range);
+  return InRange(open_lo ? opt::OpenLo(lo, hi) : opt::Closed(lo, hi));
 }
 
 // An unknown first word where a subcommand is required: say it is unknown and list the known
@@ -126,6 +109,7 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
   app.add_flag("-q,--quiet", verbosity.quiet, "Print only warnings and errors");
   app.add_flag("-v,--verbose", verbosity.verbose, "Print debug messages too");
   app.set_version_flag("--version", std::string("soty ") + kVersion);
+  CollectFlags(app);  // the library's messages name options; the user reads the flags
   if (const std::string unknown = UnknownSubcommand(app, argc, argv); !unknown.empty()) {
     std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
                  unknown.c_str());
@@ -148,13 +132,14 @@ inline int Main(CLI::App& app, int argc, char** argv, const std::function<int()>
     return run();
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s: error: %s\nRun with --help for usage.\n", app.get_name().c_str(),
-                 e.what());
+                 WithFlags(e.what()).c_str());
     return kExitUsage;
   } catch (const Error& e) {  // DataError, UnavailableError, ComputationError
-    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), WithFlags(e.what()).c_str());
     return kExitUsage;
   } catch (const CheckError& e) {  // a broken precondition: a bug
-    std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());
+    std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(),
+                 WithFlags(e.what()).c_str());
     return kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());

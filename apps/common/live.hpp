@@ -6,6 +6,7 @@
 #include <atomic>
 #include <string>
 
+#include "common/options.hpp"
 #include "soty/core/error.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/net/udp.hpp"
@@ -39,7 +40,11 @@ inline Side DefendSide(const std::string& text) {
 
 inline FieldGeometry Field(const std::string& name) {
   const auto f = FieldGeometry::FromName(name);
-  if (!f) throw UsageError("--field must be mirosot96 or vss3v3");
+  if (!f) {
+    std::string names;
+    for (const std::string& n : FieldNames()) names += (names.empty() ? "" : " or ") + n;
+    throw UsageError("--field must be " + names);
+  }
   return *f;
 }
 

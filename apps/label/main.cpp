@@ -84,10 +84,10 @@ int main(int argc, char** argv) {
                      "Also require R's readiness (goal-side, lined up, clear way back) in the "
                      "labels; by default they mark the danger alone and the ASM checks readiness "
                      "itself (docs/teacher.md)");
-  auto_cmd->add_option("--position-noise", autolabel.teacher.readiness.position_noise,
-                      "The logs' camera noise (m, std dev per axis): the still speed and the "
-                      "hysteresis follow it as the agent's do (research/README.md)")
-      ->check(CLI::Range(0.0, 0.05));
+  soty::app::AddEntry(auto_cmd, "--position-noise", &autolabel.teacher.readiness,
+                      "position_noise",
+                      "The logs' camera noise (std dev per axis): the still speed and the "
+                      "hysteresis follow it as the agent's do (research/README.md)");
   auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
       ->check(CLI::IsMember({0, 1}));
 

@@ -124,16 +124,12 @@ int RunMatch(MatchArgs a) {
   a.tournament.team_play.set_plays = !a.no_set_plays;
   std::string why;
   if (!a.tournament.IsValid(&why)) throw UsageError(why);
-  if (a.render_every < 1) throw UsageError("--render-every must be at least 1");
-  if (a.replay_game < 1 || a.replay_game > a.tournament.games)
+  if (a.replay_game > a.tournament.games)
     throw UsageError("--replay-game must be in [1, --games]");
-  if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   if (!a.keys.empty() && !(a.view && a.tournament.team_size > 1 &&
                            !a.tournament.team_play.strategy.empty()))
     throw UsageError("--keys drives the live view of three a side: it needs --view, --team-size 3 "
                      "and --strategy");
-  if (!(a.speed > 0.0)) throw UsageError("--speed must be positive");
-  if (!(a.scale >= 100.0 && a.scale <= 3000.0)) throw UsageError("--scale must be in [100, 3000]");
   // Fail before playing anything when the window cannot open or an output cannot be written.
   if (a.view && !soty::view::HaveDisplay())
     throw soty::UnavailableError("--view needs a display ($DISPLAY is not set); use --render DIR "
@@ -236,7 +232,6 @@ struct AreasArgs {
 };
 
 int RunAreas(const AreasArgs& a) {
-  if (!(a.scale > 0.0)) throw UsageError("--scale must be > 0");
   const auto field = soty::FieldGeometry::FromName(a.field);
   if (!field) throw UsageError("--field: unknown preset " + a.field);
   const soty::team::StrategyBook book = a.strategies.empty()
@@ -282,7 +277,8 @@ void AddHost(CLI::App* h, HostArgs& a) {
       ->type_name("ADDR:PORT")->capture_default_str();
   h->add_option("--camera", a.o.camera, "An overhead camera's index as the vision instead (the "
                                         "paper's vision-based scheme; docs/vision.md)")
-      ->type_name("N")->excludes("--vision");
+      ->type_name("N")->check(soty::app::InRange(soty::opt::Closed(0, 255), true))
+      ->excludes("--vision");
   h->add_option("--video", a.o.video, "A video file as a stand-in camera, paced at its frame "
                                       "rate; the host stops at its end")
       ->type_name("VIDEO")->excludes("--vision")->excludes("--camera");
@@ -319,44 +315,41 @@ void AddHost(CLI::App* h, HostArgs& a) {
                                                 "VSSRef_Command datagrams here (for the other "
                                                 "team's host, run with --referee)")
       ->type_name("ADDR:PORT");
-  h->add_option("--minutes", a.minutes, "With --self-referee: the game's length")
-      ->capture_default_str();
+  soty::app::AddMinutesFlag(h, &a.minutes, "With --self-referee: the game's length");
   h->add_option("--seed", a.o.referee_def.seed, "With --self-referee: seeds its placement jitter")
       ->check(soty::app::NonNegativeInteger())->capture_default_str();
   h->add_option("--rf", a.o.rf_device, "Serial device for the 3-byte command frames (robots "
                                        "running the firmware on board; docs/formats.md)")
       ->type_name("DEVICE");
-  h->add_option("--baud", a.o.baud, "Serial speed, bits per second (8N1)")->capture_default_str();
+  soty::app::AddNumber(h, "--baud", &a.o.baud, soty::opt::Closed(50, 4000000), "bit/s",
+                       "Serial speed (8N1)");
   h->add_option("--rf-udp", a.rf_udp, "Send the same frames as UDP datagrams (a radio bridge)")
       ->type_name("ADDR:PORT");
   h->add_option("--record", a.o.record_path,
                 "Write the live game log (source udp; video with a camera)")
       ->type_name("GAME.h5");
   h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record or --stats-json file");
-  h->add_option("--duration", a.o.duration, "Seconds of wall time to run (0: until SIGINT / "
-                                            "SIGTERM, or the self-referee's game ends)")
-      ->capture_default_str();
-  h->add_option("--stale-ms", a.o.stale_ms, "Milliseconds without vision before R is stopped")
-      ->capture_default_str();
-  h->add_option("--latency-ms", a.o.latency_ms,
-                "Predict positions this many milliseconds forward (loop and link delay)")
-      ->capture_default_str();
-  h->add_option("--late-ms", a.o.late_ms, "A frame slower than this receive-to-send is late")
-      ->capture_default_str();
+  soty::app::AddDurationFlag(h, &a.o.duration,
+                             "Seconds of wall time to run (0: until SIGINT / SIGTERM, or the "
+                             "self-referee's game ends)");
+  soty::app::AddNumber(h, "--stale-ms", &a.o.stale_ms, soty::opt::OpenLo(0, 10000), "ms",
+                       "Time without vision before R is stopped");
+  soty::app::AddNumber(h, "--latency-ms", &a.o.latency_ms, soty::opt::Closed(0, 500), "ms",
+                       "Predict positions this far forward (loop and link delay)");
+  soty::app::AddNumber(h, "--late-ms", &a.o.late_ms, soty::opt::OpenLo(0, 1000), "ms",
+                       "A frame slower than this receive-to-send is late");
   h->add_option("--stats-json", a.o.stats_json, "Write latency and counters as JSON here")
       ->type_name("FILE");
-  h->add_option("--field", a.field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
-  h->add_option("--max-speed", a.o.max_speed, "R's wheel speed at velocity level 7, m/s")
-      ->capture_default_str();
-  h->add_option("--wheel-radius", a.o.wheel_radius, "Metres; wheel rad/s = track m/s / this")
-      ->capture_default_str();
+  soty::app::AddFieldFlag(h, &a.field);
+  soty::app::AddNumber(h, "--max-speed", &a.o.max_speed, soty::opt::OpenLo(0, 5), "m/s",
+                       "R's wheel speed at velocity level 7");
+  soty::app::AddWheelRadiusFlag(h, &a.o.wheel_radius);
   h->add_option("--wheel-track", a.o.wheel_track,
-                "Metres between the wheels (default: the --field preset's)");
-  h->add_option("--team-size", a.o.team_size,
-                "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a team "
-                "controller; docs/host.md)")
-      ->check(CLI::IsMember({1, 3}))->capture_default_str();
+                "Between the wheels (m; default: the --field preset's)")
+      ->check(soty::app::InRange(soty::opt::Open(0, 1)));
+  soty::app::AddTeamSizeFlag(h, &a.o.team_size,
+                             "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a "
+                             "team controller; docs/host.md)");
   soty::team::TeamPlayOptions& tp = a.o.team_play;
   h->add_option("--strategy", tp.strategy,
                 "With --team-size 3: the team's strategy (3-0-0, 1-1-1, 0-2-1); without it "
@@ -400,7 +393,6 @@ int RunHostCommand(HostArgs& a) {
   if (!a.referee_out.empty()) o.referee_out = Endpoint("--referee-out", a.referee_out);
   o.placement = Endpoint("--placement", a.placement);
   if (!a.rf_udp.empty()) o.rf_udp = Endpoint("--rf-udp", a.rf_udp);
-  if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
   o.referee_def.duration = a.minutes * 60.0;
   if (!a.model.empty()) {
     o.model = soty::game::LoadInterventionModel(a.model);
@@ -435,28 +427,27 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->type_name("ADDR:PORT")->capture_default_str();
   s->add_option("--commands", a.commands, "Listen for Commands and Replacements here")
       ->type_name("ADDR:PORT")->capture_default_str();
-  s->add_option("--field", a.field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))->capture_default_str();
-  s->add_option("--blue", a.o.blue_robots, "Robots of the blue team (ids 0..N-1)")
-      ->capture_default_str();
-  s->add_option("--yellow", a.o.yellow_robots, "Robots of the yellow team")
-      ->capture_default_str();
-  s->add_option("--rate", a.o.frame_rate, "Environment datagrams per second")
-      ->capture_default_str();
-  s->add_option("--duration", a.o.duration, "Seconds of wall time (0: until SIGINT / SIGTERM)")
-      ->capture_default_str();
-  s->add_option("--max-wheel-speed", a.o.max_wheel_speed,
-                "Each wheel's command limit, m/s (0: the field preset's robot)")
-      ->capture_default_str();
-  s->add_option("--position-noise", a.o.position_noise, "Std dev of reported positions, m")
-      ->capture_default_str();
+  soty::app::AddFieldFlag(s, &a.field);
+  soty::app::AddNumber(s, "--blue", &a.o.blue_robots, soty::opt::Closed(0, 3), "",
+                       "Robots of the blue team (ids 0..N-1)");
+  soty::app::AddNumber(s, "--yellow", &a.o.yellow_robots, soty::opt::Closed(0, 3), "",
+                       "Robots of the yellow team");
+  soty::app::AddNumber(s, "--rate", &a.o.frame_rate, soty::opt::Closed(1, 1000), "Hz",
+                       "Environment datagrams per second");
+  soty::app::AddDurationFlag(s, &a.o.duration, "Seconds of wall time (0: until SIGINT / SIGTERM)");
+  soty::app::AddNumber(s, "--max-wheel-speed", &a.o.max_wheel_speed, soty::opt::Closed(0, 5),
+                       "m/s", "Each wheel's command limit (0: the field preset's robot)");
+  soty::app::AddNumber(s, "--position-noise", &a.o.position_noise, soty::opt::Closed(0, 0.05),
+                       "m", "Std dev of reported positions");
   s->add_option("--seed", a.o.seed,
                 "Seeds the noise and the games of the built-in referee (game i: seed + i)")
       ->check(soty::app::NonNegativeInteger())->capture_default_str();
   // The pace (docs/serve.md).
   s->add_option("--speed", a.speed,
-                "Game seconds per wall second (10: ten times real time), or max: as fast as the "
-                "clients keep up (needs --lockstep)")
+                "Game seconds per wall second (10: ten times real time; in [0.01, 10000]), or "
+                "max: as fast as the clients keep up (needs --lockstep)")
+      ->type_name("FLOAT|max")
+      ->check(soty::app::SpeedOrMax())
       ->capture_default_str();
   s->add_flag("--lockstep", a.o.pace.lockstep,
               "Advance one frame only when every --clients team sent its command for the last "
@@ -464,9 +455,8 @@ void AddServe(CLI::App* s, ServeArgs& a) {
               "until every client answered it, so clients may start in any order");
   s->add_option("--clients", a.clients, "The teams lockstep waits for: blue, yellow or blue,yellow")
       ->capture_default_str();
-  s->add_option("--lockstep-timeout", a.o.pace.timeout,
-                "Seconds of wall time lockstep waits for a client before advancing without it")
-      ->capture_default_str();
+  soty::app::AddNumber(s, "--lockstep-timeout", &a.o.pace.timeout, soty::opt::Closed(0.001, 60),
+                       "s", "Wall time lockstep waits for a client before advancing without it");
   // The built-in referee and the series.
   s->add_flag("--referee", a.o.referee.enabled,
               "Run the league's referee: soty's rules, VSSRef_Command out, VSSRef_Placement in");
@@ -475,21 +465,19 @@ void AddServe(CLI::App* s, ServeArgs& a) {
       ->type_name("ADDR:PORT")->capture_default_str();
   s->add_option("--placement", a.placement, "Listen for VSSRef_Placement replies here")
       ->type_name("ADDR:PORT")->capture_default_str();
-  s->add_option("--minutes", a.minutes, "Minutes of game time per game (--referee)")
-      ->capture_default_str();
-  s->add_option("--games", a.o.referee.games, "Games in the series (--referee), then exit")
-      ->capture_default_str();
-  s->add_option("--placement-time", a.o.referee.placement_time,
-                "Seconds of game time the teams have to answer a foul (twice after a goal)")
-      ->capture_default_str();
-  s->add_option("--stop-time", a.o.referee.stop_time, "Seconds of game time from STOP to GAME_ON")
-      ->capture_default_str();
+  soty::app::AddMinutesFlag(s, &a.minutes, "Minutes of game time per game (--referee)");
+  soty::app::AddNumber(s, "--games", &a.o.referee.games, soty::opt::Closed(1, 100000), "",
+                       "Games in the series (--referee), then exit");
+  soty::app::AddNumber(s, "--placement-time", &a.o.referee.placement_time,
+                       soty::opt::Closed(0, 60), "s",
+                       "Game time the teams have to answer a foul (twice after a goal)");
+  soty::app::AddNumber(s, "--stop-time", &a.o.referee.stop_time, soty::opt::Closed(0, 60), "s",
+                       "Game time from STOP to GAME_ON");
   s->add_option("--record", a.o.referee.record_dir,
                 "Write each game as a game log in this folder (game-000.h5, ...)")
       ->type_name("DIR");
   s->add_flag("--overwrite", a.o.referee.overwrite, "Replace logs already in --record DIR");
-  s->add_option("--columns", a.max_columns, "Games shown in the score table")
-      ->capture_default_str();
+  soty::app::AddColumnsFlag(s, &a.max_columns, "Games shown in the score table");
 }
 
 int RunServeCommand(ServeArgs& a) {
@@ -508,13 +496,11 @@ int RunServeCommand(ServeArgs& a) {
   for (const std::string& v : a.referee_to)
     a.o.referee.commands_to.push_back(soty::app::Endpoint("--referee-to", v));
   a.o.referee.placement = soty::app::Endpoint("--placement", a.placement);
-  if (!(a.minutes > 0 && a.minutes <= 1440)) throw UsageError("--minutes must be in (0, 1440]");
   a.o.referee.rules.duration = a.minutes * 60.0;
   // Three a side: the goal-area fouls (penalty kick, free kick, goal kick), as in soty's games.
   a.o.referee.rules.fouls = a.o.blue_robots >= 3 && a.o.yellow_robots >= 3;
   a.o.referee.goal_placement_time = 2.0 * a.o.referee.placement_time;
   a.o.referee.seed = a.o.seed;
-  if (a.max_columns < 1) throw UsageError("--columns must be at least 1");
   soty::app::InstallStopSignals();
   const soty::serve::ServeResult r = soty::serve::RunServe(a.o, &soty::app::g_stop);
   if (!r.games.empty()) {
@@ -574,38 +560,34 @@ int main(int argc, char** argv) {
                   "(docs/teacher.md) instead of a model: what a model trained on its labels "
                   "imitates")
       ->excludes("--model");
-  match->add_option("--games", m.tournament.games, "Number of games")->capture_default_str();
-  match->add_option("--minutes", m.tournament.minutes, "Minutes of game time per game")
-      ->capture_default_str();
+  soty::app::AddNumber(match, "--games", &m.tournament.games, soty::opt::Closed(1, 1000000), "",
+                       "Number of games");
+  soty::app::AddMinutesFlag(match, &m.tournament.minutes, "Minutes of game time per game",
+                            soty::opt::OpenLo(0, 120));
   match->add_option("--seed", m.tournament.seed,
                     "Tournament seed; game i plays with a seed derived from it and i")
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
-  match->add_option("--threads", m.tournament.threads,
-                    "Games played in parallel (results do not depend on it)")
-      ->capture_default_str();
+  soty::app::AddNumber(match, "--threads", &m.tournament.threads, soty::opt::Closed(1, 256), "",
+                       "Games played in parallel (results do not depend on it)");
   match->add_option("--record", m.tournament.record_dir,
                     "Write each game's log as DIR/game-NNN.h5")
       ->type_name("DIR");
   match->add_flag("--overwrite", m.tournament.overwrite, "Replace logs already in --record DIR");
-  match->add_option("--field", m.tournament.field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
-      ->capture_default_str();
-  match->add_option("--position-noise", m.tournament.position_noise,
-                    "Camera noise, std dev of observed positions (m); what makes games differ")
-      ->capture_default_str();
-  match->add_option("--heading-noise", m.tournament.heading_noise,
-                    "Camera noise, std dev of observed headings (rad)")
-      ->capture_default_str();
+  soty::app::AddFieldFlag(match, &m.tournament.field);
+  soty::app::AddCameraNoiseFlags(match, &m.tournament.position_noise,
+                                 &m.tournament.heading_noise,
+                                 "Camera noise (what makes games differ), std dev of observed");
   soty::app::AddConditionFlags(match, &m.tournament.conditions);
   match->add_flag("--solo", m.tournament.solo,
                   "R plays with no opponent (the paper: 3 to 5 goals in 5 minutes)");
-  match->add_option("--team-size", m.tournament.team_size,
-                    "Robots a team: 1 (one on one) or 3 (three a side with the goal-area fouls; "
-                    "docs/team.md; without --strategy each robot its own ASM)")
-      ->capture_default_str();
-  match->add_option("--opponent-speed", m.tournament.opponent_speed,
-                    "O's top speed, m/s (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
+  soty::app::AddTeamSizeFlag(match, &m.tournament.team_size,
+                             "Robots a team: 1 (one on one) or 3 (three a side with the "
+                             "goal-area fouls; docs/team.md; without --strategy each robot its "
+                             "own ASM)");
+  soty::app::AddNumber(match, "--opponent-speed", &m.tournament.opponent_speed,
+                       soty::opt::Closed(0.1, 3), "m/s",
+                       "O's top speed (a fast team ~0.8, a slow one ~0.4; default R's 0.6)");
   soty::team::TeamPlayOptions& tp = m.tournament.team_play;
   match->add_option("--strategy", tp.strategy,
                     "With --team-size 3: R's strategy (3-0-0, 1-1-1, 0-2-1); without it R's "
@@ -622,9 +604,8 @@ int main(int argc, char** argv) {
   match->add_flag("--json", m.json,
                   "Print one JSON object (games, wins/draws/losses, mean_goal_difference, ci95, "
                   "model, seed) instead of the table");
-  match->add_option("--columns", m.max_columns,
-                    "Games shown in the score table before '...' and the total")
-      ->capture_default_str();
+  soty::app::AddColumnsFlag(match, &m.max_columns,
+                            "Games shown in the score table before '...' and the total");
   match->add_flag("--view", m.view,
                   "After the tournament, show game --replay-game in a window at real time "
                   "(needs a display; space pauses, q quits)");
@@ -632,14 +613,14 @@ int main(int argc, char** argv) {
                     "After the tournament, write the frames of game --replay-game as PNG to DIR "
                     "(no display needed)")
       ->type_name("DIR");
-  match->add_option("--render-every", m.render_every, "Write every k-th frame with --render")
-      ->capture_default_str();
-  match->add_option("--replay-game", m.replay_game, "Game (1-based) shown by --view / --render")
-      ->capture_default_str();
-  match->add_option("--speed", m.speed, "Replay speed of --view (1 = real time)")
-      ->capture_default_str();
-  match->add_option("--scale", m.scale, "Pixels per metre of --view / --render frames")
-      ->capture_default_str();
+  soty::app::AddNumber(match, "--render-every", &m.render_every, soty::opt::Closed(1, 1000000),
+                       "", "Write every k-th frame with --render");
+  soty::app::AddNumber(match, "--replay-game", &m.replay_game, soty::opt::Closed(1, 1000000), "",
+                       "Game (1-based, at most --games) shown by --view / --render");
+  soty::app::AddNumber(match, "--speed", &m.speed, soty::opt::OpenLo(0, 100), "",
+                       "Replay speed of --view (1 = real time)");
+  soty::app::AddNumber(match, "--scale", &m.scale, soty::opt::Closed(100, 3000), "px/m",
+                       "Pixels per metre of --view / --render frames");
   match->add_flag("--no-trails", m.no_trails, "Draw no trails in --view / --render frames");
   match->add_option("--keys", m.keys,
                     "With --view --team-size 3 --strategy: scripted keys, one `FRAME KEY` a line "
@@ -652,22 +633,22 @@ int main(int argc, char** argv) {
       "Draw the paper's Fig. 22 (tracks of ball and robots with time marks) and Fig. 23 (each "
       "robot's selected action over time) from a game log, as PNG.");
   figures->add_option("log", f.log, "Game log (GAME.h5)")->required()->type_name("GAME.h5");
-  figures->add_option("--from", f.options.from, "Start of the interval, seconds of game time")
-      ->capture_default_str();
-  figures->add_option("--to", f.to, "End of the interval, seconds (default: the log's end)");
+  soty::app::AddNumber(figures, "--from", &f.options.from, soty::opt::Closed(0, 86400), "s",
+                       "Start of the interval, seconds of game time");
+  soty::app::AddNumber(figures, "--to", &f.to, soty::opt::OpenLo(0, 86400), "s",
+                       "End of the interval, after --from (default: the log's end)");
   figures->add_option("--out-dir", f.out_dir, "Folder for the PNGs")
       ->type_name("DIR")
       ->capture_default_str();
   figures->add_flag("--overwrite", f.overwrite, "Replace existing figure files");
   figures->add_option("--prefix", f.prefix,
                       "File name prefix (default: the log's file name without .h5)");
-  figures->add_option("--mark-every", f.options.mark_period,
-                      "Seconds between time marks along the tracks")
-      ->capture_default_str();
-  figures->add_option("--scale", f.options.pixels_per_metre, "Fig. 22 scale, pixels per metre")
-      ->capture_default_str();
-  figures->add_option("--plot-width", f.options.plot_width, "Fig. 23 width, pixels")
-      ->capture_default_str();
+  soty::app::AddNumber(figures, "--mark-every", &f.options.mark_period,
+                       soty::opt::OpenLo(0, 3600), "s", "Time between marks along the tracks");
+  soty::app::AddNumber(figures, "--scale", &f.options.pixels_per_metre,
+                       soty::opt::Closed(50, 5000), "px/m", "Fig. 22 scale");
+  soty::app::AddNumber(figures, "--plot-width", &f.options.plot_width,
+                       soty::opt::Closed(400, 10000), "px", "Fig. 23 width");
 
   AreasArgs areas_args;
   CLI::App* areas = app.add_subcommand(
@@ -677,13 +658,12 @@ int main(int argc, char** argv) {
   areas->add_option("--out-dir", areas_args.out_dir, "Folder for the PNGs")
       ->type_name("DIR")
       ->capture_default_str();
-  areas->add_option("--field", areas_args.field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
-      ->capture_default_str();
+  soty::app::AddFieldFlag(areas, &areas_args.field);
   areas->add_option("--strategies", areas_args.strategies,
                     "A strategies file (default: the built-in models/strategies/strategies.json)")
       ->type_name("FILE");
-  areas->add_option("--scale", areas_args.scale, "Pixels per metre")->capture_default_str();
+  soty::app::AddNumber(areas, "--scale", &areas_args.scale, soty::opt::Closed(50, 5000), "px/m",
+                       "Pixels per metre");
   areas->add_flag("--overwrite", areas_args.overwrite, "Replace existing areas-NAME.png files");
 
   HostArgs host_args;

@@ -72,27 +72,21 @@ int main(int argc, char** argv) {
       "--seed gives the same files byte for byte. Writes DIR/game-000.h5, game-001.h5, ...,\n"
       "prints a line per game and the total goals. Existing logs are never replaced without\n"
       "--overwrite (the run refuses before playing).");
-  sim->add_option("--games", o.games, "Number of games (>= 1)")->capture_default_str();
-  sim->add_option("--minutes", o.minutes, "Minutes of game time per game (> 0)")
-      ->capture_default_str();
+  soty::app::AddNumber(sim, "--games", &o.games, soty::opt::Closed(1, 1000000), "",
+                       "Number of games");
+  soty::app::AddMinutesFlag(sim, &o.minutes, "Minutes of game time per game");
   sim->add_option("--seed", o.seed, "Base seed of the run")
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
   sim->add_option("--out", o.out_dir, "Folder for the logs (created if missing)")->required();
-  sim->add_option("--field", field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
-      ->capture_default_str();
+  soty::app::AddFieldFlag(sim, &field);
   sim->add_flag("--overwrite", o.overwrite, "Replace existing logs in --out");
-  sim->add_option("--team-size", o.team_size,
-                  "Robots a team: 1 (the paper's one-on-one games) or 3 (three a side, each robot "
-                  "its own ASM, with the goal-area fouls; docs/simulator.md)")
-      ->capture_default_str();
-  sim->add_option("--position-noise", o.position_noise,
-                  "Camera noise in the logs, std dev of observed positions (m, [0, 0.05])")
-      ->capture_default_str();
-  sim->add_option("--heading-noise", o.heading_noise,
-                  "Camera noise in the logs, std dev of observed headings (rad, [0, 0.5])")
-      ->capture_default_str();
+  soty::app::AddTeamSizeFlag(sim, &o.team_size,
+                             "Robots a team: 1 (the paper's one-on-one games) or 3 (three a "
+                             "side, each robot its own ASM, with the goal-area fouls; "
+                             "docs/simulator.md)");
+  soty::app::AddCameraNoiseFlags(sim, &o.position_noise, &o.heading_noise,
+                                 "Camera noise in the logs, std dev of observed");
   soty::app::AddConditionFlags(sim, &o.conditions);
 
   soty::host::RecordUdpOptions u;
@@ -119,9 +113,7 @@ int main(int argc, char** argv) {
   udp->add_option("--opponent", u.opponent, "O's robot id in the other team")
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
-  udp->add_option("--field", u_field, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
-      ->capture_default_str();
+  soty::app::AddFieldFlag(udp, &u_field);
   udp->add_flag("--overwrite", u.overwrite, "Replace an existing --out file");
 
   // --- video -----------------------------------------------------------------------------
@@ -200,9 +192,7 @@ int main(int argc, char** argv) {
   calibrate->add_option("--frame", co.frame, "Frame of the video to show")->capture_default_str();
   calibrate->add_option("--clicks", co.clicks, "Replay clicks from this file");
   calibrate->add_option("--screenshot", co.screenshot, "Save the final window image (PNG)");
-  calibrate->add_option("--field", co.field_name, "Field preset")
-      ->check(CLI::IsMember({"mirosot96", "vss3v3"}))
-      ->capture_default_str();
+  soty::app::AddFieldFlag(calibrate, &co.field_name);
   calibrate->add_option("--robots", co.robots, "Robots per team to look for")
       ->capture_default_str();
   calibrate

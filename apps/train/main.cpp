@@ -178,32 +178,27 @@ int main(int argc, char** argv) {
       "unlabelled frames sampled as none, into DATASET.h5");
   ds->add_option("logs", logs, "Game logs GAME.h5 (each needs its GAME.labels.h5)")->required();
   ds->add_option("--out", dataset_out, "Dataset file to write")->required();
-  ds->add_option("--none-ratio", dopt.none_ratio,
-                 "Unlabelled frames sampled as none per sweep_ball/block row (0 = none)")
-      ->capture_default_str();
+  soty::app::AddEntry(ds, "--none-ratio", &dopt, "none_ratio");
   ds->add_option("--seed", dopt.seed, "Seed of the none sampling")
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
   bool dataset_overwrite = false;
   ds->add_flag("--overwrite", dataset_overwrite, "Replace an existing --out file");
-  ds->add_option("--position-noise", dopt.position_noise,
-                 "The logs' camera noise (m, std dev per axis): the still speed of the situation "
-                 "variables follows it as the agent's does (rules::NoiseAwareSituation)")
-      ->check(CLI::Range(0.0, 0.05));
-  ds->add_option("--vision-latency", dopt.host_view.vision_latency,
-                 "Seconds the agent's camera frames were late in the logs' games (soty-record "
-                 "--vision-latency): each row is the scene the agent acted on in its frame, "
-                 "with that frame's label (rules::HostView)")
-      ->check(CLI::Range(0.0, 1.0));
+  soty::app::AddEntry(ds, "--position-noise", &dopt, "position_noise",
+                      "The logs' camera noise (std dev per axis): the still speed of the "
+                      "situation variables follows it as the agent's does "
+                      "(rules::NoiseAwareSituation)");
+  soty::app::AddEntry(ds, "--vision-latency", &dopt.host_view, "vision_latency",
+                      "Seconds the agent's camera frames were late in the logs' games "
+                      "(soty-record --vision-latency): each row is the scene the agent acted on "
+                      "in its frame, with that frame's label (rules::HostView)");
   ds->add_flag("--predict", dopt.host_view.predict,
                "The agent predicted forward (soty-record --predict): rows are moved forward "
                "as the agent's view was (rules::PredictScene)");
-  ds->add_option("--link-latency", dopt.host_view.link_latency,
-                 "With --predict: seconds the link took to deliver a command (the world's "
-                 "command delay; 0 on mirosot96)")
-      ->check(CLI::Range(0.0, 1.0));
-  ds->add_option("--home-team", dopt.home_team, "Team (0 or 1) whose robot is R")
-      ->capture_default_str();
+  soty::app::AddEntry(ds, "--link-latency", &dopt.host_view, "link_latency",
+                      "With --predict: seconds the link took to deliver a command (the world's "
+                      "command delay; 0 on mirosot96)");
+  soty::app::AddEntry(ds, "--home-team", &dopt, "home_team");
   ds->add_flag("--keep-stoppages", keep_stoppages,
                "Also use frames in stoppages (goal to kick-off, placements, after the end)");
 
@@ -215,30 +210,28 @@ int main(int argc, char** argv) {
   fit->add_option("dataset", fit_dataset, "DATASET.h5 from soty-train dataset")->required();
   fit->add_option("--out", model_out, "Model file to write (also MODEL.curve.csv/.png)")
       ->required();
-  fit->add_option("--layers", t.layer_sizes, "Neurons per layer, input first, comma-separated")
-      ->delimiter(',')
+  std::string layers = "10,12,6,2";
+  fit->add_option("--layers", layers, "Neurons per layer, input first, comma-separated")
+      ->type_name("N,N,...")
+      ->check(soty::app::WholeNumberList(1, 10000))
       ->capture_default_str();
-  fit->add_option("--slope", t.slope, "Sigmoid slope a")->capture_default_str();
-  fit->add_option("--lr", t.learning_rate, "Learning rate")->capture_default_str();
-  fit->add_option("--momentum", t.momentum, "Momentum, in [0, 1)")->capture_default_str();
-  fit->add_option("--epochs", t.epochs, "Maximum epochs")->capture_default_str();
-  fit->add_option("--batch", t.batch_size, "Rows per update (1 = online SGD)")
-      ->capture_default_str();
+  soty::app::NameFlag("layer_sizes", "--layers");
+  soty::app::AddEntry(fit, "--slope", &t, "slope");
+  soty::app::AddEntry(fit, "--lr", &t, "learning_rate");
+  soty::app::AddEntry(fit, "--momentum", &t, "momentum");
+  soty::app::AddEntry(fit, "--epochs", &t, "epochs");
+  soty::app::AddEntry(fit, "--batch", &t, "batch_size");
   fit->add_option("--loss", loss, "mse or cross_entropy")->capture_default_str();
-  fit->add_option("--val-split", t.validation_fraction, "Share of rows held out, in [0, 1)")
-      ->capture_default_str();
-  fit->add_option("--patience", t.patience, "Epochs without a better val loss (0 = no early stop)")
-      ->capture_default_str();
-  fit->add_option("--weight-decay", t.weight_decay, "L2 coefficient on weights")
-      ->capture_default_str();
+  soty::app::AddEntry(fit, "--val-split", &t, "validation_fraction");
+  soty::app::AddEntry(fit, "--patience", &t, "patience");
+  soty::app::AddEntry(fit, "--weight-decay", &t, "weight_decay");
   fit->add_option("--seed", t.seed, "Seed of initialisation, split and shuffling")
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
   bool fit_overwrite = false;
   fit->add_flag("--overwrite", fit_overwrite,
                 "Replace an existing --out model and its curve files");
-  fit->add_option("--threshold", t.threshold, "Intervention threshold stored in the model")
-      ->capture_default_str();
+  soty::app::AddEntry(fit, "--threshold", &t, "threshold");
 
   // evaluate
   EvaluateArgs ea;
@@ -251,8 +244,8 @@ int main(int argc, char** argv) {
   ev->add_option("--plot", ea.plot, "With --log: write outputs against labels as PNG");
   ev->add_flag("--json", ea.json, "Print one JSON object instead of the table");
   ev->add_flag("--overwrite", ea.overwrite, "Replace an existing --plot file");
-  ev->add_option("--home-team", ea.log_options.home_team, "With --log: team whose robot is R")
-      ->capture_default_str();
+  soty::app::AddEntry(ev, "--home-team", &ea.log_options, "home_team",
+                      "With --log: team whose robot is R");
 
   // export
   std::string export_model, header;
@@ -273,6 +266,7 @@ int main(int argc, char** argv) {
       const auto l = soty::nn::LossFromName(loss);
       Require(l.has_value(), "--loss must be mse or cross_entropy, not '" + loss + "'");
       t.loss = *l;
+      t.layer_sizes = soty::app::WholeNumbers("--layers", layers, 1, 10000);
       return RunFit(fit_dataset, model_out, fopt, fit_overwrite);
     }
     if (ev->parsed()) return RunEvaluate(ea);

@@ -115,12 +115,12 @@ TEST(RunGames, RejectsBadOptions) {
   std::string why;
   o.num_games = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--games"), std::string::npos);
+  EXPECT_NE(why.find("`games`"), std::string::npos);
   EXPECT_THROW(RunGames(o, FakeGame), UsageError);
   o.num_games = 2;
   o.threads = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--threads"), std::string::npos);
+  EXPECT_NE(why.find("`threads`"), std::string::npos);
 }
 
 TEST(TournamentOptions, Validation) {
@@ -129,18 +129,18 @@ TEST(TournamentOptions, Validation) {
   EXPECT_TRUE(o.IsValid(&why)) << why;
   o.games = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--games"), std::string::npos);
+  EXPECT_NE(why.find("`games`"), std::string::npos);
   o = {};
   o.minutes = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--minutes"), std::string::npos);
+  EXPECT_NE(why.find("`minutes`"), std::string::npos);
   o = {};
   o.threads = 0;
   EXPECT_FALSE(o.IsValid(&why));
   o = {};
   o.field = "moon";
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--field"), std::string::npos);
+  EXPECT_NE(why.find("`field`"), std::string::npos);
   o = {};
   o.make_policy = [](const FieldGeometry&, Side) {
     return agent::InterventionPolicy(
@@ -149,7 +149,7 @@ TEST(TournamentOptions, Validation) {
   EXPECT_TRUE(o.IsValid(&why)) << why;
   o.model_path = "models/default.h5";
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--teacher"), std::string::npos);
+  EXPECT_NE(why.find("`teacher`"), std::string::npos);
   o = {};
   o.position_noise = -1;
   EXPECT_FALSE(o.IsValid(&why));

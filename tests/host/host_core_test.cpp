@@ -323,7 +323,7 @@ TEST(HostCore, OutputsAreCheckedBeforeTheRun) {
   };
   HostOptions o = Options();
   o.record_path = existing;
-  EXPECT_NE(refused(o).find("--record " + existing + ": already exists; add --overwrite"),
+  EXPECT_NE(refused(o).find("`record` " + existing + ": already exists; add `overwrite`"),
             std::string::npos)
       << refused(o);
   o.record_path = (dir / "folder").string();
@@ -332,7 +332,7 @@ TEST(HostCore, OutputsAreCheckedBeforeTheRun) {
   EXPECT_NE(refused(o).find("does not exist"), std::string::npos) << refused(o);
   o.record_path = (dir / "g.h5").string();
   o.stats_json = existing;
-  EXPECT_NE(refused(o).find("--stats-json " + existing + ": already exists"), std::string::npos)
+  EXPECT_NE(refused(o).find("`stats_json` " + existing + ": already exists"), std::string::npos)
       << refused(o);
   o.stats_json = (dir / "g.h5").string();
   EXPECT_NE(refused(o).find("is the --record file too"), std::string::npos) << refused(o);
@@ -404,7 +404,7 @@ TEST(HostCore, CameraOptionsNeedACalibration) {
   HostOptions o = Options();
   o.video = "game.avi";
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--calibration"), std::string::npos) << why;
+  EXPECT_NE(why.find("`calibration`"), std::string::npos) << why;
   o.calibration = "cal.yaml";
   EXPECT_TRUE(o.IsValid(&why)) << why;
   o.camera = 0;
@@ -413,7 +413,7 @@ TEST(HostCore, CameraOptionsNeedACalibration) {
   o = Options();
   o.calibration = "cal.yaml";
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--camera or --video"), std::string::npos) << why;
+  EXPECT_NE(why.find("`camera` or `video`"), std::string::npos) << why;
   EXPECT_THROW(HostCore{o}, UsageError);
 }
 
@@ -619,7 +619,7 @@ TEST(HostCore, TeamOptionsAreChecked) {
   o = TeamOptions();
   o.self_referee = true;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--self-referee"), std::string::npos) << why;
+  EXPECT_NE(why.find("`self_referee`"), std::string::npos) << why;
   o = TeamOptions();
   o.robot = 1;
   EXPECT_FALSE(o.IsValid(&why));

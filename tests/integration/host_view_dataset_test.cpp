@@ -113,7 +113,7 @@ TEST(HostViewDataset, TheDatasetNamesTheViewAndTheDefaultKeepsItsName) {
   o.host_view.vision_latency = -0.1;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("--vision-latency"), std::string::npos);
+  EXPECT_NE(why.find("`vision_latency`"), std::string::npos);
 }
 
 }  // namespace

@@ -117,7 +117,7 @@ TEST(ServePace, FlagsParseAndValidate) {
   EXPECT_FALSE(ParseSpeed("0", &why));
   EXPECT_FALSE(ParseSpeed("-1", &why));
   EXPECT_FALSE(ParseSpeed("fast", &why));
-  EXPECT_NE(why.find("--speed"), std::string::npos);
+  EXPECT_NE(why.find("`speed`"), std::string::npos);
   EXPECT_EQ(ParseClients("blue,yellow", &why), (std::array<bool, 2>{true, true}));
   EXPECT_EQ(ParseClients("yellow,blue", &why), (std::array<bool, 2>{true, true}));
   EXPECT_EQ(ParseClients("yellow", &why), (std::array<bool, 2>{false, true}));
@@ -127,19 +127,19 @@ TEST(ServePace, FlagsParseAndValidate) {
   PaceOptions p;
   p.speed = 0;
   EXPECT_FALSE(p.IsValid(&why));  // max without lockstep: nothing paces the frames
-  EXPECT_NE(why.find("--lockstep"), std::string::npos);
+  EXPECT_NE(why.find("`lockstep`"), std::string::npos);
   p.lockstep = true;
   EXPECT_TRUE(p.IsValid(&why)) << why;
   ServeOptions s;
   s.yellow_robots = 0;
   s.pace.lockstep = true;  // waits for yellow, which has no robot
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("--clients"), std::string::npos);
+  EXPECT_NE(why.find("`clients`"), std::string::npos);
   s.pace.clients = {true, false};
   EXPECT_TRUE(s.IsValid(&why)) << why;
   s.referee.games = 3;  // a series without the referee
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("--referee"), std::string::npos);
+  EXPECT_NE(why.find("`referee`"), std::string::npos);
 }
 
 TEST(ServePacer, NeverRunsAheadOfItsSpeed) {

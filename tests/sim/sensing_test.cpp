@@ -57,15 +57,15 @@ TEST(SensingDef, DefaultsAreIdealAndRangesNameTheFlag) {
   EXPECT_TRUE(s.IsValid(&why));
   s.camera_period = -0.1;
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("--camera-period"), std::string::npos) << why;
+  EXPECT_NE(why.find("`camera_period`"), std::string::npos) << why;
   s = {};
   s.vision_latency = 2.0;
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("--vision-latency"), std::string::npos) << why;
+  EXPECT_NE(why.find("`vision_latency`"), std::string::npos) << why;
   s = {};
   s.frame_drop = 0.95;
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("--frame-drop"), std::string::npos) << why;
+  EXPECT_NE(why.find("`frame_drop`"), std::string::npos) << why;
   WorldDef w;
   w.sensing.frame_drop = 1.5;
   EXPECT_FALSE(w.IsValid(&why));

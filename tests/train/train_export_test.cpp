@@ -184,7 +184,7 @@ TEST(TrainExportText, BadPrefixIsAUsageError) {
     EXPECT_THROW(ExportCHeader(m, {bad}), UsageError) << bad;
   std::string why;
   EXPECT_FALSE(ExportOptions{"a.b"}.IsValid(&why));
-  EXPECT_NE(why.find("--name"), std::string::npos);
+  EXPECT_NE(why.find("`name`"), std::string::npos);
   EXPECT_TRUE(ExportOptions{"_ok9"}.IsValid(nullptr));
 }
 

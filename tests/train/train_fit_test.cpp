@@ -111,7 +111,7 @@ TEST(TrainFit, RefusesUnlearnableDataAndDivergence) {
     const std::string w = e.what();
     EXPECT_TRUE(w.find("diverged") != std::string::npos || w.find("collapsed") != std::string::npos)
         << w;
-    EXPECT_NE(w.find("--lr"), std::string::npos) << w;
+    EXPECT_NE(w.find("`learning_rate`"), std::string::npos) << w;
   }
 }
 

@@ -185,7 +185,7 @@ TEST(CalibrationSessionTest, TheWrongFieldIsRefusedNamingTheErrorAndTheOtherPres
     const std::string m = e.what();
     EXPECT_NE(m.find("do not fit a mirosot96 field"), std::string::npos) << m;
     EXPECT_NE(m.find("reprojection error"), std::string::npos) << m;
-    EXPECT_NE(m.find("--field vss3v3"), std::string::npos) << m;
+    EXPECT_NE(m.find("`field` vss3v3"), std::string::npos) << m;
     std::printf("%s\n", m.c_str());
   }
   EXPECT_GT(s.clicks_reprojection_error(), 3.0);

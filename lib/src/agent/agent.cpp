@@ -12,28 +12,15 @@
 namespace soty::agent {
 
 bool AgentConfig::IsValid(std::string* why) const {
+  if (!opt::CheckAll(*this, why)) return false;
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
-  std::string sub;
-  if (!field.IsValid(&sub)) return fail("field: " + sub);
-  if (side != Side::kNegX && side != Side::kPosX) return fail("side must be kNegX or kPosX");
-  if (!(max_speed > 0.0 && std::isfinite(max_speed))) return fail("max_speed must be > 0 m/s");
   if (!(robot_size > 0.0 && robot_size < 0.5 * field.width))
-    return fail("robot_size must be > 0 and smaller than half the field width");
+    return fail("`robot_size` must be > 0 and smaller than half the field width");
   if (!(ball_radius > 0.0 && ball_radius < 0.5 * field.goal_width))
-    return fail("ball_radius must be > 0 and smaller than half the goal mouth");
-  if (intervention_threshold &&
-      !(*intervention_threshold > 0.0 && *intervention_threshold <= 1.0))
-    return fail("intervention_threshold must lie in (0, 1]");
-  if (min_hold_frames < 0) return fail("min_hold_frames must be >= 0");
-  if (!(aggression >= 0.0 && aggression <= 1.0)) return fail("aggression must lie in [0, 1]");
-  if (!(std::isfinite(link_latency) && link_latency >= 0.0 && link_latency <= 1.0))
-    return fail("link_latency must lie in [0, 1] s");
-  if (!actions.IsValid(&sub)) return fail("actions: " + sub);
-  if (!supervisor.IsValid(&sub)) return fail("supervisor: " + sub);
-  if (!intervention.IsValid(&sub)) return fail("intervention: " + sub);
+    return fail("`ball_radius` must be > 0 and smaller than half the goal mouth");
   return true;
 }
 
@@ -166,17 +153,6 @@ void Agent::CommandSent(const link::RobotCommand& command) {
 const AgentConfig& Agent::config() const { return impl_->config; }
 bool Agent::has_intervention() const { return impl_->intervention.enabled(); }
 
-void AgentConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(AgentConfig) == 656, "AgentConfig changed: hash the new field here");
-  field.Hash(h);
-  h.I64(static_cast<int>(side)).F64(max_speed).F64(robot_size).F64(ball_radius);
-  h.Bool(intervention_threshold.has_value()).F64(intervention_threshold.value_or(0.0));
-  h.I64(min_hold_frames).F64(aggression);
-  // Only when on, so that logs without prediction keep the UUIDs they had before it existed.
-  if (predict) h.Str("predict").F64(link_latency);
-  actions.Hash(h);
-  supervisor.Hash(h);
-  intervention.Hash(h);
-}
+void AgentConfig::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty::agent

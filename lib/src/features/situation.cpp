@@ -78,19 +78,7 @@ Vec2 WindowVelocity(std::size_t first, std::size_t i, double window, TimeAt time
 
 }  // namespace
 
-bool SituationParams::IsValid(std::string* why) const {
-  auto fail = [why](const char* m) {
-    if (why != nullptr) *why = m;
-    return false;
-  };
-  if (!(std::isfinite(still_speed) && still_speed >= 0.0))
-    return fail("still_speed must be finite and >= 0 m/s");
-  if (!(std::isfinite(max_intercept_distance) && max_intercept_distance > 0.0))
-    return fail("max_intercept_distance must be finite and > 0 m");
-  if (!(std::isfinite(velocity_window) && velocity_window > 0.0))
-    return fail("velocity_window must be finite and > 0 s");
-  return true;
-}
+bool SituationParams::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 Scene MirrorScene(const Scene& s) {
   Scene m;
@@ -214,9 +202,6 @@ std::vector<SituationVector> ComputeSituationTrack(
   return out;
 }
 
-void SituationParams::Hash(Hasher& h) const {
-  static_assert(sizeof(SituationParams) == 24, "SituationParams changed: hash the new field here");
-  h.F64(still_speed).F64(max_intercept_distance).F64(velocity_window);
-}
+void SituationParams::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty

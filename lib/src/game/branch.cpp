@@ -197,11 +197,11 @@ bool OutcomeOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!(window > 0 && window <= 600))
-    return fail("--window must be in (0, 600] s, not " + Num(window));
+    return fail("`window` must be in (0, 600] s, not " + Num(window));
   if (placebo_frames < 1 || placebo_frames > 600)
-    return fail("--placebo-frames must be in 1..600, not " + std::to_string(placebo_frames));
+    return fail("`placebo_frames` must be in 1..600, not " + std::to_string(placebo_frames));
   if (threads < 1 || threads > 256)
-    return fail("--threads must be in 1..256, not " + std::to_string(threads));
+    return fail("`threads` must be in 1..256, not " + std::to_string(threads));
   return true;
 }
 

@@ -63,12 +63,7 @@ void TeamConfig::SetTopSpeed(double metres_per_second) {
   agent.max_speed = metres_per_second;
 }
 
-void TeamConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(TeamConfig) == 744, "TeamConfig changed: hash the new field here");
-  h.Str(name);
-  robot.Hash(h);
-  agent.Hash(h);
-}
+void TeamConfig::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 void GameConfig::SetField(const FieldGeometry& f) {
   world.ApplyPreset(f);
@@ -94,22 +89,7 @@ void GameConfig::SetTeamSize(int k) {
 
 void GameConfig::SwapSides() { std::swap(teams[0].agent.side, teams[1].agent.side); }
 
-void GameConfig::Hash(Hasher& h) const {
-  static_assert(sizeof(GameConfig) == 2624, "GameConfig changed: hash the new field here");
-  h.Str("soty-sim/2").U64(seed).Bool(solo);
-  if (first_body_team != 0) h.Str("first_body_team").I64(first_body_team);
-  // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
-  if (team_size != 1) h.Str("team_size").I64(team_size).Str(controllers ? controller_name : "");
-  for (int t = 0; t < NumTeams(*this); ++t) teams[static_cast<std::size_t>(t)].Hash(h);
-  h.Str(model ? model->uuid : std::string("none"));
-  h.Str(!model && policy ? policy_name : std::string());
-  world.Hash(h);
-  // Since the hold of the final selection follows the host's loop rate (RunGame,
-  // rules::DecisionsFor), a host deciding per camera frame plays other games than before.
-  if (world.sensing.control_on_frames) h.Str("hold-in-seconds");
-  referee.Hash(h);
-  h.Str(notes);
-}
+void GameConfig::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 bool GameConfig::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -166,14 +146,14 @@ bool Conditions::IsValid(std::string* why) const {
     return false;
   };
   if (!preset.empty() && preset != "paper1997")
-    return fail("--preset must be paper1997 (got '" + preset + "')");
+    return fail("`preset` must be paper1997 (got '" + preset + "')");
   if (!sensing.IsValid(why)) return false;
   if (rf_latency && !(std::isfinite(*rf_latency) && *rf_latency >= 0 && *rf_latency <= 1))
-    return fail("--rf-latency must be in [0, 1] s (got " + Num(*rf_latency) + ")");
+    return fail("`rf_latency` must be in [0, 1] s (got " + Num(*rf_latency) + ")");
   if (!preset.empty() && (!sensing.IsIdeal() || rf_latency))
-    return fail("--preset " + preset +
-                " sets the sensing: give no --camera-period, --vision-latency, --frame-drop or "
-                "--rf-latency with it");
+    return fail("`preset` " + preset +
+                " sets the sensing: give no `camera_period`, `vision_latency`, `frame_drop` or "
+                "`rf_latency` with it");
   return true;
 }
 
@@ -453,20 +433,20 @@ bool RecordOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (games < 1 || games > 1000000) return fail("--games must be in 1..1000000, not " + std::to_string(games));
+  if (games < 1 || games > 1000000) return fail("`games` must be in 1..1000000, not " + std::to_string(games));
   if (!(minutes > 0 && minutes <= 1440))
-    return fail("--minutes must be in (0, 1440], not " + Num(minutes));
-  if (minutes * 60.0 < 1.0 / 60.0) return fail("--minutes gives less than one frame");
-  if (out_dir.empty()) return fail("--out must name a folder");
+    return fail("`minutes` must be in (0, 1440], not " + Num(minutes));
+  if (minutes * 60.0 < 1.0 / 60.0) return fail("`minutes` gives less than one frame");
+  if (out_dir.empty()) return fail("`out` must name a folder");
   if (team_size != 1 && team_size != 3)
-    return fail("--team-size must be 1 or 3, not " + std::to_string(team_size));
+    return fail("`team_size` must be 1 or 3, not " + std::to_string(team_size));
   std::string sub;
-  if (!field.IsValid(&sub)) return fail("--field: " + sub);
+  if (!field.IsValid(&sub)) return fail("`field`: " + sub);
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
   if (!conditions.IsValid(why)) return false;
   if (!conditions.preset.empty() && field.name != "mirosot96")
-    return fail("--preset " + conditions.preset + " plays on mirosot96, not --field " + field.name);
+    return fail("`preset` " + conditions.preset + " plays on mirosot96, not `field` " + field.name);
   return true;
 }
 
@@ -482,7 +462,7 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
   namespace fs = std::filesystem;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
-  io::CheckOutputFolder(o.out_dir, "--out");
+  io::CheckOutputFolder(o.out_dir, "`out`");
   std::error_code ec;
   // Refuse before playing anything, so that no run stops half-way over old logs.
   if (!o.overwrite) {
@@ -497,7 +477,7 @@ RecordSummary RecordTrainingGames(const RecordOptions& o) {
     if (existing > 0)
       throw UsageError(first + " exists" +
                        (existing > 1 ? " (and " + std::to_string(existing - 1) + " more logs)" : "") +
-                       "; pass --overwrite to replace them");
+                       "; pass `overwrite` to replace them");
   }
   fs::create_directories(o.out_dir, ec);
   if (ec) throw DataError(o.out_dir, "", "cannot create the folder: " + ec.message());

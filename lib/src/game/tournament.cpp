@@ -141,8 +141,8 @@ bool RunGamesOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (num_games < 1) return fail("--games must be at least 1");
-  if (threads < 1) return fail("--threads must be at least 1");
+  if (num_games < 1) return fail("`games` must be at least 1");
+  if (threads < 1) return fail("`threads` must be at least 1");
   return true;
 }
 
@@ -170,26 +170,26 @@ bool TournamentOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (games < 1) return fail("--games must be at least 1 (got " + std::to_string(games) + ")");
+  if (games < 1) return fail("`games` must be at least 1 (got " + std::to_string(games) + ")");
   if (!(std::isfinite(minutes) && minutes > 0.0 && minutes <= 120.0))
-    return fail("--minutes must be in (0, 120]");
+    return fail("`minutes` must be in (0, 120]");
   if (threads < 1 || threads > 256)
-    return fail("--threads must be in [1, 256] (got " + std::to_string(threads) + ")");
+    return fail("`threads` must be in [1, 256] (got " + std::to_string(threads) + ")");
   if (!FieldGeometry::FromName(field))
-    return fail("--field must be mirosot96 or vss3v3 (got '" + field + "')");
-  if (make_policy && !model_path.empty()) return fail("--model and --teacher exclude each other");
+    return fail("`field` must be mirosot96 or vss3v3 (got '" + field + "')");
+  if (make_policy && !model_path.empty()) return fail("`model` and `teacher` exclude each other");
   if (team_size != 1 && team_size != 3)
-    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
-  if (team_size != 1 && solo) return fail("--solo plays one robot: not with --team-size 3");
+    return fail("`team_size` must be 1 or 3 (got " + std::to_string(team_size) + ")");
+  if (team_size != 1 && solo) return fail("`solo` plays one robot: not with `team_size` 3");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, heading_noise); !p.empty())
     return fail(p);
   if (!conditions.IsValid(why)) return false;
   if (!conditions.preset.empty() && field != "mirosot96")
-    return fail("--preset " + conditions.preset + " plays on mirosot96, not --field " + field);
+    return fail("`preset` " + conditions.preset + " plays on mirosot96, not `field` " + field);
   if (opponent_speed && !(std::isfinite(*opponent_speed) && *opponent_speed >= 0.1 &&
                           *opponent_speed <= 3.0))
-    return fail("--opponent-speed must be in [0.1, 3] m/s");
-  if (opponent_speed && solo) return fail("--opponent-speed needs an opponent (not --solo)");
+    return fail("`opponent_speed` must be in [0.1, 3] m/s");
+  if (opponent_speed && solo) return fail("`opponent_speed` needs an opponent (not `solo`)");
   if (!team_play.IsValid(team_size, static_cast<bool>(controllers), why)) return false;
   return true;
 }
@@ -228,7 +228,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
                           int index) {
   GameConfig c;
   const std::optional<FieldGeometry> field = FieldGeometry::FromName(options.field);
-  if (!field) throw UsageError("--field must be mirosot96 or vss3v3 (got '" + options.field + "')");
+  if (!field) throw UsageError("`field` must be mirosot96 or vss3v3 (got '" + options.field + "')");
   c.SetField(*field);
   c.referee.duration = options.minutes * 60.0;
   c.seed = GameSeed(options.seed, index);
@@ -259,7 +259,7 @@ GameConfig TournamentGame(const TournamentOptions& options, const std::optional<
       const team::StrategyBook book = team::LoadStrategyBook(tp, options.team_size);
       std::array<std::optional<team::Strategy>, 2> strategy;
       const std::array<std::string, 2> names = {tp.strategy, tp.opponent_strategy};
-      const std::array<const char*, 2> flags = {"--strategy", "--opponent-strategy"};
+      const std::array<const char*, 2> flags = {"`strategy`", "`opponent_strategy`"};
       for (std::size_t t = 0; t < 2; ++t)
         if (!names[t].empty()) strategy[t] = team::FindStrategy(book, tp, names[t], flags[t]);
       const std::optional<team::SetPlayBook> plays = team::LoadSetPlays(tp);

@@ -155,16 +155,6 @@ bool BallPlayable(const FieldGeometry& field, Vec2 ball) {
          std::abs(ball.x) <= field.HalfLength() + field.goal_depth;
 }
 
-void FieldGeometry::Hash(Hasher& h) const {
-  static_assert(sizeof(FieldGeometry) == 128, "FieldGeometry changed: hash the new field here");
-  h.Str(name).F64(length).F64(width).F64(goal_width).F64(goal_depth).F64(corner);
-  h.F64(wall_thickness).F64(centre_circle_radius);
-  FieldGeometry preset = *this;
-  preset.AreasOfPreset();
-  if (!(preset == *this)) {
-    h.Str("areas").F64(goal_area_depth).F64(goal_area_width).F64(penalty_area_depth);
-    h.F64(penalty_area_width).F64(penalty_mark);
-  }
-}
+void FieldGeometry::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty

@@ -44,38 +44,38 @@ bool HostOptions::IsValid(std::string* why) const {
   };
   std::string sub;
   if (!field.IsValid(&sub)) return fail("field: " + sub);
-  if (self_referee && referee) return fail("give --referee or --self-referee, not both");
-  if (referee_out && !self_referee) return fail("--referee-out needs --self-referee");
+  if (self_referee && referee) return fail("give `referee` or `self_referee`, not both");
+  if (referee_out && !self_referee) return fail("`referee_out` needs `self_referee`");
   if (model && policy) return fail("give a model or a policy, not both");
-  if (!(stale_ms > 0 && stale_ms <= 10000)) return fail("--stale-ms must be in (0, 10000]");
-  if (!(latency_ms >= 0 && latency_ms <= 500)) return fail("--latency-ms must be in [0, 500]");
-  if (!(late_ms > 0 && late_ms <= 1000)) return fail("late_ms must be in (0, 1000]");
-  if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
-  if (!(max_speed > 0 && max_speed <= 5)) return fail("--max-speed must be in (0, 5] m/s");
+  if (!(stale_ms > 0 && stale_ms <= 10000)) return fail("`stale_ms` must be in (0, 10000]");
+  if (!(latency_ms >= 0 && latency_ms <= 500)) return fail("`latency_ms` must be in [0, 500]");
+  if (!(late_ms > 0 && late_ms <= 1000)) return fail("`late_ms` must be in (0, 1000]");
+  if (!(duration >= 0 && duration <= 86400)) return fail("`duration` must be in [0, 86400] s");
+  if (!(max_speed > 0 && max_speed <= 5)) return fail("`max_speed` must be in (0, 5] m/s");
   if (!(max_acceleration > 0 && max_acceleration <= 100))
     return fail("max_acceleration must be in (0, 100] m/s^2");
   if (!(wheel_radius > 0 && wheel_radius < 0.5))
-    return fail("--wheel-radius must be in (0, 0.5) m");
-  if (!(wheel_track > 0 && wheel_track < 1)) return fail("--wheel-track must be in (0, 1) m");
+    return fail("`wheel_radius` must be in (0, 0.5) m");
+  if (!(wheel_track > 0 && wheel_track < 1)) return fail("`wheel_track` must be in (0, 1) m");
   if (!(robot_size > 0 && robot_size < 0.5)) return fail("robot_size must be in (0, 0.5) m");
   if (!(ball_radius > 0 && ball_radius < 0.2)) return fail("ball_radius must be in (0, 0.2) m");
-  if (!rf_device.empty() && baud <= 0) return fail("--baud must be positive");
+  if (!rf_device.empty() && baud <= 0) return fail("`baud` must be positive");
   if (!firmware.IsValid(&sub)) return fail("firmware: " + sub);
   if (!referee_def.IsValid(&sub)) return fail("referee: " + sub);
   if (!play && (self_referee || referee)) return fail("recording only: no referee");
-  if (!video.empty() && camera >= 0) return fail("give --camera or --video, not both");
+  if (!video.empty() && camera >= 0) return fail("give `camera` or `video`, not both");
   if (UsesCamera() && calibration.empty())
-    return fail(std::string(video.empty() ? "--camera" : "--video") + " needs --calibration");
+    return fail(std::string(video.empty() ? "`camera`" : "`video`") + " needs `calibration`");
   if (!UsesCamera() && !calibration.empty())
-    return fail("--calibration needs --camera or --video");
+    return fail("`calibration` needs `camera` or `video`");
   if (team_size != 1 && team_size != 3)
-    return fail("--team-size must be 1 or 3 (got " + std::to_string(team_size) + ")");
+    return fail("`team_size` must be 1 or 3 (got " + std::to_string(team_size) + ")");
   if (!team_play.IsValid(team_size, false, &sub)) return fail(sub);
   if (team_size > 1 && self_referee)
-    return fail("--self-referee plays one robot a side; a team of 3 plays under the league's "
-                "referee (--referee)");
+    return fail("`self_referee` plays one robot a side; a team of 3 plays under the league's "
+                "referee (`referee`)");
   if (team_size > 1 && robot != 0)
-    return fail("--robot picks the robot of --team-size 1; a team of 3 plays ids 0, 1, 2");
+    return fail("`robot` picks the robot of `team_size` 1; a team of 3 plays ids 0, 1, 2");
   if (team_size > 1 && !play) return fail("recording only: one robot (team_size 1)");
   return true;
 }
@@ -163,7 +163,7 @@ struct HostCore::Impl {
     std::optional<team::Strategy> strategy;
     if (!o.team_play.strategy.empty()) {
       book = team::LoadStrategyBook(o.team_play, k);
-      strategy = team::FindStrategy(book, o.team_play, o.team_play.strategy, "--strategy");
+      strategy = team::FindStrategy(book, o.team_play, o.team_play.strategy, "`strategy`");
     }
     controller = team::MakeTeamController(strategy, o.team_play.zone, team::LoadSetPlays(o.team_play),
                                     std::move(agents));
@@ -285,13 +285,13 @@ struct HostCore::Impl {
 void CheckHostOutputs(const HostOptions& o) {
   std::vector<std::string> inputs;
   if (!o.model_path.empty()) inputs.push_back(o.model_path);
-  if (!o.record_path.empty()) io::CheckOutputFile(o.record_path, "--record", inputs, o.overwrite);
+  if (!o.record_path.empty()) io::CheckOutputFile(o.record_path, "`record`", inputs, o.overwrite);
   if (!o.stats_json.empty()) {
-    io::CheckOutputFile(o.stats_json, "--stats-json", inputs, o.overwrite);
+    io::CheckOutputFile(o.stats_json, "`stats_json`", inputs, o.overwrite);
     if (!o.record_path.empty() &&
         std::filesystem::weakly_canonical(o.record_path) ==
             std::filesystem::weakly_canonical(o.stats_json))
-      throw UsageError("--stats-json " + o.stats_json + ": is the --record file too; choose "
+      throw UsageError("`stats_json` " + o.stats_json + ": is the `record` file too; choose "
                        "another name");
   }
 }
@@ -365,9 +365,9 @@ Verdict HostCore::Impl::Decide(const net::Environment& frame, double t, bool fir
         std::abs(g.goal_depth - f.goal_depth) > 1e-3)
       LogWarn("match host: the simulator's field is " + std::to_string(g.length) + " x " +
               std::to_string(g.width) + " m (goal " + std::to_string(g.goal_width) + " x " +
-              std::to_string(g.goal_depth) + "), --field " + f.name + " is " +
+              std::to_string(g.goal_depth) + "), `field` " + f.name + " is " +
               std::to_string(f.length) + " x " + std::to_string(f.width) +
-              " m: R plays on --field's geometry");
+              " m: R plays on `field`'s geometry");
   }
   if (m.controller) return m.DecideTeam(*env, t, first, previous, out);
   const auto& ours = m.o.yellow ? env->yellow : env->blue;
@@ -625,8 +625,8 @@ std::string HostCore::OnOperator(std::string_view line) {
     return refuse("not a command (strategy NAME, zone plain|modified)");
   if (arg.empty() || !extra.empty()) return refuse(verb + " takes one argument");
   if (!m.zone)
-    return refuse(m.controller ? "the team plays without a strategy (start it with --strategy S)"
-                         : "one robot plays no strategy (--team-size 3 --strategy S)");
+    return refuse(m.controller ? "the team plays without a strategy (start it with `strategy` S)"
+                         : "one robot plays no strategy (`team_size` 3 `strategy` S)");
   if (verb == "strategy") {
     const team::Strategy* s = m.book.Find(arg);
     if (!s) return refuse("'" + arg + "' is not a strategy (" + m.book.Names() + ")");

@@ -84,13 +84,13 @@ class CameraVision {
     if (cal.field.name != f.name || std::abs(cal.field.length - f.length) > 1e-6 ||
         std::abs(cal.field.width - f.width) > 1e-6)
       throw DataError(o.calibration, "field.name",
-                      "is " + cal.field.name + " but the host plays on " + f.name + " (--field)");
+                      "is " + cal.field.name + " but the host plays on " + f.name + " (`field`)");
     for (std::size_t k = 0; k < cal.robot_team.size(); ++k) {
       const std::string& colour = cal.layout.team_colours[cal.robot_team[k] == 0 ? 0 : 1];
       if (colour != "blue" && colour != "yellow")
         throw DataError(o.calibration, "layout.team_colours",
                         "'" + colour + "' is neither blue nor yellow: the host finds R and O by "
-                        "their team patch's colour (--team)");
+                        "their team patch's colour (`team`)");
       yellow_.push_back(colour == "yellow");
     }
     auto has = [&](bool yellow, std::uint32_t id) {
@@ -101,10 +101,10 @@ class CameraVision {
     if (!has(o.yellow, o.robot))
       throw DataError(o.calibration, "robots",
                       std::string("no ") + (o.yellow ? "yellow" : "blue") + " robot with id " +
-                          std::to_string(o.robot) + " (--team, --robot) to look for");
+                          std::to_string(o.robot) + " (`team`, `robot`) to look for");
     if (!has(!o.yellow, o.opponent))
       LogWarn(o.calibration + ": robots: no " + (o.yellow ? "blue" : "yellow") + " robot with id " +
-              std::to_string(o.opponent) + " (--opponent): R plays solo");
+              std::to_string(o.opponent) + " (`opponent`): R plays solo");
   }
 
   // The next frame into *env and *time (seconds: the video's timestamps or the camera's
@@ -147,7 +147,7 @@ class CameraVision {
     s.video = o.video;
     s.camera = o.camera;
     s.calibration = o.calibration;
-    s.video_flag = "--video";
+    s.video_flag = "`video`";
     return s;
   }
   vision::ObservationSource source_;
@@ -217,11 +217,11 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
   if (o.UsesCamera())
     camera.emplace(o);
   else
-    vision = net::ListenFor("--vision", o.vision);
+    vision = net::ListenFor("`vision`", o.vision);
   std::optional<net::UdpSocket> referee;
-  if (o.referee) referee = net::ListenFor("--referee", *o.referee);
+  if (o.referee) referee = net::ListenFor("`referee`", *o.referee);
   std::optional<net::UdpSocket> operator_commands;
-  if (o.operator_port) operator_commands = net::ListenFor("--operator", *o.operator_port);
+  if (o.operator_port) operator_commands = net::ListenFor("`operator`", *o.operator_port);
   Outputs outputs(o);
   HostCounters& counters = core.counters();
 
@@ -355,11 +355,11 @@ HostResult RunHost(const HostOptions& options, const std::atomic<bool>* stop) {
 
 bool RecordUdpOptions::IsValid(std::string* why) const {
   if (out.empty()) {
-    if (why) *why = "--out is required";
+    if (why) *why = "`out` is required";
     return false;
   }
   if (!(duration >= 0 && duration <= 86400)) {
-    if (why) *why = "--duration must be in [0, 86400] s";
+    if (why) *why = "`duration` must be in [0, 86400] s";
     return false;
   }
   return field.IsValid(why);
@@ -368,7 +368,7 @@ bool RecordUdpOptions::IsValid(std::string* why) const {
 RecordUdpResult RecordUdp(const RecordUdpOptions& options, const std::atomic<bool>* stop) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
-  io::CheckOutputFile(options.out, "--out", {}, options.overwrite);  // before the socket
+  io::CheckOutputFile(options.out, "`out`", {}, options.overwrite);  // before the socket
   HostOptions h;
   h.vision = options.vision;
   h.commands.reset();

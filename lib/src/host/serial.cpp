@@ -84,7 +84,7 @@ bool IsSupportedBaud(int baud) {
 
 SerialPort::SerialPort(const std::string& device, int baud) {
   const speed_t speed = BaudConstant(baud);
-  if (speed == B0) throw UsageError("--baud " + std::to_string(baud) + " is not supported");
+  if (speed == B0) throw UsageError("`baud` " + std::to_string(baud) + " is not supported");
   fd_ = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw DataError(device, "", std::string("cannot open: ") + std::strerror(errno));
   termios t{};

@@ -122,7 +122,7 @@ void RequireRows(const Dataset& dataset, const std::string& path, int min_classe
     throw DataError(path, "/y",
                     "every row is " + std::string(LabelClassName(static_cast<LabelClass>(only))) +
                         ": a model needs rows of at least " + std::to_string(min_classes) +
-                        " classes (label sweep_ball or block frames, or raise --none-ratio)");
+                        " classes (label sweep_ball or block frames, or raise `none_ratio`)");
   }
 }
 

@@ -126,7 +126,7 @@ void CheckOutputFile(const std::string& path, std::string_view flag,
   }
   const auto st = StatOf(path);
   if (st && S_ISDIR(st->st_mode)) Refuse(flag, path, "is a folder; give a file name");
-  if (st && !overwrite) Refuse(flag, path, "already exists; add --overwrite to replace it");
+  if (st && !overwrite) Refuse(flag, path, "already exists; add `overwrite` to replace it");
   std::string folder = FolderOf(path);
   if (create_folder && !StatOf(folder)) folder = ExistingAncestor(folder);
   RequireWritableFolder(folder, flag, path);

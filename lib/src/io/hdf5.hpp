@@ -108,7 +108,7 @@ TypeInfo TypeOf() {
   } else if constexpr (std::is_same_v<T, std::uint64_t>) {
     return {H5T_NATIVE_UINT64, H5T_STD_U64LE, H5T_INTEGER, false, 8, "uint64"};
   } else {
-    static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
+    static_assert(!std::is_same_v<T, T>, "unsupported HDF5 element type");  // dependent: fails only here
   }
 }
 

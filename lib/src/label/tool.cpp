@@ -203,7 +203,7 @@ class Runner {
   LabelToolResult Finish() {
     if (o_.view_only && !session_.saved()) {
       LogWarn("edits were not saved (the labels folder is not writable); run again with "
-              "--labels FILE to keep labels elsewhere");
+              "`labels` FILE to keep labels elsewhere");
     }
     result_.labels = session_.labels();
     result_.mean_draw_ms = draws_ ? 1000.0 * draw_seconds_ / static_cast<double>(draws_) : 0.0;
@@ -228,9 +228,9 @@ bool LabelToolOptions::IsValid(std::string* why) const {
     return false;
   };
   if (log_path.empty()) return fail("no game log given");
-  if (annotator.empty()) return fail("--annotator must not be empty");
-  if (!(key_delay >= 0.0 && key_delay <= 60.0)) return fail("--key-delay must be in [0, 60] s");
-  if (start_frame < 0) return fail("--frame must be >= 0");
+  if (annotator.empty()) return fail("`annotator` must not be empty");
+  if (!(key_delay >= 0.0 && key_delay <= 60.0)) return fail("`key_delay` must be in [0, 60] s");
+  if (start_frame < 0) return fail("`frame` must be >= 0");
   if (!(fps >= 1.0 && fps <= 1000.0)) return fail("fps must be in [1, 1000]");
   std::string w;
   if (!window.IsValid(&w)) return fail(w);
@@ -261,15 +261,15 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
   if (options.keys_path.empty()) {
     const char* display = std::getenv("DISPLAY");
     if (!display || !*display)
-      throw UsageError("no display ($DISPLAY is unset): the window cannot open; use --keys FILE "
-                       "(with --render DIR for pictures) for scripted use without a display");
+      throw UsageError("no display ($DISPLAY is unset): the window cannot open; use `keys` FILE "
+                       "(with `render` DIR for pictures) for scripted use without a display");
   }
   if (!options.keys_path.empty()) io::RequireInputFile(options.keys_path, "key file", /*allow_pipe=*/true);
-  if (!options.render_dir.empty()) io::CheckOutputFolder(options.render_dir, "--render");
+  if (!options.render_dir.empty()) io::CheckOutputFolder(options.render_dir, "`render`");
   const io::GameLog log = io::ReadGameLog(options.log_path);
   io::RequireFrames(log, options.log_path);
   if (options.start_frame >= log.num_frames()) {
-    LogWarn("--frame " + std::to_string(options.start_frame) + " is past the log's last frame " +
+    LogWarn("`frame` " + std::to_string(options.start_frame) + " is past the log's last frame " +
             std::to_string(log.num_frames() - 1) + "; opening there");
   }
   const std::string labels_path =
@@ -286,7 +286,7 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
     }
     o.view_only = true;
     LogWarn(folder + " is not writable (" + io::OsReason(errno) +
-            "): viewing only, edits are not saved; give --labels FILE to keep labels elsewhere");
+            "): viewing only, edits are not saved; give `labels` FILE to keep labels elsewhere");
   }
   std::optional<LabelsLock> lock;
   if (!o.view_only) lock.emplace(labels_path);
@@ -300,7 +300,7 @@ bool AutoLabelOptions::IsValid(std::string* why) const {
     return false;
   }
   if (home_team != 0 && home_team != 1) {
-    if (why) *why = "--home-team must be 0 or 1";
+    if (why) *why = "`home_team` must be 0 or 1";
     return false;
   }
   return teacher.IsValid(why);
@@ -326,7 +326,7 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
       } catch (const DataError& e) {
         throw DataError(r.labels_path, e.field(),
                         "cannot be read, so it may hold a person's labels; refusing to replace "
-                        "it (pass --force to replace it): " + std::string(e.what()));
+                        "it (pass `force` to replace it): " + std::string(e.what()));
       }
       std::size_t person = 0;
       std::string who;
@@ -340,7 +340,7 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
         throw DataError(r.labels_path, "intervals",
                         "holds " + std::to_string(person) + " labels by " + who +
                             " (not the teacher); refusing to overwrite a person's labels "
-                            "(review them in soty-label, or pass --force)");
+                            "(review them in soty-label, or pass `force`)");
     }
     const auto [home, opponent] = rules::HomeAndOpponent(log.header, options.home_team, log_path);
     io::LabelSet labels = rules::TeachLabels(log, home, opponent, options.teacher);
@@ -363,7 +363,7 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
 
 bool ExportOptions::IsValid(std::string* why) const {
   if (log_path.empty() || csv_path.empty()) {
-    if (why) *why = "export needs a game log and --csv FILE";
+    if (why) *why = "export needs a game log and `csv` FILE";
     return false;
   }
   return true;
@@ -374,7 +374,7 @@ std::int64_t ExportLabelsCsv(const ExportOptions& options) {
   if (!options.IsValid(&why)) throw UsageError(why);
   const std::string labels_path = io::LabelsPathFor(options.log_path);
   const std::string inputs[] = {options.log_path, labels_path};
-  io::CheckOutputFile(options.csv_path, "--csv", inputs, options.overwrite);
+  io::CheckOutputFile(options.csv_path, "`csv`", inputs, options.overwrite);
   const io::GameLog log = io::ReadGameLog(options.log_path);
   io::RequireFrames(log, options.log_path);
   if (!fs::exists(labels_path))

@@ -95,19 +95,15 @@ IrReadings SenseIr(const Pose& self, double robot_size, std::span<const Pose> ob
 }
 
 bool FirmwareDef::IsValid(std::string* why) const {
+  if (!opt::CheckAll(*this, why, "firmware: ")) return false;
   auto fail = [&](const char* m) {
     if (why) *why = m;
     return false;
   };
-  if (!(align_tolerance > 0 && align_tolerance < realign_angle && realign_angle < kPi))
+  if (!(align_tolerance < realign_angle))
     return fail("firmware: need 0 < align_tolerance < realign_angle < pi");
-  if (!(arrive_distance > 0 && near_distance >= arrive_distance))
+  if (!(near_distance >= arrive_distance))
     return fail("firmware: need 0 < arrive_distance <= near_distance");
-  if (!(turn_gain > 0 && steer_gain >= 0)) return fail("firmware: gains must be positive");
-  if (!(min_speed > 0)) return fail("firmware: min_speed must be positive");
-  if (!(avoid_trigger > 0 && avoid_turn_min > 0 && avoid_turn_min < kAvoidTurnMax &&
-        avoid_run > 0 && avoid_timeout > 0))
-    return fail("firmware: avoidance parameters must be positive (avoid_turn_min < 120 deg)");
   return true;
 }
 
@@ -297,14 +293,7 @@ WheelSpeeds Firmware::Update(const Pose& pose, const IrReadings& ir, double dt) 
   return Drive(dir, speed, error);
 }
 
-void FirmwareDef::Hash(Hasher& h) const {
-  static_assert(sizeof(FirmwareDef) == 96, "FirmwareDef changed: hash the new field here");
-  h.F64(align_tolerance).F64(realign_angle).F64(arrive_distance).F64(near_distance);
-  h.F64(turn_gain).F64(steer_gain).F64(min_speed).F64(avoid_trigger).F64(avoid_turn_min);
-  h.F64(avoid_run).F64(avoid_timeout);
-  // Only when on, so that every log before it keeps its UUID.
-  if (finish_moves) h.Str("finish_moves");
-}
+void FirmwareDef::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 LeagueHardware HardwareOf(const FieldGeometry& field) {
   LeagueHardware h;  // mirosot96: the paper's golf ball and robots

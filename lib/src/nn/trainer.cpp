@@ -105,27 +105,7 @@ std::optional<Loss> LossFromName(std::string_view name) {
 }
 
 bool TrainOptions::IsValid(std::string* why) const {
-  if (layer_sizes.size() < 2) return Fail(why, "layers: need at least an input and an output layer");
-  for (int s : layer_sizes)
-    if (s < 1) return Fail(why, "layers: every layer needs at least 1 neuron");
-  if (!std::isfinite(slope) || slope <= 0.0) return Fail(why, "slope: must be > 0");
-  if (!std::isfinite(learning_rate) || learning_rate <= 0.0)
-    return Fail(why, "learning_rate: must be > 0");
-  if (!std::isfinite(momentum) || momentum < 0.0 || momentum >= 1.0)
-    return Fail(why, "momentum: must be in [0, 1)");
-  if (epochs < 1) return Fail(why, "epochs: must be >= 1");
-  if (batch_size < 1) return Fail(why, "batch_size: must be >= 1 (1 = online SGD)");
-  if (loss != Loss::kMse && loss != Loss::kCrossEntropy)
-    return Fail(why, "loss: must be mse or cross_entropy");
-  if (!std::isfinite(validation_fraction) || validation_fraction < 0.0 ||
-      validation_fraction >= 1.0)
-    return Fail(why, "validation_fraction: must be in [0, 1)");
-  if (patience < 0) return Fail(why, "patience: must be >= 0 (0 = no early stop)");
-  if (!std::isfinite(weight_decay) || weight_decay < 0.0)
-    return Fail(why, "weight_decay: must be >= 0");
-  if (!std::isfinite(std_floor) || std_floor <= 0.0) return Fail(why, "std_floor: must be > 0");
-  if (!std::isfinite(threshold) || threshold <= 0.0 || threshold >= 1.0)
-    return Fail(why, "threshold: must be in (0, 1)");
+  if (!opt::CheckAll(*this, why)) return false;
   if (!feature_names.empty() &&
       feature_names.size() != static_cast<std::size_t>(layer_sizes.front()))
     return Fail(why, "feature_names: " + std::to_string(feature_names.size()) +
@@ -217,8 +197,8 @@ void RequireNotCollapsed(const Mlp& net, const RowMatrix& X, const RowMatrix& T,
   if (spread(Y) < kSpread) {
     throw ComputationError(
         "training collapsed to a constant model (every row gives the same outputs; kept epoch " +
-        std::to_string(epoch) + "): the steps were too large; lower the learning rate (--lr) or "
-        "the momentum (--momentum)");
+        std::to_string(epoch) + "): the steps were too large; lower the learning rate (`learning_rate`) or "
+        "the momentum (`momentum`)");
   }
 }
 
@@ -302,8 +282,8 @@ TrainResult Train(const RowMatrix& X, const RowMatrix& T, std::span<const int> c
                      static_cast<double>(n_train);
     if (!std::isfinite(rec.train_loss) || !std::isfinite(m.params[0]))
       throw ComputationError("training diverged at epoch " + std::to_string(epoch) +
-                             " (the loss is not finite); lower the learning rate (--lr) or the "
-                             "momentum (--momentum)");
+                             " (the loss is not finite); lower the learning rate (`learning_rate`) or the "
+                             "momentum (`momentum`)");
     rec.val_loss = nan;
     rec.val_accuracy = nan;
     if (n_val > 0) {

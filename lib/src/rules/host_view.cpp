@@ -18,20 +18,7 @@ Scene PredictScene(const FieldGeometry& field, const Scene& scene, double horizo
   return s;
 }
 
-bool HostView::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(std::isfinite(vision_latency) && vision_latency >= 0.0 && vision_latency <= 1.0))
-    return fail("--vision-latency must be in [0, 1] s");
-  if (!(std::isfinite(link_latency) && link_latency >= 0.0 && link_latency <= 1.0))
-    return fail("--link-latency must be in [0, 1] s");
-  if (!(std::isfinite(ball_radius) && ball_radius > 0.0 && std::isfinite(robot_size) &&
-        robot_size > 0.0))
-    return fail("ball_radius and robot_size must be finite and > 0 m");
-  return true;
-}
+bool HostView::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 std::int64_t HostSceneFrame(const HostView& view, std::int64_t frame, double frame_period) {
   const auto lag = static_cast<std::int64_t>(std::lround(view.vision_latency / frame_period));

@@ -53,29 +53,14 @@ double ReadinessParams::EffectiveKeepMargin() const {
 }
 
 bool ReadinessParams::IsValid(std::string* why) const {
-  constexpr double kPi = std::numbers::pi;
-  if (!(sweep_ready_angle > 0.0 && sweep_ready_angle <= kPi))
-    return Fail(why, "sweep_ready_angle must lie in (0, pi] rad");
-  if (!(sweep_keep_angle >= sweep_ready_angle && sweep_keep_angle <= kPi))
-    return Fail(why, "sweep_keep_angle must lie in [sweep_ready_angle, pi] rad");
-  if (!std::isfinite(sweep_goal_side)) return Fail(why, "sweep_goal_side must be finite (m)");
-  if (!std::isfinite(block_goal_side)) return Fail(why, "block_goal_side must be finite (m)");
-  if (!std::isfinite(block_clearance)) return Fail(why, "block_clearance must be finite (m)");
-  if (!(std::isfinite(keep_margin) && keep_margin >= 0.0))
-    return Fail(why, "keep_margin must be finite and >= 0 m");
-  if (!(std::isfinite(position_noise) && position_noise >= 0.0 && position_noise <= 0.05))
-    return Fail(why, "position_noise must lie in [0, 0.05] m");
+  if (!opt::CheckAll(*this, why)) return false;
+  if (!(sweep_keep_angle >= sweep_ready_angle))
+    return Fail(why, "`sweep_keep_angle` must be >= `sweep_ready_angle`, not " +
+                         opt::Num(sweep_keep_angle) + " < " + opt::Num(sweep_ready_angle));
   return true;
 }
 
-bool BlockPointParams::IsValid(std::string* why) const {
-  if (!(std::isfinite(distance) && distance > 0.0))
-    return Fail(why, "block distance must be finite and > 0 m");
-  if (!(std::isfinite(gap) && gap >= 0.0)) return Fail(why, "block gap must be finite and >= 0 m");
-  if (!(std::isfinite(turn_time) && turn_time >= 0.0))
-    return Fail(why, "block turn time must be finite and >= 0 s");
-  return true;
-}
+bool BlockPointParams::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 double SweepAngle(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot) {
   const Vec2 away = ball - field.GoalCentre(side);
@@ -134,17 +119,8 @@ bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Ve
          SegmentDistance(ball, robot, block_point) >= params.block_clearance - loosen;
 }
 
-void ReadinessParams::Hash(Hasher& h) const {
-  static_assert(sizeof(ReadinessParams) == 56, "ReadinessParams changed: hash the new field here");
-  h.F64(sweep_ready_angle).F64(sweep_keep_angle).F64(sweep_goal_side).F64(block_goal_side);
-  h.F64(block_clearance).F64(keep_margin);
-  if (position_noise != 0.0) h.Str("position_noise").F64(position_noise);  // old UUIDs stay
-}
+void ReadinessParams::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
-void BlockPointParams::Hash(Hasher& h) const {
-  static_assert(sizeof(BlockPointParams) == 24,
-                "BlockPointParams changed: hash the new field here");
-  h.F64(distance).F64(gap).F64(turn_time);
-}
+void BlockPointParams::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty::rules

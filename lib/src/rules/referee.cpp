@@ -8,29 +8,7 @@
 
 namespace soty::rules {
 
-bool RefereeDef::IsValid(std::string* why) const {
-  auto fail = [&](const char* m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(duration > 0 && duration <= 86400)) return fail("referee: duration must be in (0, 86400] s");
-  if (!(restart_pause >= 0 && restart_pause <= 60))
-    return fail("referee: restart_pause must be in [0, 60] s");
-  if (!(stuck_time > 0)) return fail("referee: stuck_time must be positive");
-  if (!(stuck_radius > 0)) return fail("referee: stuck_radius must be positive");
-  if (!(kickoff_distance > 0 && free_ball_distance > 0))
-    return fail("referee: placement distances must be positive");
-  if (first_kickoff_team != 0 && first_kickoff_team != 1)
-    return fail("referee: first_kickoff_team must be 0 or 1");
-  if (!(solo_margin >= 0.05 && solo_margin <= 0.3 && solo_min_gap > 0 && solo_min_gap <= 0.5))
-    return fail("referee: solo_margin must be in [0.05, 0.3] m and solo_min_gap in (0, 0.5] m");
-  if (!(crowd_time > 0 && crowd_time <= 60 && goal_kick_time > 0 && goal_kick_time <= 60))
-    return fail("referee: crowd_time and goal_kick_time must be in (0, 60] s");
-  if (!(placement_jitter >= 0 && placement_jitter <= 0.02 && heading_jitter >= 0 &&
-        heading_jitter <= 0.5))
-    return fail("referee: jitter must be in [0, 0.02] m and [0, 0.5] rad");
-  return true;
-}
+bool RefereeDef::IsValid(std::string* why) const { return opt::CheckAll(*this, why, "referee: "); }
 
 Hands::~Hands() = default;
 
@@ -223,13 +201,6 @@ void Referee::Update(const PitchState& state, Hands& hands) {
   }
 }
 
-void RefereeDef::Hash(Hasher& h) const {
-  static_assert(sizeof(RefereeDef) == 128, "RefereeDef changed: hash the new field here");
-  h.F64(duration).F64(restart_pause).F64(stuck_time).F64(stuck_radius).F64(kickoff_distance);
-  h.F64(free_ball_distance).I64(first_kickoff_team).F64(placement_jitter).F64(heading_jitter);
-  h.Bool(solo_scatter).F64(solo_margin).F64(solo_min_gap).U64(seed);
-  // The fouls only when on, so that every configuration made before them keeps its UUID.
-  if (fouls) h.Str("fouls").F64(crowd_time).F64(goal_kick_time);
-}
+void RefereeDef::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty::rules

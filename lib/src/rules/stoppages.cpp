@@ -5,11 +5,7 @@
 
 namespace soty::rules {
 
-bool StoppageParams::IsValid(std::string* why) const {
-  if (std::isfinite(restart_seconds) && restart_seconds >= 0.0) return true;
-  if (why != nullptr) *why = "restart_seconds must be finite and >= 0 s";
-  return false;
-}
+bool StoppageParams::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 std::vector<bool> PlayableFrames(const io::GameLog& log, const StoppageParams& params) {
   // Frame times are sums of a float period: a frame exactly restart_seconds after the event

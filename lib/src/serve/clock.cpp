@@ -15,13 +15,13 @@ bool PaceOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!(speed == 0 || (speed >= 0.01 && speed <= 10000)))
-    return fail("--speed must be max or in [0.01, 10000] (game seconds per wall second)");
+    return fail("`speed` must be max or in [0.01, 10000] (game seconds per wall second)");
   if (speed == 0 && !lockstep)
-    return fail("--speed max needs --lockstep: without it nothing paces the frames");
+    return fail("`speed` max needs `lockstep`: without it nothing paces the frames");
   if (lockstep && !clients[0] && !clients[1])
-    return fail("--clients: lockstep needs at least one client (blue, yellow)");
+    return fail("`clients`: lockstep needs at least one client (blue, yellow)");
   if (!(timeout >= 0.001 && timeout <= 60))
-    return fail("--lockstep-timeout must be in [0.001, 60] s");
+    return fail("`lockstep_timeout` must be in [0.001, 60] s");
   if (!(repeat >= 0.001 && repeat <= 10))
     return fail("lockstep: the first frame's repeat period must be in [0.001, 10] s");
   return true;
@@ -123,7 +123,7 @@ std::optional<double> ParseSpeed(const std::string& text, std::string* why) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v <= 0) {
-    if (why) *why = "--speed: '" + text + "' is not max or a positive number";
+    if (why) *why = "`speed`: '" + text + "' is not max or a positive number";
     return std::nullopt;
   }
   return v;
@@ -138,13 +138,13 @@ std::optional<std::array<bool, 2>> ParseClients(const std::string& text, std::st
     ++n;
     const int t = item == "blue" ? 0 : item == "yellow" ? 1 : -1;
     if (t < 0 || c[t]) {
-      if (why) *why = "--clients: '" + text + "' is not blue, yellow or blue,yellow";
+      if (why) *why = "`clients`: '" + text + "' is not blue, yellow or blue,yellow";
       return std::nullopt;
     }
     c[t] = true;
   }
   if (n == 0) {
-    if (why) *why = "--clients: give blue, yellow or blue,yellow";
+    if (why) *why = "`clients`: give blue, yellow or blue,yellow";
     return std::nullopt;
   }
   return c;

@@ -20,7 +20,7 @@ std::optional<net::Datagram> ReceiveTeamPacket(net::UdpSocket& in, std::span<std
       if (gate.repeats() == 20)  // a second at the default period
         LogInfo(
             "serve: lockstep: still waiting for a client's first command; the first frame "
-            "goes out again until every client of --clients answered it");
+            "goes out again until every client of `clients` answered it");
     }
     std::chrono::microseconds wait = gate.Remaining(now, kSlice);
     if (now >= end)
@@ -60,7 +60,7 @@ ServeGames::ServeGames(const ServeOptions& o, const sim::WorldDef& world_def,
   recorder_ =
       std::make_unique<ServeRecorder>(o.referee, world_def.field, world_def.frame_period, robots);
   recorder_->CheckPaths();
-  placements_ = net::ListenFor("--placement", o.referee.placement);
+  placements_ = net::ListenFor("`placement`", o.referee.placement);
   referee_ = std::make_unique<ServeReferee>(o.referee, world_def);
   recorder_->Open(0, referee_->game_seed(), SeriesNotes(o, 0, referee_->game_seed()));
   LogInfo("serve: referee commands to " + o.referee.commands_to[0].ToString() +

@@ -24,14 +24,14 @@ bool ServeRefereeOptions::IsValid(std::string* why) const {
   };
   std::string sub;
   if (!rules.IsValid(&sub)) return fail(sub);
-  if (enabled && commands_to.empty()) return fail("--referee-to: at least one destination");
+  if (enabled && commands_to.empty()) return fail("`referee_to`: at least one destination");
   if (!(placement_time >= 0 && placement_time <= 60 && goal_placement_time >= 0 &&
         goal_placement_time <= 60))
-    return fail("--placement-time must be in [0, 60] s of game time");
-  if (!(stop_time >= 0 && stop_time <= 60)) return fail("--stop-time must be in [0, 60] s");
-  if (games < 1 || games > 100000) return fail("--games must be in [1, 100000]");
+    return fail("`placement_time` must be in [0, 60] s of game time");
+  if (!(stop_time >= 0 && stop_time <= 60)) return fail("`stop_time` must be in [0, 60] s");
+  if (games < 1 || games > 100000) return fail("`games` must be in [1, 100000]");
   if (!enabled && (games > 1 || !record_dir.empty()))
-    return fail("--games and --record need the built-in referee (--referee)");
+    return fail("`games` and `record` need the built-in referee (`referee`)");
   return true;
 }
 
@@ -217,11 +217,11 @@ void ServeRecorder::CheckPaths() const {
   if (o_.record_dir.empty()) return;
   std::error_code ec;
   if (fs::exists(o_.record_dir, ec) && !fs::is_directory(o_.record_dir, ec))
-    throw UsageError("--record " + o_.record_dir + " exists and is not a folder");
+    throw UsageError("`record` " + o_.record_dir + " exists and is not a folder");
   if (!o_.overwrite)
     for (int g = 0; g < o_.games; ++g) {
       const std::string p = game::RecordPath(o_.record_dir, g, o_.games);
-      if (fs::exists(p, ec)) throw UsageError(p + " exists; pass --overwrite to replace it");
+      if (fs::exists(p, ec)) throw UsageError(p + " exists; pass `overwrite` to replace it");
     }
   fs::create_directories(o_.record_dir, ec);
   if (ec) throw DataError(o_.record_dir, "", "cannot create the folder: " + ec.message());

@@ -29,22 +29,22 @@ bool ServeOptions::IsValid(std::string* why) const {
   };
   std::string sub;
   if (!field.IsValid(&sub)) return fail("field: " + sub);
-  if (vision.empty()) return fail("--vision: at least one destination");
+  if (vision.empty()) return fail("`vision`: at least one destination");
   if (blue_robots < 0 || blue_robots > 3 || yellow_robots < 0 || yellow_robots > 3 ||
       blue_robots + yellow_robots < 1)
-    return fail("--blue and --yellow must be in 0..3, at least one robot in all");
-  if (!(frame_rate >= 1 && frame_rate <= 1000)) return fail("--rate must be in [1, 1000] Hz");
-  if (!(duration >= 0 && duration <= 86400)) return fail("--duration must be in [0, 86400] s");
+    return fail("`blue` and `yellow` must be in 0..3, at least one robot in all");
+  if (!(frame_rate >= 1 && frame_rate <= 1000)) return fail("`rate` must be in [1, 1000] Hz");
+  if (!(duration >= 0 && duration <= 86400)) return fail("`duration` must be in [0, 86400] s");
   if (!(max_wheel_speed >= 0 && max_wheel_speed <= 5))
-    return fail("--max-wheel-speed must be in [0, 5] m/s (0: the field preset's robot)");
+    return fail("`max_wheel_speed` must be in [0, 5] m/s (0: the field preset's robot)");
   if (!(wheel_radius > 0 && wheel_radius < 0.5))
-    return fail("--wheel-radius must be in (0, 0.5) m");
+    return fail("`wheel_radius` must be in (0, 0.5) m");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, 0.0); !p.empty())
     return fail(p);
   if (!pace.IsValid(&sub)) return fail(sub);
   if (pace.lockstep &&
       ((pace.clients[0] && blue_robots == 0) || (pace.clients[1] && yellow_robots == 0)))
-    return fail("--clients: lockstep waits for a team that has no robot (--blue, --yellow)");
+    return fail("`clients`: lockstep waits for a team that has no robot (`blue`, `yellow`)");
   if (!referee.IsValid(&sub)) return fail(sub);
   return true;
 }
@@ -88,7 +88,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
   }
   world.PlaceBall({0, 0});
 
-  net::UdpSocket in = net::ListenFor("--commands", o.commands);
+  net::UdpSocket in = net::ListenFor("`commands`", o.commands);
   ServeGames games(o, def, specs);
   net::UdpSocket out;
   std::vector<std::uint8_t> buffer(net::kMaxDatagram + 1);

@@ -7,37 +7,12 @@
 
 namespace soty::sim {
 
-namespace {
 
-std::string Range(const char* flag, double v, const char* range, const char* unit) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "%s must be in %s%s (got %g)", flag, range, unit, v);
-  return buf;
-}
-
-}  // namespace
-
-bool SensingDef::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(std::isfinite(camera_period) && camera_period >= 0 && camera_period <= kMaxCameraPeriod))
-    return fail(Range("--camera-period", camera_period, "[0, 1]", " s"));
-  if (!(std::isfinite(vision_latency) && vision_latency >= 0 &&
-        vision_latency <= kMaxVisionLatency))
-    return fail(Range("--vision-latency", vision_latency, "[0, 1]", " s"));
-  if (!(std::isfinite(frame_drop) && frame_drop >= 0 && frame_drop <= kMaxFrameDrop))
-    return fail(Range("--frame-drop", frame_drop, "[0, 0.9]", ""));
-  return true;
-}
+bool SensingDef::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 void SensingDef::Hash(Hasher& h) const {
-  static_assert(sizeof(SensingDef) == 32, "SensingDef changed: hash the new field here");
-  h.Str("sensing").F64(camera_period).F64(vision_latency).F64(frame_drop);
-  // Only when on, so that the logs of the sensing conditions keep the UUIDs they had.
-  if (control_on_frames) h.Str("control_on_frames");
-  if (track_odometry) h.Str("track_odometry");
+  h.Str("sensing");
+  opt::HashAll(*this, h);
 }
 
 Camera::Camera(const SensingDef& def, double frame_period, std::uint64_t seed)

@@ -89,15 +89,15 @@ RobotDef RobotDef::Preset(const FieldGeometry& field) {
 }
 
 std::string CameraNoiseProblem(double position_noise, double heading_noise) {
-  auto range = [](const char* flag, double v, double max, const char* unit) {
+  auto range = [](const char* option, double v, double max, const char* unit) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s must be in [0, %g] %s (got %g)", flag, max, unit, v);
+    std::snprintf(buf, sizeof buf, "`%s` must be in [0, %g] %s (got %g)", option, max, unit, v);
     return std::string(buf);
   };
   if (!(std::isfinite(position_noise) && position_noise >= 0 && position_noise <= kMaxPositionNoise))
-    return range("--position-noise", position_noise, kMaxPositionNoise, "m");
+    return range("position_noise", position_noise, kMaxPositionNoise, "m");
   if (!(std::isfinite(heading_noise) && heading_noise >= 0 && heading_noise <= kMaxHeadingNoise))
-    return range("--heading-noise", heading_noise, kMaxHeadingNoise, "rad");
+    return range("heading_noise", heading_noise, kMaxHeadingNoise, "rad");
   return "";
 }
 
@@ -588,39 +588,8 @@ void World::SetHeld(bool held) { impl_->held = held; }
 bool World::held() const { return impl_->held; }
 std::int64_t World::ball_rescues() const { return impl_->ball_rescues; }
 
-void RobotDef::Hash(Hasher& h) const {
-  static_assert(sizeof(RobotDef) == 56, "RobotDef changed: hash the new field here");
-  h.F64(max_wheel_speed).F64(max_wheel_acceleration).F64(mass);
-  // The motor's response and braking (issue 15) only when they differ from the drive before
-  // them (braking at the acceleration limit, every command met), so that the games of that
-  // drive keep the UUIDs they had, and scripts/make-datasets.sh regenerates the shipped data.
-  if (max_wheel_deceleration != max_wheel_acceleration || wheel_linear_speed != 0.0 ||
-      wheel_peak_speed != 0.0 || wheel_peak_command != 0.0) {
-    h.Str("motor").F64(max_wheel_deceleration).F64(wheel_linear_speed);
-    h.F64(wheel_peak_speed).F64(wheel_peak_command);
-  }
-}
+void RobotDef::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
-void WorldDef::Hash(Hasher& h) const {
-  static_assert(sizeof(WorldDef) == 432, "WorldDef changed: hash the new field here");
-  field.Hash(h);
-  h.F64(frame_period).I64(substeps).I64(velocity_iterations).I64(position_iterations);
-  h.F64(ball_radius).F64(ball_mass).F64(ball_rolling_drag).F64(ball_linear_damping);
-  h.F64(ball_restitution).F64(ball_friction).F64(robot_size).F64(wheel_track);
-  h.F64(robot_friction).F64(position_noise).F64(heading_noise).U64(seed);
-  // Issue 15's contact and link model only when it differs from the world before it (one
-  // restitution for walls and robots, a rolling ball, no wheel slip, no link delay): the
-  // games of that world keep their UUIDs (see RobotDef::Hash).
-  if (ball_robot_restitution != ball_restitution || ball_sliding_deceleration != 0.0 ||
-      turn_efficiency != 1.0 || command_delay != 0.0) {
-    h.Str("contacts").F64(ball_robot_restitution).F64(ball_sliding_deceleration);
-    h.F64(ball_roll_fraction).F64(turn_efficiency).F64(command_delay);
-  }
-  // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
-  if (!sensing.IsIdeal()) sensing.Hash(h);
-  // "/2": the encoders count the wheels as the body moved them (since 2026-12-23).
-  if (encoder_pose) h.Str("encoder_pose/3").F64(encoder_mismatch);
-  firmware.Hash(h);
-}
+void WorldDef::Hash(Hasher& h) const { opt::HashAll(*this, h); }
 
 }  // namespace soty::sim

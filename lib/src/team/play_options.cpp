@@ -13,9 +13,9 @@ bool TeamPlayOptions::IsValid(int team_size, bool controllers, std::string* why)
   };
   const bool strategies = !strategy.empty() || !opponent_strategy.empty();
   if (team_size == 1 && strategies)
-    return fail("--strategy and --opponent-strategy need --team-size 3");
+    return fail("`strategy` and `opponent_strategy` need `team_size` 3");
   if (controllers && strategies)
-    return fail("--strategy and --opponent-strategy make the controllers: not with controllers");
+    return fail("`strategy` and `opponent_strategy` make the controllers: not with controllers");
   return true;
 }
 

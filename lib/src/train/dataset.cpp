@@ -20,23 +20,7 @@
 
 namespace soty::train {
 
-bool DatasetOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!std::isfinite(none_ratio) || none_ratio < 0.0)
-    return fail("--none-ratio must be a finite number >= 0");
-  if (home_team != 0 && home_team != 1) return fail("--home-team must be 0 or 1");
-  std::string stop;
-  if (!stoppage.IsValid(&stop)) return fail("stoppage: " + stop);
-  std::string sit;
-  if (!situation.IsValid(&sit)) return fail("situation parameters: " + sit);
-  if (!(std::isfinite(position_noise) && position_noise >= 0.0))
-    return fail("--position-noise must be a finite number >= 0 m");
-  if (!host_view.IsValid(why)) return false;
-  return true;
-}
+bool DatasetOptions::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 std::int64_t& ClassCounts::operator[](LabelClass c) {
   switch (c) {

@@ -134,13 +134,7 @@ std::string LogEvaluationToJson(const LogEvaluation& e) {
   return stats::JsonLine(j);
 }
 
-bool LogEvaluationOptions::IsValid(std::string* why) const {
-  DatasetOptions d;
-  d.home_team = home_team;
-  d.situation = situation;
-  d.stoppage = stoppage;
-  return d.IsValid(why);
-}
+bool LogEvaluationOptions::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
 LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
                           const io::LabelSet* labels, const LogEvaluationOptions& options,

@@ -51,13 +51,13 @@ bool ExportOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (prefix.empty()) return fail("--name must not be empty");
-  if (prefix.size() > 40) return fail("--name must be at most 40 characters");
+  if (prefix.empty()) return fail("`name` must not be empty");
+  if (prefix.size() > 40) return fail("`name` must be at most 40 characters");
   if (!(std::isalpha(static_cast<unsigned char>(prefix[0])) || prefix[0] == '_'))
-    return fail("--name '" + prefix + "' must start with a letter or '_' (a C identifier)");
+    return fail("`name` '" + prefix + "' must start with a letter or '_' (a C identifier)");
   for (char c : prefix)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
-      return fail("--name '" + prefix + "' may hold only letters, digits and '_' (a C identifier)");
+      return fail("`name` '" + prefix + "' may hold only letters, digits and '_' (a C identifier)");
   return true;
 }
 

@@ -20,28 +20,14 @@ bool FitOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
+  if (!train.IsValid(why)) return false;
   const auto& l = train.layer_sizes;
-  if (l.size() < 2) return fail("--layers needs at least an input and an output layer");
-  for (int s : l)
-    if (s < 1) return fail("--layers: every layer needs at least one neuron");
   if (l.front() != kNumSituationVariables)
-    return fail("--layers must start with " + std::to_string(kNumSituationVariables) +
+    return fail("`layer_sizes` must start with " + std::to_string(kNumSituationVariables) +
                 " (the situation variables), not " + std::to_string(l.front()));
   if (l.back() != 2)
-    return fail("--layers must end with 2 (sweep_ball, block), not " + std::to_string(l.back()));
-  if (!(train.slope > 0.0) || !std::isfinite(train.slope)) return fail("--slope must be > 0");
-  if (!(train.learning_rate > 0.0) || !std::isfinite(train.learning_rate))
-    return fail("--lr must be > 0");
-  if (!(train.momentum >= 0.0 && train.momentum < 1.0)) return fail("--momentum must be in [0, 1)");
-  if (train.epochs <= 0) return fail("--epochs must be > 0");
-  if (train.batch_size < 1) return fail("--batch must be >= 1");
-  if (!(train.validation_fraction >= 0.0 && train.validation_fraction < 1.0))
-    return fail("--val-split must be in [0, 1)");
-  if (train.patience < 0) return fail("--patience must be >= 0 (0 = no early stop)");
-  if (!(train.threshold > 0.0 && train.threshold < 1.0))
-    return fail("--threshold must be in (0, 1)");
-  std::string inner;
-  if (!train.IsValid(&inner)) return fail(inner);
+    return fail("`layer_sizes` must end with 2 (sweep_ball, block), not " +
+                std::to_string(l.back()));
   return true;
 }
 

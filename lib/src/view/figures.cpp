@@ -145,15 +145,15 @@ bool FigureOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(std::isfinite(from) && from >= 0.0)) return fail("--from must be a time >= 0 s");
-  if (to && !(std::isfinite(*to) && *to > from)) return fail("--to must be later than --from");
+  if (!(std::isfinite(from) && from >= 0.0)) return fail("`from` must be a time >= 0 s");
+  if (to && !(std::isfinite(*to) && *to > from)) return fail("`to` must be later than `from`");
   if (!(mark_period > 0.0 && std::isfinite(mark_period)))
-    return fail("--mark-every must be a positive number of seconds");
+    return fail("`mark_every` must be a positive number of seconds");
   if (!(pixels_per_metre >= 50.0 && pixels_per_metre <= 5000.0))
-    return fail("--scale must be in [50, 5000] px/m");
-  if (plot_width < 400 || plot_width > 10000) return fail("--plot-width must be in [400, 10000] px");
+    return fail("`scale` must be in [50, 5000] px/m");
+  if (plot_width < 400 || plot_width > 10000) return fail("`plot_width` must be in [400, 10000] px");
   if (panel_height < 120 || panel_height > 2000)
-    return fail("--panel-height must be in [120, 2000] px");
+    return fail("`panel_height` must be in [120, 2000] px");
   return true;
 }
 
@@ -168,7 +168,7 @@ FrameRange SelectFrames(const io::GameLog& log, const FigureOptions& options) {
   const std::int64_t first = first_it - log.time.begin();
   const std::int64_t last = (last_it - log.time.begin()) - 1;
   if (n < 2 || last - first < 1) {
-    throw UsageError("--from " + Seconds(options.from, 2) + " s --to " + Seconds(to, 2) +
+    throw UsageError("`from` " + Seconds(options.from, 2) + " s `to` " + Seconds(to, 2) +
                      " s selects fewer than two frames; the log runs from " +
                      Seconds(n ? log.time.front() : 0.0, 2) + " s to " + Seconds(end, 2) + " s (" +
                      std::to_string(n) + " frames)");
@@ -366,7 +366,7 @@ cv::Mat RenderStatusFrame(const io::GameLog& log, std::int64_t frame,
 
 std::int64_t WriteFramePngs(const io::GameLog& log, const std::string& dir, int every,
                             const ViewOptions& options) {
-  if (every < 1) throw UsageError("--render-every must be at least 1");
+  if (every < 1) throw UsageError("`render_every` must be at least 1");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw DataError(dir, "", "cannot create the folder: " + ec.message());
@@ -396,9 +396,9 @@ bool HaveDisplay() {
 void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
               const std::string& title) {
   if (!HaveDisplay())
-    throw UsageError("--view needs a display ($DISPLAY is not set); use --render DIR to write "
+    throw UsageError("`view` needs a display ($DISPLAY is not set); use `render` DIR to write "
                      "the frames as PNG instead");
-  if (!(speed > 0.0 && std::isfinite(speed))) throw UsageError("--speed must be positive");
+  if (!(speed > 0.0 && std::isfinite(speed))) throw UsageError("`speed` must be positive");
   const std::int64_t n = log.num_frames();
   if (n == 0) return;
   using Clock = std::chrono::steady_clock;
@@ -440,7 +440,7 @@ void ShowGame(const io::GameLog& log, const ViewOptions& options, double speed,
     cv::destroyWindow(title);
   } catch (const cv::Exception& e) {
     throw UnavailableError(std::string("the replay window failed (OpenCV): ") + e.what() +
-                           "; use --render DIR to write the frames as PNG instead");
+                           "; use `render` DIR to write the frames as PNG instead");
   }
 }
 

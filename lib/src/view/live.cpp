@@ -66,12 +66,12 @@ LiveStrategyController::LiveStrategyController(std::unique_ptr<team::ZoneControl
       report_(report) {
   std::string why;
   if (!inner_) throw UsageError("live view: no controller to wrap");
-  if (!(options_.speed > 0.0)) throw UsageError("--speed must be positive");
+  if (!(options_.speed > 0.0)) throw UsageError("`speed` must be positive");
   if (!options_.view.IsValid(&why)) throw UsageError("view: " + why);
   if (book_.strategies.empty()) throw UsageError("live view: no strategies to switch between");
   if (options_.window) {
     if (!HaveDisplay())
-      throw UsageError("--view needs a display ($DISPLAY is not set)");
+      throw UsageError("`view` needs a display ($DISPLAY is not set)");
     cv::namedWindow(options_.title, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   }
   log_.header = std::move(header);

@@ -23,15 +23,15 @@ bool CalibrateOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (video.empty() && camera < 0) return fail("give a VIDEO file or --camera N");
-  if (!video.empty() && camera >= 0) return fail("give a VIDEO file or --camera N, not both");
-  if (out.empty()) return fail("--out: required");
-  if (frame < 0) return fail("--frame: must be >= 0");
-  if (!FieldGeometry::FromName(field_name)) return fail("--field: unknown preset");
-  if (robots < 1 || robots > 3) return fail("--robots: in [1, 3]");
-  if (!(focal >= 0.0 && std::isfinite(focal))) return fail("--focal: must be >= 0 pixels");
+  if (video.empty() && camera < 0) return fail("give a VIDEO file or `camera` N");
+  if (!video.empty() && camera >= 0) return fail("give a VIDEO file or `camera` N, not both");
+  if (out.empty()) return fail("`out`: required");
+  if (frame < 0) return fail("`frame`: must be >= 0");
+  if (!FieldGeometry::FromName(field_name)) return fail("`field`: unknown preset");
+  if (robots < 1 || robots > 3) return fail("`robots`: in [1, 3]");
+  if (!(focal >= 0.0 && std::isfinite(focal))) return fail("`focal`: must be >= 0 pixels");
   if (!(max_reprojection_error > 0.0 && std::isfinite(max_reprojection_error)))
-    return fail("--max-reprojection-error: must be > 0 pixels");
+    return fail("`max_reprojection_error`: must be > 0 pixels");
   return true;
 }
 
@@ -519,7 +519,7 @@ PositionUncertainty Uncertainty(const CameraModel& cam, const std::vector<cv::Po
 std::string OtherPresets(const std::string& name) {
   std::string s;
   for (const char* p : {"mirosot96", "vss3v3"})
-    if (name != p) s += (s.empty() ? "--field " : " or --field ") + std::string(p);
+    if (name != p) s += (s.empty() ? "`field` " : " or `field` ") + std::string(p);
   return s;
 }
 
@@ -554,7 +554,7 @@ Calibration CalibrationSession::Solve(const CalibrateOptions& o, double* rms) {
                         " field: reprojection error " + buf + ". Is it another field (" +
                         OtherPresets(m.field.name) +
                         ")? Otherwise a mark was clicked in the wrong place or order (u undoes)" +
-                        (o.distortion ? "" : ", or the lens bends the lines (--distortion)"));
+                        (o.distortion ? "" : ", or the lens bends the lines (`distortion`)"));
   };
   CameraModel cam = FitCamera(object, image, w, h, o, &m.clicks_rms);
   *rms = m.clicks_rms;
@@ -661,7 +661,7 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
   if (!o.IsValid(&why)) throw UsageError(why);
   std::error_code ec;
   if (!o.overwrite && std::filesystem::exists(o.out, ec))
-    throw DataError(o.out, "", "exists (pass --overwrite to replace it)");
+    throw DataError(o.out, "", "exists (pass `overwrite` to replace it)");
   const std::string source = o.video.empty() ? "camera " + std::to_string(o.camera) : o.video;
   if (!o.video.empty() && !std::filesystem::is_regular_file(o.video, ec))
     throw DataError(o.video, "", "no such file");
@@ -689,7 +689,7 @@ CalibrateSummary RunCalibration(const CalibrateOptions& o) {
   if (o.robots > static_cast<int>(layout.id_colours.size()))
     throw DataError(o.layout, "layout.id_colours",
                     "names " + std::to_string(layout.id_colours.size()) +
-                        " id colours, fewer than --robots " + std::to_string(o.robots));
+                        " id colours, fewer than `robots` " + std::to_string(o.robots));
   CalibrationSession session(*FieldGeometry::FromName(o.field_name), layout, o.robots, image);
   cv::Mat shown;
   try {

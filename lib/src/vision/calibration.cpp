@@ -451,7 +451,7 @@ void WriteCalibration(const std::string& path, const Calibration& c, bool overwr
   if (!c.IsValid(&why)) throw UsageError("calibration to write: " + why);
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec))
-    throw DataError(path, "", "exists (pass --overwrite to replace it)");
+    throw DataError(path, "", "exists (pass `overwrite` to replace it)");
   const std::string tmp = path + ".tmp";
   try {
     cv::FileStorage fs(tmp, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);

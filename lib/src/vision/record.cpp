@@ -35,8 +35,8 @@ bool VideoRecordOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!Source().IsValid(why)) return false;
-  if (out.empty()) return fail("--out: required");
-  if (max_frames < 0) return fail("--max-frames: must be >= 0");
+  if (out.empty()) return fail("`out`: required");
+  if (max_frames < 0) return fail("`max_frames`: must be >= 0");
   return true;
 }
 
@@ -45,7 +45,7 @@ VideoRecordSummary RecordVideo(const VideoRecordOptions& o) {
   if (!o.IsValid(&why)) throw UsageError(why);
   std::error_code ec;
   if (!o.overwrite && std::filesystem::exists(o.out, ec))
-    throw DataError(o.out, "", "exists (pass --overwrite to replace it)");
+    throw DataError(o.out, "", "exists (pass `overwrite` to replace it)");
   ObservationSource source(o.Source());
   const Calibration& cal = source.calibration();
 

@@ -312,23 +312,23 @@ bool RenderOptions::IsValid(std::string* why) const {
     return false;
   };
   if (width < 64 || height < 48 || width > 4096 || height > 4096)
-    return fail("--width, --height: must be in [64, 4096] x [48, 4096] pixels");
+    return fail("`width`, `height`: must be in [64, 4096] x [48, 4096] pixels");
   if (!(camera_height > 0.3 && camera_height < 20.0))
-    return fail("--camera-height: in (0.3, 20) m");
-  if (!(tilt_deg >= 0.0 && tilt_deg < 60.0)) return fail("--tilt: in [0, 60) degrees");
-  if (!(focal >= 0.0 && std::isfinite(focal))) return fail("--focal: must be >= 0 pixels");
-  if (!(margin >= 0.0 && margin < 0.5)) return fail("--margin: in [0, 0.5)");
-  if (!(std::abs(k1) < 1.0 && std::abs(k2) < 1.0)) return fail("--k1, --k2: in (-1, 1)");
-  if (!(vignetting >= 0.0 && vignetting <= 0.9)) return fail("--vignetting: in [0, 0.9]");
-  if (!(gradient >= 0.0 && gradient <= 0.9)) return fail("--gradient: in [0, 0.9]");
-  if (!(flicker >= 0.0 && flicker <= 0.5)) return fail("--flicker: in [0, 0.5]");
-  if (!(flicker_hz >= 0.0 && std::isfinite(flicker_hz))) return fail("--flicker-hz: >= 0");
-  if (!(noise >= 0.0 && noise <= 50.0)) return fail("--noise: in [0, 50] grey levels");
-  if (!(exposure >= 0.0 && exposure <= 0.1)) return fail("--exposure: in [0, 0.1] s");
-  if (blur_samples < 1 || blur_samples > 64) return fail("--blur-samples: in [1, 64]");
-  if (codec != "mjpg" && codec != "ffv1") return fail("--codec: mjpg or ffv1");
-  if (quality < 1 || quality > 100) return fail("--quality: in [1, 100]");
-  if (!(start >= 0.0 && duration >= 0.0)) return fail("--start, --duration: must be >= 0 s");
+    return fail("`camera_height`: in (0.3, 20) m");
+  if (!(tilt_deg >= 0.0 && tilt_deg < 60.0)) return fail("`tilt`: in [0, 60) degrees");
+  if (!(focal >= 0.0 && std::isfinite(focal))) return fail("`focal`: must be >= 0 pixels");
+  if (!(margin >= 0.0 && margin < 0.5)) return fail("`margin`: in [0, 0.5)");
+  if (!(std::abs(k1) < 1.0 && std::abs(k2) < 1.0)) return fail("`k1`, `k2`: in (-1, 1)");
+  if (!(vignetting >= 0.0 && vignetting <= 0.9)) return fail("`vignetting`: in [0, 0.9]");
+  if (!(gradient >= 0.0 && gradient <= 0.9)) return fail("`gradient`: in [0, 0.9]");
+  if (!(flicker >= 0.0 && flicker <= 0.5)) return fail("`flicker`: in [0, 0.5]");
+  if (!(flicker_hz >= 0.0 && std::isfinite(flicker_hz))) return fail("`flicker_hz`: >= 0");
+  if (!(noise >= 0.0 && noise <= 50.0)) return fail("`noise`: in [0, 50] grey levels");
+  if (!(exposure >= 0.0 && exposure <= 0.1)) return fail("`exposure`: in [0, 0.1] s");
+  if (blur_samples < 1 || blur_samples > 64) return fail("`blur_samples`: in [1, 64]");
+  if (codec != "mjpg" && codec != "ffv1") return fail("`codec`: mjpg or ffv1");
+  if (quality < 1 || quality > 100) return fail("`quality`: in [1, 100]");
+  if (!(start >= 0.0 && duration >= 0.0)) return fail("`start`, `duration`: must be >= 0 s");
   return true;
 }
 
@@ -381,7 +381,7 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
   std::error_code ec;
   for (const std::string& p : {video_path, truth_path, calibration_path})
     if (!p.empty() && !o.overwrite && std::filesystem::exists(p, ec))
-      throw DataError(p, "", "exists (pass --overwrite to replace it)");
+      throw DataError(p, "", "exists (pass `overwrite` to replace it)");
 
   // Frames [first, last).
   const double t_start = log.time[0] + o.start;
@@ -391,7 +391,7 @@ RenderSummary RenderVideo(const io::GameLog& log, const std::string& video_path,
   if (o.duration > 0.0)
     last = std::lower_bound(log.time.begin(), log.time.end(), t_start + o.duration - 1e-9) -
            log.time.begin();
-  if (first >= last) throw UsageError("--start, --duration: no frame of the log in that range");
+  if (first >= last) throw UsageError("`start`, `duration`: no frame of the log in that range");
   summary.first_log_frame = first;
 
   const double fps = 1.0 / log.header.frame_period;

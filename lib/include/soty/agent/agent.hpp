@@ -9,6 +9,7 @@
 #include <string>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/agent/action.hpp"
 #include "soty/agent/params.hpp"
 #include "soty/features/play.hpp"
@@ -60,8 +61,8 @@ struct AgentConfig {
   ActionParams actions;          ///< the six actions' run-time parameters
   SupervisorParams supervisor;   ///< kick-off, free ball, stuck detection
   InterventionParams intervention;  ///< the intervention module (with a model only)
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -113,3 +114,58 @@ class Agent {
 };
 
 }  // namespace soty::agent
+
+namespace soty {
+
+template <>
+struct opt::Table<agent::AgentConfig> {
+  using S = agent::AgentConfig;
+  // Only when on, so that logs without prediction keep the UUIDs they had before it existed.
+  static constexpr bool Predicts(const S& a) { return a.predict; }
+  // IsValid adds: robot_size below half the field's width, ball_radius below half its goal.
+  static constexpr std::array kEntries = {
+      opt::Sub<&S::field>("field", "The field the agent plays on"),
+      opt::Custom<S>(
+          "side", "The goal this agent defends",
+          [](const S& a, Hasher& h) { h.I64(static_cast<int>(a.side)); },
+          [](const S& a, std::string* why) {
+            if (a.side == Side::kNegX || a.side == Side::kPosX) return true;
+            if (why) *why = "`side` must be kNegX or kPosX";
+            return false;
+          }),
+      opt::Real(&S::max_speed, "max_speed", "m/s", opt::Above(0), "The robot's top speed"),
+      opt::Real(&S::robot_size, "robot_size", "m", opt::Above(0), "Side of the square robot")
+          .Unchecked(),
+      opt::Real(&S::ball_radius, "ball_radius", "m", opt::Above(0), "The ball's radius")
+          .Unchecked(),
+      opt::Custom<S>(
+          "intervention_threshold", "Intervene above this output (unset: the model's)",
+          [](const S& a, Hasher& h) {
+            h.Bool(a.intervention_threshold.has_value())
+                .F64(a.intervention_threshold.value_or(0.0));
+          },
+          [](const S& a, std::string* why) {
+            if (!a.intervention_threshold || (*a.intervention_threshold > 0.0 &&
+                                               *a.intervention_threshold <= 1.0))
+              return true;
+            if (why)
+              *why = opt::RangeMessage("", "intervention_threshold", opt::OpenLo(0, 1), "",
+                                       *a.intervention_threshold);
+            return false;
+          }),
+      opt::Int(&S::min_hold_frames, "min_hold_frames", "", opt::AtLeast(0),
+               "Frames the final selection holds an action"),
+      opt::Real(&S::aggression, "aggression", "", opt::Closed(0, 1), "The team's style"),
+      opt::Group<S>("predict", &Predicts, 2),
+      opt::Bool(&S::predict, "predict", "Predict forward by the frame's age and the link")
+          .NoHash(),
+      opt::Real(&S::link_latency, "link_latency", "s", opt::Closed(0, 1),
+                "The link's latency the prediction covers"),
+      opt::Sub<&S::actions>("actions", "The six actions' run-time parameters"),
+      opt::Sub<&S::supervisor>("supervisor", "Kick-off, free ball, stuck detection"),
+      opt::Sub<&S::intervention>("intervention", "The intervention module"),
+  };
+};
+static_assert(opt::Covers<agent::AgentConfig>());
+
+}  // namespace soty

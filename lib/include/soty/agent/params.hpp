@@ -4,6 +4,7 @@
 #include <string>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/rules/readiness.hpp"
 
@@ -117,8 +118,8 @@ struct ActionParams {
   /// a run in progress. Off by default: every action here is a move to a destination.
   bool exit_on_switch = false;
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -152,8 +153,8 @@ struct SupervisorParams {
   /// (velocity estimates restart).
   double teleport_distance = 0.10;
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -174,10 +175,128 @@ struct InterventionParams {
   /// ones the model was trained on.
   SituationParams situation;
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
 
 }  // namespace soty::agent
+
+namespace soty {
+
+template <>
+struct opt::Table<agent::ActionParams> {
+  using S = agent::ActionParams;
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::shoot_post_margin, "shoot_post_margin", "m", opt::AtLeast(0),
+                "The goal mouth of the shoot condition narrowed by this at each post"),
+      opt::Real(&S::shoot_keep_margin, "shoot_keep_margin", "m", opt::AnyFinite(),
+                "The same while shooting (<= shoot_post_margin)"),
+      opt::Real(&S::shoot_max_distance, "shoot_max_distance", "m", opt::Above(0),
+                "Farthest robot-ball distance of a shot"),
+      opt::Real(&S::shoot_overshoot, "shoot_overshoot", "m", opt::AtLeast(0),
+                "Where a shot's run ends behind the goal line"),
+      opt::Int(&S::shoot_level, "shoot_level", "", opt::Level(), "Velocity level of a shot"),
+      opt::Real(&S::intercept_speed_fraction, "intercept_speed_fraction", "",
+                opt::OpenLo(0, 1), "Share of the run speed assumed in eq. 1"),
+      opt::Real(&S::intercept_max_time, "intercept_max_time", "s", opt::Above(0),
+                "Latest meeting point trusted"),
+      opt::Real(&S::intercept_cone, "intercept_cone", "rad", opt::Closed(0, kPi),
+                "Cone around the line to the opponent's goal the internal motive intercepts in"),
+      opt::Real(&S::intercept_near, "intercept_near", "m", opt::AtLeast(0),
+                "Nearer than this, intercept_ball aims at the ball itself"),
+      opt::Real(&S::intercept_end_clearance, "intercept_end_clearance", "m", opt::AtLeast(0),
+                "No intercept running the ball into the end wall within this"),
+      opt::Real(&S::intercept_cone_keep, "intercept_cone_keep", "rad", opt::AtLeast(0),
+                "The cone's widening while intercepting"),
+      opt::Real(&S::intercept_through, "intercept_through", "m", opt::AtLeast(0),
+                "The run goes this far past the meeting point"),
+      opt::Int(&S::intercept_level, "intercept_level", "", opt::Level(),
+               "Velocity level of intercept_ball"),
+      opt::Real(&S::behind_distance, "behind_distance", "m", opt::Above(0),
+                "Ball centre to the point behind the ball"),
+      opt::Real(&S::detour_clearance, "detour_clearance", "m", opt::Above(0),
+                "Closest pass in front of the ball before detouring"),
+      opt::Real(&S::lead_max_time, "lead_max_time", "s", opt::AtLeast(0),
+                "Farthest ahead the ball is predicted"),
+      opt::Real(&S::push_lateral_tolerance, "push_lateral_tolerance", "m", opt::Above(0),
+                "Lined up: within this of the push line"),
+      opt::Real(&S::push_along_tolerance, "push_along_tolerance", "m", opt::AtLeast(0),
+                "Lined up: at most behind_distance plus this from the ball"),
+      opt::Real(&S::push_arrive_distance, "push_arrive_distance", "m", opt::AtLeast(0),
+                "Within this of the target the robot pushes on"),
+      opt::Real(&S::dribble_through, "dribble_through", "m", opt::Above(0),
+                "How far beyond the ball the dribble runs"),
+      opt::Int(&S::position_level, "position_level", "", opt::Level(),
+               "Velocity level of position_to_shoot"),
+      opt::Real(&S::sweep_through, "sweep_through", "m", opt::Above(0),
+                "How far beyond the ball the sweeping run ends"),
+      opt::Int(&S::sweep_level, "sweep_level", "", opt::Level(), "Velocity level of sweep_ball"),
+      opt::Sub<&S::block_point>("block_point", "Where the block action stands"),
+      opt::Real(&S::block_engage_distance, "block_engage_distance", "m", opt::AtLeast(0),
+                "A blocking robot drives through a ball nearer than this"),
+      opt::Int(&S::block_level, "block_level", "", opt::Level(), "Velocity level of block"),
+      opt::Real(&S::face_corridor, "face_corridor", "m", opt::AtLeast(0),
+                "The ball is in front of a face within this of the robot's axis"),
+      opt::Real(&S::straight_push_range, "straight_push_range", "m", opt::AtLeast(0),
+                "... and within this along the axis: the robot drives straight on"),
+      opt::Real(&S::straight_push_cone, "straight_push_cone", "rad", opt::Closed(0, kPi),
+                "... if the axis points within this of the push direction"),
+      opt::Real(&S::arrive_distance, "arrive_distance", "m", opt::Above(0),
+                "Arrived within this of the destination"),
+      opt::Real(&S::wall_margin, "wall_margin", "m", opt::AtLeast(0),
+                "Clearance kept from the walls for destinations"),
+      opt::Bool(&S::allow_backwards, "allow_backwards",
+                "Drive backwards when the destination lies behind"),
+      opt::Bool(&S::avoid_obstacles, "avoid_obstacles",
+                "IR obstacle avoidance for position_to_shoot and block"),
+      opt::Bool(&S::exit_on_switch, "exit_on_switch", "Set the exit bit on a new action"),
+  };
+};
+static_assert(opt::Covers<agent::ActionParams>());
+
+template <>
+struct opt::Table<agent::SupervisorParams> {
+  using S = agent::SupervisorParams;
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::stuck_time, "stuck_time", "s", opt::Above(0),
+                "Time over which a robot that does not move counts as stuck"),
+      opt::Real(&S::stuck_distance, "stuck_distance", "m", opt::Above(0),
+                "Moving less than this over stuck_time is not moving"),
+      opt::Real(&S::stuck_speed_fraction, "stuck_speed_fraction", "", opt::OpenHi(0, 1),
+                "Progress below this share of the commanded speed counts as stuck"),
+      opt::Real(&S::stuck_angle, "stuck_angle", "rad", opt::Above(0),
+                "Turning less than this over stuck_time is not moving"),
+      opt::Real(&S::stuck_min_distance, "stuck_min_distance", "m", opt::AtLeast(0),
+                "Nearer its destination than this a robot has arrived"),
+      opt::Real(&S::backoff_time, "backoff_time", "s", opt::Above(0), "Length of the back-off"),
+      opt::Real(&S::backoff_distance, "backoff_distance", "m", opt::Above(0),
+                "Distance of the back-off"),
+      opt::Int(&S::backoff_level, "backoff_level", "", opt::Closed(1, 7),
+               "Velocity level of the back-off"),
+      opt::Real(&S::backoff_angle, "backoff_angle", "rad", opt::OpenHi(0, kPi / 2),
+                "The back-off runs this far off the straight line back"),
+      opt::Real(&S::defend_distance, "defend_distance", "m", opt::AtLeast(0),
+                "With the ball this near the own goal a stuck robot keeps its place"),
+      opt::Real(&S::teleport_distance, "teleport_distance", "m", opt::Above(0),
+                "A ball jump larger than this is a placement"),
+  };
+};
+static_assert(opt::Covers<agent::SupervisorParams>());
+
+template <>
+struct opt::Table<agent::InterventionParams> {
+  using S = agent::InterventionParams;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::hysteresis, "hysteresis", "", opt::OpenHi(0, 1),
+                "Keep intervening while the disturbance stays above threshold - this"),
+      opt::Sub<&S::readiness>("readiness", "R's readiness for sweep_ball and block"),
+      opt::Sub<&S::situation>("situation", "The situation variables' parameters"),
+  };
+};
+static_assert(opt::Covers<agent::InterventionParams>());
+
+}  // namespace soty

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
 
@@ -70,8 +71,8 @@ struct SituationParams {
   double max_intercept_distance = 1.0;
   /// Window over which velocities are estimated from positions (seconds).
   double velocity_window = 0.1;
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   /// True when still_speed >= 0, max_intercept_distance > 0 and velocity_window > 0 (all
   /// finite); otherwise fills *why (if not null) and returns false.
@@ -134,5 +135,23 @@ std::vector<SituationVector> ComputeSituationTrack(
     std::span<const Vec2> ball, std::span<const Pose> home_poses,
     std::span<const Pose> opponent_poses, std::span<const std::size_t> segment_starts = {},
     const SituationParams& params = {});
+
+}  // namespace soty
+
+namespace soty {
+
+template <>
+struct opt::Table<SituationParams> {
+  using S = SituationParams;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::still_speed, "still_speed", "m/s", opt::AtLeast(0),
+                "Below this speed a robot's moving direction is its heading"),
+      opt::Real(&S::max_intercept_distance, "max_intercept_distance", "m", opt::Above(0),
+                "Cap of the intercept distances"),
+      opt::Real(&S::velocity_window, "velocity_window", "s", opt::Above(0),
+                "Window of the velocity estimates"),
+  };
+};
+static_assert(opt::Covers<SituationParams>());
 
 }  // namespace soty

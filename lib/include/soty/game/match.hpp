@@ -18,6 +18,7 @@
 #include "soty/agent/action.hpp"
 #include "soty/agent/agent.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/nn/model.hpp"
@@ -44,7 +45,7 @@ struct TeamConfig {
   agent::AgentConfig agent;
   /// Sets the robot's top wheel speed and the agent's knowledge of it (m/s).
   void SetTopSpeed(double metres_per_second);
-  /// Feeds every field into `h` (a new field that is not hashed fails to compile).
+  /// Feeds every field into `h` (as its table says: a field missing from the table fails to compile).
   void Hash(Hasher& h) const;
 };
 
@@ -124,9 +125,80 @@ struct GameConfig {
   bool IsValid(std::string* why) const;
   /// Feeds every setting that changes the game into `h`: the seed, solo, sides, both teams,
   /// the model's UUID or the policy's name, the world, the referee and the notes (not where
-  /// the log goes). A new field that is not hashed fails to compile.
+  /// the log goes). A field missing from its table fails to compile.
   void Hash(Hasher& h) const;
 };
+
+}  // namespace soty::game
+
+namespace soty {
+
+template <>
+struct opt::Table<game::TeamConfig> {
+  using S = game::TeamConfig;
+  static constexpr std::array kEntries = {
+      opt::Text(&S::name, "name", "Team name in the log header"),
+      opt::Sub<&S::robot>("robot", "The team's robot"),
+      opt::Sub<&S::agent>("agent", "The team's ASM"),
+  };
+};
+static_assert(opt::Covers<game::TeamConfig>());
+
+/// GameConfig's hash: the version tag, then its fields in this order (IsValid stays by hand:
+/// its rules relate the teams, the world and the referee).
+template <>
+struct opt::Table<game::GameConfig> {
+  using S = game::GameConfig;
+  static constexpr bool Always(const S&) { return true; }
+  // Since the hold of the final selection follows the host's loop rate (RunGame,
+  // rules::DecisionsFor), a host deciding per camera frame plays other games than before.
+  static constexpr bool HoldInSeconds(const S& c) { return c.world.sensing.control_on_frames; }
+  static constexpr std::array kEntries = {
+      opt::Group<S>("soty-sim/2", &Always, 0),
+      opt::Seed(&S::seed, "seed", "Seeds the referee's jitter and the observation noise"),
+      opt::Bool(&S::solo, "solo", "Team 0 plays alone"),
+      opt::Int(&S::first_body_team, "first_body_team", "", opt::Closed(0, 1),
+               "The team whose robot's body is created first")
+          .WhenSet("first_body_team"),
+      // Three a side only: a one-on-one configuration keeps the UUID it had before teams.
+      opt::Custom<S>("team_size", "Robots a team (1 to 3)",
+                     [](const S& c, Hasher& h) {
+                       if (c.team_size != 1)
+                         h.Str("team_size").I64(c.team_size).Str(c.controllers ? c.controller_name
+                                                                               : "");
+                     }),
+      opt::Custom<S>("controllers", "Makes each team's controller (hashed with team_size)",
+                     nullptr),
+      opt::Text(&S::controller_name, "controller_name", "Names the controllers").NoHash(),
+      opt::Custom<S>("teams", "R and O",
+                     [](const S& c, Hasher& h) {
+                       for (std::size_t t = 0; t < (c.solo ? 1u : 2u); ++t) c.teams[t].Hash(h);
+                     }),
+      opt::Custom<S>("model", "Intervention module for team 0 (its UUID is hashed)",
+                     [](const S& c, Hasher& h) {
+                       h.Str(c.model ? c.model->uuid : std::string("none"));
+                     }),
+      opt::Custom<S>("policy", "A rule in place of the model (named by policy_name)", nullptr),
+      opt::Custom<S>("policy_name", "Names the policy",
+                     [](const S& c, Hasher& h) {
+                       h.Str(!c.model && c.policy ? c.policy_name : std::string());
+                     }),
+      opt::Sub<&S::world>("world", "Physics, firmware and the camera"),
+      opt::Group<S>("hold-in-seconds", &HoldInSeconds, 0),
+      opt::Sub<&S::referee>("referee", "Referee settings"),
+      opt::Text(&S::notes, "notes", "Appended to the log header's notes"),
+      opt::Text(&S::record_path, "record_path", "Game log to write").NoHash(),
+      opt::Bool(&S::overwrite, "overwrite", "Allow replacing record_path").NoHash(),
+      opt::Custom<S>("writer", "Appends frames and events to this writer", nullptr),
+      opt::Bool(&S::keep_log, "keep_log", "Keep the whole log in memory").NoHash(),
+      opt::Custom<S>("on_frame", "Called after every frame (watches, does not change)", nullptr),
+  };
+};
+static_assert(opt::Covers<game::GameConfig>());
+
+}  // namespace soty
+
+namespace soty::game {
 
 /// The conditions a game is played in beyond its field (docs/simulator.md, "Sensing" and "The
 /// paper preset"), as `soty-record sim` and `soty-play match` take them.

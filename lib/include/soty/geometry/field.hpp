@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/vec2.hpp"
 
 namespace soty {
@@ -55,8 +56,8 @@ struct FieldGeometry {
   /// and drawing: the walls of the field are the segments of this polygon.
   std::vector<Vec2> Outline() const;
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check). The areas are fed only when they differ from
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile. The areas are fed only when they differ from
   /// those of the preset named `name` (AreasOfPreset), so that every configuration made before
   /// they existed keeps its UUID.
   void Hash(Hasher& h) const;
@@ -80,5 +81,52 @@ Vec2 ClipToPlayable(const FieldGeometry& field, Vec2 p, double inset);
 /// True when the ball can still be played: inside the playing area or inside a goal box (a
 /// ball in the goal mouth that is not yet fully past the goal line is no goal yet).
 bool BallPlayable(const FieldGeometry& field, Vec2 ball);
+
+}  // namespace soty
+
+namespace soty {
+
+template <>
+struct opt::Table<FieldGeometry> {
+  using S = FieldGeometry;
+  // The areas only when they differ from the preset's (AreasOfPreset), so that the logs from
+  // before them keep their UUIDs.
+  static bool AreasDiffer(const S& f) {
+    S preset = f;
+    preset.AreasOfPreset();
+    return !(preset == f);
+  }
+  // IsValid checks the field by hand: every limit depends on another dimension.
+  static constexpr std::array kEntries = {
+      opt::Text(&S::name, "name", "Preset name (mirosot96, vss3v3)"),
+      opt::Real(&S::length, "length", "m", opt::Above(0), "Goal line to goal line").Unchecked(),
+      opt::Real(&S::width, "width", "m", opt::Above(0), "Playing area along y").Unchecked(),
+      opt::Real(&S::goal_width, "goal_width", "m", opt::Above(0), "Goal mouth").Unchecked(),
+      opt::Real(&S::goal_depth, "goal_depth", "m", opt::Above(0), "Behind the goal line")
+          .Unchecked(),
+      opt::Real(&S::corner, "corner", "m", opt::AtLeast(0), "Leg of each corner block")
+          .Unchecked(),
+      opt::Real(&S::wall_thickness, "wall_thickness", "m", opt::Above(0), "For drawing and physics")
+          .Unchecked(),
+      opt::Real(&S::centre_circle_radius, "centre_circle_radius", "m", opt::Above(0),
+                "For drawing and kick-off placement")
+          .Unchecked(),
+      opt::Group<S>("areas", &AreasDiffer, 5),
+      opt::Real(&S::goal_area_depth, "goal_area_depth", "m", opt::Above(0), "Goal area depth")
+          .Unchecked(),
+      opt::Real(&S::goal_area_width, "goal_area_width", "m", opt::Above(0), "Goal area width")
+          .Unchecked(),
+      opt::Real(&S::penalty_area_depth, "penalty_area_depth", "m", opt::Above(0),
+                "Penalty area depth")
+          .Unchecked(),
+      opt::Real(&S::penalty_area_width, "penalty_area_width", "m", opt::Above(0),
+                "Penalty area width")
+          .Unchecked(),
+      opt::Real(&S::penalty_mark, "penalty_mark", "m", opt::Above(0),
+                "Goal line to the penalty kick's spot")
+          .Unchecked(),
+  };
+};
+static_assert(opt::Covers<FieldGeometry>());
 
 }  // namespace soty

@@ -28,8 +28,8 @@ void RequireInputFile(const std::string& path, std::string_view what, bool allow
 bool SameFile(const std::string& a, const std::string& b);
 
 /// The rule every command applies to each output before it starts work. `flag` is how the
-/// user named the output ("--out", "--csv"), for the message. Throws UsageError
-/// ("--out ./g.h5: is the input game log g.h5; ...") when `path`
+/// user named the output (an option as `out`, or a flag an app passes), for the message. Throws UsageError
+/// ("`out` ./g.h5: is the input game log g.h5; ...") when `path`
 ///  - is the same file as one of `inputs` (whatever `overwrite` says);
 ///  - is a folder;
 ///  - exists and `overwrite` is false;

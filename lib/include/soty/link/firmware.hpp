@@ -11,6 +11,7 @@
 #include <string>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 
@@ -78,8 +79,8 @@ struct FirmwareDef {
   /// current action"). The newest command received meanwhile is taken when the move ends.
   /// false: a new destination with the same flags updates the move on the fly.
   bool finish_moves = false;
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -139,3 +140,42 @@ class Firmware {
 };
 
 }  // namespace soty::link
+
+namespace soty {
+
+template <>
+struct opt::Table<link::FirmwareDef> {
+  using S = link::FirmwareDef;
+  static constexpr double kPi = 3.14159265358979323846;
+  // IsValid adds: align_tolerance < realign_angle, arrive_distance <= near_distance.
+  static constexpr std::array kEntries = {
+      opt::Real(&S::align_tolerance, "align_tolerance", "rad", opt::Open(0, kPi),
+                "Rotate until aligned to within this"),
+      opt::Real(&S::realign_angle, "realign_angle", "rad", opt::Open(0, kPi),
+                "While running, a larger heading error stops and rotates"),
+      opt::Real(&S::arrive_distance, "arrive_distance", "m", opt::Above(0),
+                "Inside this the robot stops"),
+      opt::Real(&S::near_distance, "near_distance", "m", opt::Above(0),
+                "Inside this a large heading error stops the robot"),
+      opt::Real(&S::turn_gain, "turn_gain", "1/s", opt::Above(0),
+                "Turning wheel speed per rad of error"),
+      opt::Real(&S::steer_gain, "steer_gain", "1/s", opt::AtLeast(0),
+                "Steering correction while running, per rad of error"),
+      opt::Real(&S::min_speed, "min_speed", "m/s", opt::Above(0),
+                "Slowest run and turn wheel speed near the target"),
+      opt::Real(&S::avoid_trigger, "avoid_trigger", "m", opt::Above(0),
+                "A travel-face IR reading at or below this starts avoidance"),
+      opt::Real(&S::avoid_turn_min, "avoid_turn_min", "rad", opt::Open(0, 2 * kPi / 3),
+                "Least turn away from an obstacle"),
+      opt::Real(&S::avoid_run, "avoid_run", "m", opt::Above(0),
+                "Driven forwards after turning away"),
+      opt::Real(&S::avoid_timeout, "avoid_timeout", "s", opt::Above(0),
+                "Longest avoidance manoeuvre"),
+      // Only when on, so that every log before it keeps its UUID.
+      opt::Bool(&S::finish_moves, "finish_moves", "Finish a move before taking the next")
+          .WhenSet("finish_moves"),
+  };
+};
+static_assert(opt::Covers<link::FirmwareDef>());
+
+}  // namespace soty

@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 
+#include "soty/core/options.hpp"
 #include "soty/nn/mlp.hpp"
 #include "soty/nn/model.hpp"
 
@@ -110,3 +111,58 @@ double LossAndGradient(const Mlp& net, const RowMatrix& X, const RowMatrix& T, L
                        Gradients* grad);
 
 }  // namespace soty::nn
+
+namespace soty {
+
+/// The trainer's options (no hash: a model records its options itself). The upper bounds keep
+/// a typing slip from training for hours or diverging: far beyond any setting that trains.
+template <>
+struct opt::Table<nn::TrainOptions> {
+  using S = nn::TrainOptions;
+  static constexpr std::array kEntries = {
+      opt::Custom<S>("layer_sizes", "Neurons per layer, input first", nullptr,
+                     [](const S& t, std::string* why) {
+                       auto fail = [why](const std::string& m) {
+                         if (why) *why = m;
+                         return false;
+                       };
+                       if (t.layer_sizes.size() < 2)
+                         return fail("`layer_sizes` needs at least an input and an output layer");
+                       for (int s : t.layer_sizes)
+                         if (s < 1 || s > 10000)
+                           return fail("`layer_sizes`: every layer needs 1 to 10000 neurons, not " +
+                                       std::to_string(s));
+                       return true;
+                     }),
+      opt::Real(&S::slope, "slope", "", opt::OpenLo(0, 100), "Sigmoid slope a"),
+      opt::Real(&S::learning_rate, "learning_rate", "", opt::OpenLo(0, 1e6), "Learning rate"),
+      opt::Real(&S::momentum, "momentum", "", opt::OpenHi(0, 1), "Momentum"),
+      opt::Int(&S::epochs, "epochs", "", opt::Closed(1, 1000000), "Maximum epochs"),
+      opt::Int(&S::batch_size, "batch_size", "", opt::Closed(1, 100000000),
+               "Rows per update (1 = online SGD)"),
+      opt::Custom<S>("loss", "mse or cross_entropy", nullptr,
+                     [](const S& t, std::string* why) {
+                       if (t.loss == nn::Loss::kMse || t.loss == nn::Loss::kCrossEntropy)
+                         return true;
+                       if (why) *why = "`loss` must be mse or cross_entropy";
+                       return false;
+                     }),
+      opt::Real(&S::validation_fraction, "validation_fraction", "", opt::OpenHi(0, 1),
+                "Share of rows held out"),
+      opt::Int(&S::patience, "patience", "", opt::Closed(0, 1000000),
+               "Epochs without a better val loss (0 = no early stop)"),
+      opt::Real(&S::weight_decay, "weight_decay", "", opt::Closed(0, 1),
+                "L2 coefficient on weights"),
+      opt::Seed(&S::seed, "seed", "Seed of initialisation, split and shuffling"),
+      opt::Real(&S::std_floor, "std_floor", "", opt::OpenLo(0, 1000),
+                "Least normaliser scale, raw input units"),
+      opt::Real(&S::threshold, "threshold", "", opt::Open(0, 1),
+                "Intervention threshold stored in the model"),
+      opt::Custom<S>("feature_names", "Input names (filled in by soty::train::Fit)", nullptr),
+      opt::Custom<S>("output_names", "Output names (filled in by soty::train::Fit)", nullptr),
+      opt::Text(&S::dataset_uuid, "dataset_uuid", "Provenance, copied into the model").NoHash(),
+  };
+};
+static_assert(opt::Covers<nn::TrainOptions>());
+
+}  // namespace soty

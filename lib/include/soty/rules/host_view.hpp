@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "soty/core/options.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 
@@ -45,3 +46,22 @@ struct HostView {
 std::int64_t HostSceneFrame(const HostView& view, std::int64_t frame, double frame_period);
 
 }  // namespace soty::rules
+
+namespace soty {
+
+template <>
+struct opt::Table<rules::HostView> {
+  using S = rules::HostView;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::vision_latency, "vision_latency", "s", opt::Closed(0, 1),
+                "Seconds the agent's camera frames were late"),
+      opt::Bool(&S::predict, "predict", "The agent predicted forward"),
+      opt::Real(&S::link_latency, "link_latency", "s", opt::Closed(0, 1),
+                "Seconds the link took to deliver a command (with predict)"),
+      opt::Real(&S::ball_radius, "ball_radius", "m", opt::OpenLo(0, 1), "The ball's radius"),
+      opt::Real(&S::robot_size, "robot_size", "m", opt::OpenLo(0, 1), "The robot's side"),
+  };
+};
+static_assert(opt::Covers<rules::HostView>());
+
+}  // namespace soty

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
@@ -86,8 +87,7 @@ struct ReadinessParams {
   /// max(keep_margin, NoiseMargin(position_noise)), metres.
   double EffectiveKeepMargin() const;
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table says.
   void Hash(Hasher& h) const;
   /// Angles in (0, pi] with sweep_keep_angle >= sweep_ready_angle; distances finite;
   /// keep_margin >= 0. Fills *why (if not null) on failure.
@@ -103,8 +103,7 @@ struct BlockPointParams {
   /// speed, plus turn_time seconds for turning).
   double gap = 0.12;
   double turn_time = 0.15;  ///< seconds
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table says.
   void Hash(Hasher& h) const;
   /// distance > 0, gap >= 0, turn_time >= 0, all finite. Fills *why on failure.
   bool IsValid(std::string* why) const;
@@ -144,3 +143,44 @@ bool BlockReady(const FieldGeometry& field, Side side, Vec2 ball, Vec2 robot, Ve
                 bool running, const ReadinessParams& params);
 
 }  // namespace soty::rules
+
+namespace soty {
+
+template <>
+struct opt::Table<rules::ReadinessParams> {
+  using S = rules::ReadinessParams;
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::sweep_ready_angle, "sweep_ready_angle", "rad", opt::OpenLo(0, kPi),
+                "Largest goal-ball-R angle at which sweep_ball may start"),
+      opt::Real(&S::sweep_keep_angle, "sweep_keep_angle", "rad", opt::OpenLo(0, kPi),
+                "The same limit while a sweep runs (>= sweep_ready_angle)"),
+      opt::Real(&S::sweep_goal_side, "sweep_goal_side", "m", opt::AnyFinite(),
+                "sweep_ball: R at most this upfield of the ball"),
+      opt::Real(&S::block_goal_side, "block_goal_side", "m", opt::AnyFinite(),
+                "block: R nearer its goal than the ball by at least this"),
+      opt::Real(&S::block_clearance, "block_clearance", "m", opt::AnyFinite(),
+                "block: R's way to the block point passes the ball at least this far off"),
+      opt::Real(&S::keep_margin, "keep_margin", "m", opt::AtLeast(0),
+                "How much the distance limits loosen while an action runs"),
+      opt::Real(&S::position_noise, "position_noise", "m", opt::Closed(0, 0.05),
+                "The camera's position noise the limits allow for (std dev per axis)")
+          .WhenSet("position_noise"),
+  };
+};
+static_assert(opt::Covers<rules::ReadinessParams>());
+
+template <>
+struct opt::Table<rules::BlockPointParams> {
+  using S = rules::BlockPointParams;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::distance, "distance", "m", opt::Above(0),
+                "The block point at least this far out from the own goal centre"),
+      opt::Real(&S::gap, "gap", "m", opt::AtLeast(0), "... and at least this far short of the ball"),
+      opt::Real(&S::turn_time, "turn_time", "s", opt::AtLeast(0),
+                "Seconds for turning, against a ball rolling at the goal"),
+  };
+};
+static_assert(opt::Covers<rules::BlockPointParams>());
+
+}  // namespace soty

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/core/random.hpp"
 #include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
@@ -50,8 +51,8 @@ struct RefereeDef {
   bool fouls = false;
   double crowd_time = 1.0;       ///< seconds, with `fouls`
   double goal_kick_time = 3.0;   ///< seconds, with `fouls`
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -167,3 +168,46 @@ class Referee {
 };
 
 }  // namespace soty::rules
+
+namespace soty {
+
+template <>
+struct opt::Table<rules::RefereeDef> {
+  using S = rules::RefereeDef;
+  static constexpr bool Fouls(const S& r) { return r.fouls; }
+  static constexpr std::array kEntries = {
+      opt::Real(&S::duration, "duration", "s", opt::OpenLo(0, 86400), "Seconds of game time"),
+      opt::Real(&S::restart_pause, "restart_pause", "s", opt::Closed(0, 60),
+                "Robots held still after a placement"),
+      opt::Real(&S::stuck_time, "stuck_time", "s", opt::Above(0),
+                "Seconds without progress before a free ball"),
+      opt::Real(&S::stuck_radius, "stuck_radius", "m", opt::Above(0),
+                "How far the ball must move to count as progress"),
+      opt::Real(&S::kickoff_distance, "kickoff_distance", "m", opt::Above(0),
+                "Ball to the kicker's centre"),
+      opt::Real(&S::free_ball_distance, "free_ball_distance", "m", opt::Above(0),
+                "Ball to each robot's centre at a free ball"),
+      opt::Int(&S::first_kickoff_team, "first_kickoff_team", "", opt::Closed(0, 1),
+               "The team that kicks off first"),
+      opt::Real(&S::placement_jitter, "placement_jitter", "m", opt::Closed(0, 0.02),
+                "Jitter of the placements"),
+      opt::Real(&S::heading_jitter, "heading_jitter", "rad", opt::Closed(0, 0.5),
+                "Jitter of the robots' headings"),
+      opt::Bool(&S::solo_scatter, "solo_scatter", "Solo play: scatter ball and robot"),
+      opt::Real(&S::solo_margin, "solo_margin", "m", opt::Closed(0.05, 0.3),
+                "Solo spots this far from the walls"),
+      opt::Real(&S::solo_min_gap, "solo_min_gap", "m", opt::OpenLo(0, 0.5),
+                "Solo spots: ball to robot centre"),
+      opt::Seed(&S::seed, "seed", "Seeds the placement jitter (derived from the game's)"),
+      // The fouls only when on, so that every configuration made before them keeps its UUID.
+      opt::Group<S>("fouls", &Fouls, 3),
+      opt::Bool(&S::fouls, "fouls", "The goal-area fouls of three a side").NoHash(),
+      opt::Real(&S::crowd_time, "crowd_time", "s", opt::OpenLo(0, 60),
+                "Seconds a goal area may stay crowded"),
+      opt::Real(&S::goal_kick_time, "goal_kick_time", "s", opt::OpenLo(0, 60),
+                "Seconds a goal kick holds the attackers off"),
+  };
+};
+static_assert(opt::Covers<rules::RefereeDef>());
+
+}  // namespace soty

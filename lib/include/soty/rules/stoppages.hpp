@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "soty/core/options.hpp"
 #include "soty/io/gamelog.hpp"
 
 namespace soty::rules {
@@ -39,3 +40,17 @@ std::vector<bool> ObservedFrames(const io::GameLog& log);
 std::vector<std::size_t> PlacementStarts(const io::GameLog& log);
 
 }  // namespace soty::rules
+
+namespace soty {
+
+template <>
+struct opt::Table<rules::StoppageParams> {
+  using S = rules::StoppageParams;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::restart_seconds, "restart_seconds", "s", opt::Closed(0, 60),
+                "Frames this long after a restart still count as a stoppage"),
+  };
+};
+static_assert(opt::Covers<rules::StoppageParams>());
+
+}  // namespace soty

@@ -157,3 +157,53 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
                           int opponent_robot_index, const TeacherOptions& options = {});
 
 }  // namespace soty::rules
+
+namespace soty {
+
+/// The teacher's options (IsValid stays by hand; the table names them for the labs' --set).
+template <>
+struct opt::Table<rules::TeacherOptions> {
+  using S = rules::TeacherOptions;
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr std::array kEntries = {
+      opt::Sub<&S::situation>("situation", "The situation variables' parameters"),
+      opt::Real(&S::block_mouth_margin, "block_mouth_margin", "m", opt::AnyFinite(),
+                "O's line must meet the goal line within the mouth widened by this"),
+      opt::Real(&S::block_opponent_reach, "block_opponent_reach", "m", opt::Above(0),
+                "O close enough to the ball to shoot soon"),
+      opt::Real(&S::block_lead, "block_lead", "m", opt::AnyFinite(),
+                "O nearer the ball than R by at least this"),
+      opt::Real(&S::block_danger_distance, "block_danger_distance", "m", opt::Above(0),
+                "The ball within this of R's goal centre"),
+      opt::Real(&S::block_opponent_angle, "block_opponent_angle", "rad", opt::OpenLo(0, kPi),
+                "O heading at the ball"),
+      opt::Real(&S::sweep_ball_x, "sweep_ball_x", "m", opt::AnyFinite(),
+                "The ball's x in R's frame at most this"),
+      opt::Real(&S::sweep_opponent_reach, "sweep_opponent_reach", "m", opt::Above(0),
+                "O pressing"),
+      opt::Real(&S::sweep_reach, "sweep_reach", "m", opt::Above(0), "R close to the ball"),
+      opt::Real(&S::sweep_lead, "sweep_lead", "m", opt::AnyFinite(),
+                "R no farther from the ball than O plus this"),
+      opt::Real(&S::sweep_danger_distance, "sweep_danger_distance", "m", opt::Above(0),
+                "The ball within this of R's goal centre"),
+      opt::Bool(&S::check_readiness, "check_readiness", "Also require R's readiness"),
+      opt::Sub<&S::readiness>("readiness", "R's readiness limits"),
+      opt::Sub<&S::block_point>("block_point", "Where the block action would stand"),
+      opt::Custom<S>("body", "R's size, wall inset and run speed", nullptr),
+      opt::Real(&S::ball_radius, "ball_radius", "m", opt::Above(0), "The ball's radius"),
+      opt::Real(&S::hysteresis, "hysteresis", "", opt::Closed(0, 1),
+                "While a class holds, its upper limits grow by this fraction"),
+      opt::Real(&S::hysteresis_distance, "hysteresis_distance", "m", opt::AtLeast(0),
+                "While a class holds, its leads and margins loosen by this"),
+      opt::Real(&S::min_interval, "min_interval", "s", opt::AtLeast(0),
+                "Intervals shorter than this are dropped"),
+      opt::Real(&S::merge_gap, "merge_gap", "s", opt::AtLeast(0),
+                "Gaps of at most this between intervals of a class are filled"),
+      opt::Sub<&S::stoppage>("stoppage", "Stoppages are never labelled"),
+      opt::Text(&S::annotator, "annotator", "Written into every interval"),
+      opt::Custom<S>("edited_at", "edited_at of every interval (unset: now)", nullptr),
+  };
+};
+static_assert(opt::Covers<rules::TeacherOptions>());
+
+}  // namespace soty

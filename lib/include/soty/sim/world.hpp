@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/link/command.hpp"
 #include "soty/link/firmware.hpp"
@@ -39,8 +40,8 @@ struct RobotDef {
   void ApplyPreset(const FieldGeometry& field);
   /// The preset's robot; for vss3v3 max_wheel_speed is the command of the peak (1.2 m/s).
   static RobotDef Preset(const FieldGeometry& field);
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   bool IsValid(std::string* why) const;
 };
@@ -91,7 +92,7 @@ struct SensingDef {
   bool track_odometry = false;
   /// True when the host sees every simulation frame at once (the defaults).
   bool IsIdeal() const { return camera_period == 0 && vision_latency == 0 && frame_drop == 0; }
-  /// Feeds every field into `h` (a new field that is not hashed fails to compile).
+  /// Feeds every field into `h` (as its table says: a field missing from the table fails to compile).
   void Hash(Hasher& h) const;
   /// The ranges, each message naming its flag (--camera-period, --vision-latency,
   /// --frame-drop) as every app takes them.
@@ -144,8 +145,8 @@ struct WorldDef {
   SensingDef sensing;                 ///< camera rate, vision latency, dropped frames
   link::FirmwareDef firmware;               ///< the robots' on-board behaviours
 
-  /// Feeds every field into `h` (the configuration UUID of a log); a new field that is not
-  /// hashed fails to compile (a size check).
+  /// Feeds every field into `h` (the configuration UUID of a log), as its table
+  /// (soty::opt::Table, below) says: a field missing from the table fails to compile.
   void Hash(Hasher& h) const;
   double PhysicsStep() const { return frame_period / substeps; }  ///< seconds
   static WorldDef Default() { return WorldDef{}; }
@@ -236,3 +237,143 @@ class World {
 };
 
 }  // namespace soty::sim
+
+namespace soty {
+
+template <>
+struct opt::Table<sim::RobotDef> {
+  using S = sim::RobotDef;
+  // The motor's response and braking (issue 15) only when they differ from the drive before
+  // them (braking at the acceleration limit, every command met), so that the games of that
+  // drive keep the UUIDs they had, and scripts/make-datasets.sh regenerates the shipped data.
+  static constexpr bool Motor(const S& r) {
+    return r.max_wheel_deceleration != r.max_wheel_acceleration || r.wheel_linear_speed != 0.0 ||
+           r.wheel_peak_speed != 0.0 || r.wheel_peak_command != 0.0;
+  }
+  static constexpr std::array kEntries = {
+      opt::Real(&S::max_wheel_speed, "max_wheel_speed", "m/s", opt::OpenLo(0, 10),
+                "Each wheel's top command (velocity level 7)"),
+      opt::Real(&S::max_wheel_acceleration, "max_wheel_acceleration", "m/s^2",
+                opt::OpenLo(0, 100),
+                "Each wheel's limit while speeding up"),
+      opt::Real(&S::mass, "mass", "kg", opt::Above(0), "The robot's mass"),
+      opt::Group<S>("motor", &Motor, 4),
+      opt::Real(&S::max_wheel_deceleration, "max_wheel_deceleration", "m/s^2",
+                opt::OpenLo(0, 100),
+                "Each wheel's limit while slowing down"),
+      opt::Real(&S::wheel_linear_speed, "wheel_linear_speed", "m/s", opt::AtLeast(0),
+                "Commands up to this are met exactly (0: every command)"),
+      opt::Real(&S::wheel_peak_speed, "wheel_peak_speed", "m/s", opt::AtLeast(0),
+                "The motor's top speed"),
+      opt::Real(&S::wheel_peak_command, "wheel_peak_command", "m/s", opt::AtLeast(0),
+                "The command at which wheel_peak_speed is reached"),
+  };
+};
+static_assert(opt::Covers<sim::RobotDef>());
+
+template <>
+struct opt::Table<sim::SensingDef> {
+  using S = sim::SensingDef;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::camera_period, "camera_period", "s", opt::Closed(0, sim::kMaxCameraPeriod),
+                "Seconds between camera frames; the host holds the last one (0: every frame)"),
+      opt::Real(&S::vision_latency, "vision_latency", "s",
+                opt::Closed(0, sim::kMaxVisionLatency),
+                "Seconds from a camera frame being taken to the host having it"),
+      opt::Real(&S::frame_drop, "frame_drop", "", opt::Closed(0, sim::kMaxFrameDrop),
+                "Probability that a camera frame is lost"),
+      opt::Bool(&S::control_on_frames, "control_on_frames",
+                "The host decides only when a camera frame arrives")
+          .WhenSet("control_on_frames"),
+      opt::Bool(&S::track_odometry, "track_odometry", "The host keeps its dead reckoning")
+          .WhenSet("track_odometry"),
+  };
+};
+static_assert(opt::Covers<sim::SensingDef>());
+
+template <>
+struct opt::Table<sim::WorldDef> {
+  using S = sim::WorldDef;
+  // Issue 15's contact and link model only when it differs from the world before it (one
+  // restitution for walls and robots, a rolling ball, no wheel slip, no link delay): the
+  // games of that world keep their UUIDs (see RobotDef).
+  static constexpr bool Contacts(const S& w) {
+    return w.ball_robot_restitution != w.ball_restitution || w.ball_sliding_deceleration != 0.0 ||
+           w.turn_efficiency != 1.0 || w.command_delay != 0.0;
+  }
+  // Only when set, so that the logs of ideal sensing keep the UUIDs they had before it existed.
+  static bool NotIdeal(const S& w) { return !w.sensing.IsIdeal(); }
+  static constexpr bool EncoderPose(const S& w) { return w.encoder_pose; }
+  // IsValid checks these by hand (ranges that depend on the field and the robot size).
+  static constexpr std::array kEntries = {
+      opt::Sub<&S::field>("field", "The field preset"),
+      opt::Real(&S::frame_period, "frame_period", "s", opt::OpenLo(0, 0.1),
+                "Seconds per frame (camera and host rate)")
+          .Unchecked(),
+      opt::Int(&S::substeps, "substeps", "", opt::Closed(1, 64), "Physics steps per frame")
+          .Unchecked(),
+      opt::Int(&S::velocity_iterations, "velocity_iterations", "", opt::AtLeast(1),
+               "Box2D solver iterations per step")
+          .Unchecked(),
+      opt::Int(&S::position_iterations, "position_iterations", "", opt::AtLeast(1),
+               "Box2D solver iterations per step")
+          .Unchecked(),
+      opt::Real(&S::ball_radius, "ball_radius", "m", opt::Above(0), "The ball's radius")
+          .Unchecked(),
+      opt::Real(&S::ball_mass, "ball_mass", "kg", opt::Above(0), "The ball's mass").Unchecked(),
+      opt::Real(&S::ball_rolling_drag, "ball_rolling_drag", "m/s^2", opt::AtLeast(0),
+                "Constant rolling deceleration")
+          .Unchecked(),
+      opt::Real(&S::ball_linear_damping, "ball_linear_damping", "1/s", opt::AtLeast(0),
+                "Speed-proportional loss")
+          .Unchecked(),
+      opt::Real(&S::ball_restitution, "ball_restitution", "", opt::Closed(0, 1),
+                "Ball against the walls")
+          .Unchecked(),
+      opt::Real(&S::ball_friction, "ball_friction", "", opt::AtLeast(0),
+                "Coulomb coefficient at contacts")
+          .Unchecked(),
+      opt::Real(&S::robot_size, "robot_size", "m", opt::Above(0), "Side of the square robot")
+          .Unchecked(),
+      opt::Real(&S::wheel_track, "wheel_track", "m", opt::Above(0),
+                "Distance between the wheels (at most 1.5 robot_size)")
+          .Unchecked(),
+      opt::Real(&S::robot_friction, "robot_friction", "", opt::AtLeast(0),
+                "Coulomb coefficient at contacts")
+          .Unchecked(),
+      opt::Real(&S::position_noise, "position_noise", "m", opt::Closed(0, sim::kMaxPositionNoise),
+                "Std dev of observed x and y (ball, robots)")
+          .Unchecked(),
+      opt::Real(&S::heading_noise, "heading_noise", "rad", opt::Closed(0, sim::kMaxHeadingNoise),
+                "Std dev of observed robot headings")
+          .Unchecked(),
+      opt::Seed(&S::seed, "seed", "Seeds the observation noise (derived from the game's)"),
+      opt::Group<S>("contacts", &Contacts, 5),
+      opt::Real(&S::ball_robot_restitution, "ball_robot_restitution", "", opt::Closed(0, 1),
+                "Ball against robots")
+          .Unchecked(),
+      opt::Real(&S::ball_sliding_deceleration, "ball_sliding_deceleration", "m/s^2",
+                opt::Closed(0, 100), "Deceleration of a sliding ball (0: it rolls at once)")
+          .Unchecked(),
+      opt::Real(&S::ball_roll_fraction, "ball_roll_fraction", "", opt::OpenLo(0, 1),
+                "The slide ends at this fraction of the speed")
+          .Unchecked(),
+      opt::Real(&S::turn_efficiency, "turn_efficiency", "", opt::OpenLo(0, 1),
+                "The turn rate the wheels give over the ideal one")
+          .Unchecked(),
+      opt::Real(&S::command_delay, "command_delay", "s", opt::Closed(0, 1),
+                "Seconds the link takes to deliver a command")
+          .Unchecked(),
+      opt::Sub<&S::sensing>("sensing", "Camera rate, vision latency, dropped frames", &NotIdeal),
+      // "/3": the encoders count the wheels as the body moved them (since 2026-12-23).
+      opt::Group<S>("encoder_pose/3", &EncoderPose, 2),
+      opt::Bool(&S::encoder_pose, "encoder_pose", "Poses from the wheel encoders").NoHash(),
+      opt::Real(&S::encoder_mismatch, "encoder_mismatch", "", opt::Closed(-0.2, 0.2),
+                "Relative error of the encoders' wheel count")
+          .Unchecked(),
+      opt::Sub<&S::firmware>("firmware", "The robots' on-board behaviours"),
+  };
+};
+static_assert(opt::Covers<sim::WorldDef>());
+
+}  // namespace soty

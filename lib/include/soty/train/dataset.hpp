@@ -101,3 +101,25 @@ nn::RowMatrix EncodeTargets(std::span<const LabelClass> y);
 nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X);
 
 }  // namespace soty::train
+
+namespace soty {
+
+template <>
+struct opt::Table<train::DatasetOptions> {
+  using S = train::DatasetOptions;
+  static constexpr std::array kEntries = {
+      opt::Real(&S::none_ratio, "none_ratio", "", opt::Closed(0, 1000),
+                "Unlabelled frames sampled as none per sweep_ball/block row (0 = none)"),
+      opt::Seed(&S::seed, "seed", "Seed of the none sampling"),
+      opt::Int(&S::home_team, "home_team", "", opt::Closed(0, 1), "Team (0 or 1) whose robot is R"),
+      opt::Bool(&S::skip_stoppages, "skip_stoppages", "Leave out the frames in stoppages"),
+      opt::Sub<&S::stoppage>("stoppage", "What counts as a stoppage"),
+      opt::Sub<&S::situation>("situation", "The situation variables' parameters"),
+      opt::Real(&S::position_noise, "position_noise", "m", opt::Closed(0, 0.05),
+                "The logs' camera noise (std dev per axis)"),
+      opt::Sub<&S::host_view>("host_view", "The scene the agent acted on"),
+  };
+};
+static_assert(opt::Covers<train::DatasetOptions>());
+
+}  // namespace soty

@@ -82,3 +82,18 @@ std::string LogEvaluationToJson(const LogEvaluation& e);
 void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::string& title);
 
 }  // namespace soty::train
+
+namespace soty {
+
+template <>
+struct opt::Table<train::LogEvaluationOptions> {
+  using S = train::LogEvaluationOptions;
+  static constexpr std::array kEntries = {
+      opt::Int(&S::home_team, "home_team", "", opt::Closed(0, 1), "Team whose robot is R"),
+      opt::Sub<&S::situation>("situation", "Must match the dataset's (the defaults do)"),
+      opt::Sub<&S::stoppage>("stoppage", "What counts as a stoppage"),
+  };
+};
+static_assert(opt::Covers<train::LogEvaluationOptions>());
+
+}  // namespace soty

@@ -16,7 +16,8 @@ struct FitOptions {
   /// and output names and the dataset UUID are filled in by Fit.
   nn::TrainOptions train;
   /// Valid when train is, the first layer has 10 neurons (the situation variables) and the
-  /// last 2 (sweep_ball, block). Messages name the soty-train fit flag.
+  /// last 2 (sweep_ball, block). Messages name the options (`learning_rate`; the app writes
+  /// its flag, --lr).
   bool IsValid(std::string* why) const;
 };
 

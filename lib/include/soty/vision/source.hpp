@@ -21,7 +21,7 @@ struct SourceOptions {
   std::string calibration;  ///< CAL.yaml
   DetectorOptions detector;
   /// Flag names for messages: a library caller's field names, an app's flags.
-  std::string video_flag = "VIDEO", camera_flag = "--camera", calibration_flag = "--calibration";
+  std::string video_flag = "VIDEO", camera_flag = "`camera`", calibration_flag = "`calibration`";
   bool IsValid(std::string* why) const;
 };
 
