@@ -149,8 +149,8 @@ inline std::string ParseWholeNumbers(const std::string& text, int lo, int hi,
     const std::size_t comma = text.find(',', start);
     const std::string item =
         text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const bool digits =
-        !item.empty() && item.size() <= 9 && item.find_first_not_of("0123456789") == std::string::npos;
+    const bool digits = !item.empty() && item.size() <= 9 &&
+                        item.find_first_not_of("0123456789") == std::string::npos;
     const long long n = digits ? std::stoll(item) : -1;
     if (!digits || n < lo || n > hi)
       return "every item must be a whole number in [" + std::to_string(lo) + ", " +
@@ -164,9 +164,8 @@ inline std::string ParseWholeNumbers(const std::string& text, int lo, int hi,
 }
 /// A comma-separated list of whole numbers in [lo, hi] (ParseWholeNumbers), at parse time.
 inline CLI::Validator WholeNumberList(int lo, int hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& s) { return ParseWholeNumbers(s, lo, hi, nullptr); },
-      "each in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return CLI::Validator([lo, hi](std::string& s) { return ParseWholeNumbers(s, lo, hi, nullptr); },
+                        "each in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 /// The list of `flag` (checked by WholeNumberList already); throws UsageError naming it.
 inline std::vector<int> WholeNumbers(const std::string& flag, const std::string& text, int lo,
@@ -240,8 +239,7 @@ inline void AddCameraNoiseFlags(CLI::App* cmd, double* position_noise, double* h
                                 const std::string& what) {
   AddNumber(cmd, "--position-noise", position_noise, opt::Closed(0, 0.05), "m",
             what + " positions");
-  AddNumber(cmd, "--heading-noise", heading_noise, opt::Closed(0, 0.5), "rad",
-            what + " headings");
+  AddNumber(cmd, "--heading-noise", heading_noise, opt::Closed(0, 0.5), "rad", what + " headings");
 }
 
 }  // namespace soty::app

@@ -11,6 +11,7 @@
 #include "common/app_main.hpp"
 #include "common/conditions.hpp"
 #include "common/live.hpp"
+#include "common/model_flags.hpp"
 #include "common/team_flags.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
@@ -20,7 +21,7 @@
 #include "soty/serve/serve.hpp"
 #include "soty/io/files.hpp"
 #include "soty/io/gamelog.hpp"
-#include "soty/rules/teacher.hpp"
+#include "soty/stats/json.hpp"
 #include "soty/stats/scores.hpp"
 #include "soty/view/figures.hpp"
 #include "soty/view/live.hpp"
@@ -258,8 +259,7 @@ struct HostArgs {
   bool no_commands = false;
   std::string team;
   std::string defend;
-  std::string model;
-  bool teacher = false;
+  soty::app::ModelChoice r_module;  // --model / --teacher
   std::string referee, referee_out, rf_udp;
   std::string placement = "224.5.23.2:10004";
   std::string field = "vss3v3";
@@ -297,11 +297,10 @@ void AddHost(CLI::App* h, HostArgs& a) {
   h->add_option("--opponent", a.o.opponent,
                 "O's robot id in the other team (absent from vision: R plays solo)")
       ->check(soty::app::NonNegativeInteger())->capture_default_str();
-  h->add_option("--model", a.model, "R's intervention model; without it (and --teacher) R is "
-                                    "the ASM without intervention")
-      ->type_name("MODEL.h5");
-  h->add_flag("--teacher", a.teacher, "R's intervention module plays the teacher's rules live")
-      ->excludes("--model");
+  soty::app::AddModelFlags(h, &a.r_module,
+                           "R's intervention model; without it (and --teacher) R is the ASM "
+                           "without intervention",
+                           "R's intervention module plays the teacher's rules live");
   h->add_option("--referee", a.referee, "Listen for VSSReferee commands here (VSSReferee: "
                                         "224.5.23.2:10003); play only on GAME_ON")
       ->type_name("ADDR:PORT");
@@ -394,13 +393,13 @@ int RunHostCommand(HostArgs& a) {
   o.placement = Endpoint("--placement", a.placement);
   if (!a.rf_udp.empty()) o.rf_udp = Endpoint("--rf-udp", a.rf_udp);
   o.referee_def.duration = a.minutes * 60.0;
-  if (!a.model.empty()) {
-    o.model = soty::game::LoadInterventionModel(a.model);
-    o.model_path = a.model;
+  if (!a.r_module.model.empty()) {
+    o.model = soty::game::LoadInterventionModel(a.r_module.model);
+    o.model_path = a.r_module.model;
   }
-  if (a.teacher) {
-    o.policy = soty::rules::LivePolicy(o.field, o.defend);
-    o.policy_name = "teacher";
+  if (a.r_module.teacher) {
+    o.policy = soty::app::TeacherPolicy(o.field, o.defend);
+    o.policy_name = soty::app::kTeacherPolicyName;
   }
   soty::app::InstallStopSignals();
   const soty::host::HostResult r = soty::host::RunHost(o, &soty::app::g_stop);
@@ -516,21 +515,25 @@ int RunServeCommand(ServeArgs& a) {
         stdout);
     if (!a.o.referee.record_dir.empty()) std::printf("logs: %s\n", a.o.referee.record_dir.c_str());
   }
-  std::string games = "[";
+  soty::stats::Json games = soty::stats::Json::array();
   for (const soty::serve::ServedGame& g : r.games)
-    games += (games.size() > 1 ? ", " : "") + std::string("{\"blue\": ") + std::to_string(g.blue) +
-             ", \"yellow\": " + std::to_string(g.yellow) + ", \"seed\": " + std::to_string(g.seed) +
-             ", \"frames\": " + std::to_string(g.frames) + "}";
-  games += "]";
-  std::printf(
-      "{\"frames\": %lld, \"packets\": %lld, \"malformed\": %lld, \"unknown_robot\": "
-      "%lld, \"replacements\": %lld, \"lockstep_timeouts\": %lld, \"repeats\": %lld, "
-      "\"game_seconds\": %.3f, \"startup_seconds\": %.3f, \"wall_seconds\": %.3f, "
-      "\"referee_commands\": %lld, \"placements\": %lld, "
-      "\"robots_placed\": %lld, \"robots_refused\": %lld, \"games\": %s}\n",
-      r.frames, r.packets, r.malformed, r.unknown_robot, r.replacements, r.lockstep_timeouts,
-      r.repeats, r.game_seconds, r.startup_seconds, r.wall_seconds, r.referee.commands,
-      r.referee.placements, r.referee.robots_placed, r.referee.robots_refused, games.c_str());
+    games.push_back({{"blue", g.blue}, {"yellow", g.yellow}, {"seed", g.seed}, {"frames", g.frames}});
+  const soty::stats::Json j = {{"frames", r.frames},
+                               {"packets", r.packets},
+                               {"malformed", r.malformed},
+                               {"unknown_robot", r.unknown_robot},
+                               {"replacements", r.replacements},
+                               {"lockstep_timeouts", r.lockstep_timeouts},
+                               {"repeats", r.repeats},
+                               {"game_seconds", r.game_seconds},
+                               {"startup_seconds", r.startup_seconds},
+                               {"wall_seconds", r.wall_seconds},
+                               {"referee_commands", r.referee.commands},
+                               {"placements", r.referee.placements},
+                               {"robots_placed", r.referee.robots_placed},
+                               {"robots_refused", r.referee.robots_refused},
+                               {"games", games}};
+  std::printf("%s\n", soty::stats::JsonLine(j).c_str());
   return soty::app::kExitOk;
 }
 
@@ -550,16 +553,13 @@ int main(int argc, char** argv) {
       "Play N games of R against O (or R alone with --solo); print the score table laid out "
       "like the paper's Table 1, wins/draws/losses, goals, and the mean goal difference with "
       "its 95% confidence interval (Student t).");
-  match->add_option("--model", m.tournament.model_path,
-                    "Intervention model (MODEL.h5) for R; without it R is the ASM without "
-                    "intervention too")
-      ->type_name("MODEL.h5");
-  bool teacher = false;
-  match->add_flag("--teacher", teacher,
-                  "R's intervention module plays the rule-based teacher's rules live "
-                  "(docs/teacher.md) instead of a model: what a model trained on its labels "
-                  "imitates")
-      ->excludes("--model");
+  soty::app::ModelChoice r_module;
+  soty::app::AddModelFlags(match, &r_module,
+                           "Intervention model (MODEL.h5) for R; without it R is the ASM without "
+                           "intervention too",
+                           "R's intervention module plays the rule-based teacher's rules live "
+                           "(docs/teacher.md) instead of a model: what a model trained on its "
+                           "labels imitates");
   soty::app::AddNumber(match, "--games", &m.tournament.games, soty::opt::Closed(1, 1000000), "",
                        "Number of games");
   soty::app::AddMinutesFlag(match, &m.tournament.minutes, "Minutes of game time per game",
@@ -690,15 +690,14 @@ int main(int argc, char** argv) {
     if (serve->parsed()) return RunServeCommand(serve_args);
     if (areas->parsed()) return RunAreas(areas_args);
     if (match->parsed()) {
-      if (teacher) {
+      m.tournament.model_path = r_module.model;
+      if (r_module.teacher) {
         // The teacher allows for the camera's noise as R's agent does (rules::NoiseMargin).
         m.tournament.make_policy = [noise = m.tournament.position_noise](
                                        const soty::FieldGeometry& field, soty::Side home_side) {
-          soty::rules::TeacherOptions t;
-          t.readiness.position_noise = noise;
-          return soty::agent::InterventionPolicy(soty::rules::LivePolicy(field, home_side, t));
+          return soty::app::TeacherPolicy(field, home_side, noise);
         };
-        m.tournament.policy_name = "teacher";
+        m.tournament.policy_name = soty::app::kTeacherPolicyName;
       }
       return RunMatch(m);
     }

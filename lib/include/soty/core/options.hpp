@@ -55,21 +55,37 @@ struct Range {
   bool lo_open = true;
   bool hi_open = true;
   constexpr bool Contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) && v == v &&
-           v != kInf && v != -kInf;
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) && v == v && v != kInf &&
+           v != -kInf;
   }
   /// "in [0, 1)", ">= 0", "> 0", "<= 5", "any finite number".
   std::string Text() const;
 };
-constexpr Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
-constexpr Range Open(double lo, double hi) { return {lo, hi, true, true}; }
-constexpr Range OpenLo(double lo, double hi) { return {lo, hi, true, false}; }  ///< (lo, hi]
-constexpr Range OpenHi(double lo, double hi) { return {lo, hi, false, true}; }  ///< [lo, hi)
-constexpr Range AtLeast(double lo) { return {lo, kInf, false, true}; }
-constexpr Range Above(double lo) { return {lo, kInf, true, true}; }
-constexpr Range AnyFinite() { return {}; }
+constexpr Range Closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+constexpr Range Open(double lo, double hi) {
+  return {lo, hi, true, true};
+}
+constexpr Range OpenLo(double lo, double hi) {
+  return {lo, hi, true, false};
+}  ///< (lo, hi]
+constexpr Range OpenHi(double lo, double hi) {
+  return {lo, hi, false, true};
+}  ///< [lo, hi)
+constexpr Range AtLeast(double lo) {
+  return {lo, kInf, false, true};
+}
+constexpr Range Above(double lo) {
+  return {lo, kInf, true, true};
+}
+constexpr Range AnyFinite() {
+  return {};
+}
 /// A velocity level of the paper's 3-bit command.
-constexpr Range Level() { return Closed(0, 7); }
+constexpr Range Level() {
+  return Closed(0, 7);
+}
 
 /// A number as the messages and --help write it (shortest round trip of up to 6 digits).
 inline std::string Num(double v) {
@@ -88,7 +104,9 @@ inline std::string Range::Text() const {
 }
 
 /// An option's name as messages write it: `name`. Apps rewrite it to their flag.
-inline std::string Quote(std::string_view name) { return "`" + std::string(name) + "`"; }
+inline std::string Quote(std::string_view name) {
+  return "`" + std::string(name) + "`";
+}
 
 template <class S>
 struct Entry {
@@ -112,8 +130,8 @@ struct Entry {
   /// kSub: sets the option `name` (a name or a dotted path) of the nested struct, if its table
   /// has it (SetNumber); null when the nested struct has no table.
   bool (*set)(S&, std::string_view, double) = nullptr;
-  int count = 0;          ///< kGroup: entries in the group
-  bool checked = true;    ///< kReal, kInt: IsValid checks the range
+  int count = 0;        ///< kGroup: entries in the group
+  bool checked = true;  ///< kReal, kInt: IsValid checks the range
 
   /// Hashed only when not the default, as `label` then the value.
   constexpr Entry WhenSet(std::string_view l) const {
@@ -273,7 +291,9 @@ struct AnyField {
 };
 template <class S, std::size_t... I>
 constexpr bool BracesWith(std::index_sequence<I...>) {
-  return requires { S{(static_cast<void>(I), AnyField{})...}; };
+  return requires {
+    S{(static_cast<void>(I), AnyField{})...};
+  };
 }
 template <class S, std::size_t N = 0>
 constexpr std::size_t CountFields() {
@@ -316,8 +336,8 @@ double NumberOf(const Entry<S>& e, const S& s) {
 }
 
 /// "`name` must be in [0, 1] m, not 2": the message of a value outside its range.
-inline std::string RangeMessage(std::string_view prefix, std::string_view name,
-                                const Range& range, std::string_view unit, double value) {
+inline std::string RangeMessage(std::string_view prefix, std::string_view name, const Range& range,
+                                std::string_view unit, double value) {
   return std::string(prefix) + Quote(name) + " must be " + range.Text() +
          (unit.empty() ? "" : " " + std::string(unit)) + ", not " + Num(value);
 }
@@ -337,8 +357,8 @@ bool CheckAll(const S& s, std::string* why, std::string_view prefix = "") {
       std::string sub;
       if (!e.valid(s, &sub)) {
         if (why)
-          *why = std::string(prefix) + (e.kind == Kind::kSub ? std::string(e.name) + ": " : "") +
-                 sub;
+          *why =
+              std::string(prefix) + (e.kind == Kind::kSub ? std::string(e.name) + ": " : "") + sub;
         return false;
       }
     }
