@@ -335,7 +335,7 @@ TEST(HostCore, OutputsAreCheckedBeforeTheRun) {
   EXPECT_NE(refused(o).find("`stats_json` " + existing + ": already exists"), std::string::npos)
       << refused(o);
   o.stats_json = (dir / "g.h5").string();
-  EXPECT_NE(refused(o).find("is the --record file too"), std::string::npos) << refused(o);
+  EXPECT_NE(refused(o).find("is the `record` file too"), std::string::npos) << refused(o);
   // The model file is an input: never written over, --overwrite or not.
   o.stats_json.clear();
   o.model_path = existing;

@@ -98,7 +98,7 @@ TEST_F(Files, CheckOutputFileAppliesTheOneRule) {
   }
   std::ofstream(dir_ + "/old.txt") << "old";
   EXPECT_EQ(Message<UsageError>([&] { CheckOutputFile(dir_ + "/old.txt", "--csv", inputs, false); }),
-            "--csv " + dir_ + "/old.txt: already exists; add --overwrite to replace it");
+            "--csv " + dir_ + "/old.txt: already exists; add `overwrite` to replace it");
   EXPECT_NO_THROW(CheckOutputFile(dir_ + "/old.txt", "--csv", inputs, true));
   EXPECT_NE(Message<UsageError>([&] { CheckOutputFile(dir_ + "/sub", "--csv", inputs, true); })
                 .find("is a folder"),

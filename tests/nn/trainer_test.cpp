@@ -517,8 +517,8 @@ TEST(TrainOptions, DefaultsAreValidAndBadValuesAreRejected) {
     EXPECT_NE(w.find(field), std::string::npos) << w;
     EXPECT_FALSE(o.IsValid(nullptr));
   };
-  bad([](TrainOptions& o) { o.layer_sizes = {10}; }, "layers");
-  bad([](TrainOptions& o) { o.layer_sizes = {10, 0, 2}; }, "layers");
+  bad([](TrainOptions& o) { o.layer_sizes = {10}; }, "layer_sizes");
+  bad([](TrainOptions& o) { o.layer_sizes = {10, 0, 2}; }, "layer_sizes");
   bad([](TrainOptions& o) { o.slope = 0.0; }, "slope");
   bad([](TrainOptions& o) { o.learning_rate = 0.0; }, "learning_rate");
   bad([](TrainOptions& o) { o.learning_rate = std::nan(""); }, "learning_rate");

@@ -60,6 +60,7 @@ TEST(TrainFit, OptionsValidation) {
   FitOptions o;
   std::string why;
   EXPECT_TRUE(o.IsValid(&why)) << why;
+  // The library names the options (the app writes its flags: soty-train fit --lr).
   auto bad = [](auto change, const std::string& flag) {
     FitOptions f;
     change(f);
@@ -68,19 +69,19 @@ TEST(TrainFit, OptionsValidation) {
     EXPECT_NE(w.find(flag), std::string::npos) << w;
     EXPECT_THROW(Fit(RuleDataset(1, 10), f), UsageError) << flag;
   };
-  bad([](FitOptions& f) { f.train.layer_sizes = {9, 12, 2}; }, "--layers");
-  bad([](FitOptions& f) { f.train.layer_sizes = {10, 12, 3}; }, "--layers");
-  bad([](FitOptions& f) { f.train.layer_sizes = {10, 0, 2}; }, "--layers");
-  bad([](FitOptions& f) { f.train.epochs = 0; }, "--epochs");
-  bad([](FitOptions& f) { f.train.epochs = -3; }, "--epochs");
-  bad([](FitOptions& f) { f.train.learning_rate = 0.0; }, "--lr");
-  bad([](FitOptions& f) { f.train.learning_rate = -0.1; }, "--lr");
-  bad([](FitOptions& f) { f.train.momentum = 1.0; }, "--momentum");
-  bad([](FitOptions& f) { f.train.batch_size = 0; }, "--batch");
-  bad([](FitOptions& f) { f.train.validation_fraction = 1.0; }, "--val-split");
-  bad([](FitOptions& f) { f.train.patience = -1; }, "--patience");
-  bad([](FitOptions& f) { f.train.threshold = 1.0; }, "--threshold");
-  bad([](FitOptions& f) { f.train.slope = 0.0; }, "--slope");
+  bad([](FitOptions& f) { f.train.layer_sizes = {9, 12, 2}; }, "`layer_sizes`");
+  bad([](FitOptions& f) { f.train.layer_sizes = {10, 12, 3}; }, "`layer_sizes`");
+  bad([](FitOptions& f) { f.train.layer_sizes = {10, 0, 2}; }, "`layer_sizes`");
+  bad([](FitOptions& f) { f.train.epochs = 0; }, "`epochs`");
+  bad([](FitOptions& f) { f.train.epochs = -3; }, "`epochs`");
+  bad([](FitOptions& f) { f.train.learning_rate = 0.0; }, "`learning_rate`");
+  bad([](FitOptions& f) { f.train.learning_rate = -0.1; }, "`learning_rate`");
+  bad([](FitOptions& f) { f.train.momentum = 1.0; }, "`momentum`");
+  bad([](FitOptions& f) { f.train.batch_size = 0; }, "`batch_size`");
+  bad([](FitOptions& f) { f.train.validation_fraction = 1.0; }, "`validation_fraction`");
+  bad([](FitOptions& f) { f.train.patience = -1; }, "`patience`");
+  bad([](FitOptions& f) { f.train.threshold = 1.0; }, "`threshold`");
+  bad([](FitOptions& f) { f.train.slope = 0.0; }, "`slope`");
   EXPECT_THROW(Fit(io::Dataset{}, FitOptions{}), DataError);
 }
 
