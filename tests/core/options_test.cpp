@@ -87,6 +87,9 @@ TEST(Options, RangesSayTheirEndsAndRefuseNanAndInfinities) {
   EXPECT_EQ(opt::AtLeast(0).Text(), ">= 0");
   EXPECT_EQ(opt::Above(0).Text(), "> 0");
   EXPECT_EQ(opt::AnyFinite().Text(), "any finite number");
+  EXPECT_EQ(opt::Closed(1, 1000000).Text(), "in [1, 1000000]");  // whole numbers in full
+  EXPECT_EQ(opt::Num(0.033), "0.033");
+  EXPECT_EQ(opt::Num(-1e30), "-1e+30");
   EXPECT_TRUE(opt::Closed(0, 1).Contains(1));
   EXPECT_FALSE(opt::OpenHi(0, 1).Contains(1));
   EXPECT_FALSE(opt::OpenLo(0, 1).Contains(0));

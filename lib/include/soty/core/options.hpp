@@ -87,8 +87,10 @@ constexpr Range Level() {
   return Closed(0, 7);
 }
 
-/// A number as the messages and --help write it (shortest round trip of up to 6 digits).
+/// A number as the messages and --help write it: a whole number in full (1000000), others in
+/// up to 6 significant digits (0.033, 1e+30).
 inline std::string Num(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   std::ostringstream o;
   o << v;
   return o.str();
