@@ -52,7 +52,7 @@ TeamDriver::TeamDriver(const HostOptions& o) : o_(o) {
   std::optional<team::Strategy> strategy;
   if (!o.team_play.strategy.empty()) {
     book_ = team::LoadStrategyBook(o.team_play, k);
-    strategy = team::FindStrategy(book_, o.team_play, o.team_play.strategy, "--strategy");
+    strategy = team::FindStrategy(book_, o.team_play, o.team_play.strategy, "`strategy`");
   }
   controller_ = team::MakeTeamController(strategy, o.team_play.zone,
                                          team::LoadSetPlays(o.team_play), std::move(agents));
