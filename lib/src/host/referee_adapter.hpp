@@ -1,8 +1,9 @@
 #pragma once
-// Private to lib host: the match host's referee, one of HostCore's parts. Either soty's own
-// referee (--self-referee: rules::Referee on each frame from vision, its placements sent as
-// a Replacement, its decisions as VSSRef commands) or the league's (VSSReferee's commands
-// answered with a placement of the team by soty's rules). Both keep the same play state.
+// Private to lib host: the match host's referee, one of HostCore's parts and the frame loop's
+// referee stage there (pipeline::RefereeStage). Either soty's own referee (--self-referee:
+// rules::Referee on each frame from vision, its placements sent as a Replacement, its decisions
+// as VSSRef commands) or the league's (VSSReferee's commands answered with a placement of the
+// team by soty's rules). Both keep the same play state.
 #include <array>
 #include <memory>
 #include <optional>

@@ -1,9 +1,10 @@
 #pragma once
-// Private to lib host: the match host's team driver, one of HostCore's parts. It reads the
-// team's robots and the others from a vision frame, decides through the team's controller
-// (one on one is a team of one: pipeline::IndependentTeam; three a side: the zone
-// controller of team::MakeTeamController, as soty-play match makes it) on what vision shows
-// moved forward by the host's latency, and runs each robot's firmware here (the
+// Private to lib host: the match host's team driver, one of HostCore's parts, and the frame
+// loop's source there (pipeline::FrameSource): it reads the team's robots and the others from
+// a vision frame, hands them to the loop as truth and, moved forward by the host's latency, as
+// what the team sees; it makes the team's controller (one on one a team of one:
+// pipeline::IndependentTeam; three a side team::MakeTeamController, as soty-play match makes
+// it) for the loop, and runs each robot's firmware on the loop's commands (the
 // remote-brainless scheme: the 3-byte command in, wheel speeds out).
 #include <cstdint>
 #include <memory>
