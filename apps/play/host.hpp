@@ -115,32 +115,25 @@ inline void AddHost(CLI::App* h, HostArgs& a) {
                 "Serial device for the 3-byte command frames (robots "
                 "running the firmware on board; docs/formats.md)")
       ->type_name("DEVICE");
-  soty::app::AddNumber(h, "--baud", &a.o.baud, soty::opt::Closed(50, 4000000), "bit/s",
-                       "Serial speed (8N1)");
+  soty::app::AddEntry(h, "--baud", &a.o, "baud");
   h->add_option("--rf-udp", a.rf_udp, "Send the same frames as UDP datagrams (a radio bridge)")
       ->type_name("ADDR:PORT");
   h->add_option("--record", a.o.record_path,
                 "Write the live game log (source udp; video with a camera)")
       ->type_name("GAME.h5");
   h->add_flag("--overwrite", a.o.overwrite, "Replace an existing --record or --stats-json file");
-  soty::app::AddDurationFlag(h, &a.o.duration,
-                             "Seconds of wall time to run (0: until SIGINT / SIGTERM, or the "
-                             "self-referee's game ends)");
-  soty::app::AddNumber(h, "--stale-ms", &a.o.stale_ms, soty::opt::OpenLo(0, 10000), "ms",
-                       "Time without vision before R is stopped");
-  soty::app::AddNumber(h, "--latency-ms", &a.o.latency_ms, soty::opt::Closed(0, 500), "ms",
-                       "Predict positions this far forward (loop and link delay)");
-  soty::app::AddNumber(h, "--late-ms", &a.o.late_ms, soty::opt::OpenLo(0, 1000), "ms",
-                       "A frame slower than this receive-to-send is late");
+  // The numbers' ranges and help: HostOptions' table (soty/host/host.hpp).
+  soty::app::AddEntry(h, "--duration", &a.o, "duration");
+  soty::app::AddEntry(h, "--stale-ms", &a.o, "stale_ms");
+  soty::app::AddEntry(h, "--latency-ms", &a.o, "latency_ms");
+  soty::app::AddEntry(h, "--late-ms", &a.o, "late_ms");
   h->add_option("--stats-json", a.o.stats_json, "Write latency and counters as JSON here")
       ->type_name("FILE");
   soty::app::AddFieldFlag(h, &a.field);
-  soty::app::AddNumber(h, "--max-speed", &a.o.max_speed, soty::opt::OpenLo(0, 5), "m/s",
-                       "R's wheel speed at velocity level 7");
-  soty::app::AddWheelRadiusFlag(h, &a.o.wheel_radius);
-  h->add_option("--wheel-track", a.o.wheel_track,
-                "Between the wheels (m; default: the --field preset's)")
-      ->check(soty::app::InRange(soty::opt::Open(0, 1)));
+  soty::app::AddEntry(h, "--max-speed", &a.o, "max_speed");
+  soty::app::AddEntry(h, "--wheel-radius", &a.o, "wheel_radius");
+  // Its default is the --field preset's, set after parsing: no default shown.
+  soty::app::AddEntry(h, "--wheel-track", &a.o, "wheel_track")->default_str("");
   soty::app::AddTeamSizeFlag(h, &a.o.team_size,
                              "Robots the host plays: 1 (R, --robot) or 3 (ids 0..2 of --team, a "
                              "team controller; docs/host.md)");

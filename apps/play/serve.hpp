@@ -54,19 +54,16 @@ inline void AddServe(CLI::App* s, ServeArgs& a) {
       ->type_name("ADDR:PORT")
       ->capture_default_str();
   soty::app::AddFieldFlag(s, &a.field);
-  soty::app::AddNumber(s, "--blue", &a.o.blue_robots, soty::opt::Closed(0, 3), "",
-                       "Robots of the blue team (ids 0..N-1)");
-  soty::app::AddNumber(s, "--yellow", &a.o.yellow_robots, soty::opt::Closed(0, 3), "",
-                       "Robots of the yellow team");
-  soty::app::AddNumber(s, "--rate", &a.o.frame_rate, soty::opt::Closed(1, 1000), "Hz",
-                       "Environment datagrams per second");
-  soty::app::AddDurationFlag(s, &a.o.duration, "Seconds of wall time (0: until SIGINT / SIGTERM)");
-  soty::app::AddNumber(s, "--max-wheel-speed", &a.o.max_wheel_speed, soty::opt::Closed(0, 5), "m/s",
-                       "Each wheel's command limit (0: the field preset's robot)");
-  soty::app::AddNumber(s, "--position-noise", &a.o.position_noise, soty::opt::Closed(0, 0.05), "m",
-                       "Std dev of reported positions");
+  // The numbers' ranges and help: ServeOptions' table (soty/serve/serve.hpp).
+  using soty::app::AddEntry;
+  AddEntry(s, "--blue", &a.o, "blue_robots");
+  AddEntry(s, "--yellow", &a.o, "yellow_robots");
+  AddEntry(s, "--rate", &a.o, "frame_rate");
+  AddEntry(s, "--duration", &a.o, "duration");
+  AddEntry(s, "--max-wheel-speed", &a.o, "max_wheel_speed");
+  AddEntry(s, "--position-noise", &a.o, "position_noise");
   s->add_option("--seed", a.o.seed,
-                "Seeds the noise and the games of the built-in referee (game i: seed + i)")
+                std::string(soty::opt::Find<soty::serve::ServeOptions>("seed")->help))
       ->check(soty::app::NonNegativeInteger())
       ->capture_default_str();
   // The pace (docs/serve.md).

@@ -20,38 +20,23 @@
 
 namespace soty::host {
 
-
 bool HostOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
+  // The ranges, the field, the firmware and the self-referee's settings: from the table
+  // (host.hpp); the rules between fields below.
+  if (!opt::CheckAll(*this, why)) return false;
   std::string sub;
-  if (!field.IsValid(&sub)) return fail("field: " + sub);
   if (self_referee && referee) return fail("give `referee` or `self_referee`, not both");
   if (referee_out && !self_referee) return fail("`referee_out` needs `self_referee`");
   if (model && policy) return fail("give a model or a policy, not both");
-  if (!(stale_ms > 0 && stale_ms <= 10000)) return fail("`stale_ms` must be in (0, 10000]");
-  if (!(latency_ms >= 0 && latency_ms <= 500)) return fail("`latency_ms` must be in [0, 500]");
-  if (!(late_ms > 0 && late_ms <= 1000)) return fail("`late_ms` must be in (0, 1000]");
-  if (!(duration >= 0 && duration <= 86400)) return fail("`duration` must be in [0, 86400] s");
-  if (!(max_speed > 0 && max_speed <= 5)) return fail("`max_speed` must be in (0, 5] m/s");
-  if (!(max_acceleration > 0 && max_acceleration <= 100))
-    return fail("max_acceleration must be in (0, 100] m/s^2");
-  if (!(wheel_radius > 0 && wheel_radius < 0.5))
-    return fail("`wheel_radius` must be in (0, 0.5) m");
-  if (!(wheel_track > 0 && wheel_track < 1)) return fail("`wheel_track` must be in (0, 1) m");
-  if (!(robot_size > 0 && robot_size < 0.5)) return fail("robot_size must be in (0, 0.5) m");
-  if (!(ball_radius > 0 && ball_radius < 0.2)) return fail("ball_radius must be in (0, 0.2) m");
-  if (!rf_device.empty() && baud <= 0) return fail("`baud` must be positive");
-  if (!firmware.IsValid(&sub)) return fail("firmware: " + sub);
-  if (!referee_def.IsValid(&sub)) return fail("referee: " + sub);
   if (!play && (self_referee || referee)) return fail("recording only: no referee");
   if (!video.empty() && camera >= 0) return fail("give `camera` or `video`, not both");
   if (UsesCamera() && calibration.empty())
     return fail(std::string(video.empty() ? "`camera`" : "`video`") + " needs `calibration`");
-  if (!UsesCamera() && !calibration.empty())
-    return fail("`calibration` needs `camera` or `video`");
+  if (!UsesCamera() && !calibration.empty()) return fail("`calibration` needs `camera` or `video`");
   if (team_size != 1 && team_size != 3)
     return fail("`team_size` must be 1 or 3 (got " + std::to_string(team_size) + ")");
   if (!team_play.IsValid(team_size, false, &sub)) return fail(sub);
@@ -122,17 +107,16 @@ struct HostCore::Impl {
     const std::string other = o.yellow ? "blue" : "yellow";
     team::ZoneController* zone = team.zone();
     log.Open(teams, ids,
-             kk == 1 ? "match host: R is " + colour + " " + std::to_string(o.robot) +
-                           ", O is " + other + " " + std::to_string(o.opponent)
-                     : "match host, " + std::to_string(kk) + " a side: R's team is " + colour +
-                           " ids 0-" + std::to_string(kk - 1) + " (" +
-                           (zone ? zone->strategy().name + " " +
-                                       std::string(team::ZoneName(zone->config().zone)) +
-                                       " zone" +
-                                       (zone->config().set_plays ? " with set plays" : "")
-                                 : std::string("independent ASMs")) +
-                           "), O's team " + other + " (" + std::to_string(layout.size()) +
-                           " robots)");
+             kk == 1
+                 ? "match host: R is " + colour + " " + std::to_string(o.robot) + ", O is " +
+                       other + " " + std::to_string(o.opponent)
+                 : "match host, " + std::to_string(kk) + " a side: R's team is " + colour +
+                       " ids 0-" + std::to_string(kk - 1) + " (" +
+                       (zone ? zone->strategy().name + " " +
+                                   std::string(team::ZoneName(zone->config().zone)) + " zone" +
+                                   (zone->config().set_plays ? " with set plays" : "")
+                             : std::string("independent ASMs")) +
+                       "), O's team " + other + " (" + std::to_string(layout.size()) + " robots)");
     pipeline::LoopConfig lc;
     lc.referee_stage = &ref;
     lc.pitch.field = o.field;
@@ -148,8 +132,8 @@ struct HostCore::Impl {
     loop = std::make_unique<pipeline::FrameLoop>(std::move(lc));
   }
 
-  Verdict Decide(const net::Environment& frame, double t, bool first, double previous,
-                 double now, HostOutput* out);
+  Verdict Decide(const net::Environment& frame, double t, bool first, double previous, double now,
+                 HostOutput* out);
 };
 
 void CheckHostOutputs(const HostOptions& o) {
@@ -158,10 +142,10 @@ void CheckHostOutputs(const HostOptions& o) {
   if (!o.record_path.empty()) io::CheckOutputFile(o.record_path, "`record`", inputs, o.overwrite);
   if (!o.stats_json.empty()) {
     io::CheckOutputFile(o.stats_json, "`stats_json`", inputs, o.overwrite);
-    if (!o.record_path.empty() &&
-        std::filesystem::weakly_canonical(o.record_path) ==
-            std::filesystem::weakly_canonical(o.stats_json))
-      throw UsageError("`stats_json` " + o.stats_json + ": is the `record` file too; choose "
+    if (!o.record_path.empty() && std::filesystem::weakly_canonical(o.record_path) ==
+                                      std::filesystem::weakly_canonical(o.stats_json))
+      throw UsageError("`stats_json` " + o.stats_json +
+                       ": is the `record` file too; choose "
                        "another name");
   }
 }
@@ -205,8 +189,7 @@ Verdict HostCore::OnVision(std::span<const std::uint8_t> bytes, std::size_t wire
   return m.Decide(*env, *t, first, previous, now, out);
 }
 
-Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now,
-                          HostOutput* out) {
+Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now, HostOutput* out) {
   Impl& m = *impl_;
   ++m.counters.datagrams;
   m.log.DropPending();
@@ -223,8 +206,8 @@ Verdict HostCore::OnFrame(const net::Environment& frame, double time, double now
 // the last frame's, `first` true for the first frame. One on one and three a side alike: the
 // frame loop's stages on vision's frame (referee, what the team sees, its controller, the
 // commands), then each robot's firmware here and the frame to the live log.
-Verdict HostCore::Impl::Decide(const net::Environment& env, double t, bool first,
-                               double previous, double now, HostOutput* out) {
+Verdict HostCore::Impl::Decide(const net::Environment& env, double t, bool first, double previous,
+                               double now, HostOutput* out) {
   last_vision = now;
   if (env.has_field && !field_checked) {
     field_checked = true;
@@ -315,8 +298,9 @@ std::string HostCore::OnOperator(std::string_view line) {
   if (arg.empty() || !extra.empty()) return refuse(verb + " takes one argument");
   team::ZoneController* zone = m.team.zone();
   if (!zone)
-    return refuse(m.o.team_size > 1 ? "the team plays without a strategy (start it with `strategy` S)"
-                         : "one robot plays no strategy (`team_size` 3 `strategy` S)");
+    return refuse(m.o.team_size > 1
+                      ? "the team plays without a strategy (start it with `strategy` S)"
+                      : "one robot plays no strategy (`team_size` 3 `strategy` S)");
   if (verb == "strategy") {
     const team::Strategy* s = m.team.book().Find(arg);
     if (!s) return refuse("'" + arg + "' is not a strategy (" + m.team.book().Names() + ")");
@@ -340,7 +324,9 @@ HostOutput HostCore::Stop() {
   return m.StopOutput({});
 }
 
-void HostCore::RecordFrame() { impl_->log.Record(); }
+void HostCore::RecordFrame() {
+  impl_->log.Record();
+}
 
 void HostCore::CloseLog() {
   if (impl_) impl_->log.Close();

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <thread>
 
+#include "serve/games.hpp"
 #include "soty/core/error.hpp"
 #include "soty/core/log.hpp"
-#include "serve/games.hpp"
 #include "soty/game/world_rules.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/sim/world.hpp"
@@ -28,25 +28,17 @@ bool ServeOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  std::string sub;
-  if (!field.IsValid(&sub)) return fail("field: " + sub);
-  if (vision.empty()) return fail("`vision`: at least one destination");
-  if (blue_robots < 0 || blue_robots > 3 || yellow_robots < 0 || yellow_robots > 3 ||
-      blue_robots + yellow_robots < 1)
-    return fail("`blue` and `yellow` must be in 0..3, at least one robot in all");
-  if (!(frame_rate >= 1 && frame_rate <= 1000)) return fail("`rate` must be in [1, 1000] Hz");
-  if (!(duration >= 0 && duration <= 86400)) return fail("`duration` must be in [0, 86400] s");
-  if (!(max_wheel_speed >= 0 && max_wheel_speed <= 5))
-    return fail("`max_wheel_speed` must be in [0, 5] m/s (0: the field preset's robot)");
-  if (!(wheel_radius > 0 && wheel_radius < 0.5))
-    return fail("`wheel_radius` must be in (0, 0.5) m");
+  // The ranges, the field, the pace and the referee: from the table (serve.hpp).
+  if (!opt::CheckAll(*this, why)) return false;
+  if (blue_robots + yellow_robots < 1)
+    return fail("`blue_robots` and `yellow_robots`: at least one robot in all");
   if (const std::string p = sim::CameraNoiseProblem(position_noise, 0.0); !p.empty())
     return fail(p);
-  if (!pace.IsValid(&sub)) return fail(sub);
   if (pace.lockstep &&
       ((pace.clients[0] && blue_robots == 0) || (pace.clients[1] && yellow_robots == 0)))
-    return fail("`clients`: lockstep waits for a team that has no robot (`blue`, `yellow`)");
-  if (!referee.IsValid(&sub)) return fail(sub);
+    return fail(
+        "`clients`: lockstep waits for a team that has no robot (`blue_robots`, "
+        "`yellow_robots`)");
   return true;
 }
 
@@ -141,7 +133,7 @@ ServeResult RunServe(const ServeOptions& o, const std::atomic<bool>* stop) {
         const int k = it->second;
         games.Commanded(k, c);
         world.OverrideWheels(k, members[k].on ? link::WheelSpeeds{c.wheel_left * o.wheel_radius,
-                                                                 c.wheel_right * o.wheel_radius}
+                                                                  c.wheel_right * o.wheel_radius}
                                               : link::WheelSpeeds{});
       }
       if (p->has_replacement) {

@@ -22,14 +22,15 @@
 #include <vector>
 
 #include "soty/agent/agent.hpp"
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/io/gamelog.hpp"
 #include "soty/link/command.hpp"
+#include "soty/link/firmware.hpp"
 #include "soty/net/firasim.hpp"
 #include "soty/net/udp.hpp"
 #include "soty/net/vssref.hpp"
 #include "soty/nn/model.hpp"
-#include "soty/link/firmware.hpp"
 #include "soty/rules/referee.hpp"
 #include "soty/team/play_options.hpp"
 
@@ -77,7 +78,7 @@ struct HostOptions {
   /// With self_referee: publish the referee's decisions as VSSRef_Command datagrams here, so
   /// the other team's host (run with --referee) knows the play state too.
   std::optional<net::Endpoint> referee_out;
-  rules::RefereeDef referee_def;          ///< the self-referee's settings (duration = game length)
+  rules::RefereeDef referee_def;        ///< the self-referee's settings (duration = game length)
   std::string rf_device;                ///< serial device for 3-byte frames; "" = none
   int baud = 115200;                    ///< bits per second on rf_device
   std::optional<net::Endpoint> rf_udp;  ///< the same frames as UDP datagrams; nullopt = none
@@ -103,11 +104,87 @@ struct HostOptions {
   double ball_radius = link::HardwareOf(FieldGeometry::Vss3v3()).ball_radius;
   /// Sets `field` and the four values above from that field's preset.
   void UsePreset(const FieldGeometry& preset_field);
-  link::FirmwareDef firmware;    ///< the host-side firmware for FIRASim's wheel commands
+  link::FirmwareDef firmware;  ///< the host-side firmware for FIRASim's wheel commands
   /// false: record only (soty-record udp): no agent, nothing sent, actions logged as unknown.
   bool play = true;
   bool IsValid(std::string* why) const;
 };
+
+}  // namespace soty::host
+
+namespace soty {
+
+/// HostOptions' table: its ranges (IsValid checks them, soty-play host's flags show them);
+/// the rules between fields stay by hand in HostOptions::IsValid. Not hashed (the live log's
+/// header notes what the host played).
+template <>
+struct opt::Table<host::HostOptions> {
+  using S = host::HostOptions;
+  static constexpr std::array kEntries = {
+      opt::Custom<S>("vision", "Where Environment datagrams arrive", nullptr),
+      opt::Text(&S::video, "video", "A video file as a stand-in camera"),
+      opt::Int(&S::camera, "camera", "", opt::Closed(-1, 255),
+               "A camera's index in place of the datagrams (-1: none)"),
+      opt::Text(&S::calibration, "calibration", "CAL.yaml of the video or camera"),
+      opt::Custom<S>("commands", "Where wheel-speed Commands and Replacements go", nullptr),
+      opt::Bool(&S::yellow, "yellow", "R's team colour: yellow (else blue)"),
+      opt::Custom<S>("defend", "The goal R defends", nullptr),
+      opt::Custom<S>("robot", "R's robot id in its team", nullptr),
+      opt::Custom<S>("opponent", "O's robot id in the other team", nullptr),
+      opt::Int(&S::team_size, "team_size", "", opt::Closed(1, 3), "Robots the host plays: 1 or 3")
+          .Unchecked(),
+      opt::Custom<S>("team_play", "With team_size 3: strategy, zone, set plays", nullptr),
+      opt::Custom<S>("operator_port", "Where operator commands arrive", nullptr),
+      opt::Custom<S>("model", "R's intervention model", nullptr),
+      opt::Text(&S::model_path, "model_path", "The model's file, for the log's notes"),
+      opt::Custom<S>("policy", "A rule in place of a model", nullptr),
+      opt::Text(&S::policy_name, "policy_name", "Names the policy"),
+      opt::Custom<S>("referee", "Where VSSReferee commands arrive", nullptr),
+      opt::Custom<S>("placement", "Where placements answering the referee's fouls go", nullptr),
+      opt::Bool(&S::self_referee, "self_referee", "Apply soty's referee to live vision"),
+      opt::Custom<S>("referee_out", "Where the self-referee's decisions go", nullptr),
+      opt::Custom<S>("referee_def", "The self-referee's settings", nullptr,
+                     [](const S& s, std::string* why) {
+                       std::string sub;
+                       if (s.referee_def.IsValid(&sub)) return true;
+                       if (why) *why = "referee: " + sub;
+                       return false;
+                     }),
+      opt::Text(&S::rf_device, "rf_device", "Serial device for the 3-byte command frames"),
+      opt::Int(&S::baud, "baud", "bit/s", opt::Closed(50, 4000000), "Serial speed (8N1)"),
+      opt::Custom<S>("rf_udp", "The same frames as UDP datagrams", nullptr),
+      opt::Text(&S::record_path, "record_path", "Live game log"),
+      opt::Bool(&S::overwrite, "overwrite", "Replace an existing record_path or stats_json"),
+      opt::Real(&S::duration, "duration", "s", opt::Closed(0, 86400),
+                "Seconds of wall time to run (0: until SIGINT / SIGTERM, or the "
+                "self-referee's game ends)"),
+      opt::Real(&S::stale_ms, "stale_ms", "ms", opt::OpenLo(0, 10000),
+                "Time without vision before R is stopped"),
+      opt::Real(&S::latency_ms, "latency_ms", "ms", opt::Closed(0, 500),
+                "Predict positions this far forward (loop and link delay)"),
+      opt::Real(&S::late_ms, "late_ms", "ms", opt::OpenLo(0, 1000),
+                "A frame slower than this receive-to-send is late"),
+      opt::Text(&S::stats_json, "stats_json", "The run's statistics"),
+      opt::Sub<&S::field>("field", "The field (FIRASim: 1.50 x 1.30 m)"),
+      opt::Real(&S::max_speed, "max_speed", "m/s", opt::OpenLo(0, 5),
+                "R's wheel speed at velocity level 7"),
+      opt::Real(&S::wheel_radius, "wheel_radius", "m", opt::Open(0, 0.5),
+                "Wheel rad/s = track m/s / this"),
+      opt::Real(&S::max_acceleration, "max_acceleration", "m/s^2", opt::OpenLo(0, 100),
+                "The firmware brakes in time for this"),
+      opt::Real(&S::wheel_track, "wheel_track", "m", opt::Open(0, 1),
+                "Between the wheels (default: the field preset's)"),
+      opt::Real(&S::robot_size, "robot_size", "m", opt::Open(0, 0.5), "Side of every robot"),
+      opt::Real(&S::ball_radius, "ball_radius", "m", opt::Open(0, 0.2), "The ball's radius"),
+      opt::Sub<&S::firmware>("firmware", "The host-side firmware for FIRASim's wheel commands"),
+      opt::Bool(&S::play, "play", "false: record only (no agent, nothing sent)"),
+  };
+};
+static_assert(opt::Covers<host::HostOptions>());
+
+}  // namespace soty
+
+namespace soty::host {
 
 /// What one vision datagram did.
 enum class Verdict {

@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "soty/core/options.hpp"
 #include "soty/geometry/field.hpp"
+#include "soty/net/udp.hpp"
 #include "soty/serve/clock.hpp"
 #include "soty/serve/referee.hpp"
-#include "soty/net/udp.hpp"
 
 namespace soty::serve {
 
@@ -67,3 +68,45 @@ struct ServeResult {
 ServeResult RunServe(const ServeOptions& options, const std::atomic<bool>* stop);
 
 }  // namespace soty::serve
+
+namespace soty {
+
+/// ServeOptions' table: its ranges (IsValid checks them, soty-play serve's flags show them);
+/// the rules between fields stay by hand in ServeOptions::IsValid. Not hashed.
+template <>
+struct opt::Table<serve::ServeOptions> {
+  using S = serve::ServeOptions;
+  static constexpr std::array kEntries = {
+      opt::Custom<S>("vision", "Environment datagrams go to each of these", nullptr,
+                     [](const S& s, std::string* why) {
+                       if (!s.vision.empty()) return true;
+                       if (why) *why = "`vision`: at least one destination";
+                       return false;
+                     }),
+      opt::Custom<S>("commands", "Where Commands and Replacements arrive", nullptr),
+      opt::Sub<&S::field>("field", "The field and its league's physics"),
+      opt::Int(&S::blue_robots, "blue_robots", "", opt::Closed(0, 3),
+               "Robots of the blue team (ids 0..N-1)"),
+      opt::Int(&S::yellow_robots, "yellow_robots", "", opt::Closed(0, 3),
+               "Robots of the yellow team"),
+      opt::Real(&S::frame_rate, "frame_rate", "Hz", opt::Closed(1, 1000),
+                "Environment datagrams per second"),
+      opt::Real(&S::duration, "duration", "s", opt::Closed(0, 86400),
+                "Seconds of wall time (0: until SIGINT / SIGTERM)"),
+      opt::Real(&S::max_wheel_speed, "max_wheel_speed", "m/s", opt::Closed(0, 5),
+                "Each wheel's command limit (0: the field preset's robot)"),
+      opt::Real(&S::wheel_radius, "wheel_radius", "m", opt::Open(0, 0.5),
+                "Wheel rad/s = track m/s / this"),
+      opt::Real(&S::position_noise, "position_noise", "m", opt::Closed(0, 0.05),
+                "Std dev of reported positions"),
+      opt::Seed(&S::seed, "seed",
+                "Seeds the noise and the games of the built-in referee (game i: seed + i)"),
+      opt::Custom<S>("pace", "How fast frames advance, lockstep", nullptr,
+                     [](const S& s, std::string* why) { return s.pace.IsValid(why); }),
+      opt::Custom<S>("referee", "The built-in referee and the series of games", nullptr,
+                     [](const S& s, std::string* why) { return s.referee.IsValid(why); }),
+  };
+};
+static_assert(opt::Covers<serve::ServeOptions>());
+
+}  // namespace soty
