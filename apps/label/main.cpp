@@ -6,12 +6,12 @@
 //   soty-label outcomes GAME.h5 [--window S] [--out CSV]                  did the labels matter?
 // Each subcommand lives in its own header beside this file (replay.hpp: the tool itself;
 // auto.hpp, export.hpp, agree.hpp, outcomes.hpp): its arguments, its flags and its run.
+#include "agree.hpp"
+#include "auto.hpp"
 #include "common/app_main.hpp"
-#include "label/agree.hpp"
-#include "label/auto.hpp"
-#include "label/export.hpp"
-#include "label/outcomes.hpp"
-#include "label/replay.hpp"
+#include "export.hpp"
+#include "outcomes.hpp"
+#include "replay.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
