@@ -52,7 +52,6 @@ class TeamDriver final : public pipeline::FrameSource {
   /// Reads `env`, taken at `t` (seconds since the log's start): the team's frame from now on
   /// (a robot not in it is where it was last seen).
   const TeamFrame& Read(const net::Environment& env, double t);
-  const TeamFrame& frame() const { return frame_; }
   /// The robots of the frame loop, fixed at the first frame: the team's, then the others
   /// `opponents` (indices into frame().opponent_ids).
   void SetLayout(std::vector<std::size_t> opponents);

@@ -12,10 +12,13 @@ namespace soty::pipeline {
 FrameSource::~FrameSource() = default;
 RefereeStage::~RefereeStage() = default;
 
-// The loop's own referee as a stage.
+// The loop's own referee (rules::Referee) as a stage.
 class FrameLoop::OwnReferee final : public RefereeStage {
  public:
-  explicit OwnReferee(rules::Referee& r) : r_(r) {}
+  OwnReferee(const rules::RefereeDef& def, const rules::PitchDef& pitch,
+             const std::array<Side, 2>& sides)
+      : r_(def, pitch, sides) {}
+  std::int64_t num_frames() const { return r_.num_frames(); }
   void Update(const rules::PitchState& truth, rules::Hands& hands) override {
     r_.Update(truth, hands);
   }
@@ -26,7 +29,7 @@ class FrameLoop::OwnReferee final : public RefereeStage {
   std::array<int, 2> score() const override { return r_.score(); }
 
  private:
-  rules::Referee& r_;
+  rules::Referee r_;
 };
 
 agent::Agent Intervention::MakeAgent(const agent::AgentConfig& config, int team) const {
@@ -86,9 +89,8 @@ FrameLoop::FrameLoop(LoopConfig config)
   if (c_.referee_stage) {
     referee_ = c_.referee_stage;
   } else {
-    own_ = std::make_unique<rules::Referee>(c_.referee, c_.pitch, c_.sides);
-    own_stage_ = std::make_unique<OwnReferee>(*own_);
-    referee_ = own_stage_.get();
+    own_ = std::make_unique<OwnReferee>(c_.referee, c_.pitch, c_.sides);
+    referee_ = own_.get();
   }
   const int n = static_cast<int>(c_.slots.size());
   if (n == 0) throw UsageError("frame loop: no robots");
@@ -137,6 +139,8 @@ FrameLoop::FrameLoop(LoopConfig config)
 }
 
 FrameLoop::~FrameLoop() = default;
+
+std::int64_t FrameLoop::num_frames() const { return own_ ? own_->num_frames() : 0; }
 
 // Hands the referee's new events to the result, the writer and the log; at each placement
 // the teams forget their history (the robots were placed).

@@ -202,14 +202,13 @@ class FrameLoop {
   /// The statistics so far (goals, restarts, actions, stalls; the source adds distances).
   GameResult& result() { return result_; }
   /// The game's frames (rules::Referee::num_frames); 0 with a referee_stage (open-ended).
-  std::int64_t num_frames() const { return own_ ? own_->num_frames() : 0; }
+  std::int64_t num_frames() const;
 
  private:
   void ForwardEvents();
   class OwnReferee;
   LoopConfig c_;
-  std::unique_ptr<rules::Referee> own_;
-  std::unique_ptr<RefereeStage> own_stage_;
+  std::unique_ptr<OwnReferee> own_;  // without a referee_stage
   RefereeStage* referee_ = nullptr;
   std::vector<agent::Decision> decisions_;
   std::vector<agent::Decision> step_decisions_;  // a team's, reused every frame
