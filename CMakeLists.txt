@@ -37,6 +37,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # HDF5's deflate, run by soty for direct chunk writes (lib/src/io/chunk_encoder.hpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui videoio calib3d)
 find_package(CLI11 REQUIRED)
 find_package(box2d REQUIRED)

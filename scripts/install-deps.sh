@@ -3,7 +3,7 @@
 # everything is present it only checks (about a second) and installs nothing.
 set -euo pipefail
 pkgs=(build-essential cmake ninja-build ccache pkg-config
-      libeigen3-dev libhdf5-dev hdf5-tools libopencv-dev libcli11-dev libbox2d-dev
+      libeigen3-dev libhdf5-dev zlib1g-dev hdf5-tools libopencv-dev libcli11-dev libbox2d-dev
       libgtest-dev libgmock-dev libbenchmark-dev libfann-dev
       python3-h5py python3-numpy xvfb xauth xdotool imagemagick)
 pkgs+=(nlohmann-json3-dev)  # JSON for soty-play match --json and soty-train evaluate --json

@@ -1,6 +1,9 @@
-// The bytes of game logs, pinned: the hashes below are those the writer gave at 3ef4525 (before
-// the writer thread and the schema table), so a change to how logs are written that moves a
-// byte fails here. A deliberate format change updates them and says so in its commit.
+// The bytes of game logs, pinned, so a change to how logs are written that moves a byte fails
+// here. A deliberate change updates them and says so in its commit. History: the hashes of
+// 3ef4525 held through the writer thread and the schema table; on 2026-12-24 the frame
+// datasets' chunks went to the file by direct chunk writes (io/chunk_encoder.hpp), which keeps
+// every chunk's stored bytes (tests/io/chunk_encoder_test.cpp) and the datasets, attributes and
+// filters, but allocates the chunks in write order instead of the chunk cache's eviction order.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -73,7 +76,7 @@ struct Pinned {
   std::uint64_t hash;
 };
 
-TEST(GameLogBytes, PinnedAt3ef4525) {
+TEST(GameLogBytes, Pinned) {
   TempDir dir;
   const GameLog one = SampleLog(5000);
   const GameLog team = TeamLog(2500);
@@ -95,9 +98,9 @@ TEST(GameLogBytes, PinnedAt3ef4525) {
   WriteLog(dir.Path("team_small.h5"), team, small);
   WriteLog(dir.Path("empty.h5"), SampleLog(0), NoTimedFlush());
   const Pinned pinned[] = {
-      {"one.h5", 10539124687945897319ULL},          {"team.h5", 15541922810112334435ULL},
-      {"team_flushed.h5", 15541922810112334435ULL}, {"one_timed.h5", 10539124687945897319ULL},
-      {"team_small.h5", 13009122156564185268ULL},   {"empty.h5", 2740946129792802529ULL},
+      {"one.h5", 15277129699893664801ULL},         {"team.h5", 7706493967877603475ULL},
+      {"team_flushed.h5", 7706493967877603475ULL}, {"one_timed.h5", 15277129699893664801ULL},
+      {"team_small.h5", 16714086329300367665ULL},  {"empty.h5", 2740946129792802529ULL},
   };
   for (const Pinned& p : pinned) {
     EXPECT_EQ(FileHash(dir.Path(p.name)), p.hash) << p.name;

@@ -10,12 +10,14 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <set>
 #include <thread>
 #include <utility>
 
+#include "io/chunk_encoder.hpp"
 #include "io/common.hpp"
 #include "io/hdf5.hpp"
 #include "soty/core/check.hpp"
@@ -721,7 +723,17 @@ struct GameLogWriter::Impl {
   std::vector<h5::Object> datasets;  // parallel to columns
   h5::Object events_ds;
   h5::DatatypeHandle event_memory_type;
-  std::int64_t written = 0;   // frames in the datasets
+  std::int64_t written = 0;  // frames in the datasets
+  // The frame datasets' chunks go to the file whole, through ChunkEncoder (HDF5's shuffle and
+  // deflate done here) and a direct chunk write; `stage` holds the rows of the chunk being
+  // filled, frames [chunk_start, chunk_start + staged). A flush writes the partial chunk too
+  // (its rows past the extent are zeros, as HDF5 pads an edge chunk), and the chunk is
+  // written again when full. When a column's memory and file types differ (not so on a
+  // little-endian machine) every column goes through HDF5's own filter pipeline instead.
+  bool direct_chunks = true;
+  std::unique_ptr<ChunkEncoder> encoder;
+  std::vector<Bytes> stage;  // parallel to columns
+  std::int64_t chunk_start = 0, staged = 0;
   std::vector<Event> events;  // every event taken from a batch; [0, events_written) in the file
   std::size_t events_written = 0;
   bool unflushed = false;  // data given to HDF5 since the last flush
@@ -735,6 +747,7 @@ struct GameLogWriter::Impl {
   }
   void HandOff(std::unique_lock<std::mutex>& lock);
   void WriteBatch(const Batch& b);
+  void WriteStaged();
   void WriteEvents(bool all);
   bool FlushFile();
   void WriterLoop();
@@ -797,6 +810,15 @@ void GameLogWriter::Impl::Open(const std::string& p, const GameLogHeader& h,
     events_ds.WriteAttribute("kinds", kEventKindNames);
     WriteEntryAttributes(events_ds, ev);
     event_memory_type = EventMemoryType(path);
+    for (const FrameColumn* c : columns)
+      direct_chunks = direct_chunks && H5Tequal(c->type.file, c->type.memory) > 0;
+    if (direct_chunks) {
+      encoder = std::make_unique<ChunkEncoder>(options.deflate);
+      stage.resize(columns.size());
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        stage[c].reserve(static_cast<std::size_t>(options.chunk_frames) * values_per_frame[c] *
+                         columns[c]->type.size);
+    }
     // From here on, readers may open the file while it grows (SWMR).
     file.StartSwmrWrite();
   } catch (...) {
@@ -831,7 +853,20 @@ void GameLogWriter::Impl::HandOff(std::unique_lock<std::mutex>& lock) {
 }
 
 void GameLogWriter::Impl::WriteBatch(const Batch& b) {
-  if (b.frames > 0) {
+  if (b.frames > 0 && direct_chunks) {
+    const auto chunk = static_cast<std::int64_t>(options.chunk_frames);
+    for (std::int64_t done = 0; done < b.frames;) {
+      const std::int64_t take = std::min(chunk - staged, b.frames - done);
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const std::size_t row = values_per_frame[c] * columns[c]->type.size;
+        const auto* from = b.columns[c].data() + static_cast<std::size_t>(done) * row;
+        stage[c].insert(stage[c].end(), from, from + static_cast<std::size_t>(take) * row);
+      }
+      staged += take;
+      done += take;
+      if (staged == chunk) WriteStaged();
+    }
+  } else if (b.frames > 0) {
     const auto old = static_cast<hsize_t>(written);
     const auto n = static_cast<hsize_t>(b.frames);
     // Every dataset but /time, then /time: the authority on the frame count, written last.
@@ -845,6 +880,35 @@ void GameLogWriter::Impl::WriteBatch(const Batch& b) {
     unflushed = true;
   }
   events.insert(events.end(), b.events.begin(), b.events.end());
+}
+
+// Writer side: the staged rows as one chunk of each frame dataset (every dataset but /time,
+// then /time, the authority on the frame count); a full chunk starts the next one.
+void GameLogWriter::Impl::WriteStaged() {
+  if (staged == 0 || chunk_start + staged == written) return;  // nothing new since the last
+  const auto chunk = static_cast<std::size_t>(options.chunk_frames);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c]->is_time != (pass == 1)) continue;
+      const std::size_t row = values_per_frame[c] * columns[c]->type.size;
+      Bytes& rows = stage[c];
+      const std::size_t used = rows.size();
+      rows.resize(chunk * row, 0);  // an edge chunk is stored whole, zeros past the extent
+      const ChunkEncoder::Encoded e = encoder->Encode(rows, columns[c]->type.size);
+      std::vector<hsize_t> offset(columns[c]->Shape(k).size(), 0);
+      offset[0] = static_cast<hsize_t>(chunk_start);
+      datasets[c].SetRows(static_cast<hsize_t>(chunk_start + staged));
+      datasets[c].WriteChunk(offset, e.filter_mask, e.bytes.data(), e.bytes.size());
+      rows.resize(used);
+    }
+  }
+  written = chunk_start + staged;
+  unflushed = true;
+  if (staged == static_cast<std::int64_t>(chunk)) {
+    chunk_start += staged;
+    staged = 0;
+    for (Bytes& rows : stage) rows.clear();
+  }
 }
 
 void GameLogWriter::Impl::WriteEvents(bool all) {
@@ -864,6 +928,7 @@ void GameLogWriter::Impl::WriteEvents(bool all) {
 // Writer side, after every batch there is has been written: the events whose frames are in
 // the file, then H5Fflush; nothing if nothing is new.
 bool GameLogWriter::Impl::FlushFile() {
+  if (direct_chunks) WriteStaged();
   if (!unflushed && events_written == events.size()) return false;
   WriteEvents(false);
   file.Flush();
@@ -1065,6 +1130,7 @@ void GameLogWriter::Close() {
     m.ThrowIfFailed();
     for (const Batch& b : m.ready) m.WriteBatch(b);
     m.WriteBatch(m.open);
+    if (m.direct_chunks) m.WriteStaged();
     m.ready.clear();
     if (!m.events.empty() && m.events.back().frame >= m.written) {
       throw DataError(m.path, "/events",

@@ -330,6 +330,21 @@ void Object::AppendRows(hid_t memory_type, const void* data, hsize_t old_rows,
               file_, path_, what);
 }
 
+void Object::SetRows(hsize_t rows) const {
+  SilenceErrors();
+  std::vector<hsize_t> dims = Shape();
+  assert(!dims.empty());
+  dims[0] = rows;
+  CheckStatus(H5Dset_extent(id(), dims.data()), file_, path_, "cannot append");
+}
+
+void Object::WriteChunk(std::span<const hsize_t> offset, std::uint32_t filter_mask,
+                        const void* data, std::size_t bytes) const {
+  SilenceErrors();
+  CheckStatus(H5Dwrite_chunk(id(), H5P_DEFAULT, filter_mask, offset.data(), bytes, data), file_,
+              path_, "cannot append");
+}
+
 void Object::ReadAll(hid_t memory_type, void* data) const {
   SilenceErrors();
   CheckStatus(H5Dread(id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file_, path_,

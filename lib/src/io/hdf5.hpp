@@ -77,8 +77,7 @@ using AttributeHandle = Handle<&H5Aclose>;
 /// Throws DataError(file, field, what + ": " + HDF5's message) when id < 0; returns id.
 hid_t Check(hid_t id, const std::string& file, std::string_view field, std::string_view what);
 /// The same for herr_t / htri_t results (< 0 is a failure).
-int CheckStatus(int status, const std::string& file, std::string_view field,
-                std::string_view what);
+int CheckStatus(int status, const std::string& file, std::string_view field, std::string_view what);
 
 /// An element type: its in-memory (native) type and the little-endian type used in files.
 struct TypeInfo {
@@ -108,7 +107,8 @@ TypeInfo TypeOf() {
   } else if constexpr (std::is_same_v<T, std::uint64_t>) {
     return {H5T_NATIVE_UINT64, H5T_STD_U64LE, H5T_INTEGER, false, 8, "uint64"};
   } else {
-    static_assert(!std::is_same_v<T, T>, "unsupported HDF5 element type");  // dependent: fails only here
+    static_assert(!std::is_same_v<T, T>,
+                  "unsupported HDF5 element type");  // dependent: fails only here
   }
 }
 
@@ -155,6 +155,13 @@ class Object {
   /// Grows dimension 0 from `old_rows` to `old_rows + new_rows` and writes those rows
   /// (row = the product of the other dimensions) from `data`. Needs an extendible dataset.
   void AppendRows(hid_t memory_type, const void* data, hsize_t old_rows, hsize_t new_rows) const;
+  /// Sets dimension 0 to `rows` (an extendible dataset; the other dimensions stay).
+  void SetRows(hsize_t rows) const;
+  /// Stores one chunk's bytes as they are, already through the dataset's filters (HDF5's
+  /// direct chunk write): `offset` is the chunk's first element (a multiple of the chunk
+  /// shape, inside the current shape), `filter_mask` has bit i set where filter i was skipped.
+  void WriteChunk(std::span<const hsize_t> offset, std::uint32_t filter_mask, const void* data,
+                  std::size_t bytes) const;
   /// Reads the whole dataset as `memory_type` into `data` (sized by the caller).
   void ReadAll(hid_t memory_type, void* data) const;
   /// Checks this dataset's element type against `type` (same class; integers must fit);
