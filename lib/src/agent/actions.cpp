@@ -50,19 +50,31 @@ rules::RobotBody Body(const AgentConfig& c) {
 // Everything below works in the own frame (own goal at -x, opponent goal at +x).
 struct Own {
   const AgentConfig& c;
-  ActionParams p;
+  std::optional<ActionParams> held;  // EffectiveActionParams(c) when the caller has none
+  const ActionParams& p;             // EffectiveActionParams(c)
   OwnFrame frame;
   Scene w;  // own frame
   double hx, hy, gy;
 
   Own(const AgentConfig& config, const Scene& world)
       : c(config),
-        p(EffectiveActionParams(config)),
+        held(EffectiveActionParams(config)),
+        p(*held),
         frame{config.side},
         w(frame.Of(world)),
         hx(config.field.HalfLength()),
         hy(config.field.HalfWidth()),
         gy(0.5 * config.field.goal_width) {}
+  Own(const AgentConfig& config, const ActionParams& effective, const Scene& world)
+      : c(config),
+        p(effective),
+        frame{config.side},
+        w(frame.Of(world)),
+        hx(config.field.HalfLength()),
+        hy(config.field.HalfWidth()),
+        gy(0.5 * config.field.goal_width) {}
+  Own(const Own&) = delete;  // p may refer to held
+  Own& operator=(const Own&) = delete;
 
   Vec2 OppGoal() const { return {hx, 0.0}; }
   Vec2 OwnGoal() const { return {-hx, 0.0}; }
@@ -429,7 +441,12 @@ link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 dest
 
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
                                  const Scene& world) {
-  const Own o(config, world);
+  return ActionCommand(action, config, EffectiveActionParams(config), world);
+}
+
+link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
+                                 const ActionParams& effective, const Scene& world) {
+  const Own o(config, effective, world);
   const ActionParams& p = o.p;
   switch (action) {
     case ActionId::kShoot:

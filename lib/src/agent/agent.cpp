@@ -26,6 +26,7 @@ bool AgentConfig::IsValid(std::string* why) const {
 
 struct Agent::Impl {
   AgentConfig config;
+  ActionParams effective;  // EffectiveActionParams(config), once
   Supervisor supervisor;
   Intervention intervention;
   FinalSelection selection;
@@ -40,6 +41,7 @@ struct Agent::Impl {
   template <typename Source>
   Impl(const AgentConfig& c, Source source)
       : config(c),
+        effective(EffectiveActionParams(c)),
         supervisor(c),
         intervention(c, std::move(source)),
         selection(c.min_hold_frames),
@@ -115,7 +117,7 @@ struct Agent::Impl {
     const ActionId action = selection.Select(enforced, interv.action, motive);
 
     Decision d;
-    d.command = sup ? sup->command : ActionCommand(action, config, world);
+    d.command = sup ? sup->command : ActionCommand(action, config, effective, world);
     if (selection.changed() && config.actions.exit_on_switch) d.command.exit_action = true;
     d.action = action;
     d.internal_motive = motive;

@@ -137,22 +137,30 @@ Vec2 EstimateVelocity(std::span<const double> times, std::span<const Vec2> posit
 VelocityTracker::VelocityTracker(double window) : window_(window) { assert(window > 0.0); }
 
 void VelocityTracker::Push(double time, Vec2 position) {
-  assert(samples_.empty() || time > samples_.back().first);
+  assert(size() == 0 || time > samples_.back().first);
   samples_.emplace_back(time, position);
   // The window's start only moves forward, so a sample is no longer needed once the next one
   // is at or before the window's start.
   const double target = time - window_;
-  while (samples_.size() >= 2 && samples_[1].first <= target) samples_.pop_front();
+  while (samples_.size() - first_ >= 2 && samples_[first_ + 1].first <= target) ++first_;
+  if (first_ >= 32 && 2 * first_ >= samples_.size()) {
+    samples_.erase(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(first_));
+    first_ = 0;
+  }
 }
 
 Vec2 VelocityTracker::Velocity() const {
-  if (samples_.empty()) return {};
+  if (size() == 0) return {};
+  const std::pair<double, Vec2>* s = samples_.data() + first_;
   return WindowVelocity(
-      0, samples_.size() - 1, window_, [&](std::size_t k) { return samples_[k].first; },
-      [&](std::size_t k) { return samples_[k].second; });
+      0, size() - 1, window_, [&](std::size_t k) { return s[k].first; },
+      [&](std::size_t k) { return s[k].second; });
 }
 
-void VelocityTracker::Reset() { samples_.clear(); }
+void VelocityTracker::Reset() {
+  samples_.clear();
+  first_ = 0;
+}
 
 Scene SceneFromTracks(std::span<const double> times, std::span<const Vec2> ball,
                       std::span<const Pose> home_poses, std::span<const Pose> opponent_poses,

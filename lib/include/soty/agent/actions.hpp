@@ -128,6 +128,10 @@ bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& wor
 /// The command that runs `action` this frame. Field frame.
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
                                  const Scene& world);
+/// The same with EffectiveActionParams(config) computed once by the caller (an agent's
+/// config does not change: agent::Agent keeps them).
+link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
+                                 const ActionParams& effective, const Scene& world);
 
 /// A move to `destination` (field frame) at `level`, backwards when that saves a half turn.
 link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 destination,

@@ -108,11 +108,15 @@ class VelocityTracker {
   Vec2 Velocity() const;                  ///< m/s; zero before the second sample
   void Reset();                           ///< forget all samples (e.g. after a kick-off)
   double window() const { return window_; }  ///< seconds
-  std::size_t size() const { return samples_.size(); }  ///< samples held
+  std::size_t size() const { return samples_.size() - first_; }  ///< samples held
 
  private:
   double window_;
-  std::deque<std::pair<double, Vec2>> samples_;
+  // Samples held: samples_[first_..]. Dropped samples stay in front until they are half the
+  // vector, then go at once: contiguous, so the per-frame look-ups are plain indexing (a
+  // std::deque's were 14% of the frame loop's instructions outside the physics).
+  std::vector<std::pair<double, Vec2>> samples_;
+  std::size_t first_ = 0;
 };
 
 /// The scene at frame i of recorded tracks, with velocities from EstimateVelocity over

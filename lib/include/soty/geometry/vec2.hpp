@@ -47,6 +47,9 @@ inline Vec2 Rotate(Vec2 v, double angle) {
 /// Wraps an angle to (-pi, pi].
 inline double WrapAngle(double a) {
   constexpr double kPi = std::numbers::pi;
+  // Already in (-pi, pi]: std::remainder would return a itself (|a / 2pi| <= 1/2, the tie at
+  // pi rounding to the even quotient 0), so skip the library call.
+  if (a > -kPi && a <= kPi) return a;
   a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;
