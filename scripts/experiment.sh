@@ -19,6 +19,12 @@
 # soty-record have the flags (issue 13's sensing), vision latency 50 ms
 # (--vision-latency 0.05 --predict) and the paper preset (--preset paper1997); a condition whose flag
 # is missing is reported as skipped. SOTY_CONDITIONS="mirosot96 vss3v3" picks some.
+# team3v3 (issue 29) is three a side on
+# vss3v3, both teams 1-1-1 with the modified zone defense and set plays (docs/team.md): its
+# recipe games are that team's own games (soty-play match --record, the control's teams;
+# soty-record sim has no strategies), the teacher labels each robot of R's team (soty-label
+# auto: GAME.labels.h5 and GAME.robotK.labels.h5, each robot's O the opponent nearest to the
+# ball) and the dataset takes all three robots' rows; each of R's robots plays the model.
 # WORK_DIR (default: a temporary folder, removed at the end) keeps the logs, labels,
 # datasets and models. Ends with one table: condition, control, own model, teacher (R - O
 # with its 95% CI), and the own model's held-out accuracy.
@@ -58,6 +64,10 @@ if [[ "${1:-}" == "--conditions" ]]; then
         if has_flag soty-play match --preset && has_flag soty-record sim --preset; then
           echo "--preset paper1997"
         else echo "skip: no --preset flag yet"; fi ;;
+      team3v3)
+        if has_flag soty-play match --team-size && has_flag soty-play match --opponent-strategy; then
+          echo "--field vss3v3 --team-size 3 --strategy 1-1-1 --opponent-strategy 1-1-1"
+        else echo "skip: no --team-size or --strategy flag of soty-play match yet"; fi ;;
       *) echo "skip: unknown condition" ;;
     esac
   }
@@ -75,11 +85,22 @@ if [[ "${1:-}" == "--conditions" ]]; then
       *) echo "" ;;
     esac
   }
+  record() {  # condition name games seed flags: the recipe's games, logs NAME/game-NNN.h5
+    local cond=$1 name=$2 games=$3 seed=$4
+    shift 4
+    case $cond in
+      team3v3)  # the team's own games (soty-record sim plays no strategies)
+        "$BIN/soty-play" -q match --games "$games" --minutes 5 --seed "$seed" --threads "$THREADS" \
+          --record "$name" --overwrite "$@" > /dev/null ;;
+      *) "$BIN/soty-record" -q sim --games "$games" --minutes 5 --seed "$seed" --out "$name" \
+          --overwrite "$@" ;;
+    esac
+  }
   ci_of() {  # soty-play output -> "+0.12 [-0.34, +0.56]"
     sed -n 's/.*mean goal difference (R - O): \([-+0-9.]*\) per game, 95% CI \[\([-+0-9.]*\), \([-+0-9.]*\)\].*/\1 [\2, \3]/p' "$1"
   }
   summary=()
-  for cond in ${SOTY_CONDITIONS:-mirosot96 vss3v3 noise5mm latency50ms paper1997}; do
+  for cond in ${SOTY_CONDITIONS:-mirosot96 vss3v3 noise5mm latency50ms paper1997 team3v3}; do
     flags=$(flags_of "$cond")
     lflags=$(label_flags_of "$cond")
     dflags=$(dataset_flags_of "$cond")
@@ -94,8 +115,7 @@ if [[ "${1:-}" == "--conditions" ]]; then
     for set in "train 6 1" "heldout 2 2"; do
       read -r name games seed <<<"$set"
       # shellcheck disable=SC2086  # flags are words
-      (cd "$dir" && "$BIN/soty-record" -q sim --games "$games" --minutes 5 --seed "$seed" \
-          --out "$name" --overwrite $flags &&
+      (cd "$dir" && record "$cond" "$name" "$games" "$seed" $flags &&
         "$BIN/soty-label" auto $lflags "$name"/game-???.h5 > /dev/null &&
         "$BIN/soty-train" dataset "$name"/game-???.h5 --out "$name.h5" --none-ratio 1 $lflags \
           $dflags --seed "$seed" > /dev/null)

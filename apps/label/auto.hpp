@@ -20,7 +20,11 @@ inline CLI::App* AddAuto(CLI::App* app, soty::label::AutoLabelOptions& autolabel
   soty::app::AddEntry(auto_cmd, "--position-noise", &autolabel.teacher.readiness, "position_noise",
                       "The logs' camera noise (std dev per axis): the still speed and the "
                       "hysteresis follow it as the agent's do (research/README.md)");
-  auto_cmd->add_option("--home-team", autolabel.home_team, "Team of the home robot R (0 or 1)")
+  auto_cmd
+      ->add_option("--home-team", autolabel.home_team,
+                   "Team of the home robot R (0 or 1); three a side each of its robots is "
+                   "labelled, GAME.robotK.labels.h5 for robot k besides the first "
+                   "(docs/labelling.md)")
       ->check(CLI::IsMember({0, 1}));
   return auto_cmd;
 }

@@ -17,6 +17,7 @@
 #include "soty/io/model_file.hpp"
 #include "soty/nn/trainer.hpp"
 #include "soty/rules/outputs.hpp"
+#include "soty/rules/roles.hpp"
 #include "soty/train/dataset.hpp"
 #include "soty/train/evaluate.hpp"
 #include "soty/train/export.hpp"
@@ -40,16 +41,32 @@ void Print(const std::string& s) {
   std::fputs(s.c_str(), stdout);
 }
 
+// "wrote OUT: N rows from L logs"; three a side, where /sources holds a log once for each
+// labelled home robot, also how many robots' rows.
+void PrintRowSources(const std::string& out, const soty::io::Dataset& ds) {
+  std::vector<std::string> logs = ds.sources;
+  std::sort(logs.begin(), logs.end());
+  logs.erase(std::unique(logs.begin(), logs.end()), logs.end());
+  std::printf("wrote %s: %zu rows from %zu logs", out.c_str(), ds.size(), logs.size());
+  if (logs.size() != ds.sources.size())
+    std::printf(" (%zu labelled home robots)", ds.sources.size());
+  std::printf("\n");
+}
+
 int RunDataset(const std::vector<std::string>& logs, const std::string& out,
                const soty::train::DatasetOptions& options, bool overwrite) {
   Validate(options);
   std::vector<std::string> inputs = logs;
   for (const auto& l : logs) inputs.push_back(soty::io::LabelsPathFor(l));
   soty::io::CheckOutputFile(out, "--out", inputs, overwrite);
+  // Three a side's labels files (GAME.robotK.labels.h5) are inputs too.
+  const std::string labels_of = soty::rules::LogPathOfLabels(out);
+  Require(labels_of.empty() || std::find(logs.begin(), logs.end(), labels_of) == logs.end(),
+          "--out " + out + " is a labels file of the log " + labels_of + ", an input");
   const soty::io::Dataset ds = soty::train::BuildDatasetFromFiles(logs, options);
   soty::io::WriteDataset(out, ds);
   const auto c = soty::train::CountClasses(ds.y);
-  std::printf("wrote %s: %zu rows from %zu logs\n", out.c_str(), ds.size(), ds.sources.size());
+  PrintRowSources(out, ds);
   std::printf("  none        %8lld\n  sweep_ball  %8lld\n  block       %8lld\n",
               static_cast<long long>(c.none), static_cast<long long>(c.sweep_ball),
               static_cast<long long>(c.block));
@@ -176,7 +193,10 @@ int main(int argc, char** argv) {
       "dataset",
       "The ten situation variables (home robot's view) of every labelled frame, plus "
       "unlabelled frames sampled as none, into DATASET.h5");
-  ds->add_option("logs", logs, "Game logs GAME.h5 (each needs its GAME.labels.h5)")->required();
+  ds->add_option("logs", logs,
+                 "Game logs GAME.h5 (each needs its GAME.labels.h5; three a side each labelled "
+                 "home robot k besides the first has GAME.robotK.labels.h5: docs/training.md)")
+      ->required();
   ds->add_option("--out", dataset_out, "Dataset file to write")->required();
   soty::app::AddEntry(ds, "--none-ratio", &dopt, "none_ratio");
   ds->add_option("--seed", dopt.seed, "Seed of the none sampling")

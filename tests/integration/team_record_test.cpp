@@ -1,5 +1,6 @@
 // Three a side end to end: soty-record sim --team-size 3 writes 3v3 logs (with fouls), the
-// teacher labels them (soty-label auto: R and O are robot 0 of each team) and soty-train
+// teacher labels them (soty-label auto: each robot of team 0 an R, its O the opponent
+// nearest to the ball; tests/integration/team_labels_test.cpp) and soty-train
 // dataset builds rows from them; soty-play match --team-size 3 reports restarts by kind.
 #include <gtest/gtest.h>
 

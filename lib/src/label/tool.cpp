@@ -306,6 +306,61 @@ bool AutoLabelOptions::IsValid(std::string* why) const {
   return teacher.IsValid(why);
 }
 
+namespace {
+
+// One home robot's teacher labels of one log, saved to its labels file (refusing to replace
+// a person's labels unless `force`).
+AutoLabelResult AutoLabelRobot(const io::GameLog& log, const std::string& log_path, int home,
+                               const rules::Roles& roles, const AutoLabelOptions& options) {
+  AutoLabelResult r;
+  r.log_path = log_path;
+  r.home_robot = home;
+  r.labels_path = rules::RobotLabelsPath(log_path, log.header, home);
+  r.num_frames = log.num_frames();
+  LabelsLock lock(r.labels_path);
+  if (fs::exists(r.labels_path) && !options.force) {
+    io::LabelSet old;
+    try {
+      old = io::ReadLabels(r.labels_path);
+    } catch (const DataError& e) {
+      throw DataError(r.labels_path, e.field(),
+                      "cannot be read, so it may hold a person's labels; refusing to replace "
+                      "it (pass `force` to replace it): " +
+                          std::string(e.what()));
+    }
+    std::size_t person = 0;
+    std::string who;
+    for (const io::LabelInterval& l : old.intervals) {
+      if (l.annotator != options.teacher.annotator) {
+        ++person;
+        if (who.empty()) who = l.annotator;
+      }
+    }
+    if (person > 0)
+      throw DataError(r.labels_path, "intervals",
+                      "holds " + std::to_string(person) + " labels by " + who +
+                          " (not the teacher); refusing to overwrite a person's labels "
+                          "(review them in soty-label, or pass `force`)");
+  }
+  // One on one R's O is the opponent (TeachLabels, as before); three a side each R's O is
+  // the opponent nearest to the ball (TeachRobotLabels, the teams' rule).
+  io::LabelSet labels = rules::TeamRobots(log.header, 1 - options.home_team).size() == 1
+                            ? rules::TeachLabels(log, home, roles.opponent, options.teacher)
+                            : rules::TeachRobotLabels(log, home, options.teacher);
+  labels.log_uuid = log.header.uuid;
+  labels.log_num_frames = log.num_frames();
+  if (labels.uuid.empty()) labels.uuid = NameUuid("teacher/" + log.header.uuid);
+  io::WriteLabels(r.labels_path, labels);
+  for (const io::LabelInterval& l : labels.intervals) {
+    const auto c = static_cast<std::size_t>(l.cls);
+    r.intervals[c] += 1;
+    r.frames[c] += l.end_frame - l.start_frame + 1;
+  }
+  return r;
+}
+
+}  // namespace
+
 std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
@@ -314,47 +369,13 @@ std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options) {
   for (const std::string& log_path : options.log_paths) {
     const io::GameLog log = io::ReadGameLog(log_path);
     io::RequireFrames(log, log_path);
-    AutoLabelResult r;
-    r.log_path = log_path;
-    r.labels_path = io::LabelsPathFor(log_path);
-    r.num_frames = log.num_frames();
-    LabelsLock lock(r.labels_path);
-    if (fs::exists(r.labels_path) && !options.force) {
-      io::LabelSet old;
-      try {
-        old = io::ReadLabels(r.labels_path);
-      } catch (const DataError& e) {
-        throw DataError(r.labels_path, e.field(),
-                        "cannot be read, so it may hold a person's labels; refusing to replace "
-                        "it (pass `force` to replace it): " + std::string(e.what()));
-      }
-      std::size_t person = 0;
-      std::string who;
-      for (const io::LabelInterval& l : old.intervals) {
-        if (l.annotator != options.teacher.annotator) {
-          ++person;
-          if (who.empty()) who = l.annotator;
-        }
-      }
-      if (person > 0)
-        throw DataError(r.labels_path, "intervals",
-                        "holds " + std::to_string(person) + " labels by " + who +
-                            " (not the teacher); refusing to overwrite a person's labels "
-                            "(review them in soty-label, or pass `force`)");
-    }
-    const auto [home, opponent] = rules::HomeAndOpponent(log.header, options.home_team, log_path);
-    io::LabelSet labels = rules::TeachLabels(log, home, opponent, options.teacher);
-    labels.log_uuid = log.header.uuid;
-    labels.log_num_frames = log.num_frames();
-    if (labels.uuid.empty()) labels.uuid = NameUuid("teacher/" + log.header.uuid);
-    io::WriteLabels(r.labels_path, labels);
-    for (const io::LabelInterval& l : labels.intervals) {
-      const auto c = static_cast<std::size_t>(l.cls);
-      r.intervals[c] += 1;
-      r.frames[c] += l.end_frame - l.start_frame + 1;
-    }
-    results.push_back(r);
-    ReportProgress({.task = "auto-label", .done = ++done,
+    // Every robot of the home team is an R of its own (three a side: one labels file each,
+    // rules::RobotLabelsPath); one on one, R of rules::HomeAndOpponent, as ever.
+    const rules::Roles roles = rules::HomeAndOpponent(log.header, options.home_team, log_path);
+    for (const int home : rules::TeamRobots(log.header, options.home_team))
+      results.push_back(AutoLabelRobot(log, log_path, home, roles, options));
+    ReportProgress({.task = "auto-label",
+                    .done = ++done,
                     .total = static_cast<long long>(options.log_paths.size()),
                     .detail = log_path});
   }

@@ -1,16 +1,17 @@
 #include "soty/rules/teacher.hpp"
 
-#include <memory>
 #include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/rules/roles.hpp"
 
 namespace soty::rules {
 namespace {
@@ -186,12 +187,14 @@ std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LiveP
     const FieldGeometry& field, Side home_side, const TeacherOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
-  auto current = std::make_shared<LabelClass>(LabelClass::kNone);
-  return [field, home_side, options, current](const Scene& scene,
-                                              const SituationVector& situation) {
-    *current = JudgeFrame(field, home_side, scene, situation, *current, options);
-    return std::array<double, 2>{*current == LabelClass::kSweepBall ? 1.0 : 0.0,
-                                 *current == LabelClass::kBlock ? 1.0 : 0.0};
+  // The hysteresis state lives in the function object itself, so that each copy (each robot
+  // of a team, pipeline::Intervention::MakeAgent) judges its own robot; a shared state made
+  // three robots' teachers one.
+  return [field, home_side, options, current = LabelClass::kNone](
+             const Scene& scene, const SituationVector& situation) mutable {
+    current = JudgeFrame(field, home_side, scene, situation, current, options);
+    return std::array<double, 2>{current == LabelClass::kSweepBall ? 1.0 : 0.0,
+                                 current == LabelClass::kBlock ? 1.0 : 0.0};
   };
 }
 
@@ -235,8 +238,70 @@ std::vector<io::LabelInterval> FramesToIntervals(std::span<const LabelClass> per
   return runs;
 }
 
-TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
-                          int opponent_robot_index, const TeacherOptions& options) {
+namespace {
+
+// The teacher over given R and O tracks (TracksOf's, or one fixed O's); `opponent` names O
+// in the labels' UUID. The log and the options are checked by the callers.
+TeacherTrace TraceTracks(const io::GameLog& log, int home_robot_index, const RobotTracks& tracks,
+                         const std::string& opponent, const TeacherOptions& options) {
+  const int home_team = log.header.robot_team[static_cast<std::size_t>(home_robot_index)];
+  const FieldGeometry& field = log.header.field;
+  const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
+  const auto n = static_cast<std::size_t>(log.num_frames());
+  const std::vector<std::size_t>& starts = tracks.segment_starts;
+
+  // The still speed follows the camera's noise when the options name it (research/README.md).
+  const SituationParams situation =
+      NoiseAwareSituation(options.situation, options.readiness.position_noise);
+  TeacherTrace trace;
+  trace.live = PlayableFrames(log, options.stoppage);
+  trace.situation.reserve(n);
+  trace.per_frame.assign(n, LabelClass::kNone);
+  LabelClass current = LabelClass::kNone;
+  std::size_t seg = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (seg + 1 < starts.size() && starts[seg + 1] <= i) ++seg;
+    const Scene scene = SceneFromTracks(log.time, log.ball, tracks.home, tracks.opponent, i,
+                                        situation, starts[seg]);
+    const SituationVector v = ComputeSituation(field, home_side, scene, situation);
+    trace.situation.push_back(v);
+    current = trace.live[i] ? JudgeFrame(field, home_side, scene, v, current, options)
+                            : LabelClass::kNone;
+    trace.per_frame[i] = current;
+  }
+
+  const double fp = log.header.frame_period;
+  const std::int64_t min_frames = std::max<std::int64_t>(1, SecondsToFrames(options.min_interval, fp));
+  const std::int64_t gap_frames = SecondsToFrames(options.merge_gap, fp);
+  trace.labels.uuid = NameUuid("soty-label/teacher/log=" + log.header.uuid +
+                               "/home=" + std::to_string(home_robot_index) +
+                               "/opponent=" + opponent + "/" + OptionsKey(options));
+  trace.labels.log_uuid = log.header.uuid;
+  trace.labels.log_num_frames = log.num_frames();
+  trace.labels.intervals = FramesToIntervals(trace.per_frame, trace.live, min_frames, gap_frames);
+  const double edited = options.edited_at ? *options.edited_at : Now();
+  for (io::LabelInterval& iv : trace.labels.intervals) {
+    iv.annotator = options.annotator;
+    iv.edited_at = edited;
+  }
+  return trace;
+}
+
+void CheckHomeRobot(const io::GameLog& log, int home_robot_index) {
+  const int k = log.header.num_robots();
+  if (home_robot_index < 0 || home_robot_index >= k)
+    throw UsageError("home robot index " + std::to_string(home_robot_index) +
+                     " is not a robot of the log (it has " + std::to_string(k) + ")");
+  const int home_team = log.header.robot_team[static_cast<std::size_t>(home_robot_index)];
+  if (home_team < 0 || home_team > 1)
+    throw DataError(LogName(log), "/robot_team",
+                    "team " + std::to_string(home_team) + " is not 0 or 1");
+}
+
+}  // namespace
+
+TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index, int opponent_robot_index,
+                          const TeacherOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
   const int k = log.header.num_robots();
@@ -251,63 +316,45 @@ TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
   if (home_team == opp_team)
     throw UsageError("home robot " + std::to_string(home_robot_index) + " and opponent robot " +
                      std::to_string(opponent_robot_index) + " are in the same team");
-  if (home_team < 0 || home_team > 1)
-    throw DataError(LogName(log), "/robot_team",
-                    "team " + std::to_string(home_team) + " is not 0 or 1");
+  CheckHomeRobot(log, home_robot_index);
   io::CheckGameLog(log, LogName(log));
 
-  const FieldGeometry& field = log.header.field;
-  const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
   const auto n = static_cast<std::size_t>(log.num_frames());
-  std::vector<Pose> home(n), opp(n);
+  RobotTracks tracks;
+  tracks.home.resize(n);
+  tracks.opponent.resize(n);
+  tracks.opponent_robot.assign(n, opponent_robot_index);
   for (std::size_t i = 0; i < n; ++i) {
-    home[i] = log.robot(static_cast<std::int64_t>(i), home_robot_index);
-    opp[i] = log.robot(static_cast<std::int64_t>(i), opponent_robot_index);
+    tracks.home[i] = log.robot(static_cast<std::int64_t>(i), home_robot_index);
+    tracks.opponent[i] = log.robot(static_cast<std::int64_t>(i), opponent_robot_index);
   }
   // Velocities never span a placement by the referee.
-  const std::vector<std::size_t> starts = PlacementStarts(log);
-
-  // The still speed follows the camera's noise when the options name it (research/README.md).
-  const SituationParams situation =
-      NoiseAwareSituation(options.situation, options.readiness.position_noise);
-  TeacherTrace trace;
-  trace.live = PlayableFrames(log, options.stoppage);
-  trace.situation.reserve(n);
-  trace.per_frame.assign(n, LabelClass::kNone);
-  LabelClass current = LabelClass::kNone;
-  std::size_t seg = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    while (seg + 1 < starts.size() && starts[seg + 1] <= i) ++seg;
-    const Scene scene =
-        SceneFromTracks(log.time, log.ball, home, opp, i, situation, starts[seg]);
-    const SituationVector v = ComputeSituation(field, home_side, scene, situation);
-    trace.situation.push_back(v);
-    current = trace.live[i] ? JudgeFrame(field, home_side, scene, v, current, options)
-                            : LabelClass::kNone;
-    trace.per_frame[i] = current;
-  }
-
-  const double fp = log.header.frame_period;
-  const std::int64_t min_frames = std::max<std::int64_t>(1, SecondsToFrames(options.min_interval, fp));
-  const std::int64_t gap_frames = SecondsToFrames(options.merge_gap, fp);
-  trace.labels.uuid = NameUuid("soty-label/teacher/log=" + log.header.uuid + "/home=" +
-                               std::to_string(home_robot_index) + "/opponent=" +
-                               std::to_string(opponent_robot_index) + "/" +
-                               OptionsKey(options));
-  trace.labels.log_uuid = log.header.uuid;
-  trace.labels.log_num_frames = log.num_frames();
-  trace.labels.intervals = FramesToIntervals(trace.per_frame, trace.live, min_frames, gap_frames);
-  const double edited = options.edited_at ? *options.edited_at : Now();
-  for (io::LabelInterval& iv : trace.labels.intervals) {
-    iv.annotator = options.annotator;
-    iv.edited_at = edited;
-  }
-  return trace;
+  tracks.segment_starts = PlacementStarts(log);
+  return TraceTracks(log, home_robot_index, tracks, std::to_string(opponent_robot_index), options);
 }
 
 io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int opponent_robot_index,
                          const TeacherOptions& options) {
   return TraceTeacher(log, home_robot_index, opponent_robot_index, options).labels;
+}
+
+TeacherTrace TraceRobotTeacher(const io::GameLog& log, int home_robot_index,
+                               const TeacherOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
+  CheckHomeRobot(log, home_robot_index);
+  const int home_team = log.header.robot_team[static_cast<std::size_t>(home_robot_index)];
+  const std::vector<int> others = TeamRobots(log.header, 1 - home_team);
+  // One opponent: it is every frame's O, and the labels are TraceTeacher's, UUID included.
+  if (others.size() == 1) return TraceTeacher(log, home_robot_index, others[0], options);
+  io::CheckGameLog(log, LogName(log));
+  return TraceTracks(log, home_robot_index, TracksOf(log, home_robot_index, LogName(log)),
+                     "nearest-to-ball", options);
+}
+
+io::LabelSet TeachRobotLabels(const io::GameLog& log, int home_robot_index,
+                              const TeacherOptions& options) {
+  return TraceRobotTeacher(log, home_robot_index, options).labels;
 }
 
 }  // namespace soty::rules

@@ -63,18 +63,25 @@ nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X) {
 std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_team,
                                             const SituationParams& params, const std::string& path,
                                             const rules::HostView& view) {
+  const rules::Roles roles = rules::HomeAndOpponent(log.header, home_team, path);
+  return RobotSituationTrack(log, roles.home, params, path, view);
+}
+
+std::vector<SituationVector> RobotSituationTrack(const io::GameLog& log, int home_robot,
+                                                 const SituationParams& params,
+                                                 const std::string& path,
+                                                 const rules::HostView& view) {
   std::string why;
   if (!view.IsValid(&why)) throw UsageError(why);
-  const auto [r, o] = rules::HomeAndOpponent(log.header, home_team, path);
   io::CheckGameLog(log, path);
-  const std::size_t n = static_cast<std::size_t>(log.num_frames());
-  std::vector<Pose> home(n), opp(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    home[i] = log.robot(static_cast<std::int64_t>(i), r);
-    opp[i] = log.robot(static_cast<std::int64_t>(i), o);
-  }
-  // Velocities never reach back across a placement by the referee.
-  const std::vector<std::size_t> segment_starts = rules::PlacementStarts(log);
+  // R's and its O's tracks (with one opponent, that opponent), the velocities never reaching
+  // back across a placement by the referee or to another O (rules::TracksOf).
+  const rules::RobotTracks tracks = rules::TracksOf(log, home_robot, path);
+  const std::vector<Pose>& home = tracks.home;
+  const std::vector<Pose>& opp = tracks.opponent;
+  const std::vector<std::size_t>& segment_starts = tracks.segment_starts;
+  const std::size_t n = home.size();
+  const int home_team = log.header.robot_team[static_cast<std::size_t>(home_robot)];
   const Side home_side = log.header.team_sides[static_cast<std::size_t>(home_team)];
   std::vector<SituationVector> out;
   if (view.IsOnTime()) {
@@ -113,6 +120,13 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
 
 namespace {
 
+// What identifies a LabelledLog's rows: the log's UUID, and the home robot's index when
+// it is named (three a side), so that one-on-one datasets keep their bytes.
+std::string RowsKey(const LabelledLog& in) {
+  return in.home_robot < 0 ? in.log.header.uuid
+                           : in.log.header.uuid + "/robot=" + std::to_string(in.home_robot);
+}
+
 std::string FormatRatio(double r) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", r);
@@ -136,8 +150,13 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     const LabelledLog& in = logs[li];
     const io::GameLog& log = in.log;
     const std::string& uuid = log.header.uuid;
-    if (!seen.insert(uuid).second)
-      throw DataError(in.path, "uuid", "log " + uuid + " is given more than once");
+    // Three a side a log gives rows for each labelled home robot: (log, robot) once each.
+    const std::string key = RowsKey(in);
+    if (!seen.insert(key).second)
+      throw DataError(in.path, "uuid",
+                      "log " + uuid +
+                          (in.home_robot < 0 ? "" : " robot " + std::to_string(in.home_robot)) +
+                          " is given more than once");
     if (in.labels.log_uuid != uuid)
       throw DataError(in.path, "log_uuid",
                       "labels were made for log " + in.labels.log_uuid + ", not " + uuid);
@@ -146,6 +165,12 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
       throw DataError(in.path, "log_num_frames",
                       "labels say the log has " + std::to_string(in.labels.log_num_frames) +
                           " frames, it has " + std::to_string(n));
+    if (in.home_robot >= 0 &&
+        (in.home_robot >= log.header.num_robots() ||
+         log.header.robot_team[static_cast<std::size_t>(in.home_robot)] != options.home_team))
+      throw DataError(in.path, "/robot_team",
+                      "robot " + std::to_string(in.home_robot) + " is not a robot of home team " +
+                          std::to_string(options.home_team));
     std::vector<LabelClass> cls;
     std::vector<bool> labelled;
     io::LabelsPerFrame(in.labels, n, &cls, &labelled);
@@ -179,7 +204,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
       wanted = static_cast<std::int64_t>(pool.size());
     }
     // Partial Fisher-Yates, seeded by the seed and the log's UUID (independent of log order).
-    Rng rng(Mix64(options.seed ^ Fnv1a64(uuid)));
+    Rng rng(Mix64(options.seed ^ Fnv1a64(key)));
     for (std::int64_t i = 0; i < wanted; ++i) {
       const auto remaining =
           static_cast<std::uint64_t>(pool.size()) - static_cast<std::uint64_t>(i);
@@ -194,7 +219,9 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
               " labelled frames in stoppages (goal, kick-off, free ball, end)");
 
     const std::vector<SituationVector> track =
-        SituationTrack(log, options.home_team, situation, in.path, options.host_view);
+        in.home_robot < 0
+            ? SituationTrack(log, options.home_team, situation, in.path, options.host_view)
+            : RobotSituationTrack(log, in.home_robot, situation, in.path, options.host_view);
     const auto source = static_cast<std::int32_t>(ds.sources.size());
     ds.sources.push_back(uuid);
     for (std::int64_t f : rows) {
@@ -204,7 +231,7 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
       ds.source.push_back(source);
       ds.frame.push_back(f);
     }
-    identity += "/" + uuid + ":" + in.labels.uuid;
+    identity += "/" + key + ":" + in.labels.uuid;
     ReportProgress(
         {"dataset", static_cast<long long>(li + 1), static_cast<long long>(logs.size()), in.path});
   }
@@ -225,13 +252,53 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
             << " robot_size=" << FormatRatio(options.host_view.robot_size);
   }
   notes << "; logs:";
-  for (const LabelledLog& in : logs) notes << " " << in.path;
+  for (const LabelledLog& in : logs) {
+    notes << " " << in.path;
+    if (in.home_robot >= 0) notes << "#robot" << in.home_robot;
+  }
   ds.notes = notes.str();
   // The UUID names the content (logs, labels, options), not the paths.
   identity += "/" + ds.notes.substr(0, ds.notes.find("; logs:"));
   ds.uuid = NameUuid(identity);
   return ds;
 }
+
+namespace {
+
+// Three a side: one LabelledLog for each robot of the home team that has a labels file
+// (rules::RobotLabelsPath); a DataError when none has.
+void AddRobotsOf(LabelledLog l, int home_team, std::vector<LabelledLog>* logs) {
+  std::vector<int> unlabelled;
+  std::size_t added = 0;
+  for (const int k : rules::TeamRobots(l.log.header, home_team)) {
+    const std::string labels_path = rules::RobotLabelsPath(l.path, l.log.header, k);
+    std::error_code ec;
+    if (!std::filesystem::exists(labels_path, ec)) {
+      unlabelled.push_back(k);
+      continue;
+    }
+    LabelledLog r;
+    r.path = l.path;
+    r.log = l.log;
+    r.labels = io::ReadLabels(labels_path, l.log.header.uuid);
+    r.home_robot = k;
+    logs->push_back(std::move(r));
+    ++added;
+  }
+  if (added == 0)
+    throw DataError(l.path, "",
+                    "has no labels file for any robot of home team " + std::to_string(home_team) +
+                        " (" + rules::RobotLabelsPath(l.path, l.log.header, unlabelled.front()) +
+                        ", ...); label it with soty-label first");
+  if (!unlabelled.empty()) {
+    std::string who;
+    for (const int k : unlabelled) who += (who.empty() ? "" : ", ") + std::to_string(k);
+    LogInfo(l.path + ": robot(s) " + who + " of home team " + std::to_string(home_team) +
+            " have no labels file; their rows are left out");
+  }
+}
+
+}  // namespace
 
 io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
                                   const DatasetOptions& options) {
@@ -241,12 +308,17 @@ io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
   std::vector<LabelledLog> logs;
   logs.reserve(log_paths.size());
   for (const std::string& path : log_paths) {
-    // A glob such as logs/game-*.h5 also matches the labels files beside the logs: skip
-    // those whose log is given too, so the obvious command works.
+    // A glob such as logs/game-*.h5 also matches the labels files beside the logs (GAME.labels.h5,
+    // three a side GAME.robotK.labels.h5 too): skip those whose log is given too, so the
+    // obvious command works.
     const std::string_view kLabelsExt = ".labels.h5";
     if (path.size() > kLabelsExt.size() && path.ends_with(kLabelsExt)) {
-      const std::string log_path = path.substr(0, path.size() - kLabelsExt.size()) + ".h5";
-      if (std::find(log_paths.begin(), log_paths.end(), log_path) != log_paths.end()) {
+      const std::string own = path.substr(0, path.size() - kLabelsExt.size()) + ".h5";
+      const std::string robots = rules::LogPathOfLabels(path);
+      const auto given = [&](const std::string& p) {
+        return std::find(log_paths.begin(), log_paths.end(), p) != log_paths.end();
+      };
+      if (const std::string& log_path = given(own) ? own : robots; given(log_path)) {
         LogWarn(path + ": a labels file, skipped (it is read with its log " + log_path + ")");
         continue;
       }
@@ -256,6 +328,10 @@ io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
     l.path = path;
     l.log = io::ReadGameLog(path);
     io::RequireFrames(l.log, path);
+    if (rules::TeamRobots(l.log.header, options.home_team).size() > 1) {
+      AddRobotsOf(std::move(l), options.home_team, &logs);
+      continue;
+    }
     const std::string labels_path = io::LabelsPathFor(path);
     std::error_code ec;
     if (!std::filesystem::exists(labels_path, ec))

@@ -66,7 +66,7 @@ io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
 
 struct AutoLabelOptions {
   std::vector<std::string> log_paths;  ///< GAME.h5 files
-  int home_team = 0;                   ///< the team whose robot is R (0 or 1)
+  int home_team = 0;                   ///< the team whose robot is R (0 or 1; all three a side)
   bool force = false;                  ///< replace labels a person made
   rules::TeacherOptions teacher;              ///< annotator "teacher" by default
   bool IsValid(std::string* why) const;
@@ -74,15 +74,20 @@ struct AutoLabelOptions {
 
 struct AutoLabelResult {
   std::string log_path;
-  std::string labels_path;
+  int home_robot = 0;       ///< robot index k of the labelled R in the log
+  std::string labels_path;  ///< rules::RobotLabelsPath: GAME.labels.h5, GAME.robotK.labels.h5
   std::int64_t num_frames = 0;
   std::int64_t intervals[3] = {0, 0, 0};  ///< count per class (none, sweep_ball, block)
   std::int64_t frames[3] = {0, 0, 0};     ///< labelled frames per class
 };
 
-/// Pre-labels every log with the teacher and saves the labels beside it. Refuses (DataError,
-/// before writing anything for that log) to replace a labels file that holds any interval by
-/// another annotator than the teacher's, or that cannot be read, unless `force`.
+/// Pre-labels every log with the teacher and saves the labels beside it: one result and one
+/// labels file (rules::RobotLabelsPath) per robot of the home team, in index order. One on
+/// one R's O is the opponent (rules::TeachLabels); three a side each robot's O is the
+/// opponent nearest to the ball, frame by frame (rules::TeachRobotLabels, the teams' rule).
+/// Refuses (DataError, before writing that labels file) to replace a labels file that holds
+/// any interval by another annotator than the teacher's, or that cannot be read, unless
+/// `force`.
 std::vector<AutoLabelResult> AutoLabel(const AutoLabelOptions& options);
 
 struct ExportOptions {

@@ -120,7 +120,8 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
 /// The teacher played live, as the intervention module's rule (agent::InterventionPolicy):
 /// for each frame's scene (field frame, R defending `home_side`) and its situation variables,
 /// (sweep_ball, block) = (1, 0), (0, 1) or (0, 0) as JudgeFrame decides, its hysteresis carried
-/// from one call to the next. It has state: make one per game. No interval smoothing (that
+/// from one call to the next. It has state, in the function object (each copy its own): make
+/// one per game and robot (a copy made before the game starts will do). No interval smoothing (that
 /// needs the future); the ASM's own hysteresis and hold frames apply instead. `soty-play match
 /// --teacher` plays it: what a model trained on the teacher's labels imitates.
 std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LivePolicy(
@@ -153,8 +154,20 @@ io::LabelSet TeachLabels(const io::GameLog& log, int home_robot_index, int oppon
                          const TeacherOptions& options = {});
 
 /// TeachLabels with everything it computed on the way.
-TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index,
-                          int opponent_robot_index, const TeacherOptions& options = {});
+TeacherTrace TraceTeacher(const io::GameLog& log, int home_robot_index, int opponent_robot_index,
+                          const TeacherOptions& options = {});
+
+/// Labels home robot `home_robot_index` of a log against, at each frame, the opponent nearest
+/// to the ball (rules::TracksOf, the rule of each robot's O in three a side: soty/rules/roles.hpp;
+/// velocities restart where O becomes another robot). What `soty-label auto` gives each home
+/// robot. With one opponent robot in the log: TeachLabels(log, home, that robot), UUID
+/// included. Throws as TeachLabels (DataError when the other team has no robot).
+io::LabelSet TeachRobotLabels(const io::GameLog& log, int home_robot_index,
+                              const TeacherOptions& options = {});
+
+/// TeachRobotLabels with everything it computed on the way.
+TeacherTrace TraceRobotTeacher(const io::GameLog& log, int home_robot_index,
+                               const TeacherOptions& options = {});
 
 }  // namespace soty::rules
 

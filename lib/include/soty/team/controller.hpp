@@ -10,6 +10,7 @@
 #include "soty/features/play.hpp"
 #include "soty/geometry/field.hpp"
 #include "soty/geometry/vec2.hpp"
+#include "soty/rules/roles.hpp"
 
 namespace soty::team {
 
@@ -31,8 +32,10 @@ struct TeamObservation {
   double age = 0.0;
 };
 
-/// Index of the robot nearest to `ball` (the lowest index on a tie), -1 when there is none.
-int NearestToBall(const std::vector<Pose>& robots, Vec2 ball);
+/// Index of the robot nearest to `ball` (the lowest index on a tie), -1 when there is none:
+/// rules::NearestToBall, the rule the teacher's labels and the datasets of three a side use
+/// for each robot's O too (soty/rules/roles.hpp).
+using rules::NearestToBall;
 
 /// Robot k's Observation for its own ASM (the one rule of who is O for each robot of a team;
 /// every controller uses it): self = own[k]; its O (the opponent of the ten situation

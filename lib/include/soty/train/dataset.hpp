@@ -3,12 +3,13 @@
 // encoding shared by fit and evaluate. See docs/training.md.
 //
 // A row is the ten situation variables of one frame from the home robot R's point of view
-// (R and O by rules::HomeAndOpponent), with the
+// (R and O by rules::HomeAndOpponent; three a side each labelled home robot is an R, its O
+// the opponent nearest to the ball: soty/rules/roles.hpp), with the
 // velocities estimated over the fixed window of SituationParams::velocity_window. Rows come
 // from (1) every frame covered by a sweep_ball or block interval, (2) every frame covered by an
 // explicit `none` interval, (3) unlabelled frames sampled as none, `none_ratio` of them per
-// row of kind (1), without replacement, seeded. Frames in a stoppage (see rules::PlayableFrames) are
-// never used.
+// row of kind (1), without replacement, seeded. Frames in a stoppage (see rules::PlayableFrames)
+// are never used.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -48,7 +49,8 @@ struct DatasetOptions {
   double position_noise = 0.0;
   /// How the agent saw the logs' frames (a log holds the camera's on-time measurements): with
   /// vision latency (and prediction) a row is the scene the agent acted on in its frame,
-  /// paired with that frame's label (rules::HostView, research/README.md). Default: the log's frames.
+  /// paired with that frame's label (rules::HostView, research/README.md). Default: the log's
+  /// frames.
   rules::HostView host_view;
   bool IsValid(std::string* why) const;
 };
@@ -58,6 +60,10 @@ struct LabelledLog {
   std::string path;
   io::GameLog log;
   io::LabelSet labels;
+  /// Whose labels these are: -1 = R of rules::HomeAndOpponent (one on one, as ever); three a
+  /// side the index k of a robot of the home team, its rows against the opponent nearest to
+  /// the ball (RobotSituationTrack). A log may come once per robot.
+  int home_robot = -1;
 };
 
 /// The ten situation variables at every frame of the log, from R's point of view (R defends
@@ -71,6 +77,15 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
                                             const SituationParams& params, const std::string& path,
                                             const rules::HostView& view = {});
 
+/// SituationTrack from home robot `home_robot`'s point of view (robot index k of the log, of
+/// either team), its O at each frame the opponent nearest to the ball and the velocities
+/// restarting where O becomes another robot (rules::TracksOf: the teams' rule, and the
+/// teacher's, rules::TeachRobotLabels). With one opponent, SituationTrack's rows exactly.
+std::vector<SituationVector> RobotSituationTrack(const io::GameLog& log, int home_robot,
+                                                 const SituationParams& params,
+                                                 const std::string& path,
+                                                 const rules::HostView& view = {});
+
 /// Rows of every log in order (within a log, by frame). Each log's labels must belong to it
 /// (log_uuid) and a log may appear only once. Throws DataError naming the log's path, or
 /// UsageError for invalid options. Deterministic: same logs, labels and options give the
@@ -78,8 +93,11 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
 io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions& options);
 
 /// Reads each log and then its labels file (io::LabelsPathFor) and builds the dataset. A log
-/// with no frames or no labels file, or a dataset of no rows, is a DataError naming the log. A
-/// labels file among the paths whose log is among them too is skipped with a warning.
+/// whose home team has several robots (three a side) gives a LabelledLog for each of them
+/// that has a labels file (rules::RobotLabelsPath: GAME.labels.h5 for the first,
+/// GAME.robotK.labels.h5 for robot k), in index order. A log with no frames or no labels
+/// file, or a dataset of no rows, is a DataError naming the log. A labels file among the
+/// paths whose log is among them too is skipped with a warning.
 io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
                                   const DatasetOptions& options);
 
