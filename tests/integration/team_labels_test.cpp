@@ -72,6 +72,13 @@ TEST(TeamLabels, EachHomeRobotLabelledTrainedAndPlayed) {
   r = RunApp("soty-train", "dataset" + all + " --out " + ds.string() + " --none-ratio 1");
   ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_NE(r.out.find("from 2 logs (6 labelled home robots)"), std::string::npos) << r.out;
+  // A robot's labels file is an input: never the --out, --overwrite or not.
+  const std::string robot1 = (rec / "game-000.robot1.labels.h5").string();
+  const std::string before = ReadFile(robot1);
+  const auto bad = RunApp("soty-train", "dataset " + g0 + " --overwrite --out " + robot1);
+  EXPECT_EQ(bad.code, 2) << bad.all();
+  EXPECT_NE(bad.err.find("--out"), std::string::npos) << bad.err;
+  EXPECT_EQ(ReadFile(robot1), before);
   const soty::io::Dataset d = soty::io::ReadDataset(ds.string());
   ASSERT_EQ(d.sources.size(), 6u);
   std::vector<int> rows(6, 0);
