@@ -1,7 +1,7 @@
 #include "soty/rules/roles.hpp"
 
 #include <algorithm>
-#include <filesystem>
+#include <string_view>
 
 #include "soty/core/error.hpp"
 #include "soty/io/labels.hpp"
