@@ -4,6 +4,7 @@
 
 #include "soty/agent/actions.hpp"
 #include "soty/core/error.hpp"
+#include "soty/rules/placement.hpp"
 #include "soty/team/zone_controller.hpp"
 
 namespace soty::team {
@@ -134,6 +135,73 @@ TEST(ZoneController, ASetPlayRunsForItsSecondsOnly) {
     c.Step(o);
     EXPECT_EQ(c.set_play_active(), o.time - 1.0 / 60 <= seconds + 1e-9) << o.time;
   }
+}
+
+// The referee places the two teams alike as seen from above (rules::PlaceRestart: a team's
+// waiting rows at the same y whichever goal it defends, the mirror image x -> -x), and a
+// team plays in its own frame, turned half a turn for the goal at +x. A set play must come
+// out as that mirror image for either side; as written in its own frame, a sideways point
+// (v != 0) lay on the other side of the placed robots for one side only, and there the
+// robots' ways crossed (the goal kick's striker and defender, the kick-off's striker and
+// the defender's block): vss3v3's control collided 10.6 times a game for the team at -x,
+// 4.3 for the one at +x (docs/team.md "A level control").
+TEST(ZoneController, SetPlaysAfterThePlacementAreMirrorImagesOnTheTwoSides) {
+  const FieldGeometry f = FieldGeometry::Vss3v3();
+  const std::array<Side, 2> sides = {Side::kNegX, Side::kPosX};
+  std::vector<rules::RobotSlot> slots;
+  for (int t = 0; t < 2; ++t)
+    for (int id = 0; id < 3; ++id) slots.push_back({t, id});
+  struct Case {
+    RestartKind kind;
+    bool ours;
+  };
+  int sideways = 0;  // moves of the plays checked with a sideways point
+  for (const Case k :
+       {Case{RestartKind::kGoalKick, true}, Case{RestartKind::kGoalKick, false},
+        Case{RestartKind::kKickoff, true}, Case{RestartKind::kKickoff, false},
+        Case{RestartKind::kFreeKick, true}, Case{RestartKind::kFreeKick, false},
+        Case{RestartKind::kPenaltyKick, true}, Case{RestartKind::kPenaltyKick, false}}) {
+    const SetPlay* play = BuiltinSetPlays().Select(k.kind, k.ours ? Taker::kUs : Taker::kThem);
+    ASSERT_NE(play, nullptr);
+    for (const SetPlayMove& m : play->moves) sideways += m.at.y != 0.0;
+    std::array<std::vector<Vec2>, 2> dest;
+    for (int t = 0; t < 2; ++t) {
+      const Restart restart{k.kind, k.ours ? t : 1 - t};
+      const rules::Placement p = rules::PlaceRestart(f, sides, slots, restart, {}, {});
+      ZoneControllerConfig cfg;
+      cfg.strategy = *BuiltinStrategies().Find("1-1-1");
+      cfg.set_plays = BuiltinSetPlays();
+      std::vector<agent::Agent> agents;
+      agent::AgentConfig a;
+      a.field = f;
+      a.side = sides[static_cast<std::size_t>(t)];
+      for (int i = 0; i < 3; ++i) agents.emplace_back(a);
+      ZoneController c(cfg, std::move(agents));
+      TeamObservation o;
+      o.field = f;
+      o.side = a.side;
+      o.team = t;
+      o.ball = p.ball;
+      for (std::size_t r = 0; r < p.robots.size(); ++r)
+        (slots[r].team == t ? o.own : o.opponents).push_back(p.robots[r]);
+      o.state = PlayState::kKickoff;
+      o.restart = restart;
+      c.Step(o);
+      o.state = PlayState::kPlay;
+      o.restart.reset();
+      o.time = 1.0 / 60;
+      for (const agent::Decision& d : c.Step(o))
+        dest[static_cast<std::size_t>(t)].push_back(d.command.destination);
+      ASSERT_TRUE(c.set_play_active());
+    }
+    for (std::size_t r = 0; r < 3; ++r) {
+      EXPECT_NEAR(dest[0][r].x, -dest[1][r].x, 1e-9)
+          << RestartName(k.kind) << (k.ours ? " us" : " them") << ", robot " << r;
+      EXPECT_NEAR(dest[0][r].y, dest[1][r].y, 1e-9)
+          << RestartName(k.kind) << (k.ours ? " us" : " them") << ", robot " << r;
+    }
+  }
+  EXPECT_GE(sideways, 3);  // the plays checked have sideways points to get wrong
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "soty/team/set_plays.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <set>
 #include <utility>
 
@@ -117,7 +119,7 @@ const SetPlay* SetPlayBook::Select(RestartKind restart, Taker taker) const {
 }
 
 Vec2 MovePoint(const FieldGeometry& field, Side side, const SetPlayMove& move, Vec2 ball,
-               double inset) {
+               double inset, bool mirrored) {
   const agent::OwnFrame own{side};
   Vec2 anchor;  // own frame, metres
   switch (move.anchor) {
@@ -125,8 +127,42 @@ Vec2 MovePoint(const FieldGeometry& field, Side side, const SetPlayMove& move, V
     case Anchor::kBall: anchor = own.Point(ball); break;
     case Anchor::kOwnGoal: anchor = {-field.HalfLength(), 0.0}; break;
   }
-  const Vec2 p = anchor + Vec2{move.at.x * field.length, move.at.y * field.width};
+  const double v = mirrored ? -move.at.y : move.at.y;
+  const Vec2 p = anchor + Vec2{move.at.x * field.length, v * field.width};
   return ClipToField(field, own.Point(p), inset);
+}
+
+double SetPlayClearance(const FieldGeometry& field, Side side, const SetPlay& play,
+                        const Strategy& strategy, const std::vector<Pose>& own, Vec2 ball,
+                        double inset, bool mirrored) {
+  const std::size_t n = own.size();
+  std::vector<Vec2> from(n), way(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    from[k] = own[k].position;
+    const SetPlayMove* m = play.MoveFor(strategy, static_cast<int>(k));
+    way[k] = m && m->then != Then::kZone
+                 ? MovePoint(field, side, *m, ball, inset, mirrored) - from[k]
+                 : Vec2{};
+  }
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      // Apart by d + f w at the fraction f of their ways: least over f in [0, 1].
+      const Vec2 d = from[j] - from[i];
+      const Vec2 w = way[j] - way[i];
+      const double ww = w.x * w.x + w.y * w.y;
+      const double f = ww > 0.0 ? std::clamp(-(d.x * w.x + d.y * w.y) / ww, 0.0, 1.0) : 0.0;
+      least = std::min(least, (d + w * f).Norm());
+    }
+  }
+  return least;
+}
+
+bool MirrorSetPlay(const FieldGeometry& field, Side side, const SetPlay& play,
+                   const Strategy& strategy, const std::vector<Pose>& own, Vec2 ball,
+                   double inset) {
+  return SetPlayClearance(field, side, play, strategy, own, ball, inset, true) >
+         SetPlayClearance(field, side, play, strategy, own, ball, inset, false);
 }
 
 namespace {

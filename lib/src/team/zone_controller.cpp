@@ -47,6 +47,7 @@ void ZoneController::Reset() {
   last_time_ = -1.0;
   pending_.reset();
   play_ = nullptr;
+  play_mirrored_ = false;
 }
 
 void ZoneController::SetStrategy(const Strategy& strategy) {
@@ -155,6 +156,8 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
     pending_.reset();
     play_start_ = o.time;
     play_ball_ = o.ball;
+    play_mirrored_ = play_ && MirrorSetPlay(o.field, o.side, *play_, config_.strategy, o.own,
+                                            o.ball, config_.params.wall_inset);
     arrived_.assign(n, false);
   }
   if (play_ && o.time - play_start_ > play_->seconds) play_ = nullptr;
@@ -182,7 +185,8 @@ std::vector<agent::Decision> ZoneController::Step(const TeamObservation& o) {
       continue;
     }
     if (const SetPlayMove* m = moves[k]; m && m->then != Then::kZone) {
-      const Vec2 point = MovePoint(o.field, o.side, *m, play_ball_, config_.params.wall_inset);
+      const Vec2 point =
+          MovePoint(o.field, o.side, *m, play_ball_, config_.params.wall_inset, play_mirrored_);
       if ((o.own[k].position - point).Norm() < config_.arrive_distance) arrived_[k] = true;
       // Half the play's time at most to get there; then the action whatever.
       if (o.time - play_start_ > 0.5 * play_->seconds) arrived_[k] = true;

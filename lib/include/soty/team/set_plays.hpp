@@ -82,8 +82,27 @@ struct SetPlayBook {
 
 /// The move's point in the field frame (metres) for the team defending `side`, the ball at
 /// `ball` (field frame), clipped into the playing area `inset` metres from the walls.
+/// `mirrored`: the move of the play's mirror image across the own goal's axis (v -> -v).
 Vec2 MovePoint(const FieldGeometry& field, Side side, const SetPlayMove& move, Vec2 ball,
-               double inset);
+               double inset, bool mirrored = false);
+
+/// Metres: the least distance between two of the team's robots on their way to the play's
+/// points, each going straight from where it stands (`own`, field frame, shape = [K], in
+/// strategy order) to its MovePoint at the same fraction of its way; a robot without a move
+/// or with `then` zone stays where it is. Infinity for fewer than two robots.
+double SetPlayClearance(const FieldGeometry& field, Side side, const SetPlay& play,
+                        const Strategy& strategy, const std::vector<Pose>& own, Vec2 ball,
+                        double inset, bool mirrored);
+
+/// Whether the team plays `play` as its mirror image (MovePoint's `mirrored`): when the image
+/// keeps the robots farther apart on their ways (SetPlayClearance), else as written. The
+/// choice depends on the robots' places only, and a scene's mirror image chooses the mirror
+/// image, so a team plays the same on either side of the field whatever the placement's
+/// own symmetry (the referee's rows are the same y for both teams, the mirror image x -> -x
+/// of the field, while a team's own frame is the field turned half a turn: a sideways point
+/// as written then lay beyond a teammate for the team at -x only; docs/team.md).
+bool MirrorSetPlay(const FieldGeometry& field, Side side, const SetPlay& play,
+                   const Strategy& strategy, const std::vector<Pose>& own, Vec2 ball, double inset);
 
 /// Parses a set-play file (JSON, docs/team.md). Throws DataError naming `path` and the JSON
 /// pointer of the bad field: unknown names, a non-positive duration, two plays for the same

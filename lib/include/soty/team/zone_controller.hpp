@@ -73,6 +73,7 @@ class ZoneController : public TeamController {
   const SetPlay* play_ = nullptr;   ///< the running play
   double play_start_ = 0.0;         ///< seconds, when play resumed
   Vec2 play_ball_;                  ///< metres, the ball when play resumed
+  bool play_mirrored_ = false;      ///< the play runs as its mirror image (MirrorSetPlay)
   std::vector<bool> arrived_;       ///< per robot: at its set-play point
 };
 
