@@ -77,6 +77,34 @@ TEST(SetPlays, PointsAreInTheTeamsOwnFrame) {
   EXPECT_LE(p.y, f.HalfWidth() - 0.05 + 1e-12);
 }
 
+TEST(SetPlays, TheMirrorImageIsPlayedWhenItKeepsTheRobotsApart) {
+  // Our goal kick: the striker waits at v = +0.25, the defender at v = -0.25 (fractions, own
+  // frame). As written the striker goes to v = -0.2 and the defender to v = +0.25: their ways
+  // cross, so the team plays the mirror image; with the two the other way round, as written.
+  const FieldGeometry f = FieldGeometry::Vss3v3();
+  const Strategy& s = *BuiltinStrategies().Find("1-1-1");
+  const SetPlay& play = *BuiltinSetPlays().Select(RestartKind::kGoalKick, Taker::kUs);
+  for (Side side : {Side::kNegX, Side::kPosX}) {
+    const Vec2 ball = FromFractions(f, side, {-0.43, 0.0});
+    auto at = [&](double striker_v) {
+      return std::vector<Pose>{{FromFractions(f, side, {-0.25, striker_v}), 0.0},
+                               {FromFractions(f, side, {-0.25, -striker_v}), 0.0},
+                               {FromFractions(f, side, {-0.47, 0.0}), 0.0}};
+    };
+    const std::vector<Pose> crossing = at(0.25), apart = at(-0.25);
+    EXPECT_LT(SetPlayClearance(f, side, play, s, crossing, ball, 0.05, false), 0.25);
+    EXPECT_GT(SetPlayClearance(f, side, play, s, crossing, ball, 0.05, true), 0.4);
+    EXPECT_TRUE(MirrorSetPlay(f, side, play, s, crossing, ball, 0.05));
+    EXPECT_FALSE(MirrorSetPlay(f, side, play, s, apart, ball, 0.05));
+    // The scene's mirror image has the mirrored play's clearance, to the bit.
+    EXPECT_EQ(SetPlayClearance(f, side, play, s, apart, ball, 0.05, false),
+              SetPlayClearance(f, side, play, s, crossing, ball, 0.05, true));
+    // The mirror image's points: v -> -v.
+    const Vec2 p = MovePoint(f, side, play.moves[2], ball, 0.05, true);
+    EXPECT_NEAR(ToFractions(f, side, p).y, 0.2, 1e-12);  // the striker's -0.2
+  }
+}
+
 TEST(SetPlays, BadFilesNameTheFileAndTheField) {
   using test::ExpectDataError;
   const char* path = "bad-plays.json";
