@@ -101,6 +101,28 @@ TEST_P(ThreeASide, EveryRestartIsLegalAndCallsNoFoulAtOnce) {
   EXPECT_THROW(PlaceRestart(f, kSides, slots, {RestartKind::kPenaltyKick, -1}, {}, g), UsageError);
 }
 
+// The two teams are placed alike: a free ball at the mirrored spot (x -> -x) puts each robot
+// of one team at the mirror image of where the same robot of the other team stood. Before
+// 2026-12-24 team 0's supporter went 0.2 m across from the ball and team 1's 0.35 m wherever
+// the ball was, so three a side the teams were placed differently (docs/team.md "A level
+// control").
+TEST_P(ThreeASide, FreeBallsPlaceTheTwoTeamsAlike) {
+  const FieldGeometry f = *FieldGeometry::FromName(GetParam());
+  const PlacementGeometry g;
+  const std::vector<RobotSlot> slots = Slots(3);
+  for (const Vec2 where : {Vec2{0.4, 0.3}, Vec2{-0.4, -0.3}, Vec2{0.3, -0.2}, Vec2{-0.2, 0.25}}) {
+    const Placement a = PlaceRestart(f, kSides, slots, {RestartKind::kFreeBall, -1}, where, g);
+    const Placement b =
+        PlaceRestart(f, kSides, slots, {RestartKind::kFreeBall, -1}, {-where.x, where.y}, g);
+    ASSERT_EQ(b.ball, (Vec2{-a.ball.x, a.ball.y}));
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::size_t j = (i + 3) % 6;  // the same slot of the other team
+      EXPECT_NEAR(b.robots[j].position.x, -a.robots[i].position.x, 1e-12) << i;
+      EXPECT_NEAR(b.robots[j].position.y, a.robots[i].position.y, 1e-12) << i;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Presets, ThreeASide, ::testing::Values("mirosot96", "vss3v3"));
 
 TEST(FieldGeometry, AreasOfThePresets) {

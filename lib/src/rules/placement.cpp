@@ -168,9 +168,17 @@ Placement PlaceRestart(const FieldGeometry& f, std::array<Side, 2> sides,
         }
         if (slot == Slot::kTaker)
           p = {b.x + s * g.free_ball_distance, b.y};
-        else  // 0.1 m nearer the centre line than the ball, across the field from it
+        else  // 0.1 m nearer the centre line than the ball, across the field from it: the
+              // side whose half holds the ball 0.35 m across, the other 0.2 m (by half, not by
+              // team index, so that the two sides' placements are mirror images; team 0 got
+              // 0.2 m wherever the ball was, which left its three-a-side control unlevel:
+              // docs/team.md "A level control")
           p = {b.x - std::copysign(0.1, b.x),
-               b.y - std::copysign((r.team == 0 ? 0.2 : 0.35) + 0.3 * w++, b.y)};
+               b.y - std::copysign((b.x == 0.0 ? (r.team == 0 ? 0.2 : 0.35)
+                                    : s * b.x > 0.0 ? 0.35
+                                                    : 0.2) +
+                                       0.3 * w++,
+                                   b.y)};
         break;
       case RestartKind::kPenaltyKick:
         if (!taking && slot == Slot::kKeeper) {  // on its goal line
