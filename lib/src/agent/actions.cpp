@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "soty/agent/defence.hpp"
 #include "soty/core/check.hpp"
 
 namespace soty::agent {
@@ -405,7 +406,10 @@ bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& wor
              InterceptPushesForward(config, world, EffectiveInterceptCone(config));
     case ActionId::kPositionToShoot: return in_play;
     case ActionId::kSweepBall:
-    case ActionId::kBlock: return in_play;
+    case ActionId::kBlock:
+    case ActionId::kGuard:
+    case ActionId::kKeeperOut:
+    case ActionId::kClearWing: return in_play;
     case ActionId::kStop: return true;
     default: return false;
   }
@@ -449,6 +453,21 @@ link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
     case ActionId::kBlock:
       return MoveTo(config, world.home, o.ToField(o.BlockDestination()), p.block_level,
                     p.avoid_obstacles);
+    case ActionId::kGuard:
+    case ActionId::kKeeperOut:
+    case ActionId::kClearWing: {
+      // The defence moves (soty/agent/defence.hpp) with their default parameters, on the
+      // scene the other actions see.
+      Observation seen;
+      seen.ball = world.ball;
+      seen.self = world.home;
+      seen.opponent = world.opponent;
+      seen.has_opponent = world.has_opponent;
+      const DefenceMove move = action == ActionId::kGuard       ? DefenceMove::kGuard
+                               : action == ActionId::kKeeperOut ? DefenceMove::kKeeperOut
+                                                                : DefenceMove::kClearWing;
+      return DefenceCommand(move, config, seen);
+    }
     case ActionId::kStop:
     default: {
       link::RobotCommand cmd;

@@ -37,11 +37,11 @@ struct Agent::Impl {
   bool has_last_command = false;
   link::RobotCommand last_command;
 
-  template <typename Source>
-  Impl(const AgentConfig& c, Source source)
+  template <typename... Source>
+  Impl(const AgentConfig& c, Source... source)
       : config(c),
         supervisor(c),
-        intervention(c, std::move(source)),
+        intervention(c, std::move(source)...),
         selection(c.min_hold_frames),
         ball_velocity(c.intervention.situation.velocity_window),
         self_velocity(c.intervention.situation.velocity_window),
@@ -135,10 +135,10 @@ Agent::Agent(const AgentConfig& config, std::optional<nn::Model> intervention) {
   if (!config.IsValid(&why)) throw UsageError("agent config: " + why);
   impl_ = std::make_unique<Impl>(config, std::move(intervention));
 }
-Agent::Agent(const AgentConfig& config, InterventionPolicy policy) {
+Agent::Agent(const AgentConfig& config, InterventionPolicy policy, ClassSet classes) {
   std::string why;
   if (!config.IsValid(&why)) throw UsageError("agent config: " + why);
-  impl_ = std::make_unique<Impl>(config, std::move(policy));
+  impl_ = std::make_unique<Impl>(config, std::move(policy), std::move(classes));
 }
 Agent::~Agent() = default;
 Agent::Agent(Agent&&) noexcept = default;

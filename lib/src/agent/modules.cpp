@@ -138,12 +138,22 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const Scene& world,
 // ---------------------------------------------------------------------------------------
 // Intervention
 
+namespace {
+
+std::vector<ActionId> ClassActions(const ClassSet& classes) {
+  std::vector<ActionId> a;
+  for (const std::string& name : classes.names()) a.push_back(ClassAction(name));
+  return a;
+}
+
+}  // namespace
+
 Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> model)
     : config_(config), model_(std::move(model)) {
+  actions_ = ClassActions(classes_);
   if (!model_) return;
-  const rules::OutputMap outputs = rules::CheckInterventionModel(*model_, "");
-  sweep_output_ = outputs.sweep_ball;
-  block_output_ = outputs.block;
+  classes_ = rules::CheckInterventionModel(*model_, "").classes;
+  actions_ = ClassActions(classes_);
   threshold_ = config.intervention_threshold.value_or(model_->threshold);
   if (!(threshold_ > 0.0 && threshold_ <= 1.0)) {
     throw UsageError("the intervention threshold must lie in (0, 1], got " +
@@ -151,17 +161,19 @@ Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> m
   }
 }
 
-Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy)
-    : config_(config), policy_(std::move(policy)) {
+Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy,
+                           ClassSet classes)
+    : config_(config), policy_(std::move(policy)), classes_(std::move(classes)) {
+  actions_ = ClassActions(classes_);
   threshold_ = config.intervention_threshold.value_or(0.5);
 }
 
-void Intervention::Reset() { active_ = ActionId::kUnknown; }
+void Intervention::Reset() { active_ = -1; }
 
 InterventionOutput Intervention::Step(const Scene& world) {
   InterventionOutput out;
   if (!enabled() || !world.has_opponent) {
-    active_ = ActionId::kUnknown;
+    active_ = -1;
     return out;
   }
   // The still speed follows the camera's noise (rules::NoiseAwareSituation; the world's noise,
@@ -170,43 +182,52 @@ InterventionOutput Intervention::Step(const Scene& world) {
       config_.field, config_.side, world,
       rules::NoiseAwareSituation(config_.intervention.situation,
                                  config_.intervention.readiness.position_noise));
+  const int k = classes_.size();
   if (model_) {
-    std::array<double, 2> raw{};
-    model_->Predict(out.situation, raw);
-    out.outputs = {raw[static_cast<std::size_t>(sweep_output_)],
-                   raw[static_cast<std::size_t>(block_output_)]};
+    out.outputs = ClassOutputs(k);
+    model_->Predict(out.situation, out.outputs.span());
   } else {
     out.outputs = policy_(world, out.situation);
+    SOTY_CHECK(out.outputs.size() == k,
+               "the intervention policy gave " + std::to_string(out.outputs.size()) +
+                   " outputs for " + std::to_string(k) + " classes");
   }
-  out.disturbance = std::max(out.outputs[0], out.outputs[1]);
+  out.disturbance = out.outputs.Max();
   // R's readiness (rules/readiness.hpp): an output whose action R cannot run from where it
   // stands does not count this frame.
-  std::array<double, 2> usable = out.outputs;
+  ClassOutputs usable = out.outputs;
   const rules::ReadinessParams& ready = config_.intervention.readiness;
-  if (!rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
-                         active_ == ActionId::kSweepBall, ready))
-    usable[0] = 0.0;
-  if (!rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,
-                         BlockTarget(config_, world), active_ == ActionId::kBlock, ready))
-    usable[1] = 0.0;
-  const double strongest = std::max(usable[0], usable[1]);
-  const ActionId best = usable[1] > usable[0] ? ActionId::kBlock : ActionId::kSweepBall;
-  const double level =
-      active_ != ActionId::kUnknown ? threshold_ - config_.intervention.hysteresis : threshold_;
-  if (strongest >= level) {
-    // While intervening, switch between sweep_ball and block only on a clear margin.
-    if (active_ != ActionId::kUnknown && best != active_) {
-      const std::size_t cur = active_ == ActionId::kBlock ? 1 : 0;
-      if (usable[1 - cur] < usable[cur] + config_.intervention.hysteresis) {
-        out.action = active_;
-        return out;
-      }
+  int best = -1;
+  for (int i = 0; i < k; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const bool running = active_ == i;
+    if (actions_[u] == ActionId::kSweepBall &&
+        !rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
+                           running, ready))
+      usable[u] = 0.0;
+    if (actions_[u] == ActionId::kBlock &&
+        !rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,
+                           BlockTarget(config_, world), running, ready))
+      usable[u] = 0.0;
+    if (best < 0 || usable[u] > usable[static_cast<std::size_t>(best)]) best = i;
+  }
+  const double strongest = best >= 0 ? usable[static_cast<std::size_t>(best)] : 0.0;
+  const double level = active_ >= 0 ? threshold_ - config_.intervention.hysteresis : threshold_;
+  if (best >= 0 && strongest >= level) {
+    // While intervening, switch to another class only on a clear margin.
+    if (active_ >= 0 && best != active_ &&
+        usable[static_cast<std::size_t>(best)] <
+            usable[static_cast<std::size_t>(active_)] + config_.intervention.hysteresis) {
+      best = active_;
     }
     active_ = best;
   } else {
-    active_ = ActionId::kUnknown;
+    active_ = -1;
   }
-  out.action = active_;
+  if (active_ >= 0) {
+    out.cls = ClassAt(active_);
+    out.action = actions_[static_cast<std::size_t>(active_)];
+  }
   return out;
 }
 

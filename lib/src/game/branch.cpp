@@ -83,12 +83,12 @@ class BranchTeam final : public team::TeamController {
 // plays as the ASM without intervention); `forced`'s outputs over it.
 agent::InterventionPolicy ForcedPolicy(std::shared_ptr<const Clock> clock,
                                        agent::InterventionPolicy base, const BranchSpec& spec) {
-  const std::array<double, 2> forced = rules::EncodeTarget(spec.forced);
+  const ClassOutputs forced = rules::EncodeTarget(spec.forced);
   return [clock, base, forced, from = spec.from, hold = spec.hold_frames](
              const Scene& s, const SituationVector& v) {
     if (clock->frame >= from && clock->frame < from + hold) return forced;
     if (base) return base(s, v);
-    return std::array<double, 2>{0.0, 0.0};
+    return ClassOutputs(2);
   };
 }
 

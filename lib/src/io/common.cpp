@@ -82,4 +82,16 @@ std::string ContentUuid(std::string_view kind, std::uint64_t content_hash) {
   return NameUuid(name);
 }
 
+void WriteClassSet(const h5::Object& root, const ClassSet& classes) {
+  if (!classes.IsPaper()) root.WriteStringsAttribute("classes", classes.names());
+}
+
+ClassSet ReadClassSet(const h5::Object& root, const std::string& file) {
+  if (!root.HasAttribute("classes")) return ClassSet::Paper();
+  std::string why;
+  const std::optional<ClassSet> s = ClassSet::FromNames(root.ReadStringsAttribute("classes"), &why);
+  if (!s) throw DataError(file, "/@classes", why);
+  return *s;
+}
+
 }  // namespace soty::io::detail

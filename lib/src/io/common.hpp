@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "soty/core/error.hpp"
+#include "soty/features/labels.hpp"
 #include "io/hdf5.hpp"
 
 namespace soty::io::detail {
@@ -29,6 +30,13 @@ void RequireFinite(const std::string& file, const std::string& field,
                    std::span<const double> values);
 /// The same for one value.
 void RequireFinite(const std::string& file, const std::string& field, double value);
+
+/// Writes `classes` as the string list attribute /@classes of `root`, only when it is not the
+/// paper's set (files of the paper's set keep the bytes they had before class sets).
+void WriteClassSet(const h5::Object& root, const ClassSet& classes);
+/// Reads /@classes: the paper's set when absent; a DataError(file, "/@classes", ...) naming
+/// the name for an unknown one (or an empty or repeated list).
+ClassSet ReadClassSet(const h5::Object& root, const std::string& file);
 
 /// A UUID derived from file content: same content, same UUID (see soty/core/hash.hpp).
 std::string ContentUuid(std::string_view kind, std::uint64_t content_hash);

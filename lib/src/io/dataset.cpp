@@ -12,7 +12,6 @@ namespace soty::io {
 namespace {
 
 constexpr hsize_t kRowChunk = 4096;
-constexpr const char* kClassNames = "0 none, 1 sweep_ball, 2 block";
 
 void ValidateDataset(const Dataset& d, const std::string& file) {
   const std::size_t n = d.y.size();
@@ -38,9 +37,10 @@ void ValidateDataset(const Dataset& d, const std::string& file) {
   for (std::size_t i = 0; i < n; ++i) {
     detail::RequireFinite(file, "/X row " + std::to_string(i), d.X[i]);
     const auto c = static_cast<std::int8_t>(d.y[i]);
-    if (c < 0 || c > 2) {
-      throw DataError(file, "/y", "row " + std::to_string(i) + ": unknown class id " +
-                                      std::to_string(c));
+    if (c < 0 || c > d.classes.size()) {
+      throw DataError(file, "/y",
+                      "row " + std::to_string(i) + ": unknown class id " + std::to_string(c) +
+                          " (the dataset's classes: " + d.classes.Description() + ")");
     }
     if (d.source[i] < 0 || static_cast<std::size_t>(d.source[i]) >= d.sources.size()) {
       throw DataError(file, "/source",
@@ -73,6 +73,9 @@ std::string DatasetUuid(const Dataset& d) {
   h.Values<std::int32_t>(d.source);
   h.Values<std::int64_t>(d.frame);
   h.Str(d.notes);
+  // Only another set enters the hash, so that a dataset of the paper's keeps its UUID.
+  if (!d.classes.IsPaper())
+    for (const std::string& s : d.classes.names()) h.Str(s);
   return detail::ContentUuid(kDatasetFormat, h.value());
 }
 
@@ -87,6 +90,7 @@ void WriteDataset(const std::string& path, const Dataset& dataset) {
     detail::WriteFormat(root, kDatasetFormat, kDatasetVersion);
     root.WriteAttribute("uuid", uuid);
     root.WriteAttribute("notes", dataset.notes);
+    detail::WriteClassSet(root, dataset.classes);
     const std::size_t n = dataset.size();
     const hsize_t rows = n;
     const hsize_t cols = kNumSituationVariables;
@@ -101,7 +105,7 @@ void WriteDataset(const std::string& path, const Dataset& dataset) {
     std::vector<std::int8_t> y(n);
     for (std::size_t i = 0; i < n; ++i) y[i] = static_cast<std::int8_t>(dataset.y[i]);
     root.WriteDataset<std::int8_t>("y", y, {rows}, RowStorage(n, {}))
-        .WriteAttribute("description", kClassNames);
+        .WriteAttribute("description", dataset.classes.Description());
     root.WriteStrings("sources", dataset.sources)
         .WriteAttribute("description", "UUIDs of the game logs the rows came from");
     root.WriteDataset<std::int32_t>("source", dataset.source, {rows}, RowStorage(n, {}))
@@ -114,15 +118,20 @@ void WriteDataset(const std::string& path, const Dataset& dataset) {
 
 void RequireRows(const Dataset& dataset, const std::string& path, int min_classes) {
   if (dataset.size() == 0) throw DataError(path, "/y", "the dataset has no rows");
-  std::int64_t counts[3] = {0, 0, 0};
-  for (LabelClass c : dataset.y) ++counts[static_cast<int>(c)];
-  const int present = (counts[0] > 0) + (counts[1] > 0) + (counts[2] > 0);
+  std::vector<std::int64_t> counts(static_cast<std::size_t>(dataset.classes.size()) + 1, 0);
+  for (LabelClass c : dataset.y) ++counts[static_cast<std::size_t>(c)];
+  int present = 0, only = 0;
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    if (counts[c] == 0) continue;
+    if (present++ == 0) only = static_cast<int>(c);
+  }
   if (present < min_classes) {
-    const int only = counts[0] > 0 ? 0 : counts[1] > 0 ? 1 : 2;
+    std::string classes = dataset.classes.Joined(" or ");
     throw DataError(path, "/y",
-                    "every row is " + std::string(LabelClassName(static_cast<LabelClass>(only))) +
+                    "every row is " +
+                        std::string(dataset.classes.Name(static_cast<LabelClass>(only))) +
                         ": a model needs rows of at least " + std::to_string(min_classes) +
-                        " classes (label sweep_ball or block frames, or raise `none_ratio`)");
+                        " classes (label " + classes + " frames, or raise `none_ratio`)");
   }
 }
 
@@ -136,6 +145,7 @@ Dataset ReadDatasetFrom(const h5::File& f) {
   d.uuid = root.ReadStringAttribute("uuid");
   if (d.uuid.empty()) throw DataError(path, "/@uuid", "is empty");
   d.notes = root.ReadStringAttribute("notes");
+  d.classes = detail::ReadClassSet(root, path);
   std::vector<hsize_t> dims;
   const std::vector<double> x =
       root.ReadDataset<double>("X", {-1, kNumSituationVariables}, &dims);
@@ -151,9 +161,10 @@ Dataset ReadDatasetFrom(const h5::File& f) {
   const std::vector<std::int8_t> y = root.ReadDataset<std::int8_t>("y", {rows});
   d.y.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (y[i] < 0 || y[i] > 2) {
+    if (y[i] < 0 || y[i] > d.classes.size()) {
       throw DataError(path, "/y",
-                      "row " + std::to_string(i) + ": unknown class id " + std::to_string(y[i]));
+                      "row " + std::to_string(i) + ": unknown class id " + std::to_string(y[i]) +
+                          " (the dataset's classes: " + d.classes.Description() + ")");
     }
     d.y[i] = static_cast<LabelClass>(y[i]);
   }

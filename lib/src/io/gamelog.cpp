@@ -62,8 +62,9 @@ h5::DatatypeHandle EventMemoryType(const std::string& file) {
   return t;
 }
 
+// -1 or an agent::ActionId: 1-6 the paper's actions, 7-9 the defence moves (agent::kMaxActionId).
 bool ValidAction(std::int8_t a) {
-  return a == -1 || (a >= 1 && a <= 6);
+  return a == -1 || (a >= 1 && a <= 9);
 }
 
 int SideValue(Side s) {
@@ -564,7 +565,7 @@ Bytes ReadFrameRows(const h5::Object& root, const FrameColumn& c, std::int64_t n
 
 // The checks of one frame's values, the same for the writer (a FrameRecord) and every reader
 // (CheckGameLog): finite times increasing strictly, finite positions near the field, finite
-// headings and wheel speeds, action ids -1 or 1-6.
+// headings and wheel speeds, action ids -1 or 1-9.
 struct FrameView {
   std::int64_t index;
   double time;
@@ -598,7 +599,7 @@ void CheckFrame(const FieldGeometry& field, const FrameView& f, const std::strin
     if (!ValidAction(f.action[r]))
       throw DataError(path, "/action",
                       at() + ", robot " + std::to_string(r) + ": action " +
-                          std::to_string(f.action[r]) + " is not -1 or 1-6");
+                          std::to_string(f.action[r]) + " is not -1 or 1-9");
   for (std::size_t r = 0; r < f.wheels.size(); ++r)
     if (!std::isfinite(f.wheels[r][0]) || !std::isfinite(f.wheels[r][1]))
       throw DataError(path, "/wheels",

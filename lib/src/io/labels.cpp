@@ -17,9 +17,14 @@
 namespace soty::io {
 namespace {
 
-constexpr const char* kClassNames = "0 none, 1 sweep_ball, 2 block";
+bool ValidClass(std::int8_t c, const ClassSet& classes) {
+  return c >= 0 && c <= classes.size();
+}
 
-bool ValidClass(std::int8_t c) { return c >= 0 && c <= 2; }
+std::string UnknownClassId(int c, const ClassSet& classes) {
+  return "unknown class id " + std::to_string(c) + " (the file's classes: " +
+         classes.Description() + ")";
+}
 
 // Checks the invariants of a label set; `file` names the file in messages.
 void ValidateLabels(const LabelSet& l, const std::string& file) {
@@ -42,9 +47,8 @@ void ValidateLabels(const LabelSet& l, const std::string& file) {
                       what + "ends outside the log (" + std::to_string(l.log_num_frames) +
                           " frames)");
     }
-    if (!ValidClass(static_cast<std::int8_t>(v.cls))) {
-      throw DataError(file, "/class",
-                      what + "unknown class id " + std::to_string(static_cast<int>(v.cls)));
+    if (!ValidClass(static_cast<std::int8_t>(v.cls), l.classes)) {
+      throw DataError(file, "/class", what + UnknownClassId(static_cast<int>(v.cls), l.classes));
     }
     if (!std::isfinite(v.edited_at)) throw DataError(file, "/edited_at", what + "not finite");
     if (i > 0) {
@@ -69,6 +73,7 @@ void WriteLabelsFile(const std::string& path, const LabelSet& l) {
   root.WriteAttribute("uuid", l.uuid);
   root.WriteAttribute("log_uuid", l.log_uuid);
   root.WriteAttribute<std::int64_t>("log_num_frames", l.log_num_frames);
+  detail::WriteClassSet(root, l.classes);
   const std::size_t m = l.intervals.size();
   std::vector<std::int64_t> start(m), end(m);
   std::vector<std::int8_t> cls(m);
@@ -86,7 +91,7 @@ void WriteLabelsFile(const std::string& path, const LabelSet& l) {
       .WriteAttribute("description", "first frame of each interval, inclusive");
   root.WriteDataset<std::int64_t>("end_frame", end, {n})
       .WriteAttribute("description", "last frame of each interval, inclusive");
-  root.WriteDataset<std::int8_t>("class", cls, {n}).WriteAttribute("description", kClassNames);
+  root.WriteDataset<std::int8_t>("class", cls, {n}).WriteAttribute("description", l.classes.Description());
   root.WriteStrings("annotator", annotator);
   h5::Object e = root.WriteDataset<double>("edited_at", edited, {n});
   e.WriteAttribute("units", "s");
@@ -121,6 +126,7 @@ LabelSet ReadLabelsFrom(const h5::File& f, const std::string& expected_log_uuid)
   l.uuid = root.ReadStringAttribute("uuid");
   l.log_uuid = root.ReadStringAttribute("log_uuid");
   l.log_num_frames = root.ReadAttribute<std::int64_t>("log_num_frames");
+  l.classes = detail::ReadClassSet(root, path);
   if (!expected_log_uuid.empty() && l.log_uuid != expected_log_uuid) {
     throw DataError(path, "/@log_uuid",
                     "labels were made for log " + l.log_uuid + ", not " + expected_log_uuid);
@@ -134,10 +140,9 @@ LabelSet ReadLabelsFrom(const h5::File& f, const std::string& expected_log_uuid)
   detail::RequireFinite(path, "/edited_at", edited);
   l.intervals.resize(start.size());
   for (std::size_t i = 0; i < start.size(); ++i) {
-    if (!ValidClass(cls[i])) {
+    if (!ValidClass(cls[i], l.classes)) {
       throw DataError(path, "/class",
-                      "interval " + std::to_string(i) + ": unknown class id " +
-                          std::to_string(cls[i]));
+                      "interval " + std::to_string(i) + ": " + UnknownClassId(cls[i], l.classes));
     }
     l.intervals[i] = {start[i], end[i], static_cast<LabelClass>(cls[i]), annotator[i], edited[i]};
   }

@@ -125,7 +125,9 @@ constexpr SchemaEntry kGameLog[] = {
      1,
      false,
      "the ASM action each robot selected: -1 unknown, 1 shoot, 2 intercept_ball, "
-     "3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block",
+     "3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block, and the defence moves an "
+     "intervention class may run: 7 guard, 8 keeper_out, 9 clear_wing (the `description` "
+     "attribute lists 1-6, as every log before them did)",
      "",
      "-1 unknown, 1 shoot, 2 intercept_ball, 3 position_to_shoot, 4 sweep_ball, 5 stop, 6 block"},
     {"wheels",
@@ -184,6 +186,10 @@ constexpr SchemaEntry kLabels[] = {
     Attr("uuid", T::kString, "", 1, "this file's UUID"),
     Attr("log_uuid", T::kString, "", 1, "UUID of the game log these labels belong to"),
     Attr("log_num_frames", T::kInt64, "", 1, "frames in that log"),
+    {"classes", K::kAttribute, T::kString, 1, {{"classes"}}, "", 1, true,
+     "the class set, in value order (value i + 1 is the i-th name): known names only "
+     "(`sweep_ball`, `block`, `guard`, `keeper_out`, `clear_wing`); written only when the set "
+     "is not the paper's, so absent = `sweep_ball`, `block`"},
     {"start_frame",
      K::kDataset,
      T::kInt64,
@@ -214,7 +220,8 @@ constexpr SchemaEntry kLabels[] = {
      "",
      1,
      false,
-     "0 none (an explicit \"no intervention\"), 1 sweep_ball, 2 block",
+     "0 none (an explicit \"no intervention\"), 1 sweep_ball, 2 block (value i + 1 the i-th "
+     "name of `classes` when the file has it; the description then lists that set)",
      "",
      "0 none, 1 sweep_ball, 2 block"},
     {"annotator",
@@ -244,6 +251,8 @@ constexpr SchemaEntry kDataset[] = {
     Attr("version", T::kInt32, "", 1, "`1`"),
     Attr("uuid", T::kString, "", 1, "derived from the content when not given"),
     Attr("notes", T::kString, "", 1, "how it was made (command, none ratio, seed)"),
+    {"classes", K::kAttribute, T::kString, 1, {{"classes"}}, "", 1, true,
+     "the class set of `/y`, as in a labels file (absent = `sweep_ball`, `block`)"},
     {"X",
      K::kDataset,
      T::kFloat64,
@@ -264,7 +273,7 @@ constexpr SchemaEntry kDataset[] = {
      "",
      1,
      false,
-     "class: 0 none, 1 sweep_ball, 2 block",
+     "class: 0 none, 1 sweep_ball, 2 block (or, with `classes`, value i + 1 its i-th name)",
      "",
      "0 none, 1 sweep_ball, 2 block"},
     {"sources",

@@ -11,6 +11,7 @@
 
 #include "soty/core/error.hpp"
 #include "soty/core/hash.hpp"
+#include "soty/rules/outputs.hpp"
 
 namespace soty::rules {
 namespace {
@@ -182,7 +183,7 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
   return LabelClass::kNone;
 }
 
-std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LivePolicy(
+std::function<ClassOutputs(const Scene&, const SituationVector&)> LivePolicy(
     const FieldGeometry& field, Side home_side, const TeacherOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("teacher options: " + why);
@@ -190,8 +191,7 @@ std::function<std::array<double, 2>(const Scene&, const SituationVector&)> LiveP
   return [field, home_side, options, current](const Scene& scene,
                                               const SituationVector& situation) {
     *current = JudgeFrame(field, home_side, scene, situation, *current, options);
-    return std::array<double, 2>{*current == LabelClass::kSweepBall ? 1.0 : 0.0,
-                                 *current == LabelClass::kBlock ? 1.0 : 0.0};
+    return EncodeTarget(*current);
   };
 }
 

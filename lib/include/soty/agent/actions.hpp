@@ -119,13 +119,15 @@ Vec2 BlockTarget(const AgentConfig& config, const Scene& world);
 // ---------------------------------------------------------------------------------------
 // all actions
 
-/// Every action can be run in every situation (stop, block and sweep always; the others
+/// Every action can be run in every situation (stop, block, sweep and the defence moves
+/// always; the others
 /// fall back to sensible targets). The feasibility the internal motive uses is narrower:
 /// shoot is feasible only under the shoot condition, intercept only when it pushes the ball
 /// forwards, and none is feasible with the ball outside the playing area except stop.
 bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& world);
 
-/// The command that runs `action` this frame. Field frame.
+/// The command that runs `action` this frame. Field frame. The defence moves (guard,
+/// keeper_out, clear_wing) run agent::DefenceCommand with the default DefenceParams.
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
                                  const Scene& world);
 

@@ -12,6 +12,7 @@
 #include "soty/core/options.hpp"
 #include "soty/agent/action.hpp"
 #include "soty/agent/params.hpp"
+#include "soty/features/labels.hpp"
 #include "soty/features/play.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/geometry/field.hpp"
@@ -67,11 +68,13 @@ struct AgentConfig {
   bool IsValid(std::string* why) const;
 };
 
-/// A rule in place of the intervention model: the outputs (sweep_ball, block), each in [0, 1],
-/// for one frame's scene (field frame, velocities estimated) and its ten situation variables.
-/// Used to play a teacher's rules live (what a model trained on their labels imitates).
+/// A rule in place of the intervention model: one output per class of its set (the paper's
+/// sweep_ball, block unless the Agent is given another), each in [0, 1], for one frame's scene
+/// (field frame, velocities estimated) and its ten situation variables. Used to play a
+/// teacher's rules live (what a model trained on their labels imitates); a rule returning the
+/// paper's std::array<double, 2> converts.
 using InterventionPolicy =
-    std::function<std::array<double, 2>(const Scene& scene, const SituationVector& situation)>;
+    std::function<ClassOutputs(const Scene& scene, const SituationVector& situation)>;
 
 struct Decision {
   link::RobotCommand command;        ///< what goes to the robot
@@ -79,7 +82,8 @@ struct Decision {
   ActionId internal_motive = ActionId::kStop;  ///< what the internal motive module chose
   double disturbance = 0.0;  ///< largest intervention output in [0, 1]; 0 with no model
   bool intervened = false;   ///< true when the intervention module overrode the motive
-  /// The intervention module's choice (kSweepBall or kBlock), or kUnknown when it did not fire.
+  /// The intervention module's choice (the action of the class that fired: kSweepBall, kBlock
+  /// or a defence move), or kUnknown when it did not fire.
   ActionId intervention = ActionId::kUnknown;
   /// True when the supervisor enforced or modified the command this frame (hold at kick-off or
   /// free ball, back-off when stuck).
@@ -91,8 +95,9 @@ class Agent {
  public:
   /// With no model the agent is the paper's "ASM excluding intervention module".
   explicit Agent(const AgentConfig& config, std::optional<nn::Model> intervention = {});
-  /// The intervention module runs `policy` in place of a model.
-  Agent(const AgentConfig& config, InterventionPolicy policy);
+  /// The intervention module runs `policy` in place of a model, its outputs in the order of
+  /// `classes`.
+  Agent(const AgentConfig& config, InterventionPolicy policy, ClassSet classes = {});
   ~Agent();
   Agent(Agent&&) noexcept;
   Agent& operator=(Agent&&) noexcept;

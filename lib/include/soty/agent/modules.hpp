@@ -8,9 +8,11 @@
 // can be tested on its own. See docs/asm.md.
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "soty/agent/actions.hpp"
 #include "soty/agent/agent.hpp"
+#include "soty/features/labels.hpp"
 #include "soty/features/situation.hpp"
 #include "soty/nn/model.hpp"
 
@@ -77,39 +79,46 @@ ActionId ChooseInternalMotive(const AgentConfig& config, const Scene& world,
 // Intervention
 
 struct InterventionOutput {
-  /// kSweepBall or kBlock when the module fires, else kUnknown.
+  /// The action of the class that fires (ClassAction of its name), else kUnknown.
   ActionId action = ActionId::kUnknown;
+  LabelClass cls = LabelClass::kNone;  ///< the class that fires, in the module's set
   double disturbance = 0.0;        ///< largest model output, in [0, 1]; 0 with no model
-  std::array<double, 2> outputs{};  ///< the model's outputs (sweep_ball, block), [0, 1]
+  ClassOutputs outputs;            ///< one per class of the module's set, [0, 1]
   SituationVector situation{};      ///< the ten variables fed to the model (SI units)
 };
 
 class Intervention {
  public:
   /// With no model the module never fires. The model must pass rules::CheckInterventionModel
-  /// (10 inputs, 2 outputs named sweep_ball and block, which fix which output is which);
-  /// throws DataError otherwise.
+  /// (10 inputs, one output per class, named by known class names, which make the module's
+  /// class set in the model's order); throws DataError otherwise.
   Intervention(const AgentConfig& config, std::optional<nn::Model> model);
-  /// A rule in place of the model (an empty policy never fires); the threshold is
-  /// config.intervention_threshold, or 0.5.
-  Intervention(const AgentConfig& config, InterventionPolicy policy);
-  /// One frame: the ten variables from `world` (velocities included), the model's outputs,
-  /// and the decision: fire when the largest output reaches the threshold, keep firing while
-  /// it stays at or above threshold - hysteresis. Never fires without an opponent.
+  /// A rule in place of the model (an empty policy never fires), its outputs in the order of
+  /// `classes` (the paper's two by default); the threshold is config.intervention_threshold,
+  /// or 0.5.
+  Intervention(const AgentConfig& config, InterventionPolicy policy, ClassSet classes = {});
+  /// One frame: the ten variables from `world` (velocities included), the outputs, and the
+  /// decision: a class whose action R cannot run from where it stands (rules::SweepReady for
+  /// sweep_ball, rules::BlockReady for block; the defence moves are always ready) does not
+  /// count this frame; fire the strongest of the rest (the first in the set on a tie) when it
+  /// reaches the threshold, keep firing while it stays at or above threshold - hysteresis,
+  /// and switch to another class only when that beats the running one by the hysteresis.
+  /// Never fires without an opponent.
   InterventionOutput Step(const Scene& world);
   void Reset();  ///< forget the hysteresis state
   bool enabled() const { return model_.has_value() || static_cast<bool>(policy_); }
   double threshold() const { return threshold_; }
   const std::optional<nn::Model>& model() const { return model_; }
+  const ClassSet& classes() const { return classes_; }
 
  private:
   AgentConfig config_;
   std::optional<nn::Model> model_;
   InterventionPolicy policy_;
   double threshold_ = 0.5;
-  int sweep_output_ = 0;
-  int block_output_ = 1;
-  ActionId active_ = ActionId::kUnknown;
+  ClassSet classes_;
+  std::vector<ActionId> actions_;  // per class of classes_, its ClassAction
+  int active_ = -1;                // the class index that fires, or -1
 };
 
 // ---------------------------------------------------------------------------------------

@@ -22,6 +22,9 @@ struct Dataset {
   std::vector<std::int32_t> source;        ///< shape = [N], index into sources
   std::vector<std::int64_t> frame;         ///< shape = [N], frame in that log
   std::string notes;                       ///< how it was made (command, ratio, seed)
+  /// The classes y's values name (/@classes, written only when not the paper's set; the
+  /// labels files' set, soty-train dataset).
+  ClassSet classes;
   std::size_t size() const { return y.size(); }
   bool operator==(const Dataset&) const = default;
 };

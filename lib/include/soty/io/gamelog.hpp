@@ -147,7 +147,7 @@ class GameLogWriter {
   /// Adds the next frame. robots and action must have K entries (asserted). Throws DataError
   /// (naming /time, /ball, /robots, /action or /wheels and the frame) for a time that is not
   /// finite or not after the previous frame's, a non-finite position or heading, a position
-  /// more than kMaxOffField off the field, or an action id that is not -1 or 1-6; the frame
+  /// more than kMaxOffField off the field, or an action id that is not -1 or 1-9; the frame
   /// is then not added.
   void Append(const FrameRecord& frame);
   /// Adds an event at a frame already appended or the one about to be (frames_written()), in
@@ -194,7 +194,7 @@ void RequireFrames(const GameLog& log, const std::string& path);
 GameLog RepairGameLog(const std::string& path);
 /// Checks a log in memory the way ReadGameLog checks a file: the header, the shapes (N frames
 /// of ball, N x K poses and actions), finite times increasing strictly, finite positions,
-/// actions -1 or 1-6, events inside the log, in frame order, of known kinds and teams. Throws
+/// actions -1 or 1-9, events inside the log, in frame order, of known kinds and teams. Throws
 /// DataError naming `path` (a file, or what the log is) and the field. The one check every
 /// reader of a log (the teacher, the dataset builder, the evaluator) relies on.
 void CheckGameLog(const GameLog& log, const std::string& path);

@@ -26,6 +26,9 @@ struct LabelSet {
   std::string log_uuid;  ///< UUID of the game log these labels belong to
   std::int64_t log_num_frames = 0;  ///< frames in that log; every interval lies inside it
   std::vector<LabelInterval> intervals;  ///< sorted by start_frame; may not overlap
+  /// The classes the intervals' values name (the file's /@classes; the paper's when absent,
+  /// and then not written, so a file of the paper's set keeps the bytes it always had).
+  ClassSet classes;
   bool operator==(const LabelSet&) const = default;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
-// What an intervention model's two outputs mean: the one mapping from a model's outputs to the
-// intervention's actions (sweep_ball, block) and to label classes, used by the ASM's
-// intervention module, `soty-train evaluate` and `export`, and the player's model check.
+// What an intervention model's outputs mean: the one mapping from a model's outputs to the
+// intervention's classes (a ClassSet, the model's output_names in order) and their training
+// targets, used by the ASM's intervention module, `soty-train evaluate` and `export`, and the
+// player's model check.
 #include <array>
 #include <string>
 #include <string_view>
@@ -11,14 +12,11 @@
 
 namespace soty::rules {
 
-/// Where each of the intervention's two classes sits among a model's outputs.
+/// The classes of a model's outputs: output i is class ClassAt(i) of `classes`.
 struct OutputMap {
-  int sweep_ball = 0;  ///< output index of sweep_ball
-  int block = 1;       ///< output index of block
-  /// The class of output `index` (0 or 1).
-  LabelClass ClassOf(int index) const {
-    return index == sweep_ball ? LabelClass::kSweepBall : LabelClass::kBlock;
-  }
+  ClassSet classes;  ///< the model's output_names, in output order
+  /// The class of output `index` (0 .. classes.size() - 1).
+  LabelClass ClassOf(int index) const { return ClassAt(index); }
   /// Model::Decide's answer (-1 none, else an output index) as a class.
   LabelClass ClassOfDecision(int decision) const {
     return decision < 0 ? LabelClass::kNone : ClassOf(decision);
@@ -26,17 +24,18 @@ struct OutputMap {
 };
 
 /// Checks that `model` can drive the intervention module: 10 inputs (the situation variables,
-/// with a 10-entry normalisation whose scales are finite and > 0), 2 outputs named sweep_ball
-/// and block (either order), a threshold in (0, 1]. Returns where each class sits. Throws
-/// DataError naming `path` ("" for a model in memory) and the field.
+/// with a 10-entry normalisation whose scales are finite and > 0), one output per class named
+/// by a known class name (soty::kKnownClassNames, each once), a threshold in (0, 1]. Returns
+/// the model's class set. Throws DataError naming `path` ("" for a model in memory), the field
+/// and, for a bad name, the name.
 OutputMap CheckInterventionModel(const nn::Model& model, const std::string& path);
 
-/// The training target of one class, shape = [2] in the order (sweep_ball, block) that
-/// models trained by soty use: 1 for the labelled action and 0 for the other; none gives both
-/// 0, so the output level measures the disturbance.
-std::array<double, 2> EncodeTarget(LabelClass c);
+/// The training target of one class of a set of `num_classes`, shape = [num_classes] in the
+/// set's order: 1 for the labelled class and 0 for the others; none gives all 0, so the output
+/// level measures the disturbance.
+ClassOutputs EncodeTarget(LabelClass c, int num_classes = 2);
 
-/// The output names of a model trained by soty, in order.
+/// The output names of a model trained by soty on the paper's set, in order.
 inline constexpr std::array<std::string_view, 2> kOutputNames = {"sweep_ball", "block"};
 
 }  // namespace soty::rules
