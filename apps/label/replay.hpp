@@ -21,6 +21,8 @@ inline std::string KeyMapText() {
     s += "  " + k.keys + std::string(k.keys.size() < 20 ? 20 - k.keys.size() : 1, ' ') + k.action +
          "\n";
   }
+  s += "\nThe class keys follow the labels file's classes (--classes): 1 sweep_ball, 2 block,\n"
+       "3 guard, 4 keeper_out, 5 clear_wing; 0 is always none.\n";
   s += "\nWith --keys FILE: one key a line; a printable key is its character, the others are\n"
        "space left right pageup pagedown home end enter esc delete backspace; 'wait' is a\n"
        "display tick with no key. Each line is one display tick (1/60 s of playback at x1).\n";
@@ -37,6 +39,7 @@ inline std::string DefaultAnnotator() {
 
 struct ReplayArgs {
   soty::label::LabelToolOptions tool;
+  std::string classes;  ///< --classes, comma-separated
   bool trace = false;
 };
 
@@ -49,6 +52,11 @@ inline void AddReplay(CLI::App* app, ReplayArgs& a) {
                   "Labels file to load and save (default: GAME.labels.h5 beside the log; give "
                   "another path when the log's folder is read-only)")
       ->type_name("FILE");
+  app->add_option("--classes", a.classes,
+                  "The labels file's classes, comma-separated, in value order (a new file gets "
+                  "them; an existing one must have them; default: sweep_ball,block): of "
+                  "sweep_ball, block, guard, keeper_out, clear_wing")
+      ->type_name("NAME,NAME,...");
   app->add_option("--annotator", a.tool.annotator,
                   "Name written into every label you edit (default: $SOTY_ANNOTATOR, $USER)")
       ->type_name("NAME");
@@ -70,6 +78,11 @@ inline void AddReplay(CLI::App* app, ReplayArgs& a) {
 
 inline int RunReplay(ReplayArgs& a) {
   if (a.tool.log_path.empty()) throw soty::UsageError("give a game log GAME.h5 (see --help)");
+  if (!a.classes.empty()) {
+    std::string why;
+    a.tool.classes = soty::ClassSet::Parse(a.classes, &why);
+    if (!a.tool.classes) throw soty::UsageError("--classes " + a.classes + ": " + why);
+  }
   if (a.trace) {
     if (a.tool.keys_path.empty()) throw soty::UsageError("--trace needs --keys");
     a.tool.trace = &std::cout;

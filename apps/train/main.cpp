@@ -48,16 +48,20 @@ int RunDataset(const std::vector<std::string>& logs, const std::string& out,
   soty::io::CheckOutputFile(out, "--out", inputs, overwrite);
   const soty::io::Dataset ds = soty::train::BuildDatasetFromFiles(logs, options);
   soty::io::WriteDataset(out, ds);
-  const auto c = soty::train::CountClasses(ds.y);
+  const auto c = soty::train::CountClasses(ds.y, ds.classes.size());
   std::printf("wrote %s: %zu rows from %zu logs\n", out.c_str(), ds.size(), ds.sources.size());
-  std::printf("  none        %8lld\n  sweep_ball  %8lld\n  block       %8lld\n",
-              static_cast<long long>(c.none), static_cast<long long>(c.sweep_ball),
-              static_cast<long long>(c.block));
+  for (int v = 0; v <= ds.classes.size(); ++v) {
+    const auto cls = static_cast<soty::LabelClass>(v);
+    std::printf("  %-12s%8lld\n", std::string(ds.classes.Name(cls)).c_str(),
+                static_cast<long long>(c[cls]));
+  }
   return soty::app::kExitOk;
 }
 
+// `layers_given`: --layers was on the command line; without it the output layer follows the
+// dataset's class set (10-12-6-k).
 int RunFit(const std::string& dataset_path, const std::string& out,
-           const soty::train::FitOptions& options, bool overwrite) {
+           soty::train::FitOptions options, bool layers_given, bool overwrite) {
   Validate(options);
   const std::string csv = soty::train::CurvePathFor(out, ".csv");
   const std::string png = soty::train::CurvePathFor(out, ".png");
@@ -66,6 +70,12 @@ int RunFit(const std::string& dataset_path, const std::string& out,
   soty::io::CheckOutputFile(csv, "--out (its curve)", inputs, overwrite);
   soty::io::CheckOutputFile(png, "--out (its curve)", inputs, overwrite);
   const soty::io::Dataset ds = soty::io::ReadDataset(dataset_path);
+  const int k = ds.classes.size();
+  if (!layers_given) options.train.layer_sizes.back() = k;
+  Require(options.train.layer_sizes.back() == k,
+          "--layers ends with " + std::to_string(options.train.layer_sizes.back()) + " but " +
+              dataset_path + " has " + std::to_string(k) + " classes (" + ds.classes.Joined() +
+              "): end it with " + std::to_string(k) + ", or leave --layers out");
   const soty::nn::TrainResult r = soty::train::Fit(ds, options, dataset_path);
   soty::io::WriteModel(out, r.model);
   soty::train::WriteCurveCsv(csv, r.history);
@@ -106,7 +116,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (!a.dataset.empty()) {
     const soty::io::Dataset ds = soty::io::ReadDataset(a.dataset);
     soty::io::RequireRows(ds, a.dataset);
-    const auto e = soty::train::Evaluate(model, ds, a.model);
+    const auto e = soty::train::Evaluate(model, ds, a.model, a.dataset);
     Print(a.json
               ? soty::train::EvaluationToJson(e) + "\n"
               : "model " + a.model + " on " + a.dataset + "\n" + soty::train::FormatEvaluation(e));
@@ -129,15 +139,19 @@ int RunEvaluate(const EvaluateArgs& a) {
   } else {
     std::printf("model %s on every frame of %s (%zu frames)\n", a.model.c_str(), a.log.c_str(),
                 e.time.size());
-    long long playable = 0, sweep = 0, block = 0;
+    long long playable = 0;
+    std::vector<long long> per_class(static_cast<std::size_t>(e.classes.size()) + 1, 0);
     for (std::size_t i = 0; i < e.time.size(); ++i) {
       if (!e.playable[i]) continue;
       ++playable;
-      sweep += e.decided[i] == soty::LabelClass::kSweepBall;
-      block += e.decided[i] == soty::LabelClass::kBlock;
+      ++per_class[static_cast<std::size_t>(e.decided[i])];
     }
-    std::printf("intervenes on %lld of %lld playable frames (sweep_ball %lld, block %lld)\n",
-                sweep + block, playable, sweep, block);
+    std::string classes;
+    for (int c = 0; c < e.classes.size(); ++c)
+      classes += (c ? ", " : "") + std::string(e.classes.Name(soty::ClassAt(c))) + " " +
+                 std::to_string(per_class[static_cast<std::size_t>(c) + 1]);
+    std::printf("intervenes on %lld of %lld playable frames (%s)\n", playable - per_class[0],
+                playable, classes.c_str());
     if (e.has_labels)
       Print("playable frames against the labels (unlabelled = none):\n" +
             soty::train::FormatEvaluation(e.frames));
@@ -206,12 +220,19 @@ int main(int argc, char** argv) {
   std::string fit_dataset, model_out, loss = "mse";
   soty::train::FitOptions fopt;
   auto& t = fopt.train;
-  auto* fit = app.add_subcommand("fit", "Train the 10-12-6-2 sigmoid MLP by backpropagation");
+  auto* fit = app.add_subcommand(
+      "fit",
+      "Train the 10-12-6-k sigmoid MLP by backpropagation (k: the dataset's classes, 2 for the "
+      "paper's sweep_ball, block)");
   fit->add_option("dataset", fit_dataset, "DATASET.h5 from soty-train dataset")->required();
   fit->add_option("--out", model_out, "Model file to write (also MODEL.curve.csv/.png)")
       ->required();
   std::string layers = "10,12,6,2";
-  fit->add_option("--layers", layers, "Neurons per layer, input first, comma-separated")
+  auto* layers_flag = fit->add_option(
+      "--layers", layers,
+      "Neurons per layer, input first, comma-separated; the last is the dataset's number of "
+      "classes (left out: 10,12,6 and that number)");
+  layers_flag
       ->type_name("N,N,...")
       ->check(soty::app::WholeNumberList(1, 10000))
       ->capture_default_str();
@@ -267,7 +288,7 @@ int main(int argc, char** argv) {
       Require(l.has_value(), "--loss must be mse or cross_entropy, not '" + loss + "'");
       t.loss = *l;
       t.layer_sizes = soty::app::WholeNumbers("--layers", layers, 1, 10000);
-      return RunFit(fit_dataset, model_out, fopt, fit_overwrite);
+      return RunFit(fit_dataset, model_out, fopt, layers_flag->count() > 0, fit_overwrite);
     }
     if (ev->parsed()) return RunEvaluate(ea);
     return RunExport(export_model, header, xopt, export_overwrite);

@@ -144,7 +144,7 @@ TEST(Agreement, KappaEdgeCases) {
   EXPECT_DOUBLE_EQ(g.kappa, -1.0);
   // CohenKappa on a matrix directly: [[20, 5], [10, 15]] as a 2-class case in 3x3:
   // p_o = 35/50 = 0.7; p_e = 0.5*0.6 + 0.5*0.4 = 0.5; kappa = 0.4.
-  std::array<std::array<std::int64_t, 3>, 3> m{};
+  ConfusionMatrix m(3, std::vector<std::int64_t>(3, 0));
   m[0][0] = 20;
   m[0][1] = 5;
   m[1][0] = 10;

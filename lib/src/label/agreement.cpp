@@ -11,12 +11,7 @@
 namespace soty::label {
 namespace {
 
-int ClassIndex(LabelClass c) { return static_cast<int>(c); }
-
-bool ValidClass(LabelClass c) {
-  const int k = ClassIndex(c);
-  return k >= 0 && k < kNumLabelClasses;
-}
+std::size_t Value(LabelClass c) { return static_cast<std::size_t>(c); }
 
 void CheckIntervals(const io::LabelSet& s, std::int64_t num_frames, const std::string& name) {
   for (std::size_t i = 0; i < s.intervals.size(); ++i) {
@@ -26,10 +21,11 @@ void CheckIntervals(const io::LabelSet& s, std::int64_t num_frames, const std::s
                       "interval " + std::to_string(i) + " [" + std::to_string(iv.start_frame) +
                           ", " + std::to_string(iv.end_frame) + "] is not inside frames [0, " +
                           std::to_string(num_frames) + ")");
-    if (!ValidClass(iv.cls))
+    if (!s.classes.Contains(iv.cls))
       throw DataError(name, "intervals",
                       "interval " + std::to_string(i) + " has class " +
-                          std::to_string(ClassIndex(iv.cls)) + ", not 0, 1 or 2");
+                          std::to_string(static_cast<int>(iv.cls)) + ", not one of " +
+                          s.classes.Description());
   }
 }
 
@@ -73,12 +69,12 @@ double IntervalIou(const io::LabelInterval& x, const io::LabelInterval& y) {
   return uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
 }
 
-double CohenKappa(
-    const std::array<std::array<std::int64_t, kNumLabelClasses>, kNumLabelClasses>& m) {
+double CohenKappa(const ConfusionMatrix& m) {
+  const std::size_t c = m.size();
   std::int64_t n = 0, agree = 0;
-  std::array<std::int64_t, kNumLabelClasses> rows{}, cols{};
-  for (int i = 0; i < kNumLabelClasses; ++i) {
-    for (int j = 0; j < kNumLabelClasses; ++j) {
+  std::vector<std::int64_t> rows(c, 0), cols(c, 0);
+  for (std::size_t i = 0; i < c; ++i) {
+    for (std::size_t j = 0; j < c; ++j) {
       n += m[i][j];
       rows[i] += m[i][j];
       cols[j] += m[i][j];
@@ -89,7 +85,7 @@ double CohenKappa(
   const double nd = static_cast<double>(n);
   const double po = static_cast<double>(agree) / nd;
   double pe = 0.0;
-  for (int k = 0; k < kNumLabelClasses; ++k)
+  for (std::size_t k = 0; k < c; ++k)
     pe += (static_cast<double>(rows[k]) / nd) * (static_cast<double>(cols[k]) / nd);
   if (pe >= 1.0) return 1.0;  // both all one class: then p_o = 1 as well
   return (po - pe) / (1.0 - pe);
@@ -114,24 +110,32 @@ Agreement CompareLabels(const io::LabelSet& a, const io::LabelSet& b,
     for (const io::LabelSet* s : {&a, &b})
       for (const io::LabelInterval& iv : s->intervals) n = std::max(n, iv.end_frame + 1);
   }
+  if (a.classes != b.classes)
+    throw DataError(name_b, "/@classes",
+                    "its classes (" + b.classes.Joined() + ") are not those of " + name_a + " (" +
+                        a.classes.Joined() + "): they cannot be compared");
   CheckIntervals(a, n, name_a);
   CheckIntervals(b, n, name_b);
 
   Agreement out;
   out.num_frames = n;
+  out.classes = a.classes;
+  const std::size_t c = static_cast<std::size_t>(a.classes.size()) + 1;
+  out.confusion.assign(c, std::vector<std::int64_t>(c, 0));
+  out.per_class.assign(c, IntervalScores{});
   const std::vector<LabelClass> fa = PerFrame(a, n), fb = PerFrame(b, n);
-  for (std::int64_t i = 0; i < n; ++i) ++out.confusion[ClassIndex(fa[i])][ClassIndex(fb[i])];
+  for (std::int64_t i = 0; i < n; ++i) ++out.confusion[Value(fa[i])][Value(fb[i])];
   std::int64_t agree = 0;
-  for (int k = 0; k < kNumLabelClasses; ++k) agree += out.confusion[k][k];
+  for (std::size_t k = 0; k < c; ++k) agree += out.confusion[k][k];
   out.observed = n > 0 ? static_cast<double>(agree) / static_cast<double>(n) : 1.0;
   if (n > 0) {
-    std::array<double, kNumLabelClasses> pa{}, pb{};
-    for (int i = 0; i < kNumLabelClasses; ++i)
-      for (int j = 0; j < kNumLabelClasses; ++j) {
+    std::vector<double> pa(c, 0.0), pb(c, 0.0);
+    for (std::size_t i = 0; i < c; ++i)
+      for (std::size_t j = 0; j < c; ++j) {
         pa[i] += static_cast<double>(out.confusion[i][j]) / static_cast<double>(n);
         pb[j] += static_cast<double>(out.confusion[i][j]) / static_cast<double>(n);
       }
-    for (int k = 0; k < kNumLabelClasses; ++k) out.expected += pa[k] * pb[k];
+    for (std::size_t k = 0; k < c; ++k) out.expected += pa[k] * pb[k];
   } else {
     out.expected = 1.0;
   }
@@ -161,13 +165,13 @@ Agreement CompareLabels(const io::LabelSet& a, const io::LabelSet& b,
   for (const Pair& p : pairs) {
     if (used_a[p.ia] || used_b[p.ib]) continue;
     used_a[p.ia] = used_b[p.ib] = true;
-    ++out.per_class[ClassIndex(a.intervals[p.ia].cls)].matched;
+    ++out.per_class[Value(a.intervals[p.ia].cls)].matched;
   }
   for (const io::LabelInterval& iv : a.intervals)
-    if (takes_part(iv)) ++out.per_class[ClassIndex(iv.cls)].intervals_a;
+    if (takes_part(iv)) ++out.per_class[Value(iv.cls)].intervals_a;
   for (const io::LabelInterval& iv : b.intervals)
-    if (takes_part(iv)) ++out.per_class[ClassIndex(iv.cls)].intervals_b;
-  for (int k = 0; k < kNumLabelClasses; ++k) {
+    if (takes_part(iv)) ++out.per_class[Value(iv.cls)].intervals_b;
+  for (std::size_t k = 0; k < c; ++k) {
     out.intervals.intervals_a += out.per_class[k].intervals_a;
     out.intervals.intervals_b += out.per_class[k].intervals_b;
     out.intervals.matched += out.per_class[k].matched;
@@ -188,16 +192,24 @@ std::string FormatAgreement(const Agreement& g, const std::string& name_a,
                 g.kappa, g.observed, g.expected);
   s += line;
   s += "confusion (rows " + name_a + ", columns " + name_b + "):\n";
-  std::snprintf(line, sizeof line, "  %-12s %12s %12s %12s\n", "", "none", "sweep_ball", "block");
+  const std::size_t c = g.confusion.size();
+  std::snprintf(line, sizeof line, "  %-12s", "");
   s += line;
-  for (int i = 0; i < kNumLabelClasses; ++i) {
-    const std::string_view nm = LabelClassName(static_cast<LabelClass>(i));
-    std::snprintf(line, sizeof line, "  %-12.*s %12lld %12lld %12lld\n",
-                  static_cast<int>(nm.size()), nm.data(),
-                  static_cast<long long>(g.confusion[i][0]),
-                  static_cast<long long>(g.confusion[i][1]),
-                  static_cast<long long>(g.confusion[i][2]));
+  for (std::size_t j = 0; j < c; ++j) {
+    const std::string_view nm = g.classes.Name(static_cast<LabelClass>(j));
+    std::snprintf(line, sizeof line, " %12.*s", static_cast<int>(nm.size()), nm.data());
     s += line;
+  }
+  s += "\n";
+  for (std::size_t i = 0; i < c; ++i) {
+    const std::string_view nm = g.classes.Name(static_cast<LabelClass>(i));
+    std::snprintf(line, sizeof line, "  %-12.*s", static_cast<int>(nm.size()), nm.data());
+    s += line;
+    for (std::size_t j = 0; j < c; ++j) {
+      std::snprintf(line, sizeof line, " %12lld", static_cast<long long>(g.confusion[i][j]));
+      s += line;
+    }
+    s += "\n";
   }
   s += "interval matching (same class, IoU >= threshold; " + name_a + " is the reference):\n";
   std::snprintf(line, sizeof line, "  %-12s %8s %8s %8s %10s %8s %8s\n", "class",
@@ -211,10 +223,10 @@ std::string FormatAgreement(const Agreement& g, const std::string& name_a,
                   r.precision, r.recall, r.f1);
     s += line;
   };
-  for (int k = 0; k < kNumLabelClasses; ++k) {
+  for (std::size_t k = 0; k < g.per_class.size(); ++k) {
     const IntervalScores& r = g.per_class[k];
     if (k == 0 && r.intervals_a == 0 && r.intervals_b == 0) continue;
-    row(LabelClassName(static_cast<LabelClass>(k)), r);
+    row(g.classes.Name(static_cast<LabelClass>(k)), r);
   }
   row("all", g.intervals);
   return s;

@@ -105,8 +105,14 @@ const std::vector<Key>& AllKeys() {
   return keys;
 }
 
-const std::vector<KeyHelp>& KeyMap() {
-  static const std::vector<KeyHelp> map = {
+std::vector<KeyHelp> KeyMap(const ClassSet& classes) {
+  // The class keys follow the set: each class's own digit (soty::ClassKeyDigit), then 0 none.
+  std::string keys, names;
+  for (const std::string& name : classes.names()) {
+    keys += std::to_string(ClassKeyDigit(name)) + " / ";
+    names += name + " / ";
+  }
+  std::vector<KeyHelp> map = {
       {"space", "play / pause (x1 is real time, shown at 60 frames per second)"},
       {"left / right", "one frame back / forward"},
       {", / .", "ten frames back / forward"},
@@ -114,7 +120,7 @@ const std::vector<KeyHelp>& KeyMap() {
       {"home / end", "first / last frame"},
       {"= / -", "playback speed x2 / /2 (x1/16 .. x16)"},
       {"g digits enter", "go to a frame (esc cancels, backspace edits)"},
-      {"1 / 2 / 0", "sweep_ball / block / none: open at the playhead; press again to close"},
+      {keys + "0", names + "none: open at the playhead; press again to close"},
       {"esc", "cancel the open interval (or the go-to entry, or the help)"},
       {"[ / ]", "move the start / end of the label here (or the nearest) to the playhead"},
       {"delete", "remove the label under the playhead"},

@@ -136,7 +136,7 @@ Outcome Session::Commit(std::vector<io::LabelInterval> next, std::string message
 }
 
 Outcome Session::ClassKey(LabelClass cls) {
-  const std::string name(LabelClassName(cls));
+  const std::string name(labels_.classes.Name(cls));
   if (!open_) {
     open_ = OpenInterval{cls, playhead_};
     message_ = "opened " + name + " at " + std::to_string(playhead_);
@@ -188,7 +188,7 @@ Outcome Session::MoveEdge(bool start) {
   return Commit(InsertInterval(rest, moved),
                 std::string(start ? "start" : "end") + " moved: " +
                     Span(moved.start_frame, moved.end_frame) + " " +
-                    std::string(LabelClassName(moved.cls)));
+                    std::string(labels_.classes.Name(moved.cls)));
 }
 
 Outcome Session::ApplyGoto(Key key, bool* consumed) {
@@ -271,13 +271,22 @@ Outcome Session::Apply(Key key) {
     case Key::kG:
       goto_ = std::string();
       return {};
-    case Key::kDigit1: return ClassKey(LabelClass::kSweepBall);
-    case Key::kDigit2: return ClassKey(LabelClass::kBlock);
     case Key::kDigit0: return ClassKey(LabelClass::kNone);
-    case Key::kDigit3: case Key::kDigit4: case Key::kDigit5: case Key::kDigit6:
-    case Key::kDigit7: case Key::kDigit8: case Key::kDigit9:
-      message_ = "digits other than 1, 2, 0 need g first (go to a frame)";
+    case Key::kDigit1: case Key::kDigit2: case Key::kDigit3: case Key::kDigit4:
+    case Key::kDigit5: case Key::kDigit6: case Key::kDigit7: case Key::kDigit8:
+    case Key::kDigit9: {
+      // Each known class has its own digit (soty::ClassKeyDigit): 1 sweep_ball, 2 block, ...
+      const int digit = static_cast<int>(key) - static_cast<int>(Key::kDigit0);
+      if (digit <= kMaxClasses) {
+        const std::string_view name = kKnownClassNames[static_cast<std::size_t>(digit - 1)];
+        if (const auto cls = labels_.classes.Find(name)) return ClassKey(*cls);
+        message_ = std::to_string(digit) + " is " + std::string(name) +
+                   ", not one of this file's classes (" + labels_.classes.Joined(", ") + ")";
+        return {};
+      }
+      message_ = "digits other than 0 and the classes' keys need g first (go to a frame)";
       return {};
+    }
     case Key::kEnter:
     case Key::kBackspace:
       return {};
@@ -285,7 +294,7 @@ Outcome Session::Apply(Key key) {
       if (help_) {
         help_ = false;
       } else if (open_) {
-        message_ = "cancelled the open " + std::string(LabelClassName(open_->cls));
+        message_ = "cancelled the open " + std::string(labels_.classes.Name(open_->cls));
         open_.reset();
       }
       return {};
@@ -301,7 +310,7 @@ Outcome Session::Apply(Key key) {
       const io::LabelInterval gone = next[static_cast<std::size_t>(at)];
       next.erase(next.begin() + at);
       return Commit(std::move(next), "deleted " + Span(gone.start_frame, gone.end_frame) + " " +
-                                         std::string(LabelClassName(gone.cls)));
+                                         std::string(labels_.classes.Name(gone.cls)));
     }
     case Key::kN:
       for (const io::LabelInterval& l : v) {
@@ -359,7 +368,7 @@ Outcome Session::Apply(Key key) {
     case Key::kH: help_ = !help_; return {};
     case Key::kQ:
       if (open_) {
-        message_ = "discarded the open " + std::string(LabelClassName(open_->cls));
+        message_ = "discarded the open " + std::string(labels_.classes.Name(open_->cls));
         open_.reset();
       }
       playing_ = false;

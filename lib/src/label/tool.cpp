@@ -238,16 +238,22 @@ bool LabelToolOptions::IsValid(std::string* why) const {
 }
 
 io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
-                           const std::string& labels_path) {
+                           const std::string& labels_path,
+                           const std::optional<ClassSet>& classes) {
   const std::string path = labels_path.empty() ? io::LabelsPathFor(log_path) : labels_path;
   if (!fs::exists(path)) {
     io::LabelSet fresh;
     fresh.uuid = RandomUuid();
     fresh.log_uuid = log.header.uuid;
     fresh.log_num_frames = log.num_frames();
+    if (classes) fresh.classes = *classes;
     return fresh;
   }
   io::LabelSet labels = io::ReadLabels(path, log.header.uuid);
+  if (classes && labels.classes != *classes)
+    throw DataError(path, "/@classes",
+                    "the file's classes are " + labels.classes.Joined() + ", not " +
+                        classes->Joined() + " (`classes`): one labels file has one class set");
   if (labels.log_num_frames != log.num_frames())
     throw DataError(path, "log_num_frames",
                     "labels were made for a log of " + std::to_string(labels.log_num_frames) +
@@ -290,7 +296,7 @@ LabelToolResult RunLabelTool(const LabelToolOptions& options) {
   }
   std::optional<LabelsLock> lock;
   if (!o.view_only) lock.emplace(labels_path);
-  Runner runner(o, log, LoadLabelsFor(o.log_path, log, labels_path), labels_path);
+  Runner runner(o, log, LoadLabelsFor(o.log_path, log, labels_path, o.classes), labels_path);
   return o.keys_path.empty() ? runner.Interactive() : runner.Scripted();
 }
 
@@ -393,7 +399,7 @@ std::int64_t ExportLabelsCsv(const ExportOptions& options) {
       const auto i = static_cast<std::size_t>(f);
       std::snprintf(buf, sizeof buf, "%lld,%.6f,", static_cast<long long>(f), log.time[i]);
       out += buf;
-      out += LabelClassName(cls[i]);
+      out += labels.classes.Name(cls[i]);
       out += labelled[i] ? ",1\n" : ",0\n";
     }
   } else {
@@ -403,7 +409,7 @@ std::int64_t ExportLabelsCsv(const ExportOptions& options) {
                     static_cast<long long>(l.start_frame), static_cast<long long>(l.end_frame),
                     log.time[static_cast<std::size_t>(l.start_frame)],
                     log.time[static_cast<std::size_t>(l.end_frame)]);
-      out += LabelClassName(l.cls);
+      out += labels.classes.Name(l.cls);
       out += buf;
       out += CsvField(l.annotator);
       std::snprintf(buf, sizeof buf, ",%.3f\n", l.edited_at);

@@ -77,7 +77,7 @@ void DrawStrip(cv::Mat* img, const StripScale& sc, const Session& s, const io::G
     const io::LabelInterval& l = s.labels().intervals[i];
     if (!sc.Span(l.start_frame, l.end_frame, &x0, &x1)) continue;
     const cv::Rect bar(x0, r.y + 7, x1 - x0 + 1, r.height - 9);
-    cv::rectangle(*img, bar, ClassColour(l.cls), cv::FILLED);
+    cv::rectangle(*img, bar, ClassColour(l.cls, s.labels().classes), cv::FILLED);
     if (static_cast<int>(i) == under) cv::rectangle(*img, bar, kPlayhead, 1);
   }
   if (const auto& open = s.open_interval()) {
@@ -88,8 +88,8 @@ void DrawStrip(cv::Mat* img, const StripScale& sc, const Session& s, const io::G
       // Hatched: the interval is not a label until it is closed.
       cv::Mat roi = (*img)(bar & cv::Rect(0, 0, img->cols, img->rows));
       for (int x = -roi.rows; x < roi.cols; x += 6)
-        cv::line(roi, {x, roi.rows}, {x + roi.rows, 0}, ClassColour(open->cls), 2);
-      cv::rectangle(*img, bar, ClassColour(open->cls), 1);
+        cv::line(roi, {x, roi.rows}, {x + roi.rows, 0}, ClassColour(open->cls, s.labels().classes), 2);
+      cv::rectangle(*img, bar, ClassColour(open->cls, s.labels().classes), 1);
     }
   }
   for (const io::Event& e : log.events) {
@@ -102,8 +102,8 @@ void DrawStrip(cv::Mat* img, const StripScale& sc, const Session& s, const io::G
   cv::line(*img, {px, r.y}, {px, r.y + r.height - 1}, kPlayhead, 2);
 }
 
-void DrawHelp(cv::Mat* img, const cv::Rect& field) {
-  const auto& map = KeyMap();
+void DrawHelp(cv::Mat* img, const cv::Rect& field, const ClassSet& classes) {
+  const std::vector<KeyHelp> map = KeyMap(classes);
   const int line = 22;
   const int width = std::min(field.width - 40, 800);
   const int height = line * static_cast<int>(map.size() + 3);
@@ -138,11 +138,15 @@ bool WindowOptions::IsValid(std::string* why) const {
   return true;
 }
 
-cv::Scalar ClassColour(LabelClass cls) {
-  switch (cls) {
-    case LabelClass::kSweepBall: return {220, 80, 200};  // magenta
-    case LabelClass::kBlock: return {60, 60, 235};       // red
-    default: return {175, 175, 175};                     // grey: explicit none
+cv::Scalar ClassColour(LabelClass cls, const ClassSet& classes) {
+  // By name (the class's key): the same colour for a class in every set.
+  switch (ClassKeyDigit(classes.Name(cls))) {
+    case 1: return {220, 80, 200};  // sweep_ball: magenta
+    case 2: return {60, 60, 235};   // block: red
+    case 3: return {80, 200, 80};   // guard: green
+    case 4: return {235, 170, 40};  // keeper_out: blue
+    case 5: return {40, 200, 230};  // clear_wing: yellow
+    default: return {175, 175, 175};  // grey: explicit none
   }
 }
 
@@ -171,7 +175,7 @@ std::string StatusText(const Session& s, const io::GameLog& log) {
                 s.playing() ? "playing" : "paused");
   std::string out = buf;
   if (const auto& open = s.open_interval()) {
-    out += "  | drawing " + std::string(LabelClassName(open->cls)) + " " +
+    out += "  | drawing " + std::string(s.labels().classes.Name(open->cls)) + " " +
            std::to_string(std::min(open->start, f)) + ".." + std::to_string(std::max(open->start, f));
   }
   out += "  | " + std::to_string(s.labels().intervals.size()) + " labels  | ";
@@ -218,7 +222,7 @@ void DrawWindow(const Session& s, const io::GameLog& log, const WindowOptions& o
     colour2 = {120, 230, 255};
   } else if (const int at = s.LabelAt(s.playhead()); at >= 0) {
     const io::LabelInterval& l = s.labels().intervals[static_cast<std::size_t>(at)];
-    line2 = "under the playhead: " + std::string(LabelClassName(l.cls)) + " " +
+    line2 = "under the playhead: " + std::string(s.labels().classes.Name(l.cls)) + " " +
             std::to_string(l.start_frame) + ".." + std::to_string(l.end_frame) + " by " +
             l.annotator;
   } else {
@@ -226,15 +230,18 @@ void DrawWindow(const Session& s, const io::GameLog& log, const WindowOptions& o
   }
   Text(image, line2, {10, y2}, colour2);
   int x = layout.size.width - 10;
-  for (auto [cls, key] : {std::pair{LabelClass::kNone, "0"}, {LabelClass::kBlock, "2"},
-                          {LabelClass::kSweepBall, "1"}}) {
-    const std::string name = std::string(key) + " " + std::string(LabelClassName(cls));
+  // The legend, right to left: none, then the classes from the last to the first.
+  const ClassSet& classes = s.labels().classes;
+  for (int v = 0; v <= classes.size(); ++v) {
+    const LabelClass cls = v == 0 ? LabelClass::kNone : ClassAt(classes.size() - v);
+    const std::string_view cname = classes.Name(cls);
+    const std::string name = std::to_string(ClassKeyDigit(cname)) + " " + std::string(cname);
     x -= TextWidth(name) + 22;
-    cv::rectangle(*image, cv::Rect(x, y2 - 11, 12, 12), ClassColour(cls), cv::FILLED);
+    cv::rectangle(*image, cv::Rect(x, y2 - 11, 12, 12), ClassColour(cls, classes), cv::FILLED);
     Text(image, name, {x + 16, y2}, kText);
   }
   Text(image, "h help", {x - TextWidth("h help") - 22, y2}, kDim);
-  if (s.help()) DrawHelp(image, layout.field);
+  if (s.help()) DrawHelp(image, layout.field, s.labels().classes);
 }
 
 }  // namespace soty::label

@@ -22,32 +22,33 @@ namespace soty::train {
 
 bool DatasetOptions::IsValid(std::string* why) const { return opt::CheckAll(*this, why); }
 
-std::int64_t& ClassCounts::operator[](LabelClass c) {
-  switch (c) {
-    case LabelClass::kSweepBall:
-      return sweep_ball;
-    case LabelClass::kBlock:
-      return block;
-    default:
-      return none;
-  }
+std::int64_t ClassCounts::total() const {
+  std::int64_t t = 0;
+  for (std::int64_t c : count) t += c;
+  return t;
 }
 std::int64_t ClassCounts::operator[](LabelClass c) const {
-  return const_cast<ClassCounts&>(*this)[c];
+  const auto v = static_cast<std::size_t>(c);
+  return v < count.size() ? count[v] : 0;
 }
 
-ClassCounts CountClasses(std::span<const LabelClass> y) {
+ClassCounts CountClasses(std::span<const LabelClass> y, int num_classes) {
   ClassCounts counts;
-  for (LabelClass c : y) ++counts[c];
+  counts.count.assign(static_cast<std::size_t>(num_classes) + 1, 0);
+  for (LabelClass c : y) {
+    const auto v = static_cast<std::size_t>(c);
+    SOTY_CHECK(v < counts.count.size(), "CountClasses: a class beyond the set");
+    ++counts.count[v];
+  }
   return counts;
 }
 
-nn::RowMatrix EncodeTargets(std::span<const LabelClass> y) {
-  nn::RowMatrix t(static_cast<Eigen::Index>(y.size()), 2);
+nn::RowMatrix EncodeTargets(std::span<const LabelClass> y, int num_classes) {
+  nn::RowMatrix t(static_cast<Eigen::Index>(y.size()), num_classes);
   for (std::size_t i = 0; i < y.size(); ++i) {
-    const auto e = rules::EncodeTarget(y[i]);
-    t(static_cast<Eigen::Index>(i), 0) = e[0];
-    t(static_cast<Eigen::Index>(i), 1) = e[1];
+    const ClassOutputs e = rules::EncodeTarget(y[i], num_classes);
+    for (int j = 0; j < num_classes; ++j)
+      t(static_cast<Eigen::Index>(i), j) = e[static_cast<std::size_t>(j)];
   }
   return t;
 }
@@ -136,6 +137,15 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
     const LabelledLog& in = logs[li];
     const io::GameLog& log = in.log;
     const std::string& uuid = log.header.uuid;
+    // One class set per dataset: the first log's labels give it.
+    if (li == 0) {
+      ds.classes = in.labels.classes;
+    } else if (in.labels.classes != ds.classes) {
+      throw DataError(io::LabelsPathFor(in.path), "/@classes",
+                      "its classes (" + in.labels.classes.Joined() + ") differ from those of " +
+                          io::LabelsPathFor(logs[0].path) + " (" + ds.classes.Joined() +
+                          "): the labels of one dataset must have one class set");
+    }
     if (!seen.insert(uuid).second)
       throw DataError(in.path, "uuid", "log " + uuid + " is given more than once");
     if (in.labels.log_uuid != uuid)
@@ -229,6 +239,8 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
   ds.notes = notes.str();
   // The UUID names the content (logs, labels, options), not the paths.
   identity += "/" + ds.notes.substr(0, ds.notes.find("; logs:"));
+  // Another class set than the paper's names other content (the paper's keeps its UUIDs).
+  if (!ds.classes.IsPaper()) identity += "/classes=" + ds.classes.Joined();
   ds.uuid = NameUuid(identity);
   return ds;
 }
@@ -269,8 +281,8 @@ io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
     std::string inputs;
     for (const std::string& p : log_paths) inputs += (inputs.empty() ? "" : ", ") + p;
     throw DataError(inputs, "",
-                    "no rows: the labels hold no sweep_ball, block or none intervals in "
-                    "playable frames (label some with soty-label)");
+                    "no rows: the labels hold no " + ds.classes.Joined(", ") +
+                        " or none intervals in playable frames (label some with soty-label)");
   }
   return ds;
 }

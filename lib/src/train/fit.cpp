@@ -25,9 +25,9 @@ bool FitOptions::IsValid(std::string* why) const {
   if (l.front() != kNumSituationVariables)
     return fail("`layer_sizes` must start with " + std::to_string(kNumSituationVariables) +
                 " (the situation variables), not " + std::to_string(l.front()));
-  if (l.back() != 2)
-    return fail("`layer_sizes` must end with 2 (sweep_ball, block), not " +
-                std::to_string(l.back()));
+  if (l.back() < 1 || l.back() > kMaxClasses)
+    return fail("`layer_sizes` must end with the number of classes (1 to " +
+                std::to_string(kMaxClasses) + "), not " + std::to_string(l.back()));
   return true;
 }
 
@@ -35,14 +35,19 @@ nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options,
                     const std::string& dataset_path) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
+  const int k = dataset.classes.size();
+  if (options.train.layer_sizes.back() != k)
+    throw UsageError("`layer_sizes` must end with " + std::to_string(k) + ", one output per class of " +
+                     dataset_path + " (" + dataset.classes.Joined() + "), not " +
+                     std::to_string(options.train.layer_sizes.back()));
   io::RequireRows(dataset, dataset_path, 2);
   nn::TrainOptions t = options.train;
   t.feature_names = dataset.feature_names;
-  t.output_names.assign(kOutputNames.begin(), kOutputNames.end());
+  t.output_names = dataset.classes.names();
   t.dataset_uuid = dataset.uuid;
   std::vector<int> classes(dataset.size());
   for (std::size_t i = 0; i < dataset.size(); ++i) classes[i] = static_cast<int>(dataset.y[i]);
-  nn::TrainResult r = nn::Train(FeatureMatrix(dataset.X), EncodeTargets(dataset.y), classes, t);
+  nn::TrainResult r = nn::Train(FeatureMatrix(dataset.X), EncodeTargets(dataset.y, k), classes, t);
   r.model.training.soty_version = kVersion;
   if (r.model.uuid.empty()) {
     // Same dataset and options give the same model, so the same UUID.

@@ -1,6 +1,7 @@
 #pragma once
 // Agreement between two annotators' labels of the same game log (`soty-label agree`):
-// frame-level Cohen's kappa over none / sweep_ball / block, and interval F1.
+// frame-level Cohen's kappa over none and the labels' classes (none / sweep_ball / block for
+// the paper's set), and interval F1. Both files must declare the same class set.
 // Definitions in docs/teacher.md.
 //
 //  - Frame level: every frame of the log gets one class from each label set; frames with no
@@ -15,18 +16,20 @@
 //    Precision = matches / intervals of B, recall = matches / intervals of A (A is the
 //    reference), F1 their harmonic mean. With no intervals on either side all three are 1;
 //    with none on one side only, they are 0. Explicit `none` intervals take part only with
-//    include_none_intervals (they carry no intervention, so by default only sweep_ball and
-//    block intervals are compared).
+//    include_none_intervals (they carry no intervention, so by default only the classes'
+//    intervals are compared).
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "soty/features/labels.hpp"
 #include "soty/io/labels.hpp"
 
 namespace soty::label {
 
-inline constexpr int kNumLabelClasses = 3;  ///< none, sweep_ball, block (LabelClass values)
+/// Counts, [class of A][class of B], shape = [1 + k, 1 + k] (LabelClass values).
+using ConfusionMatrix = std::vector<std::vector<std::int64_t>>;
 
 struct AgreementOptions {
   double min_iou = 0.5;                 ///< IoU an interval match needs, in (0, 1]
@@ -46,18 +49,21 @@ struct IntervalScores {
 
 struct Agreement {
   std::int64_t num_frames = 0;  ///< frames compared, count
+  ClassSet classes;  ///< the two label sets' classes
   /// confusion[a][b]: frames A put in class a and B in class b (LabelClass values), counts.
-  std::array<std::array<std::int64_t, kNumLabelClasses>, kNumLabelClasses> confusion{};
+  ConfusionMatrix confusion;
   double observed = 0.0;  ///< p_o, fraction of frames on which A and B agree
   double expected = 0.0;  ///< p_e, agreement expected by chance
   double kappa = 0.0;     ///< Cohen's kappa, in [-1, 1]
   IntervalScores intervals;  ///< over all compared classes together
-  /// Per class (index = LabelClass value; [0] is filled only with include_none_intervals).
-  std::array<IntervalScores, kNumLabelClasses> per_class;
+  /// Per class (index = LabelClass value; [0] is filled only with include_none_intervals),
+  /// shape = [1 + k].
+  std::vector<IntervalScores> per_class;
 };
 
 /// Compares A (the reference) with B. Both must belong to the same log: equal log_uuid and
-/// log_num_frames, else DataError (field "log_uuid" / "log_num_frames"). Frames compared:
+/// log_num_frames, and the same class set, else DataError (field "log_uuid" /
+/// "log_num_frames" / "/@classes", naming B). Frames compared:
 /// log_num_frames, or, when that is 0, one past the last interval end of either set.
 /// Intervals must lie in [0, num_frames) with start <= end (else DataError, field
 /// "intervals"); where intervals of one set overlap, the later one in the list wins per frame.
@@ -67,8 +73,7 @@ Agreement CompareLabels(const io::LabelSet& a, const io::LabelSet& b,
                         const std::string& name_b = "B");
 
 /// Cohen's kappa of a confusion matrix (counts, rows = A, columns = B), as above.
-double CohenKappa(const std::array<std::array<std::int64_t, kNumLabelClasses>,
-                                   kNumLabelClasses>& confusion);
+double CohenKappa(const ConfusionMatrix& confusion);
 
 /// Intersection over union of two frame intervals [start, end], ends inclusive, in [0, 1].
 double IntervalIou(const io::LabelInterval& x, const io::LabelInterval& y);

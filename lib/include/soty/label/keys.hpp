@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "soty/features/labels.hpp"
+
 namespace soty::label {
 
 /// A key of the map, named after the key itself (what it does is Session's business).
@@ -68,8 +70,10 @@ struct KeyHelp {
   std::string keys;
   std::string action;
 };
-/// The key map, as shown by the help overlay, `soty-label --help` and docs/labelling.md.
-const std::vector<KeyHelp>& KeyMap();
+/// The key map, as shown by the help overlay, `soty-label --help` and docs/labelling.md. The
+/// class keys follow `classes`: each class's digit (soty::ClassKeyDigit: 1 sweep_ball,
+/// 2 block, 3 guard, 4 keeper_out, 5 clear_wing), then 0 none.
+std::vector<KeyHelp> KeyMap(const ClassSet& classes = {});
 
 /// One line of a --keys file: a key, a display tick with no key ("wait"), or nothing (a blank
 /// line or a "#..." comment of more than one character).

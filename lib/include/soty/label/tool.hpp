@@ -13,6 +13,7 @@
 //    by the kernel even after kill -9) refuses a second one.
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct LabelToolOptions {
   /// warning, when the default labels folder is not writable.
   bool view_only = false;
   std::string annotator = "anonymous";  ///< written into every label edited in this session
+  /// The labels file's class set: a new file gets it (unset: the paper's sweep_ball, block);
+  /// an existing file must already have it (DataError otherwise).
+  std::optional<ClassSet> classes;
   /// Key file, one key name a line (KeyFromName; also "wait": one display tick, no key; "#..."
   /// lines of more than one character are comments). Empty: the interactive window, which
   /// needs $DISPLAY.
@@ -59,10 +63,12 @@ struct LabelToolResult {
 LabelToolResult RunLabelTool(const LabelToolOptions& options);
 
 /// Loads the labels of a log for editing: the file at `labels_path` (default
-/// LabelsPathFor(log_path)) checked against the log (UUID and frame count), or a new empty set
-/// when there is none.
+/// LabelsPathFor(log_path)) checked against the log (UUID and frame count) and, when given,
+/// against `classes` (DataError naming /@classes and both sets); or a new empty set of
+/// `classes` (default the paper's) when there is none.
 io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
-                           const std::string& labels_path = "");
+                           const std::string& labels_path = "",
+                           const std::optional<ClassSet>& classes = std::nullopt);
 
 struct AutoLabelOptions {
   std::vector<std::string> log_paths;  ///< GAME.h5 files
@@ -76,7 +82,8 @@ struct AutoLabelResult {
   std::string log_path;
   std::string labels_path;
   std::int64_t num_frames = 0;
-  std::int64_t intervals[3] = {0, 0, 0};  ///< count per class (none, sweep_ball, block)
+  /// Count per class of the teacher's (the paper's) set: none, sweep_ball, block.
+  std::int64_t intervals[3] = {0, 0, 0};
   std::int64_t frames[3] = {0, 0, 0};     ///< labelled frames per class
 };
 

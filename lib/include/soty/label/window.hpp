@@ -23,7 +23,9 @@ struct WindowOptions {
 };
 
 /// Colour (BGR) of a class's bars in the timeline.
-cv::Scalar ClassColour(LabelClass cls);
+/// The colour of a class of `classes` in the strips and the legend (by name: the same in
+/// every set); grey for none.
+cv::Scalar ClassColour(LabelClass cls, const ClassSet& classes = {});
 
 
 /// x pixel (within `strip`) of `frame` on the overview strip of a log of num_frames frames.

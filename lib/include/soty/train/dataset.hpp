@@ -28,7 +28,8 @@
 
 namespace soty::train {
 
-/// Names of the model's two outputs, in order: output 0 is sweep_ball, output 1 is block.
+/// Names of the paper's model's two outputs, in order: output 0 is sweep_ball, output 1 is
+/// block. A dataset of another class set trains a model whose outputs are its set's names.
 using rules::kOutputNames;
 
 struct DatasetOptions {
@@ -74,7 +75,9 @@ std::vector<SituationVector> SituationTrack(const io::GameLog& log, int home_tea
 /// Rows of every log in order (within a log, by frame). Each log's labels must belong to it
 /// (log_uuid) and a log may appear only once. Throws DataError naming the log's path, or
 /// UsageError for invalid options. Deterministic: same logs, labels and options give the
-/// same dataset, UUID included.
+/// same dataset, UUID included. The dataset's class set is the labels' (io::LabelSet::classes):
+/// every log's labels must have the same set, else a DataError naming both labels files and
+/// their sets.
 io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions& options);
 
 /// Reads each log and then its labels file (io::LabelsPathFor) and builds the dataset. A log
@@ -83,20 +86,20 @@ io::Dataset BuildDataset(std::span<const LabelledLog> logs, const DatasetOptions
 io::Dataset BuildDatasetFromFiles(std::span<const std::string> log_paths,
                                   const DatasetOptions& options);
 
+/// Rows per class value: count[0] none, count[i + 1] the i-th class of the set.
 struct ClassCounts {
-  std::int64_t none = 0;
-  std::int64_t sweep_ball = 0;
-  std::int64_t block = 0;
-  std::int64_t total() const { return none + sweep_ball + block; }
-  std::int64_t& operator[](LabelClass c);
-  std::int64_t operator[](LabelClass c) const;
+  std::vector<std::int64_t> count;  ///< shape = [1 + k]
+  ClassCounts() = default;
+  ClassCounts(std::initializer_list<std::int64_t> c) : count(c) {}
+  std::int64_t total() const;
+  std::int64_t operator[](LabelClass c) const;  ///< 0 for a value beyond the set
   bool operator==(const ClassCounts&) const = default;
 };
-/// y: shape = [N].
-ClassCounts CountClasses(std::span<const LabelClass> y);
+/// y: shape = [N], values of a set of `num_classes`.
+ClassCounts CountClasses(std::span<const LabelClass> y, int num_classes = 2);
 
-/// y: shape = [N]; returns shape = [N, 2].
-nn::RowMatrix EncodeTargets(std::span<const LabelClass> y);
+/// y: shape = [N]; returns shape = [N, num_classes] (rules::EncodeTarget per row).
+nn::RowMatrix EncodeTargets(std::span<const LabelClass> y, int num_classes = 2);
 /// X rows as a matrix: shape = [N, 10].
 nn::RowMatrix FeatureMatrix(std::span<const SituationVector> X);
 

@@ -1,6 +1,6 @@
 #pragma once
-// Evaluating an intervention model (soty-train evaluate): three-class metrics over
-// none / sweep_ball / block at the model's threshold, and the paper's replay check (the model
+// Evaluating an intervention model (soty-train evaluate): metrics over none and each class of
+// the set (none / sweep_ball / block for the paper's) at the model's threshold, and the paper's replay check (the model
 // applied to every frame of a stored game). See docs/training.md.
 #include <array>
 #include <cstdint>
@@ -20,36 +20,40 @@
 
 namespace soty::train {
 
-// The metrics are nn::Metrics (soty/nn/metrics.hpp) over the classes none, sweep_ball, block
+// The metrics are nn::Metrics (soty/nn/metrics.hpp) over none and the classes of a set
 // (ids = LabelClass values), with the model's threshold.
 
-/// Metrics from true and decided classes, both shape = [N] (nn::ComputeMetrics over none,
-/// sweep_ball, block), with `threshold` recorded.
+/// Metrics from true and decided classes, both shape = [N] (nn::ComputeMetrics over none and
+/// the classes of `classes`), with `threshold` recorded.
 nn::Metrics ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
-                          double threshold);
+                          double threshold, const ClassSet& classes = {});
 
-/// The model's decision on one row of raw situation variables, as a class.
+/// The model's decision on one row of raw situation variables, as a class of the model's set.
 LabelClass Classify(const nn::Model& model, const rules::OutputMap& outputs,
                     const SituationVector& x);
 
-/// The model on every row of the dataset. Throws DataError (naming `model_path`) when the
-/// model does not take the dataset's features.
+/// The model on every row of the dataset, per class of the dataset's set. Throws DataError
+/// (naming `model_path`) when the model does not take the dataset's features or its classes
+/// are not the dataset's (in any order; `dataset_path` names the dataset in the message).
 nn::Metrics Evaluate(const nn::Model& model, const io::Dataset& dataset,
-                    const std::string& model_path = "");
+                    const std::string& model_path = "", const std::string& dataset_path = "");
 
 /// A readable table: accuracy, per-class precision/recall/F1/support, the confusion matrix.
 std::string FormatEvaluation(const nn::Metrics& e);
 /// One JSON object: {"rows" (Metrics::total), "threshold", "accuracy", "macro_f1",
-/// "classes": {"none": {"precision", "recall", "f1", "support"}, "sweep_ball": ..., "block": ...},
-/// "confusion": {"labels": ["none","sweep_ball","block"], "matrix": [[...],[...],[...]]}}
+/// "classes": {"none": {"precision", "recall", "f1", "support"}, "sweep_ball": ..., "block": ...
+/// (one per class of the set)}, "confusion": {"labels": ["none","sweep_ball","block"],
+/// "matrix": [[...],[...],[...]]}}
 /// with matrix rows the true class and columns the predicted one.
 std::string EvaluationToJson(const nn::Metrics& e);
 
 /// The replay check on one stored game.
 struct LogEvaluation {
-  std::vector<double> time;                   ///< shape = [N], seconds
-  std::vector<std::array<double, 2>> output;  ///< shape = [N, 2], model outputs (sweep, block)
-  std::vector<LabelClass> decided;            ///< shape = [N], the model's decision per frame
+  std::vector<double> time;           ///< shape = [N], seconds
+  /// The classes of output, decided and label: the labels' set with labels, else the model's.
+  ClassSet classes;
+  std::vector<ClassOutputs> output;   ///< shape = [N, k], model outputs in the order of classes
+  std::vector<LabelClass> decided;    ///< shape = [N], the model's decision per frame
   std::vector<bool> playable;                 ///< shape = [N], see rules::PlayableFrames
   bool has_labels = false;
   std::vector<LabelClass> label;  ///< shape = [N] when has_labels; none where unlabelled
@@ -66,17 +70,18 @@ struct LogEvaluationOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Applies the model to every frame of `log`; `labels` may be null. Throws DataError.
+/// Applies the model to every frame of `log`; `labels` may be null. Throws DataError (also
+/// when the model's classes are not the labels').
 LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
                           const io::LabelSet* labels, const LogEvaluationOptions& options,
                           const std::string& log_path = "");
 
 /// One JSON object: {"frames", "playable_frames", "decided": {"none", "sweep_ball", "block"}
-/// (decisions over the playable frames), "has_labels"} and, when has_labels, every field of
+/// (decisions over the playable frames, one per class of e.classes), "has_labels"} and, when has_labels, every field of
 /// EvaluationToJson(e.frames) as well.
 std::string LogEvaluationToJson(const LogEvaluation& e);
 
-/// Draws the two outputs over time against the labels (coloured bands: sweep_ball, block,
+/// Draws each class's output over time against the labels (coloured bands per class and
 /// explicit none), stoppages shaded, the threshold as a dashed line; axes in seconds and
 /// output level. Writes a PNG. Throws DataError if the file cannot be written.
 void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::string& title);

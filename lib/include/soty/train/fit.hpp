@@ -16,13 +16,16 @@ struct FitOptions {
   /// and output names and the dataset UUID are filled in by Fit.
   nn::TrainOptions train;
   /// Valid when train is, the first layer has 10 neurons (the situation variables) and the
-  /// last 2 (sweep_ball, block). Messages name the options (`learning_rate`; the app writes
-  /// its flag, --lr).
+  /// last 1 to kMaxClasses (Fit requires the dataset's number of classes: 2 for the paper's
+  /// sweep_ball, block). Messages name the options (`learning_rate`; the app writes its flag,
+  /// --lr).
   bool IsValid(std::string* why) const;
 };
 
-/// Trains on every row of the dataset (nn::Train splits off the validation part).
-/// Throws UsageError on invalid options; DataError naming `dataset_path` for an empty dataset,
+/// Trains on every row of the dataset (nn::Train splits off the validation part); the model's
+/// output_names are the dataset's class set.
+/// Throws UsageError on invalid options (a last layer that is not the set's size among them);
+/// DataError naming `dataset_path` for an empty dataset,
 /// one whose rows are all of one class (io::RequireRows) or bad rows; ComputationError when
 /// training diverges (nn::Train).
 nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options,
