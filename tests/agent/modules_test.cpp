@@ -8,6 +8,7 @@
 
 #include "agent_test_util.hpp"
 
+#include "soty/agent/defence.hpp"
 #include "soty/core/error.hpp"
 
 namespace soty::agent {
@@ -360,6 +361,72 @@ TEST(Intervention, OutputNamesFixTheOrder) {
   m.output_names = {"block", "sweep_ball"};
   Intervention iv(Config(), m);
   EXPECT_EQ(iv.Step(Duel({-0.25, 0.0})).action, ActionId::kBlock);
+}
+
+// A class set of three, {sweep_ball, block, keeper_out}: a 10-3 model whose keeper_out output
+// is the largest runs agent::DefenceMove::kKeeperOut (action 8).
+TEST(Intervention, AClassSetOfThreeRunsItsDefenceMove) {
+  nn::Model m;
+  m.net = nn::Mlp({10, 3}, 1.0);
+  Eigen::VectorXd b(3);
+  b << -4.0, 1.0, 4.0;
+  m.net.SetBias(0, b);
+  m.norm.mean.assign(10, 0.0);
+  m.norm.scale.assign(10, 1.0);
+  m.output_names = {"sweep_ball", "block", "keeper_out"};
+  Intervention iv(Config(), m);
+  EXPECT_EQ(iv.classes().names(), m.output_names);
+  const auto out = iv.Step(Duel({-0.25, 0.0}));
+  EXPECT_EQ(out.action, ActionId::kKeeperOut);
+  EXPECT_EQ(out.cls, static_cast<LabelClass>(3));
+  ASSERT_EQ(out.outputs.size(), 3);
+  EXPECT_NEAR(out.outputs[2], 1.0 / (1.0 + std::exp(-4.0)), 1e-12);
+  EXPECT_NEAR(out.disturbance, out.outputs[2], 0.0);
+  // An unknown name or a repeated one is refused, naming output_names.
+  m.output_names = {"sweep_ball", "block", "teleport"};
+  EXPECT_THROW(Intervention(Config(), m), DataError);
+  m.output_names = {"block", "block", "keeper_out"};
+  EXPECT_THROW(Intervention(Config(), m), DataError);
+}
+
+// Among k classes the module fires the strongest, keeps it under the hysteresis and switches
+// only on a clear margin (hysteresis 0.1, threshold 0.5); the defence moves are always ready.
+TEST(Intervention, SwitchesAmongKClassesOnlyOnAClearMargin) {
+  ClassOutputs next(3);
+  std::string why;
+  const ClassSet moves = *ClassSet::Parse("guard,keeper_out,clear_wing", &why);
+  Intervention iv(Config(), InterventionPolicy([&](const Scene&, const SituationVector&) {
+                    return next;
+                  }),
+                  moves);
+  auto step = [&](double g, double k, double c) {
+    next[0] = g;
+    next[1] = k;
+    next[2] = c;
+    return iv.Step(Duel({-0.25, 0.0})).action;
+  };
+  EXPECT_EQ(step(0.9, 0.0, 0.0), ActionId::kGuard);
+  EXPECT_EQ(step(0.8, 0.85, 0.0), ActionId::kGuard);       // not 0.1 above the running one
+  EXPECT_EQ(step(0.8, 0.95, 0.0), ActionId::kKeeperOut);   // 0.15 above: switch
+  EXPECT_EQ(step(0.3, 0.3, 0.45), ActionId::kClearWing);   // 0.45 >= 0.4 and 0.15 above
+  EXPECT_EQ(step(0.3, 0.3, 0.35), ActionId::kUnknown);     // below threshold - hysteresis
+  EXPECT_EQ(step(0.6, 0.6, 0.0), ActionId::kGuard);        // a tie: the first in the set
+  // Each defence move's command is agent::DefenceCommand's.
+  const Scene w = Duel({-0.25, 0.0});
+  Observation o;
+  o.ball = w.ball;
+  o.self = w.home;
+  o.opponent = w.opponent;
+  for (auto [id, move] : {std::pair{ActionId::kGuard, DefenceMove::kGuard},
+                          {ActionId::kKeeperOut, DefenceMove::kKeeperOut},
+                          {ActionId::kClearWing, DefenceMove::kClearWing}}) {
+    const link::RobotCommand a = ActionCommand(id, Config(), w);
+    const link::RobotCommand d = DefenceCommand(move, Config(), o);
+    EXPECT_EQ(a.destination.x, d.destination.x) << ActionName(id);
+    EXPECT_EQ(a.destination.y, d.destination.y) << ActionName(id);
+    EXPECT_EQ(a.velocity_level, d.velocity_level) << ActionName(id);
+    EXPECT_EQ(ClassAction(ActionName(id)), id);
+  }
 }
 
 TEST(Intervention, SweepOnlyWhenLinedUpBehindTheBall) {

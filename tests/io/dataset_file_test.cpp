@@ -22,6 +22,34 @@ TEST(DatasetFile, RoundTrip) {
   EXPECT_EQ(ReadDataset(dir.Path("d.h5")), d);
 }
 
+// Another class set than the paper's is stored (/@classes), read back, bounds /y's values and
+// enters the content UUID; the paper's is not written, so its files keep their bytes.
+TEST(DatasetFile, ClassSetRoundTrip) {
+  TempDir dir;
+  Dataset d = testing::SampleDataset(50);
+  d.uuid.clear();
+  WriteDataset(dir.Path("paper.h5"), d);
+  std::string why;
+  d.classes = *ClassSet::Parse("sweep_ball,block,keeper_out", &why);
+  d.y[7] = static_cast<LabelClass>(3);
+  WriteDataset(dir.Path("three.h5"), d);
+  const Dataset back = ReadDataset(dir.Path("three.h5"));
+  EXPECT_EQ(back.classes, d.classes);
+  EXPECT_EQ(back.y[7], static_cast<LabelClass>(3));
+  Dataset same_rows = d;
+  same_rows.classes = ClassSet::Paper();
+  same_rows.y[7] = LabelClass::kNone;
+  d.y[7] = LabelClass::kNone;
+  WriteDataset(dir.Path("three0.h5"), d);
+  WriteDataset(dir.Path("paper0.h5"), same_rows);
+  EXPECT_NE(ReadDataset(dir.Path("three0.h5")).uuid, ReadDataset(dir.Path("paper0.h5")).uuid);
+  EXPECT_EQ(ReadDataset(dir.Path("paper0.h5")).classes, ClassSet::Paper());
+  // A value beyond the set is refused.
+  same_rows.y[7] = static_cast<LabelClass>(3);
+  ExpectDataError([&] { WriteDataset(dir.Path("bad.h5"), same_rows); }, dir.Path("bad.h5"), "/y",
+                  "class id 3");
+}
+
 TEST(DatasetFile, EmptyRoundTrip) {
   TempDir dir;
   const Dataset d = testing::SampleDataset(0);

@@ -36,6 +36,24 @@ TEST(Labels, RoundTrip) {
   EXPECT_EQ(ReadLabels(dir.Path("g.labels.h5"), l.log_uuid), l);
 }
 
+// A labels file of another set stores it (/@classes) and its values may reach its size; a
+// file of the paper's set has no /@classes and reads back as the paper's.
+TEST(Labels, ClassSetRoundTrip) {
+  TempDir dir;
+  LabelSet l = testing::SampleLabels();
+  std::string why;
+  l.classes = *ClassSet::Parse("guard,keeper_out,clear_wing", &why);
+  l.intervals[0].cls = static_cast<LabelClass>(3);
+  WriteLabels(dir.Path("g.labels.h5"), l);
+  EXPECT_EQ(ReadLabels(dir.Path("g.labels.h5")), l);
+  l.classes = *ClassSet::Parse("keeper_out", &why);
+  ExpectDataError([&] { WriteLabels(dir.Path("h.labels.h5"), l); }, dir.Path("h.labels.h5"),
+                  "/class", "class id 3");
+  const LabelSet paper = testing::SampleLabels();
+  WriteLabels(dir.Path("p.labels.h5"), paper);
+  EXPECT_EQ(ReadLabels(dir.Path("p.labels.h5")).classes, ClassSet::Paper());
+}
+
 TEST(Labels, EmptyRoundTrip) {
   TempDir dir;
   LabelSet l = testing::SampleLabels();

@@ -124,6 +124,9 @@ INSTANTIATE_TEST_SUITE_P(
                       GradCase{{10, 12, 6, 2}, 1.0, Loss::kCrossEntropy},
                       GradCase{{10, 12, 6, 2}, 2.0, Loss::kMse},
                       GradCase{{10, 12, 6, 2}, 0.5, Loss::kCrossEntropy},
+                      // A class set of three (e.g. sweep_ball, block, keeper_out): 10-12-6-3.
+                      GradCase{{10, 12, 6, 3}, 1.0, Loss::kMse},
+                      GradCase{{10, 12, 6, 3}, 1.0, Loss::kCrossEntropy},
                       GradCase{{3, 7, 5, 4, 3}, 1.5, Loss::kMse},
                       GradCase{{3, 7, 5, 4, 3}, 1.5, Loss::kCrossEntropy},
                       GradCase{{4, 1}, 1.0, Loss::kMse}, GradCase{{4, 1}, 1.0, Loss::kCrossEntropy}));

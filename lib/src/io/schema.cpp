@@ -321,7 +321,9 @@ constexpr SchemaEntry kModel[] = {
          "intervene when the largest output reaches it; in (0, 1)"),
     Attr("activation", T::kString, "", 1, "the formula above, for people reading the file"),
     ListAttr("feature_names", T::kString, kInputs, 1, "input names, in order"),
-    ListAttr("output_names", T::kString, {"outputs"}, 1, "output names, e.g. sweep_ball, block"),
+    ListAttr("output_names", T::kString, {"outputs"}, 1,
+             "output names: the model's class set, one known class name per output "
+             "(`sweep_ball`, `block` for the paper's; `guard`, `keeper_out`, `clear_wing`)"),
     {"layer_sizes",
      K::kDataset,
      T::kInt32,
@@ -330,7 +332,8 @@ constexpr SchemaEntry kModel[] = {
      "",
      1,
      false,
-     "neurons per layer, inputs first (default 10, 12, 6, 2); layers = weight layers",
+     "neurons per layer, inputs first (default 10, 12, 6, k: k = 2 for the paper's classes); "
+     "layers = weight layers",
      "",
      "neurons per layer, inputs first"},
     {"layers/{l}/weights",
