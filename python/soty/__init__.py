@@ -17,7 +17,8 @@ import numpy as np
 
 from . import _schema
 
-__all__ = ["ACTIONS", "CLASSES", "EVENT_KINDS", "DataError", "GameLog", "Labels", "Dataset",
+__all__ = ["ACTIONS", "CLASSES", "KNOWN_CLASSES", "PAPER_CLASSES", "DEFENCE_ACTIONS",
+           "EVENT_KINDS", "DataError", "GameLog", "Labels", "Dataset",
            "Model", "open_log", "open_labels", "open_dataset", "open_model", "labels_path_for"]
 
 # The ids the files store (soty/agent/action.hpp, soty/features/labels.hpp,
@@ -26,6 +27,12 @@ __all__ = ["ACTIONS", "CLASSES", "EVENT_KINDS", "DataError", "GameLog", "Labels"
 ACTIONS = {"unknown": -1, "shoot": 1, "intercept_ball": 2, "position_to_shoot": 3,
            "sweep_ball": 4, "stop": 5, "block": 6}
 CLASSES = {"none": 0, "sweep_ball": 1, "block": 2}
+# Class sets (docs/formats.md, "Class sets"): the names soty knows, the paper's set (the
+# default, and every file without a `classes` attribute), and the defence moves' action ids
+# (game logs' /action description lists 1-6 only).
+KNOWN_CLASSES = ("sweep_ball", "block", "guard", "keeper_out", "clear_wing")
+PAPER_CLASSES = ("sweep_ball", "block")
+DEFENCE_ACTIONS = {"guard": 7, "keeper_out": 8, "clear_wing": 9}
 EVENT_KINDS = {"kickoff": 0, "goal": 1, "free_ball": 2, "end": 3, "penalty_kick": 4,
                "free_kick": 5, "goal_kick": 6}
 
@@ -196,9 +203,26 @@ class GameLog(_File):
         return e["frame"][sel]
 
 
+def _class_set(path, field, names):
+    """The class names of a file as a tuple, checked as soty checks them (soty::ClassSet)."""
+    names = tuple(str(n) for n in names)
+    if not names:
+        raise DataError(path, field, "the class set is empty (give at least one class)")
+    for i, n in enumerate(names):
+        if n == "none":
+            raise DataError(path, field, "'none' is not a class of the set (it is always value 0)")
+        if n not in KNOWN_CLASSES:
+            raise DataError(path, field,
+                            f"unknown class '{n}' (known: {', '.join(KNOWN_CLASSES)})")
+        if n in names[:i]:
+            raise DataError(path, field, f"class '{n}' is given twice")
+    return names
+
+
 class Labels(_File):
-    """A labels file: .start, .end (inclusive frames), .cls (0 none, 1 sweep_ball, 2 block),
-    .annotator, .edited_at; .log_uuid, .log_num_frames; len() = intervals; iterating gives
+    """A labels file: .start, .end (inclusive frames), .cls (0 none, i + 1 the i-th name of
+    .classes: 1 sweep_ball, 2 block for the paper's set), .annotator, .edited_at; .log_uuid,
+    .log_num_frames, .classes (the file's class set); len() = intervals; iterating gives
     (start, end, class, annotator) tuples."""
 
     _table = _schema.LABELS
@@ -213,6 +237,8 @@ class Labels(_File):
         self.log_uuid = self.need("log_uuid")
         self.log_num_frames = int(self.need("log_num_frames"))
         self.uuid = self.fields.get("uuid")
+        self.classes = _class_set(self.path, "/@classes",
+                                  self.fields.get("classes", PAPER_CLASSES))
         if log is not None and log.uuid != self.log_uuid:
             raise DataError(self.path, "/@log_uuid",
                             f"labels were made for log {self.log_uuid}, not {log.uuid}")
@@ -229,14 +255,16 @@ class Labels(_File):
         return list(self)
 
     def of_class(self, name):
-        """The (start, end) frames of the intervals of class `name` (none, sweep_ball, block)."""
-        c = CLASSES[name]
+        """The (start, end) frames of the intervals of class `name` (none or one of .classes)."""
+        c = ("none",) + self.classes
+        c = c.index(name)
         return [(s, e) for s, e, k, _ in self if k == c]
 
 
 class Dataset(_File):
-    """A dataset: .x (N, 10) raw SI situation variables, .y (N,) classes, .feature_names,
-    .sources (log UUIDs), .source (N,) index into them, .frame (N,)."""
+    """A dataset: .x (N, 10) raw SI situation variables, .y (N,) classes (values of .classes,
+    the class set, as in a labels file), .feature_names, .sources (log UUIDs), .source (N,)
+    index into them, .frame (N,)."""
 
     _table = _schema.DATASET
 
@@ -250,6 +278,8 @@ class Dataset(_File):
         self.frame = self.need("frame")
         self.uuid = self.fields.get("uuid")
         self.notes = self.fields.get("notes")
+        self.classes = _class_set(self.path, "/@classes",
+                                  self.fields.get("classes", PAPER_CLASSES))
 
     def __len__(self):
         return len(self.y)
@@ -257,9 +287,10 @@ class Dataset(_File):
 
 class Model(_File):
     """A trained intervention module: .predict(X) the network's outputs (N, outputs) for raw
-    inputs X (N, inputs) and .classify(X) the class the player takes (0 none, 1 sweep_ball,
-    2 block): the largest output (the first on ties) when it reaches .threshold, else none,
-    each output mapped to its class by .output_names (rules::OutputMap)."""
+    inputs X (N, inputs) and .classify(X) the class the player takes: the largest output (the
+    first on ties) when it reaches .threshold, else none (0). .classes is the model's class
+    set (its .output_names); a model of the paper's two classes, in either order, gives their
+    values 1 sweep_ball, 2 block, any other i + 1 for its i-th output (rules::OutputMap)."""
 
     _table = _schema.MODEL
 
@@ -294,11 +325,10 @@ class Model(_File):
         self.uuid = self.fields.get("uuid")
         self.training = {p.split("@", 1)[1]: v for p, v in self.fields.items()
                          if p.startswith("training@")}
-        unknown = [n for n in self.output_names if n not in CLASSES or n == "none"]
-        if unknown:
-            raise DataError(self.path, "/@output_names",
-                            f"output '{unknown[0]}' is not sweep_ball or block")
-        self._classes = np.array([CLASSES[n] for n in self.output_names], dtype=np.int64)
+        self.classes = _class_set(self.path, "/@output_names", self.output_names)
+        paper = sorted(self.classes) == sorted(PAPER_CLASSES)
+        self._classes = np.array([CLASSES[n] if paper else i + 1
+                                  for i, n in enumerate(self.classes)], dtype=np.int64)
 
     def predict(self, x):
         """The network's outputs for raw inputs: shape (N, outputs) for x of (N, inputs), or
