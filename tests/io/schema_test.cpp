@@ -255,10 +255,12 @@ TEST(Schema, GameLogTableIsWhatTheWriterWrites) {
 
 TEST(Schema, LabelsDatasetAndModelTablesAreWhatTheWritersWrite) {
   TempDir dir;
+  // Files of the paper's class set, which have no `classes` (the one optional entry of both
+  // tables, written only for another set: tests/integration/class_set_files_test.cpp).
   WriteLabels(dir.Path("g.labels.h5"), testing::SampleLabels());
-  ExpectFileMatches(dir.Path("g.labels.h5"), LabelsSchema(), true);
+  ExpectFileMatches(dir.Path("g.labels.h5"), LabelsSchema(), false);
   WriteDataset(dir.Path("d.h5"), testing::SampleDataset(50));
-  ExpectFileMatches(dir.Path("d.h5"), DatasetSchema(), true);
+  ExpectFileMatches(dir.Path("d.h5"), DatasetSchema(), false);
   WriteModel(dir.Path("m.h5"), testing::SampleModel());
   ExpectFileMatches(dir.Path("m.h5"), ModelSchema(), true);
 }
@@ -271,7 +273,7 @@ TEST(Schema, TheFileCheckCatchesAMissingEntry) {
   for (const SchemaEntry& e : LabelsSchema().entries)
     if (e.path != "annotator") fewer.push_back(e);
   const SchemaTable t{"LABELS", LabelsSchema().format, LabelsSchema().version, fewer};
-  EXPECT_NONFATAL_FAILURE(ExpectFileMatches(dir.Path("g.labels.h5"), t, true),
+  EXPECT_NONFATAL_FAILURE(ExpectFileMatches(dir.Path("g.labels.h5"), t, false),
                           "is in the file but not in the LABELS table");
 }
 

@@ -125,9 +125,9 @@ TEST(TrainDataset, NoneRatioSamplesUnlabelledFramesOnly) {
     o.none_ratio = ratio;
     const io::Dataset ds = BuildDataset(logs, o);
     const auto c = CountClasses(ds.y);
-    EXPECT_EQ(c.sweep_ball, 100);
-    EXPECT_EQ(c.block, 40);
-    EXPECT_EQ(c.none, std::llround(ratio * 140.0)) << ratio;
+    EXPECT_EQ(c[LabelClass::kSweepBall], 100);
+    EXPECT_EQ(c[LabelClass::kBlock], 40);
+    EXPECT_EQ(c[LabelClass::kNone], std::llround(ratio * 140.0)) << ratio;
     std::set<std::int64_t> frames(ds.frame.begin(), ds.frame.end());
     EXPECT_EQ(frames.size(), ds.size()) << "a frame was sampled twice";
     for (std::size_t i = 0; i < ds.size(); ++i) {

@@ -286,6 +286,11 @@ OutcomeReport LabelOutcomes(const std::string& log_path, const std::string& labe
   if (header.source != "sim") RebuildRecordedGame(header, 0, log_path);
   const io::GameLog log = io::ReadGameLog(log_path);
   const io::LabelSet labels = io::ReadLabels(labels_path, log.header.uuid);
+  // The forced branches play the labelled class through the paper's two outputs.
+  if (!labels.classes.IsPaper())
+    throw DataError(labels_path, "/@classes",
+                    "its classes are " + labels.classes.Joined() +
+                        "; the outcomes replay forces the paper's sweep_ball and block only");
   const GameConfig config = RebuildRecordedGame(log.header, log.num_frames(), log_path);
 
   // The replay must be the log, frame for frame, or no branch of it means anything.
