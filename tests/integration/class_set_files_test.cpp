@@ -155,8 +155,8 @@ TEST_F(ClassSets, ThreeClassesRoundTripToAGameThatRunsKeeperOut) {
   // evaluate reports per class of the set.
   r = Train("evaluate " + P("m3.h5") + " " + P("ds3.h5") + " --json");
   ASSERT_EQ(r.code, 0) << r.all();
-  EXPECT_NE(r.out.find("\"keeper_out\":{"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"labels\":[\"none\",\"sweep_ball\",\"block\",\"keeper_out\"]"),
+  EXPECT_NE(r.out.find("\"keeper_out\": {"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"labels\": [\"none\", \"sweep_ball\", \"block\", \"keeper_out\"]"),
             std::string::npos)
       << r.out;
   r = Train("evaluate " + P("m3.h5") + " --log " + P("a.h5"));
@@ -181,7 +181,7 @@ TEST_F(ClassSets, ThreeClassesRoundTripToAGameThatRunsKeeperOut) {
                                           " --games 1 --minutes 0.2 --seed 4 --record " +
                                           P("games"));
   ASSERT_EQ(r.code, 0) << r.all();
-  const soty::io::GameLog log = soty::io::ReadGameLog(P("games/game-001.h5"));
+  const soty::io::GameLog log = soty::io::ReadGameLog(P("games/game-000.h5"));
   long long keeper_frames = 0, other_r_frames = 0;
   for (std::int64_t f = 0; f < log.num_frames(); ++f)
     for (int k = 0; k < log.header.num_robots(); ++k) {
@@ -196,7 +196,7 @@ TEST_F(ClassSets, ThreeClassesRoundTripToAGameThatRunsKeeperOut) {
   r = soty::test::RunApp("soty-play", "match --games 1 --minutes 0.2 --seed 4 --record " +
                                           P("plain"));
   ASSERT_EQ(r.code, 0) << r.all();
-  const soty::io::GameLog plain = soty::io::ReadGameLog(P("plain/game-001.h5"));
+  const soty::io::GameLog plain = soty::io::ReadGameLog(P("plain/game-000.h5"));
   for (std::int8_t a : plain.action) EXPECT_NE(a, 8);
 }
 

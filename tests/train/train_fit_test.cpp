@@ -70,7 +70,20 @@ TEST(TrainFit, OptionsValidation) {
     EXPECT_THROW(Fit(RuleDataset(1, 10), f), UsageError) << flag;
   };
   bad([](FitOptions& f) { f.train.layer_sizes = {9, 12, 2}; }, "`layer_sizes`");
-  bad([](FitOptions& f) { f.train.layer_sizes = {10, 12, 3}; }, "`layer_sizes`");
+  bad([](FitOptions& f) { f.train.layer_sizes = {10, 12, 6}; }, "`layer_sizes`");  // > 5 classes
+  {
+    // Three outputs are valid options, but not for a dataset of the paper's two classes.
+    FitOptions three;
+    three.train.layer_sizes = {10, 12, 3};
+    EXPECT_TRUE(three.IsValid(&why)) << why;
+    try {
+      Fit(RuleDataset(1, 10), three);
+      ADD_FAILURE() << "no UsageError";
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("`layer_sizes` must end with 2"), std::string::npos)
+          << e.what();
+    }
+  }
   bad([](FitOptions& f) { f.train.layer_sizes = {10, 0, 2}; }, "`layer_sizes`");
   bad([](FitOptions& f) { f.train.epochs = 0; }, "`epochs`");
   bad([](FitOptions& f) { f.train.epochs = -3; }, "`epochs`");
