@@ -60,8 +60,8 @@ int RunDataset(const std::vector<std::string>& logs, const std::string& out,
 
 // `layers_given`: --layers was on the command line; without it the output layer follows the
 // dataset's class set (10-12-6-k).
-int RunFit(const std::string& dataset_path, const std::string& out,
-           soty::train::FitOptions options, bool layers_given, bool overwrite) {
+int RunFit(const std::string& dataset_path, const std::string& out, soty::train::FitOptions options,
+           bool layers_given, bool overwrite) {
   Validate(options);
   const std::string csv = soty::train::CurvePathFor(out, ".csv");
   const std::string png = soty::train::CurvePathFor(out, ".png");
@@ -232,8 +232,7 @@ int main(int argc, char** argv) {
       "--layers", layers,
       "Neurons per layer, input first, comma-separated; the last is the dataset's number of "
       "classes (left out: 10,12,6 and that number)");
-  layers_flag
-      ->type_name("N,N,...")
+  layers_flag->type_name("N,N,...")
       ->check(soty::app::WholeNumberList(1, 10000))
       ->capture_default_str();
   soty::app::NameFlag("layer_sizes", "--layers");

@@ -395,9 +395,8 @@ TEST(Intervention, SwitchesAmongKClassesOnlyOnAClearMargin) {
   ClassOutputs next(3);
   std::string why;
   const ClassSet moves = *ClassSet::Parse("guard,keeper_out,clear_wing", &why);
-  Intervention iv(Config(), InterventionPolicy([&](const Scene&, const SituationVector&) {
-                    return next;
-                  }),
+  Intervention iv(Config(),
+                  InterventionPolicy([&](const Scene&, const SituationVector&) { return next; }),
                   moves);
   auto step = [&](double g, double k, double c) {
     next[0] = g;
@@ -406,11 +405,11 @@ TEST(Intervention, SwitchesAmongKClassesOnlyOnAClearMargin) {
     return iv.Step(Duel({-0.25, 0.0})).action;
   };
   EXPECT_EQ(step(0.9, 0.0, 0.0), ActionId::kGuard);
-  EXPECT_EQ(step(0.8, 0.85, 0.0), ActionId::kGuard);       // not 0.1 above the running one
-  EXPECT_EQ(step(0.8, 0.95, 0.0), ActionId::kKeeperOut);   // 0.15 above: switch
-  EXPECT_EQ(step(0.3, 0.3, 0.45), ActionId::kClearWing);   // 0.45 >= 0.4 and 0.15 above
-  EXPECT_EQ(step(0.3, 0.3, 0.35), ActionId::kUnknown);     // below threshold - hysteresis
-  EXPECT_EQ(step(0.6, 0.6, 0.0), ActionId::kGuard);        // a tie: the first in the set
+  EXPECT_EQ(step(0.8, 0.85, 0.0), ActionId::kGuard);      // not 0.1 above the running one
+  EXPECT_EQ(step(0.8, 0.95, 0.0), ActionId::kKeeperOut);  // 0.15 above: switch
+  EXPECT_EQ(step(0.3, 0.3, 0.45), ActionId::kClearWing);  // 0.45 >= 0.4 and 0.15 above
+  EXPECT_EQ(step(0.3, 0.3, 0.35), ActionId::kUnknown);    // below threshold - hysteresis
+  EXPECT_EQ(step(0.6, 0.6, 0.0), ActionId::kGuard);       // a tie: the first in the set
   // Each defence move's command is agent::DefenceCommand's.
   const Scene w = Duel({-0.25, 0.0});
   Observation o;

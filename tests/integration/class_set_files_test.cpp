@@ -27,7 +27,9 @@ using soty::ClassSet;
 using soty::LabelClass;
 using Result = soty::test::RunResult;
 
-Result Train(const std::string& args) { return soty::test::RunApp("soty-train", args); }
+Result Train(const std::string& args) {
+  return soty::test::RunApp("soty-train", args);
+}
 
 ClassSet Three() {
   std::string why;
@@ -54,10 +56,8 @@ void WriteGame(const std::string& path, const std::string& uuid, double phase,
       const double t = i / 60.0;
       soty::io::FrameRecord f;
       f.time = t;
-      const soty::Vec2 ball{0.5 * std::sin(0.31 * t + phase),
-                            0.3 * std::sin(0.53 * t + 2 * phase)};
-      const soty::Vec2 o =
-          ball + soty::Vec2{0.12 + 0.3 * std::sin(0.7 * t), 0.06 * std::cos(t)};
+      const soty::Vec2 ball{0.5 * std::sin(0.31 * t + phase), 0.3 * std::sin(0.53 * t + 2 * phase)};
+      const soty::Vec2 o = ball + soty::Vec2{0.12 + 0.3 * std::sin(0.7 * t), 0.06 * std::cos(t)};
       const soty::Vec2 r{-0.5 + 0.05 * std::sin(0.4 * t), 0.5 * ball.y};
       f.ball = ball;
       f.robots = {{r, 0.0}, {o, std::atan2(ball.y - o.y, ball.x - o.x)}};
@@ -171,8 +171,8 @@ TEST_F(ClassSets, ThreeClassesRoundTripToAGameThatRunsKeeperOut) {
   EXPECT_NE(header.find("keeper_out"), std::string::npos);
 
   // The trained model plays.
-  r = soty::test::RunApp("soty-play", "match --model " + P("m3.h5") +
-                                          " --games 1 --minutes 0.1 --seed 4");
+  r = soty::test::RunApp("soty-play",
+                         "match --model " + P("m3.h5") + " --games 1 --minutes 0.1 --seed 4");
   ASSERT_EQ(r.code, 0) << r.all();
 
   // A model whose keeper_out output fires: R runs keeper_out (action 8) in the game's log.
@@ -190,11 +190,11 @@ TEST_F(ClassSets, ThreeClassesRoundTripToAGameThatRunsKeeperOut) {
       (a == static_cast<std::int8_t>(soty::agent::ActionId::kKeeperOut) ? keeper_frames
                                                                         : other_r_frames) += 1;
     }
-  EXPECT_GT(keeper_frames, log.num_frames() / 2) << "R ran keeper_out in " << keeper_frames
-                                                 << " of " << log.num_frames() << " frames";
+  EXPECT_GT(keeper_frames, log.num_frames() / 2)
+      << "R ran keeper_out in " << keeper_frames << " of " << log.num_frames() << " frames";
   // Without the model the same game never does.
-  r = soty::test::RunApp("soty-play", "match --games 1 --minutes 0.2 --seed 4 --record " +
-                                          P("plain"));
+  r = soty::test::RunApp("soty-play",
+                         "match --games 1 --minutes 0.2 --seed 4 --record " + P("plain"));
   ASSERT_EQ(r.code, 0) << r.all();
   const soty::io::GameLog plain = soty::io::ReadGameLog(P("plain/game-000.h5"));
   for (std::int8_t a : plain.action) EXPECT_NE(a, 8);
@@ -205,8 +205,7 @@ TEST_F(ClassSets, FilesWrittenBeforeReadAsThePapersTwoClasses) {
   const soty::nn::Model m = soty::io::ReadModel(SOTY_SOURCE_DIR "/models/default.h5");
   EXPECT_EQ(soty::rules::CheckInterventionModel(m, "default.h5").classes, ClassSet::Paper());
   for (const char* d : {"/datasets/train.h5", "/datasets/heldout.h5"})
-    EXPECT_EQ(soty::io::ReadDataset(std::string(SOTY_SOURCE_DIR) + d).classes,
-              ClassSet::Paper());
+    EXPECT_EQ(soty::io::ReadDataset(std::string(SOTY_SOURCE_DIR) + d).classes, ClassSet::Paper());
   // A labels file of the paper's set is written without /@classes (the bytes of before) and
   // reads back as the paper's set; another set writes it.
   const Result py = soty::test::RunPython(
@@ -214,7 +213,8 @@ TEST_F(ClassSets, FilesWrittenBeforeReadAsThePapersTwoClasses) {
       "for p in sys.argv[1:]:\n"
       "    with h5py.File(p, 'r') as f:\n"
       "        c = f.attrs.get('classes')\n"
-      "        print(p.split('/')[-1], 'none' if c is None else ','.join(x.decode() if isinstance(x, bytes) else x for x in c),\n"
+      "        print(p.split('/')[-1], 'none' if c is None else ','.join(x.decode() if "
+      "isinstance(x, bytes) else x for x in c),\n"
       "              f['class'].attrs['description'])\n",
       P("paper.labels.h5") + " " + P("a.labels.h5"));
   ASSERT_EQ(py.code, 0) << py.all();
@@ -235,8 +235,8 @@ TEST_F(ClassSets, FilesWrittenBeforeReadAsThePapersTwoClasses) {
 TEST_F(ClassSets, AnUnknownClassNameExits2NamingIt) {
   // In a model file (output_names).
   soty::io::WriteModel(P("teleport.h5"), KeeperModel({"sweep_ball", "block", "teleport"}));
-  Result r = soty::test::RunApp("soty-play", "match --model " + P("teleport.h5") +
-                                                 " --games 1 --minutes 0.05");
+  Result r = soty::test::RunApp("soty-play",
+                                "match --model " + P("teleport.h5") + " --games 1 --minutes 0.05");
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_NE(r.err.find("teleport"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("output_names"), std::string::npos) << r.err;
@@ -255,16 +255,16 @@ TEST_F(ClassSets, AnUnknownClassNameExits2NamingIt) {
       "                   dtype=h5py.string_dtype('utf-8'))\n",
       P("odd.labels.h5"));
   ASSERT_EQ(py.code, 0) << py.all();
-  soty::test::ExpectDataError([&] { soty::io::ReadLabels(P("odd.labels.h5")); },
-                              P("odd.labels.h5"), "/@classes", "'teleport'");
+  soty::test::ExpectDataError([&] { soty::io::ReadLabels(P("odd.labels.h5")); }, P("odd.labels.h5"),
+                              "/@classes", "'teleport'");
   r = Train("dataset " + P("odd.h5") + " --out " + P("odd-ds.h5"));
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_NE(r.err.find("teleport"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("/@classes"), std::string::npos) << r.err;
 
   // On soty-label's command line.
-  r = soty::test::RunApp("soty-label", P("a.h5") + " --classes sweep_ball,teleport --keys " +
-                                           P("none.keys"));
+  r = soty::test::RunApp("soty-label",
+                         P("a.h5") + " --classes sweep_ball,teleport --keys " + P("none.keys"));
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_NE(r.err.find("teleport"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--classes"), std::string::npos) << r.err;
@@ -273,9 +273,9 @@ TEST_F(ClassSets, AnUnknownClassNameExits2NamingIt) {
 TEST_F(ClassSets, LabelsOfTwoSetsInOneDatasetExit2NamingBoth) {
   const Result r = Train("dataset " + P("a.h5") + " " + P("paper.h5") + " --out " + P("mix.h5"));
   EXPECT_EQ(r.code, 2) << r.all();
-  for (const std::string& s : {P("a.labels.h5"), P("paper.labels.h5"),
-                               std::string("sweep_ball,block,keeper_out"),
-                               std::string("(sweep_ball,block)")})
+  for (const std::string& s :
+       {P("a.labels.h5"), P("paper.labels.h5"), std::string("sweep_ball,block,keeper_out"),
+        std::string("(sweep_ball,block)")})
     EXPECT_NE(r.err.find(s), std::string::npos) << s << " in " << r.err;
   EXPECT_FALSE(fs::exists(P("mix.h5")));
   // A model of three classes does not evaluate on a dataset of two.
@@ -292,10 +292,10 @@ TEST_F(ClassSets, TheLabelToolDeclaresTheSetAndItsKeysFollowIt) {
   fs::copy_file(P("paper.h5"), P("manual.h5"));
   soty::test::WriteFile(P("manual.keys"),
                         "4\nright\nright\nright\n4\n.\n3\n.\n1\nright\n1\nh\nq\n");
-  Result r = soty::test::RunApp(
-      "soty-label", P("manual.h5") + " --classes sweep_ball,block,keeper_out --keys " +
-                        P("manual.keys") + " --trace --render " + P("frames"),
-      "env -u DISPLAY");
+  Result r = soty::test::RunApp("soty-label",
+                                P("manual.h5") + " --classes sweep_ball,block,keeper_out --keys " +
+                                    P("manual.keys") + " --trace --render " + P("frames"),
+                                "env -u DISPLAY");
   ASSERT_EQ(r.code, 0) << r.all();
   const soty::io::LabelSet l = soty::io::ReadLabels(P("manual.labels.h5"));
   EXPECT_EQ(l.classes, Three());
@@ -307,14 +307,13 @@ TEST_F(ClassSets, TheLabelToolDeclaresTheSetAndItsKeysFollowIt) {
   EXPECT_NE(r.out.find("keeper_out"), std::string::npos) << r.out;
   // The same file with another --classes is refused, naming both sets.
   soty::test::WriteFile(P("q.keys"), "q\n");
-  r = soty::test::RunApp("soty-label", P("manual.h5") + " --classes sweep_ball,block --keys " +
-                                           P("q.keys"),
+  r = soty::test::RunApp("soty-label",
+                         P("manual.h5") + " --classes sweep_ball,block --keys " + P("q.keys"),
                          "env -u DISPLAY");
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_NE(r.err.find("sweep_ball,block,keeper_out"), std::string::npos) << r.err;
   // The file is kept, and without --classes its own set is used.
-  r = soty::test::RunApp("soty-label", P("manual.h5") + " --keys " + P("q.keys"),
-                         "env -u DISPLAY");
+  r = soty::test::RunApp("soty-label", P("manual.h5") + " --keys " + P("q.keys"), "env -u DISPLAY");
   EXPECT_EQ(r.code, 0) << r.all();
   EXPECT_EQ(soty::io::ReadLabels(P("manual.labels.h5")).intervals.size(), 2u);
   // soty-label export names the classes by the file's set.

@@ -129,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(
                       GradCase{{10, 12, 6, 3}, 1.0, Loss::kCrossEntropy},
                       GradCase{{3, 7, 5, 4, 3}, 1.5, Loss::kMse},
                       GradCase{{3, 7, 5, 4, 3}, 1.5, Loss::kCrossEntropy},
-                      GradCase{{4, 1}, 1.0, Loss::kMse}, GradCase{{4, 1}, 1.0, Loss::kCrossEntropy}));
+                      GradCase{{4, 1}, 1.0, Loss::kMse},
+                      GradCase{{4, 1}, 1.0, Loss::kCrossEntropy}));
 
 // Flat copy of all parameters.
 std::vector<double> Params(const Mlp& net) {

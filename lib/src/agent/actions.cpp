@@ -409,7 +409,8 @@ bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& wor
     case ActionId::kBlock:
     case ActionId::kGuard:
     case ActionId::kKeeperOut:
-    case ActionId::kClearWing: return in_play;
+    case ActionId::kClearWing:
+      return in_play;
     case ActionId::kStop: return true;
     default: return false;
   }

@@ -161,14 +161,15 @@ Intervention::Intervention(const AgentConfig& config, std::optional<nn::Model> m
   }
 }
 
-Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy,
-                           ClassSet classes)
+Intervention::Intervention(const AgentConfig& config, InterventionPolicy policy, ClassSet classes)
     : config_(config), policy_(std::move(policy)), classes_(std::move(classes)) {
   actions_ = ClassActions(classes_);
   threshold_ = config.intervention_threshold.value_or(0.5);
 }
 
-void Intervention::Reset() { active_ = -1; }
+void Intervention::Reset() {
+  active_ = -1;
+}
 
 InterventionOutput Intervention::Step(const Scene& world) {
   InterventionOutput out;
@@ -188,9 +189,9 @@ InterventionOutput Intervention::Step(const Scene& world) {
     model_->Predict(out.situation, out.outputs.span());
   } else {
     out.outputs = policy_(world, out.situation);
-    SOTY_CHECK(out.outputs.size() == k,
-               "the intervention policy gave " + std::to_string(out.outputs.size()) +
-                   " outputs for " + std::to_string(k) + " classes");
+    SOTY_CHECK(out.outputs.size() == k, "the intervention policy gave " +
+                                            std::to_string(out.outputs.size()) + " outputs for " +
+                                            std::to_string(k) + " classes");
   }
   out.disturbance = out.outputs.Max();
   // R's readiness (rules/readiness.hpp): an output whose action R cannot run from where it
@@ -202,8 +203,8 @@ InterventionOutput Intervention::Step(const Scene& world) {
     const auto u = static_cast<std::size_t>(i);
     const bool running = active_ == i;
     if (actions_[u] == ActionId::kSweepBall &&
-        !rules::SweepReady(config_.field, config_.side, world.ball, world.home.position,
-                           running, ready))
+        !rules::SweepReady(config_.field, config_.side, world.ball, world.home.position, running,
+                           ready))
       usable[u] = 0.0;
     if (actions_[u] == ActionId::kBlock &&
         !rules::BlockReady(config_.field, config_.side, world.ball, world.home.position,

@@ -8,8 +8,7 @@ namespace soty {
 
 ClassSet::ClassSet() : names_{"sweep_ball", "block"} {}
 
-std::optional<ClassSet> ClassSet::FromNames(std::span<const std::string> names,
-                                            std::string* why) {
+std::optional<ClassSet> ClassSet::FromNames(std::span<const std::string> names, std::string* why) {
   auto fail = [why](const std::string& m) -> std::optional<ClassSet> {
     if (why) *why = m;
     return std::nullopt;
@@ -20,8 +19,7 @@ std::optional<ClassSet> ClassSet::FromNames(std::span<const std::string> names,
   ClassSet s;
   s.names_.clear();
   for (const std::string& n : names) {
-    if (n == "none")
-      return fail("'none' is not a class of the set (it is always value 0)");
+    if (n == "none") return fail("'none' is not a class of the set (it is always value 0)");
     if (std::find(kKnownClassNames.begin(), kKnownClassNames.end(), n) == kKnownClassNames.end())
       return fail("unknown class '" + n + "' (known: " + known + ")");
     if (std::find(s.names_.begin(), s.names_.end(), n) != s.names_.end())
@@ -59,7 +57,9 @@ std::optional<LabelClass> ClassSet::Find(std::string_view name) const {
   return std::nullopt;
 }
 
-bool ClassSet::IsPaper() const { return *this == ClassSet(); }
+bool ClassSet::IsPaper() const {
+  return *this == ClassSet();
+}
 
 std::string ClassSet::Joined(std::string_view separator) const {
   std::string s;

@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
+#include "io/hdf5.hpp"
 #include "soty/core/error.hpp"
 #include "soty/features/labels.hpp"
-#include "io/hdf5.hpp"
 
 namespace soty::io::detail {
 

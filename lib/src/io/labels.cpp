@@ -22,8 +22,8 @@ bool ValidClass(std::int8_t c, const ClassSet& classes) {
 }
 
 std::string UnknownClassId(int c, const ClassSet& classes) {
-  return "unknown class id " + std::to_string(c) + " (the file's classes: " +
-         classes.Description() + ")";
+  return "unknown class id " + std::to_string(c) +
+         " (the file's classes: " + classes.Description() + ")";
 }
 
 // Checks the invariants of a label set; `file` names the file in messages.
@@ -91,7 +91,8 @@ void WriteLabelsFile(const std::string& path, const LabelSet& l) {
       .WriteAttribute("description", "first frame of each interval, inclusive");
   root.WriteDataset<std::int64_t>("end_frame", end, {n})
       .WriteAttribute("description", "last frame of each interval, inclusive");
-  root.WriteDataset<std::int8_t>("class", cls, {n}).WriteAttribute("description", l.classes.Description());
+  root.WriteDataset<std::int8_t>("class", cls, {n})
+      .WriteAttribute("description", l.classes.Description());
   root.WriteStrings("annotator", annotator);
   h5::Object e = root.WriteDataset<double>("edited_at", edited, {n});
   e.WriteAttribute("units", "s");

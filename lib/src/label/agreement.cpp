@@ -11,7 +11,9 @@
 namespace soty::label {
 namespace {
 
-std::size_t Value(LabelClass c) { return static_cast<std::size_t>(c); }
+std::size_t Value(LabelClass c) {
+  return static_cast<std::size_t>(c);
+}
 
 void CheckIntervals(const io::LabelSet& s, std::int64_t num_frames, const std::string& name) {
   for (std::size_t i = 0; i < s.intervals.size(); ++i) {

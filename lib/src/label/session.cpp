@@ -185,10 +185,9 @@ Outcome Session::MoveEdge(bool start) {
   moved.edited_at = Now();
   std::vector<io::LabelInterval> rest = v;
   rest.erase(rest.begin() + target);
-  return Commit(InsertInterval(rest, moved),
-                std::string(start ? "start" : "end") + " moved: " +
-                    Span(moved.start_frame, moved.end_frame) + " " +
-                    std::string(labels_.classes.Name(moved.cls)));
+  return Commit(InsertInterval(rest, moved), std::string(start ? "start" : "end") + " moved: " +
+                                                 Span(moved.start_frame, moved.end_frame) + " " +
+                                                 std::string(labels_.classes.Name(moved.cls)));
 }
 
 Outcome Session::ApplyGoto(Key key, bool* consumed) {
@@ -272,8 +271,14 @@ Outcome Session::Apply(Key key) {
       goto_ = std::string();
       return {};
     case Key::kDigit0: return ClassKey(LabelClass::kNone);
-    case Key::kDigit1: case Key::kDigit2: case Key::kDigit3: case Key::kDigit4:
-    case Key::kDigit5: case Key::kDigit6: case Key::kDigit7: case Key::kDigit8:
+    case Key::kDigit1:
+    case Key::kDigit2:
+    case Key::kDigit3:
+    case Key::kDigit4:
+    case Key::kDigit5:
+    case Key::kDigit6:
+    case Key::kDigit7:
+    case Key::kDigit8:
     case Key::kDigit9: {
       // Each known class has its own digit (soty::ClassKeyDigit): 1 sweep_ball, 2 block, ...
       const int digit = static_cast<int>(key) - static_cast<int>(Key::kDigit0);

@@ -238,8 +238,7 @@ bool LabelToolOptions::IsValid(std::string* why) const {
 }
 
 io::LabelSet LoadLabelsFor(const std::string& log_path, const io::GameLog& log,
-                           const std::string& labels_path,
-                           const std::optional<ClassSet>& classes) {
+                           const std::string& labels_path, const std::optional<ClassSet>& classes) {
   const std::string path = labels_path.empty() ? io::LabelsPathFor(log_path) : labels_path;
   if (!fs::exists(path)) {
     io::LabelSet fresh;

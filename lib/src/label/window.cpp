@@ -88,7 +88,8 @@ void DrawStrip(cv::Mat* img, const StripScale& sc, const Session& s, const io::G
       // Hatched: the interval is not a label until it is closed.
       cv::Mat roi = (*img)(bar & cv::Rect(0, 0, img->cols, img->rows));
       for (int x = -roi.rows; x < roi.cols; x += 6)
-        cv::line(roi, {x, roi.rows}, {x + roi.rows, 0}, ClassColour(open->cls, s.labels().classes), 2);
+        cv::line(roi, {x, roi.rows}, {x + roi.rows, 0}, ClassColour(open->cls, s.labels().classes),
+                 2);
       cv::rectangle(*img, bar, ClassColour(open->cls, s.labels().classes), 1);
     }
   }
@@ -141,12 +142,18 @@ bool WindowOptions::IsValid(std::string* why) const {
 cv::Scalar ClassColour(LabelClass cls, const ClassSet& classes) {
   // By name (the class's key): the same colour for a class in every set.
   switch (ClassKeyDigit(classes.Name(cls))) {
-    case 1: return {220, 80, 200};  // sweep_ball: magenta
-    case 2: return {60, 60, 235};   // block: red
-    case 3: return {80, 200, 80};   // guard: green
-    case 4: return {235, 170, 40};  // keeper_out: blue
-    case 5: return {40, 200, 230};  // clear_wing: yellow
-    default: return {175, 175, 175};  // grey: explicit none
+    case 1:
+      return {220, 80, 200};  // sweep_ball: magenta
+    case 2:
+      return {60, 60, 235};  // block: red
+    case 3:
+      return {80, 200, 80};  // guard: green
+    case 4:
+      return {235, 170, 40};  // keeper_out: blue
+    case 5:
+      return {40, 200, 230};  // clear_wing: yellow
+    default:
+      return {175, 175, 175};  // grey: explicit none
   }
 }
 
@@ -176,7 +183,8 @@ std::string StatusText(const Session& s, const io::GameLog& log) {
   std::string out = buf;
   if (const auto& open = s.open_interval()) {
     out += "  | drawing " + std::string(s.labels().classes.Name(open->cls)) + " " +
-           std::to_string(std::min(open->start, f)) + ".." + std::to_string(std::max(open->start, f));
+           std::to_string(std::min(open->start, f)) + ".." +
+           std::to_string(std::max(open->start, f));
   }
   out += "  | " + std::to_string(s.labels().intervals.size()) + " labels  | ";
   out += s.saved() ? "saved" : "UNSAVED";

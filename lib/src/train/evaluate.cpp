@@ -22,9 +22,8 @@ std::size_t Idx(LabelClass c) {
 
 }  // namespace
 
-nn::Metrics ScoreDecisions(std::span<const LabelClass> truth,
-                           std::span<const LabelClass> decided, double threshold,
-                           const ClassSet& classes) {
+nn::Metrics ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
+                           double threshold, const ClassSet& classes) {
   SOTY_CHECK(truth.size() == decided.size(), "truth and decided differ in length");
   // One definition of the metrics for the whole project: nn::ComputeMetrics, whose class ids
   // are LabelClass values (0 none, i + 1 the i-th class of the set).
@@ -50,8 +49,7 @@ namespace {
 // to[v]: the class in `target` of the model's class value v (by name); a DataError unless the
 // model's classes are target's, in any order.
 std::vector<LabelClass> ClassesInto(const rules::OutputMap& outputs, const ClassSet& target,
-                                    const std::string& model_path,
-                                    const std::string& target_file) {
+                                    const std::string& model_path, const std::string& target_file) {
   std::vector<LabelClass> to(static_cast<std::size_t>(outputs.classes.size()) + 1,
                              LabelClass::kNone);
   bool same = outputs.classes.size() == target.size();
@@ -70,7 +68,7 @@ std::vector<LabelClass> ClassesInto(const rules::OutputMap& outputs, const Class
 }  // namespace
 
 nn::Metrics Evaluate(const nn::Model& model, const io::Dataset& dataset,
-                    const std::string& model_path, const std::string& dataset_path) {
+                     const std::string& model_path, const std::string& dataset_path) {
   const rules::OutputMap classes = rules::CheckInterventionModel(model, model_path);
   if (model.feature_names != dataset.feature_names)
     throw DataError(model_path, "feature_names",
@@ -225,8 +223,8 @@ void WriteLogPlot(const std::string& path, const LogEvaluation& e, const std::st
   // BGR colours: sweep_ball and block keep theirs, the other classes by their known index.
   const cv::Scalar kNoneBand(120, 200, 120), kStop(160, 160, 160), kThreshold(30, 30, 200);
   auto colour_of_class = [&](LabelClass c) {
-    static const cv::Scalar kByKey[] = {{40, 140, 255}, {200, 90, 30}, {60, 170, 60},
-                                        {160, 60, 160}, {30, 200, 200}};
+    static const cv::Scalar kByKey[] = {
+        {40, 140, 255}, {200, 90, 30}, {60, 170, 60}, {160, 60, 160}, {30, 200, 200}};
     const int key = ClassKeyDigit(e.classes.Name(c));
     return key >= 1 ? kByKey[key - 1] : kNoneBand;
   };

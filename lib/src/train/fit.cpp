@@ -37,9 +37,9 @@ nn::TrainResult Fit(const io::Dataset& dataset, const FitOptions& options,
   if (!options.IsValid(&why)) throw UsageError(why);
   const int k = dataset.classes.size();
   if (options.train.layer_sizes.back() != k)
-    throw UsageError("`layer_sizes` must end with " + std::to_string(k) + ", one output per class of " +
-                     dataset_path + " (" + dataset.classes.Joined() + "), not " +
-                     std::to_string(options.train.layer_sizes.back()));
+    throw UsageError("`layer_sizes` must end with " + std::to_string(k) +
+                     ", one output per class of " + dataset_path + " (" + dataset.classes.Joined() +
+                     "), not " + std::to_string(options.train.layer_sizes.back()));
   io::RequireRows(dataset, dataset_path, 2);
   nn::TrainOptions t = options.train;
   t.feature_names = dataset.feature_names;

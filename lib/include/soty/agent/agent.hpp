@@ -8,10 +8,10 @@
 #include <optional>
 #include <string>
 
-#include "soty/core/hash.hpp"
-#include "soty/core/options.hpp"
 #include "soty/agent/action.hpp"
 #include "soty/agent/params.hpp"
+#include "soty/core/hash.hpp"
+#include "soty/core/options.hpp"
 #include "soty/features/labels.hpp"
 #include "soty/features/play.hpp"
 #include "soty/features/situation.hpp"

@@ -20,9 +20,13 @@ namespace soty {
 enum class LabelClass : std::int8_t { kNone = 0, kSweepBall = 1, kBlock = 2 };
 
 /// The class at `index` (0-based) of a set, i.e. the value index + 1.
-constexpr LabelClass ClassAt(int index) { return static_cast<LabelClass>(index + 1); }
+constexpr LabelClass ClassAt(int index) {
+  return static_cast<LabelClass>(index + 1);
+}
 /// The index in its set of a class other than none (its value - 1); -1 for none.
-constexpr int ClassIndex(LabelClass c) { return static_cast<int>(c) - 1; }
+constexpr int ClassIndex(LabelClass c) {
+  return static_cast<int>(c) - 1;
+}
 
 /// The name of `c` in the paper's set ("none", "sweep_ball", "block"). Files with another set
 /// name their classes through it (ClassSet::Name).
@@ -37,8 +41,8 @@ constexpr std::string_view LabelClassName(LabelClass c) {
 /// The class names soty knows, each with what the robot does (agent::ClassAction): the paper's
 /// sweep_ball and block, and the defence moves guard, keeper_out and clear_wing
 /// (agent::DefenceMove). Each has a fixed key in the label tool: its position here + 1.
-inline constexpr std::array<std::string_view, 5> kKnownClassNames = {
-    "sweep_ball", "block", "guard", "keeper_out", "clear_wing"};
+inline constexpr std::array<std::string_view, 5> kKnownClassNames = {"sweep_ball", "block", "guard",
+                                                                     "keeper_out", "clear_wing"};
 /// The most classes a set can hold (every known name once).
 inline constexpr int kMaxClasses = static_cast<int>(kKnownClassNames.size());
 
@@ -50,8 +54,7 @@ class ClassSet {
   static ClassSet Paper() { return ClassSet(); }
   /// The set of `names` in order; nullopt, with *why naming the offending name, for an empty
   /// list, a name soty does not know (kKnownClassNames), "none", or a name given twice.
-  static std::optional<ClassSet> FromNames(std::span<const std::string> names,
-                                           std::string* why);
+  static std::optional<ClassSet> FromNames(std::span<const std::string> names, std::string* why);
   /// FromNames of a comma-separated list ("sweep_ball,block,keeper_out").
   static std::optional<ClassSet> Parse(std::string_view comma_separated, std::string* why);
 
@@ -98,9 +101,7 @@ class ClassOutputs {
   double& operator[](std::size_t i) { return values_[i]; }
   double operator[](std::size_t i) const { return values_[i]; }
   std::span<double> span() { return {values_.data(), static_cast<std::size_t>(size_)}; }
-  std::span<const double> span() const {
-    return {values_.data(), static_cast<std::size_t>(size_)};
-  }
+  std::span<const double> span() const { return {values_.data(), static_cast<std::size_t>(size_)}; }
   const double* begin() const { return values_.data(); }
   const double* end() const { return values_.data() + size_; }
   /// The largest value; 0 when empty.

@@ -49,7 +49,7 @@ struct IntervalScores {
 
 struct Agreement {
   std::int64_t num_frames = 0;  ///< frames compared, count
-  ClassSet classes;  ///< the two label sets' classes
+  ClassSet classes;             ///< the two label sets' classes
   /// confusion[a][b]: frames A put in class a and B in class b (LabelClass values), counts.
   ConfusionMatrix confusion;
   double observed = 0.0;  ///< p_o, fraction of frames on which A and B agree

@@ -27,7 +27,6 @@ struct WindowOptions {
 /// every set); grey for none.
 cv::Scalar ClassColour(LabelClass cls, const ClassSet& classes = {});
 
-
 /// x pixel (within `strip`) of `frame` on the overview strip of a log of num_frames frames.
 int OverviewX(const cv::Rect& strip, std::int64_t frame, std::int64_t num_frames);
 

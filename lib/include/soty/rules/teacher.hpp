@@ -119,10 +119,11 @@ LabelClass JudgeFrame(const FieldGeometry& field, Side home_side, const Scene& s
 
 /// The teacher played live, as the intervention module's rule (agent::InterventionPolicy):
 /// for each frame's scene (field frame, R defending `home_side`) and its situation variables,
-/// the paper's two outputs (sweep_ball, block) = (1, 0), (0, 1) or (0, 0) as JudgeFrame decides, its hysteresis carried
-/// from one call to the next. It has state: make one per game. No interval smoothing (that
-/// needs the future); the ASM's own hysteresis and hold frames apply instead. `soty-play match
-/// --teacher` plays it: what a model trained on the teacher's labels imitates.
+/// the paper's two outputs (sweep_ball, block) = (1, 0), (0, 1) or (0, 0) as JudgeFrame
+/// decides, its hysteresis carried from one call to the next. It has state: make one per game.
+/// No interval smoothing (that needs the future); the ASM's own hysteresis and hold frames
+/// apply instead. `soty-play match --teacher` plays it: what a model trained on the teacher's
+/// labels imitates.
 std::function<ClassOutputs(const Scene&, const SituationVector&)> LivePolicy(
     const FieldGeometry& field, Side home_side, const TeacherOptions& options = {});
 

@@ -1,7 +1,7 @@
 #pragma once
 // Evaluating an intervention model (soty-train evaluate): metrics over none and each class of
-// the set (none / sweep_ball / block for the paper's) at the model's threshold, and the paper's replay check (the model
-// applied to every frame of a stored game). See docs/training.md.
+// the set (none / sweep_ball / block for the paper's) at the model's threshold, and the paper's
+// replay check (the model applied to every frame of a stored game). See docs/training.md.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -26,7 +26,7 @@ namespace soty::train {
 /// Metrics from true and decided classes, both shape = [N] (nn::ComputeMetrics over none and
 /// the classes of `classes`), with `threshold` recorded.
 nn::Metrics ScoreDecisions(std::span<const LabelClass> truth, std::span<const LabelClass> decided,
-                          double threshold, const ClassSet& classes = {});
+                           double threshold, const ClassSet& classes = {});
 
 /// The model's decision on one row of raw situation variables, as a class of the model's set.
 LabelClass Classify(const nn::Model& model, const rules::OutputMap& outputs,
@@ -36,7 +36,7 @@ LabelClass Classify(const nn::Model& model, const rules::OutputMap& outputs,
 /// (naming `model_path`) when the model does not take the dataset's features or its classes
 /// are not the dataset's (in any order; `dataset_path` names the dataset in the message).
 nn::Metrics Evaluate(const nn::Model& model, const io::Dataset& dataset,
-                    const std::string& model_path = "", const std::string& dataset_path = "");
+                     const std::string& model_path = "", const std::string& dataset_path = "");
 
 /// A readable table: accuracy, per-class precision/recall/F1/support, the confusion matrix.
 std::string FormatEvaluation(const nn::Metrics& e);
@@ -49,11 +49,11 @@ std::string EvaluationToJson(const nn::Metrics& e);
 
 /// The replay check on one stored game.
 struct LogEvaluation {
-  std::vector<double> time;           ///< shape = [N], seconds
+  std::vector<double> time;  ///< shape = [N], seconds
   /// The classes of output, decided and label: the labels' set with labels, else the model's.
   ClassSet classes;
-  std::vector<ClassOutputs> output;   ///< shape = [N, k], model outputs in the order of classes
-  std::vector<LabelClass> decided;    ///< shape = [N], the model's decision per frame
+  std::vector<ClassOutputs> output;  ///< shape = [N, k], model outputs in the order of classes
+  std::vector<LabelClass> decided;   ///< shape = [N], the model's decision per frame
   std::vector<bool> playable;                 ///< shape = [N], see rules::PlayableFrames
   bool has_labels = false;
   std::vector<LabelClass> label;  ///< shape = [N] when has_labels; none where unlabelled
@@ -77,8 +77,8 @@ LogEvaluation EvaluateLog(const nn::Model& model, const io::GameLog& log,
                           const std::string& log_path = "");
 
 /// One JSON object: {"frames", "playable_frames", "decided": {"none", "sweep_ball", "block"}
-/// (decisions over the playable frames, one per class of e.classes), "has_labels"} and, when has_labels, every field of
-/// EvaluationToJson(e.frames) as well.
+/// (decisions over the playable frames, one per class of e.classes), "has_labels"} and, when
+/// has_labels, every field of EvaluationToJson(e.frames) as well.
 std::string LogEvaluationToJson(const LogEvaluation& e);
 
 /// Draws each class's output over time against the labels (coloured bands per class and
