@@ -277,7 +277,14 @@ TEST_F(ModelFileTest, LoadsTheRightShapeAndRefusesOthers) {
   const nn::Model ok = LoadInterventionModel(Write({10, 12, 6, 2}));
   EXPECT_EQ(ok.net.layer_sizes(), (std::vector<int>{10, 12, 6, 2}));
   EXPECT_EQ(LoadInterventionModel(Write({10, 4, 2})).net.num_inputs(), 10);
-  for (const std::vector<int>& bad : {std::vector<int>{9, 12, 6, 2}, {10, 12, 6, 3}}) {
+  // Three outputs are a class set of three, but o0, o1, o2 name no known class.
+  try {
+    LoadInterventionModel(Write({10, 12, 6, 3}));
+    ADD_FAILURE() << "accepted outputs of unknown classes";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.field(), "output_names");
+  }
+  for (const std::vector<int>& bad : {std::vector<int>{9, 12, 6, 2}, {10, 12, 6, 6}}) {
     const std::string path = Write(bad);
     try {
       LoadInterventionModel(path);

@@ -77,7 +77,7 @@ class BadInput : public ::testing::Test {
     empty.frame.clear();
     empty.uuid.clear();
     soty::io::WriteDataset(d + "/no-rows.h5", empty);
-    // Models the player cannot use: 9 inputs, 3 outputs.
+    // Models the player cannot use: 9 inputs, 3 outputs of no known class.
     for (const auto& [name, sizes] : std::map<std::string, std::vector<int>>{
              {"nine-inputs.h5", {9, 12, 6, 2}}, {"three-outputs.h5", {10, 12, 6, 3}}}) {
       soty::nn::Model m;
@@ -168,7 +168,7 @@ TEST_F(BadInput, EveryCaseExitsWithItsMessageAndNoInputChanges) {
       {"{train} fit {D}/dataset.h5 --out {D}/x.h5 --lr 1e6 --epochs 30", 2, "lower the learning rate (--lr)", ""},
       {"{play} figures {D}/far.h5 --out-dir {D}/fig", 2, "far.h5: /ball: frame 10", ""},
       {"{train} export {D}/nine-inputs.h5 --header {D}/x.h", 2, "needs 10 inputs", ""},
-      {"{train} export {D}/three-outputs.h5 --header {D}/x.h", 2, "2 outputs", ""},
+      {"{train} export {D}/three-outputs.h5 --header {D}/x.h", 2, "unknown class 'y0'", ""},
       {"{label} {G} --frame 99999999 --keys {D}/keys.txt --labels {D}/x.labels.h5", 0,
        "past the log's last frame", ""},
       // Messages in the user's words.

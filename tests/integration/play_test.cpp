@@ -210,7 +210,7 @@ TEST_F(PlayTest, ErrorsExitTwo) {
       {"match --games 2 --replay-game 3 --render x", "--replay-game"},
       {"match --model " + (dir_ / "missing.h5").string(), "missing.h5"},
       {"match --model " + bad_model, "layer_sizes"},
-      {"match --model " + bad_out, "layer_sizes"},
+      {"match --model " + bad_out, "output_names: unknown class"},
       {"match --field moon", "--field"},
       {"match --teacher --model " + bad_model, "excludes"},
       {"match --bogus", "bogus"},

@@ -329,7 +329,7 @@ TEST(GameLog, WriterRejectsBadFrames) {
   f.robots[1].heading = std::numeric_limits<double>::infinity();
   ExpectDataError([&] { w.Append(f); }, dir.Path("g.h5"), "/robots", "robot 1");
   f.robots[1].heading = 0.0;
-  f.action[0] = 9;
+  f.action[0] = 10;  // past the defence moves (7-9)
   ExpectDataError([&] { w.Append(f); }, dir.Path("g.h5"), "/action", "robot 0");
   f.action[0] = 6;
   w.Append(f);
