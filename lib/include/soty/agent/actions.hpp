@@ -130,6 +130,10 @@ bool ActionFeasible(ActionId action, const AgentConfig& config, const Scene& wor
 /// keeper_out, clear_wing) run agent::DefenceCommand with the default DefenceParams.
 link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
                                  const Scene& world);
+/// The same with EffectiveActionParams(config) computed once by the caller (an agent's
+/// config does not change: agent::Agent keeps them).
+link::RobotCommand ActionCommand(ActionId action, const AgentConfig& config,
+                                 const ActionParams& effective, const Scene& world);
 
 /// A move to `destination` (field frame) at `level`, backwards when that saves a half turn.
 link::RobotCommand MoveTo(const AgentConfig& config, const Pose& self, Vec2 destination,
