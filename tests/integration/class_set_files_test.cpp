@@ -232,6 +232,25 @@ TEST_F(ClassSets, FilesWrittenBeforeReadAsThePapersTwoClasses) {
   EXPECT_EQ(py2.out, "False\n") << py2.all();
 }
 
+// The Python package (build/python) reads the sets as soty does.
+TEST_F(ClassSets, ThePythonPackageReadsTheSets) {
+  soty::io::WriteModel(P("keeper-py.h5"), KeeperModel(Three().names()));
+  soty::test::WriteFile(P("sets.py"),
+                        "import sys, numpy as np, soty\n"
+                        "a, paper, model = sys.argv[1:4]\n"
+                        "assert soty.open_labels(a).classes == ('sweep_ball', 'block', "
+                        "'keeper_out')\n"
+                        "assert soty.open_labels(paper).classes == soty.PAPER_CLASSES\n"
+                        "m = soty.open_model(model)\n"
+                        "assert m.classes == ('sweep_ball', 'block', 'keeper_out')\n"
+                        "assert list(m.classify(np.zeros((2, 10)))) == [3, 3]\n"
+                        "print('ok')\n");
+  const Result r = soty::test::Run("PYTHONPATH='" + std::string(SOTY_BIN_DIR) + "/../python' " +
+                                   SOTY_PYTHON + " '" + P("sets.py") + "' " + P("a.labels.h5") +
+                                   " " + P("paper.labels.h5") + " " + P("keeper-py.h5"));
+  EXPECT_EQ(r.out, "ok\n") << r.all();
+}
+
 TEST_F(ClassSets, AnUnknownClassNameExits2NamingIt) {
   // In a model file (output_names).
   soty::io::WriteModel(P("teleport.h5"), KeeperModel({"sweep_ball", "block", "teleport"}));
