@@ -83,12 +83,12 @@ class BranchTeam final : public team::TeamController {
 // plays as the ASM without intervention); `forced`'s outputs over it.
 agent::InterventionPolicy ForcedPolicy(std::shared_ptr<const Clock> clock,
                                        agent::InterventionPolicy base, const BranchSpec& spec) {
-  const std::array<double, 2> forced = rules::EncodeTarget(spec.forced);
+  const ClassOutputs forced = rules::EncodeTarget(spec.forced);
   return [clock, base, forced, from = spec.from, hold = spec.hold_frames](
              const Scene& s, const SituationVector& v) {
     if (clock->frame >= from && clock->frame < from + hold) return forced;
     if (base) return base(s, v);
-    return std::array<double, 2>{0.0, 0.0};
+    return ClassOutputs(2);
   };
 }
 
@@ -286,6 +286,11 @@ OutcomeReport LabelOutcomes(const std::string& log_path, const std::string& labe
   if (header.source != "sim") RebuildRecordedGame(header, 0, log_path);
   const io::GameLog log = io::ReadGameLog(log_path);
   const io::LabelSet labels = io::ReadLabels(labels_path, log.header.uuid);
+  // The forced branches play the labelled class through the paper's two outputs.
+  if (!labels.classes.IsPaper())
+    throw DataError(labels_path, "/@classes",
+                    "its classes are " + labels.classes.Joined() +
+                        "; the outcomes replay forces the paper's sweep_ball and block only");
   const GameConfig config = RebuildRecordedGame(log.header, log.num_frames(), log_path);
 
   // The replay must be the log, frame for frame, or no branch of it means anything.
