@@ -16,7 +16,12 @@ target_link_libraries(rollout_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
 add_executable(leverage_lab leverage_lab.cpp)
 target_link_libraries(leverage_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
 
-foreach(lab intervention_lab rollout_lab leverage_lab)
+# Live rules for R's intervention against the plain ASM, paired on the same seeds (notebook
+# sections 22-24, issue 29's teacher).
+add_executable(teacher_lab teacher_lab.cpp)
+target_link_libraries(teacher_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
+
+foreach(lab intervention_lab rollout_lab leverage_lab teacher_lab)
   add_test(NAME research_${lab}
            COMMAND ${CMAKE_COMMAND} -DLAB=${lab} -DSOTY_BIN_DIR=${PROJECT_BINARY_DIR}/bin
                    -DSOTY_SOURCE_DIR=${PROJECT_SOURCE_DIR}
