@@ -1,4 +1,5 @@
-# CTest tests research_intervention_lab, research_rollout_lab and research_leverage_lab: each
+# CTest tests research_intervention_lab, research_rollout_lab, research_leverage_lab and
+# research_teacher_lab: each
 # lab on tiny games, then the Python analyses (with the package soty from the build tree) on
 # what it wrote. A step that exits non-zero, or a file a step should write that is missing or
 # empty, fails the test.
@@ -131,6 +132,49 @@ elseif(LAB STREQUAL "leverage_lab")
                   --out ${work}/no-placebo.csv RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   if(NOT rc EQUAL 2 OR NOT err MATCHES "placebo")
     message(FATAL_ERROR "${LAB} smoke test: --candidates without placebo gave exit ${rc}: ${err}")
+  endif()
+elseif(LAB STREQUAL "teacher_lab")
+  # Tiny games (30 s, mirosot96: goals come quicker), the control, the product's teacher, the
+  # same teacher through the lab's rule scene (it must give the teacher's games exactly), a rule
+  # that never fires (it must give the control's), a defence-move rule and a combination, with
+  # the truth diagnostics and the shadow; then both tables.
+  set(out ${work}/t)
+  run("teacher_lab" ${bin}/teacher_lab --games 3 --minutes 0.5 --field mirosot96 --seed 3
+      --position-noise 0.005 --heading-noise 0.05 --threads 1 --truth --shadow
+      --rules control,noop,teacher,teacher_rule,keeper_threat:hold=0.5,teacher+keeper_press
+      --out ${out})
+  expect_output("truth: rule fires on")
+  expect_file(${out}.games.csv)
+  expect_file(${out}.episodes.csv)
+  # The paired checks: noop = control and teacher_rule = teacher, game for game.
+  file(STRINGS ${out}.games.csv rows)
+  foreach(pair "noop;control" "teacher_rule;teacher")
+    list(GET pair 0 a)
+    list(GET pair 1 b)
+    foreach(g 0 1 2)
+      set(sa "")
+      set(sb "")
+      foreach(row ${rows})
+        if(row MATCHES "^${a},${g},([0-9]+),([0-9]+),")
+          set(sa "${CMAKE_MATCH_1}:${CMAKE_MATCH_2}")
+        elseif(row MATCHES "^${b},${g},([0-9]+),([0-9]+),")
+          set(sb "${CMAKE_MATCH_1}:${CMAKE_MATCH_2}")
+        endif()
+      endforeach()
+      if(sa STREQUAL "" OR NOT sa STREQUAL sb)
+        message(FATAL_ERROR "${LAB} smoke test: game ${g}: ${a} ${sa}, ${b} ${sb}: must be equal")
+      endif()
+    endforeach()
+  endforeach()
+  run("teacher_table.py" ${SOTY_PYTHON} ${research}/teacher_table.py ${out} --markdown)
+  expect_output("| keeper_threat:hold=0.5 | 3 |")
+  run("teacher_table.py episodes" ${SOTY_PYTHON} ${research}/teacher_table.py episodes ${out})
+  expect_output("teacher_rule@control")
+  # Every arm is paired against the control: the lab refuses a list without it first (exit 2).
+  execute_process(COMMAND ${bin}/teacher_lab --games 1 --minutes 0.1 --rules teacher
+                  --out ${work}/no-control RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "control")
+    message(FATAL_ERROR "${LAB} smoke test: --rules without control gave exit ${rc}: ${err}")
   endif()
 else()
   message(FATAL_ERROR "smoke.cmake: unknown LAB '${LAB}'")

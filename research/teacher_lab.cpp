@@ -134,6 +134,7 @@ struct Params {
 struct Clause {
   Trigger trigger;
   Action action;
+  int goal_side = -2;  // -2: the rule's Params::goal_side; else as it, for this clause only
 };
 
 struct Rule {
@@ -168,6 +169,14 @@ std::map<std::string, Rule> RuleTable() {
   add("teacher+keeper_press", {{T::kTeacher, A::kTeacher}, {T::kPress, A::kKeeperOut}});
   add("keeper_threat+clear_sweep", {{T::kThreat, A::kKeeperOut}, {T::kSweep, A::kClearWing}});
   add("keeper_threat+guard_press", {{T::kThreat, A::kKeeperOut}, {T::kPress, A::kGuard}});
+  // The clear to the wing on the block's danger, with the paper's classes beside it.
+  add("clear_threat+sweep", {{T::kThreat, A::kClearWing}, {T::kSweep, A::kSweep}});
+  add("clear_threat+clear_sweep", {{T::kThreat, A::kClearWing}, {T::kSweep, A::kClearWing}});
+  add("block_side+clear_threat",  // block when R is goal-side of the ball, else clear
+      {{T::kThreat, A::kBlock, 1}, {T::kThreat, A::kClearWing}});
+  add("clear_side+block_threat",  // clear when R is goal-side, else block (its readiness)
+      {{T::kThreat, A::kClearWing, 1}, {T::kThreat, A::kBlock}});
+  add("clear_threat+block_press", {{T::kThreat, A::kClearWing}, {T::kPress, A::kBlock}});
   return t;
 }
 
@@ -299,8 +308,9 @@ class RuleJudge {
     const double mx = side_ == Side::kPosX ? -1.0 : 1.0;
     const Vec2 ball = s.ball * mx;
     const Vec2 home = s.home.position * mx;
-    if (p.goal_side == 1 && !(home.x < ball.x)) return false;
-    if (p.goal_side == 0 && home.x < ball.x) return false;
+    const int goal_side = c.goal_side == -2 ? p.goal_side : c.goal_side;
+    if (goal_side == 1 && !(home.x < ball.x)) return false;
+    if (goal_side == 0 && home.x < ball.x) return false;
     const double danger = p.danger * rules::GoalWidthScale(field_) * k;
     switch (c.trigger) {
       case Trigger::kThreat:
@@ -401,12 +411,14 @@ struct Episode {
 
 struct Diagnostics {
   long frames = 0;  // in-play frames with truth
-  double ball_v_sq = 0, opp_v_sq = 0, theta_bo_sq = 0, v_b_sq = 0, v_o_sq = 0, d_irg_abs = 0;
+  double ball_p_sq = 0, ball_v_sq = 0, opp_v_sq = 0, theta_bo_sq = 0, v_b_sq = 0, v_o_sq = 0,
+         d_irg_abs = 0;
   long fire_noisy = 0, fire_truth = 0, fire_both = 0;  // frames the rule fires (any action)
   long class_mismatch = 0;                             // both fire, different action
   long policy_wanted = 0, module_fired = 0;  // paper classes: the rule's class vs the ASM's fire
   void Add(const Diagnostics& d) {
     frames += d.frames;
+    ball_p_sq += d.ball_p_sq;
     ball_v_sq += d.ball_v_sq;
     opp_v_sq += d.opp_v_sq;
     theta_bo_sq += d.theta_bo_sq;
@@ -534,7 +546,12 @@ class RuleTeam final : public team::TeamController {
         const agent::AgentConfig& a = agents_[k].config();
         const SituationVector vn =
             ComputeSituation(a.field, a.side, rs, judges_[k].situation_params());
-        const SituationVector vt = ComputeSituation(a.field, a.side, ts, SituationParams{});
+        // The same variables from the truth (the noisy scene's parameters: the error of the
+        // estimate, not of the still-speed allowance).
+        const SituationVector vt =
+            ComputeSituation(a.field, a.side, ts, judges_[k].situation_params());
+        const Vec2 ep = rs.ball - ts.ball;
+        d.ball_p_sq += Dot(ep, ep);
         d.theta_bo_sq += (vn[kThetaBO] - vt[kThetaBO]) * (vn[kThetaBO] - vt[kThetaBO]);
         d.v_b_sq += (vn[kVB] - vt[kVB]) * (vn[kVB] - vt[kVB]);
         d.v_o_sq += (vn[kVO] - vt[kVO]) * (vn[kVO] - vt[kVO]);
@@ -774,11 +791,12 @@ int Run(const Options& o) {
     if (o.truth && diag.frames > 0) {
       const double nf = static_cast<double>(diag.frames);
       std::printf(
-          "  truth: %ld frames; rms error ball velocity %.3f m/s, O velocity %.3f m/s, "
+          "  truth: %ld frames; rms error ball position %.4f m, ball velocity %.3f m/s, O "
+          "velocity %.3f m/s, "
           "theta_BO %.3f rad, V_B %.3f m/s, V_O %.3f m/s; mean |D_IRG error| %.3f m\n",
-          diag.frames, std::sqrt(diag.ball_v_sq / nf), std::sqrt(diag.opp_v_sq / nf),
-          std::sqrt(diag.theta_bo_sq / nf), std::sqrt(diag.v_b_sq / nf),
-          std::sqrt(diag.v_o_sq / nf), diag.d_irg_abs / nf);
+          diag.frames, std::sqrt(diag.ball_p_sq / nf), std::sqrt(diag.ball_v_sq / nf),
+          std::sqrt(diag.opp_v_sq / nf), std::sqrt(diag.theta_bo_sq / nf),
+          std::sqrt(diag.v_b_sq / nf), std::sqrt(diag.v_o_sq / nf), diag.d_irg_abs / nf);
       std::printf(
           "  truth: rule fires on %ld noisy frames, %ld true frames, %ld both (%.0f%% of "
           "the noisy, %.0f%% of the true), %ld of them another action; paper classes "
