@@ -17,7 +17,7 @@ add_executable(leverage_lab leverage_lab.cpp)
 target_link_libraries(leverage_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
 
 # Live rules for R's intervention against the plain ASM, paired on the same seeds (notebook
-# sections 22-24, issue 29's teacher).
+# sections 22-25, issue 29's teacher).
 add_executable(teacher_lab teacher_lab.cpp)
 target_link_libraries(teacher_lab PRIVATE soty::lib CLI11::CLI11 soty_warnings)
 

@@ -1,5 +1,5 @@
 // teacher_lab: live rules for R's intervention against the plain ASM, paired on the same seeds
-// (notebook sections 22-24, research/notebook/sections-22-24.md; issue 29's teacher).
+// (notebook sections 22-25, research/notebook/sections-22-25.md; issue 29's teacher).
 //
 // Every arm plays the same games, game::TournamentGame of `soty-play match` (--field,
 // --position-noise, --heading-noise as its flags; game i of tournament seed --seed), O the plain
@@ -126,9 +126,14 @@ struct Params {
   double window = 0.0;         // seconds, the rule scene's velocity window (0 = the agent's)
   double keeper_gap = 0.12;    // agent::DefenceParams
   double guard_depth = 0.30;
-  int keeper_only = 1;  // three a side: guard / keeper_out only by the robot nearest R's goal
-  double readiness_margin =
-      0.0;  // added to the teacher's readiness keep margin (kTeacher via policy)
+  // Three a side: 1 = the moves by role: guard, keeper_out and block only by R's robot nearest
+  // its goal, clear_wing and sweep only by the one nearest the ball; 0 = every robot its rule.
+  int keeper_only = 1;
+  // R's readiness (its agent's ReadinessParams, which gate the paper's classes in the ASM):
+  // added to keep_margin, and to block_goal_side / block_clearance (metres; 0 = the ASM's).
+  double ready_keep = 0.0;
+  double ready_block_side = 0.0;
+  double ready_block_clearance = 0.0;
 };
 
 struct Clause {
@@ -176,6 +181,8 @@ std::map<std::string, Rule> RuleTable() {
       {{T::kThreat, A::kBlock, 1}, {T::kThreat, A::kClearWing}});
   add("clear_side+block_threat",  // clear when R is goal-side, else block (its readiness)
       {{T::kThreat, A::kClearWing, 1}, {T::kThreat, A::kBlock}});
+  // The paper's two classes by the lab's clauses, with --hold (the teacher has none).
+  add("paper_hold", {{T::kThreat, A::kBlock}, {T::kSweep, A::kSweep}});
   add("clear_threat+block_press", {{T::kThreat, A::kClearWing}, {T::kPress, A::kBlock}});
   return t;
 }
@@ -195,7 +202,9 @@ void SetParam(Params* p, const std::string& kv) {
                                           {"window", &p->window},
                                           {"keeper_gap", &p->keeper_gap},
                                           {"guard_depth", &p->guard_depth},
-                                          {"readiness_margin", &p->readiness_margin}};
+                                          {"ready_keep", &p->ready_keep},
+                                          {"ready_block_side", &p->ready_block_side},
+                                          {"ready_block_clearance", &p->ready_block_clearance}};
   if (auto it = reals.find(name); it != reals.end()) {
     *it->second = v;
   } else if (name == "goal_side") {
@@ -294,7 +303,6 @@ class RuleJudge {
             int hold_frames)
       : rule_(rule), field_(field), side_(side), hold_frames_(hold_frames) {
     teacher_.readiness.position_noise = position_noise;
-    teacher_.readiness.keep_margin += rule.p.readiness_margin;
     situation_ = rules::NoiseAwareSituation(SituationParams{}, position_noise);
   }
 
@@ -415,7 +423,9 @@ struct Diagnostics {
          d_irg_abs = 0;
   long fire_noisy = 0, fire_truth = 0, fire_both = 0;  // frames the rule fires (any action)
   long class_mismatch = 0;                             // both fire, different action
-  long policy_wanted = 0, module_fired = 0;  // paper classes: the rule's class vs the ASM's fire
+  // Paper classes, [0] sweep_ball, [1] block: frames the rule wanted, frames the ASM's module
+  // ran them (R's readiness refuses the others), frames it ran the class wanted.
+  std::array<long, 2> wanted{}, ran{}, ran_wanted{};
   void Add(const Diagnostics& d) {
     frames += d.frames;
     ball_p_sq += d.ball_p_sq;
@@ -429,8 +439,11 @@ struct Diagnostics {
     fire_truth += d.fire_truth;
     fire_both += d.fire_both;
     class_mismatch += d.class_mismatch;
-    policy_wanted += d.policy_wanted;
-    module_fired += d.module_fired;
+    for (std::size_t c = 0; c < 2; ++c) {
+      wanted[c] += d.wanted[c];
+      ran[c] += d.ran[c];
+      ran_wanted[c] += d.ran_wanted[c];
+    }
   }
 };
 
@@ -479,19 +492,25 @@ class RuleTeam final : public team::TeamController {
     std::vector<agent::Observation> obs(n);
     std::vector<Scene> scenes(n);
     // The robot nearest R's goal: the keeper for guard and keeper_out three a side.
-    std::size_t keeper = 0;
+    std::size_t keeper = 0, chaser = 0;
     {
       const Vec2 goal = agents_.front().config().field.GoalCentre(agents_.front().config().side);
-      for (std::size_t k = 1; k < n; ++k)
+      for (std::size_t k = 1; k < n; ++k) {
         if (Distance(o.own[k].position, goal) < Distance(o.own[keeper].position, goal)) keeper = k;
+        if (Distance(o.own[k].position, o.ball) < Distance(o.own[chaser].position, o.ball))
+          chaser = k;
+      }
     }
     for (std::size_t k = 0; k < n; ++k) {
       obs[k] = team::RobotObservation(o, k);
       scenes[k] = trackers_[k].Step(obs[k]);
       if (o.state == PlayState::kPlay && !rule_.clauses.empty()) {
         judged[k] = judges_[k].Judge(scenes[k], &states_[k]);
-        if (n > 1 && rule_.p.keeper_only && k != keeper &&
-            (judged[k].action == Action::kGuard || judged[k].action == Action::kKeeperOut))
+        const Action act = judged[k].action;
+        const bool keeper_move =
+            act == Action::kGuard || act == Action::kKeeperOut || act == Action::kBlock;
+        if (n > 1 && rule_.p.keeper_only && judged[k].clause >= 0 &&
+            (keeper_move ? k != keeper : k != chaser))
           judged[k] = Judged{};
       } else {
         // Out of play the clause lets go; the teacher's class is kept, as rules::LivePolicy
@@ -527,8 +546,20 @@ class RuleTeam final : public team::TeamController {
       } else if (!act_ && j.clause >= 0) {
         action = ActionName(j.action);  // the shadow: what the rule would have run
       }
-      if (j.clause >= 0 && (j.cls != LabelClass::kNone)) ++shared_->diag.policy_wanted;
-      if (act_ && out[k].intervention != agent::ActionId::kUnknown) ++shared_->diag.module_fired;
+      {
+        Diagnostics& d = shared_->diag;
+        const int want = j.clause < 0                      ? -1
+                         : j.cls == LabelClass::kSweepBall ? 0
+                         : j.cls == LabelClass::kBlock     ? 1
+                                                           : -1;
+        const int got = !act_                                                ? -1
+                        : out[k].intervention == agent::ActionId::kSweepBall ? 0
+                        : out[k].intervention == agent::ActionId::kBlock     ? 1
+                                                                             : -1;
+        if (want >= 0) ++d.wanted[static_cast<std::size_t>(want)];
+        if (got >= 0) ++d.ran[static_cast<std::size_t>(got)];
+        if (got >= 0 && got == want) ++d.ran_wanted[static_cast<std::size_t>(got)];
+      }
       // The truth rule on the simulator's scene (one on one), for the diagnostics.
       std::string truth_action;
       if (truth_ && n == 1 && o.state == PlayState::kPlay && shared_->truth.valid &&
@@ -656,13 +687,16 @@ ArmGame PlayArm(const Options& o, const Rule& rule, int index, bool act) {
             return cl.action == Action::kSweep || cl.action == Action::kBlock ||
                    cl.action == Action::kTeacher;
           });
+      agent::AgentConfig ra = g.teams[ti].agent;
+      ra.intervention.readiness.keep_margin += rule.p.ready_keep;
+      ra.intervention.readiness.block_goal_side += rule.p.ready_block_side;
+      ra.intervention.readiness.block_clearance += rule.p.ready_block_clearance;
       for (int k = 0; k < g.team_size; ++k) {
         if (paper && act) {
           auto cls = std::make_shared<LabelClass>(LabelClass::kNone);
           forced.push_back(cls);
           agents.emplace_back(
-              g.teams[ti].agent,
-              agent::InterventionPolicy([cls](const Scene&, const SituationVector&) {
+              ra, agent::InterventionPolicy([cls](const Scene&, const SituationVector&) {
                 return std::array<double, 2>{*cls == LabelClass::kSweepBall ? 1.0 : 0.0,
                                              *cls == LabelClass::kBlock ? 1.0 : 0.0};
               }));
@@ -799,12 +833,16 @@ int Run(const Options& o) {
           std::sqrt(diag.v_b_sq / nf), std::sqrt(diag.v_o_sq / nf), diag.d_irg_abs / nf);
       std::printf(
           "  truth: rule fires on %ld noisy frames, %ld true frames, %ld both (%.0f%% of "
-          "the noisy, %.0f%% of the true), %ld of them another action; paper classes "
-          "wanted %ld frames, the ASM ran them %ld\n",
+          "the noisy, %.0f%% of the true), %ld of them another action\n",
           diag.fire_noisy, diag.fire_truth, diag.fire_both, Pct(diag.fire_both, diag.fire_noisy),
-          Pct(diag.fire_both, diag.fire_truth), diag.class_mismatch, diag.policy_wanted,
-          diag.module_fired);
+          Pct(diag.fire_both, diag.fire_truth), diag.class_mismatch);
     }
+    if (diag.wanted[0] + diag.wanted[1] > 0)
+      std::printf(
+          "  readiness: sweep wanted %.1f frames a game, ran %.0f%% of them; block wanted "
+          "%.1f, ran %.0f%%\n",
+          static_cast<double>(diag.wanted[0]) / o.games, Pct(diag.ran_wanted[0], diag.wanted[0]),
+          static_cast<double>(diag.wanted[1]) / o.games, Pct(diag.ran_wanted[1], diag.wanted[1]));
     std::fflush(stdout);
   }
   return 0;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The tables of teacher_lab's CSVs (notebook sections 22-24, research/notebook/sections-22-24.md).
+"""The tables of teacher_lab's CSVs (notebook sections 22-25, research/notebook/sections-22-25.md).
 
   teacher_table.py OUT [OUT2 ...] [--markdown]        per arm: games, goals, mean R - O with its
                                                        95% CI, the paired difference against the
