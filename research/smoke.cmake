@@ -167,7 +167,7 @@ elseif(LAB STREQUAL "teacher_lab")
     endforeach()
   endforeach()
   run("teacher_table.py" ${SOTY_PYTHON} ${research}/teacher_table.py ${out} --markdown)
-  expect_output("| keeper_threat:hold=0.5 | 3 |")
+  expect_output("| t | keeper_threat:hold=0.5 | 3 |")
   run("teacher_table.py episodes" ${SOTY_PYTHON} ${research}/teacher_table.py episodes ${out})
   expect_output("teacher_rule@control")
   # Every arm is paired against the control: the lab refuses a list without it first (exit 2).

@@ -134,6 +134,7 @@ struct Params {
   double ready_keep = 0.0;
   double ready_block_side = 0.0;
   double ready_block_clearance = 0.0;
+  double ready_sweep_keep = 0.0;  // radians added to sweep_keep_angle (a running sweep's cone)
 };
 
 struct Clause {
@@ -181,6 +182,9 @@ std::map<std::string, Rule> RuleTable() {
       {{T::kThreat, A::kBlock, 1}, {T::kThreat, A::kClearWing}});
   add("clear_side+block_threat",  // clear when R is goal-side, else block (its readiness)
       {{T::kThreat, A::kClearWing, 1}, {T::kThreat, A::kBlock}});
+  // Goal-side R clears; R upfield of the ball runs back to the guard spot (or keeper's).
+  add("clear_side+guard_behind", {{T::kThreat, A::kClearWing, 1}, {T::kThreat, A::kGuard, 0}});
+  add("clear_side+keeper_behind", {{T::kThreat, A::kClearWing, 1}, {T::kThreat, A::kKeeperOut, 0}});
   // The paper's two classes by the lab's clauses, with --hold (the teacher has none).
   add("paper_hold", {{T::kThreat, A::kBlock}, {T::kSweep, A::kSweep}});
   add("clear_threat+block_press", {{T::kThreat, A::kClearWing}, {T::kPress, A::kBlock}});
@@ -204,7 +208,8 @@ void SetParam(Params* p, const std::string& kv) {
                                           {"guard_depth", &p->guard_depth},
                                           {"ready_keep", &p->ready_keep},
                                           {"ready_block_side", &p->ready_block_side},
-                                          {"ready_block_clearance", &p->ready_block_clearance}};
+                                          {"ready_block_clearance", &p->ready_block_clearance},
+                                          {"ready_sweep_keep", &p->ready_sweep_keep}};
   if (auto it = reals.find(name); it != reals.end()) {
     *it->second = v;
   } else if (name == "goal_side") {
@@ -426,7 +431,18 @@ struct Diagnostics {
   // Paper classes, [0] sweep_ball, [1] block: frames the rule wanted, frames the ASM's module
   // ran them (R's readiness refuses the others), frames it ran the class wanted.
   std::array<long, 2> wanted{}, ran{}, ran_wanted{};
+  // Why a running class stopped (one on one): stops, of them with the rule's class gone, with
+  // the class on but R's readiness (running) refused on the observed positions, and of those
+  // with the truth's positions ready (--truth); the rest (class on, ready) the module's
+  // hysteresis or the final selection.
+  std::array<long, 2> stops{}, stop_class{}, stop_ready{}, stop_ready_truth_ok{};
   void Add(const Diagnostics& d) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      stops[c] += d.stops[c];
+      stop_class[c] += d.stop_class[c];
+      stop_ready[c] += d.stop_ready[c];
+      stop_ready_truth_ok[c] += d.stop_ready_truth_ok[c];
+    }
     frames += d.frames;
     ball_p_sq += d.ball_p_sq;
     ball_v_sq += d.ball_v_sq;
@@ -594,6 +610,37 @@ class RuleTeam final : public team::TeamController {
         d.class_mismatch += fn && ft && j.action != tj.action;
       }
       Track(k, f, action, truth_action);
+      // Why a running sweep_ball or block stopped this frame.
+      const int now = !act_                                                ? -1
+                      : out[k].intervention == agent::ActionId::kSweepBall ? 0
+                      : out[k].intervention == agent::ActionId::kBlock     ? 1
+                                                                           : -1;
+      if (prev_ran_.size() < n) prev_ran_.assign(n, -1);
+      if (prev_ran_[k] >= 0 && now != prev_ran_[k] && o.state == PlayState::kPlay) {
+        const auto c = static_cast<std::size_t>(prev_ran_[k]);
+        Diagnostics& d = shared_->diag;
+        ++d.stops[c];
+        const LabelClass want = c == 0 ? LabelClass::kSweepBall : LabelClass::kBlock;
+        if (j.cls != want) {
+          ++d.stop_class[c];
+        } else {
+          const agent::AgentConfig& a = agents_[k].config();
+          const rules::ReadinessParams& rp = a.intervention.readiness;
+          auto ready = [&](const Scene& sc) {
+            if (c == 0)
+              return rules::SweepReady(a.field, a.side, sc.ball, sc.home.position, true, rp);
+            return rules::BlockReady(a.field, a.side, sc.ball, sc.home.position,
+                                     agent::BlockTarget(a, sc), true, rp);
+          };
+          if (!ready(scenes[k])) {
+            ++d.stop_ready[c];
+            if (truth_ && n == 1 && shared_->truth.valid && shared_->truth.frame == f &&
+                ready(shared_->truth.scene))
+              ++d.stop_ready_truth_ok[c];
+          }
+        }
+      }
+      prev_ran_[k] = now;
     }
     return out;
   }
@@ -640,6 +687,7 @@ class RuleTeam final : public team::TeamController {
   std::vector<SceneTracker> trackers_;
   std::vector<RuleState> states_, truth_states_;
   std::vector<int> open_;
+  std::vector<int> prev_ran_;  // the class the module ran last frame per robot (-1 none)
   std::vector<Episode> current_;
 };
 
@@ -691,6 +739,7 @@ ArmGame PlayArm(const Options& o, const Rule& rule, int index, bool act) {
       ra.intervention.readiness.keep_margin += rule.p.ready_keep;
       ra.intervention.readiness.block_goal_side += rule.p.ready_block_side;
       ra.intervention.readiness.block_clearance += rule.p.ready_block_clearance;
+      ra.intervention.readiness.sweep_keep_angle += rule.p.ready_sweep_keep;
       for (int k = 0; k < g.team_size; ++k) {
         if (paper && act) {
           auto cls = std::make_shared<LabelClass>(LabelClass::kNone);
@@ -837,6 +886,14 @@ int Run(const Options& o) {
           diag.fire_noisy, diag.fire_truth, diag.fire_both, Pct(diag.fire_both, diag.fire_noisy),
           Pct(diag.fire_both, diag.fire_truth), diag.class_mismatch);
     }
+    for (std::size_t c = 0; c < 2 && diag.wanted[0] + diag.wanted[1] > 0; ++c)
+      std::printf(
+          "  stops: %s stopped %.1f times a game: the class gone %.0f%%, readiness "
+          "refused %.0f%% (the truth ready in %.0f%% of those), the rest %.0f%%\n",
+          c == 0 ? "sweep" : "block", static_cast<double>(diag.stops[c]) / o.games,
+          Pct(diag.stop_class[c], diag.stops[c]), Pct(diag.stop_ready[c], diag.stops[c]),
+          Pct(diag.stop_ready_truth_ok[c], diag.stop_ready[c]),
+          Pct(diag.stops[c] - diag.stop_class[c] - diag.stop_ready[c], diag.stops[c]));
     if (diag.wanted[0] + diag.wanted[1] > 0)
       std::printf(
           "  readiness: sweep wanted %.1f frames a game, ran %.0f%% of them; block wanted "

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """The tables of teacher_lab's CSVs (notebook sections 22-25, research/notebook/sections-22-25.md).
 
-  teacher_table.py OUT [OUT2 ...] [--markdown]        per arm: games, goals, mean R - O with its
+  teacher_table.py OUT [OUT2 ...] [--markdown] [--pool]
+                                                       per arm: games, goals, mean R - O with its
                                                        95% CI, the paired difference against the
-                                                       arm `control` of the same file (same games)
+                                                       arm `control` of the same file (same games);
+                                                       --pool: the runs' games as one run (runs of
+                                                       other games of the same seed, --first-game)
   teacher_table.py episodes OUT [...] [--markdown]     per arm and action: episodes a game, their
                                                        mean length, R's and O's goals in the
                                                        horizon after each start, and (with
@@ -16,6 +19,7 @@ OUT is teacher_lab's --out prefix (OUT.games.csv, OUT.episodes.csv). The CI is S
 """
 import csv
 import math
+import os
 import sys
 from collections import OrderedDict, defaultdict
 
@@ -61,11 +65,25 @@ def read_games(prefix):
     return arms
 
 
-def games_table(prefixes, markdown):
-    lines = ["| rule | games | goals R : O | mean R - O, 95% CI | paired vs control, 95% CI | fires a game |",
-             "|---|---|---|---|---|---|"]
+def pooled(prefixes):
+    """The arms of several runs as one (their games must not overlap)."""
+    out = OrderedDict()
     for prefix in prefixes:
-        arms = read_games(prefix)
+        for arm, games in read_games(prefix).items():
+            into = out.setdefault(arm, {})
+            for g, row in games.items():
+                if g in into:
+                    sys.exit(f"teacher_table.py --pool: game {g} of arm {arm} is in two runs")
+                into[g] = row
+    return out
+
+
+def games_table(prefixes, markdown, pool=False):
+    lines = ["| run | rule | games | goals R : O | mean R - O, 95% CI | paired vs control, 95% CI | fires a game |",
+             "|---|---|---|---|---|---|---|"]
+    runs = [("+".join(os.path.basename(p) for p in prefixes), pooled(prefixes))] if pool else \
+        [(os.path.basename(p), read_games(p)) for p in prefixes]
+    for run, arms in runs:
         control = arms.get("control")
         if control is None:
             sys.exit(f"teacher_table.py: {prefix}.games.csv has no arm control")
@@ -78,15 +96,16 @@ def games_table(prefixes, markdown):
             paired = [d - (int(control[g]["goals_for"]) - int(control[g]["goals_against"]))
                       for g, d in zip(keys, diff) if g in control]
             p = "0" if arm == "control" else fmt(*mean_ci(paired))
-            lines.append(f"| {arm} | {len(keys)} | {gf} : {ga} | {fmt(*mean_ci(diff))} | {p} | {fires:.1f} |")
+            lines.append(f"| {run} | {arm} | {len(keys)} | {gf} : {ga} | {fmt(*mean_ci(diff))} | {p} | {fires:.1f} |")
     print("\n".join(lines) if markdown else "\n".join(l.replace("|", " ") for l in lines if "---" not in l))
 
 
 def episodes_table(prefixes, markdown):
-    lines = ["| arm | action | episodes a game | mean length (s) | R's goals after | O's goals after | "
+    lines = ["| run | arm | action | episodes a game | mean length (s) | R's goals after | O's goals after | "
              "O's after, truth agreed / not (episodes) |",
-             "|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|"]
     for prefix in prefixes:
+        run = os.path.basename(prefix)
         games = read_games(prefix)
         ngames = {arm: len(g) for arm, g in games.items()}
         rows = defaultdict(list)
@@ -105,19 +124,20 @@ def episodes_table(prefixes, markdown):
                 a = sum(int(e["against"]) for e in agree) / max(1, len(agree))
                 d = sum(int(e["against"]) for e in disagree) / max(1, len(disagree))
                 truth = f"{a:.3f} ({len(agree)}) / {d:.3f} ({len(disagree)})"
-            lines.append(f"| {arm} | {action} | {len(eps) / n:.1f} | {length:.2f} | {gf:.3f} | {ga:.3f} | {truth} |")
+            lines.append(f"| {run} | {arm} | {action} | {len(eps) / n:.1f} | {length:.2f} | {gf:.3f} | {ga:.3f} | {truth} |")
     print("\n".join(lines) if markdown else "\n".join(l.replace("|", " ") for l in lines if "---" not in l))
 
 
 def main(argv):
     markdown = "--markdown" in argv
-    args = [a for a in argv if a != "--markdown"]
+    pool = "--pool" in argv
+    args = [a for a in argv if a not in ("--markdown", "--pool")]
     if not args:
         sys.exit(__doc__)
     if args[0] == "episodes":
         episodes_table(args[1:], markdown)
     else:
-        games_table(args, markdown)
+        games_table(args, markdown, pool)
 
 
 if __name__ == "__main__":
