@@ -6,7 +6,9 @@
                                                        95% CI, the paired difference against the
                                                        arm `control` of the same file (same games);
                                                        --pool: the runs' games as one run (runs of
-                                                       other games of the same seed, --first-game)
+                                                       other games of the same seed, --first-game;
+                                                       a game two runs share must agree);
+                                                       --against ARM pairs against ARM instead
   teacher_table.py episodes OUT [...] [--markdown]     per arm and action: episodes a game, their
                                                        mean length, R's and O's goals in the
                                                        horizon after each start, and (with
@@ -72,21 +74,22 @@ def pooled(prefixes):
         for arm, games in read_games(prefix).items():
             into = out.setdefault(arm, {})
             for g, row in games.items():
-                if g in into:
-                    sys.exit(f"teacher_table.py --pool: game {g} of arm {arm} is in two runs")
+                if g in into and (into[g]["goals_for"], into[g]["goals_against"]) != \
+                        (row["goals_for"], row["goals_against"]):
+                    sys.exit(f"teacher_table.py --pool: game {g} of arm {arm} differs between runs")
                 into[g] = row
     return out
 
 
-def games_table(prefixes, markdown, pool=False):
-    lines = ["| run | rule | games | goals R : O | mean R - O, 95% CI | paired vs control, 95% CI | fires a game |",
+def games_table(prefixes, markdown, pool=False, against="control"):
+    lines = [f"| run | rule | games | goals R : O | mean R - O, 95% CI | paired vs {against}, 95% CI | fires a game |",
              "|---|---|---|---|---|---|---|"]
     runs = [("+".join(os.path.basename(p) for p in prefixes), pooled(prefixes))] if pool else \
         [(os.path.basename(p), read_games(p)) for p in prefixes]
     for run, arms in runs:
-        control = arms.get("control")
+        control = arms.get(against)
         if control is None:
-            sys.exit(f"teacher_table.py: {prefix}.games.csv has no arm control")
+            sys.exit(f"teacher_table.py: {run} has no arm {against}")
         for arm, games in arms.items():
             keys = sorted(games)
             diff = [int(games[g]["goals_for"]) - int(games[g]["goals_against"]) for g in keys]
@@ -95,7 +98,7 @@ def games_table(prefixes, markdown, pool=False):
             fires = sum(int(games[g]["fires"]) for g in keys) / max(1, len(keys))
             paired = [d - (int(control[g]["goals_for"]) - int(control[g]["goals_against"]))
                       for g, d in zip(keys, diff) if g in control]
-            p = "0" if arm == "control" else fmt(*mean_ci(paired))
+            p = "0" if arm == against else fmt(*mean_ci(paired))
             lines.append(f"| {run} | {arm} | {len(keys)} | {gf} : {ga} | {fmt(*mean_ci(diff))} | {p} | {fires:.1f} |")
     print("\n".join(lines) if markdown else "\n".join(l.replace("|", " ") for l in lines if "---" not in l))
 
@@ -131,13 +134,18 @@ def episodes_table(prefixes, markdown):
 def main(argv):
     markdown = "--markdown" in argv
     pool = "--pool" in argv
+    against = "control"
+    if "--against" in argv:
+        i = argv.index("--against")
+        against = argv[i + 1]
+        argv = argv[:i] + argv[i + 2:]
     args = [a for a in argv if a not in ("--markdown", "--pool")]
     if not args:
         sys.exit(__doc__)
     if args[0] == "episodes":
         episodes_table(args[1:], markdown)
     else:
-        games_table(args, markdown, pool)
+        games_table(args, markdown, pool, against)
 
 
 if __name__ == "__main__":
