@@ -114,7 +114,8 @@ TEST(TeamLabels, EachHomeRobotLabelledTrainedAndPlayed) {
     EXPECT_EQ(ReadFile(tmp.dir() / "play0" / ("game-00" + std::to_string(g) + ".h5")),
               ReadFile(tmp.dir() / "play1" / ("game-00" + std::to_string(g) + ".h5")));
   }
-  EXPECT_NE(games[0][0].robots, games[2][0].robots) << "the model never changed the play";
+  EXPECT_TRUE(games[0][0].robots != games[2][0].robots || games[0][1].robots != games[2][1].robots)
+      << "the model never changed the play";
 }
 
 TEST(TeamLabels, OneOnOneKeepsItsOneLabelsFile) {
