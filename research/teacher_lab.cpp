@@ -241,53 +241,9 @@ Rule ParseArm(const std::string& spec, const std::vector<std::string>& params) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// What R's rule sees: a scene from the robot's observations, velocities over its own window
-// (the agent's tracking rule: restart at placements, held play and teleports).
-
-class SceneTracker {
- public:
-  SceneTracker(double window, double teleport)
-      : ball_(window), self_(window), opp_(window), teleport_(teleport) {}
-  Scene Step(const agent::Observation& o) {
-    const bool held = has_prev_ && o.state == PlayState::kPlay && prev_.state == PlayState::kPlay &&
-                      o.time == prev_.time;
-    if (!held) {
-      const bool restart =
-          o.state != PlayState::kPlay ||
-          (has_prev_ && (o.time <= prev_.time || Distance(o.ball, prev_.ball) > teleport_ ||
-                         Distance(o.self.position, prev_.self.position) > teleport_ ||
-                         (o.has_opponent && prev_.has_opponent &&
-                          Distance(o.opponent.position, prev_.opponent.position) > teleport_)));
-      if (restart) {
-        ball_.Reset();
-        self_.Reset();
-        opp_.Reset();
-      }
-      ball_.Push(o.time, o.ball);
-      self_.Push(o.time, o.self.position);
-      if (o.has_opponent) opp_.Push(o.time, o.opponent.position);
-      prev_ = o;
-      has_prev_ = true;
-    }
-    Scene s;
-    s.ball = o.ball;
-    s.ball_velocity = ball_.Velocity();
-    s.home = o.self;
-    s.home_velocity = self_.Velocity();
-    s.has_opponent = o.has_opponent;
-    if (o.has_opponent) {
-      s.opponent = o.opponent;
-      s.opponent_velocity = opp_.Velocity();
-    }
-    return s;
-  }
-
- private:
-  VelocityTracker ball_, self_, opp_;
-  double teleport_;
-  bool has_prev_ = false;
-  agent::Observation prev_;
-};
+// What R's rule sees: the agent's own scene (agent::SceneTracker: velocities over its window,
+// restarted at placements, held play and teleports).
+using agent::SceneTracker;
 
 // One robot's rule state: which clause holds, since when; the teacher's hysteresis.
 struct RuleState {

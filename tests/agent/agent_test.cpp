@@ -227,3 +227,37 @@ TEST(Agent, TimeGoingBackwardsRestartsTheEstimates) {
 
 }  // namespace
 }  // namespace soty::agent
+
+namespace soty::agent {
+namespace {
+
+// The agent's tracking rule, shared with the labs (agent::SceneTracker): velocities over the
+// window, restarted by a teleport and by held play; a held camera frame adds nothing.
+TEST(SceneTracker, RestartsAtTeleportsAndHeldPlay) {
+  SceneTracker t(0.1, 0.1);
+  Observation o;
+  o.has_opponent = true;
+  for (int i = 0; i <= 12; ++i) {
+    o.time = i / 60.0;
+    o.ball = {0.01 * i, 0.0};  // 0.6 m/s
+    o.self.position = {-0.5, 0.0};
+    o.opponent.position = {0.5, 0.0};
+    const Scene s = t.Step(o);
+    if (i >= 6) {
+      EXPECT_NEAR(s.ball_velocity.x, 0.6, 1e-9) << i;
+    }
+  }
+  EXPECT_NEAR(t.Step(o).ball_velocity.x, 0.6, 1e-9);  // the same frame again: unchanged
+  o.time += 1.0 / 60.0;
+  o.ball = {0.5, 0.3};  // a placement: 0.3+ m in one frame
+  EXPECT_EQ(t.Step(o).ball_velocity, (Vec2{0.0, 0.0}));
+  o.time += 1.0 / 60.0;
+  o.ball.x += 0.01;
+  EXPECT_NEAR(t.Step(o).ball_velocity.x, 0.6, 1e-9);
+  o.state = PlayState::kKickoff;
+  o.time += 1.0 / 60.0;
+  EXPECT_EQ(t.Step(o).ball_velocity, (Vec2{0.0, 0.0}));
+}
+
+}  // namespace
+}  // namespace soty::agent

@@ -24,17 +24,61 @@ bool AgentConfig::IsValid(std::string* why) const {
   return true;
 }
 
+SceneTracker::SceneTracker(double window, double teleport)
+    : ball_(window), self_(window), opponent_(window), teleport_(teleport) {}
+
+void SceneTracker::Reset() {
+  ball_.Reset();
+  self_.Reset();
+  opponent_.Reset();
+  has_previous_ = false;
+}
+
+// Velocity estimates restart when the referee places ball or robots (a jump no robot or
+// ball can make in one frame), when play is held, and when time does not advance.
+Scene SceneTracker::Step(const Observation& o) {
+  // The same camera frame held (a slower camera, a lost frame): nothing new to track.
+  const bool held = has_previous_ && o.state == PlayState::kPlay &&
+                    previous_.state == PlayState::kPlay && o.time == previous_.time;
+  if (!held) {
+    const bool restart =
+        o.state != PlayState::kPlay ||
+        (has_previous_ &&
+         (o.time <= previous_.time || Distance(o.ball, previous_.ball) > teleport_ ||
+          Distance(o.self.position, previous_.self.position) > teleport_ ||
+          (o.has_opponent && previous_.has_opponent &&
+           Distance(o.opponent.position, previous_.opponent.position) > teleport_)));
+    if (restart) {
+      ball_.Reset();
+      self_.Reset();
+      opponent_.Reset();
+    }
+    ball_.Push(o.time, o.ball);
+    self_.Push(o.time, o.self.position);
+    if (o.has_opponent) opponent_.Push(o.time, o.opponent.position);
+    previous_ = o;
+    has_previous_ = true;
+  }
+  Scene s;
+  s.ball = o.ball;
+  s.ball_velocity = ball_.Velocity();
+  s.home = o.self;
+  s.home_velocity = self_.Velocity();
+  s.has_opponent = o.has_opponent;
+  if (o.has_opponent) {
+    s.opponent = o.opponent;
+    s.opponent_velocity = opponent_.Velocity();
+  }
+  return s;
+}
+
 struct Agent::Impl {
   AgentConfig config;
   ActionParams effective;  // EffectiveActionParams(config), once
   Supervisor supervisor;
   Intervention intervention;
   FinalSelection selection;
-  VelocityTracker ball_velocity;
-  VelocityTracker self_velocity;
-  VelocityTracker opponent_velocity;
-  bool has_previous = false;
-  Observation previous;
+  SceneTracker tracker;
   bool has_last_command = false;
   link::RobotCommand last_command;
 
@@ -45,60 +89,18 @@ struct Agent::Impl {
         supervisor(c),
         intervention(c, std::move(source)...),
         selection(c.min_hold_frames),
-        ball_velocity(c.intervention.situation.velocity_window),
-        self_velocity(c.intervention.situation.velocity_window),
-        opponent_velocity(c.intervention.situation.velocity_window) {}
-
-  void ResetTrackers() {
-    ball_velocity.Reset();
-    self_velocity.Reset();
-    opponent_velocity.Reset();
-  }
+        tracker(c.intervention.situation.velocity_window, c.supervisor.teleport_distance) {}
 
   void Reset() {
-    ResetTrackers();
+    tracker.Reset();
     supervisor.Reset();
     intervention.Reset();
     selection.Reset();
-    has_previous = false;
     has_last_command = false;
   }
 
-  // Velocity estimates restart when the referee places ball or robots (a jump no robot or
-  // ball can make in one frame), when play is held, and when time does not advance.
-  void Track(const Observation& o) {
-    // The same camera frame held (a slower camera, a lost frame): nothing new to track.
-    if (has_previous && o.state == PlayState::kPlay && previous.state == PlayState::kPlay &&
-        o.time == previous.time)
-      return;
-    const double jump = config.supervisor.teleport_distance;
-    const bool restart =
-        o.state != PlayState::kPlay ||
-        (has_previous &&
-         (o.time <= previous.time || Distance(o.ball, previous.ball) > jump ||
-          Distance(o.self.position, previous.self.position) > jump ||
-          (o.has_opponent && previous.has_opponent &&
-           Distance(o.opponent.position, previous.opponent.position) > jump)));
-    if (restart) ResetTrackers();
-    ball_velocity.Push(o.time, o.ball);
-    self_velocity.Push(o.time, o.self.position);
-    if (o.has_opponent) opponent_velocity.Push(o.time, o.opponent.position);
-    previous = o;
-    has_previous = true;
-  }
-
   Decision Step(const Observation& o) {
-    Track(o);
-    Scene world;
-    world.ball = o.ball;
-    world.ball_velocity = ball_velocity.Velocity();
-    world.home = o.self;
-    world.home_velocity = self_velocity.Velocity();
-    world.has_opponent = o.has_opponent;
-    if (o.has_opponent) {
-      world.opponent = o.opponent;
-      world.opponent_velocity = opponent_velocity.Velocity();
-    }
+    Scene world = tracker.Step(o);
     // rules::PredictScene: the rule soty-train dataset --predict applies to the rows too.
     if (config.predict)
       world = rules::PredictScene(config.field, world, o.age + config.link_latency,

@@ -36,6 +36,25 @@ struct Observation {
   double age = 0.0;
 };
 
+/// The scene an agent sees: its observation with the ball's, its own and the opponent's
+/// velocities estimated over `window` seconds (VelocityTracker). The estimates restart when
+/// play is not kPlay, when time does not advance, and when the ball or a robot jumps farther
+/// than `teleport` metres in one frame (the referee placed it); a camera frame held in play
+/// (the same time again) adds nothing. Agent tracks by it; labs that play a rule in the
+/// agent's place use it to see what the agent sees.
+class SceneTracker {
+ public:
+  SceneTracker(double window, double teleport);  ///< seconds, metres
+  Scene Step(const Observation& o);
+  void Reset();  ///< forget every sample and the previous observation
+
+ private:
+  VelocityTracker ball_, self_, opponent_;
+  double teleport_;
+  bool has_previous_ = false;
+  Observation previous_;
+};
+
 /// Everything that tunes one agent; every field has a documented default.
 struct AgentConfig {
   FieldGeometry field;
